@@ -1,0 +1,9 @@
+"""Reading and validating raw datasets (one loader module per data contract).
+
+Each loader raises :class:`DataError` naming the file and the column; raw data are never
+modified.
+"""
+
+from kinesthetic.io._validate import DataError, read_table, require_choice, require_uniform_time
+
+__all__ = ["DataError", "read_table", "require_choice", "require_uniform_time"]

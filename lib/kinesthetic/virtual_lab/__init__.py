@@ -1,0 +1,27 @@
+"""The virtual lab: deterministic simulated datasets written to ``data/raw/<name>/``.
+
+Each generator module exposes ``generate(out_dir: Path) -> list[Path]`` and writes every file
+of its dataset (CSV files and a README saying that the data are simulated, by which model and
+seed). Regenerating gives byte-identical files (tested). Run ``python -m kinesthetic.virtual_lab``
+(``make data``) to regenerate all, or name datasets to regenerate some.
+"""
+
+from __future__ import annotations
+
+import importlib
+from pathlib import Path
+
+from kinesthetic.paths import RAW_DIR
+
+#: dataset name → generator module (under kinesthetic.virtual_lab)
+DATASETS: dict[str, str] = {}
+
+
+def generate(name: str, out_dir: str | Path | None = None) -> list[Path]:
+    """Generate dataset ``name`` into ``out_dir`` (default ``data/raw/<name>``)."""
+    if name not in DATASETS:
+        raise KeyError(f"unknown virtual-lab dataset {name!r}; known: {sorted(DATASETS)}")
+    module = importlib.import_module(f"kinesthetic.virtual_lab.{DATASETS[name]}")
+    target = Path(out_dir) if out_dir is not None else RAW_DIR / name
+    target.mkdir(parents=True, exist_ok=True)
+    return module.generate(target)
