@@ -1,0 +1,76 @@
+"""Plot helpers for notebook 01: data with fit and confidence band, derivative, Lyapunov run.
+
+Each takes ``ax=None`` (a new figure if None), returns the axes, and never calls ``plt.show()``.
+
+Dissertation: Fig. 4.4–4.6, Fig. 5.4, Fig. S3; §3.1.
+Used in: notebooks/01_static_fits_lyapunov.ipynb.
+"""
+
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+from matplotlib.axes import Axes
+from numpy.typing import ArrayLike
+
+from kinesthetic.static import Fit
+
+
+def _ax(ax: Axes | None) -> Axes:
+    return plt.subplots()[1] if ax is None else ax
+
+
+def plot_fit(p: ArrayLike, y: ArrayLike, fit: Fit, ax: Axes | None = None, *, level: float = 0.95,
+             published: Fit | None = None, title: str = "") -> Axes:
+    """Samples ΔR(p), the fitted curve with its confidence band, and optionally the published curve.
+
+    Args:
+        p, y: samples (kPa, kΩ).
+        fit: a fitted relation (with covariance).
+        level: confidence level of the band of the mean curve.
+        published: the dissertation's relation, drawn dashed.
+        title: axes title.
+    """
+    ax = _ax(ax)
+    grid = np.linspace(np.min(p), np.max(p), 300)
+    lo, hi = fit.band(grid, level)
+    ax.plot(p, y, ".", ms=2, alpha=0.35, color="C0", label="samples")
+    ax.fill_between(grid, lo, hi, color="C1", alpha=0.35, lw=0, label=f"{level:.0%} band (mean)")
+    name = f"poly {fit.degree}" if fit.model == "poly" else "exp"
+    ax.plot(grid, fit(grid), color="C1", label=f"fit ({name}): {fit.label(3)}")
+    if published is not None:
+        ax.plot(grid, published(grid), "k--", lw=1, label=f"dissertation: {published.label(4)}")
+    ax.set(xlabel="pressure p (kPa)", ylabel="ΔR (kΩ)", title=title)
+    ax.legend(loc="upper left")
+    return ax
+
+
+def plot_derivative(fit: Fit, p_min: float, p_max: float, ax: Axes | None = None, *,
+                    bounds: dict | None = None, monotonic: tuple[float, float] | None = None,
+                    label: str = "") -> Axes:
+    """dΔR/dp over [p_min, p_max], its bounds (markers) and the monotonic interval (shaded)."""
+    ax = _ax(ax)
+    grid = np.linspace(p_min, p_max, 400)
+    (line,) = ax.plot(grid, fit.derivative(grid), label=label or "dΔR/dp")
+    if bounds is not None:
+        ax.plot([bounds["p_at_min"], bounds["p_at_max"]], [bounds["min"], bounds["max"]], "o",
+                color=line.get_color(), ms=4)
+    if monotonic is not None:
+        ax.axvspan(*monotonic, color=line.get_color(), alpha=0.08)
+    ax.axhline(0, color="k", lw=0.6)
+    ax.set(xlabel="pressure p (kPa)", ylabel="dΔR/dp (kΩ/kPa)")
+    return ax
+
+
+def plot_lyapunov(run: pd.DataFrame, axes: tuple[Axes, Axes] | None = None, *, label: str = "") -> tuple[Axes, Axes]:
+    """V(t) and dV/dt(t) of an I-only run from :func:`kinesthetic.static.lyapunov_i_control`."""
+    if axes is None:
+        axes = tuple(plt.subplots(1, 2, figsize=(9, 3.2))[1])
+    ax_v, ax_d = axes
+    ax_v.plot(run["t_s"], run["V"], label=label)
+    ax_v.set(xlabel="t (s)", ylabel="V = ½(ΔR − ΔR_ref)² (kΩ²)", yscale="symlog")
+    ax_d.plot(run["t_s"], run["dV_dt"], label=label)
+    ax_d.axhline(0, color="k", lw=0.6)
+    ax_d.set(xlabel="t (s)", ylabel="dV/dt (kΩ²/s)", yscale="symlog")
+    return ax_v, ax_d

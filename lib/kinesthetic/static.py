@@ -1,0 +1,461 @@
+"""Static characteristic relations ΔR(p) and the Lyapunov I-control analysis.
+
+A soft finger's sensor resistance change ΔR (kΩ) against inflation pressure p (kPa) is fitted
+by polynomials of degree 1–5 and by the exponential a·e^(b·p); the model is chosen by the
+Bayesian information criterion. From the chosen fit come the derivative bounds over a pressure
+range, the largest interval where dΔR/dp > 0 (which the Lyapunov argument of §3.1 needs), the
+Lyapunov function V = ½(ΔR(p) − ΔR_ref)² along the I-only loop ṗ = −K(ΔR(p) − ΔR_ref), and the
+largest gain of the sampled I-controller p(k+1) = p(k) − K·h·e(k).
+
+Why BIC and not AIC: the question here is *which relation the finger has* (the order), not the
+best predictor. BIC = N ln(SSE/N) + k ln N is consistent — with the hundreds of samples of a
+characterization it over-fits one extra coefficient with probability P(χ²₁ > ln N) ≈ 1.5 %
+(N = 365), whereas AIC's fixed penalty 2k over-fits with P(χ²₁ > 2) ≈ 16 % whatever N is.
+Both are reported.
+
+Polynomial least squares and the exponential fit use numpy.polyfit and scipy.optimize.curve_fit;
+the derivative bounds, monotonic range, Lyapunov check and gain bound are written by hand here
+(no library does them).
+
+Dissertation: §3.1 Eq. (3.1)–(3.5); §4.3 Eq. (4.1)–(4.9); §5.2.3 Eq. (5.2)–(5.4).
+Used in: notebooks/01_static_fits_lyapunov.ipynb.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+from numpy.typing import ArrayLike
+from scipy import optimize, stats
+from scipy.integrate import solve_ivp
+
+MODELS = ("poly", "exp")
+
+
+@dataclass(frozen=True)
+class Fit:
+    """A relation ΔR(p): fitted to data, or published (then without covariance).
+
+    Attributes:
+        model: ``"poly"`` or ``"exp"``.
+        coefficients: poly — highest power first (kΩ/kPaⁱ); exp — [a (kΩ), b (1/kPa)] of a·e^(b·p).
+        cov: covariance of the coefficients (same order), None for a published relation.
+        n: number of samples fitted.
+        sse: residual sum of squares (kΩ²).
+        r2: coefficient of determination.
+        rmse: root-mean-square residual (kΩ).
+        p_range: (min, max) pressure of the fitted data (kPa).
+    """
+
+    model: str
+    coefficients: np.ndarray
+    cov: np.ndarray | None = None
+    n: int = 0
+    sse: float = math.nan
+    r2: float = math.nan
+    rmse: float = math.nan
+    p_range: tuple[float, float] = (math.nan, math.nan)
+    _c: np.ndarray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        if self.model not in MODELS:
+            raise ValueError(f"Fit(model={self.model!r}): expected one of {MODELS}")
+        c = np.asarray(self.coefficients, dtype=float)
+        if self.model == "exp" and c.shape != (2,):
+            raise ValueError(f"Fit(model='exp'): expected coefficients [a, b], got {c.tolist()}")
+        object.__setattr__(self, "_c", c)
+
+    @classmethod
+    def poly(cls, coefficients: Iterable[float]) -> Fit:
+        """A published polynomial (highest power first)."""
+        return cls("poly", np.asarray(list(coefficients), dtype=float))
+
+    @classmethod
+    def exp(cls, a: float, b: float) -> Fit:
+        """A published exponential a·e^(b·p)."""
+        return cls("exp", np.array([a, b], dtype=float))
+
+    @property
+    def degree(self) -> int | None:
+        """Polynomial degree (None for the exponential)."""
+        return len(self._c) - 1 if self.model == "poly" else None
+
+    @property
+    def k(self) -> int:
+        """Number of fitted coefficients."""
+        return len(self._c)
+
+    @property
+    def aic(self) -> float:
+        """Akaike information criterion N ln(SSE/N) + 2k (Gaussian errors)."""
+        return self.n * math.log(self.sse / self.n) + 2 * self.k
+
+    @property
+    def bic(self) -> float:
+        """Bayesian information criterion N ln(SSE/N) + k ln N (Gaussian errors)."""
+        return self.n * math.log(self.sse / self.n) + self.k * math.log(self.n)
+
+    def __call__(self, p: ArrayLike) -> np.ndarray:
+        """ΔR(p) in kΩ."""
+        p = np.asarray(p, dtype=float)
+        if self.model == "poly":
+            return np.polyval(self._c, p)
+        return self._c[0] * np.exp(self._c[1] * p)
+
+    def derivative(self, p: ArrayLike) -> np.ndarray:
+        """dΔR/dp in kΩ/kPa."""
+        p = np.asarray(p, dtype=float)
+        if self.model == "poly":
+            return np.polyval(np.polyder(self._c), p)
+        a, b = self._c
+        return a * b * np.exp(b * p)
+
+    def critical_points(self) -> np.ndarray:
+        """Real p where d²ΔR/dp² = 0 (candidates for extrema of the derivative), kPa."""
+        if self.model == "exp" or self.k < 4:
+            return np.array([])
+        return _real_roots(np.polyder(self._c, 2))
+
+    def derivative_roots(self) -> np.ndarray:
+        """Real p where dΔR/dp = 0, kPa (none for the exponential with a·b ≠ 0)."""
+        if self.model == "exp":
+            return np.array([])
+        return _real_roots(np.polyder(self._c)) if self.k > 2 else np.array([])
+
+    def gradient(self, p: ArrayLike) -> np.ndarray:
+        """∂ΔR/∂θ at p, shape (len(p), k): the Jacobian used for the confidence band."""
+        p = np.atleast_1d(np.asarray(p, dtype=float))
+        if self.model == "poly":
+            return np.vander(p, self.k)
+        a, b = self._c
+        e = np.exp(b * p)
+        return np.column_stack([e, a * p * e])
+
+    def band(self, p: ArrayLike, level: float = 0.95) -> tuple[np.ndarray, np.ndarray]:
+        """Pointwise confidence band of the mean curve (not of single samples).
+
+        Args:
+            p: pressures (kPa).
+            level: confidence level, e.g. 0.95.
+        Returns:
+            (lower, upper) in kΩ: ΔR(p) ∓ t_{(1+level)/2, N−k} · sqrt(J Σ Jᵀ), J = ∂ΔR/∂θ (the
+            delta method; exact for polynomials).
+        """
+        if self.cov is None:
+            raise ValueError("Fit.band: a published relation has no covariance; fit it to data first")
+        if not 0 < level < 1:
+            raise ValueError(f"Fit.band(level={level}): expected 0 < level < 1")
+        jac = self.gradient(p)
+        se = np.sqrt(np.einsum("ij,jk,ik->i", jac, self.cov, jac))
+        t = stats.t.ppf(0.5 + level / 2, self.n - self.k)
+        y = self(np.atleast_1d(np.asarray(p, dtype=float)))
+        return y - t * se, y + t * se
+
+    def stderr(self) -> np.ndarray:
+        """Standard errors of the coefficients (same order)."""
+        if self.cov is None:
+            raise ValueError("Fit.stderr: a published relation has no covariance")
+        return np.sqrt(np.diag(self.cov))
+
+    def label(self, digits: int = 4) -> str:
+        """Formula with coefficients to ``digits`` significant digits, e.g. '0.0064p² + 0.93p + 1.1'."""
+        if self.model == "exp":
+            return f"{self._c[0]:.{digits}g}·e^({self._c[1]:.{digits}g}p)"
+        sup = str.maketrans("0123456789", "⁰¹²³⁴⁵⁶⁷⁸⁹")
+        text = ""
+        for i, c in enumerate(self._c):
+            power = self.k - 1 - i
+            x = "" if power == 0 else ("p" if power == 1 else f"p{str(power).translate(sup)}")
+            sign = ("−" if c < 0 else "") if i == 0 else (" − " if c < 0 else " + ")
+            text += f"{sign}{abs(c):.{digits}g}{x}"
+        return text
+
+    def to_dict(self) -> dict:
+        """The JSON form of the results contract: model, degree (poly), coefficients, r2, rmse."""
+        out: dict = {"model": self.model}
+        if self.model == "poly":
+            out["degree"] = self.degree
+        out.update(coefficients=self._c.tolist(), r2=self.r2, rmse=self.rmse)
+        return out
+
+
+def _real_roots(coeffs: np.ndarray, tol: float = 1e-9) -> np.ndarray:
+    r = np.roots(coeffs)
+    return np.sort(r[np.abs(r.imag) <= tol * np.maximum(1.0, np.abs(r.real))].real)
+
+
+def _data(p: ArrayLike, y: ArrayLike, k: int) -> tuple[np.ndarray, np.ndarray]:
+    p = np.asarray(p, dtype=float).ravel()
+    y = np.asarray(y, dtype=float).ravel()
+    if p.shape != y.shape:
+        raise ValueError(f"fit: pressure ({p.size}) and ΔR ({y.size}) differ in length")
+    if not (np.isfinite(p).all() and np.isfinite(y).all()):
+        raise ValueError("fit: pressure and ΔR must be finite")
+    if np.unique(p).size < k or p.size <= k:
+        raise ValueError(f"fit: {k} coefficients need more than {k} samples at ≥ {k} distinct pressures; "
+                         f"got {p.size} samples at {np.unique(p).size} pressures")
+    return p, y
+
+
+def _finish(model: str, c: np.ndarray, cov: np.ndarray, p: np.ndarray, y: np.ndarray) -> Fit:
+    fit = Fit(model, c, cov)
+    resid = y - fit(p)
+    sse = float(resid @ resid)
+    sst = float(((y - y.mean()) ** 2).sum())
+    return Fit(model, c, cov, n=p.size, sse=sse, r2=1.0 - sse / sst if sst > 0 else math.nan,
+               rmse=math.sqrt(sse / p.size), p_range=(float(p.min()), float(p.max())))
+
+
+def fit_poly(p: ArrayLike, y: ArrayLike, degree: int) -> Fit:
+    """Least-squares polynomial ΔR(p) of the given degree (numpy.polyfit).
+
+    Args:
+        p: pressures (kPa).
+        y: ΔR samples (kΩ).
+        degree: polynomial degree ≥ 1.
+    Returns:
+        :class:`Fit` with coefficients highest power first and covariance s²(XᵀX)⁻¹,
+        s² = SSE/(N − k).
+    Dissertation: §4.3 Eq. (4.1), (4.3); §5.2.3 Eq. (5.2), (5.4).
+    """
+    if int(degree) != degree or degree < 1:
+        raise ValueError(f"fit_poly(degree={degree}): expected an integer ≥ 1")
+    p, y = _data(p, y, degree + 1)
+    c, unscaled = np.polyfit(p, y, degree, cov="unscaled")
+    resid = y - np.polyval(c, p)
+    s2 = float(resid @ resid) / (p.size - degree - 1)
+    return _finish("poly", c, unscaled * s2, p, y)
+
+
+def fit_exp(p: ArrayLike, y: ArrayLike) -> Fit:
+    """Least-squares exponential ΔR(p) = a·e^(b·p) (scipy.optimize.curve_fit on ΔR itself).
+
+    The start values come from a straight line through ln|ΔR| of the samples with the majority
+    sign. Args/Returns as :func:`fit_poly`; coefficients [a, b].
+    Raises:
+        RuntimeError: curve_fit does not converge.
+    Dissertation: §4.3 Eq. (4.2).
+    """
+    p, y = _data(p, y, 2)
+    sign = 1.0 if (y > 0).sum() >= (y < 0).sum() else -1.0
+    keep = sign * y > 0
+    if keep.sum() >= 2 and np.unique(p[keep]).size >= 2:
+        b0, ln_a0 = np.polyfit(p[keep], np.log(sign * y[keep]), 1)
+    else:
+        b0, ln_a0 = 0.0, math.log(max(abs(y).max(), 1e-12))
+    c, cov = optimize.curve_fit(lambda x, a, b: a * np.exp(b * x), p, y, p0=[sign * math.exp(ln_a0), b0],
+                                maxfev=20000)
+    return _finish("exp", c, cov, p, y)
+
+
+def select_model(
+    p: ArrayLike,
+    y: ArrayLike,
+    degrees: Iterable[int] = (1, 2, 3, 4, 5),
+    include_exp: bool = True,
+    criterion: str = "bic",
+) -> tuple[Fit, pd.DataFrame]:
+    """Fit every candidate and choose the one with the smallest information criterion.
+
+    Args:
+        p: pressures (kPa).
+        y: ΔR samples (kΩ).
+        degrees: polynomial degrees to try.
+        include_exp: also try a·e^(b·p).
+        criterion: ``"bic"`` (default, see the module docstring) or ``"aic"``.
+    Returns:
+        (chosen fit, table with one row per candidate: model, degree, k, r2, rmse, aic, bic, chosen).
+        An exponential that does not converge is listed with NaN values and never chosen.
+    """
+    if criterion not in ("bic", "aic"):
+        raise ValueError(f"select_model(criterion={criterion!r}): expected 'bic' or 'aic'")
+    fits: list[Fit] = [fit_poly(p, y, d) for d in degrees]
+    rows = [dict(model="poly", degree=f.degree, k=f.k, r2=f.r2, rmse=f.rmse, aic=f.aic, bic=f.bic) for f in fits]
+    fit_rows = list(range(len(fits)))
+    if include_exp:
+        try:
+            f = fit_exp(p, y)
+            fits.append(f)
+            fit_rows.append(len(rows))
+            rows.append(dict(model="exp", degree=None, k=2, r2=f.r2, rmse=f.rmse, aic=f.aic, bic=f.bic))
+        except RuntimeError:
+            rows.append(dict(model="exp", degree=None, k=2, r2=math.nan, rmse=math.nan, aic=math.nan,
+                             bic=math.nan))
+    best = int(np.argmin([getattr(f, criterion) for f in fits]))
+    table = pd.DataFrame(rows)
+    table["degree"] = table["degree"].astype("Int64")
+    table["chosen"] = False
+    table.loc[fit_rows[best], "chosen"] = True
+    return fits[best], table
+
+
+def derivative_bounds(fit: Fit, p_min: float, p_max: float, n_grid: int = 2001) -> dict:
+    """Smallest and largest dΔR/dp over [p_min, p_max] and where they occur.
+
+    Evaluated on a fine grid plus the end points plus the critical points inside the range
+    (for polynomials the real roots of d²ΔR/dp², where interior extrema of the derivative are).
+
+    Args:
+        fit: the relation.
+        p_min, p_max: pressure range (kPa), p_min < p_max.
+        n_grid: grid points.
+    Returns:
+        dict p_min, p_max, min, max (kΩ/kPa), p_at_min, p_at_max (kPa).
+    Dissertation: §4.3 Eq. (4.8), §4.4 (after Eq. 4.15), §5.2.3 Eq. (5.3).
+    """
+    if not p_max > p_min:
+        raise ValueError(f"derivative_bounds: expected p_min < p_max, got [{p_min}, {p_max}]")
+    crit = fit.critical_points()
+    p = np.concatenate([np.linspace(p_min, p_max, n_grid), crit[(crit > p_min) & (crit < p_max)]])
+    g = fit.derivative(p)
+    i, j = int(np.argmin(g)), int(np.argmax(g))
+    return dict(p_min=float(p_min), p_max=float(p_max), min=float(g[i]), max=float(g[j]),
+                p_at_min=float(p[i]), p_at_max=float(p[j]))
+
+
+def monotonic_range(fit: Fit, p_min: float, p_max: float) -> tuple[float, float] | None:
+    """The largest interval inside [p_min, p_max] on which dΔR/dp > 0.
+
+    The range is cut at the real roots of dΔR/dp; each piece has one sign, tested at its middle.
+    Returns:
+        (lo, hi) in kPa, or None when dΔR/dp ≤ 0 on the whole range.
+    Dissertation: §3.1 (the Lyapunov decrease (3.4) needs ∂ΔR/∂p > 0), §5.2.3 after Eq. (5.4).
+    """
+    if not p_max > p_min:
+        raise ValueError(f"monotonic_range: expected p_min < p_max, got [{p_min}, {p_max}]")
+    roots = fit.derivative_roots()
+    cuts = np.concatenate([[p_min], roots[(roots > p_min) & (roots < p_max)], [p_max]])
+    best: tuple[float, float] | None = None
+    for lo, hi in zip(cuts[:-1], cuts[1:]):
+        if fit.derivative(0.5 * (lo + hi)) > 0 and (best is None or hi - lo > best[1] - best[0]):
+            best = (float(lo), float(hi))
+    return best
+
+
+def lyapunov_vdot(fit: Fit, p: ArrayLike, dR_ref: float, K: float) -> np.ndarray:
+    """dV/dt = −K · ∂ΔR/∂p · (ΔR(p) − ΔR_ref)² under ṗ = −K(ΔR − ΔR_ref), Eq. (3.4).
+
+    Args:
+        fit: the relation ΔR(p).
+        p: pressures (kPa).
+        dR_ref: reference ΔR_ref (kΩ).
+        K: I-gain (kPa per kΩ·s).
+    Returns:
+        dV/dt in kΩ²/s (negative wherever dΔR/dp > 0 and ΔR ≠ ΔR_ref).
+    Dissertation: §3.1 Eq. (3.2)–(3.4); §4.3 Eq. (4.5)–(4.7).
+    """
+    e = fit(p) - dR_ref
+    return -K * fit.derivative(p) * e**2
+
+
+def lyapunov_i_control(
+    fit: Fit,
+    dR_ref: float,
+    K: float,
+    p0: float,
+    t_end: float,
+    p_bounds: tuple[float, float] | None = None,
+    n_t: int = 401,
+) -> pd.DataFrame:
+    """Simulate the I-only loop ṗ = −K(ΔR(p) − ΔR_ref), i.e. p = −K∫(ΔR − ΔR_ref)dt, Eq. (3.5).
+
+    Integrated with scipy's solve_ivp (RK45). With ``p_bounds`` the pressure is held inside the
+    regulator's range (ṗ = 0 when a bound would be crossed).
+
+    Args:
+        fit: the relation ΔR(p).
+        dR_ref: reference (kΩ).
+        K: gain > 0 (kPa per kΩ·s).
+        p0: initial pressure (kPa).
+        t_end: duration (s).
+        p_bounds: (lo, hi) pressure limits (kPa) or None.
+        n_t: output samples.
+    Returns:
+        DataFrame t_s, p_kpa, dR_kohm, e_kohm, V (½e², kΩ²), dV_dt (from the state, kΩ²/s) and
+        dV_dt_numeric (finite difference of V, kΩ²/s).
+    Dissertation: §3.1 Eq. (3.1)–(3.5); §4.3 Eq. (4.4)–(4.9).
+    """
+    if not K > 0:
+        raise ValueError(f"lyapunov_i_control(K={K}): expected K > 0")
+    lo, hi = p_bounds if p_bounds is not None else (-math.inf, math.inf)
+
+    def pdot(_t: float, x: np.ndarray) -> list[float]:
+        v = -K * (float(fit(x[0])) - dR_ref)
+        if (x[0] <= lo and v < 0) or (x[0] >= hi and v > 0):
+            v = 0.0
+        return [v]
+
+    t = np.linspace(0.0, t_end, n_t)
+    sol = solve_ivp(pdot, (0.0, t_end), [p0], t_eval=t, rtol=1e-9, atol=1e-9, max_step=t_end / 200)
+    p = np.clip(sol.y[0], lo, hi)
+    e = fit(p) - dR_ref
+    v = np.array([pdot(0.0, np.array([x]))[0] for x in p])
+    V = 0.5 * e**2
+    return pd.DataFrame(dict(t_s=t, p_kpa=p, dR_kohm=fit(p), e_kohm=e, V=V,
+                             dV_dt=e * fit.derivative(p) * v, dV_dt_numeric=np.gradient(V, t)))
+
+
+def max_stable_i_gain(bounds: dict, h: float) -> float:
+    """Largest gain K of the sampled I-controller p(k+1) = p(k) − K·h·e(k) that stays stable.
+
+    Near any operating point the error obeys e(k+1) ≈ (1 − K·h·g) e(k) with g = dΔR/dp there;
+    the loop is stable for every g in [g_min, g_max] iff |1 − K·h·g| < 1 for all of them, i.e.
+    g_min > 0 and K < 2/(h·g_max).
+
+    Args:
+        bounds: the output of :func:`derivative_bounds` over the working range.
+        h: sample time (s).
+    Returns:
+        K_max = 2/(h·g_max) in kPa per kΩ·s (stable for 0 < K < K_max).
+    Raises:
+        ValueError: if g_min ≤ 0 — the relation is not monotonic on the working range and no
+            I-gain is stable for every slope (the Lyapunov argument of §3.1 fails there).
+    Dissertation: §3.1 Eq. (3.3)–(3.5) discretised with sample time h (§5.2.5 uses h = 0.2 s).
+    """
+    if not h > 0:
+        raise ValueError(f"max_stable_i_gain(h={h}): expected a sample time > 0 s")
+    if not bounds["min"] > 0:
+        raise ValueError(
+            f"max_stable_i_gain: dΔR/dp = {bounds['min']:.4g} kΩ/kPa at p = {bounds['p_at_min']:.4g} kPa is "
+            f"not > 0 on [{bounds['p_min']:g}, {bounds['p_max']:g}] kPa; the I-control Lyapunov argument needs "
+            "a monotonically increasing relation — restrict the working range to its monotonic interval"
+        )
+    return 2.0 / (h * bounds["max"])
+
+
+def sampled_i_control(
+    fit: Fit,
+    dR_ref: float,
+    K: float,
+    h: float,
+    p0: float,
+    n_steps: int,
+    p_bounds: tuple[float, float] | None = None,
+) -> pd.DataFrame:
+    """Run the sampled I-controller p(k+1) = p(k) − K·h·(ΔR(p(k)) − ΔR_ref) on the static map.
+
+    Args:
+        fit: the relation ΔR(p).
+        dR_ref: reference (kΩ).
+        K: gain (kPa per kΩ·s).
+        h: sample time (s).
+        p0: initial pressure (kPa).
+        n_steps: number of samples.
+        p_bounds: (lo, hi) pressure saturation (kPa) or None.
+    Returns:
+        DataFrame k, t_s, p_kpa, e_kohm.
+    Dissertation: §3.1 Eq. (3.5) with the forward-difference integrator of §5.2.5.
+    """
+    lo, hi = p_bounds if p_bounds is not None else (-math.inf, math.inf)
+    p = np.empty(n_steps)
+    e = np.empty(n_steps)
+    p[0] = p0
+    for k in range(n_steps):
+        e[k] = float(fit(p[k])) - dR_ref
+        if k + 1 < n_steps:
+            p[k + 1] = min(max(p[k] - K * h * e[k], lo), hi)
+    return pd.DataFrame(dict(k=np.arange(n_steps), t_s=np.arange(n_steps) * h, p_kpa=p, e_kohm=e))

@@ -1,0 +1,168 @@
+"""kinesthetic.static: fits, derivative bounds, monotonic range, Lyapunov I-control, gain bound.
+
+Expected values are computed by hand in the comments (or follow from theory), never from the code.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from kinesthetic import paper
+from kinesthetic.static import (
+    Fit,
+    derivative_bounds,
+    fit_exp,
+    fit_poly,
+    lyapunov_i_control,
+    lyapunov_vdot,
+    max_stable_i_gain,
+    monotonic_range,
+    sampled_i_control,
+    select_model,
+)
+
+
+def test_line_fit_statistics_by_hand():
+    # y = 1 + 2p + d with d = [1, −2, 0, 2, −1] orthogonal to [1, p] → coefficients exactly [2, 1]
+    # SSE = 1+4+0+4+1 = 10, s² = 10/3, Sxx = Σ(p−2)² = 10 → se(slope) = sqrt(s²/Sxx) = 0.57735
+    # se(intercept) = s·sqrt(1/5 + 2²/10) = sqrt(10/3 · 0.6) = 1.41421
+    # y = [2, 1, 5, 9, 8], mean 5, SST = 9+16+0+16+9 = 50 → R² = 0.8, RMSE = sqrt(10/5) = 1.41421
+    # 95 % band at p = 2 (the mean): se = s/sqrt(5) = 0.81650, t(0.975, 3) = 3.18245 → ±2.59845
+    p = np.arange(5.0)
+    y = 1 + 2 * p + np.array([1, -2, 0, 2, -1.0])
+    f = fit_poly(p, y, 1)
+    np.testing.assert_allclose(f.coefficients, [2, 1], atol=1e-12)
+    np.testing.assert_allclose(f.stderr(), [0.57735, 1.41421], rtol=1e-5)
+    assert f.r2 == pytest.approx(0.8) and f.rmse == pytest.approx(1.41421, rel=1e-5)
+    lo, hi = f.band([2.0])
+    assert hi[0] - 5 == pytest.approx(2.59845, rel=1e-4) and 5 - lo[0] == pytest.approx(2.59845, rel=1e-4)
+    # BIC = N ln(SSE/N) + k ln N = 5 ln 2 + 2 ln 5 = 3.46574 + 3.21888 = 6.68461; AIC = 3.46574 + 4 = 7.46574
+    assert f.bic == pytest.approx(6.68461, rel=1e-5) and f.aic == pytest.approx(7.46574, rel=1e-5)
+    assert f.to_dict() == {"model": "poly", "degree": 1, "coefficients": pytest.approx([2, 1]),
+                           "r2": pytest.approx(0.8), "rmse": pytest.approx(1.41421, rel=1e-5)}
+
+
+def test_exact_recovery_poly_and_exp():
+    p = np.linspace(0, 165, 34)
+    c = paper.value("ch4.curv_free")
+    np.testing.assert_allclose(fit_poly(p, np.polyval(c, p), 2).coefficients, c, rtol=1e-9)
+    a, b = paper.value("ch4.force_blocked")
+    np.testing.assert_allclose(fit_exp(p, a * np.exp(b * p)).coefficients, [a, b], rtol=1e-6)
+    np.testing.assert_allclose(fit_exp(p, -3 * np.exp(-0.02 * p)).coefficients, [-3, -0.02], rtol=1e-6)
+
+
+def test_select_model_cubic_and_exp():
+    rng = np.random.default_rng(7)
+    p = np.repeat(np.arange(0, 61, 2.0), 5)
+    y = 0.0005 * p**3 - 0.02 * p**2 + 1.2 * p + rng.normal(0, 0.5, p.size)
+    f, table = select_model(p, y)
+    assert (f.model, f.degree) == ("poly", 3)
+    assert table["chosen"].sum() == 1 and table.loc[table["chosen"], "degree"].iloc[0] == 3
+    # within 4 standard errors of the truth
+    assert np.all(np.abs(f.coefficients - [0.0005, -0.02, 1.2, 0]) < 4 * f.stderr())
+    y = 0.4619 * np.exp(0.03763 * np.repeat(np.linspace(0, 165, 34), 5))
+    p = np.repeat(np.linspace(0, 165, 34), 5)
+    f, _ = select_model(p, y * (1 + rng.normal(0, 0.01, p.size)))
+    assert f.model == "exp" and f.degree is None and "degree" not in f.to_dict()
+    assert select_model(p, y, criterion="aic")[0].model == "exp"
+    with pytest.raises(ValueError, match="criterion"):
+        select_model(p, y, criterion="r2")
+
+
+def test_published_derivative_bounds_show_the_printing_errors():
+    # (4.1): dΔRcf/dp = 2·0.0064p + 0.93 → at 160: 2.048 + 0.93 = 2.978; at 165: 2.112 + 0.93 = 3.042
+    f = Fit.poly(paper.value("ch4.curv_free"))
+    b160, b165 = derivative_bounds(f, 0, 160), derivative_bounds(f, 0, 165)
+    assert (b160["min"], b160["max"], b160["p_at_max"]) == pytest.approx((0.93, 2.978, 160))
+    assert b165["max"] == pytest.approx(3.042)
+    # (5.2): g(0) = 0.7648 (not the constant term 0.1988);
+    # g(50) = 4·4.964e-5·50³ − 3·0.002687·50² + 2·0.05297·50 + 0.7648 = 24.82 − 20.1525 + 5.297 + 0.7648 = 10.7293
+    b = derivative_bounds(Fit.poly(paper.value("ch5.curv_free")), 0, 50)
+    assert (b["min"], b["p_at_min"], b["max"], b["p_at_max"]) == pytest.approx((0.7648, 0, 10.7293, 50))
+    # (4.2): d/dp 0.4619 e^(0.03763p) = 0.017381 e^(0.03763p); at 165: 0.017381·e^6.20895 = 0.017381·497.17 = 8.6415
+    b = derivative_bounds(Fit.exp(*paper.value("ch4.force_blocked")), 0, 165)
+    assert b["min"] == pytest.approx(0.017381, rel=1e-4) and b["max"] == pytest.approx(8.6415, rel=1e-4)
+
+
+def test_interior_extremum_found_at_critical_point():
+    # ΔR = p³ − 6p² + 20p → g = 3p² − 12p + 20, g'' root p = 2, g(2) = 12 − 24 + 20 = 8; grid [0, 1.5, 3] misses it
+    b = derivative_bounds(Fit.poly([1, -6, 20, 0]), 0, 3, n_grid=3)
+    assert (b["min"], b["p_at_min"]) == pytest.approx((8, 2))
+    assert (b["max"], b["p_at_max"]) == pytest.approx((20, 0))
+    with pytest.raises(ValueError, match="p_min < p_max"):
+        derivative_bounds(Fit.poly([1, 0]), 3, 3)
+
+
+def test_monotonic_range():
+    # ΔR = p³/3 − 3p² + 8p → g = (p − 2)(p − 4): positive on [0, 2) and (4, ∞)
+    f = Fit.poly([1 / 3, -3, 8, 0])
+    assert monotonic_range(f, 0, 10) == pytest.approx((4, 10))
+    assert monotonic_range(f, 0, 5) == pytest.approx((0, 2))
+    assert monotonic_range(Fit.poly([-1, 0]), 0, 5) is None
+    assert monotonic_range(Fit.exp(0.4619, 0.03763), 0, 165) == (0, 165)
+    # (5.4) tube: g(25) = −0.084 < 0, g(30) = +0.222 > 0 (by hand) → the range starts in (25, 30)
+    tube = Fit.poly(paper.value("ch5.curv_blocked_tube"))
+    lo, hi = monotonic_range(tube, 0, 50)
+    assert 25 < lo < 30 and hi == 50 and abs(tube.derivative(lo)) < 1e-9
+
+
+def test_lyapunov_linear_map_analytic():
+    # ΔR = 2p, ref 10, K = 0.5: ė = 2ṗ = −K·2·e → e(t) = −10·e^(−t); e(2) = −1.35335
+    f = Fit.poly([2.0, 0.0])
+    assert float(lyapunov_vdot(f, 3.0, 4.0, 0.5)) == pytest.approx(-4.0)  # −0.5·2·(6 − 4)² = −4
+    df = lyapunov_i_control(f, 10.0, 0.5, p0=0.0, t_end=4.0, n_t=401)
+    assert df["e_kohm"].iloc[200] == pytest.approx(-10 * math.exp(-2), rel=1e-6)
+    assert (df["dV_dt"] <= 0).all() and (np.diff(df["V"]) <= 1e-12).all()
+    np.testing.assert_allclose(df["dV_dt"].iloc[1:-1], df["dV_dt_numeric"].iloc[1:-1], rtol=2e-3, atol=1e-3)
+    sat = lyapunov_i_control(f, 10.0, 0.5, p0=0.0, t_end=10.0, p_bounds=(0, 3))
+    assert sat["p_kpa"].max() == pytest.approx(3) and sat["dV_dt"].iloc[-1] == 0
+    with pytest.raises(ValueError, match="K > 0"):
+        lyapunov_i_control(f, 1.0, 0.0, 0.0, 1.0)
+
+
+def test_lyapunov_fails_where_the_map_decreases():
+    # (5.4) tube: ΔR falls for p < 26.7, so driving p up from 0 towards ΔR_ref = 10 raises V there
+    tube = Fit.poly(paper.value("ch5.curv_blocked_tube"))
+    df = lyapunov_i_control(tube, 10.0, 0.5, p0=0.0, t_end=20.0, p_bounds=(0, 50))
+    assert df["dV_dt"].max() > 0 and df["V"].iloc[5] > df["V"].iloc[0]
+
+
+def test_sampled_i_gain_bound():
+    # (4.8) bounds with h = 0.2 s: K_max = 2/(0.2 · 3.042) = 3.28731
+    bounds = dict(p_min=0, p_max=165, min=0.93, max=3.042, p_at_min=0, p_at_max=165)
+    assert max_stable_i_gain(bounds, 0.2) == pytest.approx(3.28731, rel=1e-5)
+    # linear map g = 2, h = 0.2 → K_max = 5: factor 1 − K·h·g = −0.96 (K = 4.9) converges, −1.04 (K = 5.1) diverges
+    f = Fit.poly([2.0, 0.0])
+    assert max_stable_i_gain(derivative_bounds(f, 0, 10), 0.2) == pytest.approx(5)
+    ok = sampled_i_control(f, 10.0, 4.9, 0.2, 0.0, 201)
+    bad = sampled_i_control(f, 10.0, 5.1, 0.2, 0.0, 201)
+    assert abs(ok["e_kohm"].iloc[-1]) == pytest.approx(10 * 0.96**200, rel=1e-6)
+    assert abs(bad["e_kohm"].iloc[-1]) == pytest.approx(10 * 1.04**200, rel=1e-6)
+    with pytest.raises(ValueError, match=r"not > 0 on \[0, 50\].*monotonic"):
+        max_stable_i_gain(derivative_bounds(Fit.poly(paper.value("ch5.curv_blocked_tube")), 0, 50), 0.2)
+    with pytest.raises(ValueError, match="sample time"):
+        max_stable_i_gain(bounds, 0.0)
+
+
+def test_bad_fit_input():
+    with pytest.raises(ValueError, match="differ in length"):
+        fit_poly([0, 1, 2], [0, 1], 1)
+    with pytest.raises(ValueError, match="more than 4 samples"):
+        fit_poly([0, 1, 2, 3], [0, 1, 2, 3], 3)
+    with pytest.raises(ValueError, match="integer ≥ 1"):
+        fit_poly([0, 1, 2], [0, 1, 2], 0)
+    with pytest.raises(ValueError, match="finite"):
+        fit_poly([0, 1, np.nan], [0, 1, 2], 1)
+    with pytest.raises(ValueError, match="no covariance"):
+        Fit.poly([1, 0]).band([1.0])
+    with pytest.raises(ValueError, match="expected one of"):
+        Fit("spline", np.array([1.0]))
+
+
+def test_label():
+    assert Fit.poly(paper.value("ch5.curv_blocked_tube")).label() == \
+        "2.27e-05p⁴ − 0.001145p³ + 0.02184p² − 0.4481p + 0.2213"
+    assert Fit.exp(0.4619, 0.03763).label() == "0.4619·e^(0.03763p)"
