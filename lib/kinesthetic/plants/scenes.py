@@ -1,0 +1,276 @@
+"""The Ch. 6 scenes: objects on a table, their true footprints and heights (pure Python).
+
+Every object is a set of primitive parts (boxes and capsules lying flat) with an object name.
+:class:`kinesthetic.plants.mujoco_finger.MujocoFinger` turns the parts into MJCF geoms; the
+notebooks use the same definitions as ground truth (footprint rectangles, heights, a height map
+on a grid) without importing MuJoCo. The table is the plane z = 0; x, y, z in m, world frame.
+
+Sizes from the dissertation, §6.4.3 and §6.5: the firm-touch box 0.10 × 0.10 × 0.08 m; the
+three drag boxes 0.045, 0.035 and 0.025 m high with gaps of 0.115 and 0.105 m; the tapping box
+0.1 × 0.1 × 0.03 m; raster-map boxes with 0.1 × 0.075 m footprints; the valve wheel
+0.208 × 0.209 × 0.019 m. Placements, the drag boxes' footprints, the map boxes' heights and the
+wheel's inner detail are not given in the text and are chosen here (documented per scene).
+
+Dissertation: §6.4.3, §6.5, Fig. 6.11–6.14.
+Used in: notebooks/07_contact_tasks.ipynb, notebooks/08_workspace_mapping.ipynb.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class BoxPart:
+    """An axis-aligned box resting on the table.
+
+    Attributes:
+        center_xy: (x, y) of the footprint centre [m].
+        size: full dimensions (dx, dy, dz) [m]; the box spans z ∈ [z0, z0 + dz].
+        z0: height of its bottom face [m] (0 = on the table).
+    """
+
+    center_xy: tuple[float, float]
+    size: tuple[float, float, float]
+    z0: float = 0.0
+
+    @property
+    def top(self) -> float:
+        return self.z0 + self.size[2]
+
+    def bounds(self) -> tuple[float, float, float, float]:
+        """(x_min, x_max, y_min, y_max) of the footprint [m]."""
+        (cx, cy), (dx, dy, _) = self.center_xy, self.size
+        return (cx - dx / 2, cx + dx / 2, cy - dy / 2, cy + dy / 2)
+
+    def height_at(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        x0, x1, y0, y1 = self.bounds()
+        inside = (x >= x0) & (x <= x1) & (y >= y0) & (y <= y1)
+        return np.where(inside, self.top, 0.0)
+
+
+@dataclass(frozen=True)
+class CapsulePart:
+    """A horizontal capsule (a rod with round ends) lying at height ``z`` (axis height) [m].
+
+    Attributes:
+        start, end: (x, y) of the axis end points [m].
+        radius: capsule radius [m]; the top of the rod is at ``z + radius``.
+        z: height of the axis [m].
+    """
+
+    start: tuple[float, float]
+    end: tuple[float, float]
+    radius: float
+    z: float
+
+    @property
+    def top(self) -> float:
+        return self.z + self.radius
+
+    def bounds(self) -> tuple[float, float, float, float]:
+        (x0, y0), (x1, y1), r = self.start, self.end, self.radius
+        return (min(x0, x1) - r, max(x0, x1) + r, min(y0, y1) - r, max(y0, y1) + r)
+
+    def height_at(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """Height of the rod's surface above (x, y) (0 where the rod is not)."""
+        (x0, y0), (x1, y1) = self.start, self.end
+        vx, vy = x1 - x0, y1 - y0
+        length2 = vx * vx + vy * vy
+        u = np.clip(((x - x0) * vx + (y - y0) * vy) / length2, 0.0, 1.0) if length2 > 0 else 0.0
+        dist2 = (x - (x0 + u * vx)) ** 2 + (y - (y0 + u * vy)) ** 2
+        over = dist2 <= self.radius**2
+        return np.where(over, self.z + np.sqrt(np.maximum(self.radius**2 - dist2, 0.0)), 0.0)
+
+
+Part = BoxPart | CapsulePart
+
+
+@dataclass(frozen=True)
+class SceneObject:
+    """A named object made of parts; ``footprint`` is its bounding rectangle on the table.
+
+    Attributes:
+        name: object name (also the prefix of its MuJoCo geoms).
+        parts: the primitives it is made of.
+        mass_kg: the dissertation's mass where stated (objects are fixed to the table here).
+    """
+
+    name: str
+    parts: tuple[Part, ...]
+    mass_kg: float | None = None
+
+    @property
+    def height(self) -> float:
+        """Highest point of the object [m]."""
+        return max(p.top for p in self.parts)
+
+    @property
+    def footprint(self) -> tuple[float, float, float, float]:
+        """(x_min, x_max, y_min, y_max) bounding rectangle of all parts [m]."""
+        b = np.array([p.bounds() for p in self.parts])
+        return (float(b[:, 0].min()), float(b[:, 1].max()), float(b[:, 2].min()), float(b[:, 3].max()))
+
+    @property
+    def center_xy(self) -> tuple[float, float]:
+        x0, x1, y0, y1 = self.footprint
+        return ((x0 + x1) / 2, (y0 + y1) / 2)
+
+    def height_at(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """Top height of the object above each (x, y) [m], 0 off the object."""
+        x, y = np.asarray(x, float), np.asarray(y, float)
+        return np.max([p.height_at(x, y) for p in self.parts], axis=0)
+
+
+@dataclass(frozen=True)
+class BasePose:
+    """A base (flange) pose: position [m], wrist roll and yaw [rad]."""
+
+    x: float
+    y: float
+    z: float
+    roll: float = 0.0
+    yaw: float = 0.0
+
+    def as_dict(self) -> dict[str, float]:
+        return {"x": self.x, "y": self.y, "z": self.z, "roll": self.roll, "yaw": self.yaw}
+
+
+@dataclass(frozen=True)
+class Scene:
+    """A named table scene.
+
+    Attributes:
+        name: scene name (``MujocoFinger(scene=name)``).
+        objects: the objects on the table.
+        start: the default base pose (``reset`` uses it when no target has been set).
+        description: what the scene is for and what was chosen where the text is silent.
+    """
+
+    name: str
+    objects: tuple[SceneObject, ...]
+    start: BasePose
+    description: str = ""
+
+    def object(self, name: str) -> SceneObject:
+        for obj in self.objects:
+            if obj.name == name:
+                return obj
+        raise KeyError(f"scene {self.name!r} has no object {name!r}; objects: {[o.name for o in self.objects]}")
+
+    def footprints(self) -> dict[str, tuple[float, float, float, float]]:
+        """Object name → (x_min, x_max, y_min, y_max) [m]."""
+        return {o.name: o.footprint for o in self.objects}
+
+    def heights(self) -> dict[str, float]:
+        """Object name → height of its top [m]."""
+        return {o.name: o.height for o in self.objects}
+
+    def height_map(self, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
+        """True height of the scene on the grid ``ys`` (rows) × ``xs`` (columns) [m]."""
+        gx, gy = np.meshgrid(np.asarray(xs, float), np.asarray(ys, float))
+        if not self.objects:
+            return np.zeros_like(gx)
+        return np.max([o.height_at(gx, gy) for o in self.objects], axis=0)
+
+
+def _box(name: str, cx: float, cy: float, dx: float, dy: float, dz: float, mass: float | None = None) -> SceneObject:
+    return SceneObject(name, (BoxPart((cx, cy), (dx, dy, dz)),), mass)
+
+
+def _three_boxes() -> Scene:
+    # drag along +x; footprints 0.075 (x) × 0.10 (y) chosen (the text gives only heights and gaps)
+    dx, dy = 0.075, 0.10
+    x1 = 0.10
+    x2 = x1 + dx + 0.115
+    x3 = x2 + dx + 0.105
+    objs = tuple(
+        _box(f"box{i + 1}", x + dx / 2, 0.0, dx, dy, h)
+        for i, (x, h) in enumerate([(x1, 0.045), (x2, 0.035), (x3, 0.025)])
+    )
+    return Scene("three_boxes", objs, BasePose(0.0, 0.0, 0.085),
+                 "three boxes 0.045/0.035/0.025 m high, edge-to-edge gaps 0.115 and 0.105 m along x "
+                 "(footprints 0.075 m along x × 0.10 m chosen), for dragging at constant curvature along +x")
+
+
+def _valve_wheel() -> Scene:
+    # a wheel lying flat: elliptic rim of 24 capsules (outer 0.208 × 0.209 m), 3 spokes, a hub
+    cx, cy = 0.16, 0.0
+    height = 0.019
+    r_rim = height / 2
+    ax, ay = 0.208 / 2 - r_rim, 0.209 / 2 - r_rim
+    n = 24
+    pts = [(cx + ax * math.cos(2 * math.pi * k / n), cy + ay * math.sin(2 * math.pi * k / n)) for k in range(n)]
+    parts: list[Part] = [CapsulePart(pts[k], pts[(k + 1) % n], r_rim, r_rim) for k in range(n)]
+    r_spoke, r_hub = 0.006, 0.02
+    for k in range(3):
+        a = math.pi / 2 + 2 * math.pi * k / 3
+        parts.append(CapsulePart((cx + r_hub * math.cos(a), cy + r_hub * math.sin(a)),
+                                 (cx + ax * math.cos(a), cy + ay * math.sin(a)), r_spoke, r_spoke))
+    parts.append(BoxPart((cx, cy), (2 * r_hub, 2 * r_hub, height)))
+    wheel = SceneObject("valve_wheel", tuple(parts), 4.536)
+    return Scene("valve_wheel", (wheel,), BasePose(0.0, 0.0, 0.08),
+                 "a valve wheel lying flat, 0.208 × 0.209 × 0.019 m: elliptic rim (24 capsules of radius "
+                 "9.5 mm), three spokes (radius 6 mm) and a 40 mm square hub, centred at (0.16, 0) m")
+
+
+def _boxes_table() -> Scene:
+    # three 0.1 (x) × 0.075 (y) boxes for the raster map; heights as the drag boxes (not given)
+    dx, dy = 0.10, 0.075
+    objs = (
+        _box("box_a", 0.08, 0.045, dx, dy, 0.045),
+        _box("box_b", 0.08, -0.045, dx, dy, 0.035),
+        _box("box_c", 0.26, 0.0, dx, dy, 0.025),
+    )
+    return Scene("boxes_table", objs, BasePose(0.0, 0.0, 0.08),
+                 "three boxes with 0.1 × 0.075 m footprints (x × y) and heights 0.045, 0.035, 0.025 m "
+                 "(heights and placement chosen), for raster maps by dragging along +x")
+
+
+def _firm_touch_box() -> Scene:
+    # base yawed 60°, 0.05 m above the top of a 0.10 × 0.10 × 0.08 m box (0.5 kg in the text)
+    box = _box("box", 0.0, 0.0, 0.10, 0.10, 0.08, 0.5)
+    yaw = math.radians(60.0)
+    # the base sits over the box's near half so that the curling finger meets the box top
+    bx, by = 0.06 * math.cos(yaw), 0.06 * math.sin(yaw)
+    return Scene("firm_touch_box", (box,), BasePose(bx, by, 0.08 + 0.05, 0.0, yaw),
+                 "one 0.10 × 0.10 × 0.08 m box at the origin; base yawed 60° and 0.05 m above its top, "
+                 "the finger reaching back over the box")
+
+
+def _tap_box() -> Scene:
+    box = _box("box", 0.0, 0.0, 0.10, 0.10, 0.03, 2.5)
+    return Scene("tap_box", (box,), BasePose(-0.04, 0.13, 0.075, 0.0, math.pi / 2),
+                 "one 0.1 × 0.1 × 0.03 m box at the origin; the base starts north of it with the finger "
+                 "pointing −y, approaches along −y, then moves along +x over the box")
+
+
+def _free() -> Scene:
+    return Scene("free", (), BasePose(0.0, 0.0, 0.30), "no objects; the table far below the finger")
+
+
+_BUILDERS = {
+    "free": _free,
+    "firm_touch_box": _firm_touch_box,
+    "three_boxes": _three_boxes,
+    "tap_box": _tap_box,
+    "boxes_table": _boxes_table,
+    "valve_wheel": _valve_wheel,
+}
+
+#: the scene names known to :func:`get_scene`
+SCENES: tuple[str, ...] = tuple(_BUILDERS)
+
+
+def get_scene(name: str) -> Scene:
+    """Return the scene called ``name``.
+
+    Raises:
+        ValueError: for an unknown name, listing the known scenes.
+    """
+    if name not in _BUILDERS:
+        raise ValueError(f"scene={name!r} is not a known scene; expected one of {list(SCENES)}")
+    return _BUILDERS[name]()
