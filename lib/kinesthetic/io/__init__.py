@@ -6,5 +6,6 @@ modified.
 
 from kinesthetic.io._validate import DataError, read_table, require_choice, require_uniform_time
 from kinesthetic.io.characterization import load_characterization  # noqa: F401  (issue 2)
+from kinesthetic.io.identification import load_identification  # noqa: F401  (issue 4)
 
 __all__ = ["DataError", "read_table", "require_choice", "require_uniform_time"]

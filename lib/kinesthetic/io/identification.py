@@ -1,0 +1,107 @@
+"""Loader of the identification contract: ``<raw_dir>/identification.csv``.
+
+Columns (one row per sample):
+
+=========== ======= ===============================================================================
+column      unit    meaning
+=========== ======= ===============================================================================
+experiment  text    experiment name; the estimation and validation records of one experiment share it
+role        text    optional: ``estimation`` (default when the column is absent) | ``validation`` |
+                    ``impulse`` (a tap test of the un-inflated finger: input constant, free decay)
+t_s         s       time; within each (experiment, role) record increasing with a constant step
+p_kpa       input   the input in the dataset's units — kPa for pneumatic fingers, the dimensionless
+                    torque command p ∈ [0, 2] for the Ch. 6 multi-link finger (the name is kept so
+                    that one contract serves both)
+y           output  curvature signal in the dataset's units (kΩ for ΔR, mm for the multi-link finger)
+=========== ======= ===============================================================================
+
+One record per (experiment, role). Checks: the columns (misspelled names are reported), no
+NaN, known roles, non-empty experiment names, uniform sample time per record, the same sample
+time for an experiment's estimation and validation records, a validation record only where an
+estimation record exists, and an input that is not constant in estimation records. Raw files
+are never modified.
+
+Dissertation: §3.3, §6.3, §7.4 (PRBS experiments), Fig. 7.3 (tap test).
+Used in: notebooks/04_arx_identification.ipynb.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from kinesthetic.io._validate import DataError, read_table, require_choice, require_uniform_time
+
+FILENAME = "identification.csv"
+ROLES = ("estimation", "validation", "impulse")
+_REQUIRED = {"experiment": "text", "t_s": "number", "p_kpa": "number", "y": "number"}
+_OPTIONAL = {"role": "text"}
+
+
+@dataclass(frozen=True)
+class Record:
+    """One identification record.
+
+    Attributes:
+        experiment, role: its names; t_s: time (s); p: input (dataset units, column p_kpa);
+        y: output (dataset units); dt_s: sample period (s).
+    """
+
+    experiment: str
+    role: str
+    t_s: np.ndarray
+    p: np.ndarray
+    y: np.ndarray
+    dt_s: float
+
+    def __len__(self) -> int:
+        return len(self.y)
+
+
+def load_identification(raw_dir: str | os.PathLike) -> dict[str, dict[str, Record]]:
+    """Read and validate ``<raw_dir>/identification.csv``.
+
+    Args:
+        raw_dir: the dataset folder.
+    Returns:
+        experiment → role → :class:`Record`, experiments in file order.
+    Raises:
+        DataError: naming the file, the column and the experiment — see the module docstring.
+    Dissertation: §7.4, §6.3.
+    Used in: notebooks/04_arx_identification.ipynb.
+    """
+    path = Path(raw_dir) / FILENAME
+    df = read_table(path, _REQUIRED, _OPTIONAL)
+    if "role" not in df.columns:
+        df["role"] = "estimation"
+    require_choice(df, "role", ROLES, path)
+    empty = df["experiment"].eq("")
+    if empty.any():
+        row = int(np.flatnonzero(empty.to_numpy())[0]) + 1
+        raise DataError(f"{path}: column 'experiment' is empty at data row {row}; every row needs a name")
+    out: dict[str, dict[str, Record]] = {}
+    for (name, role), group in df.groupby(["experiment", "role"], sort=False):
+        where = f"{path} (experiment {name!r}, role {role!r})"
+        rows = group.index.to_numpy()
+        if np.any(np.diff(rows) != 1):
+            raise DataError(f"{where}: the record's rows are not contiguous (split at data row {rows[np.flatnonzero(np.diff(rows) != 1)[0]] + 2})")
+        t = group["t_s"].to_numpy()
+        dt = require_uniform_time(t, where, "t_s")
+        p = group["p_kpa"].to_numpy()
+        if role == "estimation" and np.ptp(p) == 0:
+            raise DataError(f"{where}: column 'p_kpa' is constant ({p[0]:g}); an estimation record needs an exciting input")
+        out.setdefault(name, {})[role] = Record(name, role, t, p, group["y"].to_numpy(), dt)
+    for name, records in out.items():
+        if "validation" in records:
+            if "estimation" not in records:
+                raise DataError(f"{path}: experiment {name!r} has a validation record but no estimation record")
+            h_e, h_v = records["estimation"].dt_s, records["validation"].dt_s
+            if abs(h_e - h_v) > 1e-3 * h_e:
+                raise DataError(
+                    f"{path}: experiment {name!r}: column 't_s' gives sample times {h_e:.6g} s (estimation) "
+                    f"and {h_v:.6g} s (validation); they must be equal"
+                )
+    return out
