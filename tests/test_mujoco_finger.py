@@ -177,7 +177,8 @@ def test_bad_base_target_and_input():
         f.step(float("nan"))
 
 
-def test_unstable_physics_is_caught():
+def test_unstable_physics_is_caught(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)   # MuJoCo writes its warning to MUJOCO_LOG.TXT in the working folder
     f = MujocoFinger(joint_stiffness_nm_rad=1e4, joint_damping_nms_rad=0.0, armature_kgm2=0.0, settle_s=0.0)
     f.reset()
     with pytest.raises(SimulationError, match="joint_stiffness_nm_rad=10000"):
