@@ -1,0 +1,571 @@
+"""Root-locus tuning of double-integrator controllers, and checks of published designs.
+
+The controllers are the dissertation's type-2 structures (zero steady-state ramp error)
+
+    one zero:   Dc(z) = Kc (z − zc) / (z − 1)²                 (Eq. 6.15)
+    two zeros:  Dc(z) = Kc (z − zc1)(z − zc2) / (z − 1)²       (Eq. 7.13)
+
+in a unity feedback loop with a discrete plant G(z). The dissertation reads Kc and the zeros
+off MATLAB's interactive root-locus designer; python-control (like MATLAB) has no function
+that returns "the gain and zeros meeting ζ and ts", so the search in :func:`tune` is written
+here by hand. Every number it reports is recomputed with python-control by :func:`evaluate`
+(``feedback``, ``poles``, ``step_response``/``step_info``, ``forced_response``).
+
+Damping of a z-plane pole: ζ = −Re(s)/|s| with s = ln(z)/h, for every pole (a negative real
+z-pole is an oscillation at the Nyquist frequency and gets ζ < 1; a pole at z = 0 gets ζ = 1).
+
+Dissertation: §6.4.1 (Eq. 6.14–6.15), §7.5.1 (Eq. 7.12–7.14).
+Used in: notebooks/05_root_locus_tuning.ipynb
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+
+import control as ct
+import numpy as np
+from scipy.signal import lfilter
+
+STRUCTURES: dict[str, int] = {"one_zero": 1, "two_zeros": 2}
+SETTLING_BAND = 0.02  # 2 % settling band
+MAX_SAMPLES = 20000  # longest step record simulated for one design
+_POS_REAL_TOL = 1e-9
+
+
+# --------------------------------------------------------------------------------------
+# inputs
+# --------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Spec:
+    """A closed-loop specification.
+
+    Args:
+        zeta_min: smallest damping ratio accepted for every oscillatory closed-loop pole, in (0, 1).
+        settling_s: 2 % settling time of the closed-loop step response must be below this (s).
+        overshoot_pct: optional bound on the step overshoot (%), None for no bound.
+    """
+
+    zeta_min: float = 0.707
+    settling_s: float = 1.5
+    overshoot_pct: float | None = None
+
+    def __post_init__(self) -> None:
+        if not (isinstance(self.zeta_min, (int, float)) and 0.0 < self.zeta_min < 1.0):
+            raise ValueError(f"spec zeta_min={self.zeta_min!r}: expected a damping ratio in (0, 1)")
+        if not (isinstance(self.settling_s, (int, float)) and math.isfinite(self.settling_s)
+                and self.settling_s > 0):
+            raise ValueError(f"spec settling_s={self.settling_s!r}: expected a positive time in s")
+        if self.overshoot_pct is not None and not (
+                isinstance(self.overshoot_pct, (int, float)) and self.overshoot_pct >= 0):
+            raise ValueError(f"spec overshoot_pct={self.overshoot_pct!r}: expected None or a percentage >= 0")
+
+
+def spec_from_dict(d: Mapping) -> Spec:
+    """A :class:`Spec` from the notebook parameter ``spec`` ({zeta_min, settling_s[, overshoot_pct]})."""
+    allowed = {"zeta_min", "settling_s", "overshoot_pct"}
+    if not isinstance(d, Mapping) or set(d) - allowed or not {"zeta_min", "settling_s"} <= set(d):
+        raise ValueError(f"parameter spec={d!r}: expected a dict with keys zeta_min, settling_s "
+                         f"and optionally overshoot_pct")
+    return Spec(**dict(d))
+
+
+def check_plant(plant: ct.TransferFunction, name: str = "plant") -> ct.TransferFunction:
+    """Check that ``plant`` is a SISO, proper, discrete-time transfer function with a numeric dt.
+
+    Raises:
+        ValueError: naming ``name`` and what was expected.
+    """
+    if not isinstance(plant, ct.TransferFunction):
+        raise ValueError(f"{name}: expected a control.TransferFunction, got {type(plant).__name__}")
+    if not plant.issiso():
+        raise ValueError(f"{name}: expected a SISO transfer function")
+    dt = plant.dt
+    if dt is None or dt is True or dt is False or not (float(dt) > 0 and math.isfinite(float(dt))):
+        raise ValueError(f"{name}: expected a discrete-time plant with a sample time dt > 0 (s), "
+                         f"got dt={dt!r} (continuous plants must be discretised first, e.g. ct.c2d)")
+    num, den = _polys(plant)
+    if len(num) > len(den):
+        raise ValueError(f"{name}: not proper (numerator degree {len(num) - 1} > denominator "
+                         f"degree {len(den) - 1}); a sampled plant must be proper")
+    return plant
+
+
+def discrete_plant(num: Sequence[float], den: Sequence[float], dt: float,
+                   name: str = "plant") -> ct.TransferFunction:
+    """G(z) = num(z)/den(z) (coefficients highest power first), checked by :func:`check_plant`."""
+    num_a = np.atleast_1d(np.asarray(num, dtype=float))
+    den_a = np.atleast_1d(np.asarray(den, dtype=float))
+    if num_a.ndim != 1 or den_a.ndim != 1 or not (np.isfinite(num_a).all() and np.isfinite(den_a).all()):
+        raise ValueError(f"{name}: num and den must be finite 1-D coefficient lists")
+    if not np.any(den_a) or not np.any(num_a):
+        raise ValueError(f"{name}: num and den must not be all zero")
+    if not isinstance(dt, (int, float)) or isinstance(dt, bool) or not dt > 0:
+        raise ValueError(f"{name}: dt={dt!r}: expected the sample time in s (> 0); "
+                         f"continuous plants must be discretised first")
+    num_a, den_a = np.trim_zeros(num_a, "f"), np.trim_zeros(den_a, "f")
+    if len(num_a) > len(den_a):
+        raise ValueError(f"{name}: not proper (numerator degree {len(num_a) - 1} > denominator "
+                         f"degree {len(den_a) - 1})")
+    return check_plant(ct.tf(num_a, den_a, float(dt)), name)
+
+
+def arx_plant(A: Sequence[float], B: Sequence[float], dt: float, name: str = "plant") -> ct.TransferFunction:
+    """G(z) = B(z⁻¹)/A(z⁻¹) of an ARX model, A = [1, a1 … an], B = [b1 … bm] for z⁻¹ … z⁻ᵐ.
+
+    Both polynomials are multiplied by z^max(n, m), so G is returned in positive powers of z.
+    Dissertation: §3.3, Eq. (3.14); Eq. (7.10–7.11).
+    """
+    a = [float(x) for x in A]
+    b = [float(x) for x in B]
+    if not a or abs(a[0] - 1.0) > 1e-12 or not b:
+        raise ValueError(f"{name}: expected A = [1, a1, …] (leading 1) and a non-empty B = [b1, …]")
+    n, m = len(a) - 1, len(b)
+    order = max(n, m)
+    return discrete_plant(b + [0.0] * (order - m), a + [0.0] * (order - n), dt, name)
+
+
+def controller_tf(gain: float, zeros: Sequence[float], dt: float) -> ct.TransferFunction:
+    """Dc(z) = gain · ∏(z − zc) / (z − 1)² (Eq. 6.15 with one zero, Eq. 7.13 with two)."""
+    return ct.tf(float(gain) * np.poly(np.asarray(zeros, dtype=float)), [1.0, -2.0, 1.0], dt)
+
+
+# --------------------------------------------------------------------------------------
+# pole measures
+# --------------------------------------------------------------------------------------
+def pole_zetas(poles: np.ndarray, dt: float) -> np.ndarray:
+    """Damping ratio of each z-plane pole, ζ = −Re(s)/|s| with s = ln(z)/dt (ζ = 1 at z = 0).
+
+    Equal to ``control.damp`` on the same poles; vectorised over any array shape.
+    """
+    p = np.asarray(poles, dtype=complex)
+    zeta = np.ones(p.shape)
+    nz = np.abs(p) > 1e-300
+    s = np.log(p[nz]) / dt
+    mag = np.abs(s)
+    zeta[nz] = np.where(mag > 0, -s.real / np.where(mag > 0, mag, 1.0), 1.0)
+    return zeta
+
+
+def oscillatory(poles: np.ndarray) -> np.ndarray:
+    """True for poles off the positive real axis (complex, or real and negative)."""
+    p = np.asarray(poles, dtype=complex)
+    return (np.abs(p.imag) > _POS_REAL_TOL * np.maximum(1.0, np.abs(p))) | (p.real < 0)
+
+
+def worst_zeta(poles: np.ndarray, dt: float) -> np.ndarray:
+    """Smallest ζ over the oscillatory poles along the last axis (1.0 when all are positive real)."""
+    p = np.asarray(poles, dtype=complex)
+    z = np.where(oscillatory(p), pole_zetas(p, dt), 1.0)
+    return z.min(axis=-1)
+
+
+def settling_circle_radius(dt: float, settling_s: float) -> float:
+    """Radius e^(−4h/ts) of the z-plane circle inside which a pole decays to 2 % within ts."""
+    return math.exp(-4.0 * dt / settling_s)
+
+
+# --------------------------------------------------------------------------------------
+# evaluation of one design (python-control)
+# --------------------------------------------------------------------------------------
+@dataclass
+class Design:
+    """A controller on a plant, with its closed-loop measures (from :func:`evaluate`).
+
+    Times in s, overshoot in %, ``ramp_error`` = r − y at the end of the record for a
+    unit-slope ramp r(t) = t (reference units), ``ramp_iae`` = ∫|r − y| dt over the record
+    (reference units · s); NaN when the loop is unstable.
+    """
+
+    structure: str
+    gain: float
+    zeros: tuple[float, ...]
+    dt: float
+    poles: np.ndarray
+    zeta: np.ndarray
+    zeta_min: float
+    max_abs_pole: float
+    stable: bool
+    settling_s: float
+    overshoot_pct: float
+    ramp_error: float
+    ramp_iae: float
+    meets_spec: bool | None = None
+    violations: tuple[str, ...] = ()
+
+    def to_dict(self) -> dict:
+        """JSON-ready dict (poles as [re, im] pairs, NaN → null by report.write_json)."""
+        return {
+            "structure": self.structure,
+            "gain": self.gain,
+            "zeros": list(self.zeros),
+            "poles": [[float(p.real), float(p.imag)] for p in self.poles],
+            "zeta": [float(z) for z in self.zeta],
+            "zeta_min": self.zeta_min,
+            "max_abs_pole": self.max_abs_pole,
+            "stable": self.stable,
+            "settling_s": self.settling_s,
+            "overshoot_pct": self.overshoot_pct,
+            "ramp_error": self.ramp_error,
+            "ramp_iae": self.ramp_iae,
+            "meets_spec": self.meets_spec,
+            "violations": list(self.violations),
+        }
+
+
+def _polys(sys: ct.TransferFunction) -> tuple[np.ndarray, np.ndarray]:
+    num = np.trim_zeros(np.asarray(sys.num[0][0], dtype=float), "f")
+    den = np.trim_zeros(np.asarray(sys.den[0][0], dtype=float), "f")
+    return (num if num.size else np.zeros(1)), den
+
+
+def _structure_of(zeros: Sequence[float]) -> str:
+    for name, n in STRUCTURES.items():
+        if n == len(zeros):
+            return name
+    raise ValueError(f"zeros={list(zeros)!r}: expected 1 (one_zero) or 2 (two_zeros) controller zeros")
+
+
+def record_samples(max_abs_pole: float, dt: float, settling_s: float | None = None) -> int:
+    """Samples simulated for a step: until the slowest pole has decayed to 1e-4, ≥ 20 s and
+    ≥ 4·settling_s, at most :data:`MAX_SAMPLES`."""
+    n = max(20.0 / dt, 4.0 * (settling_s or 0.0) / dt)
+    if 0 < max_abs_pole < 1:
+        n = max(n, math.log(1e-4) / math.log(max_abs_pole))
+    return int(min(math.ceil(n) + 1, MAX_SAMPLES))
+
+
+def _violations(stable: bool, zmin: float, ts: float, os_pct: float, spec: Spec) -> tuple[str, ...]:
+    v = []
+    if not stable:
+        v.append("unstable")
+        return tuple(v)
+    if zmin < spec.zeta_min:
+        v.append(f"zeta {zmin:.3f} < {spec.zeta_min}")
+    if not (ts < spec.settling_s):
+        v.append(f"settling {ts:.3g} s >= {spec.settling_s} s")
+    if spec.overshoot_pct is not None and not (os_pct <= spec.overshoot_pct):
+        v.append(f"overshoot {os_pct:.3g} % > {spec.overshoot_pct} %")
+    return tuple(v)
+
+
+def evaluate(plant: ct.TransferFunction, gain: float, zeros: Sequence[float],
+             spec: Spec | None = None) -> Design:
+    """Closed-loop poles, ζ, 2 % settling time, overshoot and ramp error of Dc·G in unity feedback.
+
+    All computed with python-control: ``feedback``, ``poles``, ``step_info`` on a
+    ``step_response`` record (only when max |pole| < 1: on unstable loops ``step_info``
+    returns garbage without warning), ``forced_response`` for the unit ramp.
+
+    Args:
+        plant: discrete G(z) (see :func:`check_plant`).
+        gain: Kc.
+        zeros: controller zeros (1 or 2).
+        spec: when given, ``meets_spec`` and ``violations`` are filled in.
+    Returns:
+        :class:`Design`.
+    """
+    check_plant(plant)
+    zeros = tuple(float(z) for z in zeros)
+    structure = _structure_of(zeros)
+    dt = float(plant.dt)
+    loop = ct.feedback(controller_tf(gain, zeros, dt) * plant, 1)
+    poles = np.sort_complex(ct.poles(loop))
+    zeta = pole_zetas(poles, dt)
+    zmin = float(worst_zeta(poles, dt))
+    pmax = float(np.abs(poles).max())
+    stable = pmax < 1.0
+    ts = os_pct = ramp = iae = math.nan
+    if stable:
+        n = record_samples(pmax, dt, spec.settling_s if spec else None)
+        t = np.arange(n) * dt
+        resp = ct.step_response(loop, timepts=t)
+        y = np.squeeze(resp.outputs)
+        if np.all(np.isfinite(y)):
+            try:
+                info = ct.step_info(y, timepts=t, final_output=1.0,
+                                    SettlingTimeThreshold=SETTLING_BAND)
+                ts = float(info["SettlingTime"])
+                os_pct = float(info["Overshoot"])
+            except IndexError:  # response never reaches the rise-time limits (notes/control.md §1.5)
+                ts = os_pct = math.nan
+        ramp_y = np.squeeze(ct.forced_response(loop, timepts=t, inputs=t).outputs)
+        ramp = float(t[-1] - ramp_y[-1])
+        iae = float(np.abs(t - ramp_y).sum() * dt)
+    meets, viol = None, ()
+    if spec is not None:
+        viol = _violations(stable, zmin, ts, os_pct, spec)
+        meets = not viol
+    return Design(structure, float(gain), zeros, dt, poles, zeta, zmin, pmax, stable,
+                  ts, os_pct, ramp, iae, meets, viol)
+
+
+def check_published(plant: ct.TransferFunction, gain: float, zeros: Sequence[float]) -> dict:
+    """A published design checked as printed and with the gain times h (Eq. 7.14, N = 1).
+
+    Eq. (7.14) implements the controller as p(k) = 2p(k−1) − p(k−2) + b·h·N·Kc, i.e. with
+    the effective gain Kc·h·N; this returns both readings so the notebook can show which one
+    is self-consistent.
+
+    Returns:
+        {gain, zeros, poles, max_abs_pole, zeta, stable, zeta_min, gain_times_h: {same keys}}.
+    """
+    check_plant(plant)
+    out = {}
+    for key, k in (("printed", float(gain)), ("gain_times_h", float(gain) * float(plant.dt))):
+        d = evaluate(plant, k, zeros)
+        out[key] = {"gain": k, "zeros": list(d.zeros), "poles": d.to_dict()["poles"],
+                    "max_abs_pole": d.max_abs_pole, "zeta": d.to_dict()["zeta"],
+                    "zeta_min": d.zeta_min, "stable": d.stable,
+                    "settling_s": d.settling_s, "overshoot_pct": d.overshoot_pct}
+    res = out["printed"]
+    res["gain_times_h"] = out["gain_times_h"]
+    return res
+
+
+# --------------------------------------------------------------------------------------
+# vectorised screening along the root locus (hand-written, numpy)
+# --------------------------------------------------------------------------------------
+def _loop_polys(plant: ct.TransferFunction, zeros: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """N(z), D(z) of L0 = ∏(z − zc)/(z − 1)² · G, padded to the same length."""
+    num, den = _polys(plant)
+    n = np.polymul(num, np.poly(zeros))
+    d = np.polymul(den, [1.0, -2.0, 1.0])
+    return np.concatenate([np.zeros(len(d) - len(n)), n]), d
+
+
+def closed_loop_poles(plant: ct.TransferFunction, zeros: Sequence[float],
+                      gains: Sequence[float] | np.ndarray) -> np.ndarray:
+    """Roots of D(z) + K·N(z) for each gain K (rows), by batched companion-matrix eigenvalues."""
+    n, d = _loop_polys(plant, np.asarray(zeros, dtype=float))
+    k = np.atleast_1d(np.asarray(gains, dtype=float))
+    char = d[None, :] + k[:, None] * n[None, :]
+    lead = char[:, :1]
+    if np.any(lead == 0):
+        raise ValueError("closed-loop characteristic polynomial loses degree at one of the gains")
+    coef = char[:, 1:] / lead
+    deg = coef.shape[1]
+    comp = np.zeros((len(k), deg, deg))
+    comp[:, 0, :] = -coef
+    if deg > 1:
+        comp[:, np.arange(1, deg), np.arange(deg - 1)] = 1.0
+    return np.linalg.eigvals(comp)
+
+
+def gain_scan(plant: ct.TransferFunction, zeros: Sequence[float],
+              gains: Sequence[float] | np.ndarray) -> dict[str, np.ndarray]:
+    """Along the root locus of a fixed zero set: max |pole| and worst ζ for each gain.
+
+    Returns:
+        {gains, poles (n_gains × n), max_abs_pole, zeta_min}.
+    """
+    check_plant(plant)
+    k = np.atleast_1d(np.asarray(gains, dtype=float))
+    p = closed_loop_poles(plant, zeros, k)
+    return {"gains": k, "poles": p, "max_abs_pole": np.abs(p).max(axis=1),
+            "zeta_min": worst_zeta(p, float(plant.dt))}
+
+
+def default_gains(plant: ct.TransferFunction, n: int = 241, decades: tuple[float, float] = (-5.0, 2.0)) -> np.ndarray:
+    """Log-spaced Kc scaled by the plant's high-frequency gain (leading numerator coefficient)."""
+    num, _ = _polys(plant)
+    return np.logspace(decades[0], decades[1], n) / abs(num[0])
+
+
+def stable_gain_intervals(plant: ct.TransferFunction, zeros: Sequence[float],
+                          gains: np.ndarray | None = None, tol: float = 1e-6) -> list[tuple[float, float]]:
+    """Intervals of Kc > 0 for which the loop is stable, edges refined by bisection (rel. tol)."""
+    k = default_gains(plant, 2001) if gains is None else np.asarray(gains, dtype=float)
+    stab = gain_scan(plant, zeros, k)["max_abs_pole"] < 1.0
+
+    def edge(lo: float, hi: float, lo_stable: bool) -> float:
+        while hi / lo - 1.0 > tol:
+            mid = math.sqrt(lo * hi)
+            s = gain_scan(plant, zeros, [mid])["max_abs_pole"][0] < 1.0
+            lo, hi = (mid, hi) if s == lo_stable else (lo, mid)
+        return math.sqrt(lo * hi)
+
+    out, start = [], None
+    for i in range(len(k)):
+        if stab[i] and start is None:
+            start = k[0] if i == 0 else edge(k[i - 1], k[i], False)
+        if start is not None and (not stab[i] or i == len(k) - 1):
+            end = k[-1] if stab[i] else edge(k[i - 1], k[i], True)
+            out.append((float(start), float(end)))
+            start = None
+    return out
+
+
+def _step_screen(n: np.ndarray, d: np.ndarray, gain: float, samples: int,
+                 dt: float) -> tuple[float, float, float]:
+    """Settling time (s, 2 % band, counted as step_info does), overshoot (%) and ∫|ramp error| dt
+    of K·N/(D + K·N), by ``scipy.signal.lfilter``."""
+    b, a = gain * n, d + gain * n
+    y = lfilter(b, a, np.ones(samples))
+    t = np.arange(samples) * dt
+    e = t - lfilter(b, a, t)
+    if not (np.all(np.isfinite(y)) and np.all(np.isfinite(e))):
+        return math.inf, math.inf, math.inf
+    out = np.nonzero(np.abs(y - 1.0) >= SETTLING_BAND)[0]
+    settled = 0 if out.size == 0 else out[-1] + 1
+    ts = math.inf if settled >= samples else float(settled) * dt
+    return ts, max(0.0, (y.max() - 1.0) * 100.0), float(np.abs(e).sum() * dt)
+
+
+@dataclass
+class TuningResult:
+    """Outcome of :func:`tune`.
+
+    ``best`` is the design meeting the spec with the smallest integral of |ramp error| (the
+    loop's purpose is ramp tracking; this also penalises slow pole–zero dipoles), or — when ``feasible`` is False — the closest design (see :func:`tune`).
+    ``feasible_region`` lists (zeros, Kc_min, Kc_max, ts_best) for each grid zero set with at
+    least one screened gain meeting the spec.
+    """
+
+    best: Design
+    feasible: bool
+    message: str
+    spec: Spec
+    n_screened: int
+    feasible_region: list = field(default_factory=list)
+
+
+def _rank_key(stable: bool, zmin: float, ts_s: float, os_pct: float, iae: float, pmax: float,
+              spec: Spec) -> tuple:
+    """Lexicographic rank: stability, ζ shortfall, settling excess, overshoot excess, then the
+    integral of |ramp error| and the settling time."""
+    if not stable:
+        return (1, pmax, 0.0, 0.0, 0.0, 0.0)
+    z_short = max(0.0, spec.zeta_min - zmin)
+    ts_ex = max(0.0, ts_s - spec.settling_s) / spec.settling_s if math.isfinite(ts_s) else math.inf
+    if ts_s >= spec.settling_s and ts_ex == 0.0:
+        ts_ex = 1e-9  # ts == bound: not met (strict <)
+    os_ex = 0.0 if spec.overshoot_pct is None else max(0.0, os_pct - spec.overshoot_pct)
+    return (0, z_short, ts_ex, os_ex, iae, ts_s)
+
+
+def tune(plant: ct.TransferFunction, structure: str, spec: Spec, *,
+         zero_range: tuple[float, float] = (-0.5, 0.99), n_zeros: int | None = None,
+         n_gains: int = 121, refine_rounds: int = 3) -> TuningResult:
+    """Search Kc and the controller zero(s) for a design meeting ``spec``.
+
+    Method (deterministic, no random numbers):
+      1. grid of real zeros: ``n_zeros`` points evenly over ``zero_range`` (for two zeros all
+         pairs zc1 ≤ zc2 of the grid);
+      2. for each zero set, a log-spaced scan of ``n_gains`` gains over seven decades scaled by
+         the plant's high-frequency gain: closed-loop poles by batched eigenvalues, ζ of every
+         oscillatory pole from s = ln(z)/h; for the stable gains with ζ ≥ ζ_min, step and
+         ramp responses by ``scipy.signal.lfilter`` give the 2 % settling time, overshoot
+         and ∫|ramp error| dt;
+      3. all screened points are ranked lexicographically (stable; ζ shortfall; settling-time
+         excess; overshoot excess; then smallest ∫|ramp error| dt, then settling time) — so
+         among the designs that meet the spec the best tracks a ramp best, and otherwise the
+         closest one violates the spec least in that order;
+      4. local refinement around the best point: a 5-point grid per zero (± one grid step)
+         and per gain (± one gain step, log), halving the steps, ``refine_rounds`` times;
+      5. the best candidates are re-checked with python-control (:func:`evaluate`); the first
+         that meets the spec is returned. If none does, the best-ranked one is returned with
+         ``feasible=False`` and a message saying no design of this structure meets the spec.
+
+    Args:
+        plant: discrete G(z).
+        structure: "one_zero" or "two_zeros".
+        spec: the specification; ``spec.settling_s`` must span at least two samples.
+        zero_range: interval searched for each controller zero.
+        n_zeros: zero grid size (default 150 for one zero, 36 for two).
+        n_gains: gains per zero set.
+        refine_rounds: refinement rounds (0 for none).
+    Returns:
+        :class:`TuningResult`.
+    Raises:
+        ValueError: unknown structure, spec not a :class:`Spec`, settling time < 2 samples,
+        bad plant (see :func:`check_plant`).
+    """
+    check_plant(plant)
+    if structure not in STRUCTURES:
+        raise ValueError(f"structure={structure!r}: expected one of {sorted(STRUCTURES)}")
+    if not isinstance(spec, Spec):
+        raise ValueError(f"spec={spec!r}: expected a kinesthetic.tuning.Spec")
+    dt = float(plant.dt)
+    if spec.settling_s < 2 * dt:
+        raise ValueError(f"spec settling_s={spec.settling_s} s is shorter than two samples "
+                         f"(2·dt = {2 * dt:g} s) of the plant")
+    lo_z, hi_z = zero_range
+    if not (-1.0 <= lo_z < hi_z <= 1.0):
+        raise ValueError(f"zero_range={zero_range!r}: expected lo < hi within [-1, 1]")
+    nz = STRUCTURES[structure]
+    n_zeros = n_zeros or (150 if nz == 1 else 36)
+    grid = np.linspace(lo_z, hi_z, n_zeros)
+    zsets = [(z,) for z in grid] if nz == 1 else [(grid[i], grid[j]) for i in range(n_zeros)
+                                                   for j in range(i, n_zeros)]
+    gains = default_gains(plant, n_gains)
+    samples = record_samples(0.0, dt, spec.settling_s)
+
+    points: dict[tuple, tuple] = {}
+
+    def screen(zs: tuple[float, ...], ks: np.ndarray) -> None:
+        sc = gain_scan(plant, zs, ks)
+        n, d = _loop_polys(plant, np.asarray(zs))
+        for k, pmax, zmin in zip(ks, sc["max_abs_pole"], sc["zeta_min"]):
+            key = (tuple(float(z) for z in zs), float(k))
+            if key in points:
+                continue
+            stable = pmax < 1.0
+            ts = os_ = iae = math.inf
+            if stable and zmin >= spec.zeta_min:
+                n_s = record_samples(pmax, dt, spec.settling_s)
+                ts, os_, iae = _step_screen(n, d, k, max(n_s, samples), dt)
+            points[key] = _rank_key(stable, zmin, ts, os_, iae, pmax, spec)
+
+    for zs in zsets:
+        screen(zs, gains)
+    n_grid = len(points)
+
+    region = _region(points)
+
+    # local refinement around the best point
+    best_key = min(points, key=points.get)
+    zstep = grid[1] - grid[0]
+    kstep = math.log(gains[1] / gains[0])
+    for _ in range(refine_rounds):
+        zs0, k0 = best_key
+        offs = np.linspace(-1.0, 1.0, 5)
+        zcands = [np.clip(z + offs * zstep, lo_z, hi_z) for z in zs0]
+        ks = k0 * np.exp(offs * kstep)
+        if nz == 1:
+            for z in zcands[0]:
+                screen((z,), ks)
+        else:
+            for z1 in zcands[0]:
+                for z2 in zcands[1]:
+                    screen((min(z1, z2), max(z1, z2)), ks)
+        best_key = min(points, key=points.get)
+        zstep, kstep = zstep / 2.0, kstep / 2.0
+
+    ranked = sorted(points, key=points.get)[:25]
+    first = None
+    for zs, k in ranked:
+        d = evaluate(plant, k, zs, spec)
+        first = first or d
+        if d.meets_spec:
+            msg = (f"{structure}: Kc = {d.gain:.5g}, zeros = {np.round(d.zeros, 4).tolist()} meets "
+                   f"zeta >= {spec.zeta_min} (worst {d.zeta_min:.3f}), ts = {d.settling_s:.3g} s "
+                   f"< {spec.settling_s} s, overshoot {d.overshoot_pct:.3g} %")
+            return TuningResult(d, True, msg, spec, len(points), region)
+    msg = (f"no design of the structure {structure} meets the specification (zeta >= {spec.zeta_min}, "
+           f"ts < {spec.settling_s} s" + (f", overshoot <= {spec.overshoot_pct} %" if spec.overshoot_pct
+                                            is not None else "")
+           + f") on the {n_grid} grid points searched; closest: Kc = {first.gain:.5g}, zeros = "
+           f"{np.round(first.zeros, 4).tolist()}, violating: {'; '.join(first.violations)}")
+    return TuningResult(first, False, msg, spec, len(points), region)
+
+
+def _region(points: Mapping[tuple, tuple]) -> list:
+    """Per zero set: (zeros, smallest and largest screened Kc meeting the spec, shortest ts)."""
+    acc: dict[tuple, list] = {}
+    for (zs, k), key in points.items():
+        if key[:4] == (0, 0.0, 0.0, 0.0) and math.isfinite(key[5]):
+            a = acc.setdefault(zs, [k, k, key[5]])
+            a[0], a[1], a[2] = min(a[0], k), max(a[1], k), min(a[2], key[5])
+    return [(list(zs), v[0], v[1], v[2]) for zs, v in sorted(acc.items())]

@@ -1,0 +1,194 @@
+"""kinesthetic.tuning: published-design checks (SPEC §5/05 facts), the tuner re-checked
+independently with python-control, infeasible specifications, bad inputs."""
+
+from __future__ import annotations
+
+import math
+
+import control as ct
+import numpy as np
+import pytest
+
+from kinesthetic import tuning as tu
+
+H6, H7 = 0.05, 0.15
+# Eq. (6.13) and Eq. (7.10)-(7.11) as printed
+G6 = ct.tf([1.9502, -1.9502 * 0.9937], [1.0, -1.263, 0.2632], H6)
+G7 = ct.tf([26.85, -0.2633], [1.0, -0.4305, 0.04118], H7)
+
+
+def independent_check(plant, gain, zeros, spec):
+    """Re-check a design with python-control only (no code from kinesthetic.tuning)."""
+    dc = ct.tf(gain * np.poly(zeros), [1, -2, 1], plant.dt)
+    loop = ct.feedback(dc * plant, 1)
+    p = ct.poles(loop)
+    assert np.abs(p).max() < 1.0, "unstable"
+    _, zeta, poles = ct.damp(loop, doprint=False)
+    osc = (np.abs(poles.imag) > 1e-9) | (poles.real < 0)
+    assert np.all(zeta[osc] >= spec.zeta_min - 1e-9), (zeta, poles)
+    t = np.arange(0, 60.0, plant.dt)
+    info = ct.step_info(loop, timepts=t)
+    assert info["SettlingTime"] < spec.settling_s
+    if spec.overshoot_pct is not None:
+        assert info["Overshoot"] <= spec.overshoot_pct + 1e-6
+    return info
+
+
+# --- published designs ----------------------------------------------------------------
+def test_ch6_published_unstable_as_printed_and_with_gain_times_h():
+    r = tu.check_published(G6, 3.8, [0.7])
+    assert r["stable"] is False
+    assert r["max_abs_pole"] == pytest.approx(2.80, abs=0.01)  # SPEC: ≈ 2.8
+    poles = np.array([complex(*p) for p in r["poles"]])
+    assert np.any(np.isclose(poles, 0.78742 + 2.68910j, atol=1e-4))  # notes/control.md §1.3
+    kh = r["gain_times_h"]
+    assert kh["gain"] == pytest.approx(0.19)
+    assert kh["stable"] is True  # 0.19 lies inside the stable range (0.00798, 0.2198)
+    assert kh["zeta_min"] < 0.1  # far from 0.707
+
+
+def test_ch7_published_printed_unstable_gain_times_h_matches_spec():
+    r = tu.check_published(G7, 0.25, [0.35, 0.85])
+    assert r["stable"] is False
+    assert r["max_abs_pole"] == pytest.approx(5.47, abs=0.01)  # SPEC: ≈ 5.5
+    kh = r["gain_times_h"]
+    assert kh["gain"] == pytest.approx(0.0375)
+    assert kh["stable"] is True
+    poles = np.sort_complex(np.array([complex(*p) for p in kh["poles"]]))
+    expected = np.sort_complex(np.array([0.819, 0.419, 0.093 + 0.321j, 0.093 - 0.321j]))
+    np.testing.assert_allclose(poles, expected, atol=2e-3)  # SPEC: ≈ 0.819, 0.419, 0.093 ± 0.321j
+    assert kh["zeta_min"] == pytest.approx(0.65, abs=0.01)  # SPEC: ζ ≈ 0.65
+    assert kh["settling_s"] == pytest.approx(2.0, abs=0.1)  # SPEC: ts ≈ 2 s
+
+
+def test_ch6_no_gain_with_zc_07_reaches_zeta_0707():
+    (lo, hi), = tu.stable_gain_intervals(G6, [0.7])
+    assert lo == pytest.approx(0.00798, rel=3e-3) and hi == pytest.approx(0.2198, rel=1e-3)  # notes §0.1
+    k = np.geomspace(lo * 1.0001, hi * 0.9999, 4000)
+    best = tu.gain_scan(G6, [0.7], k)["zeta_min"].max()
+    assert best == pytest.approx(0.084, abs=0.002)  # notes §0.1: best worst-pole ζ 0.084
+    assert best < 0.707
+
+
+def test_ch7_stable_range_with_printed_zeros():
+    ivs = tu.stable_gain_intervals(G7, [0.35, 0.85])
+    assert len(ivs) == 1 and ivs[0][1] == pytest.approx(0.0869, abs=2e-4)  # notes §0.1
+
+
+# --- pole measures ----------------------------------------------------------------------
+def test_pole_zetas_hand_values_and_damp():
+    h = 0.1
+    s = -0.5 * 3.0 + 1j * 3.0 * math.sqrt(1 - 0.25)  # ζ = 0.5, ωn = 3
+    z = np.exp(s * h)
+    assert tu.pole_zetas([z], h)[0] == pytest.approx(0.5, abs=1e-12)
+    zneg = tu.pole_zetas([-0.5], h)[0]
+    assert zneg == pytest.approx(math.log(2) / math.hypot(math.log(2), math.pi), abs=1e-12)
+    assert tu.pole_zetas([0.0, 0.6], h).tolist() == [1.0, 1.0]
+    sys = ct.tf([1], np.real(np.poly([z, np.conj(z), -0.5, 0.3])), h)
+    _, zeta_ct, p_ct = ct.damp(sys, doprint=False)
+    np.testing.assert_allclose(tu.pole_zetas(p_ct, h), zeta_ct, atol=1e-12)
+
+
+def test_worst_zeta_ignores_positive_real_poles_only():
+    assert tu.worst_zeta(np.array([0.9, 0.2]), 0.1) == 1.0
+    assert tu.worst_zeta(np.array([0.9, -0.2]), 0.1) < 1.0
+
+
+def test_settling_circle_matches_notes():
+    assert tu.settling_circle_radius(0.05, 1.5) == pytest.approx(0.8752, abs=1e-4)
+    assert tu.settling_circle_radius(0.15, 1.5) == pytest.approx(0.6703, abs=1e-4)
+
+
+def test_arx_plant_positive_powers():
+    g = tu.arx_plant([1, -0.4305, 0.04118], [26.85, -0.2633], 0.15)
+    np.testing.assert_allclose(g.num[0][0], [26.85, -0.2633])
+    np.testing.assert_allclose(g.den[0][0], [1, -0.4305, 0.04118])
+    g2 = tu.arx_plant([1, -0.5], [1.0, 0.5, 0.25], 0.1)  # m > n: multiply by z^3
+    np.testing.assert_allclose(g2.num[0][0], [1.0, 0.5, 0.25])
+    np.testing.assert_allclose(g2.den[0][0], [1, -0.5, 0, 0])
+
+
+def test_closed_loop_poles_match_feedback():
+    k = [0.01, 0.0375, 0.08]
+    p = tu.closed_loop_poles(G7, [0.35, 0.85], k)
+    for ki, row in zip(k, p):
+        ref = ct.poles(ct.feedback(tu.controller_tf(ki, [0.35, 0.85], H7) * G7, 1))
+        np.testing.assert_allclose(np.sort_complex(row), np.sort_complex(ref), atol=1e-9)
+
+
+# --- the tuner --------------------------------------------------------------------------
+FIRST_ORDER = ct.tf([0.4], [1, -0.8], 0.1)
+SECOND_ORDER = ct.tf([10.0, 0.5], [1, -0.6, 0.08], 0.15)  # real poles 0.4, 0.2; zero −0.05
+
+
+@pytest.mark.parametrize("plant,structure,spec", [
+    (FIRST_ORDER, "two_zeros", tu.Spec(0.707, 1.5, 25.0)),
+    (SECOND_ORDER, "two_zeros", tu.Spec(0.707, 1.5, 25.0)),
+    (G7, "two_zeros", tu.Spec(0.707, 1.5, 25.0)),
+    (G6, "one_zero", tu.Spec(0.707, 1.5)),          # near pole-zero pair 0.99973 / 0.9937
+    (G6, "two_zeros", tu.Spec(0.707, 1.5, 25.0)),
+], ids=["first_order", "second_order", "ch7", "ch6_dipole_one_zero", "ch6_two_zeros"])
+def test_tuned_design_meets_spec_independently(plant, structure, spec):
+    res = tu.tune(plant, structure, spec, n_zeros=60 if structure == "one_zero" else 24, n_gains=81)
+    assert res.feasible, res.message
+    d = res.best
+    assert d.meets_spec and len(d.zeros) == tu.STRUCTURES[structure]
+    info = independent_check(plant, d.gain, d.zeros, spec)
+    assert info["SettlingTime"] == pytest.approx(d.settling_s, abs=plant.dt / 2)
+    assert abs(d.ramp_error) < 1e-2  # type-2 loop: ramp error vanishes
+    assert res.feasible_region
+
+
+def test_infeasible_spec_is_reported_with_closest_design():
+    # relative degree 5: y(k) = 0 for k < 5, so no controller settles within 3 samples
+    delayed = ct.tf([0.5], [1, -0.5, 0, 0, 0, 0], 0.1)
+    res = tu.tune(delayed, "one_zero", tu.Spec(0.707, 0.3), n_zeros=30, n_gains=61)
+    assert not res.feasible
+    assert "no design of the structure one_zero meets the specification" in res.message
+    assert res.best.meets_spec is False and res.best.violations
+    assert res.best.stable  # the closest design is at least stable
+
+
+def test_ch6_one_zero_cannot_meet_overshoot_bound():
+    res = tu.tune(G6, "one_zero", tu.Spec(0.707, 1.5, 25.0), n_zeros=60, n_gains=81)
+    assert not res.feasible
+    assert any("overshoot" in v for v in res.best.violations)
+
+
+def test_tuner_is_deterministic():
+    a = tu.tune(FIRST_ORDER, "one_zero", tu.Spec(0.707, 1.5), n_zeros=30, n_gains=41)
+    b = tu.tune(FIRST_ORDER, "one_zero", tu.Spec(0.707, 1.5), n_zeros=30, n_gains=41)
+    assert (a.best.gain, a.best.zeros) == (b.best.gain, b.best.zeros)
+
+
+def test_evaluate_guards_unstable_loop():
+    d = tu.evaluate(G6, 3.8, [0.7], tu.Spec())
+    assert not d.stable and math.isnan(d.settling_s) and math.isnan(d.overshoot_pct)
+    assert d.violations == ("unstable",)
+
+
+# --- bad input --------------------------------------------------------------------------
+def test_bad_inputs():
+    with pytest.raises(ValueError, match="not proper"):
+        tu.discrete_plant([1, 0, 0], [1, 0.5], 0.1)
+    with pytest.raises(ValueError, match="not proper"):
+        tu.tune(ct.tf([1, 0, 0], [1, 0.5], 0.1), "one_zero", tu.Spec())
+    with pytest.raises(ValueError, match="discrete-time"):
+        tu.tune(ct.tf([1], [1, 1]), "one_zero", tu.Spec())
+    with pytest.raises(ValueError, match="discrete-time"):
+        tu.check_plant(ct.tf([1], [1, 1], True))
+    with pytest.raises(ValueError, match="sample time"):
+        tu.discrete_plant([1], [1, -0.5], 0.0)
+    for z in (0.0, 1.0, 1.2, -0.1):
+        with pytest.raises(ValueError, match="zeta_min"):
+            tu.Spec(z, 1.5)
+    with pytest.raises(ValueError, match="shorter than two samples"):
+        tu.tune(G7, "two_zeros", tu.Spec(0.707, 0.2))
+    with pytest.raises(ValueError, match="structure"):
+        tu.tune(G7, "three_zeros", tu.Spec())
+    with pytest.raises(ValueError, match="spec"):
+        tu.spec_from_dict({"zeta": 0.7, "settling_s": 1.5})
+    with pytest.raises(ValueError, match="SISO"):
+        tu.check_plant(ct.tf([[[1], [1]]], [[[1, 0.5], [1, 0.5]]], 0.1))
+    with pytest.raises(ValueError, match="zeros"):
+        tu.evaluate(G7, 0.01, [0.1, 0.2, 0.3])
