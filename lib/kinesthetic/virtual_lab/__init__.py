@@ -14,14 +14,19 @@ from pathlib import Path
 from kinesthetic.paths import RAW_DIR
 
 #: dataset name → generator module (under kinesthetic.virtual_lab)
-DATASETS: dict[str, str] = {}
+DATASETS: dict[str, str] = {
+    "ch4_harvard_ssa": "characterization:generate_ch4",  # issue 2: Ch. 4 SSA characterization
+    "ch5_fingers": "characterization:generate_ch5",  # issue 2: Ch. 5 two-finger characterization
+    "ch7_soft_finger": "ch7_soft_finger",  # issue 4: Ch. 7 PRBS + tap records
+}
 
 
 def generate(name: str, out_dir: str | Path | None = None) -> list[Path]:
     """Generate dataset ``name`` into ``out_dir`` (default ``data/raw/<name>``)."""
     if name not in DATASETS:
         raise KeyError(f"unknown virtual-lab dataset {name!r}; known: {sorted(DATASETS)}")
-    module = importlib.import_module(f"kinesthetic.virtual_lab.{DATASETS[name]}")
+    module_name, _, function = DATASETS[name].partition(":")  # "module" or "module:function"
+    module = importlib.import_module(f"kinesthetic.virtual_lab.{module_name}")
     target = Path(out_dir) if out_dir is not None else RAW_DIR / name
     target.mkdir(parents=True, exist_ok=True)
-    return module.generate(target)
+    return getattr(module, function or "generate")(target)
