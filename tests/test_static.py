@@ -36,6 +36,7 @@ def test_line_fit_statistics_by_hand():
     f = fit_poly(p, y, 1)
     np.testing.assert_allclose(f.coefficients, [2, 1], atol=1e-12)
     np.testing.assert_allclose(f.stderr(), [0.57735, 1.41421], rtol=1e-5)
+    assert f.derivative_stderr([0.0, 3.0]) == pytest.approx([0.57735, 0.57735], rel=1e-5)  # slope of a line
     assert f.r2 == pytest.approx(0.8) and f.rmse == pytest.approx(1.41421, rel=1e-5)
     lo, hi = f.band([2.0])
     assert hi[0] - 5 == pytest.approx(2.59845, rel=1e-4) and 5 - lo[0] == pytest.approx(2.59845, rel=1e-4)
@@ -52,6 +53,16 @@ def test_exact_recovery_poly_and_exp():
     a, b = paper.value("ch4.force_blocked")
     np.testing.assert_allclose(fit_exp(p, a * np.exp(b * p)).coefficients, [a, b], rtol=1e-6)
     np.testing.assert_allclose(fit_exp(p, -3 * np.exp(-0.02 * p)).coefficients, [-3, -0.02], rtol=1e-6)
+    # quadratic y = 1 + p²/10 + d (d orthogonal to 1, p, p² on p = 0..4): g(p) = 2θ₂p + θ₁ → se² = [2p, 1]Σ[2p, 1]ᵀ
+    p5 = np.arange(5.0)
+    f = fit_poly(p5, 1 + p5**2 / 10 + np.array([1, -4, 6, -4, 1.0]), 2)
+    c = f.cov
+    assert f.derivative_stderr([2.0])[0] == pytest.approx(math.sqrt(16 * c[0, 0] + 8 * c[0, 1] + c[1, 1]))
+    # exp: g = a·b·e^(bp); ∂g/∂a = b·e^(bp), ∂g/∂b = a·e^(bp)(1 + bp); at p = 0: [b, a]
+    fe = fit_exp(p, a * np.exp(b * p) * (1 + 0.01 * np.sin(p)))
+    ce, (ae, be) = fe.cov, fe.coefficients
+    assert fe.derivative_stderr([0.0])[0] == pytest.approx(
+        math.sqrt(be**2 * ce[0, 0] + 2 * ae * be * ce[0, 1] + ae**2 * ce[1, 1]), rel=1e-9)
 
 
 def test_select_model_cubic_and_exp():

@@ -155,6 +155,20 @@ class Fit:
         y = self(np.atleast_1d(np.asarray(p, dtype=float)))
         return y - t * se, y + t * se
 
+    def derivative_stderr(self, p: ArrayLike) -> np.ndarray:
+        """Standard error of the fitted dΔR/dp at p (kΩ/kPa), by the delta method on the covariance."""
+        if self.cov is None:
+            raise ValueError("Fit.derivative_stderr: a published relation has no covariance")
+        p = np.atleast_1d(np.asarray(p, dtype=float))
+        if self.model == "poly":
+            powers = np.arange(self.k - 1, -1, -1)
+            jac = np.where(powers > 0, powers * p[:, None] ** np.maximum(powers - 1, 0), 0.0)
+        else:
+            a, b = self._c
+            e = np.exp(b * p)
+            jac = np.column_stack([b * e, a * e * (1 + b * p)])
+        return np.sqrt(np.einsum("ij,jk,ik->i", jac, self.cov, jac))
+
     def stderr(self) -> np.ndarray:
         """Standard errors of the coefficients (same order)."""
         if self.cov is None:
