@@ -192,3 +192,13 @@ def test_bad_inputs():
         tu.check_plant(ct.tf([[[1], [1]]], [[[1, 0.5], [1, 0.5]]], 0.1))
     with pytest.raises(ValueError, match="zeros"):
         tu.evaluate(G7, 0.01, [0.1, 0.2, 0.3])
+
+
+def test_arx_coefficients_roundtrip_and_biproper():
+    a, b = tu.arx_coefficients(G6)
+    np.testing.assert_allclose(a, [1.0, -1.263, 0.2632])
+    np.testing.assert_allclose(b, [1.9502, -1.9502 * 0.9937])
+    a2, b2 = tu.arx_coefficients(ct.tf([2.0], [1, -0.5, 0.1], 0.1))  # 2/(z² − 0.5z + 0.1): b1 = 0
+    assert a2 == [1.0, -0.5, 0.1] and b2 == [0.0, 2.0]
+    with pytest.raises(ValueError, match="biproper"):
+        tu.arx_coefficients(ct.tf([1, 0.2], [1, -0.5], 0.1))

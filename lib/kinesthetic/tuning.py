@@ -126,6 +126,22 @@ def arx_plant(A: Sequence[float], B: Sequence[float], dt: float, name: str = "pl
     return discrete_plant(b + [0.0] * (order - m), a + [0.0] * (order - n), dt, name)
 
 
+def arx_coefficients(plant: ct.TransferFunction, name: str = "plant") -> tuple[list[float], list[float]]:
+    """The inverse of :func:`arx_plant`: (A = [1, a1 … an], B = [b1 … bn]) of a strictly proper G(z).
+
+    Raises:
+        ValueError: the plant is not strictly proper (an ARX model has no direct feed-through).
+    """
+    check_plant(plant, name)
+    num, den = _polys(plant)
+    if len(num) >= len(den):
+        raise ValueError(f"{name}: biproper plant (numerator degree = denominator degree); an ARX "
+                         f"model needs at least one sample of delay")
+    a = (den / den[0]).tolist()
+    b = np.concatenate([np.zeros(len(den) - 1 - len(num)), num / den[0]]).tolist()
+    return a, b
+
+
 def controller_tf(gain: float, zeros: Sequence[float], dt: float) -> ct.TransferFunction:
     """Dc(z) = gain · ∏(z − zc) / (z − 1)² (Eq. 6.15 with one zero, Eq. 7.13 with two)."""
     return ct.tf(float(gain) * np.poly(np.asarray(zeros, dtype=float)), [1.0, -2.0, 1.0], dt)
