@@ -155,3 +155,14 @@ def test_bad_step_and_method():
         DiscreteController.double_integrator(0.1, [0.1, 0.2, 0.3], 0.2)
     with pytest.raises(ValueError, match="save_below"):
         SaveFreezeRestore(c, save_below=0.0)
+
+
+def test_current_error_form_is_z_times_D():
+    K, zc = 0.07, 0.955
+    c = DiscreteController.double_integrator(K, zc, 0.2, current_error=True)
+    np.testing.assert_allclose(c.num, [K, -K * zc, 0.0])
+    # p(k) = 2p(k-1) - p(k-2) + K (e(k) - zc e(k-1)): unit impulse gives K, 2K - K zc, ...
+    u = [c.step(1.0 if k == 0 else 0.0) for k in range(4)]
+    np.testing.assert_allclose(u, [K, 2 * K - K * zc, 3 * K - 2 * K * zc, 4 * K - 3 * K * zc])
+    with pytest.raises(ValueError, match="one zero"):
+        DiscreteController.double_integrator(K, [0.3, 0.5], 0.2, current_error=True)

@@ -110,10 +110,16 @@ class DiscreteController:
         u_max: float = math.inf,
         gain_scale: float = 1.0,
         antiwindup: bool = True,
+        current_error: bool = False,
     ) -> DiscreteController:
         """Kc·gain_scale·∏(z − zc_i)/(z − 1)² with one or two zeros.
 
         ``gain_scale`` = h·N is the reading of Eq. (7.14), p(k) = 2p(k−1) − p(k−2) + b·h·N·Kc.
+        ``current_error=True`` (one zero only) writes the difference equation in z⁻¹ the way
+        Eq. (7.14) does, p(k) = 2p(k−1) − p(k−2) + Kc·(e(k) − zc·e(k−1)), i.e. the controller
+        z·D(z) = Kc·z(z − zc)/(z − 1)²: the command at k uses the error at k. Driving a plant that
+        answers one sample later (every sampled plant in :mod:`kinesthetic.loop`), the loop is
+        then exactly the D(z)·∂ΔR/∂p loop analysed in Eq. (5.8).
 
         Dissertation: Eq. (5.7) (one zero), Eq. (6.14)/(7.13) (one/two zeros).
         """
@@ -121,6 +127,10 @@ class DiscreteController:
         if not 1 <= len(zs) <= 2:
             raise ValueError(f"double_integrator: zeros={zeros!r}: expected one or two zeros")
         num = float(gain) * float(gain_scale) * np.poly(zs)
+        if current_error:
+            if len(zs) != 1:
+                raise ValueError("double_integrator(current_error=True): only for one zero (two zeros are biproper already)")
+            num = np.append(num, 0.0)
         return cls(num, [1.0, -2.0, 1.0], dt, u_min=u_min, u_max=u_max, antiwindup=antiwindup)
 
     # --- stepping ----------------------------------------------------------------------
