@@ -110,6 +110,7 @@ PAPER: dict[str, Published] = {
     "ch7.Kc": Published(0.25, "Eq. (7.13)", "Dc(z) = Kc (z − zc1)(z − zc2)/(z − 1)²"),
     "ch7.zc1": Published(0.35, "Eq. (7.13)"),
     "ch7.zc2": Published(0.85, "Eq. (7.13)"),
+    "ch7.zeta": Published(0.707, "§7.5.1", "design criterion read off the root locus"),
     "ch7.threshold_constant_kohm": Published(4.0, "§7.5.2"),
     "ch7.max_free_error_constant_kohm": Published(2.7, "§7.5.2"),
     "ch7.threshold_periodic_kohm": Published(22.0, "§7.5.2"),
