@@ -245,8 +245,9 @@ def fit_arx(
 ) -> ArxModel:
     """Least-squares ARX fit (Eq. (3.12)–(3.14); MATLAB ``arx(data, [n m delay])``).
 
-    θ̂ minimises Σ (y(k) − φ(k)ᵀθ)² over k = L…N−1; solved by QR of the regression
-    matrix (the normal equations (3.14) give the same θ̂ but square the condition number).
+    θ̂ minimises Σ (y(k) − φ(k)ᵀθ)² over k = L…N−1; solved by ``numpy.linalg.lstsq`` (SVD)
+    on column-scaled regressors (the normal equations (3.14) give the same θ̂ but square the
+    condition number); the singular values give the rank test.
     The covariance is σ̂²(ΦᵀΦ)⁻¹ with σ̂² = SSE/(N_eq − d). No offset is estimated: the
     dissertation's model has none (detrend beforehand if the data need it).
 
@@ -307,20 +308,18 @@ def fit_arx(
     scale = np.linalg.norm(phi, axis=0)
     if np.any(scale == 0):
         raise ValueError("fit_arx: a regressor column is identically zero (signal is all zeros)")
-    q, r = np.linalg.qr(phi / scale, mode="reduced")
-    sv = np.linalg.svd(r, compute_uv=False)
+    phi_s = phi / scale  # unit-norm columns: the rank test is then independent of the units
+    theta_s, _, _, sv = np.linalg.lstsq(phi_s, target, rcond=None)
     if sv[-1] <= 1e-10 * sv[0]:
         raise ValueError(
             f"fit_arx: rank-deficient regression for ARX(n={n}, m={m}) (condition number "
             f"{sv[0] / max(sv[-1], 1e-300):.3g}); the input is not persistently exciting for this order"
         )
-    theta_s = np.linalg.solve(r, q.T @ target)
     theta = theta_s / scale
     resid = target - phi @ theta
     sse = float(resid @ resid)
     n_eq = len(target)
-    r_inv = np.linalg.inv(r)
-    cov = (sse / (n_eq - d)) * (r_inv @ r_inv.T) / np.outer(scale, scale)
+    cov = (sse / (n_eq - d)) * np.linalg.inv(phi_s.T @ phi_s) / np.outer(scale, scale)
     A = np.concatenate([[1.0], theta[:n]])
     B = np.concatenate([np.zeros(delay - 1 if m else 0), theta[n:]])
     return ArxModel(A=A, B=B, dt=h, delay=delay, m=m, param_std=np.sqrt(np.diag(cov)), cov=cov,
