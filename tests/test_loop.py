@@ -127,3 +127,15 @@ def test_base_path_is_applied_and_logged():
     assert math.isnan(log.x_m[0]) and log.x_m.iloc[-1] == pytest.approx(0.01)
     with pytest.raises(ValueError, match="set_base"):
         run_loop(LinearPlant(), ctrl(), Constant(1.0), duration_s=1.0, base_path=lambda t: {})
+
+
+def test_settling_time_by_hand():
+    from kinesthetic.loop import settling_time
+
+    t = np.arange(0, 10.01, 0.5)
+    y = np.where(t < 3.0, 10.0, 1.0)  # leaves ±0.5 of its final value 1.0 for the last time at 2.5 s
+    assert settling_time(t, y, 0.5) == pytest.approx(3.0)
+    assert settling_time(t, y, 0.5, t_from=4.0) == pytest.approx(4.0)
+    assert math.isnan(settling_time(t, np.where(t < 9.8, 10.0, 1.0), 0.5, final_s=0.1))
+    with pytest.raises(ValueError, match="band"):
+        settling_time(t, y, 0.0)

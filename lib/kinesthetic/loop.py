@@ -41,7 +41,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-__all__ = ["Switch", "run_loop", "pressure_columns", "LOG_COLUMNS"]
+__all__ = ["Switch", "run_loop", "pressure_columns", "settling_time", "LOG_COLUMNS"]
 
 #: the columns every log has (pressure columns named by :func:`pressure_columns`)
 LOG_COLUMNS = ["t_s", "ref", "y", "error", "p_cmd", "p_meas", "mode", "touch", "contact_truth"]
@@ -186,3 +186,25 @@ def _log_optional(optional: dict[str, list], truth: dict, extra: Sequence[str], 
         values[key] = float(truth[key])
     for c, v in values.items():
         optional.setdefault(c, [math.nan] * k).append(v)
+
+
+def settling_time(t: Sequence[float], y: Sequence[float], band: float, *, t_from: float = 0.0,
+                  final_s: float = 1.0) -> float:
+    """First time after which ``y`` stays within ±band of its final value (the mean over the last
+    ``final_s`` seconds), searched from ``t_from`` on; NaN if it never settles before the end.
+
+    Args:
+        t: times in s; y: the signal; band: half-width of the settling band (y's unit, > 0).
+    """
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    if t.shape != y.shape or t.size < 2:
+        raise ValueError("settling_time: t and y must be equal-length arrays with at least two samples")
+    if not band > 0:
+        raise ValueError(f"settling_time(band={band!r}): expected a band > 0")
+    final = float(np.mean(y[t >= t[-1] - final_s]))
+    outside = np.flatnonzero((np.abs(y - final) > band) & (t >= t_from))
+    if outside.size == 0:
+        return float(t[np.searchsorted(t, t_from)])
+    k = int(outside[-1]) + 1
+    return float(t[k]) if k < t.size and t[-1] - t[k] >= final_s else math.nan
