@@ -117,3 +117,9 @@ def test_bad_inputs():
         codegen.c_sources(ctrl, "ok", u0=60.0)
     with pytest.raises(ValueError, match="order"):
         codegen.c_sources(DiscreteController([2.0], [1.0], 0.1), "p_only")
+
+
+def test_c_identifier():
+    assert codegen.c_identifier("dc_id_run-1.b") == "dc_id_run_1_b"
+    assert codegen.c_identifier("7up") == "c_7up"
+    assert codegen._IDENT.match(codegen.c_identifier("x" * 40))

@@ -37,6 +37,12 @@ _IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]{0,30}$")
 _FLT_MAX = float(np.finfo(np.float32).max)
 
 
+def c_identifier(name: str) -> str:
+    """``name`` made a valid C identifier prefix (non-word characters → "_", leading digit guarded)."""
+    ident = re.sub(r"\W", "_", str(name), flags=re.ASCII)[:31]
+    return ident if ident and not ident[0].isdigit() else ("c_" + ident)[:31]
+
+
 def _lit(x: float) -> str:
     """A C float literal that round-trips the float32 value of ``x``."""
     return f"{float(np.float32(x)):.9e}f"
