@@ -46,8 +46,9 @@ def main() -> None:
     assert np.allclose(bare(), library(), rtol=1e-7, atol=1e-9)
     t_bare, t_lib = timings([bare, library])
     print(f"ARX({ORDER},{ORDER}) fit, N = {N} samples, {REPEATS} interleaved runs (min / median)")
-    print(f"  numpy.linalg.lstsq (regressors + solve):              {1e3 * t_bare.min():7.2f} / {1e3 * np.median(t_bare):7.2f} ms")
-    print(f"  kinesthetic.sysid.fit_arx (+ checks, rank, covariance): {1e3 * t_lib.min():7.2f} / {1e3 * np.median(t_lib):7.2f} ms")
+    for label, t in (("numpy.linalg.lstsq (regressors + solve)", t_bare),
+                     ("kinesthetic.sysid.fit_arx (+ checks, rank, covariance)", t_lib)):
+        print(f"  {label:56s} {1e3 * t.min():7.2f} / {1e3 * np.median(t):7.2f} ms")
     print(f"  ratio fit_arx / lstsq: {t_lib.min() / t_bare.min():.2f} (min), "
           f"{np.median(t_lib) / np.median(t_bare):.2f} (median)")
 

@@ -86,13 +86,16 @@ def load_identification(raw_dir: str | os.PathLike) -> dict[str, dict[str, Recor
     for (name, role), group in df.groupby(["experiment", "role"], sort=False):
         where = f"{path} (experiment {name!r}, role {role!r})"
         rows = group.index.to_numpy()
-        if np.any(np.diff(rows) != 1):
-            raise DataError(f"{where}: the record's rows are not contiguous (split at data row {rows[np.flatnonzero(np.diff(rows) != 1)[0]] + 2})")
+        gaps = np.flatnonzero(np.diff(rows) != 1)
+        if gaps.size:
+            raise DataError(f"{where}: the record's rows are not contiguous (split after data row {rows[gaps[0]] + 1})")
         t = group["t_s"].to_numpy()
         dt = require_uniform_time(t, where, "t_s")
         p = group["p_kpa"].to_numpy()
         if role == "estimation" and np.ptp(p) == 0:
-            raise DataError(f"{where}: column 'p_kpa' is constant ({p[0]:g}); an estimation record needs an exciting input")
+            raise DataError(
+                f"{where}: column 'p_kpa' is constant ({p[0]:g}); an estimation record needs an exciting input"
+            )
         out.setdefault(name, {})[role] = Record(name, role, t, p, group["y"].to_numpy(), dt)
     for name, records in out.items():
         if "validation" in records:
