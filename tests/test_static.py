@@ -33,13 +33,18 @@ def test_line_fit_statistics_by_hand():
     # 95 % band at p = 2 (the mean): se = s/sqrt(5) = 0.81650, t(0.975, 3) = 3.18245 → ±2.59845
     p = np.arange(5.0)
     y = 1 + 2 * p + np.array([1, -2, 0, 2, -1.0])
-    f = fit_poly(p, y, 1)
+    f = fit_poly(p, y, 1, cov_type="ols")
     np.testing.assert_allclose(f.coefficients, [2, 1], atol=1e-12)
     np.testing.assert_allclose(f.stderr(), [0.57735, 1.41421], rtol=1e-5)
     assert f.derivative_stderr([0.0, 3.0]) == pytest.approx([0.57735, 0.57735], rel=1e-5)  # slope of a line
     assert f.r2 == pytest.approx(0.8) and f.rmse == pytest.approx(1.41421, rel=1e-5)
     lo, hi = f.band([2.0])
     assert hi[0] - 5 == pytest.approx(2.59845, rel=1e-4) and 5 - lo[0] == pytest.approx(2.59845, rel=1e-4)
+    # HC1 sandwich: A = (XᵀX)⁻¹ = [[0.1, −0.2], [−0.2, 0.6]], M = Σ r²xxᵀ = [[56, 20], [20, 10]],
+    # A·M·A = [[0.16, −0.32], [−0.32, 1.04]], × N/(N−k) = 5/3 → se = sqrt(0.26667), sqrt(1.73333) = 0.51640, 1.31656
+    np.testing.assert_allclose(fit_poly(p, y, 1).stderr(), [0.51640, 1.31656], rtol=1e-5)
+    with pytest.raises(ValueError, match="cov_type"):
+        fit_poly(p, y, 1, cov_type="hc3")
     # BIC = N ln(SSE/N) + k ln N = 5 ln 2 + 2 ln 5 = 3.46574 + 3.21888 = 6.68461; AIC = 3.46574 + 4 = 7.46574
     assert f.bic == pytest.approx(6.68461, rel=1e-5) and f.aic == pytest.approx(7.46574, rel=1e-5)
     assert f.to_dict() == {"model": "poly", "degree": 1, "coefficients": pytest.approx([2, 1]),

@@ -38,9 +38,9 @@ def plot_fit(p: ArrayLike, y: ArrayLike, fit: Fit, ax: Axes | None = None, *, le
     ax.plot(p, y, ".", ms=2, alpha=0.35, color="C0", label="samples")
     ax.fill_between(grid, lo, hi, color="C1", alpha=0.35, lw=0, label=f"{level:.0%} band (mean)")
     name = f"poly {fit.degree}" if fit.model == "poly" else "exp"
-    ax.plot(grid, fit(grid), color="C1", label=f"fit ({name}): {fit.label(3)}")
+    ax.plot(grid, fit(grid), color="C1", label=f"fit: {name}, R² = {fit.r2:.4f}")
     if published is not None:
-        ax.plot(grid, published(grid), "k--", lw=1, label=f"dissertation: {published.label(4)}")
+        ax.plot(grid, published(grid), "k--", lw=1, label="dissertation")
     ax.set(xlabel="pressure p (kPa)", ylabel="ΔR (kΩ)", title=title)
     ax.legend(loc="upper left")
     return ax

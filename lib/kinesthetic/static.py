@@ -149,11 +149,21 @@ class Fit:
             raise ValueError("Fit.band: a published relation has no covariance; fit it to data first")
         if not 0 < level < 1:
             raise ValueError(f"Fit.band(level={level}): expected 0 < level < 1")
-        jac = self.gradient(p)
-        se = np.sqrt(np.einsum("ij,jk,ik->i", jac, self.cov, jac))
+        se = self.mean_stderr(p)
         t = stats.t.ppf(0.5 + level / 2, self.n - self.k)
         y = self(np.atleast_1d(np.asarray(p, dtype=float)))
         return y - t * se, y + t * se
+
+    def mean_stderr(self, p: ArrayLike) -> np.ndarray:
+        """Standard error of the fitted mean curve ΔR(p) in kΩ: sqrt(J Σ Jᵀ), J = ∂ΔR/∂θ (delta method)."""
+        if self.cov is None:
+            raise ValueError("Fit.mean_stderr: a published relation has no covariance; fit it to data first")
+        jac = self.gradient(p)
+        return np.sqrt(np.einsum("ij,jk,ik->i", jac, self.cov, jac))
+
+    def scheffe_factor(self, level: float = 0.999) -> float:
+        """Multiplier sqrt(k·F_level(k, N−k)) of a simultaneous (Scheffé) band over the whole curve."""
+        return math.sqrt(self.k * stats.f.ppf(level, self.k, self.n - self.k))
 
     def derivative_stderr(self, p: ArrayLike) -> np.ndarray:
         """Standard error of the fitted dΔR/dp at p (kΩ/kPa), by the delta method on the covariance."""
@@ -224,32 +234,51 @@ def _finish(model: str, c: np.ndarray, cov: np.ndarray, p: np.ndarray, y: np.nda
                rmse=math.sqrt(sse / p.size), p_range=(float(p.min()), float(p.max())))
 
 
-def fit_poly(p: ArrayLike, y: ArrayLike, degree: int) -> Fit:
+COV_TYPES = ("hc1", "ols")
+
+
+def _covariance(model: str, c: np.ndarray, bread: np.ndarray, p: np.ndarray, y: np.ndarray, cov_type: str) -> np.ndarray:
+    """Coefficient covariance from the bread (JᵀJ)⁻¹: OLS s²·bread, or White's HC1 sandwich."""
+    if cov_type not in COV_TYPES:
+        raise ValueError(f"cov_type={cov_type!r}: expected one of {COV_TYPES}")
+    fit = Fit(model, c)
+    resid = y - fit(p)
+    dof = p.size - c.size
+    if cov_type == "ols":
+        return bread * float(resid @ resid) / dof
+    jac = fit.gradient(p)
+    meat = jac.T @ (jac * resid[:, None] ** 2)
+    return bread @ meat @ bread * p.size / dof
+
+
+def fit_poly(p: ArrayLike, y: ArrayLike, degree: int, cov_type: str = "hc1") -> Fit:
     """Least-squares polynomial ΔR(p) of the given degree (numpy.polyfit).
 
     Args:
         p: pressures (kPa).
         y: ΔR samples (kΩ).
         degree: polynomial degree ≥ 1.
+        cov_type: ``"hc1"`` (default) — White's heteroscedasticity-consistent sandwich
+            (XᵀX)⁻¹ Xᵀdiag(r²)X (XᵀX)⁻¹ · N/(N−k), because the sensor noise grows with pressure
+            (Ch. 8: "sensitive to the noise … especially at higher pressure values");
+            ``"ols"`` — s²(XᵀX)⁻¹ with s² = SSE/(N − k).
     Returns:
-        :class:`Fit` with coefficients highest power first and covariance s²(XᵀX)⁻¹,
-        s² = SSE/(N − k).
+        :class:`Fit` with coefficients highest power first and their covariance.
     Dissertation: §4.3 Eq. (4.1), (4.3); §5.2.3 Eq. (5.2), (5.4).
     """
     if int(degree) != degree or degree < 1:
         raise ValueError(f"fit_poly(degree={degree}): expected an integer ≥ 1")
     p, y = _data(p, y, degree + 1)
-    c, unscaled = np.polyfit(p, y, degree, cov="unscaled")
-    resid = y - np.polyval(c, p)
-    s2 = float(resid @ resid) / (p.size - degree - 1)
-    return _finish("poly", c, unscaled * s2, p, y)
+    c, bread = np.polyfit(p, y, degree, cov="unscaled")
+    return _finish("poly", c, _covariance("poly", c, bread, p, y, cov_type), p, y)
 
 
-def fit_exp(p: ArrayLike, y: ArrayLike) -> Fit:
+def fit_exp(p: ArrayLike, y: ArrayLike, cov_type: str = "hc1") -> Fit:
     """Least-squares exponential ΔR(p) = a·e^(b·p) (scipy.optimize.curve_fit on ΔR itself).
 
     The start values come from a straight line through ln|ΔR| of the samples with the majority
-    sign. Args/Returns as :func:`fit_poly`; coefficients [a, b].
+    sign. Args/Returns as :func:`fit_poly`; coefficients [a, b]; the covariance uses the Jacobian
+    at the solution.
     Raises:
         RuntimeError: curve_fit does not converge.
     Dissertation: §4.3 Eq. (4.2).
@@ -261,9 +290,11 @@ def fit_exp(p: ArrayLike, y: ArrayLike) -> Fit:
         b0, ln_a0 = np.polyfit(p[keep], np.log(sign * y[keep]), 1)
     else:
         b0, ln_a0 = 0.0, math.log(max(abs(y).max(), 1e-12))
-    c, cov = optimize.curve_fit(lambda x, a, b: a * np.exp(b * x), p, y, p0=[sign * math.exp(ln_a0), b0],
-                                maxfev=20000)
-    return _finish("exp", c, cov, p, y)
+    c, _ = optimize.curve_fit(lambda x, a, b: a * np.exp(b * x), p, y, p0=[sign * math.exp(ln_a0), b0],
+                              maxfev=20000)
+    jac = Fit("exp", c).gradient(p)
+    bread = np.linalg.pinv(jac.T @ jac)
+    return _finish("exp", c, _covariance("exp", c, bread, p, y, cov_type), p, y)
 
 
 def select_model(
@@ -272,6 +303,7 @@ def select_model(
     degrees: Iterable[int] = (1, 2, 3, 4, 5),
     include_exp: bool = True,
     criterion: str = "bic",
+    cov_type: str = "hc1",
 ) -> tuple[Fit, pd.DataFrame]:
     """Fit every candidate and choose the one with the smallest information criterion.
 
@@ -281,18 +313,19 @@ def select_model(
         degrees: polynomial degrees to try.
         include_exp: also try a·e^(b·p).
         criterion: ``"bic"`` (default, see the module docstring) or ``"aic"``.
+        cov_type: coefficient covariance, see :func:`fit_poly`.
     Returns:
         (chosen fit, table with one row per candidate: model, degree, k, r2, rmse, aic, bic, chosen).
         An exponential that does not converge is listed with NaN values and never chosen.
     """
     if criterion not in ("bic", "aic"):
         raise ValueError(f"select_model(criterion={criterion!r}): expected 'bic' or 'aic'")
-    fits: list[Fit] = [fit_poly(p, y, d) for d in degrees]
+    fits: list[Fit] = [fit_poly(p, y, d, cov_type) for d in degrees]
     rows = [dict(model="poly", degree=f.degree, k=f.k, r2=f.r2, rmse=f.rmse, aic=f.aic, bic=f.bic) for f in fits]
     fit_rows = list(range(len(fits)))
     if include_exp:
         try:
-            f = fit_exp(p, y)
+            f = fit_exp(p, y, cov_type)
             fits.append(f)
             fit_rows.append(len(rows))
             rows.append(dict(model="exp", degree=None, k=2, r2=f.r2, rmse=f.rmse, aic=f.aic, bic=f.bic))
