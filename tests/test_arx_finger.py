@@ -46,7 +46,7 @@ def test_regulator_settles_in_one_sample_and_ripple_is_larger_inflating():
     for _ in range(3):
         f.step(40.0)
     assert f.truth["p_meas"] == pytest.approx(40.0, rel=1e-6)
-    f = ArxFinger(noise_std=0, rng=1)
+    f = ArxFinger(noise_std=0, ripple_inflate_kpa=0.3, ripple_deflate_kpa=0.1, rng=1)
     hold = []
     for _ in range(2000):
         f.step(30.0)

@@ -56,8 +56,8 @@ class ArxFinger:
         dt: float = CH7_DT_S,
         noise_std: float = 2.0,
         regulator_settle_s: float = 0.15,
-        ripple_inflate_kpa: float = 0.3,
-        ripple_deflate_kpa: float = 0.1,
+        ripple_inflate_kpa: float = 0.1,
+        ripple_deflate_kpa: float = 0.03,
         p_range_kpa: tuple[float, float] = (0.0, 50.0),
         rng: np.random.Generator | int = 0,
     ) -> None:
