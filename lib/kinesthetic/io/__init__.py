@@ -7,5 +7,6 @@ modified.
 from kinesthetic.io._validate import DataError, read_table, require_choice, require_uniform_time
 from kinesthetic.io.characterization import load_characterization  # noqa: F401  (issue 2)
 from kinesthetic.io.identification import load_identification  # noqa: F401  (issue 4)
+from kinesthetic.io.runs import RunSet, load_runs  # noqa: F401  (issue 3)
 
 __all__ = ["DataError", "read_table", "require_choice", "require_uniform_time"]

@@ -1,0 +1,143 @@
+"""Closed-loop run logs: ``runs.csv`` (one row per sample) + ``runs_meta.csv`` (one row per run).
+
+``runs.csv`` columns (the log of :func:`kinesthetic.loop.run_loop` plus ``run``):
+    run (text), t_s (s), ref, y, error (= ref − y, sensor unit), p_cmd_kpa and p_meas_kpa —
+    or p_cmd and p_meas for a dimensionless input —, mode (text), touch, contact_truth (0/1 or
+    True/False); optional contact_force_n (N), x_m, y_m, z_m (m), roll_rad (rad), and any
+    further columns (e.g. contact_sensor_kohm).
+``runs_meta.csv`` columns: run, task, reference_kind (a kind of :mod:`kinesthetic.references`),
+    seed; optional period_s, orientation, controller, threshold (numbers, empty when not
+    applicable, e.g. no detector) and any further columns (read as text).
+
+Used by: notebooks/03_touch_detection_curvature_only.ipynb (data/raw/ch5_closed_loop) and the
+MuJoCo Ch. 6 datasets.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from kinesthetic.io._validate import DataError, read_table, require_choice, require_uniform_time
+from kinesthetic.paths import input_dir
+from kinesthetic.references import KINDS
+
+__all__ = ["RunSet", "load_runs"]
+
+_SAMPLES_REQUIRED = {"run": "text", "t_s": "number", "ref": "number", "y": "number", "error": "number",
+                     "mode": "text", "touch": "text", "contact_truth": "text"}
+_SAMPLES_OPTIONAL = {"contact_force_n": "number", "x_m": "number", "y_m": "number", "z_m": "number",
+                     "roll_rad": "number", "contact_sensor_kohm": "number"}
+_PRESSURE = {"kpa": ("p_cmd_kpa", "p_meas_kpa"), "": ("p_cmd", "p_meas")}
+_META_REQUIRED = {"run": "text", "task": "text", "reference_kind": "text", "seed": "number"}
+_META_OPTIONAL = {"period_s": "text", "orientation": "text", "controller": "text", "threshold": "text"}
+_META_NUMERIC_OR_EMPTY = ("period_s", "threshold")  # empty = not applicable (e.g. no detector)
+_TRUE = {"1", "true", "True", "TRUE", "1.0"}
+_FALSE = {"0", "false", "False", "FALSE", "0.0"}
+
+
+@dataclass
+class RunSet:
+    """A validated set of runs.
+
+    Attributes:
+        samples: all rows of runs.csv (touch/contact_truth as bool).
+        meta: runs_meta.csv, one row per run, indexed by ``run``.
+        pressure_unit: "kpa" or "" (from the pressure column names).
+    """
+
+    samples: pd.DataFrame
+    meta: pd.DataFrame
+    pressure_unit: str
+
+    @property
+    def p_cmd(self) -> str:
+        return _PRESSURE[self.pressure_unit][0]
+
+    @property
+    def p_meas(self) -> str:
+        return _PRESSURE[self.pressure_unit][1]
+
+    def run(self, name: str) -> pd.DataFrame:
+        """The samples of run ``name`` (KeyError listing the runs if unknown)."""
+        if name not in self.meta.index:
+            raise KeyError(f"no run {name!r}; runs: {list(self.meta.index)}")
+        return self.samples[self.samples["run"] == name].reset_index(drop=True)
+
+    def select(self, **criteria) -> list[str]:
+        """Run names whose meta columns equal the given values, e.g. ``select(task="free")``."""
+        m = self.meta
+        for col, val in criteria.items():
+            if col not in m.columns:
+                raise KeyError(f"runs_meta has no column {col!r}; columns: {list(m.columns)}")
+            m = m[m[col] == val]
+        return list(m.index)
+
+
+def _bool(df: pd.DataFrame, col: str, path: Path) -> pd.Series:
+    text = df[col].astype(str).str.strip()
+    bad = ~text.isin(_TRUE | _FALSE)
+    if bad.any():
+        row = int(np.flatnonzero(bad.to_numpy())[0])
+        raise DataError(f"{path}: column {col!r} has {text.iloc[row]!r} at data row {row + 1}; expected 0/1 or True/False")
+    return text.isin(_TRUE)
+
+
+def load_runs(raw_dir: str | os.PathLike) -> RunSet:
+    """Read and validate ``<raw_dir>/runs.csv`` and ``<raw_dir>/runs_meta.csv``.
+
+    Raises:
+        FileNotFoundError: raw_dir does not exist (names the parameter).
+        DataError: a missing/misspelled column, NaN, non-boolean touch/contact flags, no or two
+            pressure-column namings, an unknown reference kind, a run without meta (or meta
+            without samples), duplicate meta rows, non-increasing or irregular t_s within a run,
+            error ≠ ref − y.
+    """
+    folder = input_dir(raw_dir)
+    s_path, m_path = folder / "runs.csv", folder / "runs_meta.csv"
+    header = pd.read_csv(s_path, nrows=0).columns if s_path.is_file() else []
+    units = [u for u, cols in _PRESSURE.items() if all(c in header for c in cols)]
+    if s_path.is_file() and len(units) != 1:
+        raise DataError(f"{s_path}: expected the pressure columns p_cmd_kpa, p_meas_kpa (or p_cmd, p_meas for a "
+                        f"dimensionless input), exactly one naming; found {list(header)}")
+    unit = units[0] if units else "kpa"
+    required = {**_SAMPLES_REQUIRED, **{c: "number" for c in _PRESSURE[unit]}}
+    optional = dict(_SAMPLES_OPTIONAL)
+    optional.update({c: "number" for c in header if c not in required and c not in optional})
+    samples = read_table(s_path, required, optional)
+    m_header = pd.read_csv(m_path, nrows=0).columns if m_path.is_file() else []
+    extra_meta = {c: "text" for c in m_header if c not in _META_REQUIRED and c not in _META_OPTIONAL}
+    meta = read_table(m_path, _META_REQUIRED, {**_META_OPTIONAL, **extra_meta})
+    for col in ("touch", "contact_truth"):
+        samples[col] = _bool(samples, col, s_path)
+    for col in _META_NUMERIC_OR_EMPTY:
+        if col in meta.columns:
+            text = meta[col].astype(str).str.strip()
+            values = pd.to_numeric(text.where(text != "", None), errors="coerce")
+            bad = values.isna() & (text != "")
+            if bad.any():
+                row = int(np.flatnonzero(bad.to_numpy())[0])
+                raise DataError(f"{m_path}: column {col!r} has a non-numeric value {text.iloc[row]!r} at data row "
+                                f"{row + 1} (expected a number, or empty when not applicable)")
+            meta[col] = values.astype("float64")
+    require_choice(meta, "reference_kind", sorted(KINDS), m_path)
+    dup = meta["run"][meta["run"].duplicated()]
+    if len(dup):
+        raise DataError(f"{m_path}: run {dup.iloc[0]!r} appears twice")
+    runs_s, runs_m = set(samples["run"]), set(meta["run"])
+    if runs_s - runs_m:
+        raise DataError(f"{s_path}: run {sorted(runs_s - runs_m)[0]!r} has no row in {m_path.name}")
+    if runs_m - runs_s:
+        raise DataError(f"{m_path}: run {sorted(runs_m - runs_s)[0]!r} has no samples in {s_path.name}")
+    for name, grp in samples.groupby("run", sort=False):
+        require_uniform_time(grp["t_s"].to_numpy(), f"{s_path} (run {name!r})")
+    scale = np.maximum(1.0, np.maximum(samples["ref"].abs(), samples["y"].abs()))
+    off = np.abs(samples["error"] - (samples["ref"] - samples["y"])) > 1e-4 * scale
+    if off.any():
+        row = int(np.flatnonzero(off.to_numpy())[0])
+        raise DataError(f"{s_path}: column 'error' is not ref − y at data row {row + 1}")
+    return RunSet(samples=samples, meta=meta.set_index("run", drop=False), pressure_unit=unit)

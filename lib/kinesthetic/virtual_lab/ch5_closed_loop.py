@@ -1,0 +1,180 @@
+"""Virtual lab, Ch. 5 closed loop: the static-map finger driven by the on-board controller and detector.
+
+Writes ``runs.csv`` (one row per sample, column ``run``) and ``runs_meta.csv`` (one row per run)
+in the format of :mod:`kinesthetic.io.runs`, and a README. Everything is SIMULATED with
+:class:`kinesthetic.plants.static_map.StaticMapFinger` (Eq. 5.2 free, Eq. 5.4 blocked, regulator
+and bending lags of Fig. S1–S2), the controller Dc(z) of Eq. (5.7) with the sign corrected to
+(z − zc) and Kc read as PSI per kΩ (see notebook 03 for why), written as the difference equation
+p(k) = 2p(k−1) − p(k−2) + Kc·(e(k) − zc·e(k−1)) with the 50 kPa limit and anti-windup, and the
+threshold block with T = 33 kΩ.
+
+Runs (task): tracking — 5 s triangles curling down, side, up (Fig. 5.6A–C); saturation — a
+triangle beyond the working range, with and without anti-windup (Fig. 5.6D); free — 4 s
+sinusoids and 4 s triangles over the same span, five seeds each, detector on (Fig. 5.7B);
+touch_light / touch_firm — the 0.03 m box of §5.3.2, light (Eq. 5.10) and firm (Eq. 5.11) holds
+(Fig. 5.7C–F).
+
+Dissertation: §5.3, Fig. 5.6–5.7, Eq. (5.7), (5.9)–(5.11); Supplementary Fig. S1–S2.
+Used in: notebooks/03_touch_detection_curvature_only.ipynb.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+
+from kinesthetic import paper
+from kinesthetic.controllers import DiscreteController
+from kinesthetic.detection import ThresholdDetector
+from kinesthetic.loop import run_loop
+from kinesthetic.plants.static_map import FingerGeometry, Relation, StaticMapFinger, contact_level_for_box
+from kinesthetic.references import Sinusoid, Triangle, TouchSwitched
+from kinesthetic.report import atomic_path
+
+PSI_KPA = 6.894757  #: kPa per PSI
+H_S = paper.value("ch5.h_s")  #: controller sample time (s)
+KC = paper.value("ch5.Kc")  #: printed gain (read as PSI/kΩ)
+ZC = paper.value("ch5.zc")  #: controller zero, used as (z − zc)
+P_MAX_KPA = paper.value("ch5.p_max_kpa")
+THRESHOLD_KOHM = paper.value("ch5.threshold_kohm")
+FREE = Relation(paper.value("ch5.curv_free"))
+#: reference spans in kΩ, as free-relation values at pressures (kPa) inside 0–50 kPa
+TRACK_SPAN = (FREE(2.0), FREE(46.0))  # Fig. 5.6A–C triangle (the top needs 46 kPa curling down)
+SATURATION_SPAN = (FREE(2.0), 190.0)  # Fig. 5.6D: beyond ΔR_free(50 kPa) = 145 kΩ
+TOUCH_SPAN = (FREE(2.0), FREE(43.0))  # Fig. 5.7 sinusoid (and the free triangles compared with it)
+TRACK_PERIOD_S = 5.0
+SINE_PERIOD_S = paper.value("ch5.sine_period_s")
+LIGHT_LAMBDA = 1.0  #: λ of Eq. (5.10) in 1/s (a = e^(−λh) = 0.819)
+GEOMETRY = FingerGeometry()  #: 0.08 m finger bending 135° at 50 kPa (assumptions), §5.3.2 rest pose
+SEEDS_FREE = (0, 1, 2, 3, 4)
+FLOAT_FORMAT = "%.6g"
+
+
+def controller(reading: str = "psi", antiwindup: bool = True) -> DiscreteController:
+    """Dc(z) = Kc·(z − zc)/(z − 1)² as p(k) = 2p(k−1) − p(k−2) + Kc(e(k) − zc e(k−1)), 0–50 kPa.
+
+    ``reading="psi"``: Kc in PSI/kΩ (gain in kPa/kΩ = 0.07·6.894757); ``"kpa"``: Kc in kPa/kΩ.
+    """
+    if reading not in ("psi", "kpa"):
+        raise ValueError(f"controller(reading={reading!r}): expected 'psi' or 'kpa'")
+    return DiscreteController.double_integrator(
+        KC, ZC, H_S, u_min=0.0, u_max=P_MAX_KPA, gain_scale=PSI_KPA if reading == "psi" else 1.0,
+        antiwindup=antiwindup, current_error=True)
+
+
+def box_contact() -> dict:
+    """The bending level (kΩ) at which the finger meets the box of §5.3.2 (see contact_level_for_box)."""
+    return contact_level_for_box(GEOMETRY, FREE(P_MAX_KPA), box_side_m=paper.value("ch5.box_side_m"),
+                                 tip_to_edge_m=paper.value("ch5.tip_to_edge_m"))
+
+
+def plant(orientation: str = "down", seed: int = 0, contact_level_kohm: float | None = None) -> StaticMapFinger:
+    """The simulated Ch. 5 finger (defaults of StaticMapFinger: Fig. S1–S2 lags, 50 kPa limit)."""
+    return StaticMapFinger(dt=H_S, p_max_kpa=P_MAX_KPA, orientation=orientation, seed=seed,
+                           contact_level_kohm=contact_level_kohm)
+
+
+def _runs() -> list[tuple[dict, pd.DataFrame]]:
+    out = []
+
+    def add(meta: dict, log: pd.DataFrame) -> None:
+        out.append((meta, log))
+
+    for i, o in enumerate(("down", "side", "up")):
+        log = run_loop(plant(o, seed=10 + i), controller(), Triangle(*TRACK_SPAN, TRACK_PERIOD_S), duration_s=20.0)
+        add(dict(run=f"tracking_{o}", task="tracking", reference_kind="triangle", period_s=TRACK_PERIOD_S,
+                 orientation=o, controller="psi_antiwindup", threshold="", seed=10 + i, low_kohm=TRACK_SPAN[0],
+                 high_kohm=TRACK_SPAN[1], contact_level_kohm="", lambda_per_s=""), log)
+    for aw in (True, False):
+        log = run_loop(plant("down", seed=20), controller(antiwindup=aw), Triangle(*SATURATION_SPAN, TRACK_PERIOD_S),
+                       duration_s=20.0)
+        add(dict(run="saturation" + ("" if aw else "_no_antiwindup"), task="saturation", reference_kind="triangle",
+                 period_s=TRACK_PERIOD_S, orientation="down",
+                 controller="psi_antiwindup" if aw else "psi_no_antiwindup", threshold="", seed=20,
+                 low_kohm=SATURATION_SPAN[0], high_kohm=SATURATION_SPAN[1], contact_level_kohm="",
+                 lambda_per_s=""), log)
+    for kind, ref_cls in (("sinusoid", Sinusoid), ("triangle", Triangle)):
+        for seed in SEEDS_FREE:
+            log = run_loop(plant("down", seed=seed), controller(), ref_cls(*TOUCH_SPAN, SINE_PERIOD_S), duration_s=12.0,
+                           detector=ThresholdDetector(THRESHOLD_KOHM))
+            add(dict(run=f"free_{kind}_{seed}", task="free", reference_kind=kind, period_s=SINE_PERIOD_S,
+                     orientation="down", controller="psi_antiwindup", threshold=THRESHOLD_KOHM, seed=seed,
+                     low_kohm=TOUCH_SPAN[0], high_kohm=TOUCH_SPAN[1], contact_level_kohm="", lambda_per_s=""), log)
+    level = box_contact()["level_kohm"]
+    for rule in ("light", "firm"):
+        ref = TouchSwitched(Sinusoid(*TOUCH_SPAN, SINE_PERIOD_S), rule, dt=H_S, lam=LIGHT_LAMBDA)
+        log = run_loop(plant("down", seed=30, contact_level_kohm=level), controller(), ref, duration_s=10.0,
+                       detector=ThresholdDetector(THRESHOLD_KOHM))
+        add(dict(run=f"touch_{rule}", task=f"touch_{rule}", reference_kind="sinusoid", period_s=SINE_PERIOD_S,
+                 orientation="down", controller="psi_antiwindup", threshold=THRESHOLD_KOHM, seed=30,
+                 low_kohm=TOUCH_SPAN[0], high_kohm=TOUCH_SPAN[1], contact_level_kohm=level,
+                 lambda_per_s=LIGHT_LAMBDA if rule == "light" else ""), log)
+    return out
+
+
+README = """# ch5_closed_loop — SIMULATED closed-loop runs of the Ch. 5 finger (virtual lab)
+
+These data are **simulated**, not recorded: `kinesthetic.virtual_lab.ch5_closed_loop` drives
+`kinesthetic.plants.static_map.StaticMapFinger` with the on-board controller and detector, as the
+Arduino Nano of Fig. 5.1C did. Regenerate (byte-identical) with
+`python -m kinesthetic.virtual_lab ch5_closed_loop`.
+
+## Model and parameters
+- finger: free relation Eq. (5.2), blocked relation Eq. (5.4) (tube); sample time h = {h} s;
+  pressure limit {pmax} kPa; regulator 2 % settling 0.15 s with valve ripple (std 0.3 kPa rising /
+  0.1 kPa falling); bending lag settling 1.5 s rising / 0.6 s falling (Fig. S1–S2); sensor noise
+  0.3 kΩ; gravity as a pressure offset of 0 / 2.5 / 6 kPa curling down / side / up;
+- controller: Dc(z) = Kc (z − zc)/(z − 1)², Kc = {kc} read as PSI/kΩ (= {kck:.4f} kPa/kΩ),
+  zc = {zc}, run as p(k) = 2p(k−1) − p(k−2) + Kc(e(k) − zc e(k−1)), output clamped to 0–{pmax} kPa,
+  anti-windup by conditional integration (clamped command in the history) unless the run's
+  `controller` says `no_antiwindup`;
+- detector: |ref − y| > T sets `touch` (latched), T = {T} kΩ, in the `free` and `touch_*` runs;
+- box (§5.3.2): 0.03 m cube, base 0.057 m and tip 0.0358 m above the surface, tip 0.0174 m from
+  the front edge; finger length 0.08 m and 135° of bending at 50 kPa (assumptions, not in the
+  text) → contact starts at a free-relation level of {level:.2f} kΩ; once impeded the signal rises
+  at κ = {kappa:.3f} of the free rate (slope ratio of Eq. 5.4 to Eq. 5.2 there);
+- light touch λ = {lam} 1/s (Eq. 5.10), firm touch Eq. (5.11); seeds in `runs_meta.csv`.
+
+## Files and columns
+`runs.csv` — one row per sample: `run`; `t_s` (s); `ref`, `y`, `error` (= ref − y) in kΩ
+(ΔR relative to R_cf(0)); `p_cmd_kpa`, `p_meas_kpa` (kPa); `mode` (track / light / firm);
+`touch` (detector output, 0/1); `contact_truth` (simulated impedance, 0/1).
+
+`runs_meta.csv` — one row per run: `run`, `task` (tracking, saturation, free, touch_light,
+touch_firm), `reference_kind`, `period_s`, `orientation`, `controller`, `threshold` (kΩ, empty
+when no detector), `seed`, `low_kohm`, `high_kohm` (reference span), `contact_level_kohm`,
+`lambda_per_s`.
+"""
+
+
+def generate(out_dir: Path) -> list[Path]:
+    """Simulate every run and write runs.csv, runs_meta.csv and README.md into ``out_dir``."""
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    metas, logs = [], []
+    for meta, log in _runs():
+        metas.append(meta)
+        log = log.copy()
+        log.insert(0, "run", meta["run"])
+        log["touch"] = log["touch"].astype(int)
+        log["contact_truth"] = log["contact_truth"].astype(int)
+        logs.append(log)
+    samples = pd.concat(logs, ignore_index=True)
+    meta_df = pd.DataFrame(metas)
+    paths = [out_dir / "runs.csv", out_dir / "runs_meta.csv", out_dir / "README.md"]
+    for df, path in ((samples, paths[0]), (meta_df, paths[1])):
+        with atomic_path(path) as tmp:
+            df.to_csv(tmp, index=False, float_format=FLOAT_FORMAT, lineterminator="\n")
+    contact = box_contact()
+    kappa = plant(contact_level_kohm=contact["level_kohm"]).kappa
+    text = README.format(h=H_S, pmax=P_MAX_KPA, kc=KC, kck=KC * PSI_KPA, zc=ZC, T=THRESHOLD_KOHM,
+                         level=contact["level_kohm"], kappa=kappa, lam=LIGHT_LAMBDA)
+    with atomic_path(paths[2]) as tmp:
+        tmp.write_text(text, encoding="utf-8")
+    return paths
+
+
+__all__ = ["generate", "controller", "plant", "box_contact", "PSI_KPA", "TRACK_SPAN", "SATURATION_SPAN",
+           "TOUCH_SPAN", "SINE_PERIOD_S", "TRACK_PERIOD_S", "LIGHT_LAMBDA", "GEOMETRY", "H_S", "KC", "ZC",
+           "THRESHOLD_KOHM", "P_MAX_KPA", "FREE", "SEEDS_FREE"]

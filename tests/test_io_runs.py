@@ -1,0 +1,95 @@
+"""runs.csv + runs_meta.csv loader, and the committed ch5_closed_loop dataset."""
+
+from __future__ import annotations
+
+import pandas as pd
+import pytest
+
+from kinesthetic.io import DataError, load_runs
+from kinesthetic.paths import RAW_DIR
+from kinesthetic.virtual_lab import DATASETS, generate
+
+DATASET = RAW_DIR / "ch5_closed_loop"
+
+
+def _write(tmp_path, samples: pd.DataFrame, meta: pd.DataFrame):
+    samples.to_csv(tmp_path / "runs.csv", index=False)
+    meta.to_csv(tmp_path / "runs_meta.csv", index=False)
+    return tmp_path
+
+
+def _tiny(unit="kpa"):
+    pc, pm = ("p_cmd_kpa", "p_meas_kpa") if unit else ("p_cmd", "p_meas")
+    s = pd.DataFrame({"run": ["a"] * 3 + ["b"] * 3, "t_s": [0, 0.2, 0.4] * 2, "ref": [1.0, 2, 3, 1, 2, 3],
+                      "y": [0.5, 1.5, 2.5, 1, 1, 1], "error": [0.5, 0.5, 0.5, 0, 1, 2], pc: 1.0, pm: 1.0,
+                      "mode": "track", "touch": [0, 0, 0, 0, 1, 1], "contact_truth": ["False"] * 4 + ["True"] * 2})
+    m = pd.DataFrame({"run": ["a", "b"], "task": ["free", "touch_firm"], "reference_kind": ["sinusoid", "sinusoid"],
+                      "seed": [0, 1], "period_s": [4, 4], "orientation": ["down", "down"]})
+    return s, m
+
+
+def test_loads_both_pressure_namings_and_optional_columns(tmp_path):
+    s, m = _tiny()
+    rs = load_runs(_write(tmp_path, s, m))
+    assert rs.pressure_unit == "kpa" and rs.p_cmd == "p_cmd_kpa"
+    assert rs.run("b")["touch"].tolist() == [False, True, True]
+    assert rs.samples["contact_truth"].dtype == bool
+    assert rs.select(task="free") == ["a"]
+    s2, m2 = _tiny(unit="")
+    for c in ("contact_force_n", "x_m", "y_m", "z_m", "roll_rad"):
+        s2[c] = 0.0
+    d2 = tmp_path / "mj"
+    d2.mkdir()
+    rs2 = load_runs(_write(d2, s2, m2))
+    assert rs2.pressure_unit == "" and rs2.p_meas == "p_meas" and "roll_rad" in rs2.samples
+
+
+@pytest.mark.parametrize(
+    "edit, match",
+    [
+        (lambda s, m: (s.rename(columns={"error": "eror"}), m), "misspelled"),
+        (lambda s, m: (s.assign(touch=["0", "0", "yes", "0", "1", "1"]), m), "touch"),
+        (lambda s, m: (s, m.assign(reference_kind=["sawtooth", "sinusoid"])), "reference_kind"),
+        (lambda s, m: (s, m.iloc[:1]), "has no row"),
+        (lambda s, m: (s.assign(t_s=[0, 0.2, 0.1, 0, 0.2, 0.4]), m), "not increasing"),
+        (lambda s, m: (s.assign(error=[0.5, 0.5, 0.9, 0, 1, 2]), m), "ref − y"),
+        (lambda s, m: (s.assign(p_cmd=1.0, p_meas=1.0), m), "exactly one naming"),
+        (lambda s, m: (s.assign(y=[0.5, None, 2.5, 1, 1, 1]), m), "NaN"),
+        (lambda s, m: (s, pd.concat([m, m.iloc[:1]])), "twice"),
+    ],
+)
+def test_bad_input(tmp_path, edit, match):
+    s, m = edit(*_tiny())
+    with pytest.raises(DataError, match=match):
+        load_runs(_write(tmp_path, s, m))
+
+
+def test_missing_folder_names_the_parameter(tmp_path):
+    with pytest.raises(FileNotFoundError, match="raw_dir"):
+        load_runs(tmp_path / "nope")
+    with pytest.raises(DataError, match="file not found"):
+        load_runs(tmp_path)
+
+
+def test_committed_dataset_loads_and_covers_the_tasks():
+    rs = load_runs(DATASET)
+    assert set(rs.meta["task"]) == {"tracking", "saturation", "free", "touch_light", "touch_firm"}
+    assert set(rs.meta.loc[rs.select(task="tracking"), "orientation"]) == {"down", "side", "up"}
+    assert sum((DATASET / f).stat().st_size for f in ("runs.csv", "runs_meta.csv")) < 2_000_000
+    assert "SIMULATED" in (DATASET / "README.md").read_text()
+
+
+def test_regeneration_is_byte_identical(tmp_path):
+    assert DATASETS["ch5_closed_loop"] == "ch5_closed_loop"
+    for path in generate("ch5_closed_loop", tmp_path):
+        assert path.read_bytes() == (DATASET / path.name).read_bytes(), path.name
+
+
+def test_threshold_may_be_empty_but_not_text(tmp_path):
+    s, m = _tiny()
+    m["threshold"] = ["", "33"]
+    rs = load_runs(_write(tmp_path, s, m))
+    assert pd.isna(rs.meta.loc["a", "threshold"]) and rs.meta.loc["b", "threshold"] == 33.0
+    m["threshold"] = ["high", "33"]
+    with pytest.raises(DataError, match="threshold"):
+        load_runs(_write(tmp_path, s, m))
