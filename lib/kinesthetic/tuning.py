@@ -435,8 +435,8 @@ class TuningResult:
 
     ``best`` is the design meeting the spec with the smallest integral of |ramp error| (the
     loop's purpose is ramp tracking; this also penalises slow pole–zero dipoles), or — when ``feasible`` is False — the closest design (see :func:`tune`).
-    ``feasible_region`` lists (zeros, Kc_min, Kc_max, ts_best) for each grid zero set with at
-    least one screened gain meeting the spec.
+    ``feasible_region`` lists (zeros, Kc_min, Kc_max, ts_best) for each screened zero set (grid
+    and refinement) with at least one screened gain meeting the spec.
     """
 
     best: Design
@@ -538,8 +538,6 @@ def tune(plant: ct.TransferFunction, structure: str, spec: Spec, *,
         screen(zs, gains)
     n_grid = len(points)
 
-    region = _region(points)
-
     # local refinement around the best point
     best_key = min(points, key=points.get)
     zstep = grid[1] - grid[0]
@@ -559,6 +557,7 @@ def tune(plant: ct.TransferFunction, structure: str, spec: Spec, *,
         best_key = min(points, key=points.get)
         zstep, kstep = zstep / 2.0, kstep / 2.0
 
+    region = _region(points)
     ranked = sorted(points, key=points.get)[:25]
     first = None
     for zs, k in ranked:
