@@ -45,7 +45,7 @@ SATURATION_SPAN = (FREE(2.0), 190.0)  # Fig. 5.6D: beyond ΔR_free(50 kPa) = 145
 TOUCH_SPAN = (FREE(2.0), FREE(43.0))  # Fig. 5.7 sinusoid (and the free triangles compared with it)
 TRACK_PERIOD_S = 5.0
 SINE_PERIOD_S = paper.value("ch5.sine_period_s")
-LIGHT_LAMBDA = 1.0  #: λ of Eq. (5.10) in 1/s (a = e^(−λh) = 0.819)
+LIGHT_LAMBDA = 0.25  #: λ of Eq. (5.10) in 1/s (a = e^(−λh) = 0.951; faster λ lets the finger lose the box)
 GEOMETRY = FingerGeometry()  #: 0.08 m finger bending 135° at 50 kPa (assumptions), §5.3.2 rest pose
 SEEDS_FREE = (0, 1, 2, 3, 4)
 FLOAT_FORMAT = "%.6g"
