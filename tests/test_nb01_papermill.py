@@ -1,0 +1,123 @@
+"""papermill contract of notebook 01 on datasets it has never seen (made here, with their own seeds).
+
+    papermill notebooks/01_static_fits_lyapunov.ipynb OUT.ipynb -k python3 \
+        -p raw_dir DIR -p processed_dir P -p figures_dir F
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pandas as pd
+import papermill as pm
+import pytest
+
+from kinesthetic.io.oscillator import frequency_hz_from_kohm
+from kinesthetic.paths import ROOT
+
+NB = ROOT / "notebooks" / "01_static_fits_lyapunov.ipynb"
+STEM = "01_static_fits_lyapunov"
+
+
+def _run(tmp_path, raw, **extra):
+    params = dict(raw_dir=str(raw), processed_dir=str(tmp_path / "processed"), figures_dir=str(tmp_path / "figures"),
+                  **extra)
+    pm.execute_notebook(str(NB), str(tmp_path / "out.ipynb"), parameters=params, kernel_name="python3",
+                        cwd=str(tmp_path), progress_bar=False)
+    return json.loads((tmp_path / "processed" / f"{STEM}.json").read_text())
+
+
+def _frame(finger, condition, obj, p, **cols):
+    return pd.DataFrame({"finger": finger, "condition": condition, "object": obj, "pressure_kpa": p, **cols})
+
+
+def test_tiny_dataset_with_frequencies(tmp_path):
+    rng = np.random.default_rng(11)
+    p = np.repeat(np.arange(0, 41, 4.0), 5)  # 11 steps × 5 samples
+    n = p.size
+    free = 0.01 * p**2 + 0.5 * p  # ΔR = 0.01p² + 0.5p: slope 0.5 at 0 … 0.5 + 0.02·40 = 1.3 at 40
+    force = 0.2 * np.exp(0.05 * p)  # blocked contact sensor: 0.2·e^(0.05p) − its free value 0
+    df = pd.concat([
+        _frame("tiny", "free", "", p, f_curv_hz=frequency_hz_from_kohm(100 + free + rng.normal(0, 0.05, n)),
+               f_force_hz=frequency_hz_from_kohm(80 + rng.normal(0, 0.01, n))),
+        _frame("tiny", "blocked", "box", p, f_curv_hz=frequency_hz_from_kohm(100 + 2 + 0.3 * p + rng.normal(0, 0.05, n)),
+               f_force_hz=frequency_hz_from_kohm(80 + force + rng.normal(0, 0.01, n))),
+    ])
+    raw = tmp_path / "raw"
+    raw.mkdir()
+    df.to_csv(raw / "characterization.csv", index=False)
+    res = _run(tmp_path, raw, ch4_raw_dir="", ch5_raw_dir="")
+    assert set(res["fits"]) == {"tiny"}
+    assert set(res["fits"]["tiny"]) == {"curvature/free", "curvature/blocked/box", "force/free", "force/blocked/box"}
+    fit = res["fits"]["tiny"]["curvature/free"]
+    assert (fit["model"], fit["degree"]) == ("poly", 2)
+    # the mean free R at p = 0 has s.e. 0.05/√5 ≈ 0.02 kΩ, which shifts every ΔR: tolerances 0.1 kΩ on the intercept
+    assert np.all(np.abs(np.array(fit["coefficients"]) - [0.01, 0.5, 0.0]) <= [5e-4, 0.02, 0.1]), fit
+    exp = res["fits"]["tiny"]["force/blocked/box"]
+    assert exp["model"] == "exp" and "degree" not in exp
+    np.testing.assert_allclose(exp["coefficients"], [0.2, 0.05], rtol=0.05)
+    b = res["derivative_bounds"]["tiny"]["curvature/free"]
+    assert (b["p_min"], b["p_max"], b["p_at_min"], b["p_at_max"]) == (0, 40, 0, 40)
+    assert b["min"] == pytest.approx(0.5, abs=0.03) and b["max"] == pytest.approx(1.3, abs=0.03)
+    assert res["monotonic_range_kpa"]["tiny"]["curvature/free"] == [0, 40]
+    assert len(list((tmp_path / "figures").glob("01_*.png"))) >= 4
+
+
+def test_unseen_cubic_finger(tmp_path):
+    """A finger the notebook has never seen: cubic free ΔR on 0–60 kPa and a blocked relation that dips."""
+    rng = np.random.default_rng(20260613)
+    sigma = 0.5  # kΩ, white sensor noise
+    p = np.repeat(np.arange(0, 61, 2.0), 5)  # 31 steps × 5 samples
+    c_free = np.array([0.0005, -0.02, 1.2, 0.0])  # ΔR = 0.0005p³ − 0.02p² + 1.2p
+    c_block = np.array([0.0002, 0.01, -0.5, 3.0])  # ΔR = 0.0002p³ + 0.01p² − 0.5p + 3
+    df = pd.concat([
+        _frame("unseen", "free", "", p, R_curv_kohm=200 + np.polyval(c_free, p) + rng.normal(0, sigma, p.size)),
+        _frame("unseen", "blocked", "block", p, R_curv_kohm=200 + np.polyval(c_block, p) + rng.normal(0, sigma, p.size)),
+    ])
+    raw = tmp_path / "raw"
+    raw.mkdir()
+    df.to_csv(raw / "characterization.csv", index=False)
+    res = _run(tmp_path, raw)  # exactly the papermill contract: raw_dir, processed_dir, figures_dir
+
+    # Tolerance "within noise": 4 standard errors of OLS with the known σ, cov = σ²(XᵀX)⁻¹ for this design,
+    # plus the R0 estimate (mean of 5 free samples at p = 0, s.e. σ/√5) that shifts the constant term.
+    X = np.vander(p, 4)
+    cov = sigma**2 * np.linalg.inv(X.T @ X)
+    se = np.sqrt(np.diag(cov))
+    se_const = np.hypot(se[3], sigma / np.sqrt(5))
+    tol = 4 * np.array([*se[:3], se_const])
+    for rel, c in (("curvature/free", c_free), ("curvature/blocked/block", c_block)):
+        fit = res["fits"]["unseen"][rel]
+        assert (fit["model"], fit["degree"]) == ("poly", 3), (rel, fit)
+        assert np.all(np.abs(np.array(fit["coefficients"]) - c) <= tol), (rel, fit["coefficients"], tol)
+        assert fit["rmse"] == pytest.approx(sigma, rel=0.15)
+
+    # slope s.e. at p: J = [3p², 2p, 1, 0]
+    def se_slope(x):
+        j = np.array([3 * x**2, 2 * x, 1.0, 0.0])
+        return float(np.sqrt(j @ cov @ j))
+
+    # free: g = 0.0015p² − 0.04p + 1.2; g' = 0 at p = 0.04/0.003 = 13.333, g(13.333) = 0.26667 − 0.53333 + 1.2
+    #       = 0.93333 (minimum); g(60) = 5.4 − 2.4 + 1.2 = 4.2 (maximum)
+    b = res["derivative_bounds"]["unseen"]["curvature/free"]
+    assert (b["p_min"], b["p_max"]) == (0, 60)
+    assert b["min"] == pytest.approx(0.93333, abs=4 * se_slope(13.333))
+    assert b["max"] == pytest.approx(4.2, abs=4 * se_slope(60))
+    assert b["p_at_max"] == 60 and b["p_at_min"] == pytest.approx(13.333, abs=2.0)  # flat minimum: ±2 kPa
+    assert res["monotonic_range_kpa"]["unseen"]["curvature/free"] == [0, 60]
+
+    # blocked: g = 0.0006p² + 0.02p − 0.5 → g(0) = −0.5 (minimum), g(60) = 2.16 + 1.2 − 0.5 = 2.86 (maximum),
+    # root (−0.02 + sqrt(0.0004 + 0.0012))/0.0012 = 16.667 kPa, where g' = 0.0012·16.667 + 0.02 = 0.04
+    b = res["derivative_bounds"]["unseen"]["curvature/blocked/block"]
+    assert b["min"] == pytest.approx(-0.5, abs=4 * se_slope(0)) and b["p_at_min"] == 0
+    assert b["max"] == pytest.approx(2.86, abs=4 * se_slope(60)) and b["p_at_max"] == 60
+    lo, hi = res["monotonic_range_kpa"]["unseen"]["curvature/blocked/block"]
+    assert hi == 60 and lo == pytest.approx(16.667, abs=4 * se_slope(16.667) / 0.04)
+
+    # the Lyapunov check holds for the monotonic free relation and fails for the dipping one
+    assert res["lyapunov"]["unseen"]["curvature/free"]["decreasing"] is True
+    assert res["lyapunov"]["unseen"]["curvature/blocked/block"]["decreasing"] is False
+    # K_max = 2/(h·g_max) with h = 0.2 s and g_max ≈ 4.2 → ≈ 2.38
+    assert res["sampled_i_gain"]["unseen"]["curvature/free"]["K_max"] == pytest.approx(2 / (0.2 * 4.2), rel=0.05)
+    assert res["sampled_i_gain"]["unseen"]["curvature/blocked/block"]["K_max"] is None
