@@ -202,3 +202,14 @@ def test_arx_coefficients_roundtrip_and_biproper():
     assert a2 == [1.0, -0.5, 0.1] and b2 == [0.0, 2.0]
     with pytest.raises(ValueError, match="biproper"):
         tu.arx_coefficients(ct.tf([1, 0.2], [1, -0.5], 0.1))
+
+
+def test_gains_at_zeta_on_the_ch7_locus():
+    ks = tu.gains_at_zeta(G7, [0.35, 0.85], 0.707)
+    assert ks == pytest.approx([0.0124, 0.0330], abs=3e-4)  # notes/control.md §0.1
+    for k in ks:
+        d = tu.evaluate(G7, k, [0.35, 0.85])
+        assert d.zeta_min == pytest.approx(0.707, abs=1e-4)
+    assert tu.gains_at_zeta(G6, [0.7], 0.707) == []  # SPEC: no gain with zc = 0.7 reaches 0.707
+    with pytest.raises(ValueError, match="zeta"):
+        tu.gains_at_zeta(G7, [0.35, 0.85], 1.5)

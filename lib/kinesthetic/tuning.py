@@ -325,7 +325,8 @@ def check_published(plant: ct.TransferFunction, gain: float, zeros: Sequence[flo
     is self-consistent.
 
     Returns:
-        {gain, zeros, poles, max_abs_pole, zeta, stable, zeta_min, gain_times_h: {same keys}}.
+        {gain, zeros, poles ([re, im]), max_abs_pole, zeta (per pole), zeta_min, stable,
+        settling_s, overshoot_pct, gain_times_h: {same keys}}.
     """
     check_plant(plant)
     out = {}
@@ -410,6 +411,36 @@ def stable_gain_intervals(plant: ct.TransferFunction, zeros: Sequence[float],
             end = k[-1] if stab[i] else edge(k[i - 1], k[i], True)
             out.append((float(start), float(end)))
             start = None
+    return out
+
+
+def gains_at_zeta(plant: ct.TransferFunction, zeros: Sequence[float], zeta: float,
+                  gains: np.ndarray | None = None, tol: float = 1e-6) -> list[float]:
+    """Gains along the root locus of a fixed zero set where the worst ζ crosses ``zeta`` while
+    the loop is stable — what one reads off a root-locus designer at the ζ contour. Crossings
+    are bracketed on a log gain grid and refined by bisection (relative ``tol``).
+    """
+    if not 0.0 < zeta < 1.0:
+        raise ValueError(f"zeta={zeta!r}: expected a damping ratio in (0, 1)")
+    k = default_gains(plant, 4001) if gains is None else np.asarray(gains, dtype=float)
+    sc = gain_scan(plant, zeros, k)
+    f = np.where(sc["max_abs_pole"] < 1.0, sc["zeta_min"] - zeta, np.nan)
+
+    def g(kk: float) -> float:
+        s1 = gain_scan(plant, zeros, [kk])
+        return float(s1["zeta_min"][0] - zeta) if s1["max_abs_pole"][0] < 1.0 else math.nan
+
+    out = []
+    for i in range(len(k) - 1):
+        if np.isfinite(f[i]) and np.isfinite(f[i + 1]) and (f[i] == 0 or f[i] * f[i + 1] < 0):
+            lo, hi, flo = k[i], k[i + 1], f[i]
+            while hi / lo - 1.0 > tol:
+                mid = math.sqrt(lo * hi)
+                fm = g(mid)
+                if not math.isfinite(fm):
+                    break
+                lo, hi, flo = (mid, hi, fm) if fm * flo > 0 else (lo, mid, flo)
+            out.append(float(math.sqrt(lo * hi)))
     return out
 
 
