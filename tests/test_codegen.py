@@ -123,3 +123,17 @@ def test_c_identifier():
     assert codegen.c_identifier("dc_id_run-1.b") == "dc_id_run_1_b"
     assert codegen.c_identifier("7up") == "c_7up"
     assert codegen._IDENT.match(codegen.c_identifier("x" * 40))
+
+
+@needs_cc
+def test_first_order_pi_controller_matches(tmp_path):
+    # Kt (z − zt)/(z − 1): order 1, one history sample
+    ctrl = DiscreteController([0.5, -0.45], [1.0, -1.0], 0.1, u_min=-2.0, u_max=2.0)
+    # 1.03, not 1.0: with 1.0 the command hits 2.0 exactly in double and 1.9999993 in float
+    errors = np.r_[np.full(40, 1.03), np.full(60, -0.3), 0.05 * np.arange(30)]
+    exe = build(ctrl, "pi1", tmp_path)
+    c, py = run_c(exe, errors), run_py(ctrl, errors)
+    sat = np.abs(py) == 2.0
+    assert sat.any() and (~sat).any()
+    np.testing.assert_array_equal(c[sat], py[sat])
+    assert np.max(np.abs(c - py)) / 2.0 <= 1e-4
