@@ -49,15 +49,18 @@ def plot_fit(p: ArrayLike, y: ArrayLike, fit: Fit, ax: Axes | None = None, *, le
 def plot_derivative(fit: Fit, p_min: float, p_max: float, ax: Axes | None = None, *,
                     bounds: dict | None = None, monotonic: tuple[float, float] | None = None,
                     label: str = "") -> Axes:
-    """dΔR/dp over [p_min, p_max], its bounds (markers) and the monotonic interval (shaded)."""
+    """dΔR/dp over [p_min, p_max]: solid on the monotonic interval, dotted elsewhere; bounds as markers."""
     ax = _ax(ax)
     grid = np.linspace(p_min, p_max, 400)
-    (line,) = ax.plot(grid, fit.derivative(grid), label=label or "dΔR/dp")
+    (line,) = ax.plot(grid, fit.derivative(grid), ":", lw=1)
+    if monotonic is not None:
+        inside = np.linspace(*monotonic, 300)
+        ax.plot(inside, fit.derivative(inside), color=line.get_color(), lw=2, label=label or "dΔR/dp")
+    else:
+        line.set_label(f"{label or 'dΔR/dp'} (never > 0)")
     if bounds is not None:
         ax.plot([bounds["p_at_min"], bounds["p_at_max"]], [bounds["min"], bounds["max"]], "o",
                 color=line.get_color(), ms=4)
-    if monotonic is not None:
-        ax.axvspan(*monotonic, color=line.get_color(), alpha=0.08)
     ax.axhline(0, color="k", lw=0.6)
     ax.set(xlabel="pressure p (kPa)", ylabel="dΔR/dp (kΩ/kPa)")
     return ax
@@ -69,8 +72,10 @@ def plot_lyapunov(run: pd.DataFrame, axes: tuple[Axes, Axes] | None = None, *, l
         axes = tuple(plt.subplots(1, 2, figsize=(9, 3.2))[1])
     ax_v, ax_d = axes
     ax_v.plot(run["t_s"], run["V"], label=label)
-    ax_v.set(xlabel="t (s)", ylabel="V = ½(ΔR − ΔR_ref)² (kΩ²)", yscale="symlog")
+    ax_v.set(xlabel="t (s)", ylabel="V = ½(ΔR − ΔR_ref)² (kΩ²)")
+    ax_v.set_yscale("symlog", linthresh=1e-3)  # log above 1e-3 kΩ², linear below (V reaches 0)
     ax_d.plot(run["t_s"], run["dV_dt"], label=label)
     ax_d.axhline(0, color="k", lw=0.6)
-    ax_d.set(xlabel="t (s)", ylabel="dV/dt (kΩ²/s)", yscale="symlog")
+    ax_d.set(xlabel="t (s)", ylabel="dV/dt (kΩ²/s)")
+    ax_d.set_yscale("symlog", linthresh=1e-3)
     return ax_v, ax_d
