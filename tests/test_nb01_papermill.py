@@ -121,3 +121,13 @@ def test_unseen_cubic_finger(tmp_path):
     # K_max = 2/(h·g_max) with h = 0.2 s and g_max ≈ 4.2 → ≈ 2.38
     assert res["sampled_i_gain"]["unseen"]["curvature/free"]["K_max"] == pytest.approx(2 / (0.2 * 4.2), rel=0.05)
     assert res["sampled_i_gain"]["unseen"]["curvature/blocked/block"]["K_max"] is None
+
+
+def test_bad_parameters_name_the_parameter(tmp_path):
+    with pytest.raises(pm.PapermillExecutionError, match=r"parameter raw_dir=.*does not exist"):
+        _run(tmp_path, tmp_path / "no_such_folder")
+    raw = tmp_path / "raw"
+    raw.mkdir()
+    (raw / "characterization.csv").write_text("finger,condition,object,pressure_kpa,R_curv_kohm\nf,free,,-1,100\n")
+    with pytest.raises(pm.PapermillExecutionError, match=r"'pressure_kpa'.*negative"):
+        _run(tmp_path, raw)
