@@ -86,6 +86,12 @@ def test_select_model_cubic_and_exp():
     assert select_model(p, y, criterion="aic")[0].model == "exp"
     with pytest.raises(ValueError, match="criterion"):
         select_model(p, y, criterion="r2")
+    # four pressures, two samples each: degrees 1–3 can be fitted (degree 3 needs > 4 samples at ≥ 4 pressures)
+    p4 = np.repeat([0.0, 1, 2, 3], 2)
+    _, small = select_model(p4, p4**2 + np.tile([0.01, -0.01], 4))
+    assert small.loc[small.model == "poly", "degree"].tolist() == [1, 2, 3]
+    with pytest.raises(ValueError, match="too few"):
+        select_model([0.0, 1.0], [0.0, 1.0])
 
 
 def test_published_derivative_bounds_show_the_printing_errors():

@@ -316,10 +316,16 @@ def select_model(
         cov_type: coefficient covariance, see :func:`fit_poly`.
     Returns:
         (chosen fit, table with one row per candidate: model, degree, k, r2, rmse, aic, bic, chosen).
-        An exponential that does not converge is listed with NaN values and never chosen.
+        Degrees the data cannot support (≤ k samples or < k distinct pressures) are left out; an
+        exponential that does not converge is listed with NaN values and never chosen.
     """
     if criterion not in ("bic", "aic"):
         raise ValueError(f"select_model(criterion={criterion!r}): expected 'bic' or 'aic'")
+    n_p, n_distinct = np.size(p), np.unique(np.asarray(p, dtype=float)).size
+    degrees = [d for d in degrees if n_p > d + 1 and n_distinct >= d + 1]  # a degree needs > d+1 samples at ≥ d+1 pressures
+    if not degrees:
+        raise ValueError(f"select_model: {n_p} samples at {n_distinct} distinct pressures are too few for any candidate "
+                         "polynomial (degree 1 needs more than 2 samples at ≥ 2 pressures)")
     fits: list[Fit] = [fit_poly(p, y, d, cov_type) for d in degrees]
     rows = [dict(model="poly", degree=f.degree, k=f.k, r2=f.r2, rmse=f.rmse, aic=f.aic, bic=f.bic) for f in fits]
     fit_rows = list(range(len(fits)))
