@@ -48,6 +48,15 @@ def test_eq61_by_hand():
     assert curvature_eq61([1e-6, 0, 0], l, d, 1.0) == pytest.approx(6 * l, abs=1e-8)
 
 
+def test_signal_is_eq61_change_from_straight():
+    f = MujocoFinger("free", noise_std_mm=0.0)
+    f.reset()
+    y = _settle(f, 1.2, 1.0)
+    K, l, d = f.physics.sensor_gain, f.physics.sensor_half_gap_m, f.physics.sensor_offset_m
+    printed = curvature_eq61(f.truth["joint_angles_rad"], l, d, K)
+    assert y == pytest.approx(1000.0 * (printed - 6 * K * l), rel=1e-9)   # K Σ s_i − 6Kl, in mm
+
+
 def test_gravity_bends_differently_per_mount():
     m_link = RHO * (math.pi * R**2 * L + 4 / 3 * math.pi * R**3)
     g = 9.81

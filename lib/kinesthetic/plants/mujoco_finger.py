@@ -37,6 +37,7 @@ import numpy as np
 
 from kinesthetic.plants.scenes import BoxPart, CapsulePart, Scene, get_scene
 
+MUJOCO_VERSION: str = mujoco.__version__
 MOUNTS: tuple[str, ...] = ("horizontal", "vertical")
 CURLS: dict[str, float] = {"down": 0.0, "side": math.pi / 2, "up": math.pi}
 
@@ -91,7 +92,7 @@ class FingerPhysics:
     sensor_offset_m: float = 0.008
     noise_std_mm: float = 0.02
     friction: float = 0.3
-    timestep_s: float = 0.001
+    timestep_s: float = 0.002
     settle_s: float = 1.5
     base_kp: float = 4000.0
     base_kv: float = 200.0
@@ -135,6 +136,13 @@ def curvature_eq61(theta: np.ndarray, l: float, d: float, K: float) -> float:
     ths = np.where(small, 1.0, th)
     s = np.where(small, 2.0 * l, ths * (l / np.tan(ths / 2.0) + d))
     return float(K * s.sum())
+
+
+def _s_minus_2l(theta: float, l: float, d: float) -> float:
+    """s_i − 2l of Eq. (6.1) for one joint (scalar; same values as :func:`curvature_eq61`)."""
+    if abs(theta) < 1e-9:
+        return 0.0
+    return theta * (l / math.tan(theta / 2.0) + d) - 2.0 * l
 
 
 def _frame(mount: str, curl: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -337,12 +345,16 @@ class MujocoFinger:
         self._target = np.array([x, y, z, yaw, roll], float)
 
     def _advance_setpoint(self) -> None:
-        dp = self._target[:3] - self._setpoint[:3]
-        dist = float(np.linalg.norm(dp))
+        tgt, sp = self._target, self._setpoint
+        dp = [tgt[i] - sp[i] for i in range(3)]
+        dist = math.sqrt(dp[0] ** 2 + dp[1] ** 2 + dp[2] ** 2)
         vmax = self.physics.max_speed_m_s * self.dt
-        self._setpoint[:3] = self._target[:3] if dist <= vmax else self._setpoint[:3] + dp * (vmax / dist)
+        scale = 1.0 if dist <= vmax else vmax / dist
         wmax = self.physics.max_rate_rad_s * self.dt
-        self._setpoint[3:] += np.clip(self._target[3:] - self._setpoint[3:], -wmax, wmax)
+        for i in range(3):
+            sp[i] += dp[i] * scale
+        for i in (3, 4):
+            sp[i] += min(max(tgt[i] - sp[i], -wmax), wmax)
 
     # ------------------------------------------------------------------ plant
     def reset(self) -> float:
@@ -382,8 +394,8 @@ class MujocoFinger:
     def _physics_steps(self, n: int) -> None:
         m, d = self.model, self.data
         mujoco.mj_step(m, d, nstep=n)
-        bad = [int(d.warning[i].number) > w0 for i, w0 in zip(self._warn_idx, self._warn0)]
-        if any(bad) or not (np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel))):
+        bad = any(d.warning[i].number > w0 for i, w0 in zip(self._warn_idx, self._warn0))
+        if bad or not math.isfinite(float(d.qpos.sum()) + float(d.qvel.sum())):
             ph = self.physics
             raise SimulationError(
                 f"MuJoCo state diverged (non-finite or exploding accelerations) near t={d.time:.3f} s; "
@@ -394,9 +406,9 @@ class MujocoFinger:
 
     def _observe(self) -> float:
         m, d, ph = self.model, self.data, self.physics
-        theta = d.qpos[self._hinge_qadr].copy()
-        y_clean = 1000.0 * (curvature_eq61(theta, ph.sensor_half_gap_m, ph.sensor_offset_m, ph.sensor_gain)
-                            - 6.0 * ph.sensor_gain * ph.sensor_half_gap_m)
+        theta = d.qpos[self._hinge_qadr].tolist()
+        y_clean = 1000.0 * ph.sensor_gain * sum(_s_minus_2l(th, ph.sensor_half_gap_m, ph.sensor_offset_m)
+                                                for th in theta)
         force, pen, objects = 0.0, 0.0, set()
         ncon = d.ncon
         if ncon:
@@ -427,7 +439,7 @@ class MujocoFinger:
             "base_xyz_m": tuple(float(v) for v in d.xpos[self._base_body]),
             "base_roll_rad": float(qb[4]),
             "base_yaw_rad": float(qb[3]),
-            "joint_angles_rad": tuple(float(v) for v in theta),
+            "joint_angles_rad": tuple(theta),
             "p_meas": float(d.act[m.actuator_actadr[self._act_p]]),
             "y_clean": y_clean,
         }

@@ -243,7 +243,7 @@ def _firm_touch_box() -> Scene:
 
 def _tap_box() -> Scene:
     box = _box("box", 0.0, 0.0, 0.10, 0.10, 0.03, 2.5)
-    return Scene("tap_box", (box,), BasePose(-0.04, 0.13, 0.075, 0.0, math.pi / 2),
+    return Scene("tap_box", (box,), BasePose(-0.04, 0.15, 0.085, 0.0, math.pi / 2),
                  "one 0.1 × 0.1 × 0.03 m box at the origin; the base starts north of it with the finger "
                  "pointing −y, approaches along −y, then moves along +x over the box")
 
