@@ -188,3 +188,11 @@ def test_label():
     assert Fit.poly(paper.value("ch5.curv_blocked_tube")).label() == \
         "2.27e-05p⁴ − 0.001145p³ + 0.02184p² − 0.4481p + 0.2213"
     assert Fit.exp(0.4619, 0.03763).label() == "0.4619·e^(0.03763p)"
+
+
+def test_scheffe_factor_large_sample_limit():
+    # k·F(k, ∞) is χ²_k; for k = 2 the 99.9 % quantile is −2·ln(0.001) = 13.8155 → sqrt = 3.71692
+    f = Fit("poly", np.array([1.0, 0.0]), cov=np.eye(2), n=10**7)
+    assert f.scheffe_factor(0.999) == pytest.approx(3.71692, rel=1e-4)
+    # and the mean-curve s.e. with Σ = I at p = 3: sqrt(3² + 1²) = 3.16228
+    assert f.mean_stderr([3.0])[0] == pytest.approx(3.16228, rel=1e-5)
