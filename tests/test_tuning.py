@@ -213,3 +213,12 @@ def test_gains_at_zeta_on_the_ch7_locus():
     assert tu.gains_at_zeta(G6, [0.7], 0.707) == []  # SPEC: no gain with zc = 0.7 reaches 0.707
     with pytest.raises(ValueError, match="zeta"):
         tu.gains_at_zeta(G7, [0.35, 0.85], 1.5)
+
+
+def test_plant_from_dict():
+    g = tu.plant_from_dict({"num": [26.85, -0.2633], "den": [1, -0.4305, 0.04118], "dt": 0.15})
+    assert g.dt == 0.15 and np.allclose(g.den[0][0], [1, -0.4305, 0.04118])
+    with pytest.raises(ValueError, match="plants\\['x'\\].*num, den, dt"):
+        tu.plant_from_dict({"num": [1], "den": [1, -0.5]}, name="plants['x']")
+    with pytest.raises(ValueError, match="sample time"):
+        tu.plant_from_dict({"num": [1], "den": [1, -0.5], "dt": -1}, name="plants['x']")

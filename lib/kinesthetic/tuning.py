@@ -111,6 +111,14 @@ def discrete_plant(num: Sequence[float], den: Sequence[float], dt: float,
     return check_plant(ct.tf(num_a, den_a, float(dt)), name)
 
 
+def plant_from_dict(d: Mapping, name: str = "plant") -> ct.TransferFunction:
+    """G(z) from the notebook parameter form {"num": [...], "den": [...], "dt": h} (highest power first)."""
+    if not isinstance(d, Mapping) or set(d) != {"num", "den", "dt"}:
+        keys = sorted(d) if isinstance(d, Mapping) else type(d).__name__
+        raise ValueError(f"{name}: expected a dict with exactly the keys num, den, dt (got {keys})")
+    return discrete_plant(d["num"], d["den"], d["dt"], name)
+
+
 def arx_plant(A: Sequence[float], B: Sequence[float], dt: float, name: str = "plant") -> ct.TransferFunction:
     """G(z) = B(z⁻¹)/A(z⁻¹) of an ARX model, A = [1, a1 … an], B = [b1 … bm] for z⁻¹ … z⁻ᵐ.
 
