@@ -52,3 +52,10 @@ def test_choice_and_time(tmp_path):
         require_uniform_time(np.array([0, 1, 1, 2.0]), "d.csv")
     with pytest.raises(DataError, match="irregular"):
         require_uniform_time(np.array([0, 1, 2, 3.5]), "d.csv")
+
+
+def test_one_of_group_suggests_misspelling(tmp_path):
+    path = _csv(tmp_path, "t_s,name,R_curv_khom\n0,a,1\n")
+    with pytest.raises(DataError, match=r"R_curv_kohm.*'R_curv_khom' — misspelled"):
+        read_table(path, REQ, {"R_curv_kohm": "number", "f_curv_hz": "number"},
+                   one_of=[("R_curv_kohm", "f_curv_hz")])

@@ -47,7 +47,9 @@ def read_table(
     for group in one_of:
         group = list(group)
         if not any(c in df.columns for c in group):
-            raise DataError(f"{path}: needs one of the columns {group}; found {list(df.columns)}")
+            near = [m for c in group for m in difflib.get_close_matches(c, list(df.columns), n=1)]
+            hint = f" (found {near[0]!r} — misspelled?)" if near else ""
+            raise DataError(f"{path}: needs one of the columns {group}{hint}; found {list(df.columns)}")
     missing = [c for c in required if c not in df.columns]
     if missing:
         col = missing[0]
