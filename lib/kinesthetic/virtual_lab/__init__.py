@@ -18,6 +18,7 @@ DATASETS: dict[str, str] = {
     "ch4_harvard_ssa": "characterization:generate_ch4",  # issue 2: Ch. 4 SSA characterization
     "ch5_fingers": "characterization:generate_ch5",  # issue 2: Ch. 5 two-finger characterization
     "ch7_soft_finger": "ch7_soft_finger",  # issue 4: Ch. 7 PRBS + tap records
+    "ch6_multilink": "ch6_multilink",  # issue 6: Ch. 6 MuJoCo finger: PRBS, closed-loop runs
     "ch5_closed_loop": "ch5_closed_loop",  # issue 3: Ch. 5 closed-loop tracking and touch runs
 }
 

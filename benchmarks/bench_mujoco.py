@@ -1,0 +1,75 @@
+"""Speed of the MuJoCo finger (not a test): simulated seconds per wall second, and the raster scan.
+
+Prints, as medians of 3 repeats on this machine (one process, one core):
+  1. free motion: PRBS input p = 1 ± 1 in free air (scene ``free``), 60 s simulated;
+  2. sliding contact: only the samples whose ground truth says the finger touches a box, timed
+     one by one during the three-box drag at constant p (scene ``three_boxes``);
+  3. the wall time of the whole closed-loop raster scan of ``boxes_table`` exactly as the virtual
+     lab writes it (39 passes 0.005 m apart, controller + edge block + loop logging).
+Targets (issue 6): ≥ 150× real time in contact, ≤ 10 s for the raster scan.
+
+Run: ``.venv/bin/python benchmarks/bench_mujoco.py`` (or ``make bench``).
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+
+import numpy as np
+
+from kinesthetic import sysid
+from kinesthetic.plants.mujoco_finger import MUJOCO_VERSION, MujocoFinger
+from kinesthetic.virtual_lab import ch6_multilink as lab
+
+
+def free_motion(seconds: float = 60.0) -> float:
+    f = MujocoFinger("free")
+    p = sysid.prbs(round(seconds / f.dt), 1.0, 1.0, 0.5, np.random.default_rng(0))
+    f.reset()
+    t0 = time.perf_counter()
+    for x in p:
+        f.step(float(x))
+    return seconds / (time.perf_counter() - t0)
+
+
+def sliding_contact() -> tuple[float, float]:
+    f = MujocoFinger("three_boxes")
+    f.set_base(0.0, 0.0, 0.075)
+    f.reset()
+    contact_wall = contact_sim = 0.0
+    for k in range(round(0.72 / 0.02 / f.dt)):
+        f.set_base(0.02 * k * f.dt, 0.0, 0.075)
+        t0 = time.perf_counter()
+        f.step(0.6)
+        dt_wall = time.perf_counter() - t0
+        if f.truth["contact"]:
+            contact_wall += dt_wall
+            contact_sim += f.dt
+    return contact_sim / contact_wall, contact_sim
+
+
+def raster(scene: str = "boxes_table") -> tuple[float, int, float]:
+    design = lab.design_controller(lab.identification_records())
+    specs = lab.raster_specs(scene)
+    t0 = time.perf_counter()
+    lab.simulate_runs(specs, design)
+    return time.perf_counter() - t0, len(specs), sum(s.duration_s for s in specs)
+
+
+def main() -> None:
+    print(f"MuJoCo {MUJOCO_VERSION}, physics step {MujocoFinger().physics.timestep_s * 1e3:g} ms, sample 50 ms; medians of 3")
+    free = statistics.median(free_motion() for _ in range(3))
+    print(f"free motion (PRBS, 60 s):          {free:7.0f} simulated s per wall s")
+    rates = [sliding_contact() for _ in range(3)]
+    rate = statistics.median(r for r, _ in rates)
+    print(f"sliding contact ({rates[0][1]:.1f} s in contact): {rate:7.0f} simulated s per wall s  (target >= 150)")
+    runs = [raster() for _ in range(3)]
+    wall = statistics.median(w for w, _, _ in runs)
+    _, n, sim = runs[0]
+    print(f"raster boxes_table ({n} passes, {sim:.0f} s simulated, closed loop): {wall:5.2f} s wall "
+          f"({sim / wall:.0f}x)  (target <= 10 s)")
+
+
+if __name__ == "__main__":
+    main()
