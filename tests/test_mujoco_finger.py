@@ -193,3 +193,12 @@ def test_unstable_physics_is_caught(tmp_path, monkeypatch):
     with pytest.raises(SimulationError, match="joint_stiffness_nm_rad=10000"):
         for _ in range(20):
             f.step(2.0)
+
+
+def test_lazy_export_does_not_import_mujoco_for_plants():
+    import subprocess
+    import sys
+
+    code = ("import sys, kinesthetic.plants as p; assert 'mujoco' not in sys.modules; "
+            "F = p.MujocoFinger; assert 'mujoco' in sys.modules and F.__name__ == 'MujocoFinger'")
+    subprocess.run([sys.executable, "-c", code], check=True)

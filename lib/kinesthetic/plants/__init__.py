@@ -6,4 +6,13 @@ the loop never depend on it.
 
 from kinesthetic.plants.base import Plant
 
-__all__ = ["Plant"]
+__all__ = ["Plant", "MujocoFinger"]
+
+
+def __getattr__(name: str):
+    """Lazy export: ``kinesthetic.plants.MujocoFinger`` imports MuJoCo only when first used."""
+    if name == "MujocoFinger":
+        from kinesthetic.plants.mujoco_finger import MujocoFinger
+
+        return MujocoFinger
+    raise AttributeError(f"module 'kinesthetic.plants' has no attribute {name!r}")
