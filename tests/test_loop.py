@@ -139,3 +139,16 @@ def test_settling_time_by_hand():
     assert math.isnan(settling_time(t, np.where(t < 9.8, 10.0, 1.0), 0.5, final_s=0.1))
     with pytest.raises(ValueError, match="band"):
         settling_time(t, y, 0.0)
+
+
+def test_static_pi_loop_solves_the_algebraic_loop():
+    from kinesthetic.loop import static_pi_loop
+
+    g, Kt, zt = 8.0, 50.0, 5.0  # linear static map y = g p: closed loop e(t) = r/(1 + Kt g)·exp(−Kt g zt t/(1 + Kt g))
+    log = static_pi_loop(lambda p: g * p, Kt, zt, Constant(100.0), dt=1e-4, duration_s=1.0)
+    assert log.error[0] == pytest.approx(100.0 / (1 + Kt * g), rel=1e-9)  # algebraic: P-action at t = 0
+    pole = Kt * g * zt / (1 + Kt * g)
+    np.testing.assert_allclose(log.error[5000], log.error[0] * math.exp(-pole * 0.5), rtol=2e-3)
+    assert abs(log.error.iloc[-1]) < 0.05
+    sat = static_pi_loop(lambda p: g * p, Kt, zt, Constant(100.0), dt=1e-3, duration_s=2.0, u_max=10.0)
+    assert sat.p_cmd_kpa.max() <= 10.0 and sat.error.iloc[-1] == pytest.approx(20.0)  # 100 − 8·10, no wind-up

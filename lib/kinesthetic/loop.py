@@ -40,8 +40,9 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
+from scipy.optimize import brentq
 
-__all__ = ["Switch", "run_loop", "pressure_columns", "settling_time", "LOG_COLUMNS"]
+__all__ = ["Switch", "run_loop", "static_pi_loop", "pressure_columns", "settling_time", "LOG_COLUMNS"]
 
 #: the columns every log has (pressure columns named by :func:`pressure_columns`)
 LOG_COLUMNS = ["t_s", "ref", "y", "error", "p_cmd", "p_meas", "mode", "touch", "contact_truth"]
@@ -208,3 +209,60 @@ def settling_time(t: Sequence[float], y: Sequence[float], band: float, *, t_from
         return float(t[np.searchsorted(t, t_from)])
     k = int(outside[-1]) + 1
     return float(t[k]) if k < t.size and t[-1] - t[k] >= final_s else math.nan
+
+
+def static_pi_loop(
+    relation: Callable[[float], float],
+    Kt: float,
+    zt: float,
+    reference,
+    *,
+    dt: float,
+    duration_s: float,
+    u0: float = 0.0,
+    u_min: float = 0.0,
+    u_max: float = math.inf,
+    t0: float = 0.0,
+    mode: str = "force",
+) -> pd.DataFrame:
+    """The continuous PI loop Kt(s + zt)/s around a STATIC map y = relation(p), stepped at ``dt``.
+
+    With a static plant the proportional path makes the loop algebraic (y depends on p at the
+    same instant), so no explicit sampled loop reproduces it: with Kt·dΔR/dp ≈ 430 (Ch. 4) any
+    one-sample delay is unstable. Each step therefore solves the algebraic loop exactly,
+        p = clip(I + Kt·(r − relation(p)), u_min, u_max)   (brentq; relation increasing),
+    logs e = r − relation(p), then integrates I ← I + dt·Kt·zt·e (forward Euler) only while the
+    unclamped p is inside the limits (conditional-integration anti-windup). Written by hand: no
+    library solves this algebraic loop.
+
+    Args:
+        relation: the increasing static map (e.g. Eq. 4.2's contact sensor).
+        Kt, zt: PI gain and zero.
+        reference: has value(t).
+        dt, duration_s: step and length (s); t0: time of the first sample (to continue a log).
+        u0: initial integrator state I (bumpless start from the current pressure).
+        u_min, u_max: pressure limits.
+    Returns:
+        A log with the columns of :func:`run_loop` (pressure unit kPa; touch True, contact_truth True).
+
+    Dissertation: §4.4.2, Eq. (4.13)–(4.15), Fig. 4.9, Fig. 4.12.
+    Used in: notebooks/02_firm_touch_force_control.ipynb.
+    """
+    if not (dt > 0 and duration_s > 0):
+        raise ValueError(f"static_pi_loop(dt={dt!r}, duration_s={duration_s!r}): expected positive values in s")
+    n = int(round(duration_s / dt)) + 1
+    hi = u_max if math.isfinite(u_max) else 1e6
+    integ = float(u0)
+    rows = []
+    for k in range(n):
+        t = t0 + k * dt
+        r = float(reference.value(t))
+        gap = lambda p: p - min(max(integ + Kt * (r - relation(p)), u_min), hi)  # noqa: E731
+        p = u_min if gap(u_min) >= 0 else (hi if gap(hi) <= 0 else brentq(gap, u_min, hi, xtol=1e-10))
+        y = float(relation(p))
+        e = r - y
+        if u_min < integ + Kt * e < u_max:
+            integ += dt * Kt * zt * e
+        rows.append((t, r, y, e, p, p, mode, True, True))
+    cols = ["t_s", "ref", "y", "error", "p_cmd_kpa", "p_meas_kpa", "mode", "touch", "contact_truth"]
+    return pd.DataFrame(rows, columns=cols)

@@ -190,6 +190,20 @@ class StaticMapFinger:
         self.truth: dict[str, Any] = {}
         self.reset()
 
+    @classmethod
+    def harvard_ssa(cls, dt: float, contact_schedule: tuple[float, float] | None = None,
+                    output: str = "curvature") -> StaticMapFinger:
+        """Ch. 4's deterministic SSA: Eqs. (4.1)/(4.3) curvature, (4.2) contact sensor, 0–165 kPa,
+        ideal regulator, no lag, no noise (the dissertation's simulation is a pure static map).
+
+        Used in: notebooks/02_firm_touch_force_control.ipynb.
+        """
+        return cls(paper.value("ch4.curv_free"), paper.value("ch4.curv_blocked"), dt=dt,
+                   p_max_kpa=paper.value("ch4.p_max_kpa"), regulator_settle_s=0, ripple_inflate_kpa=0,
+                   ripple_deflate_kpa=0, sensor_rise_settle_s=0, sensor_fall_settle_s=0, sensor_noise_kohm=0,
+                   substeps=1, contact_schedule=contact_schedule,
+                   contact_sensor=("exp", *paper.value("ch4.force_blocked")), output=output)
+
     # --- helpers -----------------------------------------------------------------------
     @staticmethod
     def _alpha(settle_s: float, h: float) -> float:
