@@ -16,6 +16,7 @@ def test_write_results_converts_numpy_and_is_whole(tmp_path):
     data = json.loads(path.read_text())
     assert data == {"a": 1.5, "b": [0, 1, 2], "c": None, "z": [1.0, -2.0], "ok": True}
     assert [p.name for p in (tmp_path / "p").iterdir()] == ["nb.json"]
+    assert path.stat().st_mode & 0o777 == 0o644
 
 
 def test_failed_write_leaves_no_file(tmp_path):
