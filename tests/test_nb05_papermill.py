@@ -16,6 +16,8 @@ from kinesthetic.paths import ROOT
 NOTEBOOK = ROOT / "notebooks" / "05_root_locus_tuning.ipynb"
 # a second-order plant it has never seen (real poles 0.4, 0.2), given as an identified ARX model
 A_ID, B_ID, DT_ID = [1.0, -0.6, 0.08], [10.0, 0.5], 0.15
+# notebook 04's unrounded reduction of the Ch. 6 model (DC gain 28): pole 0.9994 instead of 0.99973
+RED_NUM, RED_DEN = [1.9502, -1.9502 * 0.99365], list(np.poly([0.9994, 0.26335]))
 
 
 @pytest.fixture(scope="module")
@@ -24,7 +26,8 @@ def run(tmp_path_factory):
     processed = tmp / "processed"
     processed.mkdir()
     (processed / "04_arx_identification.json").write_text(json.dumps(
-        {"models": {"finger-A": {"A": A_ID, "B": B_ID, "dt_s": DT_ID, "selected_order": 2, "order_sweep": []}}}))
+        {"models": {"finger-A": {"A": A_ID, "B": B_ID, "dt_s": DT_ID, "selected_order": 2, "order_sweep": []}},
+         "paper_reduction": {"num": RED_NUM, "den": RED_DEN, "dt_s": 0.05}}))
     pm.execute_notebook(
         NOTEBOOK, tmp / "out.ipynb", kernel_name="python3", cwd=str(tmp), progress_bar=False,
         parameters={"raw_dir": str(tmp / "raw"), "processed_dir": str(processed), "figures_dir": str(tmp / "figures"),
@@ -48,9 +51,9 @@ def test_published_facts(run):
 
 def test_tuned_designs_recomputed_from_json_meet_spec(run):
     tmp, res = run
-    assert set(res["tuned"]) == {"ch7", "id_finger-A"}
+    assert set(res["tuned"]) == {"ch7", "id_finger-A", "ch6_reduction_04"}
     plants = {"ch7": ct.tf([26.85, -0.2633], [1.0, -0.4305, 0.04118], 0.15),
-              "id_finger-A": ct.tf(B_ID, A_ID, DT_ID)}
+              "id_finger-A": ct.tf(B_ID, A_ID, DT_ID), "ch6_reduction_04": ct.tf(RED_NUM, RED_DEN, 0.05)}
     for name, t in res["tuned"].items():
         assert {"structure", "gain", "zeros", "poles", "zeta_min", "settling_s", "overshoot_pct", "ramp_error",
                 "stable", "meets_spec", "c_source"} <= set(t)
