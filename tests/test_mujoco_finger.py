@@ -202,3 +202,13 @@ def test_lazy_export_does_not_import_mujoco_for_plants():
     code = ("import sys, kinesthetic.plants as p; assert 'mujoco' not in sys.modules; "
             "F = p.MujocoFinger; assert 'mujoco' in sys.modules and F.__name__ == 'MujocoFinger'")
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_meta_lists_version_and_physics():
+    import mujoco
+
+    from kinesthetic.plants.mujoco_finger import PHYSICS_NAMES
+
+    m = MujocoFinger("tap_box", "vertical", "side", seed=5, friction=0.5).meta()
+    assert (m["scene"], m["mount"], m["curl"], m["seed"], m["friction"]) == ("tap_box", "vertical", "side", 5, 0.5)
+    assert m["mujoco_version"] == mujoco.__version__ and set(PHYSICS_NAMES) <= set(m)

@@ -250,7 +250,8 @@ def _mjcf(scene: Scene, mount: str, curl: str, ph: FingerPhysics) -> str:
 """
 
 
-_PHYS_NAMES = tuple(f.name for f in fields(FingerPhysics))
+#: the physics parameter names (fields of :class:`FingerPhysics`), in order
+PHYSICS_NAMES: tuple[str, ...] = tuple(f.name for f in fields(FingerPhysics))
 _BAD_WARNINGS = ("mjWARN_BADQACC", "mjWARN_BADQPOS", "mjWARN_BADQVEL")
 
 
@@ -290,9 +291,9 @@ class MujocoFinger:
             raise ValueError(f"mount={mount!r}: expected one of {list(MOUNTS)}")
         if curl not in CURLS:
             raise ValueError(f"curl={curl!r}: expected one of {list(CURLS)}")
-        unknown = sorted(set(physics) - set(_PHYS_NAMES))
+        unknown = sorted(set(physics) - set(PHYSICS_NAMES))
         if unknown:
-            raise TypeError(f"unknown physics parameter(s) {unknown}; known: {list(_PHYS_NAMES)}")
+            raise TypeError(f"unknown physics parameter(s) {unknown}; known: {list(PHYSICS_NAMES)}")
         self.physics = FingerPhysics(**physics)
         if not isinstance(dt, (int, float)) or not math.isfinite(dt) or dt <= 0:
             raise ValueError(f"dt={dt!r}: expected a sample period > 0 s")

@@ -42,7 +42,7 @@ from kinesthetic import report, sysid, tuning
 from kinesthetic.controllers import DiscreteController, SaveFreezeRestore
 from kinesthetic.detection import ThresholdDetector
 from kinesthetic.loop import run_loop
-from kinesthetic.plants.mujoco_finger import MUJOCO_VERSION, FingerPhysics, MujocoFinger
+from kinesthetic.plants.mujoco_finger import PHYSICS_NAMES, MujocoFinger
 from kinesthetic.plants.scenes import get_scene
 from kinesthetic.references import Constant, TouchSwitched, Triangle
 
@@ -454,10 +454,11 @@ def generate(out_dir: Path) -> list[Path]:
 
 def readme_text(design: dict, meta: pd.DataFrame) -> str:
     """README.md of the dataset for this design and runs_meta table."""
-    ph = FingerPhysics()
-    phys = "\n".join(f"| `{k}` | {v} |" for k, v in vars(ph).items())
+    finger = MujocoFinger().meta()  # the defaults every run uses, and the MuJoCo version
+    phys = "\n".join(f"| `{k}` | {finger[k]} |" for k in PHYSICS_NAMES)
     counts = meta.groupby("task", sort=False).size()
-    return README.format(version=MUJOCO_VERSION, phys=phys, seed=SEED, step_ms=ph.timestep_s * 1e3,
+    return README.format(version=finger["mujoco_version"], phys=phys, seed=SEED,
+                         step_ms=finger["timestep_s"] * 1e3,
                          lead_free=LEAD_FREE_S, lead_task=LEAD_TASK_S, settled=LEAD_FREE_S + 2.0,
                          free_level=FREE_LEVEL, tri_low=TRI_LOW, tri_high=TRI_HIGH, firm_high=FIRM_HIGH,
                          tap_low=TAP_LOW, tap_high=TAP_HIGH, drag_t0=LEAD_TASK_S + 1.0,
