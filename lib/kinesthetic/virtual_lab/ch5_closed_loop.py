@@ -48,7 +48,7 @@ SINE_PERIOD_S = paper.value("ch5.sine_period_s")
 LIGHT_LAMBDA = 0.25  #: λ of Eq. (5.10) in 1/s (a = e^(−λh) = 0.951; faster λ lets the finger lose the box)
 GEOMETRY = FingerGeometry()  #: 0.08 m finger bending 135° at 50 kPa (assumptions), §5.3.2 rest pose
 SEEDS_FREE = (0, 1, 2, 3, 4)
-FLOAT_FORMAT = "%.6g"
+FLOAT_FORMAT = "%.10g"  # enough digits to replay the controller on the logged errors
 
 
 def controller(reading: str = "psi", antiwindup: bool = True) -> DiscreteController:
