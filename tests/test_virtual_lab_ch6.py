@@ -8,6 +8,7 @@ runs (the full dataset takes ~20 s; `make data` regenerates it all).
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -48,8 +49,15 @@ def test_registered():
 def test_identification_and_design_regenerate_identically(tmp_path, design):
     ident = lab.identification_records()
     assert _csv(ident) == (COMMITTED / "identification.csv").read_text()
-    path = report.write_json(tmp_path / "controller.json", design)
-    assert path.read_bytes() == (COMMITTED / "controller.json").read_bytes()
+    # the design goes through least squares (BLAS kernels differ across CPUs): equal to 1e-9
+    committed = json.loads((COMMITTED / "controller.json").read_text())
+    regenerated = json.loads(report.write_json(tmp_path / "controller.json", design).read_text())
+    assert regenerated.keys() == committed.keys()
+    for key, value in committed.items():
+        if isinstance(value, (int, float, list)) and not isinstance(value, bool):
+            assert np.allclose(regenerated[key], value, rtol=1e-9, atol=1e-12), key
+        else:
+            assert regenerated[key] == value, key
 
 
 def test_meta_and_readme_regenerate_identically(design):
@@ -62,10 +70,15 @@ def test_selected_runs_regenerate_identically(design):
     names = ["free_tri2_horizontal_up", "drag_24mm", "raster_boxes_table_20"]
     specs = [s for s in lab.run_specs() if s.run in names]
     regenerated, _ = lab.simulate_runs(specs, design)
-    committed = pd.read_csv(COMMITTED / "runs.csv", dtype=str, keep_default_na=False)
-    lines = (COMMITTED / "runs.csv").read_text().splitlines()
-    keep = [lines[0]] + [lines[i + 1] for i in np.flatnonzero(committed["run"].isin(names))]
-    assert _csv(regenerated).splitlines() == keep
+    committed = load_runs(COMMITTED)
+    # contact-rich traces are compared statistically, not bit for bit (notes: release snaps make
+    # them sensitive to floating-point details); on the machine that wrote them they are identical
+    for name in names:
+        old, new = committed.run(name), regenerated[regenerated["run"] == name]
+        assert len(old) == len(new), name
+        assert np.max(np.abs(old["y"].to_numpy() - new["y"].to_numpy())) < 0.05, name      # mm
+        same_touch = old["touch"].to_numpy() == new["touch"].astype(bool).to_numpy()
+        assert same_touch.mean() > 0.99, name
 
 
 def test_identification_contract():
