@@ -161,3 +161,13 @@ def test_nan_command():
     f = StaticMapFinger()
     with pytest.raises(ValueError, match="finite"):
         f.step(float("nan"))
+
+
+def test_closed_loop_run_is_identical_for_the_same_seed():
+    from kinesthetic.virtual_lab import ch5_closed_loop as lab
+    from kinesthetic.loop import run_loop
+    from kinesthetic.references import Sinusoid
+
+    runs = [run_loop(lab.plant("side", seed=s), lab.controller(), Sinusoid(*lab.TOUCH_SPAN, 4.0), duration_s=4.0)
+            for s in (7, 7, 8)]
+    assert runs[0].equals(runs[1]) and not runs[0].equals(runs[2])
