@@ -4,6 +4,8 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 NOTEBOOKS := $(sort $(wildcard notebooks/[0-9][0-9]_*.ipynb))
+PAPERMILL := $(BIN)/papermill -k python3 --cwd . --execution-timeout 1800
+DATASET    = -p raw_dir data/raw/$(1) -p processed_dir data/processed/$(1) -p figures_dir figures/$(1)
 
 .PHONY: setup test reproduce notebooks data lab bench clean
 
@@ -24,8 +26,12 @@ test: setup
 reproduce: setup
 	mkdir -p runs
 	for nb in $(NOTEBOOKS); do \
-	    $(BIN)/papermill $$nb runs/$$(basename $$nb) -k python3 --cwd . --execution-timeout 1800 || exit 1; \
+	    $(PAPERMILL) $$nb runs/$$(basename $$nb) || exit 1; \
 	done
+	# the same notebooks on the other shipped datasets (the chain a user runs on their own finger)
+	$(PAPERMILL) notebooks/01_static_fits_lyapunov.ipynb runs/01_ch4_harvard_ssa.ipynb $(call DATASET,ch4_harvard_ssa)
+	$(PAPERMILL) notebooks/04_arx_identification.ipynb runs/04_ch6_multilink.ipynb $(call DATASET,ch6_multilink) -p paper_model none
+	$(PAPERMILL) notebooks/05_root_locus_tuning.ipynb runs/05_ch6_multilink.ipynb $(call DATASET,ch6_multilink)
 
 ## notebooks: re-execute the committed notebooks in place (outputs of one clean top-to-bottom run)
 notebooks: setup
