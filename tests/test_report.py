@@ -44,6 +44,10 @@ def test_compare_statuses():
     assert rel["status"] == report.STATUS_OK
     assert typo["status"] == report.STATUS_PRINTING_ERROR
     assert no_typo["status"] == report.STATUS_NO_ERROR
+    assert report.compare("Kc", 0.07, 0.07, 0, kind="input")["status"] == report.STATUS_INPUT
+    assert report.compare("Kc", 0.07, 0.08, 0, kind="input")["status"] == report.STATUS_DIFFERS
+    assert report.compare("t", 3.95, 3.93, 0.3, kind="calibrated")["status"] == report.STATUS_CALIBRATED
+    assert report.compare("t", 3.95, 4.5, 0.3, kind="calibrated")["status"] == report.STATUS_DIFFERS
     table = report.closing_table([ok, rel, typo])
     assert list(table.columns)[:4] == ["quantity", "source", "dissertation", "reproduced"]
     assert report.all_reproduced(table)

@@ -24,6 +24,9 @@ STATUS_OK = "reproduced"
 STATUS_DIFFERS = "DIFFERS"
 STATUS_PRINTING_ERROR = "printing error shown"
 STATUS_NO_ERROR = "NO DISCREPANCY"
+STATUS_INPUT = "used as printed"
+STATUS_CALIBRATED = "calibrated to it"
+KINDS = ("match", "printing_error", "input", "calibrated")
 
 
 @contextmanager
@@ -121,23 +124,28 @@ def compare(
         tol: accepted |reproduced − paper| (absolute, or relative to |paper| if ``rel``).
         kind: ``"match"`` — the reproduction should agree within ``tol``;
             ``"printing_error"`` — the printed value is wrong and the row shows that the correct
-            computation differs from it by more than ``tol``.
+            computation differs from it by more than ``tol``;
+            ``"input"`` — a printed parameter the simulation uses (the row checks it was used);
+            ``"calibrated"`` — an unpublished model parameter was chosen so that this number
+            comes out (agreement is by construction, not a prediction; say which in ``note``).
         source: equation/figure of the dissertation.
         note: why the values differ, or what the row shows.
     Returns:
         dict with quantity, source, dissertation, reproduced, tolerance, status, note.
     """
-    if kind not in ("match", "printing_error"):
-        raise ValueError(f"compare(kind={kind!r}): expected 'match' or 'printing_error'")
+    if kind not in KINDS:
+        raise ValueError(f"compare(kind={kind!r}): expected one of {KINDS}")
     if not tol >= 0:
         raise ValueError(f"compare(tol={tol!r}) for {quantity!r}: expected a tolerance >= 0")
     diff = abs(float(reproduced) - float(paper)) if reproduced is not None else math.inf
     limit = tol * abs(float(paper)) if rel else tol
     within = diff <= limit
-    if kind == "match":
-        status = STATUS_OK if within else STATUS_DIFFERS
-    else:
+    if kind == "printing_error":
         status = STATUS_PRINTING_ERROR if not within else STATUS_NO_ERROR
+    elif not within:
+        status = STATUS_DIFFERS
+    else:
+        status = {"match": STATUS_OK, "input": STATUS_INPUT, "calibrated": STATUS_CALIBRATED}[kind]
     return {
         "quantity": quantity,
         "source": source,
@@ -156,5 +164,5 @@ def closing_table(rows: Iterable[Mapping]) -> pd.DataFrame:
 
 
 def all_reproduced(table: pd.DataFrame) -> bool:
-    """True when every row is reproduced or shows its printing error (for assert cells)."""
-    return bool(table["status"].isin([STATUS_OK, STATUS_PRINTING_ERROR]).all())
+    """True when no row DIFFERS or misses its printing error (for assert cells)."""
+    return bool(table["status"].isin([STATUS_OK, STATUS_PRINTING_ERROR, STATUS_INPUT, STATUS_CALIBRATED]).all())
