@@ -166,3 +166,16 @@ def test_current_error_form_is_z_times_D():
     np.testing.assert_allclose(u, [K, 2 * K - K * zc, 3 * K - 2 * K * zc, 4 * K - 3 * K * zc])
     with pytest.raises(ValueError, match="one zero"):
         DiscreteController.double_integrator(K, [0.3, 0.5], 0.2, current_error=True)
+
+
+def test_save_freeze_restore_hold_saved_relaxes_to_the_saved_command():
+    c = SaveFreezeRestore(DiscreteController.double_integrator(0.1, [0.5], 0.05, u_min=0, u_max=2), hold="saved")
+    c.reset(0.6)
+    c.step(0.1)                       # |e| < 0.25: saved
+    saved = c.saved_u
+    c.step(1.5)                       # winds up (not yet "in contact")
+    assert c.inner.u_last != saved
+    assert c.step(3.0, contact=True) == saved                      # relax to the saved command
+    assert c.step(0.0, contact=False) == pytest.approx(c.inner.u_last)
+    with pytest.raises(ValueError, match="hold"):
+        SaveFreezeRestore(DiscreteController.double_integrator(0.1, [0.5], 0.05), hold="first")

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from kinesthetic.detection import ThresholdDetector, select_threshold
+from kinesthetic.detection import EdgeDetector, ThresholdDetector, select_threshold
 
 
 def test_block_sets_holds_and_resets():
@@ -43,3 +43,13 @@ def test_select_threshold_bad_input():
         select_threshold([1.0], -0.1)
     with pytest.raises(ValueError, match="NaN"):
         select_threshold([1.0, float("nan")], 0.1)
+
+
+def test_edge_detector_debounce():
+    det = EdgeDetector(1.0)
+    out = [det.update(e) for e in [0, 2, 2, 2, 0, 2, 2, 2, 2, 2, 0, 0, 0, 2, 0, 0, 0, 0]]
+    #       set after 4 consecutive |e| > T (index 8); 3 below, 1 above, then 4 below: reset at 17
+    assert out == [False] * 8 + [True] * 9 + [False]
+    assert det.events == [(8, True), (17, False)]
+    with pytest.raises(ValueError, match="threshold"):
+        EdgeDetector(0.0)

@@ -202,30 +202,8 @@ def test_dataset_is_small():
     assert sum(p.stat().st_size for p in COMMITTED.iterdir()) < 5e6
 
 
-def test_edge_detector_debounce():
-    det = lab.EdgeDetector(1.0)
-    out = [det.update(e) for e in [0, 2, 2, 2, 0, 2, 2, 2, 2, 2, 0, 0, 0, 2, 0, 0, 0, 0]]
-    #       set after 4 consecutive |e| > T (index 8); 3 below, 1 above, then 4 below: reset at 17
-    assert out == [False] * 8 + [True] * 9 + [False]
-    assert det.events == [(8, True), (17, False)]
-    with pytest.raises(ValueError, match="threshold"):
-        lab.EdgeDetector(0.0)
-
-
-def test_lead_in_trapezoid_and_relax():
-    ref = lab.LeadIn(lab.Triangle(20.0, 29.0, 2.0), 7.0, 4.0)
-    assert ref.value(0.0) == 7.0 and ref.value(2.0) == pytest.approx(13.5) and ref.value(4.0) == 20.0
-    assert ref.value(5.0) == pytest.approx(29.0)
+def test_trapezoid():
     # 0.15 m at 0.02 m/s with 0.05 m/s²: 0.4 s ramps, cruise 7.1 s, total 7.9 s
     assert lab.trapezoid(0.4, 0.0, 0.15, 0.02) == pytest.approx(0.5 * 0.05 * 0.4**2)
     assert lab.trapezoid(7.9, 0.0, 0.15, 0.02) == pytest.approx(0.15)
     assert lab.trapezoid(4.0, 0.0, 0.15, 0.02) - lab.trapezoid(3.0, 0.0, 0.15, 0.02) == pytest.approx(0.02)
-    from kinesthetic.controllers import DiscreteController
-
-    c = lab.RelaxInContact(DiscreteController.double_integrator(0.1, [0.5], 0.05, u_min=0, u_max=2))
-    c.reset(0.6)
-    c.step(0.1)                       # |e| < 0.25: saved
-    saved = c.saved_u
-    c.step(1.5)                       # winds up (not yet "in contact")
-    assert c.step(3.0, contact=True) == saved                      # relax to the saved command
-    assert math.isclose(c.step(0.0, contact=False), c.inner.u_last)

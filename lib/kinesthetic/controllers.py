@@ -168,8 +168,11 @@ class SaveFreezeRestore:
     """Ch. 6's anti-windup for dragging over objects (§6.4.4), wrapped around a controller.
 
     Rule, per sample, given the error e(k) and the contact flag c(k) (the detector's output):
-        1. c(k) true  → freeze: return the last command, the inner controller is NOT stepped
-           (no error enters, no integration).
+        1. c(k) true  → freeze: the inner controller is NOT stepped (no error enters, no
+           integration); return the last command (``hold="last"``) or the saved pre-contact
+           command (``hold="saved"``: the finger "was allowed to relax", §6.5 — with the last
+           command held, the effort wound up during the detection delay keeps the finger curled
+           past the reference after it leaves an object and the release may never be detected).
         2. c(k) false and c(k−1) true (release) → restore: the inner controller is reset to rest
            at the saved command (:meth:`DiscreteController.reset`), then stepped with e(k).
         3. c(k) false otherwise → step the inner controller normally.
@@ -179,6 +182,7 @@ class SaveFreezeRestore:
     Args:
         controller: the inner :class:`DiscreteController`.
         save_below: |e| below which the command is saved (0.25 in §6.4.4).
+        hold: command while in contact, ``"last"`` or ``"saved"`` (see rule 1).
 
     Dissertation: §6.4.4, §6.5 ("when the error was small, e(k) < 0.25").
     Used in: notebooks/07 (contact tasks), kinesthetic.loop (pass ``contact=`` per step).
@@ -186,11 +190,14 @@ class SaveFreezeRestore:
 
     uses_contact = True
 
-    def __init__(self, controller: DiscreteController, save_below: float = 0.25) -> None:
+    def __init__(self, controller: DiscreteController, save_below: float = 0.25, *, hold: str = "last") -> None:
         if not save_below > 0:
             raise ValueError(f"SaveFreezeRestore: save_below={save_below!r} must be > 0")
+        if hold not in ("last", "saved"):
+            raise ValueError(f"SaveFreezeRestore: hold={hold!r}, expected 'last' or 'saved'")
         self.inner = controller
         self.save_below = float(save_below)
+        self.hold = hold
         self.reset()
 
     @property
@@ -219,7 +226,7 @@ class SaveFreezeRestore:
         """One sample of the rule above; returns the command."""
         if contact:
             self._contact = True
-            return self.inner.u_last
+            return self.saved_u if self.hold == "saved" else self.inner.u_last
         if self._contact:
             self.inner.reset(self.saved_u)
             self._contact = False

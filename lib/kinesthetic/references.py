@@ -16,8 +16,9 @@ kinesthetic.loop, kinesthetic.virtual_lab.ch5_closed_loop.
 from __future__ import annotations
 
 import math
+from typing import Any
 
-__all__ = ["Constant", "Ramp", "RampHold", "Triangle", "Sinusoid", "TouchSwitched", "make_reference", "KINDS"]
+__all__ = ["LeadIn", "Constant", "Ramp", "RampHold", "Triangle", "Sinusoid", "TouchSwitched", "make_reference", "KINDS"]
 
 
 def _finite(name: str, x: float) -> float:
@@ -187,3 +188,26 @@ class TouchSwitched:
         if self.rule == "firm":
             return self.r_T
         return self.y_T + (self.r_T - self.y_T) * self.a ** (k - self.k_T)
+
+
+class LeadIn:
+    """A smooth lead-in: r(t) = start + (base(0) − start)·(1 − cos(πt/lead_s))/2 for t < lead_s,
+    then ``base`` delayed by ``lead_s``. It takes the finger from its rest signal to the
+    reference without the corner error a ramp start gives a type-2 loop (§6.4.2 tracks "a
+    ramp … to maintain a smooth motion" and collects errors after it).
+
+    Dissertation: §6.4.2. Used in: kinesthetic.virtual_lab.ch6_multilink.
+    """
+
+    mode = "track"
+
+    def __init__(self, base: Any, start: float, lead_s: float) -> None:
+        if not lead_s > 0:
+            raise ValueError(f"LeadIn(lead_s={lead_s!r}): expected a positive lead-in time in s")
+        self.base, self.start, self.lead_s, self.kind = base, float(start), float(lead_s), base.kind
+
+    def value(self, t: float) -> float:
+        if t < self.lead_s:
+            w = 0.5 * (1.0 - math.cos(math.pi * t / self.lead_s))
+            return self.start + (self.base.value(0.0) - self.start) * w
+        return self.base.value(t - self.lead_s)

@@ -16,11 +16,11 @@ Files written by :func:`generate` (all SIMULATED with :class:`kinesthetic.plants
   ``boxes_table`` and ``valve_wheel`` in 0.005 m passes (§6.5, Fig. 6.13).
 - ``README.md``: simulator and version, physics parameters, seeds, columns, units.
 
-Three pieces of on-board logic are written here because the library has no equivalent yet:
-:class:`EdgeDetector` (the §6.4.4 edge block with the §6.5 four-sample debounce),
-:class:`RelaxInContact` (§6.5's anti-windup as worded: hold the saved pre-contact command in
-contact) and :class:`LeadIn` (a smooth lead-in from the finger's rest signal into the reference,
-so runs do not start with a corner in the reference).
+On-board logic comes from the library: :class:`kinesthetic.detection.EdgeDetector` (the §6.4.4
+edge block with the §6.5 four-sample debounce), :class:`kinesthetic.controllers.SaveFreezeRestore`
+with ``hold="saved"`` (§6.5's anti-windup as worded: hold the saved pre-contact command in
+contact) and :class:`kinesthetic.references.LeadIn` (a smooth lead-in from the finger's rest
+signal into the reference, so runs do not start with a corner in the reference).
 
 Dissertation: §6.3–§6.5, Fig. 6.8–6.14.
 Used in: notebooks/04_arx_identification.ipynb, 05_root_locus_tuning.ipynb, 06_error_distributions.ipynb,
@@ -40,11 +40,11 @@ import pandas as pd
 
 from kinesthetic import report, sysid, tuning
 from kinesthetic.controllers import DiscreteController, SaveFreezeRestore
-from kinesthetic.detection import ThresholdDetector
+from kinesthetic.detection import EdgeDetector, ThresholdDetector
 from kinesthetic.loop import run_loop
 from kinesthetic.plants.mujoco_finger import PHYSICS_NAMES, MujocoFinger
 from kinesthetic.plants.scenes import get_scene
-from kinesthetic.references import Constant, TouchSwitched, Triangle
+from kinesthetic.references import Constant, LeadIn, TouchSwitched, Triangle
 
 SEED = 6
 DT_S = 0.05  # §6.3: t_{k+1} − t_k = 0.05 s
@@ -56,7 +56,6 @@ DESIGN_EXPERIMENT = "multilink_horizontal_down"
 SPEC = tuning.Spec(zeta_min=0.707, settling_s=1.5)  # §6.4.1
 P_LIMITS = (0.0, 2.0)
 SAVE_BELOW = 0.25  # §6.5: save the control while |e| < 0.25
-DEBOUNCE = 4  # §6.5: four consecutive samples
 T_CONSTANT, T_RAMP = 1.0, 3.0  # §6.4.2 thresholds
 T_TAP = {2.0: 3.0, 4.0: 2.0}  # §6.5 tapping: period → threshold
 DRAG_LEVELS = (23.0, 24.0, 25.0)  # §6.5 references in mm
@@ -76,76 +75,6 @@ RASTER = {  # scene → (base z, pass y range, pass x start, pass length) [m]
 # ---------------------------------------------------------------------------------------------
 # on-board logic
 # ---------------------------------------------------------------------------------------------
-class EdgeDetector:
-    """The §6.4.4 edge block with the §6.5 debounce: |e| > T sets it, |e| < T resets it, and a
-    change is accepted only after ``debounce`` consecutive samples on the new side.
-
-    Attributes:
-        touch: current output; ``events``: list of (sample index, new state); ``ever_set``.
-
-    Dissertation: §6.4.4 Eq. (6.16)–(6.17), §6.5 (debouncing).
-    """
-
-    def __init__(self, threshold: float, debounce: int = DEBOUNCE) -> None:
-        if not (math.isfinite(threshold) and threshold > 0):
-            raise ValueError(f"EdgeDetector(threshold={threshold!r}): expected T > 0")
-        if int(debounce) != debounce or debounce < 1:
-            raise ValueError(f"EdgeDetector(debounce={debounce!r}): expected an integer ≥ 1")
-        self.threshold, self.debounce = float(threshold), int(debounce)
-        self.reset()
-
-    def reset(self) -> None:
-        self.touch, self.ever_set, self._count, self._k = False, False, 0, -1
-        self.events: list[tuple[int, bool]] = []
-
-    def update(self, error: float) -> bool:
-        self._k += 1
-        crossed = abs(float(error)) > self.threshold
-        self._count = self._count + 1 if crossed != self.touch else 0
-        if self._count >= self.debounce:
-            self.touch, self._count = crossed, 0
-            self.events.append((self._k, crossed))
-            self.ever_set = self.ever_set or crossed
-        return self.touch
-
-
-class RelaxInContact(SaveFreezeRestore):
-    """§6.5's anti-windup as the text describes it: "once the error threshold was reached, the
-    integration was stopped and the curvature of the finger was allowed to relax. When the finger
-    left the object, the integration resumed using a previous value of the control effort …
-    when the error was small, e(k) < 0.25". It is :class:`kinesthetic.controllers.SaveFreezeRestore`
-    (save while |e| < 0.25, no integration in contact, restore the saved command on release)
-    except that in contact the command is the saved one, not the last one: the finger relaxes
-    to its pre-contact effort. With the last command held, the effort wound up during the
-    detection delay keeps the finger curled past the reference after it leaves a box (by 1–2 mm
-    on this finger), |e| never falls below T and the release is never detected.
-    """
-
-    def step(self, error: float, contact: bool = False) -> float:
-        u = super().step(error, contact)
-        return self.saved_u if contact else u
-
-
-class LeadIn:
-    """A smooth lead-in: r(t) = start + (base(0) − start)·(1 − cos(πt/lead_s))/2 for t < lead_s,
-    then ``base`` delayed by ``lead_s``. It takes the finger from its rest signal to the
-    reference without the corner error a ramp start gives a type-2 loop (§6.4.2 tracks "a
-    ramp … to maintain a smooth motion" and collects errors after it)."""
-
-    mode = "track"
-
-    def __init__(self, base: Any, start: float, lead_s: float) -> None:
-        if not lead_s > 0:
-            raise ValueError(f"LeadIn(lead_s={lead_s!r}): expected a positive lead-in time in s")
-        self.base, self.start, self.lead_s, self.kind = base, float(start), float(lead_s), base.kind
-
-    def value(self, t: float) -> float:
-        if t < self.lead_s:
-            w = 0.5 * (1.0 - math.cos(math.pi * t / self.lead_s))
-            return self.start + (self.base.value(0.0) - self.start) * w
-        return self.base.value(t - self.lead_s)
-
-
 def trapezoid(t: float, t0: float, distance: float, v: float, a: float = 0.05) -> float:
     """Displacement at time t of a move of ``distance`` starting at t0 with a trapezoidal velocity
     profile (acceleration a, cruise speed v; triangular if too short) [m or rad]."""
@@ -245,7 +174,7 @@ def design_controller(ident: pd.DataFrame) -> dict:
 def _controller(design: dict, contact: bool):
     inner = DiscreteController.double_integrator(design["gain"], design["zeros"], DT_S,
                                                  u_min=P_LIMITS[0], u_max=P_LIMITS[1])
-    return RelaxInContact(inner, SAVE_BELOW) if contact else inner
+    return SaveFreezeRestore(inner, SAVE_BELOW, hold="saved") if contact else inner
 
 
 def _controller_label(design: dict, contact: bool) -> str:
@@ -514,7 +443,7 @@ ARX(2, 2) (`kinesthetic.sysid.fit_arx`) on the mean-removed estimation record of
 used: {structure}, Dc(z) = {gain} · ∏(z − z_i)/(z − 1)², zeros [{zeros}], worst ζ {zeta},
 t_s {ts} s, step overshoot {os} %. Commands clamped to [0, 2] with conditional-integration
 anti-windup (`DiscreteController`). In drags and raster passes the controller is wrapped in the
-§6.5 rule as the text words it (`RelaxInContact`, a `SaveFreezeRestore` variant): save the
+§6.5 rule as the text words it (`SaveFreezeRestore(hold="saved")`): save the
 command while |e| < 0.25, stop integrating in contact and hold the saved (pre-contact) command
 there — "the curvature of the finger was allowed to relax" — and resume from it on release.
 Holding the *last* command instead (`SaveFreezeRestore` as is) keeps the effort wound up during
