@@ -80,16 +80,21 @@ class RampHold:
         return self.start + (self.target - self.start) * frac
 
 
-class Triangle:
-    """Periodic triangle between ``low`` (t = 0, k·period) and ``high`` (half periods)."""
+class _Periodic:
+    """A periodic reference between ``low`` and ``high`` with period ``period_s`` > 0."""
 
-    kind = "triangle"
     mode = "track"
 
     def __init__(self, low: float, high: float, period_s: float) -> None:
         self.low = _finite("low", low)
         self.high = _finite("high", high)
         self.period_s = _period(period_s)
+
+
+class Triangle(_Periodic):
+    """Periodic triangle between ``low`` (t = 0, k·period) and ``high`` (half periods)."""
+
+    kind = "triangle"
 
     def value(self, t: float) -> float:
         phase = (t / self.period_s) % 1.0
@@ -97,16 +102,10 @@ class Triangle:
         return self.low + (self.high - self.low) * frac
 
 
-class Sinusoid:
+class Sinusoid(_Periodic):
     """r(t) = low + (high − low)·(1 − cos(2πt/period))/2: starts at ``low``, peaks at half period."""
 
     kind = "sinusoid"
-    mode = "track"
-
-    def __init__(self, low: float, high: float, period_s: float) -> None:
-        self.low = _finite("low", low)
-        self.high = _finite("high", high)
-        self.period_s = _period(period_s)
 
     def value(self, t: float) -> float:
         return self.low + (self.high - self.low) * 0.5 * (1.0 - math.cos(2.0 * math.pi * t / self.period_s))
