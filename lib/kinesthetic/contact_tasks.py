@@ -1,0 +1,194 @@
+"""Contact-task analysis: detections and edges read off a closed-loop log, against a scene's truth.
+
+One idea: turn the detector output of a run (the ``touch`` column) into events — detection
+times, edge positions of the end effector — and compare them with the true geometry.
+
+- :func:`transitions` / :func:`detection_times`: rising (contact) and falling (release) samples
+  of a boolean signal (firm touch §6.4.3 and §7.5.3; tap counting §6.5).
+- :func:`replay_edges`: the §6.4.4 edge block with the §6.5 four-sample debounce run offline on
+  a logged error (:class:`kinesthetic.detection.EdgeDetector`), to check a log or try another T.
+- :func:`edge_events`: the debounced edges of a drag as end-effector positions
+  ("front" = Eq. (6.16) holds from here on, "back" = Eq. (6.17) holds from here on).
+- :func:`true_edges`: the objects' front/back edges along the drag direction from a scene.
+- :func:`edge_errors`: pair the i-th front/back event with the i-th object and give the error in
+  mm, after removing the base-to-contact reach (the finger trails the base, §6.5).
+- :func:`reach_from`: that reach, read from one reference object (a calibration: the log holds
+  the base position, not the contact point).
+
+Written by hand: no library pairs detector events with object edges.
+
+Dissertation: §6.4.3–6.5 (Eq. 6.16–6.17, Fig. 6.11, 6.12, 6.14), §7.5.3–7.5.4 (Eq. 7.15, 7.18).
+Used in: notebooks/07_contact_tasks.ipynb.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import pandas as pd
+
+from kinesthetic.detection import DEBOUNCE, EdgeDetector
+
+__all__ = ["transitions", "detection_times", "replay_edges", "edge_events", "true_edges",
+           "reach_from", "edge_errors"]
+
+
+def _bool_array(flag: Sequence[bool], name: str) -> np.ndarray:
+    a = np.asarray(flag)
+    if a.ndim != 1:
+        raise ValueError(f"{name}: expected a 1-D boolean sequence, got shape {a.shape}")
+    if a.dtype != bool:
+        if not np.isin(a, [0, 1]).all():
+            raise ValueError(f"{name}: expected booleans (or 0/1), got values {np.unique(a)[:5].tolist()}")
+        a = a.astype(bool)
+    return a
+
+
+def transitions(flag: Sequence[bool]) -> tuple[np.ndarray, np.ndarray]:
+    """Sample indices where a boolean signal rises (False → True) and falls (True → False).
+
+    A signal that is True at sample 0 counts as rising at 0.
+
+    Args:
+        flag: the per-sample signal (e.g. a log's ``touch``).
+    Returns:
+        (rises, falls): integer index arrays, increasing.
+    Raises:
+        ValueError: not a 1-D boolean (or 0/1) sequence.
+    """
+    a = _bool_array(flag, "transitions(flag)").astype(np.int8)
+    d = np.diff(np.concatenate([[0], a]))
+    return np.flatnonzero(d == 1), np.flatnonzero(d == -1)
+
+
+def detection_times(log: pd.DataFrame, column: str = "touch") -> np.ndarray:
+    """Times [s] at which ``log[column]`` rises: the detections of a run (taps, edges, touch).
+
+    Raises:
+        KeyError: ``t_s`` or ``column`` missing (names the column).
+    """
+    for c in ("t_s", column):
+        if c not in log.columns:
+            raise KeyError(f"detection_times: the log has no column {c!r}; columns: {list(log.columns)}")
+    rises, _ = transitions(log[column].to_numpy())
+    return log["t_s"].to_numpy(dtype=float)[rises]
+
+
+def replay_edges(error: Sequence[float], threshold: float, debounce: int = DEBOUNCE) -> np.ndarray:
+    """The edge block output for a logged error: |e| vs T with the ``debounce``-sample rule.
+
+    Args:
+        error: tracking error per sample (ref − y).
+        threshold: T > 0 (same unit as the error).
+        debounce: consecutive samples needed to accept a change (4 in §6.5; 1 = no debounce).
+    Returns:
+        boolean array, one per sample (what ``EdgeDetector.update`` returns).
+    """
+    det = EdgeDetector(threshold, debounce)
+    return np.array([det.update(e) for e in np.asarray(error, dtype=float)], dtype=bool)
+
+
+def edge_events(log: pd.DataFrame, position: str = "x_m", column: str = "touch") -> pd.DataFrame:
+    """The edges of one run: each rise of ``column`` is a "front", each fall a "back" edge.
+
+    Args:
+        log: one run's samples (``t_s``, ``column``, ``position``).
+        position: the end-effector (base) coordinate along the drag [m].
+        column: the debounced detector output.
+    Returns:
+        DataFrame with columns edge ("front"/"back"), k (sample), t_s, position_m; time order.
+    Raises:
+        KeyError: a column is missing.
+    """
+    for c in ("t_s", position, column):
+        if c not in log.columns:
+            raise KeyError(f"edge_events: the log has no column {c!r}; columns: {list(log.columns)}")
+    rises, falls = transitions(log[column].to_numpy())
+    k = np.concatenate([rises, falls])
+    kind = np.array(["front"] * rises.size + ["back"] * falls.size)
+    order = np.argsort(k, kind="stable")
+    k, kind = k[order], kind[order]
+    return pd.DataFrame({"edge": kind, "k": k, "t_s": log["t_s"].to_numpy(float)[k],
+                         "position_m": log[position].to_numpy(float)[k]})
+
+
+def true_edges(scene, axis: str = "x") -> pd.DataFrame:
+    """Front (first met) and back edges of a scene's objects along a +``axis`` drag.
+
+    Args:
+        scene: a :class:`kinesthetic.plants.scenes.Scene` (or anything with ``objects`` whose
+            items have ``name``, ``height``, ``footprint`` = (x0, x1, y0, y1)).
+        axis: "x" or "y", the drag direction (positive).
+    Returns:
+        DataFrame, one row per object in the order met: object, height_m, front_m, back_m.
+    """
+    if axis not in ("x", "y"):
+        raise ValueError(f"true_edges(axis={axis!r}): expected 'x' or 'y'")
+    i = 0 if axis == "x" else 2
+    rows = [{"object": o.name, "height_m": float(o.height), "front_m": float(o.footprint[i]),
+             "back_m": float(o.footprint[i + 1])} for o in scene.objects]
+    return pd.DataFrame(rows).sort_values("front_m", ignore_index=True)
+
+
+def _paired(events: pd.DataFrame, edges: pd.DataFrame) -> pd.DataFrame:
+    n_front = int((events["edge"] == "front").sum())
+    n_back = int((events["edge"] == "back").sum())
+    if n_front != len(edges) or n_back != len(edges):
+        raise ValueError(f"edge_errors: {n_front} front and {n_back} back events for {len(edges)} objects "
+                         f"({list(edges['object'])}); expected one front and one back edge per object")
+    rows = []
+    for kind, col in (("front", "front_m"), ("back", "back_m")):
+        ev = events[events["edge"] == kind].reset_index(drop=True)
+        for j in range(len(edges)):
+            rows.append({"object": edges["object"][j], "height_m": edges["height_m"][j], "edge": kind,
+                         "t_s": float(ev["t_s"][j]), "base_m": float(ev["position_m"][j]),
+                         "true_m": float(edges[col][j])})
+    return pd.DataFrame(rows)
+
+
+def reach_from(events: pd.DataFrame, edges: pd.DataFrame, reference: str) -> dict[str, float]:
+    """Base-to-contact reach [m] for front and back edges, read off one reference object.
+
+    reach = base position at the event − true edge position, for that object's front and back.
+
+    Args:
+        events: :func:`edge_events` of the run.
+        edges: :func:`true_edges` of its scene.
+        reference: the calibration object's name.
+    Returns:
+        {"front": reach_m, "back": reach_m}.
+    Raises:
+        ValueError: events and objects do not pair up, or ``reference`` is not an object.
+    """
+    p = _paired(events, edges)
+    if reference not in set(p["object"]):
+        raise ValueError(f"reach_from(reference={reference!r}): not an object of the scene; "
+                         f"objects: {list(edges['object'])}")
+    r = p[p["object"] == reference].set_index("edge")
+    return {kind: float(r.loc[kind, "base_m"] - r.loc[kind, "true_m"]) for kind in ("front", "back")}
+
+
+def edge_errors(events: pd.DataFrame, edges: pd.DataFrame, reach: dict[str, float]) -> pd.DataFrame:
+    """Detected edge positions against the true edges.
+
+    The i-th front (back) event is paired with the i-th object's front (back) edge; the detected
+    edge is the base position at the event minus the reach of that edge kind.
+
+    Args:
+        events: :func:`edge_events` of one run.
+        edges: :func:`true_edges` of its scene.
+        reach: {"front": m, "back": m} from :func:`reach_from` (or 0 for a finger under the base).
+    Returns:
+        DataFrame: object, height_m, edge, t_s, base_m, detected_m, true_m, error_mm
+        (detected − true, mm), fronts first.
+    Raises:
+        ValueError: not one front and one back event per object; reach lacks a kind.
+    """
+    missing = {"front", "back"} - set(reach)
+    if missing:
+        raise ValueError(f"edge_errors: reach has no {sorted(missing)} entry; expected keys 'front' and 'back'")
+    p = _paired(events, edges)
+    p["detected_m"] = p["base_m"] - p["edge"].map(reach)
+    p["error_mm"] = 1e3 * (p["detected_m"] - p["true_m"])
+    return p[["object", "height_m", "edge", "t_s", "base_m", "detected_m", "true_m", "error_mm"]]

@@ -1,0 +1,79 @@
+"""Tests of kinesthetic.contact_tasks: events from hand-made logs, edges of a hand-made scene."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from kinesthetic import contact_tasks as ctk
+from kinesthetic.plants.scenes import get_scene
+
+
+def test_transitions_rises_and_falls():
+    rises, falls = ctk.transitions([True, True, False, False, True, False, True])
+    assert rises.tolist() == [0, 4, 6]
+    assert falls.tolist() == [2, 5]
+
+
+def test_transitions_rejects_non_boolean():
+    with pytest.raises(ValueError, match="booleans"):
+        ctk.transitions([0, 2, 1])
+
+
+def test_detection_times_and_missing_column():
+    log = pd.DataFrame({"t_s": 0.05 * np.arange(6), "touch": [0, 1, 1, 0, 1, 1]})
+    assert np.allclose(ctk.detection_times(log), [0.05, 0.20])
+    with pytest.raises(KeyError, match="'hit'"):
+        ctk.detection_times(log, column="hit")
+
+
+def test_replay_edges_debounce_suppresses_short_crossings():
+    # T = 1: a 3-sample excursion is ignored with debounce 4, a 5-sample one is accepted at its 4th sample
+    e = [0, 2, 2, 2, 0, 0, 2, 2, 2, 2, 2, 0, 0, 0, 0, 0]
+    out = ctk.replay_edges(e, 1.0)
+    assert out.tolist() == [False] * 9 + [True] * 5 + [False] * 2
+    assert ctk.replay_edges(e, 1.0, debounce=1).tolist() == [abs(x) > 1 for x in e]
+
+
+def _drag_log(fronts, backs, v=0.02, dt=0.05, n=800):
+    t = dt * np.arange(n)
+    x = v * t
+    touch = np.zeros(n, bool)
+    for a, b in zip(fronts, backs):
+        touch[(x >= a) & (x < b)] = True
+    return pd.DataFrame({"t_s": t, "x_m": x, "touch": touch})
+
+
+def test_edge_errors_on_three_boxes_with_known_reach():
+    scene = get_scene("three_boxes")
+    edges = ctk.true_edges(scene)
+    assert edges["object"].tolist() == ["box1", "box2", "box3"]
+    # true edges (m): box1 0.100–0.175, box2 0.290–0.365, box3 0.470–0.545 (scenes.py: gaps 0.115, 0.105)
+    assert np.allclose(edges["front_m"], [0.100, 0.290, 0.470])
+    assert np.allclose(edges["back_m"], [0.175, 0.365, 0.545])
+    reach = {"front": 0.08, "back": 0.11}
+    # detections 2 mm late on every front, 3 mm early on every back (base positions)
+    log = _drag_log([0.182, 0.372, 0.552], [0.282, 0.472, 0.652])
+    ev = ctk.edge_events(log)
+    assert ev["edge"].tolist() == ["front", "back"] * 3
+    err = ctk.edge_errors(ev, edges, reach)
+    fr = err[err.edge == "front"]["error_mm"].to_numpy()
+    bk = err[err.edge == "back"]["error_mm"].to_numpy()
+    assert np.allclose(fr, 2.0, atol=1.01)  # sampled every 1 mm of travel
+    assert np.allclose(bk, -3.0, atol=1.01)
+    got = ctk.reach_from(ev, edges, "box1")
+    assert got["front"] == pytest.approx(0.082, abs=1e-3)
+    assert got["back"] == pytest.approx(0.107, abs=1e-3)
+
+
+def test_edge_errors_bad_input():
+    edges = ctk.true_edges(get_scene("three_boxes"))
+    ev = ctk.edge_events(_drag_log([0.18, 0.37], [0.28, 0.47]))
+    with pytest.raises(ValueError, match="2 front and 2 back events for 3 objects"):
+        ctk.edge_errors(ev, edges, {"front": 0.0, "back": 0.0})
+    ev3 = ctk.edge_events(_drag_log([0.18, 0.37, 0.55], [0.28, 0.47, 0.65]))
+    with pytest.raises(ValueError, match="'back'"):
+        ctk.edge_errors(ev3, edges, {"front": 0.0})
+    with pytest.raises(ValueError, match="box9"):
+        ctk.reach_from(ev3, edges, "box9")
+    with pytest.raises(ValueError, match="axis"):
+        ctk.true_edges(get_scene("three_boxes"), axis="z")
