@@ -11,6 +11,7 @@ import numpy as np
 import papermill as pm
 import pytest
 
+from kinesthetic import paper
 from kinesthetic.paths import ROOT
 
 NOTEBOOK = ROOT / "notebooks" / "05_root_locus_tuning.ipynb"
@@ -27,7 +28,7 @@ def run(tmp_path_factory):
     processed.mkdir()
     (processed / "04_arx_identification.json").write_text(json.dumps(
         {"models": {"finger-A": {"A": A_ID, "B": B_ID, "dt_s": DT_ID, "selected_order": 2, "order_sweep": []}},
-         "paper_reduction": {"num": RED_NUM, "den": RED_DEN, "dt_s": 0.05}}))
+         "paper_reduction": {"num": RED_NUM, "den": RED_DEN, "dt_s": 0.05, "removed": []}}))
     pm.execute_notebook(
         NOTEBOOK, tmp / "out.ipynb", kernel_name="python3", cwd=str(tmp), progress_bar=False,
         parameters={"raw_dir": str(tmp / "raw"), "processed_dir": str(processed), "figures_dir": str(tmp / "figures"),
@@ -78,8 +79,53 @@ def test_exported_c_compiles(run):
                         str(src.with_suffix(".o"))], check=True, capture_output=True)
 
 
+def test_ch6_reduction_checked_on_published_sixth_order_model(run):
+    """Tuned on notebook 04's G'(z), checked on Eq. (6.11): stable there, figures recomputed here."""
+    _, res = run
+    t = res["tuned"]["ch6_reduction_04"]
+    assert t["tuned_on"] == "reduced" and t["plant"]["num"] == pytest.approx(RED_NUM)
+    a, b = paper.value("ch6.A"), paper.value("ch6.B")
+    G6 = ct.tf(b, a, 0.05)  # both of length 7/6: B(z^-1)/A(z^-1) = (b1 z^5 + ... + b6)/(z^6 + ...)
+    cl = ct.feedback(ct.tf(t["gain"] * np.poly(t["zeros"]), [1, -2, 1], 0.05) * G6, 1)
+    p = np.sort_complex(ct.poles(cl))
+    chk = t["check_full_model"]
+    assert np.abs(p).max() < 1 and chk["stable"] and t["meets_spec"]
+    assert np.abs(p).max() == pytest.approx(chk["max_abs_pole"], abs=1e-9)
+    np.testing.assert_allclose(np.sort_complex([complex(*q) for q in chk["poles"]]), p, atol=1e-7)
+    info = ct.step_info(cl, timepts=np.arange(0, 60, 0.05))
+    assert chk["settling_s"] == pytest.approx(info["SettlingTime"], abs=0.05)
+    assert chk["overshoot_pct"] == pytest.approx(info["Overshoot"], abs=0.1)
+
+
+def test_design_unstable_on_full_model_is_flagged_and_not_exported(tmp_path):
+    """A reduced entry whose full model has 5 more samples of delay: the design tuned on G' meets the
+    spec there, is unstable on G, and must come out as meets_spec False with no C file; the closing
+    table then fails the notebook (after the results file is written)."""
+    processed = tmp_path / "processed"
+    processed.mkdir()
+    models = {"finger-A": {"A": A_ID, "B": B_ID, "dt_s": DT_ID, "selected_order": 2, "order_sweep": []},
+              "delayed": {"A": A_ID, "B": [0.0] * 5 + B_ID, "dt_s": DT_ID, "selected_order": 7, "order_sweep": [],
+                          "reduced": {"num": B_ID, "den": A_ID, "dcgain": sum(B_ID) / sum(A_ID), "removed": []}}}
+    (processed / "04_arx_identification.json").write_text(json.dumps({"models": models}))
+    with pytest.raises(pm.PapermillExecutionError, match="all_reproduced"):
+        pm.execute_notebook(NOTEBOOK, tmp_path / "out.ipynb", kernel_name="python3", cwd=str(tmp_path), progress_bar=False,
+                            parameters={"raw_dir": str(tmp_path / "raw"), "processed_dir": str(processed),
+                                        "figures_dir": str(tmp_path / "figures"), "plants": {}})
+    res = json.loads((processed / "05_root_locus_tuning.json").read_text())
+    t = res["tuned"]["id_delayed"]
+    G_red = ct.tf(B_ID, A_ID, DT_ID)
+    G_full = ct.tf(B_ID, np.polymul(A_ID, [1, 0, 0, 0, 0, 0]), DT_ID)
+    dc = ct.tf(t["gain"] * np.poly(t["zeros"]), [1, -2, 1], DT_ID)
+    assert np.abs(ct.poles(ct.feedback(dc * G_red, 1))).max() < 1  # fine on the model it was tuned on
+    assert np.abs(ct.poles(ct.feedback(dc * G_full, 1))).max() > 1  # unstable on the full model
+    assert t["tuned_on"] == "reduced" and not t["check_full_model"]["stable"]
+    assert t["meets_spec"] is False and "unstable on the full model" in t["violations"]
+    assert t["c_source"] is None and not (processed / "dc_id_delayed.c").exists()
+    assert res["tuned"]["id_finger-A"]["meets_spec"] and res["tuned"]["id_finger-A"]["c_source"]
+
+
 def test_figures_written(run):
     tmp, _ = run
     names = {p.name for p in (tmp / "figures").iterdir()}
     assert {"05_ch6_root_locus_published.png", "05_ch7_root_locus_published.png", "05_root_locus_tuned.png",
-            "05_fig6_7_tracking_ch7.png", "05_fig6_7_tracking_id_finger-A.png"} <= names
+            "05_fig6_7_tracking_ch7.png", "05_fig6_7_tracking_id_finger-A.png", "05_reduced_vs_full_step.png"} <= names

@@ -222,3 +222,81 @@ def test_plant_from_dict():
         tu.plant_from_dict({"num": [1], "den": [1, -0.5]}, name="plants['x']")
     with pytest.raises(ValueError, match="sample time"):
         tu.plant_from_dict({"num": [1], "den": [1, -0.5], "dt": -1}, name="plants['x']")
+
+
+# --- tuned on a reduced model, checked on the full one ------------------------------------
+def _with_pair(G, pole, zero):
+    """G·(z − zero)/(z − pole), rescaled so that the DC gain is G's (the §6.3 rule backwards)."""
+    k = (1.0 - pole) / (1.0 - zero)
+    return ct.tf(k * np.polymul(G.num[0][0], [1.0, -zero]), np.polymul(G.den[0][0], [1.0, -pole]), G.dt)
+
+
+@pytest.fixture(scope="module")
+def reduced_design():
+    res = tu.tune(SECOND_ORDER, "two_zeros", tu.Spec(0.707, 1.5), n_zeros=24, n_gains=81)
+    assert res.feasible, res.message
+    return res.best
+
+
+def test_step_modes_rebuild_the_step_response():
+    # y(k) = T(1) + sum c_i p_i^k for k >= 1 (partial fractions); T(1) = 1 for the type-2 loop
+    gain, zeros = 0.0375, [0.35, 0.85]
+    p, c = tu.step_modes(G7, gain, zeros)
+    t = np.arange(60) * H7
+    y = np.squeeze(ct.step_response(ct.feedback(ct.tf(gain * np.poly(zeros), [1, -2, 1], H7) * G7, 1), timepts=t).outputs)
+    k = np.arange(1, 60)
+    y_modes = 1.0 + np.real((c[None, :] * p[None, :] ** k[:, None]).sum(axis=1))
+    np.testing.assert_allclose(y_modes, y[1:], atol=1e-9)
+    amp = tu.mode_amplitudes(p, c)
+    cplx = np.abs(p.imag) > 1e-9
+    np.testing.assert_allclose(amp[cplx], 2 * np.abs(c[cplx]))
+    np.testing.assert_allclose(amp[~cplx], np.abs(c[~cplx]))
+
+
+def test_exactly_cancelled_pair_has_no_mode(reduced_design):
+    d = reduced_design
+    G = ct.tf(np.polymul(SECOND_ORDER.num[0][0], [1, -0.5]), np.polymul(SECOND_ORDER.den[0][0], [1, -0.5]), 0.15)
+    p, c = tu.step_modes(G, d.gain, d.zeros)
+    i = np.argmin(np.abs(p - 0.5))
+    assert abs(p[i] - 0.5) < 1e-9 and abs(c[i]) < 1e-9
+
+
+def test_check_on_full_model_close_pair_changes_nothing(reduced_design):
+    d, spec = reduced_design, tu.Spec(0.707, 1.5)
+    full = _with_pair(SECOND_ORDER, 0.6, 0.6002)
+    c = tu.check_on_full_model(full, d.gain, d.zeros, spec, tuned_on=SECOND_ORDER)
+    assert c["stable"] and c["meets_spec"] and c["violations"] == []
+    poles = np.array([complex(*q) for q in c["poles"]])
+    i = int(np.argmin(np.abs(poles - 0.6)))
+    assert abs(poles[i] - 0.6) < 1e-3 and c["mode_amplitude"][i] < 1e-3 and not c["dominant"][i]
+    assert c["zeta_dominant"] == pytest.approx(d.zeta_min, abs=2e-3)
+    assert c["step_max_difference"] < 1e-3 and c["pole_shift_max"] < 1e-3
+    assert c["gain_ratio_at_crossover"] == pytest.approx(1.0, abs=2e-3)
+    assert c["ramp_error"] == pytest.approx(0.0, abs=1e-3)
+
+
+def test_check_on_full_model_slow_dipole_reduces_crossover_gain(reduced_design):
+    # pole 0.994, zero 0.992, DC gain kept: at the crossover (ωh >> 0.008) |G/G'| = (1 - 0.994)/(1 - 0.992) = 0.75
+    d, spec = reduced_design, tu.Spec(0.707, 1.5)
+    c = tu.check_on_full_model(_with_pair(SECOND_ORDER, 0.994, 0.992), d.gain, d.zeros, spec, tuned_on=SECOND_ORDER)
+    assert c["gain_ratio_at_crossover"] == pytest.approx(0.75, rel=0.01)
+    assert c["stable"]
+    poles = np.array([complex(*q) for q in c["poles"]])
+    i = int(np.argmin(np.abs(poles - 0.993)))
+    assert abs(poles[i] - 0.992) < 1e-3 and c["mode_amplitude"][i] < 1e-2  # the loop cancels the dipole
+
+
+def test_check_on_full_model_flags_unstable_loop(reduced_design):
+    d, spec = reduced_design, tu.Spec(0.707, 1.5)
+    delayed = ct.tf(SECOND_ORDER.num[0][0], np.polymul(SECOND_ORDER.den[0][0], [1, 0, 0, 0, 0, 0]), 0.15)  # + 5 samples
+    c = tu.check_on_full_model(delayed, d.gain, d.zeros, spec, tuned_on=SECOND_ORDER)
+    assert not c["stable"] and c["max_abs_pole"] > 1 and not c["meets_spec"]
+    assert c["violations"] == ["unstable"] and math.isnan(c["settling_s"]) and math.isnan(c["step_max_difference"])
+
+
+def test_check_on_full_model_bad_input(reduced_design):
+    d = reduced_design
+    with pytest.raises(ValueError, match="negligible"):
+        tu.check_on_full_model(SECOND_ORDER, d.gain, d.zeros, tu.Spec(), negligible=0.0)
+    with pytest.raises(ValueError, match="full model: expected a discrete-time"):
+        tu.check_on_full_model(ct.tf([1], [1, 1]), d.gain, d.zeros, tu.Spec())

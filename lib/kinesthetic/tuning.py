@@ -325,6 +325,96 @@ def evaluate(plant: ct.TransferFunction, gain: float, zeros: Sequence[float],
                   ts, os_pct, ramp, iae, meets, viol)
 
 
+def step_modes(plant: ct.TransferFunction, gain: float,
+               zeros: Sequence[float]) -> tuple[np.ndarray, np.ndarray]:
+    """Closed-loop poles p_i and the coefficient c_i of each one's mode in the unit-step response.
+
+    For T(z) = N(z)/D(z) = Dc·G/(1 + Dc·G) with simple poles, the unit-step response is
+    y(k) = T(1) + Σ c_i p_iᵏ (k ≥ 1) with c_i = N(p_i) / (D'(p_i)·(p_i − 1)), the residue of
+    T(z)·z/(z − 1)·z^(k−1) at p_i. A pole nearly cancelled by a closed-loop zero (a plant zero
+    next to it) has a tiny c: it cannot spoil the response however low its ζ. Written here by
+    hand (python-control has no modal residues); assumes simple poles.
+
+    Args:
+        plant: discrete G(z); gain: Kc; zeros: controller zeros.
+    Returns:
+        (poles sorted with ``np.sort_complex``, complex coefficients c, in units of the step).
+    Dissertation: §6.3 (the reason near pole–zero pairs may be removed before tuning).
+    """
+    check_plant(plant)
+    n, d = _loop_polys(plant, np.asarray(zeros, dtype=float))
+    num, den = float(gain) * n, d + float(gain) * n
+    poles = np.sort_complex(np.roots(den))
+    return poles, np.polyval(num, poles) / (np.polyval(np.polyder(den), poles) * (poles - 1.0))
+
+
+def mode_amplitudes(poles: np.ndarray, coeffs: np.ndarray) -> np.ndarray:
+    """Peak size of each mode in the step response: |c| for a real pole, 2|c| for each member of a
+    conjugate pair (the amplitude of the real oscillation it makes with its partner)."""
+    p = np.asarray(poles, dtype=complex)
+    return np.abs(np.asarray(coeffs)) * np.where(np.abs(p.imag) > _POS_REAL_TOL * np.maximum(1.0, np.abs(p)), 2.0, 1.0)
+
+
+def check_on_full_model(full: ct.TransferFunction, gain: float, zeros: Sequence[float], spec: Spec, *,
+                        tuned_on: ct.TransferFunction | None = None, negligible: float = 0.01) -> dict:
+    """A design tuned on a reduced model G'(z), checked on the full model G(z) it came from.
+
+    The dissertation tunes on G' (§6.3–6.4.1) and runs the result on the finger; this is the
+    check in between. On the full loop: stability and poles; the step-response amplitude of every
+    mode (:func:`step_modes`, :func:`mode_amplitudes`); the *dominant* poles, those whose mode amplitude is at
+    least ``negligible`` (default 1 % of the step, half the 2 % settling band); ζ of the dominant
+    oscillatory poles and ζ over all poles; settling time, overshoot and ramp error from the full
+    loop's own step response (:func:`evaluate`, so ts and overshoot include every mode). With
+    ``tuned_on``: where each of its closed-loop poles went (distance to the nearest full-loop
+    pole), the largest difference between the two step responses, and |G/G'| and the phase of
+    G/G' at the gain crossover ω_c of Dc·G' (``ct.margin``) — where a model error moves the
+    dominant poles most.
+
+    Args:
+        full: the full discrete G(z); gain, zeros: the design; spec: the specification.
+        tuned_on: the reduced model the design was tuned on (optional).
+        negligible: mode amplitude below which a pole is not dominant (fraction of the step).
+    Returns:
+        {stable, max_abs_pole, poles ([re, im]), zeta, mode_amplitude, dominant (bools),
+        zeta_dominant, zeta_min_all, settling_s, overshoot_pct, ramp_error, meets_spec,
+        violations[, pole_shift_max, step_max_difference, crossover_rad_s,
+        gain_ratio_at_crossover, phase_diff_at_crossover_deg]}. ``meets_spec``: stable, ζ of the
+        dominant poles ≥ ζ_min, ts (and overshoot) met on the full model.
+    """
+    check_plant(full, "full model")
+    if not 0.0 < negligible < 1.0:
+        raise ValueError(f"negligible={negligible!r}: expected a step fraction in (0, 1)")
+    d = evaluate(full, gain, zeros, spec)
+    poles, coeffs = step_modes(full, gain, zeros)
+    amp = mode_amplitudes(poles, coeffs)
+    zeta = pole_zetas(poles, d.dt)
+    dominant = amp >= negligible
+    osc = oscillatory(poles) & dominant
+    zeta_dom = float(zeta[osc].min()) if osc.any() else 1.0
+    viol = list(_violations(d.stable, zeta_dom, d.settling_s, d.overshoot_pct, spec))
+    out = {"stable": d.stable, "max_abs_pole": d.max_abs_pole,
+           "poles": [[float(p.real), float(p.imag)] for p in poles], "zeta": zeta.tolist(),
+           "mode_amplitude": amp.tolist(), "dominant": dominant.tolist(), "negligible_amplitude": negligible,
+           "zeta_dominant": zeta_dom if d.stable else math.nan, "zeta_min_all": d.zeta_min,
+           "settling_s": d.settling_s, "overshoot_pct": d.overshoot_pct, "ramp_error": d.ramp_error,
+           "meets_spec": not viol, "violations": viol}
+    if tuned_on is not None:
+        r = evaluate(tuned_on, gain, zeros, spec)
+        out["pole_shift_max"] = float(max(np.abs(poles - p).min() for p in r.poles))
+        out["step_max_difference"] = math.nan
+        if d.stable and r.stable:
+            t = np.arange(record_samples(max(d.max_abs_pole, r.max_abs_pole), d.dt, spec.settling_s)) * d.dt
+            y = [np.squeeze(ct.step_response(ct.feedback(controller_tf(gain, zeros, d.dt) * g, 1), timepts=t).outputs)
+                 for g in (full, tuned_on)]
+            out["step_max_difference"] = float(np.abs(y[0] - y[1]).max())
+        _, pm_r, _, wc = ct.margin(controller_tf(gain, zeros, d.dt) * tuned_on)
+        zc = np.exp(1j * wc * d.dt)
+        out["crossover_rad_s"] = float(wc)
+        out["gain_ratio_at_crossover"] = float(abs(full(zc) / tuned_on(zc)))
+        out["phase_diff_at_crossover_deg"] = float(np.degrees(np.angle(full(zc) / tuned_on(zc))))
+    return out
+
+
 def check_published(plant: ct.TransferFunction, gain: float, zeros: Sequence[float]) -> dict:
     """A published design checked as printed and with the gain times h (Eq. 7.14, N = 1).
 
