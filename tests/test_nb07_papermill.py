@@ -1,0 +1,41 @@
+"""Notebook 07 run by papermill on the six Ch. 6 contact runs, copied into a temporary folder."""
+
+from __future__ import annotations
+
+import json
+
+import pandas as pd
+import papermill as pm
+import pytest
+
+from kinesthetic.paths import RAW_DIR, ROOT
+
+NB = ROOT / "notebooks" / "07_contact_tasks.ipynb"
+CONTACT_RUNS = ["firm_touch", "drag_23mm", "drag_24mm", "drag_25mm", "tap_2s", "tap_4s"]
+
+
+def test_nb07_on_the_contact_runs(tmp_path):
+    raw = tmp_path / "ch6_contact"
+    raw.mkdir()
+    for name in ("runs.csv", "runs_meta.csv"):
+        df = pd.read_csv(RAW_DIR / "ch6_multilink" / name, dtype=str, keep_default_na=False)
+        df[df["run"].isin(CONTACT_RUNS)].to_csv(raw / name, index=False)
+    params = {"raw_dir": str(raw), "processed_dir": str(tmp_path / "processed"),
+              "figures_dir": str(tmp_path / "figures")}
+    pm.execute_notebook(str(NB), str(tmp_path / "out.ipynb"), parameters=params, kernel_name="python3",
+                        cwd=str(tmp_path), progress_bar=False)
+    res = json.loads((tmp_path / "processed" / "07_contact_tasks.json").read_text())
+    ft = res["firm_touch"]
+    assert ft["impeded_s"] == pytest.approx(0.7, abs=0.15)  # Fig. 6.11b: impeded at t ≈ 0.7 s
+    assert ft["impeded_s"] < ft["detection_times_s"][0] < 1.8
+    assert ft["contact_held_fraction_after_s"]["fraction"] == 1.0
+    for run in ("drag_23mm", "drag_24mm", "drag_25mm"):
+        d = res["drag"][run]
+        assert len(d["detection_times_s"]) == 3 and len(d["release_times_s"]) == 3  # three boxes
+        errs = {(e["object"], e["edge"]): e["error_mm"] for e in d["edges"]}
+        assert errs[("box1", "front")] == pytest.approx(0.0, abs=1e-6)  # calibration object
+        assert all(abs(v) < 25.0 for v in errs.values())
+        assert all(v > 0 for v in d["lag_behind_contact_mm"])
+    assert res["tap_detection_ratio_4s_2s"] == pytest.approx(0.5, abs=0.1)  # §6.5: half the detections
+    assert res["tap"]["tap_2s"]["far_edge_true_m"] == pytest.approx(0.05)
+    assert len(list((tmp_path / "figures").glob("07_*.png"))) >= 4
