@@ -20,6 +20,7 @@ DATASETS: dict[str, str] = {
     "ch7_soft_finger": "ch7_soft_finger",  # issue 4: Ch. 7 PRBS + tap records
     "ch6_multilink": "ch6_multilink",  # issue 6: Ch. 6 MuJoCo finger: PRBS, closed-loop runs
     "ch5_closed_loop": "ch5_closed_loop",  # issue 3: Ch. 5 closed-loop tracking and touch runs
+    "ch7_free_motion": "ch7_free_motion",  # SPEC §5/06: Ch. 7 free-motion suite, free/contact error runs
 }
 
 

@@ -1,0 +1,100 @@
+"""Compact error records of many runs: ``error_runs.csv`` + ``error_runs_meta.csv``.
+
+For false-alarm and detection-delay estimates a detector only needs the reference and the
+tracking error of each run, so many runs are stored as
+
+``error_runs.csv``: run (integer id), t_s (s), ref, error (= ref − y, sensor unit),
+    contact_truth (0/1 or True/False: the finger is blocked).
+``error_runs_meta.csv``: run, role (``free`` | ``contact``), reference_kind (a kind of
+    :mod:`kinesthetic.references`), seed; optional contact_onset_s (s, empty for free runs) and
+    any further columns (read as text).
+
+Used by: notebooks/06_error_distributions_thresholds.ipynb (data/raw/ch7_free_motion).
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from kinesthetic.io._validate import DataError, read_table, require_choice, require_uniform_time
+from kinesthetic.io.runs import _bool
+from kinesthetic.paths import input_dir
+from kinesthetic.references import KINDS
+
+__all__ = ["ErrorRuns", "load_error_runs", "ROLES"]
+
+ROLES = ("free", "contact")
+_SAMPLES = {"run": "number", "t_s": "number", "ref": "number", "error": "number", "contact_truth": "text"}
+_META = {"run": "number", "role": "text", "reference_kind": "text", "seed": "number"}
+
+
+@dataclass
+class ErrorRuns:
+    """Validated error records.
+
+    Attributes:
+        samples: the rows of error_runs.csv (run as int, contact_truth as bool).
+        meta: error_runs_meta.csv indexed by run (contact_onset_s float, NaN when empty).
+    """
+
+    samples: pd.DataFrame
+    meta: pd.DataFrame
+
+    def select(self, **criteria) -> list[int]:
+        """Run ids whose meta columns equal the given values, e.g. ``select(role="free")``."""
+        m = self.meta
+        for col, val in criteria.items():
+            if col not in m.columns:
+                raise KeyError(f"error_runs_meta has no column {col!r}; columns: {list(m.columns)}")
+            m = m[m[col] == val]
+        return [int(r) for r in m.index]
+
+    def arrays(self, runs: list[int], column: str = "error", t_min: float = -np.inf) -> list[np.ndarray]:
+        """The ``column`` of each run in ``runs`` for t_s > t_min, as a list of arrays."""
+        s = self.samples[self.samples["t_s"] > t_min]
+        groups = dict(tuple(s.groupby("run", sort=False)))
+        return [groups[r][column].to_numpy() for r in runs]
+
+
+def load_error_runs(raw_dir: str | os.PathLike) -> ErrorRuns:
+    """Read and validate ``<raw_dir>/error_runs.csv`` and ``<raw_dir>/error_runs_meta.csv``.
+
+    Raises:
+        FileNotFoundError: raw_dir does not exist (names the parameter).
+        DataError: missing/misspelled column, NaN, a non-integer run id, an unknown role or
+            reference kind, a non-numeric contact_onset_s, runs without meta (or meta without
+            samples), non-increasing or irregular t_s within a run.
+    """
+    folder = input_dir(raw_dir)
+    s_path, m_path = folder / "error_runs.csv", folder / "error_runs_meta.csv"
+    samples = read_table(s_path, _SAMPLES)
+    m_header = pd.read_csv(m_path, nrows=0).columns if m_path.is_file() else []
+    meta = read_table(m_path, _META, {c: "text" for c in m_header if c not in _META})
+    for df, path in ((samples, s_path), (meta, m_path)):
+        bad = df["run"] != np.round(df["run"])
+        if bad.any():
+            raise DataError(f"{path}: column 'run' must hold integer ids; found {df['run'][bad].iloc[0]!r}")
+        df["run"] = df["run"].astype(int)
+    samples["contact_truth"] = _bool(samples, "contact_truth", s_path)
+    require_choice(meta, "role", list(ROLES), m_path)
+    require_choice(meta, "reference_kind", sorted(KINDS), m_path)
+    if "contact_onset_s" in meta.columns:
+        text = meta["contact_onset_s"].astype(str).str.strip()
+        values = pd.to_numeric(text.where(text != "", None), errors="coerce")
+        if (values.isna() & (text != "")).any():
+            raise DataError(f"{m_path}: column 'contact_onset_s' must be a number in s (or empty for free runs)")
+        meta["contact_onset_s"] = values.astype("float64")
+    if meta["run"].duplicated().any():
+        raise DataError(f"{m_path}: run {int(meta['run'][meta['run'].duplicated()].iloc[0])} appears twice")
+    runs_s, runs_m = set(samples["run"]), set(meta["run"])
+    if runs_s - runs_m:
+        raise DataError(f"{s_path}: run {min(runs_s - runs_m)} has no row in {m_path.name}")
+    if runs_m - runs_s:
+        raise DataError(f"{m_path}: run {min(runs_m - runs_s)} has no samples in {s_path.name}")
+    for name, grp in samples.groupby("run", sort=False):
+        require_uniform_time(grp["t_s"].to_numpy(), f"{s_path} (run {name})")
+    return ErrorRuns(samples=samples, meta=meta.set_index("run", drop=False))
