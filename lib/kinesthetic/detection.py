@@ -6,19 +6,31 @@ reset. Threshold selection follows the dissertation's rule "a value slightly hig
 error value seen while the finger is in free displacement", with the margin a parameter.
 The edge detector of §6.4.4 adds the four-sample debounce of §6.5 and also resets.
 
+Beyond the paper: the false-alarm rate of a threshold estimated from many free runs, per run
+(a run alarms if any of its samples crosses T: the latched block fires) and per sample, each
+with an exact binomial (Clopper–Pearson) interval from ``scipy.stats.binomtest``; the smallest
+threshold whose per-run false-alarm rate on given runs is at most α (α = 0 is the paper's rule
+with zero margin; calibrated on m runs, the next run alarms with probability ≤ 1/(m + 1) at α = 0
+when runs are exchangeable); and the "look-up table" of §6.4.2/§7.5.2, reference kind → T.
+
 Dissertation: §4.4 Eq. (4.10), §5.3.2 Eq. (5.9), §6.4.2, §7.5.2.
 Used in: notebooks/02_firm_touch_force_control.ipynb, notebooks/03_touch_detection_curvature_only.ipynb,
-kinesthetic.loop.
+notebooks/06_error_distributions_thresholds.ipynb, kinesthetic.loop.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
 
 import numpy as np
+from scipy.stats import binomtest
 
-__all__ = ["EdgeDetector", "ThresholdDetector", "select_threshold"]
+from kinesthetic.references import KINDS
+
+__all__ = ["EdgeDetector", "ThresholdDetector", "select_threshold", "Rate", "FalseAlarm", "false_alarm_rate",
+           "rate_threshold", "threshold_table", "lookup_threshold"]
 
 DEBOUNCE = 4  #: §6.5: a change is accepted after four consecutive samples
 
@@ -121,3 +133,109 @@ class EdgeDetector:
             self.events.append((self._k, crossed))
             self.ever_set = self.ever_set or crossed
         return self.touch
+
+
+# --- false-alarm rates and the look-up table (beyond the paper) ---------------------------------
+def _runs(free_runs: Iterable[Sequence[float]], what: str) -> list[np.ndarray]:
+    runs = [np.abs(np.asarray(r, dtype=float)) for r in free_runs]
+    if not runs or any(r.size == 0 for r in runs):
+        raise ValueError(f"{what}: need at least one free run, each with at least one sample")
+    if not all(np.isfinite(r).all() for r in runs):
+        raise ValueError(f"{what}: a free run contains NaN/inf")
+    return runs
+
+
+@dataclass(frozen=True)
+class Rate:
+    """k events out of n trials: ``rate`` = k/n and the exact (Clopper–Pearson) interval [low, high]."""
+
+    k: int
+    n: int
+    rate: float
+    low: float
+    high: float
+
+
+@dataclass(frozen=True)
+class FalseAlarm:
+    """False-alarm rate of a threshold: ``per_run`` (runs with any |e| > T) and ``per_sample``."""
+
+    threshold: float
+    per_run: Rate
+    per_sample: Rate
+
+
+def _rate(k: int, n: int, confidence: float) -> Rate:
+    ci = binomtest(k, n).proportion_ci(confidence_level=confidence, method="exact")
+    return Rate(int(k), int(n), k / n, float(ci.low), float(ci.high))
+
+
+def false_alarm_rate(free_runs: Iterable[Sequence[float]], threshold: float, *, confidence: float = 0.95) -> FalseAlarm:
+    """False-alarm rate of the block |e| > T on free (contact-free) runs.
+
+    Args:
+        free_runs: one error sequence per free run (the samples the block watches), any sign.
+        threshold: T > 0 (error unit).
+        confidence: level of the Clopper–Pearson intervals, in (0, 1).
+    Returns:
+        :class:`FalseAlarm` with per-run and per-sample counts, rates and intervals.
+    Raises:
+        ValueError: no runs, an empty run, NaN/inf errors, T ≤ 0, or a confidence outside (0, 1).
+
+    Dissertation: §6.4.2, §7.5.2 (the thresholds whose rates this estimates).
+    Used in: notebooks/06_error_distributions_thresholds.ipynb.
+    """
+    runs = _runs(free_runs, "false_alarm_rate")
+    threshold = float(threshold)
+    if not (math.isfinite(threshold) and threshold > 0):
+        raise ValueError(f"false_alarm_rate(threshold={threshold!r}): expected T > 0")
+    if not 0 < confidence < 1:
+        raise ValueError(f"false_alarm_rate(confidence={confidence!r}): expected a level in (0, 1)")
+    k_run = sum(bool((r > threshold).any()) for r in runs)
+    k_smp = sum(int((r > threshold).sum()) for r in runs)
+    n_smp = sum(r.size for r in runs)
+    return FalseAlarm(threshold, _rate(k_run, len(runs), confidence), _rate(k_smp, n_smp, confidence))
+
+
+def rate_threshold(free_runs: Iterable[Sequence[float]], alpha: float = 0.0) -> float:
+    """The smallest T whose per-run false-alarm rate on ``free_runs`` is at most ``alpha``.
+
+    T is the ⌊α·m⌋ + 1-th largest per-run maximum of |e| over the m runs (α = 0: the largest
+    free error, the paper's rule without margin); a run alarms when some |e| > T.
+
+    Raises:
+        ValueError: bad runs (see :func:`false_alarm_rate`) or α outside [0, 1).
+    """
+    runs = _runs(free_runs, "rate_threshold")
+    if not 0 <= alpha < 1:
+        raise ValueError(f"rate_threshold(alpha={alpha!r}): expected a per-run rate in [0, 1)")
+    top = np.sort([float(r.max()) for r in runs])[::-1]
+    return float(top[min(int(math.floor(alpha * len(top))), len(top) - 1)])
+
+
+def threshold_table(free_errors: Mapping[str, Iterable[float]], margin: float, *,
+                    relative: bool = False) -> dict[str, float]:
+    """The look-up table reference kind → T, each T by :func:`select_threshold` on that kind's errors.
+
+    Args:
+        free_errors: reference kind (a kind of :mod:`kinesthetic.references`) → its free errors.
+        margin, relative: as in :func:`select_threshold`.
+    Raises:
+        ValueError: an unknown reference kind, or bad errors/margin.
+
+    Dissertation: §6.4.2, §7.5.2 ("a look up table can be used to apply the threshold that
+    corresponds to a desired type of the reference signal").
+    """
+    table = {}
+    for kind, errors in free_errors.items():
+        if kind not in KINDS:
+            raise ValueError(f"threshold_table: unknown reference kind {kind!r}; expected one of {sorted(KINDS)}")
+        table[kind] = select_threshold(errors, margin, relative=relative)
+    return table
+
+
+def lookup_threshold(table: Mapping[str, float], kind: str) -> float:
+    """T for reference ``kind`` from a look-up table (KeyError naming the kinds it has)."""
+    if kind not in table:
+        raise KeyError(f"lookup_threshold: no threshold for reference kind {kind!r}; the table has {sorted(table)}")
+    return float(table[kind])

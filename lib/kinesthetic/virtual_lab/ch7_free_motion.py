@@ -66,7 +66,7 @@ G = 9.81
 T_CONSTANT, T_PERIODIC = 4.0, 22.0  # §7.5.2 thresholds (kΩ)
 N_FREE, N_CONTACT = 100, 50  # per reference kind
 CONTACT_WINDOW_S = (8.0, 26.0)  # contact onset drawn uniformly in this window
-CONTACT_RATE = {"constant": 2.0, "triangle": 0.0}  # kΩ/s the obstacle takes from the allowed signal
+CONTACT_RATE = {"constant": 2.0, "triangle": -30.0}  # kΩ/s taken from the allowed signal (< 0: it still rises)
 KINDS = ("constant", "triangle")
 
 
@@ -114,9 +114,9 @@ class StretchFinger:
     horizontal along z and curls down in the (y, z) plane; the base drive (x) accelerates it out
     of that plane and does not change its curvature to first order.
     Obstacle (contact events, from ``contact_onset_s`` on): the signal cannot exceed the level
-    y_c(t) = y(t_on) − rate·(t − t_on), y(t_on) the free signal at onset: ``rate`` = 0 is an
-    object in the path of a flexing finger (a triangle's next rise is stopped there), ``rate`` > 0
-    the arm pressing the finger onto an object. ``truth["contact"]`` is True while blocked.
+    y_c(t) = y(t_on) − rate·(t − t_on), y(t_on) the free signal at onset: ``rate`` < 0 is a
+    compliant object in the path of a flexing finger (the signal still rises, more slowly),
+    ``rate`` = 0 a rigid one, ``rate`` > 0 the arm pressing the finger onto an object. ``truth["contact"]`` is True while blocked.
     """
 
     pressure_unit = "kpa"
@@ -293,8 +293,9 @@ suite (arm axis cycling z, y, x), stored compactly (values rounded to 1e-3 kΩ):
 `run` (integer id), `t_s` [s], `ref`, `error` [kΩ], `contact_truth` (0/1).
 Meta: `run`, `role` (free | contact), `reference_kind`, `arm_motion`, `seed`, `contact_onset_s`,
 `contact_rate_kohm_s`. Contact: from the onset (constant: uniform in {CONTACT_WINDOW_S[0]:g}–{CONTACT_WINDOW_S[1]:g} s;
-triangle: at a uniform 10–90 % of the 2nd, 3rd or 4th rise after the lead-in) the signal cannot exceed y(t_on) − rate·(t − t_on): for the triangle rate 0 (an object in the path
-of the flexing finger stops it at the level it had at onset, on that rise or the next), for the
-constant reference rate {CONTACT_RATE['constant']:g} kΩ/s (the arm pressing the finger onto an object — a
-chosen severity). `contact_truth` is 1 while the finger is blocked.
+triangle: at a uniform 10–90 % of the 2nd, 3rd or 4th rise after the lead-in) the signal cannot exceed y(t_on) − rate·(t − t_on): for the triangle rate {CONTACT_RATE['triangle']:g} kΩ/s (a compliant
+object in the path of the flexing finger: from the level it had at onset the signal can still rise,
+but at 30 kΩ/s, under half the reference's {2 * TRI_SPAN / PERIOD_S:.0f} kΩ/s), for the constant reference
+rate {CONTACT_RATE['constant']:g} kΩ/s (the arm pressing the finger onto an object). Both severities are
+this simulation's choice. `contact_truth` is 1 while the finger is blocked.
 """
