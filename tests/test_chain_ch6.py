@@ -82,6 +82,28 @@ def test_design_meets_spec_on_reduced_model_and_is_stable_on_full_model(chain):
         assert f"{float(np.float32(t['gain'])):.9e}f" in (processed / t["c_source"]).read_text(), exp  # b1 = Kc of Dc(z) in the C file
 
 
+def test_exported_design_meets_spec_on_full_model_dominant_poles(chain):
+    """On the full model the exported design meets the spec too (notebook 05 re-tunes with the spec
+    required on both when the design tuned on G' alone misses it): ζ of the poles whose step-mode
+    amplitude is ≥ 1 % (scipy residues, recomputed here), settling time of the full loop's step."""
+    import scipy.signal as sig
+    _, ident, res = chain
+    for exp, m in ident["models"].items():
+        t = res["tuned"][f"id_{exp}"]
+        cl = closed_loop(full_model(m), t)
+        num, den = np.ravel(cl.num[0][0]), np.ravel(cl.den[0][0])
+        r, p, _ = sig.residuez(np.r_[np.zeros(len(den) - len(num)), num], den)
+        amp = np.abs(r * p / (1 - p)) * np.where(np.abs(p.imag) > 1e-9, 2, 1)
+        osc = ((np.abs(p.imag) > 1e-9) | (p.real < 0)) & (amp >= 0.01)
+        zeta = -np.log(np.abs(p[osc])) / np.hypot(np.log(np.abs(p[osc])), np.angle(p[osc]))
+        assert zeta.min() >= ZETA_MIN - 1e-9, (exp, zeta)
+        assert ct.step_info(cl, timepts=np.arange(0, 60, m["dt_s"]))["SettlingTime"] < SETTLING_S, exp
+        assert t["check_full_model"]["meets_spec"], exp
+        d0 = t["design_on_reduced_only"]  # the dissertation's design (tuned on G' alone) is kept in the file
+        assert d0["meets_spec"] and d0["check_full_model"]["stable"], exp
+        assert t["full_model_spec_required"] == (not d0["check_full_model"]["meets_spec"]), exp
+
+
 def test_near_pairs_cancelled_in_closed_loop(chain):
     """Each plant pole notebook 04 removed has a closed-loop pole within 0.01 of it on the full loop,
     with a step-response mode amplitude below 1 % (recomputed here from the residues)."""

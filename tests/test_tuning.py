@@ -300,3 +300,36 @@ def test_check_on_full_model_bad_input(reduced_design):
         tu.check_on_full_model(SECOND_ORDER, d.gain, d.zeros, tu.Spec(), negligible=0.0)
     with pytest.raises(ValueError, match="full model: expected a discrete-time"):
         tu.check_on_full_model(ct.tf([1], [1, 1]), d.gain, d.zeros, tu.Spec())
+
+
+def test_tune_also_on_full_model_meets_spec_on_both():
+    """A slow dipole (pole 0.994, zero 0.993, DC gain kept) spoils the design tuned on G' alone;
+    the search with also_on=G finds one meeting the spec on both, re-checked here independently
+    (scipy residues for the dominant poles, python-control damp/step_info)."""
+    import scipy.signal as sig
+    spec = tu.Spec(0.707, 1.5)
+    full = _with_pair(SECOND_ORDER, 0.994, 0.993)
+    alone = tu.tune(SECOND_ORDER, "two_zeros", spec)
+    assert alone.feasible and not tu.check_on_full_model(full, alone.best.gain, alone.best.zeros, spec)["meets_spec"]
+    res = tu.tune(SECOND_ORDER, "two_zeros", spec, also_on=full)
+    assert res.feasible and res.full_check["meets_spec"], res.message
+    d = res.best
+    independent_check(SECOND_ORDER, d.gain, d.zeros, spec)  # on G'
+    loop = ct.feedback(ct.tf(d.gain * np.poly(d.zeros), [1, -2, 1], 0.15) * full, 1)
+    num, den = np.ravel(loop.num[0][0]), np.ravel(loop.den[0][0])
+    r, p, _ = sig.residuez(np.r_[np.zeros(len(den) - len(num)), num], den)  # T = sum r/(1 - p z^-1)
+    amp = np.abs(r * p / (1 - p)) * np.where(np.abs(p.imag) > 1e-9, 2, 1)  # step transient r p^(k+1)/(p - 1)
+    assert np.abs(p).max() < 1
+    osc = ((np.abs(p.imag) > 1e-9) | (p.real < 0)) & (amp >= 0.01)
+    zeta = -np.log(np.abs(p[osc])) / np.sqrt(np.log(np.abs(p[osc])) ** 2 + np.angle(p[osc]) ** 2)
+    assert zeta.min() >= 0.707 - 1e-9
+    assert ct.step_info(loop, timepts=np.arange(0, 60, 0.15))["SettlingTime"] < 1.5
+
+
+def test_tune_also_on_reports_infeasible_on_both():
+    full = _with_pair(SECOND_ORDER, 0.994, 0.992)
+    res = tu.tune(SECOND_ORDER, "two_zeros", tu.Spec(0.707, 1.5), n_zeros=24, n_gains=81, also_on=full)
+    assert not res.feasible and "on both the model and the full model" in res.message
+    assert "full model:" in res.message and res.full_check is not None and not res.full_check["meets_spec"]
+    with pytest.raises(ValueError, match="sample time"):
+        tu.tune(SECOND_ORDER, "two_zeros", tu.Spec(), also_on=ct.tf([1.0], [1.0, -0.5], 0.05))

@@ -21,6 +21,7 @@ Used in: notebooks/05_root_locus_tuning.ipynb
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
@@ -407,7 +408,9 @@ def check_on_full_model(full: ct.TransferFunction, gain: float, zeros: Sequence[
             y = [np.squeeze(ct.step_response(ct.feedback(controller_tf(gain, zeros, d.dt) * g, 1), timepts=t).outputs)
                  for g in (full, tuned_on)]
             out["step_max_difference"] = float(np.abs(y[0] - y[1]).max())
-        _, pm_r, _, wc = ct.margin(controller_tf(gain, zeros, d.dt) * tuned_on)
+        with warnings.catch_warnings():  # python-control's note that it falls back to its 'frd' method
+            warnings.filterwarnings("ignore", message="stability_margins: Falling back", category=UserWarning)
+            _, _, _, wc = ct.margin(controller_tf(gain, zeros, d.dt) * tuned_on)
         zc = np.exp(1j * wc * d.dt)
         out["crossover_rad_s"] = float(wc)
         out["gain_ratio_at_crossover"] = float(abs(full(zc) / tuned_on(zc)))
@@ -565,7 +568,8 @@ class TuningResult:
     ``best`` is the design meeting the spec with the smallest integral of |ramp error| (the
     loop's purpose is ramp tracking; this also penalises slow pole–zero dipoles), or — when ``feasible`` is False — the closest design (see :func:`tune`).
     ``feasible_region`` lists (zeros, Kc_min, Kc_max, ts_best) for each screened zero set (grid
-    and refinement) with at least one screened gain meeting the spec.
+    and refinement) with at least one screened gain meeting the spec. ``full_check`` is
+    :func:`check_on_full_model` of ``best`` when :func:`tune` was given ``also_on``.
     """
 
     best: Design
@@ -574,25 +578,53 @@ class TuningResult:
     spec: Spec
     n_screened: int
     feasible_region: list = field(default_factory=list)
+    full_check: dict | None = None
 
 
 def _rank_key(stable: bool, zmin: float, ts_s: float, os_pct: float, iae: float, pmax: float,
-              spec: Spec) -> tuple:
-    """Lexicographic rank: stability, ζ shortfall, settling excess, overshoot excess, then the
-    integral of |ramp error| and the settling time."""
+              spec: Spec, full_short: float = 0.0) -> tuple:
+    """Lexicographic rank: stability, ζ shortfall, settling excess, overshoot excess, shortfall on
+    the full model (:func:`_full_shortfall`, 0 without one), then the integral of |ramp error| and
+    the settling time."""
     if not stable:
-        return (1, pmax, 0.0, 0.0, 0.0, 0.0)
+        return (1, pmax, 0.0, 0.0, 0.0, 0.0, 0.0)
     z_short = max(0.0, spec.zeta_min - zmin)
     ts_ex = max(0.0, ts_s - spec.settling_s) / spec.settling_s if math.isfinite(ts_s) else math.inf
     if ts_s >= spec.settling_s and ts_ex == 0.0:
         ts_ex = 1e-9  # ts == bound: not met (strict <)
     os_ex = 0.0 if spec.overshoot_pct is None else max(0.0, os_pct - spec.overshoot_pct)
-    return (0, z_short, ts_ex, os_ex, iae, ts_s)
+    return (0, z_short, ts_ex, os_ex, full_short, iae, ts_s)
+
+
+def _full_shortfall(full: ct.TransferFunction, zeros: Sequence[float], gain: float, spec: Spec,
+                    negligible: float) -> float:
+    """How far Kc·∏(z − zc)/(z − 1)² misses ``spec`` on ``full`` as :func:`check_on_full_model` judges
+    it (ζ of the dominant poles, 2 % settling, overshoot), by numpy/lfilter: 0 when met, inf when
+    unstable, else ζ shortfall + relative settling excess + overshoot excess (%/100)."""
+    n, d = _loop_polys(full, np.asarray(zeros, dtype=float))
+    num, den = gain * n, d + gain * n
+    p = np.roots(den)
+    pmax = float(np.abs(p).max())
+    if not pmax < 1.0:
+        return math.inf
+    dt = float(full.dt)
+    amp = mode_amplitudes(p, np.polyval(num, p) / (np.polyval(np.polyder(den), p) * (p - 1.0)))
+    sel = oscillatory(p) & (amp >= negligible)
+    zdom = float(pole_zetas(p[sel], dt).min()) if sel.any() else 1.0
+    ts, os_pct, _ = _step_screen(n, d, gain, record_samples(pmax, dt, spec.settling_s), dt)
+    if not math.isfinite(ts):
+        return math.inf
+    short = max(0.0, spec.zeta_min - zdom) + max(0.0, ts - spec.settling_s) / spec.settling_s
+    short += 1e-9 if ts >= spec.settling_s else 0.0
+    if spec.overshoot_pct is not None:
+        short += max(0.0, os_pct - spec.overshoot_pct) / 100.0
+    return short
 
 
 def tune(plant: ct.TransferFunction, structure: str, spec: Spec, *,
          zero_range: tuple[float, float] = (-0.5, 0.99), n_zeros: int | None = None,
-         n_gains: int = 121, refine_rounds: int = 3) -> TuningResult:
+         n_gains: int = 121, refine_rounds: int = 3, also_on: ct.TransferFunction | None = None,
+         negligible: float = 0.01) -> TuningResult:
     """Search Kc and the controller zero(s) for a design meeting ``spec``.
 
     Method (deterministic, no random numbers):
@@ -604,13 +636,17 @@ def tune(plant: ct.TransferFunction, structure: str, spec: Spec, *,
          ramp responses by ``scipy.signal.lfilter`` give the 2 % settling time, overshoot
          and ∫|ramp error| dt;
       3. all screened points are ranked lexicographically (stable; ζ shortfall; settling-time
-         excess; overshoot excess; then smallest ∫|ramp error| dt, then settling time) — so
+         excess; overshoot excess; with ``also_on``, the shortfall on that full model of the
+         points that meet the spec on ``plant`` — ζ of its dominant poles, settling time and
+         overshoot as :func:`check_on_full_model` counts them; then smallest ∫|ramp error| dt,
+         then settling time) — so
          among the designs that meet the spec the best tracks a ramp best, and otherwise the
          closest one violates the spec least in that order;
       4. local refinement around the best point: a 5-point grid per zero (± one grid step)
          and per gain (± one gain step, log), halving the steps, ``refine_rounds`` times;
-      5. the best candidates are re-checked with python-control (:func:`evaluate`); the first
-         that meets the spec is returned. If none does, the best-ranked one is returned with
+      5. the best candidates are re-checked with python-control (:func:`evaluate`, and
+         :func:`check_on_full_model` with ``also_on``); the first that meets the spec (on
+         both models with ``also_on``) is returned. If none does, the best-ranked one is returned with
          ``feasible=False`` and a message saying no design of this structure meets the spec.
 
     Args:
@@ -621,6 +657,10 @@ def tune(plant: ct.TransferFunction, structure: str, spec: Spec, *,
         n_zeros: zero grid size (default 150 for one zero, 36 for two).
         n_gains: gains per zero set.
         refine_rounds: refinement rounds (0 for none).
+        also_on: optional full model G(z) of which ``plant`` is a reduction (§6.3); the design
+            must then meet the spec on it too (tuned on G', checked on G inside the search).
+        negligible: with ``also_on``, mode amplitude below which a full-model pole is not
+            dominant (see :func:`check_on_full_model`).
     Returns:
         :class:`TuningResult`.
     Raises:
@@ -639,6 +679,10 @@ def tune(plant: ct.TransferFunction, structure: str, spec: Spec, *,
     lo_z, hi_z = zero_range
     if not (-1.0 <= lo_z < hi_z <= 1.0):
         raise ValueError(f"zero_range={zero_range!r}: expected lo < hi within [-1, 1]")
+    if also_on is not None:
+        check_plant(also_on, "also_on (full model)")
+        if abs(float(also_on.dt) - dt) > 1e-9 * dt:
+            raise ValueError(f"also_on: sample time {also_on.dt} s differs from the plant's {dt} s")
     nz = STRUCTURES[structure]
     n_zeros = n_zeros or (150 if nz == 1 else 36)
     grid = np.linspace(lo_z, hi_z, n_zeros)
@@ -661,7 +705,11 @@ def tune(plant: ct.TransferFunction, structure: str, spec: Spec, *,
             if stable and zmin >= spec.zeta_min:
                 n_s = record_samples(pmax, dt, spec.settling_s)
                 ts, os_, iae = _step_screen(n, d, k, max(n_s, samples), dt)
-            points[key] = _rank_key(stable, zmin, ts, os_, iae, pmax, spec)
+            rank = _rank_key(stable, zmin, ts, os_, iae, pmax, spec)
+            if also_on is not None and rank[:4] == (0, 0.0, 0.0, 0.0):
+                rank = _rank_key(stable, zmin, ts, os_, iae, pmax, spec,
+                                 _full_shortfall(also_on, zs, float(k), spec, negligible))
+            points[key] = rank
 
     for zs in zsets:
         screen(zs, gains)
@@ -688,28 +736,38 @@ def tune(plant: ct.TransferFunction, structure: str, spec: Spec, *,
 
     region = _region(points)
     ranked = sorted(points, key=points.get)[:25]
-    first = None
+    first = first_chk = None
     for zs, k in ranked:
         d = evaluate(plant, k, zs, spec)
-        first = first or d
-        if d.meets_spec:
+        chk = None if also_on is None else check_on_full_model(also_on, k, zs, spec, tuned_on=plant,
+                                                               negligible=negligible)
+        if first is None:
+            first, first_chk = d, chk
+        if d.meets_spec and (chk is None or chk["meets_spec"]):
             msg = (f"{structure}: Kc = {d.gain:.5g}, zeros = {np.round(d.zeros, 4).tolist()} meets "
                    f"zeta >= {spec.zeta_min} (worst {d.zeta_min:.3f}), ts = {d.settling_s:.3g} s "
                    f"< {spec.settling_s} s, overshoot {d.overshoot_pct:.3g} %")
-            return TuningResult(d, True, msg, spec, len(points), region)
-    msg = (f"no design of the structure {structure} meets the specification (zeta >= {spec.zeta_min}, "
+            if chk is not None:
+                msg += (f"; on the full model too (dominant zeta {chk['zeta_dominant']:.3f}, "
+                        f"ts = {chk['settling_s']:.3g} s)")
+            return TuningResult(d, True, msg, spec, len(points), region, chk)
+    where = "" if also_on is None else " on both the model and the full model"
+    viol = list(first.violations) + ([] if first_chk is None or first_chk["meets_spec"] else
+                                     [f"full model: {v}" for v in first_chk["violations"]])
+    msg = (f"no design of the structure {structure} meets the specification{where} (zeta >= {spec.zeta_min}, "
            f"ts < {spec.settling_s} s" + (f", overshoot <= {spec.overshoot_pct} %" if spec.overshoot_pct
                                             is not None else "")
            + f") on the {n_grid} grid points searched; closest: Kc = {first.gain:.5g}, zeros = "
-           f"{np.round(first.zeros, 4).tolist()}, violating: {'; '.join(first.violations)}")
-    return TuningResult(first, False, msg, spec, len(points), region)
+           f"{np.round(first.zeros, 4).tolist()}, violating: {'; '.join(viol)}")
+    return TuningResult(first, False, msg, spec, len(points), region, first_chk)
 
 
 def _region(points: Mapping[tuple, tuple]) -> list:
-    """Per zero set: (zeros, smallest and largest screened Kc meeting the spec, shortest ts)."""
+    """Per zero set: (zeros, smallest and largest screened Kc meeting the spec — on both models with
+    ``also_on`` — and the shortest ts)."""
     acc: dict[tuple, list] = {}
     for (zs, k), key in points.items():
-        if key[:4] == (0, 0.0, 0.0, 0.0) and math.isfinite(key[5]):
-            a = acc.setdefault(zs, [k, k, key[5]])
-            a[0], a[1], a[2] = min(a[0], k), max(a[1], k), min(a[2], key[5])
+        if key[:5] == (0, 0.0, 0.0, 0.0, 0.0) and math.isfinite(key[6]):
+            a = acc.setdefault(zs, [k, k, key[6]])
+            a[0], a[1], a[2] = min(a[0], k), max(a[1], k), min(a[2], key[6])
     return [(list(zs), v[0], v[1], v[2]) for zs, v in sorted(acc.items())]
