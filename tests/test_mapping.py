@@ -141,6 +141,18 @@ def test_truth_mask_best_shift_and_object_scores():
     assert row["dx_center_mm"] == pytest.approx(0.0, abs=1e-9) and row["dy_center_mm"] == pytest.approx(0.0, abs=1e-9)
 
 
+def test_best_shift_splits_a_stretched_detection_in_the_middle():
+    obj = box("b", 0.05, 0.09, -0.0225, 0.0075, 0.03)  # 10 columns (i = 13 … 22), rows 6 … 11
+    m = rect_map([(13 + 5, 22 + 1 + 5 + 4, 6, 12, 5.0)])  # 14 columns, starting 5 cells further along x
+    fp = mp.extract_footprints(m, 1.0)
+    shifts = np.round(np.arange(0, 0.06, 0.004), 9)  # IoU 10/14 for shifts of 5 … 9 cells
+    shift, score = mp.best_shift(fp.mask, [obj], m, shifts)
+    assert score == pytest.approx(10 / 14) and shift == pytest.approx(7 * DX)
+    e = mp.edge_errors(fp, m, obj, shift)
+    np.testing.assert_allclose(e["front_error_mm"], -2e3 * DX, atol=0.2 + 1e-9)
+    np.testing.assert_allclose(e["back_error_mm"], 2e3 * DX, atol=0.2 + 1e-9)
+
+
 def test_edge_errors_of_a_stretched_detection():
     obj = box("b", 0.05, 0.09, -0.0225, 0.0075, 0.03)  # its edges lie on cell edges (centres at k·DX, −0.05 + k·DY)
     # detected: starts 1 cell early and ends 3 cells late along x, same rows

@@ -298,7 +298,9 @@ def best_shift(mask: np.ndarray, objects: Sequence[HasHeight], emap: ErrorMap,
 
     A one-parameter registration between the base-position map and the world (hand-written):
     the finger trails the base, so the map is the scene displaced by the base-to-contact
-    distance. The first of equal maxima is returned.
+    distance. When the detection is longer than the object, a range of shifts gives the same
+    IoU (the object fits anywhere inside it); the middle one of the tied maximisers is returned,
+    which splits the excess between the front and the back edge.
 
     Args:
         mask: detected cells (n_y, n_x).
@@ -313,8 +315,9 @@ def best_shift(mask: np.ndarray, objects: Sequence[HasHeight], emap: ErrorMap,
     shifts = np.asarray(shifts, float)
     if shifts.size == 0:
         raise ValueError("best_shift: expected at least one candidate shift")
-    scores = [iou(mask, truth_mask(objects, emap, s)) for s in shifts]
-    k = int(np.argmax(scores))
+    scores = np.array([iou(mask, truth_mask(objects, emap, s)) for s in shifts])
+    tied = np.flatnonzero(scores >= scores.max() - 1e-12)
+    k = int(tied[len(tied) // 2])
     return float(shifts[k]), float(scores[k])
 
 

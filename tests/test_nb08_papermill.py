@@ -1,0 +1,93 @@
+"""notebooks/08_workspace_mapping.ipynb run by papermill on a tiny synthetic raster of one box.
+
+The scene is ``tap_box`` (one 0.1 × 0.1 × 0.03 m box centred at the origin). The synthetic arm
+makes passes along +x at y = −0.0775 … 0.0775 m, 0.005 m apart (no pass on a box edge), a sample
+every 4 mm (0.2 s at 0.02 m/s) after 3 s at rest. The "finger" is blocked — error 5 mm — while
+the base is in [x0 + 0.05, x1 + 0.07] and the pass crosses the box: a contact seen 50 mm behind
+the base at the front edge and 70 mm at the back edge, as a trailing finger would.
+
+Expected by hand: the detection is 0.12 m (31 cells of 4 mm, x_base = 0 … 0.12 m) long, the box
+0.1 m (25 cells), so every shift that puts the box inside it gives IoU 25/31 and the middle one
+is ≈ 0.06 m (± a cell, depending on which ends fall on cell centres); the front edge is then
+≈ 12 mm early and the back edge ≈ 12 mm late (± one cell between them).
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pandas as pd
+import papermill as pm
+import pytest
+
+from kinesthetic.paths import ROOT
+
+NOTEBOOK = ROOT / "notebooks" / "08_workspace_mapping.ipynb"
+X0, X1, HALF_Y = -0.05, 0.05, 0.05  # tap_box footprint
+
+
+def write_dataset(raw, raster=True):
+    rng = np.random.default_rng(8)
+    rows, meta = [], []
+    ys = -0.0775 + 0.005 * np.arange(32)
+    for k, yp in enumerate(ys):
+        t = 0.2 * np.arange(15 + 88)
+        x = np.where(t < 3.0, -0.1, -0.1 + 0.02 * (t - 3.0))
+        contact = (np.abs(yp) < HALF_Y) & (x >= X0 + 0.05 - 1e-9) & (x <= X1 + 0.07 + 1e-9)
+        error = np.where(contact, 5.0, 0.0) + rng.normal(0.0, 0.05, t.size)
+        ref = np.full(t.size, 24.0)
+        run = f"raster_{k:02d}"
+        rows.append(pd.DataFrame({"run": run, "t_s": t, "ref": ref, "y": ref - error, "error": error,
+                                  "p_cmd": 0.6, "p_meas": 0.6, "mode": "track", "touch": contact.astype(int),
+                                  "contact_truth": contact.astype(int), "contact_force_n": 0.05 * contact,
+                                  "x_m": x, "y_m": yp, "z_m": 0.075}))
+        meta.append({"run": run, "task": "raster" if raster else "drag", "scene": "tap_box", "reference_kind": "constant",
+                     "period_s": "", "threshold": 1.0, "seed": k})
+    raw.mkdir()
+    pd.concat(rows).to_csv(raw / "runs.csv", index=False, float_format="%.6g")
+    pd.DataFrame(meta).to_csv(raw / "runs_meta.csv", index=False)
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("nb08")
+    write_dataset(tmp / "raw")
+    pm.execute_notebook(NOTEBOOK, tmp / "out.ipynb", kernel_name="python3", cwd=str(tmp), progress_bar=False,
+                        parameters={"raw_dir": str(tmp / "raw"), "processed_dir": str(tmp / "processed"),
+                                    "figures_dir": str(tmp / "figures")})
+    return tmp, json.loads((tmp / "processed" / "08_workspace_mapping.json").read_text())
+
+
+def test_iou_shift_and_edge_errors_of_the_one_box(run):
+    _, res = run
+    assert list(res["iou"]) == ["tap_box"]
+    # 0.1 m spans 25 cells of 4 mm, or 26 cell centres when both ends fall on centres (inclusive bounds)
+    assert min(abs(res["iou"]["tap_box"] - 25 / 31), abs(res["iou"]["tap_box"] - 26 / 31)) < 1e-9
+    assert res["shift_m"]["tap_box"] == pytest.approx(0.06, abs=0.003)
+    assert res["iou_base_frame"]["tap_box"] < 0.5
+    assert res["edge_error_mm"]["tap_box"] == pytest.approx(12.0, abs=3.0)
+    e = res["edge_errors_mm"]["tap_box"]["box"]
+    assert e["front_mean"] == pytest.approx(-12.0, abs=3.0) and e["back_mean"] == pytest.approx(12.0, abs=3.0)
+    assert e["passes"] == 20  # the passes with |y| < 0.05 m
+    assert res["components"]["tap_box"] == 1 and res["pass_step_m"]["tap_box"] == pytest.approx(0.005)
+    length, width = res["extracted_size_m"]["tap_box"]["box"].values()
+    assert length == pytest.approx(0.124, abs=1e-6) and width == pytest.approx(0.1, abs=1e-6)
+    assert res["error_level_mm"]["tap_box"]["box"] == pytest.approx(5.0, abs=0.05)
+
+
+def test_one_box_has_no_height_correlation_and_no_wheel(run):
+    tmp, res = run
+    assert res["height_error_correlation"] is None and res["valve_wheel"] is None
+    assert res["iou_vs_threshold"]["tap_box"]["10.0"] == 0.0  # above the 5 mm plateau nothing is left
+    names = {p.name for p in (tmp / "figures").glob("*.png")}
+    assert {"08_fig6_13_maps.png", "08_footprints_edges.png", "08_edge_errors.png", "08_iou_vs_threshold.png"} <= names
+    assert "08_fig6_13d_wheel_parts.png" not in names
+
+
+def test_a_dataset_without_raster_runs_is_rejected(tmp_path):
+    write_dataset(tmp_path / "raw", raster=False)
+    with pytest.raises(pm.PapermillExecutionError, match="task == 'raster'"):
+        pm.execute_notebook(NOTEBOOK, tmp_path / "out.ipynb", kernel_name="python3", cwd=str(tmp_path), progress_bar=False,
+                            parameters={"raw_dir": str(tmp_path / "raw"), "processed_dir": str(tmp_path / "p"),
+                                        "figures_dir": str(tmp_path / "f")})
