@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from kinesthetic.controllers import DiscreteController
-from kinesthetic.residual_detectors import cusum, detection_delays, error_transfer_function, first_alarm, predicted_error
+from kinesthetic.residual_detectors import (cusum, detection_delays, detector_statistics, error_transfer_function,
+                                           first_alarm, predicted_error)
 
 
 def test_predicted_error_of_a_proportional_loop_on_a_delay():
@@ -58,3 +59,11 @@ def test_first_alarm_and_delays():
     assert detection_delays([[0, 9, 0]], [2], 4.0)["early"] == 1
     with pytest.raises(ValueError, match="contact start"):
         detection_delays([[0.0]], [], 1.0)
+
+
+def test_detector_statistics():
+    st = detector_statistics([[1.0, -3.0]], [[0.5, -1.0]], sigma=0.5, drift=0.0)
+    assert st["fixed"][0].tolist() == [1.0, 3.0] and st["model"][0].tolist() == [0.5, 1.0]
+    assert st["cusum"][0] == pytest.approx([1.0, 2.0])  # g⁺ 1, 0; g⁻ 0, 2
+    with pytest.raises(ValueError, match="one residual"):
+        detector_statistics([[1.0]], [], 1.0)

@@ -31,7 +31,7 @@ from collections.abc import Sequence
 import control as ct
 import numpy as np
 
-__all__ = ["error_transfer_function", "predicted_error", "cusum", "first_alarm", "detection_delays"]
+__all__ = ["error_transfer_function", "predicted_error", "cusum", "detector_statistics", "first_alarm", "detection_delays"]
 
 
 def error_transfer_function(D: ct.TransferFunction, G: ct.TransferFunction) -> ct.TransferFunction:
@@ -76,6 +76,22 @@ def cusum(residual: Sequence[float], sigma: float, drift: float = 0.5) -> np.nda
         gm = max(0.0, gm - v - drift)
         out[k] = max(gp, gm)
     return out
+
+
+def detector_statistics(errors: Sequence[Sequence[float]], residuals: Sequence[Sequence[float]], sigma: float,
+                        drift: float = 0.5) -> dict[str, list[np.ndarray]]:
+    """The per-sample statistics of the three detectors (module docstring) for each run.
+
+    Args:
+        errors: e per run; residuals: e − ê per run (same samples); sigma, drift: of the CUSUM.
+    Returns:
+        {"fixed": [|e|…], "model": [|e − ê|…], "cusum": [max(g⁺, g⁻)…]}.
+    """
+    if len(errors) != len(residuals):
+        raise ValueError("detector_statistics: one residual sequence per error sequence is needed")
+    return {"fixed": [np.abs(np.asarray(e, dtype=float)) for e in errors],
+            "model": [np.abs(np.asarray(r, dtype=float)) for r in residuals],
+            "cusum": [cusum(r, sigma, drift) for r in residuals]}
 
 
 def first_alarm(statistic: Sequence[float], threshold: float, start: int = 0) -> int | None:

@@ -196,6 +196,7 @@ def _suite() -> tuple[pd.DataFrame, pd.DataFrame]:
         meta.append({"run": name, "task": "free_motion", "reference_kind": kind,
                      "period_s": PERIOD_S if kind == "triangle" else math.nan,
                      "reference_level": CONSTANT_LEVEL if kind == "constant" else TRI_LOW + TRI_SPAN,
+                     "reference_low": CONSTANT_LEVEL if kind == "constant" else TRI_LOW,
                      "arm_motion": axis, "threshold": T_CONSTANT if kind == "constant" else T_PERIODIC,
                      "controller": "Kc*h*(z-0.35)(z-0.85)/(z-1)^2, Kc=0.25, h=0.15", "seed": seed})
     runs = pd.concat(logs, ignore_index=True)
@@ -285,6 +286,7 @@ Every sample of `run_loop`'s log: `run`, `t_s` [s], `ref`, `y`, `error` (= ref �
 `p_cmd_kpa`, `p_meas_kpa` [kPa], `mode`, `touch` (no detector: False), `contact_truth` (False),
 `x_m`, `y_m`, `z_m` [m] (base offset from its start). Meta: `run`, `task` (free_motion),
 `reference_kind` (constant | triangle), `period_s`, `reference_level` (level or triangle peak, kΩ),
+`reference_low` (level or triangle low, kΩ),
 `arm_motion` (z | y | x), `threshold` (the published T: 4 and 22 kΩ), `controller`, `seed`.
 
 ## error_runs.csv / error_runs_meta.csv (contract `kinesthetic.io.error_runs`)
