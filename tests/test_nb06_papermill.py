@@ -31,7 +31,10 @@ def test_nb06_on_small_datasets(tmp_path):
     _copy(RAW_DIR / "ch7_free_motion", tmp_path / "ch7", ["error_runs.csv", "error_runs_meta.csv"], keep)
     for name in ("runs.csv", "runs_meta.csv"):
         (tmp_path / "ch7" / name).write_bytes((RAW_DIR / "ch7_free_motion" / name).read_bytes())
+    _copy(RAW_DIR / "ch6_free_errors", tmp_path / "ch6_errors", ["error_runs.csv", "error_runs_meta.csv"],
+          {str(i) for i in range(20)})  # one repeat of the 20 suite runs: 6 constant, 14 triangle
     params = {"raw_dir": str(tmp_path / "ch7"), "raw_dir_ch6": str(tmp_path / "ch6"),
+              "raw_dir_ch6_errors": str(tmp_path / "ch6_errors"),
               "processed_dir": str(tmp_path / "processed"), "figures_dir": str(tmp_path / "figures"), "smoke": False}
     pm.execute_notebook(str(NB), str(tmp_path / "out.ipynb"), parameters=params, kernel_name="python3",
                         cwd=str(tmp_path), progress_bar=False)
@@ -44,6 +47,8 @@ def test_nb06_on_small_datasets(tmp_path):
     assert fa["per_run"]["n"] == 16 and fa["per_run"]["k"] == 0
     assert fa["per_run"]["high"] == pytest.approx(1 - 0.025 ** (1 / 16), rel=1e-6)  # Clopper–Pearson, 0 of 16
     assert res["false_alarm_rate"]["ch6"]["constant"]["per_run"]["n"] == 6
+    assert res["false_alarm_rate"]["ch6"]["triangle"]["per_run"] == pytest.approx(
+        {"k": 0, "n": 14, "rate": 0.0, "low": 0.0, "high": 1 - 0.025 ** (1 / 14)})
     det = res["detectors"]["triangle"]
     assert det["model"]["threshold"] < det["fixed"]["threshold"] / 4  # the corner errors are predicted
     assert det["fixed"]["contacts"] == 8 and det["model"]["median_delay_s"] < det["fixed"]["median_delay_s"]
