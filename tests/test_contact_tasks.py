@@ -77,3 +77,18 @@ def test_edge_errors_bad_input():
         ctk.reach_from(ev3, edges, "box9")
     with pytest.raises(ValueError, match="axis"):
         ctk.true_edges(get_scene("three_boxes"), axis="z")
+
+
+def test_true_edges_merges_touching_boxes():
+    from kinesthetic.plants.scenes import BasePose, BoxPart, Scene, SceneObject
+
+    def box(name, x0, h):
+        return SceneObject(name, (BoxPart((x0 + 0.015, 0.0), (0.03, 0.095, h)),))
+
+    scene = Scene("s", (box("b2", 0.13, 0.05), box("b1", 0.10, 0.04), box("b3", 0.25, 0.06)), BasePose(0, 0, 0.1))
+    sep = ctk.true_edges(scene)
+    assert sep["object"].tolist() == ["b1", "b2", "b3"]
+    merged = ctk.true_edges(scene, merge_touching=True)
+    assert merged["object"].tolist() == ["b1+b2", "b3"]
+    assert np.allclose(merged[["front_m", "back_m"]].to_numpy(), [[0.10, 0.16], [0.25, 0.28]])
+    assert merged["height_m"].tolist() == [0.05, 0.06]

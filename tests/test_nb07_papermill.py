@@ -1,8 +1,9 @@
-"""Notebook 07 run by papermill on the six Ch. 6 contact runs, copied into a temporary folder."""
+"""Notebook 07 run by papermill on the six Ch. 6 contact runs and the Ch. 7 contact dataset, copied into tmp_path."""
 
 from __future__ import annotations
 
 import json
+import shutil
 
 import pandas as pd
 import papermill as pm
@@ -20,7 +21,9 @@ def test_nb07_on_the_contact_runs(tmp_path):
     for name in ("runs.csv", "runs_meta.csv"):
         df = pd.read_csv(RAW_DIR / "ch6_multilink" / name, dtype=str, keep_default_na=False)
         df[df["run"].isin(CONTACT_RUNS)].to_csv(raw / name, index=False)
-    params = {"raw_dir": str(raw), "processed_dir": str(tmp_path / "processed"),
+    raw7 = tmp_path / "ch7_contact"
+    shutil.copytree(RAW_DIR / "ch7_contact", raw7)
+    params = {"raw_dir": str(raw), "ch7_raw_dir": str(raw7), "processed_dir": str(tmp_path / "processed"),
               "figures_dir": str(tmp_path / "figures")}
     pm.execute_notebook(str(NB), str(tmp_path / "out.ipynb"), parameters=params, kernel_name="python3",
                         cwd=str(tmp_path), progress_bar=False)
@@ -38,4 +41,15 @@ def test_nb07_on_the_contact_runs(tmp_path):
         assert all(v > 0 for v in d["lag_behind_contact_mm"])
     assert res["tap_detection_ratio_4s_2s"] == pytest.approx(0.5, abs=0.1)  # §6.5: half the detections
     assert res["tap"]["tap_2s"]["far_edge_true_m"] == pytest.approx(0.05)
-    assert len(list((tmp_path / "figures").glob("07_*.png"))) >= 4
+    t7 = res["ch7_touch"]
+    assert t7["max_free_error_kohm"] < t7["threshold_kohm"] == 22.0
+    assert t7["touch_light"]["detection_times_s"][0] == pytest.approx(4.65, abs=0.1)  # Fig. 7.8C (calibrated)
+    assert t7["touch_firm"]["held_p_kpa"] > t7["touch_light"]["held_p_kpa"]
+    d7 = res["ch7_drag"]
+    assert d7["max_free_error_kohm"] < d7["threshold_kohm"] == 4.0
+    for gap in (0, 60, 90):
+        sfr = d7[f"drag_gap_{gap}mm_sfr"]
+        assert sfr["fronts_found"] == sfr["blocks_true"]
+        assert all(abs(e["error_mm"]) < 15.0 for e in sfr["edges"])
+    assert d7["drag_gap_60mm"]["fronts_found"] == 1  # saturation anti-windup: the 60 mm gaps are bridged
+    assert len(list((tmp_path / "figures").glob("07_*.png"))) == 6

@@ -113,22 +113,35 @@ def edge_events(log: pd.DataFrame, position: str = "x_m", column: str = "touch")
                          "position_m": log[position].to_numpy(float)[k]})
 
 
-def true_edges(scene, axis: str = "x") -> pd.DataFrame:
+def true_edges(scene, axis: str = "x", merge_touching: bool = False) -> pd.DataFrame:
     """Front (first met) and back edges of a scene's objects along a +``axis`` drag.
 
     Args:
         scene: a :class:`kinesthetic.plants.scenes.Scene` (or anything with ``objects`` whose
             items have ``name``, ``height``, ``footprint`` = (x0, x1, y0, y1)).
         axis: "x" or "y", the drag direction (positive).
+        merge_touching: objects with no gap between them (§7.6's first scene) are one block for a
+            dragged finger, with one front and one back edge: merge them (names joined by "+",
+            height the tallest).
     Returns:
-        DataFrame, one row per object in the order met: object, height_m, front_m, back_m.
+        DataFrame, one row per object (or block) in the order met: object, height_m, front_m, back_m.
     """
     if axis not in ("x", "y"):
         raise ValueError(f"true_edges(axis={axis!r}): expected 'x' or 'y'")
     i = 0 if axis == "x" else 2
-    rows = [{"object": o.name, "height_m": float(o.height), "front_m": float(o.footprint[i]),
-             "back_m": float(o.footprint[i + 1])} for o in scene.objects]
-    return pd.DataFrame(rows).sort_values("front_m", ignore_index=True)
+    rows = sorted(({"object": o.name, "height_m": float(o.height), "front_m": float(o.footprint[i]),
+                    "back_m": float(o.footprint[i + 1])} for o in scene.objects), key=lambda r: r["front_m"])
+    if merge_touching:
+        merged: list[dict] = []
+        for r in rows:
+            if merged and r["front_m"] <= merged[-1]["back_m"] + 1e-9:
+                m = merged[-1]
+                m.update(object=f"{m['object']}+{r['object']}", height_m=max(m["height_m"], r["height_m"]),
+                         back_m=max(m["back_m"], r["back_m"]))
+            else:
+                merged.append(dict(r))
+        rows = merged
+    return pd.DataFrame(rows, columns=["object", "height_m", "front_m", "back_m"])
 
 
 def _paired(events: pd.DataFrame, edges: pd.DataFrame) -> pd.DataFrame:

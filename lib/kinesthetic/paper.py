@@ -85,6 +85,7 @@ PAPER: dict[str, Published] = {
     "ch6.zc": Published(0.7, "§6.4.1"),
     "ch6.zeta": Published(0.707, "§6.4.1"),
     "ch6.settling_s": Published(1.5, "§6.4.1"),
+    "ch6.free_motion_runs": Published(20, "§6.4.2", "6 constant + 12 triangle (arm up) + 2 wrist roll"),
     "ch6.threshold_constant": Published(1.0, "§6.4.2"),
     "ch6.threshold_ramp": Published(3.0, "§6.4.2"),
     "ch6.max_free_error_ramp": Published(2.5, "§6.4.2"),
@@ -121,6 +122,7 @@ PAPER: dict[str, Published] = {
     "ch7.zc1": Published(0.35, "Eq. (7.13)"),
     "ch7.zc2": Published(0.85, "Eq. (7.13)"),
     "ch7.zeta": Published(0.707, "§7.5.1", "design criterion read off the root locus"),
+    "ch7.free_motion_runs": Published(6, "§7.5.2", "constant and 6 s periodic × arm z, lift y, base x"),
     "ch7.threshold_constant_kohm": Published(4.0, "§7.5.2"),
     "ch7.max_free_error_constant_kohm": Published(2.7, "§7.5.2"),
     "ch7.threshold_periodic_kohm": Published(22.0, "§7.5.2"),
@@ -134,6 +136,9 @@ PAPER: dict[str, Published] = {
     "ch7.edge_threshold_kohm": Published(4.0, "§7.5.4"),
     "ch7.map_step_m": Published(0.008, "§7.6"),
     "ch7.map_box_footprint_m": Published([0.095, 0.03], "§7.6"),
+    "ch7.touch_detected_firm_s": Published(4.66, "Fig. 7.8D", "the light touch: 4.65 s (Fig. 7.8C)"),
+    "ch7.edge_pressure_kpa": Published(38.0, "§7.6", "constant curvature reference at roughly 38 kPa (5.5 PSI)"),
+    "ch7.debounce_samples": Published(4, "§7.6"),
 }
 
 

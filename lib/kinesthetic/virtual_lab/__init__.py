@@ -22,6 +22,7 @@ DATASETS: dict[str, str] = {
     "ch5_closed_loop": "ch5_closed_loop",  # issue 3: Ch. 5 closed-loop tracking and touch runs
     "ch7_free_motion": "ch7_free_motion",  # SPEC §5/06: Ch. 7 free-motion suite, free/contact error runs
     "ch6_free_errors": "ch6_free_errors",  # SPEC §5/06: 100 more Ch. 6 free runs (MuJoCo) for false alarms
+    "ch7_contact": "ch7_contact",  # SPEC §5/07: Ch. 7 compliant touch and edges (ARX finger + box geometry)
 }
 
 
