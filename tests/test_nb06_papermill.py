@@ -53,4 +53,4 @@ def test_nb06_on_small_datasets(tmp_path):
     assert det["model"]["threshold"] < det["fixed"]["threshold"] / 4  # the corner errors are predicted
     assert det["fixed"]["contacts"] == 8 and det["model"]["median_delay_s"] < det["fixed"]["median_delay_s"]
     assert res["ch7_reference"]["error_to_span"] == pytest.approx(0.1, abs=0.01)
-    assert len(list((tmp_path / "figures").glob("06_*.png"))) == 4
+    assert len(list((tmp_path / "figures").glob("06_*.png"))) == 5
