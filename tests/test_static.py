@@ -17,7 +17,6 @@ from kinesthetic.static import (
     fit_exp,
     fit_poly,
     lyapunov_i_control,
-    lyapunov_vdot,
     max_stable_i_gain,
     monotonic_range,
     sampled_i_control,
@@ -134,9 +133,9 @@ def test_monotonic_range():
 def test_lyapunov_linear_map_analytic():
     # ΔR = 2p, ref 10, K = 0.5: ė = 2ṗ = −K·2·e → e(t) = −10·e^(−t); e(2) = −1.35335
     f = Fit.poly([2.0, 0.0])
-    assert float(lyapunov_vdot(f, 3.0, 4.0, 0.5)) == pytest.approx(-4.0)  # −0.5·2·(6 − 4)² = −4
     df = lyapunov_i_control(f, 10.0, 0.5, p0=0.0, t_end=4.0, n_t=401)
     assert df["e_kohm"].iloc[200] == pytest.approx(-10 * math.exp(-2), rel=1e-6)
+    assert df["dV_dt"].iloc[200] == pytest.approx(-100 * math.exp(-4), rel=3e-6)  # (3.4): −K·2·e² = −e² at t = 2
     assert (df["dV_dt"] <= 0).all() and (np.diff(df["V"]) <= 1e-12).all()
     np.testing.assert_allclose(df["dV_dt"].iloc[1:-1], df["dV_dt_numeric"].iloc[1:-1], rtol=2e-3, atol=1e-3)
     sat = lyapunov_i_control(f, 10.0, 0.5, p0=0.0, t_end=10.0, p_bounds=(0, 3))

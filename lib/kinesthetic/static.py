@@ -389,22 +389,6 @@ def monotonic_range(fit: Fit, p_min: float, p_max: float) -> tuple[float, float]
     return best
 
 
-def lyapunov_vdot(fit: Fit, p: ArrayLike, dR_ref: float, K: float) -> np.ndarray:
-    """dV/dt = −K · ∂ΔR/∂p · (ΔR(p) − ΔR_ref)² under ṗ = −K(ΔR − ΔR_ref), Eq. (3.4).
-
-    Args:
-        fit: the relation ΔR(p).
-        p: pressures (kPa).
-        dR_ref: reference ΔR_ref (kΩ).
-        K: I-gain (kPa per kΩ·s).
-    Returns:
-        dV/dt in kΩ²/s (negative wherever dΔR/dp > 0 and ΔR ≠ ΔR_ref).
-    Dissertation: §3.1 Eq. (3.2)–(3.4); §4.3 Eq. (4.5)–(4.7).
-    """
-    e = fit(p) - dR_ref
-    return -K * fit.derivative(p) * e**2
-
-
 def lyapunov_i_control(
     fit: Fit,
     dR_ref: float,

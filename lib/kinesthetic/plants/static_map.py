@@ -41,7 +41,6 @@ kinesthetic.virtual_lab.ch5_closed_loop.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
