@@ -23,6 +23,7 @@ DATASETS: dict[str, str] = {
     "ch7_free_motion": "ch7_free_motion",  # SPEC §5/06: Ch. 7 free-motion suite, free/contact error runs
     "ch6_free_errors": "ch6_free_errors",  # SPEC §5/06: 100 more Ch. 6 free runs (MuJoCo) for false alarms
     "ch7_contact": "ch7_contact",  # SPEC §5/07: Ch. 7 compliant touch and edges (ARX finger + box geometry)
+    "ch7_maps": "ch7_maps",  # SPEC §5/08: Ch. 7.6 workspace scans over the three box scenes (ARX finger)
 }
 
 

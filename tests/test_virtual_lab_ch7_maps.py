@@ -1,0 +1,64 @@
+"""virtual_lab ch7_maps: byte-identical regeneration, the §7.6 scan pattern, and what the passes must show."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from kinesthetic import virtual_lab
+from kinesthetic.io import load_runs
+from kinesthetic.paths import RAW_DIR
+from kinesthetic.virtual_lab import ch7_maps as lab
+
+COMMITTED = RAW_DIR / "ch7_maps"
+
+
+def test_regeneration_is_byte_identical(tmp_path):
+    paths = virtual_lab.generate("ch7_maps", tmp_path)
+    assert sorted(p.name for p in paths) == ["README.md", "runs.csv", "runs_meta.csv"]
+    for p in paths:
+        assert p.read_bytes() == (COMMITTED / p.name).read_bytes(), p.name
+
+
+def test_readme_and_size():
+    readme = (COMMITTED / "README.md").read_text()
+    assert "SIMULATED" in readme and f"master seed {lab.SEED}" in readme and "save/freeze/restore" in readme
+    assert sum(p.stat().st_size for p in COMMITTED.iterdir()) < 2_000_000
+
+
+@pytest.fixture(scope="module")
+def runs():
+    return load_runs(COMMITTED)
+
+
+def test_scan_pattern_is_the_printed_one(runs):
+    meta = runs.meta
+    assert sorted(meta["scene"].unique()) == ["boxes_gap_0mm", "boxes_gap_60mm", "boxes_gap_90mm"]
+    assert (meta["task"] == "raster").all() and (meta["threshold"].astype(float) == 4.0).all()  # T = 4 kΩ (§7.6)
+    for sc in lab.SCENES:
+        ys = np.sort(runs.samples[runs.samples["run"].isin(runs.select(scene=sc))].groupby("run")["y_m"].first())
+        np.testing.assert_allclose(np.diff(ys), 0.008, atol=1e-9)  # 0.008 m between passes (§7.6)
+    one = runs.run(meta.index[0])
+    cruise = one[(one.t_s > lab.c7.SWEEP_T0_S + 2) & (one.t_s < lab.c7.SWEEP_T0_S + 40)]
+    v = np.diff(cruise.x_m) / np.diff(cruise.t_s)
+    assert v == pytest.approx(0.01, abs=1e-3)  # 0.01 m/s (§7.6); 0.1 mm rounding of x over 0.15 s
+
+
+def test_scenes_have_the_printed_boxes_and_gaps():
+    for sc, gap in zip(lab.SCENES, (0.0, 0.060, 0.090)):
+        objs = lab.get_scene(sc).objects
+        assert [round(1e3 * o.height, 1) for o in objs] == [40.9, 49.3, 55.4]
+        fp = [o.footprint for o in objs]
+        assert all(f[1] - f[0] == pytest.approx(0.03) and f[3] - f[2] == pytest.approx(0.095) for f in fp)
+        assert [fp[i + 1][0] - fp[i][1] for i in range(2)] == pytest.approx([gap, gap], abs=1e-12)
+    with pytest.raises(ValueError, match="not a ch7_maps scene"):
+        lab.get_scene("three_boxes")
+
+
+def test_edge_block_fires_only_on_passes_over_the_boxes(runs):
+    s = runs.samples
+    on_box = s.groupby("run")["y_m"].first().abs() <= 0.0475  # the boxes span y ∈ [−0.0475, 0.0475] m
+    touched = s.groupby("run")["touch"].any()
+    assert (touched == on_box).all()
+    free = s[s["run"].isin(on_box.index[~on_box]) & (s.t_s >= lab.c7.SWEEP_T0_S)]
+    assert free["error"].abs().max() < 4.0  # free passes stay below T (§7.5.2: max 2.7 kΩ)
