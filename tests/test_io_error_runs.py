@@ -40,11 +40,13 @@ def test_missing_folder_names_the_parameter(tmp_path):
     (lambda s, m: (s.assign(run=[0.5] * 3 + [1] * 3), m), "integer ids"),
     (lambda s, m: (s, m.assign(role=["free", "touch"])), "'role' has unknown value 'touch'"),
     (lambda s, m: (s, m.assign(reference_kind=["constant", "square"])), "unknown value 'square'"),
-    (lambda s, m: (s, m.assign(contact_onset_s=["", "soon"])), "contact_onset_s"),
+    (lambda s, m: (s, m.assign(contact_onset_s=["", "soon"])), r"'contact_onset_s' has a non-numeric value 'soon' at data row 2"),
     (lambda s, m: (s.assign(contact_truth=[0, 0, 0, 0, 1, 2]), m), "contact_truth"),
     (lambda s, m: (s.assign(t_s=[0, 0.3, 0.15, 0, 0.15, 0.3]), m), "t_s"),
     (lambda s, m: (s, m.iloc[:1]), "run 1 has no row"),
     (lambda s, m: (s.iloc[:3], m), "run 1 has no samples"),
+    (lambda s, m: (s, pd.concat([m, m.iloc[1:]])), r"error_runs_meta\.csv: run 1 appears twice"),
+    (lambda s, m: (s.assign(t_s=[0, 0.15, 0.45] + [0, 0.15, 0.3]), m), r"error_runs\.csv \(run 0\)"),
 ])
 def test_bad_input(tmp_path, change, message):
     s = pd.DataFrame({"run": [0, 0, 0, 1, 1, 1], "t_s": [0, 0.15, 0.3] * 2, "ref": [1.0] * 6,

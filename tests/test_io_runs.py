@@ -56,6 +56,9 @@ def test_loads_both_pressure_namings_and_optional_columns(tmp_path):
         (lambda s, m: (s.assign(p_cmd=1.0, p_meas=1.0), m), "exactly one naming"),
         (lambda s, m: (s.assign(y=[0.5, None, 2.5, 1, 1, 1]), m), "NaN"),
         (lambda s, m: (s, pd.concat([m, m.iloc[:1]])), "twice"),
+        (lambda s, m: (s[s["run"] == "a"], m), r"runs_meta\.csv: run 'b' has no samples in runs\.csv"),
+        (lambda s, m: (s, m.assign(threshold=["", "high"])), r"'threshold' has a non-numeric value 'high' at data row 2"),
+        (lambda s, m: (s.assign(t_s=[0, 0.1, 0.3, 0, 0.1, 0.2]), m), r"runs\.csv \(run 'a'\)"),
     ],
 )
 def test_bad_input(tmp_path, edit, match):

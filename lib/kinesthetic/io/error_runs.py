@@ -20,8 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from kinesthetic.io._validate import DataError, read_table, require_choice, require_uniform_time
-from kinesthetic.io.runs import _bool
+from kinesthetic.io._validate import DataError, read_table, require_choice
+from kinesthetic.io.runs import _bool, _check_runs, _numeric_or_empty
 from kinesthetic.paths import input_dir
 from kinesthetic.references import KINDS
 
@@ -83,18 +83,6 @@ def load_error_runs(raw_dir: str | os.PathLike) -> ErrorRuns:
     require_choice(meta, "role", list(ROLES), m_path)
     require_choice(meta, "reference_kind", sorted(KINDS), m_path)
     if "contact_onset_s" in meta.columns:
-        text = meta["contact_onset_s"].astype(str).str.strip()
-        values = pd.to_numeric(text.where(text != "", None), errors="coerce")
-        if (values.isna() & (text != "")).any():
-            raise DataError(f"{m_path}: column 'contact_onset_s' must be a number in s (or empty for free runs)")
-        meta["contact_onset_s"] = values.astype("float64")
-    if meta["run"].duplicated().any():
-        raise DataError(f"{m_path}: run {int(meta['run'][meta['run'].duplicated()].iloc[0])} appears twice")
-    runs_s, runs_m = set(samples["run"]), set(meta["run"])
-    if runs_s - runs_m:
-        raise DataError(f"{s_path}: run {min(runs_s - runs_m)} has no row in {m_path.name}")
-    if runs_m - runs_s:
-        raise DataError(f"{m_path}: run {min(runs_m - runs_s)} has no samples in {s_path.name}")
-    for name, grp in samples.groupby("run", sort=False):
-        require_uniform_time(grp["t_s"].to_numpy(), f"{s_path} (run {name})")
+        _numeric_or_empty(meta, "contact_onset_s", m_path, "a time in s, or empty for free runs")
+    _check_runs(samples, meta, s_path, m_path)
     return ErrorRuns(samples=samples, meta=meta.set_index("run", drop=False))

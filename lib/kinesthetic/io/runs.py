@@ -87,6 +87,35 @@ def _bool(df: pd.DataFrame, col: str, path: Path) -> pd.Series:
     return text.isin(_TRUE)
 
 
+def _numeric_or_empty(meta: pd.DataFrame, col: str, path: Path, expected: str) -> None:
+    """Convert meta[col] in place to float64 (empty text → NaN); DataError naming the row otherwise."""
+    text = meta[col].astype(str).str.strip()
+    values = pd.to_numeric(text.where(text != "", None), errors="coerce")
+    bad = values.isna() & (text != "")
+    if bad.any():
+        row = int(np.flatnonzero(bad.to_numpy())[0])
+        raise DataError(f"{path}: column {col!r} has a non-numeric value {text.iloc[row]!r} at data row "
+                        f"{row + 1} (expected {expected})")
+    meta[col] = values.astype("float64")
+
+
+def _check_runs(samples: pd.DataFrame, meta: pd.DataFrame, s_path: Path, m_path: Path) -> None:
+    """One meta row per run, the same runs in both files, uniform increasing t_s within each run."""
+    def name(run) -> str:
+        return repr(run) if isinstance(run, str) else str(int(run))
+
+    dup = meta["run"][meta["run"].duplicated()]
+    if len(dup):
+        raise DataError(f"{m_path}: run {name(dup.iloc[0])} appears twice")
+    runs_s, runs_m = set(samples["run"]), set(meta["run"])
+    if runs_s - runs_m:
+        raise DataError(f"{s_path}: run {name(sorted(runs_s - runs_m)[0])} has no row in {m_path.name}")
+    if runs_m - runs_s:
+        raise DataError(f"{m_path}: run {name(sorted(runs_m - runs_s)[0])} has no samples in {s_path.name}")
+    for run, grp in samples.groupby("run", sort=False):
+        require_uniform_time(grp["t_s"].to_numpy(), f"{s_path} (run {name(run)})")
+
+
 def load_runs(raw_dir: str | os.PathLike) -> RunSet:
     """Read and validate ``<raw_dir>/runs.csv`` and ``<raw_dir>/runs_meta.csv``.
 
@@ -116,25 +145,9 @@ def load_runs(raw_dir: str | os.PathLike) -> RunSet:
         samples[col] = _bool(samples, col, s_path)
     for col in _META_NUMERIC_OR_EMPTY:
         if col in meta.columns:
-            text = meta[col].astype(str).str.strip()
-            values = pd.to_numeric(text.where(text != "", None), errors="coerce")
-            bad = values.isna() & (text != "")
-            if bad.any():
-                row = int(np.flatnonzero(bad.to_numpy())[0])
-                raise DataError(f"{m_path}: column {col!r} has a non-numeric value {text.iloc[row]!r} at data row "
-                                f"{row + 1} (expected a number, or empty when not applicable)")
-            meta[col] = values.astype("float64")
+            _numeric_or_empty(meta, col, m_path, "a number, or empty when not applicable")
     require_choice(meta, "reference_kind", sorted(KINDS), m_path)
-    dup = meta["run"][meta["run"].duplicated()]
-    if len(dup):
-        raise DataError(f"{m_path}: run {dup.iloc[0]!r} appears twice")
-    runs_s, runs_m = set(samples["run"]), set(meta["run"])
-    if runs_s - runs_m:
-        raise DataError(f"{s_path}: run {sorted(runs_s - runs_m)[0]!r} has no row in {m_path.name}")
-    if runs_m - runs_s:
-        raise DataError(f"{m_path}: run {sorted(runs_m - runs_s)[0]!r} has no samples in {s_path.name}")
-    for name, grp in samples.groupby("run", sort=False):
-        require_uniform_time(grp["t_s"].to_numpy(), f"{s_path} (run {name!r})")
+    _check_runs(samples, meta, s_path, m_path)
     scale = np.maximum(1.0, np.maximum(samples["ref"].abs(), samples["y"].abs()))
     off = np.abs(samples["error"] - (samples["ref"] - samples["y"])) > 1e-4 * scale
     if off.any():
