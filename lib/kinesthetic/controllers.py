@@ -17,6 +17,11 @@ printing error (notebook 03 shows the stability argument).
 The difference equation is written by hand (python-control has no stateful one-sample stepper
 with saturation); :meth:`DiscreteController.transfer_function` returns the same D(z) as a
 ``control.TransferFunction`` for analysis.
+
+Dissertation: §4.4, §5.3.1, §6.4.1, §6.4.4, §7.5.1.
+Used in: notebooks/02_firm_touch_force_control.ipynb, notebooks/03_touch_detection_curvature_only.ipynb,
+notebooks/05_root_locus_tuning.ipynb, notebooks/06_error_distributions_thresholds.ipynb, kinesthetic.loop,
+kinesthetic.codegen, kinesthetic.virtual_lab (ch5_closed_loop, ch6_multilink, ch7_*).
 """
 
 from __future__ import annotations
@@ -61,7 +66,8 @@ class DiscreteController:
         antiwindup: see the rule above.
 
     Dissertation: §5.3.1 Eq. (5.7), §7.5.1 Eq. (7.13)–(7.14), anti-windup §5.3.1, [9].
-    Used in: notebooks/03_touch_detection_curvature_only.ipynb, kinesthetic.loop.
+    Used in: notebooks/03_touch_detection_curvature_only.ipynb, notebooks/05_root_locus_tuning.ipynb,
+    notebooks/06_error_distributions_thresholds.ipynb, kinesthetic.loop, kinesthetic.codegen.
     """
 
     def __init__(
@@ -185,7 +191,8 @@ class SaveFreezeRestore:
         hold: command while in contact, ``"last"`` or ``"saved"`` (see rule 1).
 
     Dissertation: §6.4.4, §6.5 ("when the error was small, e(k) < 0.25").
-    Used in: notebooks/07 (contact tasks), kinesthetic.loop (pass ``contact=`` per step).
+    Used in: kinesthetic.loop (pass ``contact=`` per step), kinesthetic.virtual_lab.ch6_multilink and
+    ch7_contact (the drag/touch runs notebook 07 analyses).
     """
 
     uses_contact = True

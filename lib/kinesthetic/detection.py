@@ -15,7 +15,8 @@ when runs are exchangeable); and the "look-up table" of §6.4.2/§7.5.2, referen
 
 Dissertation: §4.4 Eq. (4.10), §5.3.2 Eq. (5.9), §6.4.2, §7.5.2.
 Used in: notebooks/02_firm_touch_force_control.ipynb, notebooks/03_touch_detection_curvature_only.ipynb,
-notebooks/06_error_distributions_thresholds.ipynb, kinesthetic.loop.
+notebooks/06_error_distributions_thresholds.ipynb, notebooks/07_contact_tasks.ipynb, kinesthetic.loop,
+kinesthetic.contact_tasks.
 """
 
 from __future__ import annotations
@@ -107,7 +108,8 @@ class EdgeDetector:
         touch: current output; ``events``: list of (sample index, new state); ``ever_set``.
 
     Dissertation: §6.4.4 Eq. (6.16)–(6.17), §6.5 (debouncing).
-    Used in: kinesthetic.virtual_lab.ch6_multilink (drags, taps, raster scans).
+    Used in: notebooks/07_contact_tasks.ipynb, kinesthetic.contact_tasks, kinesthetic.virtual_lab.ch6_multilink
+    (drags, taps, raster scans) and ch7_contact.
     """
 
     def __init__(self, threshold: float, debounce: int = DEBOUNCE) -> None:

@@ -28,7 +28,7 @@ Log columns (one row per sample):
 
 Dissertation: Fig. 4.1, Fig. 5.5, Fig. 6.3, Fig. 7.5.
 Used in: notebooks/02_firm_touch_force_control.ipynb, notebooks/03_touch_detection_curvature_only.ipynb,
-kinesthetic.virtual_lab.ch5_closed_loop (and the MuJoCo datasets).
+notebooks/05_root_locus_tuning.ipynb, kinesthetic.virtual_lab (ch5_closed_loop, ch6_multilink, ch7_*).
 """
 
 from __future__ import annotations

@@ -10,7 +10,8 @@ is called by the loop at the detection sample k_T, returns the firm (Eq. 5.11) o
 Dissertation: §4.4.1 (ramp/triangle), §5.3.1–5.3.2 (triangle, sinusoid, Eq. (5.10)–(5.11)),
 §6.4 (ramp-then-hold), §7.5.4 (ramp up to a constant curvature).
 Used in: notebooks/02_firm_touch_force_control.ipynb, notebooks/03_touch_detection_curvature_only.ipynb,
-kinesthetic.loop, kinesthetic.virtual_lab.ch5_closed_loop.
+notebooks/05_root_locus_tuning.ipynb, kinesthetic.loop, kinesthetic.virtual_lab (ch5_closed_loop,
+ch6_multilink, ch7_*).
 """
 
 from __future__ import annotations
@@ -195,7 +196,7 @@ class LeadIn:
     reference without the corner error a ramp start gives a type-2 loop (§6.4.2 tracks "a
     ramp … to maintain a smooth motion" and collects errors after it).
 
-    Dissertation: §6.4.2. Used in: kinesthetic.virtual_lab.ch6_multilink.
+    Dissertation: §6.4.2. Used in: kinesthetic.virtual_lab (ch6_multilink, ch7_free_motion, ch7_contact).
     """
 
     mode = "track"

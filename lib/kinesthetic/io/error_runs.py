@@ -9,7 +9,8 @@ tracking error of each run, so many runs are stored as
     :mod:`kinesthetic.references`), seed; optional contact_onset_s (s, empty for free runs) and
     any further columns (read as text).
 
-Used by: notebooks/06_error_distributions_thresholds.ipynb (data/raw/ch7_free_motion).
+Dissertation: §6.4.2, §7.5.2 (false-alarm rates of the threshold from many free runs).
+Used in: notebooks/06_error_distributions_thresholds.ipynb (data/raw/ch7_free_motion, ch6_free_errors).
 """
 
 from __future__ import annotations

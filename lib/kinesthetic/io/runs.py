@@ -9,8 +9,10 @@
     seed; optional period_s, orientation, controller, threshold (numbers, empty when not
     applicable, e.g. no detector) and any further columns (read as text).
 
-Used by: notebooks/03_touch_detection_curvature_only.ipynb (data/raw/ch5_closed_loop) and the
-MuJoCo Ch. 6 datasets.
+Dissertation: §5.3, §6.4–§6.5, §7.5 (the closed-loop experiments these logs record).
+Used in: notebooks/03_touch_detection_curvature_only.ipynb (data/raw/ch5_closed_loop),
+notebooks/06_error_distributions_thresholds.ipynb, notebooks/07_contact_tasks.ipynb and
+notebooks/08_workspace_mapping.ipynb (data/raw/ch6_multilink, ch7_contact, ch7_free_motion).
 """
 
 from __future__ import annotations

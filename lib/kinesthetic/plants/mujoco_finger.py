@@ -24,7 +24,7 @@ makes the dissertation's references (23–25 mm) and thresholds (1 and 3 mm) fal
 working range; :func:`curvature_eq61` keeps the formula exactly as printed.
 
 Dissertation: §6.2, Eq. (6.1), Fig. 6.1–6.2, 6.8–6.10.
-Used in: notebooks/04_arx_identification.ipynb, notebooks/06_error_distributions.ipynb,
+Used in: notebooks/04_arx_identification.ipynb, notebooks/06_error_distributions_thresholds.ipynb,
 notebooks/07_contact_tasks.ipynb, notebooks/08_workspace_mapping.ipynb (through data/raw/ch6_multilink).
 """
 

@@ -35,7 +35,7 @@ Relations are polynomials (highest power first) or ("exp", a, b) for a·e^(b·p)
 
 Dissertation: §4.3, §4.5, §5.2.3, §5.3.2, Supplementary Fig. S1–S2.
 Used in: notebooks/02_firm_touch_force_control.ipynb, notebooks/03_touch_detection_curvature_only.ipynb,
-kinesthetic.virtual_lab.ch5_closed_loop.
+notebooks/07_contact_tasks.ipynb (contact_level_for_box), kinesthetic.virtual_lab.ch5_closed_loop.
 """
 
 from __future__ import annotations

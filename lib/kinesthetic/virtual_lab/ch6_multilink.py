@@ -23,8 +23,9 @@ contact) and :class:`kinesthetic.references.LeadIn` (a smooth lead-in from the f
 signal into the reference, so runs do not start with a corner in the reference).
 
 Dissertation: §6.3–§6.5, Fig. 6.8–6.14.
-Used in: notebooks/04_arx_identification.ipynb, 05_root_locus_tuning.ipynb, 06_error_distributions.ipynb,
-07_contact_tasks.ipynb, 08_workspace_mapping.ipynb.
+Used in: notebooks/04_arx_identification.ipynb, notebooks/05_root_locus_tuning.ipynb (the 04 → 05 chain),
+notebooks/06_error_distributions_thresholds.ipynb, notebooks/07_contact_tasks.ipynb,
+notebooks/08_workspace_mapping.ipynb; kinesthetic.virtual_lab.ch6_free_errors (controller.json).
 """
 
 from __future__ import annotations
@@ -288,6 +289,11 @@ def _tap_specs() -> list[RunSpec]:
 
 
 def raster_specs(scene: str) -> list[RunSpec]:
+    """The raster passes over ``scene`` (a key of RASTER): one constant-curvature drag along +x
+    per y in [y_lo, y_hi] every PASS_STEP m, with the debounced edge detector.
+
+    Dissertation: §6.5, Fig. 6.13. Used in: :func:`run_specs` (notebook 08 reads the runs).
+    """
     z, (y_lo, y_hi), x0, length = RASTER[scene]
     ys = np.round(np.arange(y_lo, y_hi + 1e-9, PASS_STEP), 6)
     specs = []
