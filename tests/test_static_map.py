@@ -133,6 +133,24 @@ def test_geometry_rest_pose_and_contact_level():
     assert out["level_kohm"] == pytest.approx(out["level_fraction"] * eq52(50.0))
 
 
+def test_first_contact_is_the_box_front_top_corner_on_the_arc():
+    # By hand: bent by θ, the finger is an arc of the circle of radius r = L/θ centred at (0, −r)
+    # (base frame, z up). Rest: the tip z = −r(1 − cos θ) = −(0.057 − 0.0358) m. The box's
+    # front-top corner sits 0.0174 m behind the rest tip, 0.030 − 0.057 m below the base; the
+    # finger first touches it when the corner lies on the circle: hypot(x_c, z_c + r) = r.
+    from scipy.optimize import brentq
+    L, drop = 0.08, 0.057 - 0.0358
+    th_rest = brentq(lambda th: (L / th) * (1 - math.cos(th)) - drop, 1e-6, math.pi)
+    x_c, z_c = (L / th_rest) * math.sin(th_rest) - 0.0174, 0.030 - 0.057
+    th_c = brentq(lambda th: math.hypot(x_c, z_c + L / th) - L / th, th_rest, 0.75 * math.pi)
+    assert math.atan2(x_c, z_c + L / th_c) < th_c  # the corner is on the finger, not beyond its tip
+    out = contact_level_for_box(FingerGeometry(L, 0.75 * math.pi), 100.0)
+    assert out["theta_rest_rad"] == pytest.approx(th_rest, abs=1e-9)
+    # the library samples the arc at 400 points (0.2 mm apart): contact found up to ~5 mrad late
+    assert out["theta_contact_rad"] == pytest.approx(th_c, abs=5e-3) and out["theta_contact_rad"] >= th_c - 1e-9
+    assert out["level_fraction"] == pytest.approx((th_c - th_rest) / (0.75 * math.pi - th_rest), abs=3e-3)
+
+
 def test_relation_inverse_and_exp():
     r = Relation(paper.value("ch5.curv_free"))
     assert r.inverse(eq52(33.0), 0, 50) == pytest.approx(33.0, abs=1e-8)
