@@ -112,6 +112,7 @@ def test_near_pairs_cancelled_in_closed_loop(chain):
         cl = closed_loop(full_model(m), res["tuned"][f"id_{exp}"])
         num, den = np.ravel(cl.num[0][0]), np.ravel(cl.den[0][0])
         poles = np.roots(den)
+        assert m["reduced"]["removed"], exp  # selected_order > 2 was reduced: at least one pair removed
         for pair in m["reduced"]["removed"]:
             p0 = complex(*pair["poles"][0])
             p = poles[np.argmin(np.abs(poles - p0))]

@@ -40,7 +40,9 @@ def test_firm_touch_box_and_base_pose():
 def test_tap_and_table_boxes():
     box = get_scene("tap_box").object("box")
     assert (*_dims(box.footprint), box.height) == pytest.approx((0.1, 0.1, 0.03), abs=1e-12)
-    for obj in get_scene("boxes_table").objects:
+    table = get_scene("boxes_table").objects
+    assert len(table) == 3  # the loops below must not pass on an empty scene
+    for obj in table:
         assert _dims(obj.footprint) == pytest.approx((0.1, 0.075), abs=1e-12)
     fps = list(get_scene("boxes_table").footprints().values())
     for i in range(len(fps)):          # footprints do not overlap
