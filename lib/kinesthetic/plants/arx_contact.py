@@ -91,11 +91,6 @@ class ArxContactFinger:
         g = self.geometry
         return g.theta_rest + (g.theta_full - g.theta_rest) * float(y) / self.full_scale
 
-    def arc_world(self, y: float, n: int = 200) -> np.ndarray:
-        """(x, z) [m] of n points along the finger at signal y, for the current base."""
-        pts = self.geometry.arc(self.theta(y), n)
-        return np.column_stack([self._base[0] + self.direction * pts[:, 0], self._base[2] + pts[:, 1]])
-
     def _touches(self, ys: np.ndarray, boxes: list[tuple[float, float, float, float]]) -> np.ndarray:
         """For each signal in ``ys``: does the arc enter one of ``boxes`` (x0, x1, z0, top)?"""
         g = self.geometry
