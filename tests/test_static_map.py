@@ -175,6 +175,21 @@ def test_bad_parameters(kwargs, match):
         StaticMapFinger(**kwargs)
 
 
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(length_m=0.0), "length_m=0.0"),
+    (dict(base_height_m=0.03, tip_height_m=0.04), "base_height_m > tip_height_m"),
+    (dict(length_m=0.02), r"tip drop .*0\.0212 m .*length_m = 0\.02 m"),
+])
+def test_bad_geometry(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        FingerGeometry(**kwargs)
+
+
+def test_box_out_of_reach():
+    with pytest.raises(ValueError, match="never reaches the box"):
+        contact_level_for_box(FingerGeometry(), 100.0, tip_to_edge_m=0.5)
+
+
 def test_nan_command():
     f = StaticMapFinger()
     with pytest.raises(ValueError, match="finite"):

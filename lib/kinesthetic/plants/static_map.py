@@ -288,12 +288,15 @@ class FingerGeometry:
     def __init__(self, length_m: float = 0.08, theta_full_rad: float = 0.75 * math.pi,
                  base_height_m: float = 0.057, tip_height_m: float = 0.0358) -> None:
         if not (length_m > 0 and theta_full_rad > 0 and base_height_m > tip_height_m >= 0):
-            raise ValueError("FingerGeometry: expected length > 0, θ_full > 0, base height > tip height >= 0")
+            raise ValueError(f"FingerGeometry(length_m={length_m!r}, theta_full_rad={theta_full_rad!r}, "
+                             f"base_height_m={base_height_m!r}, tip_height_m={tip_height_m!r}): expected "
+                             "length_m > 0, theta_full_rad > 0 and base_height_m > tip_height_m >= 0")
         self.length_m, self.theta_full = float(length_m), float(theta_full_rad)
         self.base_height_m, self.tip_height_m = float(base_height_m), float(tip_height_m)
         drop = self.base_height_m - self.tip_height_m
         if drop >= self.length_m:
-            raise ValueError("FingerGeometry: the tip drop exceeds the finger length")
+            raise ValueError(f"FingerGeometry: the tip drop base_height_m − tip_height_m = {drop:g} m must be "
+                             f"shorter than length_m = {self.length_m:g} m")
         self.theta_rest = float(brentq(lambda th: self.arc(th)[-1][1] + drop, 1e-9, math.pi))
 
     def arc(self, theta: float, n: int = 200) -> np.ndarray:
