@@ -21,7 +21,7 @@ import pandas as pd
 import papermill as pm
 import pytest
 
-from kinesthetic.paths import ROOT
+from kinesthetic.paths import RAW_DIR, ROOT
 
 NOTEBOOK = ROOT / "notebooks" / "08_workspace_mapping.ipynb"
 X0, X1, HALF_Y = -0.05, 0.05, 0.05  # tap_box footprint
@@ -49,19 +49,31 @@ def write_dataset(raw, raster=True):
     pd.DataFrame(meta).to_csv(raw / "runs_meta.csv", index=False)
 
 
+def write_ch7_dataset(raw):
+    """Two scenes of data/raw/ch7_maps (60 and 90 mm gaps), all 18 passes."""
+    runs = pd.read_csv(RAW_DIR / "ch7_maps" / "runs.csv")
+    meta = pd.read_csv(RAW_DIR / "ch7_maps" / "runs_meta.csv")
+    meta = meta[meta["scene"].isin(["boxes_gap_60mm", "boxes_gap_90mm"])]
+    runs = runs[runs["run"].isin(meta["run"])]
+    raw.mkdir()
+    runs.to_csv(raw / "runs.csv", index=False, float_format="%.10g")
+    meta.to_csv(raw / "runs_meta.csv", index=False)
+
+
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("nb08")
     write_dataset(tmp / "raw")
+    write_ch7_dataset(tmp / "raw7")
     pm.execute_notebook(NOTEBOOK, tmp / "out.ipynb", kernel_name="python3", cwd=str(tmp), progress_bar=False,
                         parameters={"raw_dir": str(tmp / "raw"), "processed_dir": str(tmp / "processed"),
-                                    "figures_dir": str(tmp / "figures")})
+                                    "figures_dir": str(tmp / "figures"), "ch7_raw_dir": str(tmp / "raw7")})
     return tmp, json.loads((tmp / "processed" / "08_workspace_mapping.json").read_text())
 
 
 def test_iou_shift_and_edge_errors_of_the_one_box(run):
     _, res = run
-    assert list(res["iou"]) == ["tap_box"]
+    assert list(res["iou"]) == ["tap_box", "boxes_gap_60mm", "boxes_gap_90mm"]
     # 0.1 m spans 25 cells of 4 mm, or 26 cell centres when both ends fall on centres (inclusive bounds)
     assert min(abs(res["iou"]["tap_box"] - 25 / 31), abs(res["iou"]["tap_box"] - 26 / 31)) < 1e-9
     assert res["shift_m"]["tap_box"] == pytest.approx(0.06, abs=0.003)
@@ -91,3 +103,20 @@ def test_a_dataset_without_raster_runs_is_rejected(tmp_path):
         pm.execute_notebook(NOTEBOOK, tmp_path / "out.ipynb", kernel_name="python3", cwd=str(tmp_path), progress_bar=False,
                             parameters={"raw_dir": str(tmp_path / "raw"), "processed_dir": str(tmp_path / "p"),
                                         "figures_dir": str(tmp_path / "f")})
+
+
+def test_ch7_scans_of_the_gap_scenes(run):
+    """Ch. 7 part on the two scenes with gaps: the boxes (y ∈ ±0.0475 m) are crossed by the 12 passes at
+    y = −0.044 … 0.044 m (from −0.068 every 0.008 m), so the extracted width is 12 × 0.008 = 0.096 m; the 60 and 90 mm
+    gaps are resolved (three components each) and the error rises with the box height."""
+    _, res = run
+    ch7 = res["ch7"]
+    assert ch7["scenes"] == ["boxes_gap_60mm", "boxes_gap_90mm"]
+    for sc in ch7["scenes"]:
+        assert ch7["pass_step_m"][sc] == pytest.approx(0.008)
+        assert ch7["components"][sc] == 3 and ch7["gaps"][sc]["separated"] and not ch7["gaps"][sc]["merged"]
+        assert all(w["width_m"] == pytest.approx(0.096, abs=1e-6) for w in ch7["extracted_size_m"][sc].values())
+        assert ch7["height_error_correlation"]["per_scene"][sc]["spearman"] == 1.0
+        assert 0.0 < ch7["shift_m"][sc] < 0.2 and res["edge_error_mm"][sc] < 30.0
+        levels = list(ch7["error_level_kohm"][sc].values())
+        assert levels == sorted(levels) and min(levels) > 4.0  # box1 (40.9 mm) < box2 < box3 (55.4 mm), all above T
