@@ -252,7 +252,7 @@ def curvature_controller_s(Kc: float, zc: float) -> ct.TransferFunction:
     """Dc(s) = Kc (s + zc)/s², the type-2 curvature tracking controller.
 
     Dissertation: §4.4.1 Eq. (4.11), §5.3.1 Eq. (5.6).
-    Used in: notebooks/02_firm_touch_force_control.ipynb.
+    Used in: notebooks/02_firm_touch_force_control.ipynb, notebooks/03_touch_detection_curvature_only.ipynb.
     """
     return ct.tf([Kc, Kc * zc], [1.0, 0.0, 0.0])
 

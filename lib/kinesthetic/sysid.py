@@ -52,7 +52,8 @@ def prbs(
         array of ``n`` input values.
 
     Dissertation: §3.3, Eq. (3.11); §6.3, Eq. (6.7); §7.4, Eq. (7.6).
-    Used in: notebooks/04_arx_identification.ipynb, virtual_lab/ch7_soft_finger.py
+    Used in: kinesthetic.virtual_lab.ch7_soft_finger and ch6_multilink (the PRBS records that
+    notebooks/04_arx_identification.ipynb identifies).
     """
     if rng is None:
         raise ValueError("prbs(rng=None): pass a seeded numpy.random.Generator")

@@ -19,7 +19,7 @@ free-condition R at p = 0, as ΔR_co(p) = R_co(p) − R_cf(0) in Eq. (5.4). Raw 
 modified.
 
 Dissertation: §3.1, §4.3, §5.2.3, Eq. (5.1), (5.4).
-Used in: notebooks/01_static_fits_lyapunov.ipynb.
+Used in: notebooks/01_static_fits_lyapunov.ipynb, notebooks/02_firm_touch_force_control.ipynb.
 """
 
 from __future__ import annotations
@@ -64,7 +64,7 @@ def load_characterization(raw_dir: str | os.PathLike) -> pd.DataFrame:
             or missing for a blocked row, empty finger name, or a finger without free samples at
             p = 0 to take R0 from.
     Dissertation: §5.2.3, Eq. (5.1), (5.4).
-    Used in: notebooks/01_static_fits_lyapunov.ipynb.
+    Used in: notebooks/01_static_fits_lyapunov.ipynb, notebooks/02_firm_touch_force_control.ipynb.
     """
     path = Path(raw_dir) / FILENAME
     df = read_table(path, _REQUIRED, _OPTIONAL, one_of=[["R_curv_kohm", "f_curv_hz"]])
