@@ -38,7 +38,10 @@ _FLT_MAX = float(np.finfo(np.float32).max)
 
 
 def c_identifier(name: str) -> str:
-    """``name`` made a valid C identifier prefix (non-word characters → "_", leading digit guarded)."""
+    """``name`` made a valid C identifier prefix (non-word characters → "_", leading digit guarded).
+
+    Used in: notebooks/05_root_locus_tuning.ipynb.
+    """
     ident = re.sub(r"\W", "_", str(name), flags=re.ASCII)[:31]
     return ident if ident and not ident[0].isdigit() else ("c_" + ident)[:31]
 
@@ -69,6 +72,9 @@ def c_sources(controller, prefix: str, *, u0: float = 0.0, description: str = ""
         (source, header).
     Raises:
         ValueError: prefix not a C identifier, order 0, non-finite coefficients.
+
+    Dissertation: §7.5.1 Eq. (7.14); anti-windup §5.3.1.
+    Used in: notebooks/05_root_locus_tuning.ipynb (through write_c).
     """
     if not isinstance(prefix, str) or not _IDENT.match(prefix):
         raise ValueError(f"prefix={prefix!r}: expected a C identifier (letters, digits, _; ≤ 31 chars)")
@@ -182,7 +188,11 @@ float {P}_step(float error)
 
 def write_c(controller, out_dir: str | os.PathLike, prefix: str, *, u0: float = 0.0,
             description: str = "") -> tuple[Path, Path]:
-    """Write ``<out_dir>/<prefix>.c`` and ``<prefix>.h`` (each atomically); returns both paths."""
+    """Write ``<out_dir>/<prefix>.c`` and ``<prefix>.h`` (each atomically); returns both paths.
+
+    Dissertation: §7.5.1 Eq. (7.14).
+    Used in: notebooks/05_root_locus_tuning.ipynb.
+    """
     source, header = c_sources(controller, prefix, u0=u0, description=description)
     folder = output_dir(out_dir)
     paths = (folder / f"{prefix}.c", folder / f"{prefix}.h")

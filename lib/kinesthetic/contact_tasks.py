@@ -56,6 +56,9 @@ def transitions(flag: Sequence[bool]) -> tuple[np.ndarray, np.ndarray]:
         (rises, falls): integer index arrays, increasing.
     Raises:
         ValueError: not a 1-D boolean (or 0/1) sequence.
+
+    Dissertation: §6.4.3, §7.5.3 (touch detection), §6.5 (tap counting).
+    Used in: notebooks/07_contact_tasks.ipynb.
     """
     a = _bool_array(flag, "transitions(flag)").astype(np.int8)
     d = np.diff(np.concatenate([[0], a]))
@@ -67,6 +70,9 @@ def detection_times(log: pd.DataFrame, column: str = "touch") -> np.ndarray:
 
     Raises:
         KeyError: ``t_s`` or ``column`` missing (names the column).
+
+    Dissertation: §6.4.3 Fig. 6.11, §7.5.3, §6.5 (taps).
+    Used in: notebooks/07_contact_tasks.ipynb.
     """
     for c in ("t_s", column):
         if c not in log.columns:
@@ -84,6 +90,9 @@ def replay_edges(error: Sequence[float], threshold: float, debounce: int = DEBOU
         debounce: consecutive samples needed to accept a change (4 in §6.5; 1 = no debounce).
     Returns:
         boolean array, one per sample (what ``EdgeDetector.update`` returns).
+
+    Dissertation: §6.4.4 Eq. (6.16)–(6.17), §6.5 (four-sample debounce).
+    Used in: notebooks/07_contact_tasks.ipynb.
     """
     det = EdgeDetector(threshold, debounce)
     return np.array([det.update(e) for e in np.asarray(error, dtype=float)], dtype=bool)
@@ -100,6 +109,9 @@ def edge_events(log: pd.DataFrame, position: str = "x_m", column: str = "touch")
         DataFrame with columns edge ("front"/"back"), k (sample), t_s, position_m; time order.
     Raises:
         KeyError: a column is missing.
+
+    Dissertation: §6.4.4 Eq. (6.16)–(6.17), §6.5 Fig. 6.12, §7.5.4.
+    Used in: notebooks/07_contact_tasks.ipynb.
     """
     for c in ("t_s", position, column):
         if c not in log.columns:
@@ -125,6 +137,9 @@ def true_edges(scene, axis: str = "x", merge_touching: bool = False) -> pd.DataF
             height the tallest).
     Returns:
         DataFrame, one row per object (or block) in the order met: object, height_m, front_m, back_m.
+
+    Dissertation: §6.5, Fig. 6.12; §7.5.4.
+    Used in: notebooks/07_contact_tasks.ipynb.
     """
     if axis not in ("x", "y"):
         raise ValueError(f"true_edges(axis={axis!r}): expected 'x' or 'y'")
@@ -173,6 +188,9 @@ def reach_from(events: pd.DataFrame, edges: pd.DataFrame, reference: str) -> dic
         {"front": reach_m, "back": reach_m}.
     Raises:
         ValueError: events and objects do not pair up, or ``reference`` is not an object.
+
+    Dissertation: §6.5 (the finger trails the base).
+    Used in: notebooks/07_contact_tasks.ipynb.
     """
     p = _paired(events, edges)
     if reference not in set(p["object"]):
@@ -197,6 +215,9 @@ def edge_errors(events: pd.DataFrame, edges: pd.DataFrame, reach: dict[str, floa
         (detected − true, mm), fronts first.
     Raises:
         ValueError: not one front and one back event per object; reach lacks a kind.
+
+    Dissertation: §6.5, Fig. 6.14; §7.5.4.
+    Used in: notebooks/07_contact_tasks.ipynb.
     """
     missing = {"front", "back"} - set(reach)
     if missing:

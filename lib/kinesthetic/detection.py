@@ -50,6 +50,10 @@ class ThresholdDetector:
         latch: hold the output once set.
     Attributes:
         touch: the current output; ``k_set``: the sample index at which it was first set (or None).
+
+    Dissertation: §4.4 Eq. (4.10), §5.3.2 Eq. (5.9), Fig. 4.1, 5.5, 7.5B.
+    Used in: notebooks/02_firm_touch_force_control.ipynb, notebooks/03_touch_detection_curvature_only.ipynb,
+    kinesthetic.loop, kinesthetic.virtual_lab.
     """
 
     def __init__(self, threshold: float, *, absolute: bool = True, latch: bool = True) -> None:
@@ -88,6 +92,9 @@ def select_threshold(free_errors: Iterable[float], margin: float, *, relative: b
         T in the error's unit.
     Raises:
         ValueError: no errors, non-finite errors, or a negative margin.
+
+    Dissertation: §4.4 (T = 5 kΩ), §5.3.2 (T = 33 kΩ), §6.4.2, §7.5.2 ("slightly above" the free errors).
+    Used in: notebooks/02_firm_touch_force_control.ipynb, notebooks/03_touch_detection_curvature_only.ipynb.
     """
     e = np.abs(np.asarray(list(free_errors), dtype=float))
     if e.size == 0:
@@ -207,6 +214,9 @@ def rate_threshold(free_runs: Iterable[Sequence[float]], alpha: float = 0.0) -> 
 
     Raises:
         ValueError: bad runs (see :func:`false_alarm_rate`) or α outside [0, 1).
+
+    Dissertation: §6.4.2, §7.5.2 (beyond the paper: a threshold for a chosen false-alarm rate).
+    Used in: notebooks/06_error_distributions_thresholds.ipynb.
     """
     runs = _runs(free_runs, "rate_threshold")
     if not 0 <= alpha < 1:
@@ -227,6 +237,7 @@ def threshold_table(free_errors: Mapping[str, Iterable[float]], margin: float, *
 
     Dissertation: §6.4.2, §7.5.2 ("a look up table can be used to apply the threshold that
     corresponds to a desired type of the reference signal").
+    Used in: notebooks/06_error_distributions_thresholds.ipynb.
     """
     table = {}
     for kind, errors in free_errors.items():
@@ -237,7 +248,11 @@ def threshold_table(free_errors: Mapping[str, Iterable[float]], margin: float, *
 
 
 def lookup_threshold(table: Mapping[str, float], kind: str) -> float:
-    """T for reference ``kind`` from a look-up table (KeyError naming the kinds it has)."""
+    """T for reference ``kind`` from a look-up table (KeyError naming the kinds it has).
+
+    Dissertation: §6.4.2, §7.5.2 (the look-up table).
+    Used in: notebooks/06_error_distributions_thresholds.ipynb.
+    """
     if kind not in table:
         raise KeyError(f"lookup_threshold: no threshold for reference kind {kind!r}; the table has {sorted(table)}")
     return float(table[kind])

@@ -107,6 +107,10 @@ def run_loop(
     Raises:
         ValueError: controller.dt ≠ plant.dt, or duration_s ≤ 0.
         FloatingPointError: the plant returned NaN/inf (names the sample).
+
+    Dissertation: Fig. 4.1, Fig. 5.5, Fig. 6.3, Fig. 7.5.
+    Used in: notebooks/02_firm_touch_force_control.ipynb, notebooks/03_touch_detection_curvature_only.ipynb,
+    notebooks/05_root_locus_tuning.ipynb, kinesthetic.virtual_lab.
     """
     if not (duration_s > 0 and math.isfinite(duration_s)):
         raise ValueError(f"run_loop(duration_s={duration_s!r}): expected a positive duration in s")
@@ -196,6 +200,9 @@ def settling_time(t: Sequence[float], y: Sequence[float], band: float, *, t_from
 
     Args:
         t: times in s; y: the signal; band: half-width of the settling band (y's unit, > 0).
+
+    Dissertation: Fig. 4.9 (force step), §5.3.2 Fig. 5.7 (light/firm holds).
+    Used in: notebooks/02_firm_touch_force_control.ipynb, notebooks/03_touch_detection_curvature_only.ipynb.
     """
     t = np.asarray(t, dtype=float)
     y = np.asarray(y, dtype=float)

@@ -31,6 +31,9 @@ def plot_fit(p: ArrayLike, y: ArrayLike, fit: Fit, ax: Axes | None = None, *, le
         level: confidence level of the band of the mean curve.
         published: the dissertation's relation, drawn dashed.
         title: axes title.
+
+    Dissertation: Fig. 4.4–4.6, Fig. 5.4, Fig. S3.
+    Used in: notebooks/01_static_fits_lyapunov.ipynb.
     """
     ax = _ax(ax)
     grid = np.linspace(np.min(p), np.max(p), 300)
@@ -49,7 +52,11 @@ def plot_fit(p: ArrayLike, y: ArrayLike, fit: Fit, ax: Axes | None = None, *, le
 def plot_derivative(fit: Fit, p_min: float, p_max: float, ax: Axes | None = None, *,
                     bounds: dict | None = None, monotonic: tuple[float, float] | None = None,
                     label: str = "") -> Axes:
-    """dΔR/dp over [p_min, p_max]: solid on the monotonic interval, dotted elsewhere; bounds as markers."""
+    """dΔR/dp over [p_min, p_max]: solid on the monotonic interval, dotted elsewhere; bounds as markers.
+
+    Dissertation: §4.3 Eq. (4.8), §5.2.3 Eq. (5.3).
+    Used in: notebooks/01_static_fits_lyapunov.ipynb.
+    """
     ax = _ax(ax)
     grid = np.linspace(p_min, p_max, 400)
     (line,) = ax.plot(grid, fit.derivative(grid), ":", lw=1)
@@ -67,7 +74,11 @@ def plot_derivative(fit: Fit, p_min: float, p_max: float, ax: Axes | None = None
 
 
 def plot_lyapunov(run: pd.DataFrame, axes: tuple[Axes, Axes] | None = None, *, label: str = "") -> tuple[Axes, Axes]:
-    """V(t) and dV/dt(t) of an I-only run from :func:`kinesthetic.static.lyapunov_i_control`."""
+    """V(t) and dV/dt(t) of an I-only run from :func:`kinesthetic.static.lyapunov_i_control`.
+
+    Dissertation: §3.1 Eq. (3.2)–(3.5).
+    Used in: notebooks/01_static_fits_lyapunov.ipynb.
+    """
     if axes is None:
         axes = tuple(plt.subplots(1, 2, figsize=(9, 3.2))[1])
     ax_v, ax_d = axes

@@ -37,7 +37,11 @@ def _period(period_s: float) -> float:
 
 
 class Constant:
-    """r(t) = level."""
+    """r(t) = level.
+
+    Dissertation: Fig. 4.9 (force step), §6.4.2, §7.5.2 (constant curvature).
+    Used in: notebooks/02_firm_touch_force_control.ipynb, kinesthetic.virtual_lab.
+    """
 
     kind = "constant"
     mode = "track"
@@ -50,7 +54,11 @@ class Constant:
 
 
 class Ramp:
-    """r(t) = start + slope·t (unbounded ramp)."""
+    """r(t) = start + slope·t (unbounded ramp).
+
+    Dissertation: §7.5.1 Eq. (7.12) (zero steady-state ramp error).
+    Used in: notebooks/05_root_locus_tuning.ipynb.
+    """
 
     kind = "ramp"
     mode = "track"
@@ -64,7 +72,11 @@ class Ramp:
 
 
 class RampHold:
-    """Ramp from ``start`` to ``target`` in ``rise_s`` seconds, then hold ``target``."""
+    """Ramp from ``start`` to ``target`` in ``rise_s`` seconds, then hold ``target``.
+
+    Dissertation: Fig. 4.10–4.12 (ramp then hold before the switch), §6.4.
+    Used in: notebooks/02_firm_touch_force_control.ipynb.
+    """
 
     kind = "ramp_hold"
     mode = "track"
@@ -93,7 +105,12 @@ class _Periodic:
 
 
 class Triangle(_Periodic):
-    """Periodic triangle between ``low`` (t = 0, k·period) and ``high`` (half periods)."""
+    """Periodic triangle between ``low`` (t = 0, k·period) and ``high`` (half periods).
+
+    Dissertation: §4.4.1 Fig. 4.8, §5.3.1 Fig. 5.6, §6.4.2, §7.5.2.
+    Used in: notebooks/02_firm_touch_force_control.ipynb, notebooks/05_root_locus_tuning.ipynb,
+    kinesthetic.virtual_lab.
+    """
 
     kind = "triangle"
 
@@ -104,7 +121,12 @@ class Triangle(_Periodic):
 
 
 class Sinusoid(_Periodic):
-    """r(t) = low + (high − low)·(1 − cos(2πt/period))/2: starts at ``low``, peaks at half period."""
+    """r(t) = low + (high − low)·(1 − cos(2πt/period))/2: starts at ``low``, peaks at half period.
+
+    Dissertation: §5.3.1 (4 s sinusoid), §5.3.2 Fig. 5.7.
+    Used in: notebooks/03_touch_detection_curvature_only.ipynb, notebooks/05_root_locus_tuning.ipynb,
+    kinesthetic.virtual_lab.ch5_closed_loop.
+    """
 
     kind = "sinusoid"
 
@@ -121,6 +143,9 @@ def make_reference(kind: str, **params: float):
 
     Raises:
         ValueError: unknown kind (listing the known ones), or a bad parameter (e.g. period ≤ 0).
+
+    Dissertation: §4.4.1, §5.3.1, §6.4.2, §7.5.2 (the reference kinds).
+    Used in: tests/test_references.py.
     """
     if kind not in KINDS:
         raise ValueError(f"unknown reference kind {kind!r}; expected one of {sorted(KINDS)}")
@@ -146,6 +171,9 @@ class TouchSwitched:
         rule: ``"firm"`` or ``"light"``.
         dt: the controller's sample time h in s (k = round(t/h)).
         lam: λ in 1/s for the light rule.
+
+    Dissertation: §5.3.2 Eq. (5.10)–(5.11).
+    Used in: kinesthetic.virtual_lab (ch5_closed_loop, ch6_multilink, ch7_contact).
     """
 
     def __init__(self, base, rule: str, dt: float, lam: float = 1.0) -> None:

@@ -39,6 +39,9 @@ def error_transfer_function(D: ct.TransferFunction, G: ct.TransferFunction) -> c
 
     Raises:
         ValueError: D and G have different sample times, or the closed loop is unstable.
+
+    Dissertation: §7.5.1 Eq. (7.12).
+    Used in: notebooks/06_error_distributions_thresholds.ipynb.
     """
     if not (D.isdtime(strict=True) and G.isdtime(strict=True) and math.isclose(float(D.dt), float(G.dt))):
         raise ValueError(f"error_transfer_function: D (dt={D.dt}) and G (dt={G.dt}) must be discrete with one sample time")
@@ -49,7 +52,11 @@ def error_transfer_function(D: ct.TransferFunction, G: ct.TransferFunction) -> c
 
 
 def predicted_error(S: ct.TransferFunction, reference: Sequence[float]) -> np.ndarray:
-    """ê(k): the free-motion error the linear loop predicts, S(z) applied to r(0…N−1) from rest."""
+    """ê(k): the free-motion error the linear loop predicts, S(z) applied to r(0…N−1) from rest.
+
+    Dissertation: §6.4.2, §7.5.2 (beyond the paper: the error the linear loop predicts).
+    Used in: notebooks/06_error_distributions_thresholds.ipynb.
+    """
     r = np.asarray(reference, dtype=float)
     if r.ndim != 1 or r.size < 2 or not np.isfinite(r).all():
         raise ValueError("predicted_error: reference must be a finite 1-D sequence of at least two samples")
@@ -63,6 +70,9 @@ def cusum(residual: Sequence[float], sigma: float, drift: float = 0.5) -> np.nda
     Args:
         residual: r(k) (error unit); sigma: its free-motion standard deviation (> 0);
         drift: ν ≥ 0 in σ units (half the shift, in σ, the detector is tuned for).
+
+    Dissertation: beyond the paper (§6.4.2, §7.5.2 use a fixed threshold).
+    Used in: notebooks/06_error_distributions_thresholds.ipynb.
     """
     if not (math.isfinite(sigma) and sigma > 0):
         raise ValueError(f"cusum(sigma={sigma!r}): expected a standard deviation > 0")
@@ -86,6 +96,9 @@ def detector_statistics(errors: Sequence[Sequence[float]], residuals: Sequence[S
         errors: e per run; residuals: e − ê per run (same samples); sigma, drift: of the CUSUM.
     Returns:
         {"fixed": [|e|…], "model": [|e − ê|…], "cusum": [max(g⁺, g⁻)…]}.
+
+    Dissertation: §6.4.2, §7.5.2.
+    Used in: notebooks/06_error_distributions_thresholds.ipynb.
     """
     if len(errors) != len(residuals):
         raise ValueError("detector_statistics: one residual sequence per error sequence is needed")
@@ -95,7 +108,11 @@ def detector_statistics(errors: Sequence[Sequence[float]], residuals: Sequence[S
 
 
 def first_alarm(statistic: Sequence[float], threshold: float, start: int = 0) -> int | None:
-    """Index of the first sample k ≥ start with statistic > threshold, or None."""
+    """Index of the first sample k ≥ start with statistic > threshold, or None.
+
+    Dissertation: §6.4.3, §7.5.3 (detection delay).
+    Used in: notebooks/06_error_distributions_thresholds.ipynb.
+    """
     s = np.asarray(statistic, dtype=float)[start:]
     hit = np.flatnonzero(s > threshold)
     return int(hit[0]) + start if hit.size else None
@@ -111,6 +128,9 @@ def detection_delays(statistics: Sequence[Sequence[float]], contact_starts: Sequ
     Returns:
         dict with ``delays`` (samples, one per detected run), ``missed`` (no alarm),
         ``early`` (alarm before contact: a false alarm in the run's free part).
+
+    Dissertation: §6.4.3, §7.5.3 (detection delay).
+    Used in: notebooks/06_error_distributions_thresholds.ipynb.
     """
     if len(statistics) != len(contact_starts):
         raise ValueError("detection_delays: one contact start per statistic sequence is needed")

@@ -49,6 +49,9 @@ class Fit:
         r2: coefficient of determination.
         rmse: root-mean-square residual (kΩ).
         p_range: (min, max) pressure of the fitted data (kPa).
+
+    Dissertation: §3.1, §4.3, §5.2.3 (the relations ΔR(p)).
+    Used in: notebooks/01_static_fits_lyapunov.ipynb, kinesthetic.plot_static.
     """
 
     model: str
@@ -265,6 +268,7 @@ def fit_poly(p: ArrayLike, y: ArrayLike, degree: int, cov_type: str = "hc1") -> 
     Returns:
         :class:`Fit` with coefficients highest power first and their covariance.
     Dissertation: §4.3 Eq. (4.1), (4.3); §5.2.3 Eq. (5.2), (5.4).
+    Used in: notebooks/01_static_fits_lyapunov.ipynb.
     """
     if int(degree) != degree or degree < 1:
         raise ValueError(f"fit_poly(degree={degree}): expected an integer ≥ 1")
@@ -282,6 +286,7 @@ def fit_exp(p: ArrayLike, y: ArrayLike, cov_type: str = "hc1") -> Fit:
     Raises:
         RuntimeError: curve_fit does not converge.
     Dissertation: §4.3 Eq. (4.2).
+    Used in: notebooks/01_static_fits_lyapunov.ipynb.
     """
     p, y = _data(p, y, 2)
     sign = 1.0 if (y > 0).sum() >= (y < 0).sum() else -1.0
@@ -318,6 +323,9 @@ def select_model(
         (chosen fit, table with one row per candidate: model, degree, k, r2, rmse, aic, bic, chosen).
         Degrees the data cannot support (≤ k samples or < k distinct pressures) are left out; an
         exponential that does not converge is listed with NaN values and never chosen.
+
+    Dissertation: §4.3, §5.2.3 (the dissertation's model shown beside the choice by information criterion).
+    Used in: notebooks/01_static_fits_lyapunov.ipynb.
     """
     if criterion not in ("bic", "aic"):
         raise ValueError(f"select_model(criterion={criterion!r}): expected 'bic' or 'aic'")
@@ -359,6 +367,7 @@ def derivative_bounds(fit: Fit, p_min: float, p_max: float, n_grid: int = 2001) 
     Returns:
         dict p_min, p_max, min, max (kΩ/kPa), p_at_min, p_at_max (kPa).
     Dissertation: §4.3 Eq. (4.8), §4.4 (after Eq. 4.15), §5.2.3 Eq. (5.3).
+    Used in: notebooks/01_static_fits_lyapunov.ipynb.
     """
     if not p_max > p_min:
         raise ValueError(f"derivative_bounds: expected p_min < p_max, got [{p_min}, {p_max}]")
@@ -377,6 +386,7 @@ def monotonic_range(fit: Fit, p_min: float, p_max: float) -> tuple[float, float]
     Returns:
         (lo, hi) in kPa, or None when dΔR/dp ≤ 0 on the whole range.
     Dissertation: §3.1 (the Lyapunov decrease (3.4) needs ∂ΔR/∂p > 0), §5.2.3 after Eq. (5.4).
+    Used in: notebooks/01_static_fits_lyapunov.ipynb.
     """
     if not p_max > p_min:
         raise ValueError(f"monotonic_range: expected p_min < p_max, got [{p_min}, {p_max}]")
@@ -415,6 +425,7 @@ def lyapunov_i_control(
         DataFrame t_s, p_kpa, dR_kohm, e_kohm, V (½e², kΩ²), dV_dt (from the state, kΩ²/s) and
         dV_dt_numeric (finite difference of V, kΩ²/s).
     Dissertation: §3.1 Eq. (3.1)–(3.5); §4.3 Eq. (4.4)–(4.9).
+    Used in: notebooks/01_static_fits_lyapunov.ipynb.
     """
     if not K > 0:
         raise ValueError(f"lyapunov_i_control(K={K}): expected K > 0")
@@ -452,6 +463,7 @@ def max_stable_i_gain(bounds: dict, h: float) -> float:
         ValueError: if g_min ≤ 0 — the relation is not monotonic on the working range and no
             I-gain is stable for every slope (the Lyapunov argument of §3.1 fails there).
     Dissertation: §3.1 Eq. (3.3)–(3.5) discretised with sample time h (§5.2.5 uses h = 0.2 s).
+    Used in: notebooks/01_static_fits_lyapunov.ipynb.
     """
     if not h > 0:
         raise ValueError(f"max_stable_i_gain(h={h}): expected a sample time > 0 s")
@@ -486,6 +498,7 @@ def sampled_i_control(
     Returns:
         DataFrame k, t_s, p_kpa, e_kohm.
     Dissertation: §3.1 Eq. (3.5) with the forward-difference integrator of §5.2.5.
+    Used in: notebooks/01_static_fits_lyapunov.ipynb.
     """
     lo, hi = p_bounds if p_bounds is not None else (-math.inf, math.inf)
     p = np.empty(n_steps)

@@ -46,6 +46,9 @@ class Spec:
         zeta_min: smallest damping ratio accepted for every oscillatory closed-loop pole, in (0, 1).
         settling_s: 2 % settling time of the closed-loop step response must be below this (s).
         overshoot_pct: optional bound on the step overshoot (%), None for no bound.
+
+    Dissertation: §6.4.1, §7.5.1 (ζ = 0.707, ts < 1.5 s).
+    Used in: notebooks/05_root_locus_tuning.ipynb, kinesthetic.virtual_lab.ch6_multilink.
     """
 
     zeta_min: float = 0.707
@@ -64,7 +67,10 @@ class Spec:
 
 
 def spec_from_dict(d: Mapping) -> Spec:
-    """A :class:`Spec` from the notebook parameter ``spec`` ({zeta_min, settling_s[, overshoot_pct]})."""
+    """A :class:`Spec` from the notebook parameter ``spec`` ({zeta_min, settling_s[, overshoot_pct]}).
+
+    Used in: notebooks/05_root_locus_tuning.ipynb.
+    """
     allowed = {"zeta_min", "settling_s", "overshoot_pct"}
     if not isinstance(d, Mapping) or set(d) - allowed or not {"zeta_min", "settling_s"} <= set(d):
         raise ValueError(f"parameter spec={d!r}: expected a dict with keys zeta_min, settling_s "
@@ -95,7 +101,10 @@ def check_plant(plant: ct.TransferFunction, name: str = "plant") -> ct.TransferF
 
 def discrete_plant(num: Sequence[float], den: Sequence[float], dt: float,
                    name: str = "plant") -> ct.TransferFunction:
-    """G(z) = num(z)/den(z) (coefficients highest power first), checked by :func:`check_plant`."""
+    """G(z) = num(z)/den(z) (coefficients highest power first), checked by :func:`check_plant`.
+
+    Used in: notebooks/05_root_locus_tuning.ipynb.
+    """
     num_a = np.atleast_1d(np.asarray(num, dtype=float))
     den_a = np.atleast_1d(np.asarray(den, dtype=float))
     if num_a.ndim != 1 or den_a.ndim != 1 or not (np.isfinite(num_a).all() and np.isfinite(den_a).all()):
@@ -113,7 +122,10 @@ def discrete_plant(num: Sequence[float], den: Sequence[float], dt: float,
 
 
 def plant_from_dict(d: Mapping, name: str = "plant") -> ct.TransferFunction:
-    """G(z) from the notebook parameter form {"num": [...], "den": [...], "dt": h} (highest power first)."""
+    """G(z) from the notebook parameter form {"num": [...], "den": [...], "dt": h} (highest power first).
+
+    Used in: notebooks/05_root_locus_tuning.ipynb.
+    """
     if not isinstance(d, Mapping) or set(d) != {"num", "den", "dt"}:
         keys = sorted(d) if isinstance(d, Mapping) else type(d).__name__
         raise ValueError(f"{name}: expected a dict with exactly the keys num, den, dt (got {keys})")
@@ -125,6 +137,7 @@ def arx_plant(A: Sequence[float], B: Sequence[float], dt: float, name: str = "pl
 
     Both polynomials are multiplied by z^max(n, m), so G is returned in positive powers of z.
     Dissertation: §3.3, Eq. (3.14); Eq. (7.10–7.11).
+    Used in: notebooks/05_root_locus_tuning.ipynb, kinesthetic.virtual_lab.ch6_multilink.
     """
     a = [float(x) for x in A]
     b = [float(x) for x in B]
@@ -140,6 +153,9 @@ def arx_coefficients(plant: ct.TransferFunction, name: str = "plant") -> tuple[l
 
     Raises:
         ValueError: the plant is not strictly proper (an ARX model has no direct feed-through).
+
+    Dissertation: §7.5.1 Eq. (7.14).
+    Used in: notebooks/05_root_locus_tuning.ipynb.
     """
     check_plant(plant, name)
     num, den = _polys(plant)
@@ -152,7 +168,11 @@ def arx_coefficients(plant: ct.TransferFunction, name: str = "plant") -> tuple[l
 
 
 def controller_tf(gain: float, zeros: Sequence[float], dt: float) -> ct.TransferFunction:
-    """Dc(z) = gain · ∏(z − zc) / (z − 1)² (Eq. 6.15 with one zero, Eq. 7.13 with two)."""
+    """Dc(z) = gain · ∏(z − zc) / (z − 1)² (Eq. 6.15 with one zero, Eq. 7.13 with two).
+
+    Dissertation: §6.4.1 Eq. (6.14), §7.5.1 Eq. (7.13).
+    Used in: notebooks/05_root_locus_tuning.ipynb, kinesthetic.zplane.
+    """
     return ct.tf(float(gain) * np.poly(np.asarray(zeros, dtype=float)), [1.0, -2.0, 1.0], dt)
 
 
@@ -174,7 +194,10 @@ def pole_zetas(poles: np.ndarray, dt: float) -> np.ndarray:
 
 
 def oscillatory(poles: np.ndarray) -> np.ndarray:
-    """True for poles off the positive real axis (complex, or real and negative)."""
+    """True for poles off the positive real axis (complex, or real and negative).
+
+    Used in: notebooks/05_root_locus_tuning.ipynb.
+    """
     p = np.asarray(poles, dtype=complex)
     return (np.abs(p.imag) > _POS_REAL_TOL * np.maximum(1.0, np.abs(p))) | (p.real < 0)
 
@@ -381,6 +404,8 @@ def check_on_full_model(full: ct.TransferFunction, gain: float, zeros: Sequence[
         violations[, pole_shift_max, step_max_difference, crossover_rad_s,
         gain_ratio_at_crossover, phase_diff_at_crossover_deg]}. ``meets_spec``: stable, ζ of the
         dominant poles ≥ ζ_min, ts (and overshoot) met on the full model.
+
+    Used in: notebooks/05_root_locus_tuning.ipynb.
     """
     check_plant(full, "full model")
     if not 0.0 < negligible < 1.0:
@@ -428,6 +453,9 @@ def check_published(plant: ct.TransferFunction, gain: float, zeros: Sequence[flo
     Returns:
         {gain, zeros, poles ([re, im]), max_abs_pole, zeta (per pole), zeta_min, stable,
         settling_s, overshoot_pct, gain_times_h: {same keys}}.
+
+    Dissertation: §6.4.1 Eq. (6.14)–(6.15), §7.5.1 Eq. (7.13)–(7.14).
+    Used in: notebooks/05_root_locus_tuning.ipynb.
     """
     check_plant(plant)
     out = {}
@@ -477,6 +505,9 @@ def gain_scan(plant: ct.TransferFunction, zeros: Sequence[float],
 
     Returns:
         {gains, poles (n_gains × n), max_abs_pole, zeta_min}.
+
+    Dissertation: §6.4.1, §7.5.1 (root locus).
+    Used in: notebooks/05_root_locus_tuning.ipynb.
     """
     check_plant(plant)
     k = np.atleast_1d(np.asarray(gains, dtype=float))
@@ -493,7 +524,11 @@ def default_gains(plant: ct.TransferFunction, n: int = 241, decades: tuple[float
 
 def stable_gain_intervals(plant: ct.TransferFunction, zeros: Sequence[float],
                           gains: np.ndarray | None = None, tol: float = 1e-6) -> list[tuple[float, float]]:
-    """Intervals of Kc > 0 for which the loop is stable, edges refined by bisection (rel. tol)."""
+    """Intervals of Kc > 0 for which the loop is stable, edges refined by bisection (rel. tol).
+
+    Dissertation: §6.4.1, §7.5.1 (root locus).
+    Used in: notebooks/05_root_locus_tuning.ipynb.
+    """
     k = default_gains(plant, 2001) if gains is None else np.asarray(gains, dtype=float)
     stab = gain_scan(plant, zeros, k)["max_abs_pole"] < 1.0
 
@@ -520,6 +555,8 @@ def gains_at_zeta(plant: ct.TransferFunction, zeros: Sequence[float], zeta: floa
     """Gains along the root locus of a fixed zero set where the worst ζ crosses ``zeta`` while
     the loop is stable — what one reads off a root-locus designer at the ζ contour. Crossings
     are bracketed on a log gain grid and refined by bisection (relative ``tol``).
+    Dissertation: §6.4.1, §7.5.1 (ζ = 0.707 on the root locus).
+    Used in: notebooks/05_root_locus_tuning.ipynb.
     """
     if not 0.0 < zeta < 1.0:
         raise ValueError(f"zeta={zeta!r}: expected a damping ratio in (0, 1)")
@@ -666,6 +703,9 @@ def tune(plant: ct.TransferFunction, structure: str, spec: Spec, *,
     Raises:
         ValueError: unknown structure, spec not a :class:`Spec`, settling time < 2 samples,
         bad plant (see :func:`check_plant`).
+
+    Dissertation: §6.4.1, §7.5.1.
+    Used in: notebooks/05_root_locus_tuning.ipynb, kinesthetic.virtual_lab.ch6_multilink.
     """
     check_plant(plant)
     if structure not in STRUCTURES:

@@ -48,6 +48,9 @@ def root_locus_axes(plant: ct.TransferFunction, zeros: Sequence[float], *,
         ax: matplotlib axes (a new figure when None).
     Returns:
         the axes.
+
+    Dissertation: §6.4.1, §7.5.1 (root-locus design to ζ = 0.707, ts < 1.5 s).
+    Used in: notebooks/05_root_locus_tuning.ipynb.
     """
     check_plant(plant)
     dt = float(plant.dt)

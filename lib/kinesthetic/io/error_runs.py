@@ -69,6 +69,9 @@ def load_error_runs(raw_dir: str | os.PathLike) -> ErrorRuns:
         DataError: missing/misspelled column, NaN, a non-integer run id, an unknown role or
             reference kind, a non-numeric contact_onset_s, runs without meta (or meta without
             samples), non-increasing or irregular t_s within a run.
+
+    Dissertation: §6.4.2, §7.5.2.
+    Used in: notebooks/06_error_distributions_thresholds.ipynb.
     """
     folder = input_dir(raw_dir)
     s_path, m_path = folder / "error_runs.csv", folder / "error_runs_meta.csv"

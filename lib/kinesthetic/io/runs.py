@@ -127,6 +127,10 @@ def load_runs(raw_dir: str | os.PathLike) -> RunSet:
             pressure-column namings, an unknown reference kind, a run without meta (or meta
             without samples), duplicate meta rows, non-increasing or irregular t_s within a run,
             error ≠ ref − y.
+
+    Used in: notebooks/03_touch_detection_curvature_only.ipynb,
+    notebooks/06_error_distributions_thresholds.ipynb, notebooks/07_contact_tasks.ipynb,
+    notebooks/08_workspace_mapping.ipynb.
     """
     folder = input_dir(raw_dir)
     s_path, m_path = folder / "runs.csv", folder / "runs_meta.csv"

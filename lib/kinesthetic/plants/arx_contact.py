@@ -56,6 +56,10 @@ class ArxContactFinger:
         level_tol: bisection tolerance of the contact level, as a fraction of ``full_scale``.
     Raises:
         ValueError: bad argument (named), or a scene part that is not a box.
+
+    Dissertation: §7.5.3, §7.5.4, §7.6.
+    Used in: notebooks/07_contact_tasks.ipynb (through data/raw/ch7_contact), kinesthetic.virtual_lab
+    (ch7_contact, ch7_maps).
     """
 
     def __init__(self, finger: ArxFinger, scene: Scene, full_scale: float, *,

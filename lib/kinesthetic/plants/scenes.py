@@ -270,6 +270,10 @@ def get_scene(name: str) -> Scene:
 
     Raises:
         ValueError: for an unknown name, listing the known scenes.
+
+    Dissertation: §6.4.3, §6.5, Fig. 6.11–6.14.
+    Used in: notebooks/07_contact_tasks.ipynb, notebooks/08_workspace_mapping.ipynb,
+    kinesthetic.plants.mujoco_finger, kinesthetic.virtual_lab.
     """
     if name not in _BUILDERS:
         raise ValueError(f"scene={name!r} is not a known scene; expected one of {list(SCENES)}")

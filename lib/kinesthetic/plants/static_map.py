@@ -55,7 +55,12 @@ ORIENTATION_SHIFT_KPA = {"down": 0.0, "side": 2.5, "up": 6.0}
 
 
 class Relation:
-    """ΔR(p): a polynomial (coefficients highest power first) or ("exp", a, b) → a·e^(b·p)."""
+    """ΔR(p): a polynomial (coefficients highest power first) or ("exp", a, b) → a·e^(b·p).
+
+    Dissertation: §4.3 Eq. (4.1)–(4.3), §5.2.3 Eq. (5.2), (5.4).
+    Used in: notebooks/02_firm_touch_force_control.ipynb, notebooks/03_touch_detection_curvature_only.ipynb,
+    kinesthetic.virtual_lab (ch5_closed_loop, characterization).
+    """
 
     def __init__(self, spec) -> None:
         if isinstance(spec, Relation):
@@ -107,6 +112,9 @@ class StaticMapFinger:
         contact_sensor: the contact (force) sensor relation, e.g. ("exp", 0.4619, 0.03763) (Eq. 4.2).
         substeps: sub-steps per sample (default: dt/0.01 s, at least 1).
         seed: seed of the numpy Generator (re-seeded by every ``reset``: same seed, same run).
+
+    Dissertation: §4.3, §4.5, §5.2.3, §5.3.2, Supplementary Fig. S1–S2.
+    Used in: notebooks/02_firm_touch_force_control.ipynb, kinesthetic.virtual_lab.ch5_closed_loop.
     """
 
     pressure_unit = "kpa"
@@ -283,6 +291,8 @@ class FingerGeometry:
     ``tip_height_m`` above the surface with the base ``base_height_m`` above it, Fig. 5.7A).
     The length and θ_full are not given in the dissertation; they are parameters (assumptions;
     defaults 0.08 m and 135° at 50 kPa).
+    Dissertation: §5.3.2, Fig. 5.7A.
+    Used in: kinesthetic.plants.arx_contact, kinesthetic.virtual_lab (ch5_closed_loop, ch7_contact).
     """
 
     def __init__(self, length_m: float = 0.08, theta_full_rad: float = 0.75 * math.pi,
@@ -325,6 +335,9 @@ def contact_level_for_box(
     Returns:
         dict with theta_rest_rad, theta_contact_rad, level_kohm (free signal at first contact),
         level_fraction (of free_max_kohm), tip_rest_xz_m.
+
+    Dissertation: §5.3.2 (0.03 m cube, tip 0.0174 m from its front edge).
+    Used in: notebooks/07_contact_tasks.ipynb, kinesthetic.virtual_lab (ch5_closed_loop, ch7_contact).
     """
     g = geometry
     tip0 = g.arc(g.theta_rest)[-1]
