@@ -19,10 +19,6 @@ def eq52(p):
     return 4.964e-5 * p**4 - 0.002687 * p**3 + 0.05297 * p**2 + 0.7648 * p + 0.1988
 
 
-def eq54(p):
-    return 2.27e-5 * p**4 - 0.001145 * p**3 + 0.02184 * p**2 - 0.4481 * p + 0.2213
-
-
 def test_is_a_plant_and_static_map_is_eq_5_2():
     f = StaticMapFinger(**IDEAL)
     assert isinstance(f, Plant) and f.pressure_unit == "kpa"

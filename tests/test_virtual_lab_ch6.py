@@ -9,7 +9,6 @@ runs (the full dataset takes ~20 s; `make data` regenerates it all).
 from __future__ import annotations
 
 import json
-import math
 
 import numpy as np
 import pandas as pd
