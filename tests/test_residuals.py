@@ -40,5 +40,9 @@ def test_bad_input():
         residuals.cross_correlation_test(np.arange(100.0), np.ones(100))
     with pytest.raises(ValueError, match="too few"):
         residuals.whiteness_test(np.arange(40.0), max_lag=25)
-    with pytest.raises(ValueError, match="NaN"):
+    with pytest.raises(ValueError, match="e: NaN or infinite value at sample 0"):
         residuals.whiteness_test(np.r_[np.nan, np.arange(99.0)])
+    with pytest.raises(ValueError, match=r"u: NaN or infinite value at sample 3"):
+        residuals.cross_correlation_test(np.ones(100), np.r_[0.0, 1.0, 2.0, np.inf, np.arange(96.0)])
+    with pytest.raises(ValueError, match=r"e: expected a 1-D signal, got shape \(10, 10\)"):
+        residuals.whiteness_test(np.ones((10, 10)))

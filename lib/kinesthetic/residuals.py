@@ -18,9 +18,13 @@ from scipy import stats
 
 
 def _as_signal(x: ArrayLike, name: str) -> np.ndarray:
+    """``x`` as a 1-D float array; ValueError naming ``name`` (and the first bad sample) otherwise."""
     x = np.asarray(x, dtype=float)
-    if x.ndim != 1 or not np.all(np.isfinite(x)):
-        raise ValueError(f"{name}: expected a 1-D signal without NaN or infinite values")
+    if x.ndim != 1:
+        raise ValueError(f"{name}: expected a 1-D signal, got shape {x.shape}")
+    if not np.all(np.isfinite(x)):
+        k = int(np.flatnonzero(~np.isfinite(x))[0])
+        raise ValueError(f"{name}: NaN or infinite value at sample {k}")
     return x
 
 

@@ -24,7 +24,7 @@ import numpy as np
 import pandas as pd
 from numpy.typing import ArrayLike
 
-from kinesthetic.residuals import CorrelationTest, cross_correlation_test, whiteness_test
+from kinesthetic.residuals import CorrelationTest, _as_signal, cross_correlation_test, whiteness_test
 
 __all__ = ["ArxModel", "CorrelationTest", "OrderSweep", "cross_correlation_test", "fit_arx", "fit_percent",
            "order_sweep", "prbs", "sample_period", "whiteness_test"]
@@ -82,16 +82,6 @@ def sample_period(t: ArrayLike, name: str = "t", rtol: float = 1e-3) -> float:
         k = int(np.argmax(np.abs(d - h)))
         raise ValueError(f"{name}: non-uniform sample time ({d[k]:.6g} s at sample {k + 1}, median {h:.6g} s)")
     return h
-
-
-def _as_signal(x: ArrayLike, name: str) -> np.ndarray:
-    x = np.asarray(x, dtype=float)
-    if x.ndim != 1:
-        raise ValueError(f"{name}: expected a 1-D signal, got shape {x.shape}")
-    if not np.all(np.isfinite(x)):
-        k = int(np.flatnonzero(~np.isfinite(x))[0])
-        raise ValueError(f"{name}: NaN or infinite value at sample {k}")
-    return x
 
 
 @dataclass(frozen=True)
