@@ -33,6 +33,7 @@ import pandas as pd
 
 from kinesthetic.io._validate import DataError, read_table, require_choice
 from kinesthetic.io.oscillator import resistance_kohm_from_hz
+from kinesthetic.paths import resolve
 
 FILENAME = "characterization.csv"
 CONDITIONS = ("free", "blocked")
@@ -66,7 +67,7 @@ def load_characterization(raw_dir: str | os.PathLike) -> pd.DataFrame:
     Dissertation: §5.2.3, Eq. (5.1), (5.4).
     Used in: notebooks/01_static_fits_lyapunov.ipynb, notebooks/02_firm_touch_force_control.ipynb.
     """
-    path = Path(raw_dir) / FILENAME
+    path = resolve(raw_dir) / FILENAME  # relative folders are taken from the repository root
     df = read_table(path, _REQUIRED, _OPTIONAL, one_of=[["R_curv_kohm", "f_curv_hz"]])
     if "object" not in df.columns:
         df["object"] = ""

@@ -34,6 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from kinesthetic.io._validate import DataError, read_table, require_choice, require_uniform_time
+from kinesthetic.paths import resolve
 
 FILENAME = "identification.csv"
 ROLES = ("estimation", "validation", "impulse")
@@ -73,7 +74,7 @@ def load_identification(raw_dir: str | os.PathLike) -> dict[str, dict[str, Recor
     Dissertation: §7.4, §6.3.
     Used in: notebooks/04_arx_identification.ipynb.
     """
-    path = Path(raw_dir) / FILENAME
+    path = resolve(raw_dir) / FILENAME  # relative folders are taken from the repository root
     df = read_table(path, _REQUIRED, _OPTIONAL)
     if "role" not in df.columns:
         df["role"] = "estimation"
