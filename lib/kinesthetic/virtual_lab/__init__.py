@@ -36,3 +36,20 @@ def generate(name: str, out_dir: str | Path | None = None) -> list[Path]:
     target = Path(out_dir) if out_dir is not None else RAW_DIR / name
     target.mkdir(parents=True, exist_ok=True)
     return getattr(module, function or "generate")(target)
+
+
+def write_runs(out_dir: str | Path, logs: list, meta, readme: str, float_format: str = "%.10g") -> list[Path]:
+    """Write a closed-loop dataset: ``runs.csv`` (the logs, concatenated), ``runs_meta.csv`` and
+    ``README.md``, each atomically (the runs contract of :mod:`kinesthetic.io.runs`)."""
+    import pandas as pd
+
+    from kinesthetic import report
+
+    out_dir = Path(out_dir)
+    fmt = {"float_format": float_format, "lineterminator": "\n", "index": False}
+    paths = [report.write_csv(pd.concat(logs, ignore_index=True), out_dir / "runs.csv", **fmt),
+             report.write_csv(meta, out_dir / "runs_meta.csv", **fmt)]
+    readme_path = out_dir / "README.md"
+    with report.atomic_path(readme_path) as tmp:
+        tmp.write_text(readme, encoding="utf-8")
+    return paths + [readme_path]

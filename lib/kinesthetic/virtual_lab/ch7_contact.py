@@ -25,7 +25,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from kinesthetic import paper, report
+from kinesthetic import paper
 from kinesthetic.controllers import DiscreteController, SaveFreezeRestore
 from kinesthetic.detection import EdgeDetector, ThresholdDetector
 from kinesthetic.loop import run_loop
@@ -34,6 +34,7 @@ from kinesthetic.plants.arx_contact import ArxContactFinger
 from kinesthetic.plants.scenes import BasePose, BoxPart, Scene, SceneObject
 from kinesthetic.plants.static_map import FingerGeometry, contact_level_for_box
 from kinesthetic.references import Constant, LeadIn, TouchSwitched, Triangle
+from kinesthetic.virtual_lab import write_runs
 
 SEED = 77
 KC, ZEROS = 0.25, (0.35, 0.85)  # Eq. (7.13)
@@ -215,14 +216,8 @@ def generate(out_dir: Path) -> list[Path]:
         log["error"] = (log["ref"] - log["y"]).round(ROUNDING["error"])
         log[list(ROUNDING)] += 0.0  # no "-0"
         logs.append(log)
-    fmt = {"float_format": "%.10g", "lineterminator": "\n"}
     meta = pd.DataFrame([m for m, _ in runs], columns=META_COLUMNS)
-    paths = [report.write_csv(pd.concat(logs, ignore_index=True), out_dir / "runs.csv", index=False, **fmt),
-             report.write_csv(meta, out_dir / "runs_meta.csv", index=False, **fmt)]
-    readme = out_dir / "README.md"
-    with report.atomic_path(readme) as tmp:
-        tmp.write_text(readme_text(), encoding="utf-8")
-    return paths + [readme]
+    return write_runs(out_dir, logs, meta, readme_text())
 
 
 def readme_text() -> str:

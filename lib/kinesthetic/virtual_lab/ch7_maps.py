@@ -22,12 +22,12 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from kinesthetic import report
 from kinesthetic.loop import run_loop
 from kinesthetic.plants.arx import CH7_DT_S
 from kinesthetic.plants.scenes import Scene
 from kinesthetic.references import Constant, LeadIn
 from kinesthetic.virtual_lab import ch7_contact as c7
+from kinesthetic.virtual_lab import write_runs
 
 SEED = 78
 PASS_STEP_M = 0.008  # §7.6: "half the width of the finger, 0.008m"
@@ -99,14 +99,8 @@ def generate(out_dir: Path) -> list[Path]:
         log["touch"] = log["touch"].astype(int)
         log["contact_truth"] = log["contact_truth"].astype(int)
         logs.append(log)
-    fmt = {"float_format": "%.10g", "lineterminator": "\n"}
     meta = pd.DataFrame([m for m, _ in runs], columns=META_COLUMNS)
-    paths = [report.write_csv(pd.concat(logs, ignore_index=True), out_dir / "runs.csv", index=False, **fmt),
-             report.write_csv(meta, out_dir / "runs_meta.csv", index=False, **fmt)]
-    readme = out_dir / "README.md"
-    with report.atomic_path(readme) as tmp:
-        tmp.write_text(readme_text(), encoding="utf-8")
-    return paths + [readme]
+    return write_runs(out_dir, logs, meta, readme_text())
 
 
 def readme_text() -> str:
