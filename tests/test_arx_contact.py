@@ -7,7 +7,7 @@ import pytest
 
 from kinesthetic.plants.arx import ArxFinger
 from kinesthetic.plants.arx_contact import ArxContactFinger
-from kinesthetic.plants.scenes import BasePose, BoxPart, CapsulePart, Scene, SceneObject
+from kinesthetic.scenes import BasePose, BoxPart, CapsulePart, Scene, SceneObject
 from kinesthetic.plants.static_map import FingerGeometry, contact_level_for_box
 
 

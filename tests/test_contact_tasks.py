@@ -5,7 +5,7 @@ import pandas as pd
 import pytest
 
 from kinesthetic import contact_tasks as ctk
-from kinesthetic.plants.scenes import get_scene
+from kinesthetic.scenes import get_scene
 
 
 def test_transitions_rises_and_falls():
@@ -80,7 +80,7 @@ def test_edge_errors_bad_input():
 
 
 def test_true_edges_merges_touching_boxes():
-    from kinesthetic.plants.scenes import BasePose, BoxPart, Scene, SceneObject
+    from kinesthetic.scenes import BasePose, BoxPart, Scene, SceneObject
 
     def box(name, x0, h):
         return SceneObject(name, (BoxPart((x0 + 0.015, 0.0), (0.03, 0.095, h)),))

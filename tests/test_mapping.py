@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 
 from kinesthetic import mapping as mp
-from kinesthetic.plants.scenes import BoxPart, SceneObject
+from kinesthetic.scenes import BoxPart, SceneObject
 
 DX, DY = 0.004, 0.005
 

@@ -16,7 +16,7 @@ pytest.importorskip("mujoco")
 
 from kinesthetic.plants.base import Plant  # noqa: E402
 from kinesthetic.plants.mujoco_finger import MujocoFinger, SimulationError, curvature_eq61  # noqa: E402
-from kinesthetic.plants.scenes import get_scene  # noqa: E402
+from kinesthetic.scenes import get_scene  # noqa: E402
 
 L, R, RHO, K_J, TAU_P = 0.025, 0.006, 1100.0, 0.023, 0.01
 

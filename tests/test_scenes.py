@@ -1,4 +1,4 @@
-"""kinesthetic.plants.scenes: the Ch. 6 scene definitions against the dissertation's sizes (§6.4.3, §6.5)."""
+"""kinesthetic.scenes: the Ch. 6 scene definitions against the dissertation's sizes (§6.4.3, §6.5)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from kinesthetic.plants.scenes import SCENES, get_scene
+from kinesthetic.scenes import SCENES, get_scene
 
 
 def _dims(fp):

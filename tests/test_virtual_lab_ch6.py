@@ -20,7 +20,7 @@ from kinesthetic import report, tuning  # noqa: E402
 from kinesthetic.io import load_identification, load_runs  # noqa: E402
 from kinesthetic.paths import RAW_DIR  # noqa: E402
 from kinesthetic.plants.mujoco_finger import MujocoFinger  # noqa: E402
-from kinesthetic.plants.scenes import get_scene  # noqa: E402
+from kinesthetic.scenes import get_scene  # noqa: E402
 from kinesthetic.virtual_lab import DATASETS  # noqa: E402
 from kinesthetic.virtual_lab import ch6_multilink as lab  # noqa: E402
 
@@ -206,3 +206,17 @@ def test_trapezoid():
     assert lab.trapezoid(0.4, 0.0, 0.15, 0.02) == pytest.approx(0.5 * 0.05 * 0.4**2)
     assert lab.trapezoid(7.9, 0.0, 0.15, 0.02) == pytest.approx(0.15)
     assert lab.trapezoid(4.0, 0.0, 0.15, 0.02) - lab.trapezoid(3.0, 0.0, 0.15, 0.02) == pytest.approx(0.02)
+
+
+def test_setup_regenerates_identically_from_the_committed_design(tmp_path):
+    # from the committed design, so that least-squares rounding (BLAS) cannot enter the bytes
+    from kinesthetic.io import load_setup
+    from kinesthetic.virtual_lab import write_setup
+
+    committed = json.loads((COMMITTED / "controller.json").read_text())
+    path = write_setup(tmp_path, lab.setup_data(committed))
+    assert path.read_text() == (COMMITTED / "setup.json").read_text()
+    setup = load_setup(COMMITTED)
+    free = setup.controller_entry()
+    assert free["num"][0] == pytest.approx(committed["gain"], rel=1e-12) and free["limits"] == committed["p_limits"]
+    assert setup.thresholds == {"constant": 1.0, "triangle": 3.0, "ramp": 3.0}

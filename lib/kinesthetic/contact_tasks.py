@@ -129,7 +129,7 @@ def true_edges(scene, axis: str = "x", merge_touching: bool = False) -> pd.DataF
     """Front (first met) and back edges of a scene's objects along a +``axis`` drag.
 
     Args:
-        scene: a :class:`kinesthetic.plants.scenes.Scene` (or anything with ``objects`` whose
+        scene: a :class:`kinesthetic.scenes.Scene` (or anything with ``objects`` whose
             items have ``name``, ``height``, ``footprint`` = (x0, x1, y0, y1)).
         axis: "x" or "y", the drag direction (positive).
         merge_touching: objects with no gap between them (§7.6's first scene) are one block for a

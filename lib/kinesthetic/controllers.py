@@ -39,6 +39,8 @@ __all__ = [
     "force_controller_s",
     "discretize",
     "forward_gains",
+    "from_entry",
+    "to_entry",
 ]
 
 
@@ -306,3 +308,36 @@ def discretize(
     num = np.asarray(sys_d.num[0][0], dtype=float)
     den = np.asarray(sys_d.den[0][0], dtype=float)
     return DiscreteController(num, den, dt, u_min=u_min, u_max=u_max, antiwindup=antiwindup)
+
+
+def from_entry(entry: dict) -> DiscreteController | SaveFreezeRestore:
+    """A fresh controller from a ``controllers`` entry of a dataset's setup.json.
+
+    ``entry`` holds ``num``, ``den`` (z-polynomials, highest power first), ``h_s``, optional
+    ``limits`` [low, high], ``antiwindup`` (``clamp``: the clamped command enters the history;
+    ``none``: the integrators wind up; ``save_freeze_restore``: Ch. 6's variant with
+    ``save_below`` and ``hold``), as validated by :func:`kinesthetic.io.load_setup`.
+
+    Dissertation: §5.3.1, §6.5, §7.5.1 (the on-board controllers and their anti-windup).
+    Used in: notebooks/03–08 (the logged runs' controller, replayed or simulated).
+    """
+    lo, hi = entry.get("limits", (-math.inf, math.inf))
+    base = DiscreteController(entry["num"], entry["den"], entry["h_s"], u_min=lo, u_max=hi,
+                              antiwindup=entry.get("antiwindup", "clamp") != "none")
+    if entry.get("antiwindup") == "save_freeze_restore":
+        return SaveFreezeRestore(base, save_below=entry.get("save_below", 0.25), hold=entry.get("hold", "last"))
+    return base
+
+
+def to_entry(controller: DiscreteController | SaveFreezeRestore, description: str = "") -> dict:
+    """The setup.json entry of ``controller`` (:func:`from_entry` rebuilds it exactly)."""
+    inner = controller.inner if isinstance(controller, SaveFreezeRestore) else controller
+    entry = {"num": inner.num.tolist(), "den": inner.den.tolist(), "h_s": inner.dt,
+             "antiwindup": "clamp" if inner.antiwindup else "none"}
+    if math.isfinite(inner.u_min) and math.isfinite(inner.u_max):
+        entry["limits"] = [inner.u_min, inner.u_max]
+    if isinstance(controller, SaveFreezeRestore):
+        entry.update(antiwindup="save_freeze_restore", save_below=controller.save_below, hold=controller.hold)
+    if description:
+        entry["description"] = description
+    return entry

@@ -342,7 +342,7 @@ def object_scores(fp: Footprints, emap: ErrorMap, objects: Sequence, shift_x: fl
         fp: the extracted footprints.
         emap: the map they come from.
         objects: scene objects with ``name``, ``footprint`` (x0, x1, y0, y1), ``height`` and
-            ``height_at`` (:class:`kinesthetic.plants.scenes.SceneObject`).
+            ``height_at`` (:class:`kinesthetic.scenes.SceneObject`).
         shift_x: the registration displacement [m].
     Returns:
         DataFrame indexed by object name: ``iou``, ``components``, ``length_m``/``width_m``

@@ -11,6 +11,11 @@ import numpy as np
 import pandas as pd
 
 
+#: reference kinds a log may declare (``reference_kind`` column); :mod:`kinesthetic.references`
+#: implements exactly these (tested).
+REFERENCE_KINDS = ("constant", "ramp", "ramp_hold", "sinusoid", "triangle")
+
+
 class DataError(ValueError):
     """A raw dataset violates its contract; the message names the file and the column."""
 

@@ -4,7 +4,7 @@ For false-alarm and detection-delay estimates a detector only needs the referenc
 tracking error of each run, so many runs are stored as
 
 ``error_runs.csv``: run (integer id), t_s (s), ref, error (= ref − y, sensor unit),
-    contact_truth (0/1 or True/False: the finger is blocked).
+    optional contact_truth (0/1 or True/False: the finger is blocked; only a simulator knows it).
 ``error_runs_meta.csv``: run, role (``free`` | ``contact``), reference_kind (a kind of
     :mod:`kinesthetic.references`), seed; optional contact_onset_s (s, empty for free runs) and
     any further columns (read as text).
@@ -21,15 +21,15 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from kinesthetic.io._validate import DataError, read_table, require_choice
+from kinesthetic.io._validate import REFERENCE_KINDS, DataError, read_table, require_choice
 from kinesthetic.io.runs import _bool, _check_runs, _numeric_or_empty
 from kinesthetic.paths import input_dir
-from kinesthetic.references import KINDS
 
 __all__ = ["ErrorRuns", "load_error_runs", "ROLES"]
 
 ROLES = ("free", "contact")
-_SAMPLES = {"run": "number", "t_s": "number", "ref": "number", "error": "number", "contact_truth": "text"}
+_SAMPLES = {"run": "number", "t_s": "number", "ref": "number", "error": "number"}
+_SAMPLES_OPTIONAL = {"contact_truth": "text"}
 _META = {"run": "number", "role": "text", "reference_kind": "text", "seed": "number"}
 
 
@@ -44,6 +44,11 @@ class ErrorRuns:
 
     samples: pd.DataFrame
     meta: pd.DataFrame
+
+    @property
+    def has_contact_truth(self) -> bool:
+        """True when the records carry ``contact_truth``."""
+        return "contact_truth" in self.samples.columns
 
     def select(self, **criteria) -> list[int]:
         """Run ids whose meta columns equal the given values, e.g. ``select(role="free")``."""
@@ -75,7 +80,7 @@ def load_error_runs(raw_dir: str | os.PathLike) -> ErrorRuns:
     """
     folder = input_dir(raw_dir)
     s_path, m_path = folder / "error_runs.csv", folder / "error_runs_meta.csv"
-    samples = read_table(s_path, _SAMPLES)
+    samples = read_table(s_path, _SAMPLES, _SAMPLES_OPTIONAL)
     m_header = pd.read_csv(m_path, nrows=0).columns if m_path.is_file() else []
     meta = read_table(m_path, _META, {c: "text" for c in m_header if c not in _META})
     for df, path in ((samples, s_path), (meta, m_path)):
@@ -83,9 +88,10 @@ def load_error_runs(raw_dir: str | os.PathLike) -> ErrorRuns:
         if bad.any():
             raise DataError(f"{path}: column 'run' must hold integer ids; found {df['run'][bad].iloc[0]!r}")
         df["run"] = df["run"].astype(int)
-    samples["contact_truth"] = _bool(samples, "contact_truth", s_path)
+    if "contact_truth" in samples.columns:
+        samples["contact_truth"] = _bool(samples, "contact_truth", s_path)
     require_choice(meta, "role", list(ROLES), m_path)
-    require_choice(meta, "reference_kind", sorted(KINDS), m_path)
+    require_choice(meta, "reference_kind", list(REFERENCE_KINDS), m_path)
     if "contact_onset_s" in meta.columns:
         _numeric_or_empty(meta, "contact_onset_s", m_path, "a time in s, or empty for free runs")
     _check_runs(samples, meta, s_path, m_path)

@@ -2,8 +2,8 @@
 
 ``runs.csv`` columns (the log of :func:`kinesthetic.loop.run_loop` plus ``run``):
     run (text), t_s (s), ref, y, error (= ref − y, sensor unit), p_cmd_kpa and p_meas_kpa —
-    or p_cmd and p_meas for a dimensionless input —, mode (text), touch, contact_truth (0/1 or
-    True/False); optional contact_force_n (N), x_m, y_m, z_m (m), roll_rad (rad), and any
+    or p_cmd and p_meas for a dimensionless input —, mode (text), touch (0/1 or True/False); optional contact_truth
+    (0/1: ground truth, only a simulator or a force sensor knows it), contact_force_n (N), x_m, y_m, z_m (m), roll_rad (rad), and any
     further columns (e.g. contact_sensor_kohm).
 ``runs_meta.csv`` columns: run, task, reference_kind (a kind of :mod:`kinesthetic.references`),
     seed; optional period_s, orientation, controller, threshold (numbers, empty when not
@@ -24,15 +24,14 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from kinesthetic.io._validate import DataError, read_table, require_choice, require_uniform_time
+from kinesthetic.io._validate import REFERENCE_KINDS, DataError, read_table, require_choice, require_uniform_time
 from kinesthetic.paths import input_dir
-from kinesthetic.references import KINDS
 
 __all__ = ["RunSet", "load_runs"]
 
 _SAMPLES_REQUIRED = {"run": "text", "t_s": "number", "ref": "number", "y": "number", "error": "number",
-                     "mode": "text", "touch": "text", "contact_truth": "text"}
-_SAMPLES_OPTIONAL = {"contact_force_n": "number", "x_m": "number", "y_m": "number", "z_m": "number",
+                     "mode": "text", "touch": "text"}
+_SAMPLES_OPTIONAL = {"contact_truth": "text", "contact_force_n": "number", "x_m": "number", "y_m": "number", "z_m": "number",
                      "roll_rad": "number", "contact_sensor_kohm": "number"}
 _PRESSURE = {"kpa": ("p_cmd_kpa", "p_meas_kpa"), "": ("p_cmd", "p_meas")}
 _META_REQUIRED = {"run": "text", "task": "text", "reference_kind": "text", "seed": "number"}
@@ -47,7 +46,7 @@ class RunSet:
     """A validated set of runs.
 
     Attributes:
-        samples: all rows of runs.csv (touch/contact_truth as bool).
+        samples: all rows of runs.csv (touch and, when present, contact_truth as bool).
         meta: runs_meta.csv, one row per run, indexed by ``run``.
         pressure_unit: "kpa" or "" (from the pressure column names).
     """
@@ -55,6 +54,11 @@ class RunSet:
     samples: pd.DataFrame
     meta: pd.DataFrame
     pressure_unit: str
+
+    @property
+    def has_contact_truth(self) -> bool:
+        """True when the logs carry ``contact_truth`` (only a simulator, or a force sensor, knows it)."""
+        return "contact_truth" in self.samples.columns
 
     @property
     def p_cmd(self) -> str:
@@ -148,11 +152,12 @@ def load_runs(raw_dir: str | os.PathLike) -> RunSet:
     extra_meta = {c: "text" for c in m_header if c not in _META_REQUIRED and c not in _META_OPTIONAL}
     meta = read_table(m_path, _META_REQUIRED, {**_META_OPTIONAL, **extra_meta})
     for col in ("touch", "contact_truth"):
-        samples[col] = _bool(samples, col, s_path)
+        if col in samples.columns:
+            samples[col] = _bool(samples, col, s_path)
     for col in _META_NUMERIC_OR_EMPTY:
         if col in meta.columns:
             _numeric_or_empty(meta, col, m_path, "a number, or empty when not applicable")
-    require_choice(meta, "reference_kind", sorted(KINDS), m_path)
+    require_choice(meta, "reference_kind", list(REFERENCE_KINDS), m_path)
     _check_runs(samples, meta, s_path, m_path)
     scale = np.maximum(1.0, np.maximum(samples["ref"].abs(), samples["y"].abs()))
     off = np.abs(samples["error"] - (samples["ref"] - samples["y"])) > 1e-4 * scale

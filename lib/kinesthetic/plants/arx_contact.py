@@ -10,7 +10,7 @@ model cannot know — where the finger is and what it meets:
   base horizontally along ``direction`` · x and bending down; its bend angle grows linearly with
   the curvature signal, θ(y) = θ_rest + (θ_full − θ_rest) · y / ``full_scale``;
 - boxes: axis-aligned boxes on the table (z = 0), the parts of a
-  :class:`kinesthetic.plants.scenes.Scene`; a box counts when its y-footprint contains the base y;
+  :class:`kinesthetic.scenes.Scene`; a box counts when its y-footprint contains the base y;
 - contact level: for the current base position, L = the smallest signal y ≥ 0 at which the arc
   touches a box (a box top or side; found by scanning θ and bisecting, ``level_tol``), +∞ when
   no bend up to θ_full reaches one;
@@ -37,7 +37,7 @@ from typing import Any
 import numpy as np
 
 from kinesthetic.plants.arx import ArxFinger
-from kinesthetic.plants.scenes import BoxPart, Scene
+from kinesthetic.scenes import BoxPart, Scene
 from kinesthetic.plants.static_map import FingerGeometry
 
 __all__ = ["ArxContactFinger"]

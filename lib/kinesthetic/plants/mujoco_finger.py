@@ -37,7 +37,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from kinesthetic.plants.scenes import BoxPart, CapsulePart, Scene, get_scene
+from kinesthetic.scenes import BoxPart, CapsulePart, Scene, get_scene
 
 MUJOCO_VERSION: str = mujoco.__version__
 MOUNTS: tuple[str, ...] = ("horizontal", "vertical")
@@ -259,7 +259,7 @@ class MujocoFinger:
     """The compliant multi-link finger of Ch. 6 as a :class:`~kinesthetic.plants.base.Plant`.
 
     Args:
-        scene: a name from :data:`kinesthetic.plants.scenes.SCENES`.
+        scene: a name from :data:`kinesthetic.scenes.SCENES`.
         mount: ``"horizontal"`` (finger parallel to the table) or ``"vertical"`` (hanging).
         curl: ``"down"``, ``"side"`` or ``"up"``: the bending direction about the finger axis.
         dt: sample period [s]; an integer multiple of ``timestep_s``.

@@ -1,8 +1,8 @@
 """The virtual lab: deterministic simulated datasets written to ``data/raw/<name>/``.
 
 Each generator module exposes ``generate(out_dir: Path) -> list[Path]`` and writes every file
-of its dataset (CSV files and a README saying that the data are simulated, by which model and
-seed). Regenerating gives byte-identical files (tested). Run ``python -m kinesthetic.virtual_lab``
+of its dataset (CSV files, a ``setup.json`` describing the experiment the notebooks analyse, and
+a README saying that the data are simulated, by which model and seed). Regenerating gives byte-identical files (tested). Run ``python -m kinesthetic.virtual_lab``
 (``make data``) to regenerate all, or name datasets to regenerate some.
 """
 
@@ -36,6 +36,14 @@ def generate(name: str, out_dir: str | Path | None = None) -> list[Path]:
     target = Path(out_dir) if out_dir is not None else RAW_DIR / name
     target.mkdir(parents=True, exist_ok=True)
     return getattr(module, function or "generate")(target)
+
+
+def write_setup(out_dir: str | Path, data: dict) -> Path:
+    """Write the dataset's ``setup.json`` (the contract of :mod:`kinesthetic.io.setup`) atomically."""
+    from kinesthetic import report
+    from kinesthetic.io.setup import SETUP_FILE
+
+    return report.write_json(Path(out_dir) / SETUP_FILE, data)
 
 
 def write_runs(out_dir: str | Path, logs: list, meta, readme: str, float_format: str = "%.10g") -> list[Path]:

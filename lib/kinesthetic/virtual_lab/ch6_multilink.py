@@ -39,12 +39,13 @@ import numpy as np
 import pandas as pd
 
 from kinesthetic import report, sysid, tuning
-from kinesthetic.controllers import DiscreteController, SaveFreezeRestore
+from kinesthetic.controllers import DiscreteController, SaveFreezeRestore, to_entry
 from kinesthetic.detection import EdgeDetector, ThresholdDetector
 from kinesthetic.loop import run_loop
 from kinesthetic.plants.mujoco_finger import PHYSICS_NAMES, MujocoFinger
-from kinesthetic.plants.scenes import get_scene
+from kinesthetic.scenes import get_scene, scene_to_dict
 from kinesthetic.references import Constant, LeadIn, TouchSwitched, Triangle
+from kinesthetic.virtual_lab import write_setup
 
 SEED = 6
 DT_S = 0.05  # §6.3: t_{k+1} − t_k = 0.05 s
@@ -371,12 +372,13 @@ CSV_OPTS = {"float_format": "%.6g", "lineterminator": "\n"}
 
 
 def generate(out_dir: Path) -> list[Path]:
-    """Write identification.csv, controller.json, runs.csv, runs_meta.csv and README.md."""
+    """Write identification.csv, controller.json, setup.json, runs.csv, runs_meta.csv and README.md."""
     out_dir = Path(out_dir)
     ident = identification_records()
     paths = [report.write_csv(ident, out_dir / "identification.csv", **CSV_OPTS)]
     design = design_controller(ident)
     paths.append(report.write_json(out_dir / "controller.json", design))
+    paths.append(write_setup(out_dir, setup_data(design)))
     runs, meta = simulate_runs(run_specs(), design)
     paths.append(report.write_csv(runs, out_dir / "runs.csv", **CSV_OPTS))
     paths.append(report.write_csv(meta, out_dir / "runs_meta.csv", **CSV_OPTS))
@@ -384,6 +386,26 @@ def generate(out_dir: Path) -> list[Path]:
     with report.atomic_path(readme) as tmp:
         tmp.write_text(readme_text(design, meta), encoding="utf-8")
     return paths + [readme]
+
+
+def setup_data(design: dict) -> dict:
+    """setup.json: the two on-board controllers (keyed by the runs' ``controller`` label), the
+    §6.4.2 thresholds, the actuator range and every scene's true geometry."""
+    scenes = ("free", "firm_touch_box", "three_boxes", "tap_box", "boxes_table", "valve_wheel")
+    return {
+        "schema": 1, "simulated": True, "reproduces": "ch6",
+        "description": "SIMULATED Ch. 6 experiments: MuJoCo compliant multi-link finger (kinesthetic.virtual_lab.ch6_multilink)",
+        "units": {"y": "mm", "p": "dimensionless command"}, "h_s": DT_S,
+        "actuator": {"p_min": P_LIMITS[0], "p_max": P_LIMITS[1]},
+        "controllers": {_controller_label(design, c): to_entry(_controller(design, c), "tuned on the identified ARX(2,2)"
+                                                                + (" with save/relax/restore" if c else ""))
+                        for c in (False, True)},
+        "default_controller": _controller_label(design, False),
+        "thresholds": {"constant": T_CONSTANT, "triangle": T_RAMP, "ramp": T_RAMP},
+        "references": {"drag_levels_mm": list(DRAG_LEVELS), "tap_thresholds_by_period_s": {str(k): v for k, v in T_TAP.items()}},
+        "scenes": {name: {"frame": "world", **scene_to_dict(get_scene(name))} for name in scenes},
+        "extra": {"save_below": SAVE_BELOW, "pass_step_m": PASS_STEP, "drag_speed_mps": DRAG_SPEED},
+    }
 
 
 def readme_text(design: dict, meta: pd.DataFrame) -> str:
@@ -439,6 +461,12 @@ kept). Open-loop biased PRBS p = 1 ± 1, sign flip probability 0.5 (Eq. 6.7), h 
 estimation 1200 samples (60 s), validation 600 (30 s), each from rest in free air;
 experiments `multilink_horizontal_down` and `multilink_vertical_down`. y(k) is measured at
 t_k while p(k) is applied from t_k on.
+
+## setup.json — what the notebooks need to know about these experiments
+`reproduces: "ch6"` (the notebooks compare with the dissertation), the two on-board controllers
+above keyed by the `controller` label of `runs_meta.csv`, the §6.4.2 thresholds per reference
+kind (constant 1 mm, triangle/ramp 3 mm), the command range [0, 2] and the true geometry of every
+scene (`kinesthetic.scenes`), read by `kinesthetic.io.load_setup`.
 
 ## controller.json — the design used by every closed-loop run
 ARX(2, 2) (`kinesthetic.sysid.fit_arx`) on the mean-removed estimation record of
@@ -500,7 +528,7 @@ all other runs at every sample (0.05 s). Values are rounded (positions to 1 µm,
   ({lead_task:g} s lead-in, motion from t = {lead_task:g} s), edge block T = 1; `boxes_table` base z = 0.075 m,
   y ∈ [−0.095, 0.095] m, x from 0.02 m over 0.41 m; `valve_wheel` base z = 0.0675 m,
   y ∈ [−0.115, 0.115] m, x from 0 over 0.40 m. The
-  true footprints and heights are in `kinesthetic.plants.scenes` (`get_scene(name)`). The map
+  true footprints and heights are in `kinesthetic.scenes` (`get_scene(name)`). The map
   is offset from the objects by the base-to-contact distance (the finger trails the base by
   ≈ 0.06–0.1 m along −x). At the wheel's base height the free finger's lowest point is ≈ 8 mm
   above the table, so the rim and hub (19 mm) show clearly and the spokes (12 mm) barely; a

@@ -31,7 +31,7 @@ from kinesthetic.detection import EdgeDetector, ThresholdDetector
 from kinesthetic.loop import run_loop
 from kinesthetic.plants.arx import CH7_A, CH7_B, CH7_DT_S, ArxFinger
 from kinesthetic.plants.arx_contact import ArxContactFinger
-from kinesthetic.plants.scenes import BasePose, BoxPart, Scene, SceneObject
+from kinesthetic.scenes import BasePose, BoxPart, Scene, SceneObject
 from kinesthetic.plants.static_map import FingerGeometry, contact_level_for_box
 from kinesthetic.references import Constant, LeadIn, TouchSwitched, Triangle
 from kinesthetic.virtual_lab import write_runs

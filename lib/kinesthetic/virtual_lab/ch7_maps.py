@@ -24,7 +24,7 @@ import pandas as pd
 
 from kinesthetic.loop import run_loop
 from kinesthetic.plants.arx import CH7_DT_S
-from kinesthetic.plants.scenes import Scene
+from kinesthetic.scenes import Scene
 from kinesthetic.references import Constant, LeadIn
 from kinesthetic.virtual_lab import ch7_contact as c7
 from kinesthetic.virtual_lab import write_runs

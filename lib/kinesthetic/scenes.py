@@ -1,4 +1,4 @@
-"""The Ch. 6 scenes: objects on a table, their true footprints and heights (pure Python).
+"""Scenes: objects on a table, their true footprints and heights (pure geometry, no simulator).
 
 Every object is a set of primitive parts (boxes and capsules lying flat) with an object name.
 :class:`kinesthetic.plants.mujoco_finger.MujocoFinger` turns the parts into MJCF geoms; the
@@ -152,7 +152,7 @@ class Scene:
 
     name: str
     objects: tuple[SceneObject, ...]
-    start: BasePose
+    start: BasePose = BasePose(0.0, 0.0, 0.0)
     description: str = ""
 
     def object(self, name: str) -> SceneObject:
@@ -278,3 +278,66 @@ def get_scene(name: str) -> Scene:
     if name not in _BUILDERS:
         raise ValueError(f"scene={name!r} is not a known scene; expected one of {list(SCENES)}")
     return _BUILDERS[name]()
+
+
+def scene_to_dict(scene: Scene) -> dict:
+    """The scene's objects as plain JSON data (the ``scenes`` entry of a dataset's setup.json)."""
+    def part(p: Part) -> dict:
+        if isinstance(p, BoxPart):
+            return {"box": {"center_xy": list(p.center_xy), "size": list(p.size), "z0": p.z0}}
+        return {"capsule": {"start": list(p.start), "end": list(p.end), "radius": p.radius, "z": p.z}}
+
+    return {"description": scene.description,
+            "objects": [{"name": o.name, "parts": [part(p) for p in o.parts]} for o in scene.objects]}
+
+
+def scene_from_dict(name: str, data: dict, where: str = "scene") -> Scene:
+    """Build a :class:`Scene` from :func:`scene_to_dict` data.
+
+    An object is either ``{"name", "parts": [{"box": {...}} | {"capsule": {...}}]}`` or the
+    shorthand of one box on the table ``{"name", "x_m": [x0, x1], "y_m": [y0, y1], "height_m": h}``.
+
+    Raises:
+        ValueError: naming ``where`` (the file and key) and the malformed entry.
+    """
+    def floats(obj: dict, key: str, n: int, at: str) -> tuple[float, ...]:
+        v = obj.get(key)
+        if not (isinstance(v, list) and len(v) == n and all(isinstance(x, (int, float)) for x in v)):
+            raise ValueError(f"{at}: {key!r} must be a list of {n} numbers, got {v!r}")
+        return tuple(float(x) for x in v)
+
+    def number(obj: dict, key: str, at: str, default: float | None = None) -> float:
+        v = obj.get(key, default)
+        if not isinstance(v, (int, float)) or isinstance(v, bool):
+            raise ValueError(f"{at}: {key!r} must be a number, got {v!r}")
+        return float(v)
+
+    if not isinstance(data, dict) or not isinstance(data.get("objects"), list):
+        raise ValueError(f"{where}: a scene needs a list 'objects'")
+    objects = []
+    for i, o in enumerate(data["objects"]):
+        at = f"{where}.objects[{i}]"
+        if not isinstance(o, dict) or not isinstance(o.get("name"), str):
+            raise ValueError(f"{at}: an object needs a text 'name'")
+        if "parts" in o:
+            parts: list[Part] = []
+            for j, p in enumerate(o["parts"]):
+                pat = f"{at}.parts[{j}]"
+                if isinstance(p, dict) and set(p) == {"box"}:
+                    b = p["box"]
+                    parts.append(BoxPart(floats(b, "center_xy", 2, pat), floats(b, "size", 3, pat),
+                                         number(b, "z0", pat, 0.0)))
+                elif isinstance(p, dict) and set(p) == {"capsule"}:
+                    c = p["capsule"]
+                    parts.append(CapsulePart(floats(c, "start", 2, pat), floats(c, "end", 2, pat),
+                                             number(c, "radius", pat), number(c, "z", pat)))
+                else:
+                    raise ValueError(f"{pat}: expected {{'box': ...}} or {{'capsule': ...}}, got {p!r}")
+        else:
+            (x0, x1), (y0, y1) = floats(o, "x_m", 2, at), floats(o, "y_m", 2, at)
+            h = number(o, "height_m", at)
+            if not (x0 < x1 and y0 < y1 and h > 0):
+                raise ValueError(f"{at}: need x0 < x1, y0 < y1 and height_m > 0, got {o!r}")
+            parts = [BoxPart(((x0 + x1) / 2, (y0 + y1) / 2), (x1 - x0, y1 - y0, h))]
+        objects.append(SceneObject(o["name"], tuple(parts)))
+    return Scene(name, tuple(objects), description=str(data.get("description", "")))

@@ -1,0 +1,245 @@
+"""A dataset's ``setup.json``: what a notebook must know about the experiment besides the logs.
+
+The on-board controller (structure, gains, zeros, h, limits, anti-windup), the touch
+thresholds per reference kind, the references, units and sample time, the actuator's limits,
+optionally the scene's ground truth, and whether the dataset reproduces a dissertation chapter
+(``reproduces``: then the notebooks compare with the published numbers; otherwise they
+summarise the finger). A folder without the file is a dataset that declares nothing: every
+field is empty and the notebooks skip what needs it, saying so.
+
+File format (every key optional)::
+
+    {"schema": 1, "description": "...", "simulated": true, "reproduces": "ch5" | null,
+     "units": {"y": "kOhm", "p": "kPa"}, "h_s": 0.2,
+     "actuator": {"p_min": 0, "p_max": 50},
+     "controllers": {"<label>": {"num": [...], "den": [...], "h_s": 0.2, "limits": [0, 50],
+                                 "antiwindup": "clamp" | "none" | "save_freeze_restore",
+                                 "save_below": 0.25, "hold": "last" | "saved", "description": "..."}},
+     "default_controller": "<label>",
+     "thresholds": {"<reference kind>": 33.0},
+     "references": {"<name>": {...}},
+     "scenes": {"<scene>": {"frame": "base", "objects": [...]}},   # kinesthetic.scenes.scene_from_dict
+     "extra": {...}}
+
+Controllers are z-polynomials, highest power first: exactly the arguments of
+:class:`kinesthetic.controllers.DiscreteController`; :func:`kinesthetic.controllers.from_entry`
+builds one (the data contract imports no control code).
+
+Dissertation: §5.3.1 (Eq. 5.7), §6.4 (Eq. 6.14), §7.5 (Eq. 7.13–7.14) — the controllers and
+thresholds each chapter's experiments ran with.
+Used in: notebooks/03–08 (``load_setup(raw_dir)``), kinesthetic.virtual_lab (writes the file).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from kinesthetic.io._validate import DataError
+from kinesthetic.paths import input_dir
+from kinesthetic.scenes import Scene, scene_from_dict
+
+__all__ = ["Setup", "load_setup", "SETUP_FILE", "CHAPTERS", "ANTIWINDUP"]
+
+SETUP_FILE = "setup.json"
+CHAPTERS = ("ch4", "ch5", "ch6", "ch7")  #: values of ``reproduces``
+ANTIWINDUP = ("clamp", "none", "save_freeze_restore")
+_KEYS = {"schema", "description", "simulated", "reproduces", "units", "h_s", "actuator", "controllers",
+         "default_controller", "thresholds", "references", "scenes", "extra"}
+_CONTROLLER_KEYS = {"num", "den", "h_s", "limits", "antiwindup", "save_below", "hold", "description"}
+
+
+@dataclass(frozen=True)
+class Setup:
+    """The validated content of a dataset's setup.json (empty fields when not declared).
+
+    Attributes:
+        path: the file read (None when the folder has none).
+        reproduces: the dissertation chapter the dataset reproduces, or None ("your finger").
+        controllers: label → controller entry (validated dict, see the module docstring).
+        thresholds: reference kind → touch threshold (signal unit).
+        scenes: scene name → ground-truth entry.
+    """
+
+    path: Path | None = None
+    schema: int = 1
+    description: str = ""
+    simulated: bool | None = None
+    reproduces: str | None = None
+    units: dict = field(default_factory=dict)
+    h_s: float | None = None
+    actuator: dict | None = None
+    controllers: dict = field(default_factory=dict)
+    default_controller: str | None = None
+    thresholds: dict = field(default_factory=dict)
+    references: dict = field(default_factory=dict)
+    scenes: dict = field(default_factory=dict)
+    extra: dict = field(default_factory=dict)
+
+    @property
+    def is_reproduction(self) -> bool:
+        """True when the dataset declares the dissertation chapter it reproduces."""
+        return self.reproduces is not None
+
+    @property
+    def actuator_limits(self) -> tuple[float, float] | None:
+        """(p_min, p_max) of the actuator, or None when not declared."""
+        return None if self.actuator is None else (self.actuator["p_min"], self.actuator["p_max"])
+
+    @property
+    def has_truth(self) -> bool:
+        """True when the setup holds the ground truth of at least one scene."""
+        return bool(self.scenes)
+
+    def _where(self, key: str) -> str:
+        return f"{self.path or SETUP_FILE}: {key}"
+
+    def controller_entry(self, label: str | None = None) -> dict:
+        """The controller entry ``label`` (default: the declared default, or the only one);
+        :func:`kinesthetic.controllers.from_entry` builds the controller from it.
+
+        Raises:
+            KeyError: no such controller, listing the declared ones.
+        """
+        if label is None:
+            label = self.default_controller or (next(iter(self.controllers)) if len(self.controllers) == 1 else None)
+        if label not in self.controllers:
+            raise KeyError(f"{self._where('controllers')}: no controller {label!r}; declared: {list(self.controllers)}")
+        return self.controllers[label]
+
+    def threshold(self, reference_kind: str) -> float:
+        """The touch threshold declared for ``reference_kind``.
+
+        Raises:
+            KeyError: naming the file, the kind and the declared kinds.
+        """
+        if reference_kind not in self.thresholds:
+            raise KeyError(f"{self._where('thresholds')}: no threshold for reference kind {reference_kind!r}; "
+                           f"declared: {list(self.thresholds)}")
+        return self.thresholds[reference_kind]
+
+    def scene(self, name: str) -> Scene:
+        """The ground-truth scene ``name`` (KeyError listing the declared scenes)."""
+        if name not in self.scenes:
+            raise KeyError(f"{self._where('scenes')}: no scene {name!r}; declared: {list(self.scenes)}")
+        return scene_from_dict(name, self.scenes[name], self._where(f"scenes.{name}"))
+
+
+def _number(v, where: str, positive: bool = False) -> float:
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or (positive and v <= 0):
+        raise DataError(f"{where}: expected a {'positive ' if positive else ''}finite number, got {v!r}")
+    return float(v)
+
+
+def _mapping(v, where: str) -> dict:
+    if not isinstance(v, dict):
+        raise DataError(f"{where}: expected a JSON object, got {type(v).__name__}")
+    return v
+
+
+def _controller(entry, where: str) -> dict:
+    entry = _mapping(entry, where)
+    unknown = set(entry) - _CONTROLLER_KEYS
+    if unknown:
+        raise DataError(f"{where}: unknown key {sorted(unknown)[0]!r}; expected {sorted(_CONTROLLER_KEYS)}")
+    for key in ("num", "den", "h_s"):
+        if key not in entry:
+            raise DataError(f"{where}: missing {key!r}")
+    out = dict(entry)
+    for key in ("num", "den"):
+        if not isinstance(entry[key], list) or not entry[key]:
+            raise DataError(f"{where}.{key}: expected a non-empty list of numbers")
+        out[key] = [_number(x, f"{where}.{key}") for x in entry[key]]
+    out["h_s"] = _number(entry["h_s"], f"{where}.h_s", positive=True)
+    if "limits" in entry:
+        lim = entry["limits"]
+        if not (isinstance(lim, list) and len(lim) == 2):
+            raise DataError(f"{where}.limits: expected [low, high]")
+        out["limits"] = [_number(x, f"{where}.limits") for x in lim]
+        if not out["limits"][0] < out["limits"][1]:
+            raise DataError(f"{where}.limits: low {lim[0]} must be < high {lim[1]}")
+    aw = entry.get("antiwindup", "clamp")
+    if aw not in ANTIWINDUP:
+        raise DataError(f"{where}.antiwindup: {aw!r} is not one of {list(ANTIWINDUP)}")
+    out["antiwindup"] = aw
+    if entry.get("hold", "last") not in ("last", "saved"):
+        raise DataError(f"{where}.hold: {entry['hold']!r} is not 'last' or 'saved'")
+    if "save_below" in entry:
+        out["save_below"] = _number(entry["save_below"], f"{where}.save_below", positive=True)
+    num, den = [x for x in out["num"]], [x for x in out["den"]]
+    while len(den) > 1 and den[0] == 0:
+        den.pop(0)
+    while len(num) > 1 and num[0] == 0:
+        num.pop(0)
+    if den[0] == 0 or len(num) > len(den):
+        raise DataError(f"{where}: D(z) = num/den must be proper with a non-zero den (num {out['num']}, den {out['den']})")
+    return out
+
+
+def load_setup(raw_dir: str | os.PathLike) -> Setup:
+    """Read and validate ``<raw_dir>/setup.json`` (an empty :class:`Setup` when there is none).
+
+    Raises:
+        FileNotFoundError: raw_dir does not exist (names the parameter).
+        DataError: invalid JSON, an unknown key, a value of the wrong type, a controller that
+            is not a proper D(z), an unknown anti-windup variant or chapter, a malformed scene.
+
+    Used in: notebooks/03_touch_detection_curvature_only.ipynb … 08_workspace_mapping.ipynb.
+    """
+    path = input_dir(raw_dir) / SETUP_FILE
+    if not path.is_file():
+        return Setup()
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except json.JSONDecodeError as exc:
+        raise DataError(f"{path}: not valid JSON ({exc})") from None
+    data = _mapping(data, str(path))
+    unknown = set(data) - _KEYS
+    if unknown:
+        raise DataError(f"{path}: unknown key {sorted(unknown)[0]!r}; expected some of {sorted(_KEYS)}")
+    at = f"{path}:"
+    kw: dict = {"path": path}
+    if data.get("schema", 1) != 1:
+        raise DataError(f"{at} schema {data['schema']!r} is not supported (expected 1)")
+    for key, kind in (("description", str), ("simulated", bool)):
+        if key in data and not isinstance(data[key], kind):
+            raise DataError(f"{at} {key}: expected {kind.__name__}, got {data[key]!r}")
+        if key in data:
+            kw[key] = data[key]
+    if data.get("reproduces") is not None:
+        if data["reproduces"] not in CHAPTERS:
+            raise DataError(f"{at} reproduces: {data['reproduces']!r} is not one of {list(CHAPTERS)} (or null)")
+        kw["reproduces"] = data["reproduces"]
+    for key in ("units", "references", "extra"):
+        if key in data:
+            kw[key] = _mapping(data[key], f"{at} {key}")
+    if data.get("h_s") is not None:
+        kw["h_s"] = _number(data["h_s"], f"{at} h_s", positive=True)
+    if data.get("actuator") is not None:
+        act = _mapping(data["actuator"], f"{at} actuator")
+        if set(act) != {"p_min", "p_max"}:
+            raise DataError(f"{at} actuator: expected exactly the keys 'p_min' and 'p_max', got {sorted(act)}")
+        lo, hi = _number(act["p_min"], f"{at} actuator.p_min"), _number(act["p_max"], f"{at} actuator.p_max")
+        if not lo < hi:
+            raise DataError(f"{at} actuator: p_min {lo} must be < p_max {hi}")
+        kw["actuator"] = {"p_min": lo, "p_max": hi}
+    ctrls = _mapping(data.get("controllers", {}), f"{at} controllers")
+    kw["controllers"] = {str(k): _controller(v, f"{at} controllers.{k}") for k, v in ctrls.items()}
+    if data.get("default_controller") is not None:
+        if data["default_controller"] not in kw["controllers"]:
+            raise DataError(f"{at} default_controller: {data['default_controller']!r} is not among the "
+                            f"controllers {list(kw['controllers'])}")
+        kw["default_controller"] = data["default_controller"]
+    th = _mapping(data.get("thresholds", {}), f"{at} thresholds")
+    kw["thresholds"] = {str(k): _number(v, f"{at} thresholds.{k}", positive=True) for k, v in th.items()}
+    scenes = _mapping(data.get("scenes", {}), f"{at} scenes")
+    for name, entry in scenes.items():
+        try:
+            scene_from_dict(name, entry, f"{at} scenes.{name}")
+        except ValueError as exc:
+            raise DataError(str(exc)) from None
+    kw["scenes"] = scenes
+    return Setup(**kw)
