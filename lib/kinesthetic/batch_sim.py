@@ -1,0 +1,135 @@
+"""Many free runs of the ARX finger in closed loop at once, vectorised over runs with numpy.
+
+False-alarm rates near 10⁻³ per run need thousands of free runs; the one-run loop
+(:func:`kinesthetic.loop.run_loop` with :class:`kinesthetic.plants.arx.ArxFinger` and a
+:class:`kinesthetic.controllers.DiscreteController`) steps one Python object per sample. Here
+the same loop steps M runs per sample: the state of every run is a row of an array, each run
+keeps its own random stream, and the arithmetic is the loop's, written out so that every run
+equals its one-run counterpart (tested to 1e-12: only the summation order of two-term dot
+products can differ).
+
+Per sample k, for every run (the order of :func:`kinesthetic.loop.run_loop`):
+    e(k) = r(k) − y(k);  u(k) = clamp(D(z) e)  (anti-windup: the clamped u enters the history);
+    the plant takes u(k): p_cmd = clip(u, p_range); ripple ~ N(0, σ_inflate or σ_deflate) by
+    whether p_cmd rose; equation noise ~ N(0, σ_e); y(k+1) = −Σ a_i y(k+1−i) + Σ b_j u_applied(k+1−j) + e.
+All noise is drawn at once from one generator, as standard normals z of shape (M, n − 1, 2):
+run m, step k takes ripple = σ·z[m, k, 0] then noise = σ_e·z[m, k, 1], the order in which
+``ArxFinger.step`` draws them, so an ``ArxFinger`` whose generator returns run m's normals gives
+run m exactly (tested). One generator, not one per run: creating 10⁴ generators would cost more
+than simulating the runs.
+Contact is not modelled (free runs); detectors are applied afterwards to the error array.
+
+Written by hand: no library steps a switching, saturating closed loop over a batch of runs.
+
+Dissertation: §7.5.2 (free-motion errors and the threshold), §7.4 (the ARX finger).
+Used in: benchmarks/bench_batch_sim.py, tests/test_batch_sim.py (Monte-Carlo false-alarm rates).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from kinesthetic.controllers import DiscreteController
+from kinesthetic.plants.arx import ArxFinger
+
+__all__ = ["BatchRuns", "simulate_arx_free_runs"]
+
+
+@dataclass(frozen=True)
+class BatchRuns:
+    """M runs × n samples: ``t_s`` (n,), ``ref``/``y``/``error``/``p_cmd``/``p_meas`` (M, n)."""
+
+    t_s: np.ndarray
+    ref: np.ndarray
+    y: np.ndarray
+    error: np.ndarray
+    p_cmd: np.ndarray
+    p_meas: np.ndarray
+
+    def max_abs_error(self, t_min: float = -np.inf) -> np.ndarray:
+        """Largest |error| of each run for t_s > t_min, shape (M,)."""
+        return np.abs(self.error[:, self.t_s > t_min]).max(axis=1)
+
+
+def simulate_arx_free_runs(finger: ArxFinger, controller: DiscreteController, reference: Sequence[float] | np.ndarray,
+                           runs: int, rng: np.random.Generator | int = 0) -> BatchRuns:
+    """Simulate ``runs`` free runs of ``finger`` under ``controller`` tracking ``reference``.
+
+    Args:
+        finger: the template plant (A, B, dt, noise and regulator parameters; its own rng unused).
+        controller: the template controller (num, den, limits, anti-windup; its state unused).
+        reference: r(k) at t_k = k·dt, shape (n,) for every run or (M, n).
+        runs: M, the number of runs.
+        rng: the generator (or its seed) of all the runs' noise (module docstring).
+
+    Returns:
+        :class:`BatchRuns` with the loop's columns.
+
+    Raises:
+        ValueError: controller.dt ≠ finger.dt, or a reference of the wrong shape.
+    """
+    if not np.isclose(controller.dt, finger.dt, rtol=1e-9, atol=1e-12):
+        raise ValueError(f"simulate_arx_free_runs: controller.dt = {controller.dt} s differs from finger.dt = {finger.dt} s")
+    m = int(runs)
+    ref = np.asarray(reference, dtype=float)
+    n = ref.shape[-1]
+    ref = np.broadcast_to(ref, (m, n)) if ref.ndim == 1 else ref
+    if ref.shape != (m, n):
+        raise ValueError(f"simulate_arx_free_runs: reference has shape {ref.shape}; expected ({n},) or ({m}, {n})")
+    if (finger.ripple_inflate_kpa > 0) != (finger.ripple_deflate_kpa > 0):
+        raise ValueError("simulate_arx_free_runs: ripple_inflate_kpa and ripple_deflate_kpa must be both > 0 or "
+                         "both 0 (otherwise ArxFinger draws a state-dependent number of normals per step)")
+    # noise: per run and step, the ripple's then the equation noise's standard normal (ArxFinger.step's order)
+    rng = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
+    ripple_on, noise_on = finger.ripple_inflate_kpa > 0, finger.noise_std > 0
+    z = rng.standard_normal((m, n - 1, int(ripple_on) + int(noise_on))).transpose(1, 2, 0).copy()  # (n−1, ·, M)
+    ref_t = np.ascontiguousarray(ref.T)
+    a, b = finger.A[1:].tolist(), finger.B.tolist()
+    num, den = controller.num.tolist(), controller.den.tolist()
+    lo, hi = finger.p_range_kpa
+    # histories as lists of (M,) arrays, newest first; a shift is a list operation, not a copy
+    y_hist = [np.zeros(m) for _ in a]  # y(k), y(k−1), …
+    u_hist = [np.zeros(m) for _ in b]  # applied u(k−1), …
+    c_u = [np.zeros(m) for _ in range(controller.order)]  # controller: u(k−1), …
+    c_e = [np.zeros(m) for _ in range(controller.order)]  # controller: e(k−1), …
+    p_prev = np.full(m, lo)
+    p_lag = np.full(m, lo)
+    out = {k: np.empty((n, m)) for k in ("y", "error", "p_cmd", "p_meas")}  # sample-major: contiguous rows
+    y = np.zeros(m)
+    meas = np.full(m, lo)
+    no_noise = np.zeros(m)
+    for k in range(n):
+        e = ref_t[k] - y
+        v = num[0] * e
+        for coef, past in zip(num[1:], c_e):
+            v = v + coef * past
+        for coef, past in zip(den[1:], c_u):
+            v = v - coef * past
+        u = np.minimum(np.maximum(v, controller.u_min), controller.u_max)
+        if controller.order:
+            c_u = [u if controller.antiwindup else v] + c_u[:-1]
+            c_e = [e] + c_e[:-1]
+        out["y"][k], out["error"][k], out["p_cmd"][k], out["p_meas"][k] = y, e, u, meas
+        if k == n - 1:
+            break
+        p_cmd = np.clip(u, lo, hi)
+        ripple = no_noise
+        if ripple_on:
+            sd = np.where(p_cmd >= p_prev, finger.ripple_inflate_kpa, finger.ripple_deflate_kpa)
+            ripple = sd * z[k, 0]
+        noise = finger.noise_std * z[k, int(ripple_on)] if noise_on else no_noise
+        u_hist = [p_cmd + ripple] + u_hist[:-1]
+        acc = -(a[0] * y_hist[0])
+        for coef, past in zip(a[1:], y_hist[1:]):
+            acc = acc - coef * past
+        for coef, past in zip(b, u_hist):
+            acc = acc + coef * past
+        y = acc + noise
+        y_hist = [y] + y_hist[:-1]
+        p_lag = p_cmd + (p_lag - p_cmd) * finger._lag
+        p_prev = p_cmd
+        meas = p_lag + ripple
+    return BatchRuns(t_s=np.arange(n) * finger.dt, ref=np.array(ref), **{k: v.T.copy() for k, v in out.items()})
