@@ -1,0 +1,6 @@
+"""The generated controller on the dissertation's microcontroller (ATmega328P, Arduino Nano).
+
+processor-in-the-loop placeholder
+"""
+from kinesthetic.firmware.toolchain import available, why_unavailable
+from kinesthetic.firmware.harness import excitation, measure
