@@ -4,3 +4,4 @@ processor-in-the-loop placeholder
 """
 from kinesthetic.firmware.toolchain import available, why_unavailable
 from kinesthetic.firmware.harness import excitation, measure
+from kinesthetic.firmware.pil import McuController, closed_loop
