@@ -5,3 +5,4 @@ processor-in-the-loop placeholder
 from kinesthetic.firmware.toolchain import available, why_unavailable
 from kinesthetic.firmware.harness import excitation, measure
 from kinesthetic.firmware.pil import McuController, closed_loop
+from kinesthetic.firmware.sketch import build_sketch, sketch

@@ -67,7 +67,7 @@ def compile_elf(sources: list[Path], elf: Path, include_dirs: list[Path], *, cxx
     """Compile and link ``sources`` (C; C++ when ``cxx``, ``.ino`` read as C++) into ``elf`` for the ATmega328P."""
     objs = []
     for src in sources:
-        obj = elf.parent / f"{elf.stem}_{Path(src).stem}.o"
+        obj = elf.parent / f"{elf.stem}_{Path(src).name}.o"
         is_cxx = cxx and Path(src).suffix in (".cpp", ".ino")
         cmd = (["avr-g++", "-x", "c++", "-std=gnu++11", "-fno-exceptions"] if is_cxx else ["avr-gcc", "-std=gnu99"])
         cmd += CFLAGS + [f"-I{d}" for d in include_dirs] + ["-c", str(src), "-o", str(obj)]
