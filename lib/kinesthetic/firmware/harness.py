@@ -176,13 +176,13 @@ def python_commands(controller: DiscreteController, errors: Sequence[float], u0:
 def run_open_loop(c_file: str | Path, errors: Sequence[float], work_dir: str | Path | None = None
                   ) -> tuple[np.ndarray, np.ndarray]:
     """(commands, cycles per step) of the controller in ``c_file`` on the emulated ATmega328P."""
-    toolchain.require()
     c_file, prefix = controller_files(c_file)
     e32 = _f32(errors)
     if not (1 <= e32.size <= MAX_STEPS) or e32.ndim != 1:
         raise ValueError(f"errors: expected a 1-D sequence of 1..{MAX_STEPS} values (got shape {e32.shape})")
     if not np.isfinite(e32).all():
         raise ValueError("errors: every error must be a finite float32")
+    toolchain.require()
     table = ",".join(f"0x{b:08x}" for b in e32.view(np.uint32))
     with tempfile.TemporaryDirectory(prefix="kinesthetic_fw_") as tmp:
         folder = Path(work_dir) if work_dir is not None else Path(tmp)
@@ -202,8 +202,8 @@ def run_open_loop(c_file: str | Path, errors: Sequence[float], work_dir: str | P
 
 def firmware_size(c_file: str | Path) -> dict[str, int]:
     """Flash and static RAM (avr-size) of the smallest ATmega328P program that runs the controller."""
-    toolchain.require()
     c_file, prefix = controller_files(c_file)
+    toolchain.require()
     with tempfile.TemporaryDirectory(prefix="kinesthetic_fw_") as tmp:
         main = Path(tmp) / f"size_{prefix}.c"
         main.write_text(SIZE_C.replace("@P@", prefix))

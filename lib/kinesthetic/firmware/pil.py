@@ -146,7 +146,6 @@ class McuController:
     """
 
     def __init__(self, c_file: str | Path, controller: DiscreteController, *, timeout_s: float = 20.0) -> None:
-        toolchain.require()
         c_file, prefix = controller_files(c_file)
         header = c_file.with_suffix(".h").read_text(encoding="utf-8")
         if f"void {prefix}_reset_to(float u0)" not in header:
@@ -154,6 +153,7 @@ class McuController:
         self.dt, self.u_min, self.u_max = controller.dt, controller.u_min, controller.u_max
         self.u_last = math.nan
         self.cycles: list[int] = []
+        toolchain.require()
         self._tmp = tempfile.TemporaryDirectory(prefix="kinesthetic_pil_")
         folder = Path(self._tmp.name)
         main = folder / f"pil_{prefix}.c"

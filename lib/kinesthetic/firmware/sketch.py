@@ -297,9 +297,11 @@ def build_sketch(ino: str | Path) -> dict[str, int]:
 
     Used in: tests/test_firmware.py, benchmarks/bench_firmware.py.
     """
-    toolchain.require()
     ino = Path(ino)
+    if not ino.is_file():
+        raise ValueError(f"{ino}: sketch not found (write it with kinesthetic.firmware.sketch)")
     c_file, prefix = controller_files(ino.with_suffix(".c"))
+    toolchain.require()
     with tempfile.TemporaryDirectory(prefix="kinesthetic_ino_") as tmp:
         main = Path(tmp) / "arduino_main.cpp"
         main.write_text(MAIN_CPP)
