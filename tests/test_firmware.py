@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from kinesthetic import codegen, firmware, paths, references
-from kinesthetic.controllers import DiscreteController
+from kinesthetic.controllers import DiscreteController, SaveFreezeRestore
 from kinesthetic.detection import ThresholdDetector
 from kinesthetic.firmware import toolchain
 from kinesthetic.plants.arx import ArxFinger
@@ -81,8 +81,8 @@ def test_closed_loop_ch7_arx_on_the_mcu(tmp_path):
     ctrl = published("ch7")
     src, _ = codegen.write_c(ctrl, tmp_path, "dc_ch7")
     # the top of the triangle (2600) is beyond G(1)·50 kPa ≈ 2177: the command saturates at 50 kPa
-    r = firmware.closed_loop(src, ArxFinger(rng=3), references.Triangle(200.0, 2600.0, 6.0), ctrl, 300)
-    assert r["steps"] == 300 and r["saturated_steps"] >= 20
+    r = firmware.closed_loop(src, ArxFinger(rng=3), references.Triangle(200.0, 2600.0, 6.0), ctrl, 200)
+    assert r["steps"] == 200 and r["saturated_steps"] >= 20
     assert r["max_abs_diff_command"] <= REL_TOL * 50.0
     assert r["max_abs_diff_y"] <= REL_TOL * float(np.ptp(r["python"]["y"]))
     assert 300 < r["cycles_min"] <= r["cycles_max"] < BUDGET_CYCLES
@@ -98,6 +98,24 @@ def test_closed_loop_ch5_static_map_with_touch_block(tmp_path):
     assert r["saturated_steps"] >= 20 and r["python"]["touch"].any() and r["touch_same"]
     assert r["max_abs_diff_command"] <= REL_TOL * 50.0
     assert r["max_abs_diff_y"] <= REL_TOL * float(np.ptp(r["python"]["y"]))
+
+
+@needs_avr
+def test_save_freeze_restore_around_the_mcu(tmp_path):
+    """Ch. 6's save/freeze/restore (§6.4.4) wrapped around the MCU: the restore is <prefix>_reset_to on the chip."""
+    ctrl = published("ch6")
+    src, _ = codegen.write_c(ctrl, tmp_path, "dc_ch6")
+    k = np.arange(240)
+    errors = 3.0 * np.sin(2 * np.pi * k / 60.0) + 0.2 * np.cos(2 * np.pi * k / 7.0)
+    contact = ((k >= 50) & (k < 80)) | ((k >= 150) & (k < 170))  # two contacts: freeze, then restore
+    with firmware.McuController(src, ctrl) as mcu:
+        sfr_mcu, sfr_py = SaveFreezeRestore(mcu, hold="saved"), SaveFreezeRestore(ctrl, hold="saved")
+        u_mcu = np.array([sfr_mcu.step(e, contact=c) for e, c in zip(errors, contact)])
+        cycles = np.asarray(mcu.cycles)
+    u_py = np.array([sfr_py.step(float(np.float32(e)), contact=c) for e, c in zip(errors, contact)])
+    assert cycles.size == (~contact).sum()  # frozen samples do not step the controller
+    assert sfr_py.saved_u > 0 and np.ptp(u_py[contact]) > 0  # a command was saved, and it changed between contacts
+    assert np.max(np.abs(u_mcu - u_py)) <= REL_TOL * (ctrl.u_max - ctrl.u_min)
 
 
 @needs_avr

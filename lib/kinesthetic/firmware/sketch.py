@@ -2,7 +2,8 @@
 
 The sketch ``<prefix>.ino`` is written beside ``<prefix>.c`` / ``<prefix>.h``. It is written for
 the ATmega328P's registers (no Arduino library call), so the Arduino IDE builds it as it is and
-avr-g++ builds it with a three-line ``main`` (:func:`build_sketch`). What it does each sample:
+plain avr-g++ builds it too (:func:`build_sketch`; a ``main`` is compiled in when ``ARDUINO`` is
+not defined). What it does each sample:
 
 1. sampling timer: timer 1 in CTC mode interrupts every h (the controller's sample time);
 2. curvature reading: the relaxation oscillator's rising edges on D2 (INT0) are counted over
@@ -217,19 +218,17 @@ void loop(void)
     uart_put('\n');
     ++k_move;
 }
-"""
 
-MAIN_CPP = r"""/* stands in for the Arduino core's main(): setup() once, loop() forever */
-void setup(void);
-void loop(void);
+#ifndef ARDUINO
+/* built without the Arduino core (plain avr-gcc): its main(), setup() once and loop() forever */
 int main(void)
 {
     setup();
     for (;;) loop();
     return 0;
 }
+#endif
 """
-
 
 def _lit(x: float) -> str:
     return f"{float(x):.9e}f"
@@ -292,8 +291,8 @@ def sketch(c_file: str | Path, *, controller: DiscreteController, threshold: flo
 def build_sketch(ino: str | Path) -> dict[str, int]:
     """Compile ``<prefix>.ino`` with its ``<prefix>.c`` for the ATmega328P; flash_bytes and ram_bytes (avr-size).
 
-    The .ino is compiled as C++ (as the Arduino IDE does) with a ``main`` that calls setup()
-    once and loop() forever in place of the Arduino core.
+    The .ino is compiled as C++ (as the Arduino IDE does) without the Arduino core: the sketch
+    then has its own ``main`` (setup() once, loop() forever), which the IDE's ``ARDUINO`` macro removes.
 
     Used in: tests/test_firmware.py, benchmarks/bench_firmware.py.
     """
@@ -303,7 +302,5 @@ def build_sketch(ino: str | Path) -> dict[str, int]:
     c_file, prefix = controller_files(ino.with_suffix(".c"))
     toolchain.require()
     with tempfile.TemporaryDirectory(prefix="kinesthetic_ino_") as tmp:
-        main = Path(tmp) / "arduino_main.cpp"
-        main.write_text(MAIN_CPP)
-        elf = toolchain.compile_elf([ino, main, c_file], Path(tmp) / f"{prefix}_sketch.elf", [c_file.parent], cxx=True)
+        elf = toolchain.compile_elf([ino, c_file], Path(tmp) / f"{prefix}_sketch.elf", [c_file.parent], cxx=True)
         return toolchain.size(elf)
