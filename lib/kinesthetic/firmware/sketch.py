@@ -73,7 +73,7 @@ static const float SIGNAL_PER_KOHM = @SCALE@;     /* controller signal unit per 
 static const float REF_LOW = @REF_LOW@;           /* triangle reference, signal unit (PLACEHOLDER) */
 static const float REF_HIGH = @REF_HIGH@;
 #define REF_PERIOD_SAMPLES @REF_N@u               /* @REF_P@ s */
-static const float THRESHOLD = @T@;               /* touch when |e| > T, Eq. (5.9) */
+static const float THRESHOLD = @T@;               /* touch when |e| > T, Eq. (5.9) (PLACEHOLDER: notebook 06) */
 
 /* ---- command: MCP4725 12-bit DAC -> pressure regulator (0-10 V input) ------------------ */
 static const float P_MIN_KPA = @UMIN@;            /* the controller's command limits */
