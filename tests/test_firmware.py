@@ -55,7 +55,8 @@ def test_published_design_on_the_mcu_matches_python(tmp_path, name, antiwindup):
     assert r["max_rel_diff"] <= REL_TOL
     assert r["max_abs_diff"] <= REL_TOL * (ctrl.u_max - ctrl.u_min)
     assert r["identical_saturated"] >= 0.99 * r["saturated_steps"]  # the clamped values are the same floats
-    assert r["flash_bytes"] < toolchain.FLASH_BYTES - 2048 and r["ram_bytes"] < toolchain.RAM_BYTES
+    assert r["flash_bytes"] < toolchain.FLASH_BYTES - 2048 and r["ram_bytes"] + r["stack_bytes"] < toolchain.RAM_BYTES
+    assert 10 < r["stack_bytes"] < 256
     # software float: more than a few hundred cycles, far below the budget
     assert 300 < r["cycles_min"] <= r["cycles_max"] < BUDGET_CYCLES
     assert r["period_share"] == pytest.approx(r["cycles_max"] / (ctrl.dt * 16e6), rel=1e-12)
@@ -69,8 +70,9 @@ def test_cycle_count_of_a_known_delay(tmp_path):
     (tmp_path / "busy.c").write_text('#include "busy.h"\nvoid busy_reset(void) {}\n'
                                      "float busy_step(float error) { __builtin_avr_delay_cycles(5000); return error; }\n")
     errors = np.linspace(-3.0, 3.0, 50)
-    u, cycles = firmware.harness.run_open_loop(tmp_path / "busy.c", errors)
+    u, cycles, stack = firmware.harness.run_open_loop(tmp_path / "busy.c", errors)
     np.testing.assert_array_equal(u, errors.astype(np.float32))  # the float bit patterns make the round trip
+    assert 2 <= stack < 100  # the return addresses of main's calls and the interrupt's saved registers
     assert np.all(cycles >= 5000) and np.median(cycles) <= 5000 + 20
     slow = cycles > np.median(cycles)
     assert 1 <= slow.sum() <= 5 and np.all(cycles[slow] <= 5000 + 20 + 60)  # ~50·5070/65536 ≈ 4 overflows

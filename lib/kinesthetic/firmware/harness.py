@@ -12,6 +12,8 @@ the chip.
 
 Flash and RAM are measured separately, on the smallest program that uses the controller
 (reset once, then step forever on a volatile input), so that the error table does not count.
+avr-size counts static RAM only; the harness also paints the free RAM before ``main`` and
+reports the deepest stack byte written during the run.
 
 Dissertation: §5.3.1 (the controller on the Arduino Nano), §7.5.1 Eq. (7.14).
 Used in: notebooks/05_root_locus_tuning.ipynb, benchmarks/bench_firmware.py.
@@ -56,6 +58,30 @@ static uint32_t __attribute__((noinline)) cycles_now(void)
     return ((uint32_t)hi << 16) | lo;
 }
 
+/* stack paint: fill the free RAM before main (.init1 runs before the stack is used) */
+extern uint8_t __heap_start;
+#define PAINT 0xC5u
+void __attribute__((naked, used, section(".init1"))) paint_stack(void)
+{
+    __asm__ volatile(
+        "    ldi r30, lo8(__heap_start)\n"
+        "    ldi r31, hi8(__heap_start)\n"
+        "    ldi r24, %0\n"
+        "    ldi r25, hi8(%1)\n"
+        "1:  st Z+, r24\n"
+        "    cpi r30, lo8(%1)\n"
+        "    cpc r31, r25\n"
+        "    brlo 1b\n"
+        :: "i"(PAINT), "i"(RAMEND + 1));
+}
+
+static uint16_t stack_peak(void)  /* bytes below RAMEND ever written (main, the steps, the interrupt) */
+{
+    const uint8_t *p = &__heap_start;
+    while (p <= (const uint8_t *)RAMEND && *p == PAINT) ++p;
+    return (uint16_t)(RAMEND + 1 - (uint16_t)p);
+}
+
 static void uart_put(char c)
 {
     while (!(UCSR0A & _BV(UDRE0))) {}
@@ -94,6 +120,10 @@ int main(void)
         uart_hex32(cycles);
         uart_put('\n');
     }
+    uart_put('S');
+    uart_put(' ');
+    uart_hex32(stack_peak());
+    uart_put('\n');
     uart_put('E');
     uart_put('\n');
     cli();
@@ -174,8 +204,8 @@ def python_commands(controller: DiscreteController, errors: Sequence[float], u0:
 
 
 def run_open_loop(c_file: str | Path, errors: Sequence[float], work_dir: str | Path | None = None
-                  ) -> tuple[np.ndarray, np.ndarray]:
-    """(commands, cycles per step) of the controller in ``c_file`` on the emulated ATmega328P."""
+                  ) -> tuple[np.ndarray, np.ndarray, int]:
+    """(commands, cycles per step, peak stack in bytes) of the controller in ``c_file`` on the emulated ATmega328P."""
     c_file, prefix = controller_files(c_file)
     e32 = _f32(errors)
     if not (1 <= e32.size <= MAX_STEPS) or e32.ndim != 1:
@@ -192,12 +222,13 @@ def run_open_loop(c_file: str | Path, errors: Sequence[float], work_dir: str | P
         elf = toolchain.compile_elf([main, c_file], folder / f"harness_{prefix}.elf", [c_file.parent])
         lines = toolchain.simavr_uart_lines(elf)
     rows = [m.groups() for m in map(_LINE.match, lines) if m]
-    if "E" not in lines or len(rows) != e32.size:
+    stack = [int(line[2:], 16) for line in lines if line.startswith("S ")]
+    if "E" not in lines or len(rows) != e32.size or len(stack) != 1:
         raise RuntimeError(f"simavr: expected {e32.size} lines and the end marker from {elf.name}, got {len(rows)}: "
                            f"{lines[-3:]}")
     u = np.array([int(a, 16) for a, _ in rows], dtype=np.uint32).view(np.float32).astype(float)
     cycles = np.array([int(c, 16) for _, c in rows], dtype=np.int64)
-    return u, cycles
+    return u, cycles, stack[0]
 
 
 def firmware_size(c_file: str | Path) -> dict[str, int]:
@@ -223,7 +254,8 @@ def measure(c_file: str | Path, *, errors: Sequence[float], controller: Discrete
         f_cpu_hz: CPU clock of the budget (the Nano's 16 MHz).
     Returns:
         dict with flash_bytes, ram_bytes (avr-size of the smallest program using the controller),
-        cycles_min, cycles_max (per ``<prefix>_step``), period_share (cycles_max / (h_s·f_cpu)),
+        stack_bytes (peak stack of the harness run, painted RAM: main, the steps, the timer
+        interrupt; add it to ram_bytes for the RAM the controller needs), cycles_min, cycles_max (per ``<prefix>_step``), period_share (cycles_max / (h_s·f_cpu)),
         max_abs_diff (largest |u_MCU − u_Python|), max_rel_diff (the same / (u_max − u_min),
         or / max|u| for infinite limits), saturated_steps (Python command at a limit),
         identical_saturated (how many of those the MCU gives bit-identically), steps.
@@ -236,14 +268,14 @@ def measure(c_file: str | Path, *, errors: Sequence[float], controller: Discrete
     h = controller.dt if h_s is None else float(h_s)
     if not (h > 0 and math.isfinite(h)):
         raise ValueError(f"h_s={h_s!r}: expected a positive sample period in s")
-    u_mcu, cycles = run_open_loop(c_file, errors)
+    u_mcu, cycles, stack = run_open_loop(c_file, errors)
     u_py = python_commands(controller, errors, u0)
     diff = np.abs(u_mcu - u_py)
     span = controller.u_max - controller.u_min
     scale = span if math.isfinite(span) else max(float(np.abs(u_py).max()), 1e-30)
     sat = (u_py == controller.u_min) | (u_py == controller.u_max)
     out = dict(firmware_size(c_file))
-    out.update(cycles_min=int(cycles.min()), cycles_max=int(cycles.max()),
+    out.update(stack_bytes=stack, cycles_min=int(cycles.min()), cycles_max=int(cycles.max()),
                period_share=float(cycles.max() / (h * f_cpu_hz)), max_abs_diff=float(diff.max()),
                max_rel_diff=float(diff.max() / scale), saturated_steps=int(sat.sum()),
                identical_saturated=int((u_mcu[sat] == u_py[sat]).sum()), steps=int(u_py.size))
