@@ -4,7 +4,7 @@ Run: ``.venv/bin/python benchmarks/bench_firmware.py`` (needs ``apt-get install 
 For the Ch. 5 design (Eq. (5.7) read as (z − 0.955), Kc in PSI/kΩ, h = 0.2 s), the Ch. 7 design
 (Eq. (7.13), gain Kc·h, h = 0.15 s) and the Ch. 6 two-zero design of
 data/raw/ch6_multilink/controller.json (h = 0.05 s), each with and without anti-windup, prints:
-flash and RAM (avr-size), cycles per step min/max, the share of the sample period at 16 MHz and
+flash and static RAM (avr-size), peak stack, cycles per step min/max, the share of the sample period at 16 MHz and
 the largest difference from the Python controller over 2000 saturating steps; then the
 processor-in-the-loop closed loop (1000 samples) on the library's plants with the wall time of
 both loops (MCU and Python), and the size of the generated Arduino sketch.
@@ -44,7 +44,7 @@ def main() -> None:
         sys.exit(0)
     tmp = Path(tempfile.mkdtemp(prefix="bench_firmware_"))
     print(f"open loop, {STEPS} steps of firmware.excitation (both limits), ATmega328P at 16 MHz")
-    print(f"{'design':6} {'anti-windup':11} {'flash B':>8} {'RAM B':>6} {'cycles min':>10} {'max':>6} "
+    print(f"{'design':6} {'anti-windup':11} {'flash B':>8} {'RAM B':>6} {'stack B':>7} {'cycles min':>10} {'max':>6} "
           f"{'period %':>9} {'max |Δu|':>10} {'rel.':>8} {'sat.':>5} {'wall s':>7}")
     for aw in (True, False):
         for name, ctrl in designs(aw).items():
@@ -52,7 +52,7 @@ def main() -> None:
             t0 = time.perf_counter()
             r = firmware.measure(src, errors=firmware.excitation(ctrl, STEPS), controller=ctrl)
             wall = time.perf_counter() - t0
-            print(f"{name:6} {str(aw):11} {r['flash_bytes']:8d} {r['ram_bytes']:6d} {r['cycles_min']:10d} "
+            print(f"{name:6} {str(aw):11} {r['flash_bytes']:8d} {r['ram_bytes']:6d} {r['stack_bytes']:7d} {r['cycles_min']:10d} "
                   f"{r['cycles_max']:6d} {100 * r['period_share']:9.4f} {r['max_abs_diff']:10.3e} "
                   f"{r['max_rel_diff']:8.1e} {r['saturated_steps']:5d} {wall:7.2f}")
 
