@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from kinesthetic.batch_sim import simulate_arx_free_runs
+from kinesthetic.batch_sim import simulate_arx_runs
 from kinesthetic.controllers import DiscreteController
 from kinesthetic.loop import run_loop
 from kinesthetic.plants.arx import ArxFinger
@@ -33,7 +33,7 @@ def test_every_batch_run_equals_its_one_run_loop(antiwindup):
     n, runs = 161, 3
     ctrl = ch7_controller()
     ctrl.antiwindup = antiwindup
-    batch = simulate_arx_free_runs(ArxFinger(), ctrl, [ref.value(k * 0.15) for k in range(n)], runs, rng=7)
+    batch = simulate_arx_runs(ArxFinger(), ctrl, [ref.value(k * 0.15) for k in range(n)], runs, rng=7)
     normals = np.random.default_rng(7).standard_normal((runs, n - 1, 2))  # the batch's documented draw
     for m in range(runs):
         c = ch7_controller()
@@ -49,7 +49,7 @@ def test_every_batch_run_equals_its_one_run_loop(antiwindup):
 
 def test_runs_differ_by_seed_and_the_error_statistic_has_its_shape():
     n = 101
-    batch = simulate_arx_free_runs(ArxFinger(), ch7_controller(), np.full(n, 400.0), 4, rng=1)
+    batch = simulate_arx_runs(ArxFinger(), ch7_controller(), np.full(n, 400.0), 4, rng=1)
     assert batch.y.shape == (4, n) and batch.t_s[-1] == pytest.approx(15.0)
     assert not np.allclose(batch.y[0], batch.y[1])
     assert batch.max_abs_error(t_min=10.0).shape == (4,)
@@ -57,8 +57,27 @@ def test_runs_differ_by_seed_and_the_error_statistic_has_its_shape():
 
 def test_mismatched_sample_time_and_reference_shape_are_refused():
     with pytest.raises(ValueError, match="controller.dt = 0.2 s differs from finger.dt = 0.15 s"):
-        simulate_arx_free_runs(ArxFinger(), DiscreteController([0.1], [1, -1], 0.2), np.zeros(10), 1)
+        simulate_arx_runs(ArxFinger(), DiscreteController([0.1], [1, -1], 0.2), np.zeros(10), 1)
     with pytest.raises(ValueError, match=r"reference has shape \(3, 10\); expected"):
-        simulate_arx_free_runs(ArxFinger(), ch7_controller(), np.zeros((3, 10)), 2)
+        simulate_arx_runs(ArxFinger(), ch7_controller(), np.zeros((3, 10)), 2)
     with pytest.raises(ValueError, match="both > 0 or both 0"):
-        simulate_arx_free_runs(ArxFinger(ripple_deflate_kpa=0.0), ch7_controller(), np.zeros(10), 1)
+        simulate_arx_runs(ArxFinger(ripple_deflate_kpa=0.0), ch7_controller(), np.zeros(10), 1)
+
+
+def test_contact_runs_equal_the_one_run_obstacle_model():
+    # the obstacle of the shipped ch7_free_motion contact runs; axis x leaves the curvature undisturbed
+    from kinesthetic.virtual_lab.ch7_free_motion import StretchFinger
+
+    ref = LeadIn(Triangle(200.0, 1200.0, 6.0), 0.0, 4.0)
+    n, onsets, rate = 201, np.array([9.0, np.nan, 14.1]), -30.0
+    batch = simulate_arx_runs(ArxFinger(), ch7_controller(), [ref.value(k * 0.15) for k in range(n)], 3, rng=11,
+                              contact_onset_s=onsets, contact_rate=rate)
+    normals = np.random.default_rng(11).standard_normal((3, n - 1, 2))
+    for m, onset in enumerate(onsets):
+        finger = ArxFinger()
+        finger.rng = Replay(normals[m])
+        plant = StretchFinger(finger, "x", None if np.isnan(onset) else float(onset), rate)
+        log = run_loop(plant, ch7_controller(), ref, duration_s=(n - 1) * 0.15)
+        np.testing.assert_allclose(batch.y[m], log["y"].to_numpy(), rtol=1e-12, atol=1e-9)
+        assert (batch.contact[m] == log["contact_truth"].to_numpy()).all()
+    assert batch.contact[0].any() and not batch.contact[1].any()

@@ -1,4 +1,4 @@
-"""Many free runs of the ARX finger in closed loop at once, vectorised over runs with numpy.
+"""Many runs of the ARX finger in closed loop at once, vectorised over runs with numpy.
 
 False-alarm rates near 10⁻³ per run need thousands of free runs; the one-run loop
 (:func:`kinesthetic.loop.run_loop` with :class:`kinesthetic.plants.arx.ArxFinger` and a
@@ -17,7 +17,10 @@ run m, step k takes ripple = σ·z[m, k, 0] then noise = σ_e·z[m, k, 1], the o
 ``ArxFinger.step`` draws them, so an ``ArxFinger`` whose generator returns run m's normals gives
 run m exactly (tested). One generator, not one per run: creating 10⁴ generators would cost more
 than simulating the runs.
-Contact is not modelled (free runs); detectors are applied afterwards to the error array.
+Contact (optional, per run): from ``contact_onset_s`` on, the signal cannot exceed the level
+y_c(t) = y(t_on) − rate·(t − t_on), y(t_on) the free signal at onset — the obstacle model of the
+shipped ``ch7_free_motion`` contact runs (rate < 0: a compliant object, the signal still rises
+more slowly). Detectors are applied afterwards to the error array: they do not act on the loop.
 
 Written by hand: no library steps a switching, saturating closed loop over a batch of runs.
 
@@ -35,12 +38,13 @@ import numpy as np
 from kinesthetic.controllers import DiscreteController
 from kinesthetic.plants.arx import ArxFinger
 
-__all__ = ["BatchRuns", "simulate_arx_free_runs"]
+__all__ = ["BatchRuns", "simulate_arx_runs"]
 
 
 @dataclass(frozen=True)
 class BatchRuns:
-    """M runs × n samples: ``t_s`` (n,), ``ref``/``y``/``error``/``p_cmd``/``p_meas`` (M, n)."""
+    """M runs × n samples: ``t_s`` (n,), ``ref``/``y``/``error``/``p_cmd``/``p_meas`` (M, n),
+    ``contact`` (M, n) bool (the signal is held by the obstacle)."""
 
     t_s: np.ndarray
     ref: np.ndarray
@@ -48,14 +52,16 @@ class BatchRuns:
     error: np.ndarray
     p_cmd: np.ndarray
     p_meas: np.ndarray
+    contact: np.ndarray
 
     def max_abs_error(self, t_min: float = -np.inf) -> np.ndarray:
         """Largest |error| of each run for t_s > t_min, shape (M,)."""
         return np.abs(self.error[:, self.t_s > t_min]).max(axis=1)
 
 
-def simulate_arx_free_runs(finger: ArxFinger, controller: DiscreteController, reference: Sequence[float] | np.ndarray,
-                           runs: int, rng: np.random.Generator | int = 0) -> BatchRuns:
+def simulate_arx_runs(finger: ArxFinger, controller: DiscreteController, reference: Sequence[float] | np.ndarray,
+                      runs: int, rng: np.random.Generator | int = 0, *,
+                      contact_onset_s: Sequence[float] | np.ndarray | None = None, contact_rate: float = 0.0) -> BatchRuns:
     """Simulate ``runs`` free runs of ``finger`` under ``controller`` tracking ``reference``.
 
     Args:
@@ -64,6 +70,8 @@ def simulate_arx_free_runs(finger: ArxFinger, controller: DiscreteController, re
         reference: r(k) at t_k = k·dt, shape (n,) for every run or (M, n).
         runs: M, the number of runs.
         rng: the generator (or its seed) of all the runs' noise (module docstring).
+        contact_onset_s: per run, the obstacle's onset time (NaN or inf: a free run); None: all free.
+        contact_rate: the obstacle's rate (signal unit per s), see the module docstring.
 
     Returns:
         :class:`BatchRuns` with the loop's columns.
@@ -72,17 +80,21 @@ def simulate_arx_free_runs(finger: ArxFinger, controller: DiscreteController, re
         ValueError: controller.dt ≠ finger.dt, or a reference of the wrong shape.
     """
     if not np.isclose(controller.dt, finger.dt, rtol=1e-9, atol=1e-12):
-        raise ValueError(f"simulate_arx_free_runs: controller.dt = {controller.dt} s differs from finger.dt = {finger.dt} s")
+        raise ValueError(f"simulate_arx_runs: controller.dt = {controller.dt} s differs from finger.dt = {finger.dt} s")
     m = int(runs)
     ref = np.asarray(reference, dtype=float)
     n = ref.shape[-1]
     ref = np.broadcast_to(ref, (m, n)) if ref.ndim == 1 else ref
     if ref.shape != (m, n):
-        raise ValueError(f"simulate_arx_free_runs: reference has shape {ref.shape}; expected ({n},) or ({m}, {n})")
+        raise ValueError(f"simulate_arx_runs: reference has shape {ref.shape}; expected ({n},) or ({m}, {n})")
     if (finger.ripple_inflate_kpa > 0) != (finger.ripple_deflate_kpa > 0):
-        raise ValueError("simulate_arx_free_runs: ripple_inflate_kpa and ripple_deflate_kpa must be both > 0 or "
+        raise ValueError("simulate_arx_runs: ripple_inflate_kpa and ripple_deflate_kpa must be both > 0 or "
                          "both 0 (otherwise ArxFinger draws a state-dependent number of normals per step)")
     # noise: per run and step, the ripple's then the equation noise's standard normal (ArxFinger.step's order)
+    onset = np.full(m, np.inf) if contact_onset_s is None else np.asarray(contact_onset_s, dtype=float)
+    if onset.shape != (m,):
+        raise ValueError(f"simulate_arx_runs: contact_onset_s has shape {onset.shape}; expected ({m},)")
+    onset = np.where(np.isnan(onset), np.inf, onset)
     rng = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
     ripple_on, noise_on = finger.ripple_inflate_kpa > 0, finger.noise_std > 0
     z = rng.standard_normal((m, n - 1, int(ripple_on) + int(noise_on))).transpose(1, 2, 0).copy()  # (n−1, ·, M)
@@ -98,6 +110,8 @@ def simulate_arx_free_runs(finger: ArxFinger, controller: DiscreteController, re
     p_prev = np.full(m, lo)
     p_lag = np.full(m, lo)
     out = {k: np.empty((n, m)) for k in ("y", "error", "p_cmd", "p_meas")}  # sample-major: contiguous rows
+    held = np.zeros((n, m), dtype=bool)
+    y_on = np.full(m, np.nan)
     y = np.zeros(m)
     meas = np.full(m, lo)
     no_noise = np.zeros(m)
@@ -129,7 +143,15 @@ def simulate_arx_free_runs(finger: ArxFinger, controller: DiscreteController, re
             acc = acc + coef * past
         y = acc + noise
         y_hist = [y] + y_hist[:-1]
+        t = (k + 1) * finger.dt
+        active = t >= onset - 1e-9
+        if active.any():
+            y_on = np.where(active & np.isnan(y_on), y, y_on)
+            level = np.where(active, y_on - contact_rate * (t - onset), np.inf)
+            held[k + 1] = y > level
+            y = np.minimum(y, level)  # the measurement; the finger's own state (y_hist) stays free
         p_lag = p_cmd + (p_lag - p_cmd) * finger._lag
         p_prev = p_cmd
         meas = p_lag + ripple
-    return BatchRuns(t_s=np.arange(n) * finger.dt, ref=np.array(ref), **{k: v.T.copy() for k, v in out.items()})
+    return BatchRuns(t_s=np.arange(n) * finger.dt, ref=np.array(ref), contact=held.T.copy(),
+                     **{k: v.T.copy() for k, v in out.items()})

@@ -6,6 +6,10 @@ notebook on its defaults. :func:`check` reads that injected cell back from IPyth
 history (its source starts with ``# Parameters``), compares it with the names the parameters
 cell declares with a type annotation (``raw_dir: str = ...``), and stops on the first mistake.
 
+``smoke`` (re-exported from :mod:`kinesthetic.paths`) gives a parameters cell its smoke default in
+one assignment, ``smoke: bool = params.smoke()``: papermill's ``--help-notebook`` skips any
+parameter line with more than one ``=`` (``== "1"`` counts).
+
 Used in: every notebook's first cell after the parameters cell.
 """
 
@@ -16,9 +20,9 @@ import difflib
 from collections.abc import Mapping, MutableMapping
 from pathlib import Path
 
-from kinesthetic.paths import resolve
+from kinesthetic.paths import resolve, smoke
 
-__all__ = ["ParameterError", "check", "injected_names"]
+__all__ = ["ParameterError", "check", "injected_names", "smoke"]
 
 INJECTED_HEADER = "# Parameters"  #: first line of the cell papermill injects
 AUTO = "auto"  #: value of a secondary dataset parameter that follows raw_dir

@@ -1,0 +1,157 @@
+"""Embarrassingly parallel work on a Dask cluster: each item one function call, its own folder.
+
+An :class:`Item` names a function (``"module:function"``) and its keyword arguments: one chunk
+of Monte-Carlo runs (:mod:`kinesthetic.montecarlo`), or one notebook run on one dataset
+(:func:`notebook_item`). :func:`run_items` maps the items over a ``dask.distributed`` client —
+a ``LocalCluster`` sized to the machine by default, or an existing scheduler
+(``scheduler="tcp://host:port"``) — with a progress bar over the items. Each item writes
+``<out>/<name>/result.json`` and ``manifest.json`` atomically (a temporary folder renamed at
+the end); an item that fails is retried once, then reported with its error, and leaves no
+folder. The function runs on the worker, so only the item (a name and JSON-able arguments)
+crosses the network.
+
+Used in: notebooks/09_monte_carlo_detection.ipynb, ``python -m kinesthetic batch``,
+benchmarks/bench_batch.py.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib
+import logging
+import json
+import os
+import platform
+import shutil
+import tempfile
+import time
+import uuid
+from collections.abc import Iterable, Sequence
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from kinesthetic.paths import resolve
+from kinesthetic.report import to_jsonable
+
+__all__ = ["Item", "cluster", "run_items", "execute_item", "notebook_item", "read_results"]
+
+
+@dataclass(frozen=True)
+class Item:
+    """One work item: ``function`` ("package.module:name") called with ``kwargs``; ``name`` is its folder."""
+
+    name: str
+    function: str
+    kwargs: dict = field(default_factory=dict)
+
+
+def _function(function: str):
+    module, _, name = function.partition(":")
+    if not name:
+        raise ValueError(f"Item.function={function!r}: expected 'package.module:function'")
+    return getattr(importlib.import_module(module), name)
+
+
+def execute_item(item: Item, out_dir: str) -> dict:
+    """Run ``item`` and write its folder atomically; return its manifest (runs on a worker)."""
+    target = Path(out_dir) / item.name
+    fn = _function(item.function)  # the import is not part of the item's wall time
+    t0 = time.perf_counter()
+    result = fn(**item.kwargs)
+    wall = time.perf_counter() - t0
+    kwargs_json = json.dumps(to_jsonable(item.kwargs), sort_keys=True)
+    manifest = {"name": item.name, "function": item.function,
+                "kwargs_sha256": hashlib.sha256(kwargs_json.encode()).hexdigest(),
+                "wall_s": wall, "host": platform.node(), "pid": os.getpid(), "status": "ok"}
+    tmp = Path(tempfile.mkdtemp(prefix=f".{item.name}.", dir=out_dir))
+    try:
+        (tmp / "result.json").write_text(json.dumps(to_jsonable(result), allow_nan=False) + "\n", encoding="utf-8")
+        (tmp / "manifest.json").write_text(json.dumps(manifest, indent=2) + "\n", encoding="utf-8")
+        if target.exists():
+            shutil.rmtree(target)
+        tmp.rename(target)
+    finally:
+        if tmp.exists():
+            shutil.rmtree(tmp)
+    return manifest
+
+
+def notebook_item(name: str, notebook: str, parameters: dict) -> Item:
+    """An item that executes ``notebook`` with papermill and these parameters (the executed copy
+    goes into the item's result as its path)."""
+    return Item(name, "kinesthetic.batch:_execute_notebook", {"notebook": notebook, "parameters": parameters})
+
+
+def _execute_notebook(notebook: str, parameters: dict) -> dict:
+    import papermill as pm
+
+    out = Path(tempfile.mkdtemp(prefix="kinesthetic-nb-")) / Path(notebook).name
+    pm.execute_notebook(str(resolve(notebook)), str(out), parameters=parameters, kernel_name="python3",
+                        progress_bar=False, cwd=str(resolve(".")))
+    return {"executed_notebook": str(out)}
+
+
+@contextmanager
+def cluster(scheduler: str | None = None, workers: int | None = None):
+    """A ``dask.distributed`` client: connected to ``scheduler`` ("tcp://host:port"), or to a new
+    ``LocalCluster`` of ``workers`` processes (default: the machine's cores), one thread each, on
+    loopback, closed on exit."""
+    from dask.distributed import Client, LocalCluster
+
+    local = None
+    if scheduler is None:
+        local = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
+                             dashboard_address=":0", host="127.0.0.1", silence_logs=logging.ERROR)
+    client = Client(local if local is not None else scheduler)
+    try:
+        yield client
+    finally:
+        client.close()
+        if local is not None:
+            local.close()
+
+
+def run_items(items: Sequence[Item], out_dir: str | os.PathLike, *, client=None, scheduler: str | None = None,
+              workers: int | None = None, retries: int = 1, progress: bool = True) -> list[dict]:
+    """Map ``items`` over a Dask cluster; return one manifest per item (``status`` ok or failed).
+
+    Args:
+        items: the work items (distinct names).
+        out_dir: the folder that receives one sub-folder per successful item.
+        client: a client of :func:`cluster` to reuse; None opens ``cluster(scheduler, workers)``
+            for this call.
+        retries: how often a failed item is tried again (on any worker) before it is reported.
+        progress: a tqdm bar over the items.
+
+    Raises:
+        ValueError: duplicate item names.
+    """
+    names = [it.name for it in items]
+    if len(set(names)) != len(names):
+        raise ValueError(f"run_items: item names must be distinct; repeated: {sorted({n for n in names if names.count(n) > 1})}")
+    if client is None:
+        with cluster(scheduler, workers) as own:
+            return run_items(items, out_dir, client=own, retries=retries, progress=progress)
+    from dask.distributed import as_completed
+    from tqdm import tqdm
+
+    out = resolve(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    futures = {client.submit(execute_item, it, str(out), key=f"item-{it.name}-{uuid.uuid4().hex[:8]}",
+                             retries=retries, pure=False): it for it in items}
+    manifests = {}
+    for fut in tqdm(as_completed(futures), total=len(futures), disable=not progress, desc="items"):
+        it = futures[fut]
+        if fut.status == "error":
+            manifests[it.name] = {"name": it.name, "function": it.function, "status": "failed",
+                                  "error": f"{type(fut.exception()).__name__}: {fut.exception()}"}
+        else:
+            manifests[it.name] = fut.result()
+    return [manifests[n] for n in names]
+
+
+def read_results(out_dir: str | os.PathLike, names: Iterable[str]) -> list[dict]:
+    """The ``result.json`` of each named item folder under ``out_dir``."""
+    base = resolve(out_dir)
+    return [json.loads((base / n / "result.json").read_text(encoding="utf-8")) for n in names]
