@@ -15,8 +15,8 @@ COMMITTED = RAW_DIR / "ch6_free_errors"
 
 def test_regeneration_matches_the_committed_files(tmp_path):
     paths = virtual_lab.generate("ch6_free_errors", tmp_path)
-    assert sorted(p.name for p in paths) == ["README.md", "error_runs.csv", "error_runs_meta.csv"]
-    for name in ("README.md", "error_runs_meta.csv"):
+    assert sorted(p.name for p in paths) == ["README.md", "error_runs.csv", "error_runs_meta.csv", "setup.json"]
+    for name in ("README.md", "error_runs_meta.csv", "setup.json"):
         assert (tmp_path / name).read_bytes() == (COMMITTED / name).read_bytes(), name
     new, old = pd.read_csv(tmp_path / "error_runs.csv"), pd.read_csv(COMMITTED / "error_runs.csv")
     assert new.shape == old.shape and (new["run"] == old["run"]).all()

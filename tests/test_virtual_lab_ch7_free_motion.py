@@ -17,8 +17,8 @@ COMMITTED = RAW_DIR / "ch7_free_motion"
 
 def test_regeneration_is_byte_identical(tmp_path):
     paths = virtual_lab.generate("ch7_free_motion", tmp_path)
-    assert sorted(p.name for p in paths) == ["README.md", "error_runs.csv", "error_runs_meta.csv",
-                                             "runs.csv", "runs_meta.csv"]
+    assert sorted(p.name for p in paths) == ["README.md", "error_runs.csv", "error_runs_meta.csv", "runs.csv", "runs_meta.csv",
+                                             "setup.json"]
     for p in paths:
         assert p.read_bytes() == (COMMITTED / p.name).read_bytes(), p.name
     assert sum((COMMITTED / p.name).stat().st_size for p in paths) < 2_000_000

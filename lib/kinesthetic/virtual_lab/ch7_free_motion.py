@@ -24,6 +24,9 @@ Files:
   false-alarm estimation and ``N_CONTACT`` contact runs per kind (an obstacle, see
   :class:`StretchFinger`) for detection delays, stored compactly as run id, t_s, ref, error,
   contact_truth only (keeps the folder < 2 MB).
+- ``setup.json`` (contract of :mod:`kinesthetic.io.setup`, :func:`setup_data`): ``reproduces``
+  "ch7", the controller, the published thresholds per reference kind, the references, units, h,
+  and in ``extra.plant`` the published G(z) the model-residual detector needs.
 - ``README.md``.
 
 Dissertation: §7.5.1–7.5.2, Eq. (7.10)–(7.14), Fig. 7.7.
@@ -40,10 +43,11 @@ import numpy as np
 import pandas as pd
 
 from kinesthetic import report
-from kinesthetic.controllers import DiscreteController
+from kinesthetic.controllers import DiscreteController, to_entry
 from kinesthetic.loop import run_loop
 from kinesthetic.plants.arx import CH7_A, CH7_B, CH7_DT_S, ArxFinger
 from kinesthetic.references import Constant, LeadIn, Triangle
+from kinesthetic.virtual_lab import write_setup
 
 SEED = 75
 KC, ZEROS = 0.25, (0.35, 0.85)  # Eq. (7.13)
@@ -68,6 +72,7 @@ N_FREE, N_CONTACT = 100, 50  # per reference kind
 CONTACT_WINDOW_S = (8.0, 26.0)  # contact onset drawn uniformly in this window
 CONTACT_RATE = {"constant": 2.0, "triangle": -30.0}  # kΩ/s taken from the allowed signal (< 0: it still rises)
 KINDS = ("constant", "triangle")
+CONTROLLER_LABEL = "Kc*h*(z-0.35)(z-0.85)/(z-1)^2, Kc=0.25, h=0.15"  # the runs_meta ``controller`` label
 
 
 def trapezoid(t: float, t0: float, distance: float, v: float, a: float) -> tuple[float, float]:
@@ -198,7 +203,7 @@ def _suite() -> tuple[pd.DataFrame, pd.DataFrame]:
                      "reference_level": CONSTANT_LEVEL if kind == "constant" else TRI_LOW + TRI_SPAN,
                      "reference_low": CONSTANT_LEVEL if kind == "constant" else TRI_LOW,
                      "arm_motion": axis, "threshold": T_CONSTANT if kind == "constant" else T_PERIODIC,
-                     "controller": "Kc*h*(z-0.35)(z-0.85)/(z-1)^2, Kc=0.25, h=0.15", "seed": seed})
+                     "controller": CONTROLLER_LABEL, "seed": seed})
     runs = pd.concat(logs, ignore_index=True)
     runs = runs[["run"] + [c for c in runs.columns if c != "run"]]
     return runs, pd.DataFrame(meta)
@@ -227,18 +232,40 @@ def _error_runs() -> tuple[pd.DataFrame, pd.DataFrame]:
 
 
 def generate(out_dir: Path) -> list[Path]:
-    """Write runs.csv, runs_meta.csv, error_runs.csv, error_runs_meta.csv and README.md."""
+    """Write runs.csv, runs_meta.csv, error_runs.csv, error_runs_meta.csv, setup.json and README.md."""
     out_dir = Path(out_dir)
     runs, meta = _suite()
     err, err_meta = _error_runs()
     fmt = {"float_format": "%.6g", "lineterminator": "\n"}
     paths = [report.write_csv(runs, out_dir / "runs.csv", **fmt), report.write_csv(meta, out_dir / "runs_meta.csv", **fmt),
              report.write_csv(err, out_dir / "error_runs.csv", **fmt),
-             report.write_csv(err_meta, out_dir / "error_runs_meta.csv", **fmt)]
+             report.write_csv(err_meta, out_dir / "error_runs_meta.csv", **fmt), write_setup(out_dir, setup_data())]
     readme = out_dir / "README.md"
     with report.atomic_path(readme) as tmp:
         tmp.write_text(_readme(), encoding="utf-8")
     return paths + [readme]
+
+
+def setup_data() -> dict:
+    """setup.json: the Kc·h controller (keyed by the runs' ``controller`` label), the §7.5.2
+    thresholds per reference kind, the references, units, h, the regulator's range, and the
+    published plant G(z) = B/A of Eq. (7.10)–(7.11) in ``extra.plant`` (z-polynomials, highest
+    power first), from which a notebook predicts the free error S(z)·r."""
+    return {
+        "schema": 1, "simulated": True, "reproduces": "ch7",
+        "description": "SIMULATED Ch. 7 free-motion suite and free/contact error runs: the published ARX finger "
+                       "under the Kc*h controller (kinesthetic.virtual_lab.ch7_free_motion)",
+        "units": {"y": "kOhm", "p": "kPa"}, "h_s": CH7_DT_S,
+        "actuator": {"p_min": P_RANGE_KPA[0], "p_max": P_RANGE_KPA[1]},
+        "controllers": {CONTROLLER_LABEL: to_entry(controller(), "Eq. (7.13) with the Kc*h reading of Eq. (7.14), N = 1")},
+        "default_controller": CONTROLLER_LABEL,
+        "thresholds": {"constant": T_CONSTANT, "triangle": T_PERIODIC},
+        "references": {"constant": {"level": CONSTANT_LEVEL, "lead_in_s": LEAD_S},
+                       "triangle": {"low": TRI_LOW, "high": TRI_LOW + TRI_SPAN, "period_s": PERIOD_S, "lead_in_s": LEAD_S}},
+        "extra": {"plant": {"num": list(CH7_B), "den": list(CH7_A), "h_s": CH7_DT_S,
+                            "description": "published ARX model, Eq. (7.10)-(7.11): G(z) = (26.85 z - 0.2633)/(z^2 - 0.4305 z + 0.04118), kOhm per kPa"},
+                  "contact_rate_kohm_s": dict(CONTACT_RATE)},
+    }
 
 
 def _readme() -> str:
@@ -300,4 +327,14 @@ object in the path of the flexing finger: from the level it had at onset the sig
 but at 30 kΩ/s, under half the reference's {2 * TRI_SPAN / PERIOD_S:.0f} kΩ/s), for the constant reference
 rate {CONTACT_RATE['constant']:g} kΩ/s (the arm pressing the finger onto an object). Both severities are
 this simulation's choice. `contact_truth` is 1 while the finger is blocked.
+
+## setup.json (contract `kinesthetic.io.setup`)
+What notebook 06 needs to know besides the logs: `reproduces: "ch7"` (closing table against the
+dissertation), `units` (y kOhm, p kPa), `h_s` {CH7_DT_S}, `actuator` 0–50 kPa, the controller
+(`controllers`, keyed by the `controller` label of `runs_meta.csv`: num/den of Dc(z) in z, limits,
+anti-windup `clamp`), `thresholds` per reference kind (constant {T_CONSTANT:g}, triangle {T_PERIODIC:g} kΩ, §7.5.2),
+`references` (constant level; triangle low, high and period; the lead-in) and in `extra`:
+`plant` — the published G(z) = (26.85 z − 0.2633)/(z² − 0.4305 z + 0.04118) (num/den in z, highest power
+first, `h_s`), with which the notebook predicts the free error ê = S(z)·r, S = 1/(1 + Dc·G)
+(Eq. 7.12) — and the contact severities `contact_rate_kohm_s`.
 """
