@@ -67,3 +67,17 @@ def test_detector_statistics():
     assert st["cusum"][0] == pytest.approx([1.0, 2.0])  # g⁺ 1, 0; g⁻ 0, 2
     with pytest.raises(ValueError, match="one residual"):
         detector_statistics([[1.0]], [], 1.0)
+
+
+def test_plant_from_entry_builds_g_and_names_the_bad_key():
+    from kinesthetic import residual_detectors as rd
+    G = rd.plant_from_entry({"num": [26.85, -0.2633], "den": [1, -0.4305, 0.04118], "h_s": 0.15})
+    assert float(G.dt) == 0.15 and float(ct.dcgain(G)) == pytest.approx(26.5867 / 0.61068, rel=1e-4)
+    with pytest.raises(ValueError, match=r"setup.json: extra.plant: missing 'h_s'"):
+        rd.plant_from_entry({"num": [1.0], "den": [1.0, -0.5]}, "setup.json: extra.plant")
+    with pytest.raises(ValueError, match=r"extra.plant.den: expected a non-empty list"):
+        rd.plant_from_entry({"num": [1.0], "den": ["a"], "h_s": 0.1}, "extra.plant")
+    with pytest.raises(ValueError, match="must be proper"):
+        rd.plant_from_entry({"num": [1.0, 2.0, 3.0], "den": [1.0, -0.5], "h_s": 0.1})
+    with pytest.raises(ValueError, match="h_s: expected a sample time"):
+        rd.plant_from_entry({"num": [1.0], "den": [1.0, -0.5], "h_s": 0})

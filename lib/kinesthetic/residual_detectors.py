@@ -26,12 +26,44 @@ Used in: notebooks/06_error_distributions_thresholds.ipynb.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 import control as ct
 import numpy as np
 
-__all__ = ["error_transfer_function", "predicted_error", "cusum", "detector_statistics", "first_alarm", "detection_delays"]
+__all__ = ["plant_from_entry", "error_transfer_function", "predicted_error", "cusum", "detector_statistics", "first_alarm", "detection_delays"]
+
+
+def plant_from_entry(entry: Mapping, where: str = "plant") -> ct.TransferFunction:
+    """G(z) from a dataset's ``{"num": [...], "den": [...], "h_s": h}`` (z-polynomials, highest power
+    first; a setup.json's ``extra.plant``), the model :func:`predicted_error` needs.
+
+    Raises:
+        ValueError: naming ``where`` and the key: a missing key, non-numeric coefficients, h ≤ 0,
+            or an improper or zero-denominator G(z).
+
+    Dissertation: §7.4 Eq. (7.10)–(7.11) (the identified plant).
+    Used in: notebooks/06_error_distributions_thresholds.ipynb.
+    """
+    if not isinstance(entry, Mapping):
+        raise ValueError(f"{where}: expected an object with num, den, h_s; got {type(entry).__name__}")
+    for key in ("num", "den", "h_s"):
+        if key not in entry:
+            raise ValueError(f"{where}: missing {key!r} (expected num, den, h_s)")
+    poly = {}
+    for key in ("num", "den"):
+        v = entry[key]
+        ok = isinstance(v, (list, tuple)) and v and all(isinstance(x, (int, float)) and not isinstance(x, bool)
+                                                           and math.isfinite(x) for x in v)
+        if not ok:
+            raise ValueError(f"{where}.{key}: expected a non-empty list of finite numbers, got {v!r}")
+        poly[key] = np.trim_zeros(np.asarray(v, dtype=float), "f")
+    h = entry["h_s"]
+    if isinstance(h, bool) or not isinstance(h, (int, float)) or not (math.isfinite(h) and h > 0):
+        raise ValueError(f"{where}.h_s: expected a sample time > 0 (s), got {h!r}")
+    if poly["den"].size == 0 or poly["num"].size > poly["den"].size:
+        raise ValueError(f"{where}: G(z) = num/den must be proper with a non-zero den (num {entry['num']}, den {entry['den']})")
+    return ct.tf(poly["num"] if poly["num"].size else [0.0], poly["den"], float(h))
 
 
 def error_transfer_function(D: ct.TransferFunction, G: ct.TransferFunction) -> ct.TransferFunction:
