@@ -1,16 +1,20 @@
-"""Notebook 06 run by papermill on a small copy of its two datasets in a temporary folder."""
+"""Notebook 06 run by papermill: on a small copy of the shipped datasets (reproduction), and on a
+finger the repository never simulated, written here by its own small generator (your-finger mode)."""
 
 from __future__ import annotations
 
 import json
 
+import numpy as np
 import pandas as pd
 import papermill as pm
 import pytest
+from scipy import signal, stats
 
 from kinesthetic.paths import RAW_DIR, ROOT
 
 NB = ROOT / "notebooks" / "06_error_distributions_thresholds.ipynb"
+RESULTS = "06_error_distributions_thresholds.json"
 
 
 def _copy(src, dst, names, keep):
@@ -18,6 +22,12 @@ def _copy(src, dst, names, keep):
     for name in names:
         df = pd.read_csv(src / name, dtype=str, keep_default_na=False)
         df[df["run"].isin(keep)].to_csv(dst / name, index=False)
+
+
+def _run(tmp_path, params):
+    pm.execute_notebook(str(NB), str(tmp_path / "out.ipynb"), parameters=params, kernel_name="python3",
+                        cwd=str(tmp_path), progress_bar=False)
+    return json.loads((tmp_path / "processed" / RESULTS).read_text())
 
 
 def test_nb06_on_small_datasets(tmp_path):
@@ -29,16 +39,15 @@ def test_nb06_on_small_datasets(tmp_path):
     for (role, kind), g in meta7.groupby(["role", "reference_kind"]):
         keep |= set(g["run"].astype(str).iloc[: 16 if role == "free" else 8])
     _copy(RAW_DIR / "ch7_free_motion", tmp_path / "ch7", ["error_runs.csv", "error_runs_meta.csv"], keep)
-    for name in ("runs.csv", "runs_meta.csv"):
+    for name in ("runs.csv", "runs_meta.csv", "setup.json"):
         (tmp_path / "ch7" / name).write_bytes((RAW_DIR / "ch7_free_motion" / name).read_bytes())
     _copy(RAW_DIR / "ch6_free_errors", tmp_path / "ch6_errors", ["error_runs.csv", "error_runs_meta.csv"],
           {str(i) for i in range(20)})  # one repeat of the 20 suite runs: 6 constant, 14 triangle
-    params = {"raw_dir": str(tmp_path / "ch7"), "raw_dir_ch6": str(tmp_path / "ch6"),
-              "raw_dir_ch6_errors": str(tmp_path / "ch6_errors"),
-              "processed_dir": str(tmp_path / "processed"), "figures_dir": str(tmp_path / "figures"), "smoke": False}
-    pm.execute_notebook(str(NB), str(tmp_path / "out.ipynb"), parameters=params, kernel_name="python3",
-                        cwd=str(tmp_path), progress_bar=False)
-    res = json.loads((tmp_path / "processed" / "06_error_distributions_thresholds.json").read_text())
+    res = _run(tmp_path, {"raw_dir": str(tmp_path / "ch7"), "raw_dir_ch6": str(tmp_path / "ch6"),
+                          "raw_dir_ch6_errors": str(tmp_path / "ch6_errors"),
+                          "processed_dir": str(tmp_path / "processed"), "figures_dir": str(tmp_path / "figures"),
+                          "smoke": False})
+    assert res["mode"] == "reproduction"
     assert res["max_free_error"]["ch6"]["triangle"] == pytest.approx(2.5, abs=0.2)  # §6.4.2 |e_max| = 2.5
     assert res["max_free_error"]["ch7"]["constant"] == pytest.approx(2.7, abs=0.3)  # §7.5.2
     assert res["max_free_error"]["ch7"]["triangle"] == pytest.approx(20.4, abs=0.5)
@@ -54,3 +63,130 @@ def test_nb06_on_small_datasets(tmp_path):
     assert det["fixed"]["contacts"] == 8 and det["model"]["median_delay_s"] < det["fixed"]["median_delay_s"]
     assert res["ch7_reference"]["error_to_span"] == pytest.approx(0.1, abs=0.01)
     assert len(list((tmp_path / "figures").glob("06_*.png"))) == 5
+
+
+# --- a finger the repository never simulated ----------------------------------------------------
+H = 0.1  # s
+SETTLE = 3.0  # s: 2 s lead-in + 1 s
+MARGIN = 0.2
+NUM_D, DEN_D = [0.8, -0.6], [1.0, -1.0]  # PI controller D(z)
+NUM_G, DEN_G = [0.5], [1.0, -0.8]  # first-order plant G(z)
+B_S = np.polymul(DEN_D, DEN_G)  # S = 1/(1 + D G) as polynomials
+A_S = np.polyadd(B_S, np.polymul(NUM_D, NUM_G))
+NOISE = 0.3  # mV
+
+
+def _reference(kind: str, t: np.ndarray, level: float) -> np.ndarray:
+    lead = np.clip(t / 2.0, 0.0, 1.0)
+    if kind == "sinusoid":
+        return lead * level + (t > 2.0) * 15.0 * np.sin(2 * np.pi * (t - 2.0) / 3.0)
+    return lead * level + 4.0 * np.maximum(t - 2.0, 0.0)  # ramp at 4 mV/s
+
+
+def _run_log(kind: str, seed: int, onset: float | None = None, n: int = 120) -> pd.DataFrame:
+    rng = np.random.default_rng(seed)
+    t = H * np.arange(n)
+    ref = _reference(kind, t, level=60.0 + 10.0 * rng.uniform())
+    e = signal.lfilter(B_S, A_S, ref) + NOISE * rng.standard_normal(n)
+    if onset is not None:
+        e = e + np.where(t >= onset, 6.0 * (t - onset), 0.0)  # blocked: the error grows at 6 mV/s
+    return pd.DataFrame({"t_s": np.round(t, 6), "ref": ref, "error": e})
+
+
+def _write_finger(folder, with_runs: bool, with_error_runs: bool, with_setup: bool) -> None:
+    folder.mkdir()
+    if with_runs:
+        logs, meta = [], []
+        for i, (kind, task) in enumerate([("sinusoid", "free_motion")] * 3 + [("ramp", "free_motion")] * 3
+                                         + [("sinusoid", "poke")]):
+            name = f"wave{i}_{kind}" if task == "free_motion" else "poke_test"
+            log = _run_log(kind, 100 + i, onset=6.0 if task == "poke" else None)
+            log["y"] = log["ref"] - log["error"]
+            log["p_cmd"] = log["p_meas"] = signal.lfilter(NUM_D, DEN_D, log["error"])
+            logs.append(log.assign(run=name, mode="track", touch=0))
+            meta.append({"run": name, "task": task, "reference_kind": kind, "seed": 100 + i})
+        runs = pd.concat(logs, ignore_index=True)
+        runs[["run", "t_s", "ref", "y", "error", "p_cmd", "p_meas", "mode", "touch"]].to_csv(folder / "runs.csv", index=False)
+        pd.DataFrame(meta).to_csv(folder / "runs_meta.csv", index=False)
+    if with_error_runs:
+        logs, meta = [], []
+        for kind in ("sinusoid", "ramp"):
+            for role, count in (("free", 12), ("contact", 4)):
+                for _ in range(count):
+                    rid = 7 + 3 * len(meta)  # ids of its own, not 0..n−1
+                    onset = 5.0 + 0.5 * (rid % 5) if role == "contact" else None
+                    logs.append(_run_log(kind, rid, onset).assign(run=rid))
+                    meta.append({"run": rid, "role": role, "reference_kind": kind, "seed": rid})
+        pd.concat(logs, ignore_index=True)[["run", "t_s", "ref", "error"]].to_csv(folder / "error_runs.csv", index=False)
+        pd.DataFrame(meta).to_csv(folder / "error_runs_meta.csv", index=False)
+    if with_setup:
+        (folder / "setup.json").write_text(json.dumps({
+            "description": "a test finger: PI on a first-order plant, millivolt sensor", "units": {"y": "mV", "p": "V"},
+            "h_s": H, "thresholds": {"sinusoid": 9.0, "ramp": 2.0},
+            "controllers": {"pi": {"num": NUM_D, "den": DEN_D, "h_s": H}},
+            "extra": {"plant": {"num": NUM_G, "den": DEN_G, "h_s": H}}}))
+
+
+def _expected(folder, source: str) -> tuple[dict, dict]:
+    """Independent of the notebook: per kind the watched free errors of each free run of ``source``."""
+    if source == "runs.csv":
+        s, m = pd.read_csv(folder / "runs.csv"), pd.read_csv(folder / "runs_meta.csv")
+        free = m[m["task"] == "free_motion"]
+    else:
+        s, m = pd.read_csv(folder / "error_runs.csv"), pd.read_csv(folder / "error_runs_meta.csv")
+        free = m[m["role"] == "free"]
+    s = s[s["t_s"] > SETTLE]
+    per_run = {kind: [s.loc[s["run"] == r, "error"].abs().max() for r in g["run"]] for kind, g in free.groupby("reference_kind")}
+    return {k: max(v) for k, v in per_run.items()}, per_run
+
+
+def _check_false_alarms(entry: dict, run_maxima: list, threshold: float) -> None:
+    k, n = sum(m > threshold for m in run_maxima), len(run_maxima)
+    assert entry["threshold"] == pytest.approx(threshold, rel=1e-12)
+    assert (entry["per_run"]["k"], entry["per_run"]["n"]) == (k, n)
+    high = 1.0 if k == n else stats.beta.ppf(0.975, k + 1, n - k)  # Clopper–Pearson, 95 %
+    assert entry["per_run"]["high"] == pytest.approx(high, rel=1e-6)
+
+
+@pytest.mark.parametrize("files", ["runs+error_runs+setup", "error_runs only, no setup.json"])
+def test_nb06_on_a_finger_it_never_simulated(tmp_path, files):
+    both = files.startswith("runs+")
+    folder = tmp_path / "my_finger"
+    _write_finger(folder, with_runs=both, with_error_runs=True, with_setup=both)
+    res = _run(tmp_path, {"raw_dir": str(folder), "processed_dir": str(tmp_path / "processed"),
+                          "figures_dir": str(tmp_path / "figures"), "settled_after_s": SETTLE, "rule_margin": MARGIN,
+                          "smoke": False})
+    assert res["mode"] == "your finger" and not res["has_contact_truth"]
+    assert "ch7_reference" not in res and "ch6" not in res["max_free_error"]
+    top, _ = _expected(folder, "runs.csv" if both else "error_runs.csv")  # the table: the suite when there is one
+    _, fa_runs = _expected(folder, "error_runs.csv")  # false alarms: the free error runs
+    assert set(res["max_free_error"]) == {"sinusoid", "ramp"}
+    for kind in ("sinusoid", "ramp"):
+        assert res["max_free_error"][kind] == pytest.approx(top[kind], rel=1e-9)
+        assert res["threshold"][kind] == pytest.approx(top[kind] * (1 + MARGIN), rel=1e-9)
+        _check_false_alarms(res["false_alarm_rate"][kind]["rule"], fa_runs[kind], top[kind] * (1 + MARGIN))
+        _check_false_alarms(res["false_alarm_rate"][kind]["max"], fa_runs[kind], top[kind])
+    figures = sorted(p.name for p in (tmp_path / "figures").glob("*.png"))
+    if both:
+        assert res["threshold_declared"] == {"sinusoid": 9.0, "ramp": 2.0} and res["unit_y"] == "mV"
+        _check_false_alarms(res["false_alarm_rate"]["ramp"]["declared"], fa_runs["ramp"], 2.0)
+        # the loop model predicts the sinusoid's error: the residual threshold is the noise's, far below |e|'s
+        det = res["detectors"]["sinusoid"]
+        assert det["model"]["threshold"] < det["fixed"]["threshold"] / 2
+        assert det["model"]["threshold"] == pytest.approx(4 * NOISE, rel=0.5)  # ≈ 3–4 σ over 6 runs × 90 samples
+        assert det["model"]["contact_runs_alarmed"] == {"k": 4, "n": 4} and "median_delay_s" not in det["model"]
+        assert figures == ["06_error_histograms.png", "06_model_residual.png"]
+    else:
+        assert res["threshold_declared"] == {} and res["detectors"] == {}  # nothing declared: no model
+        assert figures == ["06_error_histograms.png"]
+
+
+def test_nb06_parameter_typo_stops_naming_it(tmp_path):
+    folder = tmp_path / "my_finger"
+    _write_finger(folder, with_runs=False, with_error_runs=True, with_setup=False)
+    with pytest.raises(pm.PapermillExecutionError, match=r"unknown parameter 'rule_margni' \(did you mean 'rule_margin'\?\)"):
+        pm.execute_notebook(str(NB), str(tmp_path / "out.ipynb"), kernel_name="python3", cwd=str(tmp_path),
+                            parameters={"raw_dir": str(folder), "processed_dir": str(tmp_path / "processed"),
+                                        "figures_dir": str(tmp_path / "figures"), "rule_margni": 0.3},
+                            progress_bar=False)
+    assert not (tmp_path / "processed").exists()
