@@ -148,18 +148,18 @@ def _check_false_alarms(entry: dict, run_maxima: list, threshold: float) -> None
     assert entry["per_run"]["high"] == pytest.approx(high, rel=1e-6)
 
 
-@pytest.mark.parametrize("files", ["runs+error_runs+setup", "error_runs only, no setup.json"])
+@pytest.mark.parametrize("files", ["runs+error_runs+setup", "error_runs only, no setup.json", "runs only, no setup.json"])
 def test_nb06_on_a_finger_it_never_simulated(tmp_path, files):
-    both = files.startswith("runs+")
+    both, runs_only = files.startswith("runs+"), files.startswith("runs only")
     folder = tmp_path / "my_finger"
-    _write_finger(folder, with_runs=both, with_error_runs=True, with_setup=both)
+    _write_finger(folder, with_runs=both or runs_only, with_error_runs=not runs_only, with_setup=both)
     res = _run(tmp_path, {"raw_dir": str(folder), "processed_dir": str(tmp_path / "processed"),
                           "figures_dir": str(tmp_path / "figures"), "settled_after_s": SETTLE, "rule_margin": MARGIN,
                           "smoke": False})
     assert res["mode"] == "your finger" and not res["has_contact_truth"]
     assert "ch7_reference" not in res and "ch6" not in res["max_free_error"]
-    top, _ = _expected(folder, "runs.csv" if both else "error_runs.csv")  # the table: the suite when there is one
-    _, fa_runs = _expected(folder, "error_runs.csv")  # false alarms: the free error runs
+    top, _ = _expected(folder, "error_runs.csv" if files.startswith("error") else "runs.csv")  # the table: the suite if any
+    _, fa_runs = _expected(folder, "runs.csv" if runs_only else "error_runs.csv")  # false alarms: the free error runs if any
     assert set(res["max_free_error"]) == {"sinusoid", "ramp"}
     for kind in ("sinusoid", "ramp"):
         assert res["max_free_error"][kind] == pytest.approx(top[kind], rel=1e-9)
