@@ -250,7 +250,8 @@ def setup_data() -> dict:
     """setup.json: the Kc·h controller (keyed by the runs' ``controller`` label), the §7.5.2
     thresholds per reference kind, the references, units, h, the regulator's range, and the
     published plant G(z) = B/A of Eq. (7.10)–(7.11) in ``extra.plant`` (z-polynomials, highest
-    power first), from which a notebook predicts the free error S(z)·r."""
+    power first), from which a notebook predicts the free error S(z)·r, and the finger's noise in
+    ``extra.noise`` (what notebook 09 simulates the experiment with)."""
     return {
         "schema": 1, "simulated": True, "reproduces": "ch7",
         "description": "SIMULATED Ch. 7 free-motion suite and free/contact error runs: the published ARX finger "
@@ -264,7 +265,11 @@ def setup_data() -> dict:
                        "triangle": {"low": TRI_LOW, "high": TRI_LOW + TRI_SPAN, "period_s": PERIOD_S, "lead_in_s": LEAD_S}},
         "extra": {"plant": {"num": list(CH7_B), "den": list(CH7_A), "h_s": CH7_DT_S,
                             "description": "published ARX model, Eq. (7.10)-(7.11): G(z) = (26.85 z - 0.2633)/(z^2 - 0.4305 z + 0.04118), kOhm per kPa"},
-                  "contact_rate_kohm_s": dict(CONTACT_RATE)},
+                  "contact_rate_kohm_s": dict(CONTACT_RATE),
+                  "noise": {"noise_std": NOISE_STD, "ripple_inflate_kpa": RIPPLE_INFLATE_KPA,
+                            "ripple_deflate_kpa": RIPPLE_DEFLATE_KPA,
+                            "description": "the simulated finger's equation noise (kOhm) and valve ripple (kPa), "
+                                           "kinesthetic.plants.arx.ArxFinger"}},
     }
 
 
@@ -336,5 +341,6 @@ anti-windup `clamp`), `thresholds` per reference kind (constant {T_CONSTANT:g}, 
 `references` (constant level; triangle low, high and period; the lead-in) and in `extra`:
 `plant` — the published G(z) = (26.85 z − 0.2633)/(z² − 0.4305 z + 0.04118) (num/den in z, highest power
 first, `h_s`), with which the notebook predicts the free error ê = S(z)·r, S = 1/(1 + Dc·G)
-(Eq. 7.12) — and the contact severities `contact_rate_kohm_s`.
+(Eq. 7.12) — the contact severities `contact_rate_kohm_s`, and `noise`: the simulated finger's
+equation noise and valve ripple, with which notebook 09 simulates the same experiment at 10⁴ runs.
 """
