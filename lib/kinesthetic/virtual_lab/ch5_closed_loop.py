@@ -1,10 +1,11 @@
 """Virtual lab, Ch. 5 closed loop: the static-map finger driven by the on-board controller and detector.
 
 Writes ``runs.csv`` (one row per sample, column ``run``) and ``runs_meta.csv`` (one row per run)
-in the format of :mod:`kinesthetic.io.runs`, and a README. Everything is SIMULATED with
+in the format of :mod:`kinesthetic.io.runs`, the dataset's ``setup.json`` (:mod:`kinesthetic.io.setup`)
+and a README. Everything is SIMULATED with
 :class:`kinesthetic.plants.static_map.StaticMapFinger` (Eq. 5.2 free, Eq. 5.4 blocked, regulator
-and bending lags of Fig. S1–S2), the controller Dc(z) of Eq. (5.7) with the sign corrected to
-(z − zc) and Kc read as PSI per kΩ (see notebook 03 for why), written as the difference equation
+and bending lags of Fig. S1–S2), the published controller Dc(z) of Eq. (5.7)
+(:mod:`kinesthetic.published_ch5`: sign corrected to (z − zc), Kc read as PSI per kΩ), written as the difference equation
 p(k) = 2p(k−1) − p(k−2) + Kc·(e(k) − zc·e(k−1)) with the 50 kPa limit and anti-windup, and the
 threshold block with T = 33 kΩ.
 
@@ -25,20 +26,16 @@ from pathlib import Path
 import pandas as pd
 
 from kinesthetic import paper
-from kinesthetic.controllers import DiscreteController
+from kinesthetic.controllers import to_entry
 from kinesthetic.detection import ThresholdDetector
 from kinesthetic.loop import run_loop
-from kinesthetic.plants.static_map import FingerGeometry, Relation, StaticMapFinger, contact_level_for_box
+from kinesthetic.plants.static_map import StaticMapFinger
+from kinesthetic.published_ch5 import (FREE, GEOMETRY, H_S, KC, P_MAX_KPA, PSI_KPA, THRESHOLD_KOHM, ZC, box_contact,
+                                       controller)
 from kinesthetic.references import Sinusoid, Triangle, TouchSwitched
 from kinesthetic.report import atomic_path
+from kinesthetic.virtual_lab import write_setup
 
-PSI_KPA = 6.894757  #: kPa per PSI
-H_S = paper.value("ch5.h_s")  #: controller sample time (s)
-KC = paper.value("ch5.Kc")  #: printed gain (read as PSI/kΩ)
-ZC = paper.value("ch5.zc")  #: controller zero, used as (z − zc)
-P_MAX_KPA = paper.value("ch5.p_max_kpa")
-THRESHOLD_KOHM = paper.value("ch5.threshold_kohm")
-FREE = Relation(paper.value("ch5.curv_free"))
 #: reference spans in kΩ, as free-relation values at pressures (kPa) inside 0–50 kPa
 TRACK_SPAN = (FREE(2.0), FREE(46.0))  # Fig. 5.6A–C triangle (the top needs 46 kPa curling down)
 SATURATION_SPAN = (FREE(2.0), 190.0)  # Fig. 5.6D: beyond ΔR_free(50 kPa) = 145 kΩ
@@ -46,27 +43,11 @@ TOUCH_SPAN = (FREE(2.0), FREE(43.0))  # Fig. 5.7 sinusoid (and the free triangle
 TRACK_PERIOD_S = 5.0
 SINE_PERIOD_S = paper.value("ch5.sine_period_s")
 LIGHT_LAMBDA = 0.25  #: λ of Eq. (5.10) in 1/s (a = e^(−λh) = 0.951; faster λ lets the finger lose the box)
-GEOMETRY = FingerGeometry()  #: 0.08 m finger bending 135° at 50 kPa (assumptions), §5.3.2 rest pose
 SEEDS_FREE = (0, 1, 2, 3, 4)
+ORIENTATIONS = ("down", "side", "up")
 FLOAT_FORMAT = "%.10g"  # enough digits to replay the controller on the logged errors
-
-
-def controller(reading: str = "psi", antiwindup: bool = True) -> DiscreteController:
-    """Dc(z) = Kc·(z − zc)/(z − 1)² as p(k) = 2p(k−1) − p(k−2) + Kc(e(k) − zc e(k−1)), 0–50 kPa.
-
-    ``reading="psi"``: Kc in PSI/kΩ (gain in kPa/kΩ = 0.07·6.894757); ``"kpa"``: Kc in kPa/kΩ.
-    """
-    if reading not in ("psi", "kpa"):
-        raise ValueError(f"controller(reading={reading!r}): expected 'psi' or 'kpa'")
-    return DiscreteController.double_integrator(
-        KC, ZC, H_S, u_min=0.0, u_max=P_MAX_KPA, gain_scale=PSI_KPA if reading == "psi" else 1.0,
-        antiwindup=antiwindup, current_error=True)
-
-
-def box_contact() -> dict:
-    """The bending level (kΩ) at which the finger meets the box of §5.3.2 (see contact_level_for_box)."""
-    return contact_level_for_box(GEOMETRY, FREE(P_MAX_KPA), box_side_m=paper.value("ch5.box_side_m"),
-                                 tip_to_edge_m=paper.value("ch5.tip_to_edge_m"))
+#: the runs' ``controller`` label → anti-windup on
+CONTROLLER_LABELS = {"psi_antiwindup": True, "psi_no_antiwindup": False}
 
 
 def plant(orientation: str = "down", seed: int = 0, contact_level_kohm: float | None = None) -> StaticMapFinger:
@@ -81,7 +62,7 @@ def _runs() -> list[tuple[dict, pd.DataFrame]]:
     def add(meta: dict, log: pd.DataFrame) -> None:
         out.append((meta, log))
 
-    for i, o in enumerate(("down", "side", "up")):
+    for i, o in enumerate(ORIENTATIONS):
         log = run_loop(plant(o, seed=10 + i), controller(), Triangle(*TRACK_SPAN, TRACK_PERIOD_S), duration_s=20.0)
         add(dict(run=f"tracking_{o}", task="tracking", reference_kind="triangle", period_s=TRACK_PERIOD_S,
                  orientation=o, controller="psi_antiwindup", threshold="", seed=10 + i, low_kohm=TRACK_SPAN[0],
@@ -145,11 +126,57 @@ Arduino Nano of Fig. 5.1C did. Regenerate (byte-identical) with
 touch_firm), `reference_kind`, `period_s`, `orientation`, `controller`, `threshold` (kΩ, empty
 when no detector), `seed`, `low_kohm`, `high_kohm` (reference span), `contact_level_kohm`,
 `lambda_per_s`.
+
+## setup.json
+What the notebooks need to know about these experiments, read by `kinesthetic.io.load_setup`:
+`reproduces: "ch5"` (notebook 03 compares with the dissertation), units kΩ / kPa, h = {h} s,
+the actuator range 0–{pmax} kPa, the two on-board controllers keyed by the `controller` label of
+`runs_meta.csv` (`psi_antiwindup`, `psi_no_antiwindup`: numerator [Kc, −Kc·zc, 0] in kPa/kΩ,
+denominator (z − 1)², limits, anti-windup `clamp` / `none`), the detector threshold per
+reference kind (sinusoid and triangle: {T} kΩ), the references (spans and periods of the
+tracking, saturation and free/touch runs, the hold rules) and, under `extra`, the Ch. 5 reading
+of Kc (PSI/kΩ, 1 PSI = {psi} kPa) and the §5.3.2 box and finger geometry (with the contact level
+above).
 """
 
 
+def setup_data() -> dict:
+    """setup.json: the on-board controllers (keyed by the runs' ``controller`` label), the detector
+    threshold per reference kind, the references, and the Ch. 5 unit reading and box geometry."""
+    contact = box_contact()
+    g = GEOMETRY
+    return {
+        "schema": 1, "simulated": True, "reproduces": "ch5",
+        "description": "SIMULATED Ch. 5 closed-loop runs: static-map finger (kinesthetic.virtual_lab.ch5_closed_loop)",
+        "units": {"y": "kOhm", "p": "kPa"}, "h_s": H_S,
+        "actuator": {"p_min": 0.0, "p_max": P_MAX_KPA},
+        "controllers": {label: to_entry(controller(antiwindup=aw), "Eq. (5.7) as (z - zc), Kc read in PSI/kOhm"
+                                        + ("" if aw else ", without anti-windup"))
+                        for label, aw in CONTROLLER_LABELS.items()},
+        "default_controller": "psi_antiwindup",
+        "thresholds": {"sinusoid": THRESHOLD_KOHM, "triangle": THRESHOLD_KOHM},
+        "references": {
+            "tracking": {"kind": "triangle", "low": TRACK_SPAN[0], "high": TRACK_SPAN[1], "period_s": TRACK_PERIOD_S,
+                         "orientations": list(ORIENTATIONS)},
+            "saturation": {"kind": "triangle", "low": SATURATION_SPAN[0], "high": SATURATION_SPAN[1],
+                           "period_s": TRACK_PERIOD_S},
+            "free_and_touch": {"kinds": ["sinusoid", "triangle"], "low": TOUCH_SPAN[0], "high": TOUCH_SPAN[1],
+                               "period_s": SINE_PERIOD_S},
+            "holds": {"touch_light": {"rule": "light", "equation": "Eq. (5.10)", "lambda_per_s": LIGHT_LAMBDA},
+                      "touch_firm": {"rule": "firm", "equation": "Eq. (5.11)"}},
+        },
+        "extra": {
+            "kc_unit": "PSI/kOhm", "psi_kpa": PSI_KPA,
+            "finger_geometry": {"length_m": g.length_m, "theta_full_rad": g.theta_full,
+                                "base_height_m": g.base_height_m, "tip_height_m": g.tip_height_m},
+            "box": {"side_m": paper.value("ch5.box_side_m"), "tip_to_edge_m": paper.value("ch5.tip_to_edge_m"),
+                    "contact_level_kohm": contact["level_kohm"]},
+        },
+    }
+
+
 def generate(out_dir: Path) -> list[Path]:
-    """Simulate every run and write runs.csv, runs_meta.csv and README.md into ``out_dir``."""
+    """Simulate every run and write runs.csv, runs_meta.csv, setup.json and README.md into ``out_dir``."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     metas, logs = [], []
@@ -169,12 +196,13 @@ def generate(out_dir: Path) -> list[Path]:
     contact = box_contact()
     kappa = plant(contact_level_kohm=contact["level_kohm"]).kappa
     text = README.format(h=H_S, pmax=P_MAX_KPA, kc=KC, kck=KC * PSI_KPA, zc=ZC, T=THRESHOLD_KOHM,
-                         level=contact["level_kohm"], kappa=kappa, lam=LIGHT_LAMBDA)
+                         level=contact["level_kohm"], kappa=kappa, lam=LIGHT_LAMBDA, psi=PSI_KPA)
     with atomic_path(paths[2]) as tmp:
         tmp.write_text(text, encoding="utf-8")
-    return paths
+    return paths + [write_setup(out_dir, setup_data())]
 
 
-__all__ = ["generate", "controller", "plant", "box_contact", "PSI_KPA", "TRACK_SPAN", "SATURATION_SPAN",
+__all__ = ["generate", "setup_data", "controller", "plant", "box_contact", "PSI_KPA", "TRACK_SPAN", "SATURATION_SPAN",
            "TOUCH_SPAN", "SINE_PERIOD_S", "TRACK_PERIOD_S", "LIGHT_LAMBDA", "GEOMETRY", "H_S", "KC", "ZC",
-           "THRESHOLD_KOHM", "P_MAX_KPA", "FREE", "SEEDS_FREE"]
+           "THRESHOLD_KOHM", "P_MAX_KPA", "FREE", "SEEDS_FREE", "ORIENTATIONS",
+           "CONTROLLER_LABELS"]
