@@ -13,7 +13,7 @@ import time
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # one core, as stated
 
-from kinesthetic.batch_sim import simulate_arx_free_runs  # noqa: E402
+from kinesthetic.batch_sim import simulate_arx_runs  # noqa: E402
 from kinesthetic.controllers import DiscreteController  # noqa: E402
 from kinesthetic.loop import run_loop  # noqa: E402
 from kinesthetic.plants.arx import ArxFinger  # noqa: E402
@@ -37,7 +37,7 @@ def main() -> None:
     print(f"one-run loop   : {one_runs:6d} runs × {N_SAMPLES} samples: {one:12.3g} sample-steps/s")
     for m in (1_000, 10_000, 50_000):
         t0 = time.perf_counter()
-        simulate_arx_free_runs(ArxFinger(), controller(), r, m, rng=0)
+        simulate_arx_runs(ArxFinger(), controller(), r, m, rng=0)
         rate = m * N_SAMPLES / (time.perf_counter() - t0)
         print(f"batch          : {m:6d} runs × {N_SAMPLES} samples: {rate:12.3g} sample-steps/s "
               f"({rate / one:.0f}× the one-run loop)")
