@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from kinesthetic.scenes import SCENES, get_scene
+from kinesthetic.scenes import SCENES, UnknownSceneError, get_scene, scene_from_dict, scene_to_dict
 
 
 def _dims(fp):
@@ -16,7 +16,8 @@ def _dims(fp):
 
 
 def test_known_scenes():
-    assert set(SCENES) == {"free", "firm_touch_box", "three_boxes", "tap_box", "boxes_table", "valve_wheel"}
+    assert set(SCENES) == {"free", "firm_touch_box", "three_boxes", "tap_box", "boxes_table", "valve_wheel",
+                           "touch_box", "boxes_gap_0mm", "boxes_gap_60mm", "boxes_gap_90mm"}
     assert get_scene("free").objects == ()
 
 
@@ -73,3 +74,43 @@ def test_height_map_of_boxes():
 def test_unknown_scene_raises():
     with pytest.raises(ValueError, match="scene='nope'"):
         get_scene("nope")
+
+
+def test_one_error_type_for_an_unknown_scene():
+    with pytest.raises(UnknownSceneError, match="scene='boxes_gap_1mm' is not a known scene") as exc:
+        get_scene("boxes_gap_1mm")
+    assert isinstance(exc.value, KeyError) and isinstance(exc.value, ValueError)
+
+
+def test_ch7_touch_box_is_the_ch5_setup():
+    s = get_scene("touch_box")
+    (box,) = s.objects
+    assert box.height == pytest.approx(0.03) and s.start.z == pytest.approx(0.057)      # §5.3.2
+    x0, x1, y0, y1 = box.footprint
+    assert x1 - x0 == pytest.approx(0.03) and y1 - y0 == pytest.approx(0.03)
+    # the resting tip (0.0358 m above the table) lies 0.0174 m beyond the box's far face from the base
+    assert 0.0 < x1 < 0.08
+
+
+def test_ch7_edge_scenes_heights_gaps_footprints():
+    for name, gap in (("boxes_gap_0mm", 0.0), ("boxes_gap_60mm", 0.06), ("boxes_gap_90mm", 0.09)):
+        s = get_scene(name)
+        assert [round(1e3 * o.height, 1) for o in s.objects] == [40.9, 49.3, 55.4]    # §7.6
+        fp = [o.footprint for o in s.objects]
+        assert all(f[1] - f[0] == pytest.approx(0.03) and f[3] - f[2] == pytest.approx(0.095) for f in fp)
+        assert [fp[i + 1][0] - fp[i][1] for i in range(2)] == pytest.approx([gap, gap], abs=1e-12)
+
+
+def test_dict_round_trip_keeps_parts_and_start_pose():
+    for name in ("firm_touch_box", "valve_wheel", "boxes_gap_60mm"):
+        s = get_scene(name)
+        back = scene_from_dict(name, scene_to_dict(s))
+        assert back.start == s.start
+        for a, b in zip(back.objects, s.objects):
+            assert a.name == b.name and np.allclose(a.footprint, b.footprint, atol=1e-12)
+            assert a.height == pytest.approx(b.height, abs=1e-12)
+
+
+def test_bad_start_pose_is_named():
+    with pytest.raises(ValueError, match=r"here\.start"):
+        scene_from_dict("x", {"objects": [], "start": {"x": 0.0}}, where="here")

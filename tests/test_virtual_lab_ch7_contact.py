@@ -16,7 +16,7 @@ COMMITTED = RAW_DIR / "ch7_contact"
 
 def test_regeneration_is_byte_identical(tmp_path):
     paths = virtual_lab.generate("ch7_contact", tmp_path)
-    assert sorted(p.name for p in paths) == ["README.md", "runs.csv", "runs_meta.csv"]
+    assert sorted(p.name for p in paths) == ["README.md", "runs.csv", "runs_meta.csv", "setup.json"]
     for p in paths:
         assert p.read_bytes() == (COMMITTED / p.name).read_bytes(), p.name
 

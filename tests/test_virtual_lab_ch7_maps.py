@@ -15,7 +15,7 @@ COMMITTED = RAW_DIR / "ch7_maps"
 
 def test_regeneration_is_byte_identical(tmp_path):
     paths = virtual_lab.generate("ch7_maps", tmp_path)
-    assert sorted(p.name for p in paths) == ["README.md", "runs.csv", "runs_meta.csv"]
+    assert sorted(p.name for p in paths) == ["README.md", "runs.csv", "runs_meta.csv", "setup.json"]
     for p in paths:
         assert p.read_bytes() == (COMMITTED / p.name).read_bytes(), p.name
 
@@ -51,8 +51,8 @@ def test_scenes_have_the_printed_boxes_and_gaps():
         fp = [o.footprint for o in objs]
         assert all(f[1] - f[0] == pytest.approx(0.03) and f[3] - f[2] == pytest.approx(0.095) for f in fp)
         assert [fp[i + 1][0] - fp[i][1] for i in range(2)] == pytest.approx([gap, gap], abs=1e-12)
-    with pytest.raises(ValueError, match="not a ch7_maps scene"):
-        lab.get_scene("three_boxes")
+    with pytest.raises(ValueError, match="not a known scene"):
+        lab.get_scene("boxes_gap_1mm")
 
 
 def test_edge_block_fires_only_on_passes_over_the_boxes(runs):

@@ -8,10 +8,13 @@ on a grid) without importing MuJoCo. The table is the plane z = 0; x, y, z in m,
 Sizes from the dissertation, §6.4.3 and §6.5: the firm-touch box 0.10 × 0.10 × 0.08 m; the
 three drag boxes 0.045, 0.035 and 0.025 m high with gaps of 0.115 and 0.105 m; the tapping box
 0.1 × 0.1 × 0.03 m; raster-map boxes with 0.1 × 0.075 m footprints; the valve wheel
-0.208 × 0.209 × 0.019 m. Placements, the drag boxes' footprints, the map boxes' heights and the
-wheel's inner detail are not given in the text and are chosen here (documented per scene).
+0.208 × 0.209 × 0.019 m. Chapter 7 (§7.5.3–7.6): the §5.3.2 touch box (a 0.03 m cube 0.0174 m
+from the resting tip, base 0.057 m above the table) and the three edge boxes 40.9, 49.3, 55.4 mm
+high, 0.095 × 0.03 m, touching, 60 mm or 90 mm apart. Placements, the drag boxes' footprints, the
+map boxes' heights and the wheel's inner detail are not given in the text and are chosen here
+(documented per scene).
 
-Dissertation: §6.4.3, §6.5, Fig. 6.11–6.14.
+Dissertation: §6.4.3, §6.5, Fig. 6.11–6.14; §7.5.3–7.6, Fig. 7.8–7.9.
 Used in: notebooks/07_contact_tasks.ipynb, notebooks/08_workspace_mapping.ipynb.
 """
 
@@ -21,6 +24,16 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+
+from kinesthetic import paper
+from kinesthetic.plants.static_map import FingerGeometry, contact_level_for_box
+
+#: Ch. 7 edge scenes (§7.5.4, §7.6): scene name → gap between neighbouring boxes [m]
+CH7_EDGE_GAPS_M: dict[str, float] = {"boxes_gap_0mm": 0.0, "boxes_gap_60mm": 0.060, "boxes_gap_90mm": 0.090}
+CH7_BOX_HEIGHTS_M = (0.0409, 0.0493, 0.0554)  # §7.6, in the order met along +x
+#: first box front [m]; boxes 0.03 m along the sweep (x) × 0.095 m across (y), centred on y = 0
+CH7_BOX_X0_M, CH7_BOX_LEN_M, CH7_BOX_WIDTH_M = 0.10, 0.03, 0.095
+CH7_DRAG_BASE_Z_M = 0.080  # drag base height: the resting finger clears the 55.4 mm box, the bent one meets all three
 
 
 @dataclass(frozen=True)
@@ -248,6 +261,26 @@ def _tap_box() -> Scene:
                  "pointing −y, approaches along −y, then moves along +x over the box")
 
 
+def _touch_box() -> Scene:
+    # the §5.3.2 box: front edge 0.0174 m behind the resting tip of the default FingerGeometry
+    tip_x = contact_level_for_box(FingerGeometry(), 1.0)["tip_rest_xz_m"][0]
+    x_edge = tip_x - paper.value("ch5.tip_to_edge_m")
+    side = paper.value("ch5.box_side_m")
+    box = SceneObject("box", (BoxPart((x_edge - side / 2, 0.0), (side, side, side)),))
+    return Scene("touch_box", (box,), BasePose(0.0, 0.0, paper.value("ch5.base_height_m")),
+                 "the §5.3.2 box under the finger's curling tip (Ch. 7 uses the Ch. 5 setup)")
+
+
+def _edge_boxes(name: str) -> Scene:
+    gap, x, objs = CH7_EDGE_GAPS_M[name], CH7_BOX_X0_M, []
+    for i, h in enumerate(CH7_BOX_HEIGHTS_M):
+        objs.append(SceneObject(f"box{i + 1}", (BoxPart((x + CH7_BOX_LEN_M / 2, 0.0), (CH7_BOX_LEN_M, CH7_BOX_WIDTH_M, h)),)))
+        x += CH7_BOX_LEN_M + gap
+    return Scene(name, tuple(objs), BasePose(0.0, 0.0, CH7_DRAG_BASE_Z_M),
+                 f"three boxes {', '.join(f'{1e3 * h:g}' for h in CH7_BOX_HEIGHTS_M)} mm high, {1e3 * gap:g} mm apart "
+                 "along the sweep")
+
+
 def _free() -> Scene:
     return Scene("free", (), BasePose(0.0, 0.0, 0.30), "no objects; the table far below the finger")
 
@@ -259,24 +292,34 @@ _BUILDERS = {
     "tap_box": _tap_box,
     "boxes_table": _boxes_table,
     "valve_wheel": _valve_wheel,
+    "touch_box": _touch_box,
+    **{name: (lambda name=name: _edge_boxes(name)) for name in CH7_EDGE_GAPS_M},
 }
 
 #: the scene names known to :func:`get_scene`
 SCENES: tuple[str, ...] = tuple(_BUILDERS)
 
 
+class UnknownSceneError(KeyError, ValueError):
+    """A scene name :func:`get_scene` does not know (a KeyError and a ValueError)."""
+
+    def __str__(self) -> str:
+        return str(self.args[0]) if self.args else ""
+
+
 def get_scene(name: str) -> Scene:
-    """Return the scene called ``name``.
+    """Return the scene called ``name`` (the Ch. 6 scenes and the Ch. 7 ``touch_box`` and
+    ``boxes_gap_0mm`` / ``boxes_gap_60mm`` / ``boxes_gap_90mm``).
 
     Raises:
-        ValueError: for an unknown name, listing the known scenes.
+        UnknownSceneError: for an unknown name, listing the known scenes.
 
-    Dissertation: §6.4.3, §6.5, Fig. 6.11–6.14.
-    Used in: notebooks/07_contact_tasks.ipynb, notebooks/08_workspace_mapping.ipynb,
-    kinesthetic.plants.mujoco_finger, kinesthetic.virtual_lab.
+    Dissertation: §6.4.3, §6.5, Fig. 6.11–6.14; §7.5.3–7.6.
+    Used in: kinesthetic.plants.mujoco_finger, kinesthetic.virtual_lab (the scenes' truth goes to
+    each dataset's setup.json, which notebooks 07 and 08 read).
     """
     if name not in _BUILDERS:
-        raise ValueError(f"scene={name!r} is not a known scene; expected one of {list(SCENES)}")
+        raise UnknownSceneError(f"scene={name!r} is not a known scene; expected one of {list(SCENES)}")
     return _BUILDERS[name]()
 
 
@@ -287,7 +330,7 @@ def scene_to_dict(scene: Scene) -> dict:
             return {"box": {"center_xy": list(p.center_xy), "size": list(p.size), "z0": p.z0}}
         return {"capsule": {"start": list(p.start), "end": list(p.end), "radius": p.radius, "z": p.z}}
 
-    return {"description": scene.description,
+    return {"description": scene.description, "start": scene.start.as_dict(),
             "objects": [{"name": o.name, "parts": [part(p) for p in o.parts]} for o in scene.objects]}
 
 
@@ -296,6 +339,8 @@ def scene_from_dict(name: str, data: dict, where: str = "scene") -> Scene:
 
     An object is either ``{"name", "parts": [{"box": {...}} | {"capsule": {...}}]}`` or the
     shorthand of one box on the table ``{"name", "x_m": [x0, x1], "y_m": [y0, y1], "height_m": h}``.
+    An optional ``"start": {"x", "y", "z", "roll", "yaw"}`` is the base pose of the experiment
+    (m, rad; roll and yaw default 0).
 
     Raises:
         ValueError: naming ``where`` (the file and key) and the malformed entry.
@@ -340,4 +385,10 @@ def scene_from_dict(name: str, data: dict, where: str = "scene") -> Scene:
                 raise ValueError(f"{at}: need x0 < x1, y0 < y1 and height_m > 0, got {o!r}")
             parts = [BoxPart(((x0 + x1) / 2, (y0 + y1) / 2), (x1 - x0, y1 - y0, h))]
         objects.append(SceneObject(o["name"], tuple(parts)))
-    return Scene(name, tuple(objects), description=str(data.get("description", "")))
+    start = BasePose(0.0, 0.0, 0.0)
+    if "start" in data:
+        pose, at = data["start"], f"{where}.start"
+        if not isinstance(pose, dict) or not {"x", "y", "z"} <= set(pose) <= {"x", "y", "z", "roll", "yaw"}:
+            raise ValueError(f"{at}: expected {{'x', 'y', 'z'[, 'roll', 'yaw']}}, got {pose!r}")
+        start = BasePose(*(number(pose, k, at, 0.0) for k in ("x", "y", "z", "roll", "yaw")))
+    return Scene(name, tuple(objects), start, description=str(data.get("description", "")))

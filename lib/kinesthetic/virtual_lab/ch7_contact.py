@@ -25,16 +25,16 @@ from pathlib import Path
 
 import pandas as pd
 
-from kinesthetic import paper
-from kinesthetic.controllers import DiscreteController, SaveFreezeRestore
+from kinesthetic import scenes
+from kinesthetic.controllers import DiscreteController, SaveFreezeRestore, to_entry
 from kinesthetic.detection import EdgeDetector, ThresholdDetector
 from kinesthetic.loop import run_loop
 from kinesthetic.plants.arx import CH7_A, CH7_B, CH7_DT_S, ArxFinger
 from kinesthetic.plants.arx_contact import ArxContactFinger
-from kinesthetic.scenes import BasePose, BoxPart, Scene, SceneObject
 from kinesthetic.plants.static_map import FingerGeometry, contact_level_for_box
 from kinesthetic.references import Constant, LeadIn, TouchSwitched, Triangle
-from kinesthetic.virtual_lab import write_runs
+from kinesthetic.scenes import BasePose, Scene, get_scene, scene_to_dict
+from kinesthetic.virtual_lab import write_runs, write_setup
 
 SEED = 77
 KC, ZEROS = 0.25, (0.35, 0.85)  # Eq. (7.13)
@@ -57,10 +57,9 @@ EDGE_LEVEL = DC_GAIN * EDGE_PRESSURE_KPA
 SWEEP_SPEED, SWEEP_ACCEL = 0.01, 0.02  # m/s (§7.6), m/s² (chosen, as ch7_free_motion)
 SWEEP_T0_S, SWEEP_M = EDGE_LEAD_S + 4.0, 0.50  # sweep start (lead-in + 4 s settling; the block is armed here), length
 SAVE_BELOW = 0.25  # the Ch. 6 save/freeze/restore variant: save the command while |e| < 0.25 (§6.5)
-BASE_Z_M = 0.080  # drag base height: the resting finger clears the 55.4 mm box, the bent one meets all three
-BOX_X0_M, BOX_LEN_M, BOX_WIDTH_M = 0.10, 0.03, 0.095  # first box front; boxes 0.03 along the sweep × 0.095
-EDGE_SCENES = {"boxes_gap_0mm": 0.0, "boxes_gap_60mm": 0.060, "boxes_gap_90mm": 0.090}
-BOX_HEIGHTS_M = (0.0409, 0.0493, 0.0554)  # §7.6, in the order met
+BASE_Z_M = scenes.CH7_DRAG_BASE_Z_M  # the drags' base height (the edge scenes of kinesthetic.scenes)
+EDGE_SCENES = scenes.CH7_EDGE_GAPS_M  # scene name → gap [m]
+FREE_SCENE = Scene("free", (), BasePose(0.0, 0.0, BASE_Z_M), "no objects")  # free air, base at the drag height
 RUN_COLUMNS = ["run", "t_s", "ref", "y", "error", "p_cmd_kpa", "p_meas_kpa", "mode", "touch", "contact_truth",
                "x_m", "y_m", "z_m"]
 META_COLUMNS = ["run", "task", "scene", "reference_kind", "period_s", "reference_level", "threshold",
@@ -85,39 +84,6 @@ class ArmedEdgeDetector(EdgeDetector):
         if self._seen < self.k_arm:
             return False
         return super().update(error)
-
-
-def touch_scene() -> Scene:
-    """The §5.3.2 box: base at (0, 0, 0.057) m, finger extending +x; box front edge 0.0174 m behind the
-    resting tip (towards the base), 0.03 m cube."""
-    c = contact_level_for_box(GEOMETRY, 1.0)
-    x_edge = c["tip_rest_xz_m"][0] - paper.value("ch5.tip_to_edge_m")
-    side = paper.value("ch5.box_side_m")
-    box = SceneObject("box", (BoxPart((x_edge - side / 2, 0.0), (side, side, side)),))
-    return Scene("touch_box", (box,), BasePose(0.0, 0.0, paper.value("ch5.base_height_m")),
-                 "the §5.3.2 box under the finger's curling tip (Ch. 7 uses the Ch. 5 setup)")
-
-
-def edge_scene(name: str) -> Scene:
-    """Three boxes 40.9/49.3/55.4 mm high along +x, 0.03 m long × 0.095 m wide, gap from ``name``."""
-    if name not in EDGE_SCENES:
-        raise KeyError(f"edge_scene({name!r}): expected one of {sorted(EDGE_SCENES)}")
-    gap, x, objs = EDGE_SCENES[name], BOX_X0_M, []
-    for i, h in enumerate(BOX_HEIGHTS_M):
-        objs.append(SceneObject(f"box{i + 1}", (BoxPart((x + BOX_LEN_M / 2, 0.0), (BOX_LEN_M, BOX_WIDTH_M, h)),)))
-        x += BOX_LEN_M + gap
-    return Scene(name, tuple(objs), BasePose(0.0, 0.0, BASE_Z_M),
-                 f"three boxes {', '.join(f'{1e3 * h:g}' for h in BOX_HEIGHTS_M)} mm high, {1e3 * gap:g} mm apart "
-                 "along the sweep")
-
-
-def get_scene(name: str) -> Scene:
-    """A scene of this dataset by name (``touch_box``, ``free`` or one of :data:`EDGE_SCENES`)."""
-    if name == "touch_box":
-        return touch_scene()
-    if name == "free":
-        return Scene("free", (), BasePose(0.0, 0.0, BASE_Z_M), "no objects")
-    return edge_scene(name)
 
 
 def controller() -> DiscreteController:
@@ -164,7 +130,7 @@ def drag_controller(antiwindup: str):
 
 def _runs() -> list[tuple[dict, pd.DataFrame]]:
     out = []
-    ts = touch_scene()
+    ts = get_scene("touch_box")
     sweep_s = SWEEP_T0_S + SWEEP_M / SWEEP_SPEED + SWEEP_SPEED / SWEEP_ACCEL + 1.0
     k_arm = int(round(SWEEP_T0_S / CH7_DT_S))
 
@@ -172,7 +138,7 @@ def _runs() -> list[tuple[dict, pd.DataFrame]]:
         out.append(({**{c: "" for c in META_COLUMNS}, **meta, "controller": CONTROLLER_LABEL}, log))
 
     seed = SEED * 100
-    log = run_loop(finger(get_scene("free"), seed), controller(), touch_reference(), duration_s=TOUCH_DURATION_S,
+    log = run_loop(finger(FREE_SCENE, seed), controller(), touch_reference(), duration_s=TOUCH_DURATION_S,
                    detector=ThresholdDetector(T_PERIODIC))
     add({"run": "free_triangle", "task": "free_motion", "scene": "free", "reference_kind": "triangle",
          "period_s": PERIOD_S, "reference_level": TOUCH_LOW + TRI_SPAN, "threshold": T_PERIODIC,
@@ -189,7 +155,7 @@ def _runs() -> list[tuple[dict, pd.DataFrame]]:
     for i, name in enumerate(("free", *EDGE_SCENES)):
         seed = SEED * 100 + 10 + i
         for aw in (("saturation",) if name == "free" else ("saturation", "save_freeze_restore")):
-            log = run_loop(finger(get_scene(name), seed, direction=-1), drag_controller(aw),
+            log = run_loop(finger(FREE_SCENE if name == "free" else get_scene(name), seed, direction=-1), drag_controller(aw),
                            LeadIn(Constant(EDGE_LEVEL), 0.0, EDGE_LEAD_S), duration_s=sweep_s,
                            detector=ArmedEdgeDetector(T_CONSTANT, k_arm), base_path=sweep)
             run = "free_constant" if name == "free" else f"drag_{name.removeprefix('boxes_')}"
@@ -205,7 +171,7 @@ ROUNDING = {"t_s": 3, "ref": 3, "y": 3, "error": 3, "p_cmd_kpa": 4, "p_meas_kpa"
 
 
 def generate(out_dir: Path) -> list[Path]:
-    """Write runs.csv, runs_meta.csv and README.md into ``out_dir``."""
+    """Write setup.json, runs.csv, runs_meta.csv and README.md into ``out_dir``."""
     out_dir = Path(out_dir)
     runs = _runs()
     logs = []
@@ -217,12 +183,46 @@ def generate(out_dir: Path) -> list[Path]:
         log[list(ROUNDING)] += 0.0  # no "-0"
         logs.append(log)
     meta = pd.DataFrame([m for m, _ in runs], columns=META_COLUMNS)
-    return write_runs(out_dir, logs, meta, readme_text())
+    return [write_setup(out_dir, setup_data())] + write_runs(out_dir, logs, meta, readme_text())
+
+
+def setup_data() -> dict:
+    """setup.json: the controllers (keyed by the runs' ``controller`` label), the §7.5 thresholds, the
+    references, every scene's true geometry and the constants notebook 07 checks the runs against."""
+    label_sfr = f"{CONTROLLER_LABEL}, save/freeze/restore"
+    touch = get_scene("touch_box")
+    return {
+        "schema": 1, "simulated": True, "reproduces": "ch7",
+        "description": "SIMULATED Ch. 7 contact tasks: ARX soft finger with a geometric contact model "
+                       "(kinesthetic.virtual_lab.ch7_contact)",
+        "units": {"y": "kOhm", "p": "kPa"}, "h_s": CH7_DT_S,
+        "actuator": {"p_min": P_RANGE_KPA[0], "p_max": P_RANGE_KPA[1]},
+        "controllers": {CONTROLLER_LABEL: to_entry(controller(), "Eq. (7.13), Kc*h reading of Eq. (7.14), integration "
+                                                                 "stopped at the pressure limit"),
+                        label_sfr: to_entry(drag_controller("save_freeze_restore"),
+                                            "the same, wrapped in the Ch. 6 save/freeze/restore rule")},
+        "default_controller": CONTROLLER_LABEL,
+        "thresholds": {"triangle": T_PERIODIC, "constant": T_CONSTANT},
+        "references": {"touch": {"kind": "triangle", "lead_in_s": LEAD_S, "low": TOUCH_LOW, "high": TOUCH_LOW + TRI_SPAN,
+                                 "period_s": PERIOD_S},
+                       "drag": {"kind": "constant", "lead_in_s": EDGE_LEAD_S, "level": EDGE_LEVEL,
+                                "pressure_kpa": EDGE_PRESSURE_KPA}},
+        "scenes": {name: {"frame": "world", **scene_to_dict(FREE_SCENE if name == "free" else get_scene(name))}
+                   for name in ("free", "touch_box", *EDGE_SCENES)},
+        "extra": {"light_lambda_per_s": LIGHT_LAMBDA, "dc_gain_kohm_per_kpa": DC_GAIN, "full_bend_kohm": FULL_SCALE,
+                  "finger_geometry": {"length_m": GEOMETRY.length_m, "theta_full_rad": GEOMETRY.theta_full,
+                                      "base_height_m": GEOMETRY.base_height_m, "tip_height_m": GEOMETRY.tip_height_m,
+                                      "tip_rest_x_m": contact_level_for_box(GEOMETRY, 1.0)["tip_rest_xz_m"][0]},
+                  "touch_base": touch.start.as_dict(), "edge_block_armed_s": SWEEP_T0_S,
+                  "sweep_speed_mps": SWEEP_SPEED, "save_below": SAVE_BELOW,
+                  "controller_by_antiwindup": {"saturation": CONTROLLER_LABEL, "save_freeze_restore": label_sfr}},
+    }
 
 
 def readme_text() -> str:
     """README.md of the dataset."""
     c = contact_level_for_box(GEOMETRY, 1.0)
+    box = get_scene("touch_box").objects[0].footprint
     return f"""# ch7_contact — SIMULATED Ch. 7 contact tasks: compliant touch and edges (ARX finger + geometric contact)
 
 **These data are simulated**, not recorded: the dissertation's recordings are not published.
@@ -252,7 +252,7 @@ byte-identical files (tested).
   error must stay below T.
 - `touch_light`, `touch_firm` (§7.5.3): base at (0, 0, 0.057) m, the finger extending along +x, the 0.03 m cube
   with its front edge 0.0174 m behind the resting tip (tip 0.0358 m above the table; box x ∈
-  [{touch_scene().objects[0].footprint[0]:.4f}, {touch_scene().objects[0].footprint[1]:.4f}] m; first contact at the signal
+  [{box[0]:.4f}, {box[1]:.4f}] m; first contact at the signal
   {c["level_fraction"] * FULL_SCALE:.0f} kΩ). Reference: a {LEAD_S:g} s cosine lead-in from rest to {TOUCH_LOW:g} kΩ, then the
   6 s triangle {TOUCH_LOW:g} → {TOUCH_LOW + TRI_SPAN:g} kΩ (the slope of the `ch7_free_motion` triangle, so its T = 22 kΩ applies);
   {TOUCH_LOW:g} kΩ is **calibrated** so the finger is impeded at ≈ 3.5 s. At the first |e| > {T_PERIODIC:g} kΩ (Eq. 7.15)
@@ -262,15 +262,25 @@ byte-identical files (tested).
   {EDGE_LEVEL:.1f} kΩ = the DC signal of {EDGE_PRESSURE_KPA:g} kPa (printed), after a {LEAD_S:g} s lead-in; the base at z = {BASE_Z_M} m,
   the finger extending along −x (trailing), swept along +x over {SWEEP_M} m at {SWEEP_SPEED} m/s from t = {SWEEP_T0_S:g} s
   (trapezoidal profile, {SWEEP_ACCEL} m/s²); edge block T = {T_CONSTANT:g} kΩ with the 4-sample debounce. Boxes
-  {', '.join(f'{1e3 * h:g}' for h in BOX_HEIGHTS_M)} mm high in the order met, {BOX_LEN_M} m along the sweep × {BOX_WIDTH_M} m
+  {', '.join(f'{1e3 * h:g}' for h in scenes.CH7_BOX_HEIGHTS_M)} mm high in the order met, {scenes.CH7_BOX_LEN_M} m along the sweep × {scenes.CH7_BOX_WIDTH_M} m
   (the printed 0.095 × 0.03 m footprint; which side lies along the sweep is not printed), the first front edge at
-  x = {BOX_X0_M} m, gaps 0, 60, 90 mm. The dissertation's sweep is along the Stretch's z; here it is x.
-  The true geometry: `kinesthetic.virtual_lab.ch7_contact.get_scene(name)`.
+  x = {scenes.CH7_BOX_X0_M} m, gaps 0, 60, 90 mm. The dissertation's sweep is along the Stretch's z; here it is x.
+  The true geometry: `setup.json` (`scenes`), from `kinesthetic.scenes.get_scene(name)`.
 
 ## runs.csv (contract `kinesthetic.io.runs`)
 `run`, `t_s` [s], `ref`, `y`, `error` (= ref − y) [kΩ], `p_cmd_kpa`, `p_meas_kpa` [kPa], `mode` (track | light |
 firm), `touch` (detector output), `contact_truth` (y_f > L), `x_m`, `y_m`, `z_m` [m] (base position; the touch runs'
 base is fixed). Values rounded to 1e-3 kΩ, 1e-4 kPa, 1 µm.
 Meta: `run`, `task` (free_motion | touch_light | touch_firm | drag), `scene`, `reference_kind`, `period_s`,
-`reference_level` [kΩ], `threshold` [kΩ], `blocked_gain` (κ), `controller`, `seed`.
+`reference_level` [kΩ], `threshold` [kΩ], `blocked_gain` (κ), `antiwindup` (saturation | save_freeze_restore),
+`controller`, `seed`.
+
+## setup.json — what the notebooks need to know about these experiments
+Read by `kinesthetic.io.load_setup`: `reproduces: "ch7"` (notebook 07 compares with the dissertation), units
+kΩ / kPa, h = {CH7_DT_S} s, the actuator range 0–50 kPa, the two on-board controllers (the `controller` label of
+`runs_meta.csv` with the saturation anti-windup, and the same label + ", save/freeze/restore"; `extra.controller_by_antiwindup`
+maps the `antiwindup` column to them), the thresholds per reference kind (triangle {T_PERIODIC:g} kΩ, constant
+{T_CONSTANT:g} kΩ), the references, the true geometry of every scene in the world frame (table z = 0, base start pose),
+and in `extra` the light-touch λ, the DC gain, the signal of the full bend, the finger geometry, the time the
+edge block is armed and the sweep speed.
 """

@@ -9,7 +9,7 @@ reference at the DC signal of 38 kPa, the edge block T = 4 kΩ with the 4-sample
 The scan (§7.6): passes along the sweep axis (the Stretch's z, here x) at 0.01 m/s, the base stepped
 0.008 m ("half the width of the finger") across (here y) between passes, over the three scenes of
 §7.5.4/§7.6 — the boxes 40.9, 49.3, 55.4 mm high, 0.03 m along the sweep × 0.095 m across, touching,
-60 mm and 90 mm apart (the geometry of ``ch7_contact``, :func:`get_scene`).
+60 mm and 90 mm apart (:func:`kinesthetic.scenes.get_scene`, as ``ch7_contact``).
 
 Dissertation: §7.5.4, §7.6, Fig. 7.9.
 Used in: notebooks/08_workspace_mapping.ipynb.
@@ -22,12 +22,14 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from kinesthetic import scenes
+from kinesthetic.controllers import to_entry
 from kinesthetic.loop import run_loop
 from kinesthetic.plants.arx import CH7_DT_S
-from kinesthetic.scenes import Scene
 from kinesthetic.references import Constant, LeadIn
+from kinesthetic.scenes import Scene, get_scene, scene_to_dict
 from kinesthetic.virtual_lab import ch7_contact as c7
-from kinesthetic.virtual_lab import write_runs
+from kinesthetic.virtual_lab import write_runs, write_setup
 
 SEED = 78
 PASS_STEP_M = 0.008  # §7.6: "half the width of the finger, 0.008m"
@@ -42,20 +44,6 @@ META_COLUMNS = ["run", "task", "scene", "pass", "reference_kind", "reference_lev
                 "antiwindup", "controller", "seed"]
 #: decimals kept per column (1e-2 kΩ, 1e-3 kPa, 0.1 mm; the base moves 1.5 mm per sample)
 ROUNDING = {"t_s": 2, "ref": 2, "y": 2, "error": 2, "p_cmd_kpa": 3, "p_meas_kpa": 3, "x_m": 4, "y_m": 4, "z_m": 4}
-
-
-def get_scene(name: str) -> Scene:
-    """The true geometry of a scene of this dataset (``boxes_gap_0mm``, ``boxes_gap_60mm``, ``boxes_gap_90mm``).
-
-    Three boxes 40.9/49.3/55.4 mm high (in the order met along +x), 0.03 m along x × 0.095 m along y,
-    centred on y = 0, the first front edge at x = 0.10 m — the scenes of ``ch7_contact`` (same function).
-
-    Raises:
-        ValueError: an unknown scene name, listing the known ones.
-    """
-    if name not in SCENES:
-        raise ValueError(f"scene={name!r} is not a ch7_maps scene; expected one of {list(SCENES)}")
-    return c7.edge_scene(name)
 
 
 def _pass(scene: Scene, y_m: float, seed: int) -> pd.DataFrame:
@@ -86,7 +74,7 @@ def _runs() -> list[tuple[dict, pd.DataFrame]]:
 
 
 def generate(out_dir: Path) -> list[Path]:
-    """Write runs.csv, runs_meta.csv and README.md into ``out_dir``."""
+    """Write setup.json, runs.csv, runs_meta.csv and README.md into ``out_dir``."""
     out_dir = Path(out_dir)
     runs = _runs()
     logs = []
@@ -100,7 +88,28 @@ def generate(out_dir: Path) -> list[Path]:
         log["contact_truth"] = log["contact_truth"].astype(int)
         logs.append(log)
     meta = pd.DataFrame([m for m, _ in runs], columns=META_COLUMNS)
-    return write_runs(out_dir, logs, meta, readme_text())
+    return [write_setup(out_dir, setup_data())] + write_runs(out_dir, logs, meta, readme_text())
+
+
+def setup_data() -> dict:
+    """setup.json: the on-board controller (the runs' ``controller`` label), the §7.6 threshold, the
+    reference, the three scenes' true geometry and the scan constants."""
+    return {
+        "schema": 1, "simulated": True, "reproduces": "ch7",
+        "description": "SIMULATED §7.6 workspace scans: ARX soft finger with box contact (kinesthetic.virtual_lab.ch7_maps)",
+        "units": {"y": "kOhm", "p": "kPa"}, "h_s": CH7_DT_S,
+        "actuator": {"p_min": c7.P_RANGE_KPA[0], "p_max": c7.P_RANGE_KPA[1]},
+        "controllers": {c7.CONTROLLER_LABEL: to_entry(c7.drag_controller(ANTIWINDUP),
+                                                      "Eq. (7.13), Kc*h reading of Eq. (7.14), with the Ch. 6 "
+                                                      "save/freeze/restore rule")},
+        "default_controller": c7.CONTROLLER_LABEL,
+        "thresholds": {"constant": c7.T_CONSTANT},
+        "references": {"scan": {"kind": "constant", "lead_in_s": c7.EDGE_LEAD_S, "level": c7.EDGE_LEVEL,
+                                "pressure_kpa": c7.EDGE_PRESSURE_KPA}},
+        "scenes": {name: {"frame": "world", **scene_to_dict(get_scene(name))} for name in SCENES},
+        "extra": {"pass_step_m": PASS_STEP_M, "sweep_speed_mps": c7.SWEEP_SPEED, "sweep_start_s": c7.SWEEP_T0_S,
+                  "save_below": c7.SAVE_BELOW},
+    }
 
 
 def readme_text() -> str:
@@ -141,9 +150,9 @@ gives byte-identical files (tested).
   starts from rest with the lead-in (the text does not say whether the finger stays inflated between
   passes); **only the samples from t = {KEEP_FROM_S:g} s on are written** (1 s before the sweep starts).
 - Scenes (`scene` column): `boxes_gap_0mm` (touching), `boxes_gap_60mm`, `boxes_gap_90mm` — three boxes
-  {', '.join(f'{1e3 * o.height:g}' for o in boxes)} mm high in the order met along +x, {c7.BOX_LEN_M} m along x ×
-  {c7.BOX_WIDTH_M} m along y (the printed 0.095 × 0.03 m; which side lies along the sweep is not printed), centred
-  on y = 0, the first front edge at x = {c7.BOX_X0_M} m. Ground truth: `kinesthetic.virtual_lab.ch7_maps.get_scene(name)`
+  {', '.join(f'{1e3 * o.height:g}' for o in boxes)} mm high in the order met along +x, {scenes.CH7_BOX_LEN_M} m along x ×
+  {scenes.CH7_BOX_WIDTH_M} m along y (the printed 0.095 × 0.03 m; which side lies along the sweep is not printed), centred
+  on y = 0, the first front edge at x = {scenes.CH7_BOX_X0_M} m. Ground truth: `setup.json` (`scenes`), from `kinesthetic.scenes.get_scene(name)`
   (footprints, heights; the same geometry as `ch7_contact`).
 
 ## runs.csv (contract `kinesthetic.io.runs`)
@@ -153,4 +162,10 @@ gives byte-identical files (tested).
 ## runs_meta.csv
 `run`, `task` (raster), `scene`, `pass` (index across), `reference_kind` (constant), `reference_level` [kΩ],
 `threshold` [kΩ], `blocked_gain` (κ), `antiwindup`, `controller`, `seed`.
+
+## setup.json — what the notebooks need to know about these experiments
+Read by `kinesthetic.io.load_setup`: `reproduces: "ch7"` (notebook 08 compares with the dissertation), units
+kΩ / kPa, h = {CH7_DT_S} s, the actuator range 0–50 kPa, the on-board controller keyed by the `controller` label
+(with save/freeze/restore), the threshold of the constant reference ({c7.T_CONSTANT:g} kΩ), the reference, the true
+geometry of the three scenes in the world frame (table z = 0), and in `extra` the pass step, sweep speed and start.
 """
