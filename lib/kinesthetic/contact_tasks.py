@@ -14,6 +14,10 @@ times, edge positions of the end effector — and compare them with the true geo
   mm, after removing the base-to-contact reach (the finger trails the base, §6.5).
 - :func:`reach_from`: that reach, read from one reference object (a calibration: the log holds
   the base position, not the contact point).
+- :func:`detected_blocks`: the front/back events of a run paired into the objects the finger
+  found (positions, times, mean error while set) — what a drag tells without any truth.
+- :func:`run_threshold` / :func:`run_scene`: a run's on-board threshold and its scene's truth,
+  from runs_meta and the dataset's setup.json (None when the setup holds no truth).
 
 Written by hand: no library pairs detector events with object edges.
 
@@ -23,15 +27,16 @@ Used in: notebooks/07_contact_tasks.ipynb.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
 
 from kinesthetic.detection import DEBOUNCE, EdgeDetector
+from kinesthetic.scenes import Scene
 
 __all__ = ["transitions", "detection_times", "replay_edges", "edge_events", "true_edges",
-           "reach_from", "edge_errors"]
+           "reach_from", "edge_errors", "detected_blocks", "run_threshold", "run_scene"]
 
 
 def _bool_array(flag: Sequence[bool], name: str) -> np.ndarray:
@@ -226,3 +231,66 @@ def edge_errors(events: pd.DataFrame, edges: pd.DataFrame, reach: dict[str, floa
     p["detected_m"] = p["base_m"] - p["edge"].map(reach)
     p["error_mm"] = 1e3 * (p["detected_m"] - p["true_m"])
     return p[["object", "height_m", "edge", "t_s", "base_m", "detected_m", "true_m", "error_mm"]]
+
+
+def detected_blocks(log: pd.DataFrame, position: str = "x_m", column: str = "touch") -> pd.DataFrame:
+    """The objects a drag found: each rise of ``column`` paired with the next fall.
+
+    Args:
+        log: one run's samples (``t_s``, ``error``, ``column``, ``position``).
+        position: the end-effector (base) coordinate along the drag [m].
+        column: the debounced detector output.
+    Returns:
+        DataFrame, one row per block in time order: front_m, back_m (NaN when the block is still
+        set at the end of the log), t_front_s, t_back_s, length_m, mean_error (while set).
+
+    Dissertation: §6.4.4–6.5 Eq. (6.16)–(6.17), §7.5.4.
+    Used in: notebooks/07_contact_tasks.ipynb.
+    """
+    if "error" not in log.columns:
+        raise KeyError(f"detected_blocks: the log has no column 'error'; columns: {list(log.columns)}")
+    for c in ("t_s", position, column):
+        if c not in log.columns:
+            raise KeyError(f"detected_blocks: the log has no column {c!r}; columns: {list(log.columns)}")
+    t, pos, err = log["t_s"].to_numpy(float), log[position].to_numpy(float), log["error"].to_numpy(float)
+    rises, falls = transitions(log[column].to_numpy())
+    rows = []
+    for a in rises:
+        later = falls[falls > a]
+        b = int(later[0]) if later.size else None
+        rows.append({"front_m": pos[a], "back_m": pos[b] if b is not None else np.nan,
+                     "t_front_s": t[a], "t_back_s": t[b] if b is not None else np.nan,
+                     "length_m": abs(pos[b] - pos[a]) if b is not None else np.nan,
+                     "mean_error": float(np.mean(err[a:b]))})
+    return pd.DataFrame(rows, columns=["front_m", "back_m", "t_front_s", "t_back_s", "length_m", "mean_error"])
+
+
+def run_threshold(meta: pd.DataFrame, run: str, thresholds: Mapping[str, float]) -> float:
+    """The on-board threshold of ``run``: its runs_meta ``threshold``, else the setup's threshold for
+    its ``reference_kind`` (``Setup.thresholds``).
+
+    Raises:
+        KeyError: neither is given (names the run, its reference kind and the declared kinds).
+
+    Dissertation: §6.4.2, §7.5.2 (a threshold per reference kind).
+    Used in: notebooks/07_contact_tasks.ipynb, notebooks/08_workspace_mapping.ipynb.
+    """
+    row = meta.loc[run]
+    value = row.get("threshold", np.nan)
+    if value is not None and str(value).strip() != "" and not pd.isna(value):
+        return float(value)
+    kind = row.get("reference_kind", "")
+    if kind in thresholds:
+        return float(thresholds[kind])
+    raise KeyError(f"run {run!r}: no threshold in runs_meta.csv and none in setup.json for reference kind "
+                   f"{kind!r} (declared: {list(thresholds)})")
+
+
+def run_scene(meta: pd.DataFrame, run: str, setup) -> Scene | None:
+    """The ground truth of ``run``'s scene (runs_meta ``scene``) from the dataset's setup
+    (:class:`kinesthetic.io.Setup`), or None when the run names no scene the setup describes.
+
+    Used in: notebooks/07_contact_tasks.ipynb.
+    """
+    scene = meta.loc[run].get("scene") if "scene" in meta.columns else None
+    return setup.scene(scene) if isinstance(scene, str) and scene in setup.scenes else None
