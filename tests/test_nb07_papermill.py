@@ -1,4 +1,5 @@
-"""Notebook 07 run by papermill on the six Ch. 6 contact runs and the Ch. 7 contact dataset, copied into tmp_path."""
+"""Notebook 07 run by papermill on the six Ch. 6 contact runs (with the dataset's setup.json: reproduction
+mode) and the Ch. 7 contact dataset, copied into tmp_path."""
 
 from __future__ import annotations
 
@@ -21,6 +22,7 @@ def test_nb07_on_the_contact_runs(tmp_path):
     for name in ("runs.csv", "runs_meta.csv"):
         df = pd.read_csv(RAW_DIR / "ch6_multilink" / name, dtype=str, keep_default_na=False)
         df[df["run"].isin(CONTACT_RUNS)].to_csv(raw / name, index=False)
+    shutil.copy(RAW_DIR / "ch6_multilink" / "setup.json", raw / "setup.json")
     raw7 = tmp_path / "ch7_contact"
     shutil.copytree(RAW_DIR / "ch7_contact", raw7)
     params = {"raw_dir": str(raw), "ch7_raw_dir": str(raw7), "processed_dir": str(tmp_path / "processed"),
@@ -28,6 +30,7 @@ def test_nb07_on_the_contact_runs(tmp_path):
     pm.execute_notebook(str(NB), str(tmp_path / "out.ipynb"), parameters=params, kernel_name="python3",
                         cwd=str(tmp_path), progress_bar=False)
     res = json.loads((tmp_path / "processed" / "07_contact_tasks.json").read_text())
+    assert res["mode"] == "reproduction"
     ft = res["firm_touch"]
     assert ft["impeded_s"] == pytest.approx(0.7, abs=0.15)  # Fig. 6.11b: impeded at t ≈ 0.7 s
     assert ft["impeded_s"] < ft["detection_times_s"][0] < 1.8
