@@ -1,6 +1,7 @@
 """notebooks/08_workspace_mapping.ipynb run by papermill on a tiny synthetic raster of one box.
 
-The scene is ``tap_box`` (one 0.1 × 0.1 × 0.03 m box centred at the origin). The synthetic arm
+The scene is ``tap_box`` (its truth written into the dataset's setup.json from kinesthetic.scenes; no
+``reproduces``, so the notebook summarises instead of comparing with the dissertation) (one 0.1 × 0.1 × 0.03 m box centred at the origin). The synthetic arm
 makes passes along +x at y = −0.0775 … 0.0775 m, 0.005 m apart (no pass on a box edge), a sample
 every 4 mm (0.2 s at 0.02 m/s) after 3 s at rest. The "finger" is blocked — error 5 mm — while
 the base is in [x0 + 0.05, x1 + 0.07] and the pass crosses the box: a contact seen 50 mm behind
@@ -15,6 +16,7 @@ is ≈ 0.06 m (± a cell, depending on which ends fall on cell centres); the fro
 from __future__ import annotations
 
 import json
+import shutil
 
 import numpy as np
 import pandas as pd
@@ -22,6 +24,7 @@ import papermill as pm
 import pytest
 
 from kinesthetic.paths import RAW_DIR, ROOT
+from kinesthetic.scenes import get_scene, scene_to_dict
 
 NOTEBOOK = ROOT / "notebooks" / "08_workspace_mapping.ipynb"
 X0, X1, HALF_Y = -0.05, 0.05, 0.05  # tap_box footprint
@@ -47,6 +50,8 @@ def write_dataset(raw, raster=True):
     raw.mkdir()
     pd.concat(rows).to_csv(raw / "runs.csv", index=False, float_format="%.6g")
     pd.DataFrame(meta).to_csv(raw / "runs_meta.csv", index=False)
+    (raw / "setup.json").write_text(json.dumps({"units": {"y": "mm"},
+                                                "scenes": {"tap_box": scene_to_dict(get_scene("tap_box"))}}))
 
 
 def write_ch7_dataset(raw):
@@ -58,6 +63,7 @@ def write_ch7_dataset(raw):
     raw.mkdir()
     runs.to_csv(raw / "runs.csv", index=False, float_format="%.10g")
     meta.to_csv(raw / "runs_meta.csv", index=False)
+    shutil.copy(RAW_DIR / "ch7_maps" / "setup.json", raw / "setup.json")
 
 
 @pytest.fixture(scope="module")
