@@ -98,9 +98,11 @@ def run_nb(tmp, **params):
 @pytest.mark.parametrize("with_truth", [False, True])
 def test_nb07_on_a_new_finger(tmp_path, with_truth):
     write_dataset(tmp_path / "raw", with_truth)
+    # ch7_raw_dir: "auto" (skipped for a user's raw_dir), or a folder that is no Ch. 7 reproduction (skipped, said so)
+    extra = {} if with_truth else {"ch7_raw_dir": str(tmp_path / "raw")}
     res = run_nb(tmp_path, raw_dir=str(tmp_path / "raw"), processed_dir=str(tmp_path / "processed"),
-                 figures_dir=str(tmp_path / "figures"))
-    assert res["mode"] == "your finger" and "ch7_touch" not in res  # ch7_raw_dir "auto": skipped
+                 figures_dir=str(tmp_path / "figures"), **extra)
+    assert res["mode"] == "your finger" and "ch7_touch" not in res
     assert res["scored"]["contact_truth"] is False and res["scored"]["scene_truth"]["drag"] is with_truth
     lag = 3 * SPEED * H  # the debounce accepts a change on the 4th sample: 4.5 mm of base travel
     for run in ("sweep_a", "sweep_b"):

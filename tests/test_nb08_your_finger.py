@@ -61,9 +61,11 @@ def run_nb(tmp, **params):
 @pytest.mark.parametrize("with_truth", [False, True])
 def test_nb08_maps_and_footprints_of_a_new_finger(tmp_path, with_truth):
     write_dataset(tmp_path / "raw", with_truth)
+    # ch7_raw_dir: "auto" (skipped for a user's raw_dir), or a folder that is no Ch. 7 reproduction (skipped, said so)
+    extra = {} if with_truth else {"ch7_raw_dir": str(tmp_path / "raw")}
     res = run_nb(tmp_path, raw_dir=str(tmp_path / "raw"), processed_dir=str(tmp_path / "processed"),
-                 figures_dir=str(tmp_path / "figures"), settle_s=0.5, cell_x_m=CELL)
-    assert res["mode"] == "your finger" and res["ch7"] is None  # ch7_raw_dir "auto": skipped
+                 figures_dir=str(tmp_path / "figures"), settle_s=0.5, cell_x_m=CELL, **extra)
+    assert res["mode"] == "your finger" and res["ch7"] is None
     assert res["map_threshold_mm"] == 1.0  # the setup.json threshold of the constant reference
     assert res["pass_step_m"]["bench"] == pytest.approx(STEP, abs=1e-6)
     comps = sorted(res["footprints"]["bench"], key=lambda c: c["x0_m"])
