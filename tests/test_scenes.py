@@ -88,8 +88,11 @@ def test_ch7_touch_box_is_the_ch5_setup():
     assert box.height == pytest.approx(0.03) and s.start.z == pytest.approx(0.057)      # §5.3.2
     x0, x1, y0, y1 = box.footprint
     assert x1 - x0 == pytest.approx(0.03) and y1 - y0 == pytest.approx(0.03)
-    # the resting tip (0.0358 m above the table) lies 0.0174 m beyond the box's far face from the base
-    assert 0.0 < x1 < 0.08
+    # the resting tip of the default finger geometry lies 0.0174 m beyond the box's far face (§5.3.2)
+    from kinesthetic.plants.static_map import FingerGeometry, contact_level_for_box
+
+    tip_x = contact_level_for_box(FingerGeometry(), 1.0)["tip_rest_xz_m"][0]
+    assert tip_x - x1 == pytest.approx(0.0174, abs=1e-12)
 
 
 def test_ch7_edge_scenes_heights_gaps_footprints():

@@ -26,7 +26,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from kinesthetic import paper
-from kinesthetic.plants.static_map import FingerGeometry, contact_level_for_box
 
 #: Ch. 7 edge scenes (§7.5.4, §7.6): scene name → gap between neighbouring boxes [m]
 CH7_EDGE_GAPS_M: dict[str, float] = {"boxes_gap_0mm": 0.0, "boxes_gap_60mm": 0.060, "boxes_gap_90mm": 0.090}
@@ -34,6 +33,9 @@ CH7_BOX_HEIGHTS_M = (0.0409, 0.0493, 0.0554)  # §7.6, in the order met along +x
 #: first box front [m]; boxes 0.03 m along the sweep (x) × 0.095 m across (y), centred on y = 0
 CH7_BOX_X0_M, CH7_BOX_LEN_M, CH7_BOX_WIDTH_M = 0.10, 0.03, 0.095
 CH7_DRAG_BASE_Z_M = 0.080  # drag base height: the resting finger clears the 55.4 mm box, the bent one meets all three
+#: x of the resting fingertip from the base [m] for the §5.3.2 rest pose of the default 0.08 m arc
+#: (kinesthetic.plants.static_map.FingerGeometry(); the value is tested against it)
+CH5_TIP_REST_X_M = 0.07612302607042046
 
 
 @dataclass(frozen=True)
@@ -262,9 +264,8 @@ def _tap_box() -> Scene:
 
 
 def _touch_box() -> Scene:
-    # the §5.3.2 box: front edge 0.0174 m behind the resting tip of the default FingerGeometry
-    tip_x = contact_level_for_box(FingerGeometry(), 1.0)["tip_rest_xz_m"][0]
-    x_edge = tip_x - paper.value("ch5.tip_to_edge_m")
+    # the §5.3.2 box: its far face 0.0174 m behind the resting tip (towards the base)
+    x_edge = CH5_TIP_REST_X_M - paper.value("ch5.tip_to_edge_m")
     side = paper.value("ch5.box_side_m")
     box = SceneObject("box", (BoxPart((x_edge - side / 2, 0.0), (side, side, side)),))
     return Scene("touch_box", (box,), BasePose(0.0, 0.0, paper.value("ch5.base_height_m")),
