@@ -34,12 +34,12 @@ def test_every_batch_run_equals_its_one_run_loop(antiwindup):
     ctrl = ch7_controller()
     ctrl.antiwindup = antiwindup
     batch = simulate_arx_runs(ArxFinger(), ctrl, [ref.value(k * 0.15) for k in range(n)], runs, rng=7)
-    normals = np.random.default_rng(7).standard_normal((runs, n - 1, 2))  # the batch's documented draw
+    normals = np.random.default_rng(7).standard_normal((n - 1, 2, runs))  # the batch's documented draw
     for m in range(runs):
         c = ch7_controller()
         c.antiwindup = antiwindup
         finger = ArxFinger()
-        finger.rng = Replay(normals[m])
+        finger.rng = Replay(normals[:, :, m])
         log = run_loop(finger, c, ref, duration_s=(n - 1) * 0.15)
         assert len(log) == n
         for col, arr in (("y", batch.y), ("error", batch.error), ("p_cmd_kpa", batch.p_cmd), ("p_meas_kpa", batch.p_meas)):
@@ -72,10 +72,10 @@ def test_contact_runs_equal_the_one_run_obstacle_model():
     n, onsets, rate = 201, np.array([9.0, np.nan, 14.1]), -30.0
     batch = simulate_arx_runs(ArxFinger(), ch7_controller(), [ref.value(k * 0.15) for k in range(n)], 3, rng=11,
                               contact_onset_s=onsets, contact_rate=rate)
-    normals = np.random.default_rng(11).standard_normal((3, n - 1, 2))
+    normals = np.random.default_rng(11).standard_normal((n - 1, 2, 3))
     for m, onset in enumerate(onsets):
         finger = ArxFinger()
-        finger.rng = Replay(normals[m])
+        finger.rng = Replay(normals[:, :, m])
         plant = StretchFinger(finger, "x", None if np.isnan(onset) else float(onset), rate)
         log = run_loop(plant, ch7_controller(), ref, duration_s=(n - 1) * 0.15)
         np.testing.assert_allclose(batch.y[m], log["y"].to_numpy(), rtol=1e-12, atol=1e-9)

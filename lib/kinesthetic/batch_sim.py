@@ -12,8 +12,8 @@ Per sample k, for every run (the order of :func:`kinesthetic.loop.run_loop`):
     e(k) = r(k) − y(k);  u(k) = clamp(D(z) e)  (anti-windup: the clamped u enters the history);
     the plant takes u(k): p_cmd = clip(u, p_range); ripple ~ N(0, σ_inflate or σ_deflate) by
     whether p_cmd rose; equation noise ~ N(0, σ_e); y(k+1) = −Σ a_i y(k+1−i) + Σ b_j u_applied(k+1−j) + e.
-All noise is drawn at once from one generator, as standard normals z of shape (M, n − 1, 2):
-run m, step k takes ripple = σ·z[m, k, 0] then noise = σ_e·z[m, k, 1], the order in which
+All noise is drawn at once from one generator, as standard normals z of shape (n − 1, 2, M):
+run m, step k takes ripple = σ·z[k, 0, m] then noise = σ_e·z[k, 1, m], the order in which
 ``ArxFinger.step`` draws them, so an ``ArxFinger`` whose generator returns run m's normals gives
 run m exactly (tested). One generator, not one per run: creating 10⁴ generators would cost more
 than simulating the runs.
@@ -97,31 +97,48 @@ def simulate_arx_runs(finger: ArxFinger, controller: DiscreteController, referen
     onset = np.where(np.isnan(onset), np.inf, onset)
     rng = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
     ripple_on, noise_on = finger.ripple_inflate_kpa > 0, finger.noise_std > 0
-    z = rng.standard_normal((m, n - 1, int(ripple_on) + int(noise_on))).transpose(1, 2, 0).copy()  # (n−1, ·, M)
+    z = rng.standard_normal((n - 1, int(ripple_on) + int(noise_on), m))
     ref_t = np.ascontiguousarray(ref.T)
+    out = {k: np.empty((n, m)) for k in ("y", "error", "p_cmd", "p_meas")}  # sample-major: contiguous rows
+    held = np.zeros((n, m), dtype=bool)
+    for b0 in range(0, m, BLOCK):  # blocks of runs small enough for the CPU cache
+        cols = slice(b0, min(b0 + BLOCK, m))
+        _simulate_block(finger, controller, ref_t[:, cols], z[:, :, cols], onset[cols], contact_rate,
+                        {k: v[:, cols] for k, v in out.items()}, held[:, cols])
+    return BatchRuns(t_s=np.arange(n) * finger.dt, ref=np.array(ref), contact=held.T,
+                     **{k: v.T for k, v in out.items()})  # (M, n) views of the sample-major arrays
+
+
+BLOCK = 2048  #: runs simulated together: each step's arrays stay in the CPU cache
+
+
+def _simulate_block(finger: ArxFinger, controller: DiscreteController, ref_t: np.ndarray, z: np.ndarray,
+                    onset: np.ndarray, contact_rate: float, out: dict, held: np.ndarray) -> None:
+    """The loop of :func:`simulate_arx_runs` for one block of runs, written into ``out``/``held``."""
+    n, m = ref_t.shape
+    ripple_on, noise_on = finger.ripple_inflate_kpa > 0, finger.noise_std > 0
     a, b = finger.A[1:].tolist(), finger.B.tolist()
     num, den = controller.num.tolist(), controller.den.tolist()
     lo, hi = finger.p_range_kpa
-    # histories as lists of (M,) arrays, newest first; a shift is a list operation, not a copy
+    # histories as lists of (m,) arrays, newest first; a shift is a list operation, not a copy
     y_hist = [np.zeros(m) for _ in a]  # y(k), y(k−1), …
     u_hist = [np.zeros(m) for _ in b]  # applied u(k−1), …
     c_u = [np.zeros(m) for _ in range(controller.order)]  # controller: u(k−1), …
     c_e = [np.zeros(m) for _ in range(controller.order)]  # controller: e(k−1), …
     p_prev = np.full(m, lo)
     p_lag = np.full(m, lo)
-    out = {k: np.empty((n, m)) for k in ("y", "error", "p_cmd", "p_meas")}  # sample-major: contiguous rows
-    held = np.zeros((n, m), dtype=bool)
     y_on = np.full(m, np.nan)
     y = np.zeros(m)
     meas = np.full(m, lo)
     no_noise = np.zeros(m)
+    first_onset = float(onset.min()) if m else np.inf
     for k in range(n):
         e = ref_t[k] - y
         v = num[0] * e
         for coef, past in zip(num[1:], c_e):
-            v = v + coef * past
+            v += coef * past
         for coef, past in zip(den[1:], c_u):
-            v = v - coef * past
+            v -= coef * past
         u = np.minimum(np.maximum(v, controller.u_min), controller.u_max)
         if controller.order:
             c_u = [u if controller.antiwindup else v] + c_u[:-1]
@@ -138,14 +155,14 @@ def simulate_arx_runs(finger: ArxFinger, controller: DiscreteController, referen
         u_hist = [p_cmd + ripple] + u_hist[:-1]
         acc = -(a[0] * y_hist[0])
         for coef, past in zip(a[1:], y_hist[1:]):
-            acc = acc - coef * past
+            acc -= coef * past
         for coef, past in zip(b, u_hist):
-            acc = acc + coef * past
+            acc += coef * past
         y = acc + noise
         y_hist = [y] + y_hist[:-1]
         t = (k + 1) * finger.dt
-        active = t >= onset - 1e-9
-        if active.any():
+        if t >= first_onset - 1e-9:
+            active = t >= onset - 1e-9
             y_on = np.where(active & np.isnan(y_on), y, y_on)
             level = np.where(active, y_on - contact_rate * (t - onset), np.inf)
             held[k + 1] = y > level
@@ -153,5 +170,3 @@ def simulate_arx_runs(finger: ArxFinger, controller: DiscreteController, referen
         p_lag = p_cmd + (p_lag - p_cmd) * finger._lag
         p_prev = p_cmd
         meas = p_lag + ripple
-    return BatchRuns(t_s=np.arange(n) * finger.dt, ref=np.array(ref), contact=held.T.copy(),
-                     **{k: v.T.copy() for k, v in out.items()})
