@@ -9,6 +9,7 @@ import control as ct
 import numpy as np
 import pytest
 
+from kinesthetic import design_checks as dc
 from kinesthetic import tuning as tu
 
 H6, H7 = 0.05, 0.15
@@ -19,8 +20,8 @@ G7 = ct.tf([26.85, -0.2633], [1.0, -0.4305, 0.04118], H7)
 
 def independent_check(plant, gain, zeros, spec):
     """Re-check a design with python-control only (no code from kinesthetic.tuning)."""
-    dc = ct.tf(gain * np.poly(zeros), [1, -2, 1], plant.dt)
-    loop = ct.feedback(dc * plant, 1)
+    ctrl = ct.tf(gain * np.poly(zeros), [1, -2, 1], plant.dt)
+    loop = ct.feedback(ctrl * plant, 1)
     p = ct.poles(loop)
     assert np.abs(p).max() < 1.0, "unstable"
     _, zeta, poles = ct.damp(loop, doprint=False)
@@ -36,7 +37,7 @@ def independent_check(plant, gain, zeros, spec):
 
 # --- published designs ----------------------------------------------------------------
 def test_ch6_published_unstable_as_printed_and_with_gain_times_h():
-    r = tu.check_published(G6, 3.8, [0.7])
+    r = dc.check_published(G6, 3.8, [0.7])
     assert r["stable"] is False
     assert r["max_abs_pole"] == pytest.approx(2.80, abs=0.01)  # SPEC: ≈ 2.8
     poles = np.array([complex(*p) for p in r["poles"]])
@@ -48,7 +49,7 @@ def test_ch6_published_unstable_as_printed_and_with_gain_times_h():
 
 
 def test_ch7_published_printed_unstable_gain_times_h_matches_spec():
-    r = tu.check_published(G7, 0.25, [0.35, 0.85])
+    r = dc.check_published(G7, 0.25, [0.35, 0.85])
     assert r["stable"] is False
     assert r["max_abs_pole"] == pytest.approx(5.47, abs=0.01)  # SPEC: ≈ 5.5
     kh = r["gain_times_h"]
@@ -80,30 +81,30 @@ def test_pole_zetas_hand_values_and_damp():
     h = 0.1
     s = -0.5 * 3.0 + 1j * 3.0 * math.sqrt(1 - 0.25)  # ζ = 0.5, ωn = 3
     z = np.exp(s * h)
-    assert tu.pole_zetas([z], h)[0] == pytest.approx(0.5, abs=1e-12)
-    zneg = tu.pole_zetas([-0.5], h)[0]
+    assert dc.pole_zetas([z], h)[0] == pytest.approx(0.5, abs=1e-12)
+    zneg = dc.pole_zetas([-0.5], h)[0]
     assert zneg == pytest.approx(math.log(2) / math.hypot(math.log(2), math.pi), abs=1e-12)
-    assert tu.pole_zetas([0.0, 0.6], h).tolist() == [1.0, 1.0]
+    assert dc.pole_zetas([0.0, 0.6], h).tolist() == [1.0, 1.0]
     sys = ct.tf([1], np.real(np.poly([z, np.conj(z), -0.5, 0.3])), h)
     _, zeta_ct, p_ct = ct.damp(sys, doprint=False)
-    np.testing.assert_allclose(tu.pole_zetas(p_ct, h), zeta_ct, atol=1e-12)
+    np.testing.assert_allclose(dc.pole_zetas(p_ct, h), zeta_ct, atol=1e-12)
 
 
 def test_worst_zeta_ignores_positive_real_poles_only():
-    assert tu.worst_zeta(np.array([0.9, 0.2]), 0.1) == 1.0
-    assert tu.worst_zeta(np.array([0.9, -0.2]), 0.1) < 1.0
+    assert dc.worst_zeta(np.array([0.9, 0.2]), 0.1) == 1.0
+    assert dc.worst_zeta(np.array([0.9, -0.2]), 0.1) < 1.0
 
 
 def test_settling_circle_matches_notes():
-    assert tu.settling_circle_radius(0.05, 1.5) == pytest.approx(0.8752, abs=1e-4)
-    assert tu.settling_circle_radius(0.15, 1.5) == pytest.approx(0.6703, abs=1e-4)
+    assert dc.settling_circle_radius(0.05, 1.5) == pytest.approx(0.8752, abs=1e-4)
+    assert dc.settling_circle_radius(0.15, 1.5) == pytest.approx(0.6703, abs=1e-4)
 
 
 def test_arx_plant_positive_powers():
-    g = tu.arx_plant([1, -0.4305, 0.04118], [26.85, -0.2633], 0.15)
+    g = dc.arx_plant([1, -0.4305, 0.04118], [26.85, -0.2633], 0.15)
     np.testing.assert_allclose(g.num[0][0], [26.85, -0.2633])
     np.testing.assert_allclose(g.den[0][0], [1, -0.4305, 0.04118])
-    g2 = tu.arx_plant([1, -0.5], [1.0, 0.5, 0.25], 0.1)  # m > n: multiply by z^3
+    g2 = dc.arx_plant([1, -0.5], [1.0, 0.5, 0.25], 0.1)  # m > n: multiply by z^3
     np.testing.assert_allclose(g2.num[0][0], [1.0, 0.5, 0.25])
     np.testing.assert_allclose(g2.den[0][0], [1, -0.5, 0, 0])
 
@@ -112,7 +113,7 @@ def test_closed_loop_poles_match_feedback():
     k = [0.01, 0.0375, 0.08]
     p = tu.closed_loop_poles(G7, [0.35, 0.85], k)
     for ki, row in zip(k, p):
-        ref = ct.poles(ct.feedback(tu.controller_tf(ki, [0.35, 0.85], H7) * G7, 1))
+        ref = ct.poles(ct.feedback(dc.controller_tf(ki, [0.35, 0.85], H7) * G7, 1))
         np.testing.assert_allclose(np.sort_complex(row), np.sort_complex(ref), atol=1e-9)
 
 
@@ -122,17 +123,17 @@ SECOND_ORDER = ct.tf([10.0, 0.5], [1, -0.6, 0.08], 0.15)  # real poles 0.4, 0.2;
 
 
 @pytest.mark.parametrize("plant,structure,spec", [
-    (FIRST_ORDER, "two_zeros", tu.Spec(0.707, 1.5, 25.0)),
-    (SECOND_ORDER, "two_zeros", tu.Spec(0.707, 1.5, 25.0)),
-    (G7, "two_zeros", tu.Spec(0.707, 1.5, 25.0)),
-    (G6, "one_zero", tu.Spec(0.707, 1.5)),          # near pole-zero pair 0.99973 / 0.9937
-    (G6, "two_zeros", tu.Spec(0.707, 1.5, 25.0)),
+    (FIRST_ORDER, "two_zeros", dc.Spec(0.707, 1.5, 25.0)),
+    (SECOND_ORDER, "two_zeros", dc.Spec(0.707, 1.5, 25.0)),
+    (G7, "two_zeros", dc.Spec(0.707, 1.5, 25.0)),
+    (G6, "one_zero", dc.Spec(0.707, 1.5)),          # near pole-zero pair 0.99973 / 0.9937
+    (G6, "two_zeros", dc.Spec(0.707, 1.5, 25.0)),
 ], ids=["first_order", "second_order", "ch7", "ch6_dipole_one_zero", "ch6_two_zeros"])
 def test_tuned_design_meets_spec_independently(plant, structure, spec):
     res = tu.tune(plant, structure, spec, n_zeros=60 if structure == "one_zero" else 24, n_gains=81)
     assert res.feasible, res.message
     d = res.best
-    assert d.meets_spec and len(d.zeros) == tu.STRUCTURES[structure]
+    assert d.meets_spec and len(d.zeros) == dc.STRUCTURES[structure]
     info = independent_check(plant, d.gain, d.zeros, spec)
     assert info["SettlingTime"] == pytest.approx(d.settling_s, abs=plant.dt / 2)
     assert abs(d.ramp_error) < 1e-2  # type-2 loop: ramp error vanishes
@@ -142,7 +143,7 @@ def test_tuned_design_meets_spec_independently(plant, structure, spec):
 def test_infeasible_spec_is_reported_with_closest_design():
     # relative degree 5: y(k) = 0 for k < 5, so no controller settles within 3 samples
     delayed = ct.tf([0.5], [1, -0.5, 0, 0, 0, 0], 0.1)
-    res = tu.tune(delayed, "one_zero", tu.Spec(0.707, 0.3), n_zeros=30, n_gains=61)
+    res = tu.tune(delayed, "one_zero", dc.Spec(0.707, 0.3), n_zeros=30, n_gains=61)
     assert not res.feasible
     assert "no design of the structure one_zero meets the specification" in res.message
     assert res.best.meets_spec is False and res.best.violations
@@ -150,19 +151,19 @@ def test_infeasible_spec_is_reported_with_closest_design():
 
 
 def test_ch6_one_zero_cannot_meet_overshoot_bound():
-    res = tu.tune(G6, "one_zero", tu.Spec(0.707, 1.5, 25.0), n_zeros=60, n_gains=81)
+    res = tu.tune(G6, "one_zero", dc.Spec(0.707, 1.5, 25.0), n_zeros=60, n_gains=81)
     assert not res.feasible
     assert any("overshoot" in v for v in res.best.violations)
 
 
 def test_tuner_is_deterministic():
-    a = tu.tune(FIRST_ORDER, "one_zero", tu.Spec(0.707, 1.5), n_zeros=30, n_gains=41)
-    b = tu.tune(FIRST_ORDER, "one_zero", tu.Spec(0.707, 1.5), n_zeros=30, n_gains=41)
+    a = tu.tune(FIRST_ORDER, "one_zero", dc.Spec(0.707, 1.5), n_zeros=30, n_gains=41)
+    b = tu.tune(FIRST_ORDER, "one_zero", dc.Spec(0.707, 1.5), n_zeros=30, n_gains=41)
     assert (a.best.gain, a.best.zeros) == (b.best.gain, b.best.zeros)
 
 
 def test_evaluate_guards_unstable_loop():
-    d = tu.evaluate(G6, 3.8, [0.7], tu.Spec())
+    d = dc.evaluate(G6, 3.8, [0.7], dc.Spec())
     assert not d.stable and math.isnan(d.settling_s) and math.isnan(d.overshoot_pct)
     assert d.violations == ("unstable",)
 
@@ -170,45 +171,45 @@ def test_evaluate_guards_unstable_loop():
 # --- bad input --------------------------------------------------------------------------
 def test_bad_inputs():
     with pytest.raises(ValueError, match="not proper"):
-        tu.discrete_plant([1, 0, 0], [1, 0.5], 0.1)
+        dc.discrete_plant([1, 0, 0], [1, 0.5], 0.1)
     with pytest.raises(ValueError, match="not proper"):
-        tu.tune(ct.tf([1, 0, 0], [1, 0.5], 0.1), "one_zero", tu.Spec())
+        tu.tune(ct.tf([1, 0, 0], [1, 0.5], 0.1), "one_zero", dc.Spec())
     with pytest.raises(ValueError, match="discrete-time"):
-        tu.tune(ct.tf([1], [1, 1]), "one_zero", tu.Spec())
+        tu.tune(ct.tf([1], [1, 1]), "one_zero", dc.Spec())
     with pytest.raises(ValueError, match="discrete-time"):
-        tu.check_plant(ct.tf([1], [1, 1], True))
+        dc.check_plant(ct.tf([1], [1, 1], True))
     with pytest.raises(ValueError, match="sample time"):
-        tu.discrete_plant([1], [1, -0.5], 0.0)
+        dc.discrete_plant([1], [1, -0.5], 0.0)
     for z in (0.0, 1.0, 1.2, -0.1):
         with pytest.raises(ValueError, match="zeta_min"):
-            tu.Spec(z, 1.5)
+            dc.Spec(z, 1.5)
     with pytest.raises(ValueError, match="shorter than two samples"):
-        tu.tune(G7, "two_zeros", tu.Spec(0.707, 0.2))
+        tu.tune(G7, "two_zeros", dc.Spec(0.707, 0.2))
     with pytest.raises(ValueError, match="structure"):
-        tu.tune(G7, "three_zeros", tu.Spec())
+        tu.tune(G7, "three_zeros", dc.Spec())
     with pytest.raises(ValueError, match="spec"):
-        tu.spec_from_dict({"zeta": 0.7, "settling_s": 1.5})
+        dc.spec_from_dict({"zeta": 0.7, "settling_s": 1.5})
     with pytest.raises(ValueError, match="SISO"):
-        tu.check_plant(ct.tf([[[1], [1]]], [[[1, 0.5], [1, 0.5]]], 0.1))
+        dc.check_plant(ct.tf([[[1], [1]]], [[[1, 0.5], [1, 0.5]]], 0.1))
     with pytest.raises(ValueError, match="zeros"):
-        tu.evaluate(G7, 0.01, [0.1, 0.2, 0.3])
+        dc.evaluate(G7, 0.01, [0.1, 0.2, 0.3])
 
 
 def test_arx_coefficients_roundtrip_and_biproper():
-    a, b = tu.arx_coefficients(G6)
+    a, b = dc.arx_coefficients(G6)
     np.testing.assert_allclose(a, [1.0, -1.263, 0.2632])
     np.testing.assert_allclose(b, [1.9502, -1.9502 * 0.9937])
-    a2, b2 = tu.arx_coefficients(ct.tf([2.0], [1, -0.5, 0.1], 0.1))  # 2/(z² − 0.5z + 0.1): b1 = 0
+    a2, b2 = dc.arx_coefficients(ct.tf([2.0], [1, -0.5, 0.1], 0.1))  # 2/(z² − 0.5z + 0.1): b1 = 0
     assert a2 == [1.0, -0.5, 0.1] and b2 == [0.0, 2.0]
     with pytest.raises(ValueError, match="biproper"):
-        tu.arx_coefficients(ct.tf([1, 0.2], [1, -0.5], 0.1))
+        dc.arx_coefficients(ct.tf([1, 0.2], [1, -0.5], 0.1))
 
 
 def test_gains_at_zeta_on_the_ch7_locus():
     ks = tu.gains_at_zeta(G7, [0.35, 0.85], 0.707)
     assert ks == pytest.approx([0.0124, 0.0330], abs=3e-4)  # notes/control.md §0.1
     for k in ks:
-        d = tu.evaluate(G7, k, [0.35, 0.85])
+        d = dc.evaluate(G7, k, [0.35, 0.85])
         assert d.zeta_min == pytest.approx(0.707, abs=1e-4)
     assert tu.gains_at_zeta(G6, [0.7], 0.707) == []  # SPEC: no gain with zc = 0.7 reaches 0.707
     with pytest.raises(ValueError, match="zeta"):
@@ -216,12 +217,12 @@ def test_gains_at_zeta_on_the_ch7_locus():
 
 
 def test_plant_from_dict():
-    g = tu.plant_from_dict({"num": [26.85, -0.2633], "den": [1, -0.4305, 0.04118], "dt": 0.15})
+    g = dc.plant_from_dict({"num": [26.85, -0.2633], "den": [1, -0.4305, 0.04118], "dt": 0.15})
     assert g.dt == 0.15 and np.allclose(g.den[0][0], [1, -0.4305, 0.04118])
     with pytest.raises(ValueError, match="plants\\['x'\\].*num, den, dt"):
-        tu.plant_from_dict({"num": [1], "den": [1, -0.5]}, name="plants['x']")
+        dc.plant_from_dict({"num": [1], "den": [1, -0.5]}, name="plants['x']")
     with pytest.raises(ValueError, match="sample time"):
-        tu.plant_from_dict({"num": [1], "den": [1, -0.5], "dt": -1}, name="plants['x']")
+        dc.plant_from_dict({"num": [1], "den": [1, -0.5], "dt": -1}, name="plants['x']")
 
 
 # --- tuned on a reduced model, checked on the full one ------------------------------------
@@ -233,7 +234,7 @@ def _with_pair(G, pole, zero):
 
 @pytest.fixture(scope="module")
 def reduced_design():
-    res = tu.tune(SECOND_ORDER, "two_zeros", tu.Spec(0.707, 1.5), n_zeros=24, n_gains=81)
+    res = tu.tune(SECOND_ORDER, "two_zeros", dc.Spec(0.707, 1.5), n_zeros=24, n_gains=81)
     assert res.feasible, res.message
     return res.best
 
@@ -241,13 +242,13 @@ def reduced_design():
 def test_step_modes_rebuild_the_step_response():
     # y(k) = T(1) + sum c_i p_i^k for k >= 1 (partial fractions); T(1) = 1 for the type-2 loop
     gain, zeros = 0.0375, [0.35, 0.85]
-    p, c = tu.step_modes(G7, gain, zeros)
+    p, c = dc.step_modes(G7, gain, zeros)
     t = np.arange(60) * H7
     y = np.squeeze(ct.step_response(ct.feedback(ct.tf(gain * np.poly(zeros), [1, -2, 1], H7) * G7, 1), timepts=t).outputs)
     k = np.arange(1, 60)
     y_modes = 1.0 + np.real((c[None, :] * p[None, :] ** k[:, None]).sum(axis=1))
     np.testing.assert_allclose(y_modes, y[1:], atol=1e-9)
-    amp = tu.mode_amplitudes(p, c)
+    amp = dc.mode_amplitudes(p, c)
     cplx = np.abs(p.imag) > 1e-9
     np.testing.assert_allclose(amp[cplx], 2 * np.abs(c[cplx]))
     np.testing.assert_allclose(amp[~cplx], np.abs(c[~cplx]))
@@ -256,15 +257,15 @@ def test_step_modes_rebuild_the_step_response():
 def test_exactly_cancelled_pair_has_no_mode(reduced_design):
     d = reduced_design
     G = ct.tf(np.polymul(SECOND_ORDER.num[0][0], [1, -0.5]), np.polymul(SECOND_ORDER.den[0][0], [1, -0.5]), 0.15)
-    p, c = tu.step_modes(G, d.gain, d.zeros)
+    p, c = dc.step_modes(G, d.gain, d.zeros)
     i = np.argmin(np.abs(p - 0.5))
     assert abs(p[i] - 0.5) < 1e-9 and abs(c[i]) < 1e-9
 
 
 def test_check_on_full_model_close_pair_changes_nothing(reduced_design):
-    d, spec = reduced_design, tu.Spec(0.707, 1.5)
+    d, spec = reduced_design, dc.Spec(0.707, 1.5)
     full = _with_pair(SECOND_ORDER, 0.6, 0.6002)
-    c = tu.check_on_full_model(full, d.gain, d.zeros, spec, tuned_on=SECOND_ORDER)
+    c = dc.check_on_full_model(full, d.gain, d.zeros, spec, tuned_on=SECOND_ORDER)
     assert c["stable"] and c["meets_spec"] and c["violations"] == []
     poles = np.array([complex(*q) for q in c["poles"]])
     i = int(np.argmin(np.abs(poles - 0.6)))
@@ -277,8 +278,8 @@ def test_check_on_full_model_close_pair_changes_nothing(reduced_design):
 
 def test_check_on_full_model_slow_dipole_reduces_crossover_gain(reduced_design):
     # pole 0.994, zero 0.992, DC gain kept: at the crossover (ωh >> 0.008) |G/G'| = (1 - 0.994)/(1 - 0.992) = 0.75
-    d, spec = reduced_design, tu.Spec(0.707, 1.5)
-    c = tu.check_on_full_model(_with_pair(SECOND_ORDER, 0.994, 0.992), d.gain, d.zeros, spec, tuned_on=SECOND_ORDER)
+    d, spec = reduced_design, dc.Spec(0.707, 1.5)
+    c = dc.check_on_full_model(_with_pair(SECOND_ORDER, 0.994, 0.992), d.gain, d.zeros, spec, tuned_on=SECOND_ORDER)
     assert c["gain_ratio_at_crossover"] == pytest.approx(0.75, rel=0.01)
     assert c["stable"]
     poles = np.array([complex(*q) for q in c["poles"]])
@@ -287,9 +288,9 @@ def test_check_on_full_model_slow_dipole_reduces_crossover_gain(reduced_design):
 
 
 def test_check_on_full_model_flags_unstable_loop(reduced_design):
-    d, spec = reduced_design, tu.Spec(0.707, 1.5)
+    d, spec = reduced_design, dc.Spec(0.707, 1.5)
     delayed = ct.tf(SECOND_ORDER.num[0][0], np.polymul(SECOND_ORDER.den[0][0], [1, 0, 0, 0, 0, 0]), 0.15)  # + 5 samples
-    c = tu.check_on_full_model(delayed, d.gain, d.zeros, spec, tuned_on=SECOND_ORDER)
+    c = dc.check_on_full_model(delayed, d.gain, d.zeros, spec, tuned_on=SECOND_ORDER)
     assert not c["stable"] and c["max_abs_pole"] > 1 and not c["meets_spec"]
     assert c["violations"] == ["unstable"] and math.isnan(c["settling_s"]) and math.isnan(c["step_max_difference"])
 
@@ -297,9 +298,9 @@ def test_check_on_full_model_flags_unstable_loop(reduced_design):
 def test_check_on_full_model_bad_input(reduced_design):
     d = reduced_design
     with pytest.raises(ValueError, match="negligible"):
-        tu.check_on_full_model(SECOND_ORDER, d.gain, d.zeros, tu.Spec(), negligible=0.0)
+        dc.check_on_full_model(SECOND_ORDER, d.gain, d.zeros, dc.Spec(), negligible=0.0)
     with pytest.raises(ValueError, match="full model: expected a discrete-time"):
-        tu.check_on_full_model(ct.tf([1], [1, 1]), d.gain, d.zeros, tu.Spec())
+        dc.check_on_full_model(ct.tf([1], [1, 1]), d.gain, d.zeros, dc.Spec())
 
 
 def test_tune_also_on_full_model_meets_spec_on_both():
@@ -307,10 +308,10 @@ def test_tune_also_on_full_model_meets_spec_on_both():
     the search with also_on=G finds one meeting the spec on both, re-checked here independently
     (scipy residues for the dominant poles, python-control damp/step_info)."""
     import scipy.signal as sig
-    spec = tu.Spec(0.707, 1.5)
+    spec = dc.Spec(0.707, 1.5)
     full = _with_pair(SECOND_ORDER, 0.994, 0.993)
     alone = tu.tune(SECOND_ORDER, "two_zeros", spec)
-    assert alone.feasible and not tu.check_on_full_model(full, alone.best.gain, alone.best.zeros, spec)["meets_spec"]
+    assert alone.feasible and not dc.check_on_full_model(full, alone.best.gain, alone.best.zeros, spec)["meets_spec"]
     res = tu.tune(SECOND_ORDER, "two_zeros", spec, also_on=full)
     assert res.feasible and res.full_check["meets_spec"], res.message
     d = res.best
@@ -328,8 +329,8 @@ def test_tune_also_on_full_model_meets_spec_on_both():
 
 def test_tune_also_on_reports_infeasible_on_both():
     full = _with_pair(SECOND_ORDER, 0.994, 0.992)
-    res = tu.tune(SECOND_ORDER, "two_zeros", tu.Spec(0.707, 1.5), n_zeros=24, n_gains=81, also_on=full)
+    res = tu.tune(SECOND_ORDER, "two_zeros", dc.Spec(0.707, 1.5), n_zeros=24, n_gains=81, also_on=full)
     assert not res.feasible and "on both the model and the full model" in res.message
     assert "full model:" in res.message and res.full_check is not None and not res.full_check["meets_spec"]
     with pytest.raises(ValueError, match="sample time"):
-        tu.tune(SECOND_ORDER, "two_zeros", tu.Spec(), also_on=ct.tf([1.0], [1.0, -0.5], 0.05))
+        tu.tune(SECOND_ORDER, "two_zeros", dc.Spec(), also_on=ct.tf([1.0], [1.0, -0.5], 0.05))

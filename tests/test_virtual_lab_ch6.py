@@ -16,7 +16,7 @@ import pytest
 
 pytest.importorskip("mujoco")
 
-from kinesthetic import report, tuning  # noqa: E402
+from kinesthetic import design_checks, report  # noqa: E402
 from kinesthetic.io import load_identification, load_runs  # noqa: E402
 from kinesthetic.paths import RAW_DIR  # noqa: E402
 from kinesthetic.plants.mujoco_finger import MujocoFinger  # noqa: E402
@@ -94,8 +94,8 @@ def test_identification_contract():
 
 
 def test_design_meets_spec_and_matches_static_gain(design):
-    plant = tuning.arx_plant(design["arx_A"], design["arx_B"], 0.05)
-    d = tuning.evaluate(plant, design["gain"], design["zeros"], lab.SPEC)   # python-control re-check
+    plant = design_checks.arx_plant(design["arx_A"], design["arx_B"], 0.05)
+    d = design_checks.evaluate(plant, design["gain"], design["zeros"], lab.SPEC)   # python-control re-check
     assert d.stable and d.zeta_min >= 0.707 and d.settling_s < 1.5
     assert design["fit_percent_validation"] > 90.0
     f = MujocoFinger("free", noise_std_mm=0.0)          # finite-difference static gain on the plant

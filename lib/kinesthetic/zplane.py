@@ -17,7 +17,8 @@ import control as ct
 import matplotlib.pyplot as plt
 import numpy as np
 
-from kinesthetic.tuning import check_plant, controller_tf, default_gains, settling_circle_radius
+from kinesthetic.design_checks import check_plant, controller_tf, settling_circle_radius
+from kinesthetic.tuning import default_gains
 
 
 def zeta_contour(zeta: float, n: int = 200) -> np.ndarray:

@@ -38,7 +38,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from kinesthetic import report, sysid, tuning
+from kinesthetic import design_checks, report, sysid, tuning
 from kinesthetic.controllers import DiscreteController, SaveFreezeRestore, to_entry
 from kinesthetic.detection import EdgeDetector, ThresholdDetector
 from kinesthetic.loop import run_loop
@@ -54,7 +54,7 @@ N_ESTIMATION, N_VALIDATION = 1200, 600  # 60 s and 30 s
 IDENT_EXPERIMENTS = {"multilink_horizontal_down": ("horizontal", "down"),
                      "multilink_vertical_down": ("vertical", "down")}
 DESIGN_EXPERIMENT = "multilink_horizontal_down"
-SPEC = tuning.Spec(zeta_min=0.707, settling_s=1.5)  # §6.4.1
+SPEC = design_checks.Spec(zeta_min=0.707, settling_s=1.5)  # §6.4.1
 P_LIMITS = (0.0, 2.0)
 SAVE_BELOW = 0.25  # §6.5: save the control while |e| < 0.25
 T_CONSTANT, T_RAMP = 1.0, 3.0  # §6.4.2 thresholds
@@ -152,7 +152,7 @@ def design_controller(ident: pd.DataFrame) -> dict:
     model = sysid.fit_arx(ye - y_mean, pe - p_mean, 2, dt=DT_S)
     sim = model.simulate(pv - p_mean, (yv - y_mean)[:2])
     fit = sysid.fit_percent(yv - y_mean, sim, skip=2)
-    plant = tuning.arx_plant(model.A, model.B, DT_S)
+    plant = design_checks.arx_plant(model.A, model.B, DT_S)
     tried = {}
     for structure in ("one_zero", "two_zeros"):
         res = tuning.tune(plant, structure, SPEC)
