@@ -504,3 +504,28 @@ def _region(points: Mapping[tuple, Rank]) -> list:
             a = acc.setdefault(zs, [k, k, r.settling_s])
             a[0], a[1], a[2] = min(a[0], k), max(a[1], k), min(a[2], r.settling_s)
     return [(list(zs), v[0], v[1], v[2]) for zs, v in sorted(acc.items())]
+
+
+def tune_structures(plant: ct.TransferFunction, structures: Sequence[str], spec: Spec,
+                    **kwargs) -> tuple[TuningResult, list[str]]:
+    """:func:`tune` with each structure in turn: the first result that meets ``spec``, else the
+    closest of all (smallest :class:`Rank` of its re-checked design). Returns it with the
+    messages of every structure tried. ``kwargs`` go to :func:`tune`.
+
+    Used in: notebooks/05_root_locus_tuning.ipynb.
+    """
+    if not structures:
+        raise ValueError("structures: expected at least one of " + ", ".join(sorted(STRUCTURES)))
+    results, messages = [], []
+    for structure in structures:
+        res = tune(plant, structure, spec, **kwargs)
+        messages.append(res.message)
+        if res.feasible:
+            return res, messages
+        results.append(res)
+
+    def rank(r: TuningResult) -> Rank:
+        d = r.best
+        return rank_point(d.stable, d.zeta_min, d.settling_s, d.overshoot_pct, d.ramp_iae, d.max_abs_pole, spec)
+
+    return min(results, key=rank), messages
