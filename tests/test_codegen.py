@@ -137,3 +137,28 @@ def test_first_order_pi_controller_matches(tmp_path):
     assert sat.any() and (~sat).any()
     np.testing.assert_array_equal(c[sat], py[sat])
     assert np.max(np.abs(c - py)) / 2.0 <= 1e-4
+
+
+def test_achieved_figures_in_the_comments():
+    """Header and source state the design's achieved ζ, ts, overshoot and meets_spec (and keep the API)."""
+    ctrl = DiscreteController.double_integrator(0.04, [0.36, 0.63], 0.15, u_min=0.0, u_max=50.0)
+    achieved = {"zeta_min": 0.43216, "settling_s": 122.4, "overshoot_pct": 61.27, "meets_spec": False,
+                "spec": "zeta >= 0.707, ts < 1.5 s", "verdict": "specification not met: settling 122 s >= 1.5 s"}
+    src, hdr = codegen.c_sources(ctrl, "dc_x", achieved=achieved)
+    for text in (src, hdr):
+        assert "achieved: zeta_min 0.432, ts 122 s, overshoot 61.3 %, meets_spec false" in text
+        assert "spec: zeta >= 0.707, ts < 1.5 s" in text and "verdict: specification not met" in text
+    assert "void dc_x_reset(void);" in hdr and "float dc_x_step(float error);" in hdr
+    nan = dict(achieved, settling_s=float("nan"), meets_spec=True)
+    assert "ts n/a s" in codegen.c_sources(ctrl, "dc_x", achieved=nan)[1]
+    with pytest.raises(ValueError, match="missing keys"):
+        codegen.c_sources(ctrl, "dc_x", achieved={"zeta_min": 0.7})
+
+
+@needs_cc
+def test_c_with_achieved_comments_compiles(tmp_path):
+    ctrl = DiscreteController.double_integrator(0.04, [0.36, 0.63], 0.15, u_min=0.0, u_max=50.0)
+    achieved = {"zeta_min": 0.7, "settling_s": 0.9, "overshoot_pct": 45.0, "meets_spec": True, "verdict": "a */ inside"}
+    src, _ = codegen.write_c(ctrl, tmp_path, "dc_y", achieved=achieved)
+    subprocess.run([CC, "-std=c99", "-Wall", "-Werror", "-c", str(src), "-o", str(tmp_path / "y.o")], check=True,
+                   capture_output=True)

@@ -334,3 +334,148 @@ def test_tune_also_on_reports_infeasible_on_both():
     assert "full model:" in res.message and res.full_check is not None and not res.full_check["meets_spec"]
     with pytest.raises(ValueError, match="sample time"):
         tu.tune(SECOND_ORDER, "two_zeros", dc.Spec(), also_on=ct.tf([1.0], [1.0, -0.5], 0.05))
+
+
+# --------------------------------------------------------------------------------------
+# the batched search returns the designs of the implementation before it (commit 0c6045b)
+# --------------------------------------------------------------------------------------
+# recorded by running tuning.tune of commit 0c6045b (per-zero-set eigenvalues, re-check of up to 25
+# candidates) before the search was rewritten; the new search must return the same gain and zeros
+SOFT_A, SOFT_B = [1.0, -0.43173428420638593, 0.04176213886680545], [26.854166358790742, -0.29591502866604147]
+ML_A = [1.0, -1.589243828129818, 0.7620192286900285, -0.2648509223375242, -0.011907635763157072,
+        0.15656986451720406, -0.04999891347248737]  # notebook 04 on data/raw/ch6_multilink, horizontal_down
+ML_B = [2.5404865254081437, 1.3162390765948218, -1.5425405881802259, -0.6893004046843234, -1.0045014180963117,
+        -0.5334629967255172]
+ML_RED = ([3.4335463292059547, 3.5295366513636317], [1.0, -1.0481616560538747, 0.2554670014723706])
+OLD_DESIGNS = [  # (case, structure, spec (zeta, ts, overshoot), feasible, gain, zeros)
+    ("ch6", "one_zero", (0.707, 1.5, None), True, 0.11369835497829857, [0.8975000000000002]),
+    ("ch7", "two_zeros", (0.707, 1.5, None), True, 0.040022637926306046, [0.3620714285714286, 0.6281428571428571]),
+    ("ch7", "two_zeros", (0.707, 1.5, 25.0), True, 0.029583919356584065, [0.34078571428571425, 0.9846785714285714]),
+    ("soft", "two_zeros", (0.707, 1.5, None), True, 0.04069396354257415, [0.3673928571428572, 0.6068571428571428]),
+    ("soft_delay7", "two_zeros", (0.707, 1.5, None), False, 0.00015703205893432602, [-0.21796428571428572, 0.99]),
+    ("multilink_reduced_also_on", "two_zeros", (0.707, 1.5, None), True, 0.03190365362643682, [0.692, 0.888892857142857]),
+]
+
+
+def _old_case(case):
+    if case == "ch6":
+        return G6, {}
+    if case == "ch7":
+        return G7, {}
+    if case == "soft":
+        return dc.arx_plant(SOFT_A, SOFT_B, 0.15), {}
+    if case == "soft_delay7":
+        return dc.arx_plant(SOFT_A, [0.0] * 6 + SOFT_B, 0.15), {}
+    return dc.discrete_plant(*ML_RED, 0.05), {"also_on": dc.arx_plant(ML_A, ML_B, 0.05)}
+
+
+@pytest.mark.parametrize("case, structure, spec, feasible, gain, zeros", OLD_DESIGNS)
+def test_search_returns_the_designs_of_the_previous_implementation(case, structure, spec, feasible, gain, zeros):
+    """Same gain (relative 1e-9) and zeros (1e-9): the batching changed the arithmetic's grouping only."""
+    plant, kw = _old_case(case)
+    r = tu.tune(plant, structure, dc.Spec(*spec), **kw)
+    assert r.feasible == feasible
+    assert r.best.gain == pytest.approx(gain, rel=1e-9)
+    np.testing.assert_allclose(r.best.zeros, zeros, rtol=0, atol=1e-9)
+
+
+def test_rank_is_named_and_orders_stable_first():
+    spec = dc.Spec(0.707, 1.5, 25.0)
+    unstable = tu.rank_point(False, 0.9, 1.0, 0.0, 1.0, 1.2, spec)
+    short = tu.rank_point(True, 0.5, 1.0, 10.0, 1.0, 0.9, spec)
+    met = tu.rank_point(True, 0.8, 1.0, 10.0, 2.0, 0.9, spec)
+    met_better = tu.rank_point(True, 0.8, 1.2, 20.0, 1.0, 0.9, spec)
+    assert unstable.unstable == 1 and unstable.max_abs_pole_unstable == 1.2 and not unstable.meets
+    assert short.zeta_shortfall == pytest.approx(0.207) and not short.meets
+    assert met.meets and met.meets_both and met.settling_excess == 0.0
+    assert sorted([unstable, short, met, met_better]) == [met_better, met, short, unstable]
+    assert not tu.rank_point(True, 0.8, 1.5, 10.0, 1.0, 0.9, spec).meets  # ts == bound misses (strict <)
+    assert not tu.rank_point(True, 0.8, 1.0, 25.1, 1.0, 0.9, spec).meets
+
+
+def test_surely_unstable_never_flags_a_stable_polynomial():
+    """Against numpy roots on 4000 random characteristic polynomials of degree 2-10 (stable and not)."""
+    rng = np.random.default_rng(3)
+    for deg in (2, 4, 10):
+        roots = rng.uniform(0.2, 1.3, (4000, deg)) * np.exp(1j * rng.uniform(0, np.pi, (4000, deg)))
+        char = np.array([np.real(np.poly(np.r_[r[: deg // 2], np.conj(r[: deg // 2]), r[deg // 2 * 2:].real]))
+                         for r in roots])
+        pmax = np.array([np.abs(np.roots(c)).max() for c in char])
+        sure = tu.surely_unstable(char)
+        assert not np.any(sure & (pmax < 1.0))
+        assert sure[pmax > 1.01].mean() > 0.9  # and it does catch the clearly unstable ones
+
+
+def test_infeasible_result_is_the_closest_stable_design_with_a_verdict():
+    plant = dc.arx_plant(SOFT_A, [0.0] * 6 + SOFT_B, 0.15)
+    r, msgs = tu.tune_structures(plant, ["one_zero", "two_zeros"], dc.Spec(0.707, 1.5))
+    assert not r.feasible and r.best.stable and len(msgs) == 2
+    assert r.verdict.startswith("specification not met") and any("settling" in v for v in r.violations)
+    # closest over both structures: the two-zero design settles sooner than the one-zero one (122 s vs 211 s)
+    assert r.best.structure == "two_zeros" and r.best.settling_s < 150.0
+    independent = ct.feedback(ct.tf(r.best.gain * np.poly(r.best.zeros), [1, -2, 1], 0.15) * plant, 1)
+    assert np.abs(ct.poles(independent)).max() < 1.0
+
+
+# --------------------------------------------------------------------------------------
+# margins and robustness
+# --------------------------------------------------------------------------------------
+def test_margins_against_the_root_locus_and_a_frequency_sweep():
+    """GM up = Kc_max / Kc from the stable gain interval; PM from |L(e^{jωh})| = 1 on a dense grid."""
+    k, zs = 0.11369835497829857, [0.8975]
+    m = dc.margins(G6, k, zs)
+    (_, k_max), = tu.stable_gain_intervals(G6, zs)
+    assert m["gain_margin_up"] == pytest.approx(k_max / k, rel=1e-3)
+    w = np.linspace(0.05, np.pi / H6 * 0.999, 200001)
+    z = np.exp(1j * w * H6)
+    L = k * (z - zs[0]) / (z - 1) ** 2 * 1.9502 * (z - 0.9937) / (z ** 2 - 1.263 * z + 0.2632)
+    i = np.flatnonzero(np.diff(np.sign(np.abs(L) - 1.0)))[0]
+    pm = 180.0 + np.degrees(np.angle(L[i]))
+    assert m["phase_margin_deg"] == pytest.approx(pm, abs=0.1)
+    assert m["gain_margin_down"] is not None and m["gain_margin_down"] < 1  # conditionally stable (notes §0.1)
+
+
+def test_arx_draws_shapes_delay_and_errors():
+    rng = np.random.default_rng(0)
+    cov = np.diag([1e-4, 1e-4, 1e-2, 1e-2])
+    A, B, src = dc.arx_draws([1, -0.6, 0.08], [0, 0, 10.0, 0.5], cov=cov, nk=3, n_draws=5000, rng=rng)
+    assert src == "param_cov" and A.shape == (5000, 3) and B.shape == (5000, 4)
+    assert np.all(A[:, 0] == 1.0) and np.all(B[:, :2] == 0.0)
+    assert B[:, 2].std() == pytest.approx(0.1, rel=0.05) and A[:, 1].mean() == pytest.approx(-0.6, abs=1e-3)
+    _, _, src = dc.arx_draws([1, -0.6, 0.08], [10.0, 0.5], std=[0.01] * 4, n_draws=3, rng=rng)
+    assert src == "param_std"
+    with pytest.raises(ValueError, match="shape"):
+        dc.arx_draws([1, -0.6, 0.08], [10.0, 0.5], cov=np.eye(3), rng=rng, name="models['x']")
+    with pytest.raises(ValueError, match="positive semi-definite"):
+        dc.arx_draws([1, -0.6, 0.08], [10.0, 0.5], cov=-np.eye(4), rng=rng)
+    with pytest.raises(ValueError, match="neither param_cov nor param_std"):
+        dc.arx_draws([1, -0.6, 0.08], [10.0, 0.5], rng=rng)
+
+
+def test_robustness_fraction_falls_with_uncertainty():
+    """Zero covariance: every draw is the nominal plant, so the fraction is the full-model check's
+    verdict (1). Wider covariances: the fraction falls, and stays in [0, 1]."""
+    A, B, h = [1.0, -0.6, 0.08], [10.0, 0.5], 0.15
+    plant = dc.arx_plant(A, B, h)
+    spec = dc.Spec(0.707, 1.5, 25.0)
+    r = tu.tune(plant, "two_zeros", spec)
+    assert r.feasible and dc.check_on_full_model(plant, r.best.gain, r.best.zeros, spec)["meets_spec"]
+    fractions = []
+    for scale in (0.0, 1e-3, 1e-1):
+        draws = dc.arx_draws(A, B, cov=scale * np.diag([1e-2, 1e-2, 1.0, 1.0]), n_draws=300,
+                             rng=np.random.default_rng(1))
+        rob = dc.robustness(*draws[:2], h, r.best.gain, r.best.zeros, spec)
+        assert 0.0 <= rob.fraction_meets_spec <= rob.fraction_stable <= 1.0
+        fractions.append(rob.fraction_meets_spec)
+    assert fractions[0] == 1.0 and fractions[2] < fractions[1] <= 1.0 and fractions[2] < 0.8
+
+
+def test_tune_with_draws_applies_the_95_percent_rule():
+    A, B, h = [1.0, -0.6, 0.08], [10.0, 0.5], 0.15
+    plant, spec = dc.arx_plant(A, B, h), dc.Spec(0.707, 1.5, 25.0)
+    draws = dc.arx_draws(A, B, cov=1e-4 * np.diag([1e-2, 1e-2, 1.0, 1.0]), n_draws=200, rng=np.random.default_rng(2))
+    r = tu.tune(plant, "two_zeros", spec, draws=draws[:2], robust_min=0.95)
+    assert r.feasible and r.robustness is not None and r.robustness.fraction_meets_spec >= 0.95
+    assert "95%" in r.message
+    with pytest.raises(ValueError, match="robust_min"):
+        tu.tune(plant, "two_zeros", spec, robust_min=1.5)
