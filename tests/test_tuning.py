@@ -474,8 +474,8 @@ def test_tune_with_draws_applies_the_95_percent_rule():
     A, B, h = [1.0, -0.6, 0.08], [10.0, 0.5], 0.15
     plant, spec = dc.arx_plant(A, B, h), dc.Spec(0.707, 1.5, 25.0)
     draws = dc.arx_draws(A, B, cov=1e-4 * np.diag([1e-2, 1e-2, 1.0, 1.0]), n_draws=200, rng=np.random.default_rng(2))
-    r = tu.tune(plant, "two_zeros", spec, draws=draws[:2], robust_min=0.95)
+    r = tu.tune(plant, "two_zeros", spec, draws=draws, robust_min=0.95)
     assert r.feasible and r.robustness is not None and r.robustness.fraction_meets_spec >= 0.95
-    assert "95%" in r.message
+    assert "95%" in r.message and r.robustness.source == "param_cov"
     with pytest.raises(ValueError, match="robust_min"):
         tu.tune(plant, "two_zeros", spec, robust_min=1.5)

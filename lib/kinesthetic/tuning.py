@@ -344,7 +344,7 @@ class _Screen:
 def tune(plant: ct.TransferFunction, structure: str, spec: Spec, *,
          zero_range: tuple[float, float] = (-0.5, 0.99), n_zeros: int | None = None,
          n_gains: int = 121, refine_rounds: int = 3, also_on: ct.TransferFunction | None = None,
-         negligible: float = 0.01, draws: tuple[np.ndarray, np.ndarray] | None = None,
+         negligible: float = 0.01, draws: tuple | None = None,
          robust_min: float = 0.95) -> TuningResult:
     """Search Kc and the controller zero(s) for a design meeting ``spec``; always answers.
 
@@ -386,7 +386,8 @@ def tune(plant: ct.TransferFunction, structure: str, spec: Spec, *,
             must then meet the spec on it too (tuned on G', checked on G inside the search).
         negligible: mode amplitude below which a full-model pole is not dominant (see
             :func:`check_on_full_model`).
-        draws: optional (A draws, B draws) of the full ARX model (:func:`~kinesthetic.design_checks.arx_draws`).
+        draws: optional (A draws, B draws[, source]) of the full ARX model, as
+            :func:`~kinesthetic.design_checks.arx_draws` returns them.
         robust_min: fraction of the draws on which the chosen design should meet the spec.
     Returns:
         :class:`TuningResult`.
@@ -415,6 +416,7 @@ def tune(plant: ct.TransferFunction, structure: str, spec: Spec, *,
             raise ValueError(f"also_on: sample time {also_on.dt} s differs from the plant's {dt} s")
     if not 0.0 <= robust_min <= 1.0:
         raise ValueError(f"robust_min={robust_min!r}: expected a fraction of the draws in [0, 1]")
+    source = draws[2] if draws is not None and len(draws) > 2 else ""
     nz = STRUCTURES[structure]
     n_zeros = n_zeros or (150 if nz == 1 else 36)
     grid = np.linspace(lo_z, hi_z, n_zeros)
@@ -449,7 +451,7 @@ def tune(plant: ct.TransferFunction, structure: str, spec: Spec, *,
             continue
         rob = None
         if draws is not None and scr.points[(zs, k)].meets_both:
-            rob = robustness(draws[0], draws[1], dt, k, zs, spec)
+            rob = robustness(draws[0], draws[1], dt, k, zs, spec, source=source)
             if robust_pick is not None and rob.fraction_meets_spec <= robust_pick[0]:
                 continue  # less robust than a design already re-checked
         d = evaluate(plant, k, zs, spec)
@@ -477,7 +479,7 @@ def tune(plant: ct.TransferFunction, structure: str, spec: Spec, *,
                                             is not None else "")
            + f") on the {n_grid} grid points searched; closest: Kc = {first.gain:.5g}, zeros = "
            f"{np.round(first.zeros, 4).tolist()}, violating: {'; '.join(viol)}")
-    rob = None if draws is None else robustness(draws[0], draws[1], dt, first.gain, first.zeros, spec)
+    rob = None if draws is None else robustness(draws[0], draws[1], dt, first.gain, first.zeros, spec, source=source)
     return TuningResult(first, False, msg, spec, len(scr.points), region, first_chk, rob, tuple(viol))
 
 
