@@ -32,7 +32,8 @@ def chain(tmp_path_factory):
                                     "paper_model": "none"})
     pm.execute_notebook(ROOT / "notebooks" / "05_root_locus_tuning.ipynb", tmp / "nb05.ipynb", kernel_name="python3",
                         cwd=str(tmp), progress_bar=False,
-                        parameters={"processed_dir": str(processed), "figures_dir": str(figures)})
+                        parameters={"raw_dir": str(RAW), "processed_dir": str(processed), "figures_dir": str(figures),
+                                    "spec": {"zeta_min": ZETA_MIN, "settling_s": SETTLING_S}, "published": []})
     ident = json.loads((processed / "04_arx_identification.json").read_text())
     tuned = json.loads((processed / "05_root_locus_tuning.json").read_text())
     return processed, ident, tuned
@@ -80,6 +81,7 @@ def test_design_meets_spec_on_reduced_model_and_is_stable_on_full_model(chain):
         assert chk["stable"] and chk["max_abs_pole"] == pytest.approx(np.abs(p_full).max(), abs=1e-9), exp
         assert (processed / t["c_source"]).is_file() and (processed / t["c_header"]).is_file(), exp
         assert f"{float(np.float32(t['gain'])):.9e}f" in (processed / t["c_source"]).read_text(), exp  # b1 = Kc of Dc(z) in the C file
+        assert t["pressure_limits"] == [0.0, 2.0] and "setup.json" in t["limits_source"], exp  # the dataset's actuator
 
 
 def test_exported_design_meets_spec_on_full_model_dominant_poles(chain):
@@ -102,6 +104,16 @@ def test_exported_design_meets_spec_on_full_model_dominant_poles(chain):
         d0 = t["design_on_reduced_only"]  # the dissertation's design (tuned on G' alone) is kept in the file
         assert d0["meets_spec"] and d0["check_full_model"]["stable"], exp
         assert t["full_model_spec_required"] == (not d0["check_full_model"]["meets_spec"]), exp
+
+
+def test_robustness_over_drawn_plants(chain):
+    """Notebook 04's parameter uncertainty drawn around each identified model: fractions in [0, 1], the
+    stable fraction at least the fraction meeting the spec, and 400 draws by default."""
+    _, _, res = chain
+    for exp in EXPERIMENTS:
+        r = res["tuned"][f"id_{exp}"]["robustness"]
+        assert r["n_draws"] == 400 and r["source"] in ("param_cov", "param_std"), exp
+        assert 0.0 <= r["fraction_meets_spec"] <= r["fraction_stable"] <= 1.0, exp
 
 
 def test_near_pairs_cancelled_in_closed_loop(chain):
