@@ -5,8 +5,9 @@ Run: ``.venv/bin/python benchmarks/bench_tuning.py`` from a git checkout. "Befor
 python-control re-check of up to 25 candidates), read with ``git show`` and loaded as a
 module; "after" is the installed ``kinesthetic.tuning``. The plants are identified ones: the
 ARX(2, 2) that the virtual lab identified on ``data/raw/ch6_multilink`` (``controller.json``)
-and the same soft-finger ARX(2, 2) with an input delay of 7 samples (≈ 1 s, a specification
-that cannot be met). Both implementations are timed interleaved, so machine load hits them
+the same soft-finger ARX(2, 2) with an input delay of 7 samples (≈ 1 s, a specification
+that cannot be met), and the ARX(5, 5) with 22 samples of delay that notebook 04 selects on the
+realistic simulated finger (order-28 closed loops). Both implementations are timed interleaved, so machine load hits them
 alike; the designs they return are printed side by side (they must be the same).
 """
 
@@ -43,11 +44,15 @@ def cases() -> dict:
     g6 = design_checks.arx_plant(ctl["arx_A"], ctl["arx_B"], ctl["dt_s"])
     a7, b7 = [1.0, -0.43173, 0.041762], [26.854, -0.29592]  # notebook 04 on data/raw/ch7_soft_finger
     g7d = design_checks.arx_plant(a7, [0.0] * 6 + b7, 0.15)
+    real_a = [1.0, -0.634642, -0.379311, -0.212145, 0.0530684, 0.254510]  # notebook 04 on the realistic finger:
+    real_b = [0.0] * 21 + [0.00985702, 0.0139009, 0.0157882, 0.0148948, 0.0144596]  # ARX(5,5), nk = 22
+    g_real = design_checks.arx_plant(real_a, real_b, 0.05)
     diss, os25 = (0.707, 1.5, None), (0.707, 1.5, 25.0)
     return {"ch6_multilink ARX(2,2), two zeros, zeta/ts": (g6, "two_zeros", diss),
             "ch6_multilink ARX(2,2), two zeros, zeta/ts/overshoot 25 %": (g6, "two_zeros", os25),
             "soft finger + 7-sample delay, one zero (spec not met)": (g7d, "one_zero", diss),
-            "soft finger + 7-sample delay, two zeros (spec not met)": (g7d, "two_zeros", diss)}
+            "soft finger + 7-sample delay, two zeros (spec not met)": (g7d, "two_zeros", diss),
+            "realistic finger ARX(5,5) nk = 22, two zeros, overshoot 25 % (spec not met)": (g_real, "two_zeros", os25)}
 
 
 def main() -> None:

@@ -347,6 +347,10 @@ ML_A = [1.0, -1.589243828129818, 0.7620192286900285, -0.2648509223375242, -0.011
 ML_B = [2.5404865254081437, 1.3162390765948218, -1.5425405881802259, -0.6893004046843234, -1.0045014180963117,
         -0.5334629967255172]
 ML_RED = ([3.4335463292059547, 3.5295366513636317], [1.0, -1.0481616560538747, 0.2554670014723706])
+# notebook 04 (validation-selected ARX(5,5), nk = 22) on the realistic simulated finger (1 s delay at h = 0.05 s)
+REAL_A = [1.0, -0.634641670113147, -0.37931056473351316, -0.2121448752633812, 0.05306844430481207, 0.2545104489936922]
+REAL_B = [0.0] * 21 + [0.009857022415628943, 0.013900860401128024, 0.015788152946188357, 0.014894827509863838,
+                       0.014459600433351271]
 OLD_DESIGNS = [  # (case, structure, spec (zeta, ts, overshoot), feasible, gain, zeros)
     ("ch6", "one_zero", (0.707, 1.5, None), True, 0.11369835497829857, [0.8975000000000002]),
     ("ch7", "two_zeros", (0.707, 1.5, None), True, 0.040022637926306046, [0.3620714285714286, 0.6281428571428571]),
@@ -354,6 +358,7 @@ OLD_DESIGNS = [  # (case, structure, spec (zeta, ts, overshoot), feasible, gain,
     ("soft", "two_zeros", (0.707, 1.5, None), True, 0.04069396354257415, [0.3673928571428572, 0.6068571428571428]),
     ("soft_delay7", "two_zeros", (0.707, 1.5, None), False, 0.00015703205893432602, [-0.21796428571428572, 0.99]),
     ("multilink_reduced_also_on", "two_zeros", (0.707, 1.5, None), True, 0.03190365362643682, [0.692, 0.888892857142857]),
+    ("realistic_nk22", "two_zeros", (0.707, 1.5, 25.0), False, 0.0028730129870187427, [-0.5, 0.99]),
 ]
 
 
@@ -366,6 +371,8 @@ def _old_case(case):
         return dc.arx_plant(SOFT_A, SOFT_B, 0.15), {}
     if case == "soft_delay7":
         return dc.arx_plant(SOFT_A, [0.0] * 6 + SOFT_B, 0.15), {}
+    if case == "realistic_nk22":
+        return dc.arx_plant(REAL_A, REAL_B, 0.05), {}
     return dc.discrete_plant(*ML_RED, 0.05), {"also_on": dc.arx_plant(ML_A, ML_B, 0.05)}
 
 
