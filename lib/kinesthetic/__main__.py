@@ -1,0 +1,79 @@
+"""``python -m kinesthetic run DATASET_DIR [--out DIR] [-p NAME VALUE ...]`` (console script ``kinesthetic``).
+
+Runs every notebook the dataset folder allows, in chain order, into one output folder; see
+:mod:`kinesthetic.runner` and the README section "Run the notebooks on your own finger".
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from kinesthetic.io import DataError
+from kinesthetic.params import ParameterError
+from kinesthetic.runner import RunError, execute, prepare
+
+EPILOG = """\
+notebooks and when they run (chain order):
+  01  characterization.csv
+  02  characterization.csv, setup.json reproduces "ch4"
+  04  identification.csv
+  05  identification.csv (reads 04's results)
+  03  runs.csv + runs_meta.csv with a free-motion task (free, free_motion)
+  06  free-motion runs, or error_runs.csv + error_runs_meta.csv with role free
+  07  runs with a contact task (touch_light, touch_firm, firm_touch, drag, tap)
+  08  runs with task raster and x_m, y_m columns
+A dataset whose setup.json reproduces a chapter runs only the notebooks of that chapter.
+
+output folder (default runs/<dataset name>/ under the repository):
+  processed/  results JSON and C controllers    figures/  PNG figures
+  notebooks/  executed notebooks                manifest.json, summary.md
+It is built in <out>.partial/ and renamed at the end; a failed run leaves <out> unchanged
+and keeps its executed notebooks in <out>.failed/.
+
+exit status: 0 done, 1 a notebook failed, 2 bad arguments, parameters or dataset."""
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="python -m kinesthetic", description="kinesthetic-touch commands")
+    sub = parser.add_subparsers(dest="command", required=True)
+    run = sub.add_parser("run", help="run the applicable notebooks on a dataset folder",
+                         description="Run the notebooks a dataset folder allows, in chain order, with papermill.",
+                         epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    run.add_argument("dataset", metavar="DATASET_DIR", help="folder holding the data files (data/raw/README.md)")
+    run.add_argument("--out", metavar="DIR", help="output folder (default: runs/<dataset name>)")
+    run.add_argument("-p", "--parameter", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"),
+                     help="notebook parameter, passed to every applicable notebook that declares it "
+                          "(cast as papermill -p; str parameters keep the text; list/dict are YAML)")
+    run.add_argument("--dry-run", action="store_true", help="check everything and print the plan; run nothing")
+    run.add_argument("--no-progress", action="store_true", help="no progress bar")
+    run.add_argument("--timeout", type=float, default=1800, metavar="S", help="per-cell timeout in s (default 1800)")
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of ``python -m kinesthetic`` and the ``kinesthetic`` console script."""
+    args = _parser().parse_args(argv)
+    try:
+        prepared = prepare(args.dataset, args.out, args.parameter)
+    except (ParameterError, DataError, FileNotFoundError, ValueError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    print(f"{prepared.dataset} → {prepared.out}\n{prepared.setup_line}")
+    for step in prepared.steps:
+        given = prepared.params.get(step.path.stem) or {}
+        extra = f"  -p {given}" if given else ""
+        print(f"  {'run ' if step.applies else 'skip'} {step.name}: {step.reason}{extra}")
+    if args.dry_run:
+        return 0
+    try:
+        out = execute(prepared, progress=not args.no_progress, timeout_s=args.timeout)
+    except RunError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
+    print(f"done: {out / 'summary.md'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,137 @@
+"""Which notebooks a dataset folder allows, in chain order, and why the others are left out.
+
+The rule reads only the folder: which data contracts it satisfies (the files of
+``data/raw/README.md``), the tasks named in ``runs_meta.csv``, the position columns of
+``runs.csv`` and the ``reproduces`` field of ``setup.json``:
+
+========  =====================================================================================
+notebook  runs when the folder holds
+========  =====================================================================================
+01        ``characterization.csv``
+02        ``characterization.csv`` and setup.json ``reproduces: "ch4"`` (its plant is the published
+          Ch. 4 SSA model; the data give only the curvature peak)
+04        ``identification.csv``
+05        ``identification.csv`` (it reads 04's results from the same processed folder)
+03        closed-loop logs (``runs.csv`` + ``runs_meta.csv``) with a free-motion run
+06        free-motion runs in the closed-loop logs, or ``error_runs.csv`` + ``error_runs_meta.csv``
+          with a ``free`` run
+07        closed-loop logs with a contact task (``touch_light``, ``touch_firm``, ``firm_touch``,
+          ``drag``, ``tap``)
+08        closed-loop logs with ``raster`` runs and base positions ``x_m``, ``y_m``
+========  =====================================================================================
+
+Free-motion tasks are ``free`` and ``free_motion``. A dataset that reproduces a chapter
+(``reproduces`` set) runs only the notebooks whose closing tables cover that chapter with it as
+their main dataset (:data:`CHAPTERS`); the others would compare it with numbers of another
+chapter. A "your finger" dataset (no ``reproduces``) runs every notebook its files allow, except 02.
+
+Used in: kinesthetic.runner.execute (``python -m kinesthetic run``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import pandas as pd
+
+from kinesthetic.io import Setup
+from kinesthetic.paths import ROOT
+
+__all__ = ["Step", "plan", "NOTEBOOKS", "CHAPTERS", "FREE_TASKS", "CONTACT_TASKS", "RASTER_TASKS"]
+
+NOTEBOOK_DIR = ROOT / "notebooks"
+NOTEBOOKS = ("01_static_fits_lyapunov", "02_firm_touch_force_control", "04_arx_identification",
+             "05_root_locus_tuning", "03_touch_detection_curvature_only", "06_error_distributions_thresholds",
+             "07_contact_tasks", "08_workspace_mapping")  #: chain order
+CHAPTERS = {"01": {"ch4", "ch5"}, "02": {"ch4"}, "03": {"ch5"}, "04": {"ch6", "ch7"}, "05": {"ch6", "ch7"},
+            "06": {"ch7"}, "07": {"ch6"}, "08": {"ch6"}}  #: chapters a notebook reproduces on its main dataset
+FREE_TASKS = ("free", "free_motion")
+CONTACT_TASKS = ("touch_light", "touch_firm", "firm_touch", "drag", "tap")
+RASTER_TASKS = ("raster",)
+
+
+@dataclass(frozen=True)
+class Step:
+    """One notebook of the chain: its path, whether it runs, and why (or why not)."""
+
+    name: str
+    applies: bool
+    reason: str
+
+    @property
+    def path(self) -> Path:
+        return NOTEBOOK_DIR / f"{self.name}.ipynb"
+
+    @property
+    def key(self) -> str:
+        return self.name[:2]
+
+
+def _column(path: Path, column: str) -> set[str]:
+    if not path.is_file():
+        return set()
+    table = pd.read_csv(path, dtype=str, keep_default_na=False)
+    return set(table[column]) if column in table.columns else set()
+
+
+def _header(path: Path) -> set[str]:
+    return set(pd.read_csv(path, nrows=0).columns) if path.is_file() else set()
+
+
+def _contracts(folder: Path) -> dict[str, str]:
+    """Reason strings of the contracts the folder satisfies (empty string: not satisfied)."""
+    runs = (folder / "runs.csv").is_file() and (folder / "runs_meta.csv").is_file()
+    errs = (folder / "error_runs.csv").is_file() and (folder / "error_runs_meta.csv").is_file()
+    tasks = _column(folder / "runs_meta.csv", "task") if runs else set()
+    roles = _column(folder / "error_runs_meta.csv", "role") if errs else set()
+    free = sorted(tasks & set(FREE_TASKS))
+    contact = sorted(tasks & set(CONTACT_TASKS))
+    raster = sorted(tasks & set(RASTER_TASKS))
+    has_xy = {"x_m", "y_m"} <= _header(folder / "runs.csv")
+    char = "characterization.csv" if (folder / "characterization.csv").is_file() else ""
+    ident = "identification.csv" if (folder / "identification.csv").is_file() else ""
+    free_logs = [f"runs with task {', '.join(free)}"] if free else []
+    free_logs += ["error_runs with role free"] if "free" in roles else []
+    return {
+        "01": char,
+        "02": char,
+        "04": ident,
+        "05": f"{ident} (after 04)" if ident else "",
+        "03": f"runs with task {', '.join(free)}" if free else "",
+        "06": " and ".join(free_logs),
+        "07": f"runs with task {', '.join(contact)}" if contact else "",
+        "08": "raster runs with x_m, y_m" if raster and has_xy else "",
+    }
+
+
+_NEEDS = {"01": "characterization.csv", "02": "characterization.csv and setup.json reproduces 'ch4'",
+          "04": "identification.csv", "05": "identification.csv",
+          "03": f"runs.csv + runs_meta.csv with a free-motion task ({', '.join(FREE_TASKS)})",
+          "06": "free-motion runs in runs.csv or error_runs.csv + error_runs_meta.csv with role free",
+          "07": f"runs.csv + runs_meta.csv with a contact task ({', '.join(CONTACT_TASKS)})",
+          "08": "runs.csv with x_m, y_m + runs_meta.csv with task raster"}
+
+
+def plan(folder: Path, setup: Setup) -> list[Step]:
+    """Every notebook of the chain, in order, marked applicable or not with the reason.
+
+    Args:
+        folder: the dataset folder (already resolved and checked to exist).
+        setup: its validated setup.json (``Setup()`` when absent).
+    """
+    found = _contracts(folder)
+    steps = []
+    for name in NOTEBOOKS:
+        key = name[:2]
+        if not found[key]:
+            steps.append(Step(name, False, f"needs {_NEEDS[key]}"))
+        elif setup.reproduces and setup.reproduces not in CHAPTERS[key]:
+            steps.append(Step(name, False, f"the dataset reproduces {setup.reproduces}; this notebook reproduces "
+                                           f"{' / '.join(sorted(CHAPTERS[key]))} on its main dataset"))
+        elif key == "02" and setup.reproduces != "ch4":
+            steps.append(Step(name, False, "simulates the published Ch. 4 SSA; runs only on a dataset whose "
+                                           "setup.json reproduces 'ch4'"))
+        else:
+            steps.append(Step(name, True, found[key]))
+    return steps

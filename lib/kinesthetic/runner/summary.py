@@ -1,0 +1,79 @@
+"""The one-page ``summary.md`` of a run: per notebook its status, key numbers and main figures.
+
+The key numbers are the scalar entries of each notebook's results file
+``processed/<notebook>.json`` (numbers, booleans, short texts), walked depth first and capped so
+that the page stays one page; the full file is linked. Figures are the PNGs whose names start
+with the notebook's number. Exported C controllers are the ``*.c`` files of ``processed/``.
+
+Used in: kinesthetic.runner.execute (``<out>/summary.md``).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+__all__ = ["key_numbers", "write_summary"]
+
+MAX_NUMBERS = 10  #: key numbers per notebook
+MAX_FIGURES = 4  #: figure links per notebook
+_SKIP = {"closing_table", "order_sweep", "simulation", "antiwindup_comparison", "dataset"}
+
+
+def _fmt(value: object) -> str:
+    if isinstance(value, float):
+        return f"{value:.4g}"
+    return str(value)
+
+
+def key_numbers(results: dict, limit: int = MAX_NUMBERS) -> tuple[list[tuple[str, str]], int]:
+    """``([(dotted key, value text)], total)``: the first ``limit`` scalar leaves and their total count."""
+    found: list[tuple[str, str]] = []
+
+    def walk(obj: object, prefix: str) -> None:
+        if isinstance(obj, dict):
+            for k, v in obj.items():
+                if k not in _SKIP:
+                    walk(v, f"{prefix}.{k}" if prefix else str(k))
+        elif isinstance(obj, (bool, int, float)) or (isinstance(obj, str) and len(obj) <= 60):
+            found.append((prefix, _fmt(obj)))
+
+    walk(results, "")
+    return found[:limit], len(found)
+
+
+def write_summary(out: Path, dataset: Path, setup_line: str, records: list[dict]) -> Path:
+    """Write ``<out>/summary.md`` from the run records (name, status, wall_s, reason).
+
+    Links are relative to ``out``, so the page stays valid after the folder is renamed.
+    """
+    lines = [f"# kinesthetic run — {dataset.name}", "", f"Dataset: `{dataset}`  ", f"Setup: {setup_line}", "",
+             "| notebook | status | wall time (s) | note |", "|---|---|---|---|"]
+    for r in records:
+        wall = f"{r['wall_s']:.1f}" if r.get("wall_s") is not None else ""
+        lines.append(f"| {r['name']} | {r['status']} | {wall} | {r.get('reason', '')} |")
+    figures = sorted((out / "figures").glob("*.png"))
+    for r in records:
+        if r["status"] != "ok":
+            continue
+        lines += ["", f"## {r['name']}", ""]
+        res_path = out / "processed" / f"{r['name']}.json"
+        if res_path.is_file():
+            shown, total = key_numbers(json.loads(res_path.read_text(encoding="utf-8")))
+            lines += [f"- `{k}` = {v}" for k, v in shown]
+            more = f" ({total - len(shown)} more)" if total > len(shown) else ""
+            lines.append(f"- all results{more}: [processed/{res_path.name}](processed/{res_path.name})")
+        else:
+            lines.append("- no results file")
+        own = [f for f in figures if f.name.startswith(r["name"][:3])]
+        links = [f"[{f.stem}](figures/{f.name})" for f in own[:MAX_FIGURES]]
+        if own:
+            extra = f" and {len(own) - len(links)} more in figures/" if len(own) > len(links) else ""
+            lines.append(f"- figures: {', '.join(links)}{extra}")
+        lines.append(f"- executed notebook: [notebooks/{r['name']}.ipynb](notebooks/{r['name']}.ipynb)")
+    c_files = sorted((out / "processed").glob("*.c"))
+    lines += ["", "## Controllers exported as C", ""]
+    lines += [f"- [processed/{c.name}](processed/{c.name}) + `{c.with_suffix('.h').name}`" for c in c_files] or ["- none"]
+    path = out / "summary.md"
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return path
