@@ -45,6 +45,8 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("-p", "--parameter", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"),
                      help="notebook parameter, passed to every applicable notebook that declares it "
                           "(cast as papermill -p; str parameters keep the text; list/dict are YAML)")
+    run.add_argument("--only", metavar="NN,NN", type=lambda t: [k.strip() for k in t.split(",") if k.strip()],
+                     help="run only these of the applicable notebooks, e.g. 01,04,05")
     run.add_argument("--dry-run", action="store_true", help="check everything and print the plan; run nothing")
     run.add_argument("--no-progress", action="store_true", help="no progress bar")
     run.add_argument("--timeout", type=float, default=1800, metavar="S", help="per-cell timeout in s (default 1800)")
@@ -55,7 +57,7 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point of ``python -m kinesthetic`` and the ``kinesthetic`` console script."""
     args = _parser().parse_args(argv)
     try:
-        prepared = prepare(args.dataset, args.out, args.parameter)
+        prepared = prepare(args.dataset, args.out, args.parameter, args.only)
     except (ParameterError, DataError, FileNotFoundError, ValueError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

@@ -59,19 +59,38 @@ def default_out(dataset: Path) -> Path:
     return ROOT / "runs" / dataset.name
 
 
+def _select(steps: list[chain.Step], only: Iterable[str]) -> list[chain.Step]:
+    """Keep the applicable steps whose number is in ``only`` (``"01"``, ``"04"``, ...)."""
+    keys = set(only)
+    unknown = keys - {s.key for s in steps}
+    if unknown:
+        raise ValueError(f"--only {', '.join(sorted(unknown))}: no such notebook; the chain has "
+                         f"{', '.join(s.key for s in steps)}")
+    kept = [s if s.key in keys or not s.applies else chain.Step(s.name, False, "not selected (--only)") for s in steps]
+    chosen = {s.key for s in kept if s.applies}
+    if "05" in chosen and "04" not in chosen:
+        raise ValueError("--only: notebook 05 reads the results of 04 from the same run; select 04 too")
+    return kept
+
+
 def prepare(dataset_dir: str | Path, out: str | Path | None = None,
-            overrides: Iterable[Sequence[str]] = ()) -> Prepared:
+            overrides: Iterable[Sequence[str]] = (), only: Iterable[str] | None = None) -> Prepared:
     """Check the folder, its setup.json, the applicable notebooks and the parameters; run nothing.
+
+    ``only`` restricts the run to these notebook numbers among the applicable ones.
 
     Raises:
         FileNotFoundError: the dataset folder does not exist.
         kinesthetic.io.DataError: an invalid setup.json (names the file and the key).
         kinesthetic.params.ParameterError: an unknown or ill-typed ``-p`` parameter.
-        ValueError: the folder satisfies no contract, or ``out`` lies inside the dataset.
+        ValueError: the folder satisfies no contract (or ``only`` leaves nothing), ``only`` names an
+            unknown notebook or 05 without 04, or ``out`` lies inside the dataset.
     """
     dataset = input_dir(dataset_dir, parameter="DATASET_DIR")
     setup = load_setup(dataset)
     steps = chain.plan(dataset, setup)
+    if only is not None:
+        steps = _select(steps, only)
     todo = [s for s in steps if s.applies]
     if not todo:
         raise ValueError(f"{dataset}: no notebook applies; the folder holds none of characterization.csv, "

@@ -1,0 +1,254 @@
+"""``python -m kinesthetic run`` on a finger this repository never simulated.
+
+The dataset is made here by its own small generator (not the virtual lab), with shapes, units and
+names none of the shipped datasets has: a characterization of 6 pressure steps of a sensor with
+other coefficients and a blocking "sponge", an identification record of a second-order plant
+(poles 0.7 and 0.6, DC gain 10, h = 0.08 s, input 0–3 "bar", output in mV), and closed-loop logs
+under a PI controller with a dimensionless command and no ``contact_truth`` column.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import re
+import subprocess
+import sys
+
+import nbformat
+import numpy as np
+import pandas as pd
+import pytest
+
+from kinesthetic.paths import RAW_DIR, ROOT
+from kinesthetic.runner import chain
+
+SHIPPED = sorted(p.name for p in RAW_DIR.iterdir() if p.is_dir())
+H = 0.08  # s: the octo finger's sample time
+A1, A2, B1, B2 = 1.3, -0.42, 0.9, 0.3  # y(k) = A1 y(k-1) + A2 y(k-2) + B1 u(k-1) + B2 u(k-2): poles 0.7, 0.6; G(1) = 10
+KP, KI, U_MAX = 0.03, 0.025, 3.0  # the on-board PI (velocity form) and the command range
+T_CONSTANT, T_TRIANGLE = 0.5, 3.0  # on-board thresholds (mV)
+
+
+def _characterization(rng) -> pd.DataFrame:
+    rows = []
+    for cond, obj, rel in (("free", "", lambda p: 0.9 * p + 0.004 * p**2), ("blocked", "sponge", lambda p: 0.55 * p)):
+        for p in np.linspace(0.0, 60.0, 6):
+            for _ in range(4):
+                r = 42.0 + rel(p) + rng.normal(0.0, 0.3)
+                rows.append({"finger": "octo_left", "condition": cond, "object": obj, "pressure_kpa": p, "R_curv_kohm": r})
+    return pd.DataFrame(rows)
+
+
+def _arx(u, rng, gain=None):
+    y = np.zeros(u.size)
+    y[:2] = u[0] * 10.0
+    for k in range(2, u.size):
+        g = 1.0 if gain is None else gain[k]
+        y[k] = A1 * y[k - 1] + A2 * y[k - 2] + g * (B1 * u[k - 1] + B2 * u[k - 2]) + rng.normal(0.0, 0.02)
+    return y
+
+
+def _identification(rng) -> pd.DataFrame:
+    parts = []
+    for role, n in (("estimation", 500), ("validation", 250)):
+        u = 1.5 + 1.5 * np.sign(rng.standard_normal(n).cumsum() % 2 - 1)  # random switching between 0 and 3
+        u = np.where(rng.random(n) < 0.5, 0.0, 3.0) if role == "validation" else u
+        parts.append(pd.DataFrame({"experiment": "octo_prbs", "role": role, "t_s": np.arange(n) * H, "p_kpa": u,
+                                   "y": _arx(u, rng)}))
+    return pd.concat(parts, ignore_index=True)
+
+
+def _closed_loop(ref, rng, drop_at_s=None):
+    """The PI loop on the plant; from drop_at_s on an object cuts the plant gain to 35 %."""
+    n = ref.size
+    y, u, e = np.zeros(n), np.zeros(n), np.zeros(n)
+    y[:2], integ = ref[0], ref[0] / 10.0
+    u[:2] = integ
+    for k in range(n):
+        if k >= 2:
+            g = 0.35 if drop_at_s is not None and k * H >= drop_at_s else 1.0
+            y[k] = A1 * y[k - 1] + A2 * y[k - 2] + g * (B1 * u[k - 1] + B2 * u[k - 2]) + rng.normal(0.0, 0.02)
+        e[k] = ref[k] - y[k]
+        integ = float(np.clip(integ + KI * e[k], 0.0, U_MAX))
+        u[k] = float(np.clip(integ + KP * e[k], 0.0, U_MAX))
+    return y, u, e
+
+
+def _runs(rng) -> tuple[pd.DataFrame, pd.DataFrame]:
+    t = np.arange(0.0, 16.0, H)
+    tri = 8.0 + 4.0 * (4.0 * np.abs((t / 4.0) % 1.0 - 0.5) - 1.0)
+    specs = [("glide_flat_a", "free_motion", "constant", np.full(t.size, 12.0), None, ""),
+             ("glide_flat_b", "free_motion", "constant", np.full(t.size, 9.0), None, ""),
+             ("glide_wave", "free_motion", "triangle", tri, None, 4.0),
+             ("press_sponge", "touch_firm", "constant", np.full(t.size, 12.0), 8.0, "")]
+    logs, meta = [], []
+    for seed, (run, task, kind, ref, drop, period) in enumerate(specs):
+        y, u, e = _closed_loop(ref, rng, drop)
+        thr = T_CONSTANT if kind == "constant" else T_TRIANGLE
+        logs.append(pd.DataFrame({"run": run, "t_s": t, "ref": ref, "y": y, "error": ref - y, "p_cmd": u, "p_meas": u,
+                                  "mode": "track", "touch": (np.abs(e) > thr).astype(int)}))
+        meta.append({"run": run, "task": task, "reference_kind": kind, "seed": seed, "period_s": period,
+                     "controller": "octo_pi", "threshold": thr})
+    return pd.concat(logs, ignore_index=True), pd.DataFrame(meta)
+
+
+def make_octo_finger(folder) -> None:
+    """Write the octo finger's dataset into ``folder`` (no setup.json "reproduces": your-finger mode)."""
+    rng = np.random.default_rng(7)
+    folder.mkdir(parents=True)
+    _characterization(rng).to_csv(folder / "characterization.csv", index=False)
+    _identification(rng).to_csv(folder / "identification.csv", index=False)
+    runs, meta = _runs(rng)
+    runs.to_csv(folder / "runs.csv", index=False)
+    meta.to_csv(folder / "runs_meta.csv", index=False)
+    setup = {"description": "octo finger: silicone arm, ink-filled strain sensor (test generator)",
+             "units": {"y": "mV", "p": "bar"}, "h_s": H, "actuator": {"p_min": 0.0, "p_max": U_MAX},
+             "controllers": {"octo_pi": {"num": [KP + KI, -KP], "den": [1.0, -1.0], "h_s": H, "limits": [0.0, U_MAX],
+                                         "antiwindup": "clamp"}},
+             "default_controller": "octo_pi", "thresholds": {"constant": T_CONSTANT, "triangle": T_TRIANGLE}}
+    (folder / "setup.json").write_text(json.dumps(setup, indent=1))
+
+
+def _digests(folder) -> dict[str, str]:
+    return {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in sorted(folder.iterdir())}
+
+
+def kinesthetic(*args, cwd) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "kinesthetic", *map(str, args)], cwd=cwd, capture_output=True,
+                          text=True, env={**os.environ, "MPLBACKEND": "Agg"})
+
+
+def _runs_on_user_data(step: chain.Step) -> bool:
+    """A notebook converted to run on a user's dataset imports no virtual lab (tests/test_notebook_imports.py)."""
+    nb = nbformat.read(step.path, as_version=4)
+    return not any("virtual_lab" in c.source for c in nb.cells if c.cell_type == "code")
+
+
+EXPECTED = ["01", "04", "05", "03", "06", "07"]  # the rule of kinesthetic.runner.chain for this folder
+
+
+@pytest.fixture(scope="module")
+def octo(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("user") / "octo_finger"
+    make_octo_finger(folder)
+    return folder
+
+
+@pytest.fixture(scope="module")
+def chain_run(octo, tmp_path_factory):
+    """The command over the octo finger: every applicable notebook that runs on user data."""
+    from kinesthetic.io import load_setup
+    steps = [s for s in chain.plan(octo, load_setup(octo)) if s.applies]
+    only = [s.key for s in steps if _runs_on_user_data(s)]
+    if "05" in only and "04" not in only:
+        only.remove("05")
+    before = _digests(octo)
+    out = tmp_path_factory.mktemp("results") / "octo"
+    proc = kinesthetic("run", octo, "--out", out, "--no-progress", "--only", ",".join(only), cwd=tmp_path_factory.getbasetemp())
+    return {"proc": proc, "out": out, "only": only, "before": before, "steps": steps}
+
+
+def test_the_rule_picks_the_notebooks_this_folder_allows(octo):
+    from kinesthetic.io import load_setup
+    steps = chain.plan(octo, load_setup(octo))
+    assert [s.key for s in steps if s.applies] == EXPECTED
+    reasons = {s.key: s.reason for s in steps}
+    assert "reproduces 'ch4'" in reasons["02"] and "raster" in reasons["08"]
+
+
+def test_a_parameter_typo_stops_before_any_notebook_runs(octo, tmp_path):
+    out = tmp_path / "typo"
+    proc = kinesthetic("run", octo, "--out", out, "-p", "max_ordr", "3", cwd=tmp_path)
+    assert proc.returncode == 2
+    assert "unknown parameter 'max_ordr'" in proc.stderr and "accepted:" in proc.stderr
+    bad_type = kinesthetic("run", octo, "--out", out, "-p", "confidence", "high", cwd=tmp_path)
+    assert bad_type.returncode == 2 and "parameter 'confidence'" in bad_type.stderr and "must be float" in bad_type.stderr
+    given = kinesthetic("run", octo, "--out", out, "-p", "raw_dir", "elsewhere", cwd=tmp_path)
+    assert given.returncode == 2 and "'raw_dir' is set by the command" in given.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == []  # no output, no partial folder: nothing ran
+
+
+def test_every_selected_notebook_ran_and_the_chain_exits_0(chain_run):
+    proc, out = chain_run["proc"], chain_run["out"]
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    manifest = json.loads((out / "manifest.json").read_text())
+    status = {r["name"][:2]: r["status"] for r in manifest["notebooks"]}
+    assert all(status[k] == "ok" for k in chain_run["only"]), status
+    assert {k for k, s in status.items() if s == "not applicable"} == {"02", "08"}
+    assert all(r["wall_s"] > 0 for r in manifest["notebooks"] if r["status"] == "ok")
+    for key in chain_run["only"]:
+        name = next(s.name for s in chain_run["steps"] if s.key == key)
+        assert (out / "processed" / f"{name}.json").is_file() and (out / "notebooks" / f"{name}.ipynb").is_file()
+
+
+def test_all_applicable_notebooks_run_on_user_data(chain_run):
+    """The full chain: fails while an applicable notebook still needs the virtual lab."""
+    missing = sorted(set(EXPECTED) - set(chain_run["only"]))
+    assert not missing, f"notebooks {missing} still import the virtual lab and were left out of the run"
+
+
+def test_the_manifest_records_inputs_versions_and_commit(chain_run, octo):
+    manifest = json.loads((chain_run["out"] / "manifest.json").read_text())
+    assert {k: v["sha256"] for k, v in manifest["inputs"].items()} == _digests(octo)
+    assert {"numpy", "scipy", "pandas", "control", "papermill", "python"} <= set(manifest["packages"])
+    assert manifest["git"] is None or re.fullmatch(r"[0-9a-f]{40}", manifest["git"]["commit"])
+    ran = [r for r in manifest["notebooks"] if r["status"] == "ok"]
+    assert all(r["parameters"]["raw_dir"] == str(octo) for r in ran)
+
+
+def test_the_user_folder_is_untouched_and_no_shipped_dataset_leaks_into_the_output(chain_run, octo):
+    out = chain_run["out"]
+    assert _digests(octo) == chain_run["before"]
+    assert not (out.parent / "octo.partial").exists() and not (out.parent / "octo.failed").exists()
+    leaks = [p.relative_to(out).as_posix() for p in out.rglob("*") if any(name in p.name for name in SHIPPED)]
+    for p in [*(out / "processed").glob("*.json"), out / "summary.md"]:
+        leaks += [f"{p.name} mentions {name}" for name in SHIPPED if name in p.read_text()]
+    for p in (out / "notebooks").glob("*.ipynb"):  # what the notebooks printed (their sources name the defaults)
+        text = json.dumps([c.get("outputs", []) for c in nbformat.read(p, as_version=4).cells])
+        leaks += [f"{p.name} output mentions {name}" for name in SHIPPED if name in text]
+    assert not leaks, leaks
+
+
+def test_the_identified_model_and_its_controller(chain_run):
+    if "04" not in chain_run["only"]:
+        pytest.skip("notebook 04 did not run")
+    out = chain_run["out"]
+    model = json.loads((out / "processed" / "04_arx_identification.json").read_text())["models"]["octo_prbs"]
+    assert model["selected_order"] == 2  # the generator's ARX(2, 2)
+    assert model["dcgain"] == pytest.approx(10.0, rel=0.05)  # (B1 + B2) / (1 − A1 − A2) = 1.2 / 0.12
+    summary = (out / "summary.md").read_text()
+    if "05" in chain_run["only"]:
+        assert (out / "processed" / "dc_id_octo_prbs.c").is_file() and "processed/dc_id_octo_prbs.c" in summary
+    for target in re.findall(r"\]\(([^)]+)\)", summary):
+        assert (out / target).is_file(), target  # every link of the summary resolves
+
+
+def test_a_failing_notebook_stops_the_chain_and_leaves_the_output_as_it_was(tmp_path):
+    raw = tmp_path / "broken_finger"
+    raw.mkdir()
+    df = _characterization(np.random.default_rng(1))
+    df.loc[3, "R_curv_kohm"] = np.nan
+    df.to_csv(raw / "characterization.csv", index=False)
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "earlier.txt").write_text("an earlier complete run")
+    proc = kinesthetic("run", raw, "--out", out, "--no-progress", cwd=tmp_path)
+    assert proc.returncode == 1
+    assert "notebook 01_static_fits_lyapunov failed" in proc.stderr and "R_curv_kohm" in proc.stderr
+    assert sorted(p.name for p in out.iterdir()) == ["earlier.txt"]
+    failed = tmp_path / "out.failed"
+    assert (failed / "notebooks" / "01_static_fits_lyapunov.ipynb").is_file()
+    record = json.loads((failed / "manifest.json").read_text())["notebooks"][0]
+    assert record["status"] == "failed" and "R_curv_kohm" in record["error"]
+    assert not (tmp_path / "out.partial").exists()
+
+
+def test_nb02_refuses_a_dataset_that_is_not_a_ch4_reproduction(octo, tmp_path):
+    import papermill as pm
+    with pytest.raises(pm.PapermillExecutionError, match="reproduces 'ch4'"):
+        pm.execute_notebook(str(ROOT / "notebooks" / "02_firm_touch_force_control.ipynb"), str(tmp_path / "02.ipynb"),
+                            parameters={"raw_dir": str(octo), "processed_dir": str(tmp_path / "p"),
+                                        "figures_dir": str(tmp_path / "f")}, kernel_name="python3", progress_bar=False)
+    assert not (tmp_path / "p").exists()
