@@ -19,7 +19,8 @@ NAMES = ["ch4_harvard_ssa", "ch5_fingers"]
 def test_regeneration_is_byte_identical(tmp_path, name):
     assert name in DATASETS
     written = generate(name, tmp_path / name)
-    assert sorted(p.name for p in written) == ["README.md", "characterization.csv"]
+    expected = ["README.md", "characterization.csv"] + (["setup.json"] if name == "ch4_harvard_ssa" else [])
+    assert sorted(p.name for p in written) == expected
     for path in written:
         committed = RAW_DIR / name / path.name
         assert committed.read_bytes() == path.read_bytes(), f"{committed} differs from a fresh regeneration"

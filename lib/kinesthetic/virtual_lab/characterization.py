@@ -36,6 +36,7 @@ import pandas as pd
 
 from kinesthetic import paper
 from kinesthetic.io.oscillator import frequency_hz_from_kohm
+from kinesthetic.virtual_lab import write_setup
 
 TIMER_HZ = 16e6  #: Arduino Nano timer clock (Hz)
 PERIODS_COUNTED = 16  #: oscillations per frequency measurement
@@ -81,6 +82,9 @@ CH4 = dict(
         )
     },
     frequencies=False,
+    setup={"schema": 1, "simulated": True, "reproduces": "ch4",
+           "description": "Harvard SSA static characterization simulated from Eq. (4.1)-(4.3) (Ch. 4)",
+           "units": {"y": "kOhm", "p": "kPa"}, "actuator": {"p_min": 0.0, "p_max": 165.0}},
 )
 
 # --- Ch. 5: two fingers, curvature + force sensors, three objects ---------------------------
@@ -219,6 +223,11 @@ def _readme(spec: dict, columns: list[str]) -> str:
     lines += ["", "## Columns of `characterization.csv`", ""] + [f"- `{c}`: {units[c]}" for c in columns]
     lines += ["", "Read with `kinesthetic.io.load_characterization(folder)`; analysed by "
               "`notebooks/01_static_fits_lyapunov.ipynb`.", ""]
+    if "setup" in spec:
+        lines += ["## setup.json", "", f"`reproduces: \"{spec['setup']['reproduces']}\"` (the notebooks compare with the "
+                  "dissertation), simulated, units kΩ and kPa, actuator range "
+                  f"{spec['setup']['actuator']['p_min']:g}–{spec['setup']['actuator']['p_max']:g} kPa; read by "
+                  "`kinesthetic.io.load_setup`.", ""]
     return "\n".join(lines)
 
 
@@ -230,11 +239,11 @@ def _write(spec: dict, out_dir: Path) -> list[Path]:
     df.to_csv(csv, index=False, float_format="%.8g", lineterminator="\n")
     readme = out_dir / "README.md"
     readme.write_text(_readme(spec, list(df.columns)), encoding="utf-8")
-    return [csv, readme]
+    return [csv, readme] + ([write_setup(out_dir, spec["setup"])] if "setup" in spec else [])
 
 
 def generate_ch4(out_dir: Path) -> list[Path]:
-    """Write the Harvard SSA dataset (Ch. 4): ``characterization.csv`` (resistances) and README.md."""
+    """Write the Harvard SSA dataset (Ch. 4): ``characterization.csv`` (resistances), README.md, setup.json."""
     return _write(CH4, out_dir)
 
 
