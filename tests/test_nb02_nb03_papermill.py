@@ -27,6 +27,7 @@ def test_nb02_on_a_small_characterization(tmp_path):
     df = pd.read_csv(RAW_DIR / "ch4_harvard_ssa" / "characterization.csv", dtype=str, keep_default_na=False)
     small = df[df["pressure_kpa"].astype(float).isin([0.0, 80.0, 165.0])]
     small.to_csv(raw / "characterization.csv", index=False)
+    (raw / "setup.json").write_bytes((RAW_DIR / "ch4_harvard_ssa" / "setup.json").read_bytes())  # a Ch. 4 reproduction
     res = _run("02_firm_touch_force_control", tmp_path, raw)
     assert res["threshold_kohm"] == 5.0
     assert 3.0 < res["max_free_error_kohm"] < 5.0  # below T (Fig. 4.8)
