@@ -121,9 +121,12 @@ def kinesthetic(*args, cwd) -> subprocess.CompletedProcess:
 
 
 def _runs_on_user_data(step: chain.Step) -> bool:
-    """A notebook converted to run on a user's dataset imports no virtual lab (tests/test_notebook_imports.py)."""
+    """Converted to run on a user's dataset: its parameters cell checks parameters (params import first,
+    tests/test_notebook_parameters.py) and it imports no virtual lab (tests/test_notebook_imports.py)."""
     nb = nbformat.read(step.path, as_version=4)
-    return not any("virtual_lab" in c.source for c in nb.cells if c.cell_type == "code")
+    params_cell = next(c for c in nb.cells if "parameters" in c.metadata.get("tags", []))
+    return (params_cell.source.startswith("from kinesthetic import params")
+            and not any("virtual_lab" in c.source for c in nb.cells if c.cell_type == "code"))
 
 
 EXPECTED = ["01", "04", "05", "03", "06", "07"]  # the rule of kinesthetic.runner.chain for this folder
@@ -144,6 +147,8 @@ def chain_run(octo, tmp_path_factory):
     only = [s.key for s in steps if _runs_on_user_data(s)]
     if "05" in only and "04" not in only:
         only.remove("05")
+    if not only:
+        pytest.skip("no applicable notebook is converted to run on user data yet")
     before = _digests(octo)
     out = tmp_path_factory.mktemp("results") / "octo"
     proc = kinesthetic("run", octo, "--out", out, "--no-progress", "--only", ",".join(only), cwd=tmp_path_factory.getbasetemp())
@@ -183,10 +188,11 @@ def test_every_selected_notebook_ran_and_the_chain_exits_0(chain_run):
         assert (out / "processed" / f"{name}.json").is_file() and (out / "notebooks" / f"{name}.ipynb").is_file()
 
 
-def test_all_applicable_notebooks_run_on_user_data(chain_run):
-    """The full chain: fails while an applicable notebook still needs the virtual lab."""
-    missing = sorted(set(EXPECTED) - set(chain_run["only"]))
-    assert not missing, f"notebooks {missing} still import the virtual lab and were left out of the run"
+def test_all_applicable_notebooks_run_on_user_data(octo):
+    """The full chain: fails while an applicable notebook is not converted (and is left out of the run)."""
+    from kinesthetic.io import load_setup
+    missing = [s.key for s in chain.plan(octo, load_setup(octo)) if s.applies and not _runs_on_user_data(s)]
+    assert not missing, f"notebooks {missing} are not converted to run on user data"
 
 
 def test_the_manifest_records_inputs_versions_and_commit(chain_run, octo):
@@ -208,6 +214,9 @@ def test_the_user_folder_is_untouched_and_no_shipped_dataset_leaks_into_the_outp
     for p in (out / "notebooks").glob("*.ipynb"):  # what the notebooks printed (their sources name the defaults)
         text = json.dumps([c.get("outputs", []) for c in nbformat.read(p, as_version=4).cells])
         leaks += [f"{p.name} output mentions {name}" for name in SHIPPED if name in text]
+    results = {p.name for p in (out / "processed").glob("*.json")}
+    leaks += [f"{r} has no notebook in this run" for r in results
+              if r[:2] not in chain_run["only"]]
     assert not leaks, leaks
 
 
@@ -252,3 +261,19 @@ def test_nb02_refuses_a_dataset_that_is_not_a_ch4_reproduction(octo, tmp_path):
                             parameters={"raw_dir": str(octo), "processed_dir": str(tmp_path / "p"),
                                         "figures_dir": str(tmp_path / "f")}, kernel_name="python3", progress_bar=False)
     assert not (tmp_path / "p").exists()
+
+
+def test_values_are_cast_as_papermill_casts_them_then_checked_against_the_declared_type():
+    from kinesthetic.params import ParameterError
+    from kinesthetic.runner.parameters import cast
+    assert cast("max_order", "4", "int", "nb") == 4
+    c = cast("confidence", "1", "float", "nb")
+    assert c == 1.0 and isinstance(c, float)  # int accepted for float, converted
+    assert cast("full_model_spec", "False", "bool", "nb") is False
+    assert cast("paper_experiment", "007", "str", "nb") == "007"  # str keeps the text (papermill's -r)
+    assert cast("spec", "{zeta_min: 0.8, settling_s: 2}", "dict", "nb") == {"zeta_min": 0.8, "settling_s": 2}
+    assert cast("structures", "[one_zero]", "list", "nb") == ["one_zero"]
+    for name, text, kind in (("max_order", "4.5", "int"), ("max_order", "True", "int"), ("confidence", "True", "float"),
+                             ("full_model_spec", "1", "bool"), ("spec", "[1, 2]", "dict")):
+        with pytest.raises(ParameterError, match=f"parameter '{name}' of nb must be {kind}"):
+            cast(name, text, kind, "nb")
