@@ -3,7 +3,7 @@
 The dataset is made here by its own small generator (not the virtual lab), with shapes, units and
 names none of the shipped datasets has: a characterization of 6 pressure steps of a sensor with
 other coefficients and a blocking "sponge", an identification record of a second-order plant
-(poles 0.7 and 0.6, DC gain 10, h = 0.08 s, input 0–3 "bar", output in mV), and closed-loop logs
+(poles 0.5 and 0.3, DC gain 10, h = 0.1 s, input 0–3 "bar", output in mV), and closed-loop logs
 under a PI controller with a dimensionless command and no ``contact_truth`` column.
 """
 
@@ -25,8 +25,8 @@ from kinesthetic.paths import RAW_DIR, ROOT
 from kinesthetic.runner import chain
 
 SHIPPED = sorted(p.name for p in RAW_DIR.iterdir() if p.is_dir())
-H = 0.08  # s: the octo finger's sample time
-A1, A2, B1, B2 = 1.3, -0.42, 0.9, 0.3  # y(k) = A1 y(k-1) + A2 y(k-2) + B1 u(k-1) + B2 u(k-2): poles 0.7, 0.6; G(1) = 10
+H = 0.1  # s: the octo finger's sample time
+A1, A2, B1, B2 = 0.8, -0.15, 2.5, 1.0  # y(k) = A1 y(k-1) + A2 y(k-2) + B1 u(k-1) + B2 u(k-2): poles 0.5, 0.3; G(1) = 10
 KP, KI, U_MAX = 0.03, 0.025, 3.0  # the on-board PI (velocity form) and the command range
 T_CONSTANT, T_TRIANGLE = 0.5, 3.0  # on-board thresholds (mV)
 
@@ -226,7 +226,7 @@ def test_the_identified_model_and_its_controller(chain_run):
     out = chain_run["out"]
     model = json.loads((out / "processed" / "04_arx_identification.json").read_text())["models"]["octo_prbs"]
     assert model["selected_order"] == 2  # the generator's ARX(2, 2)
-    assert model["dcgain"] == pytest.approx(10.0, rel=0.05)  # (B1 + B2) / (1 − A1 − A2) = 1.2 / 0.12
+    assert model["dcgain"] == pytest.approx(10.0, rel=0.05)  # (B1 + B2) / (1 − A1 − A2) = 3.5 / 0.35
     summary = (out / "summary.md").read_text()
     if "05" in chain_run["only"]:
         assert (out / "processed" / "dc_id_octo_prbs.c").is_file() and "processed/dc_id_octo_prbs.c" in summary

@@ -33,6 +33,7 @@ from kinesthetic.runner.summary import write_summary
 __all__ = ["RunError", "Prepared", "prepare", "execute", "default_out"]
 
 KERNEL = "python3"
+NOT_SELECTED = "not selected (--only)"
 
 
 class RunError(RuntimeError):
@@ -59,6 +60,12 @@ def default_out(dataset: Path) -> Path:
     return ROOT / "runs" / dataset.name
 
 
+def _initial_status(step: chain.Step) -> str:
+    if step.applies:
+        return "pending"
+    return "not selected" if step.reason == NOT_SELECTED else "not applicable"
+
+
 def _select(steps: list[chain.Step], only: Iterable[str]) -> list[chain.Step]:
     """Keep the applicable steps whose number is in ``only`` (``"01"``, ``"04"``, ...)."""
     keys = set(only)
@@ -66,7 +73,7 @@ def _select(steps: list[chain.Step], only: Iterable[str]) -> list[chain.Step]:
     if unknown:
         raise ValueError(f"--only {', '.join(sorted(unknown))}: no such notebook; the chain has "
                          f"{', '.join(s.key for s in steps)}")
-    kept = [s if s.key in keys or not s.applies else chain.Step(s.name, False, "not selected (--only)") for s in steps]
+    kept = [s if s.key in keys or not s.applies else chain.Step(s.name, False, NOT_SELECTED) for s in steps]
     chosen = {s.key for s in kept if s.applies}
     if "05" in chosen and "04" not in chosen:
         raise ValueError("--only: notebook 05 reads the results of 04 from the same run; select 04 too")
@@ -138,8 +145,8 @@ def execute(run: Prepared, progress: bool = True, timeout_s: float = 1800) -> Pa
     for sub in ("processed", "figures", "notebooks"):
         (partial / sub).mkdir(parents=True)
     started = datetime.now(timezone.utc).isoformat(timespec="seconds")
-    records = [{"name": s.name, "status": "pending" if s.applies else "not applicable", "reason": s.reason,
-                "parameters": None, "wall_s": None} for s in run.steps]
+    records = [{"name": s.name, "status": _initial_status(s), "reason": s.reason, "parameters": None, "wall_s": None}
+               for s in run.steps]
     by_name = {r["name"]: r for r in records}
     bar = tqdm(run.to_run, desc=run.dataset.name, unit="notebook", disable=not progress)
     for step in bar:
