@@ -18,6 +18,7 @@ import sys
 
 import nbformat
 import numpy as np
+import papermill as pm
 import pandas as pd
 import pytest
 
@@ -82,7 +83,8 @@ def _runs(rng) -> tuple[pd.DataFrame, pd.DataFrame]:
     specs = [("glide_flat_a", "free_motion", "constant", np.full(t.size, 12.0), None, ""),
              ("glide_flat_b", "free_motion", "constant", np.full(t.size, 9.0), None, ""),
              ("glide_wave", "free_motion", "triangle", tri, None, 4.0),
-             ("press_sponge", "touch_firm", "constant", np.full(t.size, 12.0), 8.0, "")]
+             ("press_sponge", "firm_touch", "constant", np.full(t.size, 12.0), 8.0, ""),
+             ("poke_sponge", "touch_light", "constant", np.full(t.size, 9.0), 10.0, "")]
     logs, meta = [], []
     for seed, (run, task, kind, ref, drop, period) in enumerate(specs):
         y, u, e = _closed_loop(ref, rng, drop)
@@ -214,6 +216,12 @@ def test_the_user_folder_is_untouched_and_no_shipped_dataset_leaks_into_the_outp
     for p in (out / "notebooks").glob("*.ipynb"):  # what the notebooks printed (their sources name the defaults)
         text = json.dumps([c.get("outputs", []) for c in nbformat.read(p, as_version=4).cells])
         leaks += [f"{p.name} output mentions {name}" for name in SHIPPED if name in text]
+    manifest = json.loads((out / "manifest.json").read_text())
+    for r in manifest["notebooks"]:  # a parameter left at a shipped folder would read shipped data
+        if r["status"] == "ok":
+            defaults = pm.inspect_notebook(str(ROOT / "notebooks" / f"{r['name']}.ipynb"))
+            leaks += [f"{r['name']}: {k} defaults to {v['default']}" for k, v in defaults.items()
+                      if k not in r["parameters"] and "data/raw/" in str(v["default"])]
     results = {p.name for p in (out / "processed").glob("*.json")}
     leaks += [f"{r} has no notebook in this run" for r in results
               if r[:2] not in chain_run["only"]]
@@ -255,7 +263,6 @@ def test_a_failing_notebook_stops_the_chain_and_leaves_the_output_as_it_was(tmp_
 
 
 def test_nb02_refuses_a_dataset_that_is_not_a_ch4_reproduction(octo, tmp_path):
-    import papermill as pm
     with pytest.raises(pm.PapermillExecutionError, match="reproduces 'ch4'"):
         pm.execute_notebook(str(ROOT / "notebooks" / "02_firm_touch_force_control.ipynb"), str(tmp_path / "02.ipynb"),
                             parameters={"raw_dir": str(octo), "processed_dir": str(tmp_path / "p"),

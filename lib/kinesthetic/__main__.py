@@ -19,10 +19,10 @@ notebooks and when they run (chain order):
   02  characterization.csv, setup.json reproduces "ch4"
   04  identification.csv
   05  identification.csv (reads 04's results)
-  03  runs.csv + runs_meta.csv with a free-motion task (free, free_motion)
-  06  free-motion runs, or error_runs.csv + error_runs_meta.csv with role free
-  07  runs with a contact task (touch_light, touch_firm, firm_touch, drag, tap)
-  08  runs with task raster and x_m, y_m columns
+  03  runs.csv + runs_meta.csv with a task tracking, saturation, free or touch*
+  06  runs with task free_motion (or -p free_task), or error_runs.csv + error_runs_meta.csv with role free
+  07  runs with a task firm_touch, drag or tap
+  08  runs with task raster, a scene column and x_m, y_m
 A dataset whose setup.json reproduces a chapter runs only the notebooks of that chapter.
 
 output folder (default runs/<dataset name>/ under the repository):

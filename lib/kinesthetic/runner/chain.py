@@ -12,15 +12,15 @@ notebook  runs when the folder holds
           Ch. 4 SSA model; the data give only the curvature peak)
 04        ``identification.csv``
 05        ``identification.csv`` (it reads 04's results from the same processed folder)
-03        closed-loop logs (``runs.csv`` + ``runs_meta.csv``) with a free-motion run
-06        free-motion runs in the closed-loop logs, or ``error_runs.csv`` + ``error_runs_meta.csv``
-          with a ``free`` run
-07        closed-loop logs with a contact task (``touch_light``, ``touch_firm``, ``firm_touch``,
-          ``drag``, ``tap``)
-08        closed-loop logs with ``raster`` runs and base positions ``x_m``, ``y_m``
+03        closed-loop logs (``runs.csv`` + ``runs_meta.csv``) with a Ch. 5 task: ``tracking``,
+          ``saturation``, ``free`` or one starting with ``touch`` (``touch_light``, ``touch_firm``)
+06        free-motion runs in the closed-loop logs (task ``free_motion``, or notebook 06's
+          ``free_task`` parameter), or ``error_runs.csv`` + ``error_runs_meta.csv`` with a ``free`` run
+07        closed-loop logs with a contact task ``firm_touch``, ``drag`` or ``tap``
+08        closed-loop logs with ``raster`` runs, a ``scene`` column and base positions ``x_m``, ``y_m``
 ========  =====================================================================================
 
-Free-motion tasks are ``free`` and ``free_motion``. A dataset that reproduces a chapter
+The task names are the ones the notebooks select on. A dataset that reproduces a chapter
 (``reproduces`` set) runs only the notebooks whose closing tables cover that chapter with it as
 their main dataset (:data:`CHAPTERS`); the others would compare it with numbers of another
 chapter. A "your finger" dataset (no ``reproduces``) runs every notebook its files allow, except 02.
@@ -38,7 +38,7 @@ import pandas as pd
 from kinesthetic.io import Setup
 from kinesthetic.paths import ROOT
 
-__all__ = ["Step", "plan", "NOTEBOOKS", "CHAPTERS", "FREE_TASKS", "CONTACT_TASKS", "RASTER_TASKS"]
+__all__ = ["Step", "plan", "NOTEBOOKS", "CHAPTERS", "CH5_TASKS", "FREE_TASK", "CONTACT_TASKS", "RASTER_TASK"]
 
 NOTEBOOK_DIR = ROOT / "notebooks"
 NOTEBOOKS = ("01_static_fits_lyapunov", "02_firm_touch_force_control", "04_arx_identification",
@@ -46,9 +46,10 @@ NOTEBOOKS = ("01_static_fits_lyapunov", "02_firm_touch_force_control", "04_arx_i
              "07_contact_tasks", "08_workspace_mapping")  #: chain order
 CHAPTERS = {"01": {"ch4", "ch5"}, "02": {"ch4"}, "03": {"ch5"}, "04": {"ch6", "ch7"}, "05": {"ch6", "ch7"},
             "06": {"ch7"}, "07": {"ch6"}, "08": {"ch6"}}  #: chapters a notebook reproduces on its main dataset
-FREE_TASKS = ("free", "free_motion")
-CONTACT_TASKS = ("touch_light", "touch_firm", "firm_touch", "drag", "tap")
-RASTER_TASKS = ("raster",)
+CH5_TASKS = ("tracking", "saturation", "free", "touch*")  #: notebook 03 (touch*: any task starting with touch)
+FREE_TASK = "free_motion"  #: notebook 06's default free_task
+CONTACT_TASKS = ("firm_touch", "drag", "tap")  #: notebook 07
+RASTER_TASK = "raster"  #: notebook 08
 
 
 @dataclass(frozen=True)
@@ -79,53 +80,55 @@ def _header(path: Path) -> set[str]:
     return set(pd.read_csv(path, nrows=0).columns) if path.is_file() else set()
 
 
-def _contracts(folder: Path) -> dict[str, str]:
+def _contracts(folder: Path, free_task: str) -> dict[str, str]:
     """Reason strings of the contracts the folder satisfies (empty string: not satisfied)."""
     runs = (folder / "runs.csv").is_file() and (folder / "runs_meta.csv").is_file()
     errs = (folder / "error_runs.csv").is_file() and (folder / "error_runs_meta.csv").is_file()
     tasks = _column(folder / "runs_meta.csv", "task") if runs else set()
     roles = _column(folder / "error_runs_meta.csv", "role") if errs else set()
-    free = sorted(tasks & set(FREE_TASKS))
+    ch5 = sorted(t for t in tasks if t in CH5_TASKS or t.startswith("touch"))
     contact = sorted(tasks & set(CONTACT_TASKS))
-    raster = sorted(tasks & set(RASTER_TASKS))
-    has_xy = {"x_m", "y_m"} <= _header(folder / "runs.csv")
+    mapping = (RASTER_TASK in tasks and "scene" in _header(folder / "runs_meta.csv")
+               and {"x_m", "y_m"} <= _header(folder / "runs.csv"))
     char = "characterization.csv" if (folder / "characterization.csv").is_file() else ""
     ident = "identification.csv" if (folder / "identification.csv").is_file() else ""
-    free_logs = [f"runs with task {', '.join(free)}"] if free else []
+    free_logs = [f"runs with task {free_task}"] if free_task in tasks else []
     free_logs += ["error_runs with role free"] if "free" in roles else []
     return {
         "01": char,
         "02": char,
         "04": ident,
         "05": f"{ident} (after 04)" if ident else "",
-        "03": f"runs with task {', '.join(free)}" if free else "",
+        "03": f"runs with task {', '.join(ch5)}" if ch5 else "",
         "06": " and ".join(free_logs),
         "07": f"runs with task {', '.join(contact)}" if contact else "",
-        "08": "raster runs with x_m, y_m" if raster and has_xy else "",
+        "08": "raster runs with scene, x_m, y_m" if mapping else "",
     }
 
 
-_NEEDS = {"01": "characterization.csv", "02": "characterization.csv and setup.json reproduces 'ch4'",
-          "04": "identification.csv", "05": "identification.csv",
-          "03": f"runs.csv + runs_meta.csv with a free-motion task ({', '.join(FREE_TASKS)})",
-          "06": "free-motion runs in runs.csv or error_runs.csv + error_runs_meta.csv with role free",
-          "07": f"runs.csv + runs_meta.csv with a contact task ({', '.join(CONTACT_TASKS)})",
-          "08": "runs.csv with x_m, y_m + runs_meta.csv with task raster"}
+def _needs(free_task: str) -> dict[str, str]:
+    return {"01": "characterization.csv", "02": "characterization.csv and setup.json reproduces 'ch4'",
+            "04": "identification.csv", "05": "identification.csv",
+            "03": f"runs.csv + runs_meta.csv with a task {', '.join(CH5_TASKS)}",
+            "06": f"runs with task {free_task}, or error_runs.csv + error_runs_meta.csv with role free",
+            "07": f"runs.csv + runs_meta.csv with a task {', '.join(CONTACT_TASKS)}",
+            "08": "runs.csv with x_m, y_m + runs_meta.csv with a scene column and task raster"}
 
 
-def plan(folder: Path, setup: Setup) -> list[Step]:
+def plan(folder: Path, setup: Setup, free_task: str = FREE_TASK) -> list[Step]:
     """Every notebook of the chain, in order, marked applicable or not with the reason.
 
     Args:
         folder: the dataset folder (already resolved and checked to exist).
         setup: its validated setup.json (``Setup()`` when absent).
+        free_task: the task of the free-motion runs notebook 06 reads (its ``free_task`` parameter).
     """
-    found = _contracts(folder)
+    found, needs = _contracts(folder, free_task), _needs(free_task)
     steps = []
     for name in NOTEBOOKS:
         key = name[:2]
         if not found[key]:
-            steps.append(Step(name, False, f"needs {_NEEDS[key]}"))
+            steps.append(Step(name, False, f"needs {needs[key]}"))
         elif setup.reproduces and setup.reproduces not in CHAPTERS[key]:
             steps.append(Step(name, False, f"the dataset reproduces {setup.reproduces}; this notebook reproduces "
                                            f"{' / '.join(sorted(CHAPTERS[key]))} on its main dataset"))

@@ -95,7 +95,9 @@ def prepare(dataset_dir: str | Path, out: str | Path | None = None,
     """
     dataset = input_dir(dataset_dir, parameter="DATASET_DIR")
     setup = load_setup(dataset)
-    steps = chain.plan(dataset, setup)
+    overrides = [tuple(o) for o in overrides]
+    free_task = dict(overrides).get("free_task", chain.FREE_TASK)  # notebook 06's parameter decides what it reads
+    steps = chain.plan(dataset, setup, free_task)
     if only is not None:
         steps = _select(steps, only)
     todo = [s for s in steps if s.applies]
