@@ -49,6 +49,7 @@ class Prepared:
     steps: list[chain.Step]
     params: dict[str, dict]
     setup_line: str
+    reproduction: bool
 
     @property
     def to_run(self) -> list[chain.Step]:
@@ -115,7 +116,7 @@ def prepare(dataset_dir: str | Path, out: str | Path | None = None,
         line = f"{setup.path.name} reproduces {setup.reproduces}: closing tables against the dissertation"
     else:
         line = f"{setup.path.name}, \"your finger\" mode (no comparison with the dissertation)"
-    return Prepared(dataset, target, steps, params, line)
+    return Prepared(dataset, target, steps, params, line, bool(setup.reproduces))
 
 
 def _replace_dir(src: Path, dst: Path) -> None:
@@ -174,7 +175,7 @@ def execute(run: Prepared, progress: bool = True, timeout_s: float = 1800) -> Pa
         rec.update(status="ok", wall_s=time.perf_counter() - t0)
     bar.close()
     write_json(partial / "manifest.json", _manifest(run, records, started))
-    write_summary(partial, run.dataset, run.setup_line, records)
+    write_summary(partial, run.dataset, run.setup_line, records, run.reproduction)
     _replace_dir(partial, run.out)
     shutil.rmtree(failed, ignore_errors=True)
     return run.out

@@ -2,7 +2,9 @@
 
 The key numbers are the scalar entries of each notebook's results file
 ``processed/<notebook>.json`` (numbers, booleans, short texts), walked depth first and capped so
-that the page stays one page; the full file is linked. Figures are the PNGs whose names start
+that the page stays one page; the full file is linked. For a "your finger" dataset the entries
+under a chapter key (``ch6``, ``ch7_stable_gain_ranges``: results on the published models) are
+left out, so the numbers shown are the finger's. Figures are the PNGs whose names start
 with the notebook's number. Exported C controllers are the ``*.c`` files of ``processed/``.
 
 Used in: kinesthetic.runner.execute (``<out>/summary.md``).
@@ -11,13 +13,14 @@ Used in: kinesthetic.runner.execute (``<out>/summary.md``).
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 __all__ = ["key_numbers", "write_summary"]
 
 MAX_NUMBERS = 10  #: key numbers per notebook
 MAX_FIGURES = 4  #: figure links per notebook
-_SKIP = {"closing_table", "order_sweep", "simulation", "antiwindup_comparison", "dataset"}
+_SKIP = {"closing_table", "order_sweep", "simulation", "antiwindup_comparison", "dataset", "published"}  # tables, inputs
 
 
 def _fmt(value: object) -> str:
@@ -26,14 +29,20 @@ def _fmt(value: object) -> str:
     return str(value)
 
 
-def key_numbers(results: dict, limit: int = MAX_NUMBERS) -> tuple[list[tuple[str, str]], int]:
-    """``([(dotted key, value text)], total)``: the first ``limit`` scalar leaves and their total count."""
+_CHAPTER_KEY = re.compile(r"ch\d")
+
+
+def key_numbers(results: dict, limit: int = MAX_NUMBERS, chapters: bool = True) -> tuple[list[tuple[str, str]], int]:
+    """``([(dotted key, value text)], total)``: the first ``limit`` scalar leaves and their total count.
+
+    ``chapters=False`` leaves out every entry under a key starting with ``ch<digit>``.
+    """
     found: list[tuple[str, str]] = []
 
     def walk(obj: object, prefix: str) -> None:
         if isinstance(obj, dict):
             for k, v in obj.items():
-                if k not in _SKIP:
+                if k not in _SKIP and (chapters or not _CHAPTER_KEY.match(str(k))):
                     walk(v, f"{prefix}.{k}" if prefix else str(k))
         elif isinstance(obj, (bool, int, float)) or (isinstance(obj, str) and len(obj) <= 60):
             found.append((prefix, _fmt(obj)))
@@ -42,8 +51,10 @@ def key_numbers(results: dict, limit: int = MAX_NUMBERS) -> tuple[list[tuple[str
     return found[:limit], len(found)
 
 
-def write_summary(out: Path, dataset: Path, setup_line: str, records: list[dict]) -> Path:
+def write_summary(out: Path, dataset: Path, setup_line: str, records: list[dict], reproduction: bool = False) -> Path:
     """Write ``<out>/summary.md`` from the run records (name, status, wall_s, reason).
+
+    ``reproduction``: the dataset reproduces a chapter (its chapter results are the key numbers).
 
     Links are relative to ``out``, so the page stays valid after the folder is renamed.
     """
@@ -59,7 +70,7 @@ def write_summary(out: Path, dataset: Path, setup_line: str, records: list[dict]
         lines += ["", f"## {r['name']}", ""]
         res_path = out / "processed" / f"{r['name']}.json"
         if res_path.is_file():
-            shown, total = key_numbers(json.loads(res_path.read_text(encoding="utf-8")))
+            shown, total = key_numbers(json.loads(res_path.read_text(encoding="utf-8")), chapters=reproduction)
             lines += [f"- `{k}` = {v}" for k, v in shown]
             more = f" ({total - len(shown)} more)" if total > len(shown) else ""
             lines.append(f"- all results{more}: [processed/{res_path.name}](processed/{res_path.name})")
