@@ -25,7 +25,7 @@ import papermill as pm
 from tqdm import tqdm
 
 from kinesthetic.io import load_setup
-from kinesthetic.paths import ROOT, input_dir, resolve
+from kinesthetic.paths import RAW_DIR, ROOT, input_dir, resolve
 from kinesthetic.report import write_json
 from kinesthetic.runner import chain, manifest, parameters
 from kinesthetic.runner.summary import write_summary
@@ -110,13 +110,15 @@ def prepare(dataset_dir: str | Path, out: str | Path | None = None,
     if target == dataset or dataset in target.parents:
         raise ValueError(f"--out {target} lies inside the dataset folder {dataset}: raw data are never written to")
     params = parameters.resolve(overrides, [s.path for s in todo])
-    if setup.path is None:
-        line = "no setup.json: \"your finger\" mode (no comparison with the dissertation)"
-    elif setup.reproduces:
+    shipped = dataset.parent == RAW_DIR  # notebooks without a setup.json reproduce on their shipped default
+    if setup.reproduces:
         line = f"{setup.path.name} reproduces {setup.reproduces}: closing tables against the dissertation"
+    elif shipped:
+        line = f"shipped dataset {dataset.name}: each notebook compares with the dissertation on its shipped default"
     else:
-        line = f"{setup.path.name}, \"your finger\" mode (no comparison with the dissertation)"
-    return Prepared(dataset, target, steps, params, line, bool(setup.reproduces))
+        line = (f"{setup.path.name if setup.path else 'no setup.json'}, no \"reproduces\": "
+                "\"your finger\" mode (no comparison with the dissertation)")
+    return Prepared(dataset, target, steps, params, line, bool(setup.reproduces) or shipped)
 
 
 def _replace_dir(src: Path, dst: Path) -> None:
