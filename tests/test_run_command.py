@@ -284,3 +284,13 @@ def test_values_are_cast_as_papermill_casts_them_then_checked_against_the_declar
                              ("full_model_spec", "1", "bool"), ("spec", "[1, 2]", "dict")):
         with pytest.raises(ParameterError, match=f"parameter '{name}' of nb must be {kind}"):
             cast(name, text, kind, "nb")
+
+
+@pytest.mark.parametrize("name, expected", [
+    ("ch4_harvard_ssa", ["01", "02"]), ("ch5_fingers", ["01"]), ("ch5_closed_loop", ["03"]),
+    ("ch7_soft_finger", ["04", "05"]), ("ch6_multilink", ["04", "05", "07", "08"]), ("ch7_free_motion", ["06"])])
+def test_each_shipped_main_dataset_runs_the_notebooks_that_reproduce_it(name, expected):
+    """What `make reproduce` runs: every notebook on its shipped default dataset, nothing else."""
+    from kinesthetic.io import load_setup
+    steps = chain.plan(RAW_DIR / name, load_setup(RAW_DIR / name))
+    assert [s.key for s in steps if s.applies] == expected
