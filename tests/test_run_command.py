@@ -174,6 +174,13 @@ def test_a_parameter_typo_stops_before_any_notebook_runs(octo, tmp_path):
     assert bad_type.returncode == 2 and "parameter 'confidence'" in bad_type.stderr and "must be float" in bad_type.stderr
     given = kinesthetic("run", octo, "--out", out, "-p", "raw_dir", "elsewhere", cwd=tmp_path)
     assert given.returncode == 2 and "'raw_dir' is set by the command" in given.stderr
+    mine = tmp_path / "my_notes"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("not a run")
+    refused = kinesthetic("run", octo, "--out", mine, "--dry-run", cwd=tmp_path)
+    assert refused.returncode == 2 and "not the output of an earlier run" in refused.stderr
+    mine.joinpath("notes.txt").unlink()
+    mine.rmdir()
     assert sorted(p.name for p in tmp_path.iterdir()) == []  # no output, no partial folder: nothing ran
 
 
@@ -251,10 +258,11 @@ def test_a_failing_notebook_stops_the_chain_and_leaves_the_output_as_it_was(tmp_
     out = tmp_path / "out"
     out.mkdir()
     (out / "earlier.txt").write_text("an earlier complete run")
+    (out / "manifest.json").write_text("{}")
     proc = kinesthetic("run", raw, "--out", out, "--no-progress", cwd=tmp_path)
     assert proc.returncode == 1
     assert "notebook 01_static_fits_lyapunov failed" in proc.stderr and "R_curv_kohm" in proc.stderr
-    assert sorted(p.name for p in out.iterdir()) == ["earlier.txt"]
+    assert sorted(p.name for p in out.iterdir()) == ["earlier.txt", "manifest.json"]
     failed = tmp_path / "out.failed"
     assert (failed / "notebooks" / "01_static_fits_lyapunov.ipynb").is_file()
     record = json.loads((failed / "manifest.json").read_text())["notebooks"][0]

@@ -92,7 +92,8 @@ def prepare(dataset_dir: str | Path, out: str | Path | None = None,
         kinesthetic.io.DataError: an invalid setup.json (names the file and the key).
         kinesthetic.params.ParameterError: an unknown or ill-typed ``-p`` parameter.
         ValueError: the folder satisfies no contract (or ``only`` leaves nothing), ``only`` names an
-            unknown notebook or 05 without 04, or ``out`` lies inside the dataset.
+            unknown notebook or 05 without 04, ``out`` lies inside the dataset, or ``out`` exists and
+            is neither empty nor an earlier run's output (it would be replaced).
     """
     dataset = input_dir(dataset_dir, parameter="DATASET_DIR")
     setup = load_setup(dataset)
@@ -109,6 +110,9 @@ def prepare(dataset_dir: str | Path, out: str | Path | None = None,
     target = resolve(out) if out is not None else default_out(dataset)
     if target == dataset or dataset in target.parents:
         raise ValueError(f"--out {target} lies inside the dataset folder {dataset}: raw data are never written to")
+    if target.exists() and not (target.is_dir() and (not any(target.iterdir()) or (target / "manifest.json").is_file())):
+        raise ValueError(f"--out {target} exists and is not the output of an earlier run (no manifest.json): "
+                         "it would be replaced; choose another folder")
     params = parameters.resolve(overrides, [s.path for s in todo])
     shipped = dataset.parent == RAW_DIR  # notebooks without a setup.json reproduce on their shipped default
     if setup.reproduces:
