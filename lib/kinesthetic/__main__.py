@@ -31,6 +31,8 @@ output folder (default runs/<dataset name>/ under the repository):
 It is built in <out>.partial/ and renamed at the end; a failed run leaves <out> unchanged
 and keeps its executed notebooks in <out>.failed/.
 
+--out must be new, empty or an earlier run's output (it is replaced only when the run succeeds).
+
 exit status: 0 done, 1 a notebook failed, 2 bad arguments, parameters or dataset."""
 
 
