@@ -30,6 +30,7 @@ H = 0.1  # s: the octo finger's sample time
 A1, A2, B1, B2 = 0.8, -0.15, 2.5, 1.0  # y(k) = A1 y(k-1) + A2 y(k-2) + B1 u(k-1) + B2 u(k-2): poles 0.5, 0.3; G(1) = 10
 KP, KI, U_MAX = 0.03, 0.025, 3.0  # the on-board PI (velocity form) and the command range
 T_CONSTANT, T_TRIANGLE = 0.5, 3.0  # on-board thresholds (mV)
+LEAD_IN_S = 6.0  # s: the loop settles from rest before the detector is armed
 
 
 def _characterization(rng) -> pd.DataFrame:
@@ -61,36 +62,37 @@ def _identification(rng) -> pd.DataFrame:
     return pd.concat(parts, ignore_index=True)
 
 
-def _closed_loop(ref, rng, drop_at_s=None):
-    """The PI loop on the plant; from drop_at_s on an object cuts the plant gain to 35 %."""
+def _closed_loop(ref, rng, drop_at_s=None, drop_to=0.35):
+    """The PI loop from rest; from drop_at_s on an object cuts the plant gain to drop_to.
+
+    The PI is D(z) = ((KP + KI) z − KP)/(z − 1), the clamped command entering its history
+    (setup.json antiwindup "clamp"): u(k) = clip(u(k−1) + (KP + KI) e(k) − KP e(k−1), 0, U_MAX).
+    """
     n = ref.size
-    y, u, e = np.zeros(n), np.zeros(n), np.zeros(n)
-    y[:2], integ = ref[0], ref[0] / 10.0
-    u[:2] = integ
-    for k in range(n):
-        if k >= 2:
-            g = 0.35 if drop_at_s is not None and k * H >= drop_at_s else 1.0
-            y[k] = A1 * y[k - 1] + A2 * y[k - 2] + g * (B1 * u[k - 1] + B2 * u[k - 2]) + rng.normal(0.0, 0.02)
-        e[k] = ref[k] - y[k]
-        integ = float(np.clip(integ + KI * e[k], 0.0, U_MAX))
-        u[k] = float(np.clip(integ + KP * e[k], 0.0, U_MAX))
-    return y, u, e
+    y, u, e = np.zeros(n + 2), np.zeros(n + 2), np.zeros(n + 2)  # two leading zeros: at rest before t = 0
+    for k in range(2, n + 2):
+        g = drop_to if drop_at_s is not None and (k - 2) * H >= drop_at_s else 1.0
+        y[k] = A1 * y[k - 1] + A2 * y[k - 2] + g * (B1 * u[k - 1] + B2 * u[k - 2]) + rng.normal(0.0, 0.02)
+        e[k] = ref[k - 2] - y[k]
+        u[k] = min(max(u[k - 1] + (KP + KI) * e[k] - KP * e[k - 1], 0.0), U_MAX)
+    return y[2:], u[2:], e[2:]
 
 
 def _runs(rng) -> tuple[pd.DataFrame, pd.DataFrame]:
-    t = np.arange(0.0, 16.0, H)
+    t = np.arange(0.0, 20.0, H)
     tri = 8.0 + 4.0 * (4.0 * np.abs((t / 4.0) % 1.0 - 0.5) - 1.0)
-    specs = [("glide_flat_a", "free_motion", "constant", np.full(t.size, 12.0), None, ""),
-             ("glide_flat_b", "free_motion", "constant", np.full(t.size, 9.0), None, ""),
-             ("glide_wave", "free_motion", "triangle", tri, None, 4.0),
-             ("press_sponge", "firm_touch", "constant", np.full(t.size, 12.0), 8.0, ""),
-             ("poke_sponge", "touch_light", "constant", np.full(t.size, 9.0), 10.0, "")]
+    specs = [("glide_flat_a", "free_motion", "constant", np.full(t.size, 12.0), None, "", 1.0),
+             ("glide_flat_b", "free_motion", "constant", np.full(t.size, 9.0), None, "", 1.0),
+             ("glide_wave", "free_motion", "triangle", tri, None, 4.0, 1.0),
+             ("press_sponge", "firm_touch", "constant", np.full(t.size, 12.0), 10.0, "", 0.35),
+             ("poke_sponge", "touch_light", "constant", np.full(t.size, 9.0), 12.0, "", 0.6)]
     logs, meta = [], []
-    for seed, (run, task, kind, ref, drop, period) in enumerate(specs):
-        y, u, e = _closed_loop(ref, rng, drop)
+    for seed, (run, task, kind, ref, drop, period, drop_to) in enumerate(specs):
+        y, u, e = _closed_loop(ref, rng, drop, drop_to)
         thr = T_CONSTANT if kind == "constant" else T_TRIANGLE
+        armed = t >= LEAD_IN_S  # the on-board detector watches after the lead-in
         logs.append(pd.DataFrame({"run": run, "t_s": t, "ref": ref, "y": y, "error": ref - y, "p_cmd": u, "p_meas": u,
-                                  "mode": "track", "touch": (np.abs(e) > thr).astype(int)}))
+                                  "mode": "track", "touch": (armed & (np.abs(e) > thr)).astype(int)}))
         meta.append({"run": run, "task": task, "reference_kind": kind, "seed": seed, "period_s": period,
                      "controller": "octo_pi", "threshold": thr})
     return pd.concat(logs, ignore_index=True), pd.DataFrame(meta)
