@@ -8,7 +8,7 @@ Rules (README, library map):
 3. the loop imports no plant and no controller module (it drives whatever it is given);
 4. only the virtual lab imports the virtual lab; no notebook does;
 5. no library module imports a notebook, ``nbformat`` or ``papermill``, except the command that
-   runs notebooks (``kinesthetic.run`` and ``kinesthetic.__main__``).
+   runs notebooks (``kinesthetic.runner`` and ``kinesthetic.__main__``).
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ LIB = ROOT / "lib"
 CONTROL = ("controllers", "tuning", "design_checks", "references", "detection", "residual_detectors",
            "contact_tasks", "codegen", "zplane", "loop")
 IDENTIFICATION = ("sysid", "residuals", "reduction", "conditioning", "static")
-RUNNER = ("kinesthetic.run", "kinesthetic.__main__")
+RUNNER = ("kinesthetic.runner", "kinesthetic.__main__")  # the command that runs notebooks
 
 
 def imports_of(source: str) -> set[str]:
@@ -59,7 +59,7 @@ def violations(module: str, imported: set[str]) -> list[str]:
             out.append(f"{module}: the loop imports {name}")
         if _under(name, lab) and not _under(module, lab):
             out.append(f"{module}: imports the virtual lab ({name})")
-        if _under(name, "nbformat", "papermill") and module.startswith(k) and module not in RUNNER:
+        if _under(name, "nbformat", "papermill") and module.startswith(k) and not _under(module, *RUNNER):
             out.append(f"{module}: a library module imports {name}")
     return out
 

@@ -126,7 +126,7 @@ def kinesthetic(*args, cwd) -> subprocess.CompletedProcess:
 
 def _runs_on_user_data(step: chain.Step) -> bool:
     """Converted to run on a user's dataset: its parameters cell checks parameters (params import first,
-    tests/test_notebook_parameters.py) and it imports no virtual lab (tests/test_notebook_imports.py)."""
+    tests/test_notebook_parameters.py) and it imports no virtual lab (tests/test_layering.py)."""
     nb = nbformat.read(step.path, as_version=4)
     params_cell = next(c for c in nb.cells if "parameters" in c.metadata.get("tags", []))
     return (params_cell.source.startswith("from kinesthetic import params")
