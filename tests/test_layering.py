@@ -108,5 +108,5 @@ def test_a_deliberately_broken_import_is_caught(module, source, rule):
 
 
 def test_the_runner_may_use_papermill_and_the_lab_may_use_plants():
-    assert violations("kinesthetic.run", imports_of("import papermill")) == []
+    assert violations("kinesthetic.runner.execute", imports_of("import papermill")) == []
     assert violations("kinesthetic.virtual_lab.ch7_maps", imports_of("from kinesthetic.plants.arx import CH7_A")) == []
