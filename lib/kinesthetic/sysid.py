@@ -23,6 +23,7 @@ import control as ct
 import numpy as np
 import pandas as pd
 from numpy.typing import ArrayLike
+from scipy import signal
 
 from kinesthetic.residuals import CorrelationTest, _as_signal, cross_correlation_test, whiteness_test
 
@@ -194,15 +195,11 @@ class ArxModel:
             raise ValueError(f"simulate(): {N} samples is fewer than the {L} initial conditions")
         y = np.zeros(N)
         y[:L] = y0[:L]
-        a = self.A[1:]
-        b = self.B
-        for k in range(L, N):
-            acc = 0.0
-            for i in range(self.n):
-                acc -= a[i] * y[k - 1 - i]
-            for j in range(len(b)):
-                acc += b[j] * u[k - 1 - j]
-            y[k] = acc
+        if N > L:  # the recursion A ŷ = B u from sample L on, started from the measured past
+            b = np.concatenate([[0.0], self.B]) if len(self.B) else np.zeros(1)
+            zi = signal.lfiltic(b, self.A, y[L - 1::-1], u[L - 1::-1])
+            with np.errstate(over="ignore", invalid="ignore"):  # an unstable model may diverge
+                y[L:] = signal.lfilter(b, self.A, u[L:], zi=zi)[0]
         return y
 
     def residuals(self, y: ArrayLike, u: ArrayLike | None = None) -> np.ndarray:

@@ -16,10 +16,14 @@ y           output  curvature signal in the dataset's units (kΩ for ΔR, mm for
 =========== ======= ===============================================================================
 
 One record per (experiment, role). Checks: the columns (misspelled names are reported), no
-NaN, known roles, non-empty experiment names, uniform sample time per record, the same sample
-time for an experiment's estimation and validation records, a validation record only where an
-estimation record exists, and an input that is not constant in estimation records. Raw files
-are never modified.
+NaN, known roles, non-empty experiment names, time in seconds (a median step above
+``max_step_s`` is refused, with a hint when the stamps look like milliseconds), uniform sample
+time per record — or, with ``resample_jitter`` > 0, jitter within that fraction of the step,
+then the record is resampled onto its nominal grid (the output by linear interpolation, the
+input, a held command, by its last value) and
+``Record.resampling`` says so — the same sample time for an experiment's estimation and
+validation records, a validation record only where an estimation record exists, and an input
+that is not constant in estimation records. Raw files are never modified.
 
 Dissertation: §3.3, §6.3, §7.4 (PRBS experiments), Fig. 7.3 (tap test).
 Used in: notebooks/04_arx_identification.ipynb.
@@ -33,7 +37,8 @@ from pathlib import Path
 
 import numpy as np
 
-from kinesthetic.io._validate import DataError, read_table, require_choice, require_uniform_time
+from kinesthetic.conditioning import Resampling, check_time_units, uniform_time
+from kinesthetic.io._validate import DataError, read_table, require_choice
 from kinesthetic.paths import resolve
 
 FILENAME = "identification.csv"
@@ -48,7 +53,8 @@ class Record:
 
     Attributes:
         experiment, role: its names; t_s: time (s); p: input (dataset units, column p_kpa);
-        y: output (dataset units); dt_s: sample period (s).
+        y: output (dataset units); dt_s: sample period (s);
+        resampling: how the time stamps were made uniform (:class:`kinesthetic.conditioning.Resampling`).
     """
 
     experiment: str
@@ -57,16 +63,22 @@ class Record:
     p: np.ndarray
     y: np.ndarray
     dt_s: float
+    resampling: Resampling | None = None
 
     def __len__(self) -> int:
         return len(self.y)
 
 
-def load_identification(raw_dir: str | os.PathLike) -> dict[str, dict[str, Record]]:
+def load_identification(
+    raw_dir: str | os.PathLike, resample_jitter: float = 0.0, max_step_s: float = 1.0
+) -> dict[str, dict[str, Record]]:
     """Read and validate ``<raw_dir>/identification.csv``.
 
     Args:
         raw_dir: the dataset folder.
+        resample_jitter: largest tolerated |step − h|/h of the time stamps; records within it are
+            resampled onto t0 + k·h (0: strict, only steps within 0.1 % pass).
+        max_step_s: largest plausible median sample step (s); above it the time unit is refused.
     Returns:
         experiment → role → :class:`Record`, experiments in file order.
     Raises:
@@ -90,14 +102,18 @@ def load_identification(raw_dir: str | os.PathLike) -> dict[str, dict[str, Recor
         gaps = np.flatnonzero(np.diff(rows) != 1)
         if gaps.size:
             raise DataError(f"{where}: the record's rows are not contiguous (split after data row {rows[gaps[0]] + 1})")
-        t = group["t_s"].to_numpy()
-        dt = require_uniform_time(t, where, "t_s")
-        p = group["p_kpa"].to_numpy()
+        try:
+            check_time_units(group["t_s"].to_numpy(), f"{where}: column 't_s'", max_step_s)
+            t, sig, resampling = uniform_time(group["t_s"].to_numpy(), {"p": group["p_kpa"].to_numpy(),
+                                              "y": group["y"].to_numpy()}, f"{where}: column 't_s'", resample_jitter, hold=("p",))
+        except ValueError as err:
+            raise DataError(str(err)) from None
+        p = sig["p"]
         if role == "estimation" and np.ptp(p) == 0:
             raise DataError(
                 f"{where}: column 'p_kpa' is constant ({p[0]:g}); an estimation record needs an exciting input"
             )
-        out.setdefault(name, {})[role] = Record(name, role, t, p, group["y"].to_numpy(), dt)
+        out.setdefault(name, {})[role] = Record(name, role, t, p, sig["y"], resampling.h, resampling)
     for name, records in out.items():
         if "validation" in records:
             if "estimation" not in records:

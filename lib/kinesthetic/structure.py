@@ -1,0 +1,187 @@
+"""ARX structure selection on validation data and delay estimation (MATLAB ``arxstruc``/``selstruc``/``delayest``).
+
+The dissertation's 1 % rule (:func:`kinesthetic.sysid.order_sweep`) looks only at the
+estimation data and keeps m = n, nk = 1. On a record with a transport delay or a nonlinearity it
+keeps adding parameters that fit the estimation record and fail on new data. Here every
+structure (n, m, nk) of a grid is fitted by least squares on the estimation record and scored
+by its free-run **simulation** on the validation record (MATLAB ``compare``) — the test a
+controller design relies on; ``arxstruc`` scores the one-step prediction instead, which is also
+tabulated. Without a validation record only :func:`estimate_delay` applies.
+
+All fits use :func:`kinesthetic.sysid.fit_arx` (numpy least squares) and simulations
+:meth:`kinesthetic.sysid.ArxModel.simulate` (scipy ``lfilter``); the grid search and the
+parsimony rule are written here (no Python library does ``arxstruc``).
+
+Dissertation: beyond the paper (§6.3, §7.4 choose n by the 1 % rule with m = n, nk = 1).
+Used in: notebooks/04_arx_identification.ipynb
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+from numpy.typing import ArrayLike
+
+from kinesthetic.residuals import _as_signal
+from kinesthetic.sysid import ArxModel, fit_arx
+
+__all__ = ["StructureSelection", "estimate_delay", "select_structure", "simulation_fit"]
+
+
+def simulation_fit(model: ArxModel, y: ArrayLike, u: ArrayLike, start: int) -> tuple[float, float]:
+    """(free-run fit %, one-step fit %) of ``model`` on (y, u) over the samples k ≥ ``start``.
+
+    The simulation starts from the measured outputs before ``start`` (``start`` ≥ the model's
+    lag); fit % = 100 (1 − ‖y − ŷ‖/‖y − ȳ‖) over k ≥ ``start`` (MATLAB ``compare``). An
+    unstable or diverging simulation gives −inf.
+    Used in: notebooks/04_arx_identification.ipynb
+    """
+    y = _as_signal(y, "y")
+    u = _as_signal(u, "u")
+    if start < model.max_lag:
+        raise ValueError(f"simulation_fit(start={start}): below the model's lag {model.max_lag}")
+    ref = y[start:]
+    spread = np.linalg.norm(ref - ref.mean())
+    if spread == 0:
+        raise ValueError("simulation_fit: the validation output is constant; the fit is undefined")
+    shift = start - model.max_lag  # simulate from sample `shift` so the initial conditions end at start − 1
+    sim = model.simulate(u[shift:], y[shift:start])[model.max_lag:]
+    one = model.predict(y, u)[start:]
+    with np.errstate(over="ignore", invalid="ignore"):
+        err = np.linalg.norm(ref - sim)
+    fit_sim = 100.0 * (1.0 - err / spread) if np.isfinite(err) else -np.inf
+    return float(fit_sim), float(100.0 * (1.0 - np.linalg.norm(ref - one) / spread))
+
+
+def estimate_delay(
+    y: ArrayLike, u: ArrayLike, max_delay: int, n: int = 2, m: int = 2, min_delay: int = 1
+) -> tuple[int, pd.DataFrame]:
+    """Input delay nk by the smallest one-step loss of ARX(n, m, nk), nk = min_delay…max_delay (MATLAB ``delayest``).
+
+    Every fit uses the same equations (k ≥ max_delay + m − 1), so the losses compare.
+    Returns:
+        (nk, table with columns nk, loss).
+    Used in: notebooks/04_arx_identification.ipynb
+    """
+    y = _as_signal(y, "y")
+    u = _as_signal(u, "u")
+    if not 1 <= min_delay <= max_delay:
+        raise ValueError(f"estimate_delay: expected 1 <= min_delay <= max_delay, got {min_delay}, {max_delay}")
+    lag_max = max(n, max_delay + m - 1)
+    rows = []
+    for nk in range(min_delay, max_delay + 1):
+        start = lag_max - max(n, nk + m - 1)
+        try:
+            mdl = fit_arx(y[start:], u[start:], n, m, nk)
+            rows.append({"nk": nk, "loss": mdl.loss})
+        except ValueError:
+            rows.append({"nk": nk, "loss": np.nan})
+    table = pd.DataFrame(rows)
+    if table["loss"].isna().all():
+        raise ValueError(f"estimate_delay: no ARX({n},{m},nk) could be fitted for nk = {min_delay}…{max_delay}")
+    return int(table.loc[table["loss"].idxmin(), "nk"]), table
+
+
+@dataclass(frozen=True)
+class StructureSelection:
+    """Result of :func:`select_structure`.
+
+    Attributes:
+        table: one row per (n, m, nk): n_params, fit_sim (validation free-run fit %),
+            fit_one_step (validation one-step fit %), loss_est (estimation loss SSE/N), feasible.
+        best: (n, m, nk) with the highest validation simulation fit.
+        chosen: the structure used — the fewest parameters whose fit is within
+            ``parsimony_pct`` points of the best.
+        start: first validation sample scored (the largest lag of the grid).
+        models: (n, m, nk) → :class:`ArxModel` (feasible ones).
+    """
+
+    table: pd.DataFrame
+    best: tuple[int, int, int]
+    chosen: tuple[int, int, int]
+    parsimony_pct: float
+    start: int
+    models: dict[tuple[int, int, int], ArxModel] = field(repr=False)
+
+    def fit(self, structure: tuple[int, int, int]) -> float:
+        """Validation simulation fit % of a structure in the grid."""
+        n, m, nk = structure
+        row = self.table[(self.table.n == n) & (self.table.m == m) & (self.table.nk == nk)]
+        return float(row["fit_sim"].iloc[0])
+
+    def by_params(self) -> pd.DataFrame:
+        """Best validation fit (and its structure) per number of parameters d = n + m (``selstruc``'s plot)."""
+        ok = self.table[self.table.feasible]
+        idx = ok.groupby("n_params")["fit_sim"].idxmax()
+        return ok.loc[idx, ["n_params", "n", "m", "nk", "fit_sim", "fit_one_step", "loss_est"]].reset_index(drop=True)
+
+
+def select_structure(
+    y_est: ArrayLike,
+    u_est: ArrayLike,
+    y_val: ArrayLike,
+    u_val: ArrayLike,
+    orders: Iterable[int],
+    input_orders: Iterable[int],
+    delays: Iterable[int],
+    dt: float = 1.0,
+    parsimony_pct: float = 0.5,
+) -> StructureSelection:
+    """Grid search of ARX(n, m, nk) scored by the validation free-run simulation (``arxstruc``/``selstruc``).
+
+    Args:
+        y_est, u_est: estimation record (conditioned: offsets removed).
+        y_val, u_val: validation record (conditioned the same way).
+        orders: n values (na); input_orders: m values (nb ≥ 1); delays: nk values (≥ 1, samples).
+        dt: sample period (s).
+        parsimony_pct: a structure with fewer parameters is preferred while its validation fit is
+            within this many points of the best (0: plain best fit).
+    Returns:
+        :class:`StructureSelection`. Structures that cannot be fitted (too few samples, a
+        rank-deficient regression) are listed as infeasible.
+    Raises:
+        ValueError: no structure of the grid could be fitted or simulated.
+    Used in: notebooks/04_arx_identification.ipynb
+    """
+    y_est, u_est = _as_signal(y_est, "y_est"), _as_signal(u_est, "u_est")
+    y_val, u_val = _as_signal(y_val, "y_val"), _as_signal(u_val, "u_val")
+    orders, input_orders, delays = sorted(set(orders)), sorted(set(input_orders)), sorted(set(delays))
+    if not orders or min(orders) < 1 or not input_orders or min(input_orders) < 1 or not delays or min(delays) < 1:
+        raise ValueError("select_structure: orders, input_orders and delays need values >= 1")
+    if parsimony_pct < 0:
+        raise ValueError(f"select_structure(parsimony_pct={parsimony_pct!r}): expected >= 0")
+    start = max(max(orders), max(delays) + max(input_orders) - 1)
+    if len(y_val) <= start + 10:
+        raise ValueError(f"select_structure: the validation record ({len(y_val)} samples) is too short for "
+                         f"lags up to {start}")
+    rows, models = [], {}
+    for n in orders:
+        for m in input_orders:
+            for nk in delays:
+                row = {"n": n, "m": m, "nk": nk, "n_params": n + m, "fit_sim": -np.inf, "fit_one_step": np.nan,
+                       "loss_est": np.nan, "feasible": False}
+                try:
+                    mdl = fit_arx(y_est, u_est, n, m, nk, dt)
+                except ValueError:
+                    rows.append(row)
+                    continue
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore", RuntimeWarning)
+                    fit_sim, fit_one = simulation_fit(mdl, y_val, u_val, start)
+                row.update(fit_sim=fit_sim, fit_one_step=fit_one, loss_est=mdl.loss, feasible=bool(np.isfinite(fit_sim)))
+                models[(n, m, nk)] = mdl
+                rows.append(row)
+    table = pd.DataFrame(rows)
+    ok = table[table.feasible]
+    if ok.empty:
+        raise ValueError("select_structure: no structure of the grid could be fitted and simulated")
+    b = ok.loc[ok["fit_sim"].idxmax()]
+    close = ok[ok["fit_sim"] >= b["fit_sim"] - parsimony_pct].sort_values(["n_params", "fit_sim"],
+                                                                          ascending=[True, False])
+    c = close.iloc[0]
+    return StructureSelection(table=table, best=(int(b.n), int(b.m), int(b.nk)), chosen=(int(c.n), int(c.m), int(c.nk)),
+                              parsimony_pct=float(parsimony_pct), start=start, models=models)
