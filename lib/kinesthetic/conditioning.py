@@ -78,7 +78,6 @@ def uniform_time(
     where: str,
     jitter: float = 0.0,
     strict_rtol: float = 1e-3,
-    hold: tuple[str, ...] = (),
 ) -> tuple[np.ndarray, dict[str, np.ndarray], Resampling]:
     """Return the record on a uniform grid, resampling when its jitter is within ``jitter``.
 
@@ -89,10 +88,9 @@ def uniform_time(
         jitter: largest tolerated |step − h| as a fraction of the median step h. 0 (default) is
             strict: only steps within ``strict_rtol`` pass, nothing is resampled.
         strict_rtol: tolerance below which a record counts as uniform as it is.
-        hold: names of piecewise-constant signals (a command held between samples): resampled
-            by their last value at or before each grid time instead of linearly.
     Returns:
-        (t on t0 + k·h, signals resampled at those times, :class:`Resampling`).
+        (t on t0 + k·h, signals interpolated linearly at those times — for a held command this
+        keeps the area of a step that switched between grid points —, :class:`Resampling`).
     Raises:
         ValueError: non-increasing time, or a step deviation beyond the tolerance (naming the
             record, the largest deviation, where it is and the tolerance).
@@ -122,9 +120,7 @@ def uniform_time(
             "Raise resample_jitter to resample onto a uniform grid if this is logger jitter")
     n_out = int(np.floor((t[-1] - t[0]) / h + 1e-9)) + 1
     grid = t[0] + h * np.arange(n_out)
-    last = np.clip(np.searchsorted(t, grid + 1e-9 * h, side="right") - 1, 0, t.size - 1)
-    out = {name: np.asarray(x, dtype=float)[last] if name in hold else np.interp(grid, t, np.asarray(x, dtype=float))
-           for name, x in signals.items()}
+    out = {name: np.interp(grid, t, np.asarray(x, dtype=float)) for name, x in signals.items()}
     return grid, out, Resampling(h, worst, True, t.size, n_out)
 
 

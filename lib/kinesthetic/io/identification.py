@@ -19,8 +19,7 @@ One record per (experiment, role). Checks: the columns (misspelled names are rep
 NaN, known roles, non-empty experiment names, time in seconds (a median step above
 ``max_step_s`` is refused, with a hint when the stamps look like milliseconds), uniform sample
 time per record — or, with ``resample_jitter`` > 0, jitter within that fraction of the step,
-then the record is resampled onto its nominal grid (the output by linear interpolation, the
-input, a held command, by its last value) and
+then the record is resampled onto its nominal grid by linear interpolation and
 ``Record.resampling`` says so — the same sample time for an experiment's estimation and
 validation records, a validation record only where an estimation record exists, and an input
 that is not constant in estimation records. Raw files are never modified.
@@ -105,7 +104,7 @@ def load_identification(
         try:
             check_time_units(group["t_s"].to_numpy(), f"{where}: column 't_s'", max_step_s)
             t, sig, resampling = uniform_time(group["t_s"].to_numpy(), {"p": group["p_kpa"].to_numpy(),
-                                              "y": group["y"].to_numpy()}, f"{where}: column 't_s'", resample_jitter, hold=("p",))
+                                              "y": group["y"].to_numpy()}, f"{where}: column 't_s'", resample_jitter)
         except ValueError as err:
             raise DataError(str(err)) from None
         p = sig["p"]
