@@ -149,7 +149,7 @@ def identify(
     if validation is not None and selection == "validation":
         sel = structure.select_structure(y, u, y_v, u_v, range(1, max_order + 1), range(1, max_order + 1),
                                          range(1, int(max_delay) + 1), dt=estimation.dt_s, parsimony_pct=parsimony_pct)
-        model, used = sel.models[sel.chosen], "validation"
+        model, used = sel.model, "validation"
     else:
         model, used = sysid.fit_arx(y, u, sweep.selected_order, delay=delay, dt=estimation.dt_s), "rule"
     fit_sim = fit_one = None

@@ -92,12 +92,14 @@ class StructureSelection:
 
     Attributes:
         table: one row per (n, m, nk): n_params, fit_sim (validation free-run fit %),
-            fit_one_step (validation one-step fit %), loss_est (estimation loss SSE/N), feasible.
+            fit_one_step (validation one-step fit %), loss_est (estimation loss SSE/N on the
+            common equations), feasible.
         best: (n, m, nk) with the highest validation simulation fit.
         chosen: the structure used — the fewest parameters whose fit is within
             ``parsimony_pct`` points of the best.
         start: first validation sample scored (the largest lag of the grid).
-        models: (n, m, nk) → :class:`ArxModel` (feasible ones).
+        model: the chosen structure refitted by :func:`kinesthetic.sysid.fit_arx` on all its
+            estimation equations (with its covariance).
     """
 
     table: pd.DataFrame
@@ -105,12 +107,14 @@ class StructureSelection:
     chosen: tuple[int, int, int]
     parsimony_pct: float
     start: int
-    models: dict[tuple[int, int, int], ArxModel] = field(repr=False)
+    model: ArxModel = field(repr=False)
 
     def fit(self, structure: tuple[int, int, int]) -> float:
         """Validation simulation fit % of a structure in the grid."""
         n, m, nk = structure
         row = self.table[(self.table.n == n) & (self.table.m == m) & (self.table.nk == nk)]
+        if row.empty:
+            raise KeyError(f"ARX{structure} is not in the searched grid")
         return float(row["fit_sim"].iloc[0])
 
     def by_params(self) -> pd.DataFrame:
@@ -133,6 +137,12 @@ def select_structure(
 ) -> StructureSelection:
     """Grid search of ARX(n, m, nk) scored by the validation free-run simulation (``arxstruc``/``selstruc``).
 
+    As ``arxstruc`` does, every structure is fitted on the same estimation equations
+    (k ≥ the largest lag of the grid): per delay nk one regressor matrix
+    Φ = [−y(k−1) … −y(k−n_max), u(k−nk) … u(k−nk−m_max+1)] and its Gram matrix ΦᵀΦ, from which
+    each (n, m) is a sub-block solve (column-scaled normal equations; a sub-block whose
+    condition exceeds 1e20, i.e. singular values below 1e-10 of the largest, is infeasible).
+
     Args:
         y_est, u_est: estimation record (conditioned: offsets removed).
         y_val, u_val: validation record (conditioned the same way).
@@ -141,39 +151,56 @@ def select_structure(
         parsimony_pct: a structure with fewer parameters is preferred while its validation fit is
             within this many points of the best (0: plain best fit).
     Returns:
-        :class:`StructureSelection`. Structures that cannot be fitted (too few samples, a
-        rank-deficient regression) are listed as infeasible.
+        :class:`StructureSelection`.
     Raises:
-        ValueError: no structure of the grid could be fitted or simulated.
+        ValueError: mismatched lengths, a grid too large for the records, or no structure that
+            could be fitted and simulated.
     Used in: notebooks/04_arx_identification.ipynb
     """
     y_est, u_est = _as_signal(y_est, "y_est"), _as_signal(u_est, "u_est")
     y_val, u_val = _as_signal(y_val, "y_val"), _as_signal(u_val, "u_val")
+    if len(y_est) != len(u_est) or len(y_val) != len(u_val):
+        raise ValueError("select_structure: y and u of a record differ in length")
     orders, input_orders, delays = sorted(set(orders)), sorted(set(input_orders)), sorted(set(delays))
     if not orders or min(orders) < 1 or not input_orders or min(input_orders) < 1 or not delays or min(delays) < 1:
         raise ValueError("select_structure: orders, input_orders and delays need values >= 1")
     if parsimony_pct < 0:
         raise ValueError(f"select_structure(parsimony_pct={parsimony_pct!r}): expected >= 0")
-    start = max(max(orders), max(delays) + max(input_orders) - 1)
-    if len(y_val) <= start + 10:
-        raise ValueError(f"select_structure: the validation record ({len(y_val)} samples) is too short for "
-                         f"lags up to {start}")
-    rows, models = [], {}
-    for n in orders:
-        for m in input_orders:
-            for nk in delays:
+    n_max, m_max = max(orders), max(input_orders)
+    start = max(n_max, max(delays) + m_max - 1)
+    if len(y_val) <= start + 10 or len(y_est) <= start + n_max + m_max + 10:
+        raise ValueError(f"select_structure: the records ({len(y_est)} and {len(y_val)} samples) are too short "
+                         f"for lags up to {start}")
+    target = y_est[start:]
+    N = len(target)
+    rows = []
+    for nk in delays:
+        phi = np.column_stack([-y_est[start - i:len(y_est) - i] for i in range(1, n_max + 1)]
+                              + [u_est[start - nk - j:len(u_est) - nk - j] for j in range(m_max)])
+        scale = np.linalg.norm(phi, axis=0)
+        scale[scale == 0] = 1.0
+        gram = (phi.T @ phi) / np.outer(scale, scale)
+        rhs = (phi.T @ target) / scale
+        for n in orders:
+            for m in input_orders:
                 row = {"n": n, "m": m, "nk": nk, "n_params": n + m, "fit_sim": -np.inf, "fit_one_step": np.nan,
                        "loss_est": np.nan, "feasible": False}
-                try:
-                    mdl = fit_arx(y_est, u_est, n, m, nk, dt)
-                except ValueError:
+                cols = list(range(n)) + [n_max + j for j in range(m)]
+                g = gram[np.ix_(cols, cols)]
+                ev = np.linalg.eigvalsh(g)
+                if N <= n + m or not ev[0] > 1e-20 * ev[-1]:
                     rows.append(row)
                     continue
+                theta = np.linalg.solve(g, rhs[cols]) / scale[cols]
+                resid = target - phi[:, cols] @ theta
+                sse = float(resid @ resid)
+                mdl = ArxModel(A=np.concatenate([[1.0], theta[:n]]), B=np.concatenate([np.zeros(nk - 1), theta[n:]]),
+                               dt=float(dt), delay=nk, m=m, param_std=np.full(n + m, np.nan),
+                               cov=np.full((n + m, n + m), np.nan), sse=sse, n_eq=N)
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore", RuntimeWarning)
                     fit_sim, fit_one = simulation_fit(mdl, y_val, u_val, start)
-                row.update(fit_sim=fit_sim, fit_one_step=fit_one, loss_est=mdl.loss, feasible=bool(np.isfinite(fit_sim)))
-                models[(n, m, nk)] = mdl
+                row.update(fit_sim=fit_sim, fit_one_step=fit_one, loss_est=sse / N, feasible=bool(np.isfinite(fit_sim)))
                 rows.append(row)
     table = pd.DataFrame(rows)
     ok = table[table.feasible]
@@ -183,5 +210,7 @@ def select_structure(
     close = ok[ok["fit_sim"] >= b["fit_sim"] - parsimony_pct].sort_values(["n_params", "fit_sim"],
                                                                           ascending=[True, False])
     c = close.iloc[0]
-    return StructureSelection(table=table, best=(int(b.n), int(b.m), int(b.nk)), chosen=(int(c.n), int(c.m), int(c.nk)),
-                              parsimony_pct=float(parsimony_pct), start=start, models=models)
+    chosen = (int(c.n), int(c.m), int(c.nk))
+    return StructureSelection(table=table, best=(int(b.n), int(b.m), int(b.nk)), chosen=chosen,
+                              parsimony_pct=float(parsimony_pct), start=start,
+                              model=fit_arx(y_est, u_est, chosen[0], chosen[1], chosen[2], dt))
