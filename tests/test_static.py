@@ -12,15 +12,7 @@ import pytest
 
 from kinesthetic import paper
 from kinesthetic.static import (
-    Fit,
-    derivative_bounds,
-    fit_exp,
-    fit_poly,
-    lyapunov_i_control,
-    max_stable_i_gain,
-    monotonic_range,
-    sampled_i_control,
-    select_model,
+    Fit, derivative_bounds, fit_exp, fit_poly, i_gain_bound, is_flat, lyapunov_i_control, max_stable_i_gain, monotonic_range, sampled_i_control, select_model, sensor_sign,
 )
 
 
@@ -89,8 +81,8 @@ def test_select_model_cubic_and_exp():
     p4 = np.repeat([0.0, 1, 2, 3], 2)
     _, small = select_model(p4, p4**2 + np.tile([0.01, -0.01], 4))
     assert small.loc[small.model == "poly", "degree"].tolist() == [1, 2, 3]
-    with pytest.raises(ValueError, match="too few"):
-        select_model([0.0, 1.0], [0.0, 1.0])
+    with pytest.raises(ValueError, match=r"2 distinct pressure step\(s\) \(0, 1 kPa\).*at least 3"):
+        select_model([0.0, 0.0, 1.0, 1.0], [0.0, 0.1, 1.0, 1.1])
 
 
 def test_published_derivative_bounds_show_the_printing_errors():
@@ -195,3 +187,47 @@ def test_scheffe_factor_large_sample_limit():
     assert f.scheffe_factor(0.999) == pytest.approx(3.71692, rel=1e-4)
     # and the mean-curve s.e. with Σ = I at p = 3: sqrt(3² + 1²) = 3.16228
     assert f.mean_stderr([3.0])[0] == pytest.approx(3.16228, rel=1e-5)
+
+
+def test_decreasing_sensor_carries_its_sign_through_the_lyapunov_loop_and_the_gain():
+    """ΔR = −(0.01p² + 0.5p): the slope is −0.5 … −1.5 on [0, 50]; the sign flips the I-law."""
+    p = np.repeat(np.arange(0, 51, 5.0), 6)
+    y = -(0.01 * p**2 + 0.5 * p) + np.random.default_rng(3).normal(0, 0.05, p.size)
+    fit = fit_poly(p, y, 2)
+    assert sensor_sign(fit) == -1
+    assert monotonic_range(fit, 0, 50) is None and monotonic_range(fit, 0, 50, sign=-1) == (0.0, 50.0)
+    b = derivative_bounds(fit, 0, 50)
+    with pytest.raises(ValueError, match="monotonically increasing"):
+        max_stable_i_gain(b, 0.2)
+    assert max_stable_i_gain(b, 0.2, sign=-1) == pytest.approx(2 / (0.2 * 1.5), rel=0.03)  # 2/(h·|g|max)
+    run = lyapunov_i_control(fit, float(fit(40.0)), 0.5, p0=0.0, t_end=20.0, p_bounds=(0, 50), sign=-1)
+    assert run["dV_dt"].max() <= 1e-12 and abs(run["e_kohm"].iloc[-1]) < 1e-3 * abs(run["e_kohm"].iloc[0])
+    wrong = lyapunov_i_control(fit, float(fit(40.0)), 0.5, p0=0.0, t_end=20.0, p_bounds=(0, 50))
+    assert abs(wrong["e_kohm"].iloc[-1]) >= abs(wrong["e_kohm"].iloc[0])  # without the sign it runs away
+    with pytest.raises(ValueError, match="sign"):
+        monotonic_range(fit, 0, 50, sign=0)
+
+
+def test_gain_from_the_slope_confidence_bound_is_below_the_nominal_one():
+    rng = np.random.default_rng(5)
+    p = np.repeat(np.arange(0, 51, 5.0), 5)
+    y = 0.01 * p**2 + 0.5 * p + rng.normal(0, 0.3, p.size)
+    fit = fit_poly(p, y, 2)
+    g = i_gain_bound(fit, 0.2, level=0.95)
+    truth = 2 / (0.2 * 1.5)  # true g_max = 0.5 + 0.02·50
+    assert g["K_max"] == pytest.approx(max_stable_i_gain(derivative_bounds(fit, 0, 50), 0.2), rel=1e-3)
+    assert g["K_max_lower"] < g["K_max"] and g["K_max_lower"] < truth * 1.02
+    se = fit.derivative_stderr([50.0])[0]
+    assert g["g_max_upper"] == pytest.approx(fit.derivative(50.0) + 1.66 * se, rel=0.01)  # t₀.₉₅ with 52 dof ≈ 1.675
+
+
+def test_flat_relation_is_flagged_and_gets_no_gain():
+    rng = np.random.default_rng(8)
+    p = np.repeat(np.arange(0, 51, 5.0), 8)
+    noise = fit_poly(p, 80 + rng.normal(0, 0.05, p.size) - 80, 1)
+    flat, p_value = is_flat(noise)
+    assert flat and p_value > 0.01
+    g = i_gain_bound(noise, 0.2)
+    assert g["flat"] and g["K_max"] is None and g["K_max_lower"] is None
+    slope = fit_poly(p, 0.02 * p + rng.normal(0, 0.05, p.size), 1)
+    assert is_flat(slope) == (False, pytest.approx(0.0, abs=1e-6))

@@ -5,7 +5,11 @@ by polynomials of degree 1–5 and by the exponential a·e^(b·p); the model is 
 Bayesian information criterion. From the chosen fit come the derivative bounds over a pressure
 range, the largest interval where dΔR/dp > 0 (which the Lyapunov argument of §3.1 needs), the
 Lyapunov function V = ½(ΔR(p) − ΔR_ref)² along the I-only loop ṗ = −K(ΔR(p) − ΔR_ref), and the
-largest gain of the sampled I-controller p(k+1) = p(k) − K·h·e(k).
+largest gain of the sampled I-controller p(k+1) = p(k) − K·h·e(k) — nominal and from the upper
+confidence bound of the slope (a lower confidence bound on the gain). A sensor whose ΔR falls
+with pressure is handled by a sign carried through (ṗ = +K(ΔR − ΔR_ref), dΔR/dp < 0 needed); a
+relation flat within noise (F-test against a constant) gets no gain; a relation needs at least
+three distinct pressure steps.
 
 Why BIC and not AIC: the question here is *which relation the finger has* (the order), not the
 best predictor. BIC = N ln(SSE/N) + k ln N is consistent — with the hundreds of samples of a
@@ -34,6 +38,7 @@ from scipy import optimize, stats
 from scipy.integrate import solve_ivp
 
 MODELS = ("poly", "exp")
+MIN_STEPS = 3  #: distinct pressure steps a relation needs (a line plus one step to test it)
 
 
 @dataclass(frozen=True)
@@ -323,13 +328,19 @@ def select_model(
         (chosen fit, table with one row per candidate: model, degree, k, r2, rmse, aic, bic, chosen).
         Degrees the data cannot support (≤ k samples or < k distinct pressures) are left out; an
         exponential that does not converge is listed with NaN values and never chosen.
+    Raises:
+        ValueError: fewer than ``MIN_STEPS`` (3) distinct pressure steps, naming them.
 
     Dissertation: §4.3, §5.2.3 (the dissertation's model shown beside the choice by information criterion).
     Used in: notebooks/01_static_fits_lyapunov.ipynb.
     """
     if criterion not in ("bic", "aic"):
         raise ValueError(f"select_model(criterion={criterion!r}): expected 'bic' or 'aic'")
-    n_p, n_distinct = np.size(p), np.unique(np.asarray(p, dtype=float)).size
+    n_p, steps = np.size(p), np.unique(np.asarray(p, dtype=float))
+    n_distinct = steps.size
+    if n_distinct < MIN_STEPS:
+        raise ValueError(f"select_model: {n_distinct} distinct pressure step(s) ({', '.join(f'{v:g}' for v in steps)} kPa); "
+                         f"a static relation needs at least {MIN_STEPS} (a line and one more step to test it)")
     degrees = [d for d in degrees if n_p > d + 1 and n_distinct >= d + 1]  # a degree needs > d+1 samples at ≥ d+1 pressures
     if not degrees:
         raise ValueError(f"select_model: {n_p} samples at {n_distinct} distinct pressures are too few for any candidate "
@@ -379,22 +390,39 @@ def derivative_bounds(fit: Fit, p_min: float, p_max: float, n_grid: int = 2001) 
                 p_at_min=float(p[i]), p_at_max=float(p[j]))
 
 
-def monotonic_range(fit: Fit, p_min: float, p_max: float) -> tuple[float, float] | None:
-    """The largest interval inside [p_min, p_max] on which dΔR/dp > 0.
+def sensor_sign(fit: Fit) -> int:
+    """+1 for a sensor whose ΔR rises with pressure over the fitted range, −1 for one that falls.
+
+    Judged from ΔR(p_max) − ΔR(p_min) of the fit. A falling sensor is controlled with the
+    error's sign reversed (ṗ = +K(ΔR − ΔR_ref)); the Lyapunov argument then needs dΔR/dp < 0.
+    Dissertation: beyond the paper (§3.1 assumes ∂ΔR/∂p > 0).
+    Used in: notebooks/01_static_fits_lyapunov.ipynb.
+    """
+    lo, hi = fit.p_range
+    if not (math.isfinite(lo) and math.isfinite(hi)):
+        raise ValueError("sensor_sign: the fit has no pressure range (a published relation); pass the sign")
+    return 1 if float(fit(hi)) >= float(fit(lo)) else -1
+
+
+def monotonic_range(fit: Fit, p_min: float, p_max: float, sign: int = 1) -> tuple[float, float] | None:
+    """The largest interval inside [p_min, p_max] on which sign·dΔR/dp > 0.
 
     The range is cut at the real roots of dΔR/dp; each piece has one sign, tested at its middle.
+    Args:
+        sign: +1 (default: a sensor rising with pressure) or −1 (falling, see :func:`sensor_sign`).
     Returns:
-        (lo, hi) in kPa, or None when dΔR/dp ≤ 0 on the whole range.
+        (lo, hi) in kPa, or None when sign·dΔR/dp ≤ 0 on the whole range.
     Dissertation: §3.1 (the Lyapunov decrease (3.4) needs ∂ΔR/∂p > 0), §5.2.3 after Eq. (5.4).
     Used in: notebooks/01_static_fits_lyapunov.ipynb.
     """
     if not p_max > p_min:
         raise ValueError(f"monotonic_range: expected p_min < p_max, got [{p_min}, {p_max}]")
+    _check_sign(sign, "monotonic_range")
     roots = fit.derivative_roots()
     cuts = np.concatenate([[p_min], roots[(roots > p_min) & (roots < p_max)], [p_max]])
     best: tuple[float, float] | None = None
     for lo, hi in zip(cuts[:-1], cuts[1:]):
-        if fit.derivative(0.5 * (lo + hi)) > 0 and (best is None or hi - lo > best[1] - best[0]):
+        if sign * fit.derivative(0.5 * (lo + hi)) > 0 and (best is None or hi - lo > best[1] - best[0]):
             best = (float(lo), float(hi))
     return best
 
@@ -407,8 +435,9 @@ def lyapunov_i_control(
     t_end: float,
     p_bounds: tuple[float, float] | None = None,
     n_t: int = 401,
+    sign: int = 1,
 ) -> pd.DataFrame:
-    """Simulate the I-only loop ṗ = −K(ΔR(p) − ΔR_ref), i.e. p = −K∫(ΔR − ΔR_ref)dt, Eq. (3.5).
+    """Simulate the I-only loop ṗ = −sign·K(ΔR(p) − ΔR_ref), i.e. p = −sign·K∫(ΔR − ΔR_ref)dt, Eq. (3.5).
 
     Integrated with scipy's solve_ivp (RK45). With ``p_bounds`` the pressure is held inside the
     regulator's range (ṗ = 0 when a bound would be crossed).
@@ -421,6 +450,7 @@ def lyapunov_i_control(
         t_end: duration (s).
         p_bounds: (lo, hi) pressure limits (kPa) or None.
         n_t: output samples.
+        sign: +1, or −1 for a sensor whose ΔR falls with pressure (:func:`sensor_sign`).
     Returns:
         DataFrame t_s, p_kpa, dR_kohm, e_kohm, V (½e², kΩ²), dV_dt (from the state, kΩ²/s) and
         dV_dt_numeric (finite difference of V, kΩ²/s).
@@ -429,10 +459,11 @@ def lyapunov_i_control(
     """
     if not K > 0:
         raise ValueError(f"lyapunov_i_control(K={K}): expected K > 0")
+    _check_sign(sign, "lyapunov_i_control")
     lo, hi = p_bounds if p_bounds is not None else (-math.inf, math.inf)
 
     def pdot(_t: float, x: np.ndarray) -> list[float]:
-        v = -K * (float(fit(x[0])) - dR_ref)
+        v = -sign * K * (float(fit(x[0])) - dR_ref)
         if (x[0] <= lo and v < 0) or (x[0] >= hi and v > 0):
             v = 0.0
         return [v]
@@ -447,33 +478,99 @@ def lyapunov_i_control(
                              dV_dt=e * fit.derivative(p) * v, dV_dt_numeric=np.gradient(V, t)))
 
 
-def max_stable_i_gain(bounds: dict, h: float) -> float:
-    """Largest gain K of the sampled I-controller p(k+1) = p(k) − K·h·e(k) that stays stable.
+def max_stable_i_gain(bounds: dict, h: float, sign: int = 1) -> float:
+    """Largest gain K of the sampled I-controller p(k+1) = p(k) − sign·K·h·e(k) that stays stable.
 
-    Near any operating point the error obeys e(k+1) ≈ (1 − K·h·g) e(k) with g = dΔR/dp there;
-    the loop is stable for every g in [g_min, g_max] iff |1 − K·h·g| < 1 for all of them, i.e.
-    g_min > 0 and K < 2/(h·g_max).
+    Near any operating point the error obeys e(k+1) ≈ (1 − K·h·sign·g) e(k) with g = dΔR/dp
+    there; the loop is stable for every g in [g_min, g_max] iff |1 − K·h·sign·g| < 1 for all of
+    them, i.e. sign·g > 0 throughout and K < 2/(h·max|g|).
 
     Args:
         bounds: the output of :func:`derivative_bounds` over the working range.
         h: sample time (s).
+        sign: +1, or −1 for a sensor whose ΔR falls with pressure.
     Returns:
-        K_max = 2/(h·g_max) in kPa per kΩ·s (stable for 0 < K < K_max).
+        K_max = 2/(h·max|g|) in kPa per kΩ·s (stable for 0 < K < K_max).
     Raises:
-        ValueError: if g_min ≤ 0 — the relation is not monotonic on the working range and no
-            I-gain is stable for every slope (the Lyapunov argument of §3.1 fails there).
+        ValueError: if sign·g ≤ 0 somewhere — the relation is not monotonic in the sensor's
+            direction on the working range and no I-gain is stable for every slope (the
+            Lyapunov argument of §3.1 fails there).
     Dissertation: §3.1 Eq. (3.3)–(3.5) discretised with sample time h (§5.2.5 uses h = 0.2 s).
     Used in: notebooks/01_static_fits_lyapunov.ipynb.
     """
     if not h > 0:
         raise ValueError(f"max_stable_i_gain(h={h}): expected a sample time > 0 s")
-    if not bounds["min"] > 0:
+    _check_sign(sign, "max_stable_i_gain")
+    worst, at = (bounds["min"], bounds["p_at_min"]) if sign > 0 else (-bounds["max"], bounds["p_at_max"])
+    if not worst > 0:
+        word = "increasing" if sign > 0 else "decreasing"
         raise ValueError(
-            f"max_stable_i_gain: dΔR/dp = {bounds['min']:.4g} kΩ/kPa at p = {bounds['p_at_min']:.4g} kPa is "
-            f"not > 0 on [{bounds['p_min']:g}, {bounds['p_max']:g}] kPa; the I-control Lyapunov argument needs "
-            "a monotonically increasing relation — restrict the working range to its monotonic interval"
+            f"max_stable_i_gain: dΔR/dp = {sign * worst:.4g} kΩ/kPa at p = {at:.4g} kPa is not {'>' if sign > 0 else '<'} 0 "
+            f"on [{bounds['p_min']:g}, {bounds['p_max']:g}] kPa; the I-control Lyapunov argument needs a monotonically {word} relation — "
+            "restrict the working range to its monotonic interval"
         )
-    return 2.0 / (h * bounds["max"])
+    return 2.0 / (h * (bounds["max"] if sign > 0 else -bounds["min"]))
+
+
+def is_flat(fit: Fit, level: float = 0.99) -> tuple[bool, float]:
+    """Whether a fitted relation is flat within noise: the F-test of the fit against a constant.
+
+    F = (R²/(k − 1)) / ((1 − R²)/(N − k)); flat when its p-value exceeds 1 − ``level`` (the
+    pressure explains nothing the noise could not). A flat relation gets no gain bound.
+    Returns:
+        (flat, p-value).
+    Dissertation: §4.3 (the free contact sensor's ΔR ≈ 0) — the test is beyond the paper.
+    Used in: notebooks/01_static_fits_lyapunov.ipynb.
+    """
+    if not (fit.n > fit.k >= 2 and math.isfinite(fit.r2)):
+        raise ValueError("is_flat: needs a fit to data with at least two coefficients and more samples than coefficients")
+    if fit.r2 >= 1.0:
+        return False, 0.0
+    f = (max(fit.r2, 0.0) / (fit.k - 1)) / ((1.0 - fit.r2) / (fit.n - fit.k))
+    p_value = float(stats.f.sf(f, fit.k - 1, fit.n - fit.k))
+    return p_value > 1.0 - level, p_value
+
+
+def i_gain_bound(fit: Fit, h: float, level: float = 0.95, sign: int = 1, flat_level: float = 0.99,
+                 n_grid: int = 401) -> dict:
+    """K_max of the sampled I-controller from the fit's confidence bounds on the slope.
+
+    With se(p) the delta-method standard error of dΔR/dp and t the one-sided Student quantile
+    at ``level``, the slope lies within sign·g(p) ± t·se(p) pointwise. The conservative gain
+    ``K_max_lower`` = 2/(h·max_p(sign·g + t·se)) uses the upper bound of the steepest slope (a
+    lower confidence bound on K_max); it exists only when the lower bound min_p(sign·g − t·se)
+    is > 0 (monotonic beyond doubt). ``K_max`` is the nominal 2/(h·max sign·g). A relation flat
+    within noise (:func:`is_flat` at ``flat_level``) gets neither.
+
+    Returns:
+        dict K_max, K_max_lower (None when monotonicity is not established or the relation is
+        flat), level, sign, flat, flat_p_value, g_max_upper, g_min_lower (kΩ/kPa, in the
+        sensor's direction), p_at_max (kPa).
+    Dissertation: §3.1 discretised (§5.2.5); the confidence bound is beyond the paper.
+    Used in: notebooks/01_static_fits_lyapunov.ipynb.
+    """
+    if not h > 0:
+        raise ValueError(f"i_gain_bound(h={h}): expected a sample time > 0 s")
+    if not 0 < level < 1:
+        raise ValueError(f"i_gain_bound(level={level}): expected 0 < level < 1")
+    _check_sign(sign, "i_gain_bound")
+    lo, hi = fit.p_range
+    p = np.linspace(lo, hi, n_grid)
+    g = sign * fit.derivative(p)
+    t = stats.t.ppf(level, fit.n - fit.k)
+    se = fit.derivative_stderr(p)
+    upper, lower = g + t * se, g - t * se
+    k = int(np.argmax(upper))
+    flat, p_value = is_flat(fit, flat_level)
+    return {"K_max": 2.0 / (h * float(g.max())) if g.min() > 0 and not flat else None,
+            "K_max_lower": 2.0 / (h * float(upper[k])) if lower.min() > 0 and not flat else None,
+            "level": level, "sign": sign, "flat": flat, "flat_p_value": p_value, "g_max_upper": float(upper[k]), "g_min_lower": float(lower.min()),
+            "p_at_max": float(p[k])}
+
+
+def _check_sign(sign: int, where: str) -> None:
+    if sign not in (1, -1):
+        raise ValueError(f"{where}(sign={sign!r}): expected +1 or -1")
 
 
 def sampled_i_control(
@@ -484,8 +581,9 @@ def sampled_i_control(
     p0: float,
     n_steps: int,
     p_bounds: tuple[float, float] | None = None,
+    sign: int = 1,
 ) -> pd.DataFrame:
-    """Run the sampled I-controller p(k+1) = p(k) − K·h·(ΔR(p(k)) − ΔR_ref) on the static map.
+    """Run the sampled I-controller p(k+1) = p(k) − sign·K·h·(ΔR(p(k)) − ΔR_ref) on the static map.
 
     Args:
         fit: the relation ΔR(p).
@@ -495,11 +593,13 @@ def sampled_i_control(
         p0: initial pressure (kPa).
         n_steps: number of samples.
         p_bounds: (lo, hi) pressure saturation (kPa) or None.
+        sign: +1, or −1 for a sensor whose ΔR falls with pressure.
     Returns:
         DataFrame k, t_s, p_kpa, e_kohm.
     Dissertation: §3.1 Eq. (3.5) with the forward-difference integrator of §5.2.5.
     Used in: notebooks/01_static_fits_lyapunov.ipynb.
     """
+    _check_sign(sign, "sampled_i_control")
     lo, hi = p_bounds if p_bounds is not None else (-math.inf, math.inf)
     p = np.empty(n_steps)
     e = np.empty(n_steps)
@@ -507,5 +607,5 @@ def sampled_i_control(
     for k in range(n_steps):
         e[k] = float(fit(p[k])) - dR_ref
         if k + 1 < n_steps:
-            p[k + 1] = min(max(p[k] - K * h * e[k], lo), hi)
+            p[k + 1] = min(max(p[k] - sign * K * h * e[k], lo), hi)
     return pd.DataFrame(dict(k=np.arange(n_steps), t_s=np.arange(n_steps) * h, p_kpa=p, e_kohm=e))
