@@ -77,3 +77,25 @@ def test_validation_needs_estimation_and_equal_sample_time(tmp_path):
 def test_missing_file(tmp_path):
     with pytest.raises(DataError, match="file not found"):
         load_identification(tmp_path)
+
+
+def test_logger_jitter_is_refused_by_default_and_resampled_on_request(tmp_path):
+    rng = np.random.default_rng(4)
+    df = frame(200, h=0.05)
+    df["t_s"] = df["t_s"] + np.r_[0.0, rng.uniform(-0.002, 0.002, 199)]  # ±2 ms on 50 ms
+    raw = write(tmp_path, df)
+    with pytest.raises(DataError, match=r"experiment 'a', role 'estimation'\): column 't_s': irregular sample time, "
+                                        r"largest deviation [5-8]\.?\d* % of the median step"):
+        load_identification(raw)
+    rec = load_identification(raw, resample_jitter=0.1)["a"]["estimation"]
+    assert rec.resampling.resampled and rec.resampling.max_deviation <= 0.08 + 1e-9
+    np.testing.assert_allclose(np.diff(rec.t_s), rec.dt_s, rtol=1e-9)
+    assert rec.dt_s == pytest.approx(0.05, rel=0.01) and len(rec) in (199, 200)
+    assert load_identification(write(tmp_path, frame(200, h=0.05)))["a"]["estimation"].resampling.resampled is False
+
+
+def test_time_logged_in_milliseconds_is_named(tmp_path):
+    df = frame(100, h=50.0)  # t_s = 0, 50, 100, … : a 50 ms logger writing ms
+    with pytest.raises(DataError, match=r"column 't_s': median sample step 50 s is above 1 s; the values \(0 … 4950\) "
+                                        r"look like milliseconds"):
+        load_identification(write(tmp_path, df))
