@@ -131,3 +131,49 @@ def test_bad_parameters_name_the_parameter(tmp_path):
     (raw / "characterization.csv").write_text("finger,condition,object,pressure_kpa,R_curv_kohm\nf,free,,-1,100\n")
     with pytest.raises(pm.PapermillExecutionError, match=r"'pressure_kpa'.*negative"):
         _run(tmp_path, raw)
+
+
+# ---- issue cases: fingers the dissertation's data never showed, each built here --------------------------------
+
+def _write(tmp_path, df):
+    raw = tmp_path / "raw"
+    raw.mkdir(exist_ok=True)
+    df.to_csv(raw / "characterization.csv", index=False)
+    return raw
+
+
+def test_two_pressure_steps_stop_with_one_error_naming_the_relation_and_the_minimum(tmp_path):
+    rng = np.random.default_rng(41)
+    p = np.repeat([0.0, 30.0], 10)
+    raw = _write(tmp_path, _frame("two", "free", "", p, R_curv_kohm=100 + 0.8 * p + rng.normal(0, 0.1, p.size)))
+    with pytest.raises(pm.PapermillExecutionError, match=r"finger 'two', relation 'curvature/free': select_model: "
+                                                         r"2 distinct pressure step\(s\) \(0, 30 kPa\).*at least 3"):
+        _run(tmp_path, raw)
+
+
+def test_sensor_falling_with_bending_is_controlled_with_its_sign(tmp_path):
+    """ΔR = −(0.01p² + 0.5p): slope −0.5 … −1.5 on 0–50 kPa; h = 0.2 s → K_max = 2/(0.2·1.5) = 6.67."""
+    rng = np.random.default_rng(42)
+    p = np.repeat(np.arange(0, 51, 5.0), 6)
+    raw = _write(tmp_path, _frame("down", "free", "", p, R_curv_kohm=100 - (0.01 * p**2 + 0.5 * p) + rng.normal(0, 0.1, p.size)))
+    res = _run(tmp_path, raw)
+    assert res["sensor_sign"]["down"]["curvature/free"] == -1
+    assert res["monotonic_range_kpa"]["down"]["curvature/free"] == [0, 50]
+    assert res["lyapunov"]["down"]["curvature/free"]["decreasing"] is True
+    g = res["sampled_i_gain"]["down"]["curvature/free"]
+    assert g["K_max"] == pytest.approx(2 / (0.2 * 1.5), rel=0.03) and g["K_max_lower"] < g["K_max"]
+    assert g["sign"] == -1 and g["flat"] is False
+
+
+def test_force_sensor_that_is_pure_noise_is_flagged_flat_and_gets_no_gain(tmp_path):
+    rng = np.random.default_rng(43)
+    p = np.repeat(np.arange(0, 51, 5.0), 6)
+    raw = _write(tmp_path, _frame("f", "free", "", p, R_curv_kohm=100 + 0.9 * p + rng.normal(0, 0.2, p.size),
+                                  R_force_kohm=80 + rng.normal(0, 0.05, p.size)))
+    res = _run(tmp_path, raw)
+    g = res["sampled_i_gain"]["f"]["force/free"]
+    assert g["flat"] is True and g["K_max"] is None and g["K_max_lower"] is None and g["flat_p_value"] > 0.01
+    curv = res["sampled_i_gain"]["f"]["curvature/free"]
+    assert curv["flat"] is False and curv["K_max"] == pytest.approx(2 / (0.2 * 0.9), rel=0.05)
+    # the conservative gain lies below the truth (the slope's upper bound is above 0.9)
+    assert curv["K_max_lower"] < 2 / (0.2 * 0.9) * 1.01

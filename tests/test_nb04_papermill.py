@@ -72,3 +72,120 @@ def test_unknown_paper_model_is_rejected(tmp_path):
         pm.execute_notebook(NOTEBOOK, tmp_path / "out.ipynb", kernel_name="python3", cwd=str(tmp_path),
                             progress_bar=False, parameters={"paper_model": "ch9", "processed_dir": str(tmp_path),
                                                             "figures_dir": str(tmp_path)})
+
+
+# ---- issue cases: real-recording defects, each built here with its own small generator -------------------------
+
+def _execute(tmp, frames, **parameters):
+    raw = tmp / "raw"
+    raw.mkdir(exist_ok=True)
+    pd.concat(frames).to_csv(raw / "identification.csv", index=False)
+    pm.execute_notebook(NOTEBOOK, tmp / "out.ipynb", kernel_name="python3", cwd=str(tmp), progress_bar=False,
+                        parameters={"raw_dir": str(raw), "processed_dir": str(tmp / "processed"),
+                                    "figures_dir": str(tmp / "figures"), "max_delay_s": 0.5, **parameters})
+    return json.loads((tmp / "processed" / "04_arx_identification.json").read_text())
+
+
+def _second_order(p, rng, h=0.05):
+    """A y = B p + e with poles 0.9 ± 0.1j (an overdamped-ish finger at 20 Hz), noise on the equation."""
+    a = np.real(np.poly([0.9 + 0.1j, 0.9 - 0.1j]))
+    return sig.lfilter([0.0, 0.05, 0.03], a, p) + sig.lfilter([1.0], a, rng.normal(0, 0.02, len(p)))
+
+
+def _prbs_frame(name, role, n, rng, h=0.05, t_scale=1.0, jitter_s=0.0):
+    p = 10.0 + 30.0 * (np.cumsum(rng.random(n) < 0.2) % 2)
+    t = h * np.arange(n) + np.r_[0.0, rng.uniform(-jitter_s, jitter_s, n - 1)]
+    return pd.DataFrame({"experiment": name, "role": role, "t_s": t * t_scale, "p_kpa": p, "y": _second_order(p, rng)})
+
+
+def test_time_in_milliseconds_stops_with_one_error_naming_the_column(tmp_path):
+    rng = np.random.default_rng(31)
+    with pytest.raises(pm.PapermillExecutionError, match=r"column 't_s': median sample step 50 s.*look like milliseconds"):
+        _execute(tmp_path, [_prbs_frame("ms", "estimation", 600, rng, t_scale=1000.0)])
+
+
+def test_logger_jitter_names_the_record_then_is_resampled_on_request(tmp_path):
+    rng = np.random.default_rng(32)
+    frames = [_prbs_frame("jit", "estimation", 800, rng, jitter_s=0.002), _prbs_frame("jit", "validation", 400, rng, jitter_s=0.002)]
+    with pytest.raises(pm.PapermillExecutionError, match=r"experiment 'jit', role 'estimation'\): column 't_s': "
+                                                         r"irregular sample time, largest deviation"):
+        _execute(tmp_path, frames)
+    res = _execute(tmp_path, frames, resample_jitter=0.1)
+    rs = res["conditioning"]["resampling"]["jit/estimation"]
+    assert rs["resampled"] and 0.05 < rs["max_step_deviation"] <= 0.08 + 1e-9
+    m = res["models"]["jit"]
+    assert m["verdict"] in ("ok", "weak") and m["verdict_reasons"]
+    assert m["fit_percent_validation"] > 80  # ±2 ms of 50 ms, resampled linearly: the dynamics survive
+
+
+def test_single_step_input_gets_an_unusable_verdict_not_a_model_silently(tmp_path):
+    rng = np.random.default_rng(33)
+    n = 600
+    p = np.where(np.arange(n) < 100, 10.0, 40.0)
+    res = _execute(tmp_path, [pd.DataFrame({"experiment": "step", "role": "estimation", "t_s": 0.05 * np.arange(n),
+                                            "p_kpa": p, "y": _second_order(p, rng)})])
+    m = res["models"]["step"]
+    assert m["verdict"] == "unusable" and m["selection_used"] == "rule"
+    assert any("1 switches" in r for r in m["verdict_reasons"])
+    assert len(m["param_cov"]) == len(m["param_std"]) and m["offsets"]["method"] == "mean"
+
+
+# ---- the realistic finger: the validation-selected model against an independent grid search ------------------
+
+def _independent_grid(est, val, orders, delays, start):
+    """Every ARX(n, m, nk) by numpy least squares on the estimation record, free-run simulated (zero state) on
+    the validation record and scored from sample ``start`` on — written here, not taken from the library."""
+    def fit_sim(theta, n, nk, u, y):
+        a = np.r_[1.0, theta[:n]]
+        b = np.r_[np.zeros(nk), theta[n:]]
+        ref = y[start:]
+        return 100 * (1 - np.linalg.norm(ref - sig.lfilter(b, a, u)[start:]) / np.linalg.norm(ref - ref.mean()))
+
+    (ue, ye), (uv, yv) = est, val
+    scores = {}
+    for nk in delays:
+        for n in orders:
+            for m in orders:
+                L = max(n, nk + m - 1)
+                X = np.column_stack([-ye[L - i:len(ye) - i] for i in range(1, n + 1)]
+                                    + [ue[L - nk - j:len(ue) - nk - j] for j in range(m)])
+                theta = np.linalg.lstsq(X, ye[L:], rcond=None)[0]
+                scores[(n, m, nk)] = fit_sim(theta, n, nk, uv, yv)
+    return scores, fit_sim
+
+
+def _conditioned(df, role):
+    r = df[(df.experiment == "prbs") & (df.role == role)]
+    t = r.t_s.to_numpy()
+    h = np.median(np.diff(t))
+    grid = t[0] + h * np.arange(int((t[-1] - t[0]) / h) + 1)
+    out = []
+    for col in ("p_kpa", "y"):
+        x = np.interp(grid, t, r[col].to_numpy())
+        out.append(x - np.polyval(np.polyfit(grid, x, 1), grid))  # linear detrend
+    return tuple(out)
+
+
+def test_realistic_finger_validation_choice_is_within_a_few_points_of_the_best_structure(tmp_path):
+    raw = ROOT / "data" / "raw" / "realistic_finger"
+    pm.execute_notebook(NOTEBOOK, tmp_path / "out.ipynb", kernel_name="python3", cwd=str(tmp_path), progress_bar=False,
+                        parameters={"raw_dir": str(raw), "processed_dir": str(tmp_path / "processed"),
+                                    "figures_dir": str(tmp_path / "figures"), "resample_jitter": 0.1, "offsets": "linear"})
+    res = json.loads((tmp_path / "processed" / "04_arx_identification.json").read_text())
+    m = res["models"]["prbs"]
+    assert m["selection_used"] == "validation" and m["verdict"] in ("ok", "weak") and m["verdict_reasons"]
+    assert 0.9 <= m["nk"] * m["dt_s"] <= 1.3  # the 1 s transport delay (+ the regulator lag)
+    assert not m["rule_choice"]["stop_rule_fired"] and m["rule_choice"]["nk"] == 1  # the 1 % rule misses it
+    grid = m["validation_choice"]["grid"]
+    assert grid["n"] == list(range(1, 7)) and grid["nk"][-1] == 30
+    df = pd.read_csv(raw / "identification.csv")
+    scores, fit_sim = _independent_grid(_conditioned(df, "estimation"), _conditioned(df, "validation"),
+                                        range(1, 7), range(1, 31), start=100)
+    best = max(scores.values())
+    n, nk = m["selected_order"], m["nk"]
+    theta = np.r_[m["A"][1:], m["B"][nk - 1:]]
+    uv, yv = _conditioned(df, "validation")
+    chosen = fit_sim(theta, n, nk, uv, yv)
+    assert chosen >= best - 3, (chosen, best, max(scores, key=scores.get))
+    assert best > 85 and scores[(6, 6, 1)] < best - 20  # the structure matters
+    assert abs(chosen - m["fit_percent_validation"]) < 3

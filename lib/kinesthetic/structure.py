@@ -95,8 +95,10 @@ class StructureSelection:
             fit_one_step (validation one-step fit %), loss_est (estimation loss SSE/N on the
             common equations), feasible.
         best: (n, m, nk) with the highest validation simulation fit.
-        chosen: the structure used — the fewest parameters whose fit is within
-            ``parsimony_pct`` points of the best.
+        chosen: the structure used — the fewest parameters whose validation fits, free-run and
+            one-step, are both within ``parsimony_pct`` points of the best ones (the free-run fit
+            of a noisy record barely tells a missing pole from noise; the one-step fit does);
+            when no structure is close in both, the free-run fit alone decides.
         start: first validation sample scored (the largest lag of the grid).
         model: the chosen structure refitted by :func:`kinesthetic.sysid.fit_arx` on all its
             estimation equations (with its covariance).
@@ -148,8 +150,8 @@ def select_structure(
         y_val, u_val: validation record (conditioned the same way).
         orders: n values (na); input_orders: m values (nb ≥ 1); delays: nk values (≥ 1, samples).
         dt: sample period (s).
-        parsimony_pct: a structure with fewer parameters is preferred while its validation fit is
-            within this many points of the best (0: plain best fit).
+        parsimony_pct: a structure with fewer parameters is preferred while its validation fits
+            (free-run and one-step) are within this many points of the best (0: plain best fit).
     Returns:
         :class:`StructureSelection`.
     Raises:
@@ -207,9 +209,9 @@ def select_structure(
     if ok.empty:
         raise ValueError("select_structure: no structure of the grid could be fitted and simulated")
     b = ok.loc[ok["fit_sim"].idxmax()]
-    close = ok[ok["fit_sim"] >= b["fit_sim"] - parsimony_pct].sort_values(["n_params", "fit_sim"],
-                                                                          ascending=[True, False])
-    c = close.iloc[0]
+    close = ok[ok["fit_sim"] >= b["fit_sim"] - parsimony_pct]
+    both = close[close["fit_one_step"] >= ok["fit_one_step"].max() - parsimony_pct]
+    c = (both if not both.empty else close).sort_values(["n_params", "fit_sim"], ascending=[True, False]).iloc[0]
     chosen = (int(c.n), int(c.m), int(c.nk))
     return StructureSelection(table=table, best=(int(b.n), int(b.m), int(b.nk)), chosen=chosen,
                               parsimony_pct=float(parsimony_pct), start=start,
