@@ -35,7 +35,8 @@ def run(tmp_path_factory):
               ).to_csv(raw / "identification.csv", index=False)
     pm.execute_notebook(NOTEBOOK, tmp / "out.ipynb", kernel_name="python3", cwd=str(tmp), progress_bar=False,
                         parameters={"raw_dir": str(raw), "processed_dir": str(tmp / "processed"),
-                                    "figures_dir": str(tmp / "figures"), "paper_model": "none"})
+                                    "figures_dir": str(tmp / "figures"), "paper_model": "none",
+                                    "offsets": "none"})  # the system has no offset (removing means costs ~3 fit points here)
     return tmp, json.loads((tmp / "processed" / "04_arx_identification.json").read_text())
 
 
@@ -43,6 +44,8 @@ def test_sweep_selects_the_true_order_and_coefficients_within_noise(run):
     _, res = run
     m = res["models"]["third_order"]
     assert m["selected_order"] == 3 and m["dt_s"] == pytest.approx(0.05)
+    assert (m["selection_used"], m["m"], m["nk"], m["rule_choice"]["n"]) == ("validation", 3, 1, 3)
+    assert m["verdict"] == "ok" and m["offsets"]["method"] == "none"
     assert [s["n"] for s in m["order_sweep"]] == [1, 2, 3, 4, 5, 6]
     assert m["order_sweep"][0]["improvement"] is None and m["order_sweep"][3]["improvement"] < 0.01
     theta = np.r_[m["A"][1:], m["B"]]
