@@ -146,7 +146,7 @@ def test_two_pressure_steps_stop_with_one_error_naming_the_relation_and_the_mini
     rng = np.random.default_rng(41)
     p = np.repeat([0.0, 30.0], 10)
     raw = _write(tmp_path, _frame("two", "free", "", p, R_curv_kohm=100 + 0.8 * p + rng.normal(0, 0.1, p.size)))
-    with pytest.raises(pm.PapermillExecutionError, match=r"finger 'two', relation 'curvature/free': select_model: "
+    with pytest.raises(pm.PapermillExecutionError, match=r"finger 'two', relation 'curvature/free': "
                                                          r"2 distinct pressure step\(s\) \(0, 30 kPa\).*at least 3"):
         _run(tmp_path, raw)
 

@@ -81,7 +81,7 @@ def test_select_model_cubic_and_exp():
     p4 = np.repeat([0.0, 1, 2, 3], 2)
     _, small = select_model(p4, p4**2 + np.tile([0.01, -0.01], 4))
     assert small.loc[small.model == "poly", "degree"].tolist() == [1, 2, 3]
-    with pytest.raises(ValueError, match=r"2 distinct pressure step\(s\) \(0, 1 kPa\).*at least 3"):
+    with pytest.raises(ValueError, match=r"select_model: 2 distinct pressure step\(s\) \(0, 1 kPa\).*at least 3"):
         select_model([0.0, 0.0, 1.0, 1.0], [0.0, 0.1, 1.0, 1.1])
 
 

@@ -214,3 +214,17 @@ def test_bad_input_errors():
 def test_time_stamps_give_the_sample_period():
     y, u = ch7_record(0, n=300)
     assert sysid.fit_arx(y, u, 2, dt=0.15 * np.arange(300)).dt == pytest.approx(0.15)
+
+
+def test_simulation_with_a_delay_follows_the_difference_equation_by_hand():
+    """ŷ(k) = −a1 ŷ(k−1) − a2 ŷ(k−2) + b1 u(k−3) + b2 u(k−4) (nk = 3) from the measured first samples."""
+    rng = np.random.default_rng(12)
+    u = rng.choice([0.0, 2.0], 60)
+    m = sysid.ArxModel(A=np.array([1.0, -1.2, 0.35]), B=np.array([0.0, 0.0, 0.4, -0.1]), dt=0.1, delay=3, m=2,
+                       param_std=np.ones(4), cov=np.eye(4), sse=1.0, n_eq=50)
+    y0 = np.array([0.3, -0.2, 0.1, 0.5])
+    y = np.zeros(60)
+    y[:4] = y0
+    for k in range(4, 60):
+        y[k] = 1.2 * y[k - 1] - 0.35 * y[k - 2] + 0.4 * u[k - 3] - 0.1 * u[k - 4]
+    np.testing.assert_allclose(m.simulate(u, y0), y, rtol=1e-12, atol=1e-12)

@@ -307,6 +307,17 @@ def fit_exp(p: ArrayLike, y: ArrayLike, cov_type: str = "hc1") -> Fit:
     return _finish("exp", c, _covariance("exp", c, bread, p, y, cov_type), p, y)
 
 
+def require_steps(p: ArrayLike, where: str) -> None:
+    """Raise ValueError naming ``where`` when ``p`` has fewer than ``MIN_STEPS`` distinct pressure steps.
+
+    Used in: notebooks/01_static_fits_lyapunov.ipynb (and :func:`select_model`).
+    """
+    steps = np.unique(np.asarray(p, dtype=float))
+    if steps.size < MIN_STEPS:
+        raise ValueError(f"{where}: {steps.size} distinct pressure step(s) ({', '.join(f'{v:g}' for v in steps)} kPa); "
+                         f"a static relation needs at least {MIN_STEPS} (a line and one more step to test it)")
+
+
 def select_model(
     p: ArrayLike,
     y: ArrayLike,
@@ -336,11 +347,8 @@ def select_model(
     """
     if criterion not in ("bic", "aic"):
         raise ValueError(f"select_model(criterion={criterion!r}): expected 'bic' or 'aic'")
-    n_p, steps = np.size(p), np.unique(np.asarray(p, dtype=float))
-    n_distinct = steps.size
-    if n_distinct < MIN_STEPS:
-        raise ValueError(f"select_model: {n_distinct} distinct pressure step(s) ({', '.join(f'{v:g}' for v in steps)} kPa); "
-                         f"a static relation needs at least {MIN_STEPS} (a line and one more step to test it)")
+    require_steps(p, "select_model")
+    n_p, n_distinct = np.size(p), np.unique(np.asarray(p, dtype=float)).size
     degrees = [d for d in degrees if n_p > d + 1 and n_distinct >= d + 1]  # a degree needs > d+1 samples at ≥ d+1 pressures
     if not degrees:
         raise ValueError(f"select_model: {n_p} samples at {n_distinct} distinct pressures are too few for any candidate "
