@@ -29,7 +29,8 @@ def chain(tmp_path_factory):
     pm.execute_notebook(ROOT / "notebooks" / "04_arx_identification.ipynb", tmp / "nb04.ipynb", kernel_name="python3",
                         cwd=str(tmp), progress_bar=False,
                         parameters={"raw_dir": str(RAW), "processed_dir": str(processed), "figures_dir": str(figures),
-                                    "paper_model": "none", "selection": "rule"})  # §6.3: the 1 % rule's order, then reduced
+                                    "paper_model": "none", "selection": "rule",
+                                    "offsets": "none"})  # §6.3 as published: no offset removed, the 1 % rule's order, then reduced
     pm.execute_notebook(ROOT / "notebooks" / "05_root_locus_tuning.ipynb", tmp / "nb05.ipynb", kernel_name="python3",
                         cwd=str(tmp), progress_bar=False,
                         parameters={"processed_dir": str(processed), "figures_dir": str(figures)})
