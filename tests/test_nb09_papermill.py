@@ -66,7 +66,7 @@ def test_monte_carlo_on_a_finger_of_its_own(tmp_path):
 def test_a_setup_without_the_finger_model_names_what_is_missing(tmp_path):
     setup = finger_setup()
     del setup["extra"]["noise"]
-    with pytest.raises(pm.PapermillExecutionError, match=r"setup.json: this notebook simulates the declared finger and needs \['noise'\]"):
+    with pytest.raises(pm.PapermillExecutionError, match=r"setup.json: simulating the declared finger needs \['noise'\]"):
         run(tmp_path, setup)
 
 

@@ -2,6 +2,9 @@
 
 Runs every notebook the dataset folder allows, in chain order, into one output folder; see
 :mod:`kinesthetic.runner` and the README section "Run the notebooks on your own finger".
+``python -m kinesthetic batch run DATASET_DIR ...`` runs the same chain over several datasets,
+``python -m kinesthetic batch montecarlo DATASET_DIR`` simulates many free runs of the experiment
+a setup.json declares, both on a Dask cluster (:mod:`kinesthetic.batch`, ``--scheduler``).
 """
 
 from __future__ import annotations
@@ -52,12 +55,60 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--dry-run", action="store_true", help="check everything and print the plan; run nothing")
     run.add_argument("--no-progress", action="store_true", help="no progress bar")
     run.add_argument("--timeout", type=float, default=1800, metavar="S", help="per-cell timeout in s (default 1800)")
+    b = sub.add_parser("batch", help="many runs on a Dask cluster (a LocalCluster, or --scheduler)")
+    bsub = b.add_subparsers(dest="batch_command", required=True)
+    br = bsub.add_parser("run", help="the notebook chain on each dataset folder, one work item each")
+    br.add_argument("datasets", metavar="DATASET_DIR", nargs="+")
+    br.add_argument("-p", "--parameter", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"))
+    br.add_argument("--only", metavar="NN,NN", type=lambda t: [k.strip() for k in t.split(",") if k.strip()])
+    bm = bsub.add_parser("montecarlo", help="free runs of the experiment a setup.json declares: false-alarm rates")
+    bm.add_argument("dataset", metavar="DATASET_DIR")
+    bm.add_argument("--runs", type=int, default=10_000, help="free runs per reference kind (default 10000)")
+    bm.add_argument("--chunk", type=int, default=1000, help="runs per work item (default 1000)")
+    bm.add_argument("--duration", type=float, default=30.0, metavar="S", help="length of each run in s (default 30)")
+    bm.add_argument("--settled", type=float, default=6.0, metavar="S", help="alarms watched after this time (default 6 s)")
+    bm.add_argument("--seed", type=int, default=9)
+    for p in (br, bm):
+        p.add_argument("--out", metavar="DIR", help="output folder (default: runs/batch-<command>)")
+        p.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="an existing Dask scheduler (default: a LocalCluster)")
+        p.add_argument("--workers", type=int, help="LocalCluster worker processes (default: the machine's cores)")
     return parser
+
+
+def _batch(args) -> int:
+    from kinesthetic import batch, montecarlo
+    from kinesthetic.io import load_setup
+    from kinesthetic.paths import ROOT, resolve
+    from kinesthetic.report import write_json
+
+    out = resolve(args.out) if args.out else ROOT / "runs" / f"batch-{args.batch_command}"
+    if args.batch_command == "run":
+        items = [batch.dataset_item(resolve(d).name, str(resolve(d)), args.parameter, args.only) for d in args.datasets]
+        manifests = batch.run_items(items, out, scheduler=args.scheduler, workers=args.workers)
+        for m in manifests:
+            print(f"  {m['name']}: {m['status']}" + (f" ({m['error']})" if m["status"] != "ok" else ""))
+        return 0 if all(m["status"] == "ok" for m in manifests) else 1
+    setup = load_setup(args.dataset)
+    study = montecarlo.free_run_study(setup, runs=args.runs, chunk=args.chunk, out_dir=out / "items",
+                                      scheduler=args.scheduler, workers=args.workers, duration_s=args.duration,
+                                      settled_after_s=args.settled, seed=args.seed)
+    write_json(out / "montecarlo.json", {"dataset": str(resolve(args.dataset)), "study": study})
+    for k, r in study.items():
+        print(f"  {k}: T = {r['threshold']:g}: {r['alarms']}/{r['runs']} runs alarm, rate {r['rate']:.2g} "
+              f"[{r['ci_low']:.2g}, {r['ci_high']:.2g}]; T at 1e-3: {r['thresholds_at_rate'][-1]['estimate']:.4g}")
+    print(f"done: {out / 'montecarlo.json'}")
+    return 0
 
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of ``python -m kinesthetic`` and the ``kinesthetic`` console script."""
     args = _parser().parse_args(argv)
+    if args.command == "batch":
+        try:
+            return _batch(args)
+        except (DataError, KeyError, FileNotFoundError, ValueError) as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
     try:
         prepared = prepare(args.dataset, args.out, args.parameter, args.only)
     except (ParameterError, DataError, FileNotFoundError, ValueError) as exc:

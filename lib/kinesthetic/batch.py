@@ -1,8 +1,9 @@
 """Embarrassingly parallel work on a Dask cluster: each item one function call, its own folder.
 
 An :class:`Item` names a function (``"module:function"``) and its keyword arguments: one chunk
-of Monte-Carlo runs (:mod:`kinesthetic.montecarlo`), or one notebook run on one dataset
-(:func:`notebook_item`). :func:`run_items` maps the items over a ``dask.distributed`` client —
+of Monte-Carlo runs (:mod:`kinesthetic.montecarlo`), or the notebook chain on one dataset
+(:func:`dataset_item`, the ``python -m kinesthetic run`` of :mod:`kinesthetic.runner`). A
+function that takes ``item_dir`` gets the item's (temporary) folder to write files of its own. :func:`run_items` maps the items over a ``dask.distributed`` client —
 a ``LocalCluster`` sized to the machine by default, or an existing scheduler
 (``scheduler="tcp://host:port"``) — with a progress bar over the items. Each item writes
 ``<out>/<name>/result.json`` and ``manifest.json`` atomically (a temporary folder renamed at
@@ -18,6 +19,7 @@ from __future__ import annotations
 
 import hashlib
 import importlib
+import inspect
 import logging
 import json
 import os
@@ -34,7 +36,7 @@ from pathlib import Path
 from kinesthetic.paths import resolve
 from kinesthetic.report import to_jsonable
 
-__all__ = ["Item", "cluster", "run_items", "execute_item", "notebook_item", "read_results"]
+__all__ = ["Item", "cluster", "run_items", "execute_item", "dataset_item", "run_dataset", "read_results"]
 
 
 @dataclass(frozen=True)
@@ -57,14 +59,26 @@ def execute_item(item: Item, out_dir: str) -> dict:
     """Run ``item`` and write its folder atomically; return its manifest (runs on a worker)."""
     target = Path(out_dir) / item.name
     fn = _function(item.function)  # the import is not part of the item's wall time
+    tmp = Path(tempfile.mkdtemp(prefix=f".{item.name}.", dir=out_dir))
+    kwargs = dict(item.kwargs)
+    if "item_dir" in inspect.signature(fn).parameters:  # the function writes files of its own into the item
+        kwargs["item_dir"] = str(tmp)
     t0 = time.perf_counter()
-    result = fn(**item.kwargs)
+    try:
+        result = fn(**kwargs)
+    except BaseException:
+        if any(tmp.iterdir()):  # keep what the item wrote (e.g. the failed notebook) for reading
+            failed = Path(out_dir) / f"{item.name}.failed"
+            shutil.rmtree(failed, ignore_errors=True)
+            tmp.rename(failed)
+        else:
+            shutil.rmtree(tmp, ignore_errors=True)
+        raise
     wall = time.perf_counter() - t0
     kwargs_json = json.dumps(to_jsonable(item.kwargs), sort_keys=True)
     manifest = {"name": item.name, "function": item.function,
                 "kwargs_sha256": hashlib.sha256(kwargs_json.encode()).hexdigest(),
                 "wall_s": wall, "host": platform.node(), "pid": os.getpid(), "status": "ok"}
-    tmp = Path(tempfile.mkdtemp(prefix=f".{item.name}.", dir=out_dir))
     try:
         (tmp / "result.json").write_text(json.dumps(to_jsonable(result), allow_nan=False) + "\n", encoding="utf-8")
         (tmp / "manifest.json").write_text(json.dumps(manifest, indent=2) + "\n", encoding="utf-8")
@@ -77,19 +91,21 @@ def execute_item(item: Item, out_dir: str) -> dict:
     return manifest
 
 
-def notebook_item(name: str, notebook: str, parameters: dict) -> Item:
-    """An item that executes ``notebook`` with papermill and these parameters (the executed copy
-    goes into the item's result as its path)."""
-    return Item(name, "kinesthetic.batch:_execute_notebook", {"notebook": notebook, "parameters": parameters})
+def dataset_item(name: str, dataset: str, parameters: Sequence[Sequence[str]] = (), only: Sequence[str] | None = None) -> Item:
+    """An item that runs ``python -m kinesthetic run`` on ``dataset`` (its whole chain, or ``only``
+    some notebooks) with ``-p`` ``parameters``; the run's output folder is the item's ``run/``."""
+    return Item(name, "kinesthetic.batch:run_dataset", {"dataset": str(dataset), "parameters": [list(p) for p in parameters],
+                                                        "only": list(only) if only else None})
 
 
-def _execute_notebook(notebook: str, parameters: dict) -> dict:
-    import papermill as pm
+def run_dataset(dataset: str, parameters: Sequence[Sequence[str]], only: Sequence[str] | None, item_dir: str) -> dict:
+    """Run the chain on ``dataset`` into ``<item_dir>/run`` (:mod:`kinesthetic.runner`); its notebooks' statuses."""
+    from kinesthetic.runner import execute, prepare
 
-    out = Path(tempfile.mkdtemp(prefix="kinesthetic-nb-")) / Path(notebook).name
-    pm.execute_notebook(str(resolve(notebook)), str(out), parameters=parameters, kernel_name="python3",
-                        progress_bar=False, cwd=str(resolve(".")))
-    return {"executed_notebook": str(out)}
+    out = execute(prepare(dataset, Path(item_dir) / "run", parameters, only), progress=False)
+    record = json.loads((out / "manifest.json").read_text(encoding="utf-8"))
+    return {"dataset": str(dataset), "output": "run",
+            "notebooks": [{k: n[k] for k in ("name", "status", "wall_s")} for n in record["notebooks"]]}
 
 
 @contextmanager

@@ -23,6 +23,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 
+import control as ct
 import numpy as np
 from scipy import stats
 
@@ -31,10 +32,11 @@ from kinesthetic.controllers import from_entry
 from kinesthetic.plants.arx import ArxFinger
 from kinesthetic.references import LeadIn, make_reference
 
-__all__ = ["cusum_arl", "cusum_batch", "threshold_at_rate", "job", "job_reference", "free_maxima_chunk",
+__all__ = ["cusum_arl", "cusum_batch", "threshold_at_rate", "job", "jobs_from_setup", "free_run_study", "job_reference", "free_maxima_chunk",
            "contact_delays_chunk", "DETECTORS"]
 
 DETECTORS = ("fixed", "model", "cusum")
+PILOT_CHUNK = 10**6  #: the chunk index of the pilot runs that set the CUSUM's σ
 
 
 def _one_sided_arl(h: float, k: float, mu: float, states: int) -> float:
@@ -137,6 +139,42 @@ def job(plant: Mapping, noise: Mapping, controller: Mapping, reference: Mapping,
             "sigma": 1.0}
 
 
+def jobs_from_setup(setup, *, duration_s: float, settled_after_s: float, seed: int, runs_per_chunk: int,
+                    drift: float = 0.5, contact_window_s: Sequence[float] = (8.0, 26.0)) -> dict[str, dict]:
+    """One :func:`job` per reference kind that ``setup`` (a :class:`kinesthetic.io.Setup`) gives
+    both a threshold and a reference, with ê = S(z)·r of the declared loop and the CUSUM's σ from a
+    pilot chunk of free runs (chunk index 10⁶, which no work item uses).
+
+    Raises:
+        KeyError: naming setup.json and what it lacks (``extra.plant``, ``extra.noise``, a
+            controller, a kind with threshold and reference).
+    """
+    from kinesthetic.controllers import from_entry as build
+    from kinesthetic.residual_detectors import error_transfer_function, predicted_error
+
+    where = setup.path or "setup.json"
+    missing = [k for k in ("plant", "noise") if k not in setup.extra] + ([] if setup.controllers else ["controllers"])
+    if missing:
+        raise KeyError(f"{where}: simulating the declared finger needs {missing}")
+    kinds = [k for k in setup.thresholds if k in setup.references]
+    if not kinds:
+        raise KeyError(f"{where}: no reference kind has both a threshold and a reference entry")
+    plant = setup.extra["plant"]
+    G = ct.tf(plant["num"], plant["den"], plant["h_s"])
+    S = error_transfer_function(build(setup.controller_entry()).transfer_function(), G)
+    n = int(round(duration_s / plant["h_s"])) + 1
+    jobs = {}
+    for i, k in enumerate(kinds):
+        j = job(plant, setup.extra["noise"], setup.controller_entry(), setup.references[k], kind=k, duration_s=duration_s,
+                settled_after_s=settled_after_s, seed=seed + i, runs_per_chunk=runs_per_chunk,
+                contact_rate=setup.extra.get("contact_rate_kohm_s", {}).get(k, 0.0), contact_window_s=contact_window_s,
+                drift=drift, p_range=setup.actuator_limits)
+        j["predicted_error"] = predicted_error(S, job_reference(j, n)).tolist()
+        j["sigma"] = free_maxima_chunk(j, PILOT_CHUNK)["residual_std"]
+        jobs[k] = j
+    return jobs
+
+
 def job_reference(job: Mapping, n: int) -> np.ndarray:
     """r(k), k < n, of a job's ``reference``: ``{"kind": ..., "lead_in_s": ..., <parameters of
     the kind>}`` (a ``references`` entry of setup.json plus its kind; :func:`make_reference`)."""
@@ -200,3 +238,33 @@ def contact_delays_chunk(job: Mapping, chunk: int) -> dict:
             rows.append(delay.tolist())
         out[det] = rows
     return out
+
+
+def free_run_study(setup, *, runs: int, chunk: int, out_dir, client=None, scheduler: str | None = None,
+                   workers: int | None = None, duration_s: float = 30.0, settled_after_s: float = 6.0, seed: int = 9,
+                   rates: Sequence[float] = (0.01, 0.001), confidence: float = 0.95) -> dict:
+    """``runs`` free runs per reference kind of the experiment ``setup`` declares, in chunks on a
+    Dask cluster (:func:`kinesthetic.batch.run_items` into ``out_dir``): per kind the per-run
+    false-alarm rate of the declared threshold with its Clopper–Pearson interval, and the fixed
+    detector's thresholds at ``rates`` (:func:`threshold_at_rate`)."""
+    from kinesthetic import batch
+
+    jobs = jobs_from_setup(setup, duration_s=duration_s, settled_after_s=settled_after_s, seed=seed,
+                           runs_per_chunk=min(chunk, runs))
+    items = [batch.Item(f"free_{k}_{c:04d}", "kinesthetic.montecarlo:free_maxima_chunk", {"job": j, "chunk": c})
+             for k, j in jobs.items() for c in range(int(math.ceil(runs / min(chunk, runs))))]
+    manifests = batch.run_items(items, out_dir, client=client, scheduler=scheduler, workers=workers, progress=True)
+    failed = [m for m in manifests if m["status"] != "ok"]
+    if failed:
+        raise RuntimeError(f"{len(failed)} work items failed, first: {failed[0]['name']}: {failed[0]['error']}")
+    study = {}
+    for k in jobs:
+        names = [it.name for it in items if it.name.startswith(f"free_{k}_")]
+        maxima = np.concatenate([r["fixed"] for r in batch.read_results(out_dir, names)])[:runs]
+        T = setup.thresholds[k]
+        alarms = int((maxima > T).sum())
+        lo, hi = stats.binomtest(alarms, maxima.size).proportion_ci(confidence, method="exact")
+        study[k] = {"threshold": T, "runs": int(maxima.size), "alarms": alarms, "rate": alarms / maxima.size,
+                    "ci_low": lo, "ci_high": hi, "largest_free_error": float(maxima.max()),
+                    "thresholds_at_rate": [threshold_at_rate(maxima, a, confidence) for a in rates]}
+    return study

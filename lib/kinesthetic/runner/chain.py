@@ -18,6 +18,8 @@ notebook  runs when the folder holds
           ``free_task`` parameter), or ``error_runs.csv`` + ``error_runs_meta.csv`` with a ``free`` run
 07        closed-loop logs with a contact task ``firm_touch``, ``drag`` or ``tap``
 08        closed-loop logs with ``raster`` runs, a ``scene`` column and base positions ``x_m``, ``y_m``
+09        a setup.json that declares the finger model (``extra.plant``, ``extra.noise``), a controller
+          and, for some reference kind, both a threshold and the reference (it simulates the experiment)
 ========  =====================================================================================
 
 The task names are the ones the notebooks select on. A dataset that reproduces a chapter
@@ -43,9 +45,9 @@ __all__ = ["Step", "plan", "NOTEBOOKS", "CHAPTERS", "CH5_TASKS", "FREE_TASK", "C
 NOTEBOOK_DIR = ROOT / "notebooks"
 NOTEBOOKS = ("01_static_fits_lyapunov", "02_firm_touch_force_control", "04_arx_identification",
              "05_root_locus_tuning", "03_touch_detection_curvature_only", "06_error_distributions_thresholds",
-             "07_contact_tasks", "08_workspace_mapping")  #: chain order
+             "07_contact_tasks", "08_workspace_mapping", "09_monte_carlo_detection")  #: chain order
 CHAPTERS = {"01": {"ch4", "ch5"}, "02": {"ch4"}, "03": {"ch5"}, "04": {"ch6", "ch7"}, "05": {"ch6", "ch7"},
-            "06": {"ch7"}, "07": {"ch6"}, "08": {"ch6"}}  #: chapters a notebook reproduces on its main dataset
+            "06": {"ch7"}, "07": {"ch6"}, "08": {"ch6"}, "09": {"ch7"}}  #: chapters a notebook reproduces on its main dataset
 CH5_TASKS = ("tracking", "saturation", "free", "touch*")  #: notebook 03 (touch*: any task starting with touch)
 FREE_TASK = "free_motion"  #: notebook 06's default free_task
 CONTACT_TASKS = ("firm_touch", "drag", "tap")  #: notebook 07
@@ -112,7 +114,16 @@ def _needs(free_task: str) -> dict[str, str]:
             "03": f"runs.csv + runs_meta.csv with a task {', '.join(CH5_TASKS)}",
             "06": f"runs with task {free_task}, or error_runs.csv + error_runs_meta.csv with role free",
             "07": f"runs.csv + runs_meta.csv with a task {', '.join(CONTACT_TASKS)}",
-            "08": "runs.csv with x_m, y_m + runs_meta.csv with a scene column and task raster"}
+            "08": "runs.csv with x_m, y_m + runs_meta.csv with a scene column and task raster",
+            "09": "setup.json with extra.plant, extra.noise, a controller and a reference kind with threshold and reference"}
+
+
+def _simulable(setup: Setup) -> str:
+    """Notebook 09's contract: the setup declares what it needs to simulate the experiment."""
+    kinds = sorted(set(setup.thresholds) & set(setup.references))
+    if {"plant", "noise"} <= set(setup.extra) and setup.controllers and kinds:
+        return f"setup.json declares the finger model, a controller and the {', '.join(kinds)} reference"
+    return ""
 
 
 def plan(folder: Path, setup: Setup, free_task: str = FREE_TASK) -> list[Step]:
@@ -123,7 +134,7 @@ def plan(folder: Path, setup: Setup, free_task: str = FREE_TASK) -> list[Step]:
         setup: its validated setup.json (``Setup()`` when absent).
         free_task: the task of the free-motion runs notebook 06 reads (its ``free_task`` parameter).
     """
-    found, needs = _contracts(folder, free_task), _needs(free_task)
+    found, needs = {**_contracts(folder, free_task), "09": _simulable(setup)}, _needs(free_task)
     steps = []
     for name in NOTEBOOKS:
         key = name[:2]
