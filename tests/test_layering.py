@@ -24,7 +24,8 @@ from kinesthetic.paths import ROOT
 LIB = ROOT / "lib"
 CONTROL = ("controllers", "tuning", "design_checks", "references", "detection", "residual_detectors",
            "contact_tasks", "codegen", "zplane", "loop")
-IDENTIFICATION = ("sysid", "residuals", "reduction", "conditioning", "static")
+IDENTIFICATION = ("sysid", "residuals", "reduction", "conditioning", "static", "lyapunov", "structure",
+                  "model_quality", "tap_test", "arx_workflow")
 RUNNER = ("kinesthetic.runner", "kinesthetic.__main__")  # the command that runs notebooks
 
 

@@ -11,9 +11,8 @@ import numpy as np
 import pytest
 
 from kinesthetic import paper
-from kinesthetic.static import (
-    Fit, derivative_bounds, fit_exp, fit_poly, i_gain_bound, is_flat, lyapunov_i_control, max_stable_i_gain, monotonic_range, sampled_i_control, select_model, sensor_sign,
-)
+from kinesthetic.lyapunov import i_gain_bound, lyapunov_i_control, max_stable_i_gain, sampled_i_control
+from kinesthetic.static import Fit, derivative_bounds, fit_exp, fit_poly, is_flat, monotonic_range, select_model, sensor_sign
 
 
 def test_line_fit_statistics_by_hand():

@@ -74,7 +74,7 @@ def plot_derivative(fit: Fit, p_min: float, p_max: float, ax: Axes | None = None
 
 
 def plot_lyapunov(run: pd.DataFrame, axes: tuple[Axes, Axes] | None = None, *, label: str = "") -> tuple[Axes, Axes]:
-    """V(t) and dV/dt(t) of an I-only run from :func:`kinesthetic.static.lyapunov_i_control`.
+    """V(t) and dV/dt(t) of an I-only run from :func:`kinesthetic.lyapunov.lyapunov_i_control`.
 
     Dissertation: §3.1 Eq. (3.2)–(3.5).
     Used in: notebooks/01_static_fits_lyapunov.ipynb.
