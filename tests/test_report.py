@@ -37,8 +37,8 @@ def test_compare_statuses():
     ok = report.compare("gain", 28.0, 28.5, 1.0)
     off = report.compare("gain", 28.0, 30.0, 1.0)
     rel = report.compare("gain", 100.0, 104.0, 0.05, rel=True)
-    typo = report.compare("dmin", 0.1988, 0.7648, 1e-3, kind="printing_error")
-    no_typo = report.compare("dmin", 0.7648, 0.7648, 1e-3, kind="printing_error")
+    typo = report.compare("dmin", 0.1988, 0.7648, 1e-3, kind="printing_error", note="min of the slope at p = 0")
+    no_typo = report.compare("dmin", 0.7648, 0.7648, 1e-3, kind="printing_error", note="min of the slope at p = 0")
     assert ok["status"] == report.STATUS_OK
     assert off["status"] == report.STATUS_DIFFERS
     assert rel["status"] == report.STATUS_OK
@@ -52,6 +52,14 @@ def test_compare_statuses():
     assert list(table.columns)[:4] == ["quantity", "source", "dissertation", "reproduced"]
     assert report.all_reproduced(table)
     assert not report.all_reproduced(report.closing_table([ok, off]))
+
+
+def test_a_printing_error_needs_a_computed_value_and_its_computation():
+    # no value (a settling time of a diverging loop, NaN) is no evidence that the print is wrong
+    for missing in (None, float("nan"), float("inf")):
+        assert report.compare("ts", 1.5, missing, 0.1, kind="printing_error", note="diverges")["status"] == report.STATUS_DIFFERS
+    with pytest.raises(ValueError, match="note must give the computation"):
+        report.compare("dmin", 0.1988, 0.7648, 1e-3, kind="printing_error")
 
 
 def test_compare_rejects_bad_arguments():

@@ -124,7 +124,8 @@ def compare(
         tol: accepted |reproduced − paper| (absolute, or relative to |paper| if ``rel``).
         kind: ``"match"`` — the reproduction should agree within ``tol``;
             ``"printing_error"`` — the printed value is wrong and the row shows that the correct
-            computation differs from it by more than ``tol``;
+            computation differs from it by more than ``tol``; ``note`` must give that computation,
+            and a missing or non-finite reproduced value makes the row DIFFERS, not a printing error;
             ``"input"`` — a printed parameter the simulation uses (the row checks it was used);
             ``"calibrated"`` — an unpublished model parameter was chosen so that this number
             comes out (agreement is by construction, not a prediction; say which in ``note``).
@@ -137,11 +138,16 @@ def compare(
         raise ValueError(f"compare(kind={kind!r}): expected one of {KINDS}")
     if not tol >= 0:
         raise ValueError(f"compare(tol={tol!r}) for {quantity!r}: expected a tolerance >= 0")
-    diff = abs(float(reproduced) - float(paper)) if reproduced is not None else math.inf
+    if kind == "printing_error" and not note:
+        raise ValueError(f"compare({quantity!r}, kind='printing_error'): the note must give the computation "
+                         "that shows the printed value is wrong")
+    computed = reproduced is not None and math.isfinite(float(reproduced))
+    diff = abs(float(reproduced) - float(paper)) if computed else math.inf
     limit = tol * abs(float(paper)) if rel else tol
     within = diff <= limit
     if kind == "printing_error":
-        status = STATUS_PRINTING_ERROR if not within else STATUS_NO_ERROR
+        # a printing error needs a computed value that differs; no value (None, NaN) is no evidence
+        status = STATUS_DIFFERS if not computed else (STATUS_PRINTING_ERROR if not within else STATUS_NO_ERROR)
     elif not within:
         status = STATUS_DIFFERS
     else:

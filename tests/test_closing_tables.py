@@ -1,0 +1,63 @@
+"""The closing tables compare computations with the dissertation, never a value with itself.
+
+Reads every ``report.compare(quantity, dissertation, reproduced, ...)`` call in the notebooks'
+code (``ast``) and fails on a reproduced value that is a literal (a typed number, or None), the
+same expression as the published one, or built from the same ``paper.value(...)`` key.
+"""
+
+from __future__ import annotations
+
+import ast
+
+import nbformat
+import pytest
+
+from kinesthetic.paths import ROOT
+
+NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
+
+
+def compare_calls(path) -> list[ast.Call]:
+    calls = []
+    for cell in nbformat.read(path, as_version=4).cells:
+        if cell.cell_type != "code" or "compare(" not in cell.source:
+            continue
+        source = "\n".join(line for line in cell.source.splitlines() if not line.lstrip().startswith(("%", "!")))
+        calls += [n for n in ast.walk(ast.parse(source)) if isinstance(n, ast.Call)
+                  and getattr(n.func, "attr", getattr(n.func, "id", "")) == "compare" and len(n.args) >= 3]
+    return calls
+
+
+def paper_keys(node: ast.AST) -> set[str]:
+    return {ast.unparse(n.args[0]) for n in ast.walk(node) if isinstance(n, ast.Call) and n.args
+            and ast.unparse(n.func).endswith("paper.value")}
+
+
+def problems(call: ast.Call) -> list[str]:
+    published, reproduced = call.args[1], call.args[2]
+    what = ast.unparse(call.args[0])
+    out = []
+    value = reproduced.operand if isinstance(reproduced, ast.UnaryOp) else reproduced
+    if isinstance(value, ast.Constant):
+        out.append(f"{what}: the reproduced value is the literal {ast.unparse(reproduced)}")
+    if ast.dump(published) == ast.dump(reproduced):
+        out.append(f"{what}: the reproduced value is the published expression itself")
+    if paper_keys(published) & paper_keys(reproduced):
+        out.append(f"{what}: both sides come from paper.value({sorted(paper_keys(published) & paper_keys(reproduced))[0]})")
+    return out
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_no_row_compares_a_value_with_itself_or_a_literal(path):
+    assert [p for call in compare_calls(path) for p in problems(call)] == []
+
+
+@pytest.mark.parametrize("source, expected", [
+    ('report.compare("T", paper.value("ch5.T"), 33.0, 1)', "literal 33.0"),
+    ('report.compare("d", 0.0174, None, 0, kind="printing_error", note="n")', "literal None"),
+    ('report.compare("T", P["T"], P["T"], 1)', "published expression itself"),
+    ('report.compare("T", paper.value("ch7.T"), min(paper.value("ch7.T"), x), 1)', "both sides come from paper.value"),
+])
+def test_the_scan_catches_each_kind_of_self_comparison(source, expected):
+    call = next(n for n in ast.walk(ast.parse(source)) if isinstance(n, ast.Call) and getattr(n.func, "attr", "") == "compare")
+    assert any(expected in p for p in problems(call))
