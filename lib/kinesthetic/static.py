@@ -49,6 +49,7 @@ class Fit:
         r2: coefficient of determination.
         rmse: root-mean-square residual (kΩ).
         p_range: (min, max) pressure of the fitted data (kPa).
+        sst: total sum of squares of the fitted ΔR about its mean (kΩ²); scales the SSE floor of aic/bic.
 
     Dissertation: §3.1, §4.3, §5.2.3 (the relations ΔR(p)).
     Used in: notebooks/01_static_fits_lyapunov.ipynb, kinesthetic.plot_static.
@@ -62,6 +63,7 @@ class Fit:
     r2: float = math.nan
     rmse: float = math.nan
     p_range: tuple[float, float] = (math.nan, math.nan)
+    sst: float = math.nan
     _c: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -92,15 +94,23 @@ class Fit:
         """Number of fitted coefficients."""
         return len(self._c)
 
+    def _log_loss(self) -> float:
+        # ln(SSE/N) with SSE floored at ε·SST (ε: float64 machine epsilon). A fit exact to double
+        # precision (noiseless data) leaves an SSE of rounding noise: 0 on one machine, 1e-30 on
+        # another. Below the floor all such fits are the same exact fit, so the criteria stay finite
+        # and the parameter penalty alone ranks them. Constant data (SST = 0): the smallest normal float.
+        floor = np.finfo(float).eps * self.sst if self.sst > 0 else self.n * np.finfo(float).tiny
+        return math.log(max(self.sse, floor) / self.n)
+
     @property
     def aic(self) -> float:
-        """Akaike information criterion N ln(SSE/N) + 2k (Gaussian errors)."""
-        return self.n * math.log(self.sse / self.n) + 2 * self.k
+        """Akaike information criterion N ln(SSE/N) + 2k (Gaussian errors; SSE floored at ε·SST)."""
+        return self.n * self._log_loss() + 2 * self.k
 
     @property
     def bic(self) -> float:
-        """Bayesian information criterion N ln(SSE/N) + k ln N (Gaussian errors)."""
-        return self.n * math.log(self.sse / self.n) + self.k * math.log(self.n)
+        """Bayesian information criterion N ln(SSE/N) + k ln N (Gaussian errors; SSE floored at ε·SST)."""
+        return self.n * self._log_loss() + self.k * math.log(self.n)
 
     def __call__(self, p: ArrayLike) -> np.ndarray:
         """ΔR(p) in kΩ."""
@@ -233,7 +243,7 @@ def _finish(model: str, c: np.ndarray, cov: np.ndarray, p: np.ndarray, y: np.nda
     resid = y - fit(p)
     sse = float(resid @ resid)
     sst = float(((y - y.mean()) ** 2).sum())
-    return Fit(model, c, cov, n=p.size, sse=sse, r2=1.0 - sse / sst if sst > 0 else math.nan,
+    return Fit(model, c, cov, n=p.size, sse=sse, sst=sst, r2=1.0 - sse / sst if sst > 0 else math.nan,
                rmse=math.sqrt(sse / p.size), p_range=(float(p.min()), float(p.max())))
 
 

@@ -98,6 +98,8 @@ class ArxModel:
         cov: their covariance σ²(ΦᵀΦ)⁻¹.
         sse: sum of squared one-step prediction errors over the ``n_eq`` equations.
         n_eq: number of equations (samples used in the fit).
+        sst: total sum of squares of the fitted outputs about their mean; scales the SSE floor of
+            the order criteria.
     """
 
     A: np.ndarray
@@ -109,6 +111,7 @@ class ArxModel:
     cov: np.ndarray = field(repr=False)
     sse: float
     n_eq: int
+    sst: float = np.nan
 
     @property
     def n(self) -> int:
@@ -140,9 +143,26 @@ class ArxModel:
         """Loss function V = SSE / N (MATLAB's LossFcn)."""
         return self.sse / self.n_eq
 
+    def floored_sse(self) -> float:
+        """SSE floored at ε·SST (ε: float64 machine epsilon) for order comparisons.
+
+        A fit exact to double precision (noiseless data) leaves an SSE of rounding noise, 0 on one
+        machine and 1e-30 on another; below the floor all such fits count as the same exact fit, so
+        ln V stays finite and the parameter penalties alone rank them. SST = 0 or unknown: the
+        smallest normal float per equation.
+
+        Dissertation: §3.3.1, §6.3 (the order sweep's SSE comparisons).
+        """
+        eps, tiny = np.finfo(float).eps, np.finfo(float).tiny
+        return max(self.sse, eps * self.sst if self.sst > 0 else self.n_eq * tiny)
+
     def criteria(self) -> dict[str, float]:
-        """AIC = N ln V + 2d, FPE = V (1 + d/N)/(1 − d/N), MDL = V (1 + d ln N / N) (MATLAB)."""
-        N, d, V = self.n_eq, self.n_params, self.loss
+        """AIC = N ln V + 2d, FPE = V (1 + d/N)/(1 − d/N), MDL = V (1 + d ln N / N) (MATLAB).
+
+        V is the floored SSE over N (see :meth:`floored_sse`).
+        """
+        N, d = self.n_eq, self.n_params
+        V = self.floored_sse() / N
         return {
             "aic": N * np.log(V) + 2 * d,
             "fpe": V * (1 + d / N) / (1 - d / N),
@@ -313,12 +333,13 @@ def fit_arx(
     theta = theta_s / scale
     resid = target - phi @ theta
     sse = float(resid @ resid)
+    sst = float(((target - target.mean()) ** 2).sum())
     n_eq = len(target)
     cov = (sse / (n_eq - d)) * np.linalg.inv(phi_s.T @ phi_s) / np.outer(scale, scale)
     A = np.concatenate([[1.0], theta[:n]])
     B = np.concatenate([np.zeros(delay - 1 if m else 0), theta[n:]])
     return ArxModel(A=A, B=B, dt=h, delay=delay, m=m, param_std=np.sqrt(np.diag(cov)), cov=cov,
-                    sse=sse, n_eq=n_eq)
+                    sse=sse, n_eq=n_eq, sst=sst)
 
 
 @dataclass(frozen=True)
@@ -406,10 +427,10 @@ def order_sweep(
         model = fit_arx(y[start:], None if u is None else u[start:], n, m, delay, t)
         models[n] = model
         basis = prev if rule == "sse" else spread
-        improvement = None if prev is None else (prev - model.sse) / basis
+        improvement = None if prev is None else (prev - model.floored_sse()) / basis
         rows.append({"n": n, "sse": model.sse, "improvement": improvement,
                      "unexplained_pct": 100.0 * model.sse / spread, **model.criteria()})
-        prev = model.sse
+        prev = model.floored_sse()
     table = pd.DataFrame(rows)
     selected, stopped = max_order, False
     for n in range(1, max_order):
