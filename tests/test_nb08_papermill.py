@@ -116,7 +116,7 @@ def test_ch7_scans_of_the_gap_scenes(run):
         assert ch7["pass_step_m"][sc] == pytest.approx(0.008)
         assert ch7["components"][sc] == 3 and ch7["gaps"][sc]["separated"] and not ch7["gaps"][sc]["merged"]
         assert all(w["width_m"] == pytest.approx(0.096, abs=1e-6) for w in ch7["extracted_size_m"][sc].values())
-        assert ch7["height_error_correlation"]["per_scene"][sc]["spearman"] == 1.0
+        assert ch7["height_error_correlation"]["per_scene"][sc]["spearman"] == pytest.approx(1.0, abs=1e-12)  # ranks in order
         assert 0.0 < ch7["shift_m"][sc] < 0.2 and res["edge_error_mm"][sc] < 30.0
         levels = list(ch7["error_level_kohm"][sc].values())
         assert levels == sorted(levels) and min(levels) > 4.0  # box1 (40.9 mm) < box2 < box3 (55.4 mm), all above T
