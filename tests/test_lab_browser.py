@@ -80,61 +80,6 @@ def _wait_for_server(proc: subprocess.Popen, url: str, log) -> None:
     raise TimeoutError(f"jupyter lab did not answer {url} within {TIMEOUT_S} s")
 
 
-@pytest.fixture(scope="module")
-def lab(tmp_path_factory):
-    chromium, chromedriver = _browser()
-    from selenium import webdriver
-    from selenium.webdriver.chrome.service import Service
-
-    tmp = tmp_path_factory.mktemp("lab")
-    for plugin, values in SETTINGS.items():
-        f = tmp / "settings" / f"{plugin}.jupyterlab-settings"
-        f.parent.mkdir(parents=True, exist_ok=True)
-        f.write_text(json.dumps(values))
-    (tmp / "config").mkdir()
-    (tmp / "config" / "jupyter_server_config.json").write_text(json.dumps({
-        "LabApp": {"news_url": None, "check_for_updates_class": "jupyterlab.NeverCheckForUpdate",
-                   "expose_app_in_browser": True},
-        "LanguageServerManager": {"autodetect": False},
-    }))
-    env = dict(os.environ, JUPYTER_CONFIG_DIR=str(tmp / "config"), JUPYTER_RUNTIME_DIR=str(tmp / "runtime"),
-               JUPYTERLAB_SETTINGS_DIR=str(tmp / "settings"), JUPYTERLAB_WORKSPACES_DIR=str(tmp / "workspaces"))
-    port, token = _free_port(), secrets.token_hex(16)
-    cmd = [sys.executable, "-m", "jupyterlab", "--no-browser", "--ServerApp.ip=127.0.0.1",
-           f"--ServerApp.port={port}", "--ServerApp.port_retries=0", f"--IdentityProvider.token={token}",
-           f"--ServerApp.root_dir={ROOT}", "--ServerApp.terminals_enabled=False"]
-    if os.geteuid() == 0:
-        cmd.append("--allow-root")
-    log = open(tmp / "server.log", "w+b")
-    proc = subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
-    driver = None
-    try:
-        base = f"http://127.0.0.1:{port}"
-        _wait_for_server(proc, f"{base}/api/status?token={token}", log)
-        options = webdriver.ChromeOptions()
-        options.binary_location = chromium
-        for flag in CHROMIUM_FLAGS + [f"--user-data-dir={tmp / 'chromium'}"]:
-            options.add_argument(flag)
-        driver = webdriver.Chrome(options=options, service=Service(executable_path=chromedriver))
-        driver.set_script_timeout(TIMEOUT_S)
-        driver.get(f"{base}/lab/workspaces/browser-test?reset&token={token}")  # one page for every notebook
-        _wait(driver, "return !!(window.jupyterapp && document.querySelector('#jp-main-dock-panel'));",
-              "JupyterLab's page loaded")
-        driver.execute_async_script(RESTORED)
-        yield driver
-    finally:
-        if driver is not None:
-            driver.quit()
-        if proc.poll() is None:
-            os.killpg(proc.pid, signal.SIGTERM)  # the server's own process group: the server and its kernels
-            try:
-                proc.wait(timeout=20)
-            except subprocess.TimeoutExpired:
-                os.killpg(proc.pid, signal.SIGKILL)
-                proc.wait()
-        log.close()
-
-
 def _wait(driver, script: str, what: str, *args):
     """Poll a JS expression until it returns a truthy value; fail with its last value."""
     deadline, value = time.monotonic() + TIMEOUT_S, None
@@ -199,6 +144,61 @@ panel.sessionContext.shutdown().then(() => {
   done(true);
 }, e => done(String(e)));
 """
+
+
+@pytest.fixture(scope="module")
+def lab(tmp_path_factory):
+    chromium, chromedriver = _browser()
+    from selenium import webdriver
+    from selenium.webdriver.chrome.service import Service
+
+    tmp = tmp_path_factory.mktemp("lab")
+    for plugin, values in SETTINGS.items():
+        f = tmp / "settings" / f"{plugin}.jupyterlab-settings"
+        f.parent.mkdir(parents=True, exist_ok=True)
+        f.write_text(json.dumps(values))
+    (tmp / "config").mkdir()
+    (tmp / "config" / "jupyter_server_config.json").write_text(json.dumps({
+        "LabApp": {"news_url": None, "check_for_updates_class": "jupyterlab.NeverCheckForUpdate",
+                   "expose_app_in_browser": True},
+        "LanguageServerManager": {"autodetect": False},
+    }))
+    env = dict(os.environ, JUPYTER_CONFIG_DIR=str(tmp / "config"), JUPYTER_RUNTIME_DIR=str(tmp / "runtime"),
+               JUPYTERLAB_SETTINGS_DIR=str(tmp / "settings"), JUPYTERLAB_WORKSPACES_DIR=str(tmp / "workspaces"))
+    port, token = _free_port(), secrets.token_hex(16)
+    cmd = [sys.executable, "-m", "jupyterlab", "--no-browser", "--ServerApp.ip=127.0.0.1",
+           f"--ServerApp.port={port}", "--ServerApp.port_retries=0", f"--IdentityProvider.token={token}",
+           f"--ServerApp.root_dir={ROOT}", "--ServerApp.terminals_enabled=False"]
+    if os.geteuid() == 0:
+        cmd.append("--allow-root")
+    log = open(tmp / "server.log", "w+b")
+    proc = subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    driver = None
+    try:
+        base = f"http://127.0.0.1:{port}"
+        _wait_for_server(proc, f"{base}/api/status?token={token}", log)
+        options = webdriver.ChromeOptions()
+        options.binary_location = chromium
+        for flag in CHROMIUM_FLAGS + [f"--user-data-dir={tmp / 'chromium'}"]:
+            options.add_argument(flag)
+        driver = webdriver.Chrome(options=options, service=Service(executable_path=chromedriver))
+        driver.set_script_timeout(TIMEOUT_S)
+        driver.get(f"{base}/lab/workspaces/browser-test?reset&token={token}")  # one page for every notebook
+        _wait(driver, "return !!(window.jupyterapp && document.querySelector('#jp-main-dock-panel'));",
+              "JupyterLab's page loaded")
+        driver.execute_async_script(RESTORED)
+        yield driver
+    finally:
+        if driver is not None:
+            driver.quit()
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGTERM)  # the server's own process group: the server and its kernels
+            try:
+                proc.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                os.killpg(proc.pid, signal.SIGKILL)
+                proc.wait()
+        log.close()
 
 
 def _screenshot(driver, stem: str) -> None:
