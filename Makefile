@@ -33,7 +33,9 @@ test: setup
 
 ## reproduce: run every notebook on the shipped datasets → figures/ and data/processed/ (runs/ keeps the
 ## executed copies); independent notebooks run side by side ($(JOBS) at a time), each prints its wall time
-RUNS := $(NOTEBOOKS:notebooks/%.ipynb=run-%) run-01_ch4_harvard_ssa run-04_ch6_multilink run-05_ch6_multilink
+# the longest chains first, so that the two slots finish together
+FIRST := run-04_ch6_multilink run-05_ch6_multilink run-02_firm_touch_force_control
+RUNS  := $(FIRST) $(filter-out $(FIRST),$(NOTEBOOKS:notebooks/%.ipynb=run-%)) run-01_ch4_harvard_ssa
 
 reproduce: setup
 	@mkdir -p runs
