@@ -5,8 +5,6 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 PIP    := $(BIN)/python -m pip --quiet --disable-pip-version-check
 NOTEBOOKS := $(sort $(wildcard notebooks/[0-9][0-9]_*.ipynb))
-PAPERMILL := $(BIN)/papermill -k python3 --cwd . --execution-timeout 1800 --no-progress-bar
-DATASET    = -p raw_dir data/raw/$(1) -p processed_dir data/processed/$(1) -p figures_dir figures/$(1)
 # pytest workers (pytest-xdist; "logical" = one per CPU thread) and notebooks run side by side by `make reproduce`
 WORKERS ?= logical
 JOBS    ?= $(shell nproc 2>/dev/null || echo 2)
@@ -26,37 +24,25 @@ $(STAMP): environment.txt pyproject.toml
 	touch $(STAMP)
 
 ## test: library unit tests, papermill tests, nbval over the committed notebooks (smoke mode), JupyterLab in
-## headless Chromium; test files spread over the CPUs (a notebook's cells stay on one worker, in order)
+## headless Chromium; test files spread over the CPUs (conftest.py groups each file on one worker, in order)
 test: setup
-	KINESTHETIC_SMOKE=1 MPLBACKEND=Agg $(SERIAL_BLAS) $(BIN)/python -m pytest -n $(WORKERS) --dist loadfile \
+	KINESTHETIC_SMOKE=1 MPLBACKEND=Agg $(SERIAL_BLAS) $(BIN)/python -m pytest -n $(WORKERS) --dist loadgroup \
 	    --durations=15 -rfEs --nbval-lax --nbval-current-env --nbval-cell-timeout=600 -q tests notebooks
 
-## reproduce: run every notebook on the shipped datasets → figures/ and data/processed/ (runs/ keeps the
-## executed copies); independent notebooks run side by side ($(JOBS) at a time), each prints its wall time
-# the longest chains first, so that the two slots finish together
-FIRST := run-04_ch6_multilink run-05_ch6_multilink run-02_firm_touch_force_control
-RUNS  := $(FIRST) $(filter-out $(FIRST),$(NOTEBOOKS:notebooks/%.ipynb=run-%)) run-01_ch4_harvard_ssa
+## reproduce: the command a user runs on a finger (python -m kinesthetic run), over each shipped dataset →
+## runs/<dataset>/ (summary.md, manifest.json, processed/, figures/, notebooks/); $(JOBS) datasets at a time,
+## the longest first. ch6_free_errors, ch7_contact and ch7_maps come in as the notebooks' "auto" secondary datasets.
+REPRODUCE := ch6_multilink ch7_free_motion ch7_soft_finger realistic_finger ch4_harvard_ssa ch5_closed_loop ch5_fingers
+ARGS_realistic_finger := -p resample_jitter 0.1 -p offsets linear
 
 reproduce: setup
 	@mkdir -p runs
-	@$(MAKE) --no-print-directory -j$(JOBS) $(RUNS)
+	@$(MAKE) --no-print-directory -j$(JOBS) $(REPRODUCE:%=reproduce-%)
 
-# notebook 05 tunes the models that notebook 04 writes into the same processed_dir
-run-05_root_locus_tuning: run-04_arx_identification
-run-05_ch6_multilink: run-04_ch6_multilink
-
-run-%: NB = $*
-run-%:
-	@mkdir -p runs; s=$$(date +%s); $(SERIAL_BLAS) $(PAPERMILL) notebooks/$(NB).ipynb runs/$*.ipynb $(ARGS) \
-	    && echo "reproduce: $* done in $$(( $$(date +%s) - s )) s"
-
-# the same notebooks on the other shipped datasets (the chain a user runs on their own finger)
-run-01_ch4_harvard_ssa: NB = 01_static_fits_lyapunov
-run-01_ch4_harvard_ssa: ARGS = $(call DATASET,ch4_harvard_ssa)
-run-04_ch6_multilink: NB = 04_arx_identification
-run-04_ch6_multilink: ARGS = $(call DATASET,ch6_multilink) -p paper_model none
-run-05_ch6_multilink: NB = 05_root_locus_tuning
-run-05_ch6_multilink: ARGS = $(call DATASET,ch6_multilink)
+reproduce-%:
+	@s=$$(date +%s); $(SERIAL_BLAS) $(BIN)/python -m kinesthetic run data/raw/$* --out runs/$* --no-progress \
+	    $(ARGS_$*) > runs/$*.log 2>&1 || { cat runs/$*.log; exit 1; }; \
+	    echo "reproduce: $* done in $$(( $$(date +%s) - s )) s → runs/$*/summary.md"
 
 ## notebooks: re-execute the committed notebooks in place (outputs of one clean top-to-bottom run)
 notebooks: setup
