@@ -73,7 +73,7 @@ def test_reference_kinds_of_the_contract_are_those_the_references_implement():
 @pytest.mark.parametrize("folder", sorted(p.parent.name for p in RAW_DIR.glob("*/setup.json")))
 def test_shipped_setups_load_and_declare_themselves_simulated(folder):
     s = load_setup(RAW_DIR / folder)
-    assert s.simulated is True and s.is_reproduction
+    assert s.simulated is True and (s.is_reproduction or folder == "realistic_finger")  # the one "your finger" example
     assert "setup.json" in (RAW_DIR / folder / "README.md").read_text()
     for label in s.controllers:
         from_entry(s.controller_entry(label))

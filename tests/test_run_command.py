@@ -192,7 +192,7 @@ def test_every_selected_notebook_ran_and_the_chain_exits_0(chain_run):
     manifest = json.loads((out / "manifest.json").read_text())
     status = {r["name"][:2]: r["status"] for r in manifest["notebooks"]}
     assert all(status[k] == "ok" for k in chain_run["only"]), status
-    assert {k for k, s in status.items() if s == "not applicable"} == {"02", "08"}
+    assert {k for k, s in status.items() if s == "not applicable"} == {"02", "08", "09"}  # no raster runs; no declared finger model to simulate
     assert all(r["wall_s"] > 0 for r in manifest["notebooks"] if r["status"] == "ok")
     for key in chain_run["only"]:
         name = next(s.name for s in chain_run["steps"] if s.key == key)
@@ -298,7 +298,7 @@ def test_values_are_cast_as_papermill_casts_them_then_checked_against_the_declar
 
 @pytest.mark.parametrize("name, expected", [
     ("ch4_harvard_ssa", ["01", "02"]), ("ch5_fingers", ["01"]), ("ch5_closed_loop", ["03"]),
-    ("ch7_soft_finger", ["04", "05"]), ("ch6_multilink", ["04", "05", "07", "08"]), ("ch7_free_motion", ["06"])])
+    ("ch7_soft_finger", ["04", "05"]), ("ch6_multilink", ["04", "05", "07", "08"]), ("ch7_free_motion", ["06", "09"])])
 def test_each_shipped_main_dataset_runs_the_notebooks_that_reproduce_it(name, expected):
     """What `make reproduce` runs: every notebook on its shipped default dataset, nothing else."""
     from kinesthetic.io import load_setup
