@@ -39,7 +39,7 @@ import numpy as np
 from kinesthetic import loop
 from kinesthetic.controllers import DiscreteController
 from kinesthetic.firmware import toolchain
-from kinesthetic.firmware.harness import controller_files
+from kinesthetic.firmware.harness import CYCLE_COUNTER_C, controller_files
 
 GDB_PORT = 1234  #: simavr's GDB port (fixed in simavr 1.6)
 LOCK_FILE = Path(tempfile.gettempdir()) / "kinesthetic_simavr_gdb.lock"
@@ -56,18 +56,7 @@ volatile struct pil_mailbox pil_mailbox;
 
 void __attribute__((noinline)) pil_exchange(void) { __asm__ volatile(""); }  /* host breakpoint */
 
-static volatile uint16_t t1_overflows;
-ISR(TIMER1_OVF_vect) { ++t1_overflows; }
-
-static uint32_t __attribute__((noinline)) cycles_now(void)
-{
-    uint8_t sreg = SREG;
-    cli();
-    uint16_t lo = TCNT1, hi = t1_overflows;
-    if ((TIFR1 & _BV(TOV1)) && lo < 0x8000u) ++hi;
-    SREG = sreg;
-    return ((uint32_t)hi << 16) | lo;
-}
+@CYCLES@
 
 int main(void)
 {
@@ -157,7 +146,7 @@ class McuController:
         self._tmp = tempfile.TemporaryDirectory(prefix="kinesthetic_pil_")
         folder = Path(self._tmp.name)
         main = folder / f"pil_{prefix}.c"
-        main.write_text(PIL_C.replace("@P@", prefix))
+        main.write_text(PIL_C.replace("@CYCLES@", CYCLE_COUNTER_C).replace("@P@", prefix))
         elf = toolchain.compile_elf([main, c_file], folder / f"pil_{prefix}.elf", [c_file.parent])
         syms = toolchain.symbols(elf)
         self._box, bp = syms["pil_mailbox"], syms["pil_exchange"]
