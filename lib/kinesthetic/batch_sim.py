@@ -109,7 +109,7 @@ def simulate_arx_runs(finger: ArxFinger, controller: DiscreteController, referen
                      **{k: v.T for k, v in out.items()})  # (M, n) views of the sample-major arrays
 
 
-BLOCK = 2048  #: runs simulated together: each step's arrays stay in the CPU cache
+BLOCK = 1024  #: runs simulated together: each step's arrays stay in the CPU cache
 
 
 def _simulate_block(finger: ArxFinger, controller: DiscreteController, ref_t: np.ndarray, z: np.ndarray,
@@ -132,21 +132,23 @@ def _simulate_block(finger: ArxFinger, controller: DiscreteController, ref_t: np
     meas = np.full(m, lo)
     no_noise = np.zeros(m)
     first_onset = float(onset.min()) if m else np.inf
+    out_y, out_e, out_u, out_m = out["y"], out["error"], out["p_cmd"], out["p_meas"]
+    out_y[0], out_m[0] = y, meas
+    clip = not (lo <= controller.u_min and controller.u_max <= hi)  # the plant's range binds only if wider
     for k in range(n):
-        e = ref_t[k] - y
+        e = np.subtract(ref_t[k], out_y[k], out=out_e[k])  # the log's rows are the loop's arrays: no copies
         v = num[0] * e
         for coef, past in zip(num[1:], c_e):
             v += coef * past
         for coef, past in zip(den[1:], c_u):
             v -= coef * past
-        u = np.minimum(np.maximum(v, controller.u_min), controller.u_max)
+        u = np.minimum(np.maximum(v, controller.u_min), controller.u_max, out=out_u[k])
         if controller.order:
             c_u = [u if controller.antiwindup else v] + c_u[:-1]
             c_e = [e] + c_e[:-1]
-        out["y"][k], out["error"][k], out["p_cmd"][k], out["p_meas"][k] = y, e, u, meas
         if k == n - 1:
             break
-        p_cmd = np.clip(u, lo, hi)
+        p_cmd = np.clip(u, lo, hi) if clip else u
         ripple = no_noise
         if ripple_on:
             sd = np.where(p_cmd >= p_prev, finger.ripple_inflate_kpa, finger.ripple_deflate_kpa)
@@ -166,7 +168,9 @@ def _simulate_block(finger: ArxFinger, controller: DiscreteController, ref_t: np
             y_on = np.where(active & np.isnan(y_on), y, y_on)
             level = np.where(active, y_on - contact_rate * (t - onset), np.inf)
             held[k + 1] = y > level
-            y = np.minimum(y, level)  # the measurement; the finger's own state (y_hist) stays free
+            np.minimum(y, level, out=out_y[k + 1])  # the measurement; the finger's own state (y_hist) stays free
+        else:
+            out_y[k + 1] = y
         p_lag = p_cmd + (p_lag - p_cmd) * finger._lag
         p_prev = p_cmd
-        meas = p_lag + ripple
+        np.add(p_lag, ripple, out=out_m[k + 1])
