@@ -21,7 +21,7 @@ from kinesthetic.controllers import DiscreteController, to_entry  # noqa: E402
 
 PLANT = {"num": [26.85, -0.2633], "den": [1.0, -0.4305, 0.04118], "h_s": 0.15}
 NOISE = {"noise_std": 0.4, "ripple_inflate_kpa": 0.02, "ripple_deflate_kpa": 0.006}
-WORKERS, ITEMS, RUNS_PER_ITEM = 2, 8, 20_000
+WORKERS, ITEMS, RUNS_PER_ITEM = 2, 8, 80_000  # items of a few seconds each
 
 
 def main() -> None:
