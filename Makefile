@@ -12,7 +12,7 @@ JOBS    ?= $(shell nproc 2>/dev/null || echo 2)
 SERIAL_BLAS := OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1
 ALLOW_ROOT := $(if $(filter 0,$(shell id -u)),--allow-root)
 
-.PHONY: setup test reproduce notebooks data lab bench clean
+.PHONY: setup test reproduce ledger notebooks data lab bench clean
 
 setup: $(STAMP)
 
@@ -38,11 +38,16 @@ ARGS_realistic_finger := -p resample_jitter 0.1 -p offsets linear
 reproduce: setup
 	@mkdir -p runs
 	@$(MAKE) --no-print-directory -j$(JOBS) $(REPRODUCE:%=reproduce-%)
+	@$(BIN)/python -m kinesthetic ledger $(REPRODUCE:%=runs/%) --csv data/processed/ledger.csv
 
 reproduce-%:
 	@s=$$(date +%s); $(SERIAL_BLAS) $(BIN)/python -m kinesthetic run data/raw/$* --out runs/$* --no-progress \
 	    $(ARGS_$*) > runs/$*.log 2>&1 || { cat runs/$*.log; exit 1; }; \
 	    echo "reproduce: $* done in $$(( $$(date +%s) - s )) s → runs/$*/summary.md"
+
+## ledger: LEDGER.md from the committed notebooks' closing tables (tests/test_ledger.py checks it is current)
+ledger: setup
+	$(BIN)/python -m kinesthetic ledger --md LEDGER.md
 
 ## notebooks: re-execute the committed notebooks in place (outputs of one clean top-to-bottom run)
 notebooks: setup

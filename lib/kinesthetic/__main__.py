@@ -5,6 +5,8 @@ Runs every notebook the dataset folder allows, in chain order, into one output f
 ``python -m kinesthetic batch run DATASET_DIR ...`` runs the same chain over several datasets,
 ``python -m kinesthetic batch montecarlo DATASET_DIR`` simulates many free runs of the experiment
 a setup.json declares, both on a Dask cluster (:mod:`kinesthetic.batch`, ``--scheduler``).
+``python -m kinesthetic ledger [PATH ...]`` collects the closing tables of executed notebooks
+(:mod:`kinesthetic.runner.ledger`).
 """
 
 from __future__ import annotations
@@ -68,6 +70,13 @@ def _parser() -> argparse.ArgumentParser:
     bm.add_argument("--duration", type=float, default=30.0, metavar="S", help="length of each run in s (default 30)")
     bm.add_argument("--settled", type=float, default=6.0, metavar="S", help="alarms watched after this time (default 6 s)")
     bm.add_argument("--seed", type=int, default=9)
+    led = sub.add_parser("ledger", help="collect the notebooks' closing tables into ledger.csv / LEDGER.md",
+                         description="Collect every closing table and inputs table of executed notebooks.")
+    led.add_argument("paths", metavar="PATH", nargs="*",
+                     help="notebooks, or run-command output folders (their notebooks/); "
+                          "default: the committed notebooks")
+    led.add_argument("--csv", metavar="FILE", help="write the ledger as CSV here")
+    led.add_argument("--md", metavar="FILE", help="write the per-chapter summary (LEDGER.md) here")
     for p in (br, bm):
         p.add_argument("--out", metavar="DIR", help="output folder (default: runs/batch-<command>)")
         p.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="an existing Dask scheduler (default: a LocalCluster)")
@@ -100,9 +109,47 @@ def _batch(args) -> int:
     return 0
 
 
+def _ledger(args) -> int:
+    from pathlib import Path
+
+    import pandas as pd
+
+    from kinesthetic.report import atomic_path, write_csv
+    from kinesthetic.runner import ledger
+
+    frames = []
+    for given in args.paths or [None]:
+        if given is None:
+            frames.append(ledger.collect(ledger.committed_notebooks(), run="committed"))
+            continue
+        path = Path(given).resolve()
+        if path.is_dir():
+            frames.append(ledger.collect(sorted((path / "notebooks").glob("*.ipynb")), run=path.name))
+        elif path.is_file():
+            frames.append(ledger.collect([path], run=path.parent.name))
+        else:
+            raise FileNotFoundError(f"ledger: {given} is neither a notebook nor a run folder")
+    table = pd.concat(frames, ignore_index=True)
+    if args.csv:
+        print(f"{len(table)} rows → {write_csv(table, Path(args.csv).resolve())}")
+    if args.md:
+        with atomic_path(Path(args.md).resolve()) as tmp:
+            tmp.write_text(ledger.markdown(table), encoding="utf-8")
+        print(f"→ {Path(args.md).resolve()}")
+    if not (args.csv or args.md):
+        print(ledger.markdown(table))
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of ``python -m kinesthetic`` and the ``kinesthetic`` console script."""
     args = _parser().parse_args(argv)
+    if args.command == "ledger":
+        try:
+            return _ledger(args)
+        except (FileNotFoundError, ValueError) as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
     if args.command == "batch":
         try:
             return _batch(args)

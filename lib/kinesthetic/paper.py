@@ -14,11 +14,24 @@ from typing import Any
 
 @dataclass(frozen=True)
 class Published:
-    """A number (or list of numbers) as printed in the dissertation."""
+    """A number (or list of numbers, or a statement) as printed in the dissertation."""
 
     value: Any
     source: str
     note: str = ""
+
+
+@dataclass(frozen=True)
+class Tolerance:
+    """How far a check may land from a printed value, and why — decided before comparing.
+
+    ``why`` names the justification: the printed precision, a measurement resolution (one
+    sample period), or a stated sampling effect. ``rel`` makes ``tol`` relative to |printed|.
+    """
+
+    tol: float
+    why: str
+    rel: bool = False
 
 
 PAPER: dict[str, Published] = {
@@ -142,12 +155,84 @@ PAPER: dict[str, Published] = {
 }
 
 
+TOLERANCES: dict[str, Tolerance] = {}
+
+
+def _add(published: dict[str, Published] | None = None,
+         tolerances: dict[str, Tolerance] | None = None) -> None:
+    """Register printed results and tolerances; a key given twice, or a tolerance for an
+    unknown key, is an error (each notebook's checks own one block below)."""
+    for key, entry in (published or {}).items():
+        if key in PAPER:
+            raise ValueError(f"kinesthetic.paper: {key!r} is published twice")
+        PAPER[key] = entry
+    for key, tol in (tolerances or {}).items():
+        if key not in PAPER:
+            raise ValueError(f"kinesthetic.paper: tolerance for unknown key {key!r}")
+        if key in TOLERANCES:
+            raise ValueError(f"kinesthetic.paper: tolerance for {key!r} is given twice")
+        if not tol.tol >= 0 or not tol.why:
+            raise ValueError(f"kinesthetic.paper: tolerance for {key!r} needs tol >= 0 and a why")
+        TOLERANCES[key] = tol
+
+
+# --- notebook 01: tolerances and further printed results it checks -------------------------
+_add(tolerances={
+})
+
+# --- notebook 02 ------------------------------------------------------------------------------
+_add(tolerances={
+})
+
+# --- notebook 03 ------------------------------------------------------------------------------
+_add(tolerances={
+})
+
+# --- notebook 04 ------------------------------------------------------------------------------
+_add(tolerances={
+})
+
+# --- notebook 05 ------------------------------------------------------------------------------
+_add(tolerances={
+})
+
+# --- notebook 06 ------------------------------------------------------------------------------
+_add(tolerances={
+})
+
+# --- notebook 07 ------------------------------------------------------------------------------
+_add(tolerances={
+})
+
+# --- notebook 08 ------------------------------------------------------------------------------
+_add(tolerances={
+})
+
+# --- notebook 09 ------------------------------------------------------------------------------
+_add(tolerances={
+})
+
+
+def _missing(key: str) -> KeyError:
+    import difflib
+
+    near = difflib.get_close_matches(key, list(PAPER), n=3)
+    return KeyError(f"no published number {key!r} in kinesthetic.paper; close: {near}")
+
+
+def tolerance(key: str) -> Tolerance:
+    """The tolerance decided for checks of ``key`` (KeyError naming the key when none is)."""
+    if key not in PAPER:
+        raise _missing(key)
+    if key not in TOLERANCES:
+        raise KeyError(f"kinesthetic.paper gives no tolerance for {key!r}: add one, with its "
+                       "justification, to the block of the notebook that checks it")
+    return TOLERANCES[key]
+
+
 def value(key: str) -> Any:
     """The printed value for ``key`` (raises KeyError naming the key and listing close ones)."""
     try:
         return PAPER[key].value
     except KeyError:
-        import difflib
-
-        near = difflib.get_close_matches(key, list(PAPER), n=3)
-        raise KeyError(f"no published number {key!r} in kinesthetic.paper; close: {near}") from None
+        raise _missing(key) from None

@@ -1,7 +1,13 @@
-"""Writing results and the closing "dissertation | reproduced | tolerance | status" table.
+"""Writing results, and the closing table of checks against the dissertation.
 
 Every output is written whole or not at all: it goes to a temporary file in the target
 folder first and is moved into place with :func:`os.replace` (atomic on POSIX).
+
+A closing table holds only checks (:func:`check`, :func:`claim`): a value computed from data, or
+from printed inputs by an independent path, against a printed one, with the tolerance that
+:mod:`kinesthetic.paper` decided for it. What a simulation was built from is listed apart
+(:func:`inputs_table`). :func:`show_ledger` displays both and carries them, machine-readable,
+in the notebook's output for the repository's ledger (:mod:`kinesthetic.runner.ledger`).
 """
 
 from __future__ import annotations
@@ -18,6 +24,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from kinesthetic import paper as _paper
 from kinesthetic.paths import output_dir, resolve
 
 STATUS_OK = "reproduced"
@@ -26,7 +33,18 @@ STATUS_PRINTING_ERROR = "printing error shown"
 STATUS_NO_ERROR = "NO DISCREPANCY"
 STATUS_INPUT = "used as printed"
 STATUS_CALIBRATED = "calibrated to it"
-KINDS = ("match", "printing_error", "input", "calibrated")
+ROW_KINDS = ("match", "printing_error", "input", "calibrated")
+#: the kinds of evidence a check row is (the ledger counts rows per status and evidence)
+EVIDENCE = {
+    "computed": "independent computation from printed inputs (errata, stability, reductions)",
+    "recovered": "recovered from data simulated with the printed value (a pipeline check)",
+    "calibrated": "an unpublished model parameter was chosen so that this comes out",
+    "physics": "reproduced from simulated physics that was not tuned to it",
+}
+CLAIM_HOLDS = "holds"
+CLAIM_FAILS = "does not hold"
+#: the MIME type under which show_ledger stores its tables in a notebook's outputs
+LEDGER_MIME = "application/vnd.kinesthetic.ledger+json"
 
 
 @contextmanager
@@ -134,8 +152,8 @@ def compare(
     Returns:
         dict with quantity, source, dissertation, reproduced, tolerance, status, note.
     """
-    if kind not in KINDS:
-        raise ValueError(f"compare(kind={kind!r}): expected one of {KINDS}")
+    if kind not in ROW_KINDS:
+        raise ValueError(f"compare(kind={kind!r}): expected one of {ROW_KINDS}")
     if not tol >= 0:
         raise ValueError(f"compare(tol={tol!r}) for {quantity!r}: expected a tolerance >= 0")
     if kind == "printing_error" and not note:
@@ -163,10 +181,126 @@ def compare(
     }
 
 
+def _printed(key: str, item: int | None) -> Any:
+    printed = _paper.value(key)
+    if item is None:
+        return printed
+    if not isinstance(printed, (list, tuple)) or not -len(printed) <= item < len(printed):
+        raise ValueError(f"check({key!r}, item={item!r}): the printed value {printed!r} has no such item")
+    return printed[item]
+
+
+def _require_evidence(evidence: str, key: str) -> None:
+    if evidence not in EVIDENCE:
+        raise ValueError(f"check({key!r}, evidence={evidence!r}): expected one of {sorted(EVIDENCE)}")
+
+
+def check(
+    quantity: str,
+    key: str,
+    reproduced: float | None,
+    *,
+    evidence: str,
+    item: int | None = None,
+    printing_error: bool = False,
+    note: str = "",
+) -> dict:
+    """One check row: ``reproduced`` against the printed ``paper.value(key)`` (``[item]``).
+
+    The tolerance is the one :mod:`kinesthetic.paper` decided for ``key``, with its reason.
+    ``evidence`` is one of :data:`EVIDENCE`; ``"calibrated"`` rows agree by construction.
+    ``printing_error=True``: the printed value is wrong and ``reproduced`` is the computation
+    that shows it (``note`` gives that computation in one line); the row is "printing error
+    shown" only when the two differ beyond the tolerance, DIFFERS when nothing was computed.
+    """
+    _require_evidence(evidence, key)
+    if printing_error and evidence == "calibrated":
+        raise ValueError(f"check({key!r}): a calibrated value cannot show a printing error")
+    tol = _paper.tolerance(key)
+    kind = "printing_error" if printing_error else ("calibrated" if evidence == "calibrated" else "match")
+    row = compare(quantity, _printed(key, item), reproduced, tol.tol, rel=tol.rel, kind=kind,
+                  source=_paper.PAPER[key].source, note=note)
+    name = key if item is None else f"{key}[{item}]"
+    return {**row, "key": name, "evidence": evidence, "tolerance_why": tol.why}
+
+
+def claim(quantity: str, key: str, holds: bool, *, evidence: str, note: str) -> dict:
+    """One check row for a qualitative claim of the text (``paper.value(key)`` is the statement).
+
+    ``holds`` must be computed from data; ``note`` says how (what was measured, against what).
+    A claim that does not hold DIFFERS, with ``note`` as its reason.
+    """
+    _require_evidence(evidence, key)
+    if not note:
+        raise ValueError(f"claim({key!r}): the note must say what was measured")
+    return {
+        "quantity": quantity,
+        "source": _paper.PAPER[key].source,
+        "dissertation": _paper.value(key),
+        "reproduced": CLAIM_HOLDS if bool(holds) else CLAIM_FAILS,
+        "tolerance": "—",
+        "status": STATUS_OK if bool(holds) else STATUS_DIFFERS,
+        "note": note,
+        "key": key,
+        "evidence": evidence,
+        "tolerance_why": "a statement: it holds or it does not",
+    }
+
+
+CHECK_COLUMNS = ["quantity", "source", "dissertation", "reproduced", "tolerance", "status", "evidence", "note"]
+LEDGER_COLUMNS = [*CHECK_COLUMNS, "key", "tolerance_why"]
+
+
 def closing_table(rows: Iterable[Mapping]) -> pd.DataFrame:
-    """The closing table of a notebook: one row per published number (see :func:`compare`)."""
-    cols = ["quantity", "source", "dissertation", "reproduced", "tolerance", "status", "note"]
-    return pd.DataFrame(list(rows), columns=cols)
+    """The closing table of a notebook: one row per check (:func:`check`, :func:`claim`)."""
+    rows = list(rows)
+    cols = LEDGER_COLUMNS if any("key" in r for r in rows) else CHECK_COLUMNS[:-2] + ["note"]
+    return pd.DataFrame(rows, columns=cols)
+
+
+def inputs_table(keys: Iterable[str]) -> pd.DataFrame:
+    """The printed values a simulation or an analysis was built from: key, value, source, note."""
+    rows = []
+    for key in keys:
+        entry = _paper.PAPER.get(key)
+        if entry is None:
+            raise KeyError(f"inputs_table: no published number {key!r} in kinesthetic.paper")
+        rows.append({"key": key, "value": entry.value, "source": entry.source, "note": entry.note})
+    return pd.DataFrame(rows, columns=["key", "value", "source", "note"])
+
+
+class Ledger:
+    """A notebook's closing table, with its inputs collapsed below, as one display.
+
+    The rich output is an HTML table plus a ``<details>`` block for the inputs; the same rows go
+    under :data:`LEDGER_MIME`, which :mod:`kinesthetic.runner.ledger` collects.
+    """
+
+    def __init__(self, notebook: str, title: str, checks: pd.DataFrame, inputs: pd.DataFrame | None):
+        self.notebook, self.title, self.checks = notebook, title, checks
+        self.inputs = inputs if inputs is not None else inputs_table([])
+
+    def _payload(self) -> dict:
+        return to_jsonable({"notebook": self.notebook, "table": self.title,
+                            "checks": self.checks.to_dict(orient="records"),
+                            "inputs": self.inputs.to_dict(orient="records")})
+
+    def _repr_mimebundle_(self, include=None, exclude=None) -> dict:
+        shown = self.checks[[c for c in CHECK_COLUMNS if c in self.checks.columns]]
+        html = f"<h4>{self.title}</h4>" + shown.to_html(index=False)
+        text = f"{self.title}\n{shown.to_string(index=False)}"
+        if len(self.inputs):
+            html += (f"<details><summary>Inputs: {len(self.inputs)} printed values this notebook's "
+                     f"data or analysis were built from (used as printed, not checks)</summary>"
+                     f"{self.inputs.to_html(index=False)}</details>")
+            text += f"\n\nInputs ({len(self.inputs)} values used as printed):\n{self.inputs.to_string(index=False)}"
+        return {"text/plain": text, "text/html": html, LEDGER_MIME: self._payload()}
+
+
+def show_ledger(notebook: str, title: str, checks: pd.DataFrame, inputs: pd.DataFrame | None = None) -> Ledger:
+    """Display ``checks`` (from :func:`closing_table`) and ``inputs`` (from :func:`inputs_table`)
+    as the notebook's ledger entry named ``title``; make it the last expression of the cell."""
+    return Ledger(notebook, title, checks, inputs)
 
 
 def all_reproduced(table: pd.DataFrame) -> bool:

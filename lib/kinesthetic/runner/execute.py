@@ -4,7 +4,7 @@ Everything is checked before the first notebook starts: the folder, its ``setup.
 notebooks apply (:mod:`kinesthetic.runner.chain`) and every ``-p`` parameter
 (:mod:`kinesthetic.runner.parameters`). The notebooks then run with papermill, in chain order,
 into ``<out>.partial/`` (``processed/``, ``figures/``, ``notebooks/``); at the end
-``manifest.json`` and ``summary.md`` are written and the folder is renamed to ``<out>`` (an
+``manifest.json``, ``processed/ledger.csv`` (the closing tables) and ``summary.md`` are written and the folder is renamed to ``<out>`` (an
 existing ``<out>`` is replaced only then). A notebook that fails stops the chain; the partial
 folder, with the failed executed notebook and a manifest, is renamed to ``<out>.failed/`` and
 ``<out>`` is left as it was.
@@ -26,8 +26,8 @@ from tqdm import tqdm
 
 from kinesthetic.io import load_setup
 from kinesthetic.paths import RAW_DIR, ROOT, input_dir, resolve
-from kinesthetic.report import write_json
-from kinesthetic.runner import chain, manifest, parameters
+from kinesthetic.report import write_csv, write_json
+from kinesthetic.runner import chain, ledger, manifest, parameters
 from kinesthetic.runner.summary import write_summary
 
 __all__ = ["RunError", "Prepared", "prepare", "execute", "default_out"]
@@ -181,6 +181,8 @@ def execute(run: Prepared, progress: bool = True, timeout_s: float = 1800) -> Pa
         rec.update(status="ok", wall_s=time.perf_counter() - t0)
     bar.close()
     write_json(partial / "manifest.json", _manifest(run, records, started))
+    write_csv(ledger.collect(sorted((partial / "notebooks").glob("*.ipynb")), run=run.dataset.name),
+              partial / "processed" / "ledger.csv")
     write_summary(partial, run.dataset, run.setup_line, records, run.reproduction)
     _replace_dir(partial, run.out)
     shutil.rmtree(failed, ignore_errors=True)
