@@ -185,7 +185,32 @@ _add(tolerances={
 })
 
 # --- notebook 03 ------------------------------------------------------------------------------
-_add(tolerances={
+_H5 = "an event time: one sample period h = 0.2 s of Eq. (5.7)"
+_add(published={
+    "ch5.zero_z": Published(-0.955, "Eq. (5.7)", "(z + zc) as printed puts the zero at z = −zc"),
+    "ch5.detection_delay_s": Published(0.18, "Fig. 5.7D/F", "detected 1.72 s − impeded ≈ 1.54 s"),
+    "ch5.threshold_slightly_above_free": Published(
+        "T = 33 kΩ is slightly higher than any error value seen while the finger is in free "
+        "displacement", "§5.3.2"),
+    "ch5.error_settles_between_corners": Published(
+        "the tracking error settled around zero between direction changes", "§5.3.1, Fig. 5.6A–C"),
+    "ch5.sinusoid_error_evenly_spread": Published(
+        "with the sinusoidal reference the tracking error is not necessarily smaller, but more "
+        "evenly distributed in time", "§5.3.2, Fig. 5.6A vs 5.7B"),
+}, tolerances={
+    "ch5.Kc": Tolerance(0.005, "printed to 2 decimals (0.07)"),
+    "ch5.zc": Tolerance(0.0005, "printed to 3 decimals (0.955)"),
+    "ch5.zero_z": Tolerance(0.0005, "printed to 3 decimals (0.955)"),
+    "ch5.curv_free_dmin": Tolerance(0.00005, "printed to 4 decimals"),
+    "ch5.curv_free_dmax": Tolerance(0.00005, "printed to 4 decimals"),
+    "ch5.threshold_kohm": Tolerance(0.1, "'slightly higher' is not quantified: margins of 0–20 % "
+                                         "around the rule's 10 % move T by ±10 %", rel=True),
+    "ch5.impeded_s": Tolerance(0.2, _H5),
+    "ch5.detected_s": Tolerance(0.2, _H5),
+    "ch5.detection_delay_s": Tolerance(0.2, "a difference of two sampled event times: one sample "
+                                            "period h = 0.2 s"),
+    "ch5.light_settle_s": Tolerance(0.2, _H5),
+    "ch5.firm_settle_s": Tolerance(0.2, _H5),
 })
 
 # --- notebook 04 ------------------------------------------------------------------------------
