@@ -17,7 +17,9 @@ import pandas as pd
 import papermill as pm
 import pytest
 
+from kinesthetic import report
 from kinesthetic.paths import RAW_DIR, ROOT
+from kinesthetic.runner import ledger
 
 NB = ROOT / "notebooks"
 NB03 = "03_touch_detection_curvature_only"
@@ -65,6 +67,32 @@ def test_nb03_on_a_subset_of_the_runs(tmp_path):
     assert res["firm_touch_settle_s"] < res["light_touch_settle_s"]
     assert res["free_error_by_kc_unit_kohm"]["kpa"] > 33.0 > res["free_error_by_kc_unit_kohm"]["psi"]
     assert len(list((tmp_path / "figures").glob("03_*.png"))) == 5
+    # the virtual lab ran Kc = 0.07 PSI/kΩ, zc = 0.955: recovered from the 10-digit logs alone
+    assert res["kc_from_logs_psi_per_kohm"] == pytest.approx(0.07, abs=1e-5)
+    assert res["zc_from_logs"] == pytest.approx(0.955, abs=1e-5)
+    # the two claims of the text, measured on the runs (neither holds on the simulated finger)
+    settled, ramps = res["tracking_ramps_settled"]
+    assert ramps == 3 * 7 and settled <= 3  # 20 s of 5 s triangles: 8 ramps per run, the first left out
+    down = pd.read_csv(raw / "runs.csv").query("run == 'tracking_down'")
+    last_third = down[(down.t_s >= 5.0 + 2.5 * 2 / 3 - 1e-9) & (down.t_s < 7.5 - 1e-9)]
+    assert last_third.error.abs().median() > 2.0 + 1.0  # a falling ramp ends far outside the ±2 kΩ band
+    spread = res["free_time_above_half_max_pct"]
+    assert spread["sinusoid"] + 10.0 < spread["triangle"]  # the sinusoid's error is the more peaked
+    statuses = _ledger_statuses(tmp_path / f"{NB03}.ipynb")
+    assert {k for k, s in statuses.items() if s == report.STATUS_DIFFERS} == {
+        "ch5.error_settles_between_corners", "ch5.sinusoid_error_evenly_spread",
+        "ch5.detection_delay_s", "ch5.light_settle_s", "ch5.firm_settle_s"}
+    assert {k for k, s in statuses.items() if s == report.STATUS_PRINTING_ERROR} == {
+        "ch5.zero_z", "ch5.curv_free_dmin"}
+    assert statuses["ch5.threshold_slightly_above_free"] == report.STATUS_OK
+    assert statuses["ch5.Kc"] == statuses["ch5.impeded_s"] == statuses["ch5.detected_s"] == report.STATUS_OK
+
+
+def _ledger_statuses(notebook) -> dict:
+    """key → status of the Ch. 5 closing table that the executed notebook carries."""
+    (table,) = [t for t in ledger.tables_of(notebook) if t["table"] == "Ch. 5"]
+    assert table["inputs"] and all(r["key"].startswith("ch5.") for r in table["inputs"])
+    return {r["key"]: r["status"] for r in table["checks"]}
 
 
 # --- a finger of its own -----------------------------------------------------------------
@@ -153,7 +181,12 @@ def test_nb03_on_a_finger_of_its_own_without_truth(tmp_path):
     outside = np.flatnonzero((np.abs(poke.y - final) > 8.0).to_numpy() & (poke.t_s >= k_T * H_S).to_numpy())
     assert firm["settle_s"] == pytest.approx(poke.t_s.iloc[outside[-1] + 1], abs=1e-9) and firm["settle_s"] > k_T * H_S
     assert "impeded_s" not in res and "impeded_s" not in firm and res["scoring"].startswith("skipped")
-    assert "free_error_by_kc_unit_kohm" not in res
+    assert "free_error_by_kc_unit_kohm" not in res and "kc_from_logs_psi_per_kohm" not in res
+    sweep = logs["sweep_a"]  # the ramp measure on a finger the repository never simulated
+    phase = sweep.t_s.to_numpy() / (PERIOD_S / 2)
+    medians = [sweep.error.abs()[(phase >= k + 2 / 3 - 1e-9) & (phase < k + 1 - 1e-9)].median() for k in (1, 2, 3)]
+    assert res["tracking_ramps_settled"] == [sum(m <= 8.0 for m in medians), 3]
+    assert ledger.tables_of(tmp_path / f"{NB03}.ipynb") == []  # no closing table for a finger of its own
     figures = sorted(p.name for p in (tmp_path / "figures").glob("03_*.png"))
     assert figures == ["03_fig5_6abc_tracking.png", "03_fig5_7_light_firm_touch.png", "03_fig5_7b_error_distributions.png"]
     text = (tmp_path / f"{NB03}.ipynb").read_text()
