@@ -72,10 +72,10 @@ def test_nb03_on_a_subset_of_the_runs(tmp_path):
     assert res["zc_from_logs"] == pytest.approx(0.955, abs=1e-5)
     # the two claims of the text, measured on the runs (neither holds on the simulated finger)
     settled, ramps = res["tracking_ramps_settled"]
-    assert ramps == 3 * 7 and settled <= 3  # 20 s of 5 s triangles: 8 ramps per run, the first left out
+    assert ramps == 3 * 7 and settled <= 3  # 20 s of 5 s triangles: 8 ramps a run, less the first
     down = pd.read_csv(raw / "runs.csv").query("run == 'tracking_down'")
     last_third = down[(down.t_s >= 5.0 + 2.5 * 2 / 3 - 1e-9) & (down.t_s < 7.5 - 1e-9)]
-    assert last_third.error.abs().median() > 2.0 + 1.0  # a falling ramp ends far outside the ±2 kΩ band
+    assert last_third.error.abs().median() > 2.0 + 1.0  # a falling ramp ends far outside ±2 kΩ
     spread = res["free_time_above_half_max_pct"]
     assert spread["sinusoid"] + 10.0 < spread["triangle"]  # the sinusoid's error is the more peaked
     statuses = _ledger_statuses(tmp_path / f"{NB03}.ipynb")
@@ -85,7 +85,8 @@ def test_nb03_on_a_subset_of_the_runs(tmp_path):
     assert {k for k, s in statuses.items() if s == report.STATUS_PRINTING_ERROR} == {
         "ch5.zero_z", "ch5.curv_free_dmin"}
     assert statuses["ch5.threshold_slightly_above_free"] == report.STATUS_OK
-    assert statuses["ch5.Kc"] == statuses["ch5.impeded_s"] == statuses["ch5.detected_s"] == report.STATUS_OK
+    for key in ("ch5.Kc", "ch5.zc", "ch5.impeded_s", "ch5.detected_s", "ch5.threshold_kohm"):
+        assert statuses[key] == report.STATUS_OK, key
 
 
 def _ledger_statuses(notebook) -> dict:
@@ -184,9 +185,10 @@ def test_nb03_on_a_finger_of_its_own_without_truth(tmp_path):
     assert "free_error_by_kc_unit_kohm" not in res and "kc_from_logs_psi_per_kohm" not in res
     sweep = logs["sweep_a"]  # the ramp measure on a finger the repository never simulated
     phase = sweep.t_s.to_numpy() / (PERIOD_S / 2)
-    medians = [sweep.error.abs()[(phase >= k + 2 / 3 - 1e-9) & (phase < k + 1 - 1e-9)].median() for k in (1, 2, 3)]
+    in_last_third = [(phase >= k + 2 / 3 - 1e-9) & (phase < k + 1 - 1e-9) for k in (1, 2, 3)]
+    medians = [sweep.error.abs()[m].median() for m in in_last_third]
     assert res["tracking_ramps_settled"] == [sum(m <= 8.0 for m in medians), 3]
-    assert ledger.tables_of(tmp_path / f"{NB03}.ipynb") == []  # no closing table for a finger of its own
+    assert ledger.tables_of(tmp_path / f"{NB03}.ipynb") == []  # a finger of its own: no ledger
     figures = sorted(p.name for p in (tmp_path / "figures").glob("03_*.png"))
     assert figures == ["03_fig5_6abc_tracking.png", "03_fig5_7_light_firm_touch.png", "03_fig5_7b_error_distributions.png"]
     text = (tmp_path / f"{NB03}.ipynb").read_text()
