@@ -193,7 +193,24 @@ _add(tolerances={
 })
 
 # --- notebook 05 ------------------------------------------------------------------------------
-_add(tolerances={
+_add(published={
+    "ch6.design_stable": Published(
+        "Dc(z) = 3.8 (z − 0.7)/(z − 1)² closes a stable loop: Fig. 6.7 simulates it tracking the "
+        "reference", "§6.4.1, Fig. 6.7"),
+    "ch6.spec_met_by_form": Published(
+        "a controller of the form (6.15) meets ζ = 0.707 and ts < 1.5 s on G'(z)", "§6.4.1"),
+    "ch6.design_on_reduced_serves_full": Published(
+        "a controller tuned on the reduced G'(z) (6.13) runs on the finger modelled by G(z) (6.11): "
+        "the loop on G is stable", "§6.3–6.4.1"),
+    "ch7.eq714_is_eq713": Published(
+        "in the time domain the controller Dc(z) of (7.13) is the difference equation (7.14)",
+        "Eq. (7.13)–(7.14)"),
+    "ch7.spec_met_by_form": Published(
+        "a controller of the form (7.13) meets ζ = 0.707 on G(z) (7.10–7.11)", "§7.5.1"),
+}, tolerances={
+    "ch6.zeta": Tolerance(0.0005, "printed to 3 decimals; the worst ζ is recomputed exactly"),
+    "ch7.zeta": Tolerance(0.0005, "printed to 3 decimals; the worst ζ is recomputed exactly"),
+    "ch7.Kc": Tolerance(0.005, "printed to 2 decimals (0.25)"),
 })
 
 # --- notebook 06 ------------------------------------------------------------------------------
