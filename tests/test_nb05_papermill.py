@@ -21,6 +21,7 @@ import pytest
 
 from kinesthetic.controllers import DiscreteController
 from kinesthetic.paths import ROOT
+from kinesthetic.report import LEDGER_MIME
 
 NOTEBOOK = ROOT / "notebooks" / "05_root_locus_tuning.ipynb"
 A_ID, B_ID, DT_ID = [1.0, -0.6, 0.08], [10.0, 0.5], 0.15  # real poles 0.4, 0.2
@@ -221,3 +222,59 @@ def test_figures_written(run):
     names = {p.name for p in (tmp / "figures").iterdir()}
     assert {"05_ch6_root_locus_published.png", "05_ch7_root_locus_published.png", "05_root_locus_tuned.png",
             "05_fig6_7_tracking_ch7.png", "05_fig6_7_tracking_id_finger-A.png", "05_reduced_vs_full_step.png"} <= names
+
+
+def ledger_tables(tmp):
+    """The closing tables the run displayed: {title: check rows} from report.show_ledger's output."""
+    cells = json.loads((tmp / "out.ipynb").read_text())["cells"]
+    return {p["table"]: p["checks"] for c in cells for o in c.get("outputs", [])
+            if (p := o.get("data", {}).get(LEDGER_MIME))}
+
+
+def worst_zeta(poles, dt):
+    """Worst ζ of the oscillatory z-plane poles (complex or negative real), from s = ln(z)/dt."""
+    osc = [p for p in poles if abs(p.imag) > 1e-9 or p.real < 0]
+    s = np.log(np.asarray(osc, dtype=complex)) / dt
+    return float(np.min(-s.real / np.abs(s)))
+
+
+def test_closing_tables_are_checks_with_their_reasons(run):
+    tmp = run[0]
+    tables = ledger_tables(tmp)
+    assert set(tables) == {"Ch. 6 (§6.4.1)", "Ch. 7 (§7.5.1)"}
+    rows = {r["quantity"]: r for t in tables.values() for r in t}
+    assert all(r["evidence"] in ("computed", "calibrated") for r in rows.values())
+    assert not any("SPEC" in str(r["source"]) for r in rows.values())  # only printed numbers as "dissertation"
+    # the Ch. 7 design with the factor h of Eq. (7.14): ζ 0.648 against 0.707 at the printed precision
+    kh = rows["Ch. 7 worst ζ with Kc·h = 0.0375 (the factor h of Eq. 7.14, N = 1)"]
+    assert kh["status"] == "DIFFERS" and kh["tolerance"] == "±0.0005"
+    assert kh["reproduced"] == pytest.approx(0.648, abs=0.001)
+
+
+def test_ch6_design_on_the_full_sixth_order_model(run):
+    """3.8 (z − 0.7)/(z − 1)² around G(z) of Eq. (6.11), roots of the characteristic polynomial here."""
+    tables = ledger_tables(run[0])
+    row = {r["quantity"]: r for r in tables["Ch. 6 (§6.4.1)"]}[
+        "Ch. 6 Kc = 3.8, zc = 0.7: closed loop stable on the full G (6.11)"]
+    A = [1, -0.2956, -0.2534, -0.2808, -0.1212, -0.0847, 0.0371]  # Eq. (6.11), z⁻¹ … z⁻⁶
+    B = [0, 1.419, 0.3242, -0.1622, -0.5952, -0.443, -0.5036]
+    char = np.polyadd(np.polymul([1, -2, 1], A), 3.8 * np.polymul([1, -0.7], B))
+    max_pole = np.abs(np.roots(char)).max()
+    assert max_pole == pytest.approx(2.487, abs=1e-3)
+    assert row["status"] == "DIFFERS" and row["reproduced"] == "does not hold" and f"{max_pole:.3f}" in row["note"]
+
+
+def test_eq_7_14_against_eq_7_13_and_the_zeta_crossing(run):
+    """(7.14) is h·N times (7.13): a DIFFERS claim; the gain where ζ crosses 0.707, found here by a gain
+    scan of the characteristic polynomial, divided by h, against the printed Kc = 0.25."""
+    rows = {r["quantity"]: r for r in ledger_tables(run[0])["Ch. 7 (§7.5.1)"]}
+    eq = rows["Eq. (7.14) stepped literally (N = 1) gives the commands of Dc(z), Eq. (7.13)"]
+    assert eq["status"] == "DIFFERS" and "0.1500 × (7.13)" in eq["note"]
+    A, B, h = [1, -0.4305, 0.04118], [0, 26.85, -0.2633], 0.15  # Eq. (7.10)-(7.11)
+    gains = np.arange(0.02, 0.05, 2e-6)
+    zeta = np.array([worst_zeta(np.roots(np.polyadd(np.polymul([1, -2, 1], A),
+                                                    k * np.polymul(np.poly([0.35, 0.85]), B))), h) for k in gains])
+    crossing = gains[np.flatnonzero(zeta >= 0.707)[-1]]
+    kc = rows["Ch. 7 Kc where the worst ζ crosses 0.707 on the printed zeros, as Kc·h of Eq. (7.14)"]
+    assert kc["reproduced"] == pytest.approx(crossing / h, abs=1e-4)
+    assert kc["reproduced"] == pytest.approx(0.2204, abs=1e-3) and kc["status"] == "DIFFERS"
