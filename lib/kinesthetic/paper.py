@@ -201,11 +201,70 @@ _add(tolerances={
 })
 
 # --- notebook 07 ------------------------------------------------------------------------------
-_add(tolerances={
+_NB07_H6 = "one sample period h = 0.05 s (§6.3): an event time read off sampled data"
+_NB07_H7 = "one sample period h = 0.15 s (§7.4): an event time read off sampled data"
+_add(published={
+    "ch6.firm_contact_held": Published(
+        "the firm touch keeps the contact at every sample after the hold starts (t > 1.8 s)",
+        "Fig. 6.11b"),
+    "ch6.drag_boxes_found": Published(3, "Fig. 6.12b", "each box found by a front and a back edge"),
+    "ch6.drag_error_by_height": Published(
+        "the error level while dragging gives some insight into the height difference", "§6.5"),
+    "ch6.antiwindup_holds_saved": Published(
+        "while the edge block is set the controller holds the command saved the last time "
+        "|e| < 0.25 mm and restarts from it on release", "§6.5"),
+    "ch6.tap_slow_detects_quicker": Published(
+        "the 4 s period with its lower T detected the box quicker on the approach", "§6.5"),
+    "ch6.tap_slow_shorter_distance": Published(
+        "the 4 s period detected the box for a shorter distance (the finger was extended at the "
+        "end of the box's surface)", "§6.5"),
+    "ch7.firm_needs_higher_pressure": Published(
+        "the firm touch's higher reference needs a higher pressure to hold than the light touch",
+        "§7.5.3"),
+    "ch7.edge_boxes_found": Published(3, "Fig. 7.9E–F", "three boxes found 60 and 90 mm apart"),
+}, tolerances={
+    "ch6.firm_impeded_s": Tolerance(0.05, _NB07_H6),
+    "ch6.drag_boxes_found": Tolerance(0, "a count of boxes: exact"),
+    "ch6.debounce_samples": Tolerance(0, "a count of samples: exact"),
+    "ch6.antiwindup_save_below": Tolerance(0.005, "printed to two decimals (0.25 mm)"),
+    "ch6.tap_detection_ratio": Tolerance(
+        0.0625, "one detection of the 4 s run: the 0.1 m box at 0.003 m/s takes ≈ 33 s, 16 "
+        "periods of 2 s, so one detection moves the ratio by 1/16"),
+    "ch7.max_free_error_periodic_kohm": Tolerance(0.05, "printed to one decimal (20.4 kΩ)"),
+    "ch7.max_free_error_constant_kohm": Tolerance(0.05, "printed to one decimal (2.7 kΩ)"),
+    "ch7.touch_impeded_s": Tolerance(0.15, _NB07_H7),
+    "ch7.touch_detected_s": Tolerance(0.15, _NB07_H7),
+    "ch7.touch_detected_firm_s": Tolerance(0.15, _NB07_H7),
+    "ch7.edge_boxes_found": Tolerance(0, "a count of boxes: exact"),
 })
 
 # --- notebook 08 ------------------------------------------------------------------------------
-_add(tolerances={
+_add(published={
+    "ch6.map_height_by_error": Published(
+        "taller boxes give a larger error on the map: the heights are told apart", "§6.5, Fig. 6.13b"),
+    "ch6.wheel_circle_reconstructed": Published(
+        "the circular shape of the valve wheel is easily reconstructed", "§6.5, Fig. 6.13d"),
+    "ch6.wheel_inner_detail_reconstructed": Published(
+        "the inner detail of the valve wheel (hub and spokes) is easily reconstructed",
+        "§6.5, Fig. 6.13d"),
+    "ch7.map_height_by_color": Published(
+        "the varying heights are indicated by the change in color (the amount of error)",
+        "§7.6, Fig. 7.9G–I"),
+    "ch7.map_boxes_found": Published(3, "§7.6, Fig. 7.9H–I", "three boxes told apart 60 and 90 mm apart"),
+    "ch7.map_panels": Published(2, "§7.6", "'Figures 7.9G-H'; 'Figures 7.9G-I' two sentences later "
+                                "and in the caption"),
+}, tolerances={
+    "ch6.map_box_footprint_m": Tolerance(
+        0.005, "one pass step (ch6.raster_step_m = 0.005 m): the map's resolution across the "
+        "passes, the coarser of its two (cells along the passes are 4 mm)"),
+    "ch6.valve_wheel_m": Tolerance(
+        0.005, "one pass step (ch6.raster_step_m = 0.005 m): the map's resolution across the passes"),
+    "ch7.map_box_footprint_m": Tolerance(
+        0.008, "one pass step (ch7.map_step_m = 0.008 m): the map's resolution across the passes"),
+    "ch7.box_gaps_mm": Tolerance(
+        1.5, "one sample of base travel along the passes: 0.01 m/s × h 0.15 s = 1.5 mm"),
+    "ch7.map_boxes_found": Tolerance(0, "a count of boxes: exact"),
+    "ch7.map_panels": Tolerance(0, "a count of figure panels: exact"),
 })
 
 # --- notebook 09 ------------------------------------------------------------------------------
