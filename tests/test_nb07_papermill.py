@@ -10,7 +10,9 @@ import pandas as pd
 import papermill as pm
 import pytest
 
+from kinesthetic import report
 from kinesthetic.paths import RAW_DIR, ROOT
+from kinesthetic.runner import ledger
 
 NB = ROOT / "notebooks" / "07_contact_tasks.ipynb"
 CONTACT_RUNS = ["firm_touch", "drag_23mm", "drag_24mm", "drag_25mm", "tap_2s", "tap_4s"]
@@ -56,3 +58,22 @@ def test_nb07_on_the_contact_runs(tmp_path):
         assert all(abs(e["error_mm"]) < 15.0 for e in sfr["edges"])
     assert d7["drag_gap_60mm"]["fronts_found"] == 1  # saturation anti-windup: the 60 mm gaps are bridged
     assert len(list((tmp_path / "figures").glob("07_*.png"))) == 6
+    tables = {t["table"]: t["checks"] for t in ledger.tables_of(tmp_path / "out.ipynb")}
+    ch6 = {r["key"]: r for r in tables["Ch. 6"]}
+    # the debounce read back by replaying the drags' error is §6.5's four samples, and only four
+    assert ch6["ch6.debounce_samples"]["reproduced"] == 4
+    assert ch6["ch6.debounce_samples"]["status"] == report.STATUS_OK
+    # the last command saved before a box has |e| below the save level; the error rises by tenths of a mm
+    # per sample at a front edge, so the largest such |e| lies below 0.25 by more than the printed precision
+    aw = ch6["ch6.antiwindup_save_below"]
+    assert 0.0 < aw["reproduced"] < 0.245 and aw["status"] == report.STATUS_DIFFERS
+    # first contact at 0.8 s: two samples of h = 0.05 s after the printed 0.7 s, beyond one sample period
+    assert ch6["ch6.firm_impeded_s"]["status"] == report.STATUS_DIFFERS
+    assert ch6["ch6.firm_contact_held"]["status"] == report.STATUS_OK
+    # tapping: the 4 s run detects later (its slower first flexion), over the same distance: the claims differ
+    assert ch6["ch6.tap_slow_detects_quicker"]["status"] == report.STATUS_DIFFERS
+    assert ch6["ch6.tap_slow_shorter_distance"]["status"] == report.STATUS_DIFFERS
+    # both runs detect from the stop of the approach (base x = −0.04 m) to just past the far edge (x = 0.05 m)
+    assert all(0.09 < res["tap"][n]["detected_distance_m"] < 0.1 for n in ("tap_2s", "tap_4s"))
+    found7 = [r for r in tables["Ch. 7"] if r["key"] == "ch7.edge_boxes_found"]
+    assert [r["reproduced"] for r in found7] == [3, 1]  # 90 mm gaps found; 60 mm bridged (saturation)

@@ -23,7 +23,9 @@ import pandas as pd
 import papermill as pm
 import pytest
 
+from kinesthetic import report
 from kinesthetic.paths import RAW_DIR, ROOT
+from kinesthetic.runner import ledger
 from kinesthetic.scenes import get_scene, scene_to_dict
 
 NOTEBOOK = ROOT / "notebooks" / "08_workspace_mapping.ipynb"
@@ -126,3 +128,19 @@ def test_ch7_scans_of_the_gap_scenes(run):
         assert 0.0 < ch7["shift_m"][sc] < 0.2 and res["edge_error_mm"][sc] < 30.0
         levels = list(ch7["error_level_kohm"][sc].values())
         assert levels == sorted(levels) and min(levels) > 4.0  # box1 (40.9 mm) < box2 < box3 (55.4 mm), all above T
+
+
+def test_committed_ledger_of_the_maps():
+    """The committed run's closing tables (notebook 08 on the shipped scans). The boxes_table passes lie at
+    y = −0.095 + 0.005 k; a pass touches a box when the 12 mm finger (±6 mm) overlaps its y-extent, so each
+    0.075 m box (box_c at |y| < 0.0375, box_a/b at 0.0075 … 0.0825) is crossed by 17 passes: 0.085 m, two
+    pass steps more than printed and beyond the one-step tolerance. The text's 'Figures 7.9G-H' (two maps)
+    is a count that differs from the three maps made, not a printing error."""
+    tables = {t["table"]: t["checks"] for t in ledger.tables_of(NOTEBOOK)}
+    width = {r["key"]: r for r in tables["Ch. 6"]}["ch6.map_box_footprint_m[1]"]
+    assert width["tolerance"] == "±0.005"
+    assert width["reproduced"] == pytest.approx(0.085, abs=0.0025)
+    assert width["status"] == report.STATUS_DIFFERS
+    panels = [r for r in tables["Ch. 7"] if r["key"] == "ch7.map_panels"]
+    assert [(r["reproduced"], r["status"]) for r in panels] == [(3, report.STATUS_DIFFERS)]
+    assert not any(r["status"] == report.STATUS_PRINTING_ERROR for rows in tables.values() for r in rows)
