@@ -24,6 +24,7 @@ DATASETS: dict[str, str] = {
     "ch6_free_errors": "ch6_free_errors",  # SPEC §5/06: 100 more Ch. 6 free runs (MuJoCo) for false alarms
     "ch7_contact": "ch7_contact",  # SPEC §5/07: Ch. 7 compliant touch and edges (ARX finger + box geometry)
     "ch7_maps": "ch7_maps",  # SPEC §5/08: Ch. 7.6 workspace scans over the three box scenes (ARX finger)
+    "ch7_orientations": "ch7_orientations",  # Fig. 7.6B–D/F–H: Ch. 7 tracking curling down, side, up
     "realistic_finger": "realistic_finger",  # issue 10: delay, hysteresis, drift, jitter ("your finger" mode)
 }
 
