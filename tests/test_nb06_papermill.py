@@ -11,7 +11,9 @@ import papermill as pm
 import pytest
 from scipy import signal, stats
 
+from kinesthetic import report
 from kinesthetic.paths import RAW_DIR, ROOT
+from kinesthetic.runner import ledger
 
 NB = ROOT / "notebooks" / "06_error_distributions_thresholds.ipynb"
 RESULTS = "06_error_distributions_thresholds.json"
@@ -45,6 +47,7 @@ def test_nb06_on_small_datasets(tmp_path):
           {str(i) for i in range(20)})  # one repeat of the 20 suite runs: 6 constant, 14 triangle
     res = _run(tmp_path, {"raw_dir": str(tmp_path / "ch7"), "raw_dir_ch6": str(tmp_path / "ch6"),
                           "raw_dir_ch6_errors": str(tmp_path / "ch6_errors"),
+                          "raw_dir_ch7_orientations": str(RAW_DIR / "ch7_orientations"),
                           "processed_dir": str(tmp_path / "processed"), "figures_dir": str(tmp_path / "figures"),
                           "smoke": False})
     assert res["mode"] == "reproduction"
@@ -62,7 +65,25 @@ def test_nb06_on_small_datasets(tmp_path):
     assert det["model"]["threshold"] < det["fixed"]["threshold"] / 4  # the corner errors are predicted
     assert det["fixed"]["contacts"] == 8 and det["model"]["median_delay_s"] < det["fixed"]["median_delay_s"]
     assert res["ch7_reference"]["error_to_span"] == pytest.approx(0.1, abs=0.01)
-    assert len(list((tmp_path / "figures").glob("06_*.png"))) == 5
+    assert len(list((tmp_path / "figures").glob("06_*.png"))) == 7  # with Fig. 6.9 and Fig. 7.6
+    # Fig. 7.6: the type-2 loop settles between the triangle's corners (the noise band, < 4 kΩ), not the
+    # sinusoid's; gravity shifts the pressure by the Ch. 5 offsets (up − down 6 kPa) inside 0–50 kPa
+    runs = {(r["reference_kind"], r["orientation"]): r for r in res["ch7_orientations"]}
+    assert len(runs) == 6
+    before = "max |e| in the 1 s before a change (kΩ)"
+    for o in ("down", "side", "up"):
+        assert runs[("triangle", o)][before] < 4.0 < runs[("sinusoid", o)][before]
+        assert 15.0 < runs[("triangle", o)]["max |e| (kΩ)"] < 25.0  # ≈ 10 % of the 193 kΩ span at the corners
+        assert 0.0 < runs[("triangle", o)]["p min (kPa)"] and runs[("triangle", o)]["p max (kPa)"] < 50.0
+    assert runs[("triangle", "up")]["p max (kPa)"] - runs[("triangle", "down")]["p max (kPa)"] == pytest.approx(6.0, abs=0.3)
+    tables = {t["table"]: pd.DataFrame(t["checks"]) for t in ledger.tables_of(tmp_path / "out.ipynb")}
+    assert sorted(tables) == ["Ch. 6", "Ch. 7"]
+    status = {k: set(g["status"]) for k, g in pd.concat(tables.values()).groupby("key")}
+    assert status["ch7.pressure_within_working_range"] == {report.STATUS_OK}
+    assert status["ch7.error_settles_between_direction_changes"] == {report.STATUS_OK, report.STATUS_DIFFERS}
+    assert status["ch6.threshold_constant"] == status["ch7.threshold_constant_kohm"] == {report.STATUS_DIFFERS}
+    assert status["ch6.shorter_period_larger_error"] == status["ch6.arm_motion_little_effect"] == {report.STATUS_OK}
+    assert status["ch7.max_free_error_periodic_kohm"] == {report.STATUS_CALIBRATED}
 
 
 # --- a finger the repository never simulated ----------------------------------------------------

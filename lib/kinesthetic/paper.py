@@ -197,7 +197,42 @@ _add(tolerances={
 })
 
 # --- notebook 06 ------------------------------------------------------------------------------
-_add(tolerances={
+_add(published={
+    "ch6.constant_error_near_zero": Published(
+        "once the finger reaches the steady state of the constant curvature reference, the error is "
+        "very close to zero", "§6.4.2, Fig. 6.9a"),
+    "ch6.ramp_error_order_larger": Published(
+        "for a reference composed of ramps the error is an order of magnitude larger than for a "
+        "constant curvature", "§6.4.2, Fig. 6.9b–d"),
+    "ch6.shorter_period_larger_error": Published(
+        "decreasing the period (faster flexion and extension) increases the error even more",
+        "§6.4.2, Fig. 6.9b–d"),
+    "ch6.arm_motion_little_effect": Published(
+        "the error is largely due to the type of reference signal used, and the motion of the arm "
+        "has little effect on the error", "§6.4.2, Fig. 6.9"),
+    "ch6.thresholds_above_free_errors": Published(
+        "below the threshold the finger is in free displacement: no free-motion error reaches T",
+        "§6.4.2, Fig. 6.10"),
+    "ch7.constant_error_order_smaller": Published(
+        "the error for a constant curvature is an order of magnitude smaller than for the periodic "
+        "reference", "§7.5.2, Fig. 7.7b–c"),
+    "ch7.thresholds_above_free_errors": Published(
+        "T = 4 and T = 22 are slightly larger than the max free errors: no free-motion error reaches T",
+        "§7.5.2, Fig. 7.7"),
+    "ch7.error_settles_between_direction_changes": Published(
+        "the measurement tracks the reference, the error settling to zero before changing "
+        "directions, for the finger curling down, to the side and up", "Fig. 7.6B–D, F–H"),
+    "ch7.pressure_within_working_range": Published(
+        "the pressure used to compose the reference signal is within the working range of the "
+        "actuator, in every orientation", "Fig. 7.6"),
+}, tolerances={
+    "ch6.max_free_error_ramp": Tolerance(0.05, "printed to one decimal: 2.5"),
+    "ch6.threshold_ramp": Tolerance(0.5, "printed as an integer: T = 3"),
+    "ch6.threshold_constant": Tolerance(0.5, "printed as an integer: T = 1"),
+    "ch7.max_free_error_constant_kohm": Tolerance(0.05, "printed to one decimal: 2.7"),
+    "ch7.max_free_error_periodic_kohm": Tolerance(0.05, "printed to one decimal: 20.4"),
+    "ch7.threshold_constant_kohm": Tolerance(0.5, "printed as an integer: T = 4"),
+    "ch7.threshold_periodic_kohm": Tolerance(0.5, "printed as an integer: T = 22"),
 })
 
 # --- notebook 07 ------------------------------------------------------------------------------
