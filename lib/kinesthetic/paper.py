@@ -307,8 +307,6 @@ _add(published={
     "ch6.tap_detection_ratio": Tolerance(
         0.0625, "one detection of the 4 s run: the 0.1 m box at 0.003 m/s takes ≈ 33 s, 16 "
         "periods of 2 s, so one detection moves the ratio by 1/16"),
-    "ch7.max_free_error_periodic_kohm": Tolerance(0.05, "printed to one decimal (20.4 kΩ)"),
-    "ch7.max_free_error_constant_kohm": Tolerance(0.05, "printed to one decimal (2.7 kΩ)"),
     "ch7.touch_impeded_s": Tolerance(0.15, _NB07_H7),
     "ch7.touch_detected_s": Tolerance(0.15, _NB07_H7),
     "ch7.touch_detected_firm_s": Tolerance(0.15, _NB07_H7),
