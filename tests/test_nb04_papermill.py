@@ -13,6 +13,7 @@ import scipy.signal as sig
 from kinesthetic.paths import ROOT
 
 NOTEBOOK = ROOT / "notebooks" / "04_arx_identification.ipynb"
+CH6_RAW = ROOT / "data" / "raw" / "ch6_multilink"
 A_TRUE = np.real(np.poly([0.8, 0.5 + 0.4j, 0.5 - 0.4j]))  # third order, h = 0.05 s
 B_TRUE = np.array([1.0, 0.5, 0.25])
 
@@ -36,6 +37,7 @@ def run(tmp_path_factory):
     pm.execute_notebook(NOTEBOOK, tmp / "out.ipynb", kernel_name="python3", cwd=str(tmp), progress_bar=False,
                         parameters={"raw_dir": str(raw), "processed_dir": str(tmp / "processed"),
                                     "figures_dir": str(tmp / "figures"), "paper_model": "none",
+                                    "ch6_raw_dir": str(CH6_RAW),
                                     "offsets": "none"})  # the system has no offset (removing means costs ~3 fit points here)
     return tmp, json.loads((tmp / "processed" / "04_arx_identification.json").read_text())
 
@@ -68,6 +70,40 @@ def test_paper_reduction_and_figures(run):
     names = {p.name for p in (tmp / "figures").glob("*.png")}
     assert {"04_order_sweep.png", "04_fig7_4_validation.png", "04_fig6_5_bode.png"} <= names
     assert "04_fig7_3_tap.png" not in names  # no impulse records in this dataset
+
+
+def _one_percent_rule(y, u, max_order=6, stop=0.01):
+    """§6.3 by numpy least squares: ARX(n, n, 1) on the same equations k >= max_order; the first n whose
+    successor improves the SSE by less than ``stop`` (None if none does), the improvements, and the
+    one-step fit % of ARX(max_order, max_order) — written here, not taken from the library."""
+    L = max_order
+    sse, fit_top = [], None
+    for n in range(1, max_order + 1):
+        X = np.column_stack([-y[L - i:len(y) - i] for i in range(1, n + 1)]
+                            + [u[L - 1 - j:len(u) - 1 - j] for j in range(n)])
+        theta = np.linalg.lstsq(X, y[L:], rcond=None)[0]
+        resid = y[L:] - X @ theta
+        sse.append(float(resid @ resid))
+        ref = y[L:]
+        fit_top = 100 * (1 - np.linalg.norm(resid) / np.linalg.norm(ref - ref.mean()))
+    improvement = [(a - b) / a for a, b in zip(sse, sse[1:])]  # improvement[k]: from n = k + 1 to k + 2
+    order = next((k + 1 for k, imp in enumerate(improvement) if imp < stop), None)
+    return order, improvement, fit_top
+
+
+def test_ch6_records_one_percent_rule_and_fig_6_6(run):
+    tmp, res = run
+    ch6 = res["ch6_identification"]
+    df = pd.read_csv(CH6_RAW / "identification.csv")
+    assert set(ch6["experiments"]) == set(df.experiment) and ch6["offsets"] == "none"
+    for name, got in ch6["experiments"].items():
+        r = df[(df.experiment == name) & (df.role == "estimation")]
+        order, improvement, fit6 = _one_percent_rule(r.y.to_numpy(), r.p_kpa.to_numpy())
+        assert got["rule_order"] == order, (name, improvement)
+        np.testing.assert_allclose(got["improvement"][1:], improvement, rtol=1e-6, atol=1e-9)
+        assert got["one_step_fit_pct"]["6th order"] == pytest.approx(fit6, abs=0.01)
+        assert got["reduced_order"] == 2  # the lowest-order good reduction of ARX(6, 6), as (6.13)
+    assert "04_fig6_6_one_step.png" in {p.name for p in (tmp / "figures").glob("*.png")}
 
 
 def test_unknown_paper_model_is_rejected(tmp_path):

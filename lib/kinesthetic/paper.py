@@ -189,32 +189,44 @@ _add(tolerances={
 })
 
 # --- notebook 04 ------------------------------------------------------------------------------
-_PRINTED_ROOTS = {f"ch6.{kind}_{part}": Published([getattr(complex(r), part) for r in PAPER[f"ch6.{kind}"].value],
-                                                  "Fig. 6.4", f"{'real' if part == 'real' else 'imaginary'} parts "
-                                                  f"of ch6.{kind}")
-                  for kind in ("poles", "zeros") for part in ("real", "imag")}
+_PRINTED_ROOTS = {
+    f"ch6.{kind}_{part}": Published(
+        [getattr(complex(r), part) for r in PAPER[f"ch6.{kind}"].value], "Fig. 6.4",
+        f"{'real' if part == 'real' else 'imaginary'} parts of ch6.{kind}")
+    for kind in ("poles", "zeros") for part in ("real", "imag")
+}
+_SE_3 = "3 standard errors ({}) of the LS estimate on the 2000-sample PRBS record"
+_ROOTS = "printed to 4 decimals (Fig. 6.4); roots of (6.11)–(6.12) recomputed"
 _add(published={
     **_PRINTED_ROOTS,
-    "ch6.reduced_den_z0": Published(PAPER["ch6.reduced_den"].value[2], "Eq. (6.13)",
-                                    "z⁰ coefficient of the denominator of G'(z), printed to 4 decimals"),
-    "ch6.reduced_dcgain": Published(PAPER["ch6.dcgain"].value, "§6.3, Eq. (6.13)",
-                                    "G'(z) keeps the DC gain: G'(1) = G(1) ≈ 28"),
+    "ch6.reduced_den_z0": Published(
+        PAPER["ch6.reduced_den"].value[2], "Eq. (6.13)",
+        "z⁰ coefficient of the denominator of G'(z), printed to 4 decimals"),
+    "ch6.reduced_dcgain": Published(
+        PAPER["ch6.dcgain"].value, "§6.3, Eq. (6.13)",
+        "G'(z) keeps the DC gain: G'(1) = G(1) ≈ 28"),
     "ch6.one_removal_loses_phase": Published(
-        "when pole–zero pairs are removed sequentially, only in one case G'(z) does not follow the phase of G(z)",
+        "when pole–zero pairs are removed sequentially, only in one case G'(z) does not follow "
+        "the phase of G(z)",
         "§6.3, Fig. 6.5", "checked with the 20° phase criterion below a fifth of Nyquist"),
     "ch6.reduced_follows_data": Published(
-        "for the same input sequence the 2nd-order model's one-step prediction closely follows the data",
-        "§6.3, Fig. 6.6", "checked as a one-step fit (NRMSE) of at least 90 % on the estimation record"),
+        "for the same input sequence the 2nd-order model's one-step prediction closely follows "
+        "the data",
+        "§6.3, Fig. 6.6",
+        "checked as a one-step fit (NRMSE) of at least 90 % on the estimation record"),
     **{f"ch7.{c}": Published(v, "Eq. (7.10)–(7.11)", f"coefficient {c} of the Ch. 7 ARX(2, 2)")
-       for c, v in zip(("a1", "a2", "b1", "b2"), PAPER["ch7.A"].value[1:] + PAPER["ch7.B"].value)},
+       for c, v in zip(("a1", "a2", "b1", "b2"),
+                       PAPER["ch7.A"].value[1:] + PAPER["ch7.B"].value)},
     "ch7.same_sensor_as_ch5": Published(
-        "the Ch. 7 finger carries ionic-fluid sensors of the Ch. 5 kind, with the electrical subsystem of Ch. 5",
-        "§7.3", "checked as: the (7.10)–(7.11) signal at 46.5 kPa within a factor 2 of Eq. (5.2) at 50 kPa"),
+        "the Ch. 7 finger carries ionic-fluid sensors of the Ch. 5 kind, with the electrical "
+        "subsystem of Ch. 5",
+        "§7.3", "checked as: the (7.10)–(7.11) signal at 46.5 kPa within a factor 2 of Eq. (5.2)"
+        " at 50 kPa"),
 }, tolerances={
-    "ch6.poles_real": Tolerance(5e-5, "printed to 4 decimals (Fig. 6.4); roots of (6.11)–(6.12) recomputed"),
-    "ch6.poles_imag": Tolerance(5e-5, "printed to 4 decimals (Fig. 6.4); roots of (6.11)–(6.12) recomputed"),
-    "ch6.zeros_real": Tolerance(5e-5, "printed to 4 decimals (Fig. 6.4); roots of (6.11) recomputed"),
-    "ch6.zeros_imag": Tolerance(5e-5, "printed to 4 decimals (Fig. 6.4); roots of (6.11) recomputed"),
+    "ch6.poles_real": Tolerance(5e-5, _ROOTS),
+    "ch6.poles_imag": Tolerance(5e-5, _ROOTS),
+    "ch6.zeros_real": Tolerance(5e-5, _ROOTS),
+    "ch6.zeros_imag": Tolerance(5e-5, _ROOTS),
     "ch6.dcgain": Tolerance(0.5, "printed as a whole number (28)"),
     "ch6.reduced_gain": Tolerance(5e-5, "printed to 4 decimals (1.9502)"),
     "ch6.reduced_zero": Tolerance(5e-5, "printed to 4 decimals (0.9937)"),
@@ -223,10 +235,10 @@ _add(published={
     "ch6.reduced_dcgain": Tolerance(0.5, "printed as a whole number (28)"),
     "ch6.arx_order": Tolerance(0, "an order is an integer"),
     "ch7.arx_order": Tolerance(0, "an order is an integer"),
-    "ch7.a1": Tolerance(0.01, "3 standard errors (0.0033) of the LS estimate on the 2000-sample PRBS record"),
-    "ch7.a2": Tolerance(0.004, "3 standard errors (0.0013) of the LS estimate on the 2000-sample PRBS record"),
-    "ch7.b1": Tolerance(0.01, "3 standard errors (0.0033) of the LS estimate on the 2000-sample PRBS record"),
-    "ch7.b2": Tolerance(0.27, "3 standard errors (0.088) of the LS estimate on the 2000-sample PRBS record"),
+    "ch7.a1": Tolerance(0.01, _SE_3.format(0.0033)),
+    "ch7.a2": Tolerance(0.004, _SE_3.format(0.0013)),
+    "ch7.b1": Tolerance(0.01, _SE_3.format(0.0033)),
+    "ch7.b2": Tolerance(0.27, _SE_3.format(0.088)),
 })
 
 # --- notebook 05 ------------------------------------------------------------------------------
