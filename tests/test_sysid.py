@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import control as ct
 import numpy as np
 import pytest
 import scipy.signal as sig
@@ -228,3 +229,16 @@ def test_simulation_with_a_delay_follows_the_difference_equation_by_hand():
     for k in range(4, 60):
         y[k] = 1.2 * y[k - 1] - 0.35 * y[k - 2] + 0.4 * u[k - 3] - 0.1 * u[k - 4]
     np.testing.assert_allclose(m.simulate(u, y0), y, rtol=1e-12, atol=1e-12)
+
+
+def test_arx_tf_and_dcgain_are_the_one_conversion():
+    # Eq. (7.10)-(7.11): G(1) = (26.85 - 0.2633) / (1 - 0.4305 + 0.04118) = 26.5867 / 0.61068
+    A, B = [1.0, -0.4305, 0.04118], [26.85, -0.2633]
+    g = sysid.arx_tf(A, B, 0.15)
+    assert abs(sysid.arx_dcgain(A, B) - 43.5362) < 1e-3
+    assert abs(float(ct.dcgain(g)) - 43.5362) < 1e-3
+    assert g.dt == 0.15 and np.allclose(g.num[0][0], [26.85, -0.2633], atol=1e-12)
+    # m > n: both polynomials are multiplied by z^3; leading zeros of B (a delay) are dropped
+    g3 = sysid.arx_tf([1.0, -0.5], [0.0, 1.0, 0.5], 0.1)
+    assert np.allclose(g3.num[0][0], [1.0, 0.5], atol=1e-12)
+    assert np.allclose(g3.den[0][0], [1.0, -0.5, 0.0, 0.0], atol=1e-12)

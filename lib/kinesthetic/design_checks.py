@@ -32,6 +32,8 @@ import control as ct
 import numpy as np
 from scipy.signal import lfilter
 
+from kinesthetic import sysid
+
 STRUCTURES: dict[str, int] = {"one_zero": 1, "two_zeros": 2}
 SETTLING_BAND = 0.02  # 2 % settling band
 MAX_SAMPLES = 20000  # longest step record simulated for one design
@@ -136,19 +138,22 @@ def plant_from_dict(d: Mapping, name: str = "plant") -> ct.TransferFunction:
 
 
 def arx_plant(A: Sequence[float], B: Sequence[float], dt: float, name: str = "plant") -> ct.TransferFunction:
-    """G(z) = B(z⁻¹)/A(z⁻¹) of an ARX model, A = [1, a1 … an], B = [b1 … bm] for z⁻¹ … z⁻ᵐ.
+    """G(z) = B(z⁻¹)/A(z⁻¹) of an ARX model (:func:`kinesthetic.sysid.arx_tf`), checked.
 
-    Both polynomials are multiplied by z^max(n, m), so G is returned in positive powers of z.
+    A = [1, a1 … an], B = [b1 … bm] for z⁻¹ … z⁻ᵐ; G is returned in positive powers of z.
     Dissertation: §3.3, Eq. (3.14); Eq. (7.10–7.11).
     Used in: notebooks/05_root_locus_tuning.ipynb, kinesthetic.virtual_lab.ch6_multilink.
     """
-    a = [float(x) for x in A]
-    b = [float(x) for x in B]
-    if not a or abs(a[0] - 1.0) > 1e-12 or not b:
-        raise ValueError(f"{name}: expected A = [1, a1, …] (leading 1) and a non-empty B = [b1, …]")
-    n, m = len(a) - 1, len(b)
-    order = max(n, m)
-    return discrete_plant(b + [0.0] * (order - m), a + [0.0] * (order - n), dt, name)
+    a = np.atleast_1d(np.asarray(A, dtype=float))
+    b = np.atleast_1d(np.asarray(B, dtype=float))
+    if a.ndim != 1 or b.ndim != 1 or not (np.isfinite(a).all() and np.isfinite(b).all()):
+        raise ValueError(f"{name}: A and B must be finite 1-D coefficient lists")
+    if not a.size or abs(a[0] - 1.0) > 1e-12 or not np.any(b):
+        raise ValueError(f"{name}: expected A = [1, a1, …] (leading 1) and a non-zero B = [b1, …]")
+    if not isinstance(dt, (int, float)) or isinstance(dt, bool) or not dt > 0:
+        raise ValueError(f"{name}: dt={dt!r}: expected the sample time in s (> 0); "
+                         f"continuous plants must be discretised first")
+    return check_plant(sysid.arx_tf(a, b, dt), name)
 
 
 def arx_coefficients(plant: ct.TransferFunction, name: str = "plant") -> tuple[list[float], list[float]]:

@@ -27,8 +27,8 @@ from scipy import signal
 
 from kinesthetic.residuals import CorrelationTest, _as_signal, cross_correlation_test, whiteness_test
 
-__all__ = ["ArxModel", "CorrelationTest", "OrderSweep", "cross_correlation_test", "fit_arx", "fit_percent",
-           "order_sweep", "prbs", "sample_period", "whiteness_test"]
+__all__ = ["ArxModel", "CorrelationTest", "OrderSweep", "arx_dcgain", "arx_tf", "cross_correlation_test",
+           "fit_arx", "fit_percent", "order_sweep", "prbs", "sample_period", "whiteness_test"]
 
 
 def prbs(
@@ -171,17 +171,14 @@ class ArxModel:
         }
 
     def to_tf(self) -> ct.TransferFunction:
-        """G(z) = B(z)/A(z) as a python-control transfer function in z (highest power first)."""
+        """G(z) = B(z)/A(z) as a python-control transfer function in z (:func:`arx_tf`)."""
         if self.m == 0:
             raise ValueError("to_tf(): an autoregression (m = 0) has no input transfer function")
-        order = max(self.n, len(self.B))
-        num = np.concatenate([[0.0], self.B, np.zeros(order - len(self.B))])
-        den = np.concatenate([self.A, np.zeros(order - self.n)])
-        return ct.tf(np.trim_zeros(num, "f"), den, self.dt)
+        return arx_tf(self.A, self.B, self.dt)
 
     def dcgain(self) -> float:
-        """G(1) = ΣB / ΣA (input units → output units)."""
-        return float(np.sum(self.B) / np.sum(self.A))
+        """G(1) = ΣB / ΣA (input units → output units; :func:`arx_dcgain`)."""
+        return arx_dcgain(self.A, self.B)
 
     def predict(self, y: ArrayLike, u: ArrayLike | None = None) -> np.ndarray:
         """One-step-ahead prediction ŷ(k) = φ(k)ᵀθ from measured y and u (MATLAB ``compare(…, 1)``).
@@ -236,6 +233,32 @@ class ArxModel:
         if len(u) != N:
             raise ValueError(f"u: length {len(u)} does not match y's {N}")
         return u
+
+
+def arx_tf(A: ArrayLike, B: ArrayLike, dt: float) -> ct.TransferFunction:
+    """G(z) = B(z⁻¹)/A(z⁻¹) of an ARX model in positive powers of z (highest power first).
+
+    A = [1, a1 … an], B = [b1 … bm] for z⁻¹ … z⁻ᵐ; both polynomials are multiplied by
+    z^max(n, m). The one ARX → transfer-function conversion of the package.
+
+    Dissertation: §3.3 Eq. (3.14); §6.3; Eq. (7.10)–(7.11).
+    Used in: notebooks/04_arx_identification.ipynb, kinesthetic.design_checks.arx_plant.
+    """
+    a, b = np.asarray(A, dtype=float), np.asarray(B, dtype=float)
+    order = max(len(a) - 1, len(b))
+    num = np.concatenate([b, np.zeros(order - len(b))])
+    den = np.concatenate([a, np.zeros(order + 1 - len(a))])
+    return ct.tf(np.trim_zeros(num, "f"), den, float(dt))
+
+
+def arx_dcgain(A: ArrayLike, B: ArrayLike) -> float:
+    """Static gain G(1) = ΣB / ΣA of an ARX model (output units per input unit).
+
+    Dissertation: §6.3 (G(1) ≈ 28, Fig. 6.5).
+    Used in: notebooks/04_arx_identification.ipynb, kinesthetic.plants.arx,
+    kinesthetic.virtual_lab.ch6_multilink.
+    """
+    return float(np.sum(np.asarray(B, dtype=float)) / np.sum(np.asarray(A, dtype=float)))
 
 
 def _regressors(y: np.ndarray, u: np.ndarray, n: int, m: int, delay: int) -> np.ndarray:

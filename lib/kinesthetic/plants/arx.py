@@ -28,6 +28,8 @@ from typing import Any
 
 import numpy as np
 
+from kinesthetic.sysid import arx_dcgain
+
 CH7_A: tuple[float, ...] = (1.0, -0.4305, 0.04118)  # Eq. (7.10)
 CH7_B: tuple[float, ...] = (26.85, -0.2633)  # Eq. (7.11), z⁻¹ and z⁻²
 CH7_DT_S = 0.15  # §7.4
@@ -91,8 +93,8 @@ class ArxFinger:
 
     @property
     def dcgain(self) -> float:
-        """Static gain ΣB/ΣA (output units per kPa)."""
-        return float(np.sum(self.B) / np.sum(self.A))
+        """Static gain ΣB/ΣA (output units per kPa; :func:`kinesthetic.sysid.arx_dcgain`)."""
+        return arx_dcgain(self.A, self.B)
 
     def reset(self) -> float:
         """Deflate the finger (all past inputs and outputs 0) and return the signal at rest, 0."""

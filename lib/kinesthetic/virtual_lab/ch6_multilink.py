@@ -164,7 +164,7 @@ def design_controller(ident: pd.DataFrame) -> dict:
     d = res.best
     return {"experiment": DESIGN_EXPERIMENT, "arx_A": model.A.tolist(), "arx_B": model.B.tolist(),
             "arx_param_std": model.param_std.tolist(), "y_mean_mm": y_mean, "p_mean": p_mean,
-            "dcgain_mm_per_p": float(np.sum(model.B) / np.sum(model.A)),
+            "dcgain_mm_per_p": model.dcgain(),
             "fit_percent_validation": float(fit), "structure": d.structure, "gain": d.gain,
             "zeros": list(d.zeros), "closed_loop_poles": [[float(p.real), float(p.imag)] for p in d.poles],
             "zeta_min": d.zeta_min, "settling_s": d.settling_s, "overshoot_pct": d.overshoot_pct,

@@ -34,6 +34,7 @@ from kinesthetic.plants.arx_contact import ArxContactFinger
 from kinesthetic.plants.static_map import FingerGeometry, contact_level_for_box
 from kinesthetic.references import Constant, LeadIn, TouchSwitched, Triangle
 from kinesthetic.scenes import BasePose, Scene, get_scene, scene_to_dict
+from kinesthetic.sysid import arx_dcgain
 from kinesthetic.virtual_lab import write_runs, write_setup
 
 SEED = 77
@@ -41,7 +42,7 @@ KC, ZEROS = 0.25, (0.35, 0.85)  # Eq. (7.13)
 P_RANGE_KPA = (0.0, 50.0)
 # noise as dataset ch7_free_motion (calibrated there: largest constant-reference free error ≈ 2.7 kΩ)
 NOISE_STD, RIPPLE_INFLATE_KPA, RIPPLE_DEFLATE_KPA = 0.4, 0.02, 0.006
-DC_GAIN = float(sum(CH7_B) / sum(CH7_A))  # kΩ per kPa of the published model
+DC_GAIN = arx_dcgain(CH7_A, CH7_B)  # kΩ per kPa of the published model
 FULL_SCALE = DC_GAIN * P_RANGE_KPA[1]  # the full bend (135°) at the DC signal of 50 kPa (assumption)
 GEOMETRY = FingerGeometry()  # 0.08 m arc, 135° full bend, §5.3.2 rest pose (assumptions, as Ch. 5)
 BLOCKED_GAIN = 0.12  # κ: calibrated so the firm touch is detected at ≈ 4.65 s (Fig. 7.8D)
