@@ -7,7 +7,6 @@ import pytest
 
 from kinesthetic.io import DataError, load_runs
 from kinesthetic.paths import RAW_DIR
-from kinesthetic.virtual_lab import DATASETS, generate
 
 DATASET = RAW_DIR / "ch5_closed_loop"
 
@@ -80,12 +79,6 @@ def test_committed_dataset_loads_and_covers_the_tasks():
     assert set(rs.meta.loc[rs.select(task="tracking"), "orientation"]) == {"down", "side", "up"}
     assert sum((DATASET / f).stat().st_size for f in ("runs.csv", "runs_meta.csv")) < 2_000_000
     assert "SIMULATED" in (DATASET / "README.md").read_text()
-
-
-def test_regeneration_is_byte_identical(tmp_path):
-    assert DATASETS["ch5_closed_loop"] == "ch5_closed_loop"
-    for path in generate("ch5_closed_loop", tmp_path):
-        assert path.read_bytes() == (DATASET / path.name).read_bytes(), path.name
 
 
 def test_threshold_may_be_empty_but_not_text(tmp_path):

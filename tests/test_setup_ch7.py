@@ -10,13 +10,10 @@ from kinesthetic.controllers import from_entry
 from kinesthetic.io import load_setup
 from kinesthetic.paths import RAW_DIR
 from kinesthetic.scenes import get_scene
-from kinesthetic.virtual_lab import ch7_contact, ch7_maps, write_setup
 
 
-@pytest.mark.parametrize("module, name", [(ch7_contact, "ch7_contact"), (ch7_maps, "ch7_maps")])
-def test_setup_regenerates_identically(tmp_path, module, name):
-    path = write_setup(tmp_path, module.setup_data())
-    assert path.read_text() == (RAW_DIR / name / "setup.json").read_text()
+@pytest.mark.parametrize("name", ["ch7_contact", "ch7_maps"])
+def test_readme_describes_the_setup(name):
     assert "## setup.json" in (RAW_DIR / name / "README.md").read_text()
 
 

@@ -8,15 +8,11 @@ import pytest
 from kinesthetic.controllers import from_entry
 from kinesthetic.io import load_runs, load_setup
 from kinesthetic.paths import RAW_DIR
-from kinesthetic.virtual_lab import ch5_closed_loop as lab
-from kinesthetic.virtual_lab import write_setup
 
 COMMITTED = RAW_DIR / "ch5_closed_loop"
 
 
-def test_setup_regenerates_identically(tmp_path):
-    path = write_setup(tmp_path, lab.setup_data())
-    assert path.read_bytes() == (COMMITTED / "setup.json").read_bytes()
+def test_readme_describes_the_setup():
     assert "## setup.json" in (COMMITTED / "README.md").read_text()
 
 

@@ -1,9 +1,8 @@
-"""virtual_lab ch6_multilink: regeneration, the identification contract, and the records' statistics.
+"""virtual_lab ch6_multilink: the identification contract, the design and the records' statistics.
 
 Traces of a contact-rich simulation are sensitive to floating-point details (the notes), so the
-record tests compare statistics with the dissertation's qualitative claims (§6.4.2–§6.5), and the
-byte-identity test regenerates the identification file, the meta table, the README and a few
-runs (the full dataset takes ~20 s; `make data` regenerates it all).
+record tests compare statistics with the dissertation's qualitative claims (§6.4.2–§6.5);
+tests/test_regeneration.py checks that the dataset regenerates.
 """
 
 from __future__ import annotations
@@ -16,7 +15,7 @@ import pytest
 
 pytest.importorskip("mujoco")
 
-from kinesthetic import design_checks, report  # noqa: E402
+from kinesthetic import design_checks  # noqa: E402
 from kinesthetic.io import load_identification, load_runs  # noqa: E402
 from kinesthetic.paths import RAW_DIR  # noqa: E402
 from kinesthetic.plants.mujoco_finger import MujocoFinger  # noqa: E402
@@ -29,7 +28,8 @@ COMMITTED = RAW_DIR / "ch6_multilink"
 
 @pytest.fixture(scope="module")
 def design():
-    return lab.design_controller(lab.identification_records())
+    # the committed design (tests/test_regeneration.py checks that it regenerates)
+    return json.loads((COMMITTED / "controller.json").read_text())
 
 
 @pytest.fixture(scope="module")
@@ -37,47 +37,8 @@ def runs():
     return load_runs(COMMITTED)
 
 
-def _csv(df: pd.DataFrame) -> str:
-    return df.to_csv(index=False, **lab.CSV_OPTS)
-
-
 def test_registered():
     assert DATASETS["ch6_multilink"] == "ch6_multilink"
-
-
-def test_identification_and_design_regenerate_identically(tmp_path, design):
-    ident = lab.identification_records()
-    assert _csv(ident) == (COMMITTED / "identification.csv").read_text()
-    # the design goes through least squares (BLAS kernels differ across CPUs): equal to 1e-9
-    committed = json.loads((COMMITTED / "controller.json").read_text())
-    regenerated = json.loads(report.write_json(tmp_path / "controller.json", design).read_text())
-    assert regenerated.keys() == committed.keys()
-    for key, value in committed.items():
-        if isinstance(value, (int, float, list)) and not isinstance(value, bool):
-            assert np.allclose(regenerated[key], value, rtol=1e-9, atol=1e-12), key
-        else:
-            assert regenerated[key] == value, key
-
-
-def test_meta_and_readme_regenerate_identically(design):
-    meta = pd.DataFrame([lab.meta_row(s, design) for s in lab.run_specs()], columns=lab.META_COLUMNS)
-    assert _csv(meta) == (COMMITTED / "runs_meta.csv").read_text()
-    assert lab.readme_text(design, meta) == (COMMITTED / "README.md").read_text()
-
-
-def test_selected_runs_regenerate_identically(design):
-    names = ["free_tri2_horizontal_up", "drag_24mm", "raster_boxes_table_20"]
-    specs = [s for s in lab.run_specs() if s.run in names]
-    regenerated, _ = lab.simulate_runs(specs, design)
-    committed = load_runs(COMMITTED)
-    # contact-rich traces are compared statistically, not bit for bit (notes: release snaps make
-    # them sensitive to floating-point details); on the machine that wrote them they are identical
-    for name in names:
-        old, new = committed.run(name), regenerated[regenerated["run"] == name]
-        assert len(old) == len(new), name
-        assert np.max(np.abs(old["y"].to_numpy() - new["y"].to_numpy())) < 0.05, name      # mm
-        same_touch = old["touch"].to_numpy() == new["touch"].astype(bool).to_numpy()
-        assert same_touch.mean() > 0.99, name
 
 
 def test_identification_contract():
@@ -208,14 +169,10 @@ def test_trapezoid():
     assert lab.trapezoid(4.0, 0.0, 0.15, 0.02) - lab.trapezoid(3.0, 0.0, 0.15, 0.02) == pytest.approx(0.02)
 
 
-def test_setup_regenerates_identically_from_the_committed_design(tmp_path):
-    # from the committed design, so that least-squares rounding (BLAS) cannot enter the bytes
+def test_setup_declares_the_committed_design():
     from kinesthetic.io import load_setup
-    from kinesthetic.virtual_lab import write_setup
 
     committed = json.loads((COMMITTED / "controller.json").read_text())
-    path = write_setup(tmp_path, lab.setup_data(committed))
-    assert path.read_text() == (COMMITTED / "setup.json").read_text()
     setup = load_setup(COMMITTED)
     free = setup.controller_entry()
     assert free["num"][0] == pytest.approx(committed["gain"], rel=1e-12) and free["limits"] == committed["p_limits"]

@@ -3,9 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
-import pandas as pd
 
-from kinesthetic import virtual_lab
 from kinesthetic.io import load_error_runs, load_runs
 from kinesthetic.paths import RAW_DIR
 from kinesthetic.virtual_lab import ch6_free_errors as lab
@@ -13,20 +11,10 @@ from kinesthetic.virtual_lab import ch6_free_errors as lab
 COMMITTED = RAW_DIR / "ch6_free_errors"
 
 
-def test_regeneration_matches_the_committed_files(tmp_path):
-    paths = virtual_lab.generate("ch6_free_errors", tmp_path)
-    assert sorted(p.name for p in paths) == ["README.md", "error_runs.csv", "error_runs_meta.csv", "setup.json"]
-    for name in ("README.md", "error_runs_meta.csv", "setup.json"):
-        assert (tmp_path / name).read_bytes() == (COMMITTED / name).read_bytes(), name
-    new, old = pd.read_csv(tmp_path / "error_runs.csv"), pd.read_csv(COMMITTED / "error_runs.csv")
-    assert new.shape == old.shape and (new["run"] == old["run"]).all()
-    assert np.abs(new["error"] - old["error"]).max() < 1e-3  # MuJoCo: statistics, not exact traces across machines
-    assert sum(p.stat().st_size for p in COMMITTED.iterdir()) < 2_000_000
-
-
 def test_repeats_the_twenty_suite_runs_with_new_seeds():
     data = load_error_runs(COMMITTED)
     meta = data.meta
+    assert sum(p.stat().st_size for p in COMMITTED.iterdir()) < 2_000_000
     assert len(meta) == 20 * lab.REPEATS and set(meta["role"]) == {"free"}
     assert meta["seed"].nunique() == len(meta)
     assert (meta["suite_run"].value_counts() == lab.REPEATS).all()

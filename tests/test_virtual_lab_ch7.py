@@ -4,18 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from kinesthetic import virtual_lab
 from kinesthetic.io import load_identification
 from kinesthetic.paths import RAW_DIR
 
 COMMITTED = RAW_DIR / "ch7_soft_finger"
-
-
-def test_regeneration_is_byte_identical(tmp_path):
-    paths = virtual_lab.generate("ch7_soft_finger", tmp_path)
-    assert sorted(p.name for p in paths) == ["README.md", "identification.csv"]
-    for p in paths:
-        assert p.read_bytes() == (COMMITTED / p.name).read_bytes(), p.name
 
 
 def test_dataset_contents_follow_section_7_4():

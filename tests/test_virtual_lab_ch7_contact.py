@@ -6,19 +6,11 @@ import numpy as np
 import pytest
 
 from kinesthetic import contact_tasks as ctk
-from kinesthetic import virtual_lab
 from kinesthetic.io import load_runs
 from kinesthetic.paths import RAW_DIR
 from kinesthetic.virtual_lab import ch7_contact as lab
 
 COMMITTED = RAW_DIR / "ch7_contact"
-
-
-def test_regeneration_is_byte_identical(tmp_path):
-    paths = virtual_lab.generate("ch7_contact", tmp_path)
-    assert sorted(p.name for p in paths) == ["README.md", "runs.csv", "runs_meta.csv", "setup.json"]
-    for p in paths:
-        assert p.read_bytes() == (COMMITTED / p.name).read_bytes(), p.name
 
 
 def test_readme_and_size():

@@ -11,14 +11,10 @@ import pytest
 from kinesthetic.controllers import from_entry
 from kinesthetic.io import load_runs, load_setup
 from kinesthetic.paths import RAW_DIR
-from kinesthetic.virtual_lab import write_setup
 
 
-def test_ch7_free_motion_setup_regenerates_identically_and_holds_the_published_loop(tmp_path):
-    from kinesthetic.virtual_lab import ch7_free_motion as lab
-
+def test_ch7_free_motion_setup_holds_the_published_loop():
     committed = RAW_DIR / "ch7_free_motion"
-    assert write_setup(tmp_path, lab.setup_data()).read_text() == (committed / "setup.json").read_text()
     setup = load_setup(committed)
     assert setup.reproduces == "ch7" and setup.simulated is True and setup.h_s == pytest.approx(0.15)
     assert setup.thresholds == {"constant": 4.0, "triangle": 22.0}  # §7.5.2
@@ -36,12 +32,9 @@ def test_ch7_free_motion_setup_regenerates_identically_and_holds_the_published_l
     assert tri["high"] - tri["low"] == pytest.approx(193.0) and tri["period_s"] == 6.0
 
 
-def test_ch6_free_errors_setup_regenerates_identically_from_the_committed_design(tmp_path):
-    from kinesthetic.virtual_lab import ch6_free_errors as lab
-
+def test_ch6_free_errors_setup_holds_the_suite_controller():
     design = json.loads((RAW_DIR / "ch6_multilink" / "controller.json").read_text())
     committed = RAW_DIR / "ch6_free_errors"
-    assert write_setup(tmp_path, lab.setup_data(design)).read_text() == (committed / "setup.json").read_text()
     setup = load_setup(committed)
     assert setup.reproduces == "ch6" and setup.thresholds == {"constant": 1.0, "triangle": 3.0}  # §6.4.2
     # the same controller (label and polynomials) as the suite it repeats

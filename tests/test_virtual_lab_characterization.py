@@ -9,22 +9,16 @@ from kinesthetic import paper
 from kinesthetic.io import load_characterization
 from kinesthetic.paths import RAW_DIR
 from kinesthetic.static import fit_poly
-from kinesthetic.virtual_lab import DATASETS, generate
+from kinesthetic.virtual_lab import DATASETS
 from kinesthetic.virtual_lab.characterization import CH4, CH5, Relation, free_correction
 
 NAMES = ["ch4_harvard_ssa", "ch5_fingers"]
 
 
 @pytest.mark.parametrize("name", NAMES)
-def test_regeneration_is_byte_identical(tmp_path, name):
+def test_registered_small_and_simulated(name):
     assert name in DATASETS
-    written = generate(name, tmp_path / name)
-    expected = ["README.md", "characterization.csv"] + (["setup.json"] if name == "ch4_harvard_ssa" else [])
-    assert sorted(p.name for p in written) == expected
-    for path in written:
-        committed = RAW_DIR / name / path.name
-        assert committed.read_bytes() == path.read_bytes(), f"{committed} differs from a fresh regeneration"
-        assert committed.stat().st_size < 2_000_000
+    assert all(p.stat().st_size < 2_000_000 for p in (RAW_DIR / name).iterdir())
     assert "SIMULATED" in (RAW_DIR / name / "README.md").read_text()
 
 

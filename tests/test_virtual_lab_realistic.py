@@ -15,12 +15,8 @@ from kinesthetic.paths import RAW_DIR
 COMMITTED = RAW_DIR / "realistic_finger"
 
 
-def test_registered_and_regenerates_byte_identically(tmp_path):
+def test_registered():
     assert virtual_lab.DATASETS["realistic_finger"] == "realistic_finger"
-    paths = virtual_lab.generate("realistic_finger", tmp_path)
-    assert sorted(p.name for p in paths) == ["README.md", "characterization.csv", "identification.csv", "setup.json"]
-    for p in paths:
-        assert p.read_bytes() == (COMMITTED / p.name).read_bytes(), p.name
 
 
 def test_small_simulated_and_declares_its_setup():

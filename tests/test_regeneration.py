@@ -1,0 +1,101 @@
+"""Every dataset of the virtual lab's registry regenerates as committed under data/raw/.
+
+One test per registered dataset, each regenerated once: byte for byte into ``tmp_path``, except
+the two MuJoCo datasets, whose contact-rich traces are compared statistically (release snaps make
+them sensitive to floating-point details; on the machine that wrote them they are identical) and
+whose Ch. 6 suite is checked on a few runs only (the full dataset takes ~20 s; ``make data``
+regenerates it all).
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from kinesthetic import report
+from kinesthetic.io import load_runs
+from kinesthetic.paths import RAW_DIR
+from kinesthetic.virtual_lab import DATASETS, generate, write_setup
+
+
+def _committed_files(name: str) -> list[str]:
+    return sorted(p.name for p in (RAW_DIR / name).iterdir())
+
+
+def byte_identical(name: str, tmp_path: Path) -> None:
+    """Regenerate the whole dataset; every file it writes equals the committed one."""
+    written = generate(name, tmp_path)
+    assert sorted(p.name for p in written) == _committed_files(name)
+    for path in written:
+        assert path.read_bytes() == (RAW_DIR / name / path.name).read_bytes(), f"{name}/{path.name}"
+
+
+def ch6_multilink(name: str, tmp_path: Path) -> None:
+    """Identification bytes, the design to 1e-9, meta/README/setup bytes, three runs statistically."""
+    pytest.importorskip("mujoco")
+    from kinesthetic.virtual_lab import ch6_multilink as lab
+
+    committed = RAW_DIR / name
+
+    def csv(df: pd.DataFrame) -> str:
+        return df.to_csv(index=False, **lab.CSV_OPTS)
+
+    ident = lab.identification_records()
+    assert csv(ident) == (committed / "identification.csv").read_text()
+    design = lab.design_controller(ident)
+    # the design goes through least squares (BLAS kernels differ across CPUs): equal to 1e-9
+    old = json.loads((committed / "controller.json").read_text())
+    new = json.loads(report.write_json(tmp_path / "controller.json", design).read_text())
+    assert new.keys() == old.keys()
+    for key, value in old.items():
+        if isinstance(value, (int, float, list)) and not isinstance(value, bool):
+            assert np.allclose(new[key], value, rtol=1e-9, atol=1e-12), key
+        else:
+            assert new[key] == value, key
+    # setup.json from the committed design, so that least-squares rounding cannot enter the bytes
+    assert write_setup(tmp_path, lab.setup_data(old)).read_text() == (committed / "setup.json").read_text()
+    meta = pd.DataFrame([lab.meta_row(s, design) for s in lab.run_specs()], columns=lab.META_COLUMNS)
+    assert csv(meta) == (committed / "runs_meta.csv").read_text()
+    assert lab.readme_text(design, meta) == (committed / "README.md").read_text()
+    names = ["free_tri2_horizontal_up", "drag_24mm", "raster_boxes_table_20"]
+    regenerated, _ = lab.simulate_runs([s for s in lab.run_specs() if s.run in names], design)
+    runs = load_runs(committed)
+    for run in names:
+        a, b = runs.run(run), regenerated[regenerated["run"] == run]
+        assert len(a) == len(b), run
+        assert np.max(np.abs(a["y"].to_numpy() - b["y"].to_numpy())) < 0.05, run  # mm
+        assert (a["touch"].to_numpy() == b["touch"].astype(bool).to_numpy()).mean() > 0.99, run
+
+
+def ch6_free_errors(name: str, tmp_path: Path) -> None:
+    """Whole dataset regenerated: meta, setup and README bytes; the MuJoCo errors to 1e-3 mm."""
+    pytest.importorskip("mujoco")
+    written = generate(name, tmp_path)
+    assert sorted(p.name for p in written) == _committed_files(name)
+    for file in ("README.md", "error_runs_meta.csv", "setup.json"):
+        assert (tmp_path / file).read_bytes() == (RAW_DIR / name / file).read_bytes(), file
+    new, old = pd.read_csv(tmp_path / "error_runs.csv"), pd.read_csv(RAW_DIR / name / "error_runs.csv")
+    assert new.shape == old.shape and (new["run"] == old["run"]).all()
+    assert np.abs(new["error"] - old["error"]).max() < 1e-3  # mm
+
+
+#: datasets checked otherwise than byte for byte (MuJoCo: contact-rich, slow)
+CHECKS: dict[str, Callable[[str, Path], None]] = {
+    "ch6_multilink": ch6_multilink,
+    "ch6_free_errors": ch6_free_errors,
+}
+
+
+@pytest.mark.parametrize("name", sorted(DATASETS))
+def test_dataset_regenerates_as_committed(name, tmp_path):
+    CHECKS.get(name, byte_identical)(name, tmp_path)
+
+
+def test_every_committed_dataset_folder_is_registered():
+    folders = {p.name for p in RAW_DIR.iterdir() if p.is_dir()}
+    assert folders == set(DATASETS)
