@@ -1,4 +1,7 @@
-"""One plot style for every notebook figure; call :func:`use` once in the import cell."""
+"""One plot style for every notebook figure; call :func:`use` once in the import cell.
+
+The one place where the inline figure resolution (``figure.dpi``) is set; notebooks do not set it.
+"""
 
 from __future__ import annotations
 
@@ -6,7 +9,7 @@ import matplotlib as mpl
 
 STYLE = {
     "figure.figsize": (7.0, 4.0),
-    "figure.dpi": 90,
+    "figure.dpi": 75,  # inline figures only (saved PNGs use savefig.dpi): keeps notebooks < 1 MB
     "savefig.dpi": 110,
     "savefig.bbox": "tight",
     "axes.grid": True,

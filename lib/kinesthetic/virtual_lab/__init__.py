@@ -2,7 +2,8 @@
 
 Each generator module exposes ``generate(out_dir: Path) -> list[Path]`` and writes every file
 of its dataset (CSV files, a ``setup.json`` describing the experiment the notebooks analyse, and
-a README saying that the data are simulated, by which model and seed). Regenerating gives byte-identical files (tested). Run ``python -m kinesthetic.virtual_lab``
+a README saying that the data are simulated, by which model and seed). Regenerating gives
+byte-identical files (tests/test_regeneration.py). Run ``python -m kinesthetic.virtual_lab``
 (``make data``) to regenerate all, or name datasets to regenerate some.
 """
 
@@ -15,16 +16,16 @@ from kinesthetic.paths import RAW_DIR
 
 #: dataset name → generator module (under kinesthetic.virtual_lab)
 DATASETS: dict[str, str] = {
-    "ch4_harvard_ssa": "characterization:generate_ch4",  # issue 2: Ch. 4 SSA characterization
-    "ch5_fingers": "characterization:generate_ch5",  # issue 2: Ch. 5 two-finger characterization
-    "ch7_soft_finger": "ch7_soft_finger",  # issue 4: Ch. 7 PRBS + tap records
-    "ch6_multilink": "ch6_multilink",  # issue 6: Ch. 6 MuJoCo finger: PRBS, closed-loop runs
-    "ch5_closed_loop": "ch5_closed_loop",  # issue 3: Ch. 5 closed-loop tracking and touch runs
-    "ch7_free_motion": "ch7_free_motion",  # SPEC §5/06: Ch. 7 free-motion suite, free/contact error runs
-    "ch6_free_errors": "ch6_free_errors",  # SPEC §5/06: 100 more Ch. 6 free runs (MuJoCo) for false alarms
-    "ch7_contact": "ch7_contact",  # SPEC §5/07: Ch. 7 compliant touch and edges (ARX finger + box geometry)
-    "ch7_maps": "ch7_maps",  # SPEC §5/08: Ch. 7.6 workspace scans over the three box scenes (ARX finger)
-    "realistic_finger": "realistic_finger",  # issue 10: delay, hysteresis, drift, jitter ("your finger" mode)
+    "ch4_harvard_ssa": "characterization:generate_ch4",  # Ch. 4 SSA characterization
+    "ch5_fingers": "characterization:generate_ch5",  # Ch. 5 two-finger characterization
+    "ch7_soft_finger": "ch7_soft_finger",  # Ch. 7 PRBS + tap records
+    "ch6_multilink": "ch6_multilink",  # Ch. 6 MuJoCo finger: PRBS, closed-loop runs
+    "ch5_closed_loop": "ch5_closed_loop",  # Ch. 5 closed-loop tracking and touch runs
+    "ch7_free_motion": "ch7_free_motion",  # Ch. 7 free-motion suite, free/contact error runs
+    "ch6_free_errors": "ch6_free_errors",  # 100 more Ch. 6 free runs (MuJoCo) for false alarms
+    "ch7_contact": "ch7_contact",  # Ch. 7 compliant touch and edges (ARX finger + box geometry)
+    "ch7_maps": "ch7_maps",  # Ch. 7.6 workspace scans over the three box scenes (ARX finger)
+    "realistic_finger": "realistic_finger",  # delay, hysteresis, drift, jitter ("your finger" mode)
 }
 
 
