@@ -43,7 +43,7 @@ def _drag_log(fronts, backs, v=0.02, dt=0.05, n=800):
     return pd.DataFrame({"t_s": t, "x_m": x, "touch": touch})
 
 
-def test_edge_errors_on_three_boxes_with_known_reach():
+def test_edge_event_errors_on_three_boxes_with_known_reach():
     scene = get_scene("three_boxes")
     edges = ctk.true_edges(scene)
     assert edges["object"].tolist() == ["box1", "box2", "box3"]
@@ -55,7 +55,7 @@ def test_edge_errors_on_three_boxes_with_known_reach():
     log = _drag_log([0.182, 0.372, 0.552], [0.282, 0.472, 0.652])
     ev = ctk.edge_events(log)
     assert ev["edge"].tolist() == ["front", "back"] * 3
-    err = ctk.edge_errors(ev, edges, reach)
+    err = ctk.edge_event_errors(ev, edges, reach)
     fr = err[err.edge == "front"]["error_mm"].to_numpy()
     bk = err[err.edge == "back"]["error_mm"].to_numpy()
     assert np.allclose(fr, 2.0, atol=1.01)  # sampled every 1 mm of travel
@@ -65,14 +65,14 @@ def test_edge_errors_on_three_boxes_with_known_reach():
     assert got["back"] == pytest.approx(0.107, abs=1e-3)
 
 
-def test_edge_errors_bad_input():
+def test_edge_event_errors_bad_input():
     edges = ctk.true_edges(get_scene("three_boxes"))
     ev = ctk.edge_events(_drag_log([0.18, 0.37], [0.28, 0.47]))
     with pytest.raises(ValueError, match="2 front and 2 back events for 3 objects"):
-        ctk.edge_errors(ev, edges, {"front": 0.0, "back": 0.0})
+        ctk.edge_event_errors(ev, edges, {"front": 0.0, "back": 0.0})
     ev3 = ctk.edge_events(_drag_log([0.18, 0.37, 0.55], [0.28, 0.47, 0.65]))
     with pytest.raises(ValueError, match="'back'"):
-        ctk.edge_errors(ev3, edges, {"front": 0.0})
+        ctk.edge_event_errors(ev3, edges, {"front": 0.0})
     with pytest.raises(ValueError, match="box9"):
         ctk.reach_from(ev3, edges, "box9")
     with pytest.raises(ValueError, match="axis"):

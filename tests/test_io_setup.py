@@ -8,9 +8,8 @@ import numpy as np
 import pytest
 
 from kinesthetic.controllers import from_entry, to_entry, DiscreteController, SaveFreezeRestore
-from kinesthetic.io import DataError, REFERENCE_KINDS, load_setup
+from kinesthetic.io import DataError, load_setup
 from kinesthetic.paths import RAW_DIR
-from kinesthetic.references import KINDS
 
 
 def write(tmp_path, data) -> None:
@@ -64,10 +63,6 @@ def test_invalid_json_names_the_file(tmp_path):
     (tmp_path / "setup.json").write_text("{'not': json}")
     with pytest.raises(DataError, match="setup.json: not valid JSON"):
         load_setup(tmp_path)
-
-
-def test_reference_kinds_of_the_contract_are_those_the_references_implement():
-    assert set(REFERENCE_KINDS) == set(KINDS)
 
 
 @pytest.mark.parametrize("folder", sorted(p.parent.name for p in RAW_DIR.glob("*/setup.json")))

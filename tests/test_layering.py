@@ -96,7 +96,7 @@ def test_notebook_does_not_import_the_virtual_lab(name):
 
 
 @pytest.mark.parametrize("module, source, rule", [
-    ("kinesthetic.io.runs", "from kinesthetic.references import KINDS", "the data contract imports"),
+    ("kinesthetic.io.runs", "from kinesthetic.references import REFERENCE_CLASSES", "the data contract imports"),
     ("kinesthetic.tuning", "from kinesthetic.plants.arx import ArxFinger", "control/identification code imports"),
     ("kinesthetic.sysid", "import kinesthetic.virtual_lab.ch7_soft_finger", "control/identification code imports"),
     ("kinesthetic.loop", "from kinesthetic.controllers import DiscreteController", "the loop imports"),

@@ -148,19 +148,19 @@ def test_best_shift_splits_a_stretched_detection_in_the_middle():
     shifts = np.round(np.arange(0, 0.06, 0.004), 9)  # IoU 10/14 for shifts of 5 … 9 cells
     shift, score = mp.best_shift(fp.mask, [obj], m, shifts)
     assert score == pytest.approx(10 / 14) and shift == pytest.approx(7 * DX)
-    e = mp.edge_errors(fp, m, obj, shift)
+    e = mp.footprint_edge_errors(fp, m, obj, shift)
     np.testing.assert_allclose(e["front_error_mm"], -2e3 * DX, atol=0.2 + 1e-9)
     np.testing.assert_allclose(e["back_error_mm"], 2e3 * DX, atol=0.2 + 1e-9)
 
 
-def test_edge_errors_of_a_stretched_detection():
+def test_footprint_edge_errors_of_a_stretched_detection():
     obj = box("b", 0.05, 0.09, -0.0225, 0.0075, 0.03)  # its edges lie on cell edges (centres at k·DX, −0.05 + k·DY)
     # detected: starts 1 cell early and ends 3 cells late along x, same rows
     truth = mp.truth_mask([obj], rect_map([]))
     jj, ii = np.nonzero(truth)
     m = rect_map([(ii.min() - 1, ii.max() + 1 + 3, jj.min(), jj.max() + 1, 5.0)])
     fp = mp.extract_footprints(m, 1.0)
-    e = mp.edge_errors(fp, m, obj, 0.0)
+    e = mp.footprint_edge_errors(fp, m, obj, 0.0)
     assert len(e) == 6
     np.testing.assert_allclose(e["front_error_mm"], -1e3 * DX, atol=0.2 + 1e-9)  # true edge sampled every 0.2 mm
     np.testing.assert_allclose(e["back_error_mm"], 3e3 * DX, atol=0.2 + 1e-9)
@@ -176,7 +176,7 @@ def test_components_away_from_objects_are_false_positives():
     assert mp.assign_components(fp, [obj], ["b"], m, 0.0) == {1: None}
     sc = mp.object_scores(fp, m, [obj], 0.0)
     assert sc.loc["b", "iou"] == 0.0 and sc.loc["b", "components"] == 0 and math.isnan(sc.loc["b", "length_m"])
-    assert mp.edge_errors(fp, m, obj, 0.0)["front_error_mm"].isna().all()
+    assert mp.footprint_edge_errors(fp, m, obj, 0.0)["front_error_mm"].isna().all()
 
 
 def test_height_error_correlation_by_hand():
@@ -246,5 +246,5 @@ def test_bad_inputs_raise():
     with pytest.raises(ValueError, match="1 objects but 2 names"):
         mp.assign_components(mp.extract_footprints(m, 1.0), [box("b", 0, 1, 0, 1, 1)], ["a", "b"], m, 0.0)
     with pytest.raises(ValueError, match="resolution=0"):
-        mp.edge_errors(mp.extract_footprints(m, 1.0), m, box("b", 0, 1, 0, 1, 1), 0.0, resolution=0)
+        mp.footprint_edge_errors(mp.extract_footprints(m, 1.0), m, box("b", 0, 1, 0, 1, 1), 0.0, resolution=0)
     assert isinstance(mp.raster_passes(0.0, 0.4, (0.0, 0.1), 0.005), pd.DataFrame)

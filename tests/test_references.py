@@ -6,8 +6,9 @@ import math
 
 import pytest
 
+from kinesthetic.io import REFERENCE_KINDS
 from kinesthetic.references import (
-    KINDS,
+    REFERENCE_CLASSES,
     Constant,
     LeadIn,
     Ramp,
@@ -29,7 +30,13 @@ def test_shapes_by_hand():
     assert Ramp(3.0, 1.0).value(2.0) == pytest.approx(7.0)
     assert Constant(4.0).value(100.0) == 4.0
     assert make_reference("triangle", low=0, high=2, period_s=2).value(0.5) == pytest.approx(1.0)
-    assert set(KINDS) == {"constant", "ramp", "ramp_hold", "triangle", "sinusoid"}
+    assert set(REFERENCE_CLASSES) == {"constant", "ramp", "ramp_hold", "triangle", "sinusoid"}
+
+
+def test_references_implement_exactly_the_kinds_of_the_data_contract():
+    # kinesthetic.io owns the vocabulary (a log's reference_kind); the references implement it
+    assert sorted(REFERENCE_CLASSES) == sorted(REFERENCE_KINDS)
+    assert all(cls.kind == kind for kind, cls in REFERENCE_CLASSES.items())
 
 
 def test_firm_rule_eq_5_11_holds_the_reference_at_k_T():

@@ -10,8 +10,8 @@ times, edge positions of the end effector — and compare them with the true geo
 - :func:`edge_events`: the debounced edges of a drag as end-effector positions
   ("front" = Eq. (6.16) holds from here on, "back" = Eq. (6.17) holds from here on).
 - :func:`true_edges`: the objects' front/back edges along the drag direction from a scene.
-- :func:`edge_errors`: pair the i-th front/back event with the i-th object and give the error in
-  mm, after removing the base-to-contact reach (the finger trails the base, §6.5).
+- :func:`edge_event_errors`: pair the i-th front/back event with the i-th object and give the
+  error in mm, after removing the base-to-contact reach (the finger trails the base, §6.5).
 - :func:`reach_from`: that reach, read from one reference object (a calibration: the log holds
   the base position, not the contact point).
 - :func:`detected_blocks`: the front/back events of a run paired into the objects the finger
@@ -36,7 +36,7 @@ from kinesthetic.detection import DEBOUNCE, EdgeDetector
 from kinesthetic.scenes import Scene
 
 __all__ = ["transitions", "detection_times", "replay_edges", "edge_events", "true_edges",
-           "reach_from", "edge_errors", "detected_blocks", "run_threshold", "run_scene"]
+           "reach_from", "edge_event_errors", "detected_blocks", "run_threshold", "run_scene"]
 
 
 def _bool_array(flag: Sequence[bool], name: str) -> np.ndarray:
@@ -168,8 +168,9 @@ def _paired(events: pd.DataFrame, edges: pd.DataFrame) -> pd.DataFrame:
     n_front = int((events["edge"] == "front").sum())
     n_back = int((events["edge"] == "back").sum())
     if n_front != len(edges) or n_back != len(edges):
-        raise ValueError(f"edge_errors: {n_front} front and {n_back} back events for {len(edges)} objects "
-                         f"({list(edges['object'])}); expected one front and one back edge per object")
+        raise ValueError(f"edge_event_errors: {n_front} front and {n_back} back events for "
+                         f"{len(edges)} objects ({list(edges['object'])}); expected one front and "
+                         f"one back edge per object")
     rows = []
     for kind, col in (("front", "front_m"), ("back", "back_m")):
         ev = events[events["edge"] == kind].reset_index(drop=True)
@@ -205,7 +206,8 @@ def reach_from(events: pd.DataFrame, edges: pd.DataFrame, reference: str) -> dic
     return {kind: float(r.loc[kind, "base_m"] - r.loc[kind, "true_m"]) for kind in ("front", "back")}
 
 
-def edge_errors(events: pd.DataFrame, edges: pd.DataFrame, reach: dict[str, float]) -> pd.DataFrame:
+def edge_event_errors(events: pd.DataFrame, edges: pd.DataFrame,
+                      reach: dict[str, float]) -> pd.DataFrame:
     """Detected edge positions against the true edges.
 
     The i-th front (back) event is paired with the i-th object's front (back) edge; the detected
@@ -226,7 +228,8 @@ def edge_errors(events: pd.DataFrame, edges: pd.DataFrame, reach: dict[str, floa
     """
     missing = {"front", "back"} - set(reach)
     if missing:
-        raise ValueError(f"edge_errors: reach has no {sorted(missing)} entry; expected keys 'front' and 'back'")
+        raise ValueError(f"edge_event_errors: reach has no {sorted(missing)} entry; "
+                         f"expected keys 'front' and 'back'")
     p = _paired(events, edges)
     p["detected_m"] = p["base_m"] - p["edge"].map(reach)
     p["error_mm"] = 1e3 * (p["detected_m"] - p["true_m"])

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.stats import binomtest
 
-from kinesthetic.references import KINDS
+from kinesthetic.references import REFERENCE_CLASSES
 
 __all__ = ["EdgeDetector", "ThresholdDetector", "select_threshold", "Rate", "FalseAlarm", "false_alarm_rate",
            "rate_threshold", "threshold_table", "lookup_threshold"]
@@ -241,8 +241,8 @@ def threshold_table(free_errors: Mapping[str, Iterable[float]], margin: float, *
     """
     table = {}
     for kind, errors in free_errors.items():
-        if kind not in KINDS:
-            raise ValueError(f"threshold_table: unknown reference kind {kind!r}; expected one of {sorted(KINDS)}")
+        if kind not in REFERENCE_CLASSES:
+            raise ValueError(f"threshold_table: unknown reference kind {kind!r}; expected one of {sorted(REFERENCE_CLASSES)}")
         table[kind] = select_threshold(errors, margin, relative=relative)
     return table
 

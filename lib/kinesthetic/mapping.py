@@ -35,7 +35,7 @@ from scipy import ndimage, stats
 
 __all__ = ["ErrorMap", "Footprints", "raster_passes", "pass_positions", "grid_map", "extract_footprints",
            "edge_image", "truth_mask", "iou", "best_shift", "assign_components", "object_scores",
-           "edge_errors", "height_error_correlation", "plot_map"]
+           "footprint_edge_errors", "height_error_correlation", "plot_map"]
 
 
 class HasHeight(Protocol):
@@ -372,7 +372,8 @@ def object_scores(fp: Footprints, emap: ErrorMap, objects: Sequence, shift_x: fl
     return pd.DataFrame(rows).set_index("object")
 
 
-def edge_errors(fp: Footprints, emap: ErrorMap, obj, shift_x: float, resolution: float = 2e-4) -> pd.DataFrame:
+def footprint_edge_errors(fp: Footprints, emap: ErrorMap, obj, shift_x: float,
+                          resolution: float = 2e-4) -> pd.DataFrame:
     """Front and back edge errors along the passes, one row per pass (map row) over the object.
 
     For each row whose centre line crosses the object, the true front/back edges are the first

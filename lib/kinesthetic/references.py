@@ -19,7 +19,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
-__all__ = ["LeadIn", "Constant", "Ramp", "RampHold", "Triangle", "Sinusoid", "TouchSwitched", "make_reference", "KINDS"]
+__all__ = ["LeadIn", "Constant", "Ramp", "RampHold", "Triangle", "Sinusoid", "TouchSwitched", "make_reference",
+           "REFERENCE_CLASSES"]
 
 
 def _finite(name: str, x: float) -> float:
@@ -134,12 +135,13 @@ class Sinusoid(_Periodic):
         return self.low + (self.high - self.low) * 0.5 * (1.0 - math.cos(2.0 * math.pi * t / self.period_s))
 
 
-#: reference kind → class
-KINDS = {c.kind: c for c in (Constant, Ramp, RampHold, Triangle, Sinusoid)}
+#: reference kind → class; the kinds are the data contract's vocabulary
+#: (:data:`kinesthetic.io.REFERENCE_KINDS`, tested)
+REFERENCE_CLASSES = {c.kind: c for c in (Constant, Ramp, RampHold, Triangle, Sinusoid)}
 
 
 def make_reference(kind: str, **params: float):
-    """Build a reference by ``kind`` (one of :data:`KINDS`) with its parameters.
+    """Build a reference by ``kind`` (one of :data:`REFERENCE_CLASSES`) with its parameters.
 
     Raises:
         ValueError: unknown kind (listing the known ones), or a bad parameter (e.g. period ≤ 0).
@@ -147,10 +149,10 @@ def make_reference(kind: str, **params: float):
     Dissertation: §4.4.1, §5.3.1, §6.4.2, §7.5.2 (the reference kinds).
     Used in: tests/test_references.py.
     """
-    if kind not in KINDS:
-        raise ValueError(f"unknown reference kind {kind!r}; expected one of {sorted(KINDS)}")
+    if kind not in REFERENCE_CLASSES:
+        raise ValueError(f"unknown reference kind {kind!r}; expected one of {sorted(REFERENCE_CLASSES)}")
     try:
-        return KINDS[kind](**params)
+        return REFERENCE_CLASSES[kind](**params)
     except TypeError as exc:
         raise ValueError(f"reference kind {kind!r}: bad parameters {sorted(params)} ({exc})") from None
 

@@ -17,12 +17,13 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 import pandas as pd
 
+from kinesthetic.io._table import RunTable, check_runs, numeric_or_empty, parse_bool
 from kinesthetic.io._validate import REFERENCE_KINDS, DataError, read_table, require_choice
-from kinesthetic.io.runs import _bool, _check_runs, _numeric_or_empty
 from kinesthetic.paths import input_dir
 
 __all__ = ["ErrorRuns", "load_error_runs", "ROLES"]
@@ -34,30 +35,16 @@ _META = {"run": "number", "role": "text", "reference_kind": "text", "seed": "num
 
 
 @dataclass
-class ErrorRuns:
-    """Validated error records.
+class ErrorRuns(RunTable):
+    """Validated error records (:class:`~kinesthetic.io._table.RunTable`: ``select``,
+    ``has_contact_truth``; runs are integer ids).
 
     Attributes:
         samples: the rows of error_runs.csv (run as int, contact_truth as bool).
         meta: error_runs_meta.csv indexed by run (contact_onset_s float, NaN when empty).
     """
 
-    samples: pd.DataFrame
-    meta: pd.DataFrame
-
-    @property
-    def has_contact_truth(self) -> bool:
-        """True when the records carry ``contact_truth``."""
-        return "contact_truth" in self.samples.columns
-
-    def select(self, **criteria) -> list[int]:
-        """Run ids whose meta columns equal the given values, e.g. ``select(role="free")``."""
-        m = self.meta
-        for col, val in criteria.items():
-            if col not in m.columns:
-                raise KeyError(f"error_runs_meta has no column {col!r}; columns: {list(m.columns)}")
-            m = m[m[col] == val]
-        return [int(r) for r in m.index]
+    META_FILE: ClassVar[str] = "error_runs_meta"
 
     def arrays(self, runs: list[int], column: str = "error", t_min: float = -np.inf) -> list[np.ndarray]:
         """The ``column`` of each run in ``runs`` for t_s > t_min, as a list of arrays."""
@@ -89,10 +76,10 @@ def load_error_runs(raw_dir: str | os.PathLike) -> ErrorRuns:
             raise DataError(f"{path}: column 'run' must hold integer ids; found {df['run'][bad].iloc[0]!r}")
         df["run"] = df["run"].astype(int)
     if "contact_truth" in samples.columns:
-        samples["contact_truth"] = _bool(samples, "contact_truth", s_path)
+        samples["contact_truth"] = parse_bool(samples, "contact_truth", s_path)
     require_choice(meta, "role", list(ROLES), m_path)
     require_choice(meta, "reference_kind", list(REFERENCE_KINDS), m_path)
     if "contact_onset_s" in meta.columns:
-        _numeric_or_empty(meta, "contact_onset_s", m_path, "a time in s, or empty for free runs")
-    _check_runs(samples, meta, s_path, m_path)
+        numeric_or_empty(meta, "contact_onset_s", m_path, "a time in s, or empty for free runs")
+    check_runs(samples, meta, s_path, m_path)
     return ErrorRuns(samples=samples, meta=meta.set_index("run", drop=False))

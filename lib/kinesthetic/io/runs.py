@@ -19,12 +19,12 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from kinesthetic.io._validate import REFERENCE_KINDS, DataError, read_table, require_choice, require_uniform_time
+from kinesthetic.io._table import RunTable, check_runs, numeric_or_empty, parse_bool
+from kinesthetic.io._validate import REFERENCE_KINDS, DataError, read_table, require_choice
 from kinesthetic.paths import input_dir
 
 __all__ = ["RunSet", "load_runs"]
@@ -37,13 +37,12 @@ _PRESSURE = {"kpa": ("p_cmd_kpa", "p_meas_kpa"), "": ("p_cmd", "p_meas")}
 _META_REQUIRED = {"run": "text", "task": "text", "reference_kind": "text", "seed": "number"}
 _META_OPTIONAL = {"period_s": "text", "orientation": "text", "controller": "text", "threshold": "text"}
 _META_NUMERIC_OR_EMPTY = ("period_s", "threshold")  # empty = not applicable (e.g. no detector)
-_TRUE = {"1", "true", "True", "TRUE", "1.0"}
-_FALSE = {"0", "false", "False", "FALSE", "0.0"}
 
 
 @dataclass
-class RunSet:
-    """A validated set of runs.
+class RunSet(RunTable):
+    """A validated set of runs (:class:`~kinesthetic.io._table.RunTable`: ``select``,
+    ``has_contact_truth``).
 
     Attributes:
         samples: all rows of runs.csv (touch and, when present, contact_truth as bool).
@@ -51,14 +50,7 @@ class RunSet:
         pressure_unit: "kpa" or "" (from the pressure column names).
     """
 
-    samples: pd.DataFrame
-    meta: pd.DataFrame
-    pressure_unit: str
-
-    @property
-    def has_contact_truth(self) -> bool:
-        """True when the logs carry ``contact_truth`` (only a simulator, or a force sensor, knows it)."""
-        return "contact_truth" in self.samples.columns
+    pressure_unit: str = ""
 
     @property
     def p_cmd(self) -> str:
@@ -73,53 +65,6 @@ class RunSet:
         if name not in self.meta.index:
             raise KeyError(f"no run {name!r}; runs: {list(self.meta.index)}")
         return self.samples[self.samples["run"] == name].reset_index(drop=True)
-
-    def select(self, **criteria) -> list[str]:
-        """Run names whose meta columns equal the given values, e.g. ``select(task="free")``."""
-        m = self.meta
-        for col, val in criteria.items():
-            if col not in m.columns:
-                raise KeyError(f"runs_meta has no column {col!r}; columns: {list(m.columns)}")
-            m = m[m[col] == val]
-        return list(m.index)
-
-
-def _bool(df: pd.DataFrame, col: str, path: Path) -> pd.Series:
-    text = df[col].astype(str).str.strip()
-    bad = ~text.isin(_TRUE | _FALSE)
-    if bad.any():
-        row = int(np.flatnonzero(bad.to_numpy())[0])
-        raise DataError(f"{path}: column {col!r} has {text.iloc[row]!r} at data row {row + 1}; expected 0/1 or True/False")
-    return text.isin(_TRUE)
-
-
-def _numeric_or_empty(meta: pd.DataFrame, col: str, path: Path, expected: str) -> None:
-    """Convert meta[col] in place to float64 (empty text → NaN); DataError naming the row otherwise."""
-    text = meta[col].astype(str).str.strip()
-    values = pd.to_numeric(text.where(text != "", None), errors="coerce")
-    bad = values.isna() & (text != "")
-    if bad.any():
-        row = int(np.flatnonzero(bad.to_numpy())[0])
-        raise DataError(f"{path}: column {col!r} has a non-numeric value {text.iloc[row]!r} at data row "
-                        f"{row + 1} (expected {expected})")
-    meta[col] = values.astype("float64")
-
-
-def _check_runs(samples: pd.DataFrame, meta: pd.DataFrame, s_path: Path, m_path: Path) -> None:
-    """One meta row per run, the same runs in both files, uniform increasing t_s within each run."""
-    def name(run) -> str:
-        return repr(run) if isinstance(run, str) else str(int(run))
-
-    dup = meta["run"][meta["run"].duplicated()]
-    if len(dup):
-        raise DataError(f"{m_path}: run {name(dup.iloc[0])} appears twice")
-    runs_s, runs_m = set(samples["run"]), set(meta["run"])
-    if runs_s - runs_m:
-        raise DataError(f"{s_path}: run {name(sorted(runs_s - runs_m)[0])} has no row in {m_path.name}")
-    if runs_m - runs_s:
-        raise DataError(f"{m_path}: run {name(sorted(runs_m - runs_s)[0])} has no samples in {s_path.name}")
-    for run, grp in samples.groupby("run", sort=False):
-        require_uniform_time(grp["t_s"].to_numpy(), f"{s_path} (run {name(run)})")
 
 
 def load_runs(raw_dir: str | os.PathLike) -> RunSet:
@@ -153,12 +98,12 @@ def load_runs(raw_dir: str | os.PathLike) -> RunSet:
     meta = read_table(m_path, _META_REQUIRED, {**_META_OPTIONAL, **extra_meta})
     for col in ("touch", "contact_truth"):
         if col in samples.columns:
-            samples[col] = _bool(samples, col, s_path)
+            samples[col] = parse_bool(samples, col, s_path)
     for col in _META_NUMERIC_OR_EMPTY:
         if col in meta.columns:
-            _numeric_or_empty(meta, col, m_path, "a number, or empty when not applicable")
+            numeric_or_empty(meta, col, m_path, "a number, or empty when not applicable")
     require_choice(meta, "reference_kind", list(REFERENCE_KINDS), m_path)
-    _check_runs(samples, meta, s_path, m_path)
+    check_runs(samples, meta, s_path, m_path)
     scale = np.maximum(1.0, np.maximum(samples["ref"].abs(), samples["y"].abs()))
     off = np.abs(samples["error"] - (samples["ref"] - samples["y"])) > 1e-4 * scale
     if off.any():

@@ -71,7 +71,7 @@ T_CONSTANT, T_PERIODIC = 4.0, 22.0  # §7.5.2 thresholds (kΩ)
 N_FREE, N_CONTACT = 100, 50  # per reference kind
 CONTACT_WINDOW_S = (8.0, 26.0)  # contact onset drawn uniformly in this window
 CONTACT_RATE = {"constant": 2.0, "triangle": -30.0}  # kΩ/s taken from the allowed signal (< 0: it still rises)
-KINDS = ("constant", "triangle")
+SUITE_KINDS = ("constant", "triangle")
 CONTROLLER_LABEL = "Kc*h*(z-0.35)(z-0.85)/(z-1)^2, Kc=0.25, h=0.15"  # the runs_meta ``controller`` label
 
 
@@ -181,7 +181,7 @@ def reference(kind: str) -> LeadIn:
         return LeadIn(Constant(CONSTANT_LEVEL), 0.0, LEAD_S)
     if kind == "triangle":
         return LeadIn(Triangle(TRI_LOW, TRI_LOW + TRI_SPAN, PERIOD_S), 0.0, LEAD_S)
-    raise ValueError(f"reference(kind={kind!r}): expected one of {KINDS}")
+    raise ValueError(f"reference(kind={kind!r}): expected one of {SUITE_KINDS}")
 
 
 def simulate(kind: str, axis: str, seed: int, contact_onset_s: float | None = None) -> pd.DataFrame:
@@ -194,7 +194,7 @@ def simulate(kind: str, axis: str, seed: int, contact_onset_s: float | None = No
 
 def _suite() -> tuple[pd.DataFrame, pd.DataFrame]:
     logs, meta = [], []
-    for i, (kind, axis) in enumerate((k, a) for k in KINDS for a in ("z", "y", "x")):
+    for i, (kind, axis) in enumerate((k, a) for k in SUITE_KINDS for a in ("z", "y", "x")):
         seed = SEED * 100 + i
         name = f"free_{kind}_{axis}"
         logs.append(simulate(kind, axis, seed).assign(run=name))
@@ -212,7 +212,7 @@ def _suite() -> tuple[pd.DataFrame, pd.DataFrame]:
 def _error_runs() -> tuple[pd.DataFrame, pd.DataFrame]:
     logs, meta = [], []
     rid = 0
-    for kind in KINDS:
+    for kind in SUITE_KINDS:
         for role, n in (("free", N_FREE), ("contact", N_CONTACT)):
             for j in range(n):
                 seed = SEED * 10000 + rid
