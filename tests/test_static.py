@@ -12,7 +12,17 @@ import pytest
 
 from kinesthetic import paper
 from kinesthetic.lyapunov import i_gain_bound, lyapunov_i_control, max_stable_i_gain, sampled_i_control
-from kinesthetic.static import Fit, derivative_bounds, fit_exp, fit_poly, is_flat, monotonic_range, select_model, sensor_sign
+from kinesthetic.static import (
+    Fit,
+    derivative_bounds,
+    fit_exp,
+    fit_poly,
+    is_flat,
+    monotonic_range,
+    relation,
+    select_model,
+    sensor_sign,
+)
 
 
 def test_line_fit_statistics_by_hand():
@@ -230,3 +240,20 @@ def test_flat_relation_is_flagged_and_gets_no_gain():
     assert g["flat"] and g["K_max"] is None and g["K_max_lower"] is None
     slope = fit_poly(p, 0.02 * p + rng.normal(0, 0.05, p.size), 1)
     assert is_flat(slope) == (False, pytest.approx(0.0, abs=1e-6))
+
+
+def test_relation_short_forms_give_the_one_relation_type():
+    # ΔR = 2p + 1 and 0.5·e^(0.1p), by hand: at p = 10, 21 kΩ and 0.5·e ≈ 1.35914 kΩ
+    line = relation([2.0, 1.0], source="by hand")
+    assert isinstance(line, Fit) and line.source == "by hand" and relation(line) is line
+    assert isinstance(line(10.0), float) and line(10.0) == pytest.approx(21.0, abs=1e-12)
+    assert line(np.array([0.0, 1.0])) == pytest.approx([1.0, 3.0], abs=1e-12)
+    e = relation(("exp", 0.5, 0.1))
+    assert e.model == "exp" and e(10.0) == pytest.approx(0.5 * math.e, rel=1e-12)
+    assert e.derivative(10.0) == pytest.approx(0.05 * math.e, rel=1e-12)
+    assert e.inverse(0.5 * math.e, 0.0, 50.0) == pytest.approx(10.0, abs=1e-8)
+    assert line.inverse(-5.0, 0.0, 50.0) == 0.0 and line.inverse(500.0, 0.0, 50.0) == 50.0  # clipped
+    with pytest.raises(ValueError, match="relation"):
+        relation([[1.0, 2.0]])
+    with pytest.raises(ValueError, match="relation"):
+        relation(["a", "b"])

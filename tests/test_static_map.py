@@ -163,7 +163,7 @@ def test_relation_inverse_and_exp():
         (dict(output="contact_sensor"), "contact_sensor"),
         (dict(contact_level_kohm=30.0, blocked_gain=2.0), "blocked_gain"),
         (dict(sensor_noise_kohm=-1.0), "sensor_noise_kohm"),
-        (dict(free=[[1, 2]]), "Relation"),
+        (dict(free=[[1, 2]]), "relation"),
     ],
 )
 def test_bad_parameters(kwargs, match):

@@ -8,9 +8,9 @@ import pytest
 from kinesthetic import paper
 from kinesthetic.io import load_characterization
 from kinesthetic.paths import RAW_DIR
-from kinesthetic.static import fit_poly
+from kinesthetic.static import Fit, fit_poly
 from kinesthetic.virtual_lab import DATASETS
-from kinesthetic.virtual_lab.characterization import CH4, CH5, Relation, free_correction
+from kinesthetic.virtual_lab.characterization import CH4, CH5, free_correction
 
 NAMES = ["ch4_harvard_ssa", "ch5_fingers"]
 
@@ -53,7 +53,7 @@ def test_ch4_contents():
 @pytest.mark.parametrize("key, steps", [("ch4.curv_free", CH4["steps_kpa"]), ("ch5.curv_free", CH5["steps_kpa"])])
 def test_free_correction_keeps_the_published_fit(key, steps):
     coeffs = paper.value(key)
-    rel = Relation("poly", tuple(coeffs), key)
+    rel = Fit.poly(coeffs, source=key)
     delta = free_correction(rel, steps)
     truth = rel(steps) + delta
     assert truth[steps == 0][0] == pytest.approx(0, abs=1e-12)  # ΔR(0) = 0

@@ -18,7 +18,8 @@ from __future__ import annotations
 
 from kinesthetic import paper
 from kinesthetic.controllers import DiscreteController
-from kinesthetic.plants.static_map import FingerGeometry, Relation, contact_level_for_box
+from kinesthetic.plants.static_map import FingerGeometry, contact_level_for_box
+from kinesthetic.static import relation
 
 __all__ = ["PSI_KPA", "H_S", "KC", "ZC", "P_MAX_KPA", "THRESHOLD_KOHM", "FREE", "GEOMETRY", "controller",
            "box_contact"]
@@ -29,7 +30,7 @@ KC = paper.value("ch5.Kc")  #: printed gain (read as PSI/kΩ)
 ZC = paper.value("ch5.zc")  #: controller zero, used as (z − zc)
 P_MAX_KPA = paper.value("ch5.p_max_kpa")
 THRESHOLD_KOHM = paper.value("ch5.threshold_kohm")
-FREE = Relation(paper.value("ch5.curv_free"))  #: free relation Eq. (5.2), ΔR in kΩ of p in kPa
+FREE = relation(paper.value("ch5.curv_free"), source="Eq. (5.2)")  #: free relation Eq. (5.2), ΔR in kΩ of p in kPa
 GEOMETRY = FingerGeometry()  #: 0.08 m finger bending 135° at 50 kPa (assumptions), §5.3.2 rest pose
 
 

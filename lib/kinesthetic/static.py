@@ -38,7 +38,9 @@ MIN_STEPS = 3  #: distinct pressure steps a relation needs (a line plus one step
 
 @dataclass(frozen=True)
 class Fit:
-    """A relation ΔR(p): fitted to data, or published (then without covariance).
+    """A relation ΔR(p): fitted to data, or published (then without covariance) — the one
+    relation type of the package: the fits, the plants (:mod:`kinesthetic.plants.static_map`) and
+    the virtual lab's characterizations use it.
 
     Attributes:
         model: ``"poly"`` or ``"exp"``.
@@ -50,9 +52,12 @@ class Fit:
         rmse: root-mean-square residual (kΩ).
         p_range: (min, max) pressure of the fitted data (kPa).
         sst: total sum of squares of the fitted ΔR about its mean (kΩ²); scales the SSE floor of aic/bic.
+        source: where a published relation comes from, e.g. "Eq. (4.1)" ("" for a fit).
 
     Dissertation: §3.1, §4.3, §5.2.3 (the relations ΔR(p)).
-    Used in: notebooks/01_static_fits_lyapunov.ipynb, kinesthetic.plot_static.
+    Used in: notebooks/01_static_fits_lyapunov.ipynb, notebooks/02_firm_touch_force_control.ipynb,
+    notebooks/03_touch_detection_curvature_only.ipynb, kinesthetic.plot_static,
+    kinesthetic.plants.static_map, kinesthetic.virtual_lab.characterization.
     """
 
     model: str
@@ -64,6 +69,7 @@ class Fit:
     rmse: float = math.nan
     p_range: tuple[float, float] = (math.nan, math.nan)
     sst: float = math.nan
+    source: str = ""
     _c: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -75,14 +81,14 @@ class Fit:
         object.__setattr__(self, "_c", c)
 
     @classmethod
-    def poly(cls, coefficients: Iterable[float]) -> Fit:
+    def poly(cls, coefficients: Iterable[float], source: str = "") -> Fit:
         """A published polynomial (highest power first)."""
-        return cls("poly", np.asarray(list(coefficients), dtype=float))
+        return cls("poly", np.asarray(list(coefficients), dtype=float), source=source)
 
     @classmethod
-    def exp(cls, a: float, b: float) -> Fit:
+    def exp(cls, a: float, b: float, source: str = "") -> Fit:
         """A published exponential a·e^(b·p)."""
-        return cls("exp", np.array([a, b], dtype=float))
+        return cls("exp", np.array([a, b], dtype=float), source=source)
 
     @property
     def degree(self) -> int | None:
@@ -112,20 +118,36 @@ class Fit:
         """Bayesian information criterion N ln(SSE/N) + k ln N (Gaussian errors; SSE floored at ε·SST)."""
         return self.n * self._log_loss() + self.k * math.log(self.n)
 
-    def __call__(self, p: ArrayLike) -> np.ndarray:
-        """ΔR(p) in kΩ."""
+    def __call__(self, p: ArrayLike) -> np.ndarray | float:
+        """ΔR(p) in kΩ (a float for a scalar p)."""
         p = np.asarray(p, dtype=float)
         if self.model == "poly":
-            return np.polyval(self._c, p)
-        return self._c[0] * np.exp(self._c[1] * p)
+            y = np.polyval(self._c, p)
+        else:
+            y = self._c[0] * np.exp(self._c[1] * p)
+        return float(y) if p.ndim == 0 else y
 
-    def derivative(self, p: ArrayLike) -> np.ndarray:
-        """dΔR/dp in kΩ/kPa."""
+    def derivative(self, p: ArrayLike) -> np.ndarray | float:
+        """dΔR/dp in kΩ/kPa (a float for a scalar p)."""
         p = np.asarray(p, dtype=float)
         if self.model == "poly":
-            return np.polyval(np.polyder(self._c), p)
-        a, b = self._c
-        return a * b * np.exp(b * p)
+            d = np.polyval(np.polyder(self._c), p)
+        else:
+            a, b = self._c
+            d = a * b * np.exp(b * p)
+        return float(d) if p.ndim == 0 else d
+
+    #: dΔR/dp: the name notebooks 02 and 03 use for :meth:`derivative`
+    slope = derivative
+
+    def inverse(self, value: float, p_lo: float, p_hi: float) -> float:
+        """p in [p_lo, p_hi] with ΔR(p) = value (clipped to the ends; the relation must be
+        monotonic there). Root by ``scipy.optimize.brentq``."""
+        if value <= self(p_lo):
+            return float(p_lo)
+        if value >= self(p_hi):
+            return float(p_hi)
+        return float(optimize.brentq(lambda p: self(p) - value, p_lo, p_hi, xtol=1e-10))
 
     def critical_points(self) -> np.ndarray:
         """Real p where d²ΔR/dp² = 0 (candidates for extrema of the derivative), kPa."""
@@ -218,6 +240,31 @@ class Fit:
             out["degree"] = self.degree
         out.update(coefficients=self._c.tolist(), r2=self.r2, rmse=self.rmse)
         return out
+
+
+def relation(spec: Fit | Iterable[float] | tuple, source: str = "") -> Fit:
+    """A published ΔR(p) from its short form: polynomial coefficients (highest power first) or
+    ``("exp", a, b)`` for a·e^(b·p); a :class:`Fit` is returned as it is.
+
+    Raises:
+        ValueError: the spec is neither (names the spec).
+
+    Dissertation: §4.3 Eq. (4.1)–(4.3), §5.2.3 Eq. (5.2), (5.4).
+    Used in: notebooks/02_firm_touch_force_control.ipynb,
+    notebooks/03_touch_detection_curvature_only.ipynb (as ``plants.static_map.Relation``),
+    kinesthetic.plants.static_map, kinesthetic.published_ch5.
+    """
+    if isinstance(spec, Fit):
+        return spec
+    if isinstance(spec, (tuple, list)) and len(spec) == 3 and spec[0] == "exp":
+        return Fit.exp(float(spec[1]), float(spec[2]), source=source)
+    try:
+        c = np.asarray(spec, dtype=float)
+    except (TypeError, ValueError):
+        c = np.array([math.nan])
+    if c.ndim != 1 or c.size == 0 or not np.isfinite(c).all():
+        raise ValueError(f"relation({spec!r}): expected polynomial coefficients or ('exp', a, b)")
+    return Fit("poly", c, source=source)
 
 
 def _real_roots(coeffs: np.ndarray, tol: float = 1e-9) -> np.ndarray:

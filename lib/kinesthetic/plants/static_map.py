@@ -30,8 +30,9 @@ truth: contact (bool), p_meas, p_cmd, bending_kohm (b), curvature_kohm (the curv
 noise included), and ``contact_sensor_kohm`` when a
 ``contact_sensor`` relation is given (ΔR_to(p) while in contact, 0 when free — ΔR_tf ≈ 0, §4.3).
 
-Relations are polynomials (highest power first) or ("exp", a, b) for a·e^(b·p), from
-:mod:`kinesthetic.paper` by default (Eq. 5.2 and 5.4; Ch. 4 uses Eq. 4.1, 4.3, 4.2).
+Relations are :class:`kinesthetic.static.Fit` objects, or their short form (polynomial
+coefficients, highest power first, or ("exp", a, b) for a·e^(b·p); :func:`kinesthetic.static.relation`),
+from :mod:`kinesthetic.paper` by default (Eq. 5.2 and 5.4; Ch. 4 uses Eq. 4.1, 4.3, 4.2).
 
 Dissertation: §4.3, §4.5, §5.2.3, §5.3.2, Supplementary Fig. S1–S2.
 Used in: notebooks/02_firm_touch_force_control.ipynb, notebooks/03_touch_detection_curvature_only.ipynb,
@@ -47,51 +48,15 @@ import numpy as np
 from scipy.optimize import brentq
 
 from kinesthetic import paper
+from kinesthetic.static import relation
 
 __all__ = ["StaticMapFinger", "Relation", "contact_level_for_box", "ORIENTATION_SHIFT_KPA", "FingerGeometry"]
 
+#: :func:`kinesthetic.static.relation` under the name notebooks 02 and 03 import from here
+Relation = relation
+
 #: pressure spent against gravity per orientation (kPa); assumption, see module docstring
 ORIENTATION_SHIFT_KPA = {"down": 0.0, "side": 2.5, "up": 6.0}
-
-
-class Relation:
-    """ΔR(p): a polynomial (coefficients highest power first) or ("exp", a, b) → a·e^(b·p).
-
-    Dissertation: §4.3 Eq. (4.1)–(4.3), §5.2.3 Eq. (5.2), (5.4).
-    Used in: notebooks/02_firm_touch_force_control.ipynb, notebooks/03_touch_detection_curvature_only.ipynb,
-    kinesthetic.virtual_lab (ch5_closed_loop, characterization).
-    """
-
-    def __init__(self, spec) -> None:
-        if isinstance(spec, Relation):
-            spec = spec.spec
-        if isinstance(spec, (tuple, list)) and len(spec) == 3 and spec[0] == "exp":
-            self.kind, self.a, self.b = "exp", float(spec[1]), float(spec[2])
-        else:
-            c = np.asarray(spec, dtype=float)
-            if c.ndim != 1 or c.size == 0 or not np.isfinite(c).all():
-                raise ValueError(f"Relation({spec!r}): expected polynomial coefficients or ('exp', a, b)")
-            self.kind, self.coef = "poly", c
-        self.spec = spec
-
-    def __call__(self, p: float) -> float:
-        if self.kind == "exp":
-            return self.a * math.exp(self.b * p)
-        return float(np.polyval(self.coef, p))
-
-    def slope(self, p: float) -> float:
-        """dΔR/dp at p."""
-        if self.kind == "exp":
-            return self.a * self.b * math.exp(self.b * p)
-        return float(np.polyval(np.polyder(self.coef), p)) if self.coef.size > 1 else 0.0
-
-    def inverse(self, value: float, p_lo: float, p_hi: float) -> float:
-        """p in [p_lo, p_hi] with ΔR(p) = value (clipped to the ends; the relation must be monotonic there)."""
-        if value <= self(p_lo):
-            return p_lo
-        if value >= self(p_hi):
-            return p_hi
-        return float(brentq(lambda p: self(p) - value, p_lo, p_hi, xtol=1e-10))
 
 
 class StaticMapFinger:
@@ -141,9 +106,9 @@ class StaticMapFinger:
         substeps: int | None = None,
         seed: int = 0,
     ) -> None:
-        self.free = Relation(free if free is not None else paper.value("ch5.curv_free"))
-        self.blocked = Relation(blocked if blocked is not None else paper.value("ch5.curv_blocked_tube"))
-        self.contact_sensor = Relation(contact_sensor) if contact_sensor is not None else None
+        self.free = relation(free if free is not None else paper.value("ch5.curv_free"))
+        self.blocked = relation(blocked if blocked is not None else paper.value("ch5.curv_blocked_tube"))
+        self.contact_sensor = relation(contact_sensor) if contact_sensor is not None else None
         if not (dt > 0 and math.isfinite(dt)):
             raise ValueError(f"StaticMapFinger(dt={dt!r}): expected a positive sample time in s")
         if not p_max_kpa > 0:
@@ -182,7 +147,7 @@ class StaticMapFinger:
             p_c = self.free.inverse(self.contact_level_kohm, 0.0, self.p_max_kpa)
             self.contact_pressure_kpa = p_c
             if blocked_gain is None:
-                self.kappa = min(max(self.blocked.slope(p_c) / self.free.slope(p_c), 0.0), 1.0)
+                self.kappa = min(max(self.blocked.derivative(p_c) / self.free.derivative(p_c), 0.0), 1.0)
             elif 0.0 <= blocked_gain <= 1.0:
                 self.kappa = float(blocked_gain)
             else:

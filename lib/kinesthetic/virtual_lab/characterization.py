@@ -28,7 +28,6 @@ Used in: notebooks/01_static_fits_lyapunov.ipynb (datasets ch4_harvard_ssa, ch5_
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -36,34 +35,13 @@ import pandas as pd
 
 from kinesthetic import paper
 from kinesthetic.io.oscillator import frequency_hz_from_kohm
+from kinesthetic.static import Fit
 from kinesthetic.virtual_lab import write_setup
 
 TIMER_HZ = 16e6  #: Arduino Nano timer clock (Hz)
 PERIODS_COUNTED = 16  #: oscillations per frequency measurement
 
-
-@dataclass(frozen=True)
-class Relation:
-    """One simulated ΔR(p): ``model`` "poly" (coefficients highest power first) or "exp" ([a, b])."""
-
-    model: str
-    coefficients: tuple[float, ...]
-    source: str
-
-    def __call__(self, p: np.ndarray) -> np.ndarray:
-        c = np.asarray(self.coefficients, dtype=float)
-        return np.polyval(c, p) if self.model == "poly" else c[0] * np.exp(c[1] * p)
-
-
-def _poly(c, source: str) -> Relation:
-    return Relation("poly", tuple(float(x) for x in c), source)
-
-
-def _exp(a: float, b: float, source: str) -> Relation:
-    return Relation("exp", (float(a), float(b)), source)
-
-
-ZERO = _poly([0.0], "≈ 0 (negligible, §4.3)")
+ZERO = Fit.poly([0.0], "≈ 0 (negligible, §4.3)")
 
 # --- Ch. 4: Harvard SSA -------------------------------------------------------------------
 CH4 = dict(
@@ -76,9 +54,9 @@ CH4 = dict(
         "harvard_ssa": dict(
             R0_curv_kohm=120.0, R0_force_kohm=95.0,
             curv_noise=(1.5, 0.004), force_noise=(0.2, 0.01),
-            curvature={"free": _poly(paper.value("ch4.curv_free"), "Eq. (4.1)"),
-                       "block": _poly(paper.value("ch4.curv_blocked"), "Eq. (4.3)")},
-            force={"free": ZERO, "block": _exp(*paper.value("ch4.force_blocked"), "Eq. (4.2)")},
+            curvature={"free": Fit.poly(paper.value("ch4.curv_free"), "Eq. (4.1)"),
+                       "block": Fit.poly(paper.value("ch4.curv_blocked"), "Eq. (4.3)")},
+            force={"free": ZERO, "block": Fit.exp(*paper.value("ch4.force_blocked"), "Eq. (4.2)")},
         )
     },
     frequencies=False,
@@ -99,32 +77,32 @@ CH5 = dict(
             R0_curv_kohm=150.0, R0_force_kohm=85.0,
             curv_noise=(0.3, 0.01), force_noise=(0.15, 0.01),
             curvature={
-                "free": _poly(paper.value("ch5.curv_free"), "Eq. (5.2)"),
-                "flat": _poly([3.0e-5, -0.0021, 0.055, 0.35, 0.5], "invented: Fig. 5.4D (positive slope)"),
-                "post": _poly([2.4e-5, -0.0017, 0.047, 0.40, 0.8], "invented: Fig. 5.4F (similar to flat)"),
-                "tube": _poly(paper.value("ch5.curv_blocked_tube"), "Eq. (5.4)"),
+                "free": Fit.poly(paper.value("ch5.curv_free"), "Eq. (5.2)"),
+                "flat": Fit.poly([3.0e-5, -0.0021, 0.055, 0.35, 0.5], "invented: Fig. 5.4D (positive slope)"),
+                "post": Fit.poly([2.4e-5, -0.0017, 0.047, 0.40, 0.8], "invented: Fig. 5.4F (similar to flat)"),
+                "tube": Fit.poly(paper.value("ch5.curv_blocked_tube"), "Eq. (5.4)"),
             },
             force={
                 "free": ZERO,
-                "flat": _poly([0.004, 0.2, 0.0], "invented: ΔR ≈ 20 kΩ over 0–50 kPa (§5.2.4)"),
-                "post": _exp(0.3, 0.09, "invented: rises from just below 30 kPa (§5.2.4)"),
-                "tube": _exp(0.35, 0.085, "invented: similar to the post (§5.2.4)"),
+                "flat": Fit.poly([0.004, 0.2, 0.0], "invented: ΔR ≈ 20 kΩ over 0–50 kPa (§5.2.4)"),
+                "post": Fit.exp(0.3, 0.09, "invented: rises from just below 30 kPa (§5.2.4)"),
+                "tube": Fit.exp(0.35, 0.085, "invented: similar to the post (§5.2.4)"),
             },
         ),
         "finger2": dict(
             R0_curv_kohm=135.0, R0_force_kohm=92.0,
             curv_noise=(0.3, 0.01), force_noise=(0.15, 0.01),
             curvature={
-                "free": _poly([4.6e-5, -0.00252, 0.0512, 0.70, 0.15], "invented: Fig. S3A (like 5.2)"),
-                "flat": _poly([2.7e-5, -0.0019, 0.050, 0.38, 0.4], "invented: Fig. S3B"),
-                "post": _poly([2.2e-5, -0.0016, 0.045, 0.42, 0.6], "invented: Fig. S3C"),
-                "tube": _poly([2.1e-5, -0.00105, 0.0200, -0.40, 0.25], "invented: Fig. S3D (like 5.4)"),
+                "free": Fit.poly([4.6e-5, -0.00252, 0.0512, 0.70, 0.15], "invented: Fig. S3A (like 5.2)"),
+                "flat": Fit.poly([2.7e-5, -0.0019, 0.050, 0.38, 0.4], "invented: Fig. S3B"),
+                "post": Fit.poly([2.2e-5, -0.0016, 0.045, 0.42, 0.6], "invented: Fig. S3C"),
+                "tube": Fit.poly([2.1e-5, -0.00105, 0.0200, -0.40, 0.25], "invented: Fig. S3D (like 5.4)"),
             },
             force={
                 "free": ZERO,
-                "flat": _poly([0.0035, 0.22, 0.0], "invented: Fig. S3B"),
-                "post": _exp(0.25, 0.095, "invented: Fig. S3C"),
-                "tube": _exp(0.3, 0.09, "invented: Fig. S3D"),
+                "flat": Fit.poly([0.0035, 0.22, 0.0], "invented: Fig. S3B"),
+                "post": Fit.exp(0.25, 0.095, "invented: Fig. S3C"),
+                "tube": Fit.exp(0.3, 0.09, "invented: Fig. S3D"),
             },
         ),
     },
@@ -132,7 +110,7 @@ CH5 = dict(
 )
 
 
-def free_correction(relation: Relation, steps_kpa: np.ndarray) -> np.ndarray:
+def free_correction(relation: Fit, steps_kpa: np.ndarray) -> np.ndarray:
     """Per-step offset δ that makes the free relation 0 at p = 0 without changing its LS fit.
 
     δ = −c0 (I − H)e₀ / (1 − H₀₀), H the hat matrix of the degree-d Vandermonde on the steps and
