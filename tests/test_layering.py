@@ -14,7 +14,6 @@ Rules (README, library map):
 from __future__ import annotations
 
 import ast
-from pathlib import Path
 
 import nbformat
 import pytest
@@ -96,7 +95,8 @@ def test_notebook_does_not_import_the_virtual_lab(name):
 
 
 @pytest.mark.parametrize("module, source, rule", [
-    ("kinesthetic.io.runs", "from kinesthetic.references import REFERENCE_CLASSES", "the data contract imports"),
+    ("kinesthetic.io.runs", "from kinesthetic.references import REFERENCE_CLASSES",
+     "the data contract imports"),
     ("kinesthetic.tuning", "from kinesthetic.plants.arx import ArxFinger", "control/identification code imports"),
     ("kinesthetic.sysid", "import kinesthetic.virtual_lab.ch7_soft_finger", "control/identification code imports"),
     ("kinesthetic.loop", "from kinesthetic.controllers import DiscreteController", "the loop imports"),

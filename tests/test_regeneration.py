@@ -36,7 +36,7 @@ def byte_identical(name: str, tmp_path: Path) -> None:
 
 
 def ch6_multilink(name: str, tmp_path: Path) -> None:
-    """Identification bytes, the design to 1e-9, meta/README/setup bytes, three runs statistically."""
+    """Identification bytes, the design to 1e-9, meta/README/setup bytes, 3 runs statistically."""
     pytest.importorskip("mujoco")
     from kinesthetic.virtual_lab import ch6_multilink as lab
 
@@ -58,8 +58,13 @@ def ch6_multilink(name: str, tmp_path: Path) -> None:
         else:
             assert new[key] == value, key
     # setup.json from the committed design, so that least-squares rounding cannot enter the bytes
-    assert write_setup(tmp_path, lab.setup_data(old)).read_text() == (committed / "setup.json").read_text()
-    meta = pd.DataFrame([lab.meta_row(s, design) for s in lab.run_specs()], columns=lab.META_COLUMNS)
+    assert (
+        write_setup(tmp_path, lab.setup_data(old)).read_text()
+        == (committed / "setup.json").read_text()
+    )
+    meta = pd.DataFrame(
+        [lab.meta_row(s, design) for s in lab.run_specs()], columns=lab.META_COLUMNS
+    )
     assert csv(meta) == (committed / "runs_meta.csv").read_text()
     assert lab.readme_text(design, meta) == (committed / "README.md").read_text()
     names = ["free_tri2_horizontal_up", "drag_24mm", "raster_boxes_table_20"]
@@ -79,7 +84,10 @@ def ch6_free_errors(name: str, tmp_path: Path) -> None:
     assert sorted(p.name for p in written) == _committed_files(name)
     for file in ("README.md", "error_runs_meta.csv", "setup.json"):
         assert (tmp_path / file).read_bytes() == (RAW_DIR / name / file).read_bytes(), file
-    new, old = pd.read_csv(tmp_path / "error_runs.csv"), pd.read_csv(RAW_DIR / name / "error_runs.csv")
+    new, old = (
+        pd.read_csv(tmp_path / "error_runs.csv"),
+        pd.read_csv(RAW_DIR / name / "error_runs.csv"),
+    )
     assert new.shape == old.shape and (new["run"] == old["run"]).all()
     assert np.abs(new["error"] - old["error"]).max() < 1e-3  # mm
 

@@ -252,7 +252,8 @@ def test_relation_short_forms_give_the_one_relation_type():
     assert e.model == "exp" and e(10.0) == pytest.approx(0.5 * math.e, rel=1e-12)
     assert e.derivative(10.0) == pytest.approx(0.05 * math.e, rel=1e-12)
     assert e.inverse(0.5 * math.e, 0.0, 50.0) == pytest.approx(10.0, abs=1e-8)
-    assert line.inverse(-5.0, 0.0, 50.0) == 0.0 and line.inverse(500.0, 0.0, 50.0) == 50.0  # clipped
+    assert line.inverse(-5.0, 0.0, 50.0) == 0.0  # clipped to the ends
+    assert line.inverse(500.0, 0.0, 50.0) == 50.0
     with pytest.raises(ValueError, match="relation"):
         relation([[1.0, 2.0]])
     with pytest.raises(ValueError, match="relation"):

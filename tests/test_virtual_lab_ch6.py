@@ -162,13 +162,6 @@ def test_dataset_is_small():
     assert sum(p.stat().st_size for p in COMMITTED.iterdir()) < 5e6
 
 
-def test_trapezoid():
-    # 0.15 m at 0.02 m/s with 0.05 m/s²: 0.4 s ramps, cruise 7.1 s, total 7.9 s
-    assert lab.trapezoid(0.4, 0.0, 0.15, 0.02) == pytest.approx(0.5 * 0.05 * 0.4**2)
-    assert lab.trapezoid(7.9, 0.0, 0.15, 0.02) == pytest.approx(0.15)
-    assert lab.trapezoid(4.0, 0.0, 0.15, 0.02) - lab.trapezoid(3.0, 0.0, 0.15, 0.02) == pytest.approx(0.02)
-
-
 def test_setup_declares_the_committed_design():
     from kinesthetic.io import load_setup
 

@@ -242,7 +242,8 @@ def threshold_table(free_errors: Mapping[str, Iterable[float]], margin: float, *
     table = {}
     for kind, errors in free_errors.items():
         if kind not in REFERENCE_CLASSES:
-            raise ValueError(f"threshold_table: unknown reference kind {kind!r}; expected one of {sorted(REFERENCE_CLASSES)}")
+            raise ValueError(f"threshold_table: unknown reference kind {kind!r}; "
+                             f"expected one of {sorted(REFERENCE_CLASSES)}")
         table[kind] = select_threshold(errors, margin, relative=relative)
     return table
 

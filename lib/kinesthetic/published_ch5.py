@@ -30,7 +30,8 @@ KC = paper.value("ch5.Kc")  #: printed gain (read as PSI/kΩ)
 ZC = paper.value("ch5.zc")  #: controller zero, used as (z − zc)
 P_MAX_KPA = paper.value("ch5.p_max_kpa")
 THRESHOLD_KOHM = paper.value("ch5.threshold_kohm")
-FREE = relation(paper.value("ch5.curv_free"), source="Eq. (5.2)")  #: free relation Eq. (5.2), ΔR in kΩ of p in kPa
+#: free relation Eq. (5.2), ΔR in kΩ of p in kPa
+FREE = relation(paper.value("ch5.curv_free"), source="Eq. (5.2)")
 GEOMETRY = FingerGeometry()  #: 0.08 m finger bending 135° at 50 kPa (assumptions), §5.3.2 rest pose
 
 

@@ -19,8 +19,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
-__all__ = ["LeadIn", "Constant", "Ramp", "RampHold", "Triangle", "Sinusoid", "TouchSwitched", "make_reference",
-           "REFERENCE_CLASSES"]
+__all__ = ["LeadIn", "Constant", "Ramp", "RampHold", "Triangle", "Sinusoid", "TouchSwitched",
+           "make_reference", "REFERENCE_CLASSES"]
 
 
 def _finite(name: str, x: float) -> float:
@@ -150,7 +150,8 @@ def make_reference(kind: str, **params: float):
     Used in: tests/test_references.py.
     """
     if kind not in REFERENCE_CLASSES:
-        raise ValueError(f"unknown reference kind {kind!r}; expected one of {sorted(REFERENCE_CLASSES)}")
+        raise ValueError(f"unknown reference kind {kind!r}; "
+                         f"expected one of {sorted(REFERENCE_CLASSES)}")
     try:
         return REFERENCE_CLASSES[kind](**params)
     except TypeError as exc:

@@ -27,8 +27,9 @@ from scipy import signal
 
 from kinesthetic.residuals import CorrelationTest, _as_signal, cross_correlation_test, whiteness_test
 
-__all__ = ["ArxModel", "CorrelationTest", "OrderSweep", "arx_dcgain", "arx_tf", "cross_correlation_test",
-           "fit_arx", "fit_percent", "order_sweep", "prbs", "sample_period", "whiteness_test"]
+__all__ = ["ArxModel", "CorrelationTest", "OrderSweep", "arx_dcgain", "arx_tf",
+           "cross_correlation_test", "fit_arx", "fit_percent", "order_sweep", "prbs", "sample_period",
+           "whiteness_test"]
 
 
 def prbs(

@@ -37,7 +37,7 @@ class RunTable:
 
     @property
     def has_contact_truth(self) -> bool:
-        """True when the samples carry ``contact_truth`` (only a simulator or a force sensor knows it)."""
+        """True when the samples carry ``contact_truth`` (a simulator or force sensor knows it)."""
         return "contact_truth" in self.samples.columns
 
     def select(self, **criteria) -> list:
@@ -49,7 +49,9 @@ class RunTable:
         m = self.meta
         for col, val in criteria.items():
             if col not in m.columns:
-                raise KeyError(f"{self.META_FILE} has no column {col!r}; columns: {list(m.columns)}")
+                raise KeyError(
+                    f"{self.META_FILE} has no column {col!r}; columns: {list(m.columns)}"
+                )
             m = m[m[col] == val]
         return m.index.tolist()
 
@@ -60,25 +62,30 @@ def parse_bool(df: pd.DataFrame, col: str, path: Path) -> pd.Series:
     bad = ~text.isin(TRUE_TEXT | FALSE_TEXT)
     if bad.any():
         row = int(np.flatnonzero(bad.to_numpy())[0])
-        raise DataError(f"{path}: column {col!r} has {text.iloc[row]!r} at data row {row + 1}; "
-                        f"expected 0/1 or True/False")
+        raise DataError(
+            f"{path}: column {col!r} has {text.iloc[row]!r} at data row {row + 1}; "
+            f"expected 0/1 or True/False"
+        )
     return text.isin(TRUE_TEXT)
 
 
 def numeric_or_empty(meta: pd.DataFrame, col: str, path: Path, expected: str) -> None:
-    """Convert meta[col] in place to float64 (empty text → NaN); DataError naming the row otherwise."""
+    """Convert meta[col] in place to float64 (empty text → NaN); DataError naming the bad row."""
     text = meta[col].astype(str).str.strip()
     values = pd.to_numeric(text.where(text != "", None), errors="coerce")
     bad = values.isna() & (text != "")
     if bad.any():
         row = int(np.flatnonzero(bad.to_numpy())[0])
-        raise DataError(f"{path}: column {col!r} has a non-numeric value {text.iloc[row]!r} at data row "
-                        f"{row + 1} (expected {expected})")
+        raise DataError(
+            f"{path}: column {col!r} has a non-numeric value {text.iloc[row]!r} at data row "
+            f"{row + 1} (expected {expected})"
+        )
     meta[col] = values.astype("float64")
 
 
 def check_runs(samples: pd.DataFrame, meta: pd.DataFrame, s_path: Path, m_path: Path) -> None:
     """One meta row per run, the same runs in both files, uniform increasing t_s within each run."""
+
     def name(run) -> str:
         return repr(run) if isinstance(run, str) else str(int(run))
 
@@ -87,8 +94,12 @@ def check_runs(samples: pd.DataFrame, meta: pd.DataFrame, s_path: Path, m_path: 
         raise DataError(f"{m_path}: run {name(dup.iloc[0])} appears twice")
     runs_s, runs_m = set(samples["run"]), set(meta["run"])
     if runs_s - runs_m:
-        raise DataError(f"{s_path}: run {name(sorted(runs_s - runs_m)[0])} has no row in {m_path.name}")
+        raise DataError(
+            f"{s_path}: run {name(sorted(runs_s - runs_m)[0])} has no row in {m_path.name}"
+        )
     if runs_m - runs_s:
-        raise DataError(f"{m_path}: run {name(sorted(runs_m - runs_s)[0])} has no samples in {s_path.name}")
+        raise DataError(
+            f"{m_path}: run {name(sorted(runs_m - runs_s)[0])} has no samples in {s_path.name}"
+        )
     for run, grp in samples.groupby("run", sort=False):
         require_uniform_time(grp["t_s"].to_numpy(), f"{s_path} (run {name(run)})")

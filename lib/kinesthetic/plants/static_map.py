@@ -30,9 +30,9 @@ truth: contact (bool), p_meas, p_cmd, bending_kohm (b), curvature_kohm (the curv
 noise included), and ``contact_sensor_kohm`` when a
 ``contact_sensor`` relation is given (ΔR_to(p) while in contact, 0 when free — ΔR_tf ≈ 0, §4.3).
 
-Relations are :class:`kinesthetic.static.Fit` objects, or their short form (polynomial
-coefficients, highest power first, or ("exp", a, b) for a·e^(b·p); :func:`kinesthetic.static.relation`),
-from :mod:`kinesthetic.paper` by default (Eq. 5.2 and 5.4; Ch. 4 uses Eq. 4.1, 4.3, 4.2).
+Relations are :class:`kinesthetic.static.Fit` objects, or their short form
+(:func:`kinesthetic.static.relation`: polynomial coefficients, highest power first, or
+("exp", a, b) for a·e^(b·p)), from :mod:`kinesthetic.paper` by default (Eq. 5.2 and 5.4; Ch. 4 uses Eq. 4.1, 4.3, 4.2).
 
 Dissertation: §4.3, §4.5, §5.2.3, §5.3.2, Supplementary Fig. S1–S2.
 Used in: notebooks/02_firm_touch_force_control.ipynb, notebooks/03_touch_detection_curvature_only.ipynb,
@@ -107,7 +107,8 @@ class StaticMapFinger:
         seed: int = 0,
     ) -> None:
         self.free = relation(free if free is not None else paper.value("ch5.curv_free"))
-        self.blocked = relation(blocked if blocked is not None else paper.value("ch5.curv_blocked_tube"))
+        self.blocked = relation(blocked if blocked is not None
+                                else paper.value("ch5.curv_blocked_tube"))
         self.contact_sensor = relation(contact_sensor) if contact_sensor is not None else None
         if not (dt > 0 and math.isfinite(dt)):
             raise ValueError(f"StaticMapFinger(dt={dt!r}): expected a positive sample time in s")
@@ -147,7 +148,8 @@ class StaticMapFinger:
             p_c = self.free.inverse(self.contact_level_kohm, 0.0, self.p_max_kpa)
             self.contact_pressure_kpa = p_c
             if blocked_gain is None:
-                self.kappa = min(max(self.blocked.derivative(p_c) / self.free.derivative(p_c), 0.0), 1.0)
+                ratio = self.blocked.derivative(p_c) / self.free.derivative(p_c)
+                self.kappa = min(max(ratio, 0.0), 1.0)
             elif 0.0 <= blocked_gain <= 1.0:
                 self.kappa = float(blocked_gain)
             else:

@@ -42,10 +42,11 @@ from kinesthetic import design_checks, report, sysid, tuning
 from kinesthetic.controllers import DiscreteController, SaveFreezeRestore, to_entry
 from kinesthetic.detection import EdgeDetector, ThresholdDetector
 from kinesthetic.loop import run_loop
+from kinesthetic.mapping import raster_passes
 from kinesthetic.plants.mujoco_finger import PHYSICS_NAMES, MujocoFinger
 from kinesthetic.scenes import get_scene, scene_to_dict
 from kinesthetic.references import Constant, LeadIn, TouchSwitched, Triangle
-from kinesthetic.virtual_lab import write_setup
+from kinesthetic.virtual_lab import motion, write_setup
 
 SEED = 6
 DT_S = 0.05  # §6.3: t_{k+1} − t_k = 0.05 s
@@ -65,6 +66,7 @@ TAP_LOW, TAP_HIGH = 20.0, 29.0
 FIRM_HIGH = 25.0  # firm touch: 2 s triangle from rest up to 25 mm
 LEAD_FREE_S, LEAD_TASK_S = 4.0, 3.0  # smooth lead-in from the rest signal
 DRAG_SPEED = 0.02  # §6.5: roughly 0.02 m/s
+BASE_ACCEL = 0.05  # m/s² of the base moves (trapezoidal profile; chosen)
 PASS_STEP = 0.005  # §6.5: passes 0.005 m apart
 RASTER_DECIMATE = 4  # raster rows kept: every 4th sample (0.2 s, 4 mm of travel)
 RASTER = {  # scene → (base z, pass y range, pass x start, pass length) [m]
@@ -76,51 +78,6 @@ RASTER = {  # scene → (base z, pass y range, pass x start, pass length) [m]
 # ---------------------------------------------------------------------------------------------
 # on-board logic
 # ---------------------------------------------------------------------------------------------
-def trapezoid(t: float, t0: float, distance: float, v: float, a: float = 0.05) -> float:
-    """Displacement at time t of a move of ``distance`` starting at t0 with a trapezoidal velocity
-    profile (acceleration a, cruise speed v; triangular if too short) [m or rad]."""
-    s = math.copysign(1.0, distance)
-    d = abs(distance)
-    ta = v / a
-    if a * ta * ta > d:  # never reaches v
-        ta = math.sqrt(d / a)
-        v = a * ta
-    tc = (d - a * ta * ta) / v
-    tau = min(max(t - t0, 0.0), 2 * ta + tc)
-    if tau < ta:
-        x = 0.5 * a * tau * tau
-    elif tau < ta + tc:
-        x = 0.5 * a * ta * ta + v * (tau - ta)
-    else:
-        r = 2 * ta + tc - tau
-        x = d - 0.5 * a * r * r
-    return s * x
-
-
-class TapPath:
-    """Tapping base path (§6.5): approach along −y at 0.002 m/s until the edge block first sets,
-    then stop and move along +x at 0.003 m/s; pose held at z, yaw of the scene's start."""
-
-    def __init__(self, detector: EdgeDetector, start: dict, lead_s: float, approach_v: float = 0.002,
-                 lateral_v: float = 0.003, max_approach_s: float = 30.0) -> None:
-        self.det, self.start, self.lead_s = detector, dict(start), lead_s
-        self.va, self.vl, self.max_approach_s = approach_v, lateral_v, max_approach_s
-        self.t_switch: float | None = None
-        self.y_stop = start["y"]
-
-    def __call__(self, t: float) -> dict:
-        pose = dict(self.start)
-        if self.t_switch is None:
-            y = self.start["y"] - self.va * max(t - self.lead_s, 0.0)
-            if self.det.ever_set or t - self.lead_s >= self.max_approach_s:
-                self.t_switch, self.y_stop = t, y
-            pose["y"] = y
-        else:
-            pose["y"] = self.y_stop
-            pose["x"] = self.start["x"] + self.vl * (t - self.t_switch)
-        return pose
-
-
 # ---------------------------------------------------------------------------------------------
 # identification and design
 # ---------------------------------------------------------------------------------------------
@@ -208,15 +165,13 @@ class RunSpec:
 
 
 def _up_path(start: dict, t0: float = LEAD_FREE_S, dist: float = 0.15, v: float = 0.02) -> Callable[[float], dict]:
-    return lambda t: {**start, "z": start["z"] + trapezoid(t, t0, dist, v)}
+    return motion.sweep(start, "z", t0, dist, v, BASE_ACCEL)
 
 
 def _roll_path(start: dict, t0: float = LEAD_FREE_S, v: float = 2 * math.pi / 8) -> Callable[[float], dict]:
     half = 8.0 + v / 0.5  # duration of one 2π move with a = 0.5 rad/s²
-
     def path(t: float) -> dict:
-        r = trapezoid(t, t0, 2 * math.pi, v, 0.5) + trapezoid(t, t0 + half, -2 * math.pi, v, 0.5)
-        return {**start, "roll": r}
+        return {**start, "roll": motion.out_and_back(t, t0, t0 + half, 2 * math.pi, v, 0.5)[0]}
     return path
 
 
@@ -267,7 +222,8 @@ def _drag_specs() -> list[RunSpec]:
     for i, level in enumerate(DRAG_LEVELS):
         def build(f, y0, d, _l=level):
             return {"reference": LeadIn(Constant(_l), y0, LEAD_TASK_S),
-                    "base_path": lambda t: {"x": trapezoid(t, t0, 0.72, DRAG_SPEED), "y": 0.0, "z": 0.075},
+                    "base_path": motion.sweep({"x": 0.0, "y": 0.0, "z": 0.075}, "x", t0, 0.72,
+                                              DRAG_SPEED, BASE_ACCEL),
                     "detector": EdgeDetector(T_CONSTANT)}
         specs.append(RunSpec(f"drag_{level:.0f}mm", "drag", "three_boxes", "constant", math.nan, level,
                              "horizontal", "down", "drag_+x_0.02m/s", T_CONSTANT, t0 + 0.72 / DRAG_SPEED + 2.0,
@@ -282,7 +238,7 @@ def _tap_specs() -> list[RunSpec]:
         def build(f, y0, d, _p=period):
             det = EdgeDetector(T_TAP[_p])
             return {"reference": LeadIn(Triangle(TAP_LOW, TAP_HIGH, _p), y0, LEAD_TASK_S),
-                    "base_path": TapPath(det, start, LEAD_TASK_S), "detector": det}
+                    "base_path": motion.TapPath(det, start, LEAD_TASK_S), "detector": det}
         specs.append(RunSpec(f"tap_{period:.0f}s", "tap", "tap_box", "triangle", period, TAP_HIGH,
                              "horizontal", "down", "approach_-y_0.002m/s_then_+x_0.003m/s", T_TAP[period],
                              65.0, 720 + i, build))
@@ -295,14 +251,14 @@ def raster_specs(scene: str) -> list[RunSpec]:
 
     Dissertation: §6.5, Fig. 6.13. Used in: :func:`run_specs` (notebook 08 reads the runs).
     """
-    z, (y_lo, y_hi), x0, length = RASTER[scene]
-    ys = np.round(np.arange(y_lo, y_hi + 1e-9, PASS_STEP), 6)
+    z, across, x0, length = RASTER[scene]
+    ys = np.round(raster_passes(x0, length, across, PASS_STEP)["y0_m"].to_numpy(), 6)
     specs = []
     for i, yp in enumerate(ys):
         def build(f, y0, d, _y=float(yp)):
             return {"reference": LeadIn(Constant(DRAG_LEVELS[1]), y0, LEAD_TASK_S),
-                    "base_path": lambda t: {"x": x0 + trapezoid(t, LEAD_TASK_S, length, DRAG_SPEED), "y": _y,
-                                            "z": z},
+                    "base_path": motion.sweep({"x": x0, "y": _y, "z": z}, "x", LEAD_TASK_S, length,
+                                              DRAG_SPEED, BASE_ACCEL),
                     "detector": EdgeDetector(T_CONSTANT)}
         specs.append(RunSpec(f"raster_{scene}_{i:02d}", "raster", scene, "constant", math.nan, DRAG_LEVELS[1],
                              "horizontal", "down", f"pass_+x_0.02m/s_y={yp:+.3f}", T_CONSTANT,

@@ -35,7 +35,7 @@ from kinesthetic.plants.static_map import FingerGeometry, contact_level_for_box
 from kinesthetic.references import Constant, LeadIn, TouchSwitched, Triangle
 from kinesthetic.scenes import BasePose, Scene, get_scene, scene_to_dict
 from kinesthetic.sysid import arx_dcgain
-from kinesthetic.virtual_lab import write_runs, write_setup
+from kinesthetic.virtual_lab import motion, write_runs, write_setup
 
 SEED = 77
 KC, ZEROS = 0.25, (0.35, 0.85)  # Eq. (7.13)
@@ -107,15 +107,7 @@ def touch_reference() -> LeadIn:
 
 def sweep(t: float) -> dict:
     """Base target at t: along +x from 0 over SWEEP_M from SWEEP_T0_S, trapezoidal velocity profile."""
-    ta = SWEEP_SPEED / SWEEP_ACCEL
-    tc = (SWEEP_M - SWEEP_ACCEL * ta**2) / SWEEP_SPEED
-    s = min(max(t - SWEEP_T0_S, 0.0), 2 * ta + tc)
-    if s < ta:
-        x = 0.5 * SWEEP_ACCEL * s**2
-    elif s < ta + tc:
-        x = 0.5 * SWEEP_ACCEL * ta**2 + SWEEP_SPEED * (s - ta)
-    else:
-        x = SWEEP_M - 0.5 * SWEEP_ACCEL * (2 * ta + tc - s) ** 2
+    x, _ = motion.trapezoid(t, SWEEP_T0_S, SWEEP_M, SWEEP_SPEED, SWEEP_ACCEL)
     return {"x": x, "y": 0.0, "z": BASE_Z_M}
 
 

@@ -47,7 +47,7 @@ from kinesthetic.controllers import DiscreteController, to_entry
 from kinesthetic.loop import run_loop
 from kinesthetic.plants.arx import CH7_A, CH7_B, CH7_DT_S, ArxFinger
 from kinesthetic.references import Constant, LeadIn, Triangle
-from kinesthetic.virtual_lab import write_setup
+from kinesthetic.virtual_lab import motion, write_setup
 
 SEED = 75
 KC, ZEROS = 0.25, (0.35, 0.85)  # Eq. (7.13)
@@ -75,36 +75,18 @@ SUITE_KINDS = ("constant", "triangle")
 CONTROLLER_LABEL = "Kc*h*(z-0.35)(z-0.85)/(z-1)^2, Kc=0.25, h=0.15"  # the runs_meta ``controller`` label
 
 
-def trapezoid(t: float, t0: float, distance: float, v: float, a: float) -> tuple[float, float]:
-    """(displacement, acceleration) at t of a move of ``distance`` starting at t0 with a
-    trapezoidal velocity profile (acceleration a, cruise speed v; triangular if too short)."""
-    ta = min(v / a, math.sqrt(distance / a))
-    vp = a * ta
-    tc = (distance - a * ta**2) / vp
-    s = t - t0
-    if s <= 0:
-        return 0.0, 0.0
-    if s < ta:
-        return 0.5 * a * s**2, a
-    if s < ta + tc:
-        return 0.5 * a * ta**2 + vp * (s - ta), 0.0
-    if s < 2 * ta + tc:
-        r = 2 * ta + tc - s
-        return distance - 0.5 * a * r**2, -a
-    return distance, 0.0
-
-
 def arm_motion(axis: str, t: float) -> tuple[np.ndarray, np.ndarray]:
     """Base position offset and acceleration (x, y, z) [m, m/s²] at t for the move along ``axis``:
     out ``distance`` from ARM_T0_S and (z, y) back again, 0.01 m/s, trapezoidal profile."""
     if axis not in ARM_MOVES:
         raise ValueError(f"arm_motion(axis={axis!r}): expected one of {sorted(ARM_MOVES)}")
     distance, back = ARM_MOVES[axis]
-    pos, acc = trapezoid(t, ARM_T0_S, distance, ARM_SPEED, ARM_ACCEL)
     if back:
         move_s = distance / ARM_SPEED + ARM_SPEED / ARM_ACCEL
-        p2, a2 = trapezoid(t, ARM_T0_S + move_s, distance, ARM_SPEED, ARM_ACCEL)
-        pos, acc = pos - p2, acc - a2
+        t_back = ARM_T0_S + move_s
+        pos, acc = motion.out_and_back(t, ARM_T0_S, t_back, distance, ARM_SPEED, ARM_ACCEL)
+    else:
+        pos, acc = motion.trapezoid(t, ARM_T0_S, distance, ARM_SPEED, ARM_ACCEL)
     i = "xyz".index(axis)
     xyz, axyz = np.zeros(3), np.zeros(3)
     xyz[i], axyz[i] = pos, acc

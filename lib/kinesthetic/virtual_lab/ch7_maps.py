@@ -27,13 +27,16 @@ from kinesthetic.controllers import to_entry
 from kinesthetic.loop import run_loop
 from kinesthetic.plants.arx import CH7_DT_S
 from kinesthetic.references import Constant, LeadIn
+from kinesthetic.mapping import raster_passes
 from kinesthetic.scenes import Scene, get_scene, scene_to_dict
 from kinesthetic.virtual_lab import ch7_contact as c7
 from kinesthetic.virtual_lab import write_runs, write_setup
 
 SEED = 78
 PASS_STEP_M = 0.008  # §7.6: "half the width of the finger, 0.008m"
-PASS_Y_M = tuple(float(v) for v in np.round(-0.068 + PASS_STEP_M * np.arange(18), 6))  # −0.068 … 0.068 m
+#: the §7.6 passes: along +x from 0 over the sweep, PASS_STEP_M apart, y = −0.068 … 0.068 m
+PASSES = raster_passes(0.0, c7.SWEEP_M, (-0.068, 0.068), PASS_STEP_M)
+PASS_Y_M = tuple(float(v) for v in np.round(PASSES["y0_m"].to_numpy(), 6))
 ANTIWINDUP = "save_freeze_restore"  # the variant ch7_contact shows to find every edge (README)
 SCENES: tuple[str, ...] = tuple(c7.EDGE_SCENES)  # boxes_gap_0mm, boxes_gap_60mm, boxes_gap_90mm
 KEEP_FROM_S = c7.SWEEP_T0_S - 1.0  # the log starts 1 s before the sweep (the lead-in is not kept)

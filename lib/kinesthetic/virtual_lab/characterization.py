@@ -78,8 +78,10 @@ CH5 = dict(
             curv_noise=(0.3, 0.01), force_noise=(0.15, 0.01),
             curvature={
                 "free": Fit.poly(paper.value("ch5.curv_free"), "Eq. (5.2)"),
-                "flat": Fit.poly([3.0e-5, -0.0021, 0.055, 0.35, 0.5], "invented: Fig. 5.4D (positive slope)"),
-                "post": Fit.poly([2.4e-5, -0.0017, 0.047, 0.40, 0.8], "invented: Fig. 5.4F (similar to flat)"),
+                "flat": Fit.poly([3.0e-5, -0.0021, 0.055, 0.35, 0.5],
+                                 "invented: Fig. 5.4D (positive slope)"),
+                "post": Fit.poly([2.4e-5, -0.0017, 0.047, 0.40, 0.8],
+                                 "invented: Fig. 5.4F (similar to flat)"),
                 "tube": Fit.poly(paper.value("ch5.curv_blocked_tube"), "Eq. (5.4)"),
             },
             force={
@@ -93,10 +95,12 @@ CH5 = dict(
             R0_curv_kohm=135.0, R0_force_kohm=92.0,
             curv_noise=(0.3, 0.01), force_noise=(0.15, 0.01),
             curvature={
-                "free": Fit.poly([4.6e-5, -0.00252, 0.0512, 0.70, 0.15], "invented: Fig. S3A (like 5.2)"),
+                "free": Fit.poly([4.6e-5, -0.00252, 0.0512, 0.70, 0.15],
+                                 "invented: Fig. S3A (like 5.2)"),
                 "flat": Fit.poly([2.7e-5, -0.0019, 0.050, 0.38, 0.4], "invented: Fig. S3B"),
                 "post": Fit.poly([2.2e-5, -0.0016, 0.045, 0.42, 0.6], "invented: Fig. S3C"),
-                "tube": Fit.poly([2.1e-5, -0.00105, 0.0200, -0.40, 0.25], "invented: Fig. S3D (like 5.4)"),
+                "tube": Fit.poly([2.1e-5, -0.00105, 0.0200, -0.40, 0.25],
+                                 "invented: Fig. S3D (like 5.4)"),
             },
             force={
                 "free": ZERO,
