@@ -26,8 +26,9 @@ def test_loads_and_selects(tmp_path):
     assert data.samples["contact_truth"].tolist() == [False] * 4 + [True] * 2
     assert pd.isna(data.meta.loc[0, "contact_onset_s"]) and data.meta.loc[1, "contact_onset_s"] == 0.15
     assert [a.tolist() for a in data.arrays([1, 0], t_min=0.1)] == [[2.0, 5.0], [-0.2, 0.3]]
-    with pytest.raises(KeyError, match="no column 'task'"):
+    with pytest.raises(KeyError, match="error_runs_meta has no column 'task'"):
         data.select(task="free")
+    assert all(type(r) is int for r in data.select(role="free"))  # plain ints, not numpy ints
 
 
 def test_missing_folder_names_the_parameter(tmp_path):

@@ -34,6 +34,8 @@ def test_loads_both_pressure_namings_and_optional_columns(tmp_path):
     assert rs.run("b")["touch"].tolist() == [False, True, True]
     assert rs.samples["contact_truth"].dtype == bool
     assert rs.select(task="free") == ["a"]
+    with pytest.raises(KeyError, match="runs_meta has no column 'role'"):
+        rs.select(role="free")
     s2, m2 = _tiny(unit="")
     for c in ("contact_force_n", "x_m", "y_m", "z_m", "roll_rad"):
         s2[c] = 0.0

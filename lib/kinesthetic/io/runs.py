@@ -50,7 +50,7 @@ class RunSet(RunTable):
         pressure_unit: "kpa" or "" (from the pressure column names).
     """
 
-    pressure_unit: str = ""
+    pressure_unit: str
 
     @property
     def p_cmd(self) -> str:
