@@ -1,11 +1,11 @@
-"""virtual_lab ch7_orientations: byte-identical regeneration, gravity as a pressure offset, and a
-secondary dataset that the run command does not run notebooks on by itself."""
+"""virtual_lab ch7_orientations: a small, labelled dataset, gravity as a pressure offset, and a
+secondary dataset that the run command does not run notebooks on by itself (its byte-identical
+regeneration is tests/test_regeneration.py)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
-from kinesthetic import virtual_lab
 from kinesthetic.io import load_runs, load_setup
 from kinesthetic.loop import run_loop
 from kinesthetic.paths import RAW_DIR
@@ -16,12 +16,10 @@ from kinesthetic.virtual_lab import ch7_orientations as lab
 COMMITTED = RAW_DIR / "ch7_orientations"
 
 
-def test_regeneration_is_byte_identical(tmp_path):
-    paths = virtual_lab.generate("ch7_orientations", tmp_path)
-    assert sorted(p.name for p in paths) == ["README.md", "runs.csv", "runs_meta.csv", "setup.json"]
-    for p in paths:
-        assert p.read_bytes() == (COMMITTED / p.name).read_bytes(), p.name
-    assert sum((COMMITTED / p.name).stat().st_size for p in paths) < 300_000
+def test_the_dataset_is_small_and_says_it_is_simulated():
+    names = sorted(p.name for p in COMMITTED.iterdir())
+    assert names == ["README.md", "runs.csv", "runs_meta.csv", "setup.json"]
+    assert sum((COMMITTED / n).stat().st_size for n in names) < 300_000
     assert "SIMULATED" in (COMMITTED / "README.md").read_text()
 
 

@@ -8,23 +8,17 @@ import pytest
 from kinesthetic import paper
 from kinesthetic.io import load_characterization
 from kinesthetic.paths import RAW_DIR
-from kinesthetic.static import fit_poly
-from kinesthetic.virtual_lab import DATASETS, generate
-from kinesthetic.virtual_lab.characterization import CH4, CH5, Relation, free_correction
+from kinesthetic.static import Fit, fit_poly
+from kinesthetic.virtual_lab import DATASETS
+from kinesthetic.virtual_lab.characterization import CH4, CH5, free_correction
 
 NAMES = ["ch4_harvard_ssa", "ch5_fingers"]
 
 
 @pytest.mark.parametrize("name", NAMES)
-def test_regeneration_is_byte_identical(tmp_path, name):
+def test_registered_small_and_simulated(name):
     assert name in DATASETS
-    written = generate(name, tmp_path / name)
-    expected = ["README.md", "characterization.csv"] + (["setup.json"] if name == "ch4_harvard_ssa" else [])
-    assert sorted(p.name for p in written) == expected
-    for path in written:
-        committed = RAW_DIR / name / path.name
-        assert committed.read_bytes() == path.read_bytes(), f"{committed} differs from a fresh regeneration"
-        assert committed.stat().st_size < 2_000_000
+    assert all(p.stat().st_size < 2_000_000 for p in (RAW_DIR / name).iterdir())
     assert "SIMULATED" in (RAW_DIR / name / "README.md").read_text()
 
 
@@ -59,7 +53,7 @@ def test_ch4_contents():
 @pytest.mark.parametrize("key, steps", [("ch4.curv_free", CH4["steps_kpa"]), ("ch5.curv_free", CH5["steps_kpa"])])
 def test_free_correction_keeps_the_published_fit(key, steps):
     coeffs = paper.value(key)
-    rel = Relation("poly", tuple(coeffs), key)
+    rel = Fit.poly(coeffs, source=key)
     delta = free_correction(rel, steps)
     truth = rel(steps) + delta
     assert truth[steps == 0][0] == pytest.approx(0, abs=1e-12)  # ΔR(0) = 0

@@ -47,7 +47,7 @@ from kinesthetic.controllers import DiscreteController, to_entry
 from kinesthetic.loop import run_loop
 from kinesthetic.plants.arx import CH7_A, CH7_B, CH7_DT_S, ArxFinger
 from kinesthetic.references import Constant, LeadIn, Triangle
-from kinesthetic.virtual_lab import write_setup
+from kinesthetic.virtual_lab import motion, write_setup
 
 SEED = 75
 KC, ZEROS = 0.25, (0.35, 0.85)  # Eq. (7.13)
@@ -71,27 +71,8 @@ T_CONSTANT, T_PERIODIC = 4.0, 22.0  # §7.5.2 thresholds (kΩ)
 N_FREE, N_CONTACT = 100, 50  # per reference kind
 CONTACT_WINDOW_S = (8.0, 26.0)  # contact onset drawn uniformly in this window
 CONTACT_RATE = {"constant": 2.0, "triangle": -30.0}  # kΩ/s taken from the allowed signal (< 0: it still rises)
-KINDS = ("constant", "triangle")
+SUITE_KINDS = ("constant", "triangle")
 CONTROLLER_LABEL = "Kc*h*(z-0.35)(z-0.85)/(z-1)^2, Kc=0.25, h=0.15"  # the runs_meta ``controller`` label
-
-
-def trapezoid(t: float, t0: float, distance: float, v: float, a: float) -> tuple[float, float]:
-    """(displacement, acceleration) at t of a move of ``distance`` starting at t0 with a
-    trapezoidal velocity profile (acceleration a, cruise speed v; triangular if too short)."""
-    ta = min(v / a, math.sqrt(distance / a))
-    vp = a * ta
-    tc = (distance - a * ta**2) / vp
-    s = t - t0
-    if s <= 0:
-        return 0.0, 0.0
-    if s < ta:
-        return 0.5 * a * s**2, a
-    if s < ta + tc:
-        return 0.5 * a * ta**2 + vp * (s - ta), 0.0
-    if s < 2 * ta + tc:
-        r = 2 * ta + tc - s
-        return distance - 0.5 * a * r**2, -a
-    return distance, 0.0
 
 
 def arm_motion(axis: str, t: float) -> tuple[np.ndarray, np.ndarray]:
@@ -100,11 +81,12 @@ def arm_motion(axis: str, t: float) -> tuple[np.ndarray, np.ndarray]:
     if axis not in ARM_MOVES:
         raise ValueError(f"arm_motion(axis={axis!r}): expected one of {sorted(ARM_MOVES)}")
     distance, back = ARM_MOVES[axis]
-    pos, acc = trapezoid(t, ARM_T0_S, distance, ARM_SPEED, ARM_ACCEL)
     if back:
         move_s = distance / ARM_SPEED + ARM_SPEED / ARM_ACCEL
-        p2, a2 = trapezoid(t, ARM_T0_S + move_s, distance, ARM_SPEED, ARM_ACCEL)
-        pos, acc = pos - p2, acc - a2
+        t_back = ARM_T0_S + move_s
+        pos, acc = motion.out_and_back(t, ARM_T0_S, t_back, distance, ARM_SPEED, ARM_ACCEL)
+    else:
+        pos, acc = motion.trapezoid(t, ARM_T0_S, distance, ARM_SPEED, ARM_ACCEL)
     i = "xyz".index(axis)
     xyz, axyz = np.zeros(3), np.zeros(3)
     xyz[i], axyz[i] = pos, acc
@@ -181,7 +163,7 @@ def reference(kind: str) -> LeadIn:
         return LeadIn(Constant(CONSTANT_LEVEL), 0.0, LEAD_S)
     if kind == "triangle":
         return LeadIn(Triangle(TRI_LOW, TRI_LOW + TRI_SPAN, PERIOD_S), 0.0, LEAD_S)
-    raise ValueError(f"reference(kind={kind!r}): expected one of {KINDS}")
+    raise ValueError(f"reference(kind={kind!r}): expected one of {SUITE_KINDS}")
 
 
 def simulate(kind: str, axis: str, seed: int, contact_onset_s: float | None = None) -> pd.DataFrame:
@@ -194,7 +176,7 @@ def simulate(kind: str, axis: str, seed: int, contact_onset_s: float | None = No
 
 def _suite() -> tuple[pd.DataFrame, pd.DataFrame]:
     logs, meta = [], []
-    for i, (kind, axis) in enumerate((k, a) for k in KINDS for a in ("z", "y", "x")):
+    for i, (kind, axis) in enumerate((k, a) for k in SUITE_KINDS for a in ("z", "y", "x")):
         seed = SEED * 100 + i
         name = f"free_{kind}_{axis}"
         logs.append(simulate(kind, axis, seed).assign(run=name))
@@ -212,7 +194,7 @@ def _suite() -> tuple[pd.DataFrame, pd.DataFrame]:
 def _error_runs() -> tuple[pd.DataFrame, pd.DataFrame]:
     logs, meta = [], []
     rid = 0
-    for kind in KINDS:
+    for kind in SUITE_KINDS:
         for role, n in (("free", N_FREE), ("contact", N_CONTACT)):
             for j in range(n):
                 seed = SEED * 10000 + rid
