@@ -7,8 +7,8 @@ import pytest
 
 from kinesthetic.plants.arx import ArxFinger
 from kinesthetic.plants.arx_contact import ArxContactFinger
-from kinesthetic.scenes import BasePose, BoxPart, CapsulePart, Scene, SceneObject
 from kinesthetic.plants.static_map import FingerGeometry, contact_level_for_box
+from kinesthetic.scenes import BasePose, BoxPart, CapsulePart, Scene, SceneObject
 
 
 def _box_scene(x0, length, height, base_z, width=0.1):
@@ -17,7 +17,9 @@ def _box_scene(x0, length, height, base_z, width=0.1):
 
 
 def _quiet(**kw):
-    return ArxFinger(noise_std=0.0, ripple_inflate_kpa=0.0, ripple_deflate_kpa=0.0, regulator_settle_s=0.0, **kw)
+    return ArxFinger(
+        noise_std=0.0, ripple_inflate_kpa=0.0, ripple_deflate_kpa=0.0, regulator_settle_s=0.0, **kw
+    )
 
 
 def test_level_agrees_with_the_ch5_box_geometry():
@@ -25,7 +27,9 @@ def test_level_agrees_with_the_ch5_box_geometry():
     g = FingerGeometry()
     ref = contact_level_for_box(g, 1.0)
     x_edge = ref["tip_rest_xz_m"][0] - 0.0174
-    f = ArxContactFinger(_quiet(), _box_scene(x_edge - 0.03, 0.03, 0.03, 0.057), 1.0, geometry=g, direction=1)
+    f = ArxContactFinger(
+        _quiet(), _box_scene(x_edge - 0.03, 0.03, 0.03, 0.057), 1.0, geometry=g, direction=1
+    )
     assert f.contact_level() == pytest.approx(ref["level_fraction"], abs=2e-3)
 
 
@@ -79,7 +83,11 @@ def test_bad_input():
         ArxContactFinger(_quiet(), scene, 1.0, direction=0)
     with pytest.raises(ValueError, match="blocked_gain"):
         ArxContactFinger(_quiet(), scene, 1.0, blocked_gain=1.5)
-    rod = Scene("r", (SceneObject("rod", (CapsulePart((0, 0), (0.1, 0), 0.01, 0.01),)),), BasePose(0, 0, 0.1))
+    rod = Scene(
+        "r",
+        (SceneObject("rod", (CapsulePart((0, 0), (0.1, 0), 0.01, 0.01),)),),
+        BasePose(0, 0, 0.1),
+    )
     with pytest.raises(ValueError, match="CapsulePart"):
         ArxContactFinger(_quiet(), rod, 1.0)
     f = ArxContactFinger(_quiet(), scene, 1.0)

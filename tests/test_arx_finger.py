@@ -83,13 +83,16 @@ def test_same_seed_same_record():
     np.testing.assert_array_equal(run(ArxFinger(rng=5), p), run(ArxFinger(rng=5), p))
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    ({"A": [0.5, 0.1]}, "A="),
-    ({"B": []}, "B="),
-    ({"dt": 0.0}, "dt="),
-    ({"noise_std": -1.0}, "noise_std"),
-    ({"p_range_kpa": (50.0, 0.0)}, "p_range_kpa"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"A": [0.5, 0.1]}, "A="),
+        ({"B": []}, "B="),
+        ({"dt": 0.0}, "dt="),
+        ({"noise_std": -1.0}, "noise_std"),
+        ({"p_range_kpa": (50.0, 0.0)}, "p_range_kpa"),
+    ],
+)
 def test_bad_arguments(kwargs, match):
     with pytest.raises(ValueError, match=match):
         ArxFinger(**kwargs)

@@ -24,17 +24,25 @@ class Replay:
 
 def ch7_controller() -> DiscreteController:
     # Eq. (7.13) with the Kc·h reading of (7.14), 0–50 kPa
-    return DiscreteController.double_integrator(0.25, [0.35, 0.85], 0.15, gain_scale=0.15, u_min=0.0, u_max=50.0)
+    return DiscreteController.double_integrator(
+        0.25, [0.35, 0.85], 0.15, gain_scale=0.15, u_min=0.0, u_max=50.0
+    )
 
 
 @pytest.mark.parametrize("antiwindup", [True, False])
 def test_every_batch_run_equals_its_one_run_loop(antiwindup):
-    ref = LeadIn(Triangle(200.0, 2600.0, 6.0), 0.0, 4.0)  # 2600 kΩ ≈ 60 kPa at DC: peaks beyond the 50 kPa range: saturation
+    ref = LeadIn(
+        Triangle(200.0, 2600.0, 6.0), 0.0, 4.0
+    )  # 2600 kΩ ≈ 60 kPa at DC: peaks beyond the 50 kPa range: saturation
     n, runs = 161, 3
     ctrl = ch7_controller()
     ctrl.antiwindup = antiwindup
-    batch = simulate_arx_runs(ArxFinger(), ctrl, [ref.value(k * 0.15) for k in range(n)], runs, rng=7)
-    normals = np.random.default_rng(7).standard_normal((n - 1, 2, runs))  # the batch's documented draw
+    batch = simulate_arx_runs(
+        ArxFinger(), ctrl, [ref.value(k * 0.15) for k in range(n)], runs, rng=7
+    )
+    normals = np.random.default_rng(7).standard_normal(
+        (n - 1, 2, runs)
+    )  # the batch's documented draw
     for m in range(runs):
         c = ch7_controller()
         c.antiwindup = antiwindup
@@ -42,8 +50,15 @@ def test_every_batch_run_equals_its_one_run_loop(antiwindup):
         finger.rng = Replay(normals[:, :, m])
         log = run_loop(finger, c, ref, duration_s=(n - 1) * 0.15)
         assert len(log) == n
-        for col, arr in (("y", batch.y), ("error", batch.error), ("p_cmd_kpa", batch.p_cmd), ("p_meas_kpa", batch.p_meas)):
-            np.testing.assert_allclose(arr[m], log[col].to_numpy(), rtol=1e-12, atol=1e-9, err_msg=f"{col}, run {m}")
+        for col, arr in (
+            ("y", batch.y),
+            ("error", batch.error),
+            ("p_cmd_kpa", batch.p_cmd),
+            ("p_meas_kpa", batch.p_meas),
+        ):
+            np.testing.assert_allclose(
+                arr[m], log[col].to_numpy(), rtol=1e-12, atol=1e-9, err_msg=f"{col}, run {m}"
+            )
     assert (batch.p_cmd >= 0).all() and (batch.p_cmd <= 50).all() and (batch.p_cmd == 50).any()
 
 
@@ -70,8 +85,15 @@ def test_contact_runs_equal_the_one_run_obstacle_model():
 
     ref = LeadIn(Triangle(200.0, 1200.0, 6.0), 0.0, 4.0)
     n, onsets, rate = 201, np.array([9.0, np.nan, 14.1]), -30.0
-    batch = simulate_arx_runs(ArxFinger(), ch7_controller(), [ref.value(k * 0.15) for k in range(n)], 3, rng=11,
-                              contact_onset_s=onsets, contact_rate=rate)
+    batch = simulate_arx_runs(
+        ArxFinger(),
+        ch7_controller(),
+        [ref.value(k * 0.15) for k in range(n)],
+        3,
+        rng=11,
+        contact_onset_s=onsets,
+        contact_rate=rate,
+    )
     normals = np.random.default_rng(11).standard_normal((n - 1, 2, 3))
     for m, onset in enumerate(onsets):
         finger = ArxFinger()

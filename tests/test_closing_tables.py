@@ -26,8 +26,11 @@ def _name(call: ast.Call) -> str:
 
 def row_calls_in(source: str) -> list[ast.Call]:
     """The closing-table row calls in a piece of code."""
-    return [n for n in ast.walk(ast.parse(source)) if isinstance(n, ast.Call)
-            and _name(n) in ROW_FUNCTIONS and len(n.args) >= 3]
+    return [
+        n
+        for n in ast.walk(ast.parse(source))
+        if isinstance(n, ast.Call) and _name(n) in ROW_FUNCTIONS and len(n.args) >= 3
+    ]
 
 
 def row_calls(path) -> list[ast.Call]:
@@ -35,14 +38,19 @@ def row_calls(path) -> list[ast.Call]:
     for cell in nbformat.read(path, as_version=4).cells:
         if cell.cell_type != "code" or not any(f"{f}(" in cell.source for f in ROW_FUNCTIONS):
             continue
-        source = "\n".join(line for line in cell.source.splitlines() if not line.lstrip().startswith(("%", "!")))
+        source = "\n".join(
+            line for line in cell.source.splitlines() if not line.lstrip().startswith(("%", "!"))
+        )
         calls += row_calls_in(source)
     return calls
 
 
 def paper_keys(node: ast.AST) -> set[str]:
-    return {ast.unparse(n.args[0]) for n in ast.walk(node) if isinstance(n, ast.Call) and n.args
-            and ast.unparse(n.func).endswith("paper.value")}
+    return {
+        ast.unparse(n.args[0])
+        for n in ast.walk(node)
+        if isinstance(n, ast.Call) and n.args and ast.unparse(n.func).endswith("paper.value")
+    }
 
 
 def problems(call: ast.Call) -> list[str]:
@@ -56,7 +64,9 @@ def problems(call: ast.Call) -> list[str]:
         out.append(f"{what}: the reproduced value is the published expression itself")
     keys = {ast.unparse(published)} if _name(call) in ("check", "claim") else paper_keys(published)
     if keys & paper_keys(reproduced):
-        out.append(f"{what}: both sides come from paper.value({sorted(keys & paper_keys(reproduced))[0]})")
+        out.append(
+            f"{what}: both sides come from paper.value({sorted(keys & paper_keys(reproduced))[0]})"
+        )
     return out
 
 
@@ -65,16 +75,28 @@ def test_no_row_compares_a_value_with_itself_or_a_literal(path):
     assert [p for call in row_calls(path) for p in problems(call)] == []
 
 
-@pytest.mark.parametrize("source, expected", [
-    ('report.compare("T", paper.value("ch5.T"), 33.0, 1)', "literal 33.0"),
-    ('report.compare("d", 0.0174, None, 0, kind="printing_error", note="n")', "literal None"),
-    ('report.compare("T", P["T"], P["T"], 1)', "published expression itself"),
-    ('report.compare("T", paper.value("ch7.T"), min(paper.value("ch7.T"), x), 1)', "both sides come from paper.value"),
-    ('report.check("T", "ch5.T", 33.0, evidence="physics")', "literal 33.0"),
-    ('report.check("T", "ch5.T", -1, evidence="physics")', "literal -1"),
-    ('report.check("T", "ch5.T", max(t, paper.value("ch5.T")), evidence="physics")', "both sides come from paper.value"),
-    ('report.claim("settles", "ch5.settles", True, evidence="physics", note="n")', "literal True"),
-])
+@pytest.mark.parametrize(
+    "source, expected",
+    [
+        ('report.compare("T", paper.value("ch5.T"), 33.0, 1)', "literal 33.0"),
+        ('report.compare("d", 0.0174, None, 0, kind="printing_error", note="n")', "literal None"),
+        ('report.compare("T", P["T"], P["T"], 1)', "published expression itself"),
+        (
+            'report.compare("T", paper.value("ch7.T"), min(paper.value("ch7.T"), x), 1)',
+            "both sides come from paper.value",
+        ),
+        ('report.check("T", "ch5.T", 33.0, evidence="physics")', "literal 33.0"),
+        ('report.check("T", "ch5.T", -1, evidence="physics")', "literal -1"),
+        (
+            'report.check("T", "ch5.T", max(t, paper.value("ch5.T")), evidence="physics")',
+            "both sides come from paper.value",
+        ),
+        (
+            'report.claim("settles", "ch5.settles", True, evidence="physics", note="n")',
+            "literal True",
+        ),
+    ],
+)
 def test_the_scan_catches_each_kind_of_self_comparison(source, expected):
     calls = row_calls_in(source)
     assert len(calls) == 1

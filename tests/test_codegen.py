@@ -35,8 +35,24 @@ def build(ctrl, prefix, tmp_path, u0=0.0):
     drv = tmp_path / "main.c"
     drv.write_text(DRIVER.replace("PFX", prefix))
     exe = tmp_path / prefix
-    subprocess.run([CC, "-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O2",
-                    "-o", str(exe), str(drv), str(src)], check=True, capture_output=True, text=True)
+    subprocess.run(
+        [
+            CC,
+            "-std=c99",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-pedantic",
+            "-O2",
+            "-o",
+            str(exe),
+            str(drv),
+            str(src),
+        ],
+        check=True,
+        capture_output=True,
+        text=True,
+    )
     return exe
 
 
@@ -71,8 +87,9 @@ def closed_loop_errors(ctrl, n=400):
 @needs_cc
 @pytest.mark.parametrize("antiwindup", [True, False])
 def test_c_matches_python_in_linear_range(tmp_path, antiwindup):
-    ctrl = DiscreteController.double_integrator(0.25, [0.35, 0.85], 0.15, u_min=-1e3, u_max=1e3,
-                                                gain_scale=0.15, antiwindup=antiwindup)
+    ctrl = DiscreteController.double_integrator(
+        0.25, [0.35, 0.85], 0.15, u_min=-1e3, u_max=1e3, gain_scale=0.15, antiwindup=antiwindup
+    )
     errors = closed_loop_errors(ctrl)
     exe = build(ctrl, "dc_ch7", tmp_path)
     c, py = run_c(exe, errors), run_py(ctrl, errors)
@@ -85,8 +102,9 @@ def test_c_matches_python_in_linear_range(tmp_path, antiwindup):
 @needs_cc
 @pytest.mark.parametrize("antiwindup", [True, False])
 def test_c_matches_python_when_saturated(tmp_path, antiwindup):
-    ctrl = DiscreteController.double_integrator(0.1137, [0.8975], 0.05, u_min=0.0, u_max=50.0,
-                                                antiwindup=antiwindup)
+    ctrl = DiscreteController.double_integrator(
+        0.1137, [0.8975], 0.05, u_min=0.0, u_max=50.0, antiwindup=antiwindup
+    )
     k = np.arange(300)
     errors = 40.0 * np.sin(2 * np.pi * k / 120.0) + 5.0  # drives the command into both limits
     exe = build(ctrl, "dc_sat", tmp_path, u0=10.0)
@@ -142,12 +160,20 @@ def test_first_order_pi_controller_matches(tmp_path):
 def test_achieved_figures_in_the_comments():
     """Header and source state the design's achieved ζ, ts, overshoot and meets_spec (and keep the API)."""
     ctrl = DiscreteController.double_integrator(0.04, [0.36, 0.63], 0.15, u_min=0.0, u_max=50.0)
-    achieved = {"zeta_min": 0.43216, "settling_s": 122.4, "overshoot_pct": 61.27, "meets_spec": False,
-                "spec": "zeta >= 0.707, ts < 1.5 s", "verdict": "specification not met: settling 122 s >= 1.5 s"}
+    achieved = {
+        "zeta_min": 0.43216,
+        "settling_s": 122.4,
+        "overshoot_pct": 61.27,
+        "meets_spec": False,
+        "spec": "zeta >= 0.707, ts < 1.5 s",
+        "verdict": "specification not met: settling 122 s >= 1.5 s",
+    }
     src, hdr = codegen.c_sources(ctrl, "dc_x", achieved=achieved)
     for text in (src, hdr):
         assert "achieved: zeta_min 0.432, ts 122 s, overshoot 61.3 %, meets_spec false" in text
-        assert "spec: zeta >= 0.707, ts < 1.5 s" in text and "verdict: specification not met" in text
+        assert (
+            "spec: zeta >= 0.707, ts < 1.5 s" in text and "verdict: specification not met" in text
+        )
     assert "void dc_x_reset(void);" in hdr and "float dc_x_step(float error);" in hdr
     nan = dict(achieved, settling_s=float("nan"), meets_spec=True)
     assert "ts n/a s" in codegen.c_sources(ctrl, "dc_x", achieved=nan)[1]
@@ -158,7 +184,16 @@ def test_achieved_figures_in_the_comments():
 @needs_cc
 def test_c_with_achieved_comments_compiles(tmp_path):
     ctrl = DiscreteController.double_integrator(0.04, [0.36, 0.63], 0.15, u_min=0.0, u_max=50.0)
-    achieved = {"zeta_min": 0.7, "settling_s": 0.9, "overshoot_pct": 45.0, "meets_spec": True, "verdict": "a */ inside"}
+    achieved = {
+        "zeta_min": 0.7,
+        "settling_s": 0.9,
+        "overshoot_pct": 45.0,
+        "meets_spec": True,
+        "verdict": "a */ inside",
+    }
     src, _ = codegen.write_c(ctrl, tmp_path, "dc_y", achieved=achieved)
-    subprocess.run([CC, "-std=c99", "-Wall", "-Werror", "-c", str(src), "-o", str(tmp_path / "y.o")], check=True,
-                   capture_output=True)
+    subprocess.run(
+        [CC, "-std=c99", "-Wall", "-Werror", "-c", str(src), "-o", str(tmp_path / "y.o")],
+        check=True,
+        capture_output=True,
+    )

@@ -85,7 +85,11 @@ def test_true_edges_merges_touching_boxes():
     def box(name, x0, h):
         return SceneObject(name, (BoxPart((x0 + 0.015, 0.0), (0.03, 0.095, h)),))
 
-    scene = Scene("s", (box("b2", 0.13, 0.05), box("b1", 0.10, 0.04), box("b3", 0.25, 0.06)), BasePose(0, 0, 0.1))
+    scene = Scene(
+        "s",
+        (box("b2", 0.13, 0.05), box("b1", 0.10, 0.04), box("b3", 0.25, 0.06)),
+        BasePose(0, 0, 0.1),
+    )
     sep = ctk.true_edges(scene)
     assert sep["object"].tolist() == ["b1", "b2", "b3"]
     merged = ctk.true_edges(scene, merge_touching=True)
@@ -97,19 +101,33 @@ def test_true_edges_merges_touching_boxes():
 def test_detected_blocks_pairs_rises_with_falls():
     # set over samples 2–4 and 7–end: two blocks, the second still open at the end of the log
     touch = [0, 0, 1, 1, 1, 0, 0, 1, 1]
-    log = pd.DataFrame({"t_s": 0.5 * np.arange(9), "x_m": 0.01 * np.arange(9), "touch": touch,
-                        "error": [0, 0, 2, 4, 6, 0, 0, 3, 5]})
+    log = pd.DataFrame(
+        {
+            "t_s": 0.5 * np.arange(9),
+            "x_m": 0.01 * np.arange(9),
+            "touch": touch,
+            "error": [0, 0, 2, 4, 6, 0, 0, 3, 5],
+        }
+    )
     b = ctk.detected_blocks(log)
     assert len(b) == 2
-    assert b.front_m.tolist() == pytest.approx([0.02, 0.07]) and b.t_front_s.tolist() == pytest.approx([1.0, 3.5])
-    assert b.back_m[0] == pytest.approx(0.05) and np.isnan(b.back_m[1]) and b.length_m[0] == pytest.approx(0.03)
+    assert b.front_m.tolist() == pytest.approx(
+        [0.02, 0.07]
+    ) and b.t_front_s.tolist() == pytest.approx([1.0, 3.5])
+    assert (
+        b.back_m[0] == pytest.approx(0.05)
+        and np.isnan(b.back_m[1])
+        and b.length_m[0] == pytest.approx(0.03)
+    )
     assert b.mean_error.tolist() == pytest.approx([4.0, 4.0])  # (2 + 4 + 6) / 3 and (3 + 5) / 2
     with pytest.raises(KeyError, match="'error'"):
         ctk.detected_blocks(log.drop(columns="error"))
 
 
 def test_run_threshold_falls_back_to_the_setup_kind():
-    meta = pd.DataFrame({"reference_kind": ["constant", "triangle"], "threshold": [1.5, np.nan]}, index=["a", "b"])
+    meta = pd.DataFrame(
+        {"reference_kind": ["constant", "triangle"], "threshold": [1.5, np.nan]}, index=["a", "b"]
+    )
     assert ctk.run_threshold(meta, "a", {"triangle": 3.0}) == 1.5
     assert ctk.run_threshold(meta, "b", {"triangle": 3.0}) == 3.0
     with pytest.raises(KeyError, match="run 'b'.*'triangle'"):
@@ -119,10 +137,14 @@ def test_run_threshold_falls_back_to_the_setup_kind():
 def test_run_scene_reads_the_setup_truth(tmp_path):
     from kinesthetic.io import load_setup
 
-    (tmp_path / "setup.json").write_text('{"scenes": {"bench": {"objects": [{"name": "b", "x_m": [0.1, 0.2], '
-                                         '"y_m": [-0.05, 0.05], "height_m": 0.03}]}}}')
+    (tmp_path / "setup.json").write_text(
+        '{"scenes": {"bench": {"objects": [{"name": "b", "x_m": [0.1, 0.2], '
+        '"y_m": [-0.05, 0.05], "height_m": 0.03}]}}}'
+    )
     setup = load_setup(tmp_path)
     meta = pd.DataFrame({"scene": ["bench", "elsewhere"]}, index=["r1", "r2"])
-    assert ctk.run_scene(meta, "r1", setup).object("b").footprint == pytest.approx((0.1, 0.2, -0.05, 0.05))
+    assert ctk.run_scene(meta, "r1", setup).object("b").footprint == pytest.approx(
+        (0.1, 0.2, -0.05, 0.05)
+    )
     assert ctk.run_scene(meta, "r2", setup) is None
     assert ctk.run_scene(meta.drop(columns="scene"), "r1", setup) is None

@@ -75,9 +75,13 @@ def test_double_integrator_tracks_a_ramp_with_zero_steady_state_error():
 
 
 def test_antiwindup_keeps_command_bounded_and_recovers_but_windup_does_not():
-    refs = np.concatenate([np.full(100, 30.0), np.full(100, 5.0)])  # 30 unreachable with u <= 10, g = 2
+    refs = np.concatenate(
+        [np.full(100, 30.0), np.full(100, 5.0)]
+    )  # 30 unreachable with u <= 10, g = 2
     aw = DiscreteController.double_integrator(0.1, 0.8, 0.1, u_min=0.0, u_max=10.0)
-    nw = DiscreteController.double_integrator(0.1, 0.8, 0.1, u_min=0.0, u_max=10.0, antiwindup=False)
+    nw = DiscreteController.double_integrator(
+        0.1, 0.8, 0.1, u_min=0.0, u_max=10.0, antiwindup=False
+    )
     e_aw, u_aw = _static_loop(aw, 2.0, refs)
     e_nw, u_nw = _static_loop(nw, 2.0, refs)
     assert u_aw.max() <= 10.0 and u_aw.min() >= 0.0
@@ -99,7 +103,9 @@ def test_forward_discretisation_matches_hand_substitution_and_zoh_formula():
     # ZOH: K' = Kc h (1 + a), z' = (1 - a)/(1 + a), a = zc h / 2
     a = 2.0 * h / 2
     zoh = discretize(Dc, h, "zoh")
-    np.testing.assert_allclose(zoh.num, [0.0, 50 * h * (1 + a), -50 * h * (1 + a) * (1 - a) / (1 + a)], atol=1e-9)
+    np.testing.assert_allclose(
+        zoh.num, [0.0, 50 * h * (1 + a), -50 * h * (1 + a) * (1 - a) / (1 + a)], atol=1e-9
+    )
     # Ch. 5's printed pair read back to continuous: Kc = 0.07/0.2 = 0.35, zc = (1 - 0.955)/0.2 = 0.225
     back = discretize(curvature_controller_s(0.35, 0.225), 0.2, "forward")
     np.testing.assert_allclose(back.num, [0.0, 0.07, -0.07 * 0.955], atol=1e-12)
@@ -169,13 +175,15 @@ def test_current_error_form_is_z_times_D():
 
 
 def test_save_freeze_restore_hold_saved_relaxes_to_the_saved_command():
-    c = SaveFreezeRestore(DiscreteController.double_integrator(0.1, [0.5], 0.05, u_min=0, u_max=2), hold="saved")
+    c = SaveFreezeRestore(
+        DiscreteController.double_integrator(0.1, [0.5], 0.05, u_min=0, u_max=2), hold="saved"
+    )
     c.reset(0.6)
-    c.step(0.1)                       # |e| < 0.25: saved
+    c.step(0.1)  # |e| < 0.25: saved
     saved = c.saved_u
-    c.step(1.5)                       # winds up (not yet "in contact")
+    c.step(1.5)  # winds up (not yet "in contact")
     assert c.inner.u_last != saved
-    assert c.step(3.0, contact=True) == saved                      # relax to the saved command
+    assert c.step(3.0, contact=True) == saved  # relax to the saved command
     assert c.step(0.0, contact=False) == pytest.approx(c.inner.u_last)
     with pytest.raises(ValueError, match="hold"):
         SaveFreezeRestore(DiscreteController.double_integrator(0.1, [0.5], 0.05), hold="first")

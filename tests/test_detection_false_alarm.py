@@ -5,7 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from kinesthetic.detection import false_alarm_rate, lookup_threshold, rate_threshold, threshold_table
+from kinesthetic.detection import (
+    false_alarm_rate,
+    lookup_threshold,
+    rate_threshold,
+    threshold_table,
+)
 
 RUNS = [[0.0, 1.0, -5.0], [0.0, 0.0, 0.0], [6.0, 7.0, 0.0]]
 
@@ -23,7 +28,9 @@ def test_clopper_pearson_interval_matches_the_closed_form_for_zero_events():
     assert fa.per_run.high == pytest.approx(1 - 0.025 ** (1 / 100), rel=1e-9)  # (α/2)^(1/n) rule
     assert fa.per_sample.high == pytest.approx(1 - 0.025 ** (1 / 1000), rel=1e-9)
     full = false_alarm_rate([np.ones(3) * 5] * 20, 1.0)
-    assert full.per_run.rate == 1.0 and full.per_run.low == pytest.approx(0.025 ** (1 / 20), rel=1e-9)
+    assert full.per_run.rate == 1.0 and full.per_run.low == pytest.approx(
+        0.025 ** (1 / 20), rel=1e-9
+    )
 
 
 def test_rate_threshold_is_an_order_statistic_of_the_run_maxima():
@@ -35,7 +42,9 @@ def test_rate_threshold_is_an_order_statistic_of_the_run_maxima():
 
 
 def test_threshold_table_and_lookup():
-    table = threshold_table({"constant": [2.7, -1.0], "triangle": [-20.4, 3.0]}, margin=0.1, relative=True)
+    table = threshold_table(
+        {"constant": [2.7, -1.0], "triangle": [-20.4, 3.0]}, margin=0.1, relative=True
+    )
     assert table == pytest.approx({"constant": 2.97, "triangle": 22.44})
     assert lookup_threshold(table, "triangle") == pytest.approx(22.44)
     with pytest.raises(KeyError, match="sinusoid"):
@@ -44,15 +53,18 @@ def test_threshold_table_and_lookup():
         threshold_table({"square": [1.0]}, margin=0.5)
 
 
-@pytest.mark.parametrize("call, message", [
-    (lambda: false_alarm_rate([], 1.0), "at least one free run"),
-    (lambda: false_alarm_rate([[1.0], []], 1.0), "at least one free run"),
-    (lambda: false_alarm_rate([[np.nan]], 1.0), "NaN"),
-    (lambda: false_alarm_rate(RUNS, 0.0), "T > 0"),
-    (lambda: false_alarm_rate(RUNS, 1.0, confidence=1.0), "confidence"),
-    (lambda: rate_threshold(RUNS, 1.0), "alpha"),
-    (lambda: rate_threshold(RUNS, -0.1), "alpha"),
-])
+@pytest.mark.parametrize(
+    "call, message",
+    [
+        (lambda: false_alarm_rate([], 1.0), "at least one free run"),
+        (lambda: false_alarm_rate([[1.0], []], 1.0), "at least one free run"),
+        (lambda: false_alarm_rate([[np.nan]], 1.0), "NaN"),
+        (lambda: false_alarm_rate(RUNS, 0.0), "T > 0"),
+        (lambda: false_alarm_rate(RUNS, 1.0, confidence=1.0), "confidence"),
+        (lambda: rate_threshold(RUNS, 1.0), "alpha"),
+        (lambda: rate_threshold(RUNS, -0.1), "alpha"),
+    ],
+)
 def test_bad_input(call, message):
     with pytest.raises(ValueError, match=message):
         call()

@@ -34,8 +34,14 @@ def test_delta_r_from_mean_free_r0(tmp_path):
 def test_relations_split(tmp_path):
     rel = list(relations(load_characterization(_write(tmp_path, GOOD))))
     names = [(f, r) for f, r, _, _ in rel]
-    assert names == [("f1", "curvature/free"), ("f1", "curvature/blocked/tube"), ("f1", "force/free"),
-                     ("f1", "force/blocked/tube"), ("f2", "curvature/free"), ("f2", "force/free")]
+    assert names == [
+        ("f1", "curvature/free"),
+        ("f1", "curvature/blocked/tube"),
+        ("f1", "force/free"),
+        ("f1", "force/blocked/tube"),
+        ("f2", "curvature/free"),
+        ("f2", "force/free"),
+    ]
     _, _, p, d = rel[1]
     assert p.tolist() == [0, 10] and d.tolist() == [4, 9]
 
@@ -50,22 +56,61 @@ def test_frequency_columns_and_no_force_no_object(tmp_path):
 
 
 BAD = [
-    ("finger,condition,object,pressure_kpa\nf,free,,0\n", r"characterization\.csv.*one of.*R_curv_kohm"),
-    ("finger,condition,object,presure_kpa,R_curv_kohm\nf,free,,0,1\n", r"'pressure_kpa'.*'presure_kpa'"),
-    ("finger,condition,object,pressure_kpa,R_curv_khom\nf,free,,0,1\n", r"needs one of the columns \['R_curv_kohm'.*found.*'R_curv_khom'"),
-    ("finger,condition,object,pressure_kpa,R_curv_kohm,R_forse_kohm\nf,free,,0,1,2\n", r"'R_forse_kohm'.*did you mean 'R_force_kohm'"),
-    ("finger,condition,object,pressure_kpa,R_curv_kohm\nf,free,,0,\n", r"'R_curv_kohm'.*NaN.*row 1"),
+    (
+        "finger,condition,object,pressure_kpa\nf,free,,0\n",
+        r"characterization\.csv.*one of.*R_curv_kohm",
+    ),
+    (
+        "finger,condition,object,presure_kpa,R_curv_kohm\nf,free,,0,1\n",
+        r"'pressure_kpa'.*'presure_kpa'",
+    ),
+    (
+        "finger,condition,object,pressure_kpa,R_curv_khom\nf,free,,0,1\n",
+        r"needs one of the columns \['R_curv_kohm'.*found.*'R_curv_khom'",
+    ),
+    (
+        "finger,condition,object,pressure_kpa,R_curv_kohm,R_forse_kohm\nf,free,,0,1,2\n",
+        r"'R_forse_kohm'.*did you mean 'R_force_kohm'",
+    ),
+    (
+        "finger,condition,object,pressure_kpa,R_curv_kohm\nf,free,,0,\n",
+        r"'R_curv_kohm'.*NaN.*row 1",
+    ),
     ("finger,condition,object,pressure_kpa,R_curv_kohm\nf,free,,NaN,1\n", r"'pressure_kpa'.*NaN"),
-    ("finger,condition,object,pressure_kpa,R_curv_kohm\nf,free,,abc,1\n", r"'pressure_kpa'.*non-numeric value 'abc'"),
-    ("finger,condition,object,pressure_kpa,R_curv_kohm\nf,free,,0,1\nf,free,,-0.7,2\n", r"'pressure_kpa'.*negative.*-0\.7.*row 2"),
-    ("finger,condition,object,pressure_kpa,R_curv_kohm\nf,free,,0,1\nf,touch,x,1,2\n", r"'condition'.*'touch'"),
-    ("finger,condition,object,pressure_kpa,R_curv_kohm\nf,free,,0,1\nf,free,tube,1,2\n", r"'object'.*'tube'.*free"),
-    ("finger,condition,object,pressure_kpa,R_curv_kohm\nf,free,,0,1\nf,blocked,,1,2\n", r"'object'.*empty.*blocked"),
-    ("finger,condition,object,pressure_kpa,R_curv_kohm\nf,free,,0.7,1\nf,blocked,tube,0,2\n", r"finger 'f'.*no free samples at pressure_kpa = 0.*'R_curv_kohm'"),
-    ("finger,condition,object,pressure_kpa,R_curv_kohm\nf,free,,0,1\ng,free,,1,2\n", r"finger 'g'.*no free samples"),
+    (
+        "finger,condition,object,pressure_kpa,R_curv_kohm\nf,free,,abc,1\n",
+        r"'pressure_kpa'.*non-numeric value 'abc'",
+    ),
+    (
+        "finger,condition,object,pressure_kpa,R_curv_kohm\nf,free,,0,1\nf,free,,-0.7,2\n",
+        r"'pressure_kpa'.*negative.*-0\.7.*row 2",
+    ),
+    (
+        "finger,condition,object,pressure_kpa,R_curv_kohm\nf,free,,0,1\nf,touch,x,1,2\n",
+        r"'condition'.*'touch'",
+    ),
+    (
+        "finger,condition,object,pressure_kpa,R_curv_kohm\nf,free,,0,1\nf,free,tube,1,2\n",
+        r"'object'.*'tube'.*free",
+    ),
+    (
+        "finger,condition,object,pressure_kpa,R_curv_kohm\nf,free,,0,1\nf,blocked,,1,2\n",
+        r"'object'.*empty.*blocked",
+    ),
+    (
+        "finger,condition,object,pressure_kpa,R_curv_kohm\nf,free,,0.7,1\nf,blocked,tube,0,2\n",
+        r"finger 'f'.*no free samples at pressure_kpa = 0.*'R_curv_kohm'",
+    ),
+    (
+        "finger,condition,object,pressure_kpa,R_curv_kohm\nf,free,,0,1\ng,free,,1,2\n",
+        r"finger 'g'.*no free samples",
+    ),
     ("finger,condition,object,pressure_kpa,R_curv_kohm\n,free,,0,1\n", r"'finger'.*empty.*row 1"),
     ("finger,condition,object,pressure_kpa,f_curv_hz\nf,free,,0,0\n", r"'f_curv_hz'.*non-positive"),
-    ("finger,condition,object,pressure_kpa,R_curv_kohm,f_curv_hz\nf,free,,0,1,2\n", r"either column 'R_curv_kohm' or 'f_curv_hz'"),
+    (
+        "finger,condition,object,pressure_kpa,R_curv_kohm,f_curv_hz\nf,free,,0,1,2\n",
+        r"either column 'R_curv_kohm' or 'f_curv_hz'",
+    ),
 ]
 
 

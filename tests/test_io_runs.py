@@ -19,11 +19,30 @@ def _write(tmp_path, samples: pd.DataFrame, meta: pd.DataFrame):
 
 def _tiny(unit="kpa"):
     pc, pm = ("p_cmd_kpa", "p_meas_kpa") if unit else ("p_cmd", "p_meas")
-    s = pd.DataFrame({"run": ["a"] * 3 + ["b"] * 3, "t_s": [0, 0.2, 0.4] * 2, "ref": [1.0, 2, 3, 1, 2, 3],
-                      "y": [0.5, 1.5, 2.5, 1, 1, 1], "error": [0.5, 0.5, 0.5, 0, 1, 2], pc: 1.0, pm: 1.0,
-                      "mode": "track", "touch": [0, 0, 0, 0, 1, 1], "contact_truth": ["False"] * 4 + ["True"] * 2})
-    m = pd.DataFrame({"run": ["a", "b"], "task": ["free", "touch_firm"], "reference_kind": ["sinusoid", "sinusoid"],
-                      "seed": [0, 1], "period_s": [4, 4], "orientation": ["down", "down"]})
+    s = pd.DataFrame(
+        {
+            "run": ["a"] * 3 + ["b"] * 3,
+            "t_s": [0, 0.2, 0.4] * 2,
+            "ref": [1.0, 2, 3, 1, 2, 3],
+            "y": [0.5, 1.5, 2.5, 1, 1, 1],
+            "error": [0.5, 0.5, 0.5, 0, 1, 2],
+            pc: 1.0,
+            pm: 1.0,
+            "mode": "track",
+            "touch": [0, 0, 0, 0, 1, 1],
+            "contact_truth": ["False"] * 4 + ["True"] * 2,
+        }
+    )
+    m = pd.DataFrame(
+        {
+            "run": ["a", "b"],
+            "task": ["free", "touch_firm"],
+            "reference_kind": ["sinusoid", "sinusoid"],
+            "seed": [0, 1],
+            "period_s": [4, 4],
+            "orientation": ["down", "down"],
+        }
+    )
     return s, m
 
 
@@ -57,8 +76,14 @@ def test_loads_both_pressure_namings_and_optional_columns(tmp_path):
         (lambda s, m: (s.assign(p_cmd=1.0, p_meas=1.0), m), "exactly one naming"),
         (lambda s, m: (s.assign(y=[0.5, None, 2.5, 1, 1, 1]), m), "NaN"),
         (lambda s, m: (s, pd.concat([m, m.iloc[:1]])), "twice"),
-        (lambda s, m: (s[s["run"] == "a"], m), r"runs_meta\.csv: run 'b' has no samples in runs\.csv"),
-        (lambda s, m: (s, m.assign(threshold=["", "high"])), r"'threshold' has a non-numeric value 'high' at data row 2"),
+        (
+            lambda s, m: (s[s["run"] == "a"], m),
+            r"runs_meta\.csv: run 'b' has no samples in runs\.csv",
+        ),
+        (
+            lambda s, m: (s, m.assign(threshold=["", "high"])),
+            r"'threshold' has a non-numeric value 'high' at data row 2",
+        ),
         (lambda s, m: (s.assign(t_s=[0, 0.1, 0.3, 0, 0.1, 0.2]), m), r"runs\.csv \(run 'a'\)"),
     ],
 )

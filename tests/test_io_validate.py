@@ -57,5 +57,9 @@ def test_choice_and_time(tmp_path):
 def test_one_of_group_suggests_misspelling(tmp_path):
     path = _csv(tmp_path, "t_s,name,R_curv_khom\n0,a,1\n")
     with pytest.raises(DataError, match=r"R_curv_kohm.*'R_curv_khom' — misspelled"):
-        read_table(path, REQ, {"R_curv_kohm": "number", "f_curv_hz": "number"},
-                   one_of=[("R_curv_kohm", "f_curv_hz")])
+        read_table(
+            path,
+            REQ,
+            {"R_curv_kohm": "number", "f_curv_hz": "number"},
+            one_of=[("R_curv_kohm", "f_curv_hz")],
+        )

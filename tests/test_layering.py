@@ -21,10 +21,30 @@ import pytest
 from kinesthetic.paths import ROOT
 
 LIB = ROOT / "lib"
-CONTROL = ("controllers", "tuning", "design_checks", "references", "detection", "residual_detectors",
-           "contact_tasks", "codegen", "zplane", "loop")
-IDENTIFICATION = ("sysid", "residuals", "reduction", "conditioning", "static", "lyapunov", "structure",
-                  "model_quality", "tap_test", "arx_workflow")
+CONTROL = (
+    "controllers",
+    "tuning",
+    "design_checks",
+    "references",
+    "detection",
+    "residual_detectors",
+    "contact_tasks",
+    "codegen",
+    "zplane",
+    "loop",
+)
+IDENTIFICATION = (
+    "sysid",
+    "residuals",
+    "reduction",
+    "conditioning",
+    "static",
+    "lyapunov",
+    "structure",
+    "model_quality",
+    "tap_test",
+    "arx_workflow",
+)
 RUNNER = ("kinesthetic.runner", "kinesthetic.__main__")  # the command that runs notebooks
 
 
@@ -59,7 +79,11 @@ def violations(module: str, imported: set[str]) -> list[str]:
             out.append(f"{module}: the loop imports {name}")
         if _under(name, lab) and not _under(module, lab):
             out.append(f"{module}: imports the virtual lab ({name})")
-        if _under(name, "nbformat", "papermill") and module.startswith(k) and not _under(module, *RUNNER):
+        if (
+            _under(name, "nbformat", "papermill")
+            and module.startswith(k)
+            and not _under(module, *RUNNER)
+        ):
             out.append(f"{module}: a library module imports {name}")
     return out
 
@@ -79,8 +103,12 @@ def notebook_sources() -> dict[str, str]:
         cells = nbformat.read(path, as_version=4).cells
         code = [c.source for c in cells if c.cell_type == "code"]
         # IPython magics are not Python: drop them before parsing
-        out[f"notebook {path.name}"] = "\n".join(line for src in code for line in src.splitlines()
-                                                if not line.lstrip().startswith(("%", "!")))
+        out[f"notebook {path.name}"] = "\n".join(
+            line
+            for src in code
+            for line in src.splitlines()
+            if not line.lstrip().startswith(("%", "!"))
+        )
     return out
 
 
@@ -94,15 +122,37 @@ def test_notebook_does_not_import_the_virtual_lab(name):
     assert violations(name, imports_of(notebook_sources()[name])) == []
 
 
-@pytest.mark.parametrize("module, source, rule", [
-    ("kinesthetic.io.runs", "from kinesthetic.references import REFERENCE_CLASSES",
-     "the data contract imports"),
-    ("kinesthetic.tuning", "from kinesthetic.plants.arx import ArxFinger", "control/identification code imports"),
-    ("kinesthetic.sysid", "import kinesthetic.virtual_lab.ch7_soft_finger", "control/identification code imports"),
-    ("kinesthetic.loop", "from kinesthetic.controllers import DiscreteController", "the loop imports"),
-    ("notebook 03_x.ipynb", "from kinesthetic.virtual_lab import ch5_closed_loop as lab", "imports the virtual lab"),
-    ("kinesthetic.report", "import papermill as pm", "a library module imports papermill"),
-])
+@pytest.mark.parametrize(
+    "module, source, rule",
+    [
+        (
+            "kinesthetic.io.runs",
+            "from kinesthetic.references import REFERENCE_CLASSES",
+            "the data contract imports",
+        ),
+        (
+            "kinesthetic.tuning",
+            "from kinesthetic.plants.arx import ArxFinger",
+            "control/identification code imports",
+        ),
+        (
+            "kinesthetic.sysid",
+            "import kinesthetic.virtual_lab.ch7_soft_finger",
+            "control/identification code imports",
+        ),
+        (
+            "kinesthetic.loop",
+            "from kinesthetic.controllers import DiscreteController",
+            "the loop imports",
+        ),
+        (
+            "notebook 03_x.ipynb",
+            "from kinesthetic.virtual_lab import ch5_closed_loop as lab",
+            "imports the virtual lab",
+        ),
+        ("kinesthetic.report", "import papermill as pm", "a library module imports papermill"),
+    ],
+)
 def test_a_deliberately_broken_import_is_caught(module, source, rule):
     found = violations(module, imports_of(source))
     assert any(rule in v for v in found)
@@ -110,4 +160,10 @@ def test_a_deliberately_broken_import_is_caught(module, source, rule):
 
 def test_the_runner_may_use_papermill_and_the_lab_may_use_plants():
     assert violations("kinesthetic.runner.execute", imports_of("import papermill")) == []
-    assert violations("kinesthetic.virtual_lab.ch7_maps", imports_of("from kinesthetic.plants.arx import CH7_A")) == []
+    assert (
+        violations(
+            "kinesthetic.virtual_lab.ch7_maps",
+            imports_of("from kinesthetic.plants.arx import CH7_A"),
+        )
+        == []
+    )

@@ -12,8 +12,17 @@ from kinesthetic.runner import ledger
 
 def _notebook_with(tmp_path, payloads) -> str:
     nb = nbformat.v4.new_notebook()
-    nb.cells = [nbformat.v4.new_code_cell("x", outputs=[nbformat.v4.new_output(
-        "display_data", data={"text/plain": "t", report.LEDGER_MIME: p})]) for p in payloads]
+    nb.cells = [
+        nbformat.v4.new_code_cell(
+            "x",
+            outputs=[
+                nbformat.v4.new_output(
+                    "display_data", data={"text/plain": "t", report.LEDGER_MIME: p}
+                )
+            ],
+        )
+        for p in payloads
+    ]
     path = tmp_path / "nb.ipynb"
     nbformat.write(nb, path)
     return path
@@ -22,20 +31,36 @@ def _notebook_with(tmp_path, payloads) -> str:
 def test_collect_and_markdown_count_statuses_and_give_reasons(tmp_path, monkeypatch):
     monkeypatch.setattr(paper, "PAPER", dict(paper.PAPER))
     monkeypatch.setattr(paper, "TOLERANCES", dict(paper.TOLERANCES))
-    paper._add(published={"ch6.test_gain": paper.Published(28.0, "Fig. X")},
-               tolerances={"ch6.test_gain": paper.Tolerance(0.5, "printed to integers")})
-    rows = [report.check("gain", "ch6.test_gain", 28.2, evidence="recovered"),
-            report.check("G′ gain", "ch6.test_gain", 61.0, evidence="computed", printing_error=True,
-                         note="rounded denominator sums to 0.0002"),
-            report.check("free-run gain", "ch6.test_gain", 20.0, evidence="physics", note="link friction")]
-    led = report.show_ledger("04", "Ch. 6", report.closing_table(rows), report.inputs_table(["ch6.A", "ch6.B"]))
+    paper._add(
+        published={"ch6.test_gain": paper.Published(28.0, "Fig. X")},
+        tolerances={"ch6.test_gain": paper.Tolerance(0.5, "printed to integers")},
+    )
+    rows = [
+        report.check("gain", "ch6.test_gain", 28.2, evidence="recovered"),
+        report.check(
+            "G′ gain",
+            "ch6.test_gain",
+            61.0,
+            evidence="computed",
+            printing_error=True,
+            note="rounded denominator sums to 0.0002",
+        ),
+        report.check(
+            "free-run gain", "ch6.test_gain", 20.0, evidence="physics", note="link friction"
+        ),
+    ]
+    led = report.show_ledger(
+        "04", "Ch. 6", report.closing_table(rows), report.inputs_table(["ch6.A", "ch6.B"])
+    )
     path = _notebook_with(tmp_path, [led._repr_mimebundle_()[report.LEDGER_MIME]])
     table = ledger.collect([path], run="t")
     assert list(table["part"]) == ["check"] * 3 + ["input"] * 2
     assert set(table["chapter"]) == {"ch6"}
     text = ledger.markdown(table)
     assert "3 checks and 2 inputs used as printed, in 1 notebooks." in text
-    assert "| printing error shown | 1 | 0 | 0 | 1 |" in text  # columns: computed, physics, recovered
+    assert (
+        "| printing error shown | 1 | 0 | 0 | 1 |" in text
+    )  # columns: computed, physics, recovered
     assert "printed 28, here 61 — rounded denominator sums to 0.0002" in text
     assert "printed 28, here 20 — link friction" in text
 
@@ -44,13 +69,17 @@ def test_committed_ledger_is_current():
     expected = ledger.markdown(ledger.collect(ledger.committed_notebooks(), run="committed"))
     path = ROOT / "LEDGER.md"
     assert path.is_file(), "LEDGER.md is missing: run `make ledger`"
-    assert path.read_text(encoding="utf-8") == expected, "LEDGER.md is stale: run `make ledger` and commit it"
+    assert path.read_text(encoding="utf-8") == expected, (
+        "LEDGER.md is stale: run `make ledger` and commit it"
+    )
 
 
 def test_every_printing_error_and_differs_row_gives_its_reason():
     table = ledger.collect(ledger.committed_notebooks(), run="committed")
     flagged = table[table["status"].isin([report.STATUS_PRINTING_ERROR, report.STATUS_DIFFERS])]
-    assert [f"{r.notebook}: {r.quantity}" for r in flagged.itertuples() if not str(r.note or "").strip()] == []
+    assert [
+        f"{r.notebook}: {r.quantity}" for r in flagged.itertuples() if not str(r.note or "").strip()
+    ] == []
 
 
 @pytest.mark.parametrize("path", ledger.committed_notebooks(), ids=lambda p: p.name)

@@ -40,7 +40,11 @@ def test_raster_passes_cover_the_range_in_steps():
     p = mp.raster_passes(0.02, 0.41, (-0.095, 0.095), 0.005)
     assert len(p) == 39  # (0.19 / 0.005) + 1, as the Ch. 6 boxes_table raster
     np.testing.assert_allclose(np.diff(p["y0_m"]), 0.005)
-    assert (p["x0_m"] == 0.02).all() and np.allclose(p["x1_m"], 0.43) and (p["y0_m"] == p["y1_m"]).all()
+    assert (
+        (p["x0_m"] == 0.02).all()
+        and np.allclose(p["x1_m"], 0.43)
+        and (p["y0_m"] == p["y1_m"]).all()
+    )
 
 
 def test_serpentine_and_y_axis_passes():
@@ -72,20 +76,28 @@ def test_grid_map_puts_each_sample_in_its_cell_and_averages():
 
 
 def test_grid_map_max_statistic_and_empty_cells_are_nan():
-    m = mp.grid_map([0.0, 0.0, 0.008], [0.0, 0.0, 0.0], [1.0, 3.0, 2.0], dx=DX, dy=DY, statistic="max")
+    m = mp.grid_map(
+        [0.0, 0.0, 0.008], [0.0, 0.0, 0.0], [1.0, 3.0, 2.0], dx=DX, dy=DY, statistic="max"
+    )
     assert m.values.shape == (1, 3)
     assert m.values[0, 0] == 3.0 and math.isnan(m.values[0, 1]) and m.values[0, 2] == 2.0
 
 
 # --- footprints ---------------------------------------------------------------------------------
 def test_two_rectangles_give_two_components_with_their_boxes():
-    m = rect_map([(5, 15, 2, 8, 5.0), (30, 40, 10, 16, 2.0), (45, 46, 0, 1, 9.0)])  # last: 1-cell speck
+    m = rect_map(
+        [(5, 15, 2, 8, 5.0), (30, 40, 10, 16, 2.0), (45, 46, 0, 1, 9.0)]
+    )  # last: 1-cell speck
     fp = mp.extract_footprints(m, 1.0, min_cells=3)
     c = fp.components
     assert len(c) == 2 and list(c["cells"]) == [60, 60]
     r0 = c.iloc[0]
-    assert r0["x0_m"] == pytest.approx(5 * DX - DX / 2) and r0["x1_m"] == pytest.approx(15 * DX - DX / 2)
-    assert r0["y0_m"] == pytest.approx(-0.05 + 2 * DY - DY / 2) and r0["y1_m"] == pytest.approx(-0.05 + 8 * DY - DY / 2)
+    assert r0["x0_m"] == pytest.approx(5 * DX - DX / 2) and r0["x1_m"] == pytest.approx(
+        15 * DX - DX / 2
+    )
+    assert r0["y0_m"] == pytest.approx(-0.05 + 2 * DY - DY / 2) and r0["y1_m"] == pytest.approx(
+        -0.05 + 8 * DY - DY / 2
+    )
     assert r0["mean_value"] == 5.0 and c.iloc[1]["mean_value"] == 2.0
     assert r0["area_m2"] == pytest.approx(60 * DX * DY)
     assert fp.mask.sum() == 120  # the speck is dropped
@@ -96,7 +108,9 @@ def test_two_rectangles_give_two_components_with_their_boxes():
 def test_diagonal_cells_are_not_connected_and_absolute_threshold():
     m = rect_map([(2, 4, 2, 4, 5.0), (4, 6, 4, 6, -5.0)])
     assert len(mp.extract_footprints(m, 1.0, min_cells=1).components) == 1
-    assert len(mp.extract_footprints(m, 1.0, min_cells=1, absolute=True).components) == 2  # 4-connectivity
+    assert (
+        len(mp.extract_footprints(m, 1.0, min_cells=1, absolute=True).components) == 2
+    )  # 4-connectivity
 
 
 def test_edge_image_marks_the_outline_only():
@@ -120,7 +134,9 @@ def test_iou_by_hand():
 
 
 def test_truth_mask_best_shift_and_object_scores():
-    obj = box("b", 0.05, 0.09, -0.0225, 0.0075, 0.03)  # on cell edges: 10 cells along x, 6 rows across
+    obj = box(
+        "b", 0.05, 0.09, -0.0225, 0.0075, 0.03
+    )  # on cell edges: 10 cells along x, 6 rows across
     m0 = rect_map([])
     truth0 = mp.truth_mask([obj], m0)
     assert truth0.sum() == 60
@@ -132,18 +148,24 @@ def test_truth_mask_best_shift_and_object_scores():
     fp = mp.extract_footprints(m, 1.0)
     shift, score = mp.best_shift(fp.mask, [obj], m, np.round(np.arange(0, 0.06, 0.004), 9))
     assert shift == pytest.approx(0.032) and score == 1.0
-    assert mp.iou(fp.mask, truth0) == pytest.approx(12 / 108)  # without the shift 2 of 10 columns overlap: 12 of 60 + 60 − 12
+    assert mp.iou(fp.mask, truth0) == pytest.approx(
+        12 / 108
+    )  # without the shift 2 of 10 columns overlap: 12 of 60 + 60 − 12
     sc = mp.object_scores(fp, m, [obj], shift)
     row = sc.loc["b"]
     assert row["iou"] == 1.0 and row["components"] == 1 and row["mean_value"] == 7.0
     assert row["length_m"] == pytest.approx(0.04) and row["width_m"] == pytest.approx(0.03)
     assert row["true_length_m"] == pytest.approx(0.04) and row["height_m"] == 0.03
-    assert row["dx_center_mm"] == pytest.approx(0.0, abs=1e-9) and row["dy_center_mm"] == pytest.approx(0.0, abs=1e-9)
+    assert row["dx_center_mm"] == pytest.approx(0.0, abs=1e-9) and row[
+        "dy_center_mm"
+    ] == pytest.approx(0.0, abs=1e-9)
 
 
 def test_best_shift_splits_a_stretched_detection_in_the_middle():
     obj = box("b", 0.05, 0.09, -0.0225, 0.0075, 0.03)  # 10 columns (i = 13 … 22), rows 6 … 11
-    m = rect_map([(13 + 5, 22 + 1 + 5 + 4, 6, 12, 5.0)])  # 14 columns, starting 5 cells further along x
+    m = rect_map(
+        [(13 + 5, 22 + 1 + 5 + 4, 6, 12, 5.0)]
+    )  # 14 columns, starting 5 cells further along x
     fp = mp.extract_footprints(m, 1.0)
     shifts = np.round(np.arange(0, 0.06, 0.004), 9)  # IoU 10/14 for shifts of 5 … 9 cells
     shift, score = mp.best_shift(fp.mask, [obj], m, shifts)
@@ -154,7 +176,9 @@ def test_best_shift_splits_a_stretched_detection_in_the_middle():
 
 
 def test_footprint_edge_errors_of_a_stretched_detection():
-    obj = box("b", 0.05, 0.09, -0.0225, 0.0075, 0.03)  # its edges lie on cell edges (centres at k·DX, −0.05 + k·DY)
+    obj = box(
+        "b", 0.05, 0.09, -0.0225, 0.0075, 0.03
+    )  # its edges lie on cell edges (centres at k·DX, −0.05 + k·DY)
     # detected: starts 1 cell early and ends 3 cells late along x, same rows
     truth = mp.truth_mask([obj], rect_map([]))
     jj, ii = np.nonzero(truth)
@@ -162,7 +186,9 @@ def test_footprint_edge_errors_of_a_stretched_detection():
     fp = mp.extract_footprints(m, 1.0)
     e = mp.footprint_edge_errors(fp, m, obj, 0.0)
     assert len(e) == 6
-    np.testing.assert_allclose(e["front_error_mm"], -1e3 * DX, atol=0.2 + 1e-9)  # true edge sampled every 0.2 mm
+    np.testing.assert_allclose(
+        e["front_error_mm"], -1e3 * DX, atol=0.2 + 1e-9
+    )  # true edge sampled every 0.2 mm
     np.testing.assert_allclose(e["back_error_mm"], 3e3 * DX, atol=0.2 + 1e-9)
     sc = mp.object_scores(fp, m, [obj], 0.0)
     assert sc.loc["b", "iou"] == pytest.approx(60 / 84)  # 10 → 14 columns, 6 rows
@@ -175,7 +201,11 @@ def test_components_away_from_objects_are_false_positives():
     fp = mp.extract_footprints(m, 1.0)
     assert mp.assign_components(fp, [obj], ["b"], m, 0.0) == {1: None}
     sc = mp.object_scores(fp, m, [obj], 0.0)
-    assert sc.loc["b", "iou"] == 0.0 and sc.loc["b", "components"] == 0 and math.isnan(sc.loc["b", "length_m"])
+    assert (
+        sc.loc["b", "iou"] == 0.0
+        and sc.loc["b", "components"] == 0
+        and math.isnan(sc.loc["b", "length_m"])
+    )
     assert mp.footprint_edge_errors(fp, m, obj, 0.0)["front_error_mm"].isna().all()
 
 
@@ -202,15 +232,18 @@ def test_plot_map_returns_axes_with_outlines():
 
 
 # --- bad input ----------------------------------------------------------------------------------
-@pytest.mark.parametrize("kwargs, match", [
-    ({"x": [0.0, 1.0], "y": [0.0], "value": [1.0, 2.0]}, "equal length"),
-    ({"x": [], "y": [], "value": []}, "non-empty"),
-    ({"x": [0.0, np.nan], "y": [0.0, 0.0], "value": [1.0, 2.0]}, "x has 1 non-finite"),
-    ({"x": [0.0, 1.0], "y": [0.0, 0.0], "value": [1.0, np.inf]}, "value has 1 non-finite"),
-    ({"dx": 0.0}, "dx=0.0"),
-    ({"dy": -1.0}, "dy=-1.0"),
-    ({"statistic": "mode"}, "statistic='mode'"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"x": [0.0, 1.0], "y": [0.0], "value": [1.0, 2.0]}, "equal length"),
+        ({"x": [], "y": [], "value": []}, "non-empty"),
+        ({"x": [0.0, np.nan], "y": [0.0, 0.0], "value": [1.0, 2.0]}, "x has 1 non-finite"),
+        ({"x": [0.0, 1.0], "y": [0.0, 0.0], "value": [1.0, np.inf]}, "value has 1 non-finite"),
+        ({"dx": 0.0}, "dx=0.0"),
+        ({"dy": -1.0}, "dy=-1.0"),
+        ({"statistic": "mode"}, "statistic='mode'"),
+    ],
+)
 def test_grid_map_bad_input(kwargs, match):
     args = {"x": [0.0, 0.004], "y": [0.0, 0.0], "value": [1.0, 2.0], "dx": DX, "dy": DY, **kwargs}
     with pytest.raises(ValueError, match=match):
@@ -244,7 +277,11 @@ def test_bad_inputs_raise():
     with pytest.raises(ValueError, match="expected at least two"):
         mp.pass_positions(np.zeros(5))
     with pytest.raises(ValueError, match="1 objects but 2 names"):
-        mp.assign_components(mp.extract_footprints(m, 1.0), [box("b", 0, 1, 0, 1, 1)], ["a", "b"], m, 0.0)
+        mp.assign_components(
+            mp.extract_footprints(m, 1.0), [box("b", 0, 1, 0, 1, 1)], ["a", "b"], m, 0.0
+        )
     with pytest.raises(ValueError, match="resolution=0"):
-        mp.footprint_edge_errors(mp.extract_footprints(m, 1.0), m, box("b", 0, 1, 0, 1, 1), 0.0, resolution=0)
+        mp.footprint_edge_errors(
+            mp.extract_footprints(m, 1.0), m, box("b", 0, 1, 0, 1, 1), 0.0, resolution=0
+        )
     assert isinstance(mp.raster_passes(0.0, 0.4, (0.0, 0.1), 0.005), pd.DataFrame)

@@ -11,14 +11,26 @@ from kinesthetic.residual_detectors import cusum
 
 PLANT = {"num": [26.85, -0.2633], "den": [1.0, -0.4305, 0.04118], "h_s": 0.15}  # Eq. (7.10)-(7.11)
 NOISE = {"noise_std": 0.4, "ripple_inflate_kpa": 0.02, "ripple_deflate_kpa": 0.006}
-CTRL = to_entry(DiscreteController.double_integrator(0.25, [0.35, 0.85], 0.15, gain_scale=0.15, u_min=0, u_max=50))
+CTRL = to_entry(
+    DiscreteController.double_integrator(
+        0.25, [0.35, 0.85], 0.15, gain_scale=0.15, u_min=0, u_max=50
+    )
+)
 
 
-@pytest.mark.parametrize("h, shift, two_sided, textbook", [
-    (4.0, 0.0, True, 168.0),   # Montgomery, Introduction to SQC, Table 9.3 (k = 0.5): one-sided 336, two-sided half
-    (5.0, 0.0, True, 465.0),   # one-sided 930
-    (4.0, 1.0, False, 8.38),   # one-sided ARL1 for a 1 sigma shift
-])
+@pytest.mark.parametrize(
+    "h, shift, two_sided, textbook",
+    [
+        (
+            4.0,
+            0.0,
+            True,
+            168.0,
+        ),  # Montgomery, Introduction to SQC, Table 9.3 (k = 0.5): one-sided 336, two-sided half
+        (5.0, 0.0, True, 465.0),  # one-sided 930
+        (4.0, 1.0, False, 8.38),  # one-sided ARL1 for a 1 sigma shift
+    ],
+)
 def test_markov_chain_arl_matches_the_textbook_within_one_percent(h, shift, two_sided, textbook):
     assert mc.cusum_arl(h, 0.5, shift, two_sided=two_sided) == pytest.approx(textbook, rel=0.01)
 
@@ -53,13 +65,26 @@ def test_threshold_at_rate_orders_and_bounds():
 
 
 def test_job_and_chunks_give_reproducible_free_maxima_and_contact_delays():
-    job = mc.job(PLANT, NOISE, CTRL, {"level": 200.0, "lead_in_s": 4.0}, kind="constant", duration_s=20.0,
-                 settled_after_s=6.0, seed=3, runs_per_chunk=50, contact_rate=2.0, contact_window_s=(8.0, 16.0))
+    job = mc.job(
+        PLANT,
+        NOISE,
+        CTRL,
+        {"level": 200.0, "lead_in_s": 4.0},
+        kind="constant",
+        duration_s=20.0,
+        settled_after_s=6.0,
+        seed=3,
+        runs_per_chunk=50,
+        contact_rate=2.0,
+        contact_window_s=(8.0, 16.0),
+    )
     assert job["plant"]["B"] == [26.85, -0.2633] and job["plant"]["p_range_kpa"] == [0.0, 50.0]
     job["predicted_error"] = [0.0] * 134
     a, b = mc.free_maxima_chunk(job, 0), mc.free_maxima_chunk(job, 0)
     assert a == b and len(a["fixed"]) == 50 and a != mc.free_maxima_chunk(job, 1)
-    assert 0.2 < a["residual_std"] < 2.0 and max(a["fixed"]) < 4.0  # T = 4 of §7.5.2 holds on these runs
+    assert (
+        0.2 < a["residual_std"] < 2.0 and max(a["fixed"]) < 4.0
+    )  # T = 4 of §7.5.2 holds on these runs
     job["thresholds"] = {d: [4.0] for d in mc.DETECTORS}
     job["thresholds"]["cusum"] = [8.0]
     job["sigma"] = a["residual_std"]
@@ -70,8 +95,26 @@ def test_job_and_chunks_give_reproducible_free_maxima_and_contact_delays():
 
 def test_a_job_needs_a_strictly_proper_plant_and_the_noise():
     with pytest.raises(ValueError, match="strictly proper"):
-        mc.job({"num": [1, 0, 0], "den": [1, -0.5, 0], "h_s": 0.1}, NOISE, CTRL, {"level": 1.0}, kind="constant",
-               duration_s=1, settled_after_s=0, seed=0, runs_per_chunk=1)
+        mc.job(
+            {"num": [1, 0, 0], "den": [1, -0.5, 0], "h_s": 0.1},
+            NOISE,
+            CTRL,
+            {"level": 1.0},
+            kind="constant",
+            duration_s=1,
+            settled_after_s=0,
+            seed=0,
+            runs_per_chunk=1,
+        )
     with pytest.raises(ValueError, match="noise_std"):
-        mc.job(PLANT, {"ripple_inflate_kpa": 0, "ripple_deflate_kpa": 0}, CTRL, {"level": 1.0}, kind="constant",
-               duration_s=1, settled_after_s=0, seed=0, runs_per_chunk=1)
+        mc.job(
+            PLANT,
+            {"ripple_inflate_kpa": 0, "ripple_deflate_kpa": 0},
+            CTRL,
+            {"level": 1.0},
+            kind="constant",
+            duration_s=1,
+            settled_after_s=0,
+            seed=0,
+            runs_per_chunk=1,
+        )

@@ -32,8 +32,15 @@ def test_is_a_plant_with_truth_keys():
     assert isinstance(f, Plant) and f.pressure_unit == "" and f.dt == 0.05
     f.reset()
     f.step(0.5)
-    for key in ("contact", "contact_force_n", "tip_xyz_m", "base_xyz_m", "joint_angles_rad", "p_meas",
-                "base_roll_rad"):
+    for key in (
+        "contact",
+        "contact_force_n",
+        "tip_xyz_m",
+        "base_xyz_m",
+        "joint_angles_rad",
+        "p_meas",
+        "base_roll_rad",
+    ):
         assert key in f.truth
     # first-order lag tau = 0.05 s over one 0.05 s sample: p_meas = 0.5 (1 - e^-1)
     assert f.truth["p_meas"] == pytest.approx(0.5 * (1 - math.exp(-1)), rel=1e-3)
@@ -43,7 +50,9 @@ def test_eq61_by_hand():
     l, d = 0.003, 0.008
     assert curvature_eq61([0.0, 0.0, 0.0], l, d, 2.0) == pytest.approx(2.0 * 6 * l)
     # θ = π/2: r = l / tan(π/4) = l, s = π/2 (l + d)
-    assert curvature_eq61([math.pi / 2, 0, 0], l, d, 1.0) == pytest.approx(math.pi / 2 * (l + d) + 4 * l)
+    assert curvature_eq61([math.pi / 2, 0, 0], l, d, 1.0) == pytest.approx(
+        math.pi / 2 * (l + d) + 4 * l
+    )
     # continuity at 0 (the "else 2l" branch is the limit)
     assert curvature_eq61([1e-6, 0, 0], l, d, 1.0) == pytest.approx(6 * l, abs=1e-8)
 
@@ -54,7 +63,7 @@ def test_signal_is_eq61_change_from_straight():
     y = _settle(f, 1.2, 1.0)
     K, l, d = f.physics.sensor_gain, f.physics.sensor_half_gap_m, f.physics.sensor_offset_m
     printed = curvature_eq61(f.truth["joint_angles_rad"], l, d, K)
-    assert y == pytest.approx(1000.0 * (printed - 6 * K * l), rel=1e-9)   # K Σ s_i − 6Kl, in mm
+    assert y == pytest.approx(1000.0 * (printed - 6 * K * l), rel=1e-9)  # K Σ s_i − 6Kl, in mm
 
 
 def test_gravity_bends_differently_per_mount():
@@ -67,9 +76,9 @@ def test_gravity_bends_differently_per_mount():
         f = MujocoFinger("free", mount, curl, noise_std_mm=0.0)
         f.reset()
         res[(mount, curl)] = sum(f.truth["joint_angles_rad"])
-    assert res[("horizontal", "down")] == pytest.approx(sag, rel=0.1)     # ≈ 0.31 rad
+    assert res[("horizontal", "down")] == pytest.approx(sag, rel=0.1)  # ≈ 0.31 rad
     assert res[("horizontal", "up")] == pytest.approx(-sag, rel=0.1)
-    assert abs(res[("vertical", "down")]) < 1e-3                          # hanging: no moment at p = 0
+    assert abs(res[("vertical", "down")]) < 1e-3  # hanging: no moment at p = 0
 
 
 def test_side_curl_obeys_torque_balance_and_signal_is_monotonic():
@@ -83,7 +92,9 @@ def test_side_curl_obeys_torque_balance_and_signal_is_monotonic():
     f2 = MujocoFinger("free", "horizontal", "down", noise_std_mm=0.0)
     f2.reset()
     down = [_settle(f2, p, 1.5) for p in np.linspace(0, 2, 6)]
-    assert np.all(np.diff(down) > 1.0) and 45.0 < down[-1] < 75.0     # p ∈ [0, 2] spans the working range
+    assert (
+        np.all(np.diff(down) > 1.0) and 45.0 < down[-1] < 75.0
+    )  # p ∈ [0, 2] spans the working range
 
 
 def test_deterministic_per_seed_and_noise_level():
@@ -93,7 +104,7 @@ def test_deterministic_per_seed_and_noise_level():
     yc = [c.reset()] + [c.step(1.0) for _ in range(40)]
     assert ya == yb and ya != yc
     dev = np.array(ya) - np.array(yc)
-    assert 0.01 < np.std(dev) < 0.05            # two σ = 0.02 mm noise draws differ by ≈ 0.028 mm
+    assert 0.01 < np.std(dev) < 0.05  # two σ = 0.02 mm noise draws differ by ≈ 0.028 mm
 
 
 def _drag(f: MujocoFinger, z: float, p: float, x_end: float, speed: float = 0.02):
@@ -121,7 +132,7 @@ def test_tap_scene_no_penetration():
     s = get_scene("tap_box").start
     pen, hits = 0.0, 0
     was = False
-    for k in range(round(8.0 / f.dt)):             # 2 s triangle 0 → 2 → 0 while crossing the box
+    for k in range(round(8.0 / f.dt)):  # 2 s triangle 0 → 2 → 0 while crossing the box
         t = k * f.dt
         p = 2.0 * (1 - abs((t % 2.0) - 1.0))
         f.set_base(s.x + 0.01 * t, s.y - 0.01 * min(t, 4.0), s.z, yaw=s.yaw)
@@ -141,7 +152,9 @@ def test_model_footprints_match_scene():
         for obj in f.scene.objects:
             lo, hi = np.full(3, np.inf), np.full(3, -np.inf)
             for g in range(f.model.ngeom):
-                if (mujoco.mj_id2name(f.model, mujoco.mjtObj.mjOBJ_GEOM, g) or "").startswith(obj.name + "__"):
+                if (mujoco.mj_id2name(f.model, mujoco.mjtObj.mjOBJ_GEOM, g) or "").startswith(
+                    obj.name + "__"
+                ):
                     pos, size = f.data.geom_xpos[g], f.model.geom_size[g]
                     if f.model.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX:
                         ext = np.abs(f.data.geom_xmat[g].reshape(3, 3)) @ size
@@ -151,18 +164,23 @@ def test_model_footprints_match_scene():
                         for e in (pos - ax, pos + ax):
                             lo, hi = np.minimum(lo, e - size[0]), np.maximum(hi, e + size[0])
             x0, x1, y0, y1 = obj.footprint
-            assert (lo[0], hi[0], lo[1], hi[1], hi[2]) == pytest.approx((x0, x1, y0, y1, obj.height), abs=1e-6)
+            assert (lo[0], hi[0], lo[1], hi[1], hi[2]) == pytest.approx(
+                (x0, x1, y0, y1, obj.height), abs=1e-6
+            )
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    ({"scene": "moon"}, "scene='moon'"),
-    ({"mount": "diagonal"}, "mount='diagonal'"),
-    ({"curl": "left"}, "curl='left'"),
-    ({"dt": 0.0}, "dt=0.0"),
-    ({"dt": -0.05}, "dt=-0.05"),
-    ({"dt": 0.0505}, "integer multiple"),
-    ({"joint_stiffness_nm_rad": -1.0}, "joint_stiffness_nm_rad"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"scene": "moon"}, "scene='moon'"),
+        ({"mount": "diagonal"}, "mount='diagonal'"),
+        ({"curl": "left"}, "curl='left'"),
+        ({"dt": 0.0}, "dt=0.0"),
+        ({"dt": -0.05}, "dt=-0.05"),
+        ({"dt": 0.0505}, "integer multiple"),
+        ({"joint_stiffness_nm_rad": -1.0}, "joint_stiffness_nm_rad"),
+    ],
+)
 def test_bad_constructor_arguments(kwargs, match):
     with pytest.raises(ValueError, match=match):
         MujocoFinger(**kwargs)
@@ -187,8 +205,10 @@ def test_bad_base_target_and_input():
 
 
 def test_unstable_physics_is_caught(tmp_path, monkeypatch):
-    monkeypatch.chdir(tmp_path)   # MuJoCo writes its warning to MUJOCO_LOG.TXT in the working folder
-    f = MujocoFinger(joint_stiffness_nm_rad=1e4, joint_damping_nms_rad=0.0, armature_kgm2=0.0, settle_s=0.0)
+    monkeypatch.chdir(tmp_path)  # MuJoCo writes its warning to MUJOCO_LOG.TXT in the working folder
+    f = MujocoFinger(
+        joint_stiffness_nm_rad=1e4, joint_damping_nms_rad=0.0, armature_kgm2=0.0, settle_s=0.0
+    )
     f.reset()
     with pytest.raises(SimulationError, match="joint_stiffness_nm_rad=10000"):
         for _ in range(20):
@@ -199,8 +219,10 @@ def test_lazy_export_does_not_import_mujoco_for_plants():
     import subprocess
     import sys
 
-    code = ("import sys, kinesthetic.plants as p; assert 'mujoco' not in sys.modules; "
-            "F = p.MujocoFinger; assert 'mujoco' in sys.modules and F.__name__ == 'MujocoFinger'")
+    code = (
+        "import sys, kinesthetic.plants as p; assert 'mujoco' not in sys.modules; "
+        "F = p.MujocoFinger; assert 'mujoco' in sys.modules and F.__name__ == 'MujocoFinger'"
+    )
     subprocess.run([sys.executable, "-c", code], check=True)
 
 
@@ -210,5 +232,11 @@ def test_meta_lists_version_and_physics():
     from kinesthetic.plants.mujoco_finger import PHYSICS_NAMES
 
     m = MujocoFinger("tap_box", "vertical", "side", seed=5, friction=0.5).meta()
-    assert (m["scene"], m["mount"], m["curl"], m["seed"], m["friction"]) == ("tap_box", "vertical", "side", 5, 0.5)
+    assert (m["scene"], m["mount"], m["curl"], m["seed"], m["friction"]) == (
+        "tap_box",
+        "vertical",
+        "side",
+        5,
+        0.5,
+    )
     assert m["mujoco_version"] == mujoco.__version__ and set(PHYSICS_NAMES) <= set(m)

@@ -22,8 +22,12 @@ def record(name, role, n, rng):
     """PRBS p ∈ {0, 2} (the Ch. 6 finger's dimensionless input) through A y = B p + e."""
     flips = rng.random(n) < 0.5
     p = 1.0 + np.where(np.cumsum(flips) % 2 == 0, 1.0, -1.0)
-    y = sig.lfilter(np.r_[0.0, B_TRUE], A_TRUE, p) + sig.lfilter([1.0], A_TRUE, rng.normal(0, 0.05, n))
-    return pd.DataFrame({"experiment": name, "role": role, "t_s": 0.05 * np.arange(n), "p_kpa": p, "y": y})
+    y = sig.lfilter(np.r_[0.0, B_TRUE], A_TRUE, p) + sig.lfilter(
+        [1.0], A_TRUE, rng.normal(0, 0.05, n)
+    )
+    return pd.DataFrame(
+        {"experiment": name, "role": role, "t_s": 0.05 * np.arange(n), "p_kpa": p, "y": y}
+    )
 
 
 @pytest.fixture(scope="module")
@@ -32,13 +36,27 @@ def run(tmp_path_factory):
     rng = np.random.default_rng(2024)
     raw = tmp / "raw"
     raw.mkdir()
-    pd.concat([record("third_order", "estimation", 1500, rng), record("third_order", "validation", 600, rng)]
-              ).to_csv(raw / "identification.csv", index=False)
-    pm.execute_notebook(NOTEBOOK, tmp / "out.ipynb", kernel_name="python3", cwd=str(tmp), progress_bar=False,
-                        parameters={"raw_dir": str(raw), "processed_dir": str(tmp / "processed"),
-                                    "figures_dir": str(tmp / "figures"), "paper_model": "none",
-                                    "ch6_raw_dir": str(CH6_RAW),
-                                    "offsets": "none"})  # the system has no offset (removing means costs ~3 fit points here)
+    pd.concat(
+        [
+            record("third_order", "estimation", 1500, rng),
+            record("third_order", "validation", 600, rng),
+        ]
+    ).to_csv(raw / "identification.csv", index=False)
+    pm.execute_notebook(
+        NOTEBOOK,
+        tmp / "out.ipynb",
+        kernel_name="python3",
+        cwd=str(tmp),
+        progress_bar=False,
+        parameters={
+            "raw_dir": str(raw),
+            "processed_dir": str(tmp / "processed"),
+            "figures_dir": str(tmp / "figures"),
+            "paper_model": "none",
+            "ch6_raw_dir": str(CH6_RAW),
+            "offsets": "none",
+        },
+    )  # the system has no offset (removing means costs ~3 fit points here)
     return tmp, json.loads((tmp / "processed" / "04_arx_identification.json").read_text())
 
 
@@ -79,14 +97,18 @@ def _one_percent_rule(y, u, max_order=6, stop=0.01):
     L = max_order
     sse, fit_top = [], None
     for n in range(1, max_order + 1):
-        X = np.column_stack([-y[L - i:len(y) - i] for i in range(1, n + 1)]
-                            + [u[L - 1 - j:len(u) - 1 - j] for j in range(n)])
+        X = np.column_stack(
+            [-y[L - i : len(y) - i] for i in range(1, n + 1)]
+            + [u[L - 1 - j : len(u) - 1 - j] for j in range(n)]
+        )
         theta = np.linalg.lstsq(X, y[L:], rcond=None)[0]
         resid = y[L:] - X @ theta
         sse.append(float(resid @ resid))
         ref = y[L:]
         fit_top = 100 * (1 - np.linalg.norm(resid) / np.linalg.norm(ref - ref.mean()))
-    improvement = [(a - b) / a for a, b in zip(sse, sse[1:])]  # improvement[k]: from n = k + 1 to k + 2
+    improvement = [
+        (a - b) / a for a, b in zip(sse, sse[1:])
+    ]  # improvement[k]: from n = k + 1 to k + 2
     order = next((k + 1 for k, imp in enumerate(improvement) if imp < stop), None)
     return order, improvement, fit_top
 
@@ -108,20 +130,41 @@ def test_ch6_records_one_percent_rule_and_fig_6_6(run):
 
 def test_unknown_paper_model_is_rejected(tmp_path):
     with pytest.raises(pm.PapermillExecutionError, match="paper_model"):
-        pm.execute_notebook(NOTEBOOK, tmp_path / "out.ipynb", kernel_name="python3", cwd=str(tmp_path),
-                            progress_bar=False, parameters={"paper_model": "ch9", "processed_dir": str(tmp_path),
-                                                            "figures_dir": str(tmp_path)})
+        pm.execute_notebook(
+            NOTEBOOK,
+            tmp_path / "out.ipynb",
+            kernel_name="python3",
+            cwd=str(tmp_path),
+            progress_bar=False,
+            parameters={
+                "paper_model": "ch9",
+                "processed_dir": str(tmp_path),
+                "figures_dir": str(tmp_path),
+            },
+        )
 
 
 # ---- issue cases: real-recording defects, each built here with its own small generator -------------------------
+
 
 def _execute(tmp, frames, **parameters):
     raw = tmp / "raw"
     raw.mkdir(exist_ok=True)
     pd.concat(frames).to_csv(raw / "identification.csv", index=False)
-    pm.execute_notebook(NOTEBOOK, tmp / "out.ipynb", kernel_name="python3", cwd=str(tmp), progress_bar=False,
-                        parameters={"raw_dir": str(raw), "processed_dir": str(tmp / "processed"),
-                                    "figures_dir": str(tmp / "figures"), "max_delay_s": 0.5, **parameters})
+    pm.execute_notebook(
+        NOTEBOOK,
+        tmp / "out.ipynb",
+        kernel_name="python3",
+        cwd=str(tmp),
+        progress_bar=False,
+        parameters={
+            "raw_dir": str(raw),
+            "processed_dir": str(tmp / "processed"),
+            "figures_dir": str(tmp / "figures"),
+            "max_delay_s": 0.5,
+            **parameters,
+        },
+    )
     return json.loads((tmp / "processed" / "04_arx_identification.json").read_text())
 
 
@@ -134,35 +177,66 @@ def _second_order(p, rng, h=0.05):
 def _prbs_frame(name, role, n, rng, h=0.05, t_scale=1.0, jitter_s=0.0):
     p = 10.0 + 30.0 * (np.cumsum(rng.random(n) < 0.2) % 2)
     t = h * np.arange(n) + np.r_[0.0, rng.uniform(-jitter_s, jitter_s, n - 1)]
-    return pd.DataFrame({"experiment": name, "role": role, "t_s": t * t_scale, "p_kpa": p, "y": _second_order(p, rng)})
+    return pd.DataFrame(
+        {
+            "experiment": name,
+            "role": role,
+            "t_s": t * t_scale,
+            "p_kpa": p,
+            "y": _second_order(p, rng),
+        }
+    )
 
 
 def test_time_in_milliseconds_stops_with_one_error_naming_the_column(tmp_path):
     rng = np.random.default_rng(31)
-    with pytest.raises(pm.PapermillExecutionError, match=r"column 't_s': median sample step 50 s.*look like milliseconds"):
+    with pytest.raises(
+        pm.PapermillExecutionError,
+        match=r"column 't_s': median sample step 50 s.*look like milliseconds",
+    ):
         _execute(tmp_path, [_prbs_frame("ms", "estimation", 600, rng, t_scale=1000.0)])
 
 
 def test_logger_jitter_names_the_record_then_is_resampled_on_request(tmp_path):
     rng = np.random.default_rng(32)
-    frames = [_prbs_frame("jit", "estimation", 800, rng, jitter_s=0.002), _prbs_frame("jit", "validation", 400, rng, jitter_s=0.002)]
-    with pytest.raises(pm.PapermillExecutionError, match=r"experiment 'jit', role 'estimation'\): column 't_s': "
-                                                         r"irregular sample time, largest deviation"):
+    frames = [
+        _prbs_frame("jit", "estimation", 800, rng, jitter_s=0.002),
+        _prbs_frame("jit", "validation", 400, rng, jitter_s=0.002),
+    ]
+    with pytest.raises(
+        pm.PapermillExecutionError,
+        match=r"experiment 'jit', role 'estimation'\): column 't_s': "
+        r"irregular sample time, largest deviation",
+    ):
         _execute(tmp_path, frames)
     res = _execute(tmp_path, frames, resample_jitter=0.1)
     rs = res["conditioning"]["resampling"]["jit/estimation"]
     assert rs["resampled"] and 0.05 < rs["max_step_deviation"] <= 0.08 + 1e-9
     m = res["models"]["jit"]
     assert m["verdict"] in ("ok", "weak") and m["verdict_reasons"]
-    assert m["fit_percent_validation"] > 80  # ±2 ms of 50 ms, resampled linearly: the dynamics survive
+    assert (
+        m["fit_percent_validation"] > 80
+    )  # ±2 ms of 50 ms, resampled linearly: the dynamics survive
 
 
 def test_single_step_input_gets_an_unusable_verdict_not_a_model_silently(tmp_path):
     rng = np.random.default_rng(33)
     n = 600
     p = np.where(np.arange(n) < 100, 10.0, 40.0)
-    res = _execute(tmp_path, [pd.DataFrame({"experiment": "step", "role": "estimation", "t_s": 0.05 * np.arange(n),
-                                            "p_kpa": p, "y": _second_order(p, rng)})])
+    res = _execute(
+        tmp_path,
+        [
+            pd.DataFrame(
+                {
+                    "experiment": "step",
+                    "role": "estimation",
+                    "t_s": 0.05 * np.arange(n),
+                    "p_kpa": p,
+                    "y": _second_order(p, rng),
+                }
+            )
+        ],
+    )
     m = res["models"]["step"]
     assert m["verdict"] == "unusable" and m["selection_used"] == "rule"
     assert any("1 switches" in r for r in m["verdict_reasons"])
@@ -171,14 +245,19 @@ def test_single_step_input_gets_an_unusable_verdict_not_a_model_silently(tmp_pat
 
 # ---- the realistic finger: the validation-selected model against an independent grid search ------------------
 
+
 def _independent_grid(est, val, orders, delays, start):
     """Every ARX(n, m, nk) by numpy least squares on the estimation record, free-run simulated (zero state) on
     the validation record and scored from sample ``start`` on — written here, not taken from the library."""
+
     def fit_sim(theta, n, nk, u, y):
         a = np.r_[1.0, theta[:n]]
         b = np.r_[np.zeros(nk), theta[n:]]
         ref = y[start:]
-        return 100 * (1 - np.linalg.norm(ref - sig.lfilter(b, a, u)[start:]) / np.linalg.norm(ref - ref.mean()))
+        return 100 * (
+            1
+            - np.linalg.norm(ref - sig.lfilter(b, a, u)[start:]) / np.linalg.norm(ref - ref.mean())
+        )
 
     (ue, ye), (uv, yv) = est, val
     scores = {}
@@ -186,8 +265,10 @@ def _independent_grid(est, val, orders, delays, start):
         for n in orders:
             for m in orders:
                 L = max(n, nk + m - 1)
-                X = np.column_stack([-ye[L - i:len(ye) - i] for i in range(1, n + 1)]
-                                    + [ue[L - nk - j:len(ue) - nk - j] for j in range(m)])
+                X = np.column_stack(
+                    [-ye[L - i : len(ye) - i] for i in range(1, n + 1)]
+                    + [ue[L - nk - j : len(ue) - nk - j] for j in range(m)]
+                )
                 theta = np.linalg.lstsq(X, ye[L:], rcond=None)[0]
                 scores[(n, m, nk)] = fit_sim(theta, n, nk, uv, yv)
     return scores, fit_sim
@@ -207,22 +288,44 @@ def _conditioned(df, role):
 
 def test_realistic_finger_validation_choice_is_within_a_few_points_of_the_best_structure(tmp_path):
     raw = ROOT / "data" / "raw" / "realistic_finger"
-    pm.execute_notebook(NOTEBOOK, tmp_path / "out.ipynb", kernel_name="python3", cwd=str(tmp_path), progress_bar=False,
-                        parameters={"raw_dir": str(raw), "processed_dir": str(tmp_path / "processed"),
-                                    "figures_dir": str(tmp_path / "figures"), "resample_jitter": 0.1, "offsets": "linear"})
+    pm.execute_notebook(
+        NOTEBOOK,
+        tmp_path / "out.ipynb",
+        kernel_name="python3",
+        cwd=str(tmp_path),
+        progress_bar=False,
+        parameters={
+            "raw_dir": str(raw),
+            "processed_dir": str(tmp_path / "processed"),
+            "figures_dir": str(tmp_path / "figures"),
+            "resample_jitter": 0.1,
+            "offsets": "linear",
+        },
+    )
     res = json.loads((tmp_path / "processed" / "04_arx_identification.json").read_text())
     m = res["models"]["prbs"]
-    assert m["selection_used"] == "validation" and m["verdict"] in ("ok", "weak") and m["verdict_reasons"]
+    assert (
+        m["selection_used"] == "validation"
+        and m["verdict"] in ("ok", "weak")
+        and m["verdict_reasons"]
+    )
     assert 0.9 <= m["nk"] * m["dt_s"] <= 1.3  # the 1 s transport delay (+ the regulator lag)
-    assert not m["rule_choice"]["stop_rule_fired"] and m["rule_choice"]["nk"] == 1  # the 1 % rule misses it
+    assert (
+        not m["rule_choice"]["stop_rule_fired"] and m["rule_choice"]["nk"] == 1
+    )  # the 1 % rule misses it
     grid = m["validation_choice"]["grid"]
     assert grid["n"] == list(range(1, 7)) and grid["nk"][-1] == 30
     df = pd.read_csv(raw / "identification.csv")
-    scores, fit_sim = _independent_grid(_conditioned(df, "estimation"), _conditioned(df, "validation"),
-                                        range(1, 7), range(1, 31), start=100)
+    scores, fit_sim = _independent_grid(
+        _conditioned(df, "estimation"),
+        _conditioned(df, "validation"),
+        range(1, 7),
+        range(1, 31),
+        start=100,
+    )
     best = max(scores.values())
     n, nk = m["selected_order"], m["nk"]
-    theta = np.r_[m["A"][1:], m["B"][nk - 1:]]
+    theta = np.r_[m["A"][1:], m["B"][nk - 1 :]]
     uv, yv = _conditioned(df, "validation")
     chosen = fit_sim(theta, n, nk, uv, yv)
     assert chosen >= best - 3, (chosen, best, max(scores, key=scores.get))

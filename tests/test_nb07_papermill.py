@@ -27,10 +27,20 @@ def test_nb07_on_the_contact_runs(tmp_path):
     shutil.copy(RAW_DIR / "ch6_multilink" / "setup.json", raw / "setup.json")
     raw7 = tmp_path / "ch7_contact"
     shutil.copytree(RAW_DIR / "ch7_contact", raw7)
-    params = {"raw_dir": str(raw), "ch7_raw_dir": str(raw7), "processed_dir": str(tmp_path / "processed"),
-              "figures_dir": str(tmp_path / "figures")}
-    pm.execute_notebook(str(NB), str(tmp_path / "out.ipynb"), parameters=params, kernel_name="python3",
-                        cwd=str(tmp_path), progress_bar=False)
+    params = {
+        "raw_dir": str(raw),
+        "ch7_raw_dir": str(raw7),
+        "processed_dir": str(tmp_path / "processed"),
+        "figures_dir": str(tmp_path / "figures"),
+    }
+    pm.execute_notebook(
+        str(NB),
+        str(tmp_path / "out.ipynb"),
+        parameters=params,
+        kernel_name="python3",
+        cwd=str(tmp_path),
+        progress_bar=False,
+    )
     res = json.loads((tmp_path / "processed" / "07_contact_tasks.json").read_text())
     assert res["mode"] == "reproduction"
     ft = res["firm_touch"]
@@ -44,11 +54,15 @@ def test_nb07_on_the_contact_runs(tmp_path):
         assert errs[("box1", "front")] == pytest.approx(0.0, abs=1e-6)  # calibration object
         assert all(abs(v) < 25.0 for v in errs.values())
         assert all(v > 0 for v in d["lag_behind_contact_mm"])
-    assert res["tap_detection_ratio_4s_2s"] == pytest.approx(0.5, abs=0.1)  # §6.5: half the detections
+    assert res["tap_detection_ratio_4s_2s"] == pytest.approx(
+        0.5, abs=0.1
+    )  # §6.5: half the detections
     assert res["tap"]["tap_2s"]["far_edge_true_m"] == pytest.approx(0.05)
     t7 = res["ch7_touch"]
     assert t7["max_free_error_kohm"] < t7["threshold_kohm"] == 22.0
-    assert t7["touch_light"]["detection_times_s"][0] == pytest.approx(4.65, abs=0.1)  # Fig. 7.8C (calibrated)
+    assert t7["touch_light"]["detection_times_s"][0] == pytest.approx(
+        4.65, abs=0.1
+    )  # Fig. 7.8C (calibrated)
     assert t7["touch_firm"]["held_p_kpa"] > t7["touch_light"]["held_p_kpa"]
     d7 = res["ch7_drag"]
     assert d7["max_free_error_kohm"] < d7["threshold_kohm"] == 4.0
@@ -56,7 +70,9 @@ def test_nb07_on_the_contact_runs(tmp_path):
         sfr = d7[f"drag_gap_{gap}mm_sfr"]
         assert sfr["fronts_found"] == sfr["blocks_true"]
         assert all(abs(e["error_mm"]) < 15.0 for e in sfr["edges"])
-    assert d7["drag_gap_60mm"]["fronts_found"] == 1  # saturation anti-windup: the 60 mm gaps are bridged
+    assert (
+        d7["drag_gap_60mm"]["fronts_found"] == 1
+    )  # saturation anti-windup: the 60 mm gaps are bridged
     assert len(list((tmp_path / "figures").glob("07_*.png"))) == 6
     tables = {t["table"]: t["checks"] for t in ledger.tables_of(tmp_path / "out.ipynb")}
     ch6 = {r["key"]: r for r in tables["Ch. 6"]}
@@ -76,4 +92,7 @@ def test_nb07_on_the_contact_runs(tmp_path):
     # both runs detect from the stop of the approach (base x = −0.04 m) to just past the far edge (x = 0.05 m)
     assert all(0.09 < res["tap"][n]["detected_distance_m"] < 0.1 for n in ("tap_2s", "tap_4s"))
     found7 = [r for r in tables["Ch. 7"] if r["key"] == "ch7.edge_boxes_found"]
-    assert [r["reproduced"] for r in found7] == [3, 1]  # 90 mm gaps found; 60 mm bridged (saturation)
+    assert [r["reproduced"] for r in found7] == [
+        3,
+        1,
+    ]  # 90 mm gaps found; 60 mm bridged (saturation)

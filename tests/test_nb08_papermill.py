@@ -43,17 +43,45 @@ def write_dataset(raw, raster=True):
         error = np.where(contact, 5.0, 0.0) + rng.normal(0.0, 0.05, t.size)
         ref = np.full(t.size, 24.0)
         run = f"raster_{k:02d}"
-        rows.append(pd.DataFrame({"run": run, "t_s": t, "ref": ref, "y": ref - error, "error": error,
-                                  "p_cmd": 0.6, "p_meas": 0.6, "mode": "track", "touch": contact.astype(int),
-                                  "contact_truth": contact.astype(int), "contact_force_n": 0.05 * contact,
-                                  "x_m": x, "y_m": yp, "z_m": 0.075}))
-        meta.append({"run": run, "task": "raster" if raster else "drag", "scene": "tap_box", "reference_kind": "constant",
-                     "period_s": "", "threshold": 1.0, "seed": k})
+        rows.append(
+            pd.DataFrame(
+                {
+                    "run": run,
+                    "t_s": t,
+                    "ref": ref,
+                    "y": ref - error,
+                    "error": error,
+                    "p_cmd": 0.6,
+                    "p_meas": 0.6,
+                    "mode": "track",
+                    "touch": contact.astype(int),
+                    "contact_truth": contact.astype(int),
+                    "contact_force_n": 0.05 * contact,
+                    "x_m": x,
+                    "y_m": yp,
+                    "z_m": 0.075,
+                }
+            )
+        )
+        meta.append(
+            {
+                "run": run,
+                "task": "raster" if raster else "drag",
+                "scene": "tap_box",
+                "reference_kind": "constant",
+                "period_s": "",
+                "threshold": 1.0,
+                "seed": k,
+            }
+        )
     raw.mkdir()
     pd.concat(rows).to_csv(raw / "runs.csv", index=False, float_format="%.6g")
     pd.DataFrame(meta).to_csv(raw / "runs_meta.csv", index=False)
-    (raw / "setup.json").write_text(json.dumps({"units": {"y": "mm"},
-                                                "scenes": {"tap_box": scene_to_dict(get_scene("tap_box"))}}))
+    (raw / "setup.json").write_text(
+        json.dumps(
+            {"units": {"y": "mm"}, "scenes": {"tap_box": scene_to_dict(get_scene("tap_box"))}}
+        )
+    )
 
 
 def write_ch7_dataset(raw):
@@ -73,9 +101,19 @@ def run(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("nb08")
     write_dataset(tmp / "raw")
     write_ch7_dataset(tmp / "raw7")
-    pm.execute_notebook(NOTEBOOK, tmp / "out.ipynb", kernel_name="python3", cwd=str(tmp), progress_bar=False,
-                        parameters={"raw_dir": str(tmp / "raw"), "processed_dir": str(tmp / "processed"),
-                                    "figures_dir": str(tmp / "figures"), "ch7_raw_dir": str(tmp / "raw7")})
+    pm.execute_notebook(
+        NOTEBOOK,
+        tmp / "out.ipynb",
+        kernel_name="python3",
+        cwd=str(tmp),
+        progress_bar=False,
+        parameters={
+            "raw_dir": str(tmp / "raw"),
+            "processed_dir": str(tmp / "processed"),
+            "figures_dir": str(tmp / "figures"),
+            "ch7_raw_dir": str(tmp / "raw7"),
+        },
+    )
     return tmp, json.loads((tmp / "processed" / "08_workspace_mapping.json").read_text())
 
 
@@ -88,9 +126,13 @@ def test_iou_shift_and_edge_errors_of_the_one_box(run):
     assert res["iou_base_frame"]["tap_box"] < 0.5
     assert res["edge_error_mm"]["tap_box"] == pytest.approx(12.0, abs=3.0)
     e = res["edge_errors_mm"]["tap_box"]["box"]
-    assert e["front_mean"] == pytest.approx(-12.0, abs=3.0) and e["back_mean"] == pytest.approx(12.0, abs=3.0)
+    assert e["front_mean"] == pytest.approx(-12.0, abs=3.0) and e["back_mean"] == pytest.approx(
+        12.0, abs=3.0
+    )
     assert e["passes"] == 20  # the passes with |y| < 0.05 m
-    assert res["components"]["tap_box"] == 1 and res["pass_step_m"]["tap_box"] == pytest.approx(0.005)
+    assert res["components"]["tap_box"] == 1 and res["pass_step_m"]["tap_box"] == pytest.approx(
+        0.005
+    )
     length, width = res["extracted_size_m"]["tap_box"]["box"].values()
     assert length == pytest.approx(0.124, abs=1e-6) and width == pytest.approx(0.1, abs=1e-6)
     assert res["error_level_mm"]["tap_box"]["box"] == pytest.approx(5.0, abs=0.05)
@@ -99,18 +141,34 @@ def test_iou_shift_and_edge_errors_of_the_one_box(run):
 def test_one_box_has_no_height_correlation_and_no_wheel(run):
     tmp, res = run
     assert res["height_error_correlation"] is None and res["valve_wheel"] is None
-    assert res["iou_vs_threshold"]["tap_box"]["10.0"] == 0.0  # above the 5 mm plateau nothing is left
+    assert (
+        res["iou_vs_threshold"]["tap_box"]["10.0"] == 0.0
+    )  # above the 5 mm plateau nothing is left
     names = {p.name for p in (tmp / "figures").glob("*.png")}
-    assert {"08_fig6_13_maps.png", "08_footprints_edges.png", "08_edge_errors.png", "08_iou_vs_threshold.png"} <= names
+    assert {
+        "08_fig6_13_maps.png",
+        "08_footprints_edges.png",
+        "08_edge_errors.png",
+        "08_iou_vs_threshold.png",
+    } <= names
     assert "08_fig6_13d_wheel_parts.png" not in names
 
 
 def test_a_dataset_without_raster_runs_is_rejected(tmp_path):
     write_dataset(tmp_path / "raw", raster=False)
     with pytest.raises(pm.PapermillExecutionError, match="task == 'raster'"):
-        pm.execute_notebook(NOTEBOOK, tmp_path / "out.ipynb", kernel_name="python3", cwd=str(tmp_path), progress_bar=False,
-                            parameters={"raw_dir": str(tmp_path / "raw"), "processed_dir": str(tmp_path / "p"),
-                                        "figures_dir": str(tmp_path / "f")})
+        pm.execute_notebook(
+            NOTEBOOK,
+            tmp_path / "out.ipynb",
+            kernel_name="python3",
+            cwd=str(tmp_path),
+            progress_bar=False,
+            parameters={
+                "raw_dir": str(tmp_path / "raw"),
+                "processed_dir": str(tmp_path / "p"),
+                "figures_dir": str(tmp_path / "f"),
+            },
+        )
 
 
 def test_ch7_scans_of_the_gap_scenes(run):
@@ -122,12 +180,23 @@ def test_ch7_scans_of_the_gap_scenes(run):
     assert ch7["scenes"] == ["boxes_gap_60mm", "boxes_gap_90mm"]
     for sc in ch7["scenes"]:
         assert ch7["pass_step_m"][sc] == pytest.approx(0.008)
-        assert ch7["components"][sc] == 3 and ch7["gaps"][sc]["separated"] and not ch7["gaps"][sc]["merged"]
-        assert all(w["width_m"] == pytest.approx(0.096, abs=1e-6) for w in ch7["extracted_size_m"][sc].values())
-        assert ch7["height_error_correlation"]["per_scene"][sc]["spearman"] == pytest.approx(1.0, abs=1e-12)  # ranks in order
+        assert (
+            ch7["components"][sc] == 3
+            and ch7["gaps"][sc]["separated"]
+            and not ch7["gaps"][sc]["merged"]
+        )
+        assert all(
+            w["width_m"] == pytest.approx(0.096, abs=1e-6)
+            for w in ch7["extracted_size_m"][sc].values()
+        )
+        assert ch7["height_error_correlation"]["per_scene"][sc]["spearman"] == pytest.approx(
+            1.0, abs=1e-12
+        )  # ranks in order
         assert 0.0 < ch7["shift_m"][sc] < 0.2 and res["edge_error_mm"][sc] < 30.0
         levels = list(ch7["error_level_kohm"][sc].values())
-        assert levels == sorted(levels) and min(levels) > 4.0  # box1 (40.9 mm) < box2 < box3 (55.4 mm), all above T
+        assert (
+            levels == sorted(levels) and min(levels) > 4.0
+        )  # box1 (40.9 mm) < box2 < box3 (55.4 mm), all above T
 
 
 def test_committed_ledger_of_the_maps():
@@ -143,4 +212,6 @@ def test_committed_ledger_of_the_maps():
     assert width["status"] == report.STATUS_DIFFERS
     panels = [r for r in tables["Ch. 7"] if r["key"] == "ch7.map_panels"]
     assert [(r["reproduced"], r["status"]) for r in panels] == [(3, report.STATUS_DIFFERS)]
-    assert not any(r["status"] == report.STATUS_PRINTING_ERROR for rows in tables.values() for r in rows)
+    assert not any(
+        r["status"] == report.STATUS_PRINTING_ERROR for rows in tables.values() for r in rows
+    )

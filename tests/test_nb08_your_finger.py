@@ -24,7 +24,10 @@ from kinesthetic.paths import ROOT
 
 NB = ROOT / "notebooks" / "08_workspace_mapping.ipynb"
 STEP, CELL = 0.006, 0.005  # pass step; map cell along the passes (no sample on a cell edge)
-BOXES = {"crate": (0.060, 0.120, -0.030, 0.030), "tin": (0.200, 0.240, 0.048, 0.078)}  # x0, x1, y0, y1 [m]
+BOXES = {
+    "crate": (0.060, 0.120, -0.030, 0.030),
+    "tin": (0.200, 0.240, 0.048, 0.078),
+}  # x0, x1, y0, y1 [m]
 
 
 def write_dataset(raw, with_truth: bool) -> None:
@@ -34,27 +37,69 @@ def write_dataset(raw, with_truth: bool) -> None:
         yp = -0.045 + STEP * k
         t = 0.2 * np.arange(5 + 160)
         x = np.where(t < 1.0, -0.02, -0.02 + 0.01 * (t - 1.0))
-        over = np.any([(x >= a) & (x <= b) & (y0 <= yp <= y1) for a, b, y0, y1 in BOXES.values()], axis=0)
+        over = np.any(
+            [(x >= a) & (x <= b) & (y0 <= yp <= y1) for a, b, y0, y1 in BOXES.values()], axis=0
+        )
         err = np.where(over, 3.0, 0.0) + rng.normal(0.0, 0.1, t.size)
         ref = np.full(t.size, 55.0)
         run = f"line_{k:02d}"
-        logs.append(pd.DataFrame({"run": run, "t_s": np.round(t, 3), "ref": ref, "y": ref - err, "error": err,
-                                  "p_cmd": 0.4, "p_meas": 0.4, "mode": "track", "touch": (err > 1.0).astype(int),
-                                  "x_m": np.round(x, 6), "y_m": round(yp, 6), "z_m": 0.1}))
-        meta.append({"run": run, "task": "raster", "scene": "bench", "reference_kind": "constant", "seed": k})
+        logs.append(
+            pd.DataFrame(
+                {
+                    "run": run,
+                    "t_s": np.round(t, 3),
+                    "ref": ref,
+                    "y": ref - err,
+                    "error": err,
+                    "p_cmd": 0.4,
+                    "p_meas": 0.4,
+                    "mode": "track",
+                    "touch": (err > 1.0).astype(int),
+                    "x_m": np.round(x, 6),
+                    "y_m": round(yp, 6),
+                    "z_m": 0.1,
+                }
+            )
+        )
+        meta.append(
+            {
+                "run": run,
+                "task": "raster",
+                "scene": "bench",
+                "reference_kind": "constant",
+                "seed": k,
+            }
+        )
     raw.mkdir()
     pd.concat(logs).to_csv(raw / "runs.csv", index=False, float_format="%.6g")
     pd.DataFrame(meta).to_csv(raw / "runs_meta.csv", index=False)
-    setup = {"description": "a test finger's scans", "units": {"y": "deg", "p": "-"}, "thresholds": {"constant": 1.0}}
+    setup = {
+        "description": "a test finger's scans",
+        "units": {"y": "deg", "p": "-"},
+        "thresholds": {"constant": 1.0},
+    }
     if with_truth:
-        setup["scenes"] = {"bench": {"frame": "world", "objects": [
-            {"name": n, "x_m": [a, b], "y_m": [y0, y1], "height_m": 0.02} for n, (a, b, y0, y1) in BOXES.items()]}}
+        setup["scenes"] = {
+            "bench": {
+                "frame": "world",
+                "objects": [
+                    {"name": n, "x_m": [a, b], "y_m": [y0, y1], "height_m": 0.02}
+                    for n, (a, b, y0, y1) in BOXES.items()
+                ],
+            }
+        }
     (raw / "setup.json").write_text(json.dumps(setup))
 
 
 def run_nb(tmp, **params):
-    pm.execute_notebook(str(NB), str(tmp / "out.ipynb"), parameters=params, kernel_name="python3",
-                        cwd=str(tmp), progress_bar=False)
+    pm.execute_notebook(
+        str(NB),
+        str(tmp / "out.ipynb"),
+        parameters=params,
+        kernel_name="python3",
+        cwd=str(tmp),
+        progress_bar=False,
+    )
     return json.loads((tmp / "processed" / "08_workspace_mapping.json").read_text())
 
 
@@ -63,15 +108,24 @@ def test_nb08_maps_and_footprints_of_a_new_finger(tmp_path, with_truth):
     write_dataset(tmp_path / "raw", with_truth)
     # ch7_raw_dir: "auto" (skipped for a user's raw_dir), or a folder that is no Ch. 7 reproduction (skipped, said so)
     extra = {} if with_truth else {"ch7_raw_dir": str(tmp_path / "raw")}
-    res = run_nb(tmp_path, raw_dir=str(tmp_path / "raw"), processed_dir=str(tmp_path / "processed"),
-                 figures_dir=str(tmp_path / "figures"), settle_s=0.5, cell_x_m=CELL, **extra)
+    res = run_nb(
+        tmp_path,
+        raw_dir=str(tmp_path / "raw"),
+        processed_dir=str(tmp_path / "processed"),
+        figures_dir=str(tmp_path / "figures"),
+        settle_s=0.5,
+        cell_x_m=CELL,
+        **extra,
+    )
     assert res["mode"] == "your finger" and res["ch7"] is None
     assert res["map_threshold_mm"] == 1.0  # the setup.json threshold of the constant reference
     assert res["pass_step_m"]["bench"] == pytest.approx(STEP, abs=1e-6)
     comps = sorted(res["footprints"]["bench"], key=lambda c: c["x0_m"])
     assert len(comps) == 2 and res["components"]["bench"] == 2
     for c, (x0, x1, y0, y1) in zip(comps, BOXES.values()):
-        assert c["x0_m"] == pytest.approx(x0, abs=2 * CELL) and c["x1_m"] == pytest.approx(x1, abs=2 * CELL)
+        assert c["x0_m"] == pytest.approx(x0, abs=2 * CELL) and c["x1_m"] == pytest.approx(
+            x1, abs=2 * CELL
+        )
         assert c["y0_m"] == pytest.approx(y0, abs=STEP) and c["y1_m"] == pytest.approx(y1, abs=STEP)
         assert c["mean_value"] == pytest.approx(3.0, abs=0.5)
     names = {p.name for p in (tmp_path / "figures").glob("08_*.png")}
@@ -86,8 +140,13 @@ def test_nb08_maps_and_footprints_of_a_new_finger(tmp_path, with_truth):
         assert res["scored_scenes"] == [] and res["iou"] == {} and "08_edge_errors.png" not in names
 
 
-@pytest.mark.parametrize("param, value, message", [("map_treshold", 2.0, "map_treshold.*did you mean 'map_threshold'"),
-                                                   ("min_cells", 2.5, "min_cells.*must be int")])
+@pytest.mark.parametrize(
+    "param, value, message",
+    [
+        ("map_treshold", 2.0, "map_treshold.*did you mean 'map_threshold'"),
+        ("min_cells", 2.5, "min_cells.*must be int"),
+    ],
+)
 def test_nb08_bad_parameter_is_named(tmp_path, param, value, message):
     write_dataset(tmp_path / "raw", False)
     with pytest.raises(pm.PapermillExecutionError, match=message):

@@ -21,7 +21,9 @@ def test_committed_notebook_hygiene(nb_path):
     assert len(params) == 1, "exactly one cell tagged 'parameters'"
     for line in params[0].source.splitlines():
         if "=" in line and not line.lstrip().startswith(("#", "import", "from")):
-            assert ":" in line.split("=")[0] and "#" in line, f"parameter line not typed/commented: {line!r}"
+            assert ":" in line.split("=")[0] and "#" in line, (
+                f"parameter line not typed/commented: {line!r}"
+            )
     code = [c for c in nb.cells if c.cell_type == "code"]
     counts = [c.execution_count for c in code]
     assert counts == list(range(1, len(code) + 1)), "outputs must come from one top-to-bottom run"
@@ -37,7 +39,9 @@ def test_committed_notebook_stays_below_1_mb(nb_path):
 
 @pytest.mark.parametrize("nb_path", NOTEBOOKS, ids=lambda p: p.name)
 def test_closing_tables_use_check_and_claim(nb_path):
-    code = "\n".join(c.source for c in nbformat.read(nb_path, as_version=4).cells if c.cell_type == "code")
+    code = "\n".join(
+        c.source for c in nbformat.read(nb_path, as_version=4).cells if c.cell_type == "code"
+    )
     assert "report.compare(" not in code, "closing-table rows are report.check / report.claim rows"
     assert 'rcParams["figure.dpi"]' not in code, "the inline dpi is set once, in kinesthetic.style"
 

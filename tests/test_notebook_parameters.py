@@ -29,16 +29,22 @@ def _cells(path):
 def _typed_lines(source: str) -> dict[str, tuple[str, str]]:
     """{name: (annotation, source line)} of the annotated assignments of the parameters cell."""
     lines = source.splitlines()
-    return {node.target.id: (ast.unparse(node.annotation), lines[node.lineno - 1])
-            for node in ast.parse(source).body
-            if isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name)}
+    return {
+        node.target.id: (ast.unparse(node.annotation), lines[node.lineno - 1])
+        for node in ast.parse(source).body
+        if isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name)
+    }
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem[:2])
 def test_parameters_cell_starts_with_the_params_import_and_the_next_cell_checks(path):
     params_cell, next_cell = _cells(path)
-    assert params_cell.splitlines()[0] == PARAMS_LINE, f"{path.name}: first line of the parameters cell"
-    assert next_cell.startswith("params.check(globals()"), f"{path.name}: the cell after the parameters cell"
+    assert params_cell.splitlines()[0] == PARAMS_LINE, (
+        f"{path.name}: first line of the parameters cell"
+    )
+    assert next_cell.startswith("params.check(globals()"), (
+        f"{path.name}: the cell after the parameters cell"
+    )
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem[:2])
@@ -54,6 +60,8 @@ def test_every_parameter_line_has_one_equals_sign_and_is_listed_by_papermill(pat
         if name not in listed:
             problems.append(f"{name}: not listed by papermill --help-notebook")
         elif listed[name]["inferred_type_name"] != annotation or not listed[name]["help"].strip():
-            problems.append(f"{name}: listed as {listed[name]['inferred_type_name']!r} with help "
-                            f"{listed[name]['help']!r} (declared {annotation})")
+            problems.append(
+                f"{name}: listed as {listed[name]['inferred_type_name']!r} with help "
+                f"{listed[name]['help']!r} (declared {annotation})"
+            )
     assert not problems, f"{path.name}:\n" + "\n".join(problems)

@@ -41,7 +41,9 @@ def test_resistance_by_hand_and_round_trip():
 def test_other_circuit():
     # R1 = R2 → a = 1/2, (1+a)/(1−a) = 3, f·R = 1/(2·1e-6·ln 3) = 455.12 Ω·kHz → 0.45512 kΩ·kHz... in kΩ·Hz:
     # 1/(2e-6 · 1.0986123) = 455119 Ω·Hz = 455.119 kΩ·Hz
-    assert oscillator_constant_kohm_hz(r1_ohm=1000, r2_ohm=1000, c_farad=1e-6) == pytest.approx(455.119, rel=1e-5)
+    assert oscillator_constant_kohm_hz(r1_ohm=1000, r2_ohm=1000, c_farad=1e-6) == pytest.approx(
+        455.119, rel=1e-5
+    )
 
 
 @pytest.mark.parametrize("bad", [0.0, -5.0])

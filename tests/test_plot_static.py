@@ -39,7 +39,9 @@ def test_plot_fit_draws_samples_fit_band_and_the_published_curve():
     np.testing.assert_allclose(_line(ax, "dissertation").get_ydata(), 0.5 * gx + 2.0, rtol=1e-12)
     band = ax.collections[0].get_paths()[0].vertices  # fill_between: the band around the mean curve
     lo, hi = fit.band(gx, 0.95)
-    assert band[:, 1].min() == pytest.approx(lo.min(), abs=1e-9) and band[:, 1].max() == pytest.approx(hi.max(), abs=1e-9)
+    assert band[:, 1].min() == pytest.approx(lo.min(), abs=1e-9) and band[
+        :, 1
+    ].max() == pytest.approx(hi.max(), abs=1e-9)
 
 
 def test_plot_derivative_is_the_analytic_slope_solid_on_the_monotonic_range():

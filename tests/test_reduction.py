@@ -45,7 +45,9 @@ def test_conjugate_pairs_are_paired_together_and_real_with_real():
 def test_published_ch6_model_reduces_to_eq_6_13():
     A, B = paper.value("ch6.A"), paper.value("ch6.B")
     G = ct.tf(B, A, paper.value("ch6.h_s"))
-    assert ct.dcgain(G) == pytest.approx(sum(B) / sum(A)) and sum(B) / sum(A) == pytest.approx(28.0, abs=0.05)
+    assert ct.dcgain(G) == pytest.approx(sum(B) / sum(A)) and sum(B) / sum(A) == pytest.approx(
+        28.0, abs=0.05
+    )
     reductions = reduction.sequential_removals(G)
     assert len(reductions) == 7  # 3 pairs (one real, two conjugate) → 2³ − 1 combinations
     near_one = [r for r in reductions if any(abs(p.poles[0] - 1) < 0.01 for p in r.removed)]

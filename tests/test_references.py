@@ -14,8 +14,8 @@ from kinesthetic.references import (
     Ramp,
     RampHold,
     Sinusoid,
-    Triangle,
     TouchSwitched,
+    Triangle,
     make_reference,
 )
 
@@ -93,8 +93,12 @@ def test_bad_references(call, match):
 
 
 def test_lead_in():
-    ref = LeadIn(Triangle(20.0, 29.0, 2.0), 7.0, 4.0)   # cosine from 7 to the triangle's 20, then the triangle
-    assert ref.value(0.0) == 7.0 and ref.value(2.0) == pytest.approx(13.5) and ref.value(4.0) == 20.0
+    ref = LeadIn(
+        Triangle(20.0, 29.0, 2.0), 7.0, 4.0
+    )  # cosine from 7 to the triangle's 20, then the triangle
+    assert (
+        ref.value(0.0) == 7.0 and ref.value(2.0) == pytest.approx(13.5) and ref.value(4.0) == 20.0
+    )
     assert ref.value(5.0) == pytest.approx(29.0) and ref.kind == "triangle"
     with pytest.raises(ValueError, match="lead_s"):
         LeadIn(Triangle(20.0, 29.0, 2.0), 7.0, 0.0)

@@ -11,8 +11,17 @@ from kinesthetic import paths, report
 
 
 def test_write_results_converts_numpy_and_is_whole(tmp_path):
-    path = report.write_results(tmp_path / "p", "nb", {"a": np.float64(1.5), "b": np.arange(3), "c": np.nan,
-                                                       "z": complex(1, -2), "ok": np.bool_(True)})
+    path = report.write_results(
+        tmp_path / "p",
+        "nb",
+        {
+            "a": np.float64(1.5),
+            "b": np.arange(3),
+            "c": np.nan,
+            "z": complex(1, -2),
+            "ok": np.bool_(True),
+        },
+    )
     data = json.loads(path.read_text())
     assert data == {"a": 1.5, "b": [0, 1, 2], "c": None, "z": [1.0, -2.0], "ok": True}
     assert [p.name for p in (tmp_path / "p").iterdir()] == ["nb.json"]
@@ -37,8 +46,12 @@ def test_compare_statuses():
     ok = report.compare("gain", 28.0, 28.5, 1.0)
     off = report.compare("gain", 28.0, 30.0, 1.0)
     rel = report.compare("gain", 100.0, 104.0, 0.05, rel=True)
-    typo = report.compare("dmin", 0.1988, 0.7648, 1e-3, kind="printing_error", note="min of the slope at p = 0")
-    no_typo = report.compare("dmin", 0.7648, 0.7648, 1e-3, kind="printing_error", note="min of the slope at p = 0")
+    typo = report.compare(
+        "dmin", 0.1988, 0.7648, 1e-3, kind="printing_error", note="min of the slope at p = 0"
+    )
+    no_typo = report.compare(
+        "dmin", 0.7648, 0.7648, 1e-3, kind="printing_error", note="min of the slope at p = 0"
+    )
     assert ok["status"] == report.STATUS_OK
     assert off["status"] == report.STATUS_DIFFERS
     assert rel["status"] == report.STATUS_OK
@@ -46,7 +59,10 @@ def test_compare_statuses():
     assert no_typo["status"] == report.STATUS_NO_ERROR
     assert report.compare("Kc", 0.07, 0.07, 0, kind="input")["status"] == report.STATUS_INPUT
     assert report.compare("Kc", 0.07, 0.08, 0, kind="input")["status"] == report.STATUS_DIFFERS
-    assert report.compare("t", 3.95, 3.93, 0.3, kind="calibrated")["status"] == report.STATUS_CALIBRATED
+    assert (
+        report.compare("t", 3.95, 3.93, 0.3, kind="calibrated")["status"]
+        == report.STATUS_CALIBRATED
+    )
     assert report.compare("t", 3.95, 4.5, 0.3, kind="calibrated")["status"] == report.STATUS_DIFFERS
     table = report.closing_table([ok, rel, typo])
     assert list(table.columns)[:4] == ["quantity", "source", "dissertation", "reproduced"]
@@ -57,7 +73,12 @@ def test_compare_statuses():
 def test_a_printing_error_needs_a_computed_value_and_its_computation():
     # no value (a settling time of a diverging loop, NaN) is no evidence that the print is wrong
     for missing in (None, float("nan"), float("inf")):
-        assert report.compare("ts", 1.5, missing, 0.1, kind="printing_error", note="diverges")["status"] == report.STATUS_DIFFERS
+        assert (
+            report.compare("ts", 1.5, missing, 0.1, kind="printing_error", note="diverges")[
+                "status"
+            ]
+            == report.STATUS_DIFFERS
+        )
     with pytest.raises(ValueError, match="note must give the computation"):
         report.compare("dmin", 0.1988, 0.7648, 1e-3, kind="printing_error")
 

@@ -13,11 +13,15 @@ def published(monkeypatch):
     monkeypatch.setattr(paper, "PAPER", dict(paper.PAPER))
     monkeypatch.setattr(paper, "TOLERANCES", dict(paper.TOLERANCES))
     paper._add(
-        published={"test.gain": paper.Published(28.0, "Fig. X", "DC gain"),
-                   "test.coeffs": paper.Published([1.0, -0.5], "Eq. (X)"),
-                   "test.claim": paper.Published("the error settles between corners", "§X")},
-        tolerances={"test.gain": paper.Tolerance(0.5, "printed to integers: ±0.5"),
-                    "test.coeffs": paper.Tolerance(0.05, "5 % of the printed value", rel=True)},
+        published={
+            "test.gain": paper.Published(28.0, "Fig. X", "DC gain"),
+            "test.coeffs": paper.Published([1.0, -0.5], "Eq. (X)"),
+            "test.claim": paper.Published("the error settles between corners", "§X"),
+        },
+        tolerances={
+            "test.gain": paper.Tolerance(0.5, "printed to integers: ±0.5"),
+            "test.coeffs": paper.Tolerance(0.05, "5 % of the printed value", rel=True),
+        },
     )
 
 
@@ -33,11 +37,23 @@ def test_check_takes_the_printed_value_and_the_decided_tolerance(published):
 
 
 def test_check_statuses_by_rule(published):
-    calibrated = report.check("gain", "test.gain", 28.2, evidence="calibrated", note="friction tuned")
-    typo = report.check("gain", "test.gain", 61.0, evidence="computed", printing_error=True,
-                        note="ΣB/ΣA of the rounded G′: 1.9502·0.0063/0.0002 = 61")
-    no_typo = report.check("gain", "test.gain", 28.1, evidence="computed", printing_error=True, note="ΣB/ΣA")
-    nothing = report.check("gain", "test.gain", float("nan"), evidence="computed", printing_error=True, note="n")
+    calibrated = report.check(
+        "gain", "test.gain", 28.2, evidence="calibrated", note="friction tuned"
+    )
+    typo = report.check(
+        "gain",
+        "test.gain",
+        61.0,
+        evidence="computed",
+        printing_error=True,
+        note="ΣB/ΣA of the rounded G′: 1.9502·0.0063/0.0002 = 61",
+    )
+    no_typo = report.check(
+        "gain", "test.gain", 28.1, evidence="computed", printing_error=True, note="ΣB/ΣA"
+    )
+    nothing = report.check(
+        "gain", "test.gain", float("nan"), evidence="computed", printing_error=True, note="n"
+    )
     assert calibrated["status"] == report.STATUS_CALIBRATED
     assert typo["status"] == report.STATUS_PRINTING_ERROR
     assert no_typo["status"] == report.STATUS_NO_ERROR
@@ -58,7 +74,9 @@ def test_check_rejects_what_it_cannot_judge(published):
 
 
 def test_claim_holds_or_differs_with_its_reason(published):
-    holds = report.claim("settles", "test.claim", True, evidence="physics", note="|e| < 0.1 kΩ after 1 s")
+    holds = report.claim(
+        "settles", "test.claim", True, evidence="physics", note="|e| < 0.1 kΩ after 1 s"
+    )
     fails = report.claim("settles", "test.claim", False, evidence="physics", note="|e| stays 2 kΩ")
     assert (holds["status"], holds["reproduced"]) == (report.STATUS_OK, report.CLAIM_HOLDS)
     assert (fails["status"], fails["reproduced"]) == (report.STATUS_DIFFERS, report.CLAIM_FAILS)
@@ -84,11 +102,15 @@ def test_every_decided_tolerance_has_a_reason():
 
 def test_show_ledger_carries_the_rows_and_collapses_the_inputs(published):
     checks = report.closing_table([report.check("gain", "test.gain", 28.4, evidence="recovered")])
-    bundle = report.show_ledger("04", "Ch. X", checks, report.inputs_table(["test.coeffs"]))._repr_mimebundle_()
+    bundle = report.show_ledger(
+        "04", "Ch. X", checks, report.inputs_table(["test.coeffs"])
+    )._repr_mimebundle_()
     payload = bundle[report.LEDGER_MIME]
     assert (payload["notebook"], payload["table"]) == ("04", "Ch. X")
     assert payload["checks"][0]["reproduced"] == pytest.approx(28.4, abs=1e-12)
-    assert payload["inputs"] == [{"key": "test.coeffs", "value": [1.0, -0.5], "source": "Eq. (X)", "note": ""}]
+    assert payload["inputs"] == [
+        {"key": "test.coeffs", "value": [1.0, -0.5], "source": "Eq. (X)", "note": ""}
+    ]
     assert "<details>" in bundle["text/html"] and "Inputs: 1 printed value" in bundle["text/html"]
     with pytest.raises(KeyError, match="test.nothing"):
         report.inputs_table(["test.nothing"])

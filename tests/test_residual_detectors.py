@@ -7,8 +7,14 @@ import numpy as np
 import pytest
 
 from kinesthetic.controllers import DiscreteController
-from kinesthetic.residual_detectors import (cusum, detection_delays, detector_statistics, error_transfer_function,
-                                           first_alarm, predicted_error)
+from kinesthetic.residual_detectors import (
+    cusum,
+    detection_delays,
+    detector_statistics,
+    error_transfer_function,
+    first_alarm,
+    predicted_error,
+)
 
 
 def test_predicted_error_of_a_proportional_loop_on_a_delay():
@@ -16,20 +22,30 @@ def test_predicted_error_of_a_proportional_loop_on_a_delay():
     # a step (1 − (−K)^(k+1))/(1 + K)
     K = 0.5
     S = error_transfer_function(ct.tf([K], [1], 1.0), ct.tf([1], [1, 0], 1.0))
-    assert predicted_error(S, np.eye(1, 6)[0]) == pytest.approx([(-K) ** k for k in range(6)], abs=1e-12)
-    assert predicted_error(S, np.ones(6)) == pytest.approx([(1 - (-K) ** (k + 1)) / (1 + K) for k in range(6)])
+    assert predicted_error(S, np.eye(1, 6)[0]) == pytest.approx(
+        [(-K) ** k for k in range(6)], abs=1e-12
+    )
+    assert predicted_error(S, np.ones(6)) == pytest.approx(
+        [(1 - (-K) ** (k + 1)) / (1 + K) for k in range(6)]
+    )
 
 
 def test_ch7_loop_poles_with_the_kc_h_reading():
     h = 0.15
     G = ct.tf([26.85, -0.2633], [1, -0.4305, 0.04118], h)
-    D = DiscreteController.double_integrator(0.25, [0.35, 0.85], h, gain_scale=h).transfer_function()
+    D = DiscreteController.double_integrator(
+        0.25, [0.35, 0.85], h, gain_scale=h
+    ).transfer_function()
     S = error_transfer_function(D, G)
     poles = sorted(S.poles(), key=lambda p: (p.real, p.imag))
-    expected = sorted([0.819, 0.419, 0.093 + 0.321j, 0.093 - 0.321j], key=lambda p: (p.real, p.imag))
+    expected = sorted(
+        [0.819, 0.419, 0.093 + 0.321j, 0.093 - 0.321j], key=lambda p: (p.real, p.imag)
+    )
     assert np.allclose(poles, expected, atol=5e-3)  # SPEC §5/05
     t = h * np.arange(200)
-    assert abs(predicted_error(S, 2.0 * t)[-1]) < 1e-6  # type 2: zero steady-state ramp error (7.12)
+    assert (
+        abs(predicted_error(S, 2.0 * t)[-1]) < 1e-6
+    )  # type 2: zero steady-state ramp error (7.12)
 
 
 def test_unstable_loop_and_mixed_sample_times_are_refused():
@@ -54,8 +70,12 @@ def test_cusum_by_hand():
 def test_first_alarm_and_delays():
     assert first_alarm([0, 5, 0, 6], 4.0) == 1 and first_alarm([0, 5, 0, 6], 4.0, start=2) == 3
     assert first_alarm([0, 1], 4.0) is None
-    out = detection_delays([[0, 0, 1, 9], [0, 0, 0, 0], [9, 0, 0, 0], [0, 9, 0, 0]], [1, 1, 2, 1], 4.0, start=1)
-    assert out["delays"].tolist() == [2, 0] and out["missed"] == 2 and out["early"] == 0  # run 3: alarm at 0 unwatched
+    out = detection_delays(
+        [[0, 0, 1, 9], [0, 0, 0, 0], [9, 0, 0, 0], [0, 9, 0, 0]], [1, 1, 2, 1], 4.0, start=1
+    )
+    assert (
+        out["delays"].tolist() == [2, 0] and out["missed"] == 2 and out["early"] == 0
+    )  # run 3: alarm at 0 unwatched
     assert detection_delays([[0, 9, 0]], [2], 4.0)["early"] == 1
     with pytest.raises(ValueError, match="contact start"):
         detection_delays([[0.0]], [], 1.0)
@@ -71,6 +91,7 @@ def test_detector_statistics():
 
 def test_plant_from_entry_builds_g_and_names_the_bad_key():
     from kinesthetic import residual_detectors as rd
+
     G = rd.plant_from_entry({"num": [26.85, -0.2633], "den": [1, -0.4305, 0.04118], "h_s": 0.15})
     assert float(G.dt) == 0.15 and float(ct.dcgain(G)) == pytest.approx(26.5867 / 0.61068, rel=1e-4)
     with pytest.raises(ValueError, match=r"setup.json: extra.plant: missing 'h_s'"):

@@ -30,7 +30,9 @@ def test_cross_correlation_finds_the_lag_of_a_missing_input_term():
     e_bad = e + np.r_[np.zeros(3), u[:-3]]  # e(k) contains u(k−3): correlation 1/√2 at τ = 3
     test = residuals.cross_correlation_test(e_bad, u)
     assert not test.passed
-    assert test.lags[np.argmax(test.corr)] == 3 and test.corr.max() == pytest.approx(1 / np.sqrt(2), abs=0.05)
+    assert test.lags[np.argmax(test.corr)] == 3 and test.corr.max() == pytest.approx(
+        1 / np.sqrt(2), abs=0.05
+    )
 
 
 def test_bad_input():
@@ -43,6 +45,8 @@ def test_bad_input():
     with pytest.raises(ValueError, match="e: NaN or infinite value at sample 0"):
         residuals.whiteness_test(np.r_[np.nan, np.arange(99.0)])
     with pytest.raises(ValueError, match=r"u: NaN or infinite value at sample 3"):
-        residuals.cross_correlation_test(np.ones(100), np.r_[0.0, 1.0, 2.0, np.inf, np.arange(96.0)])
+        residuals.cross_correlation_test(
+            np.ones(100), np.r_[0.0, 1.0, 2.0, np.inf, np.arange(96.0)]
+        )
     with pytest.raises(ValueError, match=r"e: expected a 1-D signal, got shape \(10, 10\)"):
         residuals.whiteness_test(np.ones((10, 10)))

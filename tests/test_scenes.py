@@ -16,17 +16,27 @@ def _dims(fp):
 
 
 def test_known_scenes():
-    assert set(SCENES) == {"free", "firm_touch_box", "three_boxes", "tap_box", "boxes_table", "valve_wheel",
-                           "touch_box", "boxes_gap_0mm", "boxes_gap_60mm", "boxes_gap_90mm"}
+    assert set(SCENES) == {
+        "free",
+        "firm_touch_box",
+        "three_boxes",
+        "tap_box",
+        "boxes_table",
+        "valve_wheel",
+        "touch_box",
+        "boxes_gap_0mm",
+        "boxes_gap_60mm",
+        "boxes_gap_90mm",
+    }
     assert get_scene("free").objects == ()
 
 
 def test_three_boxes_heights_and_gaps():
     s = get_scene("three_boxes")
-    assert [round(h, 9) for h in s.heights().values()] == [0.045, 0.035, 0.025]   # §6.5
+    assert [round(h, 9) for h in s.heights().values()] == [0.045, 0.035, 0.025]  # §6.5
     fp = list(s.footprints().values())
     gaps = [fp[i + 1][0] - fp[i][1] for i in range(2)]
-    assert gaps == pytest.approx([0.115, 0.105], abs=1e-12)                      # §6.5
+    assert gaps == pytest.approx([0.115, 0.105], abs=1e-12)  # §6.5
 
 
 def test_firm_touch_box_and_base_pose():
@@ -34,8 +44,8 @@ def test_firm_touch_box_and_base_pose():
     box = s.object("box")
     assert _dims(box.footprint) == pytest.approx((0.10, 0.10), abs=1e-12)
     assert box.height == pytest.approx(0.08)
-    assert s.start.z - box.height == pytest.approx(0.05)                          # 0.05 m above the top
-    assert math.degrees(s.start.yaw) == pytest.approx(60.0)                       # rotated 60°
+    assert s.start.z - box.height == pytest.approx(0.05)  # 0.05 m above the top
+    assert math.degrees(s.start.yaw) == pytest.approx(60.0)  # rotated 60°
 
 
 def test_tap_and_table_boxes():
@@ -46,7 +56,7 @@ def test_tap_and_table_boxes():
     for obj in table:
         assert _dims(obj.footprint) == pytest.approx((0.1, 0.075), abs=1e-12)
     fps = list(get_scene("boxes_table").footprints().values())
-    for i in range(len(fps)):          # footprints do not overlap
+    for i in range(len(fps)):  # footprints do not overlap
         for j in range(i + 1, len(fps)):
             a, b = fps[i], fps[j]
             assert a[1] <= b[0] or b[1] <= a[0] or a[3] <= b[2] or b[3] <= a[2]
@@ -77,7 +87,9 @@ def test_unknown_scene_raises():
 
 
 def test_one_error_type_for_an_unknown_scene():
-    with pytest.raises(UnknownSceneError, match="scene='boxes_gap_1mm' is not a known scene") as exc:
+    with pytest.raises(
+        UnknownSceneError, match="scene='boxes_gap_1mm' is not a known scene"
+    ) as exc:
         get_scene("boxes_gap_1mm")
     assert isinstance(exc.value, KeyError) and isinstance(exc.value, ValueError)
 
@@ -85,7 +97,7 @@ def test_one_error_type_for_an_unknown_scene():
 def test_ch7_touch_box_is_the_ch5_setup():
     s = get_scene("touch_box")
     (box,) = s.objects
-    assert box.height == pytest.approx(0.03) and s.start.z == pytest.approx(0.057)      # §5.3.2
+    assert box.height == pytest.approx(0.03) and s.start.z == pytest.approx(0.057)  # §5.3.2
     x0, x1, y0, y1 = box.footprint
     assert x1 - x0 == pytest.approx(0.03) and y1 - y0 == pytest.approx(0.03)
     # the resting tip of the default finger geometry lies 0.0174 m beyond the box's far face (§5.3.2)
@@ -98,9 +110,11 @@ def test_ch7_touch_box_is_the_ch5_setup():
 def test_ch7_edge_scenes_heights_gaps_footprints():
     for name, gap in (("boxes_gap_0mm", 0.0), ("boxes_gap_60mm", 0.06), ("boxes_gap_90mm", 0.09)):
         s = get_scene(name)
-        assert [round(1e3 * o.height, 1) for o in s.objects] == [40.9, 49.3, 55.4]    # §7.6
+        assert [round(1e3 * o.height, 1) for o in s.objects] == [40.9, 49.3, 55.4]  # §7.6
         fp = [o.footprint for o in s.objects]
-        assert all(f[1] - f[0] == pytest.approx(0.03) and f[3] - f[2] == pytest.approx(0.095) for f in fp)
+        assert all(
+            f[1] - f[0] == pytest.approx(0.03) and f[3] - f[2] == pytest.approx(0.095) for f in fp
+        )
         assert [fp[i + 1][0] - fp[i][1] for i in range(2)] == pytest.approx([gap, gap], abs=1e-12)
 
 

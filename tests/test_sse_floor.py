@@ -22,7 +22,9 @@ def test_static_criteria_of_an_exact_zero_sse_are_finite_and_floored():
     p = np.repeat(np.arange(0, 31, 2.0), 2)
     y = 0.3 * p + 1.0 + np.tile([0.05, -0.05], p.size // 2)
     f = fit_poly(p, y, 1)
-    exact = dataclasses.replace(f, sse=0.0)  # the exact-zero SSE another CPU gives on noiseless data
+    exact = dataclasses.replace(
+        f, sse=0.0
+    )  # the exact-zero SSE another CPU gives on noiseless data
     sst = float(((y - y.mean()) ** 2).sum())
     floor_ln = math.log(EPS * sst / p.size)
     assert math.isfinite(exact.aic) and math.isfinite(exact.bic)
@@ -31,7 +33,9 @@ def test_static_criteria_of_an_exact_zero_sse_are_finite_and_floored():
     # rounding noise below the floor ranks like zero: 0 and 1e-300 give the same criteria
     assert dataclasses.replace(f, sse=1e-300).bic == pytest.approx(exact.bic, rel=1e-12)
     # a real residual is untouched: N ln(SSE/N) + k ln N
-    assert f.bic == pytest.approx(p.size * math.log(f.sse / p.size) + 2 * math.log(p.size), rel=1e-12)
+    assert f.bic == pytest.approx(
+        p.size * math.log(f.sse / p.size) + 2 * math.log(p.size), rel=1e-12
+    )
 
 
 def test_static_constant_data_with_zero_sse_stay_finite():

@@ -11,7 +11,12 @@ import numpy as np
 import pytest
 
 from kinesthetic import paper
-from kinesthetic.lyapunov import i_gain_bound, lyapunov_i_control, max_stable_i_gain, sampled_i_control
+from kinesthetic.lyapunov import (
+    i_gain_bound,
+    lyapunov_i_control,
+    max_stable_i_gain,
+    sampled_i_control,
+)
 from kinesthetic.static import (
     Fit,
     derivative_bounds,
@@ -36,10 +41,14 @@ def test_line_fit_statistics_by_hand():
     f = fit_poly(p, y, 1, cov_type="ols")
     np.testing.assert_allclose(f.coefficients, [2, 1], atol=1e-12)
     np.testing.assert_allclose(f.stderr(), [0.57735, 1.41421], rtol=1e-5)
-    assert f.derivative_stderr([0.0, 3.0]) == pytest.approx([0.57735, 0.57735], rel=1e-5)  # slope of a line
+    assert f.derivative_stderr([0.0, 3.0]) == pytest.approx(
+        [0.57735, 0.57735], rel=1e-5
+    )  # slope of a line
     assert f.r2 == pytest.approx(0.8) and f.rmse == pytest.approx(1.41421, rel=1e-5)
     lo, hi = f.band([2.0])
-    assert hi[0] - 5 == pytest.approx(2.59845, rel=1e-4) and 5 - lo[0] == pytest.approx(2.59845, rel=1e-4)
+    assert hi[0] - 5 == pytest.approx(2.59845, rel=1e-4) and 5 - lo[0] == pytest.approx(
+        2.59845, rel=1e-4
+    )
     # HC1 sandwich: A = (XᵀX)⁻¹ = [[0.1, −0.2], [−0.2, 0.6]], M = Σ r²xxᵀ = [[56, 20], [20, 10]],
     # A·M·A = [[0.16, −0.32], [−0.32, 1.04]], × N/(N−k) = 5/3 → se = sqrt(0.26667), sqrt(1.73333) = 0.51640, 1.31656
     np.testing.assert_allclose(fit_poly(p, y, 1).stderr(), [0.51640, 1.31656], rtol=1e-5)
@@ -47,8 +56,13 @@ def test_line_fit_statistics_by_hand():
         fit_poly(p, y, 1, cov_type="hc3")
     # BIC = N ln(SSE/N) + k ln N = 5 ln 2 + 2 ln 5 = 3.46574 + 3.21888 = 6.68461; AIC = 3.46574 + 4 = 7.46574
     assert f.bic == pytest.approx(6.68461, rel=1e-5) and f.aic == pytest.approx(7.46574, rel=1e-5)
-    assert f.to_dict() == {"model": "poly", "degree": 1, "coefficients": pytest.approx([2, 1]),
-                           "r2": pytest.approx(0.8), "rmse": pytest.approx(1.41421, rel=1e-5)}
+    assert f.to_dict() == {
+        "model": "poly",
+        "degree": 1,
+        "coefficients": pytest.approx([2, 1]),
+        "r2": pytest.approx(0.8),
+        "rmse": pytest.approx(1.41421, rel=1e-5),
+    }
 
 
 def test_exact_recovery_poly_and_exp():
@@ -57,17 +71,22 @@ def test_exact_recovery_poly_and_exp():
     np.testing.assert_allclose(fit_poly(p, np.polyval(c, p), 2).coefficients, c, rtol=1e-9)
     a, b = paper.value("ch4.force_blocked")
     np.testing.assert_allclose(fit_exp(p, a * np.exp(b * p)).coefficients, [a, b], rtol=1e-6)
-    np.testing.assert_allclose(fit_exp(p, -3 * np.exp(-0.02 * p)).coefficients, [-3, -0.02], rtol=1e-6)
+    np.testing.assert_allclose(
+        fit_exp(p, -3 * np.exp(-0.02 * p)).coefficients, [-3, -0.02], rtol=1e-6
+    )
     # quadratic y = 1 + p²/10 + d (d orthogonal to 1, p, p² on p = 0..4): g(p) = 2θ₂p + θ₁ → se² = [2p, 1]Σ[2p, 1]ᵀ
     p5 = np.arange(5.0)
     f = fit_poly(p5, 1 + p5**2 / 10 + np.array([1, -4, 6, -4, 1.0]), 2)
     c = f.cov
-    assert f.derivative_stderr([2.0])[0] == pytest.approx(math.sqrt(16 * c[0, 0] + 8 * c[0, 1] + c[1, 1]))
+    assert f.derivative_stderr([2.0])[0] == pytest.approx(
+        math.sqrt(16 * c[0, 0] + 8 * c[0, 1] + c[1, 1])
+    )
     # exp: g = a·b·e^(bp); ∂g/∂a = b·e^(bp), ∂g/∂b = a·e^(bp)(1 + bp); at p = 0: [b, a]
     fe = fit_exp(p, a * np.exp(b * p) * (1 + 0.01 * np.sin(p)))
     ce, (ae, be) = fe.cov, fe.coefficients
     assert fe.derivative_stderr([0.0])[0] == pytest.approx(
-        math.sqrt(be**2 * ce[0, 0] + 2 * ae * be * ce[0, 1] + ae**2 * ce[1, 1]), rel=1e-9)
+        math.sqrt(be**2 * ce[0, 0] + 2 * ae * be * ce[0, 1] + ae**2 * ce[1, 1]), rel=1e-9
+    )
 
 
 def test_select_model_cubic_and_exp():
@@ -90,7 +109,9 @@ def test_select_model_cubic_and_exp():
     p4 = np.repeat([0.0, 1, 2, 3], 2)
     _, small = select_model(p4, p4**2 + np.tile([0.01, -0.01], 4))
     assert small.loc[small.model == "poly", "degree"].tolist() == [1, 2, 3]
-    with pytest.raises(ValueError, match=r"select_model: 2 distinct pressure step\(s\) \(0, 1 kPa\).*at least 3"):
+    with pytest.raises(
+        ValueError, match=r"select_model: 2 distinct pressure step\(s\) \(0, 1 kPa\).*at least 3"
+    ):
         select_model([0.0, 0.0, 1.0, 1.0], [0.0, 0.1, 1.0, 1.1])
 
 
@@ -103,10 +124,14 @@ def test_published_derivative_bounds_show_the_printing_errors():
     # (5.2): g(0) = 0.7648 (not the constant term 0.1988);
     # g(50) = 4·4.964e-5·50³ − 3·0.002687·50² + 2·0.05297·50 + 0.7648 = 24.82 − 20.1525 + 5.297 + 0.7648 = 10.7293
     b = derivative_bounds(Fit.poly(paper.value("ch5.curv_free")), 0, 50)
-    assert (b["min"], b["p_at_min"], b["max"], b["p_at_max"]) == pytest.approx((0.7648, 0, 10.7293, 50))
+    assert (b["min"], b["p_at_min"], b["max"], b["p_at_max"]) == pytest.approx(
+        (0.7648, 0, 10.7293, 50)
+    )
     # (4.2): d/dp 0.4619 e^(0.03763p) = 0.017381 e^(0.03763p); at 165: 0.017381·e^6.20895 = 0.017381·497.17 = 8.6415
     b = derivative_bounds(Fit.exp(*paper.value("ch4.force_blocked")), 0, 165)
-    assert b["min"] == pytest.approx(0.017381, rel=1e-4) and b["max"] == pytest.approx(8.6415, rel=1e-4)
+    assert b["min"] == pytest.approx(0.017381, rel=1e-4) and b["max"] == pytest.approx(
+        8.6415, rel=1e-4
+    )
 
 
 def test_interior_extremum_found_at_critical_point():
@@ -136,9 +161,13 @@ def test_lyapunov_linear_map_analytic():
     f = Fit.poly([2.0, 0.0])
     df = lyapunov_i_control(f, 10.0, 0.5, p0=0.0, t_end=4.0, n_t=401)
     assert df["e_kohm"].iloc[200] == pytest.approx(-10 * math.exp(-2), rel=1e-6)
-    assert df["dV_dt"].iloc[200] == pytest.approx(-100 * math.exp(-4), rel=3e-6)  # (3.4): −K·2·e² = −e² at t = 2
+    assert df["dV_dt"].iloc[200] == pytest.approx(
+        -100 * math.exp(-4), rel=3e-6
+    )  # (3.4): −K·2·e² = −e² at t = 2
     assert (df["dV_dt"] <= 0).all() and (np.diff(df["V"]) <= 1e-12).all()
-    np.testing.assert_allclose(df["dV_dt"].iloc[1:-1], df["dV_dt_numeric"].iloc[1:-1], rtol=2e-3, atol=1e-3)
+    np.testing.assert_allclose(
+        df["dV_dt"].iloc[1:-1], df["dV_dt_numeric"].iloc[1:-1], rtol=2e-3, atol=1e-3
+    )
     sat = lyapunov_i_control(f, 10.0, 0.5, p0=0.0, t_end=10.0, p_bounds=(0, 3))
     assert sat["p_kpa"].max() == pytest.approx(3) and sat["dV_dt"].iloc[-1] == 0
     with pytest.raises(ValueError, match="K > 0"):
@@ -164,7 +193,9 @@ def test_sampled_i_gain_bound():
     assert abs(ok["e_kohm"].iloc[-1]) == pytest.approx(10 * 0.96**200, rel=1e-6)
     assert abs(bad["e_kohm"].iloc[-1]) == pytest.approx(10 * 1.04**200, rel=1e-6)
     with pytest.raises(ValueError, match=r"not > 0 on \[0, 50\].*monotonic"):
-        max_stable_i_gain(derivative_bounds(Fit.poly(paper.value("ch5.curv_blocked_tube")), 0, 50), 0.2)
+        max_stable_i_gain(
+            derivative_bounds(Fit.poly(paper.value("ch5.curv_blocked_tube")), 0, 50), 0.2
+        )
     with pytest.raises(ValueError, match="sample time"):
         max_stable_i_gain(bounds, 0.0)
 
@@ -185,8 +216,10 @@ def test_bad_fit_input():
 
 
 def test_label():
-    assert Fit.poly(paper.value("ch5.curv_blocked_tube")).label() == \
-        "2.27e-05p⁴ − 0.001145p³ + 0.02184p² − 0.4481p + 0.2213"
+    assert (
+        Fit.poly(paper.value("ch5.curv_blocked_tube")).label()
+        == "2.27e-05p⁴ − 0.001145p³ + 0.02184p² − 0.4481p + 0.2213"
+    )
     assert Fit.exp(0.4619, 0.03763).label() == "0.4619·e^(0.03763p)"
 
 
@@ -204,15 +237,26 @@ def test_decreasing_sensor_carries_its_sign_through_the_lyapunov_loop_and_the_ga
     y = -(0.01 * p**2 + 0.5 * p) + np.random.default_rng(3).normal(0, 0.05, p.size)
     fit = fit_poly(p, y, 2)
     assert sensor_sign(fit) == -1
-    assert monotonic_range(fit, 0, 50) is None and monotonic_range(fit, 0, 50, sign=-1) == (0.0, 50.0)
+    assert monotonic_range(fit, 0, 50) is None and monotonic_range(fit, 0, 50, sign=-1) == (
+        0.0,
+        50.0,
+    )
     b = derivative_bounds(fit, 0, 50)
     with pytest.raises(ValueError, match="monotonically increasing"):
         max_stable_i_gain(b, 0.2)
-    assert max_stable_i_gain(b, 0.2, sign=-1) == pytest.approx(2 / (0.2 * 1.5), rel=0.03)  # 2/(h·|g|max)
-    run = lyapunov_i_control(fit, float(fit(40.0)), 0.5, p0=0.0, t_end=20.0, p_bounds=(0, 50), sign=-1)
-    assert run["dV_dt"].max() <= 1e-12 and abs(run["e_kohm"].iloc[-1]) < 1e-3 * abs(run["e_kohm"].iloc[0])
+    assert max_stable_i_gain(b, 0.2, sign=-1) == pytest.approx(
+        2 / (0.2 * 1.5), rel=0.03
+    )  # 2/(h·|g|max)
+    run = lyapunov_i_control(
+        fit, float(fit(40.0)), 0.5, p0=0.0, t_end=20.0, p_bounds=(0, 50), sign=-1
+    )
+    assert run["dV_dt"].max() <= 1e-12 and abs(run["e_kohm"].iloc[-1]) < 1e-3 * abs(
+        run["e_kohm"].iloc[0]
+    )
     wrong = lyapunov_i_control(fit, float(fit(40.0)), 0.5, p0=0.0, t_end=20.0, p_bounds=(0, 50))
-    assert abs(wrong["e_kohm"].iloc[-1]) >= abs(wrong["e_kohm"].iloc[0])  # without the sign it runs away
+    assert abs(wrong["e_kohm"].iloc[-1]) >= abs(
+        wrong["e_kohm"].iloc[0]
+    )  # without the sign it runs away
     with pytest.raises(ValueError, match="sign"):
         monotonic_range(fit, 0, 50, sign=0)
 
@@ -224,10 +268,14 @@ def test_gain_from_the_slope_confidence_bound_is_below_the_nominal_one():
     fit = fit_poly(p, y, 2)
     g = i_gain_bound(fit, 0.2, level=0.95)
     truth = 2 / (0.2 * 1.5)  # true g_max = 0.5 + 0.02·50
-    assert g["K_max"] == pytest.approx(max_stable_i_gain(derivative_bounds(fit, 0, 50), 0.2), rel=1e-3)
+    assert g["K_max"] == pytest.approx(
+        max_stable_i_gain(derivative_bounds(fit, 0, 50), 0.2), rel=1e-3
+    )
     assert g["K_max_lower"] < g["K_max"] and g["K_max_lower"] < truth * 1.02
     se = fit.derivative_stderr([50.0])[0]
-    assert g["g_max_upper"] == pytest.approx(fit.derivative(50.0) + 1.66 * se, rel=0.01)  # t₀.₉₅ with 52 dof ≈ 1.675
+    assert g["g_max_upper"] == pytest.approx(
+        fit.derivative(50.0) + 1.66 * se, rel=0.01
+    )  # t₀.₉₅ with 52 dof ≈ 1.675
 
 
 def test_flat_relation_is_flagged_and_gets_no_gain():

@@ -9,10 +9,21 @@ import pytest
 
 from kinesthetic import paper
 from kinesthetic.plants.base import Plant
-from kinesthetic.plants.static_map import FingerGeometry, Relation, StaticMapFinger, contact_level_for_box
+from kinesthetic.plants.static_map import (
+    FingerGeometry,
+    Relation,
+    StaticMapFinger,
+    contact_level_for_box,
+)
 
-IDEAL = dict(regulator_settle_s=0, ripple_inflate_kpa=0, ripple_deflate_kpa=0, sensor_rise_settle_s=0,
-             sensor_fall_settle_s=0, sensor_noise_kohm=0)
+IDEAL = dict(
+    regulator_settle_s=0,
+    ripple_inflate_kpa=0,
+    ripple_deflate_kpa=0,
+    sensor_rise_settle_s=0,
+    sensor_fall_settle_s=0,
+    sensor_noise_kohm=0,
+)
 
 
 def eq52(p):
@@ -87,23 +98,37 @@ def test_level_contact_uses_the_blocked_slope_ratio():
 
 
 def test_schedule_contact_moves_from_free_to_blocked_relation_eq_4_1_to_4_3():
-    f = StaticMapFinger(paper.value("ch4.curv_free"), paper.value("ch4.curv_blocked"), dt=0.5, p_max_kpa=165,
-                        contact_schedule=(1.0, 2.0), contact_sensor=("exp", 0.4619, 0.03763), **IDEAL)
+    f = StaticMapFinger(
+        paper.value("ch4.curv_free"),
+        paper.value("ch4.curv_blocked"),
+        dt=0.5,
+        p_max_kpa=165,
+        contact_schedule=(1.0, 2.0),
+        contact_sensor=("exp", 0.4619, 0.03763),
+        **IDEAL,
+    )
     free = lambda p: 0.0064 * p**2 + 0.93 * p + 1.1  # noqa: E731
     blocked = lambda p: 0.0055 * p**2 + 0.019 * p + 5.5  # noqa: E731
     f.reset()
     assert f.step(100.0) == pytest.approx(free(100.0))  # t = 0.5
     assert f.truth["contact_sensor_kohm"] == 0.0 and not f.truth["contact"]
     assert f.step(100.0) == pytest.approx(free(100.0))  # t = 1.0: w = 0
-    assert f.truth["contact"] and f.truth["contact_sensor_kohm"] == pytest.approx(0.4619 * math.exp(3.763))
+    assert f.truth["contact"] and f.truth["contact_sensor_kohm"] == pytest.approx(
+        0.4619 * math.exp(3.763)
+    )
     assert f.step(100.0) == pytest.approx(0.75 * free(100.0) + 0.25 * blocked(100.0))  # t = 1.5
     f.step(100.0), f.step(100.0)
     assert f.step(100.0) == pytest.approx(blocked(100.0))  # t = 3.0 >= 1 + 2
 
 
 def test_contact_sensor_output():
-    f = StaticMapFinger(contact_schedule=(0.0, 0.0), contact_sensor=("exp", 0.4619, 0.03763),
-                        output="contact_sensor", p_max_kpa=165, **IDEAL)
+    f = StaticMapFinger(
+        contact_schedule=(0.0, 0.0),
+        contact_sensor=("exp", 0.4619, 0.03763),
+        output="contact_sensor",
+        p_max_kpa=165,
+        **IDEAL,
+    )
     f.reset()
     assert f.step(150.0) == pytest.approx(0.4619 * math.exp(0.03763 * 150.0))
 
@@ -135,6 +160,7 @@ def test_first_contact_is_the_box_front_top_corner_on_the_arc():
     # front-top corner sits 0.0174 m behind the rest tip, 0.030 − 0.057 m below the base; the
     # finger first touches it when the corner lies on the circle: hypot(x_c, z_c + r) = r.
     from scipy.optimize import brentq
+
     L, drop = 0.08, 0.057 - 0.0358
     th_rest = brentq(lambda th: (L / th) * (1 - math.cos(th)) - drop, 1e-6, math.pi)
     x_c, z_c = (L / th_rest) * math.sin(th_rest) - 0.0174, 0.030 - 0.057
@@ -143,8 +169,13 @@ def test_first_contact_is_the_box_front_top_corner_on_the_arc():
     out = contact_level_for_box(FingerGeometry(L, 0.75 * math.pi), 100.0)
     assert out["theta_rest_rad"] == pytest.approx(th_rest, abs=1e-9)
     # the library samples the arc at 400 points (0.2 mm apart): contact found up to ~5 mrad late
-    assert out["theta_contact_rad"] == pytest.approx(th_c, abs=5e-3) and out["theta_contact_rad"] >= th_c - 1e-9
-    assert out["level_fraction"] == pytest.approx((th_c - th_rest) / (0.75 * math.pi - th_rest), abs=3e-3)
+    assert (
+        out["theta_contact_rad"] == pytest.approx(th_c, abs=5e-3)
+        and out["theta_contact_rad"] >= th_c - 1e-9
+    )
+    assert out["level_fraction"] == pytest.approx(
+        (th_c - th_rest) / (0.75 * math.pi - th_rest), abs=3e-3
+    )
 
 
 def test_relation_inverse_and_exp():
@@ -171,11 +202,14 @@ def test_bad_parameters(kwargs, match):
         StaticMapFinger(**kwargs)
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    (dict(length_m=0.0), "length_m=0.0"),
-    (dict(base_height_m=0.03, tip_height_m=0.04), "base_height_m > tip_height_m"),
-    (dict(length_m=0.02), r"tip drop .*0\.0212 m .*length_m = 0\.02 m"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(length_m=0.0), "length_m=0.0"),
+        (dict(base_height_m=0.03, tip_height_m=0.04), "base_height_m > tip_height_m"),
+        (dict(length_m=0.02), r"tip drop .*0\.0212 m .*length_m = 0\.02 m"),
+    ],
+)
 def test_bad_geometry(kwargs, match):
     with pytest.raises(ValueError, match=match):
         FingerGeometry(**kwargs)
@@ -193,10 +227,17 @@ def test_nan_command():
 
 
 def test_closed_loop_run_is_identical_for_the_same_seed():
-    from kinesthetic.virtual_lab import ch5_closed_loop as lab
     from kinesthetic.loop import run_loop
     from kinesthetic.references import Sinusoid
+    from kinesthetic.virtual_lab import ch5_closed_loop as lab
 
-    runs = [run_loop(lab.plant("side", seed=s), lab.controller(), Sinusoid(*lab.TOUCH_SPAN, 4.0), duration_s=4.0)
-            for s in (7, 7, 8)]
+    runs = [
+        run_loop(
+            lab.plant("side", seed=s),
+            lab.controller(),
+            Sinusoid(*lab.TOUCH_SPAN, 4.0),
+            duration_s=4.0,
+        )
+        for s in (7, 7, 8)
+    ]
     assert runs[0].equals(runs[1]) and not runs[0].equals(runs[2])

@@ -36,12 +36,15 @@ def test_prbs_levels_flip_rate_and_seed():
     np.testing.assert_array_equal(u, sysid.prbs(20000, 27.5, 19.0, rng=np.random.default_rng(1)))
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    ({"rng": None}, "seeded"),
-    ({"p_flip": 0.0}, "p_flip"),
-    ({"amplitude": 0.0}, "amplitude"),
-    ({"n": 0}, "n="),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"rng": None}, "seeded"),
+        ({"p_flip": 0.0}, "p_flip"),
+        ({"amplitude": 0.0}, "amplitude"),
+        ({"n": 0}, "n="),
+    ],
+)
 def test_prbs_bad_arguments(kwargs, match):
     args = {"n": 10, "bias": 1.0, "amplitude": 1.0, "rng": np.random.default_rng(0), **kwargs}
     with pytest.raises(ValueError, match=match):
@@ -68,8 +71,9 @@ def test_normal_equations_of_eq_3_14_agree():
     model = sysid.fit_arx(y, u, 2)
     np.testing.assert_allclose(model.theta, theta, rtol=1e-8)
     sigma2 = np.sum((y[2:] - phi @ theta) ** 2) / (len(y) - 2 - 4)
-    np.testing.assert_allclose(model.param_std, np.sqrt(np.diag(sigma2 * np.linalg.inv(phi.T @ phi))),
-                               rtol=1e-6)
+    np.testing.assert_allclose(
+        model.param_std, np.sqrt(np.diag(sigma2 * np.linalg.inv(phi.T @ phi))), rtol=1e-6
+    )
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2, 3, 4])
@@ -92,8 +96,11 @@ def test_standard_errors_match_monte_carlo_spread():
     spread = np.std(estimates, axis=0, ddof=1)
     # the sample std of 200 draws has a relative error of ≈ 1/√400 = 5 %; allow 20 %
     np.testing.assert_allclose(spread, np.mean(stds, axis=0), rtol=0.2)
-    np.testing.assert_allclose(np.mean(estimates, axis=0), np.concatenate([A7[1:], B7]),
-                               atol=4 * np.max(spread) / np.sqrt(200) * 3)
+    np.testing.assert_allclose(
+        np.mean(estimates, axis=0),
+        np.concatenate([A7[1:], B7]),
+        atol=4 * np.max(spread) / np.sqrt(200) * 3,
+    )
 
 
 def test_transfer_function_dc_gain_and_delay():
@@ -154,7 +161,9 @@ def test_fit_percent_hand_values():
     assert sysid.fit_percent(y, y) == 100.0
     assert sysid.fit_percent(y, np.full(4, 2.5)) == pytest.approx(0.0)
     # ‖y − ŷ‖ = 1, ‖y − ȳ‖ = √5
-    assert sysid.fit_percent(y, y + np.array([1.0, 0, 0, 0])) == pytest.approx(100 * (1 - 1 / np.sqrt(5)))
+    assert sysid.fit_percent(y, y + np.array([1.0, 0, 0, 0])) == pytest.approx(
+        100 * (1 - 1 / np.sqrt(5))
+    )
     assert sysid.fit_percent(np.r_[99.0, y], np.r_[0.0, y], skip=1) == 100.0
 
 
@@ -221,8 +230,17 @@ def test_simulation_with_a_delay_follows_the_difference_equation_by_hand():
     """ŷ(k) = −a1 ŷ(k−1) − a2 ŷ(k−2) + b1 u(k−3) + b2 u(k−4) (nk = 3) from the measured first samples."""
     rng = np.random.default_rng(12)
     u = rng.choice([0.0, 2.0], 60)
-    m = sysid.ArxModel(A=np.array([1.0, -1.2, 0.35]), B=np.array([0.0, 0.0, 0.4, -0.1]), dt=0.1, delay=3, m=2,
-                       param_std=np.ones(4), cov=np.eye(4), sse=1.0, n_eq=50)
+    m = sysid.ArxModel(
+        A=np.array([1.0, -1.2, 0.35]),
+        B=np.array([0.0, 0.0, 0.4, -0.1]),
+        dt=0.1,
+        delay=3,
+        m=2,
+        param_std=np.ones(4),
+        cov=np.eye(4),
+        sse=1.0,
+        n_eq=50,
+    )
     y0 = np.array([0.3, -0.2, 0.1, 0.5])
     y = np.zeros(60)
     y[:4] = y0

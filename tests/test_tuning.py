@@ -63,8 +63,10 @@ def test_ch7_published_printed_unstable_gain_times_h_matches_spec():
 
 
 def test_ch6_no_gain_with_zc_07_reaches_zeta_0707():
-    (lo, hi), = tu.stable_gain_intervals(G6, [0.7])
-    assert lo == pytest.approx(0.00798, rel=3e-3) and hi == pytest.approx(0.2198, rel=1e-3)  # notes §0.1
+    ((lo, hi),) = tu.stable_gain_intervals(G6, [0.7])
+    assert lo == pytest.approx(0.00798, rel=3e-3) and hi == pytest.approx(
+        0.2198, rel=1e-3
+    )  # notes §0.1
     k = np.geomspace(lo * 1.0001, hi * 0.9999, 4000)
     best = tu.gain_scan(G6, [0.7], k)["zeta_min"].max()
     assert best == pytest.approx(0.084, abs=0.002)  # notes §0.1: best worst-pole ζ 0.084
@@ -122,13 +124,17 @@ FIRST_ORDER = ct.tf([0.4], [1, -0.8], 0.1)
 SECOND_ORDER = ct.tf([10.0, 0.5], [1, -0.6, 0.08], 0.15)  # real poles 0.4, 0.2; zero −0.05
 
 
-@pytest.mark.parametrize("plant,structure,spec", [
-    (FIRST_ORDER, "two_zeros", dc.Spec(0.707, 1.5, 25.0)),
-    (SECOND_ORDER, "two_zeros", dc.Spec(0.707, 1.5, 25.0)),
-    (G7, "two_zeros", dc.Spec(0.707, 1.5, 25.0)),
-    (G6, "one_zero", dc.Spec(0.707, 1.5)),          # near pole-zero pair 0.99973 / 0.9937
-    (G6, "two_zeros", dc.Spec(0.707, 1.5, 25.0)),
-], ids=["first_order", "second_order", "ch7", "ch6_dipole_one_zero", "ch6_two_zeros"])
+@pytest.mark.parametrize(
+    "plant,structure,spec",
+    [
+        (FIRST_ORDER, "two_zeros", dc.Spec(0.707, 1.5, 25.0)),
+        (SECOND_ORDER, "two_zeros", dc.Spec(0.707, 1.5, 25.0)),
+        (G7, "two_zeros", dc.Spec(0.707, 1.5, 25.0)),
+        (G6, "one_zero", dc.Spec(0.707, 1.5)),  # near pole-zero pair 0.99973 / 0.9937
+        (G6, "two_zeros", dc.Spec(0.707, 1.5, 25.0)),
+    ],
+    ids=["first_order", "second_order", "ch7", "ch6_dipole_one_zero", "ch6_two_zeros"],
+)
 def test_tuned_design_meets_spec_independently(plant, structure, spec):
     res = tu.tune(plant, structure, spec, n_zeros=60 if structure == "one_zero" else 24, n_gains=81)
     assert res.feasible, res.message
@@ -229,7 +235,9 @@ def test_plant_from_dict():
 def _with_pair(G, pole, zero):
     """G·(z − zero)/(z − pole), rescaled so that the DC gain is G's (the §6.3 rule backwards)."""
     k = (1.0 - pole) / (1.0 - zero)
-    return ct.tf(k * np.polymul(G.num[0][0], [1.0, -zero]), np.polymul(G.den[0][0], [1.0, -pole]), G.dt)
+    return ct.tf(
+        k * np.polymul(G.num[0][0], [1.0, -zero]), np.polymul(G.den[0][0], [1.0, -pole]), G.dt
+    )
 
 
 @pytest.fixture(scope="module")
@@ -244,7 +252,11 @@ def test_step_modes_rebuild_the_step_response():
     gain, zeros = 0.0375, [0.35, 0.85]
     p, c = dc.step_modes(G7, gain, zeros)
     t = np.arange(60) * H7
-    y = np.squeeze(ct.step_response(ct.feedback(ct.tf(gain * np.poly(zeros), [1, -2, 1], H7) * G7, 1), timepts=t).outputs)
+    y = np.squeeze(
+        ct.step_response(
+            ct.feedback(ct.tf(gain * np.poly(zeros), [1, -2, 1], H7) * G7, 1), timepts=t
+        ).outputs
+    )
     k = np.arange(1, 60)
     y_modes = 1.0 + np.real((c[None, :] * p[None, :] ** k[:, None]).sum(axis=1))
     np.testing.assert_allclose(y_modes, y[1:], atol=1e-9)
@@ -256,7 +268,11 @@ def test_step_modes_rebuild_the_step_response():
 
 def test_exactly_cancelled_pair_has_no_mode(reduced_design):
     d = reduced_design
-    G = ct.tf(np.polymul(SECOND_ORDER.num[0][0], [1, -0.5]), np.polymul(SECOND_ORDER.den[0][0], [1, -0.5]), 0.15)
+    G = ct.tf(
+        np.polymul(SECOND_ORDER.num[0][0], [1, -0.5]),
+        np.polymul(SECOND_ORDER.den[0][0], [1, -0.5]),
+        0.15,
+    )
     p, c = dc.step_modes(G, d.gain, d.zeros)
     i = np.argmin(np.abs(p - 0.5))
     assert abs(p[i] - 0.5) < 1e-9 and abs(c[i]) < 1e-9
@@ -279,20 +295,30 @@ def test_check_on_full_model_close_pair_changes_nothing(reduced_design):
 def test_check_on_full_model_slow_dipole_reduces_crossover_gain(reduced_design):
     # pole 0.994, zero 0.992, DC gain kept: at the crossover (ωh >> 0.008) |G/G'| = (1 - 0.994)/(1 - 0.992) = 0.75
     d, spec = reduced_design, dc.Spec(0.707, 1.5)
-    c = dc.check_on_full_model(_with_pair(SECOND_ORDER, 0.994, 0.992), d.gain, d.zeros, spec, tuned_on=SECOND_ORDER)
+    c = dc.check_on_full_model(
+        _with_pair(SECOND_ORDER, 0.994, 0.992), d.gain, d.zeros, spec, tuned_on=SECOND_ORDER
+    )
     assert c["gain_ratio_at_crossover"] == pytest.approx(0.75, rel=0.01)
     assert c["stable"]
     poles = np.array([complex(*q) for q in c["poles"]])
     i = int(np.argmin(np.abs(poles - 0.993)))
-    assert abs(poles[i] - 0.992) < 1e-3 and c["mode_amplitude"][i] < 1e-2  # the loop cancels the dipole
+    assert (
+        abs(poles[i] - 0.992) < 1e-3 and c["mode_amplitude"][i] < 1e-2
+    )  # the loop cancels the dipole
 
 
 def test_check_on_full_model_flags_unstable_loop(reduced_design):
     d, spec = reduced_design, dc.Spec(0.707, 1.5)
-    delayed = ct.tf(SECOND_ORDER.num[0][0], np.polymul(SECOND_ORDER.den[0][0], [1, 0, 0, 0, 0, 0]), 0.15)  # + 5 samples
+    delayed = ct.tf(
+        SECOND_ORDER.num[0][0], np.polymul(SECOND_ORDER.den[0][0], [1, 0, 0, 0, 0, 0]), 0.15
+    )  # + 5 samples
     c = dc.check_on_full_model(delayed, d.gain, d.zeros, spec, tuned_on=SECOND_ORDER)
     assert not c["stable"] and c["max_abs_pole"] > 1 and not c["meets_spec"]
-    assert c["violations"] == ["unstable"] and math.isnan(c["settling_s"]) and math.isnan(c["step_max_difference"])
+    assert (
+        c["violations"] == ["unstable"]
+        and math.isnan(c["settling_s"])
+        and math.isnan(c["step_max_difference"])
+    )
 
 
 def test_check_on_full_model_bad_input(reduced_design):
@@ -308,10 +334,14 @@ def test_tune_also_on_full_model_meets_spec_on_both():
     the search with also_on=G finds one meeting the spec on both, re-checked here independently
     (scipy residues for the dominant poles, python-control damp/step_info)."""
     import scipy.signal as sig
+
     spec = dc.Spec(0.707, 1.5)
     full = _with_pair(SECOND_ORDER, 0.994, 0.993)
     alone = tu.tune(SECOND_ORDER, "two_zeros", spec)
-    assert alone.feasible and not dc.check_on_full_model(full, alone.best.gain, alone.best.zeros, spec)["meets_spec"]
+    assert (
+        alone.feasible
+        and not dc.check_on_full_model(full, alone.best.gain, alone.best.zeros, spec)["meets_spec"]
+    )
     res = tu.tune(SECOND_ORDER, "two_zeros", spec, also_on=full)
     assert res.feasible and res.full_check["meets_spec"], res.message
     d = res.best
@@ -319,7 +349,9 @@ def test_tune_also_on_full_model_meets_spec_on_both():
     loop = ct.feedback(ct.tf(d.gain * np.poly(d.zeros), [1, -2, 1], 0.15) * full, 1)
     num, den = np.ravel(loop.num[0][0]), np.ravel(loop.den[0][0])
     r, p, _ = sig.residuez(np.r_[np.zeros(len(den) - len(num)), num], den)  # T = sum r/(1 - p z^-1)
-    amp = np.abs(r * p / (1 - p)) * np.where(np.abs(p.imag) > 1e-9, 2, 1)  # step transient r p^(k+1)/(p - 1)
+    amp = np.abs(r * p / (1 - p)) * np.where(
+        np.abs(p.imag) > 1e-9, 2, 1
+    )  # step transient r p^(k+1)/(p - 1)
     assert np.abs(p).max() < 1
     osc = ((np.abs(p.imag) > 1e-9) | (p.real < 0)) & (amp >= 0.01)
     zeta = -np.log(np.abs(p[osc])) / np.sqrt(np.log(np.abs(p[osc])) ** 2 + np.angle(p[osc]) ** 2)
@@ -329,9 +361,15 @@ def test_tune_also_on_full_model_meets_spec_on_both():
 
 def test_tune_also_on_reports_infeasible_on_both():
     full = _with_pair(SECOND_ORDER, 0.994, 0.992)
-    res = tu.tune(SECOND_ORDER, "two_zeros", dc.Spec(0.707, 1.5), n_zeros=24, n_gains=81, also_on=full)
+    res = tu.tune(
+        SECOND_ORDER, "two_zeros", dc.Spec(0.707, 1.5), n_zeros=24, n_gains=81, also_on=full
+    )
     assert not res.feasible and "on both the model and the full model" in res.message
-    assert "full model:" in res.message and res.full_check is not None and not res.full_check["meets_spec"]
+    assert (
+        "full model:" in res.message
+        and res.full_check is not None
+        and not res.full_check["meets_spec"]
+    )
     with pytest.raises(ValueError, match="sample time"):
         tu.tune(SECOND_ORDER, "two_zeros", dc.Spec(), also_on=ct.tf([1.0], [1.0, -0.5], 0.05))
 
@@ -341,23 +379,86 @@ def test_tune_also_on_reports_infeasible_on_both():
 # --------------------------------------------------------------------------------------
 # recorded by running tuning.tune of commit 0c6045b (per-zero-set eigenvalues, re-check of up to 25
 # candidates) before the search was rewritten; the new search must return the same gain and zeros
-SOFT_A, SOFT_B = [1.0, -0.43173428420638593, 0.04176213886680545], [26.854166358790742, -0.29591502866604147]
-ML_A = [1.0, -1.589243828129818, 0.7620192286900285, -0.2648509223375242, -0.011907635763157072,
-        0.15656986451720406, -0.04999891347248737]  # notebook 04 on data/raw/ch6_multilink, horizontal_down
-ML_B = [2.5404865254081437, 1.3162390765948218, -1.5425405881802259, -0.6893004046843234, -1.0045014180963117,
-        -0.5334629967255172]
+SOFT_A, SOFT_B = (
+    [1.0, -0.43173428420638593, 0.04176213886680545],
+    [26.854166358790742, -0.29591502866604147],
+)
+ML_A = [
+    1.0,
+    -1.589243828129818,
+    0.7620192286900285,
+    -0.2648509223375242,
+    -0.011907635763157072,
+    0.15656986451720406,
+    -0.04999891347248737,
+]  # notebook 04 on data/raw/ch6_multilink, horizontal_down
+ML_B = [
+    2.5404865254081437,
+    1.3162390765948218,
+    -1.5425405881802259,
+    -0.6893004046843234,
+    -1.0045014180963117,
+    -0.5334629967255172,
+]
 ML_RED = ([3.4335463292059547, 3.5295366513636317], [1.0, -1.0481616560538747, 0.2554670014723706])
 # notebook 04 (validation-selected ARX(5,5), nk = 22) on the realistic simulated finger (1 s delay at h = 0.05 s)
-REAL_A = [1.0, -0.634641670113147, -0.37931056473351316, -0.2121448752633812, 0.05306844430481207, 0.2545104489936922]
-REAL_B = [0.0] * 21 + [0.009857022415628943, 0.013900860401128024, 0.015788152946188357, 0.014894827509863838,
-                       0.014459600433351271]
+REAL_A = [
+    1.0,
+    -0.634641670113147,
+    -0.37931056473351316,
+    -0.2121448752633812,
+    0.05306844430481207,
+    0.2545104489936922,
+]
+REAL_B = [0.0] * 21 + [
+    0.009857022415628943,
+    0.013900860401128024,
+    0.015788152946188357,
+    0.014894827509863838,
+    0.014459600433351271,
+]
 OLD_DESIGNS = [  # (case, structure, spec (zeta, ts, overshoot), feasible, gain, zeros)
     ("ch6", "one_zero", (0.707, 1.5, None), True, 0.11369835497829857, [0.8975000000000002]),
-    ("ch7", "two_zeros", (0.707, 1.5, None), True, 0.040022637926306046, [0.3620714285714286, 0.6281428571428571]),
-    ("ch7", "two_zeros", (0.707, 1.5, 25.0), True, 0.029583919356584065, [0.34078571428571425, 0.9846785714285714]),
-    ("soft", "two_zeros", (0.707, 1.5, None), True, 0.04069396354257415, [0.3673928571428572, 0.6068571428571428]),
-    ("soft_delay7", "two_zeros", (0.707, 1.5, None), False, 0.00015703205893432602, [-0.21796428571428572, 0.99]),
-    ("multilink_reduced_also_on", "two_zeros", (0.707, 1.5, None), True, 0.03190365362643682, [0.692, 0.888892857142857]),
+    (
+        "ch7",
+        "two_zeros",
+        (0.707, 1.5, None),
+        True,
+        0.040022637926306046,
+        [0.3620714285714286, 0.6281428571428571],
+    ),
+    (
+        "ch7",
+        "two_zeros",
+        (0.707, 1.5, 25.0),
+        True,
+        0.029583919356584065,
+        [0.34078571428571425, 0.9846785714285714],
+    ),
+    (
+        "soft",
+        "two_zeros",
+        (0.707, 1.5, None),
+        True,
+        0.04069396354257415,
+        [0.3673928571428572, 0.6068571428571428],
+    ),
+    (
+        "soft_delay7",
+        "two_zeros",
+        (0.707, 1.5, None),
+        False,
+        0.00015703205893432602,
+        [-0.21796428571428572, 0.99],
+    ),
+    (
+        "multilink_reduced_also_on",
+        "two_zeros",
+        (0.707, 1.5, None),
+        True,
+        0.03190365362643682,
+        [0.692, 0.888892857142857],
+    ),
     ("realistic_nk22", "two_zeros", (0.707, 1.5, 25.0), False, 0.0028730129870187427, [-0.5, 0.99]),
 ]
 
@@ -377,7 +478,9 @@ def _old_case(case):
 
 
 @pytest.mark.parametrize("case, structure, spec, feasible, gain, zeros", OLD_DESIGNS)
-def test_search_returns_the_designs_of_the_previous_implementation(case, structure, spec, feasible, gain, zeros):
+def test_search_returns_the_designs_of_the_previous_implementation(
+    case, structure, spec, feasible, gain, zeros
+):
     """Same gain (relative 1e-9) and zeros (1e-9): the batching changed the arithmetic's grouping only."""
     plant, kw = _old_case(case)
     r = tu.tune(plant, structure, dc.Spec(*spec), **kw)
@@ -396,7 +499,9 @@ def test_rank_is_named_and_orders_stable_first():
     assert short.zeta_shortfall == pytest.approx(0.207) and not short.meets
     assert met.meets and met.meets_both and met.settling_excess == 0.0
     assert sorted([unstable, short, met, met_better]) == [met_better, met, short, unstable]
-    assert not tu.rank_point(True, 0.8, 1.5, 10.0, 1.0, 0.9, spec).meets  # ts == bound misses (strict <)
+    assert not tu.rank_point(
+        True, 0.8, 1.5, 10.0, 1.0, 0.9, spec
+    ).meets  # ts == bound misses (strict <)
     assert not tu.rank_point(True, 0.8, 1.0, 25.1, 1.0, 0.9, spec).meets
 
 
@@ -405,8 +510,14 @@ def test_surely_unstable_never_flags_a_stable_polynomial():
     rng = np.random.default_rng(3)
     for deg in (2, 4, 10):
         roots = rng.uniform(0.2, 1.3, (4000, deg)) * np.exp(1j * rng.uniform(0, np.pi, (4000, deg)))
-        char = np.array([np.real(np.poly(np.r_[r[: deg // 2], np.conj(r[: deg // 2]), r[deg // 2 * 2:].real]))
-                         for r in roots])
+        char = np.array(
+            [
+                np.real(
+                    np.poly(np.r_[r[: deg // 2], np.conj(r[: deg // 2]), r[deg // 2 * 2 :].real])
+                )
+                for r in roots
+            ]
+        )
         pmax = np.array([np.abs(np.roots(c)).max() for c in char])
         sure = tu.surely_unstable(char)
         assert not np.any(sure & (pmax < 1.0))
@@ -417,10 +528,14 @@ def test_infeasible_result_is_the_closest_stable_design_with_a_verdict():
     plant = dc.arx_plant(SOFT_A, [0.0] * 6 + SOFT_B, 0.15)
     r, msgs = tu.tune_structures(plant, ["one_zero", "two_zeros"], dc.Spec(0.707, 1.5))
     assert not r.feasible and r.best.stable and len(msgs) == 2
-    assert r.verdict.startswith("specification not met") and any("settling" in v for v in r.violations)
+    assert r.verdict.startswith("specification not met") and any(
+        "settling" in v for v in r.violations
+    )
     # closest over both structures: the two-zero design settles sooner than the one-zero one (122 s vs 211 s)
     assert r.best.structure == "two_zeros" and r.best.settling_s < 150.0
-    independent = ct.feedback(ct.tf(r.best.gain * np.poly(r.best.zeros), [1, -2, 1], 0.15) * plant, 1)
+    independent = ct.feedback(
+        ct.tf(r.best.gain * np.poly(r.best.zeros), [1, -2, 1], 0.15) * plant, 1
+    )
     assert np.abs(ct.poles(independent)).max() < 1.0
 
 
@@ -431,24 +546,30 @@ def test_margins_against_the_root_locus_and_a_frequency_sweep():
     """GM up = Kc_max / Kc from the stable gain interval; PM from |L(e^{jωh})| = 1 on a dense grid."""
     k, zs = 0.11369835497829857, [0.8975]
     m = dc.margins(G6, k, zs)
-    (_, k_max), = tu.stable_gain_intervals(G6, zs)
+    ((_, k_max),) = tu.stable_gain_intervals(G6, zs)
     assert m["gain_margin_up"] == pytest.approx(k_max / k, rel=1e-3)
     w = np.linspace(0.05, np.pi / H6 * 0.999, 200001)
     z = np.exp(1j * w * H6)
-    L = k * (z - zs[0]) / (z - 1) ** 2 * 1.9502 * (z - 0.9937) / (z ** 2 - 1.263 * z + 0.2632)
+    L = k * (z - zs[0]) / (z - 1) ** 2 * 1.9502 * (z - 0.9937) / (z**2 - 1.263 * z + 0.2632)
     i = np.flatnonzero(np.diff(np.sign(np.abs(L) - 1.0)))[0]
     pm = 180.0 + np.degrees(np.angle(L[i]))
     assert m["phase_margin_deg"] == pytest.approx(pm, abs=0.1)
-    assert m["gain_margin_down"] is not None and m["gain_margin_down"] < 1  # conditionally stable (notes §0.1)
+    assert (
+        m["gain_margin_down"] is not None and m["gain_margin_down"] < 1
+    )  # conditionally stable (notes §0.1)
 
 
 def test_arx_draws_shapes_delay_and_errors():
     rng = np.random.default_rng(0)
     cov = np.diag([1e-4, 1e-4, 1e-2, 1e-2])
-    A, B, src = dc.arx_draws([1, -0.6, 0.08], [0, 0, 10.0, 0.5], cov=cov, nk=3, n_draws=5000, rng=rng)
+    A, B, src = dc.arx_draws(
+        [1, -0.6, 0.08], [0, 0, 10.0, 0.5], cov=cov, nk=3, n_draws=5000, rng=rng
+    )
     assert src == "param_cov" and A.shape == (5000, 3) and B.shape == (5000, 4)
     assert np.all(A[:, 0] == 1.0) and np.all(B[:, :2] == 0.0)
-    assert B[:, 2].std() == pytest.approx(0.1, rel=0.05) and A[:, 1].mean() == pytest.approx(-0.6, abs=1e-3)
+    assert B[:, 2].std() == pytest.approx(0.1, rel=0.05) and A[:, 1].mean() == pytest.approx(
+        -0.6, abs=1e-3
+    )
     _, _, src = dc.arx_draws([1, -0.6, 0.08], [10.0, 0.5], std=[0.01] * 4, n_draws=3, rng=rng)
     assert src == "param_std"
     with pytest.raises(ValueError, match="shape"):
@@ -466,11 +587,18 @@ def test_robustness_fraction_falls_with_uncertainty():
     plant = dc.arx_plant(A, B, h)
     spec = dc.Spec(0.707, 1.5, 25.0)
     r = tu.tune(plant, "two_zeros", spec)
-    assert r.feasible and dc.check_on_full_model(plant, r.best.gain, r.best.zeros, spec)["meets_spec"]
+    assert (
+        r.feasible and dc.check_on_full_model(plant, r.best.gain, r.best.zeros, spec)["meets_spec"]
+    )
     fractions = []
     for scale in (0.0, 1e-3, 1e-1):
-        draws = dc.arx_draws(A, B, cov=scale * np.diag([1e-2, 1e-2, 1.0, 1.0]), n_draws=300,
-                             rng=np.random.default_rng(1))
+        draws = dc.arx_draws(
+            A,
+            B,
+            cov=scale * np.diag([1e-2, 1e-2, 1.0, 1.0]),
+            n_draws=300,
+            rng=np.random.default_rng(1),
+        )
         rob = dc.robustness(*draws[:2], h, r.best.gain, r.best.zeros, spec)
         assert 0.0 <= rob.fraction_meets_spec <= rob.fraction_stable <= 1.0
         fractions.append(rob.fraction_meets_spec)
@@ -480,7 +608,9 @@ def test_robustness_fraction_falls_with_uncertainty():
 def test_tune_with_draws_applies_the_95_percent_rule():
     A, B, h = [1.0, -0.6, 0.08], [10.0, 0.5], 0.15
     plant, spec = dc.arx_plant(A, B, h), dc.Spec(0.707, 1.5, 25.0)
-    draws = dc.arx_draws(A, B, cov=1e-4 * np.diag([1e-2, 1e-2, 1.0, 1.0]), n_draws=200, rng=np.random.default_rng(2))
+    draws = dc.arx_draws(
+        A, B, cov=1e-4 * np.diag([1e-2, 1e-2, 1.0, 1.0]), n_draws=200, rng=np.random.default_rng(2)
+    )
     r = tu.tune(plant, "two_zeros", spec, draws=draws, robust_min=0.95)
     assert r.feasible and r.robustness is not None and r.robustness.fraction_meets_spec >= 0.95
     assert "95%" in r.message and r.robustness.source == "param_cov"

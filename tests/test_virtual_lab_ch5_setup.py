@@ -27,7 +27,9 @@ def test_setup_declares_the_controller_and_threshold_of_every_run():
     for name in runs.meta.index:
         meta = runs.meta.loc[name]
         if not np.isnan(meta["threshold"]):
-            assert setup.threshold(meta["reference_kind"]) == pytest.approx(meta["threshold"], abs=1e-12)
+            assert setup.threshold(meta["reference_kind"]) == pytest.approx(
+                meta["threshold"], abs=1e-12
+            )
         ctrl = from_entry(setup.controller_entry(meta["controller"]))
         run = runs.run(name)
         replay = np.array([ctrl.step(e) for e in run["error"]])

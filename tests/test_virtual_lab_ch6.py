@@ -49,17 +49,19 @@ def test_identification_contract():
         assert (len(est), len(val)) == (1200, 600)
         for rec in (est, val):
             assert rec.dt_s == pytest.approx(0.05)
-            assert set(np.unique(rec.p)) == {0.0, 2.0}              # p_bias = 1, ±1 (Eq. 6.7)
+            assert set(np.unique(rec.p)) == {0.0, 2.0}  # p_bias = 1, ±1 (Eq. 6.7)
             flips = np.mean(np.diff(rec.p) != 0)
-            assert flips == pytest.approx(0.5, abs=0.06)             # π = 0.5
+            assert flips == pytest.approx(0.5, abs=0.06)  # π = 0.5
 
 
 def test_design_meets_spec_and_matches_static_gain(design):
     plant = design_checks.arx_plant(design["arx_A"], design["arx_B"], 0.05)
-    d = design_checks.evaluate(plant, design["gain"], design["zeros"], lab.SPEC)   # python-control re-check
+    d = design_checks.evaluate(
+        plant, design["gain"], design["zeros"], lab.SPEC
+    )  # python-control re-check
     assert d.stable and d.zeta_min >= 0.707 and d.settling_s < 1.5
     assert design["fit_percent_validation"] > 90.0
-    f = MujocoFinger("free", noise_std_mm=0.0)          # finite-difference static gain on the plant
+    f = MujocoFinger("free", noise_std_mm=0.0)  # finite-difference static gain on the plant
     f.reset()
     ys = []
     for p in (0.5, 1.5):
@@ -78,21 +80,27 @@ def test_free_motion_suite(runs):
     assert len(names) == 20
     meta = runs.meta.loc[names]
     assert (meta["reference_kind"] == "constant").sum() == 6
-    assert sorted(meta.loc[meta["reference_kind"] == "triangle", "period_s"].astype(float)) == [2.0] * 7 + [4.0] * 7
+    assert (
+        sorted(meta.loc[meta["reference_kind"] == "triangle", "period_s"].astype(float))
+        == [2.0] * 7 + [4.0] * 7
+    )
     assert (meta["arm_motion"] == "wrist_roll_0_360_0").sum() == 2
     worst: dict[str, float] = {}
     for name in names:
         g = runs.run(name)
         assert not g["contact_truth"].any() and not g["touch"].any()
-        late = g[g["t_s"] > lab.LEAD_FREE_S + 2.0]                # "once the finger reached equilibrium"
+        late = g[g["t_s"] > lab.LEAD_FREE_S + 2.0]  # "once the finger reached equilibrium"
         e = float(late["error"].abs().max())
-        assert e < float(meta.loc[name, "threshold"])               # below T = 1 / T = 3
-        kind = "constant" if meta.loc[name, "reference_kind"] == "constant" else \
-            f"tri{float(meta.loc[name, 'period_s']):.0f}"
+        assert e < float(meta.loc[name, "threshold"])  # below T = 1 / T = 3
+        kind = (
+            "constant"
+            if meta.loc[name, "reference_kind"] == "constant"
+            else f"tri{float(meta.loc[name, 'period_s']):.0f}"
+        )
         worst[kind] = max(worst.get(kind, 0.0), e)
     const, tri4, tri2 = worst["constant"], worst["tri4"], worst["tri2"]
-    assert 10 * const < tri2 and tri4 < tri2                        # §6.4.2: ramps ≫ constant, 2 s > 4 s
-    assert tri2 == pytest.approx(2.5, abs=0.5)                      # the text's |e_max| = 2.5
+    assert 10 * const < tri2 and tri4 < tri2  # §6.4.2: ramps ≫ constant, 2 s > 4 s
+    assert tri2 == pytest.approx(2.5, abs=0.5)  # the text's |e_max| = 2.5
 
 
 def _away(t: np.ndarray, flag: np.ndarray, margin_s: float) -> np.ndarray:
@@ -112,9 +120,9 @@ def test_drag_records(runs):
         T = float(runs.meta.loc[name, "threshold"])
         away = _away(t, c, 0.5) & (t > lab.LEAD_TASK_S)
         e = g["error"].to_numpy()
-        assert np.mean(np.abs(e[c & away]) > T) > 0.95            # in contact: above the threshold
-        assert np.all(np.abs(e[~c & away]) < T)                     # free stretches: below it
-        assert len(_rises(g)) == 3                                  # one edge per box (debounced)
+        assert np.mean(np.abs(e[c & away]) > T) > 0.95  # in contact: above the threshold
+        assert np.all(np.abs(e[~c & away]) < T)  # free stretches: below it
+        assert len(_rises(g)) == 3  # one edge per box (debounced)
         # error level orders the box heights 45 > 35 > 25 mm (§6.5, Fig. 6.12b)
         scene = get_scene("three_boxes")
         levels = []
@@ -133,15 +141,17 @@ def test_tap_records(runs):
         n[float(runs.meta.loc[name, "period_s"])] = len(r)
         assert g["contact_truth"].any()
         x_last = float(r["x_m"].iloc[-1])
-        assert x_last < get_scene("tap_box").object("box").footprint[1] + 0.02   # stops past the far edge
-    assert n[2.0] >= 8 and 0.35 < n[4.0] / n[2.0] < 0.7            # the 4 s run: about half the detections
+        assert (
+            x_last < get_scene("tap_box").object("box").footprint[1] + 0.02
+        )  # stops past the far edge
+    assert n[2.0] >= 8 and 0.35 < n[4.0] / n[2.0] < 0.7  # the 4 s run: about half the detections
 
 
 def test_firm_touch_record(runs):
     g = runs.run("firm_touch")
     first_contact = float(g.loc[g["contact_truth"], "t_s"].iloc[0])
     detect = float(_rises(g)["t_s"].iloc[0]) if not g["touch"].iloc[0] else 0.0
-    assert 0.3 < first_contact < detect < 2.0                       # impeded, then detected (T = 3)
+    assert 0.3 < first_contact < detect < 2.0  # impeded, then detected (T = 3)
     after = g[g["t_s"] > detect]
     assert (after["mode"] == "firm").all() and after["contact_truth"].mean() > 0.95
 
@@ -150,11 +160,11 @@ def test_raster_records(runs):
     for scene in ("boxes_table", "valve_wheel"):
         names = runs.select(task="raster", scene=scene)
         ys = np.array([runs.run(n)["y_m"].median() for n in names])
-        assert np.diff(ys) == pytest.approx(0.005, abs=2e-4)         # 0.005 m passes
+        assert np.diff(ys) == pytest.approx(0.005, abs=2e-4)  # 0.005 m passes
         fps = list(get_scene(scene).footprints().values())
         touched = np.array([runs.run(n)["contact_truth"].any() for n in names])
         crosses = np.array([any(f[2] - 0.006 < y < f[3] + 0.006 for f in fps) for y in ys])
-        assert np.all(touched <= crosses)                             # no contact on passes beside all objects
+        assert np.all(touched <= crosses)  # no contact on passes beside all objects
         assert touched.sum() > 0.5 * crosses.sum()
 
 
@@ -168,5 +178,8 @@ def test_setup_declares_the_committed_design():
     committed = json.loads((COMMITTED / "controller.json").read_text())
     setup = load_setup(COMMITTED)
     free = setup.controller_entry()
-    assert free["num"][0] == pytest.approx(committed["gain"], rel=1e-12) and free["limits"] == committed["p_limits"]
+    assert (
+        free["num"][0] == pytest.approx(committed["gain"], rel=1e-12)
+        and free["limits"] == committed["p_limits"]
+    )
     assert setup.thresholds == {"constant": 1.0, "triangle": 3.0, "ramp": 3.0}

@@ -21,9 +21,13 @@ def test_repeats_the_twenty_suite_runs_with_new_seeds():
     assert not data.samples["contact_truth"].any()
     # same runs as the suite: per-kind maxima within 10 % of the suite's (the seed only moves the sensor noise)
     suite = load_runs(RAW_DIR / "ch6_multilink")
-    s = suite.samples[suite.samples["run"].isin(suite.select(task="free_motion")) & (suite.samples["t_s"] > 6.0)]
+    s = suite.samples[
+        suite.samples["run"].isin(suite.select(task="free_motion")) & (suite.samples["t_s"] > 6.0)
+    ]
     s = s.merge(suite.meta[["reference_kind"]], left_on="run", right_index=True)
     for kind in ("constant", "triangle"):
-        extra = max(np.abs(e).max() for e in data.arrays(data.select(reference_kind=kind), t_min=6.0))
+        extra = max(
+            np.abs(e).max() for e in data.arrays(data.select(reference_kind=kind), t_min=6.0)
+        )
         top = s.loc[s["reference_kind"] == kind, "error"].abs().max()
         assert abs(extra - top) < 0.1 * top + 0.02, kind

@@ -22,7 +22,9 @@ def test_dataset_contents_follow_section_7_4():
         tap = data[name]["impulse"]
         assert np.all(tap.p == 0.0)  # un-inflated finger
         ringing = tap.y[(tap.t_s > 1.0) & (tap.t_s < 3.0)]
-        assert np.max(np.abs(tap.y)) > 20 and np.sum(np.diff(np.sign(ringing)) != 0) >= 5  # it rings
+        assert (
+            np.max(np.abs(tap.y)) > 20 and np.sum(np.diff(np.sign(ringing)) != 0) >= 5
+        )  # it rings
     readme = (COMMITTED / "README.md").read_text()
     assert "SIMULATED" in readme and "seed 7" in readme
     assert (COMMITTED / "identification.csv").stat().st_size < 2_000_000

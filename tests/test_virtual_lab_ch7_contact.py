@@ -28,18 +28,30 @@ def test_free_runs_stay_below_the_published_thresholds(runs):
     tri = runs.run("free_triangle")
     assert not tri.touch.any() and tri.error.abs().max() < 22.0  # T = 22 kΩ (§7.5.3)
     const = runs.run("free_constant")
-    assert not const.touch.any() and const[const.t_s >= lab.SWEEP_T0_S].error.abs().max() < 4.0  # T = 4 kΩ
+    assert (
+        not const.touch.any() and const[const.t_s >= lab.SWEEP_T0_S].error.abs().max() < 4.0
+    )  # T = 4 kΩ
 
 
 def test_touch_light_and_firm(runs):
-    light, firm, rigid = runs.run("touch_light"), runs.run("touch_firm"), runs.run("touch_firm_rigid")
+    light, firm, rigid = (
+        runs.run("touch_light"),
+        runs.run("touch_firm"),
+        runs.run("touch_firm_rigid"),
+    )
     t_imp = float(light.t_s[light.contact_truth].iloc[0])
     t_light, t_firm = ctk.detection_times(light)[0], ctk.detection_times(firm)[0]
     assert t_imp == pytest.approx(3.5, abs=0.15)  # calibrated (TOUCH_LOW)
-    assert t_light == t_firm == pytest.approx(4.65, abs=0.15)  # calibrated (κ); same noise until detection
+    assert (
+        t_light == t_firm == pytest.approx(4.65, abs=0.15)
+    )  # calibrated (κ); same noise until detection
     assert ctk.detection_times(rigid)[0] < t_firm - 0.3  # a rigid cap is felt sooner
-    assert light.contact_truth.iloc[-10:].all() and firm.contact_truth.iloc[-10:].all()  # contact maintained
-    assert firm.p_cmd_kpa.iloc[-10:].mean() > light.p_cmd_kpa.iloc[-10:].mean() + 2.0  # firm presses harder
+    assert (
+        light.contact_truth.iloc[-10:].all() and firm.contact_truth.iloc[-10:].all()
+    )  # contact maintained
+    assert (
+        firm.p_cmd_kpa.iloc[-10:].mean() > light.p_cmd_kpa.iloc[-10:].mean() + 2.0
+    )  # firm presses harder
     assert firm.ref.iloc[-1] > light.ref.iloc[-1]
     assert rigid.p_cmd_kpa.iloc[-1] == 50.0  # rigid cap: the pressure winds up to the limit
 
@@ -51,14 +63,18 @@ def test_edges_with_save_freeze_restore_follow_the_contact_changes(runs):
         ev, truth = ctk.edge_events(log), ctk.edge_events(log, column="contact_truth")
         assert len(ev) == len(truth) == 2 * len(edges)  # one front and one back edge per block
         lag = ev.position_m.to_numpy() - truth.position_m.to_numpy()
-        assert np.all((lag > 0) & (lag < 0.006))  # within the debounce + a sample: < 6 mm at 0.01 m/s
+        assert np.all(
+            (lag > 0) & (lag < 0.006)
+        )  # within the debounce + a sample: < 6 mm at 0.01 m/s
 
 
 def test_saturation_antiwindup_holds_the_limit_in_contact(runs):
     log = runs.run("drag_gap_90mm")
     assert (log.p_cmd_kpa[log.contact_truth] == 50.0).mean() > 0.8  # integration stops at the limit
     assert len(ctk.edge_events(log)) == 6
-    merged = runs.run("drag_gap_60mm")  # the slow recovery after leaving a box bridges the 60 mm gaps
+    merged = runs.run(
+        "drag_gap_60mm"
+    )  # the slow recovery after leaving a box bridges the 60 mm gaps
     assert len(ctk.edge_events(merged)) < 6
 
 

@@ -23,9 +23,13 @@ def test_suite_is_the_six_runs_of_section_7_5_2():
     meta = runs.meta
     assert len(meta) == 6 and set(meta["task"]) == {"free_motion"}
     assert sorted(zip(meta["reference_kind"], meta["arm_motion"])) == sorted(
-        (k, a) for k in ("constant", "triangle") for a in "xyz")
+        (k, a) for k in ("constant", "triangle") for a in "xyz"
+    )
     assert set(meta.loc[meta["reference_kind"] == "triangle", "period_s"]) == {6.0}
-    assert runs.pressure_unit == "kpa" and abs(np.diff(runs.run("free_constant_z")["t_s"])[0] - 0.15) < 1e-12
+    assert (
+        runs.pressure_unit == "kpa"
+        and abs(np.diff(runs.run("free_constant_z")["t_s"])[0] - 0.15) < 1e-12
+    )
 
 
 def test_triangle_error_is_ten_percent_of_span_as_the_linear_loop_predicts():
@@ -40,7 +44,10 @@ def test_triangle_error_is_ten_percent_of_span_as_the_linear_loop_predicts():
     ratio = np.max(np.abs(e[t > 6.0]))
     assert 0.095 < ratio < 0.115
     runs = load_runs(COMMITTED)
-    s = runs.samples[(runs.samples["t_s"] > lab.LEAD_S + lab.SETTLE_S) & runs.samples["run"].str.contains("triangle")]
+    s = runs.samples[
+        (runs.samples["t_s"] > lab.LEAD_S + lab.SETTLE_S)
+        & runs.samples["run"].str.contains("triangle")
+    ]
     top = float(s["error"].abs().max())
     assert abs(top - ratio * lab.TRI_SPAN) < 2.0  # deterministic corner error + noise
     assert abs(top - 20.4) < 0.5  # calibrated to the published max
@@ -57,7 +64,9 @@ def test_constant_errors_are_small_and_arm_disturbance_is_bounded():
         pos = np.array([lab.arm_motion(axis, x)[0]["xyz".index(axis)] for x in t])
         acc = np.array([lab.arm_motion(axis, x)[1] for x in t])
         assert np.max(np.abs(np.diff(pos) / 0.01)) == pytest.approx(0.01, abs=1e-4)
-        assert pos.max() == pytest.approx(dist, abs=1e-6) and (pos[-1] == pytest.approx(0, abs=1e-6) if back else True)
+        assert pos.max() == pytest.approx(dist, abs=1e-6) and (
+            pos[-1] == pytest.approx(0, abs=1e-6) if back else True
+        )
         n = np.array([0, np.cos(np.pi / 6), np.sin(np.pi / 6)])
         assert np.max(np.abs(acc @ n)) * lab.GRAVITY_KPA_PER_G / lab.G <= bound + 1e-12
     assert bound * 43.5 < 0.3  # < 0.3 kΩ at the DC gain: "little effect"
@@ -73,7 +82,9 @@ def test_obstacle_blocks_the_signal_and_sets_contact_truth():
     free = ArxFinger(noise_std=0.0, ripple_inflate_kpa=0.0, ripple_deflate_kpa=0.0, rng=0)
     free.reset()
     yf = [free.step(2.0) for _ in range(10)]
-    assert ys[:3] == pytest.approx(yf[:3])  # before onset (t = 0.15, 0.30 and the onset sample 0.45)
+    assert ys[:3] == pytest.approx(
+        yf[:3]
+    )  # before onset (t = 0.15, 0.30 and the onset sample 0.45)
     level = yf[2] - 10.0 * (0.15 * np.arange(3, 10) + 0.15 - 0.45)
     assert ys[3:] == pytest.approx(np.minimum(yf[3:], level))
     assert plant.truth["contact"]
@@ -95,4 +106,7 @@ def test_error_runs_roles_and_contacts():
     assert phase.between(0.1 - 0.03, 0.9 + 0.03).all()  # on a rise: the object sits in the range
     c = data.samples[data.samples["run"].isin(data.select(role="contact"))]
     first = c[c["contact_truth"]].groupby("run")["t_s"].min()
-    assert len(first) == 2 * lab.N_CONTACT and (first.to_numpy() >= onsets.loc[first.index].to_numpy() - 1e-9).all()
+    assert (
+        len(first) == 2 * lab.N_CONTACT
+        and (first.to_numpy() >= onsets.loc[first.index].to_numpy() - 1e-9).all()
+    )

@@ -16,7 +16,9 @@ from kinesthetic.paths import RAW_DIR
 def test_ch7_free_motion_setup_holds_the_published_loop():
     committed = RAW_DIR / "ch7_free_motion"
     setup = load_setup(committed)
-    assert setup.reproduces == "ch7" and setup.simulated is True and setup.h_s == pytest.approx(0.15)
+    assert (
+        setup.reproduces == "ch7" and setup.simulated is True and setup.h_s == pytest.approx(0.15)
+    )
     assert setup.thresholds == {"constant": 4.0, "triangle": 22.0}  # §7.5.2
     # the controller entry is the one the runs name, and is Kc·h (z − 0.35)(z − 0.85)/(z − 1)², Kc = 0.25, h = 0.15
     assert set(load_runs(committed).meta["controller"]) == set(setup.controllers)
@@ -36,10 +38,17 @@ def test_ch6_free_errors_setup_holds_the_suite_controller():
     design = json.loads((RAW_DIR / "ch6_multilink" / "controller.json").read_text())
     committed = RAW_DIR / "ch6_free_errors"
     setup = load_setup(committed)
-    assert setup.reproduces == "ch6" and setup.thresholds == {"constant": 1.0, "triangle": 3.0}  # §6.4.2
+    assert setup.reproduces == "ch6" and setup.thresholds == {
+        "constant": 1.0,
+        "triangle": 3.0,
+    }  # §6.4.2
     # the same controller (label and polynomials) as the suite it repeats
     suite = load_setup(RAW_DIR / "ch6_multilink")
-    assert setup.controller_entry() == suite.controller_entry() and setup.default_controller == suite.default_controller
+    assert (
+        setup.controller_entry() == suite.controller_entry()
+        and setup.default_controller == suite.default_controller
+    )
     plant = setup.extra["plant"]
     assert float(ct.dcgain(ct.tf(plant["num"], plant["den"], plant["h_s"]))) == pytest.approx(
-        design["dcgain_mm_per_p"], rel=1e-9)
+        design["dcgain_mm_per_p"], rel=1e-9
+    )

@@ -14,7 +14,11 @@ COMMITTED = RAW_DIR / "ch7_maps"
 
 def test_readme_and_size():
     readme = (COMMITTED / "README.md").read_text()
-    assert "SIMULATED" in readme and f"master seed {lab.SEED}" in readme and "save/freeze/restore" in readme
+    assert (
+        "SIMULATED" in readme
+        and f"master seed {lab.SEED}" in readme
+        and "save/freeze/restore" in readme
+    )
     assert sum(p.stat().st_size for p in COMMITTED.iterdir()) < 2_000_000
 
 
@@ -26,9 +30,15 @@ def runs():
 def test_scan_pattern_is_the_printed_one(runs):
     meta = runs.meta
     assert sorted(meta["scene"].unique()) == ["boxes_gap_0mm", "boxes_gap_60mm", "boxes_gap_90mm"]
-    assert (meta["task"] == "raster").all() and (meta["threshold"].astype(float) == 4.0).all()  # T = 4 kΩ (§7.6)
+    assert (meta["task"] == "raster").all() and (
+        meta["threshold"].astype(float) == 4.0
+    ).all()  # T = 4 kΩ (§7.6)
     for sc in lab.SCENES:
-        ys = np.sort(runs.samples[runs.samples["run"].isin(runs.select(scene=sc))].groupby("run")["y_m"].first())
+        ys = np.sort(
+            runs.samples[runs.samples["run"].isin(runs.select(scene=sc))]
+            .groupby("run")["y_m"]
+            .first()
+        )
         np.testing.assert_allclose(np.diff(ys), 0.008, atol=1e-9)  # 0.008 m between passes (§7.6)
     one = runs.run(meta.index[0])
     cruise = one[(one.t_s > lab.c7.SWEEP_T0_S + 2) & (one.t_s < lab.c7.SWEEP_T0_S + 40)]
@@ -41,7 +51,9 @@ def test_scenes_have_the_printed_boxes_and_gaps():
         objs = lab.get_scene(sc).objects
         assert [round(1e3 * o.height, 1) for o in objs] == [40.9, 49.3, 55.4]
         fp = [o.footprint for o in objs]
-        assert all(f[1] - f[0] == pytest.approx(0.03) and f[3] - f[2] == pytest.approx(0.095) for f in fp)
+        assert all(
+            f[1] - f[0] == pytest.approx(0.03) and f[3] - f[2] == pytest.approx(0.095) for f in fp
+        )
         assert [fp[i + 1][0] - fp[i][1] for i in range(2)] == pytest.approx([gap, gap], abs=1e-12)
     with pytest.raises(ValueError, match="not a known scene"):
         lab.get_scene("boxes_gap_1mm")
@@ -49,7 +61,9 @@ def test_scenes_have_the_printed_boxes_and_gaps():
 
 def test_edge_block_fires_only_on_passes_over_the_boxes(runs):
     s = runs.samples
-    on_box = s.groupby("run")["y_m"].first().abs() <= 0.0475  # the boxes span y ∈ [−0.0475, 0.0475] m
+    on_box = (
+        s.groupby("run")["y_m"].first().abs() <= 0.0475
+    )  # the boxes span y ∈ [−0.0475, 0.0475] m
     touched = s.groupby("run")["touch"].any()
     assert (touched == on_box).all()
     free = s[s["run"].isin(on_box.index[~on_box]) & (s.t_s >= lab.c7.SWEEP_T0_S)]

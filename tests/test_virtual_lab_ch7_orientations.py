@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from kinesthetic.io import load_runs, load_setup
 from kinesthetic.loop import run_loop
 from kinesthetic.paths import RAW_DIR

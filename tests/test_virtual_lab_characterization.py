@@ -25,8 +25,12 @@ def test_registered_small_and_simulated(name):
 def test_ch5_contents():
     df = load_characterization(RAW_DIR / "ch5_fingers")
     assert sorted(df["finger"].unique()) == ["finger1", "finger2"]
-    assert set(zip(df["condition"], df["object"])) == {("free", ""), ("blocked", "flat"), ("blocked", "post"),
-                                                        ("blocked", "tube")}
+    assert set(zip(df["condition"], df["object"])) == {
+        ("free", ""),
+        ("blocked", "flat"),
+        ("blocked", "post"),
+        ("blocked", "tube"),
+    }
     steps = np.unique(df["pressure_kpa"])
     # 0, 0.7, …, 49.7 (72 steps) and the 50 kPa limit
     assert steps.size == 73 and steps[-1] == 50 and np.allclose(np.diff(steps[:-1]), 0.7)
@@ -50,11 +54,15 @@ def test_ch4_contents():
     assert blocked["dR_curv_kohm"].mean() == pytest.approx(158.4, rel=0.02)
 
 
-@pytest.mark.parametrize("key, steps", [("ch4.curv_free", CH4["steps_kpa"]), ("ch5.curv_free", CH5["steps_kpa"])])
+@pytest.mark.parametrize(
+    "key, steps", [("ch4.curv_free", CH4["steps_kpa"]), ("ch5.curv_free", CH5["steps_kpa"])]
+)
 def test_free_correction_keeps_the_published_fit(key, steps):
     coeffs = paper.value(key)
     rel = Fit.poly(coeffs, source=key)
     delta = free_correction(rel, steps)
     truth = rel(steps) + delta
     assert truth[steps == 0][0] == pytest.approx(0, abs=1e-12)  # ΔR(0) = 0
-    np.testing.assert_allclose(fit_poly(steps, truth, len(coeffs) - 1).coefficients, coeffs, rtol=1e-8, atol=1e-10)
+    np.testing.assert_allclose(
+        fit_poly(steps, truth, len(coeffs) - 1).coefficients, coeffs, rtol=1e-8, atol=1e-10
+    )

@@ -24,7 +24,11 @@ def test_small_simulated_and_declares_its_setup():
     readme = (COMMITTED / "README.md").read_text()
     assert "SIMULATED" in readme and "seed 20261217" in readme and "Bouc–Wen" in readme
     setup = load_setup(COMMITTED)
-    assert setup.simulated is True and setup.reproduces is None and setup.actuator_limits == (0.0, 60.0)
+    assert (
+        setup.simulated is True
+        and setup.reproduces is None
+        and setup.actuator_limits == (0.0, 60.0)
+    )
     assert json.loads((COMMITTED / "setup.json").read_text())["h_s"] == 0.05
 
 
@@ -34,13 +38,15 @@ def test_identification_records_have_jitter_offset_and_a_delay():
     df = pd.read_csv(COMMITTED / "identification.csv")
     est = df[(df.experiment == "prbs") & (df.role == "estimation")]
     steps = np.diff(est.t_s.to_numpy())
-    assert 0.0035 < np.max(np.abs(steps - 0.05)) <= 0.0041  # ±2 ms on each instant, 1 ms logging resolution
+    assert (
+        0.0035 < np.max(np.abs(steps - 0.05)) <= 0.0041
+    )  # ±2 ms on each instant, 1 ms logging resolution
     data = load_identification(COMMITTED, resample_jitter=0.1)
     rec = data["prbs"]["estimation"]
     assert set(np.unique(est.p_kpa)) == {10.0, 50.0} and rec.y[:20].mean() > 10  # the sensor offset
     # the response to the first up-step of the command starts about 1 s later
     k = int(np.flatnonzero(np.diff(rec.p) > 0)[0]) + 1
-    rise = rec.y[k:k + 60] - rec.y[k]
+    rise = rec.y[k : k + 60] - rec.y[k]
     onset = int(np.flatnonzero(rise > 5)[0])
     assert 0.9 < onset * rec.dt_s < 1.6
 

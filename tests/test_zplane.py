@@ -48,7 +48,9 @@ def test_root_locus_axes_draws_circles_locus_and_marks():
 def test_root_locus_axes_new_figure_and_bad_plant():
     ax = zplane.root_locus_axes(G7, [0.35, 0.85], settling_s=None)
     labels = [line.get_label() for line in ax.get_lines()]
-    assert "unit circle" in labels and not any(lb.startswith("|z|") for lb in labels)  # no ts circle asked for
+    assert "unit circle" in labels and not any(
+        lb.startswith("|z|") for lb in labels
+    )  # no ts circle asked for
     plt.close(ax.figure)
     with pytest.raises(ValueError, match="discrete-time"):
         zplane.root_locus_axes(ct.tf([1], [1, 1]), [0.5])

@@ -42,45 +42,109 @@ exit status: 0 done, 1 a notebook failed, 2 bad arguments, parameters or dataset
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="python -m kinesthetic", description="kinesthetic-touch commands")
+    parser = argparse.ArgumentParser(
+        prog="python -m kinesthetic", description="kinesthetic-touch commands"
+    )
     sub = parser.add_subparsers(dest="command", required=True)
-    run = sub.add_parser("run", help="run the applicable notebooks on a dataset folder",
-                         description="Run the notebooks a dataset folder allows, in chain order, with papermill.",
-                         epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
-    run.add_argument("dataset", metavar="DATASET_DIR", help="folder holding the data files (data/raw/README.md)")
+    run = sub.add_parser(
+        "run",
+        help="run the applicable notebooks on a dataset folder",
+        description="Run the notebooks a dataset folder allows, in chain order, with papermill.",
+        epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    run.add_argument(
+        "dataset", metavar="DATASET_DIR", help="folder holding the data files (data/raw/README.md)"
+    )
     run.add_argument("--out", metavar="DIR", help="output folder (default: runs/<dataset name>)")
-    run.add_argument("-p", "--parameter", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"),
-                     help="notebook parameter, passed to every applicable notebook that declares it "
-                          "(cast as papermill -p; str parameters keep the text; list/dict are YAML)")
-    run.add_argument("--only", metavar="NN,NN", type=lambda t: [k.strip() for k in t.split(",") if k.strip()],
-                     help="run only these of the applicable notebooks, e.g. 01,04,05")
-    run.add_argument("--dry-run", action="store_true", help="check everything and print the plan; run nothing")
+    run.add_argument(
+        "-p",
+        "--parameter",
+        nargs=2,
+        action="append",
+        default=[],
+        metavar=("NAME", "VALUE"),
+        help="notebook parameter, passed to every applicable notebook that declares it "
+        "(cast as papermill -p; str parameters keep the text; list/dict are YAML)",
+    )
+    run.add_argument(
+        "--only",
+        metavar="NN,NN",
+        type=lambda t: [k.strip() for k in t.split(",") if k.strip()],
+        help="run only these of the applicable notebooks, e.g. 01,04,05",
+    )
+    run.add_argument(
+        "--dry-run", action="store_true", help="check everything and print the plan; run nothing"
+    )
     run.add_argument("--no-progress", action="store_true", help="no progress bar")
-    run.add_argument("--timeout", type=float, default=1800, metavar="S", help="per-cell timeout in s (default 1800)")
+    run.add_argument(
+        "--timeout",
+        type=float,
+        default=1800,
+        metavar="S",
+        help="per-cell timeout in s (default 1800)",
+    )
     b = sub.add_parser("batch", help="many runs on a Dask cluster (a LocalCluster, or --scheduler)")
     bsub = b.add_subparsers(dest="batch_command", required=True)
-    br = bsub.add_parser("run", help="the notebook chain on each dataset folder, one work item each")
+    br = bsub.add_parser(
+        "run", help="the notebook chain on each dataset folder, one work item each"
+    )
     br.add_argument("datasets", metavar="DATASET_DIR", nargs="+")
-    br.add_argument("-p", "--parameter", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"))
-    br.add_argument("--only", metavar="NN,NN", type=lambda t: [k.strip() for k in t.split(",") if k.strip()])
-    bm = bsub.add_parser("montecarlo", help="free runs of the experiment a setup.json declares: false-alarm rates")
+    br.add_argument(
+        "-p", "--parameter", nargs=2, action="append", default=[], metavar=("NAME", "VALUE")
+    )
+    br.add_argument(
+        "--only", metavar="NN,NN", type=lambda t: [k.strip() for k in t.split(",") if k.strip()]
+    )
+    bm = bsub.add_parser(
+        "montecarlo", help="free runs of the experiment a setup.json declares: false-alarm rates"
+    )
     bm.add_argument("dataset", metavar="DATASET_DIR")
-    bm.add_argument("--runs", type=int, default=10_000, help="free runs per reference kind (default 10000)")
+    bm.add_argument(
+        "--runs", type=int, default=10_000, help="free runs per reference kind (default 10000)"
+    )
     bm.add_argument("--chunk", type=int, default=1000, help="runs per work item (default 1000)")
-    bm.add_argument("--duration", type=float, default=30.0, metavar="S", help="length of each run in s (default 30)")
-    bm.add_argument("--settled", type=float, default=6.0, metavar="S", help="alarms watched after this time (default 6 s)")
+    bm.add_argument(
+        "--duration",
+        type=float,
+        default=30.0,
+        metavar="S",
+        help="length of each run in s (default 30)",
+    )
+    bm.add_argument(
+        "--settled",
+        type=float,
+        default=6.0,
+        metavar="S",
+        help="alarms watched after this time (default 6 s)",
+    )
     bm.add_argument("--seed", type=int, default=9)
-    led = sub.add_parser("ledger", help="collect the notebooks' closing tables into ledger.csv / LEDGER.md",
-                         description="Collect every closing table and inputs table of executed notebooks.")
-    led.add_argument("paths", metavar="PATH", nargs="*",
-                     help="notebooks, or run-command output folders (their notebooks/); "
-                          "default: the committed notebooks")
+    led = sub.add_parser(
+        "ledger",
+        help="collect the notebooks' closing tables into ledger.csv / LEDGER.md",
+        description="Collect every closing table and inputs table of executed notebooks.",
+    )
+    led.add_argument(
+        "paths",
+        metavar="PATH",
+        nargs="*",
+        help="notebooks, or run-command output folders (their notebooks/); "
+        "default: the committed notebooks",
+    )
     led.add_argument("--csv", metavar="FILE", help="write the ledger as CSV here")
     led.add_argument("--md", metavar="FILE", help="write the per-chapter summary (LEDGER.md) here")
     for p in (br, bm):
         p.add_argument("--out", metavar="DIR", help="output folder (default: runs/batch-<command>)")
-        p.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="an existing Dask scheduler (default: a LocalCluster)")
-        p.add_argument("--workers", type=int, help="LocalCluster worker processes (default: the machine's cores)")
+        p.add_argument(
+            "--scheduler",
+            metavar="tcp://HOST:PORT",
+            help="an existing Dask scheduler (default: a LocalCluster)",
+        )
+        p.add_argument(
+            "--workers",
+            type=int,
+            help="LocalCluster worker processes (default: the machine's cores)",
+        )
     return parser
 
 
@@ -92,19 +156,35 @@ def _batch(args) -> int:
 
     out = resolve(args.out) if args.out else ROOT / "runs" / f"batch-{args.batch_command}"
     if args.batch_command == "run":
-        items = [batch.dataset_item(resolve(d).name, str(resolve(d)), args.parameter, args.only) for d in args.datasets]
+        items = [
+            batch.dataset_item(resolve(d).name, str(resolve(d)), args.parameter, args.only)
+            for d in args.datasets
+        ]
         manifests = batch.run_items(items, out, scheduler=args.scheduler, workers=args.workers)
         for m in manifests:
-            print(f"  {m['name']}: {m['status']}" + (f" ({m['error']})" if m["status"] != "ok" else ""))
+            print(
+                f"  {m['name']}: {m['status']}"
+                + (f" ({m['error']})" if m["status"] != "ok" else "")
+            )
         return 0 if all(m["status"] == "ok" for m in manifests) else 1
     setup = load_setup(args.dataset)
-    study = montecarlo.free_run_study(setup, runs=args.runs, chunk=args.chunk, out_dir=out / "items",
-                                      scheduler=args.scheduler, workers=args.workers, duration_s=args.duration,
-                                      settled_after_s=args.settled, seed=args.seed)
+    study = montecarlo.free_run_study(
+        setup,
+        runs=args.runs,
+        chunk=args.chunk,
+        out_dir=out / "items",
+        scheduler=args.scheduler,
+        workers=args.workers,
+        duration_s=args.duration,
+        settled_after_s=args.settled,
+        seed=args.seed,
+    )
     write_json(out / "montecarlo.json", {"dataset": str(resolve(args.dataset)), "study": study})
     for k, r in study.items():
-        print(f"  {k}: T = {r['threshold']:g}: {r['alarms']}/{r['runs']} runs alarm, rate {r['rate']:.2g} "
-              f"[{r['ci_low']:.2g}, {r['ci_high']:.2g}]; T at 1e-3: {r['thresholds_at_rate'][-1]['estimate']:.4g}")
+        print(
+            f"  {k}: T = {r['threshold']:g}: {r['alarms']}/{r['runs']} runs alarm, rate {r['rate']:.2g} "
+            f"[{r['ci_low']:.2g}, {r['ci_high']:.2g}]; T at 1e-3: {r['thresholds_at_rate'][-1]['estimate']:.4g}"
+        )
     print(f"done: {out / 'montecarlo.json'}")
     return 0
 
@@ -124,7 +204,9 @@ def _ledger(args) -> int:
             continue
         path = Path(given).resolve()
         if path.is_dir():
-            frames.append(ledger.collect(sorted((path / "notebooks").glob("*.ipynb")), run=path.name))
+            frames.append(
+                ledger.collect(sorted((path / "notebooks").glob("*.ipynb")), run=path.name)
+            )
         elif path.is_file():
             frames.append(ledger.collect([path], run=path.parent.name))
         else:

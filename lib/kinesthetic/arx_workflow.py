@@ -65,31 +65,59 @@ class Identified:
         """The model entry of ``04_arx_identification.json`` (keys read by notebook 05)."""
         mdl = self.model
         entry = {
-            "order_sweep": self.sweep.table[["n", "sse", "improvement", "aic", "fpe", "mdl"]].to_dict("records"),
-            "selected_order": mdl.n, "m": mdl.m, "nk": mdl.delay, "delay": mdl.delay,
+            "order_sweep": self.sweep.table[
+                ["n", "sse", "improvement", "aic", "fpe", "mdl"]
+            ].to_dict("records"),
+            "selected_order": mdl.n,
+            "m": mdl.m,
+            "nk": mdl.delay,
+            "delay": mdl.delay,
             "selection_used": self.selection_used,
-            "rule_choice": {"n": self.sweep.selected_order, "m": self.sweep.selected_order,
-                            "nk": self.sweep.selected.delay, "stop_rule_fired": self.sweep.stopped},
-            "stop_rule_fired": self.sweep.stopped, "criteria_orders": self.sweep.by_criterion,
+            "rule_choice": {
+                "n": self.sweep.selected_order,
+                "m": self.sweep.selected_order,
+                "nk": self.sweep.selected.delay,
+                "stop_rule_fired": self.sweep.stopped,
+            },
+            "stop_rule_fired": self.sweep.stopped,
+            "criteria_orders": self.sweep.by_criterion,
             "delay_estimate": self.delay_estimate[0],
-            "A": mdl.A, "B": mdl.B, "dt_s": mdl.dt, "param_std": mdl.param_std, "param_cov": mdl.cov.tolist(),
-            "param_names": [f"a{i}" for i in range(1, mdl.n + 1)] + [f"b{j}" for j in range(mdl.delay, mdl.delay + mdl.m)],
-            "noise_std": float(np.sqrt(mdl.noise_variance)), "dcgain": mdl.dcgain(),
+            "A": mdl.A,
+            "B": mdl.B,
+            "dt_s": mdl.dt,
+            "param_std": mdl.param_std,
+            "param_cov": mdl.cov.tolist(),
+            "param_names": [f"a{i}" for i in range(1, mdl.n + 1)]
+            + [f"b{j}" for j in range(mdl.delay, mdl.delay + mdl.m)],
+            "noise_std": float(np.sqrt(mdl.noise_variance)),
+            "dcgain": mdl.dcgain(),
             "offsets": self.offsets.to_dict(),
-            "residual_whiteness_pass": self.whiteness.passed, "cross_correlation_pass": self.cross.passed,
+            "residual_whiteness_pass": self.whiteness.passed,
+            "cross_correlation_pass": self.cross.passed,
             "input_range": list(self.input_range),
             **self.verdict.to_dict(),
         }
         if self.selection is not None:
             n, m, nk = self.selection.chosen
             bn, bm, bnk = self.selection.best
-            entry["validation_choice"] = {"n": n, "m": m, "nk": nk, "fit_percent": self.selection.fit(self.selection.chosen),
-                                          "best": {"n": bn, "m": bm, "nk": bnk,
-                                                   "fit_percent": self.selection.fit(self.selection.best)},
-                                          "parsimony_pct": self.selection.parsimony_pct,
-                                          "grid": {"n": sorted(set(self.selection.table.n)),
-                                                   "m": sorted(set(self.selection.table.m)),
-                                                   "nk": sorted(set(self.selection.table.nk))}}
+            entry["validation_choice"] = {
+                "n": n,
+                "m": m,
+                "nk": nk,
+                "fit_percent": self.selection.fit(self.selection.chosen),
+                "best": {
+                    "n": bn,
+                    "m": bm,
+                    "nk": bnk,
+                    "fit_percent": self.selection.fit(self.selection.best),
+                },
+                "parsimony_pct": self.selection.parsimony_pct,
+                "grid": {
+                    "n": sorted(set(self.selection.table.n)),
+                    "m": sorted(set(self.selection.table.m)),
+                    "nk": sorted(set(self.selection.table.nk)),
+                },
+            }
         if self.fit_simulated is not None:
             entry["fit_percent_validation"] = self.fit_simulated
             entry["fit_percent_validation_one_step"] = self.fit_one_step
@@ -133,7 +161,9 @@ def identify(
     if selection not in SELECTIONS:
         raise ValueError(f"selection={selection!r}: expected one of {SELECTIONS}")
     if int(delay) != delay or delay < 0:
-        raise ValueError(f"delay={delay!r}: expected an integer number of samples >= 1, or 0 for the estimate")
+        raise ValueError(
+            f"delay={delay!r}: expected an integer number of samples >= 1, or 0 for the estimate"
+        )
     if int(max_delay) != max_delay or max_delay < 1:
         raise ValueError(f"max_delay={max_delay!r}: expected an integer number of samples >= 1")
     off = remove_offsets(estimation.t_s, estimation.p, estimation.y, offsets)
@@ -142,24 +172,56 @@ def identify(
     if validation is not None:
         off_v = remove_offsets(validation.t_s, validation.p, validation.y, offsets)
         u_v, y_v = off_v.apply(validation.t_s, validation.p, validation.y)
-    nk_est = structure.estimate_delay(y, u, int(max_delay), n=min(2, max_order), m=min(2, max_order))
+    nk_est = structure.estimate_delay(
+        y, u, int(max_delay), n=min(2, max_order), m=min(2, max_order)
+    )
     delay = nk_est[0] if delay == 0 else delay
     sweep = sysid.order_sweep(y, u, max_order, stop_improvement, delay=delay, dt=estimation.dt_s)
     sel = None
     if validation is not None and selection == "validation":
-        sel = structure.select_structure(y, u, y_v, u_v, range(1, max_order + 1), range(1, max_order + 1),
-                                         range(1, int(max_delay) + 1), dt=estimation.dt_s, parsimony_pct=parsimony_pct)
+        sel = structure.select_structure(
+            y,
+            u,
+            y_v,
+            u_v,
+            range(1, max_order + 1),
+            range(1, max_order + 1),
+            range(1, int(max_delay) + 1),
+            dt=estimation.dt_s,
+            parsimony_pct=parsimony_pct,
+        )
         model, used = sel.model, "validation"
     else:
-        model, used = sysid.fit_arx(y, u, sweep.selected_order, delay=delay, dt=estimation.dt_s), "rule"
+        model, used = (
+            sysid.fit_arx(y, u, sweep.selected_order, delay=delay, dt=estimation.dt_s),
+            "rule",
+        )
     fit_sim = fit_one = None
     if validation is not None:
         fit_sim, fit_one = structure.simulation_fit(model, y_v, u_v, model.max_lag)
     e = model.residuals(y, u)
     white = sysid.whiteness_test(e, resid_lags, confidence)
-    cross = sysid.cross_correlation_test(e, u[model.max_lag:], resid_lags, confidence)
-    verdict = model_quality.assess(model, estimation.p, fit_sim, white, cross, fit_ok_pct=fit_ok_pct)
-    return Identified(name=name, offsets=off, offsets_validation=off_v, u=u, y=y, u_val=u_v, y_val=y_v,
-                      input_range=(float(estimation.p.min()), float(estimation.p.max())), sweep=sweep,
-                      delay_estimate=nk_est, selection=sel, selection_used=used, model=model,
-                      fit_simulated=fit_sim, fit_one_step=fit_one, whiteness=white, cross=cross, verdict=verdict)
+    cross = sysid.cross_correlation_test(e, u[model.max_lag :], resid_lags, confidence)
+    verdict = model_quality.assess(
+        model, estimation.p, fit_sim, white, cross, fit_ok_pct=fit_ok_pct
+    )
+    return Identified(
+        name=name,
+        offsets=off,
+        offsets_validation=off_v,
+        u=u,
+        y=y,
+        u_val=u_v,
+        y_val=y_v,
+        input_range=(float(estimation.p.min()), float(estimation.p.max())),
+        sweep=sweep,
+        delay_estimate=nk_est,
+        selection=sel,
+        selection_used=used,
+        model=model,
+        fit_simulated=fit_sim,
+        fit_one_step=fit_one,
+        whiteness=white,
+        cross=cross,
+        verdict=verdict,
+    )

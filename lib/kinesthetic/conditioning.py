@@ -20,7 +20,14 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-__all__ = ["OFFSET_METHODS", "Offsets", "Resampling", "check_time_units", "remove_offsets", "uniform_time"]
+__all__ = [
+    "OFFSET_METHODS",
+    "Offsets",
+    "Resampling",
+    "check_time_units",
+    "remove_offsets",
+    "uniform_time",
+]
 
 OFFSET_METHODS = ("none", "mean", "linear")
 
@@ -43,10 +50,16 @@ def check_time_units(t: ArrayLike, where: str, max_step_s: float = 1.0) -> None:
     if h <= max_step_s:
         return
     looks_ms = 1.0 <= h <= 1000.0 and np.allclose(t, np.round(t), atol=1e-6 * max(1.0, h))
-    hint = (f"the values ({t[0]:g} … {t[-1]:g}) look like milliseconds: divide the column by 1000 "
-            f"(a {h:g} ms step)" if looks_ms else "check the time unit (seconds are expected)")
-    raise ValueError(f"{where}: median sample step {h:g} s is above {max_step_s:g} s; {hint}, "
-                     "or raise max_step_s if the record really is this slow")
+    hint = (
+        f"the values ({t[0]:g} … {t[-1]:g}) look like milliseconds: divide the column by 1000 "
+        f"(a {h:g} ms step)"
+        if looks_ms
+        else "check the time unit (seconds are expected)"
+    )
+    raise ValueError(
+        f"{where}: median sample step {h:g} s is above {max_step_s:g} s; {hint}, "
+        "or raise max_step_s if the record really is this slow"
+    )
 
 
 @dataclass(frozen=True)
@@ -68,8 +81,13 @@ class Resampling:
 
     def to_dict(self) -> dict:
         """JSON form."""
-        return {"h_s": self.h, "max_step_deviation": self.max_deviation, "resampled": self.resampled,
-                "samples_in": self.n_in, "samples_out": self.n_out}
+        return {
+            "h_s": self.h,
+            "max_step_deviation": self.max_deviation,
+            "resampled": self.resampled,
+            "samples_in": self.n_in,
+            "samples_out": self.n_out,
+        }
 
 
 def uniform_time(
@@ -97,7 +115,9 @@ def uniform_time(
     Used in: kinesthetic.io.identification (notebooks/04_arx_identification.ipynb).
     """
     if not 0.0 <= jitter < 0.5:
-        raise ValueError(f"resample_jitter={jitter!r}: expected a fraction of the sample period in [0, 0.5)")
+        raise ValueError(
+            f"resample_jitter={jitter!r}: expected a fraction of the sample period in [0, 0.5)"
+        )
     t = np.asarray(t, dtype=float)
     if t.size < 2:
         raise ValueError(f"{where}: needs at least two samples")
@@ -112,12 +132,16 @@ def uniform_time(
     if worst <= strict_rtol + 1e-9 / h:
         return t, signals, Resampling(h, worst, False, t.size, t.size)
     if worst > jitter:
-        allowed = (f"resample_jitter={jitter:g} (strict: {strict_rtol:g})" if jitter > 0
-                   else f"the strict {strict_rtol:g} (resample_jitter=0)")
+        allowed = (
+            f"resample_jitter={jitter:g} (strict: {strict_rtol:g})"
+            if jitter > 0
+            else f"the strict {strict_rtol:g} (resample_jitter=0)"
+        )
         raise ValueError(
             f"{where}: irregular sample time, largest deviation {100 * worst:.3g} % of the median step "
             f"{h:.6g} s (step {d[k]:.6g} s at sample {k + 1}); exceeds {allowed}. "
-            "Raise resample_jitter to resample onto a uniform grid if this is logger jitter")
+            "Raise resample_jitter to resample onto a uniform grid if this is logger jitter"
+        )
     n_out = int(np.floor((t[-1] - t[0]) / h + 1e-9)) + 1
     grid = t[0] + h * np.arange(n_out)
     out = {name: np.interp(grid, t, np.asarray(x, dtype=float)) for name, x in signals.items()}
@@ -144,16 +168,24 @@ class Offsets:
     def apply(self, t: ArrayLike, u: ArrayLike, y: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """(u_dev, y_dev) = (u − u_offset − u_trend·(t − t_mid), y − y_offset − y_trend·(t − t_mid))."""
         dt = np.asarray(t, dtype=float) - self.t_mid
-        return (np.asarray(u, dtype=float) - self.u - self.u_trend_per_s * dt,
-                np.asarray(y, dtype=float) - self.y - self.y_trend_per_s * dt)
+        return (
+            np.asarray(u, dtype=float) - self.u - self.u_trend_per_s * dt,
+            np.asarray(y, dtype=float) - self.y - self.y_trend_per_s * dt,
+        )
 
     def to_dict(self) -> dict:
         """JSON form, with the rule that applies it."""
-        return {"method": self.method, "u": self.u, "y": self.y, "u_trend_per_s": self.u_trend_per_s,
-                "y_trend_per_s": self.y_trend_per_s, "t_mid_s": self.t_mid,
-                "apply": "u_dev = u - u_offset - u_trend_per_s*(t - t_mid_s); "
-                         "y_dev = y - y_offset - y_trend_per_s*(t - t_mid_s); "
-                         "the model A(z) y_dev = B(z) u_dev; absolute y = y_offset + y_dev"}
+        return {
+            "method": self.method,
+            "u": self.u,
+            "y": self.y,
+            "u_trend_per_s": self.u_trend_per_s,
+            "y_trend_per_s": self.y_trend_per_s,
+            "t_mid_s": self.t_mid,
+            "apply": "u_dev = u - u_offset - u_trend_per_s*(t - t_mid_s); "
+            "y_dev = y - y_offset - y_trend_per_s*(t - t_mid_s); "
+            "the model A(z) y_dev = B(z) u_dev; absolute y = y_offset + y_dev",
+        }
 
 
 def remove_offsets(t: ArrayLike, u: ArrayLike, y: ArrayLike, method: str = "mean") -> Offsets:

@@ -35,8 +35,18 @@ import pandas as pd
 from kinesthetic.detection import DEBOUNCE, EdgeDetector
 from kinesthetic.scenes import Scene
 
-__all__ = ["transitions", "detection_times", "replay_edges", "edge_events", "true_edges",
-           "reach_from", "edge_event_errors", "detected_blocks", "run_threshold", "run_scene"]
+__all__ = [
+    "transitions",
+    "detection_times",
+    "replay_edges",
+    "edge_events",
+    "true_edges",
+    "reach_from",
+    "edge_event_errors",
+    "detected_blocks",
+    "run_threshold",
+    "run_scene",
+]
 
 
 def _bool_array(flag: Sequence[bool], name: str) -> np.ndarray:
@@ -45,7 +55,9 @@ def _bool_array(flag: Sequence[bool], name: str) -> np.ndarray:
         raise ValueError(f"{name}: expected a 1-D boolean sequence, got shape {a.shape}")
     if a.dtype != bool:
         if not np.isin(a, [0, 1]).all():
-            raise ValueError(f"{name}: expected booleans (or 0/1), got values {np.unique(a)[:5].tolist()}")
+            raise ValueError(
+                f"{name}: expected booleans (or 0/1), got values {np.unique(a)[:5].tolist()}"
+            )
         a = a.astype(bool)
     return a
 
@@ -81,7 +93,9 @@ def detection_times(log: pd.DataFrame, column: str = "touch") -> np.ndarray:
     """
     for c in ("t_s", column):
         if c not in log.columns:
-            raise KeyError(f"detection_times: the log has no column {c!r}; columns: {list(log.columns)}")
+            raise KeyError(
+                f"detection_times: the log has no column {c!r}; columns: {list(log.columns)}"
+            )
     rises, _ = transitions(log[column].to_numpy())
     return log["t_s"].to_numpy(dtype=float)[rises]
 
@@ -120,14 +134,22 @@ def edge_events(log: pd.DataFrame, position: str = "x_m", column: str = "touch")
     """
     for c in ("t_s", position, column):
         if c not in log.columns:
-            raise KeyError(f"edge_events: the log has no column {c!r}; columns: {list(log.columns)}")
+            raise KeyError(
+                f"edge_events: the log has no column {c!r}; columns: {list(log.columns)}"
+            )
     rises, falls = transitions(log[column].to_numpy())
     k = np.concatenate([rises, falls])
     kind = np.array(["front"] * rises.size + ["back"] * falls.size)
     order = np.argsort(k, kind="stable")
     k, kind = k[order], kind[order]
-    return pd.DataFrame({"edge": kind, "k": k, "t_s": log["t_s"].to_numpy(float)[k],
-                         "position_m": log[position].to_numpy(float)[k]})
+    return pd.DataFrame(
+        {
+            "edge": kind,
+            "k": k,
+            "t_s": log["t_s"].to_numpy(float)[k],
+            "position_m": log[position].to_numpy(float)[k],
+        }
+    )
 
 
 def true_edges(scene, axis: str = "x", merge_touching: bool = False) -> pd.DataFrame:
@@ -149,15 +171,28 @@ def true_edges(scene, axis: str = "x", merge_touching: bool = False) -> pd.DataF
     if axis not in ("x", "y"):
         raise ValueError(f"true_edges(axis={axis!r}): expected 'x' or 'y'")
     i = 0 if axis == "x" else 2
-    rows = sorted(({"object": o.name, "height_m": float(o.height), "front_m": float(o.footprint[i]),
-                    "back_m": float(o.footprint[i + 1])} for o in scene.objects), key=lambda r: r["front_m"])
+    rows = sorted(
+        (
+            {
+                "object": o.name,
+                "height_m": float(o.height),
+                "front_m": float(o.footprint[i]),
+                "back_m": float(o.footprint[i + 1]),
+            }
+            for o in scene.objects
+        ),
+        key=lambda r: r["front_m"],
+    )
     if merge_touching:
         merged: list[dict] = []
         for r in rows:
             if merged and r["front_m"] <= merged[-1]["back_m"] + 1e-9:
                 m = merged[-1]
-                m.update(object=f"{m['object']}+{r['object']}", height_m=max(m["height_m"], r["height_m"]),
-                         back_m=max(m["back_m"], r["back_m"]))
+                m.update(
+                    object=f"{m['object']}+{r['object']}",
+                    height_m=max(m["height_m"], r["height_m"]),
+                    back_m=max(m["back_m"], r["back_m"]),
+                )
             else:
                 merged.append(dict(r))
         rows = merged
@@ -168,16 +203,25 @@ def _paired(events: pd.DataFrame, edges: pd.DataFrame) -> pd.DataFrame:
     n_front = int((events["edge"] == "front").sum())
     n_back = int((events["edge"] == "back").sum())
     if n_front != len(edges) or n_back != len(edges):
-        raise ValueError(f"edge_event_errors: {n_front} front and {n_back} back events for "
-                         f"{len(edges)} objects ({list(edges['object'])}); expected one front and "
-                         f"one back edge per object")
+        raise ValueError(
+            f"edge_event_errors: {n_front} front and {n_back} back events for "
+            f"{len(edges)} objects ({list(edges['object'])}); expected one front and "
+            f"one back edge per object"
+        )
     rows = []
     for kind, col in (("front", "front_m"), ("back", "back_m")):
         ev = events[events["edge"] == kind].reset_index(drop=True)
         for j in range(len(edges)):
-            rows.append({"object": edges["object"][j], "height_m": edges["height_m"][j], "edge": kind,
-                         "t_s": float(ev["t_s"][j]), "base_m": float(ev["position_m"][j]),
-                         "true_m": float(edges[col][j])})
+            rows.append(
+                {
+                    "object": edges["object"][j],
+                    "height_m": edges["height_m"][j],
+                    "edge": kind,
+                    "t_s": float(ev["t_s"][j]),
+                    "base_m": float(ev["position_m"][j]),
+                    "true_m": float(edges[col][j]),
+                }
+            )
     return pd.DataFrame(rows)
 
 
@@ -200,14 +244,19 @@ def reach_from(events: pd.DataFrame, edges: pd.DataFrame, reference: str) -> dic
     """
     p = _paired(events, edges)
     if reference not in set(p["object"]):
-        raise ValueError(f"reach_from(reference={reference!r}): not an object of the scene; "
-                         f"objects: {list(edges['object'])}")
+        raise ValueError(
+            f"reach_from(reference={reference!r}): not an object of the scene; "
+            f"objects: {list(edges['object'])}"
+        )
     r = p[p["object"] == reference].set_index("edge")
-    return {kind: float(r.loc[kind, "base_m"] - r.loc[kind, "true_m"]) for kind in ("front", "back")}
+    return {
+        kind: float(r.loc[kind, "base_m"] - r.loc[kind, "true_m"]) for kind in ("front", "back")
+    }
 
 
-def edge_event_errors(events: pd.DataFrame, edges: pd.DataFrame,
-                      reach: dict[str, float]) -> pd.DataFrame:
+def edge_event_errors(
+    events: pd.DataFrame, edges: pd.DataFrame, reach: dict[str, float]
+) -> pd.DataFrame:
     """Detected edge positions against the true edges.
 
     The i-th front (back) event is paired with the i-th object's front (back) edge; the detected
@@ -228,15 +277,19 @@ def edge_event_errors(events: pd.DataFrame, edges: pd.DataFrame,
     """
     missing = {"front", "back"} - set(reach)
     if missing:
-        raise ValueError(f"edge_event_errors: reach has no {sorted(missing)} entry; "
-                         f"expected keys 'front' and 'back'")
+        raise ValueError(
+            f"edge_event_errors: reach has no {sorted(missing)} entry; "
+            f"expected keys 'front' and 'back'"
+        )
     p = _paired(events, edges)
     p["detected_m"] = p["base_m"] - p["edge"].map(reach)
     p["error_mm"] = 1e3 * (p["detected_m"] - p["true_m"])
     return p[["object", "height_m", "edge", "t_s", "base_m", "detected_m", "true_m", "error_mm"]]
 
 
-def detected_blocks(log: pd.DataFrame, position: str = "x_m", column: str = "touch") -> pd.DataFrame:
+def detected_blocks(
+    log: pd.DataFrame, position: str = "x_m", column: str = "touch"
+) -> pd.DataFrame:
     """The objects a drag found: each rise of ``column`` paired with the next fall.
 
     Args:
@@ -251,21 +304,37 @@ def detected_blocks(log: pd.DataFrame, position: str = "x_m", column: str = "tou
     Used in: notebooks/07_contact_tasks.ipynb.
     """
     if "error" not in log.columns:
-        raise KeyError(f"detected_blocks: the log has no column 'error'; columns: {list(log.columns)}")
+        raise KeyError(
+            f"detected_blocks: the log has no column 'error'; columns: {list(log.columns)}"
+        )
     for c in ("t_s", position, column):
         if c not in log.columns:
-            raise KeyError(f"detected_blocks: the log has no column {c!r}; columns: {list(log.columns)}")
-    t, pos, err = log["t_s"].to_numpy(float), log[position].to_numpy(float), log["error"].to_numpy(float)
+            raise KeyError(
+                f"detected_blocks: the log has no column {c!r}; columns: {list(log.columns)}"
+            )
+    t, pos, err = (
+        log["t_s"].to_numpy(float),
+        log[position].to_numpy(float),
+        log["error"].to_numpy(float),
+    )
     rises, falls = transitions(log[column].to_numpy())
     rows = []
     for a in rises:
         later = falls[falls > a]
         b = int(later[0]) if later.size else None
-        rows.append({"front_m": pos[a], "back_m": pos[b] if b is not None else np.nan,
-                     "t_front_s": t[a], "t_back_s": t[b] if b is not None else np.nan,
-                     "length_m": abs(pos[b] - pos[a]) if b is not None else np.nan,
-                     "mean_error": float(np.mean(err[a:b]))})
-    return pd.DataFrame(rows, columns=["front_m", "back_m", "t_front_s", "t_back_s", "length_m", "mean_error"])
+        rows.append(
+            {
+                "front_m": pos[a],
+                "back_m": pos[b] if b is not None else np.nan,
+                "t_front_s": t[a],
+                "t_back_s": t[b] if b is not None else np.nan,
+                "length_m": abs(pos[b] - pos[a]) if b is not None else np.nan,
+                "mean_error": float(np.mean(err[a:b])),
+            }
+        )
+    return pd.DataFrame(
+        rows, columns=["front_m", "back_m", "t_front_s", "t_back_s", "length_m", "mean_error"]
+    )
 
 
 def run_threshold(meta: pd.DataFrame, run: str, thresholds: Mapping[str, float]) -> float:
@@ -285,8 +354,10 @@ def run_threshold(meta: pd.DataFrame, run: str, thresholds: Mapping[str, float])
     kind = row.get("reference_kind", "")
     if kind in thresholds:
         return float(thresholds[kind])
-    raise KeyError(f"run {run!r}: no threshold in runs_meta.csv and none in setup.json for reference kind "
-                   f"{kind!r} (declared: {list(thresholds)})")
+    raise KeyError(
+        f"run {run!r}: no threshold in runs_meta.csv and none in setup.json for reference kind "
+        f"{kind!r} (declared: {list(thresholds)})"
+    )
 
 
 def run_scene(meta: pd.DataFrame, run: str, setup) -> Scene | None:

@@ -86,7 +86,9 @@ class DiscreteController:
         den = np.atleast_1d(np.asarray(den, dtype=float))
         den = np.trim_zeros(den, "f")
         if den.size == 0 or not np.isfinite(den).all() or not np.isfinite(num).all():
-            raise ValueError(f"DiscreteController: den={den.tolist()} / num={num.tolist()} must be finite, den non-zero")
+            raise ValueError(
+                f"DiscreteController: den={den.tolist()} / num={num.tolist()} must be finite, den non-zero"
+            )
         num = np.trim_zeros(num, "f") if np.any(num) else np.zeros(1)
         if num.size > den.size:
             raise ValueError(
@@ -137,7 +139,9 @@ class DiscreteController:
         num = float(gain) * float(gain_scale) * np.poly(zs)
         if current_error:
             if len(zs) != 1:
-                raise ValueError("double_integrator(current_error=True): only for one zero (two zeros are biproper already)")
+                raise ValueError(
+                    "double_integrator(current_error=True): only for one zero (two zeros are biproper already)"
+                )
             num = np.append(num, 0.0)
         return cls(num, [1.0, -2.0, 1.0], dt, u_min=u_min, u_max=u_max, antiwindup=antiwindup)
 
@@ -168,8 +172,10 @@ class DiscreteController:
         return ct.tf(self.num, self.den, self.dt)
 
     def __repr__(self) -> str:
-        return (f"DiscreteController(num={np.round(self.num, 6).tolist()}, den={np.round(self.den, 6).tolist()}, "
-                f"dt={self.dt}, u_min={self.u_min}, u_max={self.u_max}, antiwindup={self.antiwindup})")
+        return (
+            f"DiscreteController(num={np.round(self.num, 6).tolist()}, den={np.round(self.den, 6).tolist()}, "
+            f"dt={self.dt}, u_min={self.u_min}, u_max={self.u_max}, antiwindup={self.antiwindup})"
+        )
 
 
 class SaveFreezeRestore:
@@ -199,7 +205,9 @@ class SaveFreezeRestore:
 
     uses_contact = True
 
-    def __init__(self, controller: DiscreteController, save_below: float = 0.25, *, hold: str = "last") -> None:
+    def __init__(
+        self, controller: DiscreteController, save_below: float = 0.25, *, hold: str = "last"
+    ) -> None:
         if not save_below > 0:
             raise ValueError(f"SaveFreezeRestore: save_below={save_below!r} must be > 0")
         if hold not in ("last", "saved"):
@@ -298,8 +306,13 @@ def discretize(
 
     Dissertation: §5.3.1 ("forward approximation method").
     """
-    methods = {"forward": "euler", "euler": "euler", "zoh": "zoh", "tustin": "tustin",
-               "backward_diff": "backward_diff"}
+    methods = {
+        "forward": "euler",
+        "euler": "euler",
+        "zoh": "zoh",
+        "tustin": "tustin",
+        "backward_diff": "backward_diff",
+    }
     if method not in methods:
         raise ValueError(f"discretize(method={method!r}): expected one of {sorted(methods)}")
     if not (dt > 0):
@@ -322,22 +335,36 @@ def from_entry(entry: dict) -> DiscreteController | SaveFreezeRestore:
     Used in: notebooks/03–08 (the logged runs' controller, replayed or simulated).
     """
     lo, hi = entry.get("limits", (-math.inf, math.inf))
-    base = DiscreteController(entry["num"], entry["den"], entry["h_s"], u_min=lo, u_max=hi,
-                              antiwindup=entry.get("antiwindup", "clamp") != "none")
+    base = DiscreteController(
+        entry["num"],
+        entry["den"],
+        entry["h_s"],
+        u_min=lo,
+        u_max=hi,
+        antiwindup=entry.get("antiwindup", "clamp") != "none",
+    )
     if entry.get("antiwindup") == "save_freeze_restore":
-        return SaveFreezeRestore(base, save_below=entry.get("save_below", 0.25), hold=entry.get("hold", "last"))
+        return SaveFreezeRestore(
+            base, save_below=entry.get("save_below", 0.25), hold=entry.get("hold", "last")
+        )
     return base
 
 
 def to_entry(controller: DiscreteController | SaveFreezeRestore, description: str = "") -> dict:
     """The setup.json entry of ``controller`` (:func:`from_entry` rebuilds it exactly)."""
     inner = controller.inner if isinstance(controller, SaveFreezeRestore) else controller
-    entry = {"num": inner.num.tolist(), "den": inner.den.tolist(), "h_s": inner.dt,
-             "antiwindup": "clamp" if inner.antiwindup else "none"}
+    entry = {
+        "num": inner.num.tolist(),
+        "den": inner.den.tolist(),
+        "h_s": inner.dt,
+        "antiwindup": "clamp" if inner.antiwindup else "none",
+    }
     if math.isfinite(inner.u_min) and math.isfinite(inner.u_max):
         entry["limits"] = [inner.u_min, inner.u_max]
     if isinstance(controller, SaveFreezeRestore):
-        entry.update(antiwindup="save_freeze_restore", save_below=controller.save_below, hold=controller.hold)
+        entry.update(
+            antiwindup="save_freeze_restore", save_below=controller.save_below, hold=controller.hold
+        )
     if description:
         entry["description"] = description
     return entry

@@ -63,12 +63,18 @@ class Spec:
     def __post_init__(self) -> None:
         if not (isinstance(self.zeta_min, (int, float)) and 0.0 < self.zeta_min < 1.0):
             raise ValueError(f"spec zeta_min={self.zeta_min!r}: expected a damping ratio in (0, 1)")
-        if not (isinstance(self.settling_s, (int, float)) and math.isfinite(self.settling_s)
-                and self.settling_s > 0):
+        if not (
+            isinstance(self.settling_s, (int, float))
+            and math.isfinite(self.settling_s)
+            and self.settling_s > 0
+        ):
             raise ValueError(f"spec settling_s={self.settling_s!r}: expected a positive time in s")
         if self.overshoot_pct is not None and not (
-                isinstance(self.overshoot_pct, (int, float)) and self.overshoot_pct >= 0):
-            raise ValueError(f"spec overshoot_pct={self.overshoot_pct!r}: expected None or a percentage >= 0")
+            isinstance(self.overshoot_pct, (int, float)) and self.overshoot_pct >= 0
+        ):
+            raise ValueError(
+                f"spec overshoot_pct={self.overshoot_pct!r}: expected None or a percentage >= 0"
+            )
 
 
 def spec_from_dict(d: Mapping) -> Spec:
@@ -78,8 +84,10 @@ def spec_from_dict(d: Mapping) -> Spec:
     """
     allowed = {"zeta_min", "settling_s", "overshoot_pct"}
     if not isinstance(d, Mapping) or set(d) - allowed or not {"zeta_min", "settling_s"} <= set(d):
-        raise ValueError(f"parameter spec={d!r}: expected a dict with keys zeta_min, settling_s "
-                         f"and optionally overshoot_pct")
+        raise ValueError(
+            f"parameter spec={d!r}: expected a dict with keys zeta_min, settling_s "
+            f"and optionally overshoot_pct"
+        )
     return Spec(**dict(d))
 
 
@@ -95,34 +103,47 @@ def check_plant(plant: ct.TransferFunction, name: str = "plant") -> ct.TransferF
         raise ValueError(f"{name}: expected a SISO transfer function")
     dt = plant.dt
     if dt is None or dt is True or dt is False or not (float(dt) > 0 and math.isfinite(float(dt))):
-        raise ValueError(f"{name}: expected a discrete-time plant with a sample time dt > 0 (s), "
-                         f"got dt={dt!r} (continuous plants must be discretised first, e.g. ct.c2d)")
+        raise ValueError(
+            f"{name}: expected a discrete-time plant with a sample time dt > 0 (s), "
+            f"got dt={dt!r} (continuous plants must be discretised first, e.g. ct.c2d)"
+        )
     num, den = plant_polys(plant)
     if len(num) > len(den):
-        raise ValueError(f"{name}: not proper (numerator degree {len(num) - 1} > denominator "
-                         f"degree {len(den) - 1}); a sampled plant must be proper")
+        raise ValueError(
+            f"{name}: not proper (numerator degree {len(num) - 1} > denominator "
+            f"degree {len(den) - 1}); a sampled plant must be proper"
+        )
     return plant
 
 
-def discrete_plant(num: Sequence[float], den: Sequence[float], dt: float,
-                   name: str = "plant") -> ct.TransferFunction:
+def discrete_plant(
+    num: Sequence[float], den: Sequence[float], dt: float, name: str = "plant"
+) -> ct.TransferFunction:
     """G(z) = num(z)/den(z) (coefficients highest power first), checked by :func:`check_plant`.
 
     Used in: notebooks/05_root_locus_tuning.ipynb.
     """
     num_a = np.atleast_1d(np.asarray(num, dtype=float))
     den_a = np.atleast_1d(np.asarray(den, dtype=float))
-    if num_a.ndim != 1 or den_a.ndim != 1 or not (np.isfinite(num_a).all() and np.isfinite(den_a).all()):
+    if (
+        num_a.ndim != 1
+        or den_a.ndim != 1
+        or not (np.isfinite(num_a).all() and np.isfinite(den_a).all())
+    ):
         raise ValueError(f"{name}: num and den must be finite 1-D coefficient lists")
     if not np.any(den_a) or not np.any(num_a):
         raise ValueError(f"{name}: num and den must not be all zero")
     if not isinstance(dt, (int, float)) or isinstance(dt, bool) or not dt > 0:
-        raise ValueError(f"{name}: dt={dt!r}: expected the sample time in s (> 0); "
-                         f"continuous plants must be discretised first")
+        raise ValueError(
+            f"{name}: dt={dt!r}: expected the sample time in s (> 0); "
+            f"continuous plants must be discretised first"
+        )
     num_a, den_a = np.trim_zeros(num_a, "f"), np.trim_zeros(den_a, "f")
     if len(num_a) > len(den_a):
-        raise ValueError(f"{name}: not proper (numerator degree {len(num_a) - 1} > denominator "
-                         f"degree {len(den_a) - 1})")
+        raise ValueError(
+            f"{name}: not proper (numerator degree {len(num_a) - 1} > denominator "
+            f"degree {len(den_a) - 1})"
+        )
     return check_plant(ct.tf(num_a, den_a, float(dt)), name)
 
 
@@ -137,7 +158,9 @@ def plant_from_dict(d: Mapping, name: str = "plant") -> ct.TransferFunction:
     return discrete_plant(d["num"], d["den"], d["dt"], name)
 
 
-def arx_plant(A: Sequence[float], B: Sequence[float], dt: float, name: str = "plant") -> ct.TransferFunction:
+def arx_plant(
+    A: Sequence[float], B: Sequence[float], dt: float, name: str = "plant"
+) -> ct.TransferFunction:
     """G(z) = B(z⁻¹)/A(z⁻¹) of an ARX model (:func:`kinesthetic.sysid.arx_tf`), checked.
 
     A = [1, a1 … an], B = [b1 … bm] for z⁻¹ … z⁻ᵐ; G is returned in positive powers of z.
@@ -151,12 +174,16 @@ def arx_plant(A: Sequence[float], B: Sequence[float], dt: float, name: str = "pl
     if not a.size or abs(a[0] - 1.0) > 1e-12 or not np.any(b):
         raise ValueError(f"{name}: expected A = [1, a1, …] (leading 1) and a non-zero B = [b1, …]")
     if not isinstance(dt, (int, float)) or isinstance(dt, bool) or not dt > 0:
-        raise ValueError(f"{name}: dt={dt!r}: expected the sample time in s (> 0); "
-                         f"continuous plants must be discretised first")
+        raise ValueError(
+            f"{name}: dt={dt!r}: expected the sample time in s (> 0); "
+            f"continuous plants must be discretised first"
+        )
     return check_plant(sysid.arx_tf(a, b, dt), name)
 
 
-def arx_coefficients(plant: ct.TransferFunction, name: str = "plant") -> tuple[list[float], list[float]]:
+def arx_coefficients(
+    plant: ct.TransferFunction, name: str = "plant"
+) -> tuple[list[float], list[float]]:
     """The inverse of :func:`arx_plant`: (A = [1, a1 … an], B = [b1 … bn]) of a strictly proper G(z).
 
     Raises:
@@ -168,8 +195,10 @@ def arx_coefficients(plant: ct.TransferFunction, name: str = "plant") -> tuple[l
     check_plant(plant, name)
     num, den = plant_polys(plant)
     if len(num) >= len(den):
-        raise ValueError(f"{name}: biproper plant (numerator degree = denominator degree); an ARX "
-                         f"model needs at least one sample of delay")
+        raise ValueError(
+            f"{name}: biproper plant (numerator degree = denominator degree); an ARX "
+            f"model needs at least one sample of delay"
+        )
     a = (den / den[0]).tolist()
     b = np.concatenate([np.zeros(len(den) - 1 - len(num)), num / den[0]]).tolist()
     return a, b
@@ -281,7 +310,9 @@ def _structure_of(zeros: Sequence[float]) -> str:
     for name, n in STRUCTURES.items():
         if n == len(zeros):
             return name
-    raise ValueError(f"zeros={list(zeros)!r}: expected 1 (one_zero) or 2 (two_zeros) controller zeros")
+    raise ValueError(
+        f"zeros={list(zeros)!r}: expected 1 (one_zero) or 2 (two_zeros) controller zeros"
+    )
 
 
 def record_samples(max_abs_pole: float, dt: float, settling_s: float | None = None) -> int:
@@ -307,8 +338,9 @@ def _violations(stable: bool, zmin: float, ts: float, os_pct: float, spec: Spec)
     return tuple(v)
 
 
-def evaluate(plant: ct.TransferFunction, gain: float, zeros: Sequence[float],
-             spec: Spec | None = None) -> Design:
+def evaluate(
+    plant: ct.TransferFunction, gain: float, zeros: Sequence[float], spec: Spec | None = None
+) -> Design:
     """Closed-loop poles, ζ, 2 % settling time, overshoot and ramp error of Dc·G in unity feedback.
 
     All computed with python-control: ``feedback``, ``poles``, ``step_info`` on a
@@ -341,11 +373,14 @@ def evaluate(plant: ct.TransferFunction, gain: float, zeros: Sequence[float],
         y = np.squeeze(resp.outputs)
         if np.all(np.isfinite(y)):
             try:
-                info = ct.step_info(y, timepts=t, final_output=1.0,
-                                    SettlingTimeThreshold=SETTLING_BAND)
+                info = ct.step_info(
+                    y, timepts=t, final_output=1.0, SettlingTimeThreshold=SETTLING_BAND
+                )
                 ts = float(info["SettlingTime"])
                 os_pct = float(info["Overshoot"])
-            except IndexError:  # response never reaches the rise-time limits (notes/control.md §1.5)
+            except (
+                IndexError
+            ):  # response never reaches the rise-time limits (notes/control.md §1.5)
                 ts = os_pct = math.nan
         ramp_y = np.squeeze(ct.forced_response(loop, timepts=t, inputs=t).outputs)
         ramp = float(t[-1] - ramp_y[-1])
@@ -354,12 +389,28 @@ def evaluate(plant: ct.TransferFunction, gain: float, zeros: Sequence[float],
     if spec is not None:
         viol = _violations(stable, zmin, ts, os_pct, spec)
         meets = not viol
-    return Design(structure, float(gain), zeros, dt, poles, zeta, zmin, pmax, stable,
-                  ts, os_pct, ramp, iae, meets, viol)
+    return Design(
+        structure,
+        float(gain),
+        zeros,
+        dt,
+        poles,
+        zeta,
+        zmin,
+        pmax,
+        stable,
+        ts,
+        os_pct,
+        ramp,
+        iae,
+        meets,
+        viol,
+    )
 
 
-def step_modes(plant: ct.TransferFunction, gain: float,
-               zeros: Sequence[float]) -> tuple[np.ndarray, np.ndarray]:
+def step_modes(
+    plant: ct.TransferFunction, gain: float, zeros: Sequence[float]
+) -> tuple[np.ndarray, np.ndarray]:
     """Closed-loop poles p_i and the coefficient c_i of each one's mode in the unit-step response.
 
     For T(z) = N(z)/D(z) = Dc·G/(1 + Dc·G) with simple poles, the unit-step response is
@@ -385,11 +436,20 @@ def mode_amplitudes(poles: np.ndarray, coeffs: np.ndarray) -> np.ndarray:
     """Peak size of each mode in the step response: |c| for a real pole, 2|c| for each member of a
     conjugate pair (the amplitude of the real oscillation it makes with its partner)."""
     p = np.asarray(poles, dtype=complex)
-    return np.abs(np.asarray(coeffs)) * np.where(np.abs(p.imag) > _POS_REAL_TOL * np.maximum(1.0, np.abs(p)), 2.0, 1.0)
+    return np.abs(np.asarray(coeffs)) * np.where(
+        np.abs(p.imag) > _POS_REAL_TOL * np.maximum(1.0, np.abs(p)), 2.0, 1.0
+    )
 
 
-def check_on_full_model(full: ct.TransferFunction, gain: float, zeros: Sequence[float], spec: Spec, *,
-                        tuned_on: ct.TransferFunction | None = None, negligible: float = 0.01) -> dict:
+def check_on_full_model(
+    full: ct.TransferFunction,
+    gain: float,
+    zeros: Sequence[float],
+    spec: Spec,
+    *,
+    tuned_on: ct.TransferFunction | None = None,
+    negligible: float = 0.01,
+) -> dict:
     """A design tuned on a reduced model G'(z), checked on the full model G(z) it came from.
 
     The dissertation tunes on G' (§6.3–6.4.1) and runs the result on the finger; this is the
@@ -427,23 +487,48 @@ def check_on_full_model(full: ct.TransferFunction, gain: float, zeros: Sequence[
     osc = oscillatory(poles) & dominant
     zeta_dom = float(zeta[osc].min()) if osc.any() else 1.0
     viol = list(_violations(d.stable, zeta_dom, d.settling_s, d.overshoot_pct, spec))
-    out = {"stable": d.stable, "max_abs_pole": d.max_abs_pole,
-           "poles": [[float(p.real), float(p.imag)] for p in poles], "zeta": zeta.tolist(),
-           "mode_amplitude": amp.tolist(), "dominant": dominant.tolist(), "negligible_amplitude": negligible,
-           "zeta_dominant": zeta_dom if d.stable else math.nan, "zeta_min_all": d.zeta_min,
-           "settling_s": d.settling_s, "overshoot_pct": d.overshoot_pct, "ramp_error": d.ramp_error,
-           "meets_spec": not viol, "violations": viol}
+    out = {
+        "stable": d.stable,
+        "max_abs_pole": d.max_abs_pole,
+        "poles": [[float(p.real), float(p.imag)] for p in poles],
+        "zeta": zeta.tolist(),
+        "mode_amplitude": amp.tolist(),
+        "dominant": dominant.tolist(),
+        "negligible_amplitude": negligible,
+        "zeta_dominant": zeta_dom if d.stable else math.nan,
+        "zeta_min_all": d.zeta_min,
+        "settling_s": d.settling_s,
+        "overshoot_pct": d.overshoot_pct,
+        "ramp_error": d.ramp_error,
+        "meets_spec": not viol,
+        "violations": viol,
+    }
     if tuned_on is not None:
         r = evaluate(tuned_on, gain, zeros, spec)
         out["pole_shift_max"] = float(max(np.abs(poles - p).min() for p in r.poles))
         out["step_max_difference"] = math.nan
         if d.stable and r.stable:
-            t = np.arange(record_samples(max(d.max_abs_pole, r.max_abs_pole), d.dt, spec.settling_s)) * d.dt
-            y = [np.squeeze(ct.step_response(ct.feedback(controller_tf(gain, zeros, d.dt) * g, 1), timepts=t).outputs)
-                 for g in (full, tuned_on)]
+            t = (
+                np.arange(
+                    record_samples(max(d.max_abs_pole, r.max_abs_pole), d.dt, spec.settling_s)
+                )
+                * d.dt
+            )
+            y = [
+                np.squeeze(
+                    ct.step_response(
+                        ct.feedback(controller_tf(gain, zeros, d.dt) * g, 1), timepts=t
+                    ).outputs
+                )
+                for g in (full, tuned_on)
+            ]
             out["step_max_difference"] = float(np.abs(y[0] - y[1]).max())
-        with warnings.catch_warnings():  # python-control's note that it falls back to its 'frd' method
-            warnings.filterwarnings("ignore", message="stability_margins: Falling back", category=UserWarning)
+        with (
+            warnings.catch_warnings()
+        ):  # python-control's note that it falls back to its 'frd' method
+            warnings.filterwarnings(
+                "ignore", message="stability_margins: Falling back", category=UserWarning
+            )
             _, _, _, wc = ct.margin(controller_tf(gain, zeros, d.dt) * tuned_on)
         zc = np.exp(1j * wc * d.dt)
         out["crossover_rad_s"] = float(wc)
@@ -470,15 +555,20 @@ def check_published(plant: ct.TransferFunction, gain: float, zeros: Sequence[flo
     out = {}
     for key, k in (("printed", float(gain)), ("gain_times_h", float(gain) * float(plant.dt))):
         d = evaluate(plant, k, zeros)
-        out[key] = {"gain": k, "zeros": list(d.zeros), "poles": d.to_dict()["poles"],
-                    "max_abs_pole": d.max_abs_pole, "zeta": d.to_dict()["zeta"],
-                    "zeta_min": d.zeta_min, "stable": d.stable,
-                    "settling_s": d.settling_s, "overshoot_pct": d.overshoot_pct}
+        out[key] = {
+            "gain": k,
+            "zeros": list(d.zeros),
+            "poles": d.to_dict()["poles"],
+            "max_abs_pole": d.max_abs_pole,
+            "zeta": d.to_dict()["zeta"],
+            "zeta_min": d.zeta_min,
+            "stable": d.stable,
+            "settling_s": d.settling_s,
+            "overshoot_pct": d.overshoot_pct,
+        }
     res = out["printed"]
     res["gain_times_h"] = out["gain_times_h"]
     return res
-
-
 
 
 # --------------------------------------------------------------------------------------
@@ -508,8 +598,9 @@ def char_roots(char: np.ndarray) -> np.ndarray:
     return np.linalg.eigvals(comp)
 
 
-def step_screen(n: np.ndarray, d: np.ndarray, gain: float, samples: int,
-                dt: float) -> tuple[float, float, float]:
+def step_screen(
+    n: np.ndarray, d: np.ndarray, gain: float, samples: int, dt: float
+) -> tuple[float, float, float]:
     """Settling time (s, 2 % band, counted as step_info does), overshoot (%) and ∫|ramp error| dt
     of K·N/(D + K·N), by ``scipy.signal.lfilter`` (inf when the response is not finite)."""
     b, a = gain * n, d + gain * n
@@ -542,7 +633,9 @@ def margins(plant: ct.TransferFunction, gain: float, zeros: Sequence[float]) -> 
     check_plant(plant)
     L = controller_tf(gain, zeros, float(plant.dt)) * plant
     with warnings.catch_warnings():  # python-control's note that it falls back to its 'frd' method
-        warnings.filterwarnings("ignore", message="stability_margins: Falling back", category=UserWarning)
+        warnings.filterwarnings(
+            "ignore", message="stability_margins: Falling back", category=UserWarning
+        )
         gm, pm, _, wpc, wgc, _ = ct.stability_margins(L, returnall=True)
     gm, wpc = np.atleast_1d(gm).astype(float), np.atleast_1d(wpc).astype(float)
     keep = np.isfinite(gm) & (gm > 1e-6)
@@ -550,18 +643,29 @@ def margins(plant: ct.TransferFunction, gain: float, zeros: Sequence[float]) -> 
     pm = np.atleast_1d(pm).astype(float)
     pm = pm[np.isfinite(pm)]
     i_up = int(np.argmin(np.where(keep & (gm > 1.0), gm, np.inf))) if up.size else None
-    return {"gain_margin_up": float(up.min()) if up.size else None,
-            "gain_margin_up_db": float(20 * np.log10(up.min())) if up.size else None,
-            "phase_crossover_rad_s": float(wpc[i_up]) if i_up is not None else None,
-            "gain_margin_down": float(down.max()) if down.size else None,
-            "phase_margin_deg": float(pm[np.argmin(np.abs(pm))]) if pm.size else None,
-            "gain_crossover_rad_s": float(np.atleast_1d(wgc)[np.argmin(np.abs(np.atleast_1d(pm)))])
-            if pm.size else None}
+    return {
+        "gain_margin_up": float(up.min()) if up.size else None,
+        "gain_margin_up_db": float(20 * np.log10(up.min())) if up.size else None,
+        "phase_crossover_rad_s": float(wpc[i_up]) if i_up is not None else None,
+        "gain_margin_down": float(down.max()) if down.size else None,
+        "phase_margin_deg": float(pm[np.argmin(np.abs(pm))]) if pm.size else None,
+        "gain_crossover_rad_s": float(np.atleast_1d(wgc)[np.argmin(np.abs(np.atleast_1d(pm)))])
+        if pm.size
+        else None,
+    }
 
 
-def arx_draws(A: Sequence[float], B: Sequence[float], *, cov: Sequence | None = None,
-              std: Sequence[float] | None = None, nk: int | None = None, n_draws: int = 400,
-              rng: np.random.Generator, name: str = "model") -> tuple[np.ndarray, np.ndarray, str]:
+def arx_draws(
+    A: Sequence[float],
+    B: Sequence[float],
+    *,
+    cov: Sequence | None = None,
+    std: Sequence[float] | None = None,
+    nk: int | None = None,
+    n_draws: int = 400,
+    rng: np.random.Generator,
+    name: str = "model",
+) -> tuple[np.ndarray, np.ndarray, str]:
     """ARX models A, B drawn from θ ~ N(θ̂, Σ), θ = [a1 … an, b_nk … b_M] (the free parameters).
 
     Σ is ``cov`` (the least-squares covariance σ²(ΦᵀΦ)⁻¹) when given, else diag(``std``²). The
@@ -580,23 +684,30 @@ def arx_draws(A: Sequence[float], B: Sequence[float], *, cov: Sequence | None = 
         nz = np.flatnonzero(b)
         nk = int(nz[0]) + 1 if nz.size else 1
     if not (isinstance(nk, (int, np.integer)) and 1 <= nk <= len(b)):
-        raise ValueError(f"{name}: nk={nk!r}: expected an input delay in samples between 1 and len(B) = {len(b)}")
-    theta = np.concatenate([a[1:], b[nk - 1:]])
+        raise ValueError(
+            f"{name}: nk={nk!r}: expected an input delay in samples between 1 and len(B) = {len(b)}"
+        )
+    theta = np.concatenate([a[1:], b[nk - 1 :]])
     if cov is not None:
         sigma, source = np.asarray(cov, dtype=float), "param_cov"
     elif std is not None:
         sigma, source = np.diag(np.asarray(std, dtype=float) ** 2), "param_std"
     else:
-        raise ValueError(f"{name}: neither param_cov nor param_std given: no parameter uncertainty to draw from")
+        raise ValueError(
+            f"{name}: neither param_cov nor param_std given: no parameter uncertainty to draw from"
+        )
     if sigma.shape != (theta.size, theta.size) or not np.all(np.isfinite(sigma)):
-        raise ValueError(f"{name}: {source} has shape {sigma.shape}, expected {theta.size}×{theta.size} "
-                         f"finite values for θ = [a1..a{len(a) - 1}, b{nk}..b{len(b)}] (nk = {nk})")
-    if not np.allclose(sigma, sigma.T, rtol=1e-8, atol=0.0) or np.linalg.eigvalsh(sigma).min() < -1e-9 * max(
-            1e-300, np.abs(sigma).max()):
+        raise ValueError(
+            f"{name}: {source} has shape {sigma.shape}, expected {theta.size}×{theta.size} "
+            f"finite values for θ = [a1..a{len(a) - 1}, b{nk}..b{len(b)}] (nk = {nk})"
+        )
+    if not np.allclose(sigma, sigma.T, rtol=1e-8, atol=0.0) or np.linalg.eigvalsh(
+        sigma
+    ).min() < -1e-9 * max(1e-300, np.abs(sigma).max()):
         raise ValueError(f"{name}: {source} is not a symmetric positive semi-definite covariance")
     th = rng.multivariate_normal(theta, sigma, size=n_draws, method="eigh")
-    A_d = np.concatenate([np.ones((n_draws, 1)), th[:, :len(a) - 1]], axis=1)
-    B_d = np.concatenate([np.zeros((n_draws, nk - 1)), th[:, len(a) - 1:]], axis=1)
+    A_d = np.concatenate([np.ones((n_draws, 1)), th[:, : len(a) - 1]], axis=1)
+    B_d = np.concatenate([np.zeros((n_draws, nk - 1)), th[:, len(a) - 1 :]], axis=1)
     return A_d, B_d, source
 
 
@@ -618,15 +729,28 @@ class Robustness:
 
     def to_dict(self) -> dict:
         """JSON-ready dict."""
-        return {"n_draws": self.n_draws, "source": self.source, "fraction_stable": self.fraction_stable,
-                "fraction_meets_spec": self.fraction_meets_spec,
-                "zeta_dominant_p5_p50_p95": list(self.zeta_dominant_pct),
-                "settling_s_p5_p50_p95": list(self.settling_s_pct),
-                "overshoot_pct_p5_p50_p95": list(self.overshoot_pct_pct)}
+        return {
+            "n_draws": self.n_draws,
+            "source": self.source,
+            "fraction_stable": self.fraction_stable,
+            "fraction_meets_spec": self.fraction_meets_spec,
+            "zeta_dominant_p5_p50_p95": list(self.zeta_dominant_pct),
+            "settling_s_p5_p50_p95": list(self.settling_s_pct),
+            "overshoot_pct_p5_p50_p95": list(self.overshoot_pct_pct),
+        }
 
 
-def robustness(A_draws: np.ndarray, B_draws: np.ndarray, dt: float, gain: float, zeros: Sequence[float],
-               spec: Spec, *, source: str = "", negligible: float = 0.01) -> Robustness:
+def robustness(
+    A_draws: np.ndarray,
+    B_draws: np.ndarray,
+    dt: float,
+    gain: float,
+    zeros: Sequence[float],
+    spec: Spec,
+    *,
+    source: str = "",
+    negligible: float = 0.01,
+) -> Robustness:
     """Closed loops of one design on each drawn ARX plant (:func:`arx_draws`): the fraction that is
     stable and the fraction that meets ``spec`` as :func:`check_on_full_model` judges it (ζ of the
     dominant oscillatory poles, 2 % settling time and overshoot of the step response).
@@ -643,7 +767,9 @@ def robustness(A_draws: np.ndarray, B_draws: np.ndarray, dt: float, gain: float,
         raise ValueError("robustness: expected the same positive number of A and B draws")
     order = max(A_draws.shape[1] - 1, B_draws.shape[1])
     den = np.concatenate([A_draws, np.zeros((n_draws, order + 1 - A_draws.shape[1]))], axis=1)
-    num = np.concatenate([np.zeros((n_draws, 1)), B_draws, np.zeros((n_draws, order - B_draws.shape[1]))], axis=1)
+    num = np.concatenate(
+        [np.zeros((n_draws, 1)), B_draws, np.zeros((n_draws, order - B_draws.shape[1]))], axis=1
+    )
     zpoly = np.poly(np.asarray(zeros, dtype=float))
     n_l = np.array([np.polymul(r, zpoly) for r in num])
     d_l = np.array([np.polymul(r, [1.0, -2.0, 1.0]) for r in den])
@@ -662,11 +788,15 @@ def robustness(A_draws: np.ndarray, B_draws: np.ndarray, dt: float, gain: float,
         c = np.polyval(nu, p[i]) / (np.polyval(dder, p[i]) * (p[i] - 1.0))
         sel = oscillatory(p[i]) & (mode_amplitudes(p[i], c) >= negligible)
         zdom[i] = float(pole_zetas(p[i][sel], dt).min()) if sel.any() else 1.0
-        ts[i], os_[i], _ = step_screen(n_l[i], d_l[i], gain, record_samples(float(pmax[i]), dt, spec.settling_s), dt)
+        ts[i], os_[i], _ = step_screen(
+            n_l[i], d_l[i], gain, record_samples(float(pmax[i]), dt, spec.settling_s), dt
+        )
         meets[i] = not _violations(True, zdom[i], ts[i], os_[i], spec)
 
     def pct(x: np.ndarray) -> tuple[float, float, float]:
         x = x[np.isfinite(x)]
         return tuple(float(v) for v in np.percentile(x, [5, 50, 95])) if x.size else (math.nan,) * 3
 
-    return Robustness(n_draws, source, float(stable.mean()), float(meets.mean()), pct(zdom), pct(ts), pct(os_))
+    return Robustness(
+        n_draws, source, float(stable.mean()), float(meets.mean()), pct(zdom), pct(ts), pct(os_)
+    )

@@ -30,8 +30,17 @@ from scipy.stats import binomtest
 
 from kinesthetic.references import REFERENCE_CLASSES
 
-__all__ = ["EdgeDetector", "ThresholdDetector", "select_threshold", "Rate", "FalseAlarm", "false_alarm_rate",
-           "rate_threshold", "threshold_table", "lookup_threshold"]
+__all__ = [
+    "EdgeDetector",
+    "ThresholdDetector",
+    "select_threshold",
+    "Rate",
+    "FalseAlarm",
+    "false_alarm_rate",
+    "rate_threshold",
+    "threshold_table",
+    "lookup_threshold",
+]
 
 DEBOUNCE = 4  #: §6.5: a change is accepted after four consecutive samples
 
@@ -59,7 +68,9 @@ class ThresholdDetector:
     def __init__(self, threshold: float, *, absolute: bool = True, latch: bool = True) -> None:
         threshold = float(threshold)
         if not (math.isfinite(threshold) and threshold > 0):
-            raise ValueError(f"ThresholdDetector(threshold={threshold!r}): expected a threshold T > 0")
+            raise ValueError(
+                f"ThresholdDetector(threshold={threshold!r}): expected a threshold T > 0"
+            )
         self.threshold = threshold
         self.absolute = bool(absolute)
         self.latch = bool(latch)
@@ -82,7 +93,9 @@ class ThresholdDetector:
         return self.touch
 
 
-def select_threshold(free_errors: Iterable[float], margin: float, *, relative: bool = False) -> float:
+def select_threshold(
+    free_errors: Iterable[float], margin: float, *, relative: bool = False
+) -> float:
     """A threshold slightly above the largest free-motion error.
 
     Args:
@@ -98,7 +111,9 @@ def select_threshold(free_errors: Iterable[float], margin: float, *, relative: b
     """
     e = np.abs(np.asarray(list(free_errors), dtype=float))
     if e.size == 0:
-        raise ValueError("select_threshold: free_errors is empty; need the errors of free-motion runs")
+        raise ValueError(
+            "select_threshold: free_errors is empty; need the errors of free-motion runs"
+        )
     if not np.isfinite(e).all():
         raise ValueError("select_threshold: free_errors contains NaN/inf")
     if not (math.isfinite(margin) and margin >= 0):
@@ -179,7 +194,9 @@ def _rate(k: int, n: int, confidence: float) -> Rate:
     return Rate(int(k), int(n), k / n, float(ci.low), float(ci.high))
 
 
-def false_alarm_rate(free_runs: Iterable[Sequence[float]], threshold: float, *, confidence: float = 0.95) -> FalseAlarm:
+def false_alarm_rate(
+    free_runs: Iterable[Sequence[float]], threshold: float, *, confidence: float = 0.95
+) -> FalseAlarm:
     """False-alarm rate of the block |e| > T on free (contact-free) runs.
 
     Args:
@@ -203,7 +220,9 @@ def false_alarm_rate(free_runs: Iterable[Sequence[float]], threshold: float, *, 
     k_run = sum(bool((r > threshold).any()) for r in runs)
     k_smp = sum(int((r > threshold).sum()) for r in runs)
     n_smp = sum(r.size for r in runs)
-    return FalseAlarm(threshold, _rate(k_run, len(runs), confidence), _rate(k_smp, n_smp, confidence))
+    return FalseAlarm(
+        threshold, _rate(k_run, len(runs), confidence), _rate(k_smp, n_smp, confidence)
+    )
 
 
 def rate_threshold(free_runs: Iterable[Sequence[float]], alpha: float = 0.0) -> float:
@@ -225,8 +244,9 @@ def rate_threshold(free_runs: Iterable[Sequence[float]], alpha: float = 0.0) -> 
     return float(top[min(int(math.floor(alpha * len(top))), len(top) - 1)])
 
 
-def threshold_table(free_errors: Mapping[str, Iterable[float]], margin: float, *,
-                    relative: bool = False) -> dict[str, float]:
+def threshold_table(
+    free_errors: Mapping[str, Iterable[float]], margin: float, *, relative: bool = False
+) -> dict[str, float]:
     """The look-up table reference kind → T, each T by :func:`select_threshold` on that kind's errors.
 
     Args:
@@ -242,8 +262,10 @@ def threshold_table(free_errors: Mapping[str, Iterable[float]], margin: float, *
     table = {}
     for kind, errors in free_errors.items():
         if kind not in REFERENCE_CLASSES:
-            raise ValueError(f"threshold_table: unknown reference kind {kind!r}; "
-                             f"expected one of {sorted(REFERENCE_CLASSES)}")
+            raise ValueError(
+                f"threshold_table: unknown reference kind {kind!r}; "
+                f"expected one of {sorted(REFERENCE_CLASSES)}"
+            )
         table[kind] = select_threshold(errors, margin, relative=relative)
     return table
 
@@ -255,5 +277,7 @@ def lookup_threshold(table: Mapping[str, float], kind: str) -> float:
     Used in: notebooks/06_error_distributions_thresholds.ipynb.
     """
     if kind not in table:
-        raise KeyError(f"lookup_threshold: no threshold for reference kind {kind!r}; the table has {sorted(table)}")
+        raise KeyError(
+            f"lookup_threshold: no threshold for reference kind {kind!r}; the table has {sorted(table)}"
+        )
     return float(table[kind])

@@ -72,8 +72,17 @@ def lyapunov_i_control(
     e = fit(p) - dR_ref
     v = np.array([pdot(0.0, np.array([x]))[0] for x in p])
     V = 0.5 * e**2
-    return pd.DataFrame(dict(t_s=t, p_kpa=p, dR_kohm=fit(p), e_kohm=e, V=V,
-                             dV_dt=e * fit.derivative(p) * v, dV_dt_numeric=np.gradient(V, t)))
+    return pd.DataFrame(
+        dict(
+            t_s=t,
+            p_kpa=p,
+            dR_kohm=fit(p),
+            e_kohm=e,
+            V=V,
+            dV_dt=e * fit.derivative(p) * v,
+            dV_dt_numeric=np.gradient(V, t),
+        )
+    )
 
 
 def max_stable_i_gain(bounds: dict, h: float, sign: int = 1) -> float:
@@ -99,7 +108,9 @@ def max_stable_i_gain(bounds: dict, h: float, sign: int = 1) -> float:
     if not h > 0:
         raise ValueError(f"max_stable_i_gain(h={h}): expected a sample time > 0 s")
     check_sign(sign, "max_stable_i_gain")
-    worst, at = (bounds["min"], bounds["p_at_min"]) if sign > 0 else (-bounds["max"], bounds["p_at_max"])
+    worst, at = (
+        (bounds["min"], bounds["p_at_min"]) if sign > 0 else (-bounds["max"], bounds["p_at_max"])
+    )
     if not worst > 0:
         word = "increasing" if sign > 0 else "decreasing"
         raise ValueError(
@@ -110,8 +121,14 @@ def max_stable_i_gain(bounds: dict, h: float, sign: int = 1) -> float:
     return 2.0 / (h * (bounds["max"] if sign > 0 else -bounds["min"]))
 
 
-def i_gain_bound(fit: Fit, h: float, level: float = 0.95, sign: int = 1, flat_level: float = 0.99,
-                 n_grid: int = 401) -> dict:
+def i_gain_bound(
+    fit: Fit,
+    h: float,
+    level: float = 0.95,
+    sign: int = 1,
+    flat_level: float = 0.99,
+    n_grid: int = 401,
+) -> dict:
     """K_max of the sampled I-controller from the fit's confidence bounds on the slope.
 
     With se(p) the delta-method standard error of dΔR/dp and t the one-sided Student quantile
@@ -141,10 +158,17 @@ def i_gain_bound(fit: Fit, h: float, level: float = 0.95, sign: int = 1, flat_le
     upper, lower = g + t * se, g - t * se
     k = int(np.argmax(upper))
     flat, p_value = is_flat(fit, flat_level)
-    return {"K_max": 2.0 / (h * float(g.max())) if g.min() > 0 and not flat else None,
-            "K_max_lower": 2.0 / (h * float(upper[k])) if lower.min() > 0 and not flat else None,
-            "level": level, "sign": sign, "flat": flat, "flat_p_value": p_value, "g_max_upper": float(upper[k]), "g_min_lower": float(lower.min()),
-            "p_at_max": float(p[k])}
+    return {
+        "K_max": 2.0 / (h * float(g.max())) if g.min() > 0 and not flat else None,
+        "K_max_lower": 2.0 / (h * float(upper[k])) if lower.min() > 0 and not flat else None,
+        "level": level,
+        "sign": sign,
+        "flat": flat,
+        "flat_p_value": p_value,
+        "g_max_upper": float(upper[k]),
+        "g_min_lower": float(lower.min()),
+        "p_at_max": float(p[k]),
+    }
 
 
 def sampled_i_control(

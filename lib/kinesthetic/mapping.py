@@ -33,9 +33,23 @@ import numpy as np
 import pandas as pd
 from scipy import ndimage, stats
 
-__all__ = ["ErrorMap", "Footprints", "raster_passes", "pass_positions", "grid_map", "extract_footprints",
-           "edge_image", "truth_mask", "iou", "best_shift", "assign_components", "object_scores",
-           "footprint_edge_errors", "height_error_correlation", "plot_map"]
+__all__ = [
+    "ErrorMap",
+    "Footprints",
+    "raster_passes",
+    "pass_positions",
+    "grid_map",
+    "extract_footprints",
+    "edge_image",
+    "truth_mask",
+    "iou",
+    "best_shift",
+    "assign_components",
+    "object_scores",
+    "footprint_edge_errors",
+    "height_error_correlation",
+    "plot_map",
+]
 
 
 class HasHeight(Protocol):
@@ -53,8 +67,15 @@ def _positive(value: float, name: str) -> float:
 # ---------------------------------------------------------------------------------------------
 # scan planning
 # ---------------------------------------------------------------------------------------------
-def raster_passes(start: float, length: float, across: tuple[float, float], step: float, *,
-                  axis: str = "x", serpentine: bool = False) -> pd.DataFrame:
+def raster_passes(
+    start: float,
+    length: float,
+    across: tuple[float, float],
+    step: float,
+    *,
+    axis: str = "x",
+    serpentine: bool = False,
+) -> pd.DataFrame:
     """Parallel straight passes covering a rectangle, ``step`` apart (§6.5: 0.005 m; §7.6: 0.008 m).
 
     Args:
@@ -146,8 +167,15 @@ def _edges(lo: float, hi: float, step: float) -> np.ndarray:
     return lo - step / 2 + step * np.arange(n + 1)
 
 
-def grid_map(x: np.ndarray, y: np.ndarray, value: np.ndarray, *, dx: float, dy: float,
-             statistic: str = "mean") -> ErrorMap:
+def grid_map(
+    x: np.ndarray,
+    y: np.ndarray,
+    value: np.ndarray,
+    *,
+    dx: float,
+    dy: float,
+    statistic: str = "mean",
+) -> ErrorMap:
     """Grid scattered (position, value) samples into a regular map (``binned_statistic_2d``).
 
     Cells are centred on min(x) + k·dx and min(y) + k·dy, so with dy equal to the pass step each
@@ -166,17 +194,25 @@ def grid_map(x: np.ndarray, y: np.ndarray, value: np.ndarray, *, dx: float, dy: 
     """
     x, y, v = (np.asarray(a, float).ravel() for a in (x, y, value))
     if not (x.size == y.size == v.size) or x.size == 0:
-        raise ValueError(f"grid_map: x, y and value must be non-empty and of equal length; got "
-                         f"{x.size}, {y.size}, {v.size}")
+        raise ValueError(
+            f"grid_map: x, y and value must be non-empty and of equal length; got "
+            f"{x.size}, {y.size}, {v.size}"
+        )
     for name, a in (("x", x), ("y", y), ("value", v)):
         if not np.all(np.isfinite(a)):
-            raise ValueError(f"grid_map: {name} has {int(np.sum(~np.isfinite(a)))} non-finite values")
+            raise ValueError(
+                f"grid_map: {name} has {int(np.sum(~np.isfinite(a)))} non-finite values"
+            )
     dx, dy = _positive(dx, "dx"), _positive(dy, "dy")
     if statistic not in ("mean", "median", "max", "min"):
-        raise ValueError(f"grid_map(statistic={statistic!r}): expected 'mean', 'median', 'max' or 'min'")
+        raise ValueError(
+            f"grid_map(statistic={statistic!r}): expected 'mean', 'median', 'max' or 'min'"
+        )
     xe, ye = _edges(x.min(), x.max(), dx), _edges(y.min(), y.max(), dy)
     res = stats.binned_statistic_2d(y, x, v, statistic=statistic, bins=[ye, xe])
-    count = stats.binned_statistic_2d(y, x, v, statistic="count", bins=[ye, xe]).statistic.astype(int)
+    count = stats.binned_statistic_2d(y, x, v, statistic="count", bins=[ye, xe]).statistic.astype(
+        int
+    )
     vals = np.where(count > 0, res.statistic, np.nan)
     return ErrorMap(vals, count, xe, ye)
 
@@ -201,8 +237,9 @@ class Footprints:
     components: pd.DataFrame
 
 
-def extract_footprints(emap: ErrorMap, threshold: float, *, min_cells: int = 3,
-                       absolute: bool = False) -> Footprints:
+def extract_footprints(
+    emap: ErrorMap, threshold: float, *, min_cells: int = 3, absolute: bool = False
+) -> Footprints:
     """Threshold a map and split it into 4-connected components (``scipy.ndimage.label``).
 
     Args:
@@ -234,12 +271,34 @@ def extract_footprints(emap: ErrorMap, threshold: float, *, min_cells: int = 3,
     for lab, sl in enumerate(ndimage.find_objects(labels), start=1):
         sel = labels == lab
         jj, ii = np.nonzero(sel)
-        rows.append({"label": lab, "cells": int(sel.sum()), "area_m2": float(sel.sum() * emap.cell_area),
-                     "x0_m": float(xe[sl[1].start]), "x1_m": float(xe[sl[1].stop]),
-                     "y0_m": float(ye[sl[0].start]), "y1_m": float(ye[sl[0].stop]),
-                     "cx_m": float(xc[ii].mean()), "cy_m": float(yc[jj].mean()),
-                     "mean_value": float(np.nanmean(emap.values[sel])), "max_value": float(np.nanmax(emap.values[sel]))})
-    cols = ["label", "cells", "area_m2", "x0_m", "x1_m", "y0_m", "y1_m", "cx_m", "cy_m", "mean_value", "max_value"]
+        rows.append(
+            {
+                "label": lab,
+                "cells": int(sel.sum()),
+                "area_m2": float(sel.sum() * emap.cell_area),
+                "x0_m": float(xe[sl[1].start]),
+                "x1_m": float(xe[sl[1].stop]),
+                "y0_m": float(ye[sl[0].start]),
+                "y1_m": float(ye[sl[0].stop]),
+                "cx_m": float(xc[ii].mean()),
+                "cy_m": float(yc[jj].mean()),
+                "mean_value": float(np.nanmean(emap.values[sel])),
+                "max_value": float(np.nanmax(emap.values[sel])),
+            }
+        )
+    cols = [
+        "label",
+        "cells",
+        "area_m2",
+        "x0_m",
+        "x1_m",
+        "y0_m",
+        "y1_m",
+        "cx_m",
+        "cy_m",
+        "mean_value",
+        "max_value",
+    ]
     return Footprints(labels > 0, labels, pd.DataFrame(rows, columns=cols))
 
 
@@ -292,8 +351,9 @@ def iou(detected: np.ndarray, truth: np.ndarray) -> float:
     return np.count_nonzero(a & b) / union
 
 
-def best_shift(mask: np.ndarray, objects: Sequence[HasHeight], emap: ErrorMap,
-               shifts: np.ndarray) -> tuple[float, float]:
+def best_shift(
+    mask: np.ndarray, objects: Sequence[HasHeight], emap: ErrorMap, shifts: np.ndarray
+) -> tuple[float, float]:
     """The displacement along the passes that maximises the IoU of ``mask`` with the shifted truth.
 
     A one-parameter registration between the base-position map and the world (hand-written):
@@ -321,8 +381,13 @@ def best_shift(mask: np.ndarray, objects: Sequence[HasHeight], emap: ErrorMap,
     return float(shifts[k]), float(scores[k])
 
 
-def assign_components(fp: Footprints, objects: Sequence[HasHeight], names: Sequence[str], emap: ErrorMap,
-                      shift_x: float) -> dict[int, str | None]:
+def assign_components(
+    fp: Footprints,
+    objects: Sequence[HasHeight],
+    names: Sequence[str],
+    emap: ErrorMap,
+    shift_x: float,
+) -> dict[int, str | None]:
     """Component label → name of the object it overlaps most (None: overlaps none, a false positive)."""
     if len(names) != len(objects):
         raise ValueError(f"assign_components: {len(objects)} objects but {len(names)} names")
@@ -335,7 +400,9 @@ def assign_components(fp: Footprints, objects: Sequence[HasHeight], names: Seque
     return out
 
 
-def object_scores(fp: Footprints, emap: ErrorMap, objects: Sequence, shift_x: float) -> pd.DataFrame:
+def object_scores(
+    fp: Footprints, emap: ErrorMap, objects: Sequence, shift_x: float
+) -> pd.DataFrame:
     """Per true object: IoU, components, extracted size vs true size, mean map value, height.
 
     Args:
@@ -357,23 +424,40 @@ def object_scores(fp: Footprints, emap: ErrorMap, objects: Sequence, shift_x: fl
         labs = [lab for lab, n in owner.items() if n == obj.name]
         sel = np.isin(fp.labels, labs) & (fp.labels > 0)
         x0, x1, y0, y1 = obj.footprint
-        row = {"object": obj.name, "iou": iou(sel, truth_mask([obj], emap, shift_x)), "components": len(labs),
-               "true_length_m": x1 - x0, "true_width_m": y1 - y0, "height_m": obj.height}
+        row = {
+            "object": obj.name,
+            "iou": iou(sel, truth_mask([obj], emap, shift_x)),
+            "components": len(labs),
+            "true_length_m": x1 - x0,
+            "true_width_m": y1 - y0,
+            "height_m": obj.height,
+        }
         if labs:
             comp = fp.components[fp.components["label"].isin(labs)]
             jj, ii = np.nonzero(sel)
-            row.update(length_m=comp["x1_m"].max() - comp["x0_m"].min(), width_m=comp["y1_m"].max() - comp["y0_m"].min(),
-                       dx_center_mm=1e3 * ((comp["x0_m"].min() + comp["x1_m"].max()) / 2 - shift_x - (x0 + x1) / 2),
-                       dy_center_mm=1e3 * ((comp["y0_m"].min() + comp["y1_m"].max()) / 2 - (y0 + y1) / 2),
-                       mean_value=float(np.nanmean(emap.values[sel])))
+            row.update(
+                length_m=comp["x1_m"].max() - comp["x0_m"].min(),
+                width_m=comp["y1_m"].max() - comp["y0_m"].min(),
+                dx_center_mm=1e3
+                * ((comp["x0_m"].min() + comp["x1_m"].max()) / 2 - shift_x - (x0 + x1) / 2),
+                dy_center_mm=1e3 * ((comp["y0_m"].min() + comp["y1_m"].max()) / 2 - (y0 + y1) / 2),
+                mean_value=float(np.nanmean(emap.values[sel])),
+            )
         else:
-            row.update(length_m=np.nan, width_m=np.nan, dx_center_mm=np.nan, dy_center_mm=np.nan, mean_value=np.nan)
+            row.update(
+                length_m=np.nan,
+                width_m=np.nan,
+                dx_center_mm=np.nan,
+                dy_center_mm=np.nan,
+                mean_value=np.nan,
+            )
         rows.append(row)
     return pd.DataFrame(rows).set_index("object")
 
 
-def footprint_edge_errors(fp: Footprints, emap: ErrorMap, obj, shift_x: float,
-                          resolution: float = 2e-4) -> pd.DataFrame:
+def footprint_edge_errors(
+    fp: Footprints, emap: ErrorMap, obj, shift_x: float, resolution: float = 2e-4
+) -> pd.DataFrame:
     """Front and back edge errors along the passes, one row per pass (map row) over the object.
 
     For each row whose centre line crosses the object, the true front/back edges are the first
@@ -405,13 +489,34 @@ def footprint_edge_errors(fp: Footprints, emap: ErrorMap, obj, shift_x: float,
         tf, tb = line[covered][0] + shift_x, line[covered][-1] + shift_x
         on = np.flatnonzero(np.isin(fp.labels[j], labs) & (fp.labels[j] > 0))
         f, b = (emap.x_edges[on[0]], emap.x_edges[on[-1] + 1]) if on.size else (np.nan, np.nan)
-        rows.append({"y_m": float(yc), "true_front_m": tf, "true_back_m": tb, "front_m": f, "back_m": b,
-                     "front_error_mm": 1e3 * (f - tf), "back_error_mm": 1e3 * (b - tb)})
-    return pd.DataFrame(rows, columns=["y_m", "true_front_m", "true_back_m", "front_m", "back_m",
-                                       "front_error_mm", "back_error_mm"])
+        rows.append(
+            {
+                "y_m": float(yc),
+                "true_front_m": tf,
+                "true_back_m": tb,
+                "front_m": f,
+                "back_m": b,
+                "front_error_mm": 1e3 * (f - tf),
+                "back_error_mm": 1e3 * (b - tb),
+            }
+        )
+    return pd.DataFrame(
+        rows,
+        columns=[
+            "y_m",
+            "true_front_m",
+            "true_back_m",
+            "front_m",
+            "back_m",
+            "front_error_mm",
+            "back_error_mm",
+        ],
+    )
 
 
-def height_error_correlation(heights: Sequence[float], levels: Sequence[float]) -> tuple[float, float]:
+def height_error_correlation(
+    heights: Sequence[float], levels: Sequence[float]
+) -> tuple[float, float]:
     """Pearson r and Spearman ρ between object heights and their map error levels.
 
     Raises:
@@ -423,18 +528,33 @@ def height_error_correlation(heights: Sequence[float], levels: Sequence[float]) 
         raise ValueError(f"height_error_correlation: {h.size} heights but {v.size} levels")
     ok = np.isfinite(h) & np.isfinite(v)
     if ok.sum() < 3:
-        raise ValueError(f"height_error_correlation: {int(ok.sum())} finite (height, level) pairs; expected ≥ 3")
+        raise ValueError(
+            f"height_error_correlation: {int(ok.sum())} finite (height, level) pairs; expected ≥ 3"
+        )
     if np.ptp(h[ok]) == 0 or np.ptp(v[ok]) == 0:
-        raise ValueError("height_error_correlation: heights or levels are constant; correlation undefined")
-    return float(stats.pearsonr(h[ok], v[ok]).statistic), float(stats.spearmanr(h[ok], v[ok]).statistic)
+        raise ValueError(
+            "height_error_correlation: heights or levels are constant; correlation undefined"
+        )
+    return float(stats.pearsonr(h[ok], v[ok]).statistic), float(
+        stats.spearmanr(h[ok], v[ok]).statistic
+    )
 
 
 # ---------------------------------------------------------------------------------------------
 # plotting
 # ---------------------------------------------------------------------------------------------
-def plot_map(emap: ErrorMap, ax=None, *, objects: Sequence = (), shift_x: float = 0.0, vmin: float | None = None,
-             vmax: float | None = None, cmap: str = "viridis", label: str = "tracking error e [mm]",
-             colorbar: bool = True):
+def plot_map(
+    emap: ErrorMap,
+    ax=None,
+    *,
+    objects: Sequence = (),
+    shift_x: float = 0.0,
+    vmin: float | None = None,
+    vmax: float | None = None,
+    cmap: str = "viridis",
+    label: str = "tracking error e [mm]",
+    colorbar: bool = True,
+):
     """Fig. 6.13b/d-style map coloured by the tracking error, with true outlines and centres.
 
     Args:
@@ -452,8 +572,15 @@ def plot_map(emap: ErrorMap, ax=None, *, objects: Sequence = (), shift_x: float 
 
     if ax is None:
         _, ax = plt.subplots()
-    mesh = ax.pcolormesh(emap.x_edges, emap.y_edges, np.ma.masked_invalid(emap.values), cmap=cmap, vmin=vmin,
-                         vmax=vmax, shading="flat")
+    mesh = ax.pcolormesh(
+        emap.x_edges,
+        emap.y_edges,
+        np.ma.masked_invalid(emap.values),
+        cmap=cmap,
+        vmin=vmin,
+        vmax=vmax,
+        shading="flat",
+    )
     for obj in objects:
         x0, x1, y0, y1 = obj.footprint
         ax.plot(np.r_[x0, x1, x1, x0, x0] + shift_x, [y0, y0, y1, y1, y0], color="red", lw=1.0)

@@ -52,8 +52,11 @@ def excitation(u: ArrayLike, rtol: float = 1e-3) -> dict:
     if span == 0:
         return {"levels": 1, "switches": 0, "range": [float(u.min()), float(u.max())]}
     q = np.round((u - u.min()) / (rtol * span))
-    return {"levels": int(np.unique(q).size), "switches": int(np.count_nonzero(np.diff(q))),
-            "range": [float(u.min()), float(u.max())]}
+    return {
+        "levels": int(np.unique(q).size),
+        "switches": int(np.count_nonzero(np.diff(q))),
+        "range": [float(u.min()), float(u.max())],
+    }
 
 
 @dataclass(frozen=True)
@@ -72,7 +75,11 @@ class Verdict:
 
     def to_dict(self) -> dict:
         """JSON form: verdict, verdict_reasons, verdict_checks."""
-        return {"verdict": self.verdict, "verdict_reasons": list(self.reasons), "verdict_checks": self.checks}
+        return {
+            "verdict": self.verdict,
+            "verdict_reasons": list(self.reasons),
+            "verdict_checks": self.checks,
+        }
 
 
 def assess(
@@ -108,16 +115,30 @@ def assess(
         (good.append(text) if level == "ok" else bad.append((level, text)))
 
     radius = float(np.max(np.abs(np.roots(model.A)))) if model.n else 0.0
-    note("stability", radius, "ok" if radius < 1 else "unusable",
-         f"stable: largest pole modulus {radius:.4f}" if radius < 1 else
-         f"unstable model: a pole with |z| = {radius:.4f} ≥ 1")
+    note(
+        "stability",
+        radius,
+        "ok" if radius < 1 else "unusable",
+        f"stable: largest pole modulus {radius:.4f}"
+        if radius < 1
+        else f"unstable model: a pole with |z| = {radius:.4f} ≥ 1",
+    )
     if fit_validation_pct is None:
-        note("validation_fit", None, "weak", "no validation record: the free-run fit on new data is not checked")
+        note(
+            "validation_fit",
+            None,
+            "weak",
+            "no validation record: the free-run fit on new data is not checked",
+        )
     else:
         f = float(fit_validation_pct)
         level = "unusable" if not f >= fit_unusable_pct else "weak" if f < fit_ok_pct else "ok"
-        note("validation_fit", f, level,
-             f"validation simulation fit {f:.1f} % (ok ≥ {fit_ok_pct:g} %, unusable < {fit_unusable_pct:g} %)")
+        note(
+            "validation_fit",
+            f,
+            level,
+            f"validation simulation fit {f:.1f} % (ok ≥ {fit_ok_pct:g} %, unusable < {fit_unusable_pct:g} %)",
+        )
     ex = excitation(u_est)
     if ex["levels"] < 2 or ex["switches"] < min_switches:
         level = "unusable"
@@ -125,22 +146,46 @@ def assess(
         level = "weak"
     else:
         level = "ok"
-    note("excitation", ex, level, f"input with {ex['levels']} levels and {ex['switches']} switches "
-         f"(unusable < {min_switches} switches, weak < {good_switches})")
+    note(
+        "excitation",
+        ex,
+        level,
+        f"input with {ex['levels']} levels and {ex['switches']} switches "
+        f"(unusable < {min_switches} switches, weak < {good_switches})",
+    )
     if whiteness is not None:
-        note("whiteness", whiteness.statistic, "ok" if whiteness.passed else "weak",
-             f"residuals {'white' if whiteness.passed else 'not white'}: Ljung–Box Q = {whiteness.statistic:.1f} "
-             f"({'≤' if whiteness.passed else '>'} {whiteness.threshold:.1f})")
+        note(
+            "whiteness",
+            whiteness.statistic,
+            "ok" if whiteness.passed else "weak",
+            f"residuals {'white' if whiteness.passed else 'not white'}: Ljung–Box Q = {whiteness.statistic:.1f} "
+            f"({'≤' if whiteness.passed else '>'} {whiteness.threshold:.1f})",
+        )
     if cross is not None:
-        note("independence", cross.statistic, "ok" if cross.passed else "weak",
-             f"residuals {'independent of' if cross.passed else 'correlated with'} the input: S = "
-             f"{cross.statistic:.1f} ({'≤' if cross.passed else '>'} {cross.threshold:.1f})")
-    names = [f"a{i}" for i in range(1, model.n + 1)] + [f"b{j}" for j in range(model.delay, model.delay + model.m)]
+        note(
+            "independence",
+            cross.statistic,
+            "ok" if cross.passed else "weak",
+            f"residuals {'independent of' if cross.passed else 'correlated with'} the input: S = "
+            f"{cross.statistic:.1f} ({'≤' if cross.passed else '>'} {cross.threshold:.1f})",
+        )
+    names = [f"a{i}" for i in range(1, model.n + 1)] + [
+        f"b{j}" for j in range(model.delay, model.delay + model.m)
+    ]
     loose = [nm for nm, v, s in zip(names, model.theta, model.param_std) if not s <= abs(v)]
-    note("parameters", loose, "weak" if loose else "ok",
-         f"parameters with standard error > |value|: {', '.join(loose)}" if loose else
-         "every parameter's standard error is below its value")
+    note(
+        "parameters",
+        loose,
+        "weak" if loose else "ok",
+        f"parameters with standard error > |value|: {', '.join(loose)}"
+        if loose
+        else "every parameter's standard error is below its value",
+    )
     levels = [lv for lv, _ in bad]
     verdict = "unusable" if "unusable" in levels else "weak" if levels else "ok"
-    reasons = ([t for lv, t in bad if lv == "unusable"] + [t for lv, t in bad if lv == "weak"]) if bad else good
+    reasons = (
+        ([t for lv, t in bad if lv == "unusable"] + [t for lv, t in bad if lv == "weak"])
+        if bad
+        else good
+    )
     return Verdict(verdict, reasons, checks)

@@ -39,8 +39,13 @@ def injected_names(history: list[str]) -> list[str]:
     for source in reversed(history):
         if source.lstrip().startswith(INJECTED_HEADER):
             tree = ast.parse(source)
-            return [t.id for node in tree.body if isinstance(node, ast.Assign)
-                    for t in node.targets if isinstance(t, ast.Name)]
+            return [
+                t.id
+                for node in tree.body
+                if isinstance(node, ast.Assign)
+                for t in node.targets
+                if isinstance(t, ast.Name)
+            ]
     return []
 
 
@@ -77,16 +82,24 @@ def check(namespace: MutableMapping, shipped: Mapping[str, str] | None = None) -
         if name not in declared:
             close = difflib.get_close_matches(name, declared, n=1)
             hint = f" (did you mean {close[0]!r}?)" if close else ""
-            raise ParameterError(f"unknown parameter {name!r}{hint}; this notebook accepts: {', '.join(declared)}")
+            raise ParameterError(
+                f"unknown parameter {name!r}{hint}; this notebook accepts: {', '.join(declared)}"
+            )
     for name, annotation in declared.items():
         if name not in namespace:
             raise ParameterError(f"parameter {name!r} is declared but has no value")
         if not _type_ok(namespace[name], annotation):
-            raise ParameterError(f"parameter {name!r} must be {annotation.__name__}, "
-                                 f"got {type(namespace[name]).__name__} {namespace[name]!r}")
+            raise ParameterError(
+                f"parameter {name!r} must be {annotation.__name__}, "
+                f"got {type(namespace[name]).__name__} {namespace[name]!r}"
+            )
     shipped = dict(shipped or {})
     raw = namespace.get("raw_dir")
-    is_shipped = isinstance(raw, str) and "raw_dir" in shipped and resolve(raw) == resolve(shipped["raw_dir"])
+    is_shipped = (
+        isinstance(raw, str)
+        and "raw_dir" in shipped
+        and resolve(raw) == resolve(shipped["raw_dir"])
+    )
     resolved = []
     for name, value in list(namespace.items()):
         if name in declared and name in shipped and name != "raw_dir" and value == AUTO:

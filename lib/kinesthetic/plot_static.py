@@ -21,8 +21,16 @@ def _ax(ax: Axes | None) -> Axes:
     return plt.subplots()[1] if ax is None else ax
 
 
-def plot_fit(p: ArrayLike, y: ArrayLike, fit: Fit, ax: Axes | None = None, *, level: float = 0.95,
-             published: Fit | None = None, title: str = "") -> Axes:
+def plot_fit(
+    p: ArrayLike,
+    y: ArrayLike,
+    fit: Fit,
+    ax: Axes | None = None,
+    *,
+    level: float = 0.95,
+    published: Fit | None = None,
+    title: str = "",
+) -> Axes:
     """Samples ΔR(p), the fitted curve with its confidence band, and optionally the published curve.
 
     Args:
@@ -49,9 +57,16 @@ def plot_fit(p: ArrayLike, y: ArrayLike, fit: Fit, ax: Axes | None = None, *, le
     return ax
 
 
-def plot_derivative(fit: Fit, p_min: float, p_max: float, ax: Axes | None = None, *,
-                    bounds: dict | None = None, monotonic: tuple[float, float] | None = None,
-                    label: str = "") -> Axes:
+def plot_derivative(
+    fit: Fit,
+    p_min: float,
+    p_max: float,
+    ax: Axes | None = None,
+    *,
+    bounds: dict | None = None,
+    monotonic: tuple[float, float] | None = None,
+    label: str = "",
+) -> Axes:
     """dΔR/dp over [p_min, p_max]: solid on the monotonic interval, dotted elsewhere; bounds as markers.
 
     Dissertation: §4.3 Eq. (4.8), §5.2.3 Eq. (5.3).
@@ -62,18 +77,27 @@ def plot_derivative(fit: Fit, p_min: float, p_max: float, ax: Axes | None = None
     (line,) = ax.plot(grid, fit.derivative(grid), ":", lw=1)
     if monotonic is not None:
         inside = np.linspace(*monotonic, 300)
-        ax.plot(inside, fit.derivative(inside), color=line.get_color(), lw=2, label=label or "dΔR/dp")
+        ax.plot(
+            inside, fit.derivative(inside), color=line.get_color(), lw=2, label=label or "dΔR/dp"
+        )
     else:
         line.set_label(f"{label or 'dΔR/dp'} (never > 0)")
     if bounds is not None:
-        ax.plot([bounds["p_at_min"], bounds["p_at_max"]], [bounds["min"], bounds["max"]], "o",
-                color=line.get_color(), ms=4)
+        ax.plot(
+            [bounds["p_at_min"], bounds["p_at_max"]],
+            [bounds["min"], bounds["max"]],
+            "o",
+            color=line.get_color(),
+            ms=4,
+        )
     ax.axhline(0, color="k", lw=0.6)
     ax.set(xlabel="pressure p (kPa)", ylabel="dΔR/dp (kΩ/kPa)")
     return ax
 
 
-def plot_lyapunov(run: pd.DataFrame, axes: tuple[Axes, Axes] | None = None, *, label: str = "") -> tuple[Axes, Axes]:
+def plot_lyapunov(
+    run: pd.DataFrame, axes: tuple[Axes, Axes] | None = None, *, label: str = ""
+) -> tuple[Axes, Axes]:
     """V(t) and dV/dt(t) of an I-only run from :func:`kinesthetic.lyapunov.lyapunov_i_control`.
 
     Dissertation: §3.1 Eq. (3.2)–(3.5).

@@ -21,8 +21,18 @@ from kinesthetic.controllers import DiscreteController
 from kinesthetic.plants.static_map import FingerGeometry, contact_level_for_box
 from kinesthetic.static import relation
 
-__all__ = ["PSI_KPA", "H_S", "KC", "ZC", "P_MAX_KPA", "THRESHOLD_KOHM", "FREE", "GEOMETRY", "controller",
-           "box_contact"]
+__all__ = [
+    "PSI_KPA",
+    "H_S",
+    "KC",
+    "ZC",
+    "P_MAX_KPA",
+    "THRESHOLD_KOHM",
+    "FREE",
+    "GEOMETRY",
+    "controller",
+    "box_contact",
+]
 
 PSI_KPA = 6.894757  #: kPa per PSI
 H_S = paper.value("ch5.h_s")  #: controller sample time (s)
@@ -47,8 +57,15 @@ def controller(reading: str = "psi", antiwindup: bool = True) -> DiscreteControl
     if reading not in ("psi", "kpa"):
         raise ValueError(f"controller(reading={reading!r}): expected 'psi' or 'kpa'")
     return DiscreteController.double_integrator(
-        KC, ZC, H_S, u_min=0.0, u_max=P_MAX_KPA, gain_scale=PSI_KPA if reading == "psi" else 1.0,
-        antiwindup=antiwindup, current_error=True)
+        KC,
+        ZC,
+        H_S,
+        u_min=0.0,
+        u_max=P_MAX_KPA,
+        gain_scale=PSI_KPA if reading == "psi" else 1.0,
+        antiwindup=antiwindup,
+        current_error=True,
+    )
 
 
 def box_contact() -> dict:
@@ -56,5 +73,9 @@ def box_contact() -> dict:
 
     Dissertation: §5.3.2 (0.03 m cube, tip 0.0174 m from its front edge).
     """
-    return contact_level_for_box(GEOMETRY, FREE(P_MAX_KPA), box_side_m=paper.value("ch5.box_side_m"),
-                                 tip_to_edge_m=paper.value("ch5.tip_to_edge_m"))
+    return contact_level_for_box(
+        GEOMETRY,
+        FREE(P_MAX_KPA),
+        box_side_m=paper.value("ch5.box_side_m"),
+        tip_to_edge_m=paper.value("ch5.tip_to_edge_m"),
+    )

@@ -34,8 +34,10 @@ class PoleZeroPair:
 
     def label(self) -> str:
         """Short text such as 'p 0.9994 / z 0.9937' or 'p 0.0229±0.6056j / z 0.0378±0.7450j'."""
+
         def fmt(x: complex) -> str:
             return f"{x.real:.4f}" if x.imag == 0 else f"{x.real:.4f}±{abs(x.imag):.4f}j"
+
         return f"p {fmt(self.poles[0])} / z {fmt(self.zeros[0])}"
 
 
@@ -67,7 +69,9 @@ def pair_poles_zeros(G: ct.TransferFunction) -> list[PoleZeroPair]:
     zeros = _groups(np.asarray(ct.zeros(G)))
     cand = sorted(
         (abs(p[0] - z[0]), i, j)
-        for i, p in enumerate(poles) for j, z in enumerate(zeros) if len(p) == len(z)
+        for i, p in enumerate(poles)
+        for j, z in enumerate(zeros)
+        if len(p) == len(z)
     )
     used_p: set[int] = set()
     used_z: set[int] = set()
@@ -101,7 +105,9 @@ def remove_pairs(G: ct.TransferFunction, pairs: list[PoleZeroPair]) -> ct.Transf
     den = np.real(np.poly(poles)) if poles else np.array([1.0])
     at1 = np.polyval(num, 1.0) / np.polyval(den, 1.0)
     if at1 == 0 or not np.isfinite(at1):
-        raise ValueError("remove_pairs: the reduced model has a pole or zero at z = 1; G'(1) = G(1) is impossible")
+        raise ValueError(
+            "remove_pairs: the reduced model has a pole or zero at z = 1; G'(1) = G(1) is impossible"
+        )
     return ct.tf(num * (g1 / at1), den, G.dt)
 
 
@@ -170,7 +176,9 @@ def sequential_removals(
     Used in: notebooks/04_arx_identification.ipynb.
     """
     if not ct.isdtime(G, strict=True):
-        raise ValueError("sequential_removals: G must be a discrete-time transfer function (dt > 0)")
+        raise ValueError(
+            "sequential_removals: G must be a discrete-time transfer function (dt > 0)"
+        )
     h = float(G.dt)
     if omega is None:
         omega = np.logspace(-3, np.log10(0.999 * np.pi / h), 400)
@@ -178,7 +186,9 @@ def sequential_removals(
     w_max = 0.2 * np.pi / h if omega_max is None else float(omega_max)
     band = omega <= w_max
     if not band.any():
-        raise ValueError(f"sequential_removals(omega_max={w_max:g}): no frequency of the grid lies below it")
+        raise ValueError(
+            f"sequential_removals(omega_max={w_max:g}): no frequency of the grid lies below it"
+        )
     mag0, ph0 = frequency_response(G, omega)
     pairs = pair_poles_zeros(G)
     out = []
@@ -189,8 +199,19 @@ def sequential_removals(
             dph = (ph - ph0 + 180.0) % 360.0 - 180.0
             err_db = float(np.max(np.abs(20 * np.log10(mag[band] / mag0[band]))))
             err_deg = float(np.max(np.abs(dph[band])))
-            out.append(Reduction(tuple(combo), Gr, len(ct.poles(Gr)), omega, mag, ph, err_db, err_deg,
-                                 err_db <= tol_db and err_deg <= tol_deg))
+            out.append(
+                Reduction(
+                    tuple(combo),
+                    Gr,
+                    len(ct.poles(Gr)),
+                    omega,
+                    mag,
+                    ph,
+                    err_db,
+                    err_deg,
+                    err_db <= tol_db and err_deg <= tol_deg,
+                )
+            )
     return sorted(out, key=lambda q: (q.order, q.max_mag_err_db))
 
 

@@ -19,8 +19,17 @@ from __future__ import annotations
 import math
 from typing import Any
 
-__all__ = ["LeadIn", "Constant", "Ramp", "RampHold", "Triangle", "Sinusoid", "TouchSwitched",
-           "make_reference", "REFERENCE_CLASSES"]
+__all__ = [
+    "LeadIn",
+    "Constant",
+    "Ramp",
+    "RampHold",
+    "Triangle",
+    "Sinusoid",
+    "TouchSwitched",
+    "make_reference",
+    "REFERENCE_CLASSES",
+]
 
 
 def _finite(name: str, x: float) -> float:
@@ -132,7 +141,9 @@ class Sinusoid(_Periodic):
     kind = "sinusoid"
 
     def value(self, t: float) -> float:
-        return self.low + (self.high - self.low) * 0.5 * (1.0 - math.cos(2.0 * math.pi * t / self.period_s))
+        return self.low + (self.high - self.low) * 0.5 * (
+            1.0 - math.cos(2.0 * math.pi * t / self.period_s)
+        )
 
 
 #: reference kind → class; the kinds are the data contract's vocabulary
@@ -150,12 +161,15 @@ def make_reference(kind: str, **params: float):
     Used in: tests/test_references.py.
     """
     if kind not in REFERENCE_CLASSES:
-        raise ValueError(f"unknown reference kind {kind!r}; "
-                         f"expected one of {sorted(REFERENCE_CLASSES)}")
+        raise ValueError(
+            f"unknown reference kind {kind!r}; expected one of {sorted(REFERENCE_CLASSES)}"
+        )
     try:
         return REFERENCE_CLASSES[kind](**params)
     except TypeError as exc:
-        raise ValueError(f"reference kind {kind!r}: bad parameters {sorted(params)} ({exc})") from None
+        raise ValueError(
+            f"reference kind {kind!r}: bad parameters {sorted(params)} ({exc})"
+        ) from None
 
 
 class TouchSwitched:

@@ -157,15 +157,21 @@ def compare(
     if not tol >= 0:
         raise ValueError(f"compare(tol={tol!r}) for {quantity!r}: expected a tolerance >= 0")
     if kind == "printing_error" and not note:
-        raise ValueError(f"compare({quantity!r}, kind='printing_error'): the note must give the computation "
-                         "that shows the printed value is wrong")
+        raise ValueError(
+            f"compare({quantity!r}, kind='printing_error'): the note must give the computation "
+            "that shows the printed value is wrong"
+        )
     computed = reproduced is not None and math.isfinite(float(reproduced))
     diff = abs(float(reproduced) - float(paper)) if computed else math.inf
     limit = tol * abs(float(paper)) if rel else tol
     within = diff <= limit
     if kind == "printing_error":
         # a printing error needs a computed value that differs; no value (None, NaN) is no evidence
-        status = STATUS_DIFFERS if not computed else (STATUS_PRINTING_ERROR if not within else STATUS_NO_ERROR)
+        status = (
+            STATUS_DIFFERS
+            if not computed
+            else (STATUS_PRINTING_ERROR if not within else STATUS_NO_ERROR)
+        )
     elif not within:
         status = STATUS_DIFFERS
     else:
@@ -186,13 +192,17 @@ def _printed(key: str, item: int | None) -> Any:
     if item is None:
         return printed
     if not isinstance(printed, (list, tuple)) or not -len(printed) <= item < len(printed):
-        raise ValueError(f"check({key!r}, item={item!r}): the printed value {printed!r} has no such item")
+        raise ValueError(
+            f"check({key!r}, item={item!r}): the printed value {printed!r} has no such item"
+        )
     return printed[item]
 
 
 def _require_evidence(evidence: str, key: str) -> None:
     if evidence not in EVIDENCE:
-        raise ValueError(f"check({key!r}, evidence={evidence!r}): expected one of {sorted(EVIDENCE)}")
+        raise ValueError(
+            f"check({key!r}, evidence={evidence!r}): expected one of {sorted(EVIDENCE)}"
+        )
 
 
 def check(
@@ -217,9 +227,21 @@ def check(
     if printing_error and evidence == "calibrated":
         raise ValueError(f"check({key!r}): a calibrated value cannot show a printing error")
     tol = _paper.tolerance(key)
-    kind = "printing_error" if printing_error else ("calibrated" if evidence == "calibrated" else "match")
-    row = compare(quantity, _printed(key, item), reproduced, tol.tol, rel=tol.rel, kind=kind,
-                  source=_paper.PAPER[key].source, note=note)
+    kind = (
+        "printing_error"
+        if printing_error
+        else ("calibrated" if evidence == "calibrated" else "match")
+    )
+    row = compare(
+        quantity,
+        _printed(key, item),
+        reproduced,
+        tol.tol,
+        rel=tol.rel,
+        kind=kind,
+        source=_paper.PAPER[key].source,
+        note=note,
+    )
     name = key if item is None else f"{key}[{item}]"
     return {**row, "key": name, "evidence": evidence, "tolerance_why": tol.why}
 
@@ -247,7 +269,16 @@ def claim(quantity: str, key: str, holds: bool, *, evidence: str, note: str) -> 
     }
 
 
-CHECK_COLUMNS = ["quantity", "source", "dissertation", "reproduced", "tolerance", "status", "evidence", "note"]
+CHECK_COLUMNS = [
+    "quantity",
+    "source",
+    "dissertation",
+    "reproduced",
+    "tolerance",
+    "status",
+    "evidence",
+    "note",
+]
 LEDGER_COLUMNS = [*CHECK_COLUMNS, "key", "tolerance_why"]
 
 
@@ -276,28 +307,39 @@ class Ledger:
     under :data:`LEDGER_MIME`, which :mod:`kinesthetic.runner.ledger` collects.
     """
 
-    def __init__(self, notebook: str, title: str, checks: pd.DataFrame, inputs: pd.DataFrame | None):
+    def __init__(
+        self, notebook: str, title: str, checks: pd.DataFrame, inputs: pd.DataFrame | None
+    ):
         self.notebook, self.title, self.checks = notebook, title, checks
         self.inputs = inputs if inputs is not None else inputs_table([])
 
     def _payload(self) -> dict:
-        return to_jsonable({"notebook": self.notebook, "table": self.title,
-                            "checks": self.checks.to_dict(orient="records"),
-                            "inputs": self.inputs.to_dict(orient="records")})
+        return to_jsonable(
+            {
+                "notebook": self.notebook,
+                "table": self.title,
+                "checks": self.checks.to_dict(orient="records"),
+                "inputs": self.inputs.to_dict(orient="records"),
+            }
+        )
 
     def _repr_mimebundle_(self, include=None, exclude=None) -> dict:
         shown = self.checks[[c for c in CHECK_COLUMNS if c in self.checks.columns]]
         html = f"<h4>{self.title}</h4>" + shown.to_html(index=False)
         text = f"{self.title}\n{shown.to_string(index=False)}"
         if len(self.inputs):
-            html += (f"<details><summary>Inputs: {len(self.inputs)} printed values this notebook's "
-                     f"data or analysis were built from (used as printed, not checks)</summary>"
-                     f"{self.inputs.to_html(index=False)}</details>")
+            html += (
+                f"<details><summary>Inputs: {len(self.inputs)} printed values this notebook's "
+                f"data or analysis were built from (used as printed, not checks)</summary>"
+                f"{self.inputs.to_html(index=False)}</details>"
+            )
             text += f"\n\nInputs ({len(self.inputs)} values used as printed):\n{self.inputs.to_string(index=False)}"
         return {"text/plain": text, "text/html": html, LEDGER_MIME: self._payload()}
 
 
-def show_ledger(notebook: str, title: str, checks: pd.DataFrame, inputs: pd.DataFrame | None = None) -> Ledger:
+def show_ledger(
+    notebook: str, title: str, checks: pd.DataFrame, inputs: pd.DataFrame | None = None
+) -> Ledger:
     """Display ``checks`` (from :func:`closing_table`) and ``inputs`` (from :func:`inputs_table`)
     as the notebook's ledger entry named ``title``; make it the last expression of the cell."""
     return Ledger(notebook, title, checks, inputs)
@@ -305,4 +347,8 @@ def show_ledger(notebook: str, title: str, checks: pd.DataFrame, inputs: pd.Data
 
 def all_reproduced(table: pd.DataFrame) -> bool:
     """True when no row DIFFERS or misses its printing error (for assert cells)."""
-    return bool(table["status"].isin([STATUS_OK, STATUS_PRINTING_ERROR, STATUS_INPUT, STATUS_CALIBRATED]).all())
+    return bool(
+        table["status"]
+        .isin([STATUS_OK, STATUS_PRINTING_ERROR, STATUS_INPUT, STATUS_CALIBRATED])
+        .all()
+    )

@@ -31,7 +31,15 @@ from collections.abc import Mapping, Sequence
 import control as ct
 import numpy as np
 
-__all__ = ["plant_from_entry", "error_transfer_function", "predicted_error", "cusum", "detector_statistics", "first_alarm", "detection_delays"]
+__all__ = [
+    "plant_from_entry",
+    "error_transfer_function",
+    "predicted_error",
+    "cusum",
+    "detector_statistics",
+    "first_alarm",
+    "detection_delays",
+]
 
 
 def plant_from_entry(entry: Mapping, where: str = "plant") -> ct.TransferFunction:
@@ -46,23 +54,35 @@ def plant_from_entry(entry: Mapping, where: str = "plant") -> ct.TransferFunctio
     Used in: notebooks/06_error_distributions_thresholds.ipynb.
     """
     if not isinstance(entry, Mapping):
-        raise ValueError(f"{where}: expected an object with num, den, h_s; got {type(entry).__name__}")
+        raise ValueError(
+            f"{where}: expected an object with num, den, h_s; got {type(entry).__name__}"
+        )
     for key in ("num", "den", "h_s"):
         if key not in entry:
             raise ValueError(f"{where}: missing {key!r} (expected num, den, h_s)")
     poly = {}
     for key in ("num", "den"):
         v = entry[key]
-        ok = isinstance(v, (list, tuple)) and v and all(isinstance(x, (int, float)) and not isinstance(x, bool)
-                                                           and math.isfinite(x) for x in v)
+        ok = (
+            isinstance(v, (list, tuple))
+            and v
+            and all(
+                isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+                for x in v
+            )
+        )
         if not ok:
-            raise ValueError(f"{where}.{key}: expected a non-empty list of finite numbers, got {v!r}")
+            raise ValueError(
+                f"{where}.{key}: expected a non-empty list of finite numbers, got {v!r}"
+            )
         poly[key] = np.trim_zeros(np.asarray(v, dtype=float), "f")
     h = entry["h_s"]
     if isinstance(h, bool) or not isinstance(h, (int, float)) or not (math.isfinite(h) and h > 0):
         raise ValueError(f"{where}.h_s: expected a sample time > 0 (s), got {h!r}")
     if poly["den"].size == 0 or poly["num"].size > poly["den"].size:
-        raise ValueError(f"{where}: G(z) = num/den must be proper with a non-zero den (num {entry['num']}, den {entry['den']})")
+        raise ValueError(
+            f"{where}: G(z) = num/den must be proper with a non-zero den (num {entry['num']}, den {entry['den']})"
+        )
     return ct.tf(poly["num"] if poly["num"].size else [0.0], poly["den"], float(h))
 
 
@@ -75,11 +95,17 @@ def error_transfer_function(D: ct.TransferFunction, G: ct.TransferFunction) -> c
     Dissertation: §7.5.1 Eq. (7.12).
     Used in: notebooks/06_error_distributions_thresholds.ipynb.
     """
-    if not (D.isdtime(strict=True) and G.isdtime(strict=True) and math.isclose(float(D.dt), float(G.dt))):
-        raise ValueError(f"error_transfer_function: D (dt={D.dt}) and G (dt={G.dt}) must be discrete with one sample time")
+    if not (
+        D.isdtime(strict=True) and G.isdtime(strict=True) and math.isclose(float(D.dt), float(G.dt))
+    ):
+        raise ValueError(
+            f"error_transfer_function: D (dt={D.dt}) and G (dt={G.dt}) must be discrete with one sample time"
+        )
     S = ct.feedback(ct.tf([1], [1], D.dt), D * G)
     if np.max(np.abs(S.poles())) >= 1.0:
-        raise ValueError(f"error_transfer_function: the loop is unstable (max |pole| = {np.max(np.abs(S.poles())):.3g})")
+        raise ValueError(
+            f"error_transfer_function: the loop is unstable (max |pole| = {np.max(np.abs(S.poles())):.3g})"
+        )
     return S
 
 
@@ -91,7 +117,9 @@ def predicted_error(S: ct.TransferFunction, reference: Sequence[float]) -> np.nd
     """
     r = np.asarray(reference, dtype=float)
     if r.ndim != 1 or r.size < 2 or not np.isfinite(r).all():
-        raise ValueError("predicted_error: reference must be a finite 1-D sequence of at least two samples")
+        raise ValueError(
+            "predicted_error: reference must be a finite 1-D sequence of at least two samples"
+        )
     t = float(S.dt) * np.arange(r.size)
     return np.asarray(ct.forced_response(S, t, r).outputs, dtype=float)
 
@@ -120,8 +148,12 @@ def cusum(residual: Sequence[float], sigma: float, drift: float = 0.5) -> np.nda
     return out
 
 
-def detector_statistics(errors: Sequence[Sequence[float]], residuals: Sequence[Sequence[float]], sigma: float,
-                        drift: float = 0.5) -> dict[str, list[np.ndarray]]:
+def detector_statistics(
+    errors: Sequence[Sequence[float]],
+    residuals: Sequence[Sequence[float]],
+    sigma: float,
+    drift: float = 0.5,
+) -> dict[str, list[np.ndarray]]:
     """The per-sample statistics of the three detectors (module docstring) for each run.
 
     Args:
@@ -134,9 +166,11 @@ def detector_statistics(errors: Sequence[Sequence[float]], residuals: Sequence[S
     """
     if len(errors) != len(residuals):
         raise ValueError("detector_statistics: one residual sequence per error sequence is needed")
-    return {"fixed": [np.abs(np.asarray(e, dtype=float)) for e in errors],
-            "model": [np.abs(np.asarray(r, dtype=float)) for r in residuals],
-            "cusum": [cusum(r, sigma, drift) for r in residuals]}
+    return {
+        "fixed": [np.abs(np.asarray(e, dtype=float)) for e in errors],
+        "model": [np.abs(np.asarray(r, dtype=float)) for r in residuals],
+        "cusum": [cusum(r, sigma, drift) for r in residuals],
+    }
 
 
 def first_alarm(statistic: Sequence[float], threshold: float, start: int = 0) -> int | None:
@@ -150,8 +184,12 @@ def first_alarm(statistic: Sequence[float], threshold: float, start: int = 0) ->
     return int(hit[0]) + start if hit.size else None
 
 
-def detection_delays(statistics: Sequence[Sequence[float]], contact_starts: Sequence[int], threshold: float,
-                     start: int = 0) -> dict[str, np.ndarray | int]:
+def detection_delays(
+    statistics: Sequence[Sequence[float]],
+    contact_starts: Sequence[int],
+    threshold: float,
+    start: int = 0,
+) -> dict[str, np.ndarray | int]:
     """Delays (samples) from each contact run's first blocked sample to its alarm.
 
     Args:

@@ -53,7 +53,7 @@ def _xcorr(a: np.ndarray, b: np.ndarray, lags: np.ndarray) -> np.ndarray:
     N = len(a)
     out = np.empty(len(lags))
     for i, t in enumerate(lags):
-        out[i] = a[t:] @ b[:N - t] if t >= 0 else a[:N + t] @ b[-t:]
+        out[i] = a[t:] @ b[: N - t] if t >= 0 else a[: N + t] @ b[-t:]
     return out / np.sqrt((a @ a) * (b @ b))
 
 

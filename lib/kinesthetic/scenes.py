@@ -28,7 +28,11 @@ import numpy as np
 from kinesthetic import paper
 
 #: Ch. 7 edge scenes (§7.5.4, §7.6): scene name → gap between neighbouring boxes [m]
-CH7_EDGE_GAPS_M: dict[str, float] = {"boxes_gap_0mm": 0.0, "boxes_gap_60mm": 0.060, "boxes_gap_90mm": 0.090}
+CH7_EDGE_GAPS_M: dict[str, float] = {
+    "boxes_gap_0mm": 0.0,
+    "boxes_gap_60mm": 0.060,
+    "boxes_gap_90mm": 0.090,
+}
 CH7_BOX_HEIGHTS_M = (0.0409, 0.0493, 0.0554)  # §7.6, in the order met along +x
 #: first box front [m]; boxes 0.03 m along the sweep (x) × 0.095 m across (y), centred on y = 0
 CH7_BOX_X0_M, CH7_BOX_LEN_M, CH7_BOX_WIDTH_M = 0.10, 0.03, 0.095
@@ -127,7 +131,12 @@ class SceneObject:
     def footprint(self) -> tuple[float, float, float, float]:
         """(x_min, x_max, y_min, y_max) bounding rectangle of all parts [m]."""
         b = np.array([p.bounds() for p in self.parts])
-        return (float(b[:, 0].min()), float(b[:, 1].max()), float(b[:, 2].min()), float(b[:, 3].max()))
+        return (
+            float(b[:, 0].min()),
+            float(b[:, 1].max()),
+            float(b[:, 2].min()),
+            float(b[:, 3].max()),
+        )
 
     @property
     def center_xy(self) -> tuple[float, float]:
@@ -174,7 +183,9 @@ class Scene:
         for obj in self.objects:
             if obj.name == name:
                 return obj
-        raise KeyError(f"scene {self.name!r} has no object {name!r}; objects: {[o.name for o in self.objects]}")
+        raise KeyError(
+            f"scene {self.name!r} has no object {name!r}; objects: {[o.name for o in self.objects]}"
+        )
 
     def footprints(self) -> dict[str, tuple[float, float, float, float]]:
         """Object name → (x_min, x_max, y_min, y_max) [m]."""
@@ -192,7 +203,9 @@ class Scene:
         return np.max([o.height_at(gx, gy) for o in self.objects], axis=0)
 
 
-def _box(name: str, cx: float, cy: float, dx: float, dy: float, dz: float, mass: float | None = None) -> SceneObject:
+def _box(
+    name: str, cx: float, cy: float, dx: float, dy: float, dz: float, mass: float | None = None
+) -> SceneObject:
     return SceneObject(name, (BoxPart((cx, cy), (dx, dy, dz)),), mass)
 
 
@@ -206,9 +219,13 @@ def _three_boxes() -> Scene:
         _box(f"box{i + 1}", x + dx / 2, 0.0, dx, dy, h)
         for i, (x, h) in enumerate([(x1, 0.045), (x2, 0.035), (x3, 0.025)])
     )
-    return Scene("three_boxes", objs, BasePose(0.0, 0.0, 0.085),
-                 "three boxes 0.045/0.035/0.025 m high, edge-to-edge gaps 0.115 and 0.105 m along x "
-                 "(footprints 0.075 m along x × 0.10 m chosen), for dragging at constant curvature along +x")
+    return Scene(
+        "three_boxes",
+        objs,
+        BasePose(0.0, 0.0, 0.085),
+        "three boxes 0.045/0.035/0.025 m high, edge-to-edge gaps 0.115 and 0.105 m along x "
+        "(footprints 0.075 m along x × 0.10 m chosen), for dragging at constant curvature along +x",
+    )
 
 
 def _valve_wheel() -> Scene:
@@ -218,18 +235,31 @@ def _valve_wheel() -> Scene:
     r_rim = height / 2
     ax, ay = 0.208 / 2 - r_rim, 0.209 / 2 - r_rim
     n = 24
-    pts = [(cx + ax * math.cos(2 * math.pi * k / n), cy + ay * math.sin(2 * math.pi * k / n)) for k in range(n)]
+    pts = [
+        (cx + ax * math.cos(2 * math.pi * k / n), cy + ay * math.sin(2 * math.pi * k / n))
+        for k in range(n)
+    ]
     parts: list[Part] = [CapsulePart(pts[k], pts[(k + 1) % n], r_rim, r_rim) for k in range(n)]
     r_spoke, r_hub = 0.006, 0.02
     for k in range(3):
         a = math.pi / 2 + 2 * math.pi * k / 3
-        parts.append(CapsulePart((cx + r_hub * math.cos(a), cy + r_hub * math.sin(a)),
-                                 (cx + ax * math.cos(a), cy + ay * math.sin(a)), r_spoke, r_spoke))
+        parts.append(
+            CapsulePart(
+                (cx + r_hub * math.cos(a), cy + r_hub * math.sin(a)),
+                (cx + ax * math.cos(a), cy + ay * math.sin(a)),
+                r_spoke,
+                r_spoke,
+            )
+        )
     parts.append(BoxPart((cx, cy), (2 * r_hub, 2 * r_hub, height)))
     wheel = SceneObject("valve_wheel", tuple(parts), 4.536)
-    return Scene("valve_wheel", (wheel,), BasePose(0.0, 0.0, 0.08),
-                 "a valve wheel lying flat, 0.208 × 0.209 × 0.019 m: elliptic rim (24 capsules of radius "
-                 "9.5 mm), three spokes (radius 6 mm) and a 40 mm square hub, centred at (0.16, 0) m")
+    return Scene(
+        "valve_wheel",
+        (wheel,),
+        BasePose(0.0, 0.0, 0.08),
+        "a valve wheel lying flat, 0.208 × 0.209 × 0.019 m: elliptic rim (24 capsules of radius "
+        "9.5 mm), three spokes (radius 6 mm) and a 40 mm square hub, centred at (0.16, 0) m",
+    )
 
 
 def _boxes_table() -> Scene:
@@ -240,9 +270,13 @@ def _boxes_table() -> Scene:
         _box("box_b", 0.08, -0.045, dx, dy, 0.035),
         _box("box_c", 0.26, 0.0, dx, dy, 0.025),
     )
-    return Scene("boxes_table", objs, BasePose(0.0, 0.0, 0.08),
-                 "three boxes with 0.1 × 0.075 m footprints (x × y) and heights 0.045, 0.035, 0.025 m "
-                 "(heights and placement chosen), for raster maps by dragging along +x")
+    return Scene(
+        "boxes_table",
+        objs,
+        BasePose(0.0, 0.0, 0.08),
+        "three boxes with 0.1 × 0.075 m footprints (x × y) and heights 0.045, 0.035, 0.025 m "
+        "(heights and placement chosen), for raster maps by dragging along +x",
+    )
 
 
 def _firm_touch_box() -> Scene:
@@ -251,16 +285,24 @@ def _firm_touch_box() -> Scene:
     yaw = math.radians(60.0)
     # the base sits over the box's near half so that the curling finger meets the box top
     bx, by = 0.06 * math.cos(yaw), 0.06 * math.sin(yaw)
-    return Scene("firm_touch_box", (box,), BasePose(bx, by, 0.08 + 0.05, 0.0, yaw),
-                 "one 0.10 × 0.10 × 0.08 m box at the origin; base yawed 60° and 0.05 m above its top, "
-                 "the finger reaching back over the box")
+    return Scene(
+        "firm_touch_box",
+        (box,),
+        BasePose(bx, by, 0.08 + 0.05, 0.0, yaw),
+        "one 0.10 × 0.10 × 0.08 m box at the origin; base yawed 60° and 0.05 m above its top, "
+        "the finger reaching back over the box",
+    )
 
 
 def _tap_box() -> Scene:
     box = _box("box", 0.0, 0.0, 0.10, 0.10, 0.03, 2.5)
-    return Scene("tap_box", (box,), BasePose(-0.04, 0.15, 0.085, 0.0, math.pi / 2),
-                 "one 0.1 × 0.1 × 0.03 m box at the origin; the base starts north of it with the finger "
-                 "pointing −y, approaches along −y, then moves along +x over the box")
+    return Scene(
+        "tap_box",
+        (box,),
+        BasePose(-0.04, 0.15, 0.085, 0.0, math.pi / 2),
+        "one 0.1 × 0.1 × 0.03 m box at the origin; the base starts north of it with the finger "
+        "pointing −y, approaches along −y, then moves along +x over the box",
+    )
 
 
 def _touch_box() -> Scene:
@@ -268,18 +310,31 @@ def _touch_box() -> Scene:
     x_edge = CH5_TIP_REST_X_M - paper.value("ch5.tip_to_edge_m")
     side = paper.value("ch5.box_side_m")
     box = SceneObject("box", (BoxPart((x_edge - side / 2, 0.0), (side, side, side)),))
-    return Scene("touch_box", (box,), BasePose(0.0, 0.0, paper.value("ch5.base_height_m")),
-                 "the §5.3.2 box under the finger's curling tip (Ch. 7 uses the Ch. 5 setup)")
+    return Scene(
+        "touch_box",
+        (box,),
+        BasePose(0.0, 0.0, paper.value("ch5.base_height_m")),
+        "the §5.3.2 box under the finger's curling tip (Ch. 7 uses the Ch. 5 setup)",
+    )
 
 
 def _edge_boxes(name: str) -> Scene:
     gap, x, objs = CH7_EDGE_GAPS_M[name], CH7_BOX_X0_M, []
     for i, h in enumerate(CH7_BOX_HEIGHTS_M):
-        objs.append(SceneObject(f"box{i + 1}", (BoxPart((x + CH7_BOX_LEN_M / 2, 0.0), (CH7_BOX_LEN_M, CH7_BOX_WIDTH_M, h)),)))
+        objs.append(
+            SceneObject(
+                f"box{i + 1}",
+                (BoxPart((x + CH7_BOX_LEN_M / 2, 0.0), (CH7_BOX_LEN_M, CH7_BOX_WIDTH_M, h)),),
+            )
+        )
         x += CH7_BOX_LEN_M + gap
-    return Scene(name, tuple(objs), BasePose(0.0, 0.0, CH7_DRAG_BASE_Z_M),
-                 f"three boxes {', '.join(f'{1e3 * h:g}' for h in CH7_BOX_HEIGHTS_M)} mm high, {1e3 * gap:g} mm apart "
-                 "along the sweep")
+    return Scene(
+        name,
+        tuple(objs),
+        BasePose(0.0, 0.0, CH7_DRAG_BASE_Z_M),
+        f"three boxes {', '.join(f'{1e3 * h:g}' for h in CH7_BOX_HEIGHTS_M)} mm high, {1e3 * gap:g} mm apart "
+        "along the sweep",
+    )
 
 
 def _free() -> Scene:
@@ -320,19 +375,27 @@ def get_scene(name: str) -> Scene:
     each dataset's setup.json, which notebooks 07 and 08 read).
     """
     if name not in _BUILDERS:
-        raise UnknownSceneError(f"scene={name!r} is not a known scene; expected one of {list(SCENES)}")
+        raise UnknownSceneError(
+            f"scene={name!r} is not a known scene; expected one of {list(SCENES)}"
+        )
     return _BUILDERS[name]()
 
 
 def scene_to_dict(scene: Scene) -> dict:
     """The scene's objects as plain JSON data (the ``scenes`` entry of a dataset's setup.json)."""
+
     def part(p: Part) -> dict:
         if isinstance(p, BoxPart):
             return {"box": {"center_xy": list(p.center_xy), "size": list(p.size), "z0": p.z0}}
-        return {"capsule": {"start": list(p.start), "end": list(p.end), "radius": p.radius, "z": p.z}}
+        return {
+            "capsule": {"start": list(p.start), "end": list(p.end), "radius": p.radius, "z": p.z}
+        }
 
-    return {"description": scene.description, "start": scene.start.as_dict(),
-            "objects": [{"name": o.name, "parts": [part(p) for p in o.parts]} for o in scene.objects]}
+    return {
+        "description": scene.description,
+        "start": scene.start.as_dict(),
+        "objects": [{"name": o.name, "parts": [part(p) for p in o.parts]} for o in scene.objects],
+    }
 
 
 def scene_from_dict(name: str, data: dict, where: str = "scene") -> Scene:
@@ -346,9 +409,12 @@ def scene_from_dict(name: str, data: dict, where: str = "scene") -> Scene:
     Raises:
         ValueError: naming ``where`` (the file and key) and the malformed entry.
     """
+
     def floats(obj: dict, key: str, n: int, at: str) -> tuple[float, ...]:
         v = obj.get(key)
-        if not (isinstance(v, list) and len(v) == n and all(isinstance(x, (int, float)) for x in v)):
+        if not (
+            isinstance(v, list) and len(v) == n and all(isinstance(x, (int, float)) for x in v)
+        ):
             raise ValueError(f"{at}: {key!r} must be a list of {n} numbers, got {v!r}")
         return tuple(float(x) for x in v)
 
@@ -371,14 +437,27 @@ def scene_from_dict(name: str, data: dict, where: str = "scene") -> Scene:
                 pat = f"{at}.parts[{j}]"
                 if isinstance(p, dict) and set(p) == {"box"}:
                     b = p["box"]
-                    parts.append(BoxPart(floats(b, "center_xy", 2, pat), floats(b, "size", 3, pat),
-                                         number(b, "z0", pat, 0.0)))
+                    parts.append(
+                        BoxPart(
+                            floats(b, "center_xy", 2, pat),
+                            floats(b, "size", 3, pat),
+                            number(b, "z0", pat, 0.0),
+                        )
+                    )
                 elif isinstance(p, dict) and set(p) == {"capsule"}:
                     c = p["capsule"]
-                    parts.append(CapsulePart(floats(c, "start", 2, pat), floats(c, "end", 2, pat),
-                                             number(c, "radius", pat), number(c, "z", pat)))
+                    parts.append(
+                        CapsulePart(
+                            floats(c, "start", 2, pat),
+                            floats(c, "end", 2, pat),
+                            number(c, "radius", pat),
+                            number(c, "z", pat),
+                        )
+                    )
                 else:
-                    raise ValueError(f"{pat}: expected {{'box': ...}} or {{'capsule': ...}}, got {p!r}")
+                    raise ValueError(
+                        f"{pat}: expected {{'box': ...}} or {{'capsule': ...}}, got {p!r}"
+                    )
         else:
             (x0, x1), (y0, y1) = floats(o, "x_m", 2, at), floats(o, "y_m", 2, at)
             h = number(o, "height_m", at)
@@ -389,7 +468,13 @@ def scene_from_dict(name: str, data: dict, where: str = "scene") -> Scene:
     start = BasePose(0.0, 0.0, 0.0)
     if "start" in data:
         pose, at = data["start"], f"{where}.start"
-        if not isinstance(pose, dict) or not {"x", "y", "z"} <= set(pose) <= {"x", "y", "z", "roll", "yaw"}:
+        if not isinstance(pose, dict) or not {"x", "y", "z"} <= set(pose) <= {
+            "x",
+            "y",
+            "z",
+            "roll",
+            "yaw",
+        }:
             raise ValueError(f"{at}: expected {{'x', 'y', 'z'[, 'roll', 'yaw']}}, got {pose!r}")
         start = BasePose(*(number(pose, k, at, 0.0) for k in ("x", "y", "z", "roll", "yaw")))
     return Scene(name, tuple(objects), start, description=str(data.get("description", "")))

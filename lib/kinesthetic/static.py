@@ -181,7 +181,9 @@ class Fit:
             delta method; exact for polynomials).
         """
         if self.cov is None:
-            raise ValueError("Fit.band: a published relation has no covariance; fit it to data first")
+            raise ValueError(
+                "Fit.band: a published relation has no covariance; fit it to data first"
+            )
         if not 0 < level < 1:
             raise ValueError(f"Fit.band(level={level}): expected 0 < level < 1")
         se = self.mean_stderr(p)
@@ -192,7 +194,9 @@ class Fit:
     def mean_stderr(self, p: ArrayLike) -> np.ndarray:
         """Standard error of the fitted mean curve ΔR(p) in kΩ: sqrt(J Σ Jᵀ), J = ∂ΔR/∂θ (delta method)."""
         if self.cov is None:
-            raise ValueError("Fit.mean_stderr: a published relation has no covariance; fit it to data first")
+            raise ValueError(
+                "Fit.mean_stderr: a published relation has no covariance; fit it to data first"
+            )
         jac = self.gradient(p)
         return np.sqrt(np.einsum("ij,jk,ik->i", jac, self.cov, jac))
 
@@ -280,8 +284,10 @@ def _data(p: ArrayLike, y: ArrayLike, k: int) -> tuple[np.ndarray, np.ndarray]:
     if not (np.isfinite(p).all() and np.isfinite(y).all()):
         raise ValueError("fit: pressure and ΔR must be finite")
     if np.unique(p).size < k or p.size <= k:
-        raise ValueError(f"fit: {k} coefficients need more than {k} samples at ≥ {k} distinct pressures; "
-                         f"got {p.size} samples at {np.unique(p).size} pressures")
+        raise ValueError(
+            f"fit: {k} coefficients need more than {k} samples at ≥ {k} distinct pressures; "
+            f"got {p.size} samples at {np.unique(p).size} pressures"
+        )
     return p, y
 
 
@@ -290,14 +296,25 @@ def _finish(model: str, c: np.ndarray, cov: np.ndarray, p: np.ndarray, y: np.nda
     resid = y - fit(p)
     sse = float(resid @ resid)
     sst = float(((y - y.mean()) ** 2).sum())
-    return Fit(model, c, cov, n=p.size, sse=sse, sst=sst, r2=1.0 - sse / sst if sst > 0 else math.nan,
-               rmse=math.sqrt(sse / p.size), p_range=(float(p.min()), float(p.max())))
+    return Fit(
+        model,
+        c,
+        cov,
+        n=p.size,
+        sse=sse,
+        sst=sst,
+        r2=1.0 - sse / sst if sst > 0 else math.nan,
+        rmse=math.sqrt(sse / p.size),
+        p_range=(float(p.min()), float(p.max())),
+    )
 
 
 COV_TYPES = ("hc1", "ols")
 
 
-def _covariance(model: str, c: np.ndarray, bread: np.ndarray, p: np.ndarray, y: np.ndarray, cov_type: str) -> np.ndarray:
+def _covariance(
+    model: str, c: np.ndarray, bread: np.ndarray, p: np.ndarray, y: np.ndarray, cov_type: str
+) -> np.ndarray:
     """Coefficient covariance from the bread (JᵀJ)⁻¹: OLS s²·bread, or White's HC1 sandwich."""
     if cov_type not in COV_TYPES:
         raise ValueError(f"cov_type={cov_type!r}: expected one of {COV_TYPES}")
@@ -352,8 +369,9 @@ def fit_exp(p: ArrayLike, y: ArrayLike, cov_type: str = "hc1") -> Fit:
         b0, ln_a0 = np.polyfit(p[keep], np.log(sign * y[keep]), 1)
     else:
         b0, ln_a0 = 0.0, math.log(max(abs(y).max(), 1e-12))
-    c, _ = optimize.curve_fit(lambda x, a, b: a * np.exp(b * x), p, y, p0=[sign * math.exp(ln_a0), b0],
-                              maxfev=20000)
+    c, _ = optimize.curve_fit(
+        lambda x, a, b: a * np.exp(b * x), p, y, p0=[sign * math.exp(ln_a0), b0], maxfev=20000
+    )
     jac = Fit("exp", c).gradient(p)
     bread = np.linalg.pinv(jac.T @ jac)
     return _finish("exp", c, _covariance("exp", c, bread, p, y, cov_type), p, y)
@@ -366,8 +384,10 @@ def require_steps(p: ArrayLike, where: str) -> None:
     """
     steps = np.unique(np.asarray(p, dtype=float))
     if steps.size < MIN_STEPS:
-        raise ValueError(f"{where}: {steps.size} distinct pressure step(s) ({', '.join(f'{v:g}' for v in steps)} kPa); "
-                         f"a static relation needs at least {MIN_STEPS} (a line and one more step to test it)")
+        raise ValueError(
+            f"{where}: {steps.size} distinct pressure step(s) ({', '.join(f'{v:g}' for v in steps)} kPa); "
+            f"a static relation needs at least {MIN_STEPS} (a line and one more step to test it)"
+        )
 
 
 def select_model(
@@ -401,22 +421,40 @@ def select_model(
         raise ValueError(f"select_model(criterion={criterion!r}): expected 'bic' or 'aic'")
     require_steps(p, "select_model")
     n_p, n_distinct = np.size(p), np.unique(np.asarray(p, dtype=float)).size
-    degrees = [d for d in degrees if n_p > d + 1 and n_distinct >= d + 1]  # a degree needs > d+1 samples at ≥ d+1 pressures
+    degrees = [
+        d for d in degrees if n_p > d + 1 and n_distinct >= d + 1
+    ]  # a degree needs > d+1 samples at ≥ d+1 pressures
     if not degrees:
-        raise ValueError(f"select_model: {n_p} samples at {n_distinct} distinct pressures are too few for any candidate "
-                         "polynomial (degree 1 needs more than 2 samples at ≥ 2 pressures)")
+        raise ValueError(
+            f"select_model: {n_p} samples at {n_distinct} distinct pressures are too few for any candidate "
+            "polynomial (degree 1 needs more than 2 samples at ≥ 2 pressures)"
+        )
     fits: list[Fit] = [fit_poly(p, y, d, cov_type) for d in degrees]
-    rows = [dict(model="poly", degree=f.degree, k=f.k, r2=f.r2, rmse=f.rmse, aic=f.aic, bic=f.bic) for f in fits]
+    rows = [
+        dict(model="poly", degree=f.degree, k=f.k, r2=f.r2, rmse=f.rmse, aic=f.aic, bic=f.bic)
+        for f in fits
+    ]
     fit_rows = list(range(len(fits)))
     if include_exp:
         try:
             f = fit_exp(p, y, cov_type)
             fits.append(f)
             fit_rows.append(len(rows))
-            rows.append(dict(model="exp", degree=None, k=2, r2=f.r2, rmse=f.rmse, aic=f.aic, bic=f.bic))
+            rows.append(
+                dict(model="exp", degree=None, k=2, r2=f.r2, rmse=f.rmse, aic=f.aic, bic=f.bic)
+            )
         except RuntimeError:
-            rows.append(dict(model="exp", degree=None, k=2, r2=math.nan, rmse=math.nan, aic=math.nan,
-                             bic=math.nan))
+            rows.append(
+                dict(
+                    model="exp",
+                    degree=None,
+                    k=2,
+                    r2=math.nan,
+                    rmse=math.nan,
+                    aic=math.nan,
+                    bic=math.nan,
+                )
+            )
     best = int(np.argmin([getattr(f, criterion) for f in fits]))
     table = pd.DataFrame(rows)
     table["degree"] = table["degree"].astype("Int64")
@@ -446,8 +484,14 @@ def derivative_bounds(fit: Fit, p_min: float, p_max: float, n_grid: int = 2001) 
     p = np.concatenate([np.linspace(p_min, p_max, n_grid), crit[(crit > p_min) & (crit < p_max)]])
     g = fit.derivative(p)
     i, j = int(np.argmin(g)), int(np.argmax(g))
-    return dict(p_min=float(p_min), p_max=float(p_max), min=float(g[i]), max=float(g[j]),
-                p_at_min=float(p[i]), p_at_max=float(p[j]))
+    return dict(
+        p_min=float(p_min),
+        p_max=float(p_max),
+        min=float(g[i]),
+        max=float(g[j]),
+        p_at_min=float(p[i]),
+        p_at_max=float(p[j]),
+    )
 
 
 def sensor_sign(fit: Fit) -> int:
@@ -460,11 +504,15 @@ def sensor_sign(fit: Fit) -> int:
     """
     lo, hi = fit.p_range
     if not (math.isfinite(lo) and math.isfinite(hi)):
-        raise ValueError("sensor_sign: the fit has no pressure range (a published relation); pass the sign")
+        raise ValueError(
+            "sensor_sign: the fit has no pressure range (a published relation); pass the sign"
+        )
     return 1 if float(fit(hi)) >= float(fit(lo)) else -1
 
 
-def monotonic_range(fit: Fit, p_min: float, p_max: float, sign: int = 1) -> tuple[float, float] | None:
+def monotonic_range(
+    fit: Fit, p_min: float, p_max: float, sign: int = 1
+) -> tuple[float, float] | None:
     """The largest interval inside [p_min, p_max] on which sign·dΔR/dp > 0.
 
     The range is cut at the real roots of dΔR/dp; each piece has one sign, tested at its middle.
@@ -482,7 +530,9 @@ def monotonic_range(fit: Fit, p_min: float, p_max: float, sign: int = 1) -> tupl
     cuts = np.concatenate([[p_min], roots[(roots > p_min) & (roots < p_max)], [p_max]])
     best: tuple[float, float] | None = None
     for lo, hi in zip(cuts[:-1], cuts[1:]):
-        if sign * fit.derivative(0.5 * (lo + hi)) > 0 and (best is None or hi - lo > best[1] - best[0]):
+        if sign * fit.derivative(0.5 * (lo + hi)) > 0 and (
+            best is None or hi - lo > best[1] - best[0]
+        ):
             best = (float(lo), float(hi))
     return best
 
@@ -498,7 +548,9 @@ def is_flat(fit: Fit, level: float = 0.99) -> tuple[bool, float]:
     Used in: notebooks/01_static_fits_lyapunov.ipynb.
     """
     if not (fit.n > fit.k >= 2 and math.isfinite(fit.r2)):
-        raise ValueError("is_flat: needs a fit to data with at least two coefficients and more samples than coefficients")
+        raise ValueError(
+            "is_flat: needs a fit to data with at least two coefficients and more samples than coefficients"
+        )
     if fit.r2 >= 1.0:
         return False, 0.0
     f = (max(fit.r2, 0.0) / (fit.k - 1)) / ((1.0 - fit.r2) / (fit.n - fit.k))

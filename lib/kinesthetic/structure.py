@@ -48,8 +48,10 @@ def simulation_fit(model: ArxModel, y: ArrayLike, u: ArrayLike, start: int) -> t
     spread = np.linalg.norm(ref - ref.mean())
     if spread == 0:
         raise ValueError("simulation_fit: the validation output is constant; the fit is undefined")
-    shift = start - model.max_lag  # simulate from sample `shift` so the initial conditions end at start − 1
-    sim = model.simulate(u[shift:], y[shift:start])[model.max_lag:]
+    shift = (
+        start - model.max_lag
+    )  # simulate from sample `shift` so the initial conditions end at start − 1
+    sim = model.simulate(u[shift:], y[shift:start])[model.max_lag :]
     one = model.predict(y, u)[start:]
     with np.errstate(over="ignore", invalid="ignore"):
         err = np.linalg.norm(ref - sim)
@@ -70,7 +72,9 @@ def estimate_delay(
     y = _as_signal(y, "y")
     u = _as_signal(u, "u")
     if not 1 <= min_delay <= max_delay:
-        raise ValueError(f"estimate_delay: expected 1 <= min_delay <= max_delay, got {min_delay}, {max_delay}")
+        raise ValueError(
+            f"estimate_delay: expected 1 <= min_delay <= max_delay, got {min_delay}, {max_delay}"
+        )
     lag_max = max(n, max_delay + m - 1)
     rows = []
     for nk in range(min_delay, max_delay + 1):
@@ -82,7 +86,9 @@ def estimate_delay(
             rows.append({"nk": nk, "loss": np.nan})
     table = pd.DataFrame(rows)
     if table["loss"].isna().all():
-        raise ValueError(f"estimate_delay: no ARX({n},{m},nk) could be fitted for nk = {min_delay}…{max_delay}")
+        raise ValueError(
+            f"estimate_delay: no ARX({n},{m},nk) could be fitted for nk = {min_delay}…{max_delay}"
+        )
     return int(table.loc[table["loss"].idxmin(), "nk"]), table
 
 
@@ -123,7 +129,9 @@ class StructureSelection:
         """Best validation fit (and its structure) per number of parameters d = n + m (``selstruc``'s plot)."""
         ok = self.table[self.table.feasible]
         idx = ok.groupby("n_params")["fit_sim"].idxmax()
-        return ok.loc[idx, ["n_params", "n", "m", "nk", "fit_sim", "fit_one_step", "loss_est"]].reset_index(drop=True)
+        return ok.loc[
+            idx, ["n_params", "n", "m", "nk", "fit_sim", "fit_one_step", "loss_est"]
+        ].reset_index(drop=True)
 
 
 def select_structure(
@@ -163,30 +171,53 @@ def select_structure(
     y_val, u_val = _as_signal(y_val, "y_val"), _as_signal(u_val, "u_val")
     if len(y_est) != len(u_est) or len(y_val) != len(u_val):
         raise ValueError("select_structure: y and u of a record differ in length")
-    orders, input_orders, delays = sorted(set(orders)), sorted(set(input_orders)), sorted(set(delays))
-    if not orders or min(orders) < 1 or not input_orders or min(input_orders) < 1 or not delays or min(delays) < 1:
+    orders, input_orders, delays = (
+        sorted(set(orders)),
+        sorted(set(input_orders)),
+        sorted(set(delays)),
+    )
+    if (
+        not orders
+        or min(orders) < 1
+        or not input_orders
+        or min(input_orders) < 1
+        or not delays
+        or min(delays) < 1
+    ):
         raise ValueError("select_structure: orders, input_orders and delays need values >= 1")
     if parsimony_pct < 0:
         raise ValueError(f"select_structure(parsimony_pct={parsimony_pct!r}): expected >= 0")
     n_max, m_max = max(orders), max(input_orders)
     start = max(n_max, max(delays) + m_max - 1)
     if len(y_val) <= start + 10 or len(y_est) <= start + n_max + m_max + 10:
-        raise ValueError(f"select_structure: the records ({len(y_est)} and {len(y_val)} samples) are too short "
-                         f"for lags up to {start}")
+        raise ValueError(
+            f"select_structure: the records ({len(y_est)} and {len(y_val)} samples) are too short "
+            f"for lags up to {start}"
+        )
     target = y_est[start:]
     N = len(target)
     rows = []
     for nk in delays:
-        phi = np.column_stack([-y_est[start - i:len(y_est) - i] for i in range(1, n_max + 1)]
-                              + [u_est[start - nk - j:len(u_est) - nk - j] for j in range(m_max)])
+        phi = np.column_stack(
+            [-y_est[start - i : len(y_est) - i] for i in range(1, n_max + 1)]
+            + [u_est[start - nk - j : len(u_est) - nk - j] for j in range(m_max)]
+        )
         scale = np.linalg.norm(phi, axis=0)
         scale[scale == 0] = 1.0
         gram = (phi.T @ phi) / np.outer(scale, scale)
         rhs = (phi.T @ target) / scale
         for n in orders:
             for m in input_orders:
-                row = {"n": n, "m": m, "nk": nk, "n_params": n + m, "fit_sim": -np.inf, "fit_one_step": np.nan,
-                       "loss_est": np.nan, "feasible": False}
+                row = {
+                    "n": n,
+                    "m": m,
+                    "nk": nk,
+                    "n_params": n + m,
+                    "fit_sim": -np.inf,
+                    "fit_one_step": np.nan,
+                    "loss_est": np.nan,
+                    "feasible": False,
+                }
                 cols = list(range(n)) + [n_max + j for j in range(m)]
                 g = gram[np.ix_(cols, cols)]
                 ev = np.linalg.eigvalsh(g)
@@ -196,13 +227,26 @@ def select_structure(
                 theta = np.linalg.solve(g, rhs[cols]) / scale[cols]
                 resid = target - phi[:, cols] @ theta
                 sse = float(resid @ resid)
-                mdl = ArxModel(A=np.concatenate([[1.0], theta[:n]]), B=np.concatenate([np.zeros(nk - 1), theta[n:]]),
-                               dt=float(dt), delay=nk, m=m, param_std=np.full(n + m, np.nan),
-                               cov=np.full((n + m, n + m), np.nan), sse=sse, n_eq=N)
+                mdl = ArxModel(
+                    A=np.concatenate([[1.0], theta[:n]]),
+                    B=np.concatenate([np.zeros(nk - 1), theta[n:]]),
+                    dt=float(dt),
+                    delay=nk,
+                    m=m,
+                    param_std=np.full(n + m, np.nan),
+                    cov=np.full((n + m, n + m), np.nan),
+                    sse=sse,
+                    n_eq=N,
+                )
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore", RuntimeWarning)
                     fit_sim, fit_one = simulation_fit(mdl, y_val, u_val, start)
-                row.update(fit_sim=fit_sim, fit_one_step=fit_one, loss_est=sse / N, feasible=bool(np.isfinite(fit_sim)))
+                row.update(
+                    fit_sim=fit_sim,
+                    fit_one_step=fit_one,
+                    loss_est=sse / N,
+                    feasible=bool(np.isfinite(fit_sim)),
+                )
                 rows.append(row)
     table = pd.DataFrame(rows)
     ok = table[table.feasible]
@@ -211,8 +255,17 @@ def select_structure(
     b = ok.loc[ok["fit_sim"].idxmax()]
     close = ok[ok["fit_sim"] >= b["fit_sim"] - parsimony_pct]
     both = close[close["fit_one_step"] >= ok["fit_one_step"].max() - parsimony_pct]
-    c = (both if not both.empty else close).sort_values(["n_params", "fit_sim"], ascending=[True, False]).iloc[0]
+    c = (
+        (both if not both.empty else close)
+        .sort_values(["n_params", "fit_sim"], ascending=[True, False])
+        .iloc[0]
+    )
     chosen = (int(c.n), int(c.m), int(c.nk))
-    return StructureSelection(table=table, best=(int(b.n), int(b.m), int(b.nk)), chosen=chosen,
-                              parsimony_pct=float(parsimony_pct), start=start,
-                              model=fit_arx(y_est, u_est, chosen[0], chosen[1], chosen[2], dt))
+    return StructureSelection(
+        table=table,
+        best=(int(b.n), int(b.m), int(b.nk)),
+        chosen=chosen,
+        parsimony_pct=float(parsimony_pct),
+        start=start,
+        model=fit_arx(y_est, u_est, chosen[0], chosen[1], chosen[2], dt),
+    )

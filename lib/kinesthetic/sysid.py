@@ -25,11 +25,27 @@ import pandas as pd
 from numpy.typing import ArrayLike
 from scipy import signal
 
-from kinesthetic.residuals import CorrelationTest, _as_signal, cross_correlation_test, whiteness_test
+from kinesthetic.residuals import (
+    CorrelationTest,
+    _as_signal,
+    cross_correlation_test,
+    whiteness_test,
+)
 
-__all__ = ["ArxModel", "CorrelationTest", "OrderSweep", "arx_dcgain", "arx_tf",
-           "cross_correlation_test", "fit_arx", "fit_percent", "order_sweep", "prbs", "sample_period",
-           "whiteness_test"]
+__all__ = [
+    "ArxModel",
+    "CorrelationTest",
+    "OrderSweep",
+    "arx_dcgain",
+    "arx_tf",
+    "cross_correlation_test",
+    "fit_arx",
+    "fit_percent",
+    "order_sweep",
+    "prbs",
+    "sample_period",
+    "whiteness_test",
+]
 
 
 def prbs(
@@ -82,7 +98,9 @@ def sample_period(t: ArrayLike, name: str = "t", rtol: float = 1e-3) -> float:
     h = float(np.median(d))
     if np.max(np.abs(d - h)) > rtol * h:
         k = int(np.argmax(np.abs(d - h)))
-        raise ValueError(f"{name}: non-uniform sample time ({d[k]:.6g} s at sample {k + 1}, median {h:.6g} s)")
+        raise ValueError(
+            f"{name}: non-uniform sample time ({d[k]:.6g} s at sample {k + 1}, median {h:.6g} s)"
+        )
     return h
 
 
@@ -123,7 +141,7 @@ class ArxModel:
     @property
     def theta(self) -> np.ndarray:
         """Free parameters [a1…an, b_delay…b_M] (the θ of Eq. (3.14))."""
-        return np.concatenate([self.A[1:], self.B[self.delay - 1:]])
+        return np.concatenate([self.A[1:], self.B[self.delay - 1 :]])
 
     @property
     def n_params(self) -> int:
@@ -190,10 +208,12 @@ class ArxModel:
         u = self._input(u, len(y))
         phi = _regressors(y, u, self.n, self.m, self.delay)
         yhat = y.copy()
-        yhat[self.max_lag:] = phi @ self.theta
+        yhat[self.max_lag :] = phi @ self.theta
         return yhat
 
-    def simulate(self, u: ArrayLike | None, y0: ArrayLike, n_samples: int | None = None) -> np.ndarray:
+    def simulate(
+        self, u: ArrayLike | None, y0: ArrayLike, n_samples: int | None = None
+    ) -> np.ndarray:
         """Free-run simulation A(z) ŷ = B(z) u (MATLAB ``compare``/``sim``, noise-free).
 
         Args:
@@ -215,7 +235,7 @@ class ArxModel:
         y[:L] = y0[:L]
         if N > L:  # the recursion A ŷ = B u from sample L on, started from the measured past
             b = np.concatenate([[0.0], self.B]) if len(self.B) else np.zeros(1)
-            zi = signal.lfiltic(b, self.A, y[L - 1::-1], u[L - 1::-1])
+            zi = signal.lfiltic(b, self.A, y[L - 1 :: -1], u[L - 1 :: -1])
             with np.errstate(over="ignore", invalid="ignore"):  # an unstable model may diverge
                 y[L:] = signal.lfilter(b, self.A, u[L:], zi=zi)[0]
         return y
@@ -223,7 +243,7 @@ class ArxModel:
     def residuals(self, y: ArrayLike, u: ArrayLike | None = None) -> np.ndarray:
         """One-step prediction errors e(k) = y(k) − ŷ(k) for k ≥ ``max_lag``."""
         y = _as_signal(y, "y")
-        return (y - self.predict(y, u))[self.max_lag:]
+        return (y - self.predict(y, u))[self.max_lag :]
 
     def _input(self, u: ArrayLike | None, N: int) -> np.ndarray:
         if self.m == 0:
@@ -266,8 +286,8 @@ def _regressors(y: np.ndarray, u: np.ndarray, n: int, m: int, delay: int) -> np.
     """Rows φ(k)ᵀ = [−y(k−1) … −y(k−n), u(k−delay) … u(k−delay−m+1)] for k = L…N−1 (Eq. 3.12)."""
     N = len(y)
     L = max(n, delay + m - 1)
-    cols = [-y[L - i:N - i] for i in range(1, n + 1)]
-    cols += [u[L - delay - j:N - delay - j] for j in range(m)]
+    cols = [-y[L - i : N - i] for i in range(1, n + 1)]
+    cols += [u[L - delay - j : N - delay - j] for j in range(m)]
     return np.column_stack(cols) if cols else np.zeros((N - L, 0))
 
 
@@ -329,7 +349,9 @@ def fit_arx(
         if len(u) != len(y):
             raise ValueError(f"fit_arx: mismatched lengths, y has {len(y)} samples and u {len(u)}")
         if np.ptp(u) == 0:
-            raise ValueError(f"fit_arx: the input u is constant ({u[0]:g}); it does not excite the system")
+            raise ValueError(
+                f"fit_arx: the input u is constant ({u[0]:g}); it does not excite the system"
+            )
     else:
         u = np.zeros(len(y))
     d = n + m
@@ -359,8 +381,18 @@ def fit_arx(
     cov = (sse / (n_eq - d)) * np.linalg.inv(phi_s.T @ phi_s) / np.outer(scale, scale)
     A = np.concatenate([[1.0], theta[:n]])
     B = np.concatenate([np.zeros(delay - 1 if m else 0), theta[n:]])
-    return ArxModel(A=A, B=B, dt=h, delay=delay, m=m, param_std=np.sqrt(np.diag(cov)), cov=cov,
-                    sse=sse, n_eq=n_eq, sst=sst)
+    return ArxModel(
+        A=A,
+        B=B,
+        dt=h,
+        delay=delay,
+        m=m,
+        param_std=np.sqrt(np.diag(cov)),
+        cov=cov,
+        sse=sse,
+        n_eq=n_eq,
+        sst=sst,
+    )
 
 
 @dataclass(frozen=True)
@@ -426,13 +458,17 @@ def order_sweep(
     if rule not in ("sse", "variance"):
         raise ValueError(f"order_sweep(rule={rule!r}): expected 'sse' or 'variance'")
     if not 0 < stop_improvement < 1:
-        raise ValueError(f"order_sweep(stop_improvement={stop_improvement!r}): expected a fraction in (0, 1)")
+        raise ValueError(
+            f"order_sweep(stop_improvement={stop_improvement!r}): expected a fraction in (0, 1)"
+        )
     y = _as_signal(y, "y")
     max_order = int(max_order)
     if u is not None:
         u = _as_signal(u, "u")
         if len(u) != len(y):
-            raise ValueError(f"order_sweep: mismatched lengths, y has {len(y)} samples and u {len(u)}")
+            raise ValueError(
+                f"order_sweep: mismatched lengths, y has {len(y)} samples and u {len(u)}"
+            )
     lag_max = max(max_order, delay + max_order - 1) if u is not None else max_order
     y_eq = y[lag_max:]
     spread = float(np.sum((y_eq - y_eq.mean()) ** 2))
@@ -449,8 +485,15 @@ def order_sweep(
         models[n] = model
         basis = prev if rule == "sse" else spread
         improvement = None if prev is None else (prev - model.floored_sse()) / basis
-        rows.append({"n": n, "sse": model.sse, "improvement": improvement,
-                     "unexplained_pct": 100.0 * model.sse / spread, **model.criteria()})
+        rows.append(
+            {
+                "n": n,
+                "sse": model.sse,
+                "improvement": improvement,
+                "unexplained_pct": 100.0 * model.sse / spread,
+                **model.criteria(),
+            }
+        )
         prev = model.floored_sse()
     table = pd.DataFrame(rows)
     selected, stopped = max_order, False
@@ -459,8 +502,13 @@ def order_sweep(
             selected, stopped = n, True
             break
     by_criterion = {c: int(table.loc[table[c].idxmin(), "n"]) for c in ("aic", "fpe", "mdl")}
-    return OrderSweep(table=table, selected_order=selected, stopped=stopped, by_criterion=by_criterion,
-                      models=models)
+    return OrderSweep(
+        table=table,
+        selected_order=selected,
+        stopped=stopped,
+        by_criterion=by_criterion,
+        models=models,
+    )
 
 
 def fit_percent(y: ArrayLike, yhat: ArrayLike, skip: int = 0) -> float:

@@ -33,10 +33,10 @@ __all__ = ["Decay", "log_decrement", "noise_level"]
 def noise_level(y: ArrayLike, k_peak: int) -> float:
     """Sensor-noise σ: the std of the samples before the tap (≥ 8 of them), else of the last fifth's differences / √2."""
     y = _as_signal(y, "y")
-    before = y[:max(k_peak - 2, 0)]
+    before = y[: max(k_peak - 2, 0)]
     if before.size >= 8:
         return float(np.std(before - np.median(before), ddof=1))
-    tail = y[-max(len(y) // 5, 8):]
+    tail = y[-max(len(y) // 5, 8) :]
     return float(np.std(np.diff(tail), ddof=1) / np.sqrt(2))
 
 
@@ -60,7 +60,9 @@ class Decay:
     baseline: float
 
 
-def log_decrement(t: ArrayLike, y: ArrayLike, min_snr: float = 10.0, max_extrema: int = 12) -> Decay:
+def log_decrement(
+    t: ArrayLike, y: ArrayLike, min_snr: float = 10.0, max_extrema: int = 12
+) -> Decay:
     """ζ and fₙ of a free decay by the logarithmic decrement of its first extrema.
 
     Args:
@@ -79,7 +81,9 @@ def log_decrement(t: ArrayLike, y: ArrayLike, min_snr: float = 10.0, max_extrema
     if len(t) != len(y):
         raise ValueError(f"log_decrement: {len(t)} time stamps for {len(y)} samples")
     k0 = int(np.argmax(np.abs(y - np.median(y))))
-    baseline = float(np.median(y[:k0 - 2])) if k0 >= 10 else float(np.median(y[-max(len(y) // 5, 8):]))
+    baseline = (
+        float(np.median(y[: k0 - 2])) if k0 >= 10 else float(np.median(y[-max(len(y) // 5, 8) :]))
+    )
     x = y - baseline
     k0 = int(np.argmax(np.abs(x)))
     noise = max(noise_level(y, k0), 1e-12 * max(np.abs(x).max(), 1e-300))
@@ -103,13 +107,24 @@ def log_decrement(t: ArrayLike, y: ArrayLike, min_snr: float = 10.0, max_extrema
         if len(amps) >= max_extrema:
             break
     if len(amps) < 3:
-        raise ValueError(f"log_decrement: only {len(amps)} alternating extrema above {min_snr:g}× the noise level "
-                         f"{noise:.3g}; the decay is too short or too noisy for a damping estimate")
+        raise ValueError(
+            f"log_decrement: only {len(amps)} alternating extrema above {min_snr:g}× the noise level "
+            f"{noise:.3g}; the decay is too short or too noisy for a damping estimate"
+        )
     times, amps = np.asarray(times), np.abs(np.asarray(amps))
     slope = np.polyfit(times - times[0], np.log(amps), 1)[0]
     sigma = -float(slope)
     wd = np.pi / float(np.mean(np.diff(times)))
     wn = float(np.hypot(sigma, wd))
-    window = float(np.log(amps[0] / (min_snr * noise)) / sigma) if sigma > 0 else float(t[-1] - t[k0])
-    return Decay(zeta=sigma / wn, f_n_hz=wn / (2 * np.pi), sigma=sigma, n_extrema=len(amps), noise_std=noise,
-                 window_s=min(window, float(t[-1] - t[k0])), baseline=baseline)
+    window = (
+        float(np.log(amps[0] / (min_snr * noise)) / sigma) if sigma > 0 else float(t[-1] - t[k0])
+    )
+    return Decay(
+        zeta=sigma / wn,
+        f_n_hz=wn / (2 * np.pi),
+        sigma=sigma,
+        n_extrema=len(amps),
+        noise_std=noise,
+        window_s=min(window, float(t[-1] - t[k0])),
+        baseline=baseline,
+    )

@@ -26,26 +26,45 @@ import control as ct
 import numpy as np
 
 from kinesthetic.design_checks import (
-    STRUCTURES, Design, Robustness, Spec, char_roots, check_on_full_model, check_plant, evaluate, loop_polys,
-    mode_amplitudes, oscillatory, plant_polys, pole_zetas, record_samples, robustness, step_screen, worst_zeta,
+    STRUCTURES,
+    Design,
+    Robustness,
+    Spec,
+    char_roots,
+    check_on_full_model,
+    check_plant,
+    evaluate,
+    loop_polys,
+    mode_amplitudes,
+    oscillatory,
+    plant_polys,
+    pole_zetas,
+    record_samples,
+    robustness,
+    step_screen,
+    worst_zeta,
 )
 
-_SURELY_UNSTABLE = 1e-6  # Schur–Cohn reflection coefficient margin beyond which a polynomial is unstable
+_SURELY_UNSTABLE = (
+    1e-6  # Schur–Cohn reflection coefficient margin beyond which a polynomial is unstable
+)
 
 
 # --------------------------------------------------------------------------------------
 # closed-loop poles along the root locus (batched numpy)
 # --------------------------------------------------------------------------------------
-def closed_loop_poles(plant: ct.TransferFunction, zeros: Sequence[float],
-                      gains: Sequence[float] | np.ndarray) -> np.ndarray:
+def closed_loop_poles(
+    plant: ct.TransferFunction, zeros: Sequence[float], gains: Sequence[float] | np.ndarray
+) -> np.ndarray:
     """Roots of D(z) + K·N(z) for each gain K (rows), by batched companion-matrix eigenvalues."""
     n, d = loop_polys(plant, np.asarray(zeros, dtype=float))
     k = np.atleast_1d(np.asarray(gains, dtype=float))
     return char_roots(d[None, :] + k[:, None] * n[None, :])
 
 
-def gain_scan(plant: ct.TransferFunction, zeros: Sequence[float],
-              gains: Sequence[float] | np.ndarray) -> dict[str, np.ndarray]:
+def gain_scan(
+    plant: ct.TransferFunction, zeros: Sequence[float], gains: Sequence[float] | np.ndarray
+) -> dict[str, np.ndarray]:
     """Along the root locus of a fixed zero set: max |pole| and worst ζ for each gain.
 
     Returns:
@@ -57,8 +76,12 @@ def gain_scan(plant: ct.TransferFunction, zeros: Sequence[float],
     check_plant(plant)
     k = np.atleast_1d(np.asarray(gains, dtype=float))
     p = closed_loop_poles(plant, zeros, k)
-    return {"gains": k, "poles": p, "max_abs_pole": np.abs(p).max(axis=1),
-            "zeta_min": worst_zeta(p, float(plant.dt))}
+    return {
+        "gains": k,
+        "poles": p,
+        "max_abs_pole": np.abs(p).max(axis=1),
+        "zeta_min": worst_zeta(p, float(plant.dt)),
+    }
 
 
 def surely_unstable(char: np.ndarray) -> np.ndarray:
@@ -79,14 +102,20 @@ def surely_unstable(char: np.ndarray) -> np.ndarray:
     return out
 
 
-def default_gains(plant: ct.TransferFunction, n: int = 241, decades: tuple[float, float] = (-5.0, 2.0)) -> np.ndarray:
+def default_gains(
+    plant: ct.TransferFunction, n: int = 241, decades: tuple[float, float] = (-5.0, 2.0)
+) -> np.ndarray:
     """Log-spaced Kc scaled by the plant's high-frequency gain (leading numerator coefficient)."""
     num, _ = plant_polys(plant)
     return np.logspace(decades[0], decades[1], n) / abs(num[0])
 
 
-def stable_gain_intervals(plant: ct.TransferFunction, zeros: Sequence[float],
-                          gains: np.ndarray | None = None, tol: float = 1e-6) -> list[tuple[float, float]]:
+def stable_gain_intervals(
+    plant: ct.TransferFunction,
+    zeros: Sequence[float],
+    gains: np.ndarray | None = None,
+    tol: float = 1e-6,
+) -> list[tuple[float, float]]:
     """Intervals of Kc > 0 for which the loop is stable, edges refined by bisection (rel. tol).
 
     Dissertation: §6.4.1, §7.5.1 (root locus).
@@ -113,8 +142,13 @@ def stable_gain_intervals(plant: ct.TransferFunction, zeros: Sequence[float],
     return out
 
 
-def gains_at_zeta(plant: ct.TransferFunction, zeros: Sequence[float], zeta: float,
-                  gains: np.ndarray | None = None, tol: float = 1e-6) -> list[float]:
+def gains_at_zeta(
+    plant: ct.TransferFunction,
+    zeros: Sequence[float],
+    zeta: float,
+    gains: np.ndarray | None = None,
+    tol: float = 1e-6,
+) -> list[float]:
     """Gains along the root locus of a fixed zero set where the worst ζ crosses ``zeta`` while
     the loop is stable — what one reads off a root-locus designer at the ζ contour. Crossings
     are bracketed on a log gain grid and refined by bisection (relative ``tol``).
@@ -166,8 +200,12 @@ class Rank(NamedTuple):
     @property
     def meets(self) -> bool:
         """Stable and the spec met on the plant screened (ζ, ts, overshoot)."""
-        return (self.unstable == 0 and self.zeta_shortfall == 0.0 and self.settling_excess == 0.0
-                and self.overshoot_excess == 0.0)
+        return (
+            self.unstable == 0
+            and self.zeta_shortfall == 0.0
+            and self.settling_excess == 0.0
+            and self.overshoot_excess == 0.0
+        )
 
     @property
     def meets_both(self) -> bool:
@@ -175,8 +213,16 @@ class Rank(NamedTuple):
         return self.meets and self.full_shortfall == 0.0
 
 
-def rank_point(stable: bool, zmin: float, ts_s: float, os_pct: float, iae: float, pmax: float,
-               spec: Spec, full_short: float = 0.0) -> Rank:
+def rank_point(
+    stable: bool,
+    zmin: float,
+    ts_s: float,
+    os_pct: float,
+    iae: float,
+    pmax: float,
+    spec: Spec,
+    full_short: float = 0.0,
+) -> Rank:
     """The :class:`Rank` of one screened point (ts == bound counts as missed: the bound is strict)."""
     if not stable:
         return Rank(1, pmax, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
@@ -217,12 +263,16 @@ class TuningResult:
     @property
     def verdict(self) -> str:
         """One line: whether the spec is met, and what is missed if not."""
-        return ("meets the specification" if self.feasible else
-                "specification not met: " + "; ".join(self.violations))
+        return (
+            "meets the specification"
+            if self.feasible
+            else "specification not met: " + "; ".join(self.violations)
+        )
 
 
-def _full_shortfall(full: ct.TransferFunction, zeros: Sequence[float], gain: float, spec: Spec,
-                    negligible: float) -> float:
+def _full_shortfall(
+    full: ct.TransferFunction, zeros: Sequence[float], gain: float, spec: Spec, negligible: float
+) -> float:
     """How far Kc·∏(z − zc)/(z − 1)² misses ``spec`` on ``full`` as :func:`check_on_full_model` judges
     it (ζ of the dominant poles, 2 % settling, overshoot), by numpy/lfilter: 0 when met, inf when
     unstable, else ζ shortfall + relative settling excess + overshoot excess (%/100)."""
@@ -246,7 +296,9 @@ def _full_shortfall(full: ct.TransferFunction, zeros: Sequence[float], gain: flo
     return short
 
 
-_PENDING = Rank(1, math.inf, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)  # clearly unstable, pole modulus not yet computed
+_PENDING = Rank(
+    1, math.inf, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+)  # clearly unstable, pole modulus not yet computed
 
 
 class _Screen:
@@ -256,8 +308,13 @@ class _Screen:
     (only needed to rank unstable points against each other) is computed when fewer than
     ``need_stable`` stable points exist."""
 
-    def __init__(self, plant: ct.TransferFunction, spec: Spec, also_on: ct.TransferFunction | None,
-                 negligible: float) -> None:
+    def __init__(
+        self,
+        plant: ct.TransferFunction,
+        spec: Spec,
+        also_on: ct.TransferFunction | None,
+        negligible: float,
+    ) -> None:
         self.plant, self.spec, self.also_on, self.negligible = plant, spec, also_on, negligible
         self.dt = float(plant.dt)
         self.num, self.den = plant_polys(plant)
@@ -294,7 +351,7 @@ class _Screen:
         pmax = np.full(len(keys), math.nan)
         zmin = np.full(len(keys), math.nan)
         for lo in range(0, idx.size, 20000):  # bounded memory for the stacked companion matrices
-            part = idx[lo:lo + 20000]
+            part = idx[lo : lo + 20000]
             p = char_roots(char[part])
             pmax[part] = np.abs(p).max(axis=1)
             zmin[part] = worst_zeta(p, self.dt)
@@ -307,11 +364,21 @@ class _Screen:
                 self.n_stable += 1
                 if zmin[i] >= spec.zeta_min:
                     n_s = record_samples(pmax[i], self.dt, spec.settling_s)
-                    ts, os_, iae = step_screen(ns[i], self.d, key[1], max(n_s, self.samples), self.dt)
+                    ts, os_, iae = step_screen(
+                        ns[i], self.d, key[1], max(n_s, self.samples), self.dt
+                    )
             rank = rank_point(stable, zmin[i], ts, os_, iae, pmax[i], spec)
             if self.also_on is not None and rank.meets:
-                rank = rank_point(stable, zmin[i], ts, os_, iae, pmax[i], spec,
-                                  _full_shortfall(self.also_on, key[0], key[1], spec, self.negligible))
+                rank = rank_point(
+                    stable,
+                    zmin[i],
+                    ts,
+                    os_,
+                    iae,
+                    pmax[i],
+                    spec,
+                    _full_shortfall(self.also_on, key[0], key[1], spec, self.negligible),
+                )
             self.points[key] = rank
             if self.best_key is None or rank < self.points[self.best_key]:
                 self.best_key = key  # strict: among equal ranks the first screened stays
@@ -341,11 +408,20 @@ class _Screen:
         return heapq.nsmallest(n, self.points, key=self.points.get)
 
 
-def tune(plant: ct.TransferFunction, structure: str, spec: Spec, *,
-         zero_range: tuple[float, float] = (-0.5, 0.99), n_zeros: int | None = None,
-         n_gains: int = 121, refine_rounds: int = 3, also_on: ct.TransferFunction | None = None,
-         negligible: float = 0.01, draws: tuple | None = None,
-         robust_min: float = 0.95) -> TuningResult:
+def tune(
+    plant: ct.TransferFunction,
+    structure: str,
+    spec: Spec,
+    *,
+    zero_range: tuple[float, float] = (-0.5, 0.99),
+    n_zeros: int | None = None,
+    n_gains: int = 121,
+    refine_rounds: int = 3,
+    also_on: ct.TransferFunction | None = None,
+    negligible: float = 0.01,
+    draws: tuple | None = None,
+    robust_min: float = 0.95,
+) -> TuningResult:
     """Search Kc and the controller zero(s) for a design meeting ``spec``; always answers.
 
     Method (deterministic, no random numbers):
@@ -405,8 +481,10 @@ def tune(plant: ct.TransferFunction, structure: str, spec: Spec, *,
         raise ValueError(f"spec={spec!r}: expected a kinesthetic.design_checks.Spec")
     dt = float(plant.dt)
     if spec.settling_s < 2 * dt:
-        raise ValueError(f"spec settling_s={spec.settling_s} s is shorter than two samples "
-                         f"(2·dt = {2 * dt:g} s) of the plant")
+        raise ValueError(
+            f"spec settling_s={spec.settling_s} s is shorter than two samples "
+            f"(2·dt = {2 * dt:g} s) of the plant"
+        )
     lo_z, hi_z = zero_range
     if not (-1.0 <= lo_z < hi_z <= 1.0):
         raise ValueError(f"zero_range={zero_range!r}: expected lo < hi within [-1, 1]")
@@ -420,8 +498,11 @@ def tune(plant: ct.TransferFunction, structure: str, spec: Spec, *,
     nz = STRUCTURES[structure]
     n_zeros = n_zeros or (150 if nz == 1 else 36)
     grid = np.linspace(lo_z, hi_z, n_zeros)
-    zsets = [(z,) for z in grid] if nz == 1 else [(grid[i], grid[j]) for i in range(n_zeros)
-                                                   for j in range(i, n_zeros)]
+    zsets = (
+        [(z,) for z in grid]
+        if nz == 1
+        else [(grid[i], grid[j]) for i in range(n_zeros) for j in range(i, n_zeros)]
+    )
     gains = default_gains(plant, n_gains)
     scr = _Screen(plant, spec, also_on, negligible)
     scr.add(zsets, gains)
@@ -445,7 +526,9 @@ def tune(plant: ct.TransferFunction, structure: str, spec: Spec, *,
     region = _region(scr.points)
     ranked = scr.ranked(25)
     first = first_chk = None
-    robust_pick = None  # (fraction, design, check, robustness) of the most robust design meeting the spec
+    robust_pick = (
+        None  # (fraction, design, check, robustness) of the most robust design meeting the spec
+    )
     for i, (zs, k) in enumerate(ranked):
         if i > 0 and not scr.points[(zs, k)].meets_both:
             continue
@@ -455,8 +538,11 @@ def tune(plant: ct.TransferFunction, structure: str, spec: Spec, *,
             if robust_pick is not None and rob.fraction_meets_spec <= robust_pick[0]:
                 continue  # less robust than a design already re-checked
         d = evaluate(plant, k, zs, spec)
-        chk = None if also_on is None else check_on_full_model(also_on, k, zs, spec, tuned_on=plant,
-                                                               negligible=negligible)
+        chk = (
+            None
+            if also_on is None
+            else check_on_full_model(also_on, k, zs, spec, tuned_on=plant, negligible=negligible)
+        )
         if first is None:
             first, first_chk = d, chk
         if not (d.meets_spec and (chk is None or chk["meets_spec"])):
@@ -464,36 +550,67 @@ def tune(plant: ct.TransferFunction, structure: str, spec: Spec, *,
         if rob is not None and rob.fraction_meets_spec < robust_min:
             robust_pick = (rob.fraction_meets_spec, d, chk, rob)
             continue
-        return TuningResult(d, True, _met_message(structure, d, spec, chk, rob, robust_min), spec, len(scr.points),
-                            region, chk, rob)
+        return TuningResult(
+            d,
+            True,
+            _met_message(structure, d, spec, chk, rob, robust_min),
+            spec,
+            len(scr.points),
+            region,
+            chk,
+            rob,
+        )
     if robust_pick is not None:
         _, d, chk, rob = robust_pick
         msg = _met_message(structure, d, spec, chk, rob, robust_min)
         msg += f"; no design among the {len(ranked)} best holds on {robust_min:.0%} of the draws: kept the most robust"
         return TuningResult(d, True, msg, spec, len(scr.points), region, chk, rob)
     where = "" if also_on is None else " on both the model and the full model"
-    viol = list(first.violations) + ([] if first_chk is None or first_chk["meets_spec"] else
-                                     [f"full model: {v}" for v in first_chk["violations"]])
-    msg = (f"no design of the structure {structure} meets the specification{where} (zeta >= {spec.zeta_min}, "
-           f"ts < {spec.settling_s} s" + (f", overshoot <= {spec.overshoot_pct} %" if spec.overshoot_pct
-                                            is not None else "")
-           + f") on the {n_grid} grid points searched; closest: Kc = {first.gain:.5g}, zeros = "
-           f"{np.round(first.zeros, 4).tolist()}, violating: {'; '.join(viol)}")
-    rob = None if draws is None else robustness(draws[0], draws[1], dt, first.gain, first.zeros, spec, source=source)
-    return TuningResult(first, False, msg, spec, len(scr.points), region, first_chk, rob, tuple(viol))
+    viol = list(first.violations) + (
+        []
+        if first_chk is None or first_chk["meets_spec"]
+        else [f"full model: {v}" for v in first_chk["violations"]]
+    )
+    msg = (
+        f"no design of the structure {structure} meets the specification{where} (zeta >= {spec.zeta_min}, "
+        f"ts < {spec.settling_s} s"
+        + (f", overshoot <= {spec.overshoot_pct} %" if spec.overshoot_pct is not None else "")
+        + f") on the {n_grid} grid points searched; closest: Kc = {first.gain:.5g}, zeros = "
+        f"{np.round(first.zeros, 4).tolist()}, violating: {'; '.join(viol)}"
+    )
+    rob = (
+        None
+        if draws is None
+        else robustness(draws[0], draws[1], dt, first.gain, first.zeros, spec, source=source)
+    )
+    return TuningResult(
+        first, False, msg, spec, len(scr.points), region, first_chk, rob, tuple(viol)
+    )
 
 
-def _met_message(structure: str, d: Design, spec: Spec, chk: dict | None, rob: Robustness | None,
-                 robust_min: float) -> str:
-    msg = (f"{structure}: Kc = {d.gain:.5g}, zeros = {np.round(d.zeros, 4).tolist()} meets "
-           f"zeta >= {spec.zeta_min} (worst {d.zeta_min:.3f}), ts = {d.settling_s:.3g} s "
-           f"< {spec.settling_s} s, overshoot {d.overshoot_pct:.3g} %")
+def _met_message(
+    structure: str,
+    d: Design,
+    spec: Spec,
+    chk: dict | None,
+    rob: Robustness | None,
+    robust_min: float,
+) -> str:
+    msg = (
+        f"{structure}: Kc = {d.gain:.5g}, zeros = {np.round(d.zeros, 4).tolist()} meets "
+        f"zeta >= {spec.zeta_min} (worst {d.zeta_min:.3f}), ts = {d.settling_s:.3g} s "
+        f"< {spec.settling_s} s, overshoot {d.overshoot_pct:.3g} %"
+    )
     if chk is not None:
-        msg += (f"; on the full model too (dominant zeta {chk['zeta_dominant']:.3f}, "
-                f"ts = {chk['settling_s']:.3g} s)")
+        msg += (
+            f"; on the full model too (dominant zeta {chk['zeta_dominant']:.3f}, "
+            f"ts = {chk['settling_s']:.3g} s)"
+        )
     if rob is not None:
-        msg += (f"; on {rob.fraction_meets_spec:.0%} of {rob.n_draws} drawn plants (rule: the first of the best-ranked "
-                f"designs meeting the spec on >= {robust_min:.0%})")
+        msg += (
+            f"; on {rob.fraction_meets_spec:.0%} of {rob.n_draws} drawn plants (rule: the first of the best-ranked "
+            f"designs meeting the spec on >= {robust_min:.0%})"
+        )
     return msg
 
 
@@ -508,8 +625,9 @@ def _region(points: Mapping[tuple, Rank]) -> list:
     return [(list(zs), v[0], v[1], v[2]) for zs, v in sorted(acc.items())]
 
 
-def tune_structures(plant: ct.TransferFunction, structures: Sequence[str], spec: Spec,
-                    **kwargs) -> tuple[TuningResult, list[str]]:
+def tune_structures(
+    plant: ct.TransferFunction, structures: Sequence[str], spec: Spec, **kwargs
+) -> tuple[TuningResult, list[str]]:
     """:func:`tune` with each structure in turn: the first result that meets ``spec``, else the
     closest of all (smallest :class:`Rank` of its re-checked design). Returns it with the
     messages of every structure tried. ``kwargs`` go to :func:`tune`.
@@ -528,6 +646,8 @@ def tune_structures(plant: ct.TransferFunction, structures: Sequence[str], spec:
 
     def rank(r: TuningResult) -> Rank:
         d = r.best
-        return rank_point(d.stable, d.zeta_min, d.settling_s, d.overshoot_pct, d.ramp_iae, d.max_abs_pole, spec)
+        return rank_point(
+            d.stable, d.zeta_min, d.settling_s, d.overshoot_pct, d.ramp_iae, d.max_abs_pole, spec
+        )
 
     return min(results, key=rank), messages

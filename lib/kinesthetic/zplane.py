@@ -30,11 +30,18 @@ def zeta_contour(zeta: float, n: int = 200) -> np.ndarray:
     return np.exp(-zeta / math.sqrt(1.0 - zeta**2) * theta) * np.exp(1j * theta)
 
 
-def root_locus_axes(plant: ct.TransferFunction, zeros: Sequence[float], *,
-                    marked: Mapping[str, Sequence[complex]] | None = None,
-                    zeta: float = 0.707, settling_s: float | None = 1.5,
-                    gains: np.ndarray | None = None, lim: float = 1.3,
-                    title: str | None = None, ax=None):
+def root_locus_axes(
+    plant: ct.TransferFunction,
+    zeros: Sequence[float],
+    *,
+    marked: Mapping[str, Sequence[complex]] | None = None,
+    zeta: float = 0.707,
+    settling_s: float | None = 1.5,
+    gains: np.ndarray | None = None,
+    lim: float = 1.3,
+    title: str | None = None,
+    ax=None,
+):
     """Root locus of Kc·∏(z − zc)/(z − 1)²·G(z) over Kc > 0 on the z-plane.
 
     Args:
@@ -61,8 +68,13 @@ def root_locus_axes(plant: ct.TransferFunction, zeros: Sequence[float], *,
     k = default_gains(plant, 1500, (-6.0, 3.0)) if gains is None else np.asarray(gains, dtype=float)
     rl = ct.root_locus_map(loop0, gains=k)
     for i in range(rl.loci.shape[1]):
-        ax.plot(rl.loci[:, i].real, rl.loci[:, i].imag, color="0.35", lw=1.0,
-                label="root locus (Kc > 0)" if i == 0 else None)
+        ax.plot(
+            rl.loci[:, i].real,
+            rl.loci[:, i].imag,
+            color="0.35",
+            lw=1.0,
+            label="root locus (Kc > 0)" if i == 0 else None,
+        )
     ax.plot(rl.poles.real, rl.poles.imag, "x", color="k", ms=7, label="open-loop poles")
     ax.plot(rl.zeros.real, rl.zeros.imag, "o", mfc="none", color="k", ms=7, label="open-loop zeros")
     th = np.linspace(0, 2 * math.pi, 400)
@@ -72,8 +84,14 @@ def root_locus_axes(plant: ct.TransferFunction, zeros: Sequence[float], *,
     ax.plot(zc.real, -zc.imag, color="tab:green", lw=1.2)
     if settling_s is not None:
         r = settling_circle_radius(dt, settling_s)
-        ax.plot(r * np.cos(th), r * np.sin(th), color="tab:red", lw=1.0, ls="--",
-                label=f"|z| = e^(−4h/ts), ts = {settling_s:g} s")
+        ax.plot(
+            r * np.cos(th),
+            r * np.sin(th),
+            color="tab:red",
+            lw=1.0,
+            ls="--",
+            label=f"|z| = e^(−4h/ts), ts = {settling_s:g} s",
+        )
     markers = ["s", "D", "^", "v", "P"]
     for j, (label, poles) in enumerate((marked or {}).items()):
         p = np.asarray(poles, dtype=complex)

@@ -23,5 +23,13 @@ from kinesthetic.firmware.pil import McuController, closed_loop
 from kinesthetic.firmware.sketch import build_sketch, sketch
 from kinesthetic.firmware.toolchain import available, why_unavailable
 
-__all__ = ["available", "why_unavailable", "measure", "excitation", "closed_loop", "McuController", "sketch",
-           "build_sketch"]
+__all__ = [
+    "available",
+    "why_unavailable",
+    "measure",
+    "excitation",
+    "closed_loop",
+    "McuController",
+    "sketch",
+    "build_sketch",
+]

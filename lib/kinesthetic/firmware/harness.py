@@ -158,7 +158,9 @@ def controller_files(c_file: str | Path) -> tuple[Path, str]:
     prefix = c_file.stem
     header = c_file.with_suffix(".h")
     if c_file.suffix != ".c" or not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", prefix):
-        raise ValueError(f"c_file={str(c_file)!r}: expected <prefix>.c written by kinesthetic.codegen.write_c")
+        raise ValueError(
+            f"c_file={str(c_file)!r}: expected <prefix>.c written by kinesthetic.codegen.write_c"
+        )
     for path in (c_file, header):
         if not path.is_file():
             raise ValueError(f"{path}: file not found (expected the pair {prefix}.c / {prefix}.h)")
@@ -173,8 +175,9 @@ def _f32(x: Sequence[float]) -> np.ndarray:
     return np.asarray(x, dtype=np.float32)
 
 
-def excitation(controller: DiscreteController, n_steps: int = 1000, *, period: int = 200,
-               seed: int = 0) -> np.ndarray:
+def excitation(
+    controller: DiscreteController, n_steps: int = 1000, *, period: int = 200, seed: int = 0
+) -> np.ndarray:
     """An error sequence that drives ``controller`` through its linear range and into both limits.
 
     A zero-mean square wave of ``period`` samples with 5 % Gaussian noise. Its amplitude A makes
@@ -188,7 +191,9 @@ def excitation(controller: DiscreteController, n_steps: int = 1000, *, period: i
     if not (isinstance(n_steps, int) and 1 <= n_steps <= MAX_STEPS):
         raise ValueError(f"excitation(n_steps={n_steps!r}): expected an integer in 1..{MAX_STEPS}")
     if not (isinstance(period, int) and period >= 8):
-        raise ValueError(f"excitation(period={period!r}): expected an integer number of samples >= 8")
+        raise ValueError(
+            f"excitation(period={period!r}): expected an integer number of samples >= 8"
+        )
     span = controller.u_max - controller.u_min
     linear = DiscreteController(controller.num, controller.den, controller.dt)
     reach = abs([linear.step(1.0) for _ in range(period // 4)][-1])
@@ -199,19 +204,24 @@ def excitation(controller: DiscreteController, n_steps: int = 1000, *, period: i
     return _f32(amp * (wave + noise)).astype(float)
 
 
-def python_commands(controller: DiscreteController, errors: Sequence[float], u0: float = 0.0) -> np.ndarray:
+def python_commands(
+    controller: DiscreteController, errors: Sequence[float], u0: float = 0.0
+) -> np.ndarray:
     """The Python controller's commands on the float32-rounded errors, after ``reset(u0)``."""
     controller.reset(u0)
     return np.array([controller.step(float(e)) for e in _f32(errors)])
 
 
-def run_open_loop(c_file: str | Path, errors: Sequence[float], work_dir: str | Path | None = None
-                  ) -> tuple[np.ndarray, np.ndarray, int]:
+def run_open_loop(
+    c_file: str | Path, errors: Sequence[float], work_dir: str | Path | None = None
+) -> tuple[np.ndarray, np.ndarray, int]:
     """(commands, cycles per step, peak stack in bytes) of the controller in ``c_file`` on the emulated ATmega328P."""
     c_file, prefix = controller_files(c_file)
     e32 = _f32(errors)
     if not (1 <= e32.size <= MAX_STEPS) or e32.ndim != 1:
-        raise ValueError(f"errors: expected a 1-D sequence of 1..{MAX_STEPS} values (got shape {e32.shape})")
+        raise ValueError(
+            f"errors: expected a 1-D sequence of 1..{MAX_STEPS} values (got shape {e32.shape})"
+        )
     if not np.isfinite(e32).all():
         raise ValueError("errors: every error must be a finite float32")
     toolchain.require()
@@ -220,15 +230,23 @@ def run_open_loop(c_file: str | Path, errors: Sequence[float], work_dir: str | P
         folder = Path(work_dir) if work_dir is not None else Path(tmp)
         folder.mkdir(parents=True, exist_ok=True)
         main = folder / f"harness_{prefix}.c"
-        main.write_text(HARNESS_C.replace("@CYCLES@", CYCLE_COUNTER_C).replace("@P@", prefix)
-                        .replace("@N@", str(e32.size)).replace("@ERRORS@", table))
-        elf = toolchain.compile_elf([main, c_file], folder / f"harness_{prefix}.elf", [c_file.parent])
+        main.write_text(
+            HARNESS_C.replace("@CYCLES@", CYCLE_COUNTER_C)
+            .replace("@P@", prefix)
+            .replace("@N@", str(e32.size))
+            .replace("@ERRORS@", table)
+        )
+        elf = toolchain.compile_elf(
+            [main, c_file], folder / f"harness_{prefix}.elf", [c_file.parent]
+        )
         lines = toolchain.simavr_uart_lines(elf)
     rows = [m.groups() for m in map(_LINE.match, lines) if m]
     stack = [int(line[2:], 16) for line in lines if line.startswith("S ")]
     if "E" not in lines or len(rows) != e32.size or len(stack) != 1:
-        raise RuntimeError(f"simavr: expected {e32.size} lines and the end marker from {elf.name}, got {len(rows)}: "
-                           f"{lines[-3:]}")
+        raise RuntimeError(
+            f"simavr: expected {e32.size} lines and the end marker from {elf.name}, got {len(rows)}: "
+            f"{lines[-3:]}"
+        )
     u = np.array([int(a, 16) for a, _ in rows], dtype=np.uint32).view(np.float32).astype(float)
     cycles = np.array([int(c, 16) for _, c in rows], dtype=np.int64)
     return u, cycles, stack[0]
@@ -241,11 +259,20 @@ def firmware_size(c_file: str | Path) -> dict[str, int]:
     with tempfile.TemporaryDirectory(prefix="kinesthetic_fw_") as tmp:
         main = Path(tmp) / f"size_{prefix}.c"
         main.write_text(SIZE_C.replace("@P@", prefix))
-        return toolchain.size(toolchain.compile_elf([main, c_file], Path(tmp) / f"size_{prefix}.elf", [c_file.parent]))
+        return toolchain.size(
+            toolchain.compile_elf([main, c_file], Path(tmp) / f"size_{prefix}.elf", [c_file.parent])
+        )
 
 
-def measure(c_file: str | Path, *, errors: Sequence[float], controller: DiscreteController,
-            h_s: float | None = None, u0: float = 0.0, f_cpu_hz: float = toolchain.F_CPU_HZ) -> dict:
+def measure(
+    c_file: str | Path,
+    *,
+    errors: Sequence[float],
+    controller: DiscreteController,
+    h_s: float | None = None,
+    u0: float = 0.0,
+    f_cpu_hz: float = toolchain.F_CPU_HZ,
+) -> dict:
     """The figures a user needs before flashing: size, cycles per step, and agreement with Python.
 
     Args:
@@ -278,8 +305,15 @@ def measure(c_file: str | Path, *, errors: Sequence[float], controller: Discrete
     scale = span if math.isfinite(span) else max(float(np.abs(u_py).max()), 1e-30)
     sat = (u_py == controller.u_min) | (u_py == controller.u_max)
     out = dict(firmware_size(c_file))
-    out.update(stack_bytes=stack, cycles_min=int(cycles.min()), cycles_max=int(cycles.max()),
-               period_share=float(cycles.max() / (h * f_cpu_hz)), max_abs_diff=float(diff.max()),
-               max_rel_diff=float(diff.max() / scale), saturated_steps=int(sat.sum()),
-               identical_saturated=int((u_mcu[sat] == u_py[sat]).sum()), steps=int(u_py.size))
+    out.update(
+        stack_bytes=stack,
+        cycles_min=int(cycles.min()),
+        cycles_max=int(cycles.max()),
+        period_share=float(cycles.max() / (h * f_cpu_hz)),
+        max_abs_diff=float(diff.max()),
+        max_rel_diff=float(diff.max() / scale),
+        saturated_steps=int(sat.sum()),
+        identical_saturated=int((u_mcu[sat] == u_py[sat]).sum()),
+        steps=int(u_py.size),
+    )
     return out

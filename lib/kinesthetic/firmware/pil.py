@@ -106,7 +106,7 @@ class _Gdb:
             i = self.buf.find(b"$")
             j = self.buf.find(b"#", i + 1) if i >= 0 else -1
             if j >= 0 and len(self.buf) >= j + 3:
-                packet, self.buf = self.buf[i + 1:j].decode(), self.buf[j + 3:]
+                packet, self.buf = self.buf[i + 1 : j].decode(), self.buf[j + 3 :]
                 return packet
             chunk = self.sock.recv(4096)
             if not chunk:
@@ -134,11 +134,15 @@ class McuController:
     Used in: notebooks/05_root_locus_tuning.ipynb (through closed_loop).
     """
 
-    def __init__(self, c_file: str | Path, controller: DiscreteController, *, timeout_s: float = 20.0) -> None:
+    def __init__(
+        self, c_file: str | Path, controller: DiscreteController, *, timeout_s: float = 20.0
+    ) -> None:
         c_file, prefix = controller_files(c_file)
         header = c_file.with_suffix(".h").read_text(encoding="utf-8")
         if f"void {prefix}_reset_to(float u0)" not in header:
-            raise ValueError(f"{c_file.with_suffix('.h')}: expected `void {prefix}_reset_to(float u0);`")
+            raise ValueError(
+                f"{c_file.with_suffix('.h')}: expected `void {prefix}_reset_to(float u0);`"
+            )
         self.dt, self.u_min, self.u_max = controller.dt, controller.u_min, controller.u_max
         self.u_last = math.nan
         self.cycles: list[int] = []
@@ -167,21 +171,30 @@ class McuController:
         try:
             probe.bind(("127.0.0.1", GDB_PORT))
         except OSError as exc:
-            raise RuntimeError(f"TCP port {GDB_PORT} (simavr's GDB port) is in use by another program") from exc
+            raise RuntimeError(
+                f"TCP port {GDB_PORT} (simavr's GDB port) is in use by another program"
+            ) from exc
         finally:
             probe.close()
-        self._proc = subprocess.Popen(["simavr", "-g", "-m", toolchain.MCU, "-f", str(toolchain.F_CPU_HZ), str(elf)],
-                                      stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+        self._proc = subprocess.Popen(
+            ["simavr", "-g", "-m", toolchain.MCU, "-f", str(toolchain.F_CPU_HZ), str(elf)],
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.PIPE,
+        )
         deadline = time.monotonic() + timeout_s
         while True:
             if self._proc.poll() is not None:
-                raise RuntimeError(f"simavr exited ({self._proc.returncode}): {self._proc.stderr.read().decode()[-500:]}")
+                raise RuntimeError(
+                    f"simavr exited ({self._proc.returncode}): {self._proc.stderr.read().decode()[-500:]}"
+                )
             try:
                 sock = socket.create_connection(("127.0.0.1", GDB_PORT), timeout=timeout_s)
                 break
             except OSError:
                 if time.monotonic() > deadline:
-                    raise RuntimeError(f"simavr did not open its GDB port {GDB_PORT} within {timeout_s} s") from None
+                    raise RuntimeError(
+                        f"simavr did not open its GDB port {GDB_PORT} within {timeout_s} s"
+                    ) from None
                 time.sleep(0.01)
         sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
         self._gdb = _Gdb(sock)
@@ -194,7 +207,10 @@ class McuController:
 
     def _exchange(self, value: float, cmd: int) -> tuple[float, int]:
         payload = struct.pack("<f", value).hex()
-        if self._gdb.ask(f"M{self._box:x},4:{payload}") != "OK" or self._gdb.ask(f"M{self._box + 12:x},1:{cmd:02x}") != "OK":
+        if (
+            self._gdb.ask(f"M{self._box:x},4:{payload}") != "OK"
+            or self._gdb.ask(f"M{self._box + 12:x},1:{cmd:02x}") != "OK"
+        ):
             raise RuntimeError("simavr refused a write to the PIL mailbox")
         self._continue()
         raw = bytes.fromhex(self._gdb.ask(f"m{self._box + 4:x},8"))
@@ -241,8 +257,16 @@ class McuController:
         self.close()
 
 
-def closed_loop(c_file: str | Path, plant, reference, controller_py: DiscreteController, n_steps: int, *,
-                u0: float = 0.0, detector=None) -> dict:
+def closed_loop(
+    c_file: str | Path,
+    plant,
+    reference,
+    controller_py: DiscreteController,
+    n_steps: int,
+    *,
+    u0: float = 0.0,
+    detector=None,
+) -> dict:
     """The same closed loop twice: commands from the emulated MCU, and from the Python controller.
 
     Both runs use :func:`kinesthetic.loop.run_loop` on deep copies of ``plant``, ``reference``
@@ -272,8 +296,14 @@ def closed_loop(c_file: str | Path, plant, reference, controller_py: DiscreteCon
     duration = (n_steps - 1) * float(plant.dt)
 
     def run(ctrl):
-        return loop.run_loop(copy.deepcopy(plant), ctrl, copy.deepcopy(reference), duration_s=duration,
-                             detector=copy.deepcopy(detector), u0=u0)
+        return loop.run_loop(
+            copy.deepcopy(plant),
+            ctrl,
+            copy.deepcopy(reference),
+            duration_s=duration,
+            detector=copy.deepcopy(detector),
+            u0=u0,
+        )
 
     log_py = run(copy.deepcopy(controller_py))
     with McuController(c_file, controller_py) as mcu:
@@ -281,10 +311,16 @@ def closed_loop(c_file: str | Path, plant, reference, controller_py: DiscreteCon
         cycles = np.asarray(mcu.cycles)
     p_cmd, _ = loop.pressure_columns(plant.pressure_unit)
     u_py = log_py[p_cmd].to_numpy()
-    return {"steps": len(log_py),
-            "max_abs_diff_command": float(np.abs(log_mcu[p_cmd].to_numpy() - u_py).max()),
-            "max_abs_diff_y": float(np.abs(log_mcu["y"].to_numpy() - log_py["y"].to_numpy()).max()),
-            "saturated_steps": int(((u_py == controller_py.u_min) | (u_py == controller_py.u_max)).sum()),
-            "touch_same": bool((log_mcu["touch"].to_numpy() == log_py["touch"].to_numpy()).all()),
-            "cycles_min": int(cycles.min()), "cycles_max": int(cycles.max()),
-            "mcu": log_mcu, "python": log_py}
+    return {
+        "steps": len(log_py),
+        "max_abs_diff_command": float(np.abs(log_mcu[p_cmd].to_numpy() - u_py).max()),
+        "max_abs_diff_y": float(np.abs(log_mcu["y"].to_numpy() - log_py["y"].to_numpy()).max()),
+        "saturated_steps": int(
+            ((u_py == controller_py.u_min) | (u_py == controller_py.u_max)).sum()
+        ),
+        "touch_same": bool((log_mcu["touch"].to_numpy() == log_py["touch"].to_numpy()).all()),
+        "cycles_min": int(cycles.min()),
+        "cycles_max": int(cycles.max()),
+        "mcu": log_mcu,
+        "python": log_py,
+    }

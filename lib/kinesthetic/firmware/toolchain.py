@@ -30,15 +30,16 @@ _ANSI = re.compile(r"\x1b\[[0-9;]*m")
 
 
 def why_unavailable() -> str:
-    """"" when the toolchain and the emulator are installed, otherwise the reason (what is missing).
+    """ "" when the toolchain and the emulator are installed, otherwise the reason (what is missing).
 
     Used in: tests/test_firmware.py (skip reason), benchmarks/bench_firmware.py.
     """
     missing = [t for t in TOOLS if shutil.which(t) is None]
     if missing:
         return f"missing {', '.join(missing)} (Debian: {INSTALL_HINT})"
-    probe = subprocess.run(["avr-gcc", "-mmcu=" + MCU, "-print-file-name=libm.a"],
-                           capture_output=True, text=True)
+    probe = subprocess.run(
+        ["avr-gcc", "-mmcu=" + MCU, "-print-file-name=libm.a"], capture_output=True, text=True
+    )
     if probe.returncode != 0 or not Path(probe.stdout.strip()).is_file():
         return f"avr-libc is not installed (libm.a for {MCU} not found; Debian: {INSTALL_HINT})"
     return ""
@@ -59,21 +60,32 @@ def require() -> None:
 def _run(cmd: list[str], what: str, timeout_s: float = 120.0) -> subprocess.CompletedProcess:
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout_s)
     if proc.returncode != 0:
-        raise RuntimeError(f"{what} failed (exit {proc.returncode}): {' '.join(cmd)}\n{proc.stderr.strip()}")
+        raise RuntimeError(
+            f"{what} failed (exit {proc.returncode}): {' '.join(cmd)}\n{proc.stderr.strip()}"
+        )
     return proc
 
 
-def compile_elf(sources: list[Path], elf: Path, include_dirs: list[Path], *, cxx: bool = False) -> Path:
+def compile_elf(
+    sources: list[Path], elf: Path, include_dirs: list[Path], *, cxx: bool = False
+) -> Path:
     """Compile and link ``sources`` (C; C++ when ``cxx``, ``.ino`` read as C++) into ``elf`` for the ATmega328P."""
     objs = []
     for src in sources:
         obj = elf.parent / f"{elf.stem}_{Path(src).name}.o"
         is_cxx = cxx and Path(src).suffix in (".cpp", ".ino")
-        cmd = (["avr-g++", "-x", "c++", "-std=gnu++11", "-fno-exceptions"] if is_cxx else ["avr-gcc", "-std=gnu99"])
+        cmd = (
+            ["avr-g++", "-x", "c++", "-std=gnu++11", "-fno-exceptions"]
+            if is_cxx
+            else ["avr-gcc", "-std=gnu99"]
+        )
         cmd += CFLAGS + [f"-I{d}" for d in include_dirs] + ["-c", str(src), "-o", str(obj)]
         _run(cmd, f"compiling {src}")
         objs.append(str(obj))
-    _run(["avr-g++" if cxx else "avr-gcc", "-mmcu=" + MCU, *objs, "-o", str(elf), *LDFLAGS], f"linking {elf.name}")
+    _run(
+        ["avr-g++" if cxx else "avr-gcc", "-mmcu=" + MCU, *objs, "-o", str(elf), *LDFLAGS],
+        f"linking {elf.name}",
+    )
     return elf
 
 
@@ -101,7 +113,9 @@ def simavr_uart_lines(elf: Path, timeout_s: float = 120.0) -> list[str]:
     simavr prints each UART line on its console (stderr) when the firmware sends '\\n', with
     colour codes and control characters shown as '.'; both are removed here.
     """
-    proc = _run(["simavr", "-m", MCU, "-f", str(F_CPU_HZ), str(elf)], f"simavr {elf.name}", timeout_s)
+    proc = _run(
+        ["simavr", "-m", MCU, "-f", str(F_CPU_HZ), str(elf)], f"simavr {elf.name}", timeout_s
+    )
     lines = []
     for raw in _ANSI.sub("", proc.stderr).splitlines():
         if raw.endswith("."):

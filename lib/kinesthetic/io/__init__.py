@@ -4,9 +4,15 @@ Each loader raises :class:`DataError` naming the file and the column; raw data a
 modified.
 """
 
-from kinesthetic.io._validate import REFERENCE_KINDS, DataError, read_table, require_choice, require_uniform_time
-from kinesthetic.io.error_runs import ErrorRuns, load_error_runs  # noqa: F401
+from kinesthetic.io._validate import (
+    REFERENCE_KINDS,
+    DataError,
+    read_table,
+    require_choice,
+    require_uniform_time,
+)
 from kinesthetic.io.characterization import load_characterization  # noqa: F401
+from kinesthetic.io.error_runs import ErrorRuns, load_error_runs  # noqa: F401
 from kinesthetic.io.identification import load_identification  # noqa: F401
 from kinesthetic.io.runs import RunSet, load_runs  # noqa: F401
 from kinesthetic.io.setup import Setup, load_setup  # noqa: F401

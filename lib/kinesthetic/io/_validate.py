@@ -10,7 +10,6 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-
 #: reference kinds a log may declare (``reference_kind`` column); :mod:`kinesthetic.references`
 #: implements exactly these (tested).
 REFERENCE_KINDS = ("constant", "ramp", "ramp_hold", "sinusoid", "triangle")
@@ -54,7 +53,9 @@ def read_table(
         if not any(c in df.columns for c in group):
             near = [m for c in group for m in difflib.get_close_matches(c, list(df.columns), n=1)]
             hint = f" (found {near[0]!r} — misspelled?)" if near else ""
-            raise DataError(f"{path}: needs one of the columns {group}{hint}; found {list(df.columns)}")
+            raise DataError(
+                f"{path}: needs one of the columns {group}{hint}; found {list(df.columns)}"
+            )
     missing = [c for c in required if c not in df.columns]
     if missing:
         col = missing[0]
@@ -65,7 +66,9 @@ def read_table(
     for col in unknown:
         near = difflib.get_close_matches(col, list(known), n=1, cutoff=0.75)
         if near:
-            raise DataError(f"{path}: column {col!r} is not part of the format — did you mean {near[0]!r}?")
+            raise DataError(
+                f"{path}: column {col!r} is not part of the format — did you mean {near[0]!r}?"
+            )
     if len(df) == 0:
         raise DataError(f"{path}: no data rows")
     for col, kind in known.items():
@@ -98,16 +101,22 @@ def _numeric(series: pd.Series, path: Path, col: str) -> pd.Series:
     return values.astype("float64")
 
 
-def require_choice(df: pd.DataFrame, col: str, allowed: Iterable[str], path: str | os.PathLike) -> None:
+def require_choice(
+    df: pd.DataFrame, col: str, allowed: Iterable[str], path: str | os.PathLike
+) -> None:
     """Raise DataError if column ``col`` holds a value outside ``allowed``."""
     allowed = list(allowed)
     bad = ~df[col].isin(allowed)
     if bad.any():
         value = df[col][bad].iloc[0]
-        raise DataError(f"{path}: column {col!r} has unknown value {value!r}; expected one of {allowed}")
+        raise DataError(
+            f"{path}: column {col!r} has unknown value {value!r}; expected one of {allowed}"
+        )
 
 
-def require_uniform_time(t: np.ndarray, path: str | os.PathLike, col: str = "t_s", rtol: float = 1e-3) -> float:
+def require_uniform_time(
+    t: np.ndarray, path: str | os.PathLike, col: str = "t_s", rtol: float = 1e-3
+) -> float:
     """Check that ``t`` increases with a constant step; return the step in seconds."""
     t = np.asarray(t, dtype=float)
     if t.size < 2:

@@ -76,7 +76,9 @@ def load_characterization(raw_dir: str | os.PathLike) -> pd.DataFrame:
     for sensor, infix in SENSORS.items():
         r_col, f_col = f"R_{infix}_kohm", f"f_{infix}_hz"
         if r_col in df.columns and f_col in df.columns:
-            raise DataError(f"{path}: give either column {r_col!r} or {f_col!r} for the {sensor} sensor, not both")
+            raise DataError(
+                f"{path}: give either column {r_col!r} or {f_col!r} for the {sensor} sensor, not both"
+            )
         if f_col in df.columns:
             _positive(df, f_col, path)
             df[r_col] = resistance_kohm_from_hz(df[f_col].to_numpy())
@@ -84,7 +86,9 @@ def load_characterization(raw_dir: str | os.PathLike) -> pd.DataFrame:
             _positive(df, r_col, path)
         else:
             continue
-        df[f"dR_{infix}_kohm"] = df[r_col] - _free_r0(df, r_col, path).reindex(df["finger"]).to_numpy()
+        df[f"dR_{infix}_kohm"] = (
+            df[r_col] - _free_r0(df, r_col, path).reindex(df["finger"]).to_numpy()
+        )
     return df
 
 
@@ -116,27 +120,35 @@ def _check_rows(df: pd.DataFrame, path: Path) -> None:
     negative = df["pressure_kpa"] < 0
     if negative.any():
         row = int(np.flatnonzero(negative)[0])
-        raise DataError(f"{path}: column 'pressure_kpa' has a negative pressure "
-                        f"{df['pressure_kpa'].iloc[row]:g} at data row {row + 1}; expected p ≥ 0 kPa")
+        raise DataError(
+            f"{path}: column 'pressure_kpa' has a negative pressure "
+            f"{df['pressure_kpa'].iloc[row]:g} at data row {row + 1}; expected p ≥ 0 kPa"
+        )
     free = df["condition"] == "free"
     bad = free & (df["object"] != "")
     if bad.any():
         row = int(np.flatnonzero(bad)[0])
-        raise DataError(f"{path}: column 'object' is {df['object'].iloc[row]!r} for a free row "
-                        f"(data row {row + 1}); expected empty when condition is 'free'")
+        raise DataError(
+            f"{path}: column 'object' is {df['object'].iloc[row]!r} for a free row "
+            f"(data row {row + 1}); expected empty when condition is 'free'"
+        )
     bad = ~free & (df["object"] == "")
     if bad.any():
         row = int(np.flatnonzero(bad)[0]) + 1
-        raise DataError(f"{path}: column 'object' is empty for a blocked row (data row {row}); "
-                        "expected the blocking object, e.g. 'flat', 'post', 'tube'")
+        raise DataError(
+            f"{path}: column 'object' is empty for a blocked row (data row {row}); "
+            "expected the blocking object, e.g. 'flat', 'post', 'tube'"
+        )
 
 
 def _positive(df: pd.DataFrame, col: str, path: Path) -> None:
     bad = ~(df[col] > 0)
     if bad.any():
         row = int(np.flatnonzero(bad)[0])
-        raise DataError(f"{path}: column {col!r} has a non-positive value {df[col].iloc[row]:g} "
-                        f"at data row {row + 1}; expected > 0")
+        raise DataError(
+            f"{path}: column {col!r} has a non-positive value {df[col].iloc[row]:g} "
+            f"at data row {row + 1}; expected > 0"
+        )
 
 
 def _free_r0(df: pd.DataFrame, r_col: str, path: Path) -> pd.Series:
@@ -145,6 +157,8 @@ def _free_r0(df: pd.DataFrame, r_col: str, path: Path) -> pd.Series:
     r0 = at_zero.groupby("finger")[r_col].mean()
     missing = [f for f in df["finger"].unique() if f not in r0.index]
     if missing:
-        raise DataError(f"{path}: finger {missing[0]!r} has no free samples at pressure_kpa = 0 to take "
-                        f"R0 from (column {r_col!r}); ΔR = R − mean free R at p = 0 (Eq. 5.4)")
+        raise DataError(
+            f"{path}: finger {missing[0]!r} has no free samples at pressure_kpa = 0 to take "
+            f"R0 from (column {r_col!r}); ΔR = R − mean free R at p = 0 (Eq. 5.4)"
+        )
     return r0

@@ -46,7 +46,9 @@ class ErrorRuns(RunTable):
 
     META_FILE: ClassVar[str] = "error_runs_meta"
 
-    def arrays(self, runs: list[int], column: str = "error", t_min: float = -np.inf) -> list[np.ndarray]:
+    def arrays(
+        self, runs: list[int], column: str = "error", t_min: float = -np.inf
+    ) -> list[np.ndarray]:
         """The ``column`` of each run in ``runs`` for t_s > t_min, as a list of arrays."""
         s = self.samples[self.samples["t_s"] > t_min]
         groups = dict(tuple(s.groupby("run", sort=False)))
@@ -73,7 +75,9 @@ def load_error_runs(raw_dir: str | os.PathLike) -> ErrorRuns:
     for df, path in ((samples, s_path), (meta, m_path)):
         bad = df["run"] != np.round(df["run"])
         if bad.any():
-            raise DataError(f"{path}: column 'run' must hold integer ids; found {df['run'][bad].iloc[0]!r}")
+            raise DataError(
+                f"{path}: column 'run' must hold integer ids; found {df['run'][bad].iloc[0]!r}"
+            )
         df["run"] = df["run"].astype(int)
     if "contact_truth" in samples.columns:
         samples["contact_truth"] = parse_bool(samples, "contact_truth", s_path)

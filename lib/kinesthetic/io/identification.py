@@ -92,18 +92,26 @@ def load_identification(
     empty = df["experiment"].eq("")
     if empty.any():
         row = int(np.flatnonzero(empty.to_numpy())[0]) + 1
-        raise DataError(f"{path}: column 'experiment' is empty at data row {row}; every row needs a name")
+        raise DataError(
+            f"{path}: column 'experiment' is empty at data row {row}; every row needs a name"
+        )
     out: dict[str, dict[str, Record]] = {}
     for (name, role), group in df.groupby(["experiment", "role"], sort=False):
         where = f"{path} (experiment {name!r}, role {role!r})"
         rows = group.index.to_numpy()
         gaps = np.flatnonzero(np.diff(rows) != 1)
         if gaps.size:
-            raise DataError(f"{where}: the record's rows are not contiguous (split after data row {rows[gaps[0]] + 1})")
+            raise DataError(
+                f"{where}: the record's rows are not contiguous (split after data row {rows[gaps[0]] + 1})"
+            )
         try:
             check_time_units(group["t_s"].to_numpy(), f"{where}: column 't_s'", max_step_s)
-            t, sig, resampling = uniform_time(group["t_s"].to_numpy(), {"p": group["p_kpa"].to_numpy(),
-                                              "y": group["y"].to_numpy()}, f"{where}: column 't_s'", resample_jitter)
+            t, sig, resampling = uniform_time(
+                group["t_s"].to_numpy(),
+                {"p": group["p_kpa"].to_numpy(), "y": group["y"].to_numpy()},
+                f"{where}: column 't_s'",
+                resample_jitter,
+            )
         except ValueError as err:
             raise DataError(str(err)) from None
         p = sig["p"]
@@ -111,11 +119,15 @@ def load_identification(
             raise DataError(
                 f"{where}: column 'p_kpa' is constant ({p[0]:g}); an estimation record needs an exciting input"
             )
-        out.setdefault(name, {})[role] = Record(name, role, t, p, sig["y"], resampling.h, resampling)
+        out.setdefault(name, {})[role] = Record(
+            name, role, t, p, sig["y"], resampling.h, resampling
+        )
     for name, records in out.items():
         if "validation" in records:
             if "estimation" not in records:
-                raise DataError(f"{path}: experiment {name!r} has a validation record but no estimation record")
+                raise DataError(
+                    f"{path}: experiment {name!r} has a validation record but no estimation record"
+                )
             h_e, h_v = records["estimation"].dt_s, records["validation"].dt_s
             if abs(h_e - h_v) > 1e-3 * h_e:
                 raise DataError(

@@ -28,8 +28,9 @@ R2_OHM: float = 9900.0  #: divider resistor R2 of Eq. (5.1), Ω
 C_FARAD: float = 10e-9  #: timing capacitor C of Eq. (5.1), F
 
 
-def oscillator_constant_kohm_hz(r1_ohm: float = R1_OHM, r2_ohm: float = R2_OHM,
-                                c_farad: float = C_FARAD) -> float:
+def oscillator_constant_kohm_hz(
+    r1_ohm: float = R1_OHM, r2_ohm: float = R2_OHM, c_farad: float = C_FARAD
+) -> float:
     """The product f·R of Eq. (5.1) in kΩ·Hz (f = constant / R).
 
     Args:

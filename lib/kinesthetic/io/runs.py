@@ -29,13 +29,32 @@ from kinesthetic.paths import input_dir
 
 __all__ = ["RunSet", "load_runs"]
 
-_SAMPLES_REQUIRED = {"run": "text", "t_s": "number", "ref": "number", "y": "number", "error": "number",
-                     "mode": "text", "touch": "text"}
-_SAMPLES_OPTIONAL = {"contact_truth": "text", "contact_force_n": "number", "x_m": "number", "y_m": "number", "z_m": "number",
-                     "roll_rad": "number", "contact_sensor_kohm": "number"}
+_SAMPLES_REQUIRED = {
+    "run": "text",
+    "t_s": "number",
+    "ref": "number",
+    "y": "number",
+    "error": "number",
+    "mode": "text",
+    "touch": "text",
+}
+_SAMPLES_OPTIONAL = {
+    "contact_truth": "text",
+    "contact_force_n": "number",
+    "x_m": "number",
+    "y_m": "number",
+    "z_m": "number",
+    "roll_rad": "number",
+    "contact_sensor_kohm": "number",
+}
 _PRESSURE = {"kpa": ("p_cmd_kpa", "p_meas_kpa"), "": ("p_cmd", "p_meas")}
 _META_REQUIRED = {"run": "text", "task": "text", "reference_kind": "text", "seed": "number"}
-_META_OPTIONAL = {"period_s": "text", "orientation": "text", "controller": "text", "threshold": "text"}
+_META_OPTIONAL = {
+    "period_s": "text",
+    "orientation": "text",
+    "controller": "text",
+    "threshold": "text",
+}
 _META_NUMERIC_OR_EMPTY = ("period_s", "threshold")  # empty = not applicable (e.g. no detector)
 
 
@@ -86,15 +105,19 @@ def load_runs(raw_dir: str | os.PathLike) -> RunSet:
     header = pd.read_csv(s_path, nrows=0).columns if s_path.is_file() else []
     units = [u for u, cols in _PRESSURE.items() if all(c in header for c in cols)]
     if s_path.is_file() and len(units) != 1:
-        raise DataError(f"{s_path}: expected the pressure columns p_cmd_kpa, p_meas_kpa (or p_cmd, p_meas for a "
-                        f"dimensionless input), exactly one naming; found {list(header)}")
+        raise DataError(
+            f"{s_path}: expected the pressure columns p_cmd_kpa, p_meas_kpa (or p_cmd, p_meas for a "
+            f"dimensionless input), exactly one naming; found {list(header)}"
+        )
     unit = units[0] if units else "kpa"
     required = {**_SAMPLES_REQUIRED, **{c: "number" for c in _PRESSURE[unit]}}
     optional = dict(_SAMPLES_OPTIONAL)
     optional.update({c: "number" for c in header if c not in required and c not in optional})
     samples = read_table(s_path, required, optional)
     m_header = pd.read_csv(m_path, nrows=0).columns if m_path.is_file() else []
-    extra_meta = {c: "text" for c in m_header if c not in _META_REQUIRED and c not in _META_OPTIONAL}
+    extra_meta = {
+        c: "text" for c in m_header if c not in _META_REQUIRED and c not in _META_OPTIONAL
+    }
     meta = read_table(m_path, _META_REQUIRED, {**_META_OPTIONAL, **extra_meta})
     for col in ("touch", "contact_truth"):
         if col in samples.columns:

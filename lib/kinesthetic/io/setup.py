@@ -47,9 +47,31 @@ __all__ = ["Setup", "load_setup", "SETUP_FILE", "CHAPTERS", "ANTIWINDUP"]
 SETUP_FILE = "setup.json"
 CHAPTERS = ("ch4", "ch5", "ch6", "ch7")  #: values of ``reproduces``
 ANTIWINDUP = ("clamp", "none", "save_freeze_restore")
-_KEYS = {"schema", "description", "simulated", "reproduces", "units", "h_s", "actuator", "controllers",
-         "default_controller", "thresholds", "references", "scenes", "extra"}
-_CONTROLLER_KEYS = {"num", "den", "h_s", "limits", "antiwindup", "save_below", "hold", "description"}
+_KEYS = {
+    "schema",
+    "description",
+    "simulated",
+    "reproduces",
+    "units",
+    "h_s",
+    "actuator",
+    "controllers",
+    "default_controller",
+    "thresholds",
+    "references",
+    "scenes",
+    "extra",
+}
+_CONTROLLER_KEYS = {
+    "num",
+    "den",
+    "h_s",
+    "limits",
+    "antiwindup",
+    "save_below",
+    "hold",
+    "description",
+}
 
 
 @dataclass(frozen=True)
@@ -105,9 +127,13 @@ class Setup:
             KeyError: no such controller, listing the declared ones.
         """
         if label is None:
-            label = self.default_controller or (next(iter(self.controllers)) if len(self.controllers) == 1 else None)
+            label = self.default_controller or (
+                next(iter(self.controllers)) if len(self.controllers) == 1 else None
+            )
         if label not in self.controllers:
-            raise KeyError(f"{self._where('controllers')}: no controller {label!r}; declared: {list(self.controllers)}")
+            raise KeyError(
+                f"{self._where('controllers')}: no controller {label!r}; declared: {list(self.controllers)}"
+            )
         return self.controllers[label]
 
     def threshold(self, reference_kind: str) -> float:
@@ -117,20 +143,31 @@ class Setup:
             KeyError: naming the file, the kind and the declared kinds.
         """
         if reference_kind not in self.thresholds:
-            raise KeyError(f"{self._where('thresholds')}: no threshold for reference kind {reference_kind!r}; "
-                           f"declared: {list(self.thresholds)}")
+            raise KeyError(
+                f"{self._where('thresholds')}: no threshold for reference kind {reference_kind!r}; "
+                f"declared: {list(self.thresholds)}"
+            )
         return self.thresholds[reference_kind]
 
     def scene(self, name: str) -> Scene:
         """The ground-truth scene ``name`` (KeyError listing the declared scenes)."""
         if name not in self.scenes:
-            raise KeyError(f"{self._where('scenes')}: no scene {name!r}; declared: {list(self.scenes)}")
+            raise KeyError(
+                f"{self._where('scenes')}: no scene {name!r}; declared: {list(self.scenes)}"
+            )
         return scene_from_dict(name, self.scenes[name], self._where(f"scenes.{name}"))
 
 
 def _number(v, where: str, positive: bool = False) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or (positive and v <= 0):
-        raise DataError(f"{where}: expected a {'positive ' if positive else ''}finite number, got {v!r}")
+    if (
+        isinstance(v, bool)
+        or not isinstance(v, (int, float))
+        or not math.isfinite(v)
+        or (positive and v <= 0)
+    ):
+        raise DataError(
+            f"{where}: expected a {'positive ' if positive else ''}finite number, got {v!r}"
+        )
     return float(v)
 
 
@@ -144,7 +181,9 @@ def _controller(entry, where: str) -> dict:
     entry = _mapping(entry, where)
     unknown = set(entry) - _CONTROLLER_KEYS
     if unknown:
-        raise DataError(f"{where}: unknown key {sorted(unknown)[0]!r}; expected {sorted(_CONTROLLER_KEYS)}")
+        raise DataError(
+            f"{where}: unknown key {sorted(unknown)[0]!r}; expected {sorted(_CONTROLLER_KEYS)}"
+        )
     for key in ("num", "den", "h_s"):
         if key not in entry:
             raise DataError(f"{where}: missing {key!r}")
@@ -175,7 +214,9 @@ def _controller(entry, where: str) -> dict:
     while len(num) > 1 and num[0] == 0:
         num.pop(0)
     if den[0] == 0 or len(num) > len(den):
-        raise DataError(f"{where}: D(z) = num/den must be proper with a non-zero den (num {out['num']}, den {out['den']})")
+        raise DataError(
+            f"{where}: D(z) = num/den must be proper with a non-zero den (num {out['num']}, den {out['den']})"
+        )
     return out
 
 
@@ -199,7 +240,9 @@ def load_setup(raw_dir: str | os.PathLike) -> Setup:
     data = _mapping(data, str(path))
     unknown = set(data) - _KEYS
     if unknown:
-        raise DataError(f"{path}: unknown key {sorted(unknown)[0]!r}; expected some of {sorted(_KEYS)}")
+        raise DataError(
+            f"{path}: unknown key {sorted(unknown)[0]!r}; expected some of {sorted(_KEYS)}"
+        )
     at = f"{path}:"
     kw: dict = {"path": path}
     if data.get("schema", 1) != 1:
@@ -211,7 +254,9 @@ def load_setup(raw_dir: str | os.PathLike) -> Setup:
             kw[key] = data[key]
     if data.get("reproduces") is not None:
         if data["reproduces"] not in CHAPTERS:
-            raise DataError(f"{at} reproduces: {data['reproduces']!r} is not one of {list(CHAPTERS)} (or null)")
+            raise DataError(
+                f"{at} reproduces: {data['reproduces']!r} is not one of {list(CHAPTERS)} (or null)"
+            )
         kw["reproduces"] = data["reproduces"]
     for key in ("units", "references", "extra"):
         if key in data:
@@ -221,8 +266,13 @@ def load_setup(raw_dir: str | os.PathLike) -> Setup:
     if data.get("actuator") is not None:
         act = _mapping(data["actuator"], f"{at} actuator")
         if set(act) != {"p_min", "p_max"}:
-            raise DataError(f"{at} actuator: expected exactly the keys 'p_min' and 'p_max', got {sorted(act)}")
-        lo, hi = _number(act["p_min"], f"{at} actuator.p_min"), _number(act["p_max"], f"{at} actuator.p_max")
+            raise DataError(
+                f"{at} actuator: expected exactly the keys 'p_min' and 'p_max', got {sorted(act)}"
+            )
+        lo, hi = (
+            _number(act["p_min"], f"{at} actuator.p_min"),
+            _number(act["p_max"], f"{at} actuator.p_max"),
+        )
         if not lo < hi:
             raise DataError(f"{at} actuator: p_min {lo} must be < p_max {hi}")
         kw["actuator"] = {"p_min": lo, "p_max": hi}
@@ -230,11 +280,15 @@ def load_setup(raw_dir: str | os.PathLike) -> Setup:
     kw["controllers"] = {str(k): _controller(v, f"{at} controllers.{k}") for k, v in ctrls.items()}
     if data.get("default_controller") is not None:
         if data["default_controller"] not in kw["controllers"]:
-            raise DataError(f"{at} default_controller: {data['default_controller']!r} is not among the "
-                            f"controllers {list(kw['controllers'])}")
+            raise DataError(
+                f"{at} default_controller: {data['default_controller']!r} is not among the "
+                f"controllers {list(kw['controllers'])}"
+            )
         kw["default_controller"] = data["default_controller"]
     th = _mapping(data.get("thresholds", {}), f"{at} thresholds")
-    kw["thresholds"] = {str(k): _number(v, f"{at} thresholds.{k}", positive=True) for k, v in th.items()}
+    kw["thresholds"] = {
+        str(k): _number(v, f"{at} thresholds.{k}", positive=True) for k, v in th.items()
+    }
     scenes = _mapping(data.get("scenes", {}), f"{at} scenes")
     for name, entry in scenes.items():
         try:

@@ -50,7 +50,13 @@ from scipy.optimize import brentq
 from kinesthetic import paper
 from kinesthetic.static import relation
 
-__all__ = ["StaticMapFinger", "Relation", "contact_level_for_box", "ORIENTATION_SHIFT_KPA", "FingerGeometry"]
+__all__ = [
+    "StaticMapFinger",
+    "Relation",
+    "contact_level_for_box",
+    "ORIENTATION_SHIFT_KPA",
+    "FingerGeometry",
+]
 
 #: :func:`kinesthetic.static.relation` under the name notebooks 02 and 03 import from here
 Relation = relation
@@ -107,27 +113,42 @@ class StaticMapFinger:
         seed: int = 0,
     ) -> None:
         self.free = relation(free if free is not None else paper.value("ch5.curv_free"))
-        self.blocked = relation(blocked if blocked is not None
-                                else paper.value("ch5.curv_blocked_tube"))
+        self.blocked = relation(
+            blocked if blocked is not None else paper.value("ch5.curv_blocked_tube")
+        )
         self.contact_sensor = relation(contact_sensor) if contact_sensor is not None else None
         if not (dt > 0 and math.isfinite(dt)):
             raise ValueError(f"StaticMapFinger(dt={dt!r}): expected a positive sample time in s")
         if not p_max_kpa > 0:
-            raise ValueError(f"StaticMapFinger(p_max_kpa={p_max_kpa!r}): expected a positive pressure limit")
+            raise ValueError(
+                f"StaticMapFinger(p_max_kpa={p_max_kpa!r}): expected a positive pressure limit"
+            )
         if orientation not in ORIENTATION_SHIFT_KPA:
             raise ValueError(
-                f"StaticMapFinger(orientation={orientation!r}): expected one of {sorted(ORIENTATION_SHIFT_KPA)}")
-        for name, v in (("regulator_settle_s", regulator_settle_s), ("ripple_inflate_kpa", ripple_inflate_kpa),
-                        ("ripple_deflate_kpa", ripple_deflate_kpa), ("sensor_rise_settle_s", sensor_rise_settle_s),
-                        ("sensor_fall_settle_s", sensor_fall_settle_s), ("sensor_noise_kohm", sensor_noise_kohm)):
+                f"StaticMapFinger(orientation={orientation!r}): expected one of {sorted(ORIENTATION_SHIFT_KPA)}"
+            )
+        for name, v in (
+            ("regulator_settle_s", regulator_settle_s),
+            ("ripple_inflate_kpa", ripple_inflate_kpa),
+            ("ripple_deflate_kpa", ripple_deflate_kpa),
+            ("sensor_rise_settle_s", sensor_rise_settle_s),
+            ("sensor_fall_settle_s", sensor_fall_settle_s),
+            ("sensor_noise_kohm", sensor_noise_kohm),
+        ):
             if not (v >= 0 and math.isfinite(v)):
                 raise ValueError(f"StaticMapFinger({name}={v!r}): expected a finite value >= 0")
         if contact_level_kohm is not None and contact_schedule is not None:
-            raise ValueError("StaticMapFinger: give contact_level_kohm or contact_schedule, not both")
+            raise ValueError(
+                "StaticMapFinger: give contact_level_kohm or contact_schedule, not both"
+            )
         if output not in ("curvature", "contact_sensor"):
-            raise ValueError(f"StaticMapFinger(output={output!r}): expected 'curvature' or 'contact_sensor'")
+            raise ValueError(
+                f"StaticMapFinger(output={output!r}): expected 'curvature' or 'contact_sensor'"
+            )
         if output == "contact_sensor" and self.contact_sensor is None:
-            raise ValueError("StaticMapFinger(output='contact_sensor') needs a contact_sensor relation")
+            raise ValueError(
+                "StaticMapFinger(output='contact_sensor') needs a contact_sensor relation"
+            )
         self.output = output
         self.dt = float(dt)
         self.p_max_kpa = float(p_max_kpa)
@@ -139,7 +160,9 @@ class StaticMapFinger:
         self.sensor_rise_settle_s = float(sensor_rise_settle_s)
         self.sensor_fall_settle_s = float(sensor_fall_settle_s)
         self.sensor_noise_kohm = float(sensor_noise_kohm)
-        self.substeps = int(substeps) if substeps is not None else max(1, int(round(self.dt / 0.01)))
+        self.substeps = (
+            int(substeps) if substeps is not None else max(1, int(round(self.dt / 0.01)))
+        )
         if self.substeps < 1:
             raise ValueError(f"StaticMapFinger(substeps={substeps!r}): expected >= 1")
         self.contact_level_kohm = None if contact_level_kohm is None else float(contact_level_kohm)
@@ -153,11 +176,15 @@ class StaticMapFinger:
             elif 0.0 <= blocked_gain <= 1.0:
                 self.kappa = float(blocked_gain)
             else:
-                raise ValueError(f"StaticMapFinger(blocked_gain={blocked_gain!r}): expected a value in [0, 1]")
+                raise ValueError(
+                    f"StaticMapFinger(blocked_gain={blocked_gain!r}): expected a value in [0, 1]"
+                )
         if contact_schedule is not None:
             t_c, blend = (float(v) for v in contact_schedule)
             if not (t_c >= 0 and blend >= 0):
-                raise ValueError(f"StaticMapFinger(contact_schedule={contact_schedule!r}): expected (t_c >= 0, blend_s >= 0)")
+                raise ValueError(
+                    f"StaticMapFinger(contact_schedule={contact_schedule!r}): expected (t_c >= 0, blend_s >= 0)"
+                )
             contact_schedule = (t_c, blend)
         self.contact_schedule = contact_schedule
         self.seed = int(seed)
@@ -165,18 +192,33 @@ class StaticMapFinger:
         self.reset()
 
     @classmethod
-    def harvard_ssa(cls, dt: float, contact_schedule: tuple[float, float] | None = None,
-                    output: str = "curvature") -> StaticMapFinger:
+    def harvard_ssa(
+        cls,
+        dt: float,
+        contact_schedule: tuple[float, float] | None = None,
+        output: str = "curvature",
+    ) -> StaticMapFinger:
         """Ch. 4's deterministic SSA: Eqs. (4.1)/(4.3) curvature, (4.2) contact sensor, 0–165 kPa,
         ideal regulator, no lag, no noise (the dissertation's simulation is a pure static map).
 
         Used in: notebooks/02_firm_touch_force_control.ipynb.
         """
-        return cls(paper.value("ch4.curv_free"), paper.value("ch4.curv_blocked"), dt=dt,
-                   p_max_kpa=paper.value("ch4.p_max_kpa"), regulator_settle_s=0, ripple_inflate_kpa=0,
-                   ripple_deflate_kpa=0, sensor_rise_settle_s=0, sensor_fall_settle_s=0, sensor_noise_kohm=0,
-                   substeps=1, contact_schedule=contact_schedule,
-                   contact_sensor=("exp", *paper.value("ch4.force_blocked")), output=output)
+        return cls(
+            paper.value("ch4.curv_free"),
+            paper.value("ch4.curv_blocked"),
+            dt=dt,
+            p_max_kpa=paper.value("ch4.p_max_kpa"),
+            regulator_settle_s=0,
+            ripple_inflate_kpa=0,
+            ripple_deflate_kpa=0,
+            sensor_rise_settle_s=0,
+            sensor_fall_settle_s=0,
+            sensor_noise_kohm=0,
+            substeps=1,
+            contact_schedule=contact_schedule,
+            contact_sensor=("exp", *paper.value("ch4.force_blocked")),
+            output=output,
+        )
 
     # --- helpers -----------------------------------------------------------------------
     @staticmethod
@@ -216,8 +258,13 @@ class StaticMapFinger:
         return self.truth["contact_sensor_kohm"] if self.output == "contact_sensor" else y
 
     def _set_truth(self, contact: bool, p_meas: float, p_cmd: float, y: float) -> None:
-        self.truth = {"contact": bool(contact), "p_meas": float(p_meas), "p_cmd": float(p_cmd),
-                      "bending_kohm": float(self._b), "curvature_kohm": float(y)}
+        self.truth = {
+            "contact": bool(contact),
+            "p_meas": float(p_meas),
+            "p_cmd": float(p_cmd),
+            "bending_kohm": float(self._b),
+            "curvature_kohm": float(y),
+        }
         if self.contact_sensor is not None:
             self.truth["contact_sensor_kohm"] = self.contact_sensor(self._p_a) if contact else 0.0
 
@@ -262,18 +309,27 @@ class FingerGeometry:
     Used in: kinesthetic.plants.arx_contact, kinesthetic.virtual_lab (ch5_closed_loop, ch7_contact).
     """
 
-    def __init__(self, length_m: float = 0.08, theta_full_rad: float = 0.75 * math.pi,
-                 base_height_m: float = 0.057, tip_height_m: float = 0.0358) -> None:
+    def __init__(
+        self,
+        length_m: float = 0.08,
+        theta_full_rad: float = 0.75 * math.pi,
+        base_height_m: float = 0.057,
+        tip_height_m: float = 0.0358,
+    ) -> None:
         if not (length_m > 0 and theta_full_rad > 0 and base_height_m > tip_height_m >= 0):
-            raise ValueError(f"FingerGeometry(length_m={length_m!r}, theta_full_rad={theta_full_rad!r}, "
-                             f"base_height_m={base_height_m!r}, tip_height_m={tip_height_m!r}): expected "
-                             "length_m > 0, theta_full_rad > 0 and base_height_m > tip_height_m >= 0")
+            raise ValueError(
+                f"FingerGeometry(length_m={length_m!r}, theta_full_rad={theta_full_rad!r}, "
+                f"base_height_m={base_height_m!r}, tip_height_m={tip_height_m!r}): expected "
+                "length_m > 0, theta_full_rad > 0 and base_height_m > tip_height_m >= 0"
+            )
         self.length_m, self.theta_full = float(length_m), float(theta_full_rad)
         self.base_height_m, self.tip_height_m = float(base_height_m), float(tip_height_m)
         drop = self.base_height_m - self.tip_height_m
         if drop >= self.length_m:
-            raise ValueError(f"FingerGeometry: the tip drop base_height_m − tip_height_m = {drop:g} m must be "
-                             f"shorter than length_m = {self.length_m:g} m")
+            raise ValueError(
+                f"FingerGeometry: the tip drop base_height_m − tip_height_m = {drop:g} m must be "
+                f"shorter than length_m = {self.length_m:g} m"
+            )
         self.theta_rest = float(brentq(lambda th: self.arc(th)[-1][1] + drop, 1e-9, math.pi))
 
     def arc(self, theta: float, n: int = 200) -> np.ndarray:
@@ -313,15 +369,32 @@ def contact_level_for_box(
 
     def inside(theta: float) -> bool:
         pts = g.arc(theta, 400)
-        return bool(np.any((pts[:, 0] <= x_edge) & (pts[:, 0] >= x_edge - box_side_m)
-                           & (pts[:, 1] <= top) & (pts[:, 1] >= -g.base_height_m)))
+        return bool(
+            np.any(
+                (pts[:, 0] <= x_edge)
+                & (pts[:, 0] >= x_edge - box_side_m)
+                & (pts[:, 1] <= top)
+                & (pts[:, 1] >= -g.base_height_m)
+            )
+        )
 
     thetas = np.linspace(g.theta_rest, g.theta_full, 2001)
     hit = next((th for th in thetas if inside(th)), None)
     if hit is None:
-        raise ValueError("contact_level_for_box: the finger never reaches the box over its bending range")
+        raise ValueError(
+            "contact_level_for_box: the finger never reaches the box over its bending range"
+        )
     lo = thetas[max(int(np.searchsorted(thetas, hit)) - 1, 0)]
-    theta_c = float(brentq(lambda th: (1.0 if inside(th) else -1.0), lo, hit, xtol=1e-7)) if lo < hit else hit
+    theta_c = (
+        float(brentq(lambda th: 1.0 if inside(th) else -1.0, lo, hit, xtol=1e-7))
+        if lo < hit
+        else hit
+    )
     frac = (theta_c - g.theta_rest) / (g.theta_full - g.theta_rest)
-    return {"theta_rest_rad": g.theta_rest, "theta_contact_rad": theta_c, "level_kohm": frac * free_max_kohm,
-            "level_fraction": frac, "tip_rest_xz_m": (float(tip0[0]), float(tip0[1] + g.base_height_m))}
+    return {
+        "theta_rest_rad": g.theta_rest,
+        "theta_contact_rad": theta_c,
+        "level_kohm": frac * free_max_kohm,
+        "level_fraction": frac,
+        "tip_rest_xz_m": (float(tip0[0]), float(tip0[1] + g.base_height_m)),
+    }

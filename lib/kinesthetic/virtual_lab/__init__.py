@@ -49,7 +49,9 @@ def write_setup(out_dir: str | Path, data: dict) -> Path:
     return report.write_json(Path(out_dir) / SETUP_FILE, data)
 
 
-def write_runs(out_dir: str | Path, logs: list, meta, readme: str, float_format: str = "%.10g") -> list[Path]:
+def write_runs(
+    out_dir: str | Path, logs: list, meta, readme: str, float_format: str = "%.10g"
+) -> list[Path]:
     """Write a closed-loop dataset: ``runs.csv`` (the logs, concatenated), ``runs_meta.csv`` and
     ``README.md``, each atomically (the runs contract of :mod:`kinesthetic.io.runs`)."""
     import pandas as pd
@@ -58,8 +60,10 @@ def write_runs(out_dir: str | Path, logs: list, meta, readme: str, float_format:
 
     out_dir = Path(out_dir)
     fmt = {"float_format": float_format, "lineterminator": "\n", "index": False}
-    paths = [report.write_csv(pd.concat(logs, ignore_index=True), out_dir / "runs.csv", **fmt),
-             report.write_csv(meta, out_dir / "runs_meta.csv", **fmt)]
+    paths = [
+        report.write_csv(pd.concat(logs, ignore_index=True), out_dir / "runs.csv", **fmt),
+        report.write_csv(meta, out_dir / "runs_meta.csv", **fmt),
+    ]
     readme_path = out_dir / "README.md"
     with report.atomic_path(readme_path) as tmp:
         tmp.write_text(readme, encoding="utf-8")

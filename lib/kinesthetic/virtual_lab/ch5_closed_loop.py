@@ -30,9 +30,19 @@ from kinesthetic.controllers import to_entry
 from kinesthetic.detection import ThresholdDetector
 from kinesthetic.loop import run_loop
 from kinesthetic.plants.static_map import StaticMapFinger
-from kinesthetic.published_ch5 import (FREE, GEOMETRY, H_S, KC, P_MAX_KPA, PSI_KPA, THRESHOLD_KOHM, ZC, box_contact,
-                                       controller)
-from kinesthetic.references import Sinusoid, Triangle, TouchSwitched
+from kinesthetic.published_ch5 import (
+    FREE,
+    GEOMETRY,
+    H_S,
+    KC,
+    P_MAX_KPA,
+    PSI_KPA,
+    THRESHOLD_KOHM,
+    ZC,
+    box_contact,
+    controller,
+)
+from kinesthetic.references import Sinusoid, TouchSwitched, Triangle
 from kinesthetic.report import atomic_path
 from kinesthetic.virtual_lab import write_setup
 
@@ -42,7 +52,9 @@ SATURATION_SPAN = (FREE(2.0), 190.0)  # Fig. 5.6D: beyond ΔR_free(50 kPa) = 145
 TOUCH_SPAN = (FREE(2.0), FREE(43.0))  # Fig. 5.7 sinusoid (and the free triangles compared with it)
 TRACK_PERIOD_S = 5.0
 SINE_PERIOD_S = paper.value("ch5.sine_period_s")
-LIGHT_LAMBDA = 0.25  #: λ of Eq. (5.10) in 1/s (a = e^(−λh) = 0.951; faster λ lets the finger lose the box)
+LIGHT_LAMBDA = (
+    0.25  #: λ of Eq. (5.10) in 1/s (a = e^(−λh) = 0.951; faster λ lets the finger lose the box)
+)
 SEEDS_FREE = (0, 1, 2, 3, 4)
 ORIENTATIONS = ("down", "side", "up")
 FLOAT_FORMAT = "%.10g"  # enough digits to replay the controller on the logged errors
@@ -50,10 +62,17 @@ FLOAT_FORMAT = "%.10g"  # enough digits to replay the controller on the logged e
 CONTROLLER_LABELS = {"psi_antiwindup": True, "psi_no_antiwindup": False}
 
 
-def plant(orientation: str = "down", seed: int = 0, contact_level_kohm: float | None = None) -> StaticMapFinger:
+def plant(
+    orientation: str = "down", seed: int = 0, contact_level_kohm: float | None = None
+) -> StaticMapFinger:
     """The simulated Ch. 5 finger (defaults of StaticMapFinger: Fig. S1–S2 lags, 50 kPa limit)."""
-    return StaticMapFinger(dt=H_S, p_max_kpa=P_MAX_KPA, orientation=orientation, seed=seed,
-                           contact_level_kohm=contact_level_kohm)
+    return StaticMapFinger(
+        dt=H_S,
+        p_max_kpa=P_MAX_KPA,
+        orientation=orientation,
+        seed=seed,
+        contact_level_kohm=contact_level_kohm,
+    )
 
 
 def _runs() -> list[tuple[dict, pd.DataFrame]]:
@@ -63,34 +82,106 @@ def _runs() -> list[tuple[dict, pd.DataFrame]]:
         out.append((meta, log))
 
     for i, o in enumerate(ORIENTATIONS):
-        log = run_loop(plant(o, seed=10 + i), controller(), Triangle(*TRACK_SPAN, TRACK_PERIOD_S), duration_s=20.0)
-        add(dict(run=f"tracking_{o}", task="tracking", reference_kind="triangle", period_s=TRACK_PERIOD_S,
-                 orientation=o, controller="psi_antiwindup", threshold="", seed=10 + i, low_kohm=TRACK_SPAN[0],
-                 high_kohm=TRACK_SPAN[1], contact_level_kohm="", lambda_per_s=""), log)
+        log = run_loop(
+            plant(o, seed=10 + i),
+            controller(),
+            Triangle(*TRACK_SPAN, TRACK_PERIOD_S),
+            duration_s=20.0,
+        )
+        add(
+            dict(
+                run=f"tracking_{o}",
+                task="tracking",
+                reference_kind="triangle",
+                period_s=TRACK_PERIOD_S,
+                orientation=o,
+                controller="psi_antiwindup",
+                threshold="",
+                seed=10 + i,
+                low_kohm=TRACK_SPAN[0],
+                high_kohm=TRACK_SPAN[1],
+                contact_level_kohm="",
+                lambda_per_s="",
+            ),
+            log,
+        )
     for aw in (True, False):
-        log = run_loop(plant("down", seed=20), controller(antiwindup=aw), Triangle(*SATURATION_SPAN, TRACK_PERIOD_S),
-                       duration_s=20.0)
-        add(dict(run="saturation" + ("" if aw else "_no_antiwindup"), task="saturation", reference_kind="triangle",
-                 period_s=TRACK_PERIOD_S, orientation="down",
-                 controller="psi_antiwindup" if aw else "psi_no_antiwindup", threshold="", seed=20,
-                 low_kohm=SATURATION_SPAN[0], high_kohm=SATURATION_SPAN[1], contact_level_kohm="",
-                 lambda_per_s=""), log)
+        log = run_loop(
+            plant("down", seed=20),
+            controller(antiwindup=aw),
+            Triangle(*SATURATION_SPAN, TRACK_PERIOD_S),
+            duration_s=20.0,
+        )
+        add(
+            dict(
+                run="saturation" + ("" if aw else "_no_antiwindup"),
+                task="saturation",
+                reference_kind="triangle",
+                period_s=TRACK_PERIOD_S,
+                orientation="down",
+                controller="psi_antiwindup" if aw else "psi_no_antiwindup",
+                threshold="",
+                seed=20,
+                low_kohm=SATURATION_SPAN[0],
+                high_kohm=SATURATION_SPAN[1],
+                contact_level_kohm="",
+                lambda_per_s="",
+            ),
+            log,
+        )
     for kind, ref_cls in (("sinusoid", Sinusoid), ("triangle", Triangle)):
         for seed in SEEDS_FREE:
-            log = run_loop(plant("down", seed=seed), controller(), ref_cls(*TOUCH_SPAN, SINE_PERIOD_S), duration_s=12.0,
-                           detector=ThresholdDetector(THRESHOLD_KOHM))
-            add(dict(run=f"free_{kind}_{seed}", task="free", reference_kind=kind, period_s=SINE_PERIOD_S,
-                     orientation="down", controller="psi_antiwindup", threshold=THRESHOLD_KOHM, seed=seed,
-                     low_kohm=TOUCH_SPAN[0], high_kohm=TOUCH_SPAN[1], contact_level_kohm="", lambda_per_s=""), log)
+            log = run_loop(
+                plant("down", seed=seed),
+                controller(),
+                ref_cls(*TOUCH_SPAN, SINE_PERIOD_S),
+                duration_s=12.0,
+                detector=ThresholdDetector(THRESHOLD_KOHM),
+            )
+            add(
+                dict(
+                    run=f"free_{kind}_{seed}",
+                    task="free",
+                    reference_kind=kind,
+                    period_s=SINE_PERIOD_S,
+                    orientation="down",
+                    controller="psi_antiwindup",
+                    threshold=THRESHOLD_KOHM,
+                    seed=seed,
+                    low_kohm=TOUCH_SPAN[0],
+                    high_kohm=TOUCH_SPAN[1],
+                    contact_level_kohm="",
+                    lambda_per_s="",
+                ),
+                log,
+            )
     level = box_contact()["level_kohm"]
     for rule in ("light", "firm"):
         ref = TouchSwitched(Sinusoid(*TOUCH_SPAN, SINE_PERIOD_S), rule, dt=H_S, lam=LIGHT_LAMBDA)
-        log = run_loop(plant("down", seed=30, contact_level_kohm=level), controller(), ref, duration_s=10.0,
-                       detector=ThresholdDetector(THRESHOLD_KOHM))
-        add(dict(run=f"touch_{rule}", task=f"touch_{rule}", reference_kind="sinusoid", period_s=SINE_PERIOD_S,
-                 orientation="down", controller="psi_antiwindup", threshold=THRESHOLD_KOHM, seed=30,
-                 low_kohm=TOUCH_SPAN[0], high_kohm=TOUCH_SPAN[1], contact_level_kohm=level,
-                 lambda_per_s=LIGHT_LAMBDA if rule == "light" else ""), log)
+        log = run_loop(
+            plant("down", seed=30, contact_level_kohm=level),
+            controller(),
+            ref,
+            duration_s=10.0,
+            detector=ThresholdDetector(THRESHOLD_KOHM),
+        )
+        add(
+            dict(
+                run=f"touch_{rule}",
+                task=f"touch_{rule}",
+                reference_kind="sinusoid",
+                period_s=SINE_PERIOD_S,
+                orientation="down",
+                controller="psi_antiwindup",
+                threshold=THRESHOLD_KOHM,
+                seed=30,
+                low_kohm=TOUCH_SPAN[0],
+                high_kohm=TOUCH_SPAN[1],
+                contact_level_kohm=level,
+                lambda_per_s=LIGHT_LAMBDA if rule == "light" else "",
+            ),
+            log,
+        )
     return out
 
 
@@ -146,31 +237,66 @@ def setup_data() -> dict:
     contact = box_contact()
     g = GEOMETRY
     return {
-        "schema": 1, "simulated": True, "reproduces": "ch5",
+        "schema": 1,
+        "simulated": True,
+        "reproduces": "ch5",
         "description": "SIMULATED Ch. 5 closed-loop runs: static-map finger (kinesthetic.virtual_lab.ch5_closed_loop)",
-        "units": {"y": "kOhm", "p": "kPa"}, "h_s": H_S,
+        "units": {"y": "kOhm", "p": "kPa"},
+        "h_s": H_S,
         "actuator": {"p_min": 0.0, "p_max": P_MAX_KPA},
-        "controllers": {label: to_entry(controller(antiwindup=aw), "Eq. (5.7) as (z - zc), Kc read in PSI/kOhm"
-                                        + ("" if aw else ", without anti-windup"))
-                        for label, aw in CONTROLLER_LABELS.items()},
+        "controllers": {
+            label: to_entry(
+                controller(antiwindup=aw),
+                "Eq. (5.7) as (z - zc), Kc read in PSI/kOhm"
+                + ("" if aw else ", without anti-windup"),
+            )
+            for label, aw in CONTROLLER_LABELS.items()
+        },
         "default_controller": "psi_antiwindup",
         "thresholds": {"sinusoid": THRESHOLD_KOHM, "triangle": THRESHOLD_KOHM},
         "references": {
-            "tracking": {"kind": "triangle", "low": TRACK_SPAN[0], "high": TRACK_SPAN[1], "period_s": TRACK_PERIOD_S,
-                         "orientations": list(ORIENTATIONS)},
-            "saturation": {"kind": "triangle", "low": SATURATION_SPAN[0], "high": SATURATION_SPAN[1],
-                           "period_s": TRACK_PERIOD_S},
-            "free_and_touch": {"kinds": ["sinusoid", "triangle"], "low": TOUCH_SPAN[0], "high": TOUCH_SPAN[1],
-                               "period_s": SINE_PERIOD_S},
-            "holds": {"touch_light": {"rule": "light", "equation": "Eq. (5.10)", "lambda_per_s": LIGHT_LAMBDA},
-                      "touch_firm": {"rule": "firm", "equation": "Eq. (5.11)"}},
+            "tracking": {
+                "kind": "triangle",
+                "low": TRACK_SPAN[0],
+                "high": TRACK_SPAN[1],
+                "period_s": TRACK_PERIOD_S,
+                "orientations": list(ORIENTATIONS),
+            },
+            "saturation": {
+                "kind": "triangle",
+                "low": SATURATION_SPAN[0],
+                "high": SATURATION_SPAN[1],
+                "period_s": TRACK_PERIOD_S,
+            },
+            "free_and_touch": {
+                "kinds": ["sinusoid", "triangle"],
+                "low": TOUCH_SPAN[0],
+                "high": TOUCH_SPAN[1],
+                "period_s": SINE_PERIOD_S,
+            },
+            "holds": {
+                "touch_light": {
+                    "rule": "light",
+                    "equation": "Eq. (5.10)",
+                    "lambda_per_s": LIGHT_LAMBDA,
+                },
+                "touch_firm": {"rule": "firm", "equation": "Eq. (5.11)"},
+            },
         },
         "extra": {
-            "kc_unit": "PSI/kOhm", "psi_kpa": PSI_KPA,
-            "finger_geometry": {"length_m": g.length_m, "theta_full_rad": g.theta_full,
-                                "base_height_m": g.base_height_m, "tip_height_m": g.tip_height_m},
-            "box": {"side_m": paper.value("ch5.box_side_m"), "tip_to_edge_m": paper.value("ch5.tip_to_edge_m"),
-                    "contact_level_kohm": contact["level_kohm"]},
+            "kc_unit": "PSI/kOhm",
+            "psi_kpa": PSI_KPA,
+            "finger_geometry": {
+                "length_m": g.length_m,
+                "theta_full_rad": g.theta_full,
+                "base_height_m": g.base_height_m,
+                "tip_height_m": g.tip_height_m,
+            },
+            "box": {
+                "side_m": paper.value("ch5.box_side_m"),
+                "tip_to_edge_m": paper.value("ch5.tip_to_edge_m"),
+                "contact_level_kohm": contact["level_kohm"],
+            },
         },
     }
 
@@ -195,14 +321,44 @@ def generate(out_dir: Path) -> list[Path]:
             df.to_csv(tmp, index=False, float_format=FLOAT_FORMAT, lineterminator="\n")
     contact = box_contact()
     kappa = plant(contact_level_kohm=contact["level_kohm"]).kappa
-    text = README.format(h=H_S, pmax=P_MAX_KPA, kc=KC, kck=KC * PSI_KPA, zc=ZC, T=THRESHOLD_KOHM,
-                         level=contact["level_kohm"], kappa=kappa, lam=LIGHT_LAMBDA, psi=PSI_KPA)
+    text = README.format(
+        h=H_S,
+        pmax=P_MAX_KPA,
+        kc=KC,
+        kck=KC * PSI_KPA,
+        zc=ZC,
+        T=THRESHOLD_KOHM,
+        level=contact["level_kohm"],
+        kappa=kappa,
+        lam=LIGHT_LAMBDA,
+        psi=PSI_KPA,
+    )
     with atomic_path(paths[2]) as tmp:
         tmp.write_text(text, encoding="utf-8")
     return paths + [write_setup(out_dir, setup_data())]
 
 
-__all__ = ["generate", "setup_data", "controller", "plant", "box_contact", "PSI_KPA", "TRACK_SPAN", "SATURATION_SPAN",
-           "TOUCH_SPAN", "SINE_PERIOD_S", "TRACK_PERIOD_S", "LIGHT_LAMBDA", "GEOMETRY", "H_S", "KC", "ZC",
-           "THRESHOLD_KOHM", "P_MAX_KPA", "FREE", "SEEDS_FREE", "ORIENTATIONS",
-           "CONTROLLER_LABELS"]
+__all__ = [
+    "generate",
+    "setup_data",
+    "controller",
+    "plant",
+    "box_contact",
+    "PSI_KPA",
+    "TRACK_SPAN",
+    "SATURATION_SPAN",
+    "TOUCH_SPAN",
+    "SINE_PERIOD_S",
+    "TRACK_PERIOD_S",
+    "LIGHT_LAMBDA",
+    "GEOMETRY",
+    "H_S",
+    "KC",
+    "ZC",
+    "THRESHOLD_KOHM",
+    "P_MAX_KPA",
+    "FREE",
+    "SEEDS_FREE",
+    "ORIENTATIONS",
+    "CONTROLLER_LABELS",
+]

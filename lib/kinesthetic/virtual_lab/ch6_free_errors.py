@@ -41,15 +41,36 @@ def generate(out_dir: Path) -> list[Path]:
             rid = len(meta)
             seed = SEED * 1000 + rid
             log, _ = lab6.simulate_run(dataclasses.replace(spec, seed=seed), design)
-            logs.append(pd.DataFrame({"run": rid, "t_s": log["t_s"], "ref": log["ref"], "error": log["error"],
-                                      "contact_truth": log["contact_truth"].astype(int)}))
-            meta.append({"run": rid, "role": "free", "reference_kind": spec.reference_kind, "seed": seed,
-                         "suite_run": spec.run, "period_s": spec.period_s, "mount": spec.mount, "curl": spec.curl,
-                         "arm_motion": spec.arm_motion})
+            logs.append(
+                pd.DataFrame(
+                    {
+                        "run": rid,
+                        "t_s": log["t_s"],
+                        "ref": log["ref"],
+                        "error": log["error"],
+                        "contact_truth": log["contact_truth"].astype(int),
+                    }
+                )
+            )
+            meta.append(
+                {
+                    "run": rid,
+                    "role": "free",
+                    "reference_kind": spec.reference_kind,
+                    "seed": seed,
+                    "suite_run": spec.run,
+                    "period_s": spec.period_s,
+                    "mount": spec.mount,
+                    "curl": spec.curl,
+                    "arm_motion": spec.arm_motion,
+                }
+            )
     fmt = {"float_format": "%.6g", "lineterminator": "\n"}
-    paths = [report.write_csv(pd.concat(logs, ignore_index=True), out_dir / "error_runs.csv", **fmt),
-             report.write_csv(pd.DataFrame(meta), out_dir / "error_runs_meta.csv", **fmt),
-             write_setup(out_dir, setup_data(design))]
+    paths = [
+        report.write_csv(pd.concat(logs, ignore_index=True), out_dir / "error_runs.csv", **fmt),
+        report.write_csv(pd.DataFrame(meta), out_dir / "error_runs_meta.csv", **fmt),
+        write_setup(out_dir, setup_data(design)),
+    ]
     readme = out_dir / "README.md"
     with report.atomic_path(readme) as tmp:
         tmp.write_text(_README, encoding="utf-8")
@@ -64,18 +85,35 @@ def setup_data(design: dict) -> dict:
     ch6 = lab6.setup_data(design)
     label = ch6["default_controller"]
     return {
-        "schema": 1, "simulated": True, "reproduces": "ch6",
+        "schema": 1,
+        "simulated": True,
+        "reproduces": "ch6",
         "description": "SIMULATED Ch. 6 free-motion suite repeated with new seeds on the MuJoCo multi-link finger "
-                       "(kinesthetic.virtual_lab.ch6_free_errors)",
-        "units": ch6["units"], "h_s": ch6["h_s"], "actuator": ch6["actuator"],
-        "controllers": {label: ch6["controllers"][label]}, "default_controller": label,
+        "(kinesthetic.virtual_lab.ch6_free_errors)",
+        "units": ch6["units"],
+        "h_s": ch6["h_s"],
+        "actuator": ch6["actuator"],
+        "controllers": {label: ch6["controllers"][label]},
+        "default_controller": label,
         "thresholds": {"constant": lab6.T_CONSTANT, "triangle": lab6.T_RAMP},
-        "references": {"constant": {"level": lab6.FREE_LEVEL, "lead_in_s": lab6.LEAD_FREE_S},
-                       "triangle": {"low": lab6.TRI_LOW, "high": lab6.TRI_HIGH, "period_s": [4.0, 2.0],
-                                    "lead_in_s": lab6.LEAD_FREE_S}},
-        "extra": {"plant": {"num": list(design["arx_B"]), "den": list(design["arx_A"]), "h_s": design["dt_s"],
-                            "description": f"identified ARX(2,2) of ch6_multilink/controller.json ({design['experiment']}, "
-                                           "mean-removed records), mm per unit p"}},
+        "references": {
+            "constant": {"level": lab6.FREE_LEVEL, "lead_in_s": lab6.LEAD_FREE_S},
+            "triangle": {
+                "low": lab6.TRI_LOW,
+                "high": lab6.TRI_HIGH,
+                "period_s": [4.0, 2.0],
+                "lead_in_s": lab6.LEAD_FREE_S,
+            },
+        },
+        "extra": {
+            "plant": {
+                "num": list(design["arx_B"]),
+                "den": list(design["arx_A"]),
+                "h_s": design["dt_s"],
+                "description": f"identified ARX(2,2) of ch6_multilink/controller.json ({design['experiment']}, "
+                "mean-removed records), mm per unit p",
+            }
+        },
     }
 
 

@@ -44,16 +44,18 @@ from kinesthetic.detection import EdgeDetector, ThresholdDetector
 from kinesthetic.loop import run_loop
 from kinesthetic.mapping import raster_passes
 from kinesthetic.plants.mujoco_finger import PHYSICS_NAMES, MujocoFinger
-from kinesthetic.scenes import get_scene, scene_to_dict
 from kinesthetic.references import Constant, LeadIn, TouchSwitched, Triangle
+from kinesthetic.scenes import get_scene, scene_to_dict
 from kinesthetic.virtual_lab import motion, write_setup
 
 SEED = 6
 DT_S = 0.05  # §6.3: t_{k+1} − t_k = 0.05 s
 P_BIAS, P_B = 1.0, 1.0  # §6.3 Eq. (6.7): p_bias = 1, u_b = ±1
 N_ESTIMATION, N_VALIDATION = 1200, 600  # 60 s and 30 s
-IDENT_EXPERIMENTS = {"multilink_horizontal_down": ("horizontal", "down"),
-                     "multilink_vertical_down": ("vertical", "down")}
+IDENT_EXPERIMENTS = {
+    "multilink_horizontal_down": ("horizontal", "down"),
+    "multilink_vertical_down": ("vertical", "down"),
+}
 DESIGN_EXPERIMENT = "multilink_horizontal_down"
 SPEC = design_checks.Spec(zeta_min=0.707, settling_s=1.5)  # §6.4.1
 P_LIMITS = (0.0, 2.0)
@@ -91,14 +93,24 @@ def identification_records(seed: int = SEED) -> pd.DataFrame:
         for role, n in (("estimation", N_ESTIMATION), ("validation", N_VALIDATION)):
             p = sysid.prbs(n, P_BIAS, P_B, p_flip=0.5, rng=rng)
             y = [finger.reset()] + [finger.step(float(x)) for x in p[:-1]]
-            frames.append(pd.DataFrame({"experiment": name, "role": role, "t_s": DT_S * np.arange(n),
-                                        "p_kpa": p, "y": np.asarray(y)}))
+            frames.append(
+                pd.DataFrame(
+                    {
+                        "experiment": name,
+                        "role": role,
+                        "t_s": DT_S * np.arange(n),
+                        "p_kpa": p,
+                        "y": np.asarray(y),
+                    }
+                )
+            )
     return pd.concat(frames, ignore_index=True)
 
 
 def design_controller(ident: pd.DataFrame) -> dict:
     """ARX(2, 2) on the mean-removed estimation record of :data:`DESIGN_EXPERIMENT`, then the
     root-locus tuner; returns a JSON-ready dict (model, fit, design)."""
+
     def record(role: str) -> tuple[np.ndarray, np.ndarray]:
         r = ident[(ident.experiment == DESIGN_EXPERIMENT) & (ident.role == role)]
         return r["y"].to_numpy(), r["p_kpa"].to_numpy()
@@ -117,27 +129,45 @@ def design_controller(ident: pd.DataFrame) -> dict:
         if res.feasible:
             break
     if not res.feasible:
-        raise RuntimeError(f"ch6_multilink: no controller meets {SPEC} on the identified model: {tried}")
+        raise RuntimeError(
+            f"ch6_multilink: no controller meets {SPEC} on the identified model: {tried}"
+        )
     d = res.best
-    return {"experiment": DESIGN_EXPERIMENT, "arx_A": model.A.tolist(), "arx_B": model.B.tolist(),
-            "arx_param_std": model.param_std.tolist(), "y_mean_mm": y_mean, "p_mean": p_mean,
-            "dcgain_mm_per_p": model.dcgain(),
-            "fit_percent_validation": float(fit), "structure": d.structure, "gain": d.gain,
-            "zeros": list(d.zeros), "closed_loop_poles": [[float(p.real), float(p.imag)] for p in d.poles],
-            "zeta_min": d.zeta_min, "settling_s": d.settling_s, "overshoot_pct": d.overshoot_pct,
-            "spec": {"zeta_min": SPEC.zeta_min, "settling_s": SPEC.settling_s}, "tuner_messages": tried,
-            "p_limits": list(P_LIMITS), "dt_s": DT_S}
+    return {
+        "experiment": DESIGN_EXPERIMENT,
+        "arx_A": model.A.tolist(),
+        "arx_B": model.B.tolist(),
+        "arx_param_std": model.param_std.tolist(),
+        "y_mean_mm": y_mean,
+        "p_mean": p_mean,
+        "dcgain_mm_per_p": model.dcgain(),
+        "fit_percent_validation": float(fit),
+        "structure": d.structure,
+        "gain": d.gain,
+        "zeros": list(d.zeros),
+        "closed_loop_poles": [[float(p.real), float(p.imag)] for p in d.poles],
+        "zeta_min": d.zeta_min,
+        "settling_s": d.settling_s,
+        "overshoot_pct": d.overshoot_pct,
+        "spec": {"zeta_min": SPEC.zeta_min, "settling_s": SPEC.settling_s},
+        "tuner_messages": tried,
+        "p_limits": list(P_LIMITS),
+        "dt_s": DT_S,
+    }
 
 
 def _controller(design: dict, contact: bool):
-    inner = DiscreteController.double_integrator(design["gain"], design["zeros"], DT_S,
-                                                 u_min=P_LIMITS[0], u_max=P_LIMITS[1])
+    inner = DiscreteController.double_integrator(
+        design["gain"], design["zeros"], DT_S, u_min=P_LIMITS[0], u_max=P_LIMITS[1]
+    )
     return SaveFreezeRestore(inner, SAVE_BELOW, hold="saved") if contact else inner
 
 
 def _controller_label(design: dict, contact: bool) -> str:
     zs = "".join(f"(z-{z:.4f})" for z in design["zeros"])
-    return f"Kc={design['gain']:.5g} {zs}/(z-1)^2, p in [0,2]" + (", save/relax/restore" if contact else "")
+    return f"Kc={design['gain']:.5g} {zs}/(z-1)^2, p in [0,2]" + (
+        ", save/relax/restore" if contact else ""
+    )
 
 
 # ---------------------------------------------------------------------------------------------
@@ -164,14 +194,20 @@ class RunSpec:
     decimate: int = 1
 
 
-def _up_path(start: dict, t0: float = LEAD_FREE_S, dist: float = 0.15, v: float = 0.02) -> Callable[[float], dict]:
+def _up_path(
+    start: dict, t0: float = LEAD_FREE_S, dist: float = 0.15, v: float = 0.02
+) -> Callable[[float], dict]:
     return motion.sweep(start, "z", t0, dist, v, BASE_ACCEL)
 
 
-def _roll_path(start: dict, t0: float = LEAD_FREE_S, v: float = 2 * math.pi / 8) -> Callable[[float], dict]:
+def _roll_path(
+    start: dict, t0: float = LEAD_FREE_S, v: float = 2 * math.pi / 8
+) -> Callable[[float], dict]:
     half = 8.0 + v / 0.5  # duration of one 2π move with a = 0.5 rad/s²
+
     def path(t: float) -> dict:
         return {**start, "roll": motion.out_and_back(t, t0, t0 + half, 2 * math.pi, v, 0.5)[0]}
+
     return path
 
 
@@ -181,27 +217,87 @@ def _free_specs() -> list[RunSpec]:
     k = 0
     for mount in ("vertical", "horizontal"):
         for curl in ("down", "side", "up"):
+
             def build(f, y0, d, _s=start):
-                return {"reference": LeadIn(Constant(FREE_LEVEL), y0, LEAD_FREE_S), "base_path": _up_path(_s),
-                        "detector": ThresholdDetector(T_CONSTANT)}
-            specs.append(RunSpec(f"free_const_{mount}_{curl}", "free_motion", "free", "constant", math.nan,
-                                 FREE_LEVEL, mount, curl, "up", T_CONSTANT, 14.0, 600 + k, build))
+                return {
+                    "reference": LeadIn(Constant(FREE_LEVEL), y0, LEAD_FREE_S),
+                    "base_path": _up_path(_s),
+                    "detector": ThresholdDetector(T_CONSTANT),
+                }
+
+            specs.append(
+                RunSpec(
+                    f"free_const_{mount}_{curl}",
+                    "free_motion",
+                    "free",
+                    "constant",
+                    math.nan,
+                    FREE_LEVEL,
+                    mount,
+                    curl,
+                    "up",
+                    T_CONSTANT,
+                    14.0,
+                    600 + k,
+                    build,
+                )
+            )
             k += 1
     for period in (4.0, 2.0):
         for mount in ("vertical", "horizontal"):
             for curl in ("down", "side", "up"):
+
                 def build(f, y0, d, _p=period, _s=start):
-                    return {"reference": LeadIn(Triangle(TRI_LOW, TRI_HIGH, _p), y0, LEAD_FREE_S),
-                            "base_path": _up_path(_s), "detector": ThresholdDetector(T_RAMP)}
-                specs.append(RunSpec(f"free_tri{period:.0f}_{mount}_{curl}", "free_motion", "free", "triangle",
-                                     period, TRI_HIGH, mount, curl, "up", T_RAMP, 16.0, 600 + k, build))
+                    return {
+                        "reference": LeadIn(Triangle(TRI_LOW, TRI_HIGH, _p), y0, LEAD_FREE_S),
+                        "base_path": _up_path(_s),
+                        "detector": ThresholdDetector(T_RAMP),
+                    }
+
+                specs.append(
+                    RunSpec(
+                        f"free_tri{period:.0f}_{mount}_{curl}",
+                        "free_motion",
+                        "free",
+                        "triangle",
+                        period,
+                        TRI_HIGH,
+                        mount,
+                        curl,
+                        "up",
+                        T_RAMP,
+                        16.0,
+                        600 + k,
+                        build,
+                    )
+                )
                 k += 1
     for period in (4.0, 2.0):
+
         def build(f, y0, d, _p=period, _s=start):
-            return {"reference": LeadIn(Triangle(TRI_LOW, TRI_HIGH, _p), y0, LEAD_FREE_S),
-                    "base_path": _roll_path(_s), "detector": ThresholdDetector(T_RAMP)}
-        specs.append(RunSpec(f"free_tri{period:.0f}_wrist_roll", "free_motion", "free", "triangle", period,
-                             TRI_HIGH, "horizontal", "down", "wrist_roll_0_360_0", T_RAMP, 24.0, 600 + k, build))
+            return {
+                "reference": LeadIn(Triangle(TRI_LOW, TRI_HIGH, _p), y0, LEAD_FREE_S),
+                "base_path": _roll_path(_s),
+                "detector": ThresholdDetector(T_RAMP),
+            }
+
+        specs.append(
+            RunSpec(
+                f"free_tri{period:.0f}_wrist_roll",
+                "free_motion",
+                "free",
+                "triangle",
+                period,
+                TRI_HIGH,
+                "horizontal",
+                "down",
+                "wrist_roll_0_360_0",
+                T_RAMP,
+                24.0,
+                600 + k,
+                build,
+            )
+        )
         k += 1
     return specs
 
@@ -210,24 +306,61 @@ def _firm_spec() -> RunSpec:
     pose = get_scene("firm_touch_box").start.as_dict()
 
     def build(f, y0, d):
-        return {"reference": TouchSwitched(Triangle(y0, FIRM_HIGH, 2.0), "firm", DT_S),
-                "base_path": lambda t: pose, "detector": ThresholdDetector(T_RAMP)}
-    return RunSpec("firm_touch", "firm_touch", "firm_touch_box", "triangle", 2.0, FIRM_HIGH,
-                   "horizontal", "down", "static_yaw_60deg", T_RAMP, 5.0, 700, build)
+        return {
+            "reference": TouchSwitched(Triangle(y0, FIRM_HIGH, 2.0), "firm", DT_S),
+            "base_path": lambda t: pose,
+            "detector": ThresholdDetector(T_RAMP),
+        }
+
+    return RunSpec(
+        "firm_touch",
+        "firm_touch",
+        "firm_touch_box",
+        "triangle",
+        2.0,
+        FIRM_HIGH,
+        "horizontal",
+        "down",
+        "static_yaw_60deg",
+        T_RAMP,
+        5.0,
+        700,
+        build,
+    )
 
 
 def _drag_specs() -> list[RunSpec]:
     specs = []
     t0 = LEAD_TASK_S + 1.0
     for i, level in enumerate(DRAG_LEVELS):
+
         def build(f, y0, d, _l=level):
-            return {"reference": LeadIn(Constant(_l), y0, LEAD_TASK_S),
-                    "base_path": motion.sweep({"x": 0.0, "y": 0.0, "z": 0.075}, "x", t0, 0.72,
-                                              DRAG_SPEED, BASE_ACCEL),
-                    "detector": EdgeDetector(T_CONSTANT)}
-        specs.append(RunSpec(f"drag_{level:.0f}mm", "drag", "three_boxes", "constant", math.nan, level,
-                             "horizontal", "down", "drag_+x_0.02m/s", T_CONSTANT, t0 + 0.72 / DRAG_SPEED + 2.0,
-                             710 + i, build, True))
+            return {
+                "reference": LeadIn(Constant(_l), y0, LEAD_TASK_S),
+                "base_path": motion.sweep(
+                    {"x": 0.0, "y": 0.0, "z": 0.075}, "x", t0, 0.72, DRAG_SPEED, BASE_ACCEL
+                ),
+                "detector": EdgeDetector(T_CONSTANT),
+            }
+
+        specs.append(
+            RunSpec(
+                f"drag_{level:.0f}mm",
+                "drag",
+                "three_boxes",
+                "constant",
+                math.nan,
+                level,
+                "horizontal",
+                "down",
+                "drag_+x_0.02m/s",
+                T_CONSTANT,
+                t0 + 0.72 / DRAG_SPEED + 2.0,
+                710 + i,
+                build,
+                True,
+            )
+        )
     return specs
 
 
@@ -235,13 +368,32 @@ def _tap_specs() -> list[RunSpec]:
     specs = []
     start = get_scene("tap_box").start.as_dict()
     for i, period in enumerate((2.0, 4.0)):
+
         def build(f, y0, d, _p=period):
             det = EdgeDetector(T_TAP[_p])
-            return {"reference": LeadIn(Triangle(TAP_LOW, TAP_HIGH, _p), y0, LEAD_TASK_S),
-                    "base_path": motion.TapPath(det, start, LEAD_TASK_S), "detector": det}
-        specs.append(RunSpec(f"tap_{period:.0f}s", "tap", "tap_box", "triangle", period, TAP_HIGH,
-                             "horizontal", "down", "approach_-y_0.002m/s_then_+x_0.003m/s", T_TAP[period],
-                             65.0, 720 + i, build))
+            return {
+                "reference": LeadIn(Triangle(TAP_LOW, TAP_HIGH, _p), y0, LEAD_TASK_S),
+                "base_path": motion.TapPath(det, start, LEAD_TASK_S),
+                "detector": det,
+            }
+
+        specs.append(
+            RunSpec(
+                f"tap_{period:.0f}s",
+                "tap",
+                "tap_box",
+                "triangle",
+                period,
+                TAP_HIGH,
+                "horizontal",
+                "down",
+                "approach_-y_0.002m/s_then_+x_0.003m/s",
+                T_TAP[period],
+                65.0,
+                720 + i,
+                build,
+            )
+        )
     return specs
 
 
@@ -255,38 +407,108 @@ def raster_specs(scene: str) -> list[RunSpec]:
     ys = np.round(raster_passes(x0, length, across, PASS_STEP)["y0_m"].to_numpy(), 6)
     specs = []
     for i, yp in enumerate(ys):
+
         def build(f, y0, d, _y=float(yp)):
-            return {"reference": LeadIn(Constant(DRAG_LEVELS[1]), y0, LEAD_TASK_S),
-                    "base_path": motion.sweep({"x": x0, "y": _y, "z": z}, "x", LEAD_TASK_S, length,
-                                              DRAG_SPEED, BASE_ACCEL),
-                    "detector": EdgeDetector(T_CONSTANT)}
-        specs.append(RunSpec(f"raster_{scene}_{i:02d}", "raster", scene, "constant", math.nan, DRAG_LEVELS[1],
-                             "horizontal", "down", f"pass_+x_0.02m/s_y={yp:+.3f}", T_CONSTANT,
-                             LEAD_TASK_S + length / DRAG_SPEED + 1.0, 800 + 100 * list(RASTER).index(scene) + i,
-                             build, True, RASTER_DECIMATE))
+            return {
+                "reference": LeadIn(Constant(DRAG_LEVELS[1]), y0, LEAD_TASK_S),
+                "base_path": motion.sweep(
+                    {"x": x0, "y": _y, "z": z}, "x", LEAD_TASK_S, length, DRAG_SPEED, BASE_ACCEL
+                ),
+                "detector": EdgeDetector(T_CONSTANT),
+            }
+
+        specs.append(
+            RunSpec(
+                f"raster_{scene}_{i:02d}",
+                "raster",
+                scene,
+                "constant",
+                math.nan,
+                DRAG_LEVELS[1],
+                "horizontal",
+                "down",
+                f"pass_+x_0.02m/s_y={yp:+.3f}",
+                T_CONSTANT,
+                LEAD_TASK_S + length / DRAG_SPEED + 1.0,
+                800 + 100 * list(RASTER).index(scene) + i,
+                build,
+                True,
+                RASTER_DECIMATE,
+            )
+        )
     return specs
 
 
 def run_specs() -> list[RunSpec]:
     """Every closed-loop run of the dataset, in file order."""
-    return (_free_specs() + [_firm_spec()] + _drag_specs() + _tap_specs()
-            + raster_specs("boxes_table") + raster_specs("valve_wheel"))
+    return (
+        _free_specs()
+        + [_firm_spec()]
+        + _drag_specs()
+        + _tap_specs()
+        + raster_specs("boxes_table")
+        + raster_specs("valve_wheel")
+    )
 
 
-RUN_COLUMNS = ["run", "t_s", "ref", "y", "error", "p_cmd", "p_meas", "mode", "touch", "contact_truth",
-               "contact_force_n", "x_m", "y_m", "z_m", "roll_rad"]
+RUN_COLUMNS = [
+    "run",
+    "t_s",
+    "ref",
+    "y",
+    "error",
+    "p_cmd",
+    "p_meas",
+    "mode",
+    "touch",
+    "contact_truth",
+    "contact_force_n",
+    "x_m",
+    "y_m",
+    "z_m",
+    "roll_rad",
+]
 #: decimals kept per column (µm for positions, 1e-4 mm for the signal, 1e-4 N, 1e-5 for p)
-ROUNDING = {"t_s": 3, "ref": 4, "y": 4, "error": 4, "p_cmd": 5, "p_meas": 5, "contact_force_n": 4,
-            "x_m": 6, "y_m": 6, "z_m": 6, "roll_rad": 5}
-META_COLUMNS = ["run", "task", "scene", "reference_kind", "period_s", "reference_level", "mount", "curl",
-                "arm_motion", "threshold", "controller", "seed"]
+ROUNDING = {
+    "t_s": 3,
+    "ref": 4,
+    "y": 4,
+    "error": 4,
+    "p_cmd": 5,
+    "p_meas": 5,
+    "contact_force_n": 4,
+    "x_m": 6,
+    "y_m": 6,
+    "z_m": 6,
+    "roll_rad": 5,
+}
+META_COLUMNS = [
+    "run",
+    "task",
+    "scene",
+    "reference_kind",
+    "period_s",
+    "reference_level",
+    "mount",
+    "curl",
+    "arm_motion",
+    "threshold",
+    "controller",
+    "seed",
+]
 
 
-def simulate_run(spec: RunSpec, design: dict, finger: MujocoFinger | None = None) -> tuple[pd.DataFrame, dict]:
+def simulate_run(
+    spec: RunSpec, design: dict, finger: MujocoFinger | None = None
+) -> tuple[pd.DataFrame, dict]:
     """Run one spec; returns its log (RUN_COLUMNS) and its meta row.
 
     ``finger`` may be a MujocoFinger of the same scene/mount/curl to reuse (its seed is reset)."""
-    if finger is None or (finger.scene.name, finger.mount, finger.curl) != (spec.scene, spec.mount, spec.curl):
+    if finger is None or (finger.scene.name, finger.mount, finger.curl) != (
+        spec.scene,
+        spec.mount,
+        spec.curl,
+    ):
         finger = MujocoFinger(spec.scene, spec.mount, spec.curl, dt=DT_S, seed=spec.seed)
     finger.seed = spec.seed
     probe = spec.build(finger, 0.0, design)
@@ -294,21 +516,39 @@ def simulate_run(spec: RunSpec, design: dict, finger: MujocoFinger | None = None
     y0 = round(finger.reset(), 3)
     parts = spec.build(finger, y0, design)
     controller = _controller(design, spec.contact_control)
-    log = run_loop(finger, controller, parts["reference"], duration_s=spec.duration_s,
-                   detector=parts["detector"], base_path=parts["base_path"])
+    log = run_loop(
+        finger,
+        controller,
+        parts["reference"],
+        duration_s=spec.duration_s,
+        detector=parts["detector"],
+        base_path=parts["base_path"],
+    )
     log.insert(0, "run", spec.run)
-    log = log[RUN_COLUMNS].iloc[::spec.decimate].round(ROUNDING).reset_index(drop=True)
-    log["error"] = (log["ref"] - log["y"]).round(ROUNDING["error"])  # keep error = ref − y after rounding
+    log = log[RUN_COLUMNS].iloc[:: spec.decimate].round(ROUNDING).reset_index(drop=True)
+    log["error"] = (log["ref"] - log["y"]).round(
+        ROUNDING["error"]
+    )  # keep error = ref − y after rounding
     log[list(ROUNDING)] += 0.0  # no "-0" in the files
     return log, meta_row(spec, design)
 
 
 def meta_row(spec: RunSpec, design: dict) -> dict:
     """The runs_meta.csv row of ``spec``."""
-    return {"run": spec.run, "task": spec.task, "scene": spec.scene, "reference_kind": spec.reference_kind,
-            "period_s": spec.period_s, "reference_level": spec.reference_level, "mount": spec.mount,
-            "curl": spec.curl, "arm_motion": spec.arm_motion, "threshold": spec.threshold,
-            "controller": _controller_label(design, spec.contact_control), "seed": spec.seed}
+    return {
+        "run": spec.run,
+        "task": spec.task,
+        "scene": spec.scene,
+        "reference_kind": spec.reference_kind,
+        "period_s": spec.period_s,
+        "reference_level": spec.reference_level,
+        "mount": spec.mount,
+        "curl": spec.curl,
+        "arm_motion": spec.arm_motion,
+        "threshold": spec.threshold,
+        "controller": _controller_label(design, spec.contact_control),
+        "seed": spec.seed,
+    }
 
 
 def simulate_runs(specs: list[RunSpec], design: dict) -> tuple[pd.DataFrame, pd.DataFrame]:
@@ -349,16 +589,26 @@ def setup_data(design: dict) -> dict:
     §6.4.2 thresholds, the actuator range and every scene's true geometry."""
     scenes = ("free", "firm_touch_box", "three_boxes", "tap_box", "boxes_table", "valve_wheel")
     return {
-        "schema": 1, "simulated": True, "reproduces": "ch6",
+        "schema": 1,
+        "simulated": True,
+        "reproduces": "ch6",
         "description": "SIMULATED Ch. 6 experiments: MuJoCo compliant multi-link finger (kinesthetic.virtual_lab.ch6_multilink)",
-        "units": {"y": "mm", "p": "dimensionless command"}, "h_s": DT_S,
+        "units": {"y": "mm", "p": "dimensionless command"},
+        "h_s": DT_S,
         "actuator": {"p_min": P_LIMITS[0], "p_max": P_LIMITS[1]},
-        "controllers": {_controller_label(design, c): to_entry(_controller(design, c), "tuned on the identified ARX(2,2)"
-                                                                + (" with save/relax/restore" if c else ""))
-                        for c in (False, True)},
+        "controllers": {
+            _controller_label(design, c): to_entry(
+                _controller(design, c),
+                "tuned on the identified ARX(2,2)" + (" with save/relax/restore" if c else ""),
+            )
+            for c in (False, True)
+        },
         "default_controller": _controller_label(design, False),
         "thresholds": {"constant": T_CONSTANT, "triangle": T_RAMP, "ramp": T_RAMP},
-        "references": {"drag_levels_mm": list(DRAG_LEVELS), "tap_thresholds_by_period_s": {str(k): v for k, v in T_TAP.items()}},
+        "references": {
+            "drag_levels_mm": list(DRAG_LEVELS),
+            "tap_thresholds_by_period_s": {str(k): v for k, v in T_TAP.items()},
+        },
         "scenes": {name: {"frame": "world", **scene_to_dict(get_scene(name))} for name in scenes},
         "extra": {"save_below": SAVE_BELOW, "pass_step_m": PASS_STEP, "drag_speed_mps": DRAG_SPEED},
     }
@@ -369,21 +619,42 @@ def readme_text(design: dict, meta: pd.DataFrame) -> str:
     finger = MujocoFinger().meta()  # the defaults every run uses, and the MuJoCo version
     phys = "\n".join(f"| `{k}` | {finger[k]} |" for k in PHYSICS_NAMES)
     counts = meta.groupby("task", sort=False).size()
-    return README.format(version=finger["mujoco_version"], phys=phys, seed=SEED,
-                         step_ms=finger["timestep_s"] * 1e3,
-                         lead_free=LEAD_FREE_S, lead_task=LEAD_TASK_S, settled=LEAD_FREE_S + 2.0,
-                         free_level=FREE_LEVEL, tri_low=TRI_LOW, tri_high=TRI_HIGH, firm_high=FIRM_HIGH,
-                         tap_low=TAP_LOW, tap_high=TAP_HIGH, drag_t0=LEAD_TASK_S + 1.0,
-                         counts=", ".join(f"{t}: {n}" for t, n in counts.items()), **_fmt(design))
+    return README.format(
+        version=finger["mujoco_version"],
+        phys=phys,
+        seed=SEED,
+        step_ms=finger["timestep_s"] * 1e3,
+        lead_free=LEAD_FREE_S,
+        lead_task=LEAD_TASK_S,
+        settled=LEAD_FREE_S + 2.0,
+        free_level=FREE_LEVEL,
+        tri_low=TRI_LOW,
+        tri_high=TRI_HIGH,
+        firm_high=FIRM_HIGH,
+        tap_low=TAP_LOW,
+        tap_high=TAP_HIGH,
+        drag_t0=LEAD_TASK_S + 1.0,
+        counts=", ".join(f"{t}: {n}" for t, n in counts.items()),
+        **_fmt(design),
+    )
 
 
 def _fmt(d: dict) -> dict:
-    return {"A": ", ".join(f"{a:.5g}" for a in d["arx_A"]), "B": ", ".join(f"{b:.5g}" for b in d["arx_B"]),
-            "fit": f"{d['fit_percent_validation']:.1f}", "dc": f"{d['dcgain_mm_per_p']:.2f}",
-            "ymean": f"{d['y_mean_mm']:.3f}", "pmean": f"{d['p_mean']:.4f}", "structure": d["structure"],
-            "gain": f"{d['gain']:.5g}", "zeros": ", ".join(f"{z:.4f}" for z in d["zeros"]),
-            "zeta": f"{d['zeta_min']:.3f}", "ts": f"{d['settling_s']:.2f}", "os": f"{d['overshoot_pct']:.1f}",
-            "one_zero": d["tuner_messages"].get("one_zero", "")}
+    return {
+        "A": ", ".join(f"{a:.5g}" for a in d["arx_A"]),
+        "B": ", ".join(f"{b:.5g}" for b in d["arx_B"]),
+        "fit": f"{d['fit_percent_validation']:.1f}",
+        "dc": f"{d['dcgain_mm_per_p']:.2f}",
+        "ymean": f"{d['y_mean_mm']:.3f}",
+        "pmean": f"{d['p_mean']:.4f}",
+        "structure": d["structure"],
+        "gain": f"{d['gain']:.5g}",
+        "zeros": ", ".join(f"{z:.4f}" for z in d["zeros"]),
+        "zeta": f"{d['zeta_min']:.3f}",
+        "ts": f"{d['settling_s']:.2f}",
+        "os": f"{d['overshoot_pct']:.1f}",
+        "one_zero": d["tuner_messages"].get("one_zero", ""),
+    }
 
 
 README = """# ch6_multilink — SIMULATED Ch. 6 experiments on a MuJoCo compliant multi-link finger

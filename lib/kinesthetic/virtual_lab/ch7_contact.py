@@ -43,28 +43,68 @@ P_RANGE_KPA = (0.0, 50.0)
 # noise as dataset ch7_free_motion (calibrated there: largest constant-reference free error ≈ 2.7 kΩ)
 NOISE_STD, RIPPLE_INFLATE_KPA, RIPPLE_DEFLATE_KPA = 0.4, 0.02, 0.006
 DC_GAIN = arx_dcgain(CH7_A, CH7_B)  # kΩ per kPa of the published model
-FULL_SCALE = DC_GAIN * P_RANGE_KPA[1]  # the full bend (135°) at the DC signal of 50 kPa (assumption)
+FULL_SCALE = (
+    DC_GAIN * P_RANGE_KPA[1]
+)  # the full bend (135°) at the DC signal of 50 kPa (assumption)
 GEOMETRY = FingerGeometry()  # 0.08 m arc, 135° full bend, §5.3.2 rest pose (assumptions, as Ch. 5)
 BLOCKED_GAIN = 0.12  # κ: calibrated so the firm touch is detected at ≈ 4.65 s (Fig. 7.8D)
 T_CONSTANT, T_PERIODIC = 4.0, 22.0  # §7.5.2 / §7.5.3–7.5.4 thresholds (kΩ)
-PERIOD_S, TRI_SPAN = 6.0, 193.0  # the ch7_free_motion triangle (6 s, span 193 kΩ: its T = 22 applies)
-TOUCH_LOW = 620.0  # kΩ: the triangle's low level, reached by the lead-in; calibrated: impeded ≈ 3.5 s
+PERIOD_S, TRI_SPAN = (
+    6.0,
+    193.0,
+)  # the ch7_free_motion triangle (6 s, span 193 kΩ: its T = 22 applies)
+TOUCH_LOW = (
+    620.0  # kΩ: the triangle's low level, reached by the lead-in; calibrated: impeded ≈ 3.5 s
+)
 LEAD_S = 4.0  # touch: cosine lead-in from rest
-EDGE_LEAD_S = 8.0  # drags: cosine lead-in from rest to the 38 kPa level (its transient is over by ≈ 11 s)
+EDGE_LEAD_S = (
+    8.0  # drags: cosine lead-in from rest to the 38 kPa level (its transient is over by ≈ 11 s)
+)
 LIGHT_LAMBDA = 1.0  # λ of Eq. (7.16), 1/s
 TOUCH_DURATION_S = 12.0
 EDGE_PRESSURE_KPA = 38.0  # §7.6: "an inflation value of roughly 38 kPa (5.5 PSI)"
 EDGE_LEVEL = DC_GAIN * EDGE_PRESSURE_KPA
 SWEEP_SPEED, SWEEP_ACCEL = 0.01, 0.02  # m/s (§7.6), m/s² (chosen, as ch7_free_motion)
-SWEEP_T0_S, SWEEP_M = EDGE_LEAD_S + 4.0, 0.50  # sweep start (lead-in + 4 s settling; the block is armed here), length
+SWEEP_T0_S, SWEEP_M = (
+    EDGE_LEAD_S + 4.0,
+    0.50,
+)  # sweep start (lead-in + 4 s settling; the block is armed here), length
 SAVE_BELOW = 0.25  # the Ch. 6 save/freeze/restore variant: save the command while |e| < 0.25 (§6.5)
-BASE_Z_M = scenes.CH7_DRAG_BASE_Z_M  # the drags' base height (the edge scenes of kinesthetic.scenes)
+BASE_Z_M = (
+    scenes.CH7_DRAG_BASE_Z_M
+)  # the drags' base height (the edge scenes of kinesthetic.scenes)
 EDGE_SCENES = scenes.CH7_EDGE_GAPS_M  # scene name → gap [m]
-FREE_SCENE = Scene("free", (), BasePose(0.0, 0.0, BASE_Z_M), "no objects")  # free air, base at the drag height
-RUN_COLUMNS = ["run", "t_s", "ref", "y", "error", "p_cmd_kpa", "p_meas_kpa", "mode", "touch", "contact_truth",
-               "x_m", "y_m", "z_m"]
-META_COLUMNS = ["run", "task", "scene", "reference_kind", "period_s", "reference_level", "threshold",
-                "blocked_gain", "antiwindup", "controller", "seed"]
+FREE_SCENE = Scene(
+    "free", (), BasePose(0.0, 0.0, BASE_Z_M), "no objects"
+)  # free air, base at the drag height
+RUN_COLUMNS = [
+    "run",
+    "t_s",
+    "ref",
+    "y",
+    "error",
+    "p_cmd_kpa",
+    "p_meas_kpa",
+    "mode",
+    "touch",
+    "contact_truth",
+    "x_m",
+    "y_m",
+    "z_m",
+]
+META_COLUMNS = [
+    "run",
+    "task",
+    "scene",
+    "reference_kind",
+    "period_s",
+    "reference_level",
+    "threshold",
+    "blocked_gain",
+    "antiwindup",
+    "controller",
+    "seed",
+]
 CONTROLLER_LABEL = "Kc*h*(z-0.35)(z-0.85)/(z-1)^2, Kc=0.25, h=0.15, 0-50 kPa"
 
 
@@ -89,15 +129,28 @@ class ArmedEdgeDetector(EdgeDetector):
 
 def controller() -> DiscreteController:
     """Eq. (7.13), Kc·h reading of (7.14), 0–50 kPa, conditional-integration anti-windup."""
-    return DiscreteController.double_integrator(KC, list(ZEROS), CH7_DT_S, gain_scale=CH7_DT_S,
-                                                u_min=P_RANGE_KPA[0], u_max=P_RANGE_KPA[1])
+    return DiscreteController.double_integrator(
+        KC, list(ZEROS), CH7_DT_S, gain_scale=CH7_DT_S, u_min=P_RANGE_KPA[0], u_max=P_RANGE_KPA[1]
+    )
 
 
-def finger(scene: Scene, seed: int, blocked_gain: float = BLOCKED_GAIN, direction: int = 1) -> ArxContactFinger:
+def finger(
+    scene: Scene, seed: int, blocked_gain: float = BLOCKED_GAIN, direction: int = 1
+) -> ArxContactFinger:
     """The ARX finger (noise of ch7_free_motion) with the geometric contact model in ``scene``."""
-    arx = ArxFinger(CH7_A, CH7_B, CH7_DT_S, noise_std=NOISE_STD, ripple_inflate_kpa=RIPPLE_INFLATE_KPA,
-                    ripple_deflate_kpa=RIPPLE_DEFLATE_KPA, p_range_kpa=P_RANGE_KPA, rng=seed)
-    return ArxContactFinger(arx, scene, FULL_SCALE, geometry=GEOMETRY, direction=direction, blocked_gain=blocked_gain)
+    arx = ArxFinger(
+        CH7_A,
+        CH7_B,
+        CH7_DT_S,
+        noise_std=NOISE_STD,
+        ripple_inflate_kpa=RIPPLE_INFLATE_KPA,
+        ripple_deflate_kpa=RIPPLE_DEFLATE_KPA,
+        p_range_kpa=P_RANGE_KPA,
+        rng=seed,
+    )
+    return ArxContactFinger(
+        arx, scene, FULL_SCALE, geometry=GEOMETRY, direction=direction, blocked_gain=blocked_gain
+    )
 
 
 def touch_reference() -> LeadIn:
@@ -118,7 +171,9 @@ def drag_controller(antiwindup: str):
         return controller()
     if antiwindup == "save_freeze_restore":
         return SaveFreezeRestore(controller(), SAVE_BELOW, hold="saved")
-    raise ValueError(f"drag_controller(antiwindup={antiwindup!r}): expected 'saturation' or 'save_freeze_restore'")
+    raise ValueError(
+        f"drag_controller(antiwindup={antiwindup!r}): expected 'saturation' or 'save_freeze_restore'"
+    )
 
 
 def _runs() -> list[tuple[dict, pd.DataFrame]]:
@@ -131,36 +186,94 @@ def _runs() -> list[tuple[dict, pd.DataFrame]]:
         out.append(({**{c: "" for c in META_COLUMNS}, **meta, "controller": CONTROLLER_LABEL}, log))
 
     seed = SEED * 100
-    log = run_loop(finger(FREE_SCENE, seed), controller(), touch_reference(), duration_s=TOUCH_DURATION_S,
-                   detector=ThresholdDetector(T_PERIODIC))
-    add({"run": "free_triangle", "task": "free_motion", "scene": "free", "reference_kind": "triangle",
-         "period_s": PERIOD_S, "reference_level": TOUCH_LOW + TRI_SPAN, "threshold": T_PERIODIC,
-         "antiwindup": "saturation", "seed": seed}, log)
+    log = run_loop(
+        finger(FREE_SCENE, seed),
+        controller(),
+        touch_reference(),
+        duration_s=TOUCH_DURATION_S,
+        detector=ThresholdDetector(T_PERIODIC),
+    )
+    add(
+        {
+            "run": "free_triangle",
+            "task": "free_motion",
+            "scene": "free",
+            "reference_kind": "triangle",
+            "period_s": PERIOD_S,
+            "reference_level": TOUCH_LOW + TRI_SPAN,
+            "threshold": T_PERIODIC,
+            "antiwindup": "saturation",
+            "seed": seed,
+        },
+        log,
+    )
     for rule, kappa in (("light", BLOCKED_GAIN), ("firm", BLOCKED_GAIN), ("firm", 0.0)):
         seed = SEED * 100 + 1  # the same finger noise: the runs differ only after the detection
         name = f"touch_{rule}" + ("_rigid" if kappa == 0 else "")
         ref = TouchSwitched(touch_reference(), rule, CH7_DT_S, lam=LIGHT_LAMBDA)
-        log = run_loop(finger(ts, seed, kappa), controller(), ref, duration_s=TOUCH_DURATION_S,
-                       detector=ThresholdDetector(T_PERIODIC))
-        add({"run": name, "task": f"touch_{rule}", "scene": ts.name, "reference_kind": "triangle",
-             "period_s": PERIOD_S, "reference_level": TOUCH_LOW + TRI_SPAN, "threshold": T_PERIODIC,
-             "blocked_gain": kappa, "antiwindup": "saturation", "seed": seed}, log)
+        log = run_loop(
+            finger(ts, seed, kappa),
+            controller(),
+            ref,
+            duration_s=TOUCH_DURATION_S,
+            detector=ThresholdDetector(T_PERIODIC),
+        )
+        add(
+            {
+                "run": name,
+                "task": f"touch_{rule}",
+                "scene": ts.name,
+                "reference_kind": "triangle",
+                "period_s": PERIOD_S,
+                "reference_level": TOUCH_LOW + TRI_SPAN,
+                "threshold": T_PERIODIC,
+                "blocked_gain": kappa,
+                "antiwindup": "saturation",
+                "seed": seed,
+            },
+            log,
+        )
     for i, name in enumerate(("free", *EDGE_SCENES)):
         seed = SEED * 100 + 10 + i
-        for aw in (("saturation",) if name == "free" else ("saturation", "save_freeze_restore")):
-            log = run_loop(finger(FREE_SCENE if name == "free" else get_scene(name), seed, direction=-1), drag_controller(aw),
-                           LeadIn(Constant(EDGE_LEVEL), 0.0, EDGE_LEAD_S), duration_s=sweep_s,
-                           detector=ArmedEdgeDetector(T_CONSTANT, k_arm), base_path=sweep)
+        for aw in ("saturation",) if name == "free" else ("saturation", "save_freeze_restore"):
+            log = run_loop(
+                finger(FREE_SCENE if name == "free" else get_scene(name), seed, direction=-1),
+                drag_controller(aw),
+                LeadIn(Constant(EDGE_LEVEL), 0.0, EDGE_LEAD_S),
+                duration_s=sweep_s,
+                detector=ArmedEdgeDetector(T_CONSTANT, k_arm),
+                base_path=sweep,
+            )
             run = "free_constant" if name == "free" else f"drag_{name.removeprefix('boxes_')}"
-            add({"run": run + ("_sfr" if aw == "save_freeze_restore" else ""),
-                 "task": "free_motion" if name == "free" else "drag", "scene": name, "reference_kind": "constant",
-                 "reference_level": EDGE_LEVEL, "threshold": T_CONSTANT,
-                 "blocked_gain": "" if name == "free" else BLOCKED_GAIN, "antiwindup": aw, "seed": seed}, log)
+            add(
+                {
+                    "run": run + ("_sfr" if aw == "save_freeze_restore" else ""),
+                    "task": "free_motion" if name == "free" else "drag",
+                    "scene": name,
+                    "reference_kind": "constant",
+                    "reference_level": EDGE_LEVEL,
+                    "threshold": T_CONSTANT,
+                    "blocked_gain": "" if name == "free" else BLOCKED_GAIN,
+                    "antiwindup": aw,
+                    "seed": seed,
+                },
+                log,
+            )
     return out
 
 
 #: decimals kept per column (1e-3 kΩ, 1e-4 kPa, µm)
-ROUNDING = {"t_s": 3, "ref": 3, "y": 3, "error": 3, "p_cmd_kpa": 4, "p_meas_kpa": 4, "x_m": 6, "y_m": 6, "z_m": 6}
+ROUNDING = {
+    "t_s": 3,
+    "ref": 3,
+    "y": 3,
+    "error": 3,
+    "p_cmd_kpa": 4,
+    "p_meas_kpa": 4,
+    "x_m": 6,
+    "y_m": 6,
+    "z_m": 6,
+}
 
 
 def generate(out_dir: Path) -> list[Path]:
@@ -185,30 +298,68 @@ def setup_data() -> dict:
     label_sfr = f"{CONTROLLER_LABEL}, save/freeze/restore"
     touch = get_scene("touch_box")
     return {
-        "schema": 1, "simulated": True, "reproduces": "ch7",
+        "schema": 1,
+        "simulated": True,
+        "reproduces": "ch7",
         "description": "SIMULATED Ch. 7 contact tasks: ARX soft finger with a geometric contact model "
-                       "(kinesthetic.virtual_lab.ch7_contact)",
-        "units": {"y": "kOhm", "p": "kPa"}, "h_s": CH7_DT_S,
+        "(kinesthetic.virtual_lab.ch7_contact)",
+        "units": {"y": "kOhm", "p": "kPa"},
+        "h_s": CH7_DT_S,
         "actuator": {"p_min": P_RANGE_KPA[0], "p_max": P_RANGE_KPA[1]},
-        "controllers": {CONTROLLER_LABEL: to_entry(controller(), "Eq. (7.13), Kc*h reading of Eq. (7.14), integration "
-                                                                 "stopped at the pressure limit"),
-                        label_sfr: to_entry(drag_controller("save_freeze_restore"),
-                                            "the same, wrapped in the Ch. 6 save/freeze/restore rule")},
+        "controllers": {
+            CONTROLLER_LABEL: to_entry(
+                controller(),
+                "Eq. (7.13), Kc*h reading of Eq. (7.14), integration stopped at the pressure limit",
+            ),
+            label_sfr: to_entry(
+                drag_controller("save_freeze_restore"),
+                "the same, wrapped in the Ch. 6 save/freeze/restore rule",
+            ),
+        },
         "default_controller": CONTROLLER_LABEL,
         "thresholds": {"triangle": T_PERIODIC, "constant": T_CONSTANT},
-        "references": {"touch": {"kind": "triangle", "lead_in_s": LEAD_S, "low": TOUCH_LOW, "high": TOUCH_LOW + TRI_SPAN,
-                                 "period_s": PERIOD_S},
-                       "drag": {"kind": "constant", "lead_in_s": EDGE_LEAD_S, "level": EDGE_LEVEL,
-                                "pressure_kpa": EDGE_PRESSURE_KPA}},
-        "scenes": {name: {"frame": "world", **scene_to_dict(FREE_SCENE if name == "free" else get_scene(name))}
-                   for name in ("free", "touch_box", *EDGE_SCENES)},
-        "extra": {"light_lambda_per_s": LIGHT_LAMBDA, "dc_gain_kohm_per_kpa": DC_GAIN, "full_bend_kohm": FULL_SCALE,
-                  "finger_geometry": {"length_m": GEOMETRY.length_m, "theta_full_rad": GEOMETRY.theta_full,
-                                      "base_height_m": GEOMETRY.base_height_m, "tip_height_m": GEOMETRY.tip_height_m,
-                                      "tip_rest_x_m": contact_level_for_box(GEOMETRY, 1.0)["tip_rest_xz_m"][0]},
-                  "touch_base": touch.start.as_dict(), "edge_block_armed_s": SWEEP_T0_S,
-                  "sweep_speed_mps": SWEEP_SPEED, "save_below": SAVE_BELOW,
-                  "controller_by_antiwindup": {"saturation": CONTROLLER_LABEL, "save_freeze_restore": label_sfr}},
+        "references": {
+            "touch": {
+                "kind": "triangle",
+                "lead_in_s": LEAD_S,
+                "low": TOUCH_LOW,
+                "high": TOUCH_LOW + TRI_SPAN,
+                "period_s": PERIOD_S,
+            },
+            "drag": {
+                "kind": "constant",
+                "lead_in_s": EDGE_LEAD_S,
+                "level": EDGE_LEVEL,
+                "pressure_kpa": EDGE_PRESSURE_KPA,
+            },
+        },
+        "scenes": {
+            name: {
+                "frame": "world",
+                **scene_to_dict(FREE_SCENE if name == "free" else get_scene(name)),
+            }
+            for name in ("free", "touch_box", *EDGE_SCENES)
+        },
+        "extra": {
+            "light_lambda_per_s": LIGHT_LAMBDA,
+            "dc_gain_kohm_per_kpa": DC_GAIN,
+            "full_bend_kohm": FULL_SCALE,
+            "finger_geometry": {
+                "length_m": GEOMETRY.length_m,
+                "theta_full_rad": GEOMETRY.theta_full,
+                "base_height_m": GEOMETRY.base_height_m,
+                "tip_height_m": GEOMETRY.tip_height_m,
+                "tip_rest_x_m": contact_level_for_box(GEOMETRY, 1.0)["tip_rest_xz_m"][0],
+            },
+            "touch_base": touch.start.as_dict(),
+            "edge_block_armed_s": SWEEP_T0_S,
+            "sweep_speed_mps": SWEEP_SPEED,
+            "save_below": SAVE_BELOW,
+            "controller_by_antiwindup": {
+                "saturation": CONTROLLER_LABEL,
+                "save_freeze_restore": label_sfr,
+            },
+        },
     }
 
 
@@ -255,7 +406,7 @@ byte-identical files (tested).
   {EDGE_LEVEL:.1f} kΩ = the DC signal of {EDGE_PRESSURE_KPA:g} kPa (printed), after a {LEAD_S:g} s lead-in; the base at z = {BASE_Z_M} m,
   the finger extending along −x (trailing), swept along +x over {SWEEP_M} m at {SWEEP_SPEED} m/s from t = {SWEEP_T0_S:g} s
   (trapezoidal profile, {SWEEP_ACCEL} m/s²); edge block T = {T_CONSTANT:g} kΩ with the 4-sample debounce. Boxes
-  {', '.join(f'{1e3 * h:g}' for h in scenes.CH7_BOX_HEIGHTS_M)} mm high in the order met, {scenes.CH7_BOX_LEN_M} m along the sweep × {scenes.CH7_BOX_WIDTH_M} m
+  {", ".join(f"{1e3 * h:g}" for h in scenes.CH7_BOX_HEIGHTS_M)} mm high in the order met, {scenes.CH7_BOX_LEN_M} m along the sweep × {scenes.CH7_BOX_WIDTH_M} m
   (the printed 0.095 × 0.03 m footprint; which side lies along the sweep is not printed), the first front edge at
   x = {scenes.CH7_BOX_X0_M} m, gaps 0, 60, 90 mm. The dissertation's sweep is along the Stretch's z; here it is x.
   The true geometry: `setup.json` (`scenes`), from `kinesthetic.scenes.get_scene(name)`.

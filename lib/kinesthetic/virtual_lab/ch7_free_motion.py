@@ -55,7 +55,11 @@ P_RANGE_KPA = (0.0, 50.0)
 # noise of ch7_soft_finger (σ_e = 2, ripple 0.1/0.03 kPa) scaled by NOISE_SCALE: calibrated so that
 # the largest constant-reference free error of the 6-run suite is ≈ 2.7 kΩ (§7.5.2)
 NOISE_SCALE = 0.2
-NOISE_STD, RIPPLE_INFLATE_KPA, RIPPLE_DEFLATE_KPA = 2.0 * NOISE_SCALE, 0.1 * NOISE_SCALE, 0.03 * NOISE_SCALE
+NOISE_STD, RIPPLE_INFLATE_KPA, RIPPLE_DEFLATE_KPA = (
+    2.0 * NOISE_SCALE,
+    0.1 * NOISE_SCALE,
+    0.03 * NOISE_SCALE,
+)
 CONSTANT_LEVEL = 200.0  # kΩ (≈ 4.6 kPa at DC)
 TRI_LOW, TRI_SPAN = 100.0, 193.0  # kΩ; span calibrated: largest free triangle error ≈ 20.4 kΩ
 PERIOD_S = 6.0  # §7.5.2
@@ -63,16 +67,25 @@ LEAD_S, SETTLE_S = 4.0, 2.0  # cosine lead-in from rest; errors are taken for t 
 DURATION_S = 30.0
 ARM_SPEED, ARM_ACCEL = 0.01, 0.02  # m/s (§7.5.2), m/s² (chosen)
 ARM_T0_S = LEAD_S + SETTLE_S
-ARM_MOVES = {"z": (0.10, True), "y": (0.10, True), "x": (0.20, False)}  # axis → (distance m, and back)
+ARM_MOVES = {
+    "z": (0.10, True),
+    "y": (0.10, True),
+    "x": (0.20, False),
+}  # axis → (distance m, and back)
 MOUNT_DEG = 30.0  # §7.5.2: the finger points 30° below the horizontal, curling down
 GRAVITY_KPA_PER_G = 3.0
 G = 9.81
 T_CONSTANT, T_PERIODIC = 4.0, 22.0  # §7.5.2 thresholds (kΩ)
 N_FREE, N_CONTACT = 100, 50  # per reference kind
 CONTACT_WINDOW_S = (8.0, 26.0)  # contact onset drawn uniformly in this window
-CONTACT_RATE = {"constant": 2.0, "triangle": -30.0}  # kΩ/s taken from the allowed signal (< 0: it still rises)
+CONTACT_RATE = {
+    "constant": 2.0,
+    "triangle": -30.0,
+}  # kΩ/s taken from the allowed signal (< 0: it still rises)
 SUITE_KINDS = ("constant", "triangle")
-CONTROLLER_LABEL = "Kc*h*(z-0.35)(z-0.85)/(z-1)^2, Kc=0.25, h=0.15"  # the runs_meta ``controller`` label
+CONTROLLER_LABEL = (
+    "Kc*h*(z-0.35)(z-0.85)/(z-1)^2, Kc=0.25, h=0.15"  # the runs_meta ``controller`` label
+)
 
 
 def arm_motion(axis: str, t: float) -> tuple[np.ndarray, np.ndarray]:
@@ -108,8 +121,13 @@ class StretchFinger:
 
     pressure_unit = "kpa"
 
-    def __init__(self, finger: ArxFinger, axis: str, contact_onset_s: float | None = None,
-                 contact_rate: float = 0.0) -> None:
+    def __init__(
+        self,
+        finger: ArxFinger,
+        axis: str,
+        contact_onset_s: float | None = None,
+        contact_rate: float = 0.0,
+    ) -> None:
         self.finger, self.axis, self.dt = finger, axis, finger.dt
         self.onset, self.rate = contact_onset_s, float(contact_rate)
         s = math.radians(MOUNT_DEG)
@@ -148,13 +166,18 @@ def contact_onset(kind: str, rng: np.random.Generator) -> float:
     (the 2nd–4th after the lead-in) at a uniform 10–90 % of it, so the object sits in the range."""
     if kind == "constant":
         return float(rng.uniform(*CONTACT_WINDOW_S))
-    return LEAD_S + PERIOD_S * float(rng.integers(1, 4)) + 0.5 * PERIOD_S * float(rng.uniform(0.1, 0.9))
+    return (
+        LEAD_S
+        + PERIOD_S * float(rng.integers(1, 4))
+        + 0.5 * PERIOD_S * float(rng.uniform(0.1, 0.9))
+    )
 
 
 def controller() -> DiscreteController:
     """Eq. (7.13) with Kc·h (Eq. 7.14, N = 1), clamped to the regulator's range, anti-windup."""
-    return DiscreteController.double_integrator(KC, list(ZEROS), CH7_DT_S, gain_scale=CH7_DT_S,
-                                                u_min=P_RANGE_KPA[0], u_max=P_RANGE_KPA[1])
+    return DiscreteController.double_integrator(
+        KC, list(ZEROS), CH7_DT_S, gain_scale=CH7_DT_S, u_min=P_RANGE_KPA[0], u_max=P_RANGE_KPA[1]
+    )
 
 
 def reference(kind: str) -> LeadIn:
@@ -168,8 +191,16 @@ def reference(kind: str) -> LeadIn:
 
 def simulate(kind: str, axis: str, seed: int, contact_onset_s: float | None = None) -> pd.DataFrame:
     """One closed-loop run (the log of :func:`run_loop`); deterministic per seed."""
-    finger = ArxFinger(CH7_A, CH7_B, CH7_DT_S, noise_std=NOISE_STD, ripple_inflate_kpa=RIPPLE_INFLATE_KPA,
-                       ripple_deflate_kpa=RIPPLE_DEFLATE_KPA, p_range_kpa=P_RANGE_KPA, rng=seed)
+    finger = ArxFinger(
+        CH7_A,
+        CH7_B,
+        CH7_DT_S,
+        noise_std=NOISE_STD,
+        ripple_inflate_kpa=RIPPLE_INFLATE_KPA,
+        ripple_deflate_kpa=RIPPLE_DEFLATE_KPA,
+        p_range_kpa=P_RANGE_KPA,
+        rng=seed,
+    )
     plant = StretchFinger(finger, axis, contact_onset_s, CONTACT_RATE[kind])
     return run_loop(plant, controller(), reference(kind), duration_s=DURATION_S)
 
@@ -180,12 +211,20 @@ def _suite() -> tuple[pd.DataFrame, pd.DataFrame]:
         seed = SEED * 100 + i
         name = f"free_{kind}_{axis}"
         logs.append(simulate(kind, axis, seed).assign(run=name))
-        meta.append({"run": name, "task": "free_motion", "reference_kind": kind,
-                     "period_s": PERIOD_S if kind == "triangle" else math.nan,
-                     "reference_level": CONSTANT_LEVEL if kind == "constant" else TRI_LOW + TRI_SPAN,
-                     "reference_low": CONSTANT_LEVEL if kind == "constant" else TRI_LOW,
-                     "arm_motion": axis, "threshold": T_CONSTANT if kind == "constant" else T_PERIODIC,
-                     "controller": CONTROLLER_LABEL, "seed": seed})
+        meta.append(
+            {
+                "run": name,
+                "task": "free_motion",
+                "reference_kind": kind,
+                "period_s": PERIOD_S if kind == "triangle" else math.nan,
+                "reference_level": CONSTANT_LEVEL if kind == "constant" else TRI_LOW + TRI_SPAN,
+                "reference_low": CONSTANT_LEVEL if kind == "constant" else TRI_LOW,
+                "arm_motion": axis,
+                "threshold": T_CONSTANT if kind == "constant" else T_PERIODIC,
+                "controller": CONTROLLER_LABEL,
+                "seed": seed,
+            }
+        )
     runs = pd.concat(logs, ignore_index=True)
     runs = runs[["run"] + [c for c in runs.columns if c != "run"]]
     return runs, pd.DataFrame(meta)
@@ -201,14 +240,34 @@ def _error_runs() -> tuple[pd.DataFrame, pd.DataFrame]:
                 axis = "zyx"[j % 3]
                 onset = None
                 if role == "contact":
-                    onset = CH7_DT_S * round(contact_onset(kind, np.random.default_rng(seed)) / CH7_DT_S)
+                    onset = CH7_DT_S * round(
+                        contact_onset(kind, np.random.default_rng(seed)) / CH7_DT_S
+                    )
                 log = simulate(kind, axis, seed, onset)
-                logs.append(pd.DataFrame({"run": rid, "t_s": log["t_s"], "ref": log["ref"].round(3),
-                                          "error": log["error"].round(3),
-                                          "contact_truth": log["contact_truth"].astype(int)}))
-                meta.append({"run": rid, "role": role, "reference_kind": kind, "arm_motion": axis, "seed": seed,
-                             "contact_onset_s": math.nan if onset is None else onset,
-                             "contact_rate_kohm_s": CONTACT_RATE[kind] if onset is not None else math.nan})
+                logs.append(
+                    pd.DataFrame(
+                        {
+                            "run": rid,
+                            "t_s": log["t_s"],
+                            "ref": log["ref"].round(3),
+                            "error": log["error"].round(3),
+                            "contact_truth": log["contact_truth"].astype(int),
+                        }
+                    )
+                )
+                meta.append(
+                    {
+                        "run": rid,
+                        "role": role,
+                        "reference_kind": kind,
+                        "arm_motion": axis,
+                        "seed": seed,
+                        "contact_onset_s": math.nan if onset is None else onset,
+                        "contact_rate_kohm_s": CONTACT_RATE[kind]
+                        if onset is not None
+                        else math.nan,
+                    }
+                )
                 rid += 1
     return pd.concat(logs, ignore_index=True), pd.DataFrame(meta)
 
@@ -219,9 +278,13 @@ def generate(out_dir: Path) -> list[Path]:
     runs, meta = _suite()
     err, err_meta = _error_runs()
     fmt = {"float_format": "%.6g", "lineterminator": "\n"}
-    paths = [report.write_csv(runs, out_dir / "runs.csv", **fmt), report.write_csv(meta, out_dir / "runs_meta.csv", **fmt),
-             report.write_csv(err, out_dir / "error_runs.csv", **fmt),
-             report.write_csv(err_meta, out_dir / "error_runs_meta.csv", **fmt), write_setup(out_dir, setup_data())]
+    paths = [
+        report.write_csv(runs, out_dir / "runs.csv", **fmt),
+        report.write_csv(meta, out_dir / "runs_meta.csv", **fmt),
+        report.write_csv(err, out_dir / "error_runs.csv", **fmt),
+        report.write_csv(err_meta, out_dir / "error_runs_meta.csv", **fmt),
+        write_setup(out_dir, setup_data()),
+    ]
     readme = out_dir / "README.md"
     with report.atomic_path(readme) as tmp:
         tmp.write_text(_readme(), encoding="utf-8")
@@ -235,23 +298,46 @@ def setup_data() -> dict:
     power first), from which a notebook predicts the free error S(z)·r, and the finger's noise in
     ``extra.noise`` (what notebook 09 simulates the experiment with)."""
     return {
-        "schema": 1, "simulated": True, "reproduces": "ch7",
+        "schema": 1,
+        "simulated": True,
+        "reproduces": "ch7",
         "description": "SIMULATED Ch. 7 free-motion suite and free/contact error runs: the published ARX finger "
-                       "under the Kc*h controller (kinesthetic.virtual_lab.ch7_free_motion)",
-        "units": {"y": "kOhm", "p": "kPa"}, "h_s": CH7_DT_S,
+        "under the Kc*h controller (kinesthetic.virtual_lab.ch7_free_motion)",
+        "units": {"y": "kOhm", "p": "kPa"},
+        "h_s": CH7_DT_S,
         "actuator": {"p_min": P_RANGE_KPA[0], "p_max": P_RANGE_KPA[1]},
-        "controllers": {CONTROLLER_LABEL: to_entry(controller(), "Eq. (7.13) with the Kc*h reading of Eq. (7.14), N = 1")},
+        "controllers": {
+            CONTROLLER_LABEL: to_entry(
+                controller(), "Eq. (7.13) with the Kc*h reading of Eq. (7.14), N = 1"
+            )
+        },
         "default_controller": CONTROLLER_LABEL,
         "thresholds": {"constant": T_CONSTANT, "triangle": T_PERIODIC},
-        "references": {"constant": {"level": CONSTANT_LEVEL, "lead_in_s": LEAD_S},
-                       "triangle": {"low": TRI_LOW, "high": TRI_LOW + TRI_SPAN, "period_s": PERIOD_S, "lead_in_s": LEAD_S}},
-        "extra": {"plant": {"num": list(CH7_B), "den": list(CH7_A), "h_s": CH7_DT_S,
-                            "description": "published ARX model, Eq. (7.10)-(7.11): G(z) = (26.85 z - 0.2633)/(z^2 - 0.4305 z + 0.04118), kOhm per kPa"},
-                  "contact_rate_kohm_s": dict(CONTACT_RATE),
-                  "noise": {"noise_std": NOISE_STD, "ripple_inflate_kpa": RIPPLE_INFLATE_KPA,
-                            "ripple_deflate_kpa": RIPPLE_DEFLATE_KPA,
-                            "description": "the simulated finger's equation noise (kOhm) and valve ripple (kPa), "
-                                           "kinesthetic.plants.arx.ArxFinger"}},
+        "references": {
+            "constant": {"level": CONSTANT_LEVEL, "lead_in_s": LEAD_S},
+            "triangle": {
+                "low": TRI_LOW,
+                "high": TRI_LOW + TRI_SPAN,
+                "period_s": PERIOD_S,
+                "lead_in_s": LEAD_S,
+            },
+        },
+        "extra": {
+            "plant": {
+                "num": list(CH7_B),
+                "den": list(CH7_A),
+                "h_s": CH7_DT_S,
+                "description": "published ARX model, Eq. (7.10)-(7.11): G(z) = (26.85 z - 0.2633)/(z^2 - 0.4305 z + 0.04118), kOhm per kPa",
+            },
+            "contact_rate_kohm_s": dict(CONTACT_RATE),
+            "noise": {
+                "noise_std": NOISE_STD,
+                "ripple_inflate_kpa": RIPPLE_INFLATE_KPA,
+                "ripple_deflate_kpa": RIPPLE_DEFLATE_KPA,
+                "description": "the simulated finger's equation noise (kOhm) and valve ripple (kPa), "
+                "kinesthetic.plants.arx.ArxFinger",
+            },
+        },
     }
 
 
@@ -309,10 +395,10 @@ suite (arm axis cycling z, y, x), stored compactly (values rounded to 1e-3 kΩ):
 `run` (integer id), `t_s` [s], `ref`, `error` [kΩ], `contact_truth` (0/1).
 Meta: `run`, `role` (free | contact), `reference_kind`, `arm_motion`, `seed`, `contact_onset_s`,
 `contact_rate_kohm_s`. Contact: from the onset (constant: uniform in {CONTACT_WINDOW_S[0]:g}–{CONTACT_WINDOW_S[1]:g} s;
-triangle: at a uniform 10–90 % of the 2nd, 3rd or 4th rise after the lead-in) the signal cannot exceed y(t_on) − rate·(t − t_on): for the triangle rate {CONTACT_RATE['triangle']:g} kΩ/s (a compliant
+triangle: at a uniform 10–90 % of the 2nd, 3rd or 4th rise after the lead-in) the signal cannot exceed y(t_on) − rate·(t − t_on): for the triangle rate {CONTACT_RATE["triangle"]:g} kΩ/s (a compliant
 object in the path of the flexing finger: from the level it had at onset the signal can still rise,
 but at 30 kΩ/s, under half the reference's {2 * TRI_SPAN / PERIOD_S:.0f} kΩ/s), for the constant reference
-rate {CONTACT_RATE['constant']:g} kΩ/s (the arm pressing the finger onto an object). Both severities are
+rate {CONTACT_RATE["constant"]:g} kΩ/s (the arm pressing the finger onto an object). Both severities are
 this simulation's choice. `contact_truth` is 1 while the finger is blocked.
 
 ## setup.json (contract `kinesthetic.io.setup`)

@@ -25,9 +25,9 @@ import pandas as pd
 from kinesthetic import scenes
 from kinesthetic.controllers import to_entry
 from kinesthetic.loop import run_loop
+from kinesthetic.mapping import raster_passes
 from kinesthetic.plants.arx import CH7_DT_S
 from kinesthetic.references import Constant, LeadIn
-from kinesthetic.mapping import raster_passes
 from kinesthetic.scenes import Scene, get_scene, scene_to_dict
 from kinesthetic.virtual_lab import ch7_contact as c7
 from kinesthetic.virtual_lab import write_runs, write_setup
@@ -41,12 +41,46 @@ ANTIWINDUP = "save_freeze_restore"  # the variant ch7_contact shows to find ever
 SCENES: tuple[str, ...] = tuple(c7.EDGE_SCENES)  # boxes_gap_0mm, boxes_gap_60mm, boxes_gap_90mm
 KEEP_FROM_S = c7.SWEEP_T0_S - 1.0  # the log starts 1 s before the sweep (the lead-in is not kept)
 SWEEP_S = c7.SWEEP_T0_S + c7.SWEEP_M / c7.SWEEP_SPEED + c7.SWEEP_SPEED / c7.SWEEP_ACCEL + 1.0
-RUN_COLUMNS = ["run", "t_s", "ref", "y", "error", "p_cmd_kpa", "p_meas_kpa", "mode", "touch", "contact_truth",
-               "x_m", "y_m", "z_m"]
-META_COLUMNS = ["run", "task", "scene", "pass", "reference_kind", "reference_level", "threshold", "blocked_gain",
-                "antiwindup", "controller", "seed"]
+RUN_COLUMNS = [
+    "run",
+    "t_s",
+    "ref",
+    "y",
+    "error",
+    "p_cmd_kpa",
+    "p_meas_kpa",
+    "mode",
+    "touch",
+    "contact_truth",
+    "x_m",
+    "y_m",
+    "z_m",
+]
+META_COLUMNS = [
+    "run",
+    "task",
+    "scene",
+    "pass",
+    "reference_kind",
+    "reference_level",
+    "threshold",
+    "blocked_gain",
+    "antiwindup",
+    "controller",
+    "seed",
+]
 #: decimals kept per column (1e-2 kΩ, 1e-3 kPa, 0.1 mm; the base moves 1.5 mm per sample)
-ROUNDING = {"t_s": 2, "ref": 2, "y": 2, "error": 2, "p_cmd_kpa": 3, "p_meas_kpa": 3, "x_m": 4, "y_m": 4, "z_m": 4}
+ROUNDING = {
+    "t_s": 2,
+    "ref": 2,
+    "y": 2,
+    "error": 2,
+    "p_cmd_kpa": 3,
+    "p_meas_kpa": 3,
+    "x_m": 4,
+    "y_m": 4,
+    "z_m": 4,
+}
 
 
 def _pass(scene: Scene, y_m: float, seed: int) -> pd.DataFrame:
@@ -58,8 +92,14 @@ def _pass(scene: Scene, y_m: float, seed: int) -> pd.DataFrame:
 
     plant = c7.finger(scene, seed, direction=-1)
     plant.set_base(0.0, y_m, c7.BASE_Z_M)
-    return run_loop(plant, c7.drag_controller(ANTIWINDUP), LeadIn(Constant(c7.EDGE_LEVEL), 0.0, c7.EDGE_LEAD_S),
-                    duration_s=SWEEP_S, detector=c7.ArmedEdgeDetector(c7.T_CONSTANT, k_arm), base_path=path)
+    return run_loop(
+        plant,
+        c7.drag_controller(ANTIWINDUP),
+        LeadIn(Constant(c7.EDGE_LEVEL), 0.0, c7.EDGE_LEAD_S),
+        duration_s=SWEEP_S,
+        detector=c7.ArmedEdgeDetector(c7.T_CONSTANT, k_arm),
+        base_path=path,
+    )
 
 
 def _runs() -> list[tuple[dict, pd.DataFrame]]:
@@ -69,9 +109,19 @@ def _runs() -> list[tuple[dict, pd.DataFrame]]:
         for k, y_m in enumerate(PASS_Y_M):
             seed = SEED * 1000 + 100 * i + k
             run = f"map_{name.removeprefix('boxes_')}_p{k:02d}"
-            meta = {"run": run, "task": "raster", "scene": name, "pass": k, "reference_kind": "constant",
-                    "reference_level": c7.EDGE_LEVEL, "threshold": c7.T_CONSTANT, "blocked_gain": c7.BLOCKED_GAIN,
-                    "antiwindup": ANTIWINDUP, "controller": c7.CONTROLLER_LABEL, "seed": seed}
+            meta = {
+                "run": run,
+                "task": "raster",
+                "scene": name,
+                "pass": k,
+                "reference_kind": "constant",
+                "reference_level": c7.EDGE_LEVEL,
+                "threshold": c7.T_CONSTANT,
+                "blocked_gain": c7.BLOCKED_GAIN,
+                "antiwindup": ANTIWINDUP,
+                "controller": c7.CONTROLLER_LABEL,
+                "seed": seed,
+            }
             out.append((meta, _pass(scene, y_m, seed)))
     return out
 
@@ -98,20 +148,36 @@ def setup_data() -> dict:
     """setup.json: the on-board controller (the runs' ``controller`` label), the §7.6 threshold, the
     reference, the three scenes' true geometry and the scan constants."""
     return {
-        "schema": 1, "simulated": True, "reproduces": "ch7",
+        "schema": 1,
+        "simulated": True,
+        "reproduces": "ch7",
         "description": "SIMULATED §7.6 workspace scans: ARX soft finger with box contact (kinesthetic.virtual_lab.ch7_maps)",
-        "units": {"y": "kOhm", "p": "kPa"}, "h_s": CH7_DT_S,
+        "units": {"y": "kOhm", "p": "kPa"},
+        "h_s": CH7_DT_S,
         "actuator": {"p_min": c7.P_RANGE_KPA[0], "p_max": c7.P_RANGE_KPA[1]},
-        "controllers": {c7.CONTROLLER_LABEL: to_entry(c7.drag_controller(ANTIWINDUP),
-                                                      "Eq. (7.13), Kc*h reading of Eq. (7.14), with the Ch. 6 "
-                                                      "save/freeze/restore rule")},
+        "controllers": {
+            c7.CONTROLLER_LABEL: to_entry(
+                c7.drag_controller(ANTIWINDUP),
+                "Eq. (7.13), Kc*h reading of Eq. (7.14), with the Ch. 6 save/freeze/restore rule",
+            )
+        },
         "default_controller": c7.CONTROLLER_LABEL,
         "thresholds": {"constant": c7.T_CONSTANT},
-        "references": {"scan": {"kind": "constant", "lead_in_s": c7.EDGE_LEAD_S, "level": c7.EDGE_LEVEL,
-                                "pressure_kpa": c7.EDGE_PRESSURE_KPA}},
+        "references": {
+            "scan": {
+                "kind": "constant",
+                "lead_in_s": c7.EDGE_LEAD_S,
+                "level": c7.EDGE_LEVEL,
+                "pressure_kpa": c7.EDGE_PRESSURE_KPA,
+            }
+        },
         "scenes": {name: {"frame": "world", **scene_to_dict(get_scene(name))} for name in SCENES},
-        "extra": {"pass_step_m": PASS_STEP_M, "sweep_speed_mps": c7.SWEEP_SPEED, "sweep_start_s": c7.SWEEP_T0_S,
-                  "save_below": c7.SAVE_BELOW},
+        "extra": {
+            "pass_step_m": PASS_STEP_M,
+            "sweep_speed_mps": c7.SWEEP_SPEED,
+            "sweep_start_s": c7.SWEEP_T0_S,
+            "save_below": c7.SAVE_BELOW,
+        },
     }
 
 
@@ -153,7 +219,7 @@ gives byte-identical files (tested).
   starts from rest with the lead-in (the text does not say whether the finger stays inflated between
   passes); **only the samples from t = {KEEP_FROM_S:g} s on are written** (1 s before the sweep starts).
 - Scenes (`scene` column): `boxes_gap_0mm` (touching), `boxes_gap_60mm`, `boxes_gap_90mm` — three boxes
-  {', '.join(f'{1e3 * o.height:g}' for o in boxes)} mm high in the order met along +x, {scenes.CH7_BOX_LEN_M} m along x ×
+  {", ".join(f"{1e3 * o.height:g}" for o in boxes)} mm high in the order met along +x, {scenes.CH7_BOX_LEN_M} m along x ×
   {scenes.CH7_BOX_WIDTH_M} m along y (the printed 0.095 × 0.03 m; which side lies along the sweep is not printed), centred
   on y = 0, the first front edge at x = {scenes.CH7_BOX_X0_M} m. Ground truth: `setup.json` (`scenes`), from `kinesthetic.scenes.get_scene(name)`
   (footprints, heights; the same geometry as `ch7_contact`).

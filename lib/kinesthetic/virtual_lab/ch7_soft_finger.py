@@ -32,8 +32,15 @@ N_VALIDATION = 800  # 120 s
 NOISE_STD = 2.0  # equation noise e (output units)
 RIPPLE_INFLATE_KPA = 0.1
 RIPPLE_DEFLATE_KPA = 0.03
-TAP = {"dt_s": 0.05, "duration_s": 8.0, "t_tap_s": 1.0, "f_n_hz": 1.6, "zeta": 0.12,
-       "amplitudes": (30.0, 55.0), "noise_std": 0.15}
+TAP = {
+    "dt_s": 0.05,
+    "duration_s": 8.0,
+    "t_tap_s": 1.0,
+    "f_n_hz": 1.6,
+    "zeta": 0.12,
+    "amplitudes": (30.0, 55.0),
+    "noise_std": 0.15,
+}
 
 
 def _prbs_record(finger: ArxFinger, p: np.ndarray) -> np.ndarray:
@@ -57,20 +64,43 @@ def _tap(amplitude: float, rng: np.random.Generator) -> tuple[np.ndarray, np.nda
 def generate(out_dir: Path) -> list[Path]:
     """Write ``identification.csv`` and ``README.md`` into ``out_dir``."""
     rng = np.random.default_rng(SEED)
-    finger = ArxFinger(CH7_A, CH7_B, CH7_DT_S, noise_std=NOISE_STD, ripple_inflate_kpa=RIPPLE_INFLATE_KPA,
-                       ripple_deflate_kpa=RIPPLE_DEFLATE_KPA, rng=rng)
+    finger = ArxFinger(
+        CH7_A,
+        CH7_B,
+        CH7_DT_S,
+        noise_std=NOISE_STD,
+        ripple_inflate_kpa=RIPPLE_INFLATE_KPA,
+        ripple_deflate_kpa=RIPPLE_DEFLATE_KPA,
+        rng=rng,
+    )
     frames = []
     for role, n in (("estimation", N_ESTIMATION), ("validation", N_VALIDATION)):
         p = prbs(n, P_BIAS_KPA, P_B_KPA, p_flip=0.5, rng=rng)
-        frames.append(pd.DataFrame({"experiment": "soft_finger_prbs", "role": role,
-                                    "t_s": CH7_DT_S * np.arange(n), "p_kpa": p, "y": _prbs_record(finger, p)}))
+        frames.append(
+            pd.DataFrame(
+                {
+                    "experiment": "soft_finger_prbs",
+                    "role": role,
+                    "t_s": CH7_DT_S * np.arange(n),
+                    "p_kpa": p,
+                    "y": _prbs_record(finger, p),
+                }
+            )
+        )
     for i, amplitude in enumerate(TAP["amplitudes"], start=1):
         t, y = _tap(amplitude, rng)
-        frames.append(pd.DataFrame({"experiment": f"tap_{i}", "role": "impulse", "t_s": t,
-                                    "p_kpa": 0.0, "y": y}))
+        frames.append(
+            pd.DataFrame(
+                {"experiment": f"tap_{i}", "role": "impulse", "t_s": t, "p_kpa": 0.0, "y": y}
+            )
+        )
     out_dir = Path(out_dir)
-    csv = report.write_csv(pd.concat(frames, ignore_index=True), out_dir / "identification.csv",
-                           float_format="%.6g", lineterminator="\n")
+    csv = report.write_csv(
+        pd.concat(frames, ignore_index=True),
+        out_dir / "identification.csv",
+        float_format="%.6g",
+        lineterminator="\n",
+    )
     readme = out_dir / "README.md"
     with report.atomic_path(readme) as tmp:
         tmp.write_text(_README, encoding="utf-8")
@@ -96,9 +126,9 @@ regenerating gives byte-identical files (tested).
   curvature through B/A; the regulator range is 0–50 kPa.
 - PRBS input (7.6): p = {P_BIAS_KPA} ± {P_B_KPA} kPa, so p ∈ {{8.5, 46.5}} kPa, sign flipping with
   probability 0.5 each sample, first sign random.
-- Tap test (Fig. 7.3): y = a·e^(−ζωn t′) sin(ωd t′) for t′ = t − {TAP['t_tap_s']} s ≥ 0, with
-  f_n = {TAP['f_n_hz']} Hz, ζ = {TAP['zeta']}, a = {TAP['amplitudes'][0]} and {TAP['amplitudes'][1]}
-  (two tap forces), plus white sensor noise σ = {TAP['noise_std']}; sampled at {TAP['dt_s']} s.
+- Tap test (Fig. 7.3): y = a·e^(−ζωn t′) sin(ωd t′) for t′ = t − {TAP["t_tap_s"]} s ≥ 0, with
+  f_n = {TAP["f_n_hz"]} Hz, ζ = {TAP["zeta"]}, a = {TAP["amplitudes"][0]} and {TAP["amplitudes"][1]}
+  (two tap forces), plus white sensor noise σ = {TAP["noise_std"]}; sampled at {TAP["dt_s"]} s.
   These oscillator values are this simulation's choice (the text gives none).
 
 ## File `identification.csv` (contract: `kinesthetic.io.identification`)

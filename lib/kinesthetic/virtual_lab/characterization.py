@@ -49,20 +49,30 @@ CH4 = dict(
     seed=2019,
     steps_kpa=np.arange(0.0, 165.0 + 1e-9, 5.0),
     samples_per_step=5,
-    ripple_kpa=0.4, white_kpa=0.1,
+    ripple_kpa=0.4,
+    white_kpa=0.1,
     fingers={
         "harvard_ssa": dict(
-            R0_curv_kohm=120.0, R0_force_kohm=95.0,
-            curv_noise=(1.5, 0.004), force_noise=(0.2, 0.01),
-            curvature={"free": Fit.poly(paper.value("ch4.curv_free"), "Eq. (4.1)"),
-                       "block": Fit.poly(paper.value("ch4.curv_blocked"), "Eq. (4.3)")},
+            R0_curv_kohm=120.0,
+            R0_force_kohm=95.0,
+            curv_noise=(1.5, 0.004),
+            force_noise=(0.2, 0.01),
+            curvature={
+                "free": Fit.poly(paper.value("ch4.curv_free"), "Eq. (4.1)"),
+                "block": Fit.poly(paper.value("ch4.curv_blocked"), "Eq. (4.3)"),
+            },
             force={"free": ZERO, "block": Fit.exp(*paper.value("ch4.force_blocked"), "Eq. (4.2)")},
         )
     },
     frequencies=False,
-    setup={"schema": 1, "simulated": True, "reproduces": "ch4",
-           "description": "Harvard SSA static characterization simulated from Eq. (4.1)-(4.3) (Ch. 4)",
-           "units": {"y": "kOhm", "p": "kPa"}, "actuator": {"p_min": 0.0, "p_max": 165.0}},
+    setup={
+        "schema": 1,
+        "simulated": True,
+        "reproduces": "ch4",
+        "description": "Harvard SSA static characterization simulated from Eq. (4.1)-(4.3) (Ch. 4)",
+        "units": {"y": "kOhm", "p": "kPa"},
+        "actuator": {"p_min": 0.0, "p_max": 165.0},
+    },
 )
 
 # --- Ch. 5: two fingers, curvature + force sensors, three objects ---------------------------
@@ -71,17 +81,22 @@ CH5 = dict(
     seed=2021,
     steps_kpa=np.append(np.round(np.arange(0.0, 50.0, 0.7), 1), 50.0),
     samples_per_step=5,
-    ripple_kpa=0.25, white_kpa=0.05,
+    ripple_kpa=0.25,
+    white_kpa=0.05,
     fingers={
         "finger1": dict(
-            R0_curv_kohm=150.0, R0_force_kohm=85.0,
-            curv_noise=(0.3, 0.01), force_noise=(0.15, 0.01),
+            R0_curv_kohm=150.0,
+            R0_force_kohm=85.0,
+            curv_noise=(0.3, 0.01),
+            force_noise=(0.15, 0.01),
             curvature={
                 "free": Fit.poly(paper.value("ch5.curv_free"), "Eq. (5.2)"),
-                "flat": Fit.poly([3.0e-5, -0.0021, 0.055, 0.35, 0.5],
-                                 "invented: Fig. 5.4D (positive slope)"),
-                "post": Fit.poly([2.4e-5, -0.0017, 0.047, 0.40, 0.8],
-                                 "invented: Fig. 5.4F (similar to flat)"),
+                "flat": Fit.poly(
+                    [3.0e-5, -0.0021, 0.055, 0.35, 0.5], "invented: Fig. 5.4D (positive slope)"
+                ),
+                "post": Fit.poly(
+                    [2.4e-5, -0.0017, 0.047, 0.40, 0.8], "invented: Fig. 5.4F (similar to flat)"
+                ),
                 "tube": Fit.poly(paper.value("ch5.curv_blocked_tube"), "Eq. (5.4)"),
             },
             force={
@@ -92,15 +107,19 @@ CH5 = dict(
             },
         ),
         "finger2": dict(
-            R0_curv_kohm=135.0, R0_force_kohm=92.0,
-            curv_noise=(0.3, 0.01), force_noise=(0.15, 0.01),
+            R0_curv_kohm=135.0,
+            R0_force_kohm=92.0,
+            curv_noise=(0.3, 0.01),
+            force_noise=(0.15, 0.01),
             curvature={
-                "free": Fit.poly([4.6e-5, -0.00252, 0.0512, 0.70, 0.15],
-                                 "invented: Fig. S3A (like 5.2)"),
+                "free": Fit.poly(
+                    [4.6e-5, -0.00252, 0.0512, 0.70, 0.15], "invented: Fig. S3A (like 5.2)"
+                ),
                 "flat": Fit.poly([2.7e-5, -0.0019, 0.050, 0.38, 0.4], "invented: Fig. S3B"),
                 "post": Fit.poly([2.2e-5, -0.0016, 0.045, 0.42, 0.6], "invented: Fig. S3C"),
-                "tube": Fit.poly([2.1e-5, -0.00105, 0.0200, -0.40, 0.25],
-                                 "invented: Fig. S3D (like 5.4)"),
+                "tube": Fit.poly(
+                    [2.1e-5, -0.00105, 0.0200, -0.40, 0.25], "invented: Fig. S3D (like 5.4)"
+                ),
             },
             force={
                 "free": ZERO,
@@ -145,15 +164,23 @@ def _simulate(spec: dict) -> pd.DataFrame:
             condition = "free" if obj == "free" else "blocked"
             ripple = spec["ripple_kpa"] * np.sin(rng.uniform(0, 2 * np.pi, p_cmd.size))
             p_true = np.maximum(p_cmd + ripple + rng.normal(0, spec["white_kpa"], p_cmd.size), 0.0)
-            out = {"finger": finger, "condition": condition, "object": "" if obj == "free" else obj,
-                   "pressure_kpa": p_cmd}
+            out = {
+                "finger": finger,
+                "condition": condition,
+                "object": "" if obj == "free" else obj,
+                "pressure_kpa": p_cmd,
+            }
             for sensor, infix in (("curvature", "curv"), ("force", "force")):
                 rel = f[sensor][obj]
                 d = rel(p_true)
                 if obj == "free":
                     d = d + np.repeat(free_correction(rel, steps), m)
                 s0, rho = f[f"{infix}_noise"]
-                r = f[f"R0_{infix}_kohm"] + d + rng.normal(0, 1, p_cmd.size) * (s0 + rho * np.abs(rel(p_true)))
+                r = (
+                    f[f"R0_{infix}_kohm"]
+                    + d
+                    + rng.normal(0, 1, p_cmd.size) * (s0 + rho * np.abs(rel(p_true)))
+                )
                 if spec["frequencies"]:
                     ticks = np.round(PERIODS_COUNTED * TIMER_HZ / frequency_hz_from_kohm(r))
                     out[f"f_{infix}_hz"] = PERIODS_COUNTED * TIMER_HZ / ticks
@@ -173,8 +200,11 @@ def _readme(spec: dict, columns: list[str]) -> str:
         "",
         f"- seed: `numpy.random.default_rng({spec['seed']})`",
         f"- pressure steps: {steps.size} steps {steps[0]:g}–{steps[-1]:g} kPa"
-        + (" in 0.7 kPa steps (0.1 PSI) up to the 50 kPa limit, each held 15 s; the 15 s hold is subsampled"
-           if spec["frequencies"] else " in 5 kPa steps up to 165 kPa (Fig. 4.3)")
+        + (
+            " in 0.7 kPa steps (0.1 PSI) up to the 50 kPa limit, each held 15 s; the 15 s hold is subsampled"
+            if spec["frequencies"]
+            else " in 5 kPa steps up to 165 kPa (Fig. 4.3)"
+        )
         + f"; {spec['samples_per_step']} samples per step (taken after the sensor has settled, Fig. S2)",
         f"- regulator ripple: p_true = p_cmd + {spec['ripple_kpa']} kPa·sin(random phase) + N(0, {spec['white_kpa']}² kPa²);"
         " `pressure_kpa` is the commanded step",
@@ -185,31 +215,55 @@ def _readme(spec: dict, columns: list[str]) -> str:
         " give them. Relations marked *invented* have the shape the text describes but no published coefficients",
     ]
     if spec["frequencies"]:
-        lines.append("- logged as relaxation-oscillator frequencies (Eq. 5.1, R1 = 680 Ω, R2 = 9.9 kΩ, C = 10 nF),"
-                     f" period of {PERIODS_COUNTED} cycles counted with a {TIMER_HZ / 1e6:g} MHz timer")
-    lines += ["", "## Relations ΔR(p) (p in kPa, ΔR in kΩ, relative to the free R at p = 0)", "",
-              "| finger | sensor | condition/object | model | coefficients (highest power first; exp: a, b of a·e^(b·p)) | source | R0 (kΩ) | σ0 (kΩ), ρ |",
-              "|---|---|---|---|---|---|---|---|"]
+        lines.append(
+            "- logged as relaxation-oscillator frequencies (Eq. 5.1, R1 = 680 Ω, R2 = 9.9 kΩ, C = 10 nF),"
+            f" period of {PERIODS_COUNTED} cycles counted with a {TIMER_HZ / 1e6:g} MHz timer"
+        )
+    lines += [
+        "",
+        "## Relations ΔR(p) (p in kPa, ΔR in kΩ, relative to the free R at p = 0)",
+        "",
+        "| finger | sensor | condition/object | model | coefficients (highest power first; exp: a, b of a·e^(b·p)) | source | R0 (kΩ) | σ0 (kΩ), ρ |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
     for finger, f in spec["fingers"].items():
         for sensor, infix in (("curvature", "curv"), ("force", "force")):
             for obj, rel in f[sensor].items():
                 coeffs = ", ".join(f"{c:g}" for c in rel.coefficients)
                 s0, rho = f[f"{infix}_noise"]
-                lines.append(f"| {finger} | {sensor} | {obj} | {rel.model} | {coeffs} | {rel.source} | "
-                             f"{f[f'R0_{infix}_kohm']:g} | {s0:g}, {rho:g} |")
-    units = {"finger": "finger name", "condition": "free | blocked", "object": "blocking object (empty when free)",
-             "pressure_kpa": "commanded pressure, kPa", "R_curv_kohm": "curvature-sensor resistance, kΩ",
-             "R_force_kohm": "contact/force-sensor resistance, kΩ",
-             "f_curv_hz": "curvature-sensor oscillator frequency, Hz (Eq. 5.1)",
-             "f_force_hz": "force-sensor oscillator frequency, Hz (Eq. 5.1)"}
-    lines += ["", "## Columns of `characterization.csv`", ""] + [f"- `{c}`: {units[c]}" for c in columns]
-    lines += ["", "Read with `kinesthetic.io.load_characterization(folder)`; analysed by "
-              "`notebooks/01_static_fits_lyapunov.ipynb`.", ""]
+                lines.append(
+                    f"| {finger} | {sensor} | {obj} | {rel.model} | {coeffs} | {rel.source} | "
+                    f"{f[f'R0_{infix}_kohm']:g} | {s0:g}, {rho:g} |"
+                )
+    units = {
+        "finger": "finger name",
+        "condition": "free | blocked",
+        "object": "blocking object (empty when free)",
+        "pressure_kpa": "commanded pressure, kPa",
+        "R_curv_kohm": "curvature-sensor resistance, kΩ",
+        "R_force_kohm": "contact/force-sensor resistance, kΩ",
+        "f_curv_hz": "curvature-sensor oscillator frequency, Hz (Eq. 5.1)",
+        "f_force_hz": "force-sensor oscillator frequency, Hz (Eq. 5.1)",
+    }
+    lines += ["", "## Columns of `characterization.csv`", ""] + [
+        f"- `{c}`: {units[c]}" for c in columns
+    ]
+    lines += [
+        "",
+        "Read with `kinesthetic.io.load_characterization(folder)`; analysed by "
+        "`notebooks/01_static_fits_lyapunov.ipynb`.",
+        "",
+    ]
     if "setup" in spec:
-        lines += ["## setup.json", "", f"`reproduces: \"{spec['setup']['reproduces']}\"` (the notebooks compare with the "
-                  "dissertation), simulated, units kΩ and kPa, actuator range "
-                  f"{spec['setup']['actuator']['p_min']:g}–{spec['setup']['actuator']['p_max']:g} kPa; read by "
-                  "`kinesthetic.io.load_setup`.", ""]
+        lines += [
+            "## setup.json",
+            "",
+            f'`reproduces: "{spec["setup"]["reproduces"]}"` (the notebooks compare with the '
+            "dissertation), simulated, units kΩ and kPa, actuator range "
+            f"{spec['setup']['actuator']['p_min']:g}–{spec['setup']['actuator']['p_max']:g} kPa; read by "
+            "`kinesthetic.io.load_setup`.",
+            "",
+        ]
     return "\n".join(lines)
 
 

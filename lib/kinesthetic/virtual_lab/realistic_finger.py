@@ -30,14 +30,23 @@ JITTER_S = 0.002  # logged instants t_k = k·h + U(−2 ms, +2 ms)
 DT_FINE_S = 0.002  # integration step
 DELAY_S = 1.0  # transport delay command → regulator
 TAU_REG_S = 0.2  # pressure-regulator lag
-BOUC_WEN = {"alpha": 0.8, "A": 1.0, "beta": 0.05, "gamma": 0.05}  # p_eff = α p + (1 − α) z, z in kPa
+BOUC_WEN = {
+    "alpha": 0.8,
+    "A": 1.0,
+    "beta": 0.05,
+    "gamma": 0.05,
+}  # p_eff = α p + (1 − α) z, z in kPa
 GAIN = (0.008, 0.6)  # ΔR_static = 0.008 p_eff² + 0.6 p_eff (kΩ): slope 0.6 → 1.4 kΩ/kPa on 0–50 kPa
 FINGER = {"f_n_hz": 0.7, "zeta": 0.8}  # second-order bending dynamics (pressurised)
 OFFSET_KOHM = 15.0  # sensor offset of y in the identification records
 DRIFT_KOHM_S = 0.01  # linear sensor drift
 WALK_KOHM = 0.02  # random-walk drift, std per √s
 NOISE_KOHM = 0.4  # white sensor noise
-PRBS = {"bias": 30.0, "amplitude": 20.0, "p_flip": 0.08}  # p ∈ {10, 50} kPa, mean hold h/p_flip = 0.625 s
+PRBS = {
+    "bias": 30.0,
+    "amplitude": 20.0,
+    "p_flip": 0.08,
+}  # p ∈ {10, 50} kPa, mean hold h/p_flip = 0.625 s
 DURATIONS_S = {"estimation": 200.0, "validation": 100.0}
 TAP = {"duration_s": 8.0, "t_tap_s": 1.0, "f_n_hz": 1.6, "zeta": 0.08, "amplitude": 20.0}
 STEPS_KPA = np.arange(0.0, 50.1, 5.0)  # characterization staircase, up then down
@@ -60,7 +69,9 @@ def _jittered_instants(duration: float, rng: np.random.Generator) -> np.ndarray:
 def _simulate(t_log: np.ndarray, p_cmd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Curvature signal ΔR (kΩ, noise-free, no offset/drift) and regulator pressure at the logged instants."""
     t_f = np.arange(0.0, t_log[-1] + DT_FINE_S, DT_FINE_S)
-    idx = np.searchsorted(t_log, t_f - DELAY_S, side="right") - 1  # command held from each logged instant on
+    idx = (
+        np.searchsorted(t_log, t_f - DELAY_S, side="right") - 1
+    )  # command held from each logged instant on
     p_in = np.where(idx >= 0, p_cmd[np.clip(idx, 0, None)], p_cmd[0])
     wn = 2 * np.pi * FINGER["f_n_hz"]
     zeta = FINGER["zeta"]
@@ -104,14 +115,36 @@ def _identification(rng: np.random.Generator) -> pd.DataFrame:
         t = _jittered_instants(duration, rng)
         p = _prbs_hold(t.size, rng)
         x, _ = _simulate(t, p)
-        frames.append(pd.DataFrame({"experiment": "prbs", "role": role, "t_s": t, "p_kpa": p,
-                                    "y": _sensor(t, x, rng, OFFSET_KOHM)}))
+        frames.append(
+            pd.DataFrame(
+                {
+                    "experiment": "prbs",
+                    "role": role,
+                    "t_s": t,
+                    "p_kpa": p,
+                    "y": _sensor(t, x, rng, OFFSET_KOHM),
+                }
+            )
+        )
     t = _jittered_instants(TAP["duration_s"], rng)
     wn = 2 * np.pi * TAP["f_n_hz"]
     s = np.clip(t - TAP["t_tap_s"], 0.0, None)
-    ring = TAP["amplitude"] * np.exp(-TAP["zeta"] * wn * s) * np.sin(wn * np.sqrt(1 - TAP["zeta"] ** 2) * s)
-    frames.append(pd.DataFrame({"experiment": "tap", "role": "impulse", "t_s": t, "p_kpa": 0.0,
-                                "y": _sensor(t, ring, rng, OFFSET_KOHM)}))
+    ring = (
+        TAP["amplitude"]
+        * np.exp(-TAP["zeta"] * wn * s)
+        * np.sin(wn * np.sqrt(1 - TAP["zeta"] ** 2) * s)
+    )
+    frames.append(
+        pd.DataFrame(
+            {
+                "experiment": "tap",
+                "role": "impulse",
+                "t_s": t,
+                "p_kpa": 0.0,
+                "y": _sensor(t, ring, rng, OFFSET_KOHM),
+            }
+        )
+    )
     return pd.concat(frames, ignore_index=True)
 
 
@@ -121,19 +154,40 @@ def _characterization(rng: np.random.Generator) -> pd.DataFrame:
     t = H_S * np.arange(levels.size * per)
     p_cmd = np.repeat(levels, per)
     x, _ = _simulate(t, p_cmd)
-    keep = np.concatenate([np.arange(i * per + per - SAMPLES_PER_STEP, (i + 1) * per) for i in range(levels.size)])
+    keep = np.concatenate(
+        [np.arange(i * per + per - SAMPLES_PER_STEP, (i + 1) * per) for i in range(levels.size)]
+    )
     p_keep = np.repeat(levels, SAMPLES_PER_STEP)
-    x_keep = x[keep]  # settled: the delayed step arrived 1 s after the command, 5 s before these samples
+    x_keep = x[
+        keep
+    ]  # settled: the delayed step arrived 1 s after the command, 5 s before these samples
     n = keep.size
     frames = []
-    for condition, obj, factor, force in (("free", "", 1.0, np.zeros(n)),
-                                          ("blocked", "flat", CURV_BLOCKED_FACTOR,
-                                           FORCE_BLOCKED[0] * (np.exp(FORCE_BLOCKED[1] * p_keep) - 1.0))):
+    for condition, obj, factor, force in (
+        ("free", "", 1.0, np.zeros(n)),
+        (
+            "blocked",
+            "flat",
+            CURV_BLOCKED_FACTOR,
+            FORCE_BLOCKED[0] * (np.exp(FORCE_BLOCKED[1] * p_keep) - 1.0),
+        ),
+    ):
         drift = DRIFT_KOHM_S * 0.05 * t[keep]  # a characterization holds each step: slower drift
-        frames.append(pd.DataFrame({
-            "finger": "realistic", "condition": condition, "object": obj, "pressure_kpa": p_keep,
-            "R_curv_kohm": R0_CURV_KOHM + factor * x_keep + drift + rng.normal(0.0, NOISE_KOHM, n),
-            "R_force_kohm": R0_FORCE_KOHM + force + rng.normal(0.0, FORCE_NOISE_KOHM, n)}))
+        frames.append(
+            pd.DataFrame(
+                {
+                    "finger": "realistic",
+                    "condition": condition,
+                    "object": obj,
+                    "pressure_kpa": p_keep,
+                    "R_curv_kohm": R0_CURV_KOHM
+                    + factor * x_keep
+                    + drift
+                    + rng.normal(0.0, NOISE_KOHM, n),
+                    "R_force_kohm": R0_FORCE_KOHM + force + rng.normal(0.0, FORCE_NOISE_KOHM, n),
+                }
+            )
+        )
     return pd.concat(frames, ignore_index=True)
 
 
@@ -143,9 +197,18 @@ def generate(out_dir: Path) -> list[Path]:
     out_dir = Path(out_dir)
     ident = _identification(rng)
     char = _characterization(rng)
-    paths = [report.write_csv(ident, out_dir / "identification.csv", float_format="%.6g", lineterminator="\n"),
-             report.write_csv(char, out_dir / "characterization.csv", float_format="%.6g", lineterminator="\n")]
-    for name, text in (("setup.json", json.dumps(_SETUP, indent=2, ensure_ascii=False) + "\n"), ("README.md", _README)):
+    paths = [
+        report.write_csv(
+            ident, out_dir / "identification.csv", float_format="%.6g", lineterminator="\n"
+        ),
+        report.write_csv(
+            char, out_dir / "characterization.csv", float_format="%.6g", lineterminator="\n"
+        ),
+    ]
+    for name, text in (
+        ("setup.json", json.dumps(_SETUP, indent=2, ensure_ascii=False) + "\n"),
+        ("README.md", _README),
+    ):
         with report.atomic_path(out_dir / name) as tmp:
             tmp.write_text(text, encoding="utf-8")
         paths.append(out_dir / name)
@@ -155,7 +218,7 @@ def generate(out_dir: Path) -> list[Path]:
 _SETUP = {
     "schema": 1,
     "description": "SIMULATED soft finger with a 1 s transport delay, Bouc-Wen hysteresis, pressure-dependent "
-                   "gain, sensor offset and drift and +-2 ms logger jitter (kinesthetic.virtual_lab.realistic_finger)",
+    "gain, sensor offset and drift and +-2 ms logger jitter (kinesthetic.virtual_lab.realistic_finger)",
     "simulated": True,
     "reproduces": None,
     "units": {"y": "kOhm", "p": "kPa"},
@@ -175,10 +238,10 @@ uniformly sampled.
 ## Model (continuous time, forward Euler on a {1000 * DT_FINE_S:g} ms grid)
 - Command p_cmd (kPa), changed at each logged instant, reaches the regulator after a **transport
   delay of {DELAY_S:g} s**; the regulator pressure p follows with a first-order lag τ = {TAU_REG_S:g} s.
-- **Bouc–Wen hysteresis**: ż = A ṗ − β|ṗ| z − γ ṗ |z| (A = {BOUC_WEN['A']}, β = γ = {BOUC_WEN['beta']} 1/kPa,
-  |z| ≤ 10 kPa), effective pressure p_eff = α p + (1 − α) z with α = {BOUC_WEN['alpha']}.
+- **Bouc–Wen hysteresis**: ż = A ṗ − β|ṗ| z − γ ṗ |z| (A = {BOUC_WEN["A"]}, β = γ = {BOUC_WEN["beta"]} 1/kPa,
+  |z| ≤ 10 kPa), effective pressure p_eff = α p + (1 − α) z with α = {BOUC_WEN["alpha"]}.
 - **Pressure-dependent gain**: static ΔR = {GAIN[0]} p_eff² + {GAIN[1]} p_eff (kΩ), slope 0.6 → 1.4 kΩ/kPa over 0–50 kPa.
-- Bending dynamics: second order, f_n = {FINGER['f_n_hz']} Hz, ζ = {FINGER['zeta']}, driven by the static ΔR.
+- Bending dynamics: second order, f_n = {FINGER["f_n_hz"]} Hz, ζ = {FINGER["zeta"]}, driven by the static ΔR.
 - **Sensor**: y = {OFFSET_KOHM:g} kΩ offset + {DRIFT_KOHM_S:g} kΩ/s drift + random walk ({WALK_KOHM:g} kΩ/√s) + ΔR
   + white noise σ = {NOISE_KOHM:g} kΩ.
 - **Logger jitter**: samples at t_k = k·{1000 * H_S:g} ms + U(−{1000 * JITTER_S:g}, +{1000 * JITTER_S:g}) ms, logged with
@@ -186,11 +249,11 @@ uniformly sampled.
 
 ## Files
 `identification.csv` (contract `kinesthetic.io.identification`):
-- experiment `prbs`: `estimation` ({DURATIONS_S['estimation']:g} s) and `validation` ({DURATIONS_S['validation']:g} s)
-  records of a held PRBS p ∈ {{{PRBS['bias'] - PRBS['amplitude']:g}, {PRBS['bias'] + PRBS['amplitude']:g}}} kPa
-  (sign flip probability {PRBS['p_flip']} per sample: mean hold {H_S / PRBS['p_flip']:g} s);
-- experiment `tap`, role `impulse`: the un-inflated finger (p = 0) tapped at t = {TAP['t_tap_s']:g} s, ringing as
-  a damped oscillator f_n = {TAP['f_n_hz']} Hz, ζ = {TAP['zeta']}, amplitude {TAP['amplitude']:g} kΩ, on the same drifting,
+- experiment `prbs`: `estimation` ({DURATIONS_S["estimation"]:g} s) and `validation` ({DURATIONS_S["validation"]:g} s)
+  records of a held PRBS p ∈ {{{PRBS["bias"] - PRBS["amplitude"]:g}, {PRBS["bias"] + PRBS["amplitude"]:g}}} kPa
+  (sign flip probability {PRBS["p_flip"]} per sample: mean hold {H_S / PRBS["p_flip"]:g} s);
+- experiment `tap`, role `impulse`: the un-inflated finger (p = 0) tapped at t = {TAP["t_tap_s"]:g} s, ringing as
+  a damped oscillator f_n = {TAP["f_n_hz"]} Hz, ζ = {TAP["zeta"]}, amplitude {TAP["amplitude"]:g} kΩ, on the same drifting,
   noisy sensor.
 
 `characterization.csv` (contract `kinesthetic.io.characterization`): finger `realistic`, a staircase
