@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import nbformat
+import pandas as pd
 import pytest
 
 from kinesthetic import paper, report
@@ -85,3 +86,27 @@ def test_every_printing_error_and_differs_row_gives_its_reason():
 @pytest.mark.parametrize("path", ledger.committed_notebooks(), ids=lambda p: p.name)
 def test_each_notebook_publishes_its_closing_table(path):
     assert ledger.tables_of(path), f"{path.name} shows no report.show_ledger table"
+
+
+def test_the_ledger_command_reads_run_folders_and_refuses_a_missing_path(tmp_path, capsys):
+    from kinesthetic.__main__ import main
+
+    payload = {
+        "notebook": "07",
+        "table": "Ch. 7",
+        "checks": [],
+        "inputs": [{"key": "ch7.h_s", "value": 0.15, "source": "§7.4", "note": ""}],
+    }
+    run = tmp_path / "my_finger"
+    (run / "notebooks").mkdir(parents=True)
+    _notebook_with(run / "notebooks", [payload])
+    assert main(["ledger", str(run), "--csv", str(tmp_path / "ledger.csv")]) == 0
+    table = pd.read_csv(tmp_path / "ledger.csv")
+    assert list(table[["run", "notebook", "part", "key"]].iloc[0]) == [
+        "my_finger",
+        7,
+        "input",
+        "ch7.h_s",
+    ]
+    assert main(["ledger", str(tmp_path / "nothing")]) == 2
+    assert "neither a notebook nor a run folder" in capsys.readouterr().err

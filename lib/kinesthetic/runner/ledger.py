@@ -23,7 +23,13 @@ from kinesthetic.paths import ROOT
 
 #: columns of ledger.csv: where a row comes from, then the closing-table columns
 COLUMNS = ["run", "notebook", "table", "part", "chapter", *report.LEDGER_COLUMNS]
-CHAPTERS = {"ch3": "Chapter 3", "ch4": "Chapter 4", "ch5": "Chapter 5", "ch6": "Chapter 6", "ch7": "Chapter 7"}
+CHAPTERS = {
+    "ch3": "Chapter 3",
+    "ch4": "Chapter 4",
+    "ch5": "Chapter 5",
+    "ch6": "Chapter 6",
+    "ch7": "Chapter 7",
+}
 INTRO = """\
 # Ledger of the reproduction
 
@@ -64,9 +70,18 @@ def collect(paths: Iterable[str | Path], run: str = "") -> pd.DataFrame:
             for row in table["checks"]:
                 rows.append({**base, "part": "check", "chapter": _chapter(row.get("key")), **row})
             for row in table["inputs"]:
-                rows.append({**base, "part": "input", "chapter": _chapter(row["key"]), "key": row["key"],
-                             "dissertation": row["value"], "source": row["source"], "note": row["note"],
-                             "status": report.STATUS_INPUT})
+                rows.append(
+                    {
+                        **base,
+                        "part": "input",
+                        "chapter": _chapter(row["key"]),
+                        "key": row["key"],
+                        "dissertation": row["value"],
+                        "source": row["source"],
+                        "note": row["note"],
+                        "status": report.STATUS_INPUT,
+                    }
+                )
     return pd.DataFrame(rows, columns=COLUMNS)
 
 
@@ -81,8 +96,10 @@ def markdown(ledger: pd.DataFrame) -> str:
     lines = [INTRO]
     checks = ledger[ledger["part"] == "check"]
     inputs = ledger[ledger["part"] == "input"]
-    lines.append(f"{len(checks)} checks and {len(inputs)} inputs used as printed, in "
-                 f"{ledger['notebook'].nunique()} notebooks.\n")
+    lines.append(
+        f"{len(checks)} checks and {len(inputs)} inputs used as printed, in "
+        f"{ledger['notebook'].nunique()} notebooks.\n"
+    )
     for chapter, title in [*CHAPTERS.items(), ("other", "Other")]:
         rows = checks[checks["chapter"] == chapter]
         n_inputs = int((inputs["chapter"] == chapter).sum())
@@ -90,21 +107,30 @@ def markdown(ledger: pd.DataFrame) -> str:
             continue
         lines.append(f"## {title}\n")
         if not rows.empty:
-            counts = pd.crosstab(rows["status"], rows["evidence"], margins=True, margins_name="total")
+            counts = pd.crosstab(
+                rows["status"], rows["evidence"], margins=True, margins_name="total"
+            )
             head = "| status | " + " | ".join(counts.columns) + " |"
             lines += [head, "|" + "---|" * (len(counts.columns) + 1)]
-            lines += [f"| {s} | " + " | ".join(str(int(v)) for v in counts.loc[s]) + " |" for s in counts.index]
+            lines += [
+                f"| {s} | " + " | ".join(str(int(v)) for v in counts.loc[s]) + " |"
+                for s in counts.index
+            ]
             lines.append("")
         lines.append(f"Inputs used as printed (not checks): {n_inputs}.\n")
-        for status, heading in [(report.STATUS_PRINTING_ERROR, "Printing errors, with the computation"),
-                                (report.STATUS_DIFFERS, "DIFFERS, with the reason")]:
+        for status, heading in [
+            (report.STATUS_PRINTING_ERROR, "Printing errors, with the computation"),
+            (report.STATUS_DIFFERS, "DIFFERS, with the reason"),
+        ]:
             sel = rows[rows["status"] == status]
             if sel.empty:
                 continue
             lines.append(f"{heading}:\n")
             for _, r in sel.iterrows():
-                lines.append(f"- {r['notebook']} · {r['source']} · {r['quantity']}: printed "
-                             f"{_fmt(r['dissertation'])}, here {_fmt(r['reproduced'])} — {r['note']}")
+                lines.append(
+                    f"- {r['notebook']} · {r['source']} · {r['quantity']}: printed "
+                    f"{_fmt(r['dissertation'])}, here {_fmt(r['reproduced'])} — {r['note']}"
+                )
             lines.append("")
     return "\n".join(lines).rstrip() + "\n"
 
