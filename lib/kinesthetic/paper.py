@@ -177,11 +177,39 @@ def _add(published: dict[str, Published] | None = None,
 
 
 # --- notebook 01: tolerances and further printed results it checks -------------------------
-_add(tolerances={
+# A slope bound recomputed from printed coefficients may land within half a unit of its own last
+# printed digit plus the rounding (half a unit of the last digit) of the coefficients it comes from.
+# Notebook 02 checks the four Ch. 4 bounds too, with these tolerances.
+_add(published={
+    "ch4.static_models_fit": Published("ΔRcf and ΔRco quadratic in p (4.1), (4.3), ΔRto exponential (4.2): "
+                                       "the relations describe the characterization", "Fig. 4.4–4.6"),
+    "ch5.static_models_fit": Published("4th-order polynomials (5.2), (5.4) describe the characterization",
+                                       "Fig. 5.4, Fig. S3"),
+    "ch5.relations_positive_slope": Published("all of the relations were fitted with 4th order polynomials with "
+                                              "a positive derivative of ΔR with respect to p", "§5.2.3"),
+}, tolerances={
+    "ch4.curv_free_dmin": Tolerance(0.005, "0.93 printed to 2 decimals; it is the printed coefficient itself"),
+    "ch4.curv_free_dmax": Tolerance(0.017, "3.042 printed to 3 decimals (±0.0005) plus 0.0064 of (4.1) rounded "
+                                           "to ±5e-5, times 2·165 kPa (±0.0165)"),
+    "ch4.force_dmin": Tolerance(1e-5, "0.01738 printed to 5 decimals (±5e-6) plus a = 0.4619 and b = 0.03763 "
+                                      "rounded to 1.1e-4 and 1.3e-4 relative (±4e-6)"),
+    "ch4.force_dmax": Tolerance(0.0093, "8.6410 printed to 4 decimals (±5e-5) plus b = 0.03763 rounded to "
+                                        "±5e-6, times a·e^(165b)(1 + 165b) (±0.0083), and a to ±5e-5 (±0.0009)"),
+    "ch5.curv_free_dmin": Tolerance(1e-4, "printed to 4 decimals (±5e-5) plus the linear coefficient 0.7648 of "
+                                          "(5.2), where the minimum lies, rounded to ±5e-5"),
+    "ch5.curv_free_dmax": Tolerance(0.007, "10.7293 printed to 4 decimals (±5e-5) plus the coefficients of (5.2) "
+                                           "rounded to half their last digit, propagated to p = 50 kPa (±0.0068)"),
 })
 
 # --- notebook 02 ------------------------------------------------------------------------------
-_add(tolerances={
+# (the Ch. 4 slope bounds it checks have their tolerances in the notebook 01 block)
+_add(published={
+    "ch4.threshold_above_free_errors": Published("T = 5 kΩ is higher than any curvature tracking error of the "
+                                                 "free SSA on the triangular reference", "§4.5, Fig. 4.8"),
+}, tolerances={
+    "ch4.switch_time_s": Tolerance(0.1, "calibrated on a 5 s grid of the blend time τ; one 5 s step of τ moves "
+                                        "the switch by (t_sw − t_c)·5/τ ≈ 0.18 s, so the best grid value lands "
+                                        "within ±0.09 s; 'around t = 3.95 seconds'"),
 })
 
 # --- notebook 03 ------------------------------------------------------------------------------
@@ -209,7 +237,19 @@ _add(tolerances={
 })
 
 # --- notebook 09 ------------------------------------------------------------------------------
-_add(tolerances={
+# Textbook values its CUSUM is checked against, not the dissertation's (the prefix "other" files them
+# under Other in the ledger).
+_add(published={
+    "other.cusum_arl0_two_sided_h4": Published(168.0, "Montgomery, Table 9.3 (Page 1954)",
+                                         "two-sided tabular CUSUM, k = 0.5, h = 4, no shift"),
+    "other.cusum_arl0_two_sided_h5": Published(465.0, "Montgomery, Table 9.3 (Page 1954)",
+                                         "two-sided tabular CUSUM, k = 0.5, h = 5, no shift"),
+    "other.cusum_arl1_h4_shift1": Published(8.38, "Montgomery, Table 9.3 (Page 1954)",
+                                      "k = 0.5, h = 4, a 1σ shift"),
+}, tolerances={
+    "other.cusum_arl0_two_sided_h4": Tolerance(0.5, "printed to integers"),
+    "other.cusum_arl0_two_sided_h5": Tolerance(0.5, "printed to integers"),
+    "other.cusum_arl1_h4_shift1": Tolerance(0.005, "printed to 2 decimals"),
 })
 
 
