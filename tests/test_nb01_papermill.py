@@ -15,6 +15,7 @@ import pytest
 
 from kinesthetic.io.oscillator import frequency_hz_from_kohm
 from kinesthetic.paths import ROOT
+from kinesthetic.runner import ledger
 
 NB = ROOT / "notebooks" / "01_static_fits_lyapunov.ipynb"
 STEM = "01_static_fits_lyapunov"
@@ -62,6 +63,15 @@ def test_tiny_dataset_with_frequencies(tmp_path):
     assert b["min"] == pytest.approx(0.5, abs=0.03) and b["max"] == pytest.approx(1.3, abs=0.03)
     assert res["monotonic_range_kpa"]["tiny"]["curvature/free"] == [0, 40]
     assert len(list((tmp_path / "figures").glob("01_*.png"))) >= 4
+    # the checks from the printed coefficients run for any dataset; a finger of its own shows no ledger
+    table = {r["key"] + ("!" if r["status"] == "printing error shown" else ""): r for r in res["closing_table"]}
+    # (4.1) slope at 160 kPa by hand: 2·0.0064·160 + 0.93 = 2.978; (5.2) slope at 0: its linear coefficient
+    assert table["ch4.curv_free_dmax!"]["reproduced"] == pytest.approx(2.978, abs=1e-9)
+    assert table["ch5.curv_free_dmin!"]["reproduced"] == pytest.approx(0.7648, abs=1e-9)
+    assert table["ch4.curv_free_dmax"]["reproduced"] == pytest.approx(3.042, abs=1e-9)  # at 165 kPa
+    assert table["ch5.relations_positive_slope"]["status"] == "DIFFERS"  # (5.4) slope −0.4481 at p = 0
+    assert not any(k.startswith(("ch4.static", "ch5.static")) for k in table)  # no shipped data: no recovery
+    assert ledger.tables_of(tmp_path / "out.ipynb") == []
 
 
 def test_unseen_cubic_finger(tmp_path):

@@ -18,6 +18,7 @@ import papermill as pm
 import pytest
 
 from kinesthetic.paths import RAW_DIR, ROOT
+from kinesthetic.runner import ledger
 
 NB = ROOT / "notebooks"
 NB03 = "03_touch_detection_curvature_only"
@@ -45,6 +46,14 @@ def test_nb02_on_a_small_characterization(tmp_path):
     assert res["contact_start_s"] == pytest.approx(2.0, abs=1e-3)
     assert res["switch_time_s"] == pytest.approx(3.95, abs=0.3)
     assert len(list((tmp_path / "figures").glob("02_*.png"))) == 4
+    (table,) = ledger.tables_of(tmp_path / "02_firm_touch_force_control.ipynb")
+    checks = {(r["key"], r["status"]): r for r in table["checks"]}
+    claim = checks[("ch4.threshold_above_free_errors", "reproduced")]  # computed: largest free error < T
+    assert f"{res['max_free_error_kohm']:.2f} kΩ" in claim["note"]
+    # (4.1) slope at 160 kPa by hand: 2·0.0064·160 + 0.93 = 2.978, not the printed 3.042
+    assert checks[("ch4.curv_free_dmax", "printing error shown")]["reproduced"] == pytest.approx(2.978, abs=1e-9)
+    assert checks[("ch4.switch_time_s", "calibrated to it")]["evidence"] == "calibrated"
+    assert {"ch4.threshold_kohm", "ch4.Kc", "ch4.Kt"} <= {r["key"] for r in table["inputs"]}
 
 
 def test_nb03_on_a_subset_of_the_runs(tmp_path):

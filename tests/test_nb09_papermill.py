@@ -11,6 +11,7 @@ from scipy import stats
 
 from kinesthetic.controllers import DiscreteController, to_entry
 from kinesthetic.paths import ROOT
+from kinesthetic.runner import ledger
 
 NOTEBOOK = ROOT / "notebooks" / "09_monte_carlo_detection.ipynb"
 T_SINE = 9.0  # mV, the finger's declared threshold for its sinusoid
@@ -61,6 +62,7 @@ def test_monte_carlo_on_a_finger_of_its_own(tmp_path):
     figures = {p.name for p in (tmp_path / "figures").glob("*.png")}
     assert {"09_free_error_maxima.png", "09_delay_vs_false_alarm.png", "09_fabrication_sweep.png"} <= figures
     assert not (ROOT / "data" / "processed" / "my_finger").exists()
+    assert ledger.tables_of(tmp_path / "out.ipynb") == []  # a finger of its own: no ledger table
 
 
 def test_a_setup_without_the_finger_model_names_what_is_missing(tmp_path):
