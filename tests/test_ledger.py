@@ -110,3 +110,9 @@ def test_the_ledger_command_reads_run_folders_and_refuses_a_missing_path(tmp_pat
     ]
     assert main(["ledger", str(tmp_path / "nothing")]) == 2
     assert "neither a notebook nor a run folder" in capsys.readouterr().err
+
+
+def test_a_key_of_no_chapter_is_counted_under_other():
+    assert ledger._chapter("ch6.dcgain") == "ch6"
+    assert ledger._chapter("cusum.arl0") == "other"
+    assert ledger._chapter(None) == "other"

@@ -229,8 +229,6 @@ _add(published={
     "ch5.Kc": Tolerance(0.005, "printed to 2 decimals (0.07)"),
     "ch5.zc": Tolerance(0.0005, "printed to 3 decimals (0.955)"),
     "ch5.zero_z": Tolerance(0.0005, "printed to 3 decimals (0.955)"),
-    "ch5.curv_free_dmin": Tolerance(0.00005, "printed to 4 decimals"),
-    "ch5.curv_free_dmax": Tolerance(0.00005, "printed to 4 decimals"),
     "ch5.threshold_kohm": Tolerance(0.1, "'slightly higher' is not quantified: margins of 0–20 % "
                                          "around the rule's 10 % move T by ±10 %", rel=True),
     "ch5.impeded_s": Tolerance(0.2, _H5),

@@ -46,7 +46,9 @@ was not tuned to them.
 
 
 def _chapter(key: str) -> str:
-    return key.split(".", 1)[0] if isinstance(key, str) and "." in key else "other"
+    """The chapter a key belongs to ("ch6.dcgain" → "ch6"); keys of no chapter go to "other"."""
+    prefix = key.split(".", 1)[0] if isinstance(key, str) else ""
+    return prefix if prefix in CHAPTERS else "other"
 
 
 def tables_of(path: str | Path) -> list[dict]:
