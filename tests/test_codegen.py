@@ -120,7 +120,7 @@ def test_source_is_float_only_static_and_named(tmp_path):
     src, hdr = codegen.c_sources(ctrl, "finger_dc")
     assert "void finger_dc_reset(void)" in src and "float finger_dc_step(float error)" in src
     assert "float finger_dc_step(float error);" in hdr and "#ifndef FINGER_DC_H" in hdr
-    code = "\n".join(l for l in src.splitlines() if not l.lstrip().startswith(("/*", "*")))
+    code = "\n".join(line for line in src.splitlines() if not line.lstrip().startswith(("/*", "*")))
     assert "double" not in code and "malloc" not in code
     assert "static float finger_dc_u_hist[FINGER_DC_ORDER]" in src
     # coefficients: Eq. (7.14) with K = 0.03: b = K[1, -(zc1+zc2), zc1 zc2], a = [-2, 1]

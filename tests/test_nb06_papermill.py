@@ -48,7 +48,7 @@ def test_nb06_on_small_datasets(tmp_path):
     )
     meta7 = pd.read_csv(RAW_DIR / "ch7_free_motion" / "error_runs_meta.csv")
     keep = set()
-    for (role, kind), g in meta7.groupby(["role", "reference_kind"]):
+    for (role, _kind), g in meta7.groupby(["role", "reference_kind"]):
         keep |= set(g["run"].astype(str).iloc[: 16 if role == "free" else 8])
     _copy(
         RAW_DIR / "ch7_free_motion",

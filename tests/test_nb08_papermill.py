@@ -1,11 +1,12 @@
 """notebooks/08_workspace_mapping.ipynb run by papermill on a tiny synthetic raster of one box.
 
-The scene is ``tap_box`` (its truth written into the dataset's setup.json from kinesthetic.scenes; no
-``reproduces``, so the notebook summarises instead of comparing with the dissertation) (one 0.1 × 0.1 × 0.03 m box centred at the origin). The synthetic arm
-makes passes along +x at y = −0.0775 … 0.0775 m, 0.005 m apart (no pass on a box edge), a sample
-every 4 mm (0.2 s at 0.02 m/s) after 3 s at rest. The "finger" is blocked — error 5 mm — while
-the base is in [x0 + 0.05, x1 + 0.07] and the pass crosses the box: a contact seen 50 mm behind
-the base at the front edge and 70 mm at the back edge, as a trailing finger would.
+The scene is ``tap_box`` (one 0.1 × 0.1 × 0.03 m box centred at the origin; its truth written into
+the dataset's setup.json from kinesthetic.scenes; no ``reproduces``, so the notebook summarises
+instead of comparing with the dissertation). The synthetic arm makes passes along +x at
+y = −0.0775 … 0.0775 m, 0.005 m apart (no pass on a box edge), a sample every 4 mm (0.2 s at
+0.02 m/s) after 3 s at rest. The "finger" is blocked — error 5 mm — while the base is in
+[x0 + 0.05, x1 + 0.07] and the pass crosses the box: a contact seen 50 mm behind the base at the
+front edge and 70 mm at the back edge, as a trailing finger would.
 
 Expected by hand: the detection is 0.12 m (31 cells of 4 mm, x_base = 0 … 0.12 m) long, the box
 0.1 m (25 cells), so every shift that puts the box inside it gives IoU 25/31 and the middle one

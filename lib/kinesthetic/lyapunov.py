@@ -114,8 +114,9 @@ def max_stable_i_gain(bounds: dict, h: float, sign: int = 1) -> float:
     if not worst > 0:
         word = "increasing" if sign > 0 else "decreasing"
         raise ValueError(
-            f"max_stable_i_gain: dΔR/dp = {sign * worst:.4g} kΩ/kPa at p = {at:.4g} kPa is not {'>' if sign > 0 else '<'} 0 "
-            f"on [{bounds['p_min']:g}, {bounds['p_max']:g}] kPa; the I-control Lyapunov argument needs a monotonically {word} relation — "
+            f"max_stable_i_gain: dΔR/dp = {sign * worst:.4g} kΩ/kPa at p = {at:.4g} kPa "
+            f"is not {'>' if sign > 0 else '<'} 0 on [{bounds['p_min']:g}, {bounds['p_max']:g}] kPa; "
+            f"the I-control Lyapunov argument needs a monotonically {word} relation — "
             "restrict the working range to its monotonic interval"
         )
     return 2.0 / (h * (bounds["max"] if sign > 0 else -bounds["min"]))

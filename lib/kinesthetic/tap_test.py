@@ -31,7 +31,8 @@ __all__ = ["Decay", "log_decrement", "noise_level"]
 
 
 def noise_level(y: ArrayLike, k_peak: int) -> float:
-    """Sensor-noise σ: the std of the samples before the tap (≥ 8 of them), else of the last fifth's differences / √2."""
+    """Sensor-noise σ: the std of the samples before the tap (≥ 8 of them), else of the last
+    fifth's differences / √2."""
     y = _as_signal(y, "y")
     before = y[: max(k_peak - 2, 0)]
     if before.size >= 8:

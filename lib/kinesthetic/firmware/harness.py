@@ -285,7 +285,8 @@ def measure(
     Returns:
         dict with flash_bytes, ram_bytes (avr-size of the smallest program using the controller),
         stack_bytes (peak stack of the harness run, painted RAM: main, the steps, the timer
-        interrupt; add it to ram_bytes for the RAM the controller needs), cycles_min, cycles_max (per ``<prefix>_step``), period_share (cycles_max / (h_s·f_cpu)),
+        interrupt; add it to ram_bytes for the RAM the controller needs), cycles_min,
+        cycles_max (per ``<prefix>_step``), period_share (cycles_max / (h_s·f_cpu)),
         max_abs_diff (largest |u_MCU − u_Python|), max_rel_diff (the same / (u_max − u_min),
         or / max|u| for infinite limits), saturated_steps (Python command at a limit),
         identical_saturated (how many of those the MCU gives bit-identically), steps.

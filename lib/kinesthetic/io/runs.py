@@ -2,9 +2,10 @@
 
 ``runs.csv`` columns (the log of :func:`kinesthetic.loop.run_loop` plus ``run``):
     run (text), t_s (s), ref, y, error (= ref − y, sensor unit), p_cmd_kpa and p_meas_kpa —
-    or p_cmd and p_meas for a dimensionless input —, mode (text), touch (0/1 or True/False); optional contact_truth
-    (0/1: ground truth, only a simulator or a force sensor knows it), contact_force_n (N), x_m, y_m, z_m (m), roll_rad (rad), and any
-    further columns (e.g. contact_sensor_kohm).
+    or p_cmd and p_meas for a dimensionless input —, mode (text), touch (0/1 or True/False);
+    optional contact_truth (0/1: ground truth, only a simulator or a force sensor knows it),
+    contact_force_n (N), x_m, y_m, z_m (m), roll_rad (rad), and any further columns
+    (e.g. contact_sensor_kohm).
 ``runs_meta.csv`` columns: run, task, reference_kind (a kind of :mod:`kinesthetic.references`),
     seed; optional period_s, orientation, controller, threshold (numbers, empty when not
     applicable, e.g. no detector) and any further columns (read as text).

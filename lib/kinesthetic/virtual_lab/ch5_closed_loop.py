@@ -1,13 +1,13 @@
 """Virtual lab, Ch. 5 closed loop: the static-map finger driven by the on-board controller and detector.
 
 Writes ``runs.csv`` (one row per sample, column ``run``) and ``runs_meta.csv`` (one row per run)
-in the format of :mod:`kinesthetic.io.runs`, the dataset's ``setup.json`` (:mod:`kinesthetic.io.setup`)
-and a README. Everything is SIMULATED with
+in the format of :mod:`kinesthetic.io.runs`, the dataset's ``setup.json``
+(:mod:`kinesthetic.io.setup`) and a README. Everything is SIMULATED with
 :class:`kinesthetic.plants.static_map.StaticMapFinger` (Eq. 5.2 free, Eq. 5.4 blocked, regulator
 and bending lags of Fig. S1–S2), the published controller Dc(z) of Eq. (5.7)
-(:mod:`kinesthetic.published_ch5`: sign corrected to (z − zc), Kc read as PSI per kΩ), written as the difference equation
-p(k) = 2p(k−1) − p(k−2) + Kc·(e(k) − zc·e(k−1)) with the 50 kPa limit and anti-windup, and the
-threshold block with T = 33 kΩ.
+(:mod:`kinesthetic.published_ch5`: sign corrected to (z − zc), Kc read as PSI per kΩ), written
+as the difference equation p(k) = 2p(k−1) − p(k−2) + Kc·(e(k) − zc·e(k−1)) with the 50 kPa
+limit and anti-windup, and the threshold block with T = 33 kΩ.
 
 Runs (task): tracking — 5 s triangles curling down, side, up (Fig. 5.6A–C); saturation — a
 triangle beyond the working range, with and without anti-windup (Fig. 5.6D); free — 4 s

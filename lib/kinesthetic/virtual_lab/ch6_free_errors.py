@@ -36,7 +36,7 @@ def generate(out_dir: Path) -> list[Path]:
     design = json.loads((RAW_DIR / "ch6_multilink" / "controller.json").read_text())
     specs = [s for s in lab6.run_specs() if s.task == "free_motion"]
     logs, meta = [], []
-    for j in range(REPEATS):
+    for _ in range(REPEATS):
         for spec in specs:
             rid = len(meta)
             seed = SEED * 1000 + rid

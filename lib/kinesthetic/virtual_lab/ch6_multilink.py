@@ -592,7 +592,8 @@ def setup_data(design: dict) -> dict:
         "schema": 1,
         "simulated": True,
         "reproduces": "ch6",
-        "description": "SIMULATED Ch. 6 experiments: MuJoCo compliant multi-link finger (kinesthetic.virtual_lab.ch6_multilink)",
+        "description": "SIMULATED Ch. 6 experiments: MuJoCo compliant multi-link finger "
+        "(kinesthetic.virtual_lab.ch6_multilink)",
         "units": {"y": "mm", "p": "dimensionless command"},
         "h_s": DT_S,
         "actuator": {"p_min": P_LIMITS[0], "p_max": P_LIMITS[1]},
@@ -657,6 +658,7 @@ def _fmt(d: dict) -> dict:
     }
 
 
+# verbatim README text: its long lines cannot be wrapped without changing the file
 README = """# ch6_multilink — SIMULATED Ch. 6 experiments on a MuJoCo compliant multi-link finger
 
 **These data are simulated.** No recording of the dissertation's V-REP finger was published;
@@ -760,4 +762,4 @@ all other runs at every sample (0.05 s). Values are rounded (positions to 1 µm,
   ≈ 0.06–0.1 m along −x). At the wheel's base height the free finger's lowest point is ≈ 8 mm
   above the table, so the rim and hub (19 mm) show clearly and the spokes (12 mm) barely; a
   lower base lets the trailing finger hook inside the rim.
-"""
+"""  # noqa: E501

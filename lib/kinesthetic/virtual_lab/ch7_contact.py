@@ -367,6 +367,7 @@ def readme_text() -> str:
     """README.md of the dataset."""
     c = contact_level_for_box(GEOMETRY, 1.0)
     box = get_scene("touch_box").objects[0].footprint
+    # verbatim README text: its long lines cannot be wrapped without changing the file
     return f"""# ch7_contact — SIMULATED Ch. 7 contact tasks: compliant touch and edges (ARX finger + geometric contact)
 
 **These data are simulated**, not recorded: the dissertation's recordings are not published.
@@ -427,4 +428,4 @@ maps the `antiwindup` column to them), the thresholds per reference kind (triang
 {T_CONSTANT:g} kΩ), the references, the true geometry of every scene in the world frame (table z = 0, base start pose),
 and in `extra` the light-touch λ, the DC gain, the signal of the full bend, the finger geometry, the time the
 edge block is armed and the sweep speed.
-"""
+"""  # noqa: E501

@@ -116,7 +116,8 @@ class StretchFinger:
     Obstacle (contact events, from ``contact_onset_s`` on): the signal cannot exceed the level
     y_c(t) = y(t_on) − rate·(t − t_on), y(t_on) the free signal at onset: ``rate`` < 0 is a
     compliant object in the path of a flexing finger (the signal still rises, more slowly),
-    ``rate`` = 0 a rigid one, ``rate`` > 0 the arm pressing the finger onto an object. ``truth["contact"]`` is True while blocked.
+    ``rate`` = 0 a rigid one, ``rate`` > 0 the arm pressing the finger onto an object.
+    ``truth["contact"]`` is True while blocked.
     """
 
     pressure_unit = "kpa"
@@ -327,7 +328,8 @@ def setup_data() -> dict:
                 "num": list(CH7_B),
                 "den": list(CH7_A),
                 "h_s": CH7_DT_S,
-                "description": "published ARX model, Eq. (7.10)-(7.11): G(z) = (26.85 z - 0.2633)/(z^2 - 0.4305 z + 0.04118), kOhm per kPa",
+                "description": "published ARX model, Eq. (7.10)-(7.11): "
+                "G(z) = (26.85 z - 0.2633)/(z^2 - 0.4305 z + 0.04118), kOhm per kPa",
             },
             "contact_rate_kohm_s": dict(CONTACT_RATE),
             "noise": {
@@ -342,6 +344,7 @@ def setup_data() -> dict:
 
 
 def _readme() -> str:
+    # verbatim README text: its long lines cannot be wrapped without changing the file
     return f"""# ch7_free_motion — SIMULATED Ch. 7 free-motion suite and false-alarm/contact runs
 
 **These data are simulated**, not recorded: the dissertation's recordings are not published.
@@ -411,4 +414,4 @@ anti-windup `clamp`), `thresholds` per reference kind (constant {T_CONSTANT:g}, 
 first, `h_s`), with which the notebook predicts the free error ê = S(z)·r, S = 1/(1 + Dc·G)
 (Eq. 7.12) — the contact severities `contact_rate_kohm_s`, and `noise`: the simulated finger's
 equation noise and valve ripple, with which notebook 09 simulates the same experiment at 10⁴ runs.
-"""
+"""  # noqa: E501

@@ -151,7 +151,8 @@ def setup_data() -> dict:
         "schema": 1,
         "simulated": True,
         "reproduces": "ch7",
-        "description": "SIMULATED §7.6 workspace scans: ARX soft finger with box contact (kinesthetic.virtual_lab.ch7_maps)",
+        "description": "SIMULATED §7.6 workspace scans: ARX soft finger with box contact "
+        "(kinesthetic.virtual_lab.ch7_maps)",
         "units": {"y": "kOhm", "p": "kPa"},
         "h_s": CH7_DT_S,
         "actuator": {"p_min": c7.P_RANGE_KPA[0], "p_max": c7.P_RANGE_KPA[1]},
@@ -184,6 +185,7 @@ def setup_data() -> dict:
 def readme_text() -> str:
     """README.md of the dataset."""
     boxes = get_scene(SCENES[1]).objects
+    # verbatim README text: its long lines cannot be wrapped without changing the file
     return f"""# ch7_maps — SIMULATED §7.6 workspace scans (Fig. 7.9G–I): ARX soft finger + box contact
 
 **These data are simulated**, not recorded: the dissertation's recordings are not published.
@@ -237,4 +239,4 @@ Read by `kinesthetic.io.load_setup`: `reproduces: "ch7"` (notebook 08 compares w
 kΩ / kPa, h = {CH7_DT_S} s, the actuator range 0–50 kPa, the on-board controller keyed by the `controller` label
 (with save/freeze/restore), the threshold of the constant reference ({c7.T_CONSTANT:g} kΩ), the reference, the true
 geometry of the three scenes in the world frame (table z = 0), and in `extra` the pass step, sweep speed and start.
-"""
+"""  # noqa: E501

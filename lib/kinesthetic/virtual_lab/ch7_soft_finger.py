@@ -107,6 +107,7 @@ def generate(out_dir: Path) -> list[Path]:
     return [csv, readme]
 
 
+# verbatim README text: its long lines cannot be wrapped without changing the file
 _README = f"""# ch7_soft_finger — SIMULATED identification experiments of the Ch. 7 soft finger
 
 **These data are simulated**, not recorded: the dissertation's recordings are not published.
@@ -142,4 +143,4 @@ regenerating gives byte-identical files (tested).
 
 Each PRBS record starts with the finger deflated and at rest (y(0) = 0); y(k) answers the
 inputs up to p(k−1).
-"""
+"""  # noqa: E501

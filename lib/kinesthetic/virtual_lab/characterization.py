@@ -196,7 +196,8 @@ def _readme(spec: dict, columns: list[str]) -> str:
         f"# {spec['name']} — SIMULATED sensor characterization",
         "",
         "**These data are simulated** by `kinesthetic.virtual_lab.characterization` (the dissertation's",
-        f"recordings are not published). Regenerate byte-identically with `python -m kinesthetic.virtual_lab {spec['name']}`.",
+        "recordings are not published). Regenerate byte-identically with "
+        f"`python -m kinesthetic.virtual_lab {spec['name']}`.",
         "",
         f"- seed: `numpy.random.default_rng({spec['seed']})`",
         f"- pressure steps: {steps.size} steps {steps[0]:g}–{steps[-1]:g} kPa"
@@ -206,8 +207,8 @@ def _readme(spec: dict, columns: list[str]) -> str:
             else " in 5 kPa steps up to 165 kPa (Fig. 4.3)"
         )
         + f"; {spec['samples_per_step']} samples per step (taken after the sensor has settled, Fig. S2)",
-        f"- regulator ripple: p_true = p_cmd + {spec['ripple_kpa']} kPa·sin(random phase) + N(0, {spec['white_kpa']}² kPa²);"
-        " `pressure_kpa` is the commanded step",
+        f"- regulator ripple: p_true = p_cmd + {spec['ripple_kpa']} kPa·sin(random phase)"
+        f" + N(0, {spec['white_kpa']}² kPa²); `pressure_kpa` is the commanded step",
         "- sensor noise: N(0, (σ0 + ρ·|ΔR|)²) per sample (noise grows with pressure, Ch. 8)",
         "- free relations get the correction δ (see the module docstring): the data satisfy ΔR(0) = 0 while a",
         "  least-squares fit of the published degree returns the published coefficients",
@@ -223,7 +224,9 @@ def _readme(spec: dict, columns: list[str]) -> str:
         "",
         "## Relations ΔR(p) (p in kPa, ΔR in kΩ, relative to the free R at p = 0)",
         "",
-        "| finger | sensor | condition/object | model | coefficients (highest power first; exp: a, b of a·e^(b·p)) | source | R0 (kΩ) | σ0 (kΩ), ρ |",
+        "| finger | sensor | condition/object | model"
+        " | coefficients (highest power first; exp: a, b of a·e^(b·p))"
+        " | source | R0 (kΩ) | σ0 (kΩ), ρ |",
         "|---|---|---|---|---|---|---|---|",
     ]
     for finger, f in spec["fingers"].items():
