@@ -42,7 +42,8 @@ def test_parameters_cell_starts_with_the_params_import_and_the_next_cell_checks(
     assert params_cell.splitlines()[0] == PARAMS_LINE, (
         f"{path.name}: first line of the parameters cell"
     )
-    assert next_cell.startswith("params.check(globals()"), (
+    # whitespace removed: ruff format may break the call after "params.check("
+    assert "".join(next_cell.split()).startswith("params.check(globals()"), (
         f"{path.name}: the cell after the parameters cell"
     )
 
