@@ -11,10 +11,10 @@ from kinesthetic import paper
 from kinesthetic.plants.base import Plant
 from kinesthetic.plants.static_map import (
     FingerGeometry,
-    Relation,
     StaticMapFinger,
     contact_level_for_box,
 )
+from kinesthetic.static import relation
 
 IDEAL = dict(
     regulator_settle_s=0,
@@ -179,10 +179,12 @@ def test_first_contact_is_the_box_front_top_corner_on_the_arc():
 
 
 def test_relation_inverse_and_exp():
-    r = Relation(paper.value("ch5.curv_free"))
+    r = relation(paper.value("ch5.curv_free"))
     assert r.inverse(eq52(33.0), 0, 50) == pytest.approx(33.0, abs=1e-8)
-    e = Relation(("exp", 0.4619, 0.03763))
-    assert e.slope(165.0) == pytest.approx(8.641, abs=2e-3)  # the bound printed under Eq. (4.15)
+    e = relation(("exp", 0.4619, 0.03763))
+    assert e.derivative(165.0) == pytest.approx(
+        8.641, abs=2e-3
+    )  # the bound printed under Eq. (4.15)
 
 
 @pytest.mark.parametrize(

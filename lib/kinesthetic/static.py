@@ -137,9 +137,6 @@ class Fit:
             d = a * b * np.exp(b * p)
         return float(d) if p.ndim == 0 else d
 
-    #: dΔR/dp: the name notebooks 02 and 03 use for :meth:`derivative`
-    slope = derivative
-
     def inverse(self, value: float, p_lo: float, p_hi: float) -> float:
         """p in [p_lo, p_hi] with ΔR(p) = value (clipped to the ends; the relation must be
         monotonic there). Root by ``scipy.optimize.brentq``."""
@@ -255,7 +252,7 @@ def relation(spec: Fit | Iterable[float] | tuple, source: str = "") -> Fit:
 
     Dissertation: §4.3 Eq. (4.1)–(4.3), §5.2.3 Eq. (5.2), (5.4).
     Used in: notebooks/02_firm_touch_force_control.ipynb,
-    notebooks/03_touch_detection_curvature_only.ipynb (as ``plants.static_map.Relation``),
+    notebooks/03_touch_detection_curvature_only.ipynb,
     kinesthetic.plants.static_map, kinesthetic.published_ch5.
     """
     if isinstance(spec, Fit):

@@ -52,14 +52,10 @@ from kinesthetic.static import relation
 
 __all__ = [
     "StaticMapFinger",
-    "Relation",
     "contact_level_for_box",
     "ORIENTATION_SHIFT_KPA",
     "FingerGeometry",
 ]
-
-#: :func:`kinesthetic.static.relation` under the name notebooks 02 and 03 import from here
-Relation = relation
 
 #: pressure spent against gravity per orientation (kPa); assumption, see module docstring
 ORIENTATION_SHIFT_KPA = {"down": 0.0, "side": 2.5, "up": 6.0}
