@@ -27,20 +27,34 @@ NB03 = "03_touch_detection_curvature_only"
 
 def _run(name, tmp_path, raw, **extra):
     out_nb = tmp_path / f"{name}.ipynb"
-    params = {"raw_dir": str(raw), "processed_dir": str(tmp_path / "processed"), "figures_dir": str(tmp_path / "figures"),
-              **extra}
-    pm.execute_notebook(str(NB / f"{name}.ipynb"), str(out_nb), parameters=params, kernel_name="python3",
-                        cwd=str(tmp_path), progress_bar=False)
+    params = {
+        "raw_dir": str(raw),
+        "processed_dir": str(tmp_path / "processed"),
+        "figures_dir": str(tmp_path / "figures"),
+        **extra,
+    }
+    pm.execute_notebook(
+        str(NB / f"{name}.ipynb"),
+        str(out_nb),
+        parameters=params,
+        kernel_name="python3",
+        cwd=str(tmp_path),
+        progress_bar=False,
+    )
     return json.loads((tmp_path / "processed" / f"{name}.json").read_text())
 
 
 def test_nb02_on_a_small_characterization(tmp_path):
     raw = tmp_path / "ch4_small"
     raw.mkdir()
-    df = pd.read_csv(RAW_DIR / "ch4_harvard_ssa" / "characterization.csv", dtype=str, keep_default_na=False)
+    df = pd.read_csv(
+        RAW_DIR / "ch4_harvard_ssa" / "characterization.csv", dtype=str, keep_default_na=False
+    )
     small = df[df["pressure_kpa"].astype(float).isin([0.0, 80.0, 165.0])]
     small.to_csv(raw / "characterization.csv", index=False)
-    (raw / "setup.json").write_bytes((RAW_DIR / "ch4_harvard_ssa" / "setup.json").read_bytes())  # a Ch. 4 reproduction
+    (raw / "setup.json").write_bytes(
+        (RAW_DIR / "ch4_harvard_ssa" / "setup.json").read_bytes()
+    )  # a Ch. 4 reproduction
     res = _run("02_firm_touch_force_control", tmp_path, raw)
     assert res["threshold_kohm"] == 5.0
     assert 3.0 < res["max_free_error_kohm"] < 5.0  # below T (Fig. 4.8)
@@ -49,10 +63,14 @@ def test_nb02_on_a_small_characterization(tmp_path):
     assert len(list((tmp_path / "figures").glob("02_*.png"))) == 4
     (table,) = ledger.tables_of(tmp_path / "02_firm_touch_force_control.ipynb")
     checks = {(r["key"], r["status"]): r for r in table["checks"]}
-    claim = checks[("ch4.threshold_above_free_errors", "reproduced")]  # computed: largest free error < T
+    claim = checks[
+        ("ch4.threshold_above_free_errors", "reproduced")
+    ]  # computed: largest free error < T
     assert f"{res['max_free_error_kohm']:.2f} kΩ" in claim["note"]
     # (4.1) slope at 160 kPa by hand: 2·0.0064·160 + 0.93 = 2.978, not the printed 3.042
-    assert checks[("ch4.curv_free_dmax", "printing error shown")]["reproduced"] == pytest.approx(2.978, abs=1e-9)
+    assert checks[("ch4.curv_free_dmax", "printing error shown")]["reproduced"] == pytest.approx(
+        2.978, abs=1e-9
+    )
     assert checks[("ch4.switch_time_s", "calibrated to it")]["evidence"] == "calibrated"
     assert {"ch4.threshold_kohm", "ch4.Kc", "ch4.Kt"} <= {r["key"] for r in table["inputs"]}
 
@@ -60,8 +78,18 @@ def test_nb02_on_a_small_characterization(tmp_path):
 def test_nb03_on_a_subset_of_the_runs(tmp_path):
     raw = tmp_path / "ch5_small"
     raw.mkdir()
-    keep = ["tracking_down", "tracking_side", "tracking_up", "saturation", "saturation_no_antiwindup",
-            "free_sinusoid_0", "free_sinusoid_1", "free_triangle_0", "touch_light", "touch_firm"]
+    keep = [
+        "tracking_down",
+        "tracking_side",
+        "tracking_up",
+        "saturation",
+        "saturation_no_antiwindup",
+        "free_sinusoid_0",
+        "free_sinusoid_1",
+        "free_triangle_0",
+        "touch_light",
+        "touch_firm",
+    ]
     for name in ("runs.csv", "runs_meta.csv"):
         df = pd.read_csv(RAW_DIR / "ch5_closed_loop" / name, dtype=str, keep_default_na=False)
         df[df["run"].isin(keep)].to_csv(raw / name, index=False)
@@ -73,7 +101,9 @@ def test_nb03_on_a_subset_of_the_runs(tmp_path):
     assert res["impeded_s"] < res["detected_s"]
     assert 0.2 - 1e-9 <= res["detection_delay_s"] <= 0.4 + 1e-9  # one or two samples of h = 0.2 s
     assert res["firm_touch_settle_s"] < res["light_touch_settle_s"]
-    assert res["free_error_by_kc_unit_kohm"]["kpa"] > 33.0 > res["free_error_by_kc_unit_kohm"]["psi"]
+    assert (
+        res["free_error_by_kc_unit_kohm"]["kpa"] > 33.0 > res["free_error_by_kc_unit_kohm"]["psi"]
+    )
     assert len(list((tmp_path / "figures").glob("03_*.png"))) == 5
     # the virtual lab ran Kc = 0.07 PSI/kΩ, zc = 0.955: recovered from the 10-digit logs alone
     assert res["kc_from_logs_psi_per_kohm"] == pytest.approx(0.07, abs=1e-5)
@@ -88,10 +118,16 @@ def test_nb03_on_a_subset_of_the_runs(tmp_path):
     assert spread["sinusoid"] + 10.0 < spread["triangle"]  # the sinusoid's error is the more peaked
     statuses = _ledger_statuses(tmp_path / f"{NB03}.ipynb")
     assert {k for k, s in statuses.items() if s == report.STATUS_DIFFERS} == {
-        "ch5.error_settles_between_corners", "ch5.sinusoid_error_evenly_spread",
-        "ch5.detection_delay_s", "ch5.light_settle_s", "ch5.firm_settle_s"}
+        "ch5.error_settles_between_corners",
+        "ch5.sinusoid_error_evenly_spread",
+        "ch5.detection_delay_s",
+        "ch5.light_settle_s",
+        "ch5.firm_settle_s",
+    }
     assert {k for k, s in statuses.items() if s == report.STATUS_PRINTING_ERROR} == {
-        "ch5.zero_z", "ch5.curv_free_dmin"}
+        "ch5.zero_z",
+        "ch5.curv_free_dmin",
+    }
     assert statuses["ch5.threshold_slightly_above_free"] == report.STATUS_OK
     for key in ("ch5.Kc", "ch5.zc", "ch5.impeded_s", "ch5.detected_s", "ch5.threshold_kohm"):
         assert statuses[key] == report.STATUS_OK, key
@@ -110,16 +146,22 @@ KP, KI_H = 0.002, 0.0015  # PI in bar/mV: u(k) = u(k−1) + (KP + KI_H)·e(k) �
 U_MAX_BAR = 2.0
 LOW_MV, HIGH_MV, PERIOD_S = 40.0, 520.0, 4.0
 THRESHOLD_MV = 60.0  # the on-board detector's threshold (declared in setup.json)
-WALL_MV = 300.0  # the object impedes the bending here: beyond it each step keeps half of the free rise
+WALL_MV = (
+    300.0  # the object impedes the bending here: beyond it each step keeps half of the free rise
+)
 
 
 def _reference(kind: str, t: float) -> float:
     phase = (t / PERIOD_S) % 1.0
-    shape = 0.5 * (1 - math.cos(2 * math.pi * phase)) if kind == "sinusoid" else 1 - abs(2 * phase - 1)
+    shape = (
+        0.5 * (1 - math.cos(2 * math.pi * phase)) if kind == "sinusoid" else 1 - abs(2 * phase - 1)
+    )
     return LOW_MV + (HIGH_MV - LOW_MV) * shape
 
 
-def _simulate(kind: str, seed: int, n: int, *, detector: bool, wall: float | None = None) -> pd.DataFrame:
+def _simulate(
+    kind: str, seed: int, n: int, *, detector: bool, wall: float | None = None
+) -> pd.DataFrame:
     """The loop, sample by sample: measure, PI with clamping, latched |e| > T detector, firm hold."""
     rng = np.random.default_rng(seed)
     a = math.exp(-H_S / TAU_S)
@@ -132,8 +174,18 @@ def _simulate(kind: str, seed: int, n: int, *, detector: bool, wall: float | Non
         e = ref - y
         u = min(max(u1 + (KP + KI_H) * e - KP * e1, 0.0), U_MAX_BAR)
         touch = touch or (detector and abs(e) > THRESHOLD_MV)
-        rows.append({"t_s": t, "ref": ref, "y": y, "error": e, "p_cmd": u, "p_meas": p_meas,
-                     "mode": "firm" if held is not None else "track", "touch": int(touch)})
+        rows.append(
+            {
+                "t_s": t,
+                "ref": ref,
+                "y": y,
+                "error": e,
+                "p_cmd": u,
+                "p_meas": p_meas,
+                "mode": "firm" if held is not None else "track",
+                "touch": int(touch),
+            }
+        )
         if touch and wall is not None and held is None:
             held = ref  # firm hold: keep the reference of the detection sample
         y_free = a * y_true + (1 - a) * GAIN_MV_PER_BAR * p_meas
@@ -152,19 +204,48 @@ RUNS = {  # run → (task, reference kind, seed, samples, detector on, wall)
 
 def _write_your_finger(raw) -> dict:
     raw.mkdir()
-    logs = {name: _simulate(kind, seed, n, detector=det, wall=wall) for name, (_, kind, seed, n, det, wall) in RUNS.items()}
-    samples = pd.concat([log.assign(run=name) for name, log in logs.items()])[["run", *logs["poke_1"].columns]]
+    logs = {
+        name: _simulate(kind, seed, n, detector=det, wall=wall)
+        for name, (_, kind, seed, n, det, wall) in RUNS.items()
+    }
+    samples = pd.concat([log.assign(run=name) for name, log in logs.items()])[
+        ["run", *logs["poke_1"].columns]
+    ]
     samples.to_csv(raw / "runs.csv", index=False, float_format="%.10g")
-    pd.DataFrame([{"run": name, "task": task, "reference_kind": kind, "seed": seed, "period_s": PERIOD_S,
-                   "controller": "pi_bench", "threshold": THRESHOLD_MV if det else ""}
-                  for name, (task, kind, seed, _, det, _) in RUNS.items()]).to_csv(raw / "runs_meta.csv", index=False)
-    setup = {"description": "bench finger, PI on board", "units": {"y": "mV", "p": "bar"}, "h_s": H_S,
-             "actuator": {"p_min": 0.0, "p_max": U_MAX_BAR},
-             "controllers": {"pi_bench": {"num": [KP + KI_H, -KP], "den": [1.0, -1.0], "h_s": H_S,
-                                          "limits": [0.0, U_MAX_BAR], "antiwindup": "clamp"}},
-             "thresholds": {"sinusoid": THRESHOLD_MV}}
+    pd.DataFrame(
+        [
+            {
+                "run": name,
+                "task": task,
+                "reference_kind": kind,
+                "seed": seed,
+                "period_s": PERIOD_S,
+                "controller": "pi_bench",
+                "threshold": THRESHOLD_MV if det else "",
+            }
+            for name, (task, kind, seed, _, det, _) in RUNS.items()
+        ]
+    ).to_csv(raw / "runs_meta.csv", index=False)
+    setup = {
+        "description": "bench finger, PI on board",
+        "units": {"y": "mV", "p": "bar"},
+        "h_s": H_S,
+        "actuator": {"p_min": 0.0, "p_max": U_MAX_BAR},
+        "controllers": {
+            "pi_bench": {
+                "num": [KP + KI_H, -KP],
+                "den": [1.0, -1.0],
+                "h_s": H_S,
+                "limits": [0.0, U_MAX_BAR],
+                "antiwindup": "clamp",
+            }
+        },
+        "thresholds": {"sinusoid": THRESHOLD_MV},
+    }
     (raw / "setup.json").write_text(json.dumps(setup))
-    return {name: pd.read_csv(raw / "runs.csv").query("run == @name") for name in RUNS}  # as written (rounded)
+    return {
+        name: pd.read_csv(raw / "runs.csv").query("run == @name") for name in RUNS
+    }  # as written (rounded)
 
 
 def test_nb03_on_a_finger_of_its_own_without_truth(tmp_path):
@@ -172,10 +253,16 @@ def test_nb03_on_a_finger_of_its_own_without_truth(tmp_path):
     res = _run(NB03, tmp_path, tmp_path / "bench_finger", settle_band=8.0)  # mV: about five noise σ
     free_err = pd.concat([logs[f"calib_{i}"].error for i in range(1, 5)]).abs()
     assert 30.0 < free_err.max() < THRESHOLD_MV  # the generator's design: no false alarm
-    assert res["mode"] == "your finger" and res["units"] == {"y": "mV", "p": "bar"} and res["h_s"] == H_S
+    assert (
+        res["mode"] == "your finger"
+        and res["units"] == {"y": "mV", "p": "bar"}
+        and res["h_s"] == H_S
+    )
     assert res["runs_by_task"] == {"tracking": 1, "saturation": 0, "free": 4, "touch": 1}
     assert res["max_free_error"] == pytest.approx(free_err.max(), rel=1e-9)
-    assert res["selected_threshold"] == pytest.approx(1.1 * free_err.max(), rel=1e-9)  # default margin 0.1
+    assert res["selected_threshold"] == pytest.approx(
+        1.1 * free_err.max(), rel=1e-9
+    )  # default margin 0.1
     assert res["threshold"] == THRESHOLD_MV and res["false_detections_free"] == 0
     assert res["max_replay_error"] < 1e-6  # the declared PI replays the logged commands
     poke = logs["poke_1"]
@@ -185,11 +272,21 @@ def test_nb03_on_a_finger_of_its_own_without_truth(tmp_path):
     assert firm["detected_s"] == pytest.approx(k_T * H_S, abs=1e-9) and firm["touch events"] == 1
     late = poke[poke.t_s >= poke.t_s.iloc[-1] - 2.0]
     assert firm["held_ref"] == pytest.approx(poke.ref.iloc[k_T], rel=1e-9)
-    assert firm["held_p"] == pytest.approx(late.p_meas.mean(), rel=1e-9) and firm["mode after"] == "firm"
+    assert (
+        firm["held_p"] == pytest.approx(late.p_meas.mean(), rel=1e-9)
+        and firm["mode after"] == "firm"
+    )
     final = poke.y[poke.t_s >= poke.t_s.iloc[-1] - 1.0].mean()
-    outside = np.flatnonzero((np.abs(poke.y - final) > 8.0).to_numpy() & (poke.t_s >= k_T * H_S).to_numpy())
-    assert firm["settle_s"] == pytest.approx(poke.t_s.iloc[outside[-1] + 1], abs=1e-9) and firm["settle_s"] > k_T * H_S
-    assert "impeded_s" not in res and "impeded_s" not in firm and res["scoring"].startswith("skipped")
+    outside = np.flatnonzero(
+        (np.abs(poke.y - final) > 8.0).to_numpy() & (poke.t_s >= k_T * H_S).to_numpy()
+    )
+    assert (
+        firm["settle_s"] == pytest.approx(poke.t_s.iloc[outside[-1] + 1], abs=1e-9)
+        and firm["settle_s"] > k_T * H_S
+    )
+    assert (
+        "impeded_s" not in res and "impeded_s" not in firm and res["scoring"].startswith("skipped")
+    )
     assert "free_error_by_kc_unit_kohm" not in res and "kc_from_logs_psi_per_kohm" not in res
     sweep = logs["sweep_a"]  # the ramp measure on a finger the repository never simulated
     phase = sweep.t_s.to_numpy() / (PERIOD_S / 2)
@@ -198,9 +295,17 @@ def test_nb03_on_a_finger_of_its_own_without_truth(tmp_path):
     assert res["tracking_ramps_settled"] == [sum(m <= 8.0 for m in medians), 3]
     assert ledger.tables_of(tmp_path / f"{NB03}.ipynb") == []  # a finger of its own: no ledger
     figures = sorted(p.name for p in (tmp_path / "figures").glob("03_*.png"))
-    assert figures == ["03_fig5_6abc_tracking.png", "03_fig5_7_light_firm_touch.png", "03_fig5_7b_error_distributions.png"]
+    assert figures == [
+        "03_fig5_6abc_tracking.png",
+        "03_fig5_7_light_firm_touch.png",
+        "03_fig5_7b_error_distributions.png",
+    ]
     text = (tmp_path / f"{NB03}.ipynb").read_text()
-    for note in ("saturation section skipped", "not scored (skipped)", "the checks of the printed Eq. (5.7) are skipped"):
+    for note in (
+        "saturation section skipped",
+        "not scored (skipped)",
+        "the checks of the printed Eq. (5.7) are skipped",
+    ):
         assert note in text
 
 

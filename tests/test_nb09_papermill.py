@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 
-import numpy as np
 import papermill as pm
 import pytest
 from scipy import stats
@@ -20,25 +19,50 @@ T_SINE = 9.0  # mV, the finger's declared threshold for its sinusoid
 def finger_setup() -> dict:
     """A first-order finger read in mV (G = 0.8/(z − 0.9), h = 0.1 s) under a PI controller, in bar."""
     pi = DiscreteController([0.15, -0.12], [1.0, -1.0], 0.1, u_min=0.0, u_max=3.0)
-    return {"description": "test finger, first order, mV and bar", "units": {"y": "mV", "p": "bar"}, "h_s": 0.1,
-            "actuator": {"p_min": 0.0, "p_max": 3.0}, "controllers": {"pi": to_entry(pi)},
-            "thresholds": {"sinusoid": T_SINE},
-            "references": {"sinusoid": {"low": 5.0, "high": 20.0, "period_s": 3.0, "lead_in_s": 1.0}},
-            "extra": {"plant": {"num": [0.8], "den": [1.0, -0.9], "h_s": 0.1},
-                      "noise": {"noise_std": 0.6, "ripple_inflate_kpa": 0.0, "ripple_deflate_kpa": 0.0},
-                      "contact_rate_kohm_s": {"sinusoid": 0.0}}}
+    return {
+        "description": "test finger, first order, mV and bar",
+        "units": {"y": "mV", "p": "bar"},
+        "h_s": 0.1,
+        "actuator": {"p_min": 0.0, "p_max": 3.0},
+        "controllers": {"pi": to_entry(pi)},
+        "thresholds": {"sinusoid": T_SINE},
+        "references": {"sinusoid": {"low": 5.0, "high": 20.0, "period_s": 3.0, "lead_in_s": 1.0}},
+        "extra": {
+            "plant": {"num": [0.8], "den": [1.0, -0.9], "h_s": 0.1},
+            "noise": {"noise_std": 0.6, "ripple_inflate_kpa": 0.0, "ripple_deflate_kpa": 0.0},
+            "contact_rate_kohm_s": {"sinusoid": 0.0},
+        },
+    }
 
 
 def run(tmp_path, setup: dict, **extra):
     raw = tmp_path / "my_finger"
     raw.mkdir(exist_ok=True)
     (raw / "setup.json").write_text(json.dumps(setup))
-    parameters = {"raw_dir": str(raw), "processed_dir": str(tmp_path / "processed"), "figures_dir": str(tmp_path / "figures"),
-                  "smoke": False, "runs": 300, "contact_runs": 100, "chunk_runs": 150, "workers": 2, "fingers": 3,
-                  "duration_s": 12.0, "settled_after_s": 3.0, "contact_window_s": [5.0, 10.0], "operating_points": 6}
+    parameters = {
+        "raw_dir": str(raw),
+        "processed_dir": str(tmp_path / "processed"),
+        "figures_dir": str(tmp_path / "figures"),
+        "smoke": False,
+        "runs": 300,
+        "contact_runs": 100,
+        "chunk_runs": 150,
+        "workers": 2,
+        "fingers": 3,
+        "duration_s": 12.0,
+        "settled_after_s": 3.0,
+        "contact_window_s": [5.0, 10.0],
+        "operating_points": 6,
+    }
     parameters.update(extra)
-    pm.execute_notebook(NOTEBOOK, tmp_path / "out.ipynb", kernel_name="python3", cwd=str(ROOT), progress_bar=False,
-                        parameters=parameters)
+    pm.execute_notebook(
+        NOTEBOOK,
+        tmp_path / "out.ipynb",
+        kernel_name="python3",
+        cwd=str(ROOT),
+        progress_bar=False,
+        parameters=parameters,
+    )
     return json.loads((tmp_path / "processed" / "09_monte_carlo_detection.json").read_text())
 
 
@@ -51,16 +75,26 @@ def test_monte_carlo_on_a_finger_of_its_own(tmp_path):
     assert fa["ci_low"] == pytest.approx(lo) and fa["ci_high"] == pytest.approx(hi)
     # the textbook ARLs (Montgomery, Table 9.3), independent of the notebook's computation
     assert res["cusum_arl"]["ARL0 two-sided, h = 4"]["Markov chain"] == pytest.approx(168, rel=0.01)
-    assert res["cusum_arl"]["ARL1 one-sided, 1 sigma shift, h = 4"]["Markov chain"] == pytest.approx(8.38, rel=0.01)
+    assert res["cusum_arl"]["ARL1 one-sided, 1 sigma shift, h = 4"][
+        "Markov chain"
+    ] == pytest.approx(8.38, rel=0.01)
     # the residual of a first-order loop with equation noise 0.6 mV has about that spread
     assert 0.3 < res["residual_sigma"]["sinusoid"] < 1.5
-    rows = [r for r in res["thresholds_at_rate"] if r["detector"] == "fixed" and r["alpha"] in (0.01, 0.001)]
+    rows = [
+        r
+        for r in res["thresholds_at_rate"]
+        if r["detector"] == "fixed" and r["alpha"] in (0.01, 0.001)
+    ]
     assert rows[0]["estimate"] <= rows[1]["estimate"]
     curves = [c for c in res["operating_curves"] if c["detector"] == "fixed"]
     assert len(curves) == 6 and all(0 <= c["missed"] <= 1 for c in curves)
     assert len(res["fabrication"]) == 3
     figures = {p.name for p in (tmp_path / "figures").glob("*.png")}
-    assert {"09_free_error_maxima.png", "09_delay_vs_false_alarm.png", "09_fabrication_sweep.png"} <= figures
+    assert {
+        "09_free_error_maxima.png",
+        "09_delay_vs_false_alarm.png",
+        "09_fabrication_sweep.png",
+    } <= figures
     assert not (ROOT / "data" / "processed" / "my_finger").exists()
     assert ledger.tables_of(tmp_path / "out.ipynb") == []  # a finger of its own: no ledger table
 
@@ -68,7 +102,10 @@ def test_monte_carlo_on_a_finger_of_its_own(tmp_path):
 def test_a_setup_without_the_finger_model_names_what_is_missing(tmp_path):
     setup = finger_setup()
     del setup["extra"]["noise"]
-    with pytest.raises(pm.PapermillExecutionError, match=r"setup.json: simulating the declared finger needs \['noise'\]"):
+    with pytest.raises(
+        pm.PapermillExecutionError,
+        match=r"setup.json: simulating the declared finger needs \['noise'\]",
+    ):
         run(tmp_path, setup)
 
 
