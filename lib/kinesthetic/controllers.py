@@ -155,10 +155,10 @@ class DiscreteController:
             raise ValueError(f"DiscreteController.step: error={error!r} is not finite")
         v = self.num[0] * e + float(self.num[1:] @ self._e) - float(self.den[1:] @ self._u)
         u = min(max(v, self.u_min), self.u_max)
-        if self.order:
-            self._u = np.roll(self._u, 1)
+        if self.order:  # shift the histories by one sample in place (numpy copies overlapping slices)
+            self._u[1:] = self._u[:-1]
             self._u[0] = u if self.antiwindup else v
-            self._e = np.roll(self._e, 1)
+            self._e[1:] = self._e[:-1]
             self._e[0] = e
         self.u_last = u
         return u
