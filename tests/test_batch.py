@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import contextlib
+import io
 import json
 
 import pytest
@@ -47,15 +49,14 @@ def test_duplicate_names_and_bad_functions_are_refused(client, tmp_path):
     assert man[0]["status"] == "failed" and "package.module:function" in man[0]["error"]
 
 
-def _kinesthetic(*args):
-    import os
-    import subprocess
-    import sys
+def _kinesthetic(*args) -> tuple[int, str]:
+    """``python -m kinesthetic ARGS`` called in this process (its exit status and stderr): the
+    workers already hold the imports, and no interpreter starts per command."""
+    from kinesthetic.__main__ import main
 
-    from kinesthetic.paths import ROOT
-
-    return subprocess.run([sys.executable, "-m", "kinesthetic", *map(str, args)], cwd=ROOT, capture_output=True,
-                          text=True, env={**os.environ, "MPLBACKEND": "Agg"})
+    with contextlib.redirect_stderr(io.StringIO()) as err:
+        code = main([str(a) for a in args])
+    return code, err.getvalue()
 
 
 def test_the_batch_command_runs_the_chain_over_datasets_on_a_given_scheduler(client, tmp_path):
@@ -72,7 +73,7 @@ def test_the_batch_command_runs_the_chain_over_datasets_on_a_given_scheduler(cli
     out = tmp_path / "out"
     done = _kinesthetic("batch", "run", tmp_path / "finger_a", tmp_path / "finger_b", "--out", out,
                         "--scheduler", client.scheduler.address)
-    assert done.returncode == 0, done.stderr[-2000:]
+    assert done[0] == 0, done[1][-2000:]
     for name, slope in (("finger_a", 0.9), ("finger_b", 1.3)):
         result = json.loads((out / name / "result.json").read_text())
         assert [n["status"] for n in result["notebooks"] if n["name"].startswith("01")] == ["ok"]
@@ -94,9 +95,9 @@ def test_the_montecarlo_command_on_a_given_scheduler(client, tmp_path):
     (tmp_path / "finger" / "setup.json").write_text(json.dumps(setup))
     done = _kinesthetic("batch", "montecarlo", tmp_path / "finger", "--runs", 300, "--chunk", 100, "--duration", 12,
                         "--settled", 3, "--out", tmp_path / "mc", "--scheduler", client.scheduler.address)
-    assert done.returncode == 0, done.stderr[-2000:]
+    assert done[0] == 0, done[1][-2000:]
     study = json.loads((tmp_path / "mc" / "montecarlo.json").read_text())["study"]["sinusoid"]
     assert study["runs"] == 300 and study["rate"] == pytest.approx(study["alarms"] / 300)
     assert len(list((tmp_path / "mc" / "items").iterdir())) == 3
     bad = _kinesthetic("batch", "montecarlo", tmp_path, "--runs", 10)  # no setup.json there
-    assert bad.returncode == 2 and "simulating the declared finger needs" in bad.stderr
+    assert bad[0] == 2 and "simulating the declared finger needs" in bad[1]

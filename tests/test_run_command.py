@@ -155,7 +155,10 @@ def chain_run(octo, tmp_path_factory):
         pytest.skip("no applicable notebook is converted to run on user data yet")
     before = _digests(octo)
     out = tmp_path_factory.mktemp("results") / "octo"
-    proc = kinesthetic("run", octo, "--out", out, "--no-progress", "--only", ",".join(only), cwd=tmp_path_factory.getbasetemp())
+    # published []: notebook 05 tunes the octo plant only (the dissertation's published plants are
+    # notebook 05's own tests); it also takes a list parameter through the command's YAML cast
+    proc = kinesthetic("run", octo, "--out", out, "--no-progress", "--only", ",".join(only), "-p", "published", "[]",
+                       cwd=tmp_path_factory.getbasetemp())
     return {"proc": proc, "out": out, "only": only, "before": before, "steps": steps}
 
 
@@ -167,20 +170,28 @@ def test_the_rule_picks_the_notebooks_this_folder_allows(octo):
     assert "reproduces 'ch4'" in reasons["02"] and "raster" in reasons["08"]
 
 
-def test_a_parameter_typo_stops_before_any_notebook_runs(octo, tmp_path):
+def test_a_parameter_typo_stops_before_any_notebook_runs(octo, tmp_path, capsys):
+    """The command's checks, called in this process (no interpreter start per case; the chain run
+    above goes through ``python -m kinesthetic``): exit status 2 and the message on stderr."""
+    from kinesthetic.__main__ import main
+
+    def run(*args) -> tuple[int, str]:
+        code = main(["run", *map(str, args)])
+        return code, capsys.readouterr().err
+
     out = tmp_path / "typo"
-    proc = kinesthetic("run", octo, "--out", out, "-p", "max_ordr", "3", cwd=tmp_path)
-    assert proc.returncode == 2
-    assert "unknown parameter 'max_ordr'" in proc.stderr and "accepted:" in proc.stderr
-    bad_type = kinesthetic("run", octo, "--out", out, "-p", "confidence", "high", cwd=tmp_path)
-    assert bad_type.returncode == 2 and "parameter 'confidence'" in bad_type.stderr and "must be float" in bad_type.stderr
-    given = kinesthetic("run", octo, "--out", out, "-p", "raw_dir", "elsewhere", cwd=tmp_path)
-    assert given.returncode == 2 and "'raw_dir' is set by the command" in given.stderr
+    code, err = run(octo, "--out", out, "-p", "max_ordr", "3")
+    assert code == 2
+    assert "unknown parameter 'max_ordr'" in err and "accepted:" in err
+    code, err = run(octo, "--out", out, "-p", "confidence", "high")
+    assert code == 2 and "parameter 'confidence'" in err and "must be float" in err
+    code, err = run(octo, "--out", out, "-p", "raw_dir", "elsewhere")
+    assert code == 2 and "'raw_dir' is set by the command" in err
     mine = tmp_path / "my_notes"
     mine.mkdir()
     (mine / "notes.txt").write_text("not a run")
-    refused = kinesthetic("run", octo, "--out", mine, "--dry-run", cwd=tmp_path)
-    assert refused.returncode == 2 and "not the output of an earlier run" in refused.stderr
+    code, err = run(octo, "--out", mine, "--dry-run")
+    assert code == 2 and "not the output of an earlier run" in err
     mine.joinpath("notes.txt").unlink()
     mine.rmdir()
     assert sorted(p.name for p in tmp_path.iterdir()) == []  # no output, no partial folder: nothing ran
@@ -213,6 +224,7 @@ def test_the_manifest_records_inputs_versions_and_commit(chain_run, octo):
     assert manifest["git"] is None or re.fullmatch(r"[0-9a-f]{40}", manifest["git"]["commit"])
     ran = [r for r in manifest["notebooks"] if r["status"] == "ok"]
     assert all(r["parameters"]["raw_dir"] == str(octo) for r in ran)
+    assert [r["parameters"].get("published") for r in ran if r["name"].startswith("05")] == [[]]  # -p, YAML-cast
 
 
 def test_the_user_folder_is_untouched_and_no_shipped_dataset_leaks_into_the_output(chain_run, octo):
@@ -251,7 +263,9 @@ def test_the_identified_model_and_its_controller(chain_run):
         assert (out / target).is_file(), target  # every link of the summary resolves
 
 
-def test_a_failing_notebook_stops_the_chain_and_leaves_the_output_as_it_was(tmp_path):
+def test_a_failing_notebook_stops_the_chain_and_leaves_the_output_as_it_was(tmp_path, capsys):
+    from kinesthetic.__main__ import main
+
     raw = tmp_path / "broken_finger"
     raw.mkdir()
     df = _characterization(np.random.default_rng(1))
@@ -261,9 +275,10 @@ def test_a_failing_notebook_stops_the_chain_and_leaves_the_output_as_it_was(tmp_
     out.mkdir()
     (out / "earlier.txt").write_text("an earlier complete run")
     (out / "manifest.json").write_text("{}")
-    proc = kinesthetic("run", raw, "--out", out, "--no-progress", cwd=tmp_path)
-    assert proc.returncode == 1
-    assert "notebook 01_static_fits_lyapunov failed" in proc.stderr and "R_curv_kohm" in proc.stderr
+    code = main(["run", str(raw), "--out", str(out), "--no-progress"])  # in this process: no interpreter start
+    err = capsys.readouterr().err
+    assert code == 1
+    assert "notebook 01_static_fits_lyapunov failed" in err and "R_curv_kohm" in err
     assert sorted(p.name for p in out.iterdir()) == ["earlier.txt", "manifest.json"]
     failed = tmp_path / "out.failed"
     assert (failed / "notebooks" / "01_static_fits_lyapunov.ipynb").is_file()
