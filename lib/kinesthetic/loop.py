@@ -190,7 +190,10 @@ def _log_optional(optional: dict[str, list], truth: dict, extra: Sequence[str], 
             raise KeyError(f"run_loop(extra_truth): plant.truth has no key {key!r}; has {sorted(truth)}")
         values[key] = float(truth[key])
     for c, v in values.items():
-        optional.setdefault(c, [math.nan] * k).append(v)
+        column = optional.get(c)
+        if column is None:  # first value of this column: NaN for the k samples before it
+            column = optional[c] = [math.nan] * k
+        column.append(v)
 
 
 def settling_time(t: Sequence[float], y: Sequence[float], band: float, *, t_from: float = 0.0,
