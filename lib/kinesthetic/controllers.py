@@ -28,9 +28,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
-import control as ct
 import numpy as np
+
+if TYPE_CHECKING:  # python-control is imported where it is used: Monte Carlo workers only step controllers
+    import control as ct
 
 __all__ = [
     "DiscreteController",
@@ -165,6 +168,8 @@ class DiscreteController:
 
     def transfer_function(self) -> ct.TransferFunction:
         """D(z) as a python-control TransferFunction with dt."""
+        import control as ct
+
         return ct.tf(self.num, self.den, self.dt)
 
     def __repr__(self) -> str:
@@ -256,6 +261,8 @@ def curvature_controller_s(Kc: float, zc: float) -> ct.TransferFunction:
     Dissertation: §4.4.1 Eq. (4.11), §5.3.1 Eq. (5.6).
     Used in: notebooks/02_firm_touch_force_control.ipynb, notebooks/03_touch_detection_curvature_only.ipynb.
     """
+    import control as ct
+
     return ct.tf([Kc, Kc * zc], [1.0, 0.0, 0.0])
 
 
@@ -265,6 +272,8 @@ def force_controller_s(Kt: float, zt: float) -> ct.TransferFunction:
     Dissertation: §4.4.2 Eq. (4.13)–(4.14).
     Used in: notebooks/02_firm_touch_force_control.ipynb.
     """
+    import control as ct
+
     return ct.tf([Kt, Kt * zt], [1.0, 0.0])
 
 
@@ -304,6 +313,8 @@ def discretize(
         raise ValueError(f"discretize(method={method!r}): expected one of {sorted(methods)}")
     if not (dt > 0):
         raise ValueError(f"discretize(dt={dt!r}): expected a positive sample time in s")
+    import control as ct
+
     sys_d = ct.sample_system(sys_c, dt, method=methods[method])
     num = np.asarray(sys_d.num[0][0], dtype=float)
     den = np.asarray(sys_d.den[0][0], dtype=float)

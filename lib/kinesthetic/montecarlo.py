@@ -12,7 +12,9 @@ and the chunks of simulated runs a cluster computes.
   order statistic that bounds it at a stated confidence (binomial count of exceedances).
 - :func:`free_maxima_chunk`, :func:`contact_delays_chunk`: one chunk of simulated runs of the
   ARX finger (:func:`kinesthetic.batch_sim.simulate_arx_runs`), a work item of
-  :mod:`kinesthetic.batch`; pure functions of a JSON job and a chunk index.
+  :mod:`kinesthetic.batch`; pure functions of a JSON job and a chunk index. They need numpy only:
+  python-control and scipy.stats are imported by the functions that use them, so a cluster
+  worker that computes chunks starts without them.
 
 Dissertation: §6.4.2, §7.5.2 (false-alarm rates of the threshold; beyond the paper).
 Used in: notebooks/09_monte_carlo_detection.ipynb.
@@ -23,9 +25,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 
-import control as ct
 import numpy as np
-from scipy import stats
 
 from kinesthetic.batch_sim import simulate_arx_runs
 from kinesthetic.controllers import from_entry
@@ -40,6 +40,8 @@ PILOT_CHUNK = 10**6  #: the chunk index of the pilot runs that set the CUSUM's �
 
 
 def _one_sided_arl(h: float, k: float, mu: float, states: int) -> float:
+    from scipy import stats
+
     w = 2.0 * h / (2 * states - 1)
     centre = np.arange(states) * w
     upper = (np.arange(states) + 0.5) * w  # cell j = ((j − ½)w, (j + ½)w], cell 0 = [0, ½w]
@@ -100,6 +102,8 @@ def threshold_at_rate(run_maxima: Sequence[float], alpha: float, confidence: flo
         raise ValueError(f"threshold_at_rate(alpha={alpha!r}, confidence={confidence!r}) on {m} runs: "
                          "need runs, alpha and confidence in (0, 1)")
     estimate = float(top[min(int(math.floor(alpha * m)), m - 1)])
+    from scipy import stats
+
     counts = np.arange(m + 1)
     ok = np.flatnonzero(stats.binom.cdf(counts, m, alpha) <= 1 - confidence)
     bound = float(top[ok[-1]]) if ok.size and ok[-1] < m else None
@@ -149,6 +153,8 @@ def jobs_from_setup(setup, *, duration_s: float, settled_after_s: float, seed: i
         KeyError: naming setup.json and what it lacks (``extra.plant``, ``extra.noise``, a
             controller, a kind with threshold and reference).
     """
+    import control as ct
+
     from kinesthetic.controllers import from_entry as build
     from kinesthetic.residual_detectors import error_transfer_function, predicted_error
 
@@ -247,6 +253,8 @@ def free_run_study(setup, *, runs: int, chunk: int, out_dir, client=None, schedu
     Dask cluster (:func:`kinesthetic.batch.run_items` into ``out_dir``): per kind the per-run
     false-alarm rate of the declared threshold with its Clopper–Pearson interval, and the fixed
     detector's thresholds at ``rates`` (:func:`threshold_at_rate`)."""
+    from scipy import stats
+
     from kinesthetic import batch
 
     jobs = jobs_from_setup(setup, duration_s=duration_s, settled_after_s=settled_after_s, seed=seed,
