@@ -26,7 +26,7 @@ $(STAMP): environment.txt pyproject.toml
 ## test: library unit tests, papermill tests, nbval over the committed notebooks (smoke mode), JupyterLab in
 ## headless Chromium; test files spread over the CPUs (conftest.py groups each file on one worker, in order)
 test: setup
-	KINESTHETIC_SMOKE=1 MPLBACKEND=Agg $(SERIAL_BLAS) $(BIN)/python -m pytest -n $(WORKERS) --dist loadgroup \
+	KINESTHETIC_SMOKE=1 MPLBACKEND=Agg $(SERIAL_BLAS) $(BIN)/python -m pytest -n $(WORKERS) --dist loadgroup --no-loadscope-reorder \
 	    --durations=15 -rfEs --nbval-lax --nbval-current-env --nbval-cell-timeout=600 -q tests notebooks
 
 ## reproduce: the command a user runs on a finger (python -m kinesthetic run), over each shipped dataset →

@@ -5,6 +5,35 @@ import pytest
 # notebook 05 tunes the models notebook 04 writes into the same processed_dir: one worker, in order
 CHAINED_NOTEBOOKS = ("04_arx_identification.ipynb", "05_root_locus_tuning.ipynb")
 
+# xdist groups that take longest (summed seconds of `--durations=0` on 2 workers, longest first):
+# they are handed out first, so that the last group to finish is a short one (longest processing
+# time first; `make test` passes --no-loadscope-reorder so the queue follows this order). A group
+# not listed keeps its collection order after these. The order changes speed only, never results.
+LONGEST_FIRST = (
+    "test_run_command.py",  # 110 s: the chain 01→04→05→03→06→07 on a generated finger
+    "test_nb02_nb03_papermill.py",  # 108 s
+    "test_nb04_papermill.py",  # 88 s
+    "test_nb01_papermill.py",  # 82 s
+    "test_lab_browser.py",  # 78 s
+    "test_chain_ch6.py",  # 69 s
+    "chain_04_05",  # nbval 04 + 05
+    "test_nb06_papermill.py",  # 65 s
+    "test_nb05_papermill.py",  # 64 s
+    "test_batch.py",
+    "test_nb09_papermill.py",  # 49 s
+    "test_virtual_lab_ch7_maps.py",  # 36 s
+    "02_firm_touch_force_control.ipynb",  # nbval, 35 s
+    "test_nb07_your_finger.py",  # 34 s
+    "test_virtual_lab_ch6_free_errors.py",  # 30 s
+    "test_nb08_your_finger.py",  # 26 s
+    "09_monte_carlo_detection.ipynb",  # nbval, 25 s
+    "test_nb08_papermill.py",  # 24 s
+    "01_static_fits_lyapunov.ipynb",  # nbval, 23 s
+    "08_workspace_mapping.ipynb",  # nbval, 18 s
+    "test_nb07_papermill.py",  # 16 s
+    "test_tuning.py",  # 15 s
+)
+
 
 def pytest_collectstart(collector):
     # nbval: never compare stderr (warnings) or HTML reprs (they change between library versions)
@@ -12,9 +41,16 @@ def pytest_collectstart(collector):
         collector.skip_compare += ("stderr", "text/html", "image/png")
 
 
+def _group(item) -> str:
+    name = item.path.name
+    return "chain_04_05" if name in CHAINED_NOTEBOOKS else name
+
+
 def pytest_collection_modifyitems(config, items):
     # pytest-xdist --dist loadgroup: every file's items go to one worker in collection order (an
     # nbval notebook's cells must), and notebooks 04 and 05 share a worker so that 04 runs first
     for item in items:
-        name = item.path.name
-        item.add_marker(pytest.mark.xdist_group("chain_04_05" if name in CHAINED_NOTEBOOKS else name))
+        item.add_marker(pytest.mark.xdist_group(_group(item)))
+    # the longest groups first; a stable sort keeps each group's items in their collection order
+    rank = {group: i for i, group in enumerate(LONGEST_FIRST)}
+    items.sort(key=lambda item: rank.get(_group(item), len(rank)))
