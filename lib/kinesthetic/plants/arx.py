@@ -112,9 +112,11 @@ class ArxFinger:
         sd = self.ripple_inflate_kpa if p_cmd >= self._p_cmd_prev else self.ripple_deflate_kpa
         ripple = float(self.rng.normal(0.0, sd)) if sd > 0 else 0.0
         e = float(self.rng.normal(0.0, self.noise_std)) if self.noise_std > 0 else 0.0
-        self._u = np.concatenate([[p_cmd + ripple], self._u[:-1]])
+        self._u[1:] = self._u[:-1]  # histories shifted by one sample in place
+        self._u[0] = p_cmd + ripple
         y_new = float(-self.A[1:] @ self._y + self.B @ self._u + e)
-        self._y = np.concatenate([[y_new], self._y[:-1]])
+        self._y[1:] = self._y[:-1]
+        self._y[0] = y_new
         self._p_lag = p_cmd + (self._p_lag - p_cmd) * self._lag
         self._p_cmd_prev = p_cmd
         self.truth = {"contact": False, "p_meas": self._p_lag + ripple, "p_cmd": p_cmd, "e": e}
