@@ -26,15 +26,16 @@ $(STAMP): environment.txt pyproject.toml
 ## test: library unit tests, papermill tests, nbval over the committed notebooks (smoke mode), JupyterLab in
 ## headless Chromium; test files spread over the CPUs (conftest.py groups each file on one worker, in order)
 test: setup
-	KINESTHETIC_SMOKE=1 MPLBACKEND=Agg $(SERIAL_BLAS) $(BIN)/python -m pytest -n $(WORKERS) --dist loadgroup --no-loadscope-reorder \
-	    --durations=15 -rfEs --nbval-lax --nbval-current-env --nbval-cell-timeout=600 -q tests notebooks
+	KINESTHETIC_SMOKE=1 MPLBACKEND=Agg $(SERIAL_BLAS) $(BIN)/python -m pytest -n $(WORKERS) \
+	    --dist loadgroup --no-loadscope-reorder --durations=15 -rfEs --nbval-lax --nbval-current-env --nbval-cell-timeout=600 -q tests notebooks
 
 ## reproduce: the command a user runs on a finger (python -m kinesthetic run), over each shipped dataset →
 ## runs/<dataset>/ (summary.md, manifest.json, processed/, figures/, notebooks/); $(JOBS) datasets at a time,
 ## the longest first. ch6_free_errors, ch7_contact and ch7_maps come in as the notebooks' "auto" secondary datasets.
-## Order: serial seconds measured on 2 cores (124, 103, 91, 83, 72, 37, 26 s): make -j2 starts them in this order,
-## so the two queues end within a few seconds of each other (longest processing time first).
-REPRODUCE := ch6_multilink ch4_harvard_ssa realistic_finger ch7_free_motion ch7_soft_finger ch5_fingers ch5_closed_loop
+## Order: serial seconds measured on 2 cores (124, 103, 91, 83, 72, 37, 26 s); make -j2 starts them in
+## this order, so the two queues end within a few seconds of each other (longest processing time first).
+REPRODUCE := ch6_multilink ch4_harvard_ssa realistic_finger ch7_free_motion ch7_soft_finger \
+             ch5_fingers ch5_closed_loop
 ARGS_realistic_finger := -p resample_jitter 0.1 -p offsets linear
 
 reproduce: setup

@@ -157,8 +157,8 @@ def chain_run(octo, tmp_path_factory):
     out = tmp_path_factory.mktemp("results") / "octo"
     # published []: notebook 05 tunes the octo plant only (the dissertation's published plants are
     # notebook 05's own tests); it also takes a list parameter through the command's YAML cast
-    proc = kinesthetic("run", octo, "--out", out, "--no-progress", "--only", ",".join(only), "-p", "published", "[]",
-                       cwd=tmp_path_factory.getbasetemp())
+    proc = kinesthetic("run", octo, "--out", out, "--no-progress", "--only", ",".join(only),
+                       "-p", "published", "[]", cwd=tmp_path_factory.getbasetemp())
     return {"proc": proc, "out": out, "only": only, "before": before, "steps": steps}
 
 
@@ -224,7 +224,8 @@ def test_the_manifest_records_inputs_versions_and_commit(chain_run, octo):
     assert manifest["git"] is None or re.fullmatch(r"[0-9a-f]{40}", manifest["git"]["commit"])
     ran = [r for r in manifest["notebooks"] if r["status"] == "ok"]
     assert all(r["parameters"]["raw_dir"] == str(octo) for r in ran)
-    assert [r["parameters"].get("published") for r in ran if r["name"].startswith("05")] == [[]]  # -p, YAML-cast
+    published = [r["parameters"].get("published") for r in ran if r["name"].startswith("05")]
+    assert published == [[]]  # -p published [], cast from YAML
 
 
 def test_the_user_folder_is_untouched_and_no_shipped_dataset_leaks_into_the_output(chain_run, octo):
@@ -275,7 +276,7 @@ def test_a_failing_notebook_stops_the_chain_and_leaves_the_output_as_it_was(tmp_
     out.mkdir()
     (out / "earlier.txt").write_text("an earlier complete run")
     (out / "manifest.json").write_text("{}")
-    code = main(["run", str(raw), "--out", str(out), "--no-progress"])  # in this process: no interpreter start
+    code = main(["run", str(raw), "--out", str(out), "--no-progress"])  # in this process
     err = capsys.readouterr().err
     assert code == 1
     assert "notebook 01_static_fits_lyapunov failed" in err and "R_curv_kohm" in err

@@ -32,7 +32,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-if TYPE_CHECKING:  # python-control is imported where it is used: Monte Carlo workers only step controllers
+# python-control is imported where it is used: Monte Carlo workers only step controllers
+if TYPE_CHECKING:
     import control as ct
 
 __all__ = [
@@ -158,7 +159,7 @@ class DiscreteController:
             raise ValueError(f"DiscreteController.step: error={error!r} is not finite")
         v = self.num[0] * e + float(self.num[1:] @ self._e) - float(self.den[1:] @ self._u)
         u = min(max(v, self.u_min), self.u_max)
-        if self.order:  # shift the histories by one sample in place (numpy copies overlapping slices)
+        if self.order:  # histories shifted by one sample in place (numpy copies overlapping slices)
             self._u[1:] = self._u[:-1]
             self._u[0] = u if self.antiwindup else v
             self._e[1:] = self._e[:-1]
