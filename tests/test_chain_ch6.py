@@ -24,15 +24,16 @@ ZETA_MIN, SETTLING_S = 0.707, 1.5
 
 @pytest.fixture(scope="module")
 def chain(tmp_path_factory):
+    # the executed notebooks are written once at the end, not at each cell's start and end
     tmp = tmp_path_factory.mktemp("chain_ch6")
     processed, figures = tmp / "p", tmp / "f"
     pm.execute_notebook(ROOT / "notebooks" / "04_arx_identification.ipynb", tmp / "nb04.ipynb", kernel_name="python3",
-                        cwd=str(tmp), progress_bar=False,
+                        cwd=str(tmp), progress_bar=False, request_save_on_cell_execute=False,
                         parameters={"raw_dir": str(RAW), "processed_dir": str(processed), "figures_dir": str(figures),
                                     "paper_model": "none", "selection": "rule",
                                     "offsets": "none"})  # §6.3 as published: no offset removed, the 1 % rule's order, then reduced
     pm.execute_notebook(ROOT / "notebooks" / "05_root_locus_tuning.ipynb", tmp / "nb05.ipynb", kernel_name="python3",
-                        cwd=str(tmp), progress_bar=False,
+                        cwd=str(tmp), progress_bar=False, request_save_on_cell_execute=False,
                         parameters={"raw_dir": str(RAW), "processed_dir": str(processed), "figures_dir": str(figures),
                                     "spec": {"zeta_min": ZETA_MIN, "settling_s": SETTLING_S}, "published": []})
     ident = json.loads((processed / "04_arx_identification.json").read_text())
