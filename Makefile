@@ -32,9 +32,9 @@ test: setup
 ## reproduce: the command a user runs on a finger (python -m kinesthetic run), over each shipped dataset →
 ## runs/<dataset>/ (summary.md, manifest.json, processed/, figures/, notebooks/); $(JOBS) datasets at a time,
 ## the longest first. ch6_free_errors, ch7_contact and ch7_maps come in as the notebooks' "auto" secondary datasets.
-## Order: serial seconds measured on 2 cores (124, 103, 91, 83, 72, 37, 26 s); make -j2 starts them in
-## this order, so the two queues end within a few seconds of each other (longest processing time first).
-REPRODUCE := ch6_multilink ch4_harvard_ssa realistic_finger ch7_free_motion ch7_soft_finger \
+## Order: the datasets' seconds when run two at a time on 2 cores (about 107, 91, 78, 61, 64, 37, 26 s);
+## make -j2 starts them in this order, so that its two queues end within seconds of each other.
+REPRODUCE := ch6_multilink realistic_finger ch7_free_motion ch4_harvard_ssa ch7_soft_finger \
              ch5_fingers ch5_closed_loop
 ARGS_realistic_finger := -p resample_jitter 0.1 -p offsets linear
 
