@@ -23,9 +23,11 @@ $(STAMP): environment.txt pyproject.toml
 	$(PIP) install --no-compile --no-deps -e .
 	touch $(STAMP)
 
-## test: library unit tests, papermill tests, nbval over the committed notebooks (smoke mode), JupyterLab in
+## test: ruff (check, format --check), then library unit tests, papermill tests, nbval over the committed notebooks (smoke mode), JupyterLab in
 ## headless Chromium; test files spread over the CPUs (conftest.py groups each file on one worker, in order)
 test: setup
+	$(BIN)/ruff check
+	$(BIN)/ruff format --check
 	KINESTHETIC_SMOKE=1 MPLBACKEND=Agg $(SERIAL_BLAS) $(BIN)/python -m pytest -n $(WORKERS) \
 	    --dist loadgroup --no-loadscope-reorder --durations=15 -rfEs --nbval-lax --nbval-current-env --nbval-cell-timeout=600 -q tests notebooks
 

@@ -1,6 +1,16 @@
 """pytest configuration shared by the unit tests and nbval."""
 
+import functools
+
+import papermill
 import pytest
+
+# The tests read an executed notebook only once it has finished: papermill need not rewrite it at
+# every cell's start and end (1–3 s CPU per execution). It still writes it at the end and when a
+# cell fails. The run command asks for the per-cell saves explicitly, so it is unaffected.
+papermill.execute_notebook = functools.partial(
+    papermill.execute_notebook, request_save_on_cell_execute=False
+)
 
 # notebook 05 tunes the models notebook 04 writes into the same processed_dir: one worker, in order
 CHAINED_NOTEBOOKS = ("04_arx_identification.ipynb", "05_root_locus_tuning.ipynb")

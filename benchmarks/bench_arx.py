@@ -36,8 +36,10 @@ def main() -> None:
     y = sig.lfilter(B, A, u) + sig.lfilter([1.0], A, rng.normal(0, 0.05, N))
 
     def bare() -> np.ndarray:
-        phi = np.column_stack([-y[ORDER - i:N - i] for i in range(1, ORDER + 1)]
-                              + [u[ORDER - j:N - j] for j in range(1, ORDER + 1)])
+        phi = np.column_stack(
+            [-y[ORDER - i : N - i] for i in range(1, ORDER + 1)]
+            + [u[ORDER - j : N - j] for j in range(1, ORDER + 1)]
+        )
         return np.linalg.lstsq(phi, y[ORDER:], rcond=None)[0]
 
     def library() -> np.ndarray:
@@ -46,11 +48,15 @@ def main() -> None:
     assert np.allclose(bare(), library(), rtol=1e-7, atol=1e-9)
     t_bare, t_lib = timings([bare, library])
     print(f"ARX({ORDER},{ORDER}) fit, N = {N} samples, {REPEATS} interleaved runs (min / median)")
-    for label, t in (("numpy.linalg.lstsq (regressors + solve)", t_bare),
-                     ("kinesthetic.sysid.fit_arx (+ checks, rank, covariance)", t_lib)):
+    for label, t in (
+        ("numpy.linalg.lstsq (regressors + solve)", t_bare),
+        ("kinesthetic.sysid.fit_arx (+ checks, rank, covariance)", t_lib),
+    ):
         print(f"  {label:56s} {1e3 * t.min():7.2f} / {1e3 * np.median(t):7.2f} ms")
-    print(f"  ratio fit_arx / lstsq: {t_lib.min() / t_bare.min():.2f} (min), "
-          f"{np.median(t_lib) / np.median(t_bare):.2f} (median)")
+    print(
+        f"  ratio fit_arx / lstsq: {t_lib.min() / t_bare.min():.2f} (min), "
+        f"{np.median(t_lib) / np.median(t_bare):.2f} (median)"
+    )
 
 
 if __name__ == "__main__":

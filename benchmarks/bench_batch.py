@@ -16,7 +16,8 @@ import time
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-from kinesthetic import batch, montecarlo as mc  # noqa: E402
+from kinesthetic import batch  # noqa: E402
+from kinesthetic import montecarlo as mc
 from kinesthetic.controllers import DiscreteController, to_entry  # noqa: E402
 
 PLANT = {"num": [26.85, -0.2633], "den": [1.0, -0.4305, 0.04118], "h_s": 0.15}
@@ -25,30 +26,57 @@ WORKERS, ITEMS, RUNS_PER_ITEM = 2, 8, 80_000  # items of a few seconds each
 
 
 def main() -> None:
-    ctrl = to_entry(DiscreteController.double_integrator(0.25, [0.35, 0.85], 0.15, gain_scale=0.15, u_min=0, u_max=50))
-    job = mc.job(PLANT, NOISE, ctrl, {"low": 100.0, "high": 293.0, "period_s": 6.0, "lead_in_s": 4.0}, kind="triangle",
-                 duration_s=30.0, settled_after_s=6.0, seed=1, runs_per_chunk=RUNS_PER_ITEM)
+    ctrl = to_entry(
+        DiscreteController.double_integrator(
+            0.25, [0.35, 0.85], 0.15, gain_scale=0.15, u_min=0, u_max=50
+        )
+    )
+    job = mc.job(
+        PLANT,
+        NOISE,
+        ctrl,
+        {"low": 100.0, "high": 293.0, "period_s": 6.0, "lead_in_s": 4.0},
+        kind="triangle",
+        duration_s=30.0,
+        settled_after_s=6.0,
+        seed=1,
+        runs_per_chunk=RUNS_PER_ITEM,
+    )
     job["predicted_error"] = [0.0] * 201
-    items = [batch.Item(f"c{i}", "kinesthetic.montecarlo:free_maxima_chunk", {"job": job, "chunk": i}) for i in range(ITEMS)]
+    items = [
+        batch.Item(f"c{i}", "kinesthetic.montecarlo:free_maxima_chunk", {"job": job, "chunk": i})
+        for i in range(ITEMS)
+    ]
     with tempfile.TemporaryDirectory() as out:
         t0 = time.perf_counter()
         for it in items:
             batch.execute_item(it, out)
         serial = time.perf_counter() - t0
     with batch.cluster(None, WORKERS) as client, tempfile.TemporaryDirectory() as out:
-        batch.run_items(items[:WORKERS], out, client=client, progress=False)  # warm: workers import the package
+        batch.run_items(
+            items[:WORKERS], out, client=client, progress=False
+        )  # warm: workers import the package
         t0 = time.perf_counter()
         man = batch.run_items(items, out, client=client, progress=False)
         parallel = time.perf_counter() - t0
         assert all(m["status"] == "ok" for m in man)
-        small = [batch.Item(f"s{i}", "kinesthetic.montecarlo:cusum_arl", {"h": 4.0, "states": 10}) for i in range(200)]
+        small = [
+            batch.Item(f"s{i}", "kinesthetic.montecarlo:cusum_arl", {"h": 4.0, "states": 10})
+            for i in range(200)
+        ]
         t0 = time.perf_counter()
         batch.run_items(small, out, client=client, progress=False)
         per_item = (time.perf_counter() - t0) / len(small)
     steps = ITEMS * RUNS_PER_ITEM * 201
-    print(f"{ITEMS} items × {RUNS_PER_ITEM} runs × 201 samples ({steps:.3g} sample-steps; {serial / ITEMS:.2f} s per item serial)")
+    print(
+        f"{ITEMS} items × {RUNS_PER_ITEM} runs × 201 samples ({steps:.3g} sample-steps; "
+        f"{serial / ITEMS:.2f} s per item serial)"
+    )
     print(f"serial        : {serial:7.2f} s")
-    print(f"LocalCluster {WORKERS}: {parallel:7.2f} s   speed-up {serial / parallel:.2f}×, efficiency {serial / parallel / WORKERS:.0%}")
+    print(
+        f"LocalCluster {WORKERS}: {parallel:7.2f} s   speed-up {serial / parallel:.2f}×, "
+        f"efficiency {serial / parallel / WORKERS:.0%}"
+    )
     print(f"overhead per small item on the cluster: {1e3 * per_item:.1f} ms")
 
 

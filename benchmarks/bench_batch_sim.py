@@ -23,7 +23,9 @@ N_SAMPLES = 201
 
 
 def controller() -> DiscreteController:
-    return DiscreteController.double_integrator(0.25, [0.35, 0.85], 0.15, gain_scale=0.15, u_min=0.0, u_max=50.0)
+    return DiscreteController.double_integrator(
+        0.25, [0.35, 0.85], 0.15, gain_scale=0.15, u_min=0.0, u_max=50.0
+    )
 
 
 def main() -> None:
@@ -39,8 +41,10 @@ def main() -> None:
         t0 = time.perf_counter()
         simulate_arx_runs(ArxFinger(), controller(), r, m, rng=0)
         rate = m * N_SAMPLES / (time.perf_counter() - t0)
-        print(f"batch          : {m:6d} runs × {N_SAMPLES} samples: {rate:12.3g} sample-steps/s "
-              f"({rate / one:.0f}× the one-run loop)")
+        print(
+            f"batch          : {m:6d} runs × {N_SAMPLES} samples: {rate:12.3g} sample-steps/s "
+            f"({rate / one:.0f}× the one-run loop)"
+        )
 
 
 if __name__ == "__main__":

@@ -56,24 +56,39 @@ def raster(scene: str = "boxes_table") -> tuple[float, float, int, float]:
     specs = lab.raster_specs(scene)
     t0, c0 = time.perf_counter(), time.process_time()
     lab.simulate_runs(specs, design)
-    return time.perf_counter() - t0, time.process_time() - c0, len(specs), sum(s.duration_s for s in specs)
+    return (
+        time.perf_counter() - t0,
+        time.process_time() - c0,
+        len(specs),
+        sum(s.duration_s for s in specs),
+    )
 
 
 def main() -> None:
-    print(f"MuJoCo {MUJOCO_VERSION}, physics step {MujocoFinger().physics.timestep_s * 1e3:g} ms, sample 50 ms; "
-          f"medians of 3; load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
-    print("(wall = elapsed time, cpu = this process's CPU time; they differ when other work shares the CPU)")
+    print(
+        f"MuJoCo {MUJOCO_VERSION}, physics step {MujocoFinger().physics.timestep_s * 1e3:g} ms, sample 50 ms; "
+        f"medians of 3; load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores"
+    )
+    print(
+        "(wall = elapsed time, cpu = this process's CPU time; they differ when other work shares the CPU)"
+    )
     free = [free_motion() for _ in range(3)]
-    print(f"free motion (PRBS, 60 s):  {statistics.median(w for w, _ in free):6.0f} simulated s per wall s, "
-          f"{statistics.median(c for _, c in free):6.0f} per cpu s")
+    print(
+        f"free motion (PRBS, 60 s):  {statistics.median(w for w, _ in free):6.0f} simulated s per wall s, "
+        f"{statistics.median(c for _, c in free):6.0f} per cpu s"
+    )
     cont = [sliding_contact() for _ in range(3)]
-    print(f"sliding contact ({cont[0][2]:.1f} s in contact): {statistics.median(w for w, _, _ in cont):6.0f} simulated s "
-          f"per wall s, {statistics.median(c for _, c, _ in cont):6.0f} per cpu s  (target >= 150)")
+    print(
+        f"sliding contact ({cont[0][2]:.1f} s in contact): {statistics.median(w for w, _, _ in cont):6.0f} simulated s "
+        f"per wall s, {statistics.median(c for _, c, _ in cont):6.0f} per cpu s  (target >= 150)"
+    )
     runs = [raster() for _ in range(3)]
     _, _, n, sim = runs[0]
     wall, cpu = statistics.median(r[0] for r in runs), statistics.median(r[1] for r in runs)
-    print(f"raster boxes_table ({n} passes, {sim:.0f} s simulated, closed loop): {wall:5.2f} s wall "
-          f"({sim / wall:.0f}x), {cpu:5.2f} s cpu  (target <= 10 s)")
+    print(
+        f"raster boxes_table ({n} passes, {sim:.0f} s simulated, closed loop): {wall:5.2f} s wall "
+        f"({sim / wall:.0f}x), {cpu:5.2f} s cpu  (target <= 10 s)"
+    )
 
 
 if __name__ == "__main__":

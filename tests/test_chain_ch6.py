@@ -27,15 +27,37 @@ def chain(tmp_path_factory):
     # the executed notebooks are written once at the end, not at each cell's start and end
     tmp = tmp_path_factory.mktemp("chain_ch6")
     processed, figures = tmp / "p", tmp / "f"
-    pm.execute_notebook(ROOT / "notebooks" / "04_arx_identification.ipynb", tmp / "nb04.ipynb", kernel_name="python3",
-                        cwd=str(tmp), progress_bar=False, request_save_on_cell_execute=False,
-                        parameters={"raw_dir": str(RAW), "processed_dir": str(processed), "figures_dir": str(figures),
-                                    "paper_model": "none", "selection": "rule",
-                                    "offsets": "none"})  # §6.3 as published: no offset removed, the 1 % rule's order, then reduced
-    pm.execute_notebook(ROOT / "notebooks" / "05_root_locus_tuning.ipynb", tmp / "nb05.ipynb", kernel_name="python3",
-                        cwd=str(tmp), progress_bar=False, request_save_on_cell_execute=False,
-                        parameters={"raw_dir": str(RAW), "processed_dir": str(processed), "figures_dir": str(figures),
-                                    "spec": {"zeta_min": ZETA_MIN, "settling_s": SETTLING_S}, "published": []})
+    pm.execute_notebook(
+        ROOT / "notebooks" / "04_arx_identification.ipynb",
+        tmp / "nb04.ipynb",
+        kernel_name="python3",
+        cwd=str(tmp),
+        progress_bar=False,
+        request_save_on_cell_execute=False,
+        parameters={
+            "raw_dir": str(RAW),
+            "processed_dir": str(processed),
+            "figures_dir": str(figures),
+            "paper_model": "none",
+            "selection": "rule",
+            "offsets": "none",
+        },
+    )  # §6.3 as published: no offset removed, the 1 % rule's order, then reduced
+    pm.execute_notebook(
+        ROOT / "notebooks" / "05_root_locus_tuning.ipynb",
+        tmp / "nb05.ipynb",
+        kernel_name="python3",
+        cwd=str(tmp),
+        progress_bar=False,
+        request_save_on_cell_execute=False,
+        parameters={
+            "raw_dir": str(RAW),
+            "processed_dir": str(processed),
+            "figures_dir": str(figures),
+            "spec": {"zeta_min": ZETA_MIN, "settling_s": SETTLING_S},
+            "published": [],
+        },
+    )
     ident = json.loads((processed / "04_arx_identification.json").read_text())
     tuned = json.loads((processed / "05_root_locus_tuning.json").read_text())
     return processed, ident, tuned
@@ -43,7 +65,9 @@ def chain(tmp_path_factory):
 
 def closed_loop(plant, t):
     """Unity feedback of Kc·∏(z − zc)/(z − 1)² (from the JSON entry t) around plant."""
-    return ct.feedback(ct.tf(t["gain"] * np.poly(t["zeros"]), [1.0, -2.0, 1.0], plant.dt) * plant, 1)
+    return ct.feedback(
+        ct.tf(t["gain"] * np.poly(t["zeros"]), [1.0, -2.0, 1.0], plant.dt) * plant, 1
+    )
 
 
 def full_model(m):
@@ -80,10 +104,16 @@ def test_design_meets_spec_on_reduced_model_and_is_stable_on_full_model(chain):
         p_full = ct.poles(closed_loop(full_model(m), t))
         assert np.abs(p_full).max() < 1.0, exp
         chk = t["check_full_model"]
-        assert chk["stable"] and chk["max_abs_pole"] == pytest.approx(np.abs(p_full).max(), abs=1e-9), exp
+        assert chk["stable"] and chk["max_abs_pole"] == pytest.approx(
+            np.abs(p_full).max(), abs=1e-9
+        ), exp
         assert (processed / t["c_source"]).is_file() and (processed / t["c_header"]).is_file(), exp
-        assert f"{float(np.float32(t['gain'])):.9e}f" in (processed / t["c_source"]).read_text(), exp  # b1 = Kc of Dc(z) in the C file
-        assert t["pressure_limits"] == [0.0, 2.0] and "setup.json" in t["limits_source"], exp  # the dataset's actuator
+        assert f"{float(np.float32(t['gain'])):.9e}f" in (processed / t["c_source"]).read_text(), (
+            exp
+        )  # b1 = Kc of Dc(z) in the C file
+        assert t["pressure_limits"] == [0.0, 2.0] and "setup.json" in t["limits_source"], (
+            exp
+        )  # the dataset's actuator
 
 
 def test_exported_design_meets_spec_on_full_model_dominant_poles(chain):
@@ -91,6 +121,7 @@ def test_exported_design_meets_spec_on_full_model_dominant_poles(chain):
     required on both when the design tuned on G' alone misses it): ζ of the poles whose step-mode
     amplitude is ≥ 1 % (scipy residues, recomputed here), settling time of the full loop's step."""
     import scipy.signal as sig
+
     _, ident, res = chain
     for exp, m in ident["models"].items():
         t = res["tuned"][f"id_{exp}"]
@@ -101,9 +132,13 @@ def test_exported_design_meets_spec_on_full_model_dominant_poles(chain):
         osc = ((np.abs(p.imag) > 1e-9) | (p.real < 0)) & (amp >= 0.01)
         zeta = -np.log(np.abs(p[osc])) / np.hypot(np.log(np.abs(p[osc])), np.angle(p[osc]))
         assert zeta.min() >= ZETA_MIN - 1e-9, (exp, zeta)
-        assert ct.step_info(cl, timepts=np.arange(0, 60, m["dt_s"]))["SettlingTime"] < SETTLING_S, exp
+        assert ct.step_info(cl, timepts=np.arange(0, 60, m["dt_s"]))["SettlingTime"] < SETTLING_S, (
+            exp
+        )
         assert t["check_full_model"]["meets_spec"], exp
-        d0 = t["design_on_reduced_only"]  # the dissertation's design (tuned on G' alone) is kept in the file
+        d0 = t[
+            "design_on_reduced_only"
+        ]  # the dissertation's design (tuned on G' alone) is kept in the file
         assert d0["meets_spec"] and d0["check_full_model"]["stable"], exp
         assert t["full_model_spec_required"] == (not d0["check_full_model"]["meets_spec"]), exp
 
@@ -126,7 +161,9 @@ def test_near_pairs_cancelled_in_closed_loop(chain):
         cl = closed_loop(full_model(m), res["tuned"][f"id_{exp}"])
         num, den = np.ravel(cl.num[0][0]), np.ravel(cl.den[0][0])
         poles = np.roots(den)
-        assert m["reduced"]["removed"], exp  # selected_order > 2 was reduced: at least one pair removed
+        assert m["reduced"]["removed"], (
+            exp
+        )  # selected_order > 2 was reduced: at least one pair removed
         for pair in m["reduced"]["removed"]:
             p0 = complex(*pair["poles"][0])
             p = poles[np.argmin(np.abs(poles - p0))]

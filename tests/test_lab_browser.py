@@ -42,13 +42,24 @@ SETTINGS = {
     "@jupyterlab/docmanager-extension/plugin": {"autosave": False},
     "@jupyterlab/apputils-extension/notification": {"fetchNews": "false", "checkForUpdates": False},
 }
-CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-                  "--disable-background-networking", "--disable-component-update", "--disable-sync",
-                  "--disable-dev-shm-usage", "--window-size=1400,1000"]
+CHROMIUM_FLAGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--disable-dev-shm-usage",
+    "--window-size=1400,1000",
+]
 
 
 def _browser() -> tuple[str, str]:
-    chromium = next(filter(None, map(shutil.which, ("chromium", "chromium-browser", "google-chrome"))), None)
+    chromium = next(
+        filter(None, map(shutil.which, ("chromium", "chromium-browser", "google-chrome"))), None
+    )
     driver = shutil.which("chromedriver")
     if chromium and driver:
         return chromium, driver
@@ -70,7 +81,9 @@ def _wait_for_server(proc: subprocess.Popen, url: str, log) -> None:
     while time.monotonic() < deadline:
         if proc.poll() is not None:
             log.seek(0)
-            raise RuntimeError(f"jupyter lab exited with {proc.returncode}:\n{log.read().decode()[-3000:]}")
+            raise RuntimeError(
+                f"jupyter lab exited with {proc.returncode}:\n{log.read().decode()[-3000:]}"
+            )
         try:
             with urllib.request.urlopen(url, timeout=2) as r:
                 if r.status == 200:
@@ -132,7 +145,8 @@ const cell = panel.content.widgets[arguments[0]];
 const kernel = panel.sessionContext.session.kernel;
 const outputs = cell.model.outputs.toJSON();
 return {ok: cell.model.executionCount === 1 && kernel.status === 'idle', count: cell.model.executionCount,
-        status: kernel.status, errors: outputs.filter(o => o.output_type === 'error').map(o => o.ename + ': ' + o.evalue),
+        status: kernel.status,
+        errors: outputs.filter(o => o.output_type === 'error').map(o => o.ename + ': ' + o.evalue),
         prompt: cell.node.querySelector('.jp-InputPrompt').innerText};
 """
 CLOSE = """
@@ -158,21 +172,44 @@ def lab(tmp_path_factory):
         f.parent.mkdir(parents=True, exist_ok=True)
         f.write_text(json.dumps(values))
     (tmp / "config").mkdir()
-    (tmp / "config" / "jupyter_server_config.json").write_text(json.dumps({
-        "LabApp": {"news_url": None, "check_for_updates_class": "jupyterlab.NeverCheckForUpdate",
-                   "expose_app_in_browser": True},
-        "LanguageServerManager": {"autodetect": False},
-    }))
-    env = dict(os.environ, JUPYTER_CONFIG_DIR=str(tmp / "config"), JUPYTER_RUNTIME_DIR=str(tmp / "runtime"),
-               JUPYTERLAB_SETTINGS_DIR=str(tmp / "settings"), JUPYTERLAB_WORKSPACES_DIR=str(tmp / "workspaces"))
+    (tmp / "config" / "jupyter_server_config.json").write_text(
+        json.dumps(
+            {
+                "LabApp": {
+                    "news_url": None,
+                    "check_for_updates_class": "jupyterlab.NeverCheckForUpdate",
+                    "expose_app_in_browser": True,
+                },
+                "LanguageServerManager": {"autodetect": False},
+            }
+        )
+    )
+    env = dict(
+        os.environ,
+        JUPYTER_CONFIG_DIR=str(tmp / "config"),
+        JUPYTER_RUNTIME_DIR=str(tmp / "runtime"),
+        JUPYTERLAB_SETTINGS_DIR=str(tmp / "settings"),
+        JUPYTERLAB_WORKSPACES_DIR=str(tmp / "workspaces"),
+    )
     port, token = _free_port(), secrets.token_hex(16)
-    cmd = [sys.executable, "-m", "jupyterlab", "--no-browser", "--ServerApp.ip=127.0.0.1",
-           f"--ServerApp.port={port}", "--ServerApp.port_retries=0", f"--IdentityProvider.token={token}",
-           f"--ServerApp.root_dir={ROOT}", "--ServerApp.terminals_enabled=False"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "jupyterlab",
+        "--no-browser",
+        "--ServerApp.ip=127.0.0.1",
+        f"--ServerApp.port={port}",
+        "--ServerApp.port_retries=0",
+        f"--IdentityProvider.token={token}",
+        f"--ServerApp.root_dir={ROOT}",
+        "--ServerApp.terminals_enabled=False",
+    ]
     if os.geteuid() == 0:
         cmd.append("--allow-root")
     log = open(tmp / "server.log", "w+b")
-    proc = subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    proc = subprocess.Popen(
+        cmd, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True
+    )
     driver = None
     try:
         base = f"http://127.0.0.1:{port}"
@@ -183,16 +220,23 @@ def lab(tmp_path_factory):
             options.add_argument(flag)
         driver = webdriver.Chrome(options=options, service=Service(executable_path=chromedriver))
         driver.set_script_timeout(TIMEOUT_S)
-        driver.get(f"{base}/lab/workspaces/browser-test?reset&token={token}")  # one page for every notebook
-        _wait(driver, "return !!(window.jupyterapp && document.querySelector('#jp-main-dock-panel'));",
-              "JupyterLab's page loaded")
+        driver.get(
+            f"{base}/lab/workspaces/browser-test?reset&token={token}"
+        )  # one page for every notebook
+        _wait(
+            driver,
+            "return !!(window.jupyterapp && document.querySelector('#jp-main-dock-panel'));",
+            "JupyterLab's page loaded",
+        )
         driver.execute_async_script(RESTORED)
         yield driver
     finally:
         if driver is not None:
             driver.quit()
         if proc.poll() is None:
-            os.killpg(proc.pid, signal.SIGTERM)  # the server's own process group: the server and its kernels
+            os.killpg(
+                proc.pid, signal.SIGTERM
+            )  # the server's own process group: the server and its kernels
             try:
                 proc.wait(timeout=20)
             except subprocess.TimeoutExpired:
@@ -205,10 +249,14 @@ def _screenshot(driver, stem: str) -> None:
     """The top of the notebook (its title) above the first figure scrolled into view."""
     from PIL import Image
 
-    driver.execute_script("document.querySelector('.jp-NotebookPanel .jp-WindowedPanel-outer').scrollTop = 0;")
+    driver.execute_script(
+        "document.querySelector('.jp-NotebookPanel .jp-WindowedPanel-outer').scrollTop = 0;"
+    )
     top = Image.open(io.BytesIO(driver.get_screenshot_as_png()))
-    driver.execute_script("document.querySelector('.jp-NotebookPanel .jp-OutputArea-output img')"
-                          ".scrollIntoView({block: 'center'});")
+    driver.execute_script(
+        "document.querySelector('.jp-NotebookPanel .jp-OutputArea-output img')"
+        ".scrollIntoView({block: 'center'});"
+    )
     time.sleep(0.3)
     fig = Image.open(io.BytesIO(driver.get_screenshot_as_png()))
     top = top.crop((0, 0, top.width, top.height // 2))
@@ -225,14 +273,24 @@ def _screenshot(driver, stem: str) -> None:
 def test_notebook_renders_and_runs_in_jupyterlab(lab, nb_path):
     driver = lab
     nb = nbformat.read(nb_path, as_version=4)
-    n_png = sum("image/png" in o.get("data", {}) for c in nb.cells if c.cell_type == "code" for o in c.outputs)
+    n_png = sum(
+        "image/png" in o.get("data", {})
+        for c in nb.cells
+        if c.cell_type == "code"
+        for o in c.outputs
+    )
     digest = hashlib.sha256(nb_path.read_bytes()).hexdigest()
     rel = nb_path.relative_to(ROOT).as_posix()
     opened = driver.execute_async_script(OPEN, rel)
     assert not opened.startswith("error"), f"{rel}: {opened}"
 
-    state = _wait(driver, RENDERED, f"{rel}: {len(nb.cells)} cells and ≥ {max(n_png, 1)} loaded figures",
-                  len(nb.cells), max(n_png, 1))
+    state = _wait(
+        driver,
+        RENDERED,
+        f"{rel}: {len(nb.cells)} cells and ≥ {max(n_png, 1)} loaded figures",
+        len(nb.cells),
+        max(n_png, 1),
+    )
     assert state["cells"] == len(nb.cells)
     assert state["imgs"] >= n_png >= 1, state
     assert (dialogs := driver.execute_script(DIALOGS)) == [], f"{rel}: a dialog opened: {dialogs}"
@@ -243,9 +301,17 @@ def test_notebook_renders_and_runs_in_jupyterlab(lab, nb_path):
     started = driver.execute_async_script(RUN_FIRST_CODE_CELL)
     assert "error" not in started, started
     assert started["kernel"] == "python3" and started["before"] is None, started
-    done = _wait(driver, FIRST_CELL_STATE, f"{rel}: kernel idle after executing the first code cell",
-                 started["index"])
+    done = _wait(
+        driver,
+        FIRST_CELL_STATE,
+        f"{rel}: kernel idle after executing the first code cell",
+        started["index"],
+    )
     assert done["errors"] == [] and done["prompt"].strip() == "[1]:", done
-    assert (dialogs := driver.execute_script(DIALOGS)) == [], f"{rel}: a dialog opened while running: {dialogs}"
+    assert (dialogs := driver.execute_script(DIALOGS)) == [], (
+        f"{rel}: a dialog opened while running: {dialogs}"
+    )
     assert driver.execute_async_script(CLOSE) is True
-    assert hashlib.sha256(nb_path.read_bytes()).hexdigest() == digest, f"{rel} was modified by JupyterLab"
+    assert hashlib.sha256(nb_path.read_bytes()).hexdigest() == digest, (
+        f"{rel} was modified by JupyterLab"
+    )

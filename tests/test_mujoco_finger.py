@@ -47,7 +47,7 @@ def test_is_a_plant_with_truth_keys():
 
 
 def test_eq61_by_hand():
-    l, d = 0.003, 0.008
+    l, d = 0.003, 0.008  # noqa: E741 (l of Eq. 6.1)
     assert curvature_eq61([0.0, 0.0, 0.0], l, d, 2.0) == pytest.approx(2.0 * 6 * l)
     # θ = π/2: r = l / tan(π/4) = l, s = π/2 (l + d)
     assert curvature_eq61([math.pi / 2, 0, 0], l, d, 1.0) == pytest.approx(
@@ -61,7 +61,7 @@ def test_signal_is_eq61_change_from_straight():
     f = MujocoFinger("free", noise_std_mm=0.0)
     f.reset()
     y = _settle(f, 1.2, 1.0)
-    K, l, d = f.physics.sensor_gain, f.physics.sensor_half_gap_m, f.physics.sensor_offset_m
+    K, l, d = f.physics.sensor_gain, f.physics.sensor_half_gap_m, f.physics.sensor_offset_m  # noqa: E741
     printed = curvature_eq61(f.truth["joint_angles_rad"], l, d, K)
     assert y == pytest.approx(1000.0 * (printed - 6 * K * l), rel=1e-9)  # K Σ s_i − 6Kl, in mm
 

@@ -3,7 +3,8 @@
 An :class:`Item` names a function (``"module:function"``) and its keyword arguments: one chunk
 of Monte-Carlo runs (:mod:`kinesthetic.montecarlo`), or the notebook chain on one dataset
 (:func:`dataset_item`, the ``python -m kinesthetic run`` of :mod:`kinesthetic.runner`). A
-function that takes ``item_dir`` gets the item's (temporary) folder to write files of its own. :func:`run_items` maps the items over a ``dask.distributed`` client —
+function that takes ``item_dir`` gets the item's (temporary) folder to write files of its own.
+:func:`run_items` maps the items over a ``dask.distributed`` client —
 a ``LocalCluster`` sized to the machine by default, or an existing scheduler
 (``scheduler="tcp://host:port"``) — with a progress bar over the items. Each item writes
 ``<out>/<name>/result.json`` and ``manifest.json`` atomically (a temporary folder renamed at
@@ -20,8 +21,8 @@ from __future__ import annotations
 import hashlib
 import importlib
 import inspect
-import logging
 import json
+import logging
 import os
 import platform
 import shutil
@@ -36,7 +37,15 @@ from pathlib import Path
 from kinesthetic.paths import resolve
 from kinesthetic.report import to_jsonable
 
-__all__ = ["Item", "cluster", "run_items", "execute_item", "dataset_item", "run_dataset", "read_results"]
+__all__ = [
+    "Item",
+    "cluster",
+    "run_items",
+    "execute_item",
+    "dataset_item",
+    "run_dataset",
+    "read_results",
+]
 
 
 @dataclass(frozen=True)
@@ -61,7 +70,9 @@ def execute_item(item: Item, out_dir: str) -> dict:
     fn = _function(item.function)  # the import is not part of the item's wall time
     tmp = Path(tempfile.mkdtemp(prefix=f".{item.name}.", dir=out_dir))
     kwargs = dict(item.kwargs)
-    if "item_dir" in inspect.signature(fn).parameters:  # the function writes files of its own into the item
+    if (
+        "item_dir" in inspect.signature(fn).parameters
+    ):  # the function writes files of its own into the item
         kwargs["item_dir"] = str(tmp)
     t0 = time.perf_counter()
     try:
@@ -76,11 +87,19 @@ def execute_item(item: Item, out_dir: str) -> dict:
         raise
     wall = time.perf_counter() - t0
     kwargs_json = json.dumps(to_jsonable(item.kwargs), sort_keys=True)
-    manifest = {"name": item.name, "function": item.function,
-                "kwargs_sha256": hashlib.sha256(kwargs_json.encode()).hexdigest(),
-                "wall_s": wall, "host": platform.node(), "pid": os.getpid(), "status": "ok"}
+    manifest = {
+        "name": item.name,
+        "function": item.function,
+        "kwargs_sha256": hashlib.sha256(kwargs_json.encode()).hexdigest(),
+        "wall_s": wall,
+        "host": platform.node(),
+        "pid": os.getpid(),
+        "status": "ok",
+    }
     try:
-        (tmp / "result.json").write_text(json.dumps(to_jsonable(result), allow_nan=False) + "\n", encoding="utf-8")
+        (tmp / "result.json").write_text(
+            json.dumps(to_jsonable(result), allow_nan=False) + "\n", encoding="utf-8"
+        )
         (tmp / "manifest.json").write_text(json.dumps(manifest, indent=2) + "\n", encoding="utf-8")
         if target.exists():
             shutil.rmtree(target)
@@ -91,21 +110,38 @@ def execute_item(item: Item, out_dir: str) -> dict:
     return manifest
 
 
-def dataset_item(name: str, dataset: str, parameters: Sequence[Sequence[str]] = (), only: Sequence[str] | None = None) -> Item:
+def dataset_item(
+    name: str,
+    dataset: str,
+    parameters: Sequence[Sequence[str]] = (),
+    only: Sequence[str] | None = None,
+) -> Item:
     """An item that runs ``python -m kinesthetic run`` on ``dataset`` (its whole chain, or ``only``
     some notebooks) with ``-p`` ``parameters``; the run's output folder is the item's ``run/``."""
-    return Item(name, "kinesthetic.batch:run_dataset", {"dataset": str(dataset), "parameters": [list(p) for p in parameters],
-                                                        "only": list(only) if only else None})
+    return Item(
+        name,
+        "kinesthetic.batch:run_dataset",
+        {
+            "dataset": str(dataset),
+            "parameters": [list(p) for p in parameters],
+            "only": list(only) if only else None,
+        },
+    )
 
 
-def run_dataset(dataset: str, parameters: Sequence[Sequence[str]], only: Sequence[str] | None, item_dir: str) -> dict:
+def run_dataset(
+    dataset: str, parameters: Sequence[Sequence[str]], only: Sequence[str] | None, item_dir: str
+) -> dict:
     """Run the chain on ``dataset`` into ``<item_dir>/run`` (:mod:`kinesthetic.runner`); its notebooks' statuses."""
     from kinesthetic.runner import execute, prepare
 
     out = execute(prepare(dataset, Path(item_dir) / "run", parameters, only), progress=False)
     record = json.loads((out / "manifest.json").read_text(encoding="utf-8"))
-    return {"dataset": str(dataset), "output": "run",
-            "notebooks": [{k: n[k] for k in ("name", "status", "wall_s")} for n in record["notebooks"]]}
+    return {
+        "dataset": str(dataset),
+        "output": "run",
+        "notebooks": [{k: n[k] for k in ("name", "status", "wall_s")} for n in record["notebooks"]],
+    }
 
 
 @contextmanager
@@ -117,8 +153,14 @@ def cluster(scheduler: str | None = None, workers: int | None = None):
 
     local = None
     if scheduler is None:
-        local = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
-                             dashboard_address=":0", host="127.0.0.1", silence_logs=logging.ERROR)
+        local = LocalCluster(
+            n_workers=workers or os.cpu_count() or 1,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=":0",
+            host="127.0.0.1",
+            silence_logs=logging.ERROR,
+        )
     client = Client(local if local is not None else scheduler)
     try:
         yield client
@@ -128,8 +170,16 @@ def cluster(scheduler: str | None = None, workers: int | None = None):
             local.close()
 
 
-def run_items(items: Sequence[Item], out_dir: str | os.PathLike, *, client=None, scheduler: str | None = None,
-              workers: int | None = None, retries: int = 1, progress: bool = True) -> list[dict]:
+def run_items(
+    items: Sequence[Item],
+    out_dir: str | os.PathLike,
+    *,
+    client=None,
+    scheduler: str | None = None,
+    workers: int | None = None,
+    retries: int = 1,
+    progress: bool = True,
+) -> list[dict]:
     """Map ``items`` over a Dask cluster; return one manifest per item (``status`` ok or failed).
 
     Args:
@@ -145,7 +195,9 @@ def run_items(items: Sequence[Item], out_dir: str | os.PathLike, *, client=None,
     """
     names = [it.name for it in items]
     if len(set(names)) != len(names):
-        raise ValueError(f"run_items: item names must be distinct; repeated: {sorted({n for n in names if names.count(n) > 1})}")
+        raise ValueError(
+            f"run_items: item names must be distinct; repeated: {sorted({n for n in names if names.count(n) > 1})}"
+        )
     if client is None:
         with cluster(scheduler, workers) as own:
             return run_items(items, out_dir, client=own, retries=retries, progress=progress)
@@ -154,14 +206,27 @@ def run_items(items: Sequence[Item], out_dir: str | os.PathLike, *, client=None,
 
     out = resolve(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    futures = {client.submit(execute_item, it, str(out), key=f"item-{it.name}-{uuid.uuid4().hex[:8]}",
-                             retries=retries, pure=False): it for it in items}
+    futures = {
+        client.submit(
+            execute_item,
+            it,
+            str(out),
+            key=f"item-{it.name}-{uuid.uuid4().hex[:8]}",
+            retries=retries,
+            pure=False,
+        ): it
+        for it in items
+    }
     manifests = {}
     for fut in tqdm(as_completed(futures), total=len(futures), disable=not progress, desc="items"):
         it = futures[fut]
         if fut.status == "error":
-            manifests[it.name] = {"name": it.name, "function": it.function, "status": "failed",
-                                  "error": f"{type(fut.exception()).__name__}: {fut.exception()}"}
+            manifests[it.name] = {
+                "name": it.name,
+                "function": it.function,
+                "status": "failed",
+                "error": f"{type(fut.exception()).__name__}: {fut.exception()}",
+            }
         else:
             manifests[it.name] = fut.result()
     return [manifests[n] for n in names]

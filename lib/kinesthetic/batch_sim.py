@@ -59,9 +59,16 @@ class BatchRuns:
         return np.abs(self.error[:, self.t_s > t_min]).max(axis=1)
 
 
-def simulate_arx_runs(finger: ArxFinger, controller: DiscreteController, reference: Sequence[float] | np.ndarray,
-                      runs: int, rng: np.random.Generator | int = 0, *,
-                      contact_onset_s: Sequence[float] | np.ndarray | None = None, contact_rate: float = 0.0) -> BatchRuns:
+def simulate_arx_runs(
+    finger: ArxFinger,
+    controller: DiscreteController,
+    reference: Sequence[float] | np.ndarray,
+    runs: int,
+    rng: np.random.Generator | int = 0,
+    *,
+    contact_onset_s: Sequence[float] | np.ndarray | None = None,
+    contact_rate: float = 0.0,
+) -> BatchRuns:
     """Simulate ``runs`` free runs of ``finger`` under ``controller`` tracking ``reference``.
 
     Args:
@@ -80,40 +87,72 @@ def simulate_arx_runs(finger: ArxFinger, controller: DiscreteController, referen
         ValueError: controller.dt ≠ finger.dt, or a reference of the wrong shape.
     """
     if not np.isclose(controller.dt, finger.dt, rtol=1e-9, atol=1e-12):
-        raise ValueError(f"simulate_arx_runs: controller.dt = {controller.dt} s differs from finger.dt = {finger.dt} s")
+        raise ValueError(
+            f"simulate_arx_runs: controller.dt = {controller.dt} s differs from finger.dt = {finger.dt} s"
+        )
     m = int(runs)
     ref = np.asarray(reference, dtype=float)
     n = ref.shape[-1]
     ref = np.broadcast_to(ref, (m, n)) if ref.ndim == 1 else ref
     if ref.shape != (m, n):
-        raise ValueError(f"simulate_arx_runs: reference has shape {ref.shape}; expected ({n},) or ({m}, {n})")
+        raise ValueError(
+            f"simulate_arx_runs: reference has shape {ref.shape}; expected ({n},) or ({m}, {n})"
+        )
     if (finger.ripple_inflate_kpa > 0) != (finger.ripple_deflate_kpa > 0):
-        raise ValueError("simulate_arx_runs: ripple_inflate_kpa and ripple_deflate_kpa must be both > 0 or "
-                         "both 0 (otherwise ArxFinger draws a state-dependent number of normals per step)")
+        raise ValueError(
+            "simulate_arx_runs: ripple_inflate_kpa and ripple_deflate_kpa must be both > 0 or "
+            "both 0 (otherwise ArxFinger draws a state-dependent number of normals per step)"
+        )
     # noise: per run and step, the ripple's then the equation noise's standard normal (ArxFinger.step's order)
-    onset = np.full(m, np.inf) if contact_onset_s is None else np.asarray(contact_onset_s, dtype=float)
+    onset = (
+        np.full(m, np.inf) if contact_onset_s is None else np.asarray(contact_onset_s, dtype=float)
+    )
     if onset.shape != (m,):
-        raise ValueError(f"simulate_arx_runs: contact_onset_s has shape {onset.shape}; expected ({m},)")
+        raise ValueError(
+            f"simulate_arx_runs: contact_onset_s has shape {onset.shape}; expected ({m},)"
+        )
     onset = np.where(np.isnan(onset), np.inf, onset)
     rng = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
     ripple_on, noise_on = finger.ripple_inflate_kpa > 0, finger.noise_std > 0
     z = rng.standard_normal((n - 1, int(ripple_on) + int(noise_on), m))
     ref_t = np.ascontiguousarray(ref.T)
-    out = {k: np.empty((n, m)) for k in ("y", "error", "p_cmd", "p_meas")}  # sample-major: contiguous rows
+    out = {
+        k: np.empty((n, m)) for k in ("y", "error", "p_cmd", "p_meas")
+    }  # sample-major: contiguous rows
     held = np.zeros((n, m), dtype=bool)
     for b0 in range(0, m, BLOCK):  # blocks of runs small enough for the CPU cache
         cols = slice(b0, min(b0 + BLOCK, m))
-        _simulate_block(finger, controller, ref_t[:, cols], z[:, :, cols], onset[cols], contact_rate,
-                        {k: v[:, cols] for k, v in out.items()}, held[:, cols])
-    return BatchRuns(t_s=np.arange(n) * finger.dt, ref=np.array(ref), contact=held.T,
-                     **{k: v.T for k, v in out.items()})  # (M, n) views of the sample-major arrays
+        _simulate_block(
+            finger,
+            controller,
+            ref_t[:, cols],
+            z[:, :, cols],
+            onset[cols],
+            contact_rate,
+            {k: v[:, cols] for k, v in out.items()},
+            held[:, cols],
+        )
+    return BatchRuns(
+        t_s=np.arange(n) * finger.dt,
+        ref=np.array(ref),
+        contact=held.T,
+        **{k: v.T for k, v in out.items()},
+    )  # (M, n) views of the sample-major arrays
 
 
 BLOCK = 1024  #: runs simulated together: each step's arrays stay in the CPU cache
 
 
-def _simulate_block(finger: ArxFinger, controller: DiscreteController, ref_t: np.ndarray, z: np.ndarray,
-                    onset: np.ndarray, contact_rate: float, out: dict, held: np.ndarray) -> None:
+def _simulate_block(
+    finger: ArxFinger,
+    controller: DiscreteController,
+    ref_t: np.ndarray,
+    z: np.ndarray,
+    onset: np.ndarray,
+    contact_rate: float,
+    out: dict,
+    held: np.ndarray,
+) -> None:
     """The loop of :func:`simulate_arx_runs` for one block of runs, written into ``out``/``held``."""
     n, m = ref_t.shape
     ripple_on, noise_on = finger.ripple_inflate_kpa > 0, finger.noise_std > 0
@@ -134,9 +173,13 @@ def _simulate_block(finger: ArxFinger, controller: DiscreteController, ref_t: np
     first_onset = float(onset.min()) if m else np.inf
     out_y, out_e, out_u, out_m = out["y"], out["error"], out["p_cmd"], out["p_meas"]
     out_y[0], out_m[0] = y, meas
-    clip = not (lo <= controller.u_min and controller.u_max <= hi)  # the plant's range binds only if wider
+    clip = not (
+        lo <= controller.u_min and controller.u_max <= hi
+    )  # the plant's range binds only if wider
     for k in range(n):
-        e = np.subtract(ref_t[k], out_y[k], out=out_e[k])  # the log's rows are the loop's arrays: no copies
+        e = np.subtract(
+            ref_t[k], out_y[k], out=out_e[k]
+        )  # the log's rows are the loop's arrays: no copies
         v = num[0] * e
         for coef, past in zip(num[1:], c_e):
             v += coef * past
@@ -168,7 +211,9 @@ def _simulate_block(finger: ArxFinger, controller: DiscreteController, ref_t: np
             y_on = np.where(active & np.isnan(y_on), y, y_on)
             level = np.where(active, y_on - contact_rate * (t - onset), np.inf)
             held[k + 1] = y > level
-            np.minimum(y, level, out=out_y[k + 1])  # the measurement; the finger's own state (y_hist) stays free
+            np.minimum(
+                y, level, out=out_y[k + 1]
+            )  # the measurement; the finger's own state (y_hist) stays free
         else:
             out_y[k + 1] = y
         p_lag = p_cmd + (p_lag - p_cmd) * finger._lag

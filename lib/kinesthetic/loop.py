@@ -42,7 +42,14 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import brentq
 
-__all__ = ["Switch", "run_loop", "static_pi_loop", "pressure_columns", "settling_time", "LOG_COLUMNS"]
+__all__ = [
+    "Switch",
+    "run_loop",
+    "static_pi_loop",
+    "pressure_columns",
+    "settling_time",
+    "LOG_COLUMNS",
+]
 
 #: the columns every log has (pressure columns named by :func:`pressure_columns`)
 LOG_COLUMNS = ["t_s", "ref", "y", "error", "p_cmd", "p_meas", "mode", "touch", "contact_truth"]
@@ -74,7 +81,9 @@ def pressure_columns(unit: str) -> tuple[str, str]:
 def _check_finite(value: float, what: str, k: int, t: float) -> float:
     value = float(value)
     if not math.isfinite(value):
-        raise FloatingPointError(f"run_loop: the plant returned {what}={value!r} at sample {k} (t = {t:.6g} s)")
+        raise FloatingPointError(
+            f"run_loop: the plant returned {what}={value!r} at sample {k} (t = {t:.6g} s)"
+        )
     return value
 
 
@@ -115,7 +124,10 @@ def run_loop(
     if not (duration_s > 0 and math.isfinite(duration_s)):
         raise ValueError(f"run_loop(duration_s={duration_s!r}): expected a positive duration in s")
     dt = float(plant.dt)
-    for name, ctrl in (("controller", controller), ("switcher.controller", getattr(switcher, "controller", None))):
+    for name, ctrl in (
+        ("controller", controller),
+        ("switcher.controller", getattr(switcher, "controller", None)),
+    ):
         if ctrl is not None and not math.isclose(float(ctrl.dt), dt, rel_tol=1e-9, abs_tol=1e-12):
             raise ValueError(
                 f"run_loop: {name}.dt = {ctrl.dt} s does not match the plant's sample time plant.dt = {dt} s"
@@ -149,7 +161,10 @@ def run_loop(
         else:
             u = active_ctrl.step(e)
         mode = switcher.mode if switched else getattr(active_ref, "mode", "track")
-        for c, v in zip(LOG_COLUMNS, (t, r, y, e, u, float(truth["p_meas"]), mode, touch, bool(truth["contact"]))):
+        for c, v in zip(
+            LOG_COLUMNS,
+            (t, r, y, e, u, float(truth["p_meas"]), mode, touch, bool(truth["contact"])),
+        ):
             cols[c].append(v)
         _log_optional(optional, truth, extra_truth, k)
 
@@ -160,7 +175,11 @@ def run_loop(
             if switcher is not None:
                 switcher.controller.reset(u)
                 active_ctrl, active_ref, output_key, switched = (
-                    switcher.controller, switcher.reference, switcher.output, True)
+                    switcher.controller,
+                    switcher.reference,
+                    switcher.output,
+                    True,
+                )
         if k == n - 1:
             break
         if base_path is not None:
@@ -187,7 +206,9 @@ def _log_optional(optional: dict[str, list], truth: dict, extra: Sequence[str], 
         values["roll_rad"] = float(truth["base_roll_rad"])
     for key in extra:
         if key not in truth:
-            raise KeyError(f"run_loop(extra_truth): plant.truth has no key {key!r}; has {sorted(truth)}")
+            raise KeyError(
+                f"run_loop(extra_truth): plant.truth has no key {key!r}; has {sorted(truth)}"
+            )
         values[key] = float(truth[key])
     for c, v in values.items():
         column = optional.get(c)
@@ -196,8 +217,14 @@ def _log_optional(optional: dict[str, list], truth: dict, extra: Sequence[str], 
         column.append(v)
 
 
-def settling_time(t: Sequence[float], y: Sequence[float], band: float, *, t_from: float = 0.0,
-                  final_s: float = 1.0) -> float:
+def settling_time(
+    t: Sequence[float],
+    y: Sequence[float],
+    band: float,
+    *,
+    t_from: float = 0.0,
+    final_s: float = 1.0,
+) -> float:
     """First time after which ``y`` stays within ±band of its final value (the mean over the last
     ``final_s`` seconds), searched from ``t_from`` on; NaN if it never settles before the end.
 
@@ -210,7 +237,9 @@ def settling_time(t: Sequence[float], y: Sequence[float], band: float, *, t_from
     t = np.asarray(t, dtype=float)
     y = np.asarray(y, dtype=float)
     if t.shape != y.shape or t.size < 2:
-        raise ValueError("settling_time: t and y must be equal-length arrays with at least two samples")
+        raise ValueError(
+            "settling_time: t and y must be equal-length arrays with at least two samples"
+        )
     if not band > 0:
         raise ValueError(f"settling_time(band={band!r}): expected a band > 0")
     final = float(np.mean(y[t >= t[-1] - final_s]))
@@ -259,7 +288,9 @@ def static_pi_loop(
     Used in: notebooks/02_firm_touch_force_control.ipynb.
     """
     if not (dt > 0 and duration_s > 0):
-        raise ValueError(f"static_pi_loop(dt={dt!r}, duration_s={duration_s!r}): expected positive values in s")
+        raise ValueError(
+            f"static_pi_loop(dt={dt!r}, duration_s={duration_s!r}): expected positive values in s"
+        )
     n = int(round(duration_s / dt)) + 1
     hi = u_max if math.isfinite(u_max) else 1e6
     integ = float(u0)
@@ -267,8 +298,15 @@ def static_pi_loop(
     for k in range(n):
         t = t0 + k * dt
         r = float(reference.value(t))
-        gap = lambda p: p - min(max(integ + Kt * (r - relation(p)), u_min), hi)  # noqa: E731
-        p = u_min if gap(u_min) >= 0 else (hi if gap(hi) <= 0 else brentq(gap, u_min, hi, xtol=1e-10))
+
+        def gap(p, integ=integ, r=r):
+            return p - min(max(integ + Kt * (r - relation(p)), u_min), hi)
+
+        p = (
+            u_min
+            if gap(u_min) >= 0
+            else (hi if gap(hi) <= 0 else brentq(gap, u_min, hi, xtol=1e-10))
+        )
         y = float(relation(p))
         e = r - y
         if u_min < integ + Kt * e < u_max:

@@ -32,8 +32,18 @@ from kinesthetic.controllers import from_entry
 from kinesthetic.plants.arx import ArxFinger
 from kinesthetic.references import LeadIn, make_reference
 
-__all__ = ["cusum_arl", "cusum_batch", "threshold_at_rate", "job", "jobs_from_setup", "free_run_study", "job_reference", "free_maxima_chunk",
-           "contact_delays_chunk", "DETECTORS"]
+__all__ = [
+    "cusum_arl",
+    "cusum_batch",
+    "threshold_at_rate",
+    "job",
+    "jobs_from_setup",
+    "free_run_study",
+    "job_reference",
+    "free_maxima_chunk",
+    "contact_delays_chunk",
+    "DETECTORS",
+]
 
 DETECTORS = ("fixed", "model", "cusum")
 PILOT_CHUNK = 10**6  #: the chunk index of the pilot runs that set the CUSUM's σ
@@ -51,7 +61,9 @@ def _one_sided_arl(h: float, k: float, mu: float, states: int) -> float:
     return float(np.linalg.solve(np.eye(states) - R, np.ones(states))[0])
 
 
-def cusum_arl(h: float, k: float = 0.5, shift: float = 0.0, *, two_sided: bool = True, states: int = 400) -> float:
+def cusum_arl(
+    h: float, k: float = 0.5, shift: float = 0.0, *, two_sided: bool = True, states: int = 400
+) -> float:
     """Average run length of the CUSUM (decision interval h, reference value k, σ units) on
     i.i.d. N(shift, 1) input, by the Brook–Evans Markov chain (module docstring).
 
@@ -59,7 +71,9 @@ def cusum_arl(h: float, k: float = 0.5, shift: float = 0.0, *, two_sided: bool =
         ValueError: h ≤ 0, k < 0 or fewer than 10 states.
     """
     if not (h > 0 and k >= 0 and states >= 10):
-        raise ValueError(f"cusum_arl(h={h!r}, k={k!r}, states={states!r}): need h > 0, k >= 0, states >= 10")
+        raise ValueError(
+            f"cusum_arl(h={h!r}, k={k!r}, states={states!r}): need h > 0, k >= 0, states >= 10"
+        )
     up = _one_sided_arl(h, k, shift, states)
     if not two_sided:
         return up
@@ -67,7 +81,9 @@ def cusum_arl(h: float, k: float = 0.5, shift: float = 0.0, *, two_sided: bool =
     return 1.0 / (1.0 / up + 1.0 / down)
 
 
-def cusum_batch(residuals: np.ndarray, sigma: float, drift: float = 0.5, *, two_sided: bool = True) -> np.ndarray:
+def cusum_batch(
+    residuals: np.ndarray, sigma: float, drift: float = 0.5, *, two_sided: bool = True
+) -> np.ndarray:
     """max(g⁺, g⁻) (or g⁺ alone, ``two_sided=False``) per run and sample for residuals of shape
     (M, n), in σ units, both sums starting at 0 — the recursion of
     :func:`kinesthetic.residual_detectors.cusum` over many runs."""
@@ -99,23 +115,45 @@ def threshold_at_rate(run_maxima: Sequence[float], alpha: float, confidence: flo
     top = np.sort(np.asarray(run_maxima, dtype=float))[::-1]
     m = top.size
     if m == 0 or not 0 < alpha < 1 or not 0 < confidence < 1:
-        raise ValueError(f"threshold_at_rate(alpha={alpha!r}, confidence={confidence!r}) on {m} runs: "
-                         "need runs, alpha and confidence in (0, 1)")
+        raise ValueError(
+            f"threshold_at_rate(alpha={alpha!r}, confidence={confidence!r}) on {m} runs: "
+            "need runs, alpha and confidence in (0, 1)"
+        )
     estimate = float(top[min(int(math.floor(alpha * m)), m - 1)])
     from scipy import stats
 
     counts = np.arange(m + 1)
     ok = np.flatnonzero(stats.binom.cdf(counts, m, alpha) <= 1 - confidence)
     bound = float(top[ok[-1]]) if ok.size and ok[-1] < m else None
-    needed = int(math.ceil(math.log(1 - confidence) / math.log(1 - alpha)))  # zero exceedances allowed
-    return {"alpha": alpha, "runs": m, "estimate": estimate, "bound": bound, "confidence": confidence,
-            "runs_needed": needed}
+    needed = int(
+        math.ceil(math.log(1 - confidence) / math.log(1 - alpha))
+    )  # zero exceedances allowed
+    return {
+        "alpha": alpha,
+        "runs": m,
+        "estimate": estimate,
+        "bound": bound,
+        "confidence": confidence,
+        "runs_needed": needed,
+    }
 
 
-def job(plant: Mapping, noise: Mapping, controller: Mapping, reference: Mapping, *, kind: str, duration_s: float,
-        settled_after_s: float, seed: int, runs_per_chunk: int, contact_rate: float = 0.0,
-        contact_window_s: Sequence[float] = (8.0, 26.0), drift: float = 0.5,
-        p_range: Sequence[float] | None = None) -> dict:
+def job(
+    plant: Mapping,
+    noise: Mapping,
+    controller: Mapping,
+    reference: Mapping,
+    *,
+    kind: str,
+    duration_s: float,
+    settled_after_s: float,
+    seed: int,
+    runs_per_chunk: int,
+    contact_rate: float = 0.0,
+    contact_window_s: Sequence[float] = (8.0, 26.0),
+    drift: float = 0.5,
+    p_range: Sequence[float] | None = None,
+) -> dict:
     """A JSON job of :func:`free_maxima_chunk` / :func:`contact_delays_chunk` from a dataset's
     setup.json entries: ``plant`` G(z) {num, den, h_s} (``extra.plant``), ``noise``
     {noise_std, ripple_inflate_kpa, ripple_deflate_kpa} (``extra.noise``), a ``controllers``
@@ -128,23 +166,47 @@ def job(plant: Mapping, noise: Mapping, controller: Mapping, reference: Mapping,
     """
     num, den = np.trim_zeros(np.asarray(plant["num"], float), "f"), np.asarray(plant["den"], float)
     if num.size >= den.size:
-        raise ValueError(f"montecarlo.job: G(z) must be strictly proper (num {plant['num']}, den {plant['den']})")
+        raise ValueError(
+            f"montecarlo.job: G(z) must be strictly proper (num {plant['num']}, den {plant['den']})"
+        )
     missing = {"noise_std", "ripple_inflate_kpa", "ripple_deflate_kpa"} - set(noise)
     if missing:
         raise ValueError(f"montecarlo.job: the noise entry lacks {sorted(missing)}")
     B = np.concatenate([np.zeros(den.size - 1 - num.size), num]) / den[0]
     limits = list(p_range) if p_range is not None else list(controller.get("limits", (0.0, np.inf)))
-    return {"plant": {"A": (den / den[0]).tolist(), "B": B.tolist(), "dt": float(plant["h_s"]),
-                      "noise_std": float(noise["noise_std"]), "ripple_inflate_kpa": float(noise["ripple_inflate_kpa"]),
-                      "ripple_deflate_kpa": float(noise["ripple_deflate_kpa"]), "p_range_kpa": limits},
-            "controller": dict(controller), "reference": {"kind": kind, **reference}, "duration_s": float(duration_s),
-            "settled_after_s": float(settled_after_s), "seed": int(seed), "runs_per_chunk": int(runs_per_chunk),
-            "contact_rate": float(contact_rate), "contact_window_s": list(contact_window_s), "drift": float(drift),
-            "sigma": 1.0}
+    return {
+        "plant": {
+            "A": (den / den[0]).tolist(),
+            "B": B.tolist(),
+            "dt": float(plant["h_s"]),
+            "noise_std": float(noise["noise_std"]),
+            "ripple_inflate_kpa": float(noise["ripple_inflate_kpa"]),
+            "ripple_deflate_kpa": float(noise["ripple_deflate_kpa"]),
+            "p_range_kpa": limits,
+        },
+        "controller": dict(controller),
+        "reference": {"kind": kind, **reference},
+        "duration_s": float(duration_s),
+        "settled_after_s": float(settled_after_s),
+        "seed": int(seed),
+        "runs_per_chunk": int(runs_per_chunk),
+        "contact_rate": float(contact_rate),
+        "contact_window_s": list(contact_window_s),
+        "drift": float(drift),
+        "sigma": 1.0,
+    }
 
 
-def jobs_from_setup(setup, *, duration_s: float, settled_after_s: float, seed: int, runs_per_chunk: int,
-                    drift: float = 0.5, contact_window_s: Sequence[float] = (8.0, 26.0)) -> dict[str, dict]:
+def jobs_from_setup(
+    setup,
+    *,
+    duration_s: float,
+    settled_after_s: float,
+    seed: int,
+    runs_per_chunk: int,
+    drift: float = 0.5,
+    contact_window_s: Sequence[float] = (8.0, 26.0),
+) -> dict[str, dict]:
     """One :func:`job` per reference kind that ``setup`` (a :class:`kinesthetic.io.Setup`) gives
     both a threshold and a reference, with ê = S(z)·r of the declared loop and the CUSUM's σ from a
     pilot chunk of free runs (chunk index 10⁶, which no work item uses).
@@ -159,7 +221,9 @@ def jobs_from_setup(setup, *, duration_s: float, settled_after_s: float, seed: i
     from kinesthetic.residual_detectors import error_transfer_function, predicted_error
 
     where = setup.path or "setup.json"
-    missing = [k for k in ("plant", "noise") if k not in setup.extra] + ([] if setup.controllers else ["controllers"])
+    missing = [k for k in ("plant", "noise") if k not in setup.extra] + (
+        [] if setup.controllers else ["controllers"]
+    )
     if missing:
         raise KeyError(f"{where}: simulating the declared finger needs {missing}")
     kinds = [k for k in setup.thresholds if k in setup.references]
@@ -171,10 +235,21 @@ def jobs_from_setup(setup, *, duration_s: float, settled_after_s: float, seed: i
     n = int(round(duration_s / plant["h_s"])) + 1
     jobs = {}
     for i, k in enumerate(kinds):
-        j = job(plant, setup.extra["noise"], setup.controller_entry(), setup.references[k], kind=k, duration_s=duration_s,
-                settled_after_s=settled_after_s, seed=seed + i, runs_per_chunk=runs_per_chunk,
-                contact_rate=setup.extra.get("contact_rate_kohm_s", {}).get(k, 0.0), contact_window_s=contact_window_s,
-                drift=drift, p_range=setup.actuator_limits)
+        j = job(
+            plant,
+            setup.extra["noise"],
+            setup.controller_entry(),
+            setup.references[k],
+            kind=k,
+            duration_s=duration_s,
+            settled_after_s=settled_after_s,
+            seed=seed + i,
+            runs_per_chunk=runs_per_chunk,
+            contact_rate=setup.extra.get("contact_rate_kohm_s", {}).get(k, 0.0),
+            contact_window_s=contact_window_s,
+            drift=drift,
+            p_range=setup.actuator_limits,
+        )
         j["predicted_error"] = predicted_error(S, job_reference(j, n)).tolist()
         j["sigma"] = free_maxima_chunk(j, PILOT_CHUNK)["residual_std"]
         jobs[k] = j
@@ -194,16 +269,29 @@ def job_reference(job: Mapping, n: int) -> np.ndarray:
 
 def _finger(job: Mapping, gain: float = 1.0) -> ArxFinger:
     p = job["plant"]
-    return ArxFinger(p["A"], np.asarray(p["B"], dtype=float) * gain, p["dt"], noise_std=p["noise_std"],
-                     ripple_inflate_kpa=p["ripple_inflate_kpa"], ripple_deflate_kpa=p["ripple_deflate_kpa"],
-                     p_range_kpa=tuple(p["p_range_kpa"]))
+    return ArxFinger(
+        p["A"],
+        np.asarray(p["B"], dtype=float) * gain,
+        p["dt"],
+        noise_std=p["noise_std"],
+        ripple_inflate_kpa=p["ripple_inflate_kpa"],
+        ripple_deflate_kpa=p["ripple_deflate_kpa"],
+        p_range_kpa=tuple(p["p_range_kpa"]),
+    )
 
 
 def _simulate(job: Mapping, chunk: int, runs: int, gain: float = 1.0, onsets=None):
     n = int(round(job["duration_s"] / job["plant"]["dt"])) + 1
     rng = np.random.default_rng([int(job["seed"]), int(chunk)])
-    return simulate_arx_runs(_finger(job, gain), from_entry(job["controller"]), job_reference(job, n), runs, rng,
-                             contact_onset_s=onsets, contact_rate=job.get("contact_rate", 0.0))
+    return simulate_arx_runs(
+        _finger(job, gain),
+        from_entry(job["controller"]),
+        job_reference(job, n),
+        runs,
+        rng,
+        contact_onset_s=onsets,
+        contact_rate=job.get("contact_rate", 0.0),
+    )
 
 
 def free_maxima_chunk(job: Mapping, chunk: int) -> dict:
@@ -214,9 +302,13 @@ def free_maxima_chunk(job: Mapping, chunk: int) -> dict:
     keep = b.t_s > job["settled_after_s"]
     resid = b.error - np.asarray(job["predicted_error"])[None, : b.error.shape[1]]
     cus = cusum_batch(resid, job["sigma"], job["drift"])
-    return {"chunk": chunk, "fixed": np.abs(b.error[:, keep]).max(axis=1).tolist(),
-            "model": np.abs(resid[:, keep]).max(axis=1).tolist(), "cusum": cus[:, keep].max(axis=1).tolist(),
-            "residual_std": float(resid[:, keep].std())}
+    return {
+        "chunk": chunk,
+        "fixed": np.abs(b.error[:, keep]).max(axis=1).tolist(),
+        "model": np.abs(resid[:, keep]).max(axis=1).tolist(),
+        "cusum": cus[:, keep].max(axis=1).tolist(),
+        "residual_std": float(resid[:, keep].std()),
+    }
 
 
 def contact_delays_chunk(job: Mapping, chunk: int) -> dict:
@@ -231,7 +323,11 @@ def contact_delays_chunk(job: Mapping, chunk: int) -> dict:
     b = _simulate(job, chunk, runs, onsets=onsets)
     watch = b.t_s > job["settled_after_s"]
     resid = b.error - np.asarray(job["predicted_error"])[None, : b.error.shape[1]]
-    statistic = {"fixed": np.abs(b.error), "model": np.abs(resid), "cusum": cusum_batch(resid, job["sigma"], job["drift"])}
+    statistic = {
+        "fixed": np.abs(b.error),
+        "model": np.abs(resid),
+        "cusum": cusum_batch(resid, job["sigma"], job["drift"]),
+    }
     k_contact = np.argmax(b.contact, axis=1)
     has_contact = b.contact.any(axis=1)
     out = {"chunk": chunk}
@@ -240,15 +336,31 @@ def contact_delays_chunk(job: Mapping, chunk: int) -> dict:
         for T in job["thresholds"][det]:
             over = (statistic[det] > T) & watch[None, :]
             k_alarm = np.where(over.any(axis=1), np.argmax(over, axis=1), -1)
-            delay = np.where(k_alarm < 0, -1, np.where(~has_contact | (k_alarm < k_contact), -2, k_alarm - k_contact))
+            delay = np.where(
+                k_alarm < 0,
+                -1,
+                np.where(~has_contact | (k_alarm < k_contact), -2, k_alarm - k_contact),
+            )
             rows.append(delay.tolist())
         out[det] = rows
     return out
 
 
-def free_run_study(setup, *, runs: int, chunk: int, out_dir, client=None, scheduler: str | None = None,
-                   workers: int | None = None, duration_s: float = 30.0, settled_after_s: float = 6.0, seed: int = 9,
-                   rates: Sequence[float] = (0.01, 0.001), confidence: float = 0.95) -> dict:
+def free_run_study(
+    setup,
+    *,
+    runs: int,
+    chunk: int,
+    out_dir,
+    client=None,
+    scheduler: str | None = None,
+    workers: int | None = None,
+    duration_s: float = 30.0,
+    settled_after_s: float = 6.0,
+    seed: int = 9,
+    rates: Sequence[float] = (0.01, 0.001),
+    confidence: float = 0.95,
+) -> dict:
     """``runs`` free runs per reference kind of the experiment ``setup`` declares, in chunks on a
     Dask cluster (:func:`kinesthetic.batch.run_items` into ``out_dir``): per kind the per-run
     false-alarm rate of the declared threshold with its Clopper–Pearson interval, and the fixed
@@ -257,14 +369,28 @@ def free_run_study(setup, *, runs: int, chunk: int, out_dir, client=None, schedu
 
     from kinesthetic import batch
 
-    jobs = jobs_from_setup(setup, duration_s=duration_s, settled_after_s=settled_after_s, seed=seed,
-                           runs_per_chunk=min(chunk, runs))
-    items = [batch.Item(f"free_{k}_{c:04d}", "kinesthetic.montecarlo:free_maxima_chunk", {"job": j, "chunk": c})
-             for k, j in jobs.items() for c in range(int(math.ceil(runs / min(chunk, runs))))]
-    manifests = batch.run_items(items, out_dir, client=client, scheduler=scheduler, workers=workers, progress=True)
+    jobs = jobs_from_setup(
+        setup,
+        duration_s=duration_s,
+        settled_after_s=settled_after_s,
+        seed=seed,
+        runs_per_chunk=min(chunk, runs),
+    )
+    items = [
+        batch.Item(
+            f"free_{k}_{c:04d}", "kinesthetic.montecarlo:free_maxima_chunk", {"job": j, "chunk": c}
+        )
+        for k, j in jobs.items()
+        for c in range(int(math.ceil(runs / min(chunk, runs))))
+    ]
+    manifests = batch.run_items(
+        items, out_dir, client=client, scheduler=scheduler, workers=workers, progress=True
+    )
     failed = [m for m in manifests if m["status"] != "ok"]
     if failed:
-        raise RuntimeError(f"{len(failed)} work items failed, first: {failed[0]['name']}: {failed[0]['error']}")
+        raise RuntimeError(
+            f"{len(failed)} work items failed, first: {failed[0]['name']}: {failed[0]['error']}"
+        )
     study = {}
     for k in jobs:
         names = [it.name for it in items if it.name.startswith(f"free_{k}_")]
@@ -272,7 +398,14 @@ def free_run_study(setup, *, runs: int, chunk: int, out_dir, client=None, schedu
         T = setup.thresholds[k]
         alarms = int((maxima > T).sum())
         lo, hi = stats.binomtest(alarms, maxima.size).proportion_ci(confidence, method="exact")
-        study[k] = {"threshold": T, "runs": int(maxima.size), "alarms": alarms, "rate": alarms / maxima.size,
-                    "ci_low": lo, "ci_high": hi, "largest_free_error": float(maxima.max()),
-                    "thresholds_at_rate": [threshold_at_rate(maxima, a, confidence) for a in rates]}
+        study[k] = {
+            "threshold": T,
+            "runs": int(maxima.size),
+            "alarms": alarms,
+            "rate": alarms / maxima.size,
+            "ci_low": lo,
+            "ci_high": hi,
+            "largest_free_error": float(maxima.max()),
+            "thresholds_at_rate": [threshold_at_rate(maxima, a, confidence) for a in rates],
+        }
     return study

@@ -72,13 +72,19 @@ class ArxFinger:
             raise ValueError(f"ArxFinger(B={list(B)!r}): expected at least one coefficient b1")
         if not dt > 0:
             raise ValueError(f"ArxFinger(dt={dt!r}): expected a positive sample period in s")
-        for name, v in (("noise_std", noise_std), ("regulator_settle_s", regulator_settle_s),
-                        ("ripple_inflate_kpa", ripple_inflate_kpa), ("ripple_deflate_kpa", ripple_deflate_kpa)):
+        for name, v in (
+            ("noise_std", noise_std),
+            ("regulator_settle_s", regulator_settle_s),
+            ("ripple_inflate_kpa", ripple_inflate_kpa),
+            ("ripple_deflate_kpa", ripple_deflate_kpa),
+        ):
             if not v >= 0:
                 raise ValueError(f"ArxFinger({name}={v!r}): expected a value >= 0")
         lo, hi = p_range_kpa
         if not lo < hi:
-            raise ValueError(f"ArxFinger(p_range_kpa={p_range_kpa!r}): expected (min, max) with min < max")
+            raise ValueError(
+                f"ArxFinger(p_range_kpa={p_range_kpa!r}): expected (min, max) with min < max"
+            )
         self.dt = float(dt)
         self.noise_std = float(noise_std)
         self.regulator_settle_s = float(regulator_settle_s)
@@ -87,7 +93,11 @@ class ArxFinger:
         self.p_range_kpa = (float(lo), float(hi))
         self.rng = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
         # fraction of a step left after one sample of the first-order lag (τ = settle/4)
-        self._lag = float(np.exp(-4.0 * self.dt / self.regulator_settle_s)) if self.regulator_settle_s > 0 else 0.0
+        self._lag = (
+            float(np.exp(-4.0 * self.dt / self.regulator_settle_s))
+            if self.regulator_settle_s > 0
+            else 0.0
+        )
         self.truth: dict[str, Any] = {}
         self.reset()
 

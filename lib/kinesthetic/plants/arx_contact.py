@@ -37,8 +37,8 @@ from typing import Any
 import numpy as np
 
 from kinesthetic.plants.arx import ArxFinger
-from kinesthetic.scenes import BoxPart, Scene
 from kinesthetic.plants.static_map import FingerGeometry
+from kinesthetic.scenes import BoxPart, Scene
 
 __all__ = ["ArxContactFinger"]
 
@@ -62,23 +62,35 @@ class ArxContactFinger:
     (ch7_contact, ch7_maps).
     """
 
-    def __init__(self, finger: ArxFinger, scene: Scene, full_scale: float, *,
-                 geometry: FingerGeometry | None = None, direction: int = -1, blocked_gain: float = 0.0,
-                 level_tol: float = 1e-5) -> None:
+    def __init__(
+        self,
+        finger: ArxFinger,
+        scene: Scene,
+        full_scale: float,
+        *,
+        geometry: FingerGeometry | None = None,
+        direction: int = -1,
+        blocked_gain: float = 0.0,
+        level_tol: float = 1e-5,
+    ) -> None:
         if not (math.isfinite(full_scale) and full_scale > 0):
             raise ValueError(f"ArxContactFinger(full_scale={full_scale!r}): expected a signal > 0")
         if direction not in (1, -1):
             raise ValueError(f"ArxContactFinger(direction={direction!r}): expected +1 or -1")
         if not 0.0 <= blocked_gain <= 1.0:
-            raise ValueError(f"ArxContactFinger(blocked_gain={blocked_gain!r}): expected κ in [0, 1]")
+            raise ValueError(
+                f"ArxContactFinger(blocked_gain={blocked_gain!r}): expected κ in [0, 1]"
+            )
         if not 0 < level_tol < 0.1:
             raise ValueError(f"ArxContactFinger(level_tol={level_tol!r}): expected 0 < tol < 0.1")
         self.boxes: list[BoxPart] = []
         for obj in scene.objects:
             for part in obj.parts:
                 if not isinstance(part, BoxPart):
-                    raise ValueError(f"ArxContactFinger: scene {scene.name!r} object {obj.name!r} has a "
-                                     f"{type(part).__name__}; only boxes are modelled")
+                    raise ValueError(
+                        f"ArxContactFinger: scene {scene.name!r} object {obj.name!r} has a "
+                        f"{type(part).__name__}; only boxes are modelled"
+                    )
                 self.boxes.append(part)
         self.finger, self.scene = finger, scene
         self.geometry = geometry if geometry is not None else FingerGeometry()
@@ -95,10 +107,15 @@ class ArxContactFinger:
         g = self.geometry
         return g.theta_rest + (g.theta_full - g.theta_rest) * float(y) / self.full_scale
 
-    def _touches(self, ys: np.ndarray, boxes: list[tuple[float, float, float, float]]) -> np.ndarray:
+    def _touches(
+        self, ys: np.ndarray, boxes: list[tuple[float, float, float, float]]
+    ) -> np.ndarray:
         """For each signal in ``ys``: does the arc enter one of ``boxes`` (x0, x1, z0, top)?"""
         g = self.geometry
-        th = np.maximum(g.theta_rest + (g.theta_full - g.theta_rest) * np.asarray(ys, float) / self.full_scale, 1e-9)
+        th = np.maximum(
+            g.theta_rest + (g.theta_full - g.theta_rest) * np.asarray(ys, float) / self.full_scale,
+            1e-9,
+        )
         s = np.linspace(0.0, g.length_m, 200)
         r = g.length_m / th[:, None]
         x = self._base[0] + self.direction * r * np.sin(s / r)
@@ -136,20 +153,29 @@ class ArxContactFinger:
         """Place the base at (x, y, z) [m] (world frame, table top z = 0); planar model: roll = yaw = 0."""
         xyz = np.array([x, y, z], dtype=float)
         if not np.isfinite(xyz).all() or z <= 0:
-            raise ValueError(f"ArxContactFinger.set_base(x={x!r}, y={y!r}, z={z!r}): expected finite "
-                             "coordinates with the base above the table (z > 0)")
+            raise ValueError(
+                f"ArxContactFinger.set_base(x={x!r}, y={y!r}, z={z!r}): expected finite "
+                "coordinates with the base above the table (z > 0)"
+            )
         if roll != 0.0 or yaw != 0.0:
-            raise ValueError(f"ArxContactFinger.set_base(roll={roll!r}, yaw={yaw!r}): the model is planar; "
-                             "expected roll = yaw = 0")
+            raise ValueError(
+                f"ArxContactFinger.set_base(roll={roll!r}, yaw={yaw!r}): the model is planar; "
+                "expected roll = yaw = 0"
+            )
         self._base = xyz
 
     def _sense(self, y_free: float) -> float:
         level = self.contact_level()
         contact = y_free > level
         y = level + self.blocked_gain * (y_free - level) if contact else y_free
-        self.truth = {"contact": bool(contact), "p_meas": self.finger.truth["p_meas"],
-                      "p_cmd": self.finger.truth["p_cmd"], "free_signal": y_free,
-                      "contact_level": level, "base_xyz_m": tuple(float(v) for v in self._base)}
+        self.truth = {
+            "contact": bool(contact),
+            "p_meas": self.finger.truth["p_meas"],
+            "p_cmd": self.finger.truth["p_cmd"],
+            "free_signal": y_free,
+            "contact_level": level,
+            "base_xyz_m": tuple(float(v) for v in self._base),
+        }
         return y
 
     def reset(self) -> float:

@@ -104,11 +104,32 @@ class FingerPhysics:
     workspace_m: tuple[tuple[float, float], ...] = ((-0.6, 0.8), (-0.6, 0.6), (0.02, 0.6))
 
     def __post_init__(self) -> None:
-        positive = ["link_length_m", "link_radius_m", "density_kg_m3", "joint_stiffness_nm_rad",
-                    "torque_per_p_nm", "p_max", "pressure_tau_s", "sensor_gain", "sensor_half_gap_m",
-                    "timestep_s", "base_kp", "max_speed_m_s", "max_rate_rad_s", "contact_tol_m"]
-        non_negative = ["mount_length_m", "joint_damping_nms_rad", "armature_kgm2", "sensor_offset_m",
-                        "noise_std_mm", "friction", "settle_s", "base_kv"]
+        positive = [
+            "link_length_m",
+            "link_radius_m",
+            "density_kg_m3",
+            "joint_stiffness_nm_rad",
+            "torque_per_p_nm",
+            "p_max",
+            "pressure_tau_s",
+            "sensor_gain",
+            "sensor_half_gap_m",
+            "timestep_s",
+            "base_kp",
+            "max_speed_m_s",
+            "max_rate_rad_s",
+            "contact_tol_m",
+        ]
+        non_negative = [
+            "mount_length_m",
+            "joint_damping_nms_rad",
+            "armature_kgm2",
+            "sensor_offset_m",
+            "noise_std_mm",
+            "friction",
+            "settle_s",
+            "base_kv",
+        ]
         for name in positive + non_negative + ["rest_angle_rad"]:
             v = getattr(self, name)
             if not isinstance(v, (int, float)) or not math.isfinite(v):
@@ -121,11 +142,13 @@ class FingerPhysics:
                 raise ValueError(f"physics parameter {name}={getattr(self, name)!r}: expected ≥ 0")
         ws = np.asarray(self.workspace_m, float)
         if ws.shape != (3, 2) or not np.all(np.isfinite(ws)) or np.any(ws[:, 0] >= ws[:, 1]):
-            raise ValueError(f"physics parameter workspace_m={self.workspace_m!r}: expected three (min, max) "
-                             "pairs with min < max")
+            raise ValueError(
+                f"physics parameter workspace_m={self.workspace_m!r}: expected three (min, max) "
+                "pairs with min < max"
+            )
 
 
-def curvature_eq61(theta: np.ndarray, l: float, d: float, K: float) -> float:
+def curvature_eq61(theta: np.ndarray, l: float, d: float, K: float) -> float:  # noqa: E741 (l of Eq. 6.1)
     """Eq. (6.1) exactly as printed: K Σ s_i, s_i = θ_i (l / tan(θ_i/2) + d), s_i = 2l at θ_i = 0.
 
     Args:
@@ -140,7 +163,7 @@ def curvature_eq61(theta: np.ndarray, l: float, d: float, K: float) -> float:
     return float(K * s.sum())
 
 
-def _s_minus_2l(theta: float, l: float, d: float) -> float:
+def _s_minus_2l(theta: float, l: float, d: float) -> float:  # noqa: E741 (l of Eq. 6.1)
     """s_i − 2l of Eq. (6.1) for one joint (scalar; same values as :func:`curvature_eq61`)."""
     if abs(theta) < 1e-9:
         return 0.0
@@ -169,12 +192,16 @@ def _scene_xml(scene: Scene) -> str:
             name = f"{obj.name}__{i}"
             if isinstance(part, BoxPart):
                 (cx, cy), (dx, dy, dz) = part.center_xy, part.size
-                out.append(f'<geom name="{name}" class="scene" type="box" pos="{_v([cx, cy, part.z0 + dz / 2])}" '
-                           f'size="{_v([dx / 2, dy / 2, dz / 2])}"/>')
+                out.append(
+                    f'<geom name="{name}" class="scene" type="box" pos="{_v([cx, cy, part.z0 + dz / 2])}" '
+                    f'size="{_v([dx / 2, dy / 2, dz / 2])}"/>'
+                )
             elif isinstance(part, CapsulePart):
                 (x0, y0), (x1, y1) = part.start, part.end
-                out.append(f'<geom name="{name}" class="scene" type="capsule" size="{part.radius:.9g}" '
-                           f'fromto="{_v([x0, y0, part.z, x1, y1, part.z])}"/>')
+                out.append(
+                    f'<geom name="{name}" class="scene" type="capsule" size="{part.radius:.9g}" '
+                    f'fromto="{_v([x0, y0, part.z, x1, y1, part.z])}"/>'
+                )
     return "\n    ".join(out)
 
 
@@ -285,8 +312,15 @@ class MujocoFinger:
 
     pressure_unit = ""
 
-    def __init__(self, scene: str = "free", mount: str = "horizontal", curl: str = "down",
-                 dt: float = 0.05, seed: int = 0, **physics: Any) -> None:
+    def __init__(
+        self,
+        scene: str = "free",
+        mount: str = "horizontal",
+        curl: str = "down",
+        dt: float = 0.05,
+        seed: int = 0,
+        **physics: Any,
+    ) -> None:
         if mount not in MOUNTS:
             raise ValueError(f"mount={mount!r}: expected one of {list(MOUNTS)}")
         if curl not in CURLS:
@@ -299,7 +333,9 @@ class MujocoFinger:
             raise ValueError(f"dt={dt!r}: expected a sample period > 0 s")
         n = round(dt / self.physics.timestep_s)
         if n < 1 or abs(n * self.physics.timestep_s - dt) > 1e-9:
-            raise ValueError(f"dt={dt!r}: expected an integer multiple of timestep_s={self.physics.timestep_s}")
+            raise ValueError(
+                f"dt={dt!r}: expected an integer multiple of timestep_s={self.physics.timestep_s}"
+            )
         self.scene = get_scene(scene)
         self.mount, self.curl, self.dt, self.seed = mount, curl, float(dt), int(seed)
         self._nstep = n
@@ -307,22 +343,37 @@ class MujocoFinger:
         self.model = mujoco.MjModel.from_xml_string(self.xml)
         self.data = mujoco.MjData(self.model)
         m = self.model
-        jid = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in ("bx", "by", "bz", "byaw", "broll")]
+        jid = [
+            mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j)
+            for j in ("bx", "by", "bz", "byaw", "broll")
+        ]
         self._base_qadr = np.array([m.jnt_qposadr[j] for j in jid])
-        self._hinge_qadr = np.array([m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, f"j{i}")]
-                                     for i in (1, 2, 3)])
+        self._hinge_qadr = np.array(
+            [
+                m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, f"j{i}")]
+                for i in (1, 2, 3)
+            ]
+        )
         self._act_p = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, "p")
-        self._act_base = np.array([mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, a)
-                                   for a in ("a_bx", "a_by", "a_bz", "a_byaw", "a_broll")])
+        self._act_base = np.array(
+            [
+                mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, a)
+                for a in ("a_bx", "a_by", "a_bz", "a_byaw", "a_broll")
+            ]
+        )
         self._base_body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "base")
         self._tip = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "tip")
         names = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, g) or "" for g in range(m.ngeom)]
         self._is_finger = np.array([nm.startswith("finger_") for nm in names])
-        self._geom_object = np.array([nm.split("__")[0] if "__" in nm else "" for nm in names], dtype=object)
+        self._geom_object = np.array(
+            [nm.split("__")[0] if "__" in nm else "" for nm in names], dtype=object
+        )
         self._warn_idx = [int(getattr(mujoco.mjtWarning, w)) for w in _BAD_WARNINGS]
         self._force = np.zeros(6)
         st = self.scene.start
-        self._target = np.array([st.x, st.y, st.z, st.yaw, st.roll], float)  # internal order x y z yaw roll
+        self._target = np.array(
+            [st.x, st.y, st.z, st.yaw, st.roll], float
+        )  # internal order x y z yaw roll
         self._setpoint = self._target.copy()
         self._rng = np.random.default_rng(self.seed)
         self.truth: dict[str, Any] = {}
@@ -340,8 +391,10 @@ class MujocoFinger:
                 raise ValueError(f"set_base {k}={v!r}: expected a finite number")
         for k, (lo, hi) in zip("xyz", self.physics.workspace_m):
             if not lo <= vals[k] <= hi:
-                raise ValueError(f"set_base {k}={vals[k]!r} m is outside the reachable workspace "
-                                 f"[{lo}, {hi}] m (physics parameter workspace_m)")
+                raise ValueError(
+                    f"set_base {k}={vals[k]!r} m is outside the reachable workspace "
+                    f"[{lo}, {hi}] m (physics parameter workspace_m)"
+                )
         for k in ("roll", "yaw"):
             if abs(vals[k]) > 4 * math.pi:
                 raise ValueError(f"set_base {k}={vals[k]!r} rad: expected |{k}| ≤ 4π")
@@ -405,13 +458,17 @@ class MujocoFinger:
                 f"the physics parameters make the model unstable: joint_stiffness_nm_rad="
                 f"{ph.joint_stiffness_nm_rad}, joint_damping_nms_rad={ph.joint_damping_nms_rad}, "
                 f"armature_kgm2={ph.armature_kgm2}, timestep_s={ph.timestep_s}, "
-                f"torque_per_p_nm={ph.torque_per_p_nm}, base_kp={ph.base_kp}, base_kv={ph.base_kv}")
+                f"torque_per_p_nm={ph.torque_per_p_nm}, base_kp={ph.base_kp}, base_kv={ph.base_kv}"
+            )
 
     def _observe(self) -> float:
         m, d, ph = self.model, self.data, self.physics
         theta = d.qpos[self._hinge_qadr].tolist()
-        y_clean = 1000.0 * ph.sensor_gain * sum(_s_minus_2l(th, ph.sensor_half_gap_m, ph.sensor_offset_m)
-                                                for th in theta)
+        y_clean = (
+            1000.0
+            * ph.sensor_gain
+            * sum(_s_minus_2l(th, ph.sensor_half_gap_m, ph.sensor_offset_m) for th in theta)
+        )
         force, pen, objects = 0.0, 0.0, set()
         ncon = d.ncon
         if ncon:
@@ -428,9 +485,11 @@ class MujocoFinger:
         noise = self._rng.normal(0.0, ph.noise_std_mm) if ph.noise_std_mm > 0 else 0.0
         y = y_clean + noise
         if not math.isfinite(y):
-            raise SimulationError(f"the curvature signal is not finite (joint angles {theta}); check the "
-                                  f"physics parameters sensor_half_gap_m={ph.sensor_half_gap_m}, "
-                                  f"sensor_offset_m={ph.sensor_offset_m}, sensor_gain={ph.sensor_gain}")
+            raise SimulationError(
+                f"the curvature signal is not finite (joint angles {theta}); check the "
+                f"physics parameters sensor_half_gap_m={ph.sensor_half_gap_m}, "
+                f"sensor_offset_m={ph.sensor_offset_m}, sensor_gain={ph.sensor_gain}"
+            )
         qb = d.qpos[self._base_qadr]
         self.truth = {
             "t_s": float(d.time),
@@ -450,6 +509,13 @@ class MujocoFinger:
 
     def meta(self) -> dict[str, Any]:
         """Scene, mount, curl, dt, seed, MuJoCo version and all physics parameters (for READMEs)."""
-        return {"scene": self.scene.name, "mount": self.mount, "curl": self.curl, "dt_s": self.dt,
-                "seed": self.seed, "mujoco_version": mujoco.__version__, "integrator": "implicitfast",
-                **asdict(self.physics)}
+        return {
+            "scene": self.scene.name,
+            "mount": self.mount,
+            "curl": self.curl,
+            "dt_s": self.dt,
+            "seed": self.seed,
+            "mujoco_version": mujoco.__version__,
+            "integrator": "implicitfast",
+            **asdict(self.physics),
+        }

@@ -40,15 +40,46 @@ import pandas as pd
 from kinesthetic.io import Setup
 from kinesthetic.paths import ROOT
 
-__all__ = ["Step", "plan", "NOTEBOOKS", "CHAPTERS", "CH5_TASKS", "FREE_TASK", "CONTACT_TASKS", "RASTER_TASK"]
+__all__ = [
+    "Step",
+    "plan",
+    "NOTEBOOKS",
+    "CHAPTERS",
+    "CH5_TASKS",
+    "FREE_TASK",
+    "CONTACT_TASKS",
+    "RASTER_TASK",
+]
 
 NOTEBOOK_DIR = ROOT / "notebooks"
-NOTEBOOKS = ("01_static_fits_lyapunov", "02_firm_touch_force_control", "04_arx_identification",
-             "05_root_locus_tuning", "03_touch_detection_curvature_only", "06_error_distributions_thresholds",
-             "07_contact_tasks", "08_workspace_mapping", "09_monte_carlo_detection")  #: chain order
-CHAPTERS = {"01": {"ch4", "ch5"}, "02": {"ch4"}, "03": {"ch5"}, "04": {"ch6", "ch7"}, "05": {"ch6", "ch7"},
-            "06": {"ch7"}, "07": {"ch6"}, "08": {"ch6"}, "09": {"ch7"}}  #: chapters a notebook reproduces on its main dataset
-CH5_TASKS = ("tracking", "saturation", "free", "touch*")  #: notebook 03 (touch*: any task starting with touch)
+NOTEBOOKS = (
+    "01_static_fits_lyapunov",
+    "02_firm_touch_force_control",
+    "04_arx_identification",
+    "05_root_locus_tuning",
+    "03_touch_detection_curvature_only",
+    "06_error_distributions_thresholds",
+    "07_contact_tasks",
+    "08_workspace_mapping",
+    "09_monte_carlo_detection",
+)  #: chain order
+CHAPTERS = {
+    "01": {"ch4", "ch5"},
+    "02": {"ch4"},
+    "03": {"ch5"},
+    "04": {"ch6", "ch7"},
+    "05": {"ch6", "ch7"},
+    "06": {"ch7"},
+    "07": {"ch6"},
+    "08": {"ch6"},
+    "09": {"ch7"},
+}  #: chapters a notebook reproduces on its main dataset
+CH5_TASKS = (
+    "tracking",
+    "saturation",
+    "free",
+    "touch*",
+)  #: notebook 03 (touch*: any task starting with touch)
 FREE_TASK = "free_motion"  #: notebook 06's default free_task
 CONTACT_TASKS = ("firm_touch", "drag", "tap")  #: notebook 07
 RASTER_TASK = "raster"  #: notebook 08
@@ -90,8 +121,11 @@ def _contracts(folder: Path, free_task: str) -> dict[str, str]:
     roles = _column(folder / "error_runs_meta.csv", "role") if errs else set()
     ch5 = sorted(t for t in tasks if t in CH5_TASKS or t.startswith("touch"))
     contact = sorted(tasks & set(CONTACT_TASKS))
-    mapping = (RASTER_TASK in tasks and "scene" in _header(folder / "runs_meta.csv")
-               and {"x_m", "y_m"} <= _header(folder / "runs.csv"))
+    mapping = (
+        RASTER_TASK in tasks
+        and "scene" in _header(folder / "runs_meta.csv")
+        and {"x_m", "y_m"} <= _header(folder / "runs.csv")
+    )
     char = "characterization.csv" if (folder / "characterization.csv").is_file() else ""
     ident = "identification.csv" if (folder / "identification.csv").is_file() else ""
     free_logs = [f"runs with task {free_task}"] if free_task in tasks else []
@@ -109,13 +143,18 @@ def _contracts(folder: Path, free_task: str) -> dict[str, str]:
 
 
 def _needs(free_task: str) -> dict[str, str]:
-    return {"01": "characterization.csv", "02": "characterization.csv and setup.json reproduces 'ch4'",
-            "04": "identification.csv", "05": "identification.csv",
-            "03": f"runs.csv + runs_meta.csv with a task {', '.join(CH5_TASKS)}",
-            "06": f"runs with task {free_task}, or error_runs.csv + error_runs_meta.csv with role free",
-            "07": f"runs.csv + runs_meta.csv with a task {', '.join(CONTACT_TASKS)}",
-            "08": "runs.csv with x_m, y_m + runs_meta.csv with a scene column and task raster",
-            "09": "setup.json with extra.plant, extra.noise, a controller and a reference kind with threshold and reference"}
+    return {
+        "01": "characterization.csv",
+        "02": "characterization.csv and setup.json reproduces 'ch4'",
+        "04": "identification.csv",
+        "05": "identification.csv",
+        "03": f"runs.csv + runs_meta.csv with a task {', '.join(CH5_TASKS)}",
+        "06": f"runs with task {free_task}, or error_runs.csv + error_runs_meta.csv with role free",
+        "07": f"runs.csv + runs_meta.csv with a task {', '.join(CONTACT_TASKS)}",
+        "08": "runs.csv with x_m, y_m + runs_meta.csv with a scene column and task raster",
+        "09": "setup.json with extra.plant, extra.noise, a controller and a reference kind "
+        "with threshold and reference",
+    }
 
 
 def _simulable(setup: Setup) -> str:
@@ -141,11 +180,23 @@ def plan(folder: Path, setup: Setup, free_task: str = FREE_TASK) -> list[Step]:
         if not found[key]:
             steps.append(Step(name, False, f"needs {needs[key]}"))
         elif setup.reproduces and setup.reproduces not in CHAPTERS[key]:
-            steps.append(Step(name, False, f"the dataset reproduces {setup.reproduces}; this notebook reproduces "
-                                           f"{' / '.join(sorted(CHAPTERS[key]))} on its main dataset"))
+            steps.append(
+                Step(
+                    name,
+                    False,
+                    f"the dataset reproduces {setup.reproduces}; this notebook reproduces "
+                    f"{' / '.join(sorted(CHAPTERS[key]))} on its main dataset",
+                )
+            )
         elif key == "02" and setup.reproduces != "ch4":
-            steps.append(Step(name, False, "simulates the published Ch. 4 SSA; runs only on a dataset whose "
-                                           "setup.json reproduces 'ch4'"))
+            steps.append(
+                Step(
+                    name,
+                    False,
+                    "simulates the published Ch. 4 SSA; runs only on a dataset whose "
+                    "setup.json reproduces 'ch4'",
+                )
+            )
         else:
             steps.append(Step(name, True, found[key]))
     return steps

@@ -15,8 +15,21 @@ from kinesthetic.paths import ROOT
 
 __all__ = ["PACKAGES", "versions", "git_state", "input_files"]
 
-PACKAGES = ("kinesthetic", "numpy", "scipy", "pandas", "matplotlib", "control", "mujoco", "mujoco-core",
-            "papermill", "nbclient", "ipykernel", "pyyaml", "tqdm")  #: distributions recorded when installed
+PACKAGES = (
+    "kinesthetic",
+    "numpy",
+    "scipy",
+    "pandas",
+    "matplotlib",
+    "control",
+    "mujoco",
+    "mujoco-core",
+    "papermill",
+    "nbclient",
+    "ipykernel",
+    "pyyaml",
+    "tqdm",
+)  #: distributions recorded when installed
 
 
 def versions() -> dict[str, str]:
@@ -32,8 +45,12 @@ def versions() -> dict[str, str]:
 
 def git_state(root: Path = ROOT) -> dict | None:
     """``{"commit": HEAD, "dirty": bool}`` of the repository at ``root``, or None outside a git checkout."""
+
     def git(*args: str) -> str:
-        return subprocess.run(["git", "-C", str(root), *args], capture_output=True, text=True, check=True).stdout
+        return subprocess.run(
+            ["git", "-C", str(root), *args], capture_output=True, text=True, check=True
+        ).stdout
+
     try:
         commit = git("rev-parse", "HEAD").strip()
         dirty = bool(git("status", "--porcelain", "--untracked-files=no").strip())
@@ -52,5 +69,8 @@ def _sha256(path: Path) -> str:
 
 def input_files(folder: Path) -> dict[str, dict]:
     """``{relative path: {"sha256", "bytes"}}`` of every file under ``folder``."""
-    return {p.relative_to(folder).as_posix(): {"sha256": _sha256(p), "bytes": p.stat().st_size}
-            for p in sorted(folder.rglob("*")) if p.is_file()}
+    return {
+        p.relative_to(folder).as_posix(): {"sha256": _sha256(p), "bytes": p.stat().st_size}
+        for p in sorted(folder.rglob("*"))
+        if p.is_file()
+    }

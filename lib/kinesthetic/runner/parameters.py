@@ -24,7 +24,11 @@ from kinesthetic.params import ParameterError
 
 __all__ = ["RUNNER_SET", "declared", "cast", "resolve"]
 
-RUNNER_SET = {"raw_dir": "DATASET_DIR", "processed_dir": "--out", "figures_dir": "--out"}  #: set by the command
+RUNNER_SET = {
+    "raw_dir": "DATASET_DIR",
+    "processed_dir": "--out",
+    "figures_dir": "--out",
+}  #: set by the command
 _TYPES = {"str": str, "int": int, "float": float, "bool": bool, "list": list, "dict": dict}
 
 
@@ -71,7 +75,9 @@ def cast(name: str, text: str, type_name: str, where: str) -> object:
         try:
             value = yaml.safe_load(text)
         except yaml.YAMLError as exc:
-            raise ParameterError(f"parameter {name!r} of {where}: {text!r} is not a YAML {type_name} ({exc})") from None
+            raise ParameterError(
+                f"parameter {name!r} of {where}: {text!r} is not a YAML {type_name} ({exc})"
+            ) from None
     else:
         value = _papermill_cast(text)
     expected = _TYPES.get(type_name)
@@ -101,13 +107,17 @@ def resolve(overrides: Iterable[Sequence[str]], notebooks: Sequence[Path]) -> di
     out: dict[str, dict] = {nb.stem: {} for nb in notebooks}
     for name, text in overrides:
         if name in RUNNER_SET:
-            raise ParameterError(f"parameter {name!r} is set by the command (give it as {RUNNER_SET[name]})")
+            raise ParameterError(
+                f"parameter {name!r} is set by the command (give it as {RUNNER_SET[name]})"
+            )
         takers = [stem for stem, d in decl.items() if name in d]
         if not takers:
             close = difflib.get_close_matches(name, accepted, n=1)
             hint = f" (did you mean {close[0]!r}?)" if close else ""
-            raise ParameterError(f"unknown parameter {name!r}{hint}: no notebook that runs on this dataset "
-                                 f"({', '.join(s[:2] for s in decl)}) declares it; accepted: {', '.join(accepted)}")
+            raise ParameterError(
+                f"unknown parameter {name!r}{hint}: no notebook that runs on this dataset "
+                f"({', '.join(s[:2] for s in decl)}) declares it; accepted: {', '.join(accepted)}"
+            )
         for stem in takers:
             out[stem][name] = cast(name, text, decl[stem][name], f"notebook {stem}")
     return out

@@ -20,7 +20,14 @@ __all__ = ["key_numbers", "write_summary"]
 
 MAX_NUMBERS = 10  #: key numbers per notebook
 MAX_FIGURES = 4  #: figure links per notebook
-_SKIP = {"closing_table", "order_sweep", "simulation", "antiwindup_comparison", "dataset", "published"}  # tables, inputs
+_SKIP = {
+    "closing_table",
+    "order_sweep",
+    "simulation",
+    "antiwindup_comparison",
+    "dataset",
+    "published",
+}  # tables, inputs
 
 
 def _fmt(value: object) -> str:
@@ -32,7 +39,9 @@ def _fmt(value: object) -> str:
 _CHAPTER_KEY = re.compile(r"ch\d")
 
 
-def key_numbers(results: dict, limit: int = MAX_NUMBERS, chapters: bool = True) -> tuple[list[tuple[str, str]], int]:
+def key_numbers(
+    results: dict, limit: int = MAX_NUMBERS, chapters: bool = True
+) -> tuple[list[tuple[str, str]], int]:
     """``([(dotted key, value text)], total)``: the first ``limit`` scalar leaves and their total count.
 
     ``chapters=False`` leaves out every entry under a key starting with ``ch<digit>``.
@@ -51,15 +60,24 @@ def key_numbers(results: dict, limit: int = MAX_NUMBERS, chapters: bool = True) 
     return found[:limit], len(found)
 
 
-def write_summary(out: Path, dataset: Path, setup_line: str, records: list[dict], reproduction: bool = False) -> Path:
+def write_summary(
+    out: Path, dataset: Path, setup_line: str, records: list[dict], reproduction: bool = False
+) -> Path:
     """Write ``<out>/summary.md`` from the run records (name, status, wall_s, reason).
 
     ``reproduction``: the dataset reproduces a chapter (its chapter results are the key numbers).
 
     Links are relative to ``out``, so the page stays valid after the folder is renamed.
     """
-    lines = [f"# kinesthetic run — {dataset.name}", "", f"Dataset: `{dataset}`  ", f"Setup: {setup_line}", "",
-             "| notebook | status | wall time (s) | note |", "|---|---|---|---|"]
+    lines = [
+        f"# kinesthetic run — {dataset.name}",
+        "",
+        f"Dataset: `{dataset}`  ",
+        f"Setup: {setup_line}",
+        "",
+        "| notebook | status | wall time (s) | note |",
+        "|---|---|---|---|",
+    ]
     for r in records:
         wall = f"{r['wall_s']:.1f}" if r.get("wall_s") is not None else ""
         lines.append(f"| {r['name']} | {r['status']} | {wall} | {r.get('reason', '')} |")
@@ -70,21 +88,32 @@ def write_summary(out: Path, dataset: Path, setup_line: str, records: list[dict]
         lines += ["", f"## {r['name']}", ""]
         res_path = out / "processed" / f"{r['name']}.json"
         if res_path.is_file():
-            shown, total = key_numbers(json.loads(res_path.read_text(encoding="utf-8")), chapters=reproduction)
+            shown, total = key_numbers(
+                json.loads(res_path.read_text(encoding="utf-8")), chapters=reproduction
+            )
             lines += [f"- `{k}` = {v}" for k, v in shown]
             more = f" ({total - len(shown)} more)" if total > len(shown) else ""
-            lines.append(f"- all results{more}: [processed/{res_path.name}](processed/{res_path.name})")
+            lines.append(
+                f"- all results{more}: [processed/{res_path.name}](processed/{res_path.name})"
+            )
         else:
             lines.append("- no results file")
         own = [f for f in figures if f.name.startswith(r["name"][:3])]
         links = [f"[{f.stem}](figures/{f.name})" for f in own[:MAX_FIGURES]]
         if own:
-            extra = f" and {len(own) - len(links)} more in figures/" if len(own) > len(links) else ""
+            extra = (
+                f" and {len(own) - len(links)} more in figures/" if len(own) > len(links) else ""
+            )
             lines.append(f"- figures: {', '.join(links)}{extra}")
-        lines.append(f"- executed notebook: [notebooks/{r['name']}.ipynb](notebooks/{r['name']}.ipynb)")
+        lines.append(
+            f"- executed notebook: [notebooks/{r['name']}.ipynb](notebooks/{r['name']}.ipynb)"
+        )
     c_files = sorted((out / "processed").glob("*.c"))
     lines += ["", "## Controllers exported as C", ""]
-    lines += [f"- [processed/{c.name}](processed/{c.name}) + `{c.with_suffix('.h').name}`" for c in c_files] or ["- none"]
+    lines += [
+        f"- [processed/{c.name}](processed/{c.name}) + `{c.with_suffix('.h').name}`"
+        for c in c_files
+    ] or ["- none"]
     path = out / "summary.md"
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return path
