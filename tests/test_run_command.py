@@ -26,6 +26,14 @@ from kinesthetic.paths import RAW_DIR, ROOT
 from kinesthetic.runner import chain
 
 SHIPPED = sorted(p.name for p in RAW_DIR.iterdir() if p.is_dir())
+
+
+def _names_in(text: str) -> list[str]:
+    """Shipped dataset names that ``text`` mentions as names (a parameter such as
+    ``raw_dir_ch7_orientations`` contains one but does not name the dataset)."""
+    return [name for name in SHIPPED if re.search(rf"(?<![\w]){name}(?![\w])", text)]
+
+
 H = 0.1  # s: the octo finger's sample time
 A1, A2, B1, B2 = (
     0.8,
@@ -354,12 +362,11 @@ def test_the_user_folder_is_untouched_and_no_shipped_dataset_leaks_into_the_outp
         if any(name in p.name for name in SHIPPED)
     ]
     for p in [*(out / "processed").glob("*.json"), out / "summary.md"]:
-        leaks += [f"{p.name} mentions {name}" for name in SHIPPED if name in p.read_text()]
-    for p in (out / "notebooks").glob(
-        "*.ipynb"
-    ):  # what the notebooks printed (their sources name the defaults)
+        leaks += [f"{p.name} mentions {name}" for name in _names_in(p.read_text())]
+    # what the notebooks printed (their sources name the defaults)
+    for p in (out / "notebooks").glob("*.ipynb"):
         text = json.dumps([c.get("outputs", []) for c in nbformat.read(p, as_version=4).cells])
-        leaks += [f"{p.name} output mentions {name}" for name in SHIPPED if name in text]
+        leaks += [f"{p.name} output mentions {name}" for name in _names_in(text)]
     manifest = json.loads((out / "manifest.json").read_text())
     for r in manifest["notebooks"]:  # a parameter left at a shipped folder would read shipped data
         if r["status"] == "ok":
@@ -478,3 +485,8 @@ def test_each_shipped_main_dataset_runs_the_notebooks_that_reproduce_it(name, ex
 
     steps = chain.plan(RAW_DIR / name, load_setup(RAW_DIR / name))
     assert [s.key for s in steps if s.applies] == expected
+
+
+def test_the_leak_scan_finds_a_dataset_name_but_not_a_parameter_that_contains_one():
+    assert _names_in("read data/raw/ch7_orientations/runs.csv") == ["ch7_orientations"]
+    assert _names_in("no raw_dir_ch7_orientations given") == []

@@ -41,21 +41,7 @@ ANTIWINDUP = "save_freeze_restore"  # the variant ch7_contact shows to find ever
 SCENES: tuple[str, ...] = tuple(c7.EDGE_SCENES)  # boxes_gap_0mm, boxes_gap_60mm, boxes_gap_90mm
 KEEP_FROM_S = c7.SWEEP_T0_S - 1.0  # the log starts 1 s before the sweep (the lead-in is not kept)
 SWEEP_S = c7.SWEEP_T0_S + c7.SWEEP_M / c7.SWEEP_SPEED + c7.SWEEP_SPEED / c7.SWEEP_ACCEL + 1.0
-RUN_COLUMNS = [
-    "run",
-    "t_s",
-    "ref",
-    "y",
-    "error",
-    "p_cmd_kpa",
-    "p_meas_kpa",
-    "mode",
-    "touch",
-    "contact_truth",
-    "x_m",
-    "y_m",
-    "z_m",
-]
+RUN_COLUMNS = c7.RUN_COLUMNS  # the same closed-loop log as the compliant-touch runs
 META_COLUMNS = [
     "run",
     "task",
