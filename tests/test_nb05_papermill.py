@@ -21,7 +21,7 @@ import pytest
 
 from kinesthetic.controllers import DiscreteController
 from kinesthetic.paths import ROOT
-from kinesthetic.report import LEDGER_MIME
+from kinesthetic.runner import ledger
 
 NOTEBOOK = ROOT / "notebooks" / "05_root_locus_tuning.ipynb"
 A_ID, B_ID, DT_ID = [1.0, -0.6, 0.08], [10.0, 0.5], 0.15  # real poles 0.4, 0.2
@@ -330,13 +330,7 @@ def test_figures_written(run):
 
 def ledger_tables(tmp):
     """The closing tables the run displayed: {title: check rows} from report.show_ledger's output."""
-    cells = json.loads((tmp / "out.ipynb").read_text())["cells"]
-    return {
-        p["table"]: p["checks"]
-        for c in cells
-        for o in c.get("outputs", [])
-        if (p := o.get("data", {}).get(LEDGER_MIME))
-    }
+    return {t["table"]: t["checks"] for t in ledger.tables_of(tmp / "out.ipynb")}
 
 
 def worst_zeta(poles, dt):
