@@ -17,14 +17,15 @@ ALLOW_ROOT := $(if $(filter 0,$(shell id -u)),--allow-root)
 setup: $(STAMP)
 
 # environment.txt is the complete lock: installed as is, then the package itself (editable, no deps);
-# then the bytecode of every installed module, compiled once on all cores (≈ 20 s): with
-# PYTHONDONTWRITEBYTECODE set, as on CI machines, every kernel and worker would otherwise compile
-# scipy, pandas, matplotlib and python-control again at import (≈ 5 s CPU each, hundreds of times)
+# then the bytecode of every installed module (not their test suites), compiled once on all cores
+# (≈ 15 s): with PYTHONDONTWRITEBYTECODE set, as on CI machines, every kernel and worker would
+# otherwise compile scipy, pandas, matplotlib and python-control again at import (≈ 5 s CPU each,
+# hundreds of times)
 $(STAMP): environment.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(PIP) install --no-compile -r environment.txt
 	$(PIP) install --no-compile --no-deps -e .
-	$(BIN)/python -m compileall -q -j 0 $(VENV)/lib lib > /dev/null
+	$(BIN)/python -m compileall -q -j 0 -x '/tests?/' $(VENV)/lib lib > /dev/null
 	touch $(STAMP)
 
 ## test: ruff (check, format --check), then library unit tests, papermill tests, nbval over the committed notebooks (smoke mode), JupyterLab in
