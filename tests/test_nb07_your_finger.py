@@ -23,6 +23,7 @@ import papermill as pm
 import pytest
 
 from kinesthetic.paths import ROOT
+from notebook_run import execute
 
 NB = ROOT / "notebooks" / "07_contact_tasks.ipynb"
 H, SPEED, T, ERR_ON = 0.1, 0.015, 2.0, 6.0
@@ -153,24 +154,13 @@ def write_dataset(raw, with_truth: bool) -> None:
     (raw / "setup.json").write_text(json.dumps(setup))
 
 
-def run_nb(tmp, **params):
-    pm.execute_notebook(
-        str(NB),
-        str(tmp / "out.ipynb"),
-        parameters=params,
-        kernel_name="python3",
-        cwd=str(tmp),
-        progress_bar=False,
-    )
-    return json.loads((tmp / "processed" / "07_contact_tasks.json").read_text())
-
-
 @pytest.mark.parametrize("with_truth", [False, True])
 def test_nb07_on_a_new_finger(tmp_path, with_truth):
     write_dataset(tmp_path / "raw", with_truth)
     # ch7_raw_dir: "auto" (skipped for a user's raw_dir), or a folder that is no Ch. 7 reproduction (skipped, said so)
     extra = {} if with_truth else {"ch7_raw_dir": str(tmp_path / "raw")}
-    res = run_nb(
+    res = execute(
+        NB,
         tmp_path,
         raw_dir=str(tmp_path / "raw"),
         processed_dir=str(tmp_path / "processed"),
@@ -222,5 +212,5 @@ def test_nb07_parameter_typo_names_the_parameter(tmp_path):
     with pytest.raises(
         pm.PapermillExecutionError, match="reach_objekt.*did you mean 'reach_object'"
     ):
-        run_nb(tmp_path, raw_dir=str(tmp_path / "raw"), reach_objekt="box2")
+        execute(NB, tmp_path, raw_dir=str(tmp_path / "raw"), reach_objekt="box2")
     assert not (tmp_path / "processed").exists()

@@ -21,6 +21,7 @@ import papermill as pm
 import pytest
 
 from kinesthetic.paths import ROOT
+from notebook_run import execute
 
 NB = ROOT / "notebooks" / "08_workspace_mapping.ipynb"
 STEP, CELL = 0.006, 0.005  # pass step; map cell along the passes (no sample on a cell edge)
@@ -91,24 +92,13 @@ def write_dataset(raw, with_truth: bool) -> None:
     (raw / "setup.json").write_text(json.dumps(setup))
 
 
-def run_nb(tmp, **params):
-    pm.execute_notebook(
-        str(NB),
-        str(tmp / "out.ipynb"),
-        parameters=params,
-        kernel_name="python3",
-        cwd=str(tmp),
-        progress_bar=False,
-    )
-    return json.loads((tmp / "processed" / "08_workspace_mapping.json").read_text())
-
-
 @pytest.mark.parametrize("with_truth", [False, True])
 def test_nb08_maps_and_footprints_of_a_new_finger(tmp_path, with_truth):
     write_dataset(tmp_path / "raw", with_truth)
     # ch7_raw_dir: "auto" (skipped for a user's raw_dir), or a folder that is no Ch. 7 reproduction (skipped, said so)
     extra = {} if with_truth else {"ch7_raw_dir": str(tmp_path / "raw")}
-    res = run_nb(
+    res = execute(
+        NB,
         tmp_path,
         raw_dir=str(tmp_path / "raw"),
         processed_dir=str(tmp_path / "processed"),
@@ -150,4 +140,4 @@ def test_nb08_maps_and_footprints_of_a_new_finger(tmp_path, with_truth):
 def test_nb08_bad_parameter_is_named(tmp_path, param, value, message):
     write_dataset(tmp_path / "raw", False)
     with pytest.raises(pm.PapermillExecutionError, match=message):
-        run_nb(tmp_path, raw_dir=str(tmp_path / "raw"), **{param: value})
+        execute(NB, tmp_path, raw_dir=str(tmp_path / "raw"), **{param: value})
