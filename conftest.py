@@ -18,30 +18,33 @@ CHAINED_NOTEBOOKS = ("04_arx_identification.ipynb", "05_root_locus_tuning.ipynb"
 # xdist groups that take longest (summed seconds of `--durations=0` on 2 workers, longest first):
 # they are handed out first, so that the last group to finish is a short one (longest processing
 # time first; `make test` passes --no-loadscope-reorder so the queue follows this order). A group
-# not listed keeps its collection order after these. The order changes speed only, never results.
+# not listed (each under 3 s) keeps its collection order after these. The order changes speed
+# only, never results.
 LONGEST_FIRST = (
-    "test_run_command.py",  # 110 s: the chain 01→04→05→03→06→07 on a generated finger
-    "test_nb02_nb03_papermill.py",  # 108 s
-    "test_nb04_papermill.py",  # 88 s
-    "test_nb01_papermill.py",  # 82 s
-    "test_lab_browser.py",  # 78 s
-    "test_chain_ch6.py",  # 69 s
-    "chain_04_05",  # nbval 04 + 05
-    "test_nb06_papermill.py",  # 65 s
-    "test_nb05_papermill.py",  # 64 s
-    "test_batch.py",
-    "test_nb09_papermill.py",  # 49 s
-    "test_virtual_lab_ch7_maps.py",  # 36 s
-    "02_firm_touch_force_control.ipynb",  # nbval, 35 s
-    "test_nb07_your_finger.py",  # 34 s
-    "test_virtual_lab_ch6_free_errors.py",  # 30 s
-    "test_nb08_your_finger.py",  # 26 s
-    "09_monte_carlo_detection.ipynb",  # nbval, 25 s
-    "test_nb08_papermill.py",  # 24 s
-    "01_static_fits_lyapunov.ipynb",  # nbval, 23 s
-    "08_workspace_mapping.ipynb",  # nbval, 18 s
-    "test_nb07_papermill.py",  # 16 s
-    "test_tuning.py",  # 15 s
+    "test_run_command.py",  # 74 s: the chain 01→04→05→03→06→07 on a generated finger
+    "test_nb05_papermill.py",  # 58 s
+    "test_nb04_papermill.py",  # 55 s
+    "test_nb01_papermill.py",  # 50 s
+    "test_lab_browser.py",  # 44 s
+    "test_chain_ch6.py",  # 41 s
+    "chain_04_05",  # 37 s: nbval 04 + 05
+    "test_nb06_papermill.py",  # 37 s
+    "test_nb02_nb03_papermill.py",  # 36 s
+    "test_regeneration.py",  # 35 s
+    "test_batch.py",  # 31 s
+    "test_nb09_papermill.py",  # 23 s
+    "02_firm_touch_force_control.ipynb",  # nbval, 17 s
+    "test_nb08_your_finger.py",  # 15 s
+    "06_error_distributions_thresholds.ipynb",  # nbval, 14 s
+    "09_monte_carlo_detection.ipynb",  # nbval, 14 s
+    "test_nb07_your_finger.py",  # 12 s
+    "08_workspace_mapping.ipynb",  # nbval, 12 s
+    "01_static_fits_lyapunov.ipynb",  # nbval, 11 s
+    "test_nb08_papermill.py",  # 11 s
+    "test_tuning.py",  # 10 s
+    "07_contact_tasks.ipynb",  # nbval, 9 s
+    "03_touch_detection_curvature_only.ipynb",  # nbval, 9 s
+    "test_nb07_papermill.py",  # 9 s
 )
 
 

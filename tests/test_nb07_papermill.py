@@ -6,9 +6,11 @@ from __future__ import annotations
 import json
 import shutil
 
+import nbformat
 import pandas as pd
 import papermill as pm
 import pytest
+from PIL import Image
 
 from kinesthetic import report
 from kinesthetic.paths import RAW_DIR, ROOT
@@ -73,7 +75,15 @@ def test_nb07_on_the_contact_runs(tmp_path):
     assert (
         d7["drag_gap_60mm"]["fronts_found"] == 1
     )  # saturation anti-windup: the 60 mm gaps are bridged
-    assert len(list((tmp_path / "figures").glob("07_*.png"))) == 6
+    figures = sorted((tmp_path / "figures").glob("07_*.png"))
+    assert len(figures) == 6
+    # smoke mode (make test): draft figures, saved at 40 dpi and not embedded in the notebook
+    assert all(Image.open(f).info["dpi"][0] == pytest.approx(40, abs=0.5) for f in figures)
+    outputs = [
+        o for c in nbformat.read(tmp_path / "out.ipynb", 4).cells for o in c.get("outputs", [])
+    ]
+    assert not any("image/png" in o.get("data", {}) for o in outputs)
+    assert sum("<Figure size" in o.get("data", {}).get("text/plain", "") for o in outputs) >= 6
     tables = {t["table"]: t["checks"] for t in ledger.tables_of(tmp_path / "out.ipynb")}
     ch6 = {r["key"]: r for r in tables["Ch. 6"]}
     # the debounce read back by replaying the drags' error is §6.5's four samples, and only four

@@ -71,6 +71,7 @@ class Fit:
     sst: float = math.nan
     source: str = ""
     _c: np.ndarray = field(init=False, repr=False, compare=False)
+    _horner: tuple[float, ...] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if self.model not in MODELS:
@@ -79,6 +80,7 @@ class Fit:
         if self.model == "exp" and c.shape != (2,):
             raise ValueError(f"Fit(model='exp'): expected coefficients [a, b], got {c.tolist()}")
         object.__setattr__(self, "_c", c)
+        object.__setattr__(self, "_horner", tuple(float(v) for v in c))
 
     @classmethod
     def poly(cls, coefficients: Iterable[float], source: str = "") -> Fit:
@@ -119,7 +121,17 @@ class Fit:
         return self.n * self._log_loss() + self.k * math.log(self.n)
 
     def __call__(self, p: ArrayLike) -> np.ndarray | float:
-        """ΔR(p) in kΩ (a float for a scalar p)."""
+        """ΔR(p) in kΩ (a float for a scalar p).
+
+        A float p of a polynomial is evaluated by Horner's rule on Python floats: the operations
+        of ``np.polyval`` in the same order (the same result, bit for bit) without its array set-up,
+        which dominated the simulated loops that call the relation once per sample and per root
+        iteration."""
+        if self.model == "poly" and isinstance(p, float | int):
+            y = 0.0
+            for c in self._horner:
+                y = y * p + c
+            return y
         p = np.asarray(p, dtype=float)
         if self.model == "poly":
             y = np.polyval(self._c, p)

@@ -1,11 +1,20 @@
 """One plot style for every notebook figure; call :func:`use` once in the import cell.
 
 The one place where the inline figure resolution (``figure.dpi``) is set; notebooks do not set it.
+
+In smoke mode (``KINESTHETIC_SMOKE=1``, as ``make test`` runs every notebook) figures are drafts:
+every figure is still drawn and saved by :func:`kinesthetic.report.save_figure`, but at 40 dpi
+without the tight crop, and not embedded in the notebook (its output keeps the text line
+``<Figure size … with N Axes>``). Rendering was half the CPU time of a smoke run of notebook 01;
+the tests read the numbers and check that the files exist, never the pixels. ``make notebooks``
+and ``python -m kinesthetic run`` (not smoke) render them in full.
 """
 
 from __future__ import annotations
 
 import matplotlib as mpl
+
+from kinesthetic.paths import smoke
 
 STYLE = {
     "figure.figsize": (7.0, 4.0),
@@ -22,8 +31,25 @@ STYLE = {
     "lines.linewidth": 1.4,
     "image.cmap": "viridis",
 }
+DRAFT = {"savefig.dpi": 40, "savefig.bbox": "standard"}  # smoke mode's saved figures
 
 
 def use() -> None:
-    """Apply the repository's matplotlib style (idempotent)."""
+    """Apply the repository's matplotlib style (idempotent); in smoke mode, draft figures."""
     mpl.rcParams.update(STYLE)
+    if smoke():
+        mpl.rcParams.update(DRAFT)
+        _no_inline_images()
+
+
+def _no_inline_images() -> None:
+    """In an IPython kernel, display figures as their text line only (no PNG is rendered)."""
+    try:
+        from IPython import get_ipython
+    except ImportError:
+        return
+    if get_ipython() is None:
+        return
+    from matplotlib_inline.backend_inline import set_matplotlib_formats
+
+    set_matplotlib_formats()  # no format: the Figure formatters are removed, text/plain stays
