@@ -98,6 +98,9 @@ class ArxContactFinger:
         self.blocked_gain, self.level_tol = float(blocked_gain), float(level_tol)
         self.dt, self.pressure_unit = finger.dt, finger.pressure_unit
         self._base = np.array([scene.start.x, scene.start.y, scene.start.z], dtype=float)
+        self._s = np.linspace(0.0, self.geometry.length_m, 200)  # arc length of the arc's points
+        self._grid = np.linspace(0.0, self.full_scale, 201)
+        self._grid_arcs = self._arc(self._grid)
         self.truth: dict[str, Any] = {}
         self.reset()
 
@@ -107,26 +110,32 @@ class ArxContactFinger:
         g = self.geometry
         return g.theta_rest + (g.theta_full - g.theta_rest) * float(y) / self.full_scale
 
-    def _touches(
-        self, ys: np.ndarray, boxes: list[tuple[float, float, float, float]]
-    ) -> np.ndarray:
-        """For each signal in ``ys``: does the arc enter one of ``boxes`` (x0, x1, z0, top)?"""
+    def _arc(self, ys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """For each signal in ``ys``: the arc's 200 points as offsets (Δx, −Δz) from the base [m]."""
         g = self.geometry
         th = np.maximum(
             g.theta_rest + (g.theta_full - g.theta_rest) * np.asarray(ys, float) / self.full_scale,
             1e-9,
         )
-        s = np.linspace(0.0, g.length_m, 200)
         r = g.length_m / th[:, None]
-        x = self._base[0] + self.direction * r * np.sin(s / r)
-        z = self._base[2] - r * (1.0 - np.cos(s / r))
-        hit = np.zeros(th.shape, bool)
+        return self.direction * r * np.sin(self._s / r), r * (1.0 - np.cos(self._s / r))
+
+    def _touches(
+        self, arc: tuple[np.ndarray, np.ndarray], boxes: list[tuple[float, float, float, float]]
+    ) -> np.ndarray:
+        """For each arc of :meth:`_arc`: does it enter one of ``boxes`` (x0, x1, z0, top)?"""
+        x = self._base[0] + arc[0]
+        z = self._base[2] - arc[1]
+        hit = np.zeros(len(x), bool)
         for x0, x1, z0, top in boxes:
             hit |= np.any((x >= x0) & (x <= x1) & (z <= top) & (z >= z0), axis=1)
         return hit
 
     def contact_level(self) -> float:
-        """L: the smallest signal at which the finger touches a box from the current base (+inf if none)."""
+        """L: the smallest signal at which the finger touches a box from the current base (+inf if none).
+
+        The first touching signal of a grid of 201 over [0, full scale] (their arcs, which do not
+        depend on the base, computed once), then bisection to ``level_tol``."""
         bx, by = self._base[0], self._base[1]
         reach = self.geometry.length_m
         boxes = []
@@ -136,16 +145,15 @@ class ArxContactFinger:
                 boxes.append((x0, x1, b.z0, b.top))
         if not boxes:
             return math.inf
-        if self._touches(np.array([0.0]), boxes)[0]:
-            return 0.0
-        ys = np.linspace(0.0, self.full_scale, 201)
-        hits = np.flatnonzero(self._touches(ys, boxes))
+        hits = np.flatnonzero(self._touches(self._grid_arcs, boxes))
         if hits.size == 0:
             return math.inf
-        lo, hi = float(ys[hits[0] - 1]), float(ys[hits[0]])
+        if hits[0] == 0:
+            return 0.0
+        lo, hi = float(self._grid[hits[0] - 1]), float(self._grid[hits[0]])
         while hi - lo > self.level_tol * self.full_scale:
             mid = 0.5 * (lo + hi)
-            lo, hi = (lo, mid) if self._touches(np.array([mid]), boxes)[0] else (mid, hi)
+            lo, hi = (lo, mid) if self._touches(self._arc(np.array([mid])), boxes)[0] else (mid, hi)
         return hi
 
     # --- Plant protocol ---------------------------------------------------------------------
