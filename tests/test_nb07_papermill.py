@@ -78,7 +78,9 @@ def test_nb07_on_the_contact_runs(tmp_path):
     figures = sorted((tmp_path / "figures").glob("07_*.png"))
     assert len(figures) == 6
     # smoke mode (make test): draft figures, saved at 40 dpi and not embedded in the notebook
-    assert all(Image.open(f).info["dpi"][0] == pytest.approx(40, abs=0.5) for f in figures)
+    for f in figures:
+        with Image.open(f) as im:
+            assert im.info["dpi"][0] == pytest.approx(40, abs=0.5), f.name
     outputs = [
         o for c in nbformat.read(tmp_path / "out.ipynb", 4).cells for o in c.get("outputs", [])
     ]

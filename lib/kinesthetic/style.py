@@ -5,9 +5,11 @@ The one place where the inline figure resolution (``figure.dpi``) is set; notebo
 In smoke mode (``KINESTHETIC_SMOKE=1``, as ``make test`` runs every notebook) figures are drafts:
 every figure is still drawn and saved by :func:`kinesthetic.report.save_figure`, but at 40 dpi
 without the tight crop, and not embedded in the notebook (its output keeps the text line
-``<Figure size … with N Axes>``). Rendering was half the CPU time of a smoke run of notebook 01;
-the tests read the numbers and check that the files exist, never the pixels. ``make notebooks``
-and ``python -m kinesthetic run`` (not smoke) render them in full.
+``<Figure size … with N Axes>``). Each full figure was drawn twice, for the file and inline, with
+the tight crop's extra draw each time: a smoke run of notebook 01 that drew no figure at all took
+7.8 s of CPU against 16.5 s (best of three). The tests read the numbers and check that the files
+exist, never the pixels. ``make notebooks`` and ``python -m kinesthetic run`` (not smoke) render
+them in full.
 """
 
 from __future__ import annotations
