@@ -6,8 +6,6 @@
 
 from __future__ import annotations
 
-import json
-
 import numpy as np
 import pandas as pd
 import papermill as pm
@@ -16,9 +14,9 @@ import pytest
 from kinesthetic.io.oscillator import frequency_hz_from_kohm
 from kinesthetic.paths import ROOT
 from kinesthetic.runner import ledger
+from notebook_run import execute
 
 NB = ROOT / "notebooks" / "01_static_fits_lyapunov.ipynb"
-STEM = "01_static_fits_lyapunov"
 
 
 def _run(tmp_path, raw, **extra):
@@ -28,15 +26,7 @@ def _run(tmp_path, raw, **extra):
         figures_dir=str(tmp_path / "figures"),
         **extra,
     )
-    pm.execute_notebook(
-        str(NB),
-        str(tmp_path / "out.ipynb"),
-        parameters=params,
-        kernel_name="python3",
-        cwd=str(tmp_path),
-        progress_bar=False,
-    )
-    return json.loads((tmp_path / "processed" / f"{STEM}.json").read_text())
+    return execute(NB, tmp_path, **params)
 
 
 def _frame(finger, condition, obj, p, **cols):

@@ -14,9 +14,9 @@ from scipy import signal, stats
 from kinesthetic import report
 from kinesthetic.paths import RAW_DIR, ROOT
 from kinesthetic.runner import ledger
+from notebook_run import execute
 
 NB = ROOT / "notebooks" / "06_error_distributions_thresholds.ipynb"
-RESULTS = "06_error_distributions_thresholds.json"
 
 
 def _copy(src, dst, names, keep):
@@ -24,18 +24,6 @@ def _copy(src, dst, names, keep):
     for name in names:
         df = pd.read_csv(src / name, dtype=str, keep_default_na=False)
         df[df["run"].isin(keep)].to_csv(dst / name, index=False)
-
-
-def _run(tmp_path, params):
-    pm.execute_notebook(
-        str(NB),
-        str(tmp_path / "out.ipynb"),
-        parameters=params,
-        kernel_name="python3",
-        cwd=str(tmp_path),
-        progress_bar=False,
-    )
-    return json.loads((tmp_path / "processed" / RESULTS).read_text())
 
 
 def test_nb06_on_small_datasets(tmp_path):
@@ -64,9 +52,10 @@ def test_nb06_on_small_datasets(tmp_path):
         ["error_runs.csv", "error_runs_meta.csv"],
         {str(i) for i in range(20)},
     )  # one repeat of the 20 suite runs: 6 constant, 14 triangle
-    res = _run(
+    res = execute(
+        NB,
         tmp_path,
-        {
+        **{
             "raw_dir": str(tmp_path / "ch7"),
             "raw_dir_ch6": str(tmp_path / "ch6"),
             "raw_dir_ch6_errors": str(tmp_path / "ch6_errors"),
@@ -254,9 +243,10 @@ def test_nb06_on_a_finger_it_never_simulated(tmp_path, files):
     _write_finger(
         folder, with_runs=both or runs_only, with_error_runs=not runs_only, with_setup=both
     )
-    res = _run(
+    res = execute(
+        NB,
         tmp_path,
-        {
+        **{
             "raw_dir": str(folder),
             "processed_dir": str(tmp_path / "processed"),
             "figures_dir": str(tmp_path / "figures"),

@@ -3,18 +3,17 @@ mode) and the Ch. 7 contact dataset, copied into tmp_path."""
 
 from __future__ import annotations
 
-import json
 import shutil
 
 import nbformat
 import pandas as pd
-import papermill as pm
 import pytest
 from PIL import Image
 
 from kinesthetic import report
 from kinesthetic.paths import RAW_DIR, ROOT
 from kinesthetic.runner import ledger
+from notebook_run import execute
 
 NB = ROOT / "notebooks" / "07_contact_tasks.ipynb"
 CONTACT_RUNS = ["firm_touch", "drag_23mm", "drag_24mm", "drag_25mm", "tap_2s", "tap_4s"]
@@ -35,15 +34,7 @@ def test_nb07_on_the_contact_runs(tmp_path):
         "processed_dir": str(tmp_path / "processed"),
         "figures_dir": str(tmp_path / "figures"),
     }
-    pm.execute_notebook(
-        str(NB),
-        str(tmp_path / "out.ipynb"),
-        parameters=params,
-        kernel_name="python3",
-        cwd=str(tmp_path),
-        progress_bar=False,
-    )
-    res = json.loads((tmp_path / "processed" / "07_contact_tasks.json").read_text())
+    res = execute(NB, tmp_path, **params)
     assert res["mode"] == "reproduction"
     ft = res["firm_touch"]
     assert ft["impeded_s"] == pytest.approx(0.7, abs=0.15)  # Fig. 6.11b: impeded at t ≈ 0.7 s
