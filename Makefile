@@ -34,7 +34,7 @@ test: setup
 	$(BIN)/ruff check
 	$(BIN)/ruff format --check
 	KINESTHETIC_SMOKE=1 MPLBACKEND=Agg $(SERIAL_BLAS) $(BIN)/python -m pytest -n $(WORKERS) \
-	    --dist loadgroup --no-loadscope-reorder --durations=15 -rfEs --nbval-lax --nbval-current-env --nbval-cell-timeout=600 -q tests notebooks
+	    --dist loadgroup --no-loadscope-reorder --durations=15 -rfEs --nbval-lax --nbval-cell-timeout=600 -q tests notebooks
 
 ## reproduce: the command a user runs on a finger (python -m kinesthetic run), over each shipped dataset →
 ## runs/<dataset>/ (summary.md, manifest.json, processed/, figures/, notebooks/); $(JOBS) datasets at a time,

@@ -1,0 +1,108 @@
+"""The suite's warm kernels (tests/jupyter/kernels/python3/warm_kernel.py) behave as fresh ones.
+
+Each test starts the "python3" kernel through jupyter_client, as papermill and nbval do, and asks
+it about itself: pre-imported third-party modules but no kinesthetic, the requester's working
+folder, environment and arguments, its own random state, interrupts and shutdown; a request whose
+import-time settings differ gets a fresh kernel.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+from pathlib import Path
+
+import pytest
+from jupyter_client.manager import start_new_kernel
+
+pytestmark = pytest.mark.skipif(
+    not os.environ.get("KINESTHETIC_WARM_KERNELS"),
+    reason="warm kernels are off (KINESTHETIC_WARM_KERNELS=0): nothing to check",
+)
+
+REPORT = """
+import json, os, sys
+import numpy as np
+print(json.dumps({
+    "pid": os.getpid(), "cwd": os.getcwd(), "marker": os.environ.get("WARM_KERNEL_MARKER"),
+    "warm": "control" in sys.modules, "kinesthetic": any(m.startswith("kinesthetic") for m in sys.modules),
+    "argv": sys.argv[1:], "draw": np.random.rand(),
+}))
+"""
+
+
+def _stdout(client, code: str, timeout: float = 30) -> tuple[str, dict]:
+    text = []
+
+    def hook(msg):
+        if msg["msg_type"] == "stream" and msg["content"]["name"] == "stdout":
+            text.append(msg["content"]["text"])
+
+    reply = client.execute_interactive(code, output_hook=hook, timeout=timeout)
+    return "".join(text), reply["content"]
+
+
+def _report(cwd: Path, **env) -> dict:
+    manager, client = start_new_kernel(
+        kernel_name="python3", cwd=str(cwd), env={**os.environ, **env}
+    )
+    launcher = manager.provisioner.process
+    try:
+        report = json.loads(_stdout(client, REPORT)[0])
+    finally:
+        client.stop_channels()
+        manager.shutdown_kernel()  # a shutdown request: the kernel exits, then its launcher
+    return {**report, "launcher_pid": launcher.pid, "launcher_status": launcher.returncode}
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    return Path(f"/proc/{pid}/stat").read_text().split()[2] != "Z"  # a zombie has exited
+
+
+def test_a_warm_kernel_has_the_stack_but_not_the_code_under_test(tmp_path):
+    report = _report(tmp_path, WARM_KERNEL_MARKER="seen")
+    assert report["warm"] is True
+    assert report["kinesthetic"] is False
+    assert report["cwd"] == str(tmp_path)
+    assert report["marker"] == "seen"
+    assert report["argv"][0] == "-f" and report["argv"][1].endswith(".json")
+    assert report["pid"] != report["launcher_pid"]  # forked by the server, relayed by the launcher
+    assert report["launcher_status"] == 0  # the kernel's own exit status, not a kill
+
+
+def test_two_warm_kernels_draw_different_random_numbers(tmp_path):
+    draws = {_report(tmp_path)["draw"] for _ in range(2)}
+    assert len(draws) == 2
+
+
+def test_other_import_time_settings_get_a_fresh_kernel(tmp_path):
+    threads = "3" if os.environ.get("OPENBLAS_NUM_THREADS") != "3" else "2"
+    report = _report(tmp_path, OPENBLAS_NUM_THREADS=threads)
+    assert report["warm"] is False
+    assert report["pid"] == report["launcher_pid"]  # ipykernel_launcher exec'd in place
+
+
+def test_interrupt_reaches_the_kernel_and_shutdown_leaves_no_process(tmp_path):
+    manager, client = start_new_kernel(kernel_name="python3", cwd=str(tmp_path))
+    try:
+        pid = int(_stdout(client, "import os; print(os.getpid())")[0])
+        client.execute("import time; time.sleep(60)")
+        time.sleep(1)
+        started = time.monotonic()
+        manager.interrupt_kernel()
+        reply = client.get_shell_msg(timeout=20)["content"]
+        assert reply["status"] == "error" and reply["ename"] == "KeyboardInterrupt"
+        assert time.monotonic() - started < 20
+        assert _stdout(client, "print(6 * 7)")[0].strip() == "42"  # still alive after it
+    finally:
+        client.stop_channels()
+        manager.shutdown_kernel(now=True)
+    deadline = time.monotonic() + 10
+    while _alive(pid) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not _alive(pid)
