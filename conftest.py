@@ -64,30 +64,32 @@ CHAINED_NOTEBOOKS = ("04_arx_identification.ipynb", "05_root_locus_tuning.ipynb"
 # not listed (each under 3 s) keeps its collection order after these. The order changes speed
 # only, never results.
 LONGEST_FIRST = (
-    "test_run_command.py",  # 74 s: the chain 01→04→05→03→06→07 on a generated finger
-    "test_nb05_papermill.py",  # 58 s
-    "test_nb04_papermill.py",  # 55 s
-    "test_nb01_papermill.py",  # 50 s
-    "test_lab_browser.py",  # 44 s
-    "test_chain_ch6.py",  # 41 s
-    "chain_04_05",  # 37 s: nbval 04 + 05
-    "test_nb06_papermill.py",  # 37 s
-    "test_nb02_nb03_papermill.py",  # 36 s
-    "test_regeneration.py",  # 35 s
-    "test_batch.py",  # 31 s
-    "test_nb09_papermill.py",  # 23 s
-    "02_firm_touch_force_control.ipynb",  # nbval, 17 s
-    "test_nb08_your_finger.py",  # 15 s
-    "06_error_distributions_thresholds.ipynb",  # nbval, 14 s
+    "test_lab_browser.py",  # 53 s
+    "test_nb05_papermill.py",  # 42 s
+    "test_run_command.py",  # 42 s: the chain 01→04→05→03→06→07 on a generated finger
+    "test_chain_ch6.py",  # 36 s
+    "test_nb04_papermill.py",  # 36 s
+    "test_regeneration.py",  # 32 s
+    "chain_04_05",  # 26 s: nbval 04 + 05
+    "test_batch.py",  # 22 s
+    "test_nb01_papermill.py",  # 20 s
+    "test_nb09_papermill.py",  # 20 s
+    "test_nb02_nb03_papermill.py",  # 20 s
+    "test_nb06_papermill.py",  # 18 s
     "09_monte_carlo_detection.ipynb",  # nbval, 14 s
-    "test_nb07_your_finger.py",  # 12 s
-    "08_workspace_mapping.ipynb",  # nbval, 12 s
-    "01_static_fits_lyapunov.ipynb",  # nbval, 11 s
-    "test_nb08_papermill.py",  # 11 s
-    "test_tuning.py",  # 10 s
-    "07_contact_tasks.ipynb",  # nbval, 9 s
-    "03_touch_detection_curvature_only.ipynb",  # nbval, 9 s
-    "test_nb07_papermill.py",  # 9 s
+    "02_firm_touch_force_control.ipynb",  # nbval, 11 s
+    "test_tuning.py",  # 11 s
+    "08_workspace_mapping.ipynb",  # nbval, 10 s
+    "06_error_distributions_thresholds.ipynb",  # nbval, 9 s
+    "test_nb08_your_finger.py",  # 8 s
+    "test_nb07_your_finger.py",  # 6 s
+    "01_static_fits_lyapunov.ipynb",  # nbval, 6 s
+    "test_params.py",  # 5 s
+    "test_nb08_papermill.py",  # 5 s
+    "test_warm_kernel.py",  # 5 s
+    "03_touch_detection_curvature_only.ipynb",  # nbval, 5 s
+    "test_nb07_papermill.py",  # 4 s
+    "07_contact_tasks.ipynb",  # nbval, 4 s
 )
 
 
