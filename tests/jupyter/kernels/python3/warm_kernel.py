@@ -111,7 +111,8 @@ def launch(argv: list[str]) -> None:
     body = json.dumps({"argv": argv, "cwd": os.getcwd(), "env": dict(os.environ)}).encode()
     message = INT.pack(len(body)) + body
     sent = socket.send_fds(sock, [message], [0, 1, 2])
-    sock.sendall(message[sent:])
+    if sent < len(message):  # not sendall(b""): it sends, and may meet a server that has answered
+        sock.sendall(message[sent:])
     pid = INT.unpack(_read_exactly(sock, INT.size))[0]
     if pid == 0:  # the server cannot serve this environment
         sock.close()
