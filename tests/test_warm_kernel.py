@@ -64,8 +64,15 @@ def _alive(pid: int) -> bool:
     return Path(f"/proc/{pid}/stat").read_text().split()[2] != "Z"  # a zombie has exited
 
 
+def _skip_if_not_serving(report: dict) -> None:
+    note = Path(os.environ["KINESTHETIC_WARM_KERNELS"] + ".not-serving")
+    if not report["warm"] and note.exists():
+        pytest.skip(note.read_text())
+
+
 def test_a_warm_kernel_has_the_stack_but_not_the_code_under_test(tmp_path):
     report = _report(tmp_path, WARM_KERNEL_MARKER="seen")
+    _skip_if_not_serving(report)
     assert report["warm"] is True
     assert report["kinesthetic"] is False
     assert report["cwd"] == str(tmp_path)

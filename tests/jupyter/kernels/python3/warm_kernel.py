@@ -103,18 +103,18 @@ def launch(argv: list[str]) -> None:
     path = os.environ.get(SERVER_ENV)
     if not path:
         _fresh_kernel(argv)
+    body = json.dumps({"argv": argv, "cwd": os.getcwd(), "env": dict(os.environ)}).encode()
+    message = INT.pack(len(body)) + body
     sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
     try:
         sock.connect(path)
-    except OSError:
-        _fresh_kernel(argv)
-    body = json.dumps({"argv": argv, "cwd": os.getcwd(), "env": dict(os.environ)}).encode()
-    message = INT.pack(len(body)) + body
-    sent = socket.send_fds(sock, [message], [0, 1, 2])
-    if sent < len(message):  # not sendall(b""): it sends, and may meet a server that has answered
-        sock.sendall(message[sent:])
-    pid = INT.unpack(_read_exactly(sock, INT.size))[0]
-    if pid == 0:  # the server cannot serve this environment
+        sent = socket.send_fds(sock, [message], [0, 1, 2])
+        if sent < len(message):  # not sendall(b""): it sends, and may meet a server that answered
+            sock.sendall(message[sent:])
+        pid = INT.unpack(_read_exactly(sock, INT.size))[0]
+    except (OSError, EOFError):  # no server, or one that does not serve (see serve)
+        pid = 0
+    if pid == 0:  # 0 also when the server cannot serve this environment
         sock.close()
         _fresh_kernel(argv)
     for signum in RELAYED:
@@ -189,7 +189,9 @@ def _receive(conn: socket.socket) -> tuple[dict, list[int]]:
 
 def serve(path: str) -> None:
     """Listen on ``path`` at once (requesters queue while the imports run), import ``PRELOAD``,
-    then fork a kernel per request and report each kernel's exit status to its requester."""
+    then fork a kernel per request and report each kernel's exit status to its requester. A
+    server left with more than one thread after the imports writes why to ``path.not-serving``
+    and stops: its queued and later requesters start fresh kernels."""
     import importlib
     import selectors
 
@@ -200,8 +202,10 @@ def serve(path: str) -> None:
     for name in PRELOAD:
         importlib.import_module(name)
     threads = len(os.listdir("/proc/self/task"))
-    if threads != 1:  # forking a threaded process is unsafe: let every request start fresh
-        print(f"warm_kernel: {threads} threads after the imports; not serving", file=sys.stderr)
+    if threads != 1:  # forking a threaded process is unsafe: every request starts fresh
+        why = f"{threads} threads after the imports (BLAS threads?): the warm-kernel server does not serve"
+        with open(path + ".not-serving", "w") as note:
+            note.write(why)
         listener.close()
         os.unlink(path)
         return
