@@ -43,9 +43,18 @@ def _stdout(client, code: str, timeout: float = 30) -> tuple[str, dict]:
     return "".join(text), reply["content"]
 
 
+def _server_env() -> dict:
+    """This environment with the import-time settings the server started with: libraries that
+    other tests run in this process may have changed them (distributed's Nanny sets the BLAS
+    thread counts), and a request must match them to be served."""
+    started = json.loads(Path(os.environ["KINESTHETIC_WARM_KERNELS"] + ".env").read_text())
+    kept = {k: v for k, v in os.environ.items() if k not in started}
+    return kept | {k: v for k, v in started.items() if v is not None}
+
+
 def _report(cwd: Path, **env) -> dict:
     manager, client = start_new_kernel(
-        kernel_name="python3", cwd=str(cwd), env={**os.environ, **env}
+        kernel_name="python3", cwd=str(cwd), env={**_server_env(), **env}
     )
     launcher = manager.provisioner.process
     try:
@@ -88,14 +97,14 @@ def test_two_warm_kernels_draw_different_random_numbers(tmp_path):
 
 
 def test_other_import_time_settings_get_a_fresh_kernel(tmp_path):
-    threads = "3" if os.environ.get("OPENBLAS_NUM_THREADS") != "3" else "2"
+    threads = "3" if _server_env().get("OPENBLAS_NUM_THREADS") != "3" else "2"
     report = _report(tmp_path, OPENBLAS_NUM_THREADS=threads)
     assert report["warm"] is False
     assert report["pid"] == report["launcher_pid"]  # ipykernel_launcher exec'd in place
 
 
 def test_interrupt_reaches_the_kernel_and_shutdown_leaves_no_process(tmp_path):
-    manager, client = start_new_kernel(kernel_name="python3", cwd=str(tmp_path))
+    manager, client = start_new_kernel(kernel_name="python3", cwd=str(tmp_path), env=_server_env())
     try:
         pid = int(_stdout(client, "import os; print(os.getpid())")[0])
         client.execute("import time; time.sleep(60)")

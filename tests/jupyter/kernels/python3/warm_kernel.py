@@ -189,13 +189,16 @@ def _receive(conn: socket.socket) -> tuple[dict, list[int]]:
 
 def serve(path: str) -> None:
     """Listen on ``path`` at once (requesters queue while the imports run), import ``PRELOAD``,
-    then fork a kernel per request and report each kernel's exit status to its requester. A
+    then fork a kernel per request and report each kernel's exit status to its requester. The
+    import-time settings it was started with are in ``path.env``. A
     server left with more than one thread after the imports writes why to ``path.not-serving``
     and stops: its queued and later requesters start fresh kernels."""
     import importlib
     import selectors
 
     sys_path = sys.path[1:]  # without this script's folder, as ipykernel_launcher's
+    with open(path + ".env", "w") as f:  # the settings a request must match (for the tests)
+        json.dump({k: os.environ.get(k) for k in IMPORT_TIME_ENV}, f)
     listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
     listener.bind(path)
     listener.listen(128)
@@ -243,7 +246,10 @@ def serve(path: str) -> None:
                         _become_kernel(request, fds, inherited, sys_path)
                     for fd in fds:
                         os.close(fd)
-                    conn.sendall(INT.pack(pid))
+                    with contextlib.suppress(
+                        OSError
+                    ):  # if gone, it is handled as any requester gone
+                        conn.sendall(INT.pack(pid))
                     kernels[pid] = conn
                     selector.register(conn, selectors.EVENT_READ, pid)
                 elif key.fileobj == wake_r:
