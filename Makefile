@@ -42,13 +42,17 @@ test: setup
 ## Order: longest first by each dataset's seconds two at a time on 2 cores (about 107, 91, 78,
 ## 61, 64, 37, 26 s, estimated from single-dataset runs): make -j2 starts them in this order, so
 ## that its two queues end together.
+## The datasets' notebooks run in warm kernels: forked from one server that has imported the
+## scientific stack (tests/jupyter/kernels/python3/warm_kernel.py, as in `make test`), 3 s less each.
+WARM_KERNEL := tests/jupyter/kernels/python3/warm_kernel.py
 REPRODUCE := ch6_multilink realistic_finger ch7_free_motion ch4_harvard_ssa ch7_soft_finger \
              ch5_fingers ch5_closed_loop
 ARGS_realistic_finger := -p resample_jitter 0.1 -p offsets linear
 
 reproduce: setup
 	@mkdir -p runs
-	@$(MAKE) --no-print-directory -j$(JOBS) $(REPRODUCE:%=reproduce-%)
+	@$(SERIAL_BLAS) $(BIN)/python $(WARM_KERNEL) --with \
+	    $(MAKE) --no-print-directory -j$(JOBS) $(REPRODUCE:%=reproduce-%)
 	@$(BIN)/python -m kinesthetic ledger $(REPRODUCE:%=runs/%) --csv data/processed/ledger.csv
 
 reproduce-%:

@@ -1,12 +1,10 @@
 """pytest configuration shared by the unit tests and nbval."""
 
 import functools
+import importlib.util
 import os
 import shutil
-import subprocess
-import sys
 import tempfile
-import time
 from pathlib import Path
 
 import papermill
@@ -21,37 +19,29 @@ papermill.execute_notebook = functools.partial(
 
 # Every kernel the tests start (papermill, nbval, the run and batch commands, JupyterLab) is forked
 # from one server that has already imported numpy, scipy, pandas, matplotlib and python-control:
-# about 3 s less per kernel, over about 60 kernels (tests/jupyter/kernels/python3/warm_kernel.py).
+# about 3 s less per kernel, over about 75 kernels (tests/jupyter/kernels/python3/warm_kernel.py).
 # KINESTHETIC_WARM_KERNELS=0 gives every notebook a fresh kernel instead.
 WARM_KERNELS = "KINESTHETIC_WARM_KERNELS"
-KERNELS_DIR = Path(__file__).parent / "tests" / "jupyter"
+_spec = importlib.util.spec_from_file_location(
+    "warm_kernel",
+    Path(__file__).parent / "tests" / "jupyter" / "kernels" / "python3" / "warm_kernel.py",
+)
+warm_kernel = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(warm_kernel)
 
 
 def pytest_configure(config):
     # the controller starts the server; xdist workers, and the processes they start, inherit it
     if hasattr(config, "workerinput") or os.environ.get(WARM_KERNELS) == "0":
         return
-    folder = tempfile.mkdtemp(prefix="kinesthetic-kernels-")
-    path = os.path.join(folder, "server")
-    script = KERNELS_DIR / "kernels" / "python3" / "warm_kernel.py"
-    config.warm_kernels = subprocess.Popen([sys.executable, str(script), "--serve", path])
-    config.warm_kernels_dir = folder
-    deadline = time.monotonic() + 30
-    while not os.path.exists(path) and config.warm_kernels.poll() is None:
-        if time.monotonic() > deadline:
-            raise pytest.UsageError(f"{script.name} did not listen on {path} within 30 s")
-        time.sleep(0.02)
-    os.environ[WARM_KERNELS] = path
-    os.environ["JUPYTER_PATH"] = os.pathsep.join(
-        filter(None, (str(KERNELS_DIR), os.environ.get("JUPYTER_PATH")))
-    )
+    config.warm_kernels_dir = tempfile.mkdtemp(prefix="kinesthetic-kernels-")
+    config.warm_kernels, env = warm_kernel.start_server(config.warm_kernels_dir)
+    os.environ.update(env)
 
 
 def pytest_unconfigure(config):
-    server = getattr(config, "warm_kernels", None)
-    if server is not None:
-        server.terminate()
-        server.wait(30)
+    if getattr(config, "warm_kernels", None) is not None:
+        warm_kernel.stop_server(config.warm_kernels)
         shutil.rmtree(config.warm_kernels_dir, ignore_errors=True)
 
 

@@ -10,9 +10,9 @@ of a ``make test``.
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import statistics
-import subprocess
 import sys
 import tempfile
 import time
@@ -23,7 +23,11 @@ import papermill as pm
 
 from kinesthetic.paths import ROOT
 
-KERNELS_DIR = ROOT / "tests" / "jupyter"
+_spec = importlib.util.spec_from_file_location(
+    "warm_kernel", ROOT / "tests" / "jupyter" / "kernels" / "python3" / "warm_kernel.py"
+)
+warm_kernel = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(warm_kernel)
 CELL = "import control, matplotlib.pyplot, numpy, pandas, scipy.signal, scipy.stats"
 
 
@@ -55,17 +59,13 @@ def main() -> int:
         }
         nbformat.write(nb, notebook)
         fresh = _times(notebook, out, n)
-        path = os.path.join(tmp, "server")
-        script = KERNELS_DIR / "kernels" / "python3" / "warm_kernel.py"
-        server = subprocess.Popen([sys.executable, str(script), "--serve", path])
+        server, env = warm_kernel.start_server(tmp)
         try:
-            os.environ["KINESTHETIC_WARM_KERNELS"] = path
-            os.environ["JUPYTER_PATH"] = str(KERNELS_DIR)
+            os.environ.update(env)
             _times(notebook, out, 1)  # waits for the server's imports
             warm = _times(notebook, out, n)
         finally:
-            server.terminate()
-            server.wait(30)
+            warm_kernel.stop_server(server)
     print(f"one-cell notebook of the chain's imports, papermill, {n} runs each:")
     print(_line("fresh", fresh))
     print(_line("warm", warm))

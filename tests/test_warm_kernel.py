@@ -3,18 +3,25 @@
 Each test starts the "python3" kernel through jupyter_client, as papermill and nbval do, and asks
 it about itself: pre-imported third-party modules but no kinesthetic, the requester's working
 folder, environment and arguments, its own random state, interrupts and shutdown; a request whose
-import-time settings differ gets a fresh kernel.
+import-time settings differ gets a fresh kernel; ``--with`` gives a command warm kernels.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import subprocess
+import sys
 import time
 from pathlib import Path
 
+import nbformat
 import pytest
 from jupyter_client.manager import start_new_kernel
+
+from kinesthetic.paths import ROOT
+
+WARM_KERNEL = ROOT / "tests" / "jupyter" / "kernels" / "python3" / "warm_kernel.py"
 
 pytestmark = pytest.mark.skipif(
     not os.environ.get("KINESTHETIC_WARM_KERNELS"),
@@ -122,3 +129,34 @@ def test_interrupt_reaches_the_kernel_and_shutdown_leaves_no_process(tmp_path):
     while _alive(pid) and time.monotonic() < deadline:
         time.sleep(0.1)
     assert not _alive(pid)
+
+
+def test_with_runs_a_command_whose_notebooks_get_warm_kernels(tmp_path):
+    """``warm_kernel.py --with COMMAND``, as ``make reproduce`` runs its datasets: a server of its
+    own (this session's is hidden from it), the command's notebook kernels forked from it."""
+    nb = nbformat.v4.new_notebook(
+        cells=[nbformat.v4.new_code_cell("import sys\nprint('control' in sys.modules)")]
+    )
+    nb.metadata["kernelspec"] = {
+        "name": "python3",
+        "display_name": "Python 3",
+        "language": "python",
+    }
+    nbformat.write(nb, tmp_path / "in.ipynb")
+    env = {
+        k: v
+        for k, v in _server_env().items()
+        if k not in ("KINESTHETIC_WARM_KERNELS", "JUPYTER_PATH")
+    }
+    papermill = [sys.executable, "-m", "papermill", "in.ipynb", "out.ipynb", "-k", "python3"]
+    done = subprocess.run(
+        [sys.executable, str(WARM_KERNEL), "--with", *papermill],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    out = nbformat.read(tmp_path / "out.ipynb", as_version=4)
+    assert out.cells[0].outputs[0]["text"].strip() == "True"

@@ -5,8 +5,9 @@ scientific stack.
 JupyterLab). A fresh kernel spends about 1 s starting ipykernel and 2.4 s importing numpy, scipy,
 pandas, matplotlib and python-control before its first cell does any work: a third of the suite.
 
-- ``python warm_kernel.py --serve SOCKET`` (started by conftest.py, one per test session) imports
-  those once, then forks a kernel for each request;
+- ``python warm_kernel.py --serve SOCKET`` (started by conftest.py, one per test session, and by
+  ``python warm_kernel.py --with COMMAND ...``, which ``make reproduce`` runs its datasets under)
+  imports those once, then forks a kernel for each request;
 - ``python warm_kernel.py -f CONNECTION_FILE`` (this folder's kernel.json, found through
   ``JUPYTER_PATH``) is what jupyter_client launches: it sends its arguments, working folder,
   environment and standard streams to the server, relays every signal it receives to the forked
@@ -197,8 +198,11 @@ def serve(path: str) -> None:
     import selectors
 
     sys_path = sys.path[1:]  # without this script's folder, as ipykernel_launcher's
+    fingerprint = _fingerprint(os.environ)
     with open(path + ".env", "w") as f:  # the settings a request must match (for the tests)
         json.dump({k: os.environ.get(k) for k in IMPORT_TIME_ENV}, f)
+    # what a fresh kernel has when its notebook imports matplotlib (IPKernelApp.init_gui_pylab)
+    os.environ.setdefault("MPLBACKEND", "module://matplotlib_inline.backend_inline")
     listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
     listener.bind(path)
     listener.listen(128)
@@ -212,7 +216,6 @@ def serve(path: str) -> None:
         listener.close()
         os.unlink(path)
         return
-    fingerprint = _fingerprint(os.environ)
     wake_r, wake_w = os.pipe()
     os.set_blocking(wake_w, False)
     signal.set_wakeup_fd(wake_w)
@@ -283,8 +286,50 @@ def _reaped():
         yield pid, status
 
 
+# --- starting and stopping a server ----------------------------------------------------------
+
+
+def start_server(folder: str):
+    """Start a server listening in ``folder``; return it (a ``subprocess.Popen``) and the
+    environment variables that send this kernelspec's kernels to it."""
+    import subprocess
+    import time
+
+    path = os.path.join(folder, "server")
+    server = subprocess.Popen([sys.executable, os.path.abspath(__file__), "--serve", path])
+    deadline = time.monotonic() + 30
+    while not os.path.exists(path) and server.poll() is None:
+        if time.monotonic() > deadline:
+            server.kill()
+            raise TimeoutError(f"warm_kernel: no server listening on {path} within 30 s")
+        time.sleep(0.02)
+    kernels_dir = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    jupyter_path = os.pathsep.join(filter(None, (kernels_dir, os.environ.get("JUPYTER_PATH"))))
+    return server, {SERVER_ENV: path, "JUPYTER_PATH": jupyter_path}
+
+
+def stop_server(server) -> None:
+    server.terminate()
+    server.wait(30)
+
+
+def run_with_server(command: list[str]) -> int:
+    """``--with COMMAND ...``: run COMMAND with warm kernels (``make reproduce``); its status."""
+    import subprocess
+    import tempfile
+
+    with tempfile.TemporaryDirectory(prefix="kinesthetic-kernels-") as folder:
+        server, env = start_server(folder)
+        try:
+            return subprocess.call(command, env={**os.environ, **env})
+        finally:
+            stop_server(server)
+
+
 if __name__ == "__main__":
     if sys.argv[1:2] == ["--serve"]:
         serve(sys.argv[2])
+    elif sys.argv[1:2] == ["--with"]:
+        sys.exit(run_with_server(sys.argv[2:]))
     else:
         launch(sys.argv[1:])
