@@ -122,6 +122,12 @@ const loaded = imgs.filter(i => i.complete && i.naturalWidth > 0).length;
 return {ok: cells.length === arguments[0] && loaded >= arguments[1], cells: cells.length,
         imgs: imgs.length, loaded: loaded};
 """
+TITLE = """
+const panel = document.querySelector('.jp-NotebookPanel:not(.lm-mod-hidden)');
+const cell = panel && panel.querySelector('.jp-MarkdownCell .jp-RenderedMarkdown');
+const text = cell ? cell.innerText : '';
+return {ok: text.includes(arguments[0]), text: text.slice(0, 200)};
+"""
 DIALOGS = "return [...document.querySelectorAll('.jp-Dialog')].map(d => d.innerText.slice(0, 300));"
 RUN_FIRST_CODE_CELL = """
 const done = arguments[arguments.length - 1];
@@ -273,17 +279,28 @@ def _screenshot(driver, stem: str) -> None:
 def test_notebook_renders_and_runs_in_jupyterlab(lab, nb_path):
     driver = lab
     nb = nbformat.read(nb_path, as_version=4)
+    digest = hashlib.sha256(nb_path.read_bytes()).hexdigest()
+    rel = nb_path.relative_to(ROOT).as_posix()
+    opened = driver.execute_async_script(OPEN, rel)
+    assert not opened.startswith("error"), f"{rel}: {opened}"
+    try:
+        _check_rendered_and_run(driver, nb, rel, nb_path.stem)
+    finally:  # closed even when a check failed, so that the next notebook's panel is the one shown
+        closed = driver.execute_async_script(CLOSE)
+    assert closed is True, f"{rel}: closing it: {closed}"
+    assert hashlib.sha256(nb_path.read_bytes()).hexdigest() == digest, (
+        f"{rel} was modified by JupyterLab"
+    )
+
+
+def _check_rendered_and_run(driver, nb, rel: str, stem: str) -> None:
+    """The checks of one open notebook (the docstring's list), and its screenshot."""
     n_png = sum(
         "image/png" in o.get("data", {})
         for c in nb.cells
         if c.cell_type == "code"
         for o in c.outputs
     )
-    digest = hashlib.sha256(nb_path.read_bytes()).hexdigest()
-    rel = nb_path.relative_to(ROOT).as_posix()
-    opened = driver.execute_async_script(OPEN, rel)
-    assert not opened.startswith("error"), f"{rel}: {opened}"
-
     state = _wait(
         driver,
         RENDERED,
@@ -295,8 +312,8 @@ def test_notebook_renders_and_runs_in_jupyterlab(lab, nb_path):
     assert state["imgs"] >= n_png >= 1, state
     assert (dialogs := driver.execute_script(DIALOGS)) == [], f"{rel}: a dialog opened: {dialogs}"
     title = nb.cells[0].source.splitlines()[0].lstrip("# ").strip()
-    assert title in driver.find_element("css selector", ".jp-NotebookPanel .jp-MarkdownCell").text
-    _screenshot(driver, nb_path.stem)
+    _wait(driver, TITLE, f"{rel}: the title {title!r} rendered", title)  # markdown renders async
+    _screenshot(driver, stem)
 
     started = driver.execute_async_script(RUN_FIRST_CODE_CELL)
     assert "error" not in started, started
@@ -310,8 +327,4 @@ def test_notebook_renders_and_runs_in_jupyterlab(lab, nb_path):
     assert done["errors"] == [] and done["prompt"].strip() == "[1]:", done
     assert (dialogs := driver.execute_script(DIALOGS)) == [], (
         f"{rel}: a dialog opened while running: {dialogs}"
-    )
-    assert driver.execute_async_script(CLOSE) is True
-    assert hashlib.sha256(nb_path.read_bytes()).hexdigest() == digest, (
-        f"{rel} was modified by JupyterLab"
     )
