@@ -21,7 +21,6 @@ papermill.execute_notebook = functools.partial(
 # from one server that has already imported numpy, scipy, pandas, matplotlib and python-control:
 # about 3 s less per kernel, over about 75 kernels (tests/jupyter/kernels/python3/warm_kernel.py).
 # KINESTHETIC_WARM_KERNELS=0 gives every notebook a fresh kernel instead.
-WARM_KERNELS = "KINESTHETIC_WARM_KERNELS"
 _spec = importlib.util.spec_from_file_location(
     "warm_kernel",
     Path(__file__).parent / "tests" / "jupyter" / "kernels" / "python3" / "warm_kernel.py",
@@ -32,7 +31,7 @@ _spec.loader.exec_module(warm_kernel)
 
 def pytest_configure(config):
     # the controller starts the server; xdist workers, and the processes they start, inherit it
-    if hasattr(config, "workerinput") or os.environ.get(WARM_KERNELS) == "0":
+    if hasattr(config, "workerinput") or os.environ.get(warm_kernel.SERVER_ENV) == "0":
         return
     config.warm_kernels_dir = tempfile.mkdtemp(prefix="kinesthetic-kernels-")
     config.warm_kernels, env = warm_kernel.start_server(config.warm_kernels_dir)

@@ -24,7 +24,7 @@ from kinesthetic.paths import ROOT
 WARM_KERNEL = ROOT / "tests" / "jupyter" / "kernels" / "python3" / "warm_kernel.py"
 
 pytestmark = pytest.mark.skipif(
-    not os.environ.get("KINESTHETIC_WARM_KERNELS"),
+    os.environ.get("KINESTHETIC_WARM_KERNELS", "0") == "0",
     reason="warm kernels are off (KINESTHETIC_WARM_KERNELS=0): nothing to check",
 )
 

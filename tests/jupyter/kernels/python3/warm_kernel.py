@@ -122,7 +122,7 @@ def launch(argv: list[str]) -> None:
         signal.signal(signum, lambda s, _frame: _signal_group(pid, s))
     try:
         status = INT.unpack(_read_exactly(sock, INT.size))[0]
-    except EOFError:  # the server died: so does its kernel (ipykernel's parent poller)
+    except (OSError, EOFError):  # the server died: so does its kernel (ipykernel's parent poller)
         status = 1
     if status < 0:  # killed by a signal: die of the same one, as the kernel did
         signal.signal(-status, signal.SIG_DFL)
