@@ -39,13 +39,13 @@ test: setup
 ## reproduce: the command a user runs on a finger (python -m kinesthetic run), over each shipped dataset →
 ## runs/<dataset>/ (summary.md, manifest.json, processed/, figures/, notebooks/); $(JOBS) datasets at a time,
 ## the longest first. ch6_free_errors, ch7_contact and ch7_maps come in as the notebooks' "auto" secondary datasets.
-## Order: longest first by each dataset's seconds two at a time on 2 cores (about 107, 91, 78,
-## 61, 64, 37, 26 s, estimated from single-dataset runs): make -j2 starts them in this order, so
-## that its two queues end together.
+## Order: longest first by each dataset's seconds two at a time on 2 cores (about 49, 40, 31, 28,
+## 22, 11, 6 s with warm kernels, measured in a `make reproduce`): make -j2 starts them in this
+## order, so that its two queues end together.
 ## The datasets' notebooks run in warm kernels: forked from one server that has imported the
 ## scientific stack (tests/jupyter/kernels/python3/warm_kernel.py, as in `make test`), 3 s less each.
 WARM_KERNEL := tests/jupyter/kernels/python3/warm_kernel.py
-REPRODUCE := ch6_multilink realistic_finger ch7_free_motion ch4_harvard_ssa ch7_soft_finger \
+REPRODUCE := ch6_multilink realistic_finger ch7_free_motion ch7_soft_finger ch4_harvard_ssa \
              ch5_fingers ch5_closed_loop
 ARGS_realistic_finger := -p resample_jitter 0.1 -p offsets linear
 
