@@ -140,8 +140,11 @@ def _become_kernel(request: dict, fds: list[int], inherited: list, sys_path: lis
     import numpy as np
 
     signal.set_wakeup_fd(-1)
-    for obj in inherited:
-        obj.close() if hasattr(obj, "close") else os.close(obj)
+    for obj in inherited:  # sockets and the selector, or the wake-up pipe's file descriptors
+        if isinstance(obj, int):
+            os.close(obj)
+        else:
+            obj.close()
     for signum in (signal.SIGCHLD, signal.SIGTERM):
         signal.signal(signum, signal.SIG_DFL)
     os.setsid()
