@@ -11,6 +11,7 @@ File format (every key optional)::
 
     {"schema": 1, "description": "...", "simulated": true, "reproduces": "ch5" | null,
      "units": {"y": "kOhm", "p": "kPa"}, "h_s": 0.2,
+     "contact_sign": 1 | -1 | "rising" | "falling",
      "actuator": {"p_min": 0, "p_max": 50},
      "controllers": {"<label>": {"num": [...], "den": [...], "h_s": 0.2, "limits": [0, 50],
                                  "antiwindup": "clamp" | "none" | "save_freeze_restore",
@@ -52,6 +53,7 @@ _KEYS = {
     "description",
     "simulated",
     "reproduces",
+    "contact_sign",
     "units",
     "h_s",
     "actuator",
@@ -81,6 +83,8 @@ class Setup:
     Attributes:
         path: the file read (None when the folder has none).
         reproduces: the dissertation chapter the dataset reproduces, or None ("your finger").
+        contact_sign: +1 when the reading rises as the finger curls (more pressure), -1 when it
+            falls; None when not declared (the chain derives it, ``kinesthetic.contact_sign``).
         controllers: label → controller entry (validated dict, see the module docstring).
         thresholds: reference kind → touch threshold (signal unit).
         scenes: scene name → ground-truth entry.
@@ -91,6 +95,7 @@ class Setup:
     description: str = ""
     simulated: bool | None = None
     reproduces: str | None = None
+    contact_sign: int | None = None
     units: dict = field(default_factory=dict)
     h_s: float | None = None
     actuator: dict | None = None
@@ -169,6 +174,17 @@ def _number(v, where: str, positive: bool = False) -> float:
             f"{where}: expected a {'positive ' if positive else ''}finite number, got {v!r}"
         )
     return float(v)
+
+
+SIGN_NAMES = {"rising": 1, "falling": -1}  #: accepted words for ``contact_sign``
+
+
+def _sign(v, where: str) -> int:
+    if isinstance(v, str) and v in SIGN_NAMES:
+        return SIGN_NAMES[v]
+    if not isinstance(v, bool) and isinstance(v, (int, float)) and v in (1, -1):
+        return int(v)
+    raise DataError(f"{where}: expected 1, -1, 'rising' or 'falling', got {v!r}")
 
 
 def _mapping(v, where: str) -> dict:
@@ -258,6 +274,8 @@ def load_setup(raw_dir: str | os.PathLike) -> Setup:
                 f"{at} reproduces: {data['reproduces']!r} is not one of {list(CHAPTERS)} (or null)"
             )
         kw["reproduces"] = data["reproduces"]
+    if data.get("contact_sign") is not None:
+        kw["contact_sign"] = _sign(data["contact_sign"], f"{at} contact_sign")
     for key in ("units", "references", "extra"):
         if key in data:
             kw[key] = _mapping(data[key], f"{at} {key}")
