@@ -102,7 +102,21 @@ def test_missing_folder_names_the_parameter(tmp_path):
 
 def test_committed_dataset_loads_and_covers_the_tasks():
     rs = load_runs(DATASET)
-    assert set(rs.meta["task"]) == {"tracking", "saturation", "free", "touch_light", "touch_firm"}
+    assert set(rs.meta["task_logged"]) == {
+        "tracking",
+        "saturation",
+        "free",
+        "touch_light",
+        "touch_firm",
+    }
+    # the Ch. 5 names are aliases of the one vocabulary (kinesthetic.io.tasks)
+    assert set(rs.meta["task"]) == {
+        "tracking",
+        "saturation",
+        "free_motion",
+        "light_touch",
+        "firm_touch",
+    }
     assert set(rs.meta.loc[rs.select(task="tracking"), "orientation"]) == {"down", "side", "up"}
     assert sum((DATASET / f).stat().st_size for f in ("runs.csv", "runs_meta.csv")) < 2_000_000
     assert "SIMULATED" in (DATASET / "README.md").read_text()
@@ -116,3 +130,13 @@ def test_threshold_may_be_empty_but_not_text(tmp_path):
     m["threshold"] = ["high", "33"]
     with pytest.raises(DataError, match="threshold"):
         load_runs(_write(tmp_path, s, m))
+
+
+def test_an_unknown_task_is_named_with_the_accepted_ones(tmp_path):
+    samples, meta = _tiny()
+    meta.loc[0, "task"] = "draging"
+    _write(tmp_path, samples, meta)
+    with pytest.raises(
+        DataError, match=r"data row 1, column 'task'.*'draging'.*'drag'.*'touch_firm'"
+    ):
+        load_runs(tmp_path)

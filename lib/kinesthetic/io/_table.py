@@ -17,6 +17,7 @@ import numpy as np
 import pandas as pd
 
 from kinesthetic.io._validate import DataError, require_uniform_time
+from kinesthetic.io.tasks import ALIASES
 
 TRUE_TEXT = frozenset({"1", "true", "True", "TRUE", "1.0"})
 FALSE_TEXT = frozenset({"0", "false", "False", "FALSE", "0.0"})
@@ -41,7 +42,8 @@ class RunTable:
         return "contact_truth" in self.samples.columns
 
     def select(self, **criteria) -> list:
-        """Runs whose meta columns equal the given values, e.g. ``select(task="free_motion")``.
+        """Runs whose meta columns equal the given values, e.g. ``select(task="free_motion")``
+        (a task alias such as ``"free"`` selects its canonical task, :mod:`kinesthetic.io.tasks`).
 
         Raises:
             KeyError: a criterion names no meta column (the message lists the columns).
@@ -52,6 +54,8 @@ class RunTable:
                 raise KeyError(
                     f"{self.META_FILE} has no column {col!r}; columns: {list(m.columns)}"
                 )
+            if col == "task":
+                val = ALIASES.get(val, val)
             m = m[m[col] == val]
         return m.index.tolist()
 

@@ -6,7 +6,8 @@
     optional contact_truth (0/1: ground truth, only a simulator or a force sensor knows it),
     contact_force_n (N), x_m, y_m, z_m (m), roll_rad (rad), and any further columns
     (e.g. contact_sensor_kohm).
-``runs_meta.csv`` columns: run, task, reference_kind (a kind of :mod:`kinesthetic.references`),
+``runs_meta.csv`` columns: run, task (:mod:`kinesthetic.io.tasks`: read in its canonical name,
+    the logged one kept as ``task_logged``), reference_kind (a kind of :mod:`kinesthetic.references`),
     seed; optional period_s, orientation, controller, threshold (numbers, empty when not
     applicable, e.g. no detector) and any further columns (read as text).
 
@@ -26,6 +27,7 @@ import pandas as pd
 
 from kinesthetic.io._table import RunTable, check_runs, numeric_or_empty, parse_bool
 from kinesthetic.io._validate import REFERENCE_KINDS, DataError, read_table, require_choice
+from kinesthetic.io.tasks import canonical
 from kinesthetic.paths import input_dir
 
 __all__ = ["RunSet", "load_runs"]
@@ -57,6 +59,17 @@ _META_OPTIONAL = {
     "threshold": "text",
 }
 _META_NUMERIC_OR_EMPTY = ("period_s", "threshold")  # empty = not applicable (e.g. no detector)
+
+
+def _canonical_tasks(tasks: pd.Series, path) -> pd.Series:
+    """The ``task`` column in the one vocabulary (:mod:`kinesthetic.io.tasks`); the file's rows."""
+    out = []
+    for i, task in enumerate(tasks):
+        try:
+            out.append(canonical(task, f"{path}: data row {i + 1}, column 'task'"))
+        except ValueError as exc:
+            raise DataError(str(exc)) from None
+    return pd.Series(out, index=tasks.index)
 
 
 @dataclass
@@ -127,6 +140,8 @@ def load_runs(raw_dir: str | os.PathLike) -> RunSet:
         if col in meta.columns:
             numeric_or_empty(meta, col, m_path, "a number, or empty when not applicable")
     require_choice(meta, "reference_kind", list(REFERENCE_KINDS), m_path)
+    meta["task_logged"] = meta["task"]
+    meta["task"] = _canonical_tasks(meta["task"], m_path)
     check_runs(samples, meta, s_path, m_path)
     scale = np.maximum(1.0, np.maximum(samples["ref"].abs(), samples["y"].abs()))
     off = np.abs(samples["error"] - (samples["ref"] - samples["y"])) > 1e-4 * scale
