@@ -23,7 +23,7 @@ import papermill as pm
 import pytest
 
 from kinesthetic.paths import RAW_DIR, ROOT
-from kinesthetic.runner import chain
+from kinesthetic.runner import chain, manifest
 
 SHIPPED = sorted(p.name for p in RAW_DIR.iterdir() if p.is_dir())
 
@@ -302,7 +302,7 @@ def test_a_parameter_typo_stops_before_any_notebook_runs(octo, tmp_path, capsys)
     mine.mkdir()
     (mine / "notes.txt").write_text("not a run")
     code, err = run(octo, "--out", mine, "--dry-run")
-    assert code == 2 and "not the output of an earlier run" in err
+    assert code == 2 and "notes.txt" in err and "it has no manifest.json" in err
     mine.joinpath("notes.txt").unlink()
     mine.rmdir()
     assert (
@@ -412,12 +412,14 @@ def test_a_failing_notebook_stops_the_chain_and_leaves_the_output_as_it_was(tmp_
     out = tmp_path / "out"
     out.mkdir()
     (out / "earlier.txt").write_text("an earlier complete run")
-    (out / "manifest.json").write_text("{}")
+    listing = {"outputs": manifest.output_files(out), "folders": []}
+    (out / "manifest.json").write_text(json.dumps({"written_by": manifest.WRITER, **listing}))
+    before = _digests(out)
     code = main(["run", str(raw), "--out", str(out), "--no-progress"])  # in this process
     err = capsys.readouterr().err
     assert code == 1
     assert "notebook 01_static_fits_lyapunov failed" in err and "R_curv_kohm" in err
-    assert sorted(p.name for p in out.iterdir()) == ["earlier.txt", "manifest.json"]
+    assert _digests(out) == before  # the earlier output, byte-identical
     failed = tmp_path / "out.failed"
     assert (failed / "notebooks" / "01_static_fits_lyapunov.ipynb").is_file()
     record = json.loads((failed / "manifest.json").read_text())["notebooks"][0]

@@ -12,6 +12,7 @@ a setup.json declares, both on a Dask cluster (:mod:`kinesthetic.batch`, ``--sch
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 
 from kinesthetic.io import DataError
@@ -36,7 +37,10 @@ output folder (default runs/<dataset name>/ under the repository):
 It is built in <out>.partial/ and renamed at the end; a failed run leaves <out> unchanged
 and keeps its executed notebooks in <out>.failed/.
 
---out must be new, empty or an earlier run's output (it is replaced only when the run succeeds).
+--out must be new, empty or an earlier run's output: it is replaced only when its manifest.json
+lists every file in it, unchanged, and only when the run succeeds; anything else in it (a file
+you added, a dataset) stops the run before any notebook starts. The dataset and --out must not
+lie inside each other.
 
 exit status: 0 done, 1 a notebook failed, 2 bad arguments, parameters or dataset."""
 
@@ -223,6 +227,10 @@ def _ledger(args) -> int:
     return 0
 
 
+def _interrupt(signum, _frame) -> None:
+    raise KeyboardInterrupt(f"signal {signum}")
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of ``python -m kinesthetic`` and the ``kinesthetic`` console script."""
     args = _parser().parse_args(argv)
@@ -250,11 +258,17 @@ def main(argv: list[str] | None = None) -> int:
         print(f"  {'run ' if step.applies else 'skip'} {step.name}: {step.reason}{extra}")
     if args.dry_run:
         return 0
+    previous = signal.signal(signal.SIGTERM, _interrupt)  # ends like ^C: <out> unchanged
     try:
         out = execute(prepared, progress=not args.no_progress, timeout_s=args.timeout)
+    except ValueError as exc:  # the output folder changed since the checks
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
     except RunError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
+    finally:
+        signal.signal(signal.SIGTERM, previous)
     print(f"done: {out / 'summary.md'}")
     return 0
 

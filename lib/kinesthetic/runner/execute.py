@@ -4,19 +4,28 @@ Everything is checked before the first notebook starts: the folder, its ``setup.
 notebooks apply (:mod:`kinesthetic.runner.chain`) and every ``-p`` parameter
 (:mod:`kinesthetic.runner.parameters`). The notebooks then run with papermill, in chain order,
 into ``<out>.partial/`` (``processed/``, ``figures/``, ``notebooks/``); at the end
-``manifest.json``, ``processed/ledger.csv`` (the closing tables) and ``summary.md`` are
-written and the folder is renamed to ``<out>`` (an existing ``<out>`` is replaced only then).
-A notebook that fails stops the chain; the partial
-folder, with the failed executed notebook and a manifest, is renamed to ``<out>.failed/`` and
+``processed/ledger.csv`` (the closing tables), ``summary.md`` and, last, ``manifest.json`` (the
+list of every file the run wrote, with its sha256) are written and the folder is renamed to
+``<out>``. A notebook that fails (or an interrupt) stops the chain; the partial folder, with the
+failed executed notebook and a manifest saying ``failed``, is renamed to ``<out>.failed/`` and
 ``<out>`` is left as it was.
+
+The output folder is the run's own: an existing ``<out>`` is replaced only when its manifest says
+the command wrote it and lists every file in it unchanged (:func:`kinesthetic.runner.manifest.foreign`);
+otherwise, or when the dataset and ``<out>`` overlap, the run stops before any notebook starts.
+The previous output is moved aside first and then emptied by
+:func:`kinesthetic.runner.manifest.remove_written`, which removes only the files its manifest
+lists; no folder is ever removed as a whole.
 
 Used in: ``python -m kinesthetic run`` (kinesthetic.__main__), ``make reproduce``.
 """
 
 from __future__ import annotations
 
-import shutil
+import os
+import tempfile
 import time
+import warnings
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from datetime import UTC, datetime
@@ -31,7 +40,7 @@ from kinesthetic.report import write_csv, write_json
 from kinesthetic.runner import chain, ledger, manifest, parameters
 from kinesthetic.runner.summary import write_summary
 
-__all__ = ["RunError", "Prepared", "prepare", "execute", "default_out"]
+__all__ = ["RunError", "Prepared", "prepare", "execute", "default_out", "check_out"]
 
 KERNEL = "python3"
 NOT_SELECTED = "not selected (--only)"
@@ -104,8 +113,8 @@ def prepare(
         kinesthetic.io.DataError: an invalid setup.json (names the file and the key).
         kinesthetic.params.ParameterError: an unknown or ill-typed ``-p`` parameter.
         ValueError: the folder satisfies no contract (or ``only`` leaves nothing), ``only`` names an
-            unknown notebook or 05 without 04, ``out`` lies inside the dataset, or ``out`` exists and
-            is neither empty nor an earlier run's output (it would be replaced).
+            unknown notebook or 05 without 04, or ``out`` cannot be the run's own
+            (:func:`check_out`).
     """
     dataset = input_dir(dataset_dir, parameter="DATASET_DIR")
     setup = load_setup(dataset)
@@ -124,17 +133,7 @@ def prepare(
             "in a form a notebook uses:\n" + "\n".join(f"  {s.name}: {s.reason}" for s in steps)
         )
     target = resolve(out) if out is not None else default_out(dataset)
-    if target == dataset or dataset in target.parents:
-        raise ValueError(
-            f"--out {target} lies inside the dataset folder {dataset}: raw data are never written to"
-        )
-    if target.exists() and not (
-        target.is_dir() and (not any(target.iterdir()) or (target / "manifest.json").is_file())
-    ):
-        raise ValueError(
-            f"--out {target} exists and is not the output of an earlier run (no manifest.json): "
-            "it would be replaced; choose another folder"
-        )
+    check_out(target, dataset)
     params = parameters.resolve(overrides, [s.path for s in todo])
     shipped = (
         dataset.parent == RAW_DIR
@@ -151,14 +150,104 @@ def prepare(
     return Prepared(dataset, target, steps, params, line, bool(setup.reproduces) or shipped)
 
 
-def _replace_dir(src: Path, dst: Path) -> None:
-    """Move folder ``src`` to ``dst``, replacing ``dst``; a complete ``dst`` exists until the swap."""
-    old = dst.with_name(dst.name + ".previous")
-    shutil.rmtree(old, ignore_errors=True)
-    if dst.exists():
-        dst.rename(old)
+def _siblings(target: Path) -> dict[str, Path]:
+    return {k: target.with_name(f"{target.name}.{k}") for k in ("partial", "failed")}
+
+
+def _overlap(a: Path, b: Path) -> bool:
+    return a == b or a in b.parents or b in a.parents
+
+
+def check_out(target: Path, dataset: Path) -> None:
+    """Refuse an output folder the run could not make its own, before anything runs.
+
+    Raises:
+        ValueError: ``target`` (or its ``.partial`` / ``.failed`` sibling) and the dataset overlap
+            (one inside the other, or the same folder); ``target`` exists and is a file, a mount
+            point, or a folder holding anything its manifest does not list (naming those files);
+            ``<out>.partial`` holds files of an interrupted run; the nearest existing parent of
+            ``target`` is not a writable folder.
+    """
+    for folder in (target, *_siblings(target).values()):
+        if _overlap(folder, dataset):
+            where = (
+                "is the dataset folder"
+                if folder == dataset
+                else "lies inside the dataset folder"
+                if dataset in folder.parents
+                else "holds the dataset folder"
+            )
+            raise ValueError(
+                f"--out {folder} {where} {dataset}: raw data are never written to or replaced; "
+                "choose an output folder outside the dataset"
+            )
+    if target.is_symlink() or (target.exists() and not target.is_dir()):
+        raise ValueError(f"--out {target} exists and is not a folder; choose another folder")
+    if target.is_dir() and os.path.ismount(target):
+        raise ValueError(
+            f"--out {target} is a mount point: the run replaces its output folder by renaming, "
+            "which a mount point does not allow; give a folder inside it"
+        )
+    if target.is_dir() and any(target.iterdir()):
+        unknown = manifest.foreign(target)
+        if unknown:
+            shown = "\n  ".join(unknown[:10])
+            more = f"\n  … and {len(unknown) - 10} more" if len(unknown) > 10 else ""
+            raise ValueError(
+                f"--out {target} exists and is not only an earlier run's output: replacing it "
+                f"would delete what the run did not write:\n  {shown}{more}\n"
+                "choose another folder, or move these files away"
+            )
+    partial = _siblings(target)["partial"]
+    if partial.is_symlink() or (
+        partial.exists()
+        and (not partial.is_dir() or (any(partial.iterdir()) and manifest.foreign(partial)))
+    ):
+        raise ValueError(
+            f"{partial} exists (left by an interrupted run, or not the command's): its files are "
+            "listed in no manifest; move or remove it, or choose another --out"
+        )
+    parent = next(p for p in target.parents if p.exists())
+    if not parent.is_dir() or not os.access(parent, os.W_OK | os.X_OK):
+        raise ValueError(
+            f"--out {target}: cannot write into {parent} (not a writable folder, or a read-only "
+            "file system); choose an output folder where you can write"
+        )
+
+
+def _seal(folder: Path, run: Prepared, records: list[dict], started: str, status: str) -> None:
+    """Write ``manifest.json`` last: what the run used and every file it wrote (sha256)."""
+    data = _manifest(run, records, started)
+    data.update(
+        written_by=manifest.WRITER,
+        status=status,
+        outputs=manifest.output_files(folder),
+        folders=manifest.output_folders(folder),
+    )
+    write_json(folder / manifest.MANIFEST, data)
+
+
+def _move_in(src: Path, dst: Path) -> tuple[Path, list[str]]:
+    """Move the complete folder ``src`` to ``dst``; an earlier ``dst`` is moved aside, then emptied.
+
+    Returns:
+        ``(folder, entries)``: where the earlier ``dst`` was moved and what of it stayed there
+        (entries its manifest does not list, written into it during the run); ``entries`` is
+        empty when nothing stayed and the folder is gone.
+    """
+    if not dst.exists():
+        src.rename(dst)
+        return dst, []
+    aside = Path(tempfile.mkdtemp(prefix=f"{dst.name}.previous-", dir=dst.parent))
+    try:
+        dst.rename(
+            aside
+        )  # onto the new empty folder; the complete earlier output exists until here
+    except OSError:
+        aside.rmdir()
+        raise
     src.rename(dst)
-    shutil.rmtree(old, ignore_errors=True)
+    return aside, manifest.remove_written(aside)
 
 
 def _manifest(run: Prepared, records: list[dict], started: str) -> dict:
@@ -181,9 +270,10 @@ def execute(run: Prepared, progress: bool = True, timeout_s: float = 1800) -> Pa
     Raises:
         RunError: a notebook failed (its error, and the ``<out>.failed/`` folder holding it).
     """
-    partial = run.out.with_name(run.out.name + ".partial")
-    failed = run.out.with_name(run.out.name + ".failed")
-    shutil.rmtree(partial, ignore_errors=True)
+    partial, failed = _siblings(run.out).values()
+    check_out(run.out, run.dataset)  # again: the folder may have changed since prepare
+    if partial.is_dir():
+        manifest.remove_written(partial)  # an earlier failed install: only its listed files
     for sub in ("processed", "figures", "notebooks"):
         (partial / sub).mkdir(parents=True)
     started = datetime.now(UTC).isoformat(timespec="seconds")
@@ -222,29 +312,49 @@ def execute(run: Prepared, progress: bool = True, timeout_s: float = 1800) -> Pa
                 # saved at every cell: a timed-out or killed run still leaves what it executed
                 request_save_on_cell_execute=True,
             )
-        except Exception as exc:  # a failed cell, a timeout or a dead kernel: all stop the chain
+        except (Exception, KeyboardInterrupt) as exc:  # a failed cell, a timeout, a dead kernel, ^C
             what = (
                 f"{exc.ename}: {exc.evalue}"
                 if isinstance(exc, pm.PapermillExecutionError)
                 else f"{type(exc).__name__}: {exc}"
             )
-            rec.update(status="failed", wall_s=time.perf_counter() - t0, error=what)
+            status = "interrupted" if isinstance(exc, KeyboardInterrupt) else "failed"
+            rec.update(status=status, wall_s=time.perf_counter() - t0, error=what)
             bar.close()
-            write_json(partial / "manifest.json", _manifest(run, records, started))
-            _replace_dir(partial, failed)
+            _seal(partial, run, records, started, status)
+            if failed.exists():
+                manifest.remove_written(failed)
+            kept = failed if not failed.exists() else partial
+            if kept == failed:
+                partial.rename(failed)
             raise RunError(
-                f"notebook {step.name} failed: {what}\n"
-                f"executed notebook kept: {failed / 'notebooks' / step.path.name}; "
+                f"notebook {step.name} {status}: {what}\n"
+                f"executed notebook kept: {kept / 'notebooks' / step.path.name}; "
                 f"{run.out} is unchanged"
             ) from None
         rec.update(status="ok", wall_s=time.perf_counter() - t0)
     bar.close()
-    write_json(partial / "manifest.json", _manifest(run, records, started))
     write_csv(
         ledger.collect(sorted((partial / "notebooks").glob("*.ipynb")), run=run.dataset.name),
         partial / "processed" / "ledger.csv",
     )
     write_summary(partial, run.dataset, run.setup_line, records, run.reproduction)
-    _replace_dir(partial, run.out)
-    shutil.rmtree(failed, ignore_errors=True)
+    _seal(partial, run, records, started, "complete")
+    try:
+        aside, left = _move_in(partial, run.out)
+    except OSError as exc:
+        (partial / "summary.md").unlink()  # what is left is not a complete output
+        _seal(partial, run, records, started, f"not moved to {run.out}: {exc}")
+        raise RunError(
+            f"the run is complete in {partial} but could not be moved to {run.out} ({exc}); "
+            f"{run.out} is unchanged"
+        ) from None
+    if left:
+        warnings.warn(
+            f"the previous output was moved to {aside} and kept there: it holds "
+            f"{', '.join(left[:5])}, which its manifest does not list",
+            stacklevel=2,
+        )
+    if failed.exists():
+        manifest.remove_written(failed)
     return run.out
