@@ -20,7 +20,9 @@ than simulating the runs.
 Contact (optional, per run): from ``contact_onset_s`` on, the signal cannot exceed the level
 y_c(t) = y(t_on) − rate·(t − t_on), y(t_on) the free signal at onset — the obstacle model of the
 shipped ``ch7_free_motion`` contact runs (rate < 0: a compliant object, the signal still rises
-more slowly). Detectors are applied afterwards to the error array: they do not act on the loop.
+more slowly). For a finger whose reading falls as it curls (contact sign −1,
+:mod:`kinesthetic.contact_sign`) the obstacle is the mirror image: the signal cannot fall below
+y(t_on) + rate·(t − t_on). Detectors are applied afterwards to the error array: they do not act on the loop.
 
 Written by hand: no library steps a switching, saturating closed loop over a batch of runs.
 
@@ -68,6 +70,7 @@ def simulate_arx_runs(
     *,
     contact_onset_s: Sequence[float] | np.ndarray | None = None,
     contact_rate: float = 0.0,
+    sign: int = 1,
 ) -> BatchRuns:
     """Simulate ``runs`` free runs of ``finger`` under ``controller`` tracking ``reference``.
 
@@ -79,6 +82,7 @@ def simulate_arx_runs(
         rng: the generator (or its seed) of all the runs' noise (module docstring).
         contact_onset_s: per run, the obstacle's onset time (NaN or inf: a free run); None: all free.
         contact_rate: the obstacle's rate (signal unit per s), see the module docstring.
+        sign: the finger's contact sign (+1: the obstacle caps a rising signal, −1: a falling one).
 
     Returns:
         :class:`BatchRuns` with the loop's columns.
@@ -98,6 +102,8 @@ def simulate_arx_runs(
         raise ValueError(
             f"simulate_arx_runs: reference has shape {ref.shape}; expected ({n},) or ({m}, {n})"
         )
+    if sign not in (1, -1):
+        raise ValueError(f"simulate_arx_runs: sign = {sign!r}; expected +1 or -1")
     if (finger.ripple_inflate_kpa > 0) != (finger.ripple_deflate_kpa > 0):
         raise ValueError(
             "simulate_arx_runs: ripple_inflate_kpa and ripple_deflate_kpa must be both > 0 or "
@@ -131,6 +137,7 @@ def simulate_arx_runs(
             contact_rate,
             {k: v[:, cols] for k, v in out.items()},
             held[:, cols],
+            sign,
         )
     return BatchRuns(
         t_s=np.arange(n) * finger.dt,
@@ -152,6 +159,7 @@ def _simulate_block(
     contact_rate: float,
     out: dict,
     held: np.ndarray,
+    sign: int = 1,
 ) -> None:
     """The loop of :func:`simulate_arx_runs` for one block of runs, written into ``out``/``held``."""
     n, m = ref_t.shape
@@ -209,11 +217,13 @@ def _simulate_block(
         if t >= first_onset - 1e-9:
             active = t >= onset - 1e-9
             y_on = np.where(active & np.isnan(y_on), y, y_on)
-            level = np.where(active, y_on - contact_rate * (t - onset), np.inf)
-            held[k + 1] = y > level
+            level = np.where(active, sign * y_on - contact_rate * (t - onset), np.inf)
+            held[k + 1] = sign * y > level
             np.minimum(
-                y, level, out=out_y[k + 1]
-            )  # the measurement; the finger's own state (y_hist) stays free
+                sign * y, level, out=out_y[k + 1]
+            )  # the measurement (in the contact direction); the finger's own state stays free
+            if sign < 0:
+                np.negative(out_y[k + 1], out=out_y[k + 1])
         else:
             out_y[k + 1] = y
         p_lag = p_cmd + (p_lag - p_cmd) * finger._lag

@@ -6,6 +6,16 @@ reset. Threshold selection follows the dissertation's rule "a value slightly hig
 error value seen while the finger is in free displacement", with the margin a parameter.
 The edge detector of §6.4.4 adds the four-sample debounce of §6.5 and also resets.
 
+The sign of a finger (:mod:`kinesthetic.contact_sign`): the dissertation's sensors rise as the
+finger curls, so a contact makes e = ref − y positive and |e| > T detects it. For a finger of
+either sign the contact test is one-sided in the contact direction, ``sign·e > T``
+(``absolute=False, sign=s``; ``sign=+1`` is Eq. 4.10); an excursion ``sign·e < −T`` — the release
+transient after a block, the PI unwinding — is an event of its own (:func:`opposite_events`, with
+its size), never a contact. Thresholds from free runs are taken, by default, on the dissertation's
+|e| distribution: a free-motion excursion of either sign bounds the noise of the other, the
+threshold of a falling finger equals that of its rising mirror, and the false-alarm rate of |e| > T
+bounds that of the one-sided detector (``absolute=False`` gives the one-sided versions).
+
 Beyond the paper: the false-alarm rate of a threshold estimated from many free runs, per run
 (a run alarms if any of its samples crosses T: the latched block fires) and per sample, each
 with an exact binomial (Clopper–Pearson) interval from ``scipy.stats.binomtest``; the smallest
@@ -31,6 +41,9 @@ from scipy.stats import binomtest
 from kinesthetic.references import REFERENCE_CLASSES
 
 __all__ = [
+    "Excursion",
+    "contact_events",
+    "opposite_events",
     "EdgeDetector",
     "ThresholdDetector",
     "select_threshold",
@@ -40,23 +53,96 @@ __all__ = [
     "rate_threshold",
     "threshold_table",
     "lookup_threshold",
+    "statistic",
 ]
 
 DEBOUNCE = 4  #: §6.5: a change is accepted after four consecutive samples
+
+
+def _sign(sign: int) -> int:
+    if sign not in (1, -1):
+        raise ValueError(f"sign={sign!r}: expected +1 (rising sensor) or -1 (falling sensor)")
+    return int(sign)
+
+
+def statistic(error, *, absolute: bool = True, sign: int = 1) -> np.ndarray:
+    """What a threshold is compared with: |e| (``absolute``, Eq. 5.9) or ``sign·e`` (one-sided in
+    the contact direction; ``sign=+1`` is Eq. 4.10).
+
+    Dissertation: §4.4 Eq. (4.10), §5.3.2 Eq. (5.9).
+    Used in: notebooks/03, 06 (through the functions below), kinesthetic.residual_detectors.
+    """
+    e = np.asarray(error, dtype=float)
+    return np.abs(e) if absolute else _sign(sign) * e
+
+
+@dataclass(frozen=True)
+class Excursion:
+    """Samples ``start`` … ``stop − 1`` where the error is beyond T in one direction; ``size`` is
+    the largest |e| among them (error unit), ``start_s``/``end_s`` their times when known."""
+
+    start: int
+    stop: int
+    size: float
+    start_s: float | None = None
+    end_s: float | None = None
+
+
+def _excursions(x: np.ndarray, threshold: float, t_s) -> list[Excursion]:
+    over = np.r_[False, x > threshold, False]
+    edges = np.flatnonzero(np.diff(over.astype(int)))
+    t = None if t_s is None else np.asarray(t_s, dtype=float)
+    return [
+        Excursion(
+            int(a),
+            int(b),
+            float(x[a:b].max()),
+            None if t is None else float(t[a]),
+            None if t is None else float(t[b - 1]),
+        )
+        for a, b in zip(edges[::2], edges[1::2])
+    ]
+
+
+def contact_events(error, threshold: float, sign: int = 1, t_s=None) -> list[Excursion]:
+    """The contacts of a logged error: maximal runs of samples with ``sign·e > T``.
+
+    Args:
+        error: e = ref − y per sample (signal unit); threshold: T > 0 (same unit);
+        sign: the finger's contact sign (±1, :mod:`kinesthetic.contact_sign`); t_s: sample times.
+
+    Dissertation: §5.3.2 Eq. (5.9), §6.4.4 (the contact direction of a finger of either sign).
+    Used in: notebooks/03_touch_detection_curvature_only.ipynb, 06_error_distributions_thresholds.ipynb.
+    """
+    return _excursions(statistic(error, absolute=False, sign=sign), float(threshold), t_s)
+
+
+def opposite_events(error, threshold: float, sign: int = 1, t_s=None) -> list[Excursion]:
+    """Excursions of the opposite sign, ``sign·e < −T`` (a release transient, a PI unwinding after a
+    block): their own events with their size, never a contact.
+
+    Args: as :func:`contact_events`.
+
+    Dissertation: §5.3.2, §6.4.4 (beyond the paper: the sensor's sign is not assumed).
+    Used in: notebooks/03_touch_detection_curvature_only.ipynb, 06_error_distributions_thresholds.ipynb.
+    """
+    return _excursions(statistic(error, absolute=False, sign=-_sign(sign)), float(threshold), t_s)
 
 
 class ThresholdDetector:
     """Set/reset threshold block on the tracking error e = ref − y.
 
     Rule per sample: ``touch = latched or crossed`` where crossed is |e| > T (``absolute=True``,
-    Eq. 5.9) or e > T (``absolute=False``, Eq. 4.10). With ``latch=True`` (the dissertation's
+    Eq. 5.9) or sign·e > T (``absolute=False``: one-sided in the contact direction; sign +1 is
+    Eq. 4.10, e > T). With ``latch=True`` (the dissertation's
     touch block) the output stays 1 until :meth:`reset`; with ``latch=False`` it follows
     ``crossed`` sample by sample.
 
     Args:
         threshold: T > 0, in the error's unit (kΩ).
-        absolute: compare |e| (True) or the signed e (False).
+        absolute: compare |e| (True) or the contact-direction error sign·e (False).
         latch: hold the output once set.
+        sign: the finger's contact sign, +1 (rising sensor) or −1 (falling), used when not absolute.
     Attributes:
         touch: the current output; ``k_set``: the sample index at which it was first set (or None).
 
@@ -65,7 +151,9 @@ class ThresholdDetector:
     kinesthetic.loop, kinesthetic.virtual_lab.
     """
 
-    def __init__(self, threshold: float, *, absolute: bool = True, latch: bool = True) -> None:
+    def __init__(
+        self, threshold: float, *, absolute: bool = True, latch: bool = True, sign: int = 1
+    ) -> None:
         threshold = float(threshold)
         if not (math.isfinite(threshold) and threshold > 0):
             raise ValueError(
@@ -74,6 +162,7 @@ class ThresholdDetector:
         self.threshold = threshold
         self.absolute = bool(absolute)
         self.latch = bool(latch)
+        self.sign = _sign(sign)
         self.reset()
 
     def reset(self) -> None:
@@ -86,7 +175,7 @@ class ThresholdDetector:
         """Enter one sample of the error; return the block's output."""
         self._k += 1
         e = float(error)
-        crossed = (abs(e) if self.absolute else e) > self.threshold
+        crossed = (abs(e) if self.absolute else self.sign * e) > self.threshold
         if crossed and self.k_set is None:
             self.k_set = self._k
         self.touch = (self.touch or crossed) if self.latch else crossed
@@ -94,13 +183,20 @@ class ThresholdDetector:
 
 
 def select_threshold(
-    free_errors: Iterable[float], margin: float, *, relative: bool = False
+    free_errors: Iterable[float],
+    margin: float,
+    *,
+    relative: bool = False,
+    absolute: bool = True,
+    sign: int = 1,
 ) -> float:
     """A threshold slightly above the largest free-motion error.
 
     Args:
         free_errors: tracking errors of free (contact-free) runs, any sign.
         margin: ≥ 0; added to max|e| (absolute, same unit) or, with ``relative``, T = max|e|·(1 + margin).
+        absolute, sign: the statistic (:func:`statistic`): |e| by default (the dissertation's rule,
+            the same for a finger and its mirror image), or the contact-direction error sign·e.
     Returns:
         T in the error's unit.
     Raises:
@@ -109,7 +205,7 @@ def select_threshold(
     Dissertation: §4.4 (T = 5 kΩ), §5.3.2 (T = 33 kΩ), §6.4.2, §7.5.2 ("slightly above" the free errors).
     Used in: notebooks/02_firm_touch_force_control.ipynb, notebooks/03_touch_detection_curvature_only.ipynb.
     """
-    e = np.abs(np.asarray(list(free_errors), dtype=float))
+    e = statistic(list(free_errors), absolute=absolute, sign=sign)
     if e.size == 0:
         raise ValueError(
             "select_threshold: free_errors is empty; need the errors of free-motion runs"
@@ -124,7 +220,9 @@ def select_threshold(
 
 class EdgeDetector:
     """The §6.4.4 edge block with the §6.5 debounce: |e| > T sets it, |e| < T resets it, and a
-    change is accepted only after ``debounce`` consecutive samples on the new side.
+    change is accepted only after ``debounce`` consecutive samples on the new side. With
+    ``absolute=False`` the test is sign·e > T (the contact direction of a finger of sign ``sign``):
+    an opposite-sign excursion (a release transient) then neither sets nor holds the block.
 
     Attributes:
         touch: current output; ``events``: list of (sample index, new state); ``ever_set``.
@@ -134,12 +232,15 @@ class EdgeDetector:
     (drags, taps, raster scans) and ch7_contact.
     """
 
-    def __init__(self, threshold: float, debounce: int = DEBOUNCE) -> None:
+    def __init__(
+        self, threshold: float, debounce: int = DEBOUNCE, *, absolute: bool = True, sign: int = 1
+    ) -> None:
         if not (math.isfinite(threshold) and threshold > 0):
             raise ValueError(f"EdgeDetector(threshold={threshold!r}): expected T > 0")
         if int(debounce) != debounce or debounce < 1:
             raise ValueError(f"EdgeDetector(debounce={debounce!r}): expected an integer ≥ 1")
         self.threshold, self.debounce = float(threshold), int(debounce)
+        self.absolute, self.sign = bool(absolute), _sign(sign)
         self.reset()
 
     def reset(self) -> None:
@@ -150,7 +251,8 @@ class EdgeDetector:
     def update(self, error: float) -> bool:
         """Enter one sample of the error; return the debounced output."""
         self._k += 1
-        crossed = abs(float(error)) > self.threshold
+        e = float(error)
+        crossed = (abs(e) if self.absolute else self.sign * e) > self.threshold
         self._count = self._count + 1 if crossed != self.touch else 0
         if self._count >= self.debounce:
             self.touch, self._count = crossed, 0
@@ -160,8 +262,10 @@ class EdgeDetector:
 
 
 # --- false-alarm rates and the look-up table (beyond the paper) ---------------------------------
-def _runs(free_runs: Iterable[Sequence[float]], what: str) -> list[np.ndarray]:
-    runs = [np.abs(np.asarray(r, dtype=float)) for r in free_runs]
+def _runs(
+    free_runs: Iterable[Sequence[float]], what: str, absolute: bool = True, sign: int = 1
+) -> list[np.ndarray]:
+    runs = [statistic(r, absolute=absolute, sign=sign) for r in free_runs]
     if not runs or any(r.size == 0 for r in runs):
         raise ValueError(f"{what}: need at least one free run, each with at least one sample")
     if not all(np.isfinite(r).all() for r in runs):
@@ -195,14 +299,20 @@ def _rate(k: int, n: int, confidence: float) -> Rate:
 
 
 def false_alarm_rate(
-    free_runs: Iterable[Sequence[float]], threshold: float, *, confidence: float = 0.95
+    free_runs: Iterable[Sequence[float]],
+    threshold: float,
+    *,
+    confidence: float = 0.95,
+    absolute: bool = True,
+    sign: int = 1,
 ) -> FalseAlarm:
-    """False-alarm rate of the block |e| > T on free (contact-free) runs.
+    """False-alarm rate of the block |e| > T (or sign·e > T, ``absolute=False``) on free runs.
 
     Args:
         free_runs: one error sequence per free run (the samples the block watches), any sign.
         threshold: T > 0 (error unit).
         confidence: level of the Clopper–Pearson intervals, in (0, 1).
+        absolute, sign: the statistic (:func:`statistic`); |e| bounds the one-sided rate.
     Returns:
         :class:`FalseAlarm` with per-run and per-sample counts, rates and intervals.
     Raises:
@@ -211,7 +321,7 @@ def false_alarm_rate(
     Dissertation: §6.4.2, §7.5.2 (the thresholds whose rates this estimates).
     Used in: notebooks/06_error_distributions_thresholds.ipynb.
     """
-    runs = _runs(free_runs, "false_alarm_rate")
+    runs = _runs(free_runs, "false_alarm_rate", absolute, sign)
     threshold = float(threshold)
     if not (math.isfinite(threshold) and threshold > 0):
         raise ValueError(f"false_alarm_rate(threshold={threshold!r}): expected T > 0")
@@ -225,11 +335,18 @@ def false_alarm_rate(
     )
 
 
-def rate_threshold(free_runs: Iterable[Sequence[float]], alpha: float = 0.0) -> float:
+def rate_threshold(
+    free_runs: Iterable[Sequence[float]],
+    alpha: float = 0.0,
+    *,
+    absolute: bool = True,
+    sign: int = 1,
+) -> float:
     """The smallest T whose per-run false-alarm rate on ``free_runs`` is at most ``alpha``.
 
-    T is the ⌊α·m⌋ + 1-th largest per-run maximum of |e| over the m runs (α = 0: the largest
-    free error, the paper's rule without margin); a run alarms when some |e| > T.
+    T is the ⌊α·m⌋ + 1-th largest per-run maximum of |e| (or of sign·e, ``absolute=False``) over
+    the m runs (α = 0: the largest free error, the paper's rule without margin); a run alarms
+    when some |e| > T.
 
     Raises:
         ValueError: bad runs (see :func:`false_alarm_rate`) or α outside [0, 1).
@@ -237,7 +354,7 @@ def rate_threshold(free_runs: Iterable[Sequence[float]], alpha: float = 0.0) -> 
     Dissertation: §6.4.2, §7.5.2 (beyond the paper: a threshold for a chosen false-alarm rate).
     Used in: notebooks/06_error_distributions_thresholds.ipynb.
     """
-    runs = _runs(free_runs, "rate_threshold")
+    runs = _runs(free_runs, "rate_threshold", absolute, sign)
     if not 0 <= alpha < 1:
         raise ValueError(f"rate_threshold(alpha={alpha!r}): expected a per-run rate in [0, 1)")
     top = np.sort([float(r.max()) for r in runs])[::-1]
@@ -245,13 +362,18 @@ def rate_threshold(free_runs: Iterable[Sequence[float]], alpha: float = 0.0) -> 
 
 
 def threshold_table(
-    free_errors: Mapping[str, Iterable[float]], margin: float, *, relative: bool = False
+    free_errors: Mapping[str, Iterable[float]],
+    margin: float,
+    *,
+    relative: bool = False,
+    absolute: bool = True,
+    sign: int = 1,
 ) -> dict[str, float]:
     """The look-up table reference kind → T, each T by :func:`select_threshold` on that kind's errors.
 
     Args:
         free_errors: reference kind (a kind of :mod:`kinesthetic.references`) → its free errors.
-        margin, relative: as in :func:`select_threshold`.
+        margin, relative, absolute, sign: as in :func:`select_threshold`.
     Raises:
         ValueError: an unknown reference kind, or bad errors/margin.
 
@@ -266,7 +388,9 @@ def threshold_table(
                 f"threshold_table: unknown reference kind {kind!r}; "
                 f"expected one of {sorted(REFERENCE_CLASSES)}"
             )
-        table[kind] = select_threshold(errors, margin, relative=relative)
+        table[kind] = select_threshold(
+            errors, margin, relative=relative, absolute=absolute, sign=sign
+        )
     return table
 
 

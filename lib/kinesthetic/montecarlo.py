@@ -16,6 +16,12 @@ and the chunks of simulated runs a cluster computes.
   python-control and scipy.stats are imported by the functions that use them, so a cluster
   worker that computes chunks starts without them.
 
+The sign (:mod:`kinesthetic.contact_sign`): a job may carry the finger's contact sign s. Free-run
+maxima are two-sided (|e|, |e − ê|, max(g⁺, g⁻): the thresholds, the same for a finger and its
+mirror image); a job with ``"sign"`` simulates its obstacles in the contact direction and alarms
+on the one-sided statistics s·e, s·(e − ê), g⁺ of s·r (an opposite-sign excursion never counts as
+a detection); a job without it keeps the two-sided alarms.
+
 Dissertation: §6.4.2, §7.5.2 (false-alarm rates of the threshold; beyond the paper).
 Used in: notebooks/09_monte_carlo_detection.ipynb.
 """
@@ -153,13 +159,15 @@ def job(
     contact_window_s: Sequence[float] = (8.0, 26.0),
     drift: float = 0.5,
     p_range: Sequence[float] | None = None,
+    sign: int | None = None,
 ) -> dict:
     """A JSON job of :func:`free_maxima_chunk` / :func:`contact_delays_chunk` from a dataset's
     setup.json entries: ``plant`` G(z) {num, den, h_s} (``extra.plant``), ``noise``
     {noise_std, ripple_inflate_kpa, ripple_deflate_kpa} (``extra.noise``), a ``controllers``
     entry and a ``references`` entry of kind ``kind``. The ARX finger is y(k) = −Σaᵢy(k−i) +
     Σbⱼu(k−j): A = den/den[0], B = num/den[0] right-aligned to the z⁻¹ … z⁻ⁿ terms (G strictly
-    proper). Commands are limited to ``p_range`` (default: the controller's limits).
+    proper). Commands are limited to ``p_range`` (default: the controller's limits). ``sign``: the
+    contact sign (±1) the contact runs follow (module docstring); None leaves it out.
 
     Raises:
         ValueError: a G(z) that is not strictly proper, or a missing noise key.
@@ -174,7 +182,7 @@ def job(
         raise ValueError(f"montecarlo.job: the noise entry lacks {sorted(missing)}")
     B = np.concatenate([np.zeros(den.size - 1 - num.size), num]) / den[0]
     limits = list(p_range) if p_range is not None else list(controller.get("limits", (0.0, np.inf)))
-    return {
+    out = {
         "plant": {
             "A": (den / den[0]).tolist(),
             "B": B.tolist(),
@@ -195,6 +203,11 @@ def job(
         "drift": float(drift),
         "sigma": 1.0,
     }
+    if sign is not None:
+        if sign not in (1, -1):
+            raise ValueError(f"montecarlo.job: sign = {sign!r}; expected +1 or -1")
+        out["sign"] = int(sign)
+    return out
 
 
 def jobs_from_setup(
@@ -206,10 +219,11 @@ def jobs_from_setup(
     runs_per_chunk: int,
     drift: float = 0.5,
     contact_window_s: Sequence[float] = (8.0, 26.0),
+    sign: int | None = None,
 ) -> dict[str, dict]:
     """One :func:`job` per reference kind that ``setup`` (a :class:`kinesthetic.io.Setup`) gives
     both a threshold and a reference, with ê = S(z)·r of the declared loop and the CUSUM's σ from a
-    pilot chunk of free runs (chunk index 10⁶, which no work item uses).
+    pilot chunk of free runs (chunk index 10⁶, which no work item uses); ``sign`` as in :func:`job`.
 
     Raises:
         KeyError: naming setup.json and what it lacks (``extra.plant``, ``extra.noise``, a
@@ -249,6 +263,7 @@ def jobs_from_setup(
             contact_window_s=contact_window_s,
             drift=drift,
             p_range=setup.actuator_limits,
+            sign=sign,
         )
         j["predicted_error"] = predicted_error(S, job_reference(j, n)).tolist()
         j["sigma"] = free_maxima_chunk(j, PILOT_CHUNK)["residual_std"]
@@ -291,6 +306,7 @@ def _simulate(job: Mapping, chunk: int, runs: int, gain: float = 1.0, onsets=Non
         rng,
         contact_onset_s=onsets,
         contact_rate=job.get("contact_rate", 0.0),
+        sign=int(job.get("sign", 1)),
     )
 
 
@@ -314,7 +330,8 @@ def free_maxima_chunk(job: Mapping, chunk: int) -> dict:
 def contact_delays_chunk(job: Mapping, chunk: int) -> dict:
     """One chunk of contact runs: per detector and threshold of ``job["thresholds"][detector]``,
     the delay (samples) from the first blocked sample to the first alarm after
-    ``settled_after_s``; −1 = missed, −2 = an alarm before contact (a false alarm)."""
+    ``settled_after_s``; −1 = missed, −2 = an alarm before contact (a false alarm). With a
+    ``"sign"`` the statistics are one-sided in the contact direction (module docstring)."""
     runs = int(job["runs_per_chunk"])
     rng = np.random.default_rng([int(job["seed"]), int(chunk), 1])
     lo, hi = job["contact_window_s"]
@@ -323,11 +340,19 @@ def contact_delays_chunk(job: Mapping, chunk: int) -> dict:
     b = _simulate(job, chunk, runs, onsets=onsets)
     watch = b.t_s > job["settled_after_s"]
     resid = b.error - np.asarray(job["predicted_error"])[None, : b.error.shape[1]]
-    statistic = {
-        "fixed": np.abs(b.error),
-        "model": np.abs(resid),
-        "cusum": cusum_batch(resid, job["sigma"], job["drift"]),
-    }
+    if "sign" in job:  # one-sided, in the contact direction
+        s = int(job["sign"])
+        statistic = {
+            "fixed": s * b.error,
+            "model": s * resid,
+            "cusum": cusum_batch(s * resid, job["sigma"], job["drift"], two_sided=False),
+        }
+    else:
+        statistic = {
+            "fixed": np.abs(b.error),
+            "model": np.abs(resid),
+            "cusum": cusum_batch(resid, job["sigma"], job["drift"]),
+        }
     k_contact = np.argmax(b.contact, axis=1)
     has_contact = b.contact.any(axis=1)
     out = {"chunk": chunk}

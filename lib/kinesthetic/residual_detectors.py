@@ -13,6 +13,12 @@ shifts. The statistic of each detector per sample is:
 - ``cusum``: max(g⁺, g⁻), g⁺(k) = max(0, g⁺(k−1) + r(k)/σ − ν), g⁻ likewise with −r, r the residual,
   σ its free-motion standard deviation, ν the drift (σ units).
 
+These are two-sided, the dissertation's |e|: the same for a finger and its mirror image, and what
+thresholds are calibrated on. In the contact direction of a finger of sign s
+(:mod:`kinesthetic.contact_sign`; ``absolute=False, sign=s``) they are one-sided: s·e, s·(e − ê)
+and g⁺ of s·r alone, so that an opposite-sign excursion (a release transient) never alarms; a
+two-sided threshold keeps its false-alarm rate as a bound there.
+
 A detector alarms at the first watched sample whose statistic exceeds its threshold; thresholds are
 set so that every detector has the same per-run false-alarm rate on the same free runs
 (:func:`kinesthetic.detection.rate_threshold`), and then compared on contact runs by the delay
@@ -30,6 +36,8 @@ from collections.abc import Mapping, Sequence
 
 import control as ct
 import numpy as np
+
+from kinesthetic.detection import statistic
 
 __all__ = [
     "plant_from_entry",
@@ -124,12 +132,21 @@ def predicted_error(S: ct.TransferFunction, reference: Sequence[float]) -> np.nd
     return np.asarray(ct.forced_response(S, t, r).outputs, dtype=float)
 
 
-def cusum(residual: Sequence[float], sigma: float, drift: float = 0.5) -> np.ndarray:
-    """Two-sided CUSUM statistic max(g⁺, g⁻) per sample (σ units), both starting at 0.
+def cusum(
+    residual: Sequence[float],
+    sigma: float,
+    drift: float = 0.5,
+    *,
+    absolute: bool = True,
+    sign: int = 1,
+) -> np.ndarray:
+    """Two-sided CUSUM statistic max(g⁺, g⁻) per sample (σ units), both starting at 0; with
+    ``absolute=False`` the one-sided g⁺ of sign·r (the contact direction).
 
     Args:
         residual: r(k) (error unit); sigma: its free-motion standard deviation (> 0);
-        drift: ν ≥ 0 in σ units (half the shift, in σ, the detector is tuned for).
+        drift: ν ≥ 0 in σ units (half the shift, in σ, the detector is tuned for);
+        absolute, sign: two-sided, or one-sided in the direction of the contact sign (±1).
 
     Dissertation: beyond the paper (§6.4.2, §7.5.2 use a fixed threshold).
     Used in: notebooks/06_error_distributions_thresholds.ipynb.
@@ -138,12 +155,14 @@ def cusum(residual: Sequence[float], sigma: float, drift: float = 0.5) -> np.nda
         raise ValueError(f"cusum(sigma={sigma!r}): expected a standard deviation > 0")
     if not (math.isfinite(drift) and drift >= 0):
         raise ValueError(f"cusum(drift={drift!r}): expected a drift >= 0 (σ units)")
-    x = np.asarray(residual, dtype=float) / sigma
+    if sign not in (1, -1):
+        raise ValueError(f"cusum(sign={sign!r}): expected +1 or -1")
+    x = np.asarray(residual, dtype=float) / sigma * (1 if absolute else sign)
     gp = gm = 0.0
     out = np.empty(x.size)
     for k, v in enumerate(x):
         gp = max(0.0, gp + v - drift)
-        gm = max(0.0, gm - v - drift)
+        gm = max(0.0, gm - v - drift) if absolute else 0.0
         out[k] = max(gp, gm)
     return out
 
@@ -153,23 +172,29 @@ def detector_statistics(
     residuals: Sequence[Sequence[float]],
     sigma: float,
     drift: float = 0.5,
+    *,
+    absolute: bool = True,
+    sign: int = 1,
 ) -> dict[str, list[np.ndarray]]:
     """The per-sample statistics of the three detectors (module docstring) for each run.
 
     Args:
-        errors: e per run; residuals: e − ê per run (same samples); sigma, drift: of the CUSUM.
+        errors: e per run; residuals: e − ê per run (same samples); sigma, drift: of the CUSUM;
+        absolute, sign: two-sided (default), or one-sided in the contact direction ``sign``.
     Returns:
-        {"fixed": [|e|…], "model": [|e − ê|…], "cusum": [max(g⁺, g⁻)…]}.
+        {"fixed": [|e|…], "model": [|e − ê|…], "cusum": [max(g⁺, g⁻)…]} (two-sided), or
+        {"fixed": [s·e…], "model": [s·(e − ê)…], "cusum": [g⁺ of s·r…]} (one-sided).
 
     Dissertation: §6.4.2, §7.5.2.
     Used in: notebooks/06_error_distributions_thresholds.ipynb.
     """
     if len(errors) != len(residuals):
         raise ValueError("detector_statistics: one residual sequence per error sequence is needed")
+    side = {"absolute": absolute, "sign": sign}
     return {
-        "fixed": [np.abs(np.asarray(e, dtype=float)) for e in errors],
-        "model": [np.abs(np.asarray(r, dtype=float)) for r in residuals],
-        "cusum": [cusum(r, sigma, drift) for r in residuals],
+        "fixed": [statistic(e, **side) for e in errors],
+        "model": [statistic(r, **side) for r in residuals],
+        "cusum": [cusum(r, sigma, drift, **side) for r in residuals],
     }
 
 
