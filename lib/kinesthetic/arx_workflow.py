@@ -20,12 +20,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from kinesthetic import model_quality, structure, sysid
-from kinesthetic.conditioning import Offsets, remove_offsets
+from kinesthetic.conditioning import OFFSET_METHODS, Offsets, remove_offsets
 from kinesthetic.residuals import CorrelationTest
 
-__all__ = ["SELECTIONS", "Identified", "identify"]
+__all__ = ["OFFSETS", "SELECTIONS", "Identified", "identify"]
 
 SELECTIONS = ("validation", "rule")
+#: ``"intercept"``: the operating point estimated with θ (a constant regressor, nothing removed);
+#: the others remove it first (:func:`kinesthetic.conditioning.remove_offsets`).
+OFFSETS = ("intercept", *OFFSET_METHODS)
 
 
 @dataclass(frozen=True)
@@ -92,6 +95,15 @@ class Identified:
             "noise_std": float(np.sqrt(mdl.noise_variance)),
             "dcgain": mdl.dcgain(),
             "offsets": self.offsets.to_dict(),
+            "intercept": {
+                "value": mdl.intercept,
+                "std": None if "intercept" not in mdl.offset_terms else mdl.intercept_std,
+                "estimated": "intercept" in mdl.offset_terms,
+                "rest_output": mdl.rest_output + self.offsets.y,
+                "rest_input": self.offsets.u,
+                "rule": "A(z) y = B(z) p + intercept + e; at rest (p = rest_input) the output is "
+                "rest_output = intercept / A(1) (+ the removed y offset)",
+            },
             "residual_whiteness_pass": self.whiteness.passed,
             "cross_correlation_pass": self.cross.passed,
             "input_range": list(self.input_range),
@@ -129,7 +141,7 @@ def identify(
     estimation,
     validation=None,
     *,
-    offsets: str = "mean",
+    offsets: str = "intercept",
     max_order: int = 6,
     stop_improvement: float = 0.01,
     delay: int = 1,
@@ -145,8 +157,10 @@ def identify(
     Args:
         name: experiment name (for messages).
         estimation, validation: the records (validation may be None).
-        offsets: ``"none"``, ``"mean"`` or ``"linear"`` (:func:`kinesthetic.conditioning.remove_offsets`),
-            applied to each record with its own offsets (the estimation offsets go with the model).
+        offsets: ``"intercept"`` (the operating point estimated with θ as a constant regressor,
+            its standard error beside θ's; a record from rest keeps its true structure), or
+            ``"none"``, ``"mean"``, ``"linear"`` (:func:`kinesthetic.conditioning.remove_offsets`,
+            applied to each record with its own offsets; the estimation offsets go with the model).
         max_order, stop_improvement: the 1 % rule's sweep (m = n, nk = ``delay``).
         delay: input delay of the rule's models (0: the delay estimate).
         max_delay: largest nk of the delay estimate and the structure grid (samples).
@@ -166,17 +180,25 @@ def identify(
         )
     if int(max_delay) != max_delay or max_delay < 1:
         raise ValueError(f"max_delay={max_delay!r}: expected an integer number of samples >= 1")
-    off = remove_offsets(estimation.t_s, estimation.p, estimation.y, offsets)
-    u, y = off.apply(estimation.t_s, estimation.p, estimation.y)
-    off_v, u_v, y_v = None, None, None
-    if validation is not None:
-        off_v = remove_offsets(validation.t_s, validation.p, validation.y, offsets)
-        u_v, y_v = off_v.apply(validation.t_s, validation.p, validation.y)
+    if offsets not in OFFSETS:
+        raise ValueError(f"offsets={offsets!r}: expected one of {OFFSETS}")
+    icpt = offsets == "intercept"
+
+    def conditioned(rec):
+        off = remove_offsets(rec.t_s, rec.p, rec.y, "none" if icpt else offsets)
+        if icpt:
+            off = Offsets("intercept", 0.0, 0.0, 0.0, 0.0, off.t_mid)
+        return (off, *off.apply(rec.t_s, rec.p, rec.y))
+
+    off, u, y = conditioned(estimation)
+    off_v, u_v, y_v = conditioned(validation) if validation is not None else (None, None, None)
     nk_est = structure.estimate_delay(
-        y, u, int(max_delay), n=min(2, max_order), m=min(2, max_order)
+        y, u, int(max_delay), n=min(2, max_order), m=min(2, max_order), intercept=icpt
     )
     delay = nk_est[0] if delay == 0 else delay
-    sweep = sysid.order_sweep(y, u, max_order, stop_improvement, delay=delay, dt=estimation.dt_s)
+    sweep = sysid.order_sweep(
+        y, u, max_order, stop_improvement, delay=delay, dt=estimation.dt_s, intercept=icpt
+    )
     sel = None
     if validation is not None and selection == "validation":
         sel = structure.select_structure(
@@ -189,11 +211,14 @@ def identify(
             range(1, int(max_delay) + 1),
             dt=estimation.dt_s,
             parsimony_pct=parsimony_pct,
+            intercept=icpt,
         )
         model, used = sel.model, "validation"
     else:
         model, used = (
-            sysid.fit_arx(y, u, sweep.selected_order, delay=delay, dt=estimation.dt_s),
+            sysid.fit_arx(
+                y, u, sweep.selected_order, delay=delay, dt=estimation.dt_s, intercept=icpt
+            ),
             "rule",
         )
     fit_sim = fit_one = None

@@ -60,11 +60,19 @@ def simulation_fit(model: ArxModel, y: ArrayLike, u: ArrayLike, start: int) -> t
 
 
 def estimate_delay(
-    y: ArrayLike, u: ArrayLike, max_delay: int, n: int = 2, m: int = 2, min_delay: int = 1
+    y: ArrayLike,
+    u: ArrayLike,
+    max_delay: int,
+    n: int = 2,
+    m: int = 2,
+    min_delay: int = 1,
+    intercept: bool = False,
+    drift: bool = False,
 ) -> tuple[int, pd.DataFrame]:
     """Input delay nk by the smallest one-step loss of ARX(n, m, nk), nk = min_delay…max_delay (MATLAB ``delayest``).
 
-    Every fit uses the same equations (k ≥ max_delay + m − 1), so the losses compare.
+    Every fit uses the same equations (k ≥ max_delay + m − 1), so the losses compare;
+    ``intercept``, ``drift``: offset terms estimated with θ (:func:`kinesthetic.sysid.fit_arx`).
     Returns:
         (nk, table with columns nk, loss).
     Used in: notebooks/04_arx_identification.ipynb
@@ -80,7 +88,7 @@ def estimate_delay(
     for nk in range(min_delay, max_delay + 1):
         start = lag_max - max(n, nk + m - 1)
         try:
-            mdl = fit_arx(y[start:], u[start:], n, m, nk)
+            mdl = fit_arx(y[start:], u[start:], n, m, nk, intercept=intercept, drift=drift)
             rows.append({"nk": nk, "loss": mdl.loss})
         except ValueError:
             rows.append({"nk": nk, "loss": np.nan})
@@ -102,8 +110,9 @@ class StructureSelection:
             common equations), feasible.
         best: (n, m, nk) with the highest validation simulation fit.
         chosen: the structure used — the fewest parameters whose validation fits, free-run and
-            one-step, are both within ``parsimony_pct`` points of the best ones (the free-run fit
-            of a noisy record barely tells a missing pole from noise; the one-step fit does);
+            one-step, are both within ``parsimony_pct`` points of the best ones and whose free-run
+            error is within ``parsimony_rel`` of the best one's (the free-run fit of a noisy record
+            barely tells a missing pole from noise; the one-step fit does);
             when no structure is close in both, the free-run fit alone decides.
         start: first validation sample scored (the largest lag of the grid).
         model: the chosen structure refitted by :func:`kinesthetic.sysid.fit_arx` on all its
@@ -144,6 +153,9 @@ def select_structure(
     delays: Iterable[int],
     dt: float = 1.0,
     parsimony_pct: float = 0.5,
+    intercept: bool = False,
+    drift: bool = False,
+    parsimony_rel: float = 0.1,
 ) -> StructureSelection:
     """Grid search of ARX(n, m, nk) scored by the validation free-run simulation (``arxstruc``/``selstruc``).
 
@@ -152,14 +164,20 @@ def select_structure(
     Φ = [−y(k−1) … −y(k−n_max), u(k−nk) … u(k−nk−m_max+1)] and its Gram matrix ΦᵀΦ, from which
     each (n, m) is a sub-block solve (column-scaled normal equations; a sub-block whose
     condition exceeds 1e20, i.e. singular values below 1e-10 of the largest, is infeasible).
+    The offset terms (``intercept``, ``drift``: :func:`kinesthetic.sysid.fit_arx`) are
+    columns of every sub-block.
 
     Args:
-        y_est, u_est: estimation record (conditioned: offsets removed).
+        y_est, u_est: estimation record (conditioned: offsets removed, or estimated with
+            ``intercept``).
         y_val, u_val: validation record (conditioned the same way).
         orders: n values (na); input_orders: m values (nb ≥ 1); delays: nk values (≥ 1, samples).
         dt: sample period (s).
         parsimony_pct: a structure with fewer parameters is preferred while its validation fits
             (free-run and one-step) are within this many points of the best (0: plain best fit).
+        parsimony_rel: and while its free-run validation error, 100 − fit, is at most
+            (1 + parsimony_rel) times the best one's: on a record with little noise every fit is
+            within a point of 100 and the points alone would drop a true pole.
     Returns:
         :class:`StructureSelection`.
     Raises:
@@ -196,11 +214,16 @@ def select_structure(
         )
     target = y_est[start:]
     N = len(target)
+    terms = tuple(t for t, on in (("intercept", intercept), ("drift", drift)) if on)
+    tau = (np.arange(len(y_est)) - 0.5 * (len(y_est) - 1)) * float(dt)
+    extra = {"intercept": np.ones(N), "drift": tau[start:]}
+    n_off = len(terms)
     rows = []
     for nk in delays:
         phi = np.column_stack(
             [-y_est[start - i : len(y_est) - i] for i in range(1, n_max + 1)]
             + [u_est[start - nk - j : len(u_est) - nk - j] for j in range(m_max)]
+            + [extra[t] for t in terms]
         )
         scale = np.linalg.norm(phi, axis=0)
         scale[scale == 0] = 1.0
@@ -218,18 +241,23 @@ def select_structure(
                     "loss_est": np.nan,
                     "feasible": False,
                 }
-                cols = list(range(n)) + [n_max + j for j in range(m)]
+                cols = (
+                    list(range(n))
+                    + [n_max + j for j in range(m)]
+                    + [n_max + m_max + i for i in range(n_off)]
+                )
                 g = gram[np.ix_(cols, cols)]
                 ev = np.linalg.eigvalsh(g)
-                if N <= n + m or not ev[0] > 1e-20 * ev[-1]:
+                if N <= n + m + n_off or not ev[0] > 1e-20 * ev[-1]:
                     rows.append(row)
                     continue
                 theta = np.linalg.solve(g, rhs[cols]) / scale[cols]
                 resid = target - phi[:, cols] @ theta
                 sse = float(resid @ resid)
+                off = dict(zip(terms, theta[n + m :]))
                 mdl = ArxModel(
                     A=np.concatenate([[1.0], theta[:n]]),
-                    B=np.concatenate([np.zeros(nk - 1), theta[n:]]),
+                    B=np.concatenate([np.zeros(nk - 1), theta[n : n + m]]),
                     dt=float(dt),
                     delay=nk,
                     m=m,
@@ -237,6 +265,9 @@ def select_structure(
                     cov=np.full((n + m, n + m), np.nan),
                     sse=sse,
                     n_eq=N,
+                    intercept=float(off.get("intercept", 0.0)),
+                    drift_per_s=float(off.get("drift", 0.0)),
+                    offset_terms=terms,
                 )
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore", RuntimeWarning)
@@ -253,7 +284,10 @@ def select_structure(
     if ok.empty:
         raise ValueError("select_structure: no structure of the grid could be fitted and simulated")
     b = ok.loc[ok["fit_sim"].idxmax()]
-    close = ok[ok["fit_sim"] >= b["fit_sim"] - parsimony_pct]
+    close = ok[
+        (ok["fit_sim"] >= b["fit_sim"] - parsimony_pct)
+        & (100 - ok["fit_sim"] <= (1 + parsimony_rel) * (100 - b["fit_sim"]))
+    ]
     both = close[close["fit_one_step"] >= ok["fit_one_step"].max() - parsimony_pct]
     c = (
         (both if not both.empty else close)
@@ -267,5 +301,5 @@ def select_structure(
         chosen=chosen,
         parsimony_pct=float(parsimony_pct),
         start=start,
-        model=fit_arx(y_est, u_est, chosen[0], chosen[1], chosen[2], dt),
+        model=fit_arx(y_est, u_est, *chosen, dt, intercept=intercept, drift=drift),
     )

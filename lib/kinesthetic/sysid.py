@@ -120,6 +120,11 @@ class ArxModel:
         n_eq: number of equations (samples used in the fit).
         sst: total sum of squares of the fitted outputs about their mean; scales the SSE floor of
             the order criteria.
+        intercept: the constant c of A(z) y = B(z) p + c + d·τ + e, estimated with θ (0 when not
+            fitted); intercept_std its standard error (NaN when not fitted).
+        drift_per_s: d, the linear-drift coefficient (output units per s) on τ = the time from the
+            record's middle (s); drift_std its standard error.
+        offset_terms: which of "intercept", "drift" were estimated (they count as parameters).
     """
 
     A: np.ndarray
@@ -132,6 +137,11 @@ class ArxModel:
     sse: float
     n_eq: int
     sst: float = np.nan
+    intercept: float = 0.0
+    intercept_std: float = np.nan
+    drift_per_s: float = 0.0
+    drift_std: float = np.nan
+    offset_terms: tuple[str, ...] = ()
 
     @property
     def n(self) -> int:
@@ -145,8 +155,26 @@ class ArxModel:
 
     @property
     def n_params(self) -> int:
-        """Number of free parameters d = n + m."""
-        return self.n + self.m
+        """Number of estimated parameters d = n + m (+ 1 per offset term)."""
+        return self.n + self.m + len(self.offset_terms)
+
+    @property
+    def rest_output(self) -> float:
+        """The output at rest, y₀ = c / A(1): the steady state for p = 0 (no drift).
+
+        Dissertation: beyond the paper (the operating point estimated with θ, issue 21).
+        """
+        return float(self.intercept / np.sum(self.A))
+
+    def operating_input(self, y_ref: float) -> float:
+        """The constant input p₀ at which the model's steady output equals ``y_ref``:
+        p₀ = (y_ref − y₀) / G(1) (input units)."""
+        return float((y_ref - self.rest_output) / self.dcgain())
+
+    def _offset(self, N: int) -> np.ndarray:
+        """c + d·τ(k) for k = 0…N−1, τ the time from the record's middle (s)."""
+        tau = (np.arange(N) - 0.5 * (N - 1)) * self.dt
+        return self.intercept + self.drift_per_s * tau
 
     @property
     def max_lag(self) -> int:
@@ -208,7 +236,7 @@ class ArxModel:
         u = self._input(u, len(y))
         phi = _regressors(y, u, self.n, self.m, self.delay)
         yhat = y.copy()
-        yhat[self.max_lag :] = phi @ self.theta
+        yhat[self.max_lag :] = phi @ self.theta + self._offset(len(y))[self.max_lag :]
         return yhat
 
     def simulate(
@@ -233,11 +261,14 @@ class ArxModel:
             raise ValueError(f"simulate(): {N} samples is fewer than the {L} initial conditions")
         y = np.zeros(N)
         y[:L] = y0[:L]
-        if N > L:  # the recursion A ŷ = B u from sample L on, started from the measured past
+        if (
+            N > L
+        ):  # the recursion A ŷ = f from sample L on, f = B u + c + d·τ, from the measured past
             b = np.concatenate([[0.0], self.B]) if len(self.B) else np.zeros(1)
-            zi = signal.lfiltic(b, self.A, y[L - 1 :: -1], u[L - 1 :: -1])
+            f = signal.lfilter(b, [1.0], u) + self._offset(N)
+            zi = signal.lfiltic([1.0], self.A, y[L - 1 :: -1])
             with np.errstate(over="ignore", invalid="ignore"):  # an unstable model may diverge
-                y[L:] = signal.lfilter(b, self.A, u[L:], zi=zi)[0]
+                y[L:] = signal.lfilter([1.0], self.A, f[L:], zi=zi)[0]
         return y
 
     def residuals(self, y: ArrayLike, u: ArrayLike | None = None) -> np.ndarray:
@@ -298,14 +329,18 @@ def fit_arx(
     m: int | None = None,
     delay: int = 1,
     dt: float | ArrayLike = 1.0,
+    intercept: bool = False,
+    drift: bool = False,
 ) -> ArxModel:
     """Least-squares ARX fit (Eq. (3.12)–(3.14); MATLAB ``arx(data, [n m delay])``).
 
     θ̂ minimises Σ (y(k) − φ(k)ᵀθ)² over k = L…N−1; solved by ``numpy.linalg.lstsq`` (SVD)
     on column-scaled regressors (the normal equations (3.14) give the same θ̂ but square the
     condition number); the singular values give the rank test.
-    The covariance is σ̂²(ΦᵀΦ)⁻¹ with σ̂² = SSE/(N_eq − d). No offset is estimated: the
-    dissertation's model has none (detrend beforehand if the data need it).
+    The covariance is σ̂²(ΦᵀΦ)⁻¹ with σ̂² = SSE/(N_eq − d). The dissertation's model has no
+    offset; ``intercept`` adds a constant regressor (the operating point, estimated with θ
+    instead of subtracted: a record that starts from rest has no meaningful mean) and ``drift``
+    a linear-drift regressor τ (s from the record's middle).
 
     Args:
         y: output samples.
@@ -314,8 +349,10 @@ def fit_arx(
         m: number of B coefficients (default n; 0 for no input).
         delay: input delay nk ≥ 1 in samples (the dissertation uses 1).
         dt: sample period in s, or the time stamps (checked to be uniform).
+        intercept, drift: estimate the constant c and the drift d of A y = B p + c + d·τ + e.
     Returns:
-        the fitted :class:`ArxModel`.
+        the fitted :class:`ArxModel` (``param_std``/``cov`` for θ; c and d with their own
+        standard errors).
     Raises:
         ValueError: NaN/inf samples, mismatched lengths, non-uniform time stamps, too few
             samples for the order, a constant input, or a rank-deficient regression (an input
@@ -354,7 +391,8 @@ def fit_arx(
             )
     else:
         u = np.zeros(len(y))
-    d = n + m
+    terms = tuple(t for t, on in (("intercept", intercept), ("drift", drift)) if on)
+    d = n + m + len(terms)
     L = max(n, delay + m - 1)
     if len(y) - L <= d:
         raise ValueError(
@@ -363,6 +401,9 @@ def fit_arx(
         )
     phi = _regressors(y, u, n, m, delay)
     target = y[L:]
+    extra = {"intercept": np.ones(len(y)), "drift": (np.arange(len(y)) - 0.5 * (len(y) - 1)) * h}
+    if terms:
+        phi = np.column_stack([phi] + [extra[t][L:] for t in terms])
     scale = np.linalg.norm(phi, axis=0)
     if np.any(scale == 0):
         raise ValueError("fit_arx: a regressor column is identically zero (signal is all zeros)")
@@ -378,9 +419,12 @@ def fit_arx(
     sse = float(resid @ resid)
     sst = float(((target - target.mean()) ** 2).sum())
     n_eq = len(target)
-    cov = (sse / (n_eq - d)) * np.linalg.inv(phi_s.T @ phi_s) / np.outer(scale, scale)
+    cov_all = (sse / (n_eq - d)) * np.linalg.inv(phi_s.T @ phi_s) / np.outer(scale, scale)
+    std_all = np.sqrt(np.diag(cov_all))
+    est = {t: (float(theta[n + m + i]), float(std_all[n + m + i])) for i, t in enumerate(terms)}
+    cov = cov_all[: n + m, : n + m]
     A = np.concatenate([[1.0], theta[:n]])
-    B = np.concatenate([np.zeros(delay - 1 if m else 0), theta[n:]])
+    B = np.concatenate([np.zeros(delay - 1 if m else 0), theta[n : n + m]])
     return ArxModel(
         A=A,
         B=B,
@@ -392,6 +436,11 @@ def fit_arx(
         sse=sse,
         n_eq=n_eq,
         sst=sst,
+        intercept=est.get("intercept", (0.0, np.nan))[0],
+        intercept_std=est.get("intercept", (0.0, np.nan))[1],
+        drift_per_s=est.get("drift", (0.0, np.nan))[0],
+        drift_std=est.get("drift", (0.0, np.nan))[1],
+        offset_terms=terms,
     )
 
 
@@ -428,6 +477,8 @@ def order_sweep(
     delay: int = 1,
     dt: float | ArrayLike = 1.0,
     rule: str = "sse",
+    intercept: bool = False,
+    drift: bool = False,
 ) -> OrderSweep:
     """Fit ARX(n, n) for n = 1…max_order and apply the "< 1 % SSE improvement" stop rule.
 
@@ -438,7 +489,7 @@ def order_sweep(
         y, u: output and input (u None: autoregressions, m = 0, e.g. a tap test's free decay).
         max_order: largest n tried (≥ 2).
         stop_improvement: relative SSE improvement below which the sweep stops (0.01 = 1 %).
-        delay, dt: as in :func:`fit_arx`.
+        delay, dt, intercept, drift: as in :func:`fit_arx`.
         rule: ``"sse"`` — the dissertation's rule on the relative SSE improvement
             (SSE(n−1) − SSE(n))/SSE(n−1); ``"variance"`` — the drop of the unexplained output
             variance, (SSE(n−1) − SSE(n))/Σ(y − ȳ)² (MATLAB ``selstruc``'s plot). Use the latter
@@ -481,7 +532,9 @@ def order_sweep(
         m = n if u is not None else 0
         start = lag_max - max(n, delay + m - 1)  # first equation at k = lag_max for every n
         t = dt if np.ndim(dt) == 0 else np.asarray(dt)[start:]
-        model = fit_arx(y[start:], None if u is None else u[start:], n, m, delay, t)
+        model = fit_arx(
+            y[start:], None if u is None else u[start:], n, m, delay, t, intercept, drift
+        )
         models[n] = model
         basis = prev if rule == "sse" else spread
         improvement = None if prev is None else (prev - model.floored_sse()) / basis
