@@ -118,7 +118,7 @@ class GeneratedFinger:
     def identification(self, rng: np.random.Generator, n_est=3000, n_val=1500) -> pd.DataFrame:
         """Estimation and validation records from rest: 20 samples at u = 0, then a PRBS 10–40 kPa."""
         frames = []
-        for name, n in (("prbs_est", n_est), ("prbs_val", n_val)):
+        for role, n in (("estimation", n_est), ("validation", n_val)):
             hold = rng.integers(1, 8, size=n)
             levels = rng.choice([10.0, 40.0], size=n)
             u = np.repeat(levels, hold)[:n]
@@ -127,8 +127,8 @@ class GeneratedFinger:
             frames.append(
                 pd.DataFrame(
                     {
-                        "experiment": name,
-                        "role": "estimation" if name == "prbs_est" else "validation",
+                        "experiment": "prbs",
+                        "role": role,
                         "t_s": np.round(self.h_s * np.arange(n), 6),
                         "p_kpa": u,
                         "y": y,
