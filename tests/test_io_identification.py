@@ -9,7 +9,7 @@ import pytest
 from kinesthetic.io import DataError, load_identification
 
 
-def frame(n=20, h=0.15, experiment="a", role="estimation", seed=0):
+def frame(n=40, h=0.15, experiment="a", role="estimation", seed=0):
     rng = np.random.default_rng(seed)
     return pd.DataFrame(
         {
@@ -31,7 +31,7 @@ def test_reads_records_by_experiment_and_role(tmp_path):
     df = pd.concat(
         [
             frame(),
-            frame(10, role="validation", seed=1),
+            frame(30, role="validation", seed=1),
             frame(30, h=0.05, experiment="tap", role="impulse").assign(p_kpa=0.0),
         ]
     )
@@ -39,8 +39,8 @@ def test_reads_records_by_experiment_and_role(tmp_path):
     assert list(data) == ["a", "tap"]
     assert set(data["a"]) == {"estimation", "validation"}
     rec = data["a"]["estimation"]
-    assert len(rec) == 20 and rec.dt_s == pytest.approx(0.15)
-    np.testing.assert_array_equal(rec.p, df["p_kpa"].to_numpy()[:20])
+    assert len(rec) == 40 and rec.dt_s == pytest.approx(0.15)
+    np.testing.assert_array_equal(rec.p, df["p_kpa"].to_numpy()[:40])
     assert data["tap"]["impulse"].dt_s == pytest.approx(0.05)
 
 
@@ -81,7 +81,7 @@ def test_errors_name_the_file_and_experiment(tmp_path):
 def test_validation_needs_estimation_and_equal_sample_time(tmp_path):
     with pytest.raises(DataError, match="no estimation record"):
         load_identification(write(tmp_path, frame(role="validation")))
-    df = pd.concat([frame(), frame(10, h=0.1, role="validation")])
+    df = pd.concat([frame(), frame(40, h=0.1, role="validation")])
     with pytest.raises(DataError, match="must be equal"):
         load_identification(write(tmp_path, df))
     df = pd.concat(

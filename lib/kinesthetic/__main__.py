@@ -25,10 +25,12 @@ notebooks and when they run (chain order):
   02  characterization.csv, setup.json reproduces "ch4"
   04  identification.csv
   05  identification.csv (reads 04's results)
-  03  runs.csv + runs_meta.csv with a task tracking, saturation, free or touch*
+  03  runs.csv + runs_meta.csv with a task tracking, saturation, free_motion, light_touch or firm_touch
   06  runs with task free_motion (or -p free_task), or error_runs.csv + error_runs_meta.csv with role free
-  07  runs with a task firm_touch, drag or tap
+  07  runs with a task light_touch, firm_touch, drag or tap
   08  runs with task raster, a scene column and x_m, y_m
+Task names are those of kinesthetic.io.tasks (the aliases free, touch_light, touch_firm count);
+a run with a task no notebook knows stops the plan, naming it and the accepted names.
 A dataset whose setup.json reproduces a chapter runs only the notebooks of that chapter.
 
 output folder (default runs/<dataset name>/ under the repository):

@@ -16,7 +16,8 @@ from typing import ClassVar
 import numpy as np
 import pandas as pd
 
-from kinesthetic.io._validate import DataError, require_uniform_time
+from kinesthetic.conditioning import check_time_units
+from kinesthetic.io._validate import DataError, require_step, require_uniform_time
 from kinesthetic.io.tasks import ALIASES
 
 TRUE_TEXT = frozenset({"1", "true", "True", "TRUE", "1.0"})
@@ -87,8 +88,16 @@ def numeric_or_empty(meta: pd.DataFrame, col: str, path: Path, expected: str) ->
     meta[col] = values.astype("float64")
 
 
-def check_runs(samples: pd.DataFrame, meta: pd.DataFrame, s_path: Path, m_path: Path) -> None:
-    """One meta row per run, the same runs in both files, uniform increasing t_s within each run."""
+def check_runs(
+    samples: pd.DataFrame,
+    meta: pd.DataFrame,
+    s_path: Path,
+    m_path: Path,
+    h_s: float | None = None,
+) -> None:
+    """One meta row per run, the same runs in both files, uniform increasing t_s within each run,
+    in seconds (:func:`kinesthetic.conditioning.check_time_units`) and, when setup.json declares
+    ``h_s``, at that step or a whole multiple of it. Errors name the file's data rows."""
 
     def name(run) -> str:
         return repr(run) if isinstance(run, str) else str(int(run))
@@ -106,4 +115,10 @@ def check_runs(samples: pd.DataFrame, meta: pd.DataFrame, s_path: Path, m_path: 
             f"{m_path}: run {name(sorted(runs_m - runs_s)[0])} has no samples in {s_path.name}"
         )
     for run, grp in samples.groupby("run", sort=False):
-        require_uniform_time(grp["t_s"].to_numpy(), f"{s_path} (run {name(run)})")
+        where = f"{s_path} (run {name(run)})"
+        t = grp["t_s"].to_numpy()
+        try:
+            check_time_units(t, f"{where}: column 't_s'")
+        except ValueError as exc:
+            raise DataError(str(exc)) from None
+        require_step(require_uniform_time(t, where, rows=grp.index.to_numpy() + 1), h_s, where)

@@ -15,8 +15,35 @@ import pandas as pd
 REFERENCE_KINDS = ("constant", "ramp", "ramp_hold", "sinusoid", "triangle")
 
 
+OUTLIER_MADS = 1e6  #: a value beyond this many median absolute deviations from its column's median
+MAX_DECIMATION = 50  #: largest integer ratio of a log's step to setup.json ``h_s`` (decimated logs)
+
+
 class DataError(ValueError):
     """A raw dataset violates its contract; the message names the file and the column."""
+
+
+def read_csv(path: str | os.PathLike, **kwargs) -> pd.DataFrame:
+    """:func:`pandas.read_csv` whose encoding and empty-file errors name the file.
+
+    Raises:
+        DataError: the file is not UTF-8 text (with the byte and the fix) or is empty.
+    """
+    try:
+        return pd.read_csv(path, **kwargs)
+    except UnicodeDecodeError as exc:
+        raise DataError(
+            f"{path}: not UTF-8 text ({exc.reason}: byte 0x{exc.object[exc.start]:02x} at "
+            f"position {exc.start}); save the file as UTF-8 (e.g. 'CSV UTF-8' in a spreadsheet, "
+            f"or iconv -f cp1252 -t utf-8)"
+        ) from None
+    except pd.errors.EmptyDataError:
+        raise DataError(f"{path}: file is empty (not even a header line)") from None
+
+
+def read_header(path: str | os.PathLike) -> list[str]:
+    """The column names of a CSV (``[]`` when the file does not exist)."""
+    return list(read_csv(path, nrows=0).columns) if Path(path).is_file() else []
 
 
 def read_table(
@@ -43,10 +70,7 @@ def read_table(
     if not path.is_file():
         raise DataError(f"{path}: file not found")
     optional = dict(optional or {})
-    try:
-        df = pd.read_csv(path, dtype=str, keep_default_na=False)
-    except pd.errors.EmptyDataError as exc:
-        raise DataError(f"{path}: file is empty") from exc
+    df = read_csv(path, dtype=str, keep_default_na=False)
     known = {**required, **optional}
     for group in one_of:
         group = list(group)
@@ -96,9 +120,70 @@ def _numeric(series: pd.Series, path: Path, col: str) -> pd.Series:
         raise DataError(
             f"{path}: column {col!r} has a non-numeric value {text.iloc[row]!r} at data row {row + 1}"
         )
-    if not np.isfinite(values.to_numpy(dtype=float)).all():
-        raise DataError(f"{path}: column {col!r} has an infinite value")
+    finite = np.isfinite(values.to_numpy(dtype=float))
+    if not finite.all():
+        row = int(np.flatnonzero(~finite)[0])
+        raise DataError(
+            f"{path}: column {col!r} has an infinite value {text.iloc[row]!r} at data row {row + 1}"
+        )
     return values.astype("float64")
+
+
+def require_no_outliers(
+    df: pd.DataFrame, columns: Iterable[str], path: str | os.PathLike, mads: float = OUTLIER_MADS
+) -> None:
+    """Refuse a value beyond ``mads`` median absolute deviations from its column's median.
+
+    Such a value (a typo of the exponent, a logger glitch) would dominate any least-squares fit
+    and make the numerical steps after it meaningless; it is named before the fit. A column whose
+    MAD is 0 (mostly one value) is left alone.
+
+    Raises:
+        DataError: naming the file, the column, the value, its data row and the robust range.
+    """
+    for col in columns:
+        if col not in df.columns:
+            continue
+        x = df[col].to_numpy(dtype=float)
+        med = float(np.median(x))
+        mad = float(np.median(np.abs(x - med)))
+        if not mad > 0:
+            continue
+        far = np.abs(x - med) > mads * mad
+        if far.any():
+            row = int(np.flatnonzero(far)[0])
+            raise DataError(
+                f"{path}: column {col!r} has the value {x[row]:g} at data row {row + 1}, "
+                f"{abs(x[row] - med) / mad:.3g} median absolute deviations from the column's "
+                f"median {med:g} (MAD {mad:g}; more than {mads:g} is taken for an error: a wrong "
+                "exponent or unit, a logger glitch)"
+            )
+
+
+def require_step(h: float, h_s: float | None, where: str) -> None:
+    """Compare a log's sample step ``h`` with the ``h_s`` its setup.json declares.
+
+    The step must be ``h_s`` or an integer multiple of it up to :data:`MAX_DECIMATION` (a log
+    that keeps every k-th sample), within 1 %.
+
+    Raises:
+        DataError: naming ``where`` (file and run), both values and the likely cause.
+    """
+    if h_s is None:
+        return
+    k = round(h / h_s)
+    if 1 <= k <= MAX_DECIMATION and abs(h - k * h_s) <= 0.01 * h_s:
+        return
+    ratio = h / h_s
+    hint = (
+        "; the time column looks like milliseconds: divide it by 1000"
+        if 500 <= ratio <= 2000
+        else ""
+    )
+    raise DataError(
+        f"{where}: column 't_s' has the sample step {h:.6g} s but setup.json declares "
+        f"h_s = {h_s:g} s (expected h_s or a whole multiple of it up to {MAX_DECIMATION}){hint}"
+    )
 
 
 def require_choice(
@@ -115,21 +200,33 @@ def require_choice(
 
 
 def require_uniform_time(
-    t: np.ndarray, path: str | os.PathLike, col: str = "t_s", rtol: float = 1e-3
+    t: np.ndarray,
+    path: str | os.PathLike,
+    col: str = "t_s",
+    rtol: float = 1e-3,
+    rows: np.ndarray | None = None,
 ) -> float:
-    """Check that ``t`` increases with a constant step; return the step in seconds."""
+    """Check that ``t`` increases with a constant step; return the step in seconds.
+
+    ``rows``: the file's data-row number of each sample (default 1, 2, …), named in errors.
+    """
     t = np.asarray(t, dtype=float)
+    rows = np.arange(1, t.size + 1) if rows is None else np.asarray(rows)
     if t.size < 2:
         raise DataError(f"{path}: column {col!r} needs at least two samples")
     dt = np.diff(t)
     if not (dt > 0).all():
         k = int(np.flatnonzero(dt <= 0)[0])
-        raise DataError(f"{path}: column {col!r} is not increasing at data row {k + 2}")
+        what = "repeats the time" if dt[k] == 0 else "goes back in time"
+        raise DataError(
+            f"{path}: column {col!r} is not increasing at data row {rows[k + 1]} ({what} "
+            f"{t[k + 1]:g} s of data row {rows[k]})"
+        )
     h = float(np.median(dt))
     if np.max(np.abs(dt - h)) > rtol * h + 1e-9:
         k = int(np.argmax(np.abs(dt - h)))
         raise DataError(
-            f"{path}: column {col!r} has an irregular sample time ({dt[k]:.6g} s at data row {k + 2}, "
-            f"median {h:.6g} s)"
+            f"{path}: column {col!r} has an irregular sample time ({dt[k]:.6g} s at data row "
+            f"{rows[k + 1]}, median {h:.6g} s)"
         )
     return h

@@ -31,7 +31,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from kinesthetic.io._validate import DataError, read_table, require_choice
+from kinesthetic.io._validate import DataError, read_table, require_choice, require_no_outliers
 from kinesthetic.io.oscillator import resistance_kohm_from_hz
 from kinesthetic.paths import resolve
 
@@ -61,6 +61,7 @@ def load_characterization(raw_dir: str | os.PathLike) -> pd.DataFrame:
     Raises:
         DataError: naming the file and the column — missing file, missing/misspelled column,
             NaN or non-numeric values, negative pressure, non-positive frequency or resistance,
+            a value far outside its column's robust range (1e6 median absolute deviations),
             both R and f given for one sensor, unknown condition, an object given for a free row
             or missing for a blocked row, empty finger name, or a finger without free samples at
             p = 0 to take R0 from.
@@ -73,6 +74,7 @@ def load_characterization(raw_dir: str | os.PathLike) -> pd.DataFrame:
         df["object"] = ""
     require_choice(df, "condition", CONDITIONS, path)
     _check_rows(df, path)
+    require_no_outliers(df, ["pressure_kpa", *(c for c in _OPTIONAL if c != "object")], path)
     for sensor, infix in SENSORS.items():
         r_col, f_col = f"R_{infix}_kohm", f"f_{infix}_hz"
         if r_col in df.columns and f_col in df.columns:

@@ -20,10 +20,17 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
-import pandas as pd
 
 from kinesthetic.io._table import RunTable, check_runs, numeric_or_empty, parse_bool
-from kinesthetic.io._validate import REFERENCE_KINDS, DataError, read_table, require_choice
+from kinesthetic.io._validate import (
+    REFERENCE_KINDS,
+    DataError,
+    read_header,
+    read_table,
+    require_choice,
+    require_no_outliers,
+)
+from kinesthetic.io.setup import load_setup
 from kinesthetic.paths import input_dir
 
 __all__ = ["ErrorRuns", "load_error_runs", "ROLES"]
@@ -62,7 +69,10 @@ def load_error_runs(raw_dir: str | os.PathLike) -> ErrorRuns:
         FileNotFoundError: raw_dir does not exist (names the parameter).
         DataError: missing/misspelled column, NaN, a non-integer run id, an unknown role or
             reference kind, a non-numeric contact_onset_s, runs without meta (or meta without
-            samples), non-increasing or irregular t_s within a run.
+            samples), non-increasing or irregular t_s within a run (at the file's data row), t_s
+            in milliseconds or at a step other than setup.json ``h_s`` (or a whole multiple), a
+            value of ref or error far outside its column's robust range, a file that is empty or
+            not UTF-8.
 
     Dissertation: §6.4.2, §7.5.2.
     Used in: notebooks/06_error_distributions_thresholds.ipynb.
@@ -70,7 +80,7 @@ def load_error_runs(raw_dir: str | os.PathLike) -> ErrorRuns:
     folder = input_dir(raw_dir)
     s_path, m_path = folder / "error_runs.csv", folder / "error_runs_meta.csv"
     samples = read_table(s_path, _SAMPLES, _SAMPLES_OPTIONAL)
-    m_header = pd.read_csv(m_path, nrows=0).columns if m_path.is_file() else []
+    m_header = read_header(m_path)
     meta = read_table(m_path, _META, {c: "text" for c in m_header if c not in _META})
     for df, path in ((samples, s_path), (meta, m_path)):
         bad = df["run"] != np.round(df["run"])
@@ -85,5 +95,6 @@ def load_error_runs(raw_dir: str | os.PathLike) -> ErrorRuns:
     require_choice(meta, "reference_kind", list(REFERENCE_KINDS), m_path)
     if "contact_onset_s" in meta.columns:
         numeric_or_empty(meta, "contact_onset_s", m_path, "a time in s, or empty for free runs")
-    check_runs(samples, meta, s_path, m_path)
+    check_runs(samples, meta, s_path, m_path, load_setup(folder).h_s)
+    require_no_outliers(samples, ["ref", "error"], s_path)
     return ErrorRuns(samples=samples, meta=meta.set_index("run", drop=False))

@@ -16,8 +16,10 @@ y           output  curvature signal in the dataset's units (kΩ for ΔR, mm for
 =========== ======= ===============================================================================
 
 One record per (experiment, role). Checks: the columns (misspelled names are reported), no
-NaN, known roles, non-empty experiment names, time in seconds (a median step above
-``max_step_s`` is refused, with a hint when the stamps look like milliseconds), uniform sample
+NaN, known roles, non-empty experiment names, no value of p_kpa or y far outside its column's
+robust range (a wrong exponent), at least ``min_samples`` samples per record, time in seconds
+(a median step above ``max_step_s`` is refused, with a hint when the stamps look like
+milliseconds) and at the step setup.json ``h_s`` declares (or a whole multiple of it), uniform sample
 time per record — or, with ``resample_jitter`` > 0, jitter within that fraction of the step,
 then the record is resampled onto its nominal grid by linear interpolation and
 ``Record.resampling`` says so — the same sample time for an experiment's estimation and
@@ -36,13 +38,21 @@ from dataclasses import dataclass
 import numpy as np
 
 from kinesthetic.conditioning import Resampling, check_time_units, uniform_time
-from kinesthetic.io._validate import DataError, read_table, require_choice
+from kinesthetic.io._validate import (
+    DataError,
+    read_table,
+    require_choice,
+    require_no_outliers,
+    require_step,
+)
+from kinesthetic.io.setup import load_setup
 from kinesthetic.paths import resolve
 
 FILENAME = "identification.csv"
 ROLES = ("estimation", "validation", "impulse")
 _REQUIRED = {"experiment": "text", "t_s": "number", "p_kpa": "number", "y": "number"}
 _OPTIONAL = {"role": "text"}
+MIN_SAMPLES = 30  #: shortest record accepted: an ARX(n, n) fit needs well over 2n + delay samples
 
 
 @dataclass(frozen=True)
@@ -68,7 +78,10 @@ class Record:
 
 
 def load_identification(
-    raw_dir: str | os.PathLike, resample_jitter: float = 0.0, max_step_s: float = 1.0
+    raw_dir: str | os.PathLike,
+    resample_jitter: float = 0.0,
+    max_step_s: float = 1.0,
+    min_samples: int = MIN_SAMPLES,
 ) -> dict[str, dict[str, Record]]:
     """Read and validate ``<raw_dir>/identification.csv``.
 
@@ -77,6 +90,7 @@ def load_identification(
         resample_jitter: largest tolerated |step − h|/h of the time stamps; records within it are
             resampled onto t0 + k·h (0: strict, only steps within 0.1 % pass).
         max_step_s: largest plausible median sample step (s); above it the time unit is refused.
+        min_samples: fewest samples a record may have (too short for identification otherwise).
     Returns:
         experiment → role → :class:`Record`, experiments in file order.
     Raises:
@@ -89,6 +103,8 @@ def load_identification(
     if "role" not in df.columns:
         df["role"] = "estimation"
     require_choice(df, "role", ROLES, path)
+    require_no_outliers(df, ["p_kpa", "y"], path)
+    h_s = load_setup(resolve(raw_dir)).h_s if resolve(raw_dir).is_dir() else None
     empty = df["experiment"].eq("")
     if empty.any():
         row = int(np.flatnonzero(empty.to_numpy())[0]) + 1
@@ -104,6 +120,11 @@ def load_identification(
             raise DataError(
                 f"{where}: the record's rows are not contiguous (split after data row {rows[gaps[0]] + 1})"
             )
+        if len(group) < min_samples:
+            raise DataError(
+                f"{where}: {len(group)} samples (data rows {rows[0] + 1}–{rows[-1] + 1}) are too "
+                f"few for identification; a record needs at least {min_samples}"
+            )
         try:
             check_time_units(group["t_s"].to_numpy(), f"{where}: column 't_s'", max_step_s)
             t, sig, resampling = uniform_time(
@@ -114,6 +135,7 @@ def load_identification(
             )
         except ValueError as err:
             raise DataError(str(err)) from None
+        require_step(resampling.h, h_s, where)
         p = sig["p"]
         if role == "estimation" and np.ptp(p) == 0:
             raise DataError(

@@ -26,7 +26,15 @@ import numpy as np
 import pandas as pd
 
 from kinesthetic.io._table import RunTable, check_runs, numeric_or_empty, parse_bool
-from kinesthetic.io._validate import REFERENCE_KINDS, DataError, read_table, require_choice
+from kinesthetic.io._validate import (
+    REFERENCE_KINDS,
+    DataError,
+    read_header,
+    read_table,
+    require_choice,
+    require_no_outliers,
+)
+from kinesthetic.io.setup import load_setup
 from kinesthetic.io.tasks import canonical
 from kinesthetic.paths import input_dir
 
@@ -107,8 +115,10 @@ def load_runs(raw_dir: str | os.PathLike) -> RunSet:
         FileNotFoundError: raw_dir does not exist (names the parameter).
         DataError: a missing/misspelled column, NaN, non-boolean touch/contact flags, no or two
             pressure-column namings, an unknown reference kind, a run without meta (or meta
-            without samples), duplicate meta rows, non-increasing or irregular t_s within a run,
-            error ≠ ref − y.
+            without samples), duplicate meta rows, non-increasing or irregular t_s within a run
+            (at the file's data row), t_s in milliseconds or at a step other than setup.json
+            ``h_s`` (or a whole multiple), a value of ref, y, error or the pressures far outside
+            its column's robust range, error ≠ ref − y, a file that is empty or not UTF-8.
 
     Used in: notebooks/03_touch_detection_curvature_only.ipynb,
     notebooks/06_error_distributions_thresholds.ipynb, notebooks/07_contact_tasks.ipynb,
@@ -116,7 +126,7 @@ def load_runs(raw_dir: str | os.PathLike) -> RunSet:
     """
     folder = input_dir(raw_dir)
     s_path, m_path = folder / "runs.csv", folder / "runs_meta.csv"
-    header = pd.read_csv(s_path, nrows=0).columns if s_path.is_file() else []
+    header = read_header(s_path)
     units = [u for u, cols in _PRESSURE.items() if all(c in header for c in cols)]
     if s_path.is_file() and len(units) != 1:
         raise DataError(
@@ -128,7 +138,7 @@ def load_runs(raw_dir: str | os.PathLike) -> RunSet:
     optional = dict(_SAMPLES_OPTIONAL)
     optional.update({c: "number" for c in header if c not in required and c not in optional})
     samples = read_table(s_path, required, optional)
-    m_header = pd.read_csv(m_path, nrows=0).columns if m_path.is_file() else []
+    m_header = read_header(m_path)
     extra_meta = {
         c: "text" for c in m_header if c not in _META_REQUIRED and c not in _META_OPTIONAL
     }
@@ -142,7 +152,8 @@ def load_runs(raw_dir: str | os.PathLike) -> RunSet:
     require_choice(meta, "reference_kind", list(REFERENCE_KINDS), m_path)
     meta["task_logged"] = meta["task"]
     meta["task"] = _canonical_tasks(meta["task"], m_path)
-    check_runs(samples, meta, s_path, m_path)
+    check_runs(samples, meta, s_path, m_path, load_setup(folder).h_s)
+    require_no_outliers(samples, ["ref", "y", "error", *_PRESSURE[unit]], s_path)
     scale = np.maximum(1.0, np.maximum(samples["ref"].abs(), samples["y"].abs()))
     off = np.abs(samples["error"] - (samples["ref"] - samples["y"])) > 1e-4 * scale
     if off.any():

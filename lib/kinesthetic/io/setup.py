@@ -33,13 +33,14 @@ Used in: notebooks/03–08 (``load_setup(raw_dir)``), kinesthetic.virtual_lab (w
 
 from __future__ import annotations
 
+import difflib
 import json
 import math
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from kinesthetic.io._validate import DataError
+from kinesthetic.io._validate import REFERENCE_KINDS, DataError
 from kinesthetic.paths import input_dir
 from kinesthetic.scenes import Scene, scene_from_dict
 
@@ -64,6 +65,10 @@ _KEYS = {
     "scenes",
     "extra",
 }
+UNIT_KEYS = ("y", "p", "t")  #: keys of ``units``: output, input, time (time only "s")
+_SCENE_KEYS = ("frame", "description", "start", "objects")
+_START_KEYS = ("x", "y", "z", "roll", "yaw")
+_OBJECT_KEYS = ("name", "parts", "x_m", "y_m", "height_m")
 _CONTROLLER_KEYS = {
     "num",
     "den",
@@ -187,6 +192,42 @@ def _sign(v, where: str) -> int:
     raise DataError(f"{where}: expected 1, -1, 'rising' or 'falling', got {v!r}")
 
 
+def _known(keys, accepted, where: str, what: str = "key") -> None:
+    """DataError on the first key outside ``accepted``, with the closest accepted one."""
+    for key in keys:
+        if key not in accepted:
+            close = difflib.get_close_matches(str(key), [str(a) for a in accepted], n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            raise DataError(
+                f"{where}: unknown {what} {key!r}{hint}; accepted: {', '.join(map(str, accepted))}"
+            )
+
+
+def _units(v, where: str) -> dict:
+    units = _mapping(v, where)
+    _known(units, UNIT_KEYS, where)
+    for key, text in units.items():
+        if not isinstance(text, str) or not text.strip():
+            raise DataError(f"{where}.{key}: expected a unit name (text), got {text!r}")
+    if units.get("t", "s") != "s":
+        raise DataError(
+            f"{where}.t: {units['t']!r}; the logs' time column t_s is in seconds (convert a "
+            "millisecond column by dividing it by 1000, and declare 's' or leave 't' out)"
+        )
+    return units
+
+
+def _scene_keys(name: str, entry, where: str) -> None:
+    if not isinstance(entry, dict):
+        return  # scene_from_dict names the malformed entry
+    _known(entry, _SCENE_KEYS, where)
+    if isinstance(entry.get("start"), dict):
+        _known(entry["start"], _START_KEYS, f"{where}.start")
+    for i, obj in enumerate(entry.get("objects") or []):
+        if isinstance(obj, dict):
+            _known(obj, _OBJECT_KEYS, f"{where}.objects[{i}]")
+
+
 def _mapping(v, where: str) -> dict:
     if not isinstance(v, dict):
         raise DataError(f"{where}: expected a JSON object, got {type(v).__name__}")
@@ -195,11 +236,7 @@ def _mapping(v, where: str) -> dict:
 
 def _controller(entry, where: str) -> dict:
     entry = _mapping(entry, where)
-    unknown = set(entry) - _CONTROLLER_KEYS
-    if unknown:
-        raise DataError(
-            f"{where}: unknown key {sorted(unknown)[0]!r}; expected {sorted(_CONTROLLER_KEYS)}"
-        )
+    _known(entry, sorted(_CONTROLLER_KEYS), where)
     for key in ("num", "den", "h_s"):
         if key not in entry:
             raise DataError(f"{where}: missing {key!r}")
@@ -241,8 +278,11 @@ def load_setup(raw_dir: str | os.PathLike) -> Setup:
 
     Raises:
         FileNotFoundError: raw_dir does not exist (names the parameter).
-        DataError: invalid JSON, an unknown key, a value of the wrong type, a controller that
-            is not a proper D(z), an unknown anti-windup variant or chapter, a malformed scene.
+        DataError: invalid JSON, an unknown key — at the top level or inside ``controllers``,
+            ``thresholds`` (keys are reference kinds), ``scenes`` or ``units`` (``y``, ``p``, ``t``),
+            named with the closest accepted one and the accepted names —, a value of the wrong
+            type, a controller that is not a proper D(z), an unknown anti-windup variant or
+            chapter, a malformed scene.
 
     Used in: notebooks/03_touch_detection_curvature_only.ipynb … 08_workspace_mapping.ipynb.
     """
@@ -250,15 +290,15 @@ def load_setup(raw_dir: str | os.PathLike) -> Setup:
     if not path.is_file():
         return Setup()
     try:
-        data = json.loads(path.read_text(encoding="utf-8"))
+        data = json.loads(path.read_text(encoding="utf-8-sig"))
+    except UnicodeDecodeError as exc:
+        raise DataError(
+            f"{path}: not UTF-8 text ({exc.reason} at position {exc.start}); save it as UTF-8"
+        ) from None
     except json.JSONDecodeError as exc:
         raise DataError(f"{path}: not valid JSON ({exc})") from None
     data = _mapping(data, str(path))
-    unknown = set(data) - _KEYS
-    if unknown:
-        raise DataError(
-            f"{path}: unknown key {sorted(unknown)[0]!r}; expected some of {sorted(_KEYS)}"
-        )
+    _known(data, sorted(_KEYS), str(path))
     at = f"{path}:"
     kw: dict = {"path": path}
     if data.get("schema", 1) != 1:
@@ -276,9 +316,11 @@ def load_setup(raw_dir: str | os.PathLike) -> Setup:
         kw["reproduces"] = data["reproduces"]
     if data.get("contact_sign") is not None:
         kw["contact_sign"] = _sign(data["contact_sign"], f"{at} contact_sign")
-    for key in ("units", "references", "extra"):
+    for key in ("references", "extra"):
         if key in data:
             kw[key] = _mapping(data[key], f"{at} {key}")
+    if "units" in data:
+        kw["units"] = _units(data["units"], f"{at} units")
     if data.get("h_s") is not None:
         kw["h_s"] = _number(data["h_s"], f"{at} h_s", positive=True)
     if data.get("actuator") is not None:
@@ -304,11 +346,13 @@ def load_setup(raw_dir: str | os.PathLike) -> Setup:
             )
         kw["default_controller"] = data["default_controller"]
     th = _mapping(data.get("thresholds", {}), f"{at} thresholds")
+    _known(th, REFERENCE_KINDS, f"{at} thresholds", "reference kind")
     kw["thresholds"] = {
         str(k): _number(v, f"{at} thresholds.{k}", positive=True) for k, v in th.items()
     }
     scenes = _mapping(data.get("scenes", {}), f"{at} scenes")
     for name, entry in scenes.items():
+        _scene_keys(name, entry, f"{at} scenes.{name}")
         try:
             scene_from_dict(name, entry, f"{at} scenes.{name}")
         except ValueError as exc:

@@ -12,17 +12,20 @@ notebook  runs when the folder holds
           Ch. 4 SSA model; the data give only the curvature peak)
 04        ``identification.csv``
 05        ``identification.csv`` (it reads 04's results from the same processed folder)
-03        closed-loop logs (``runs.csv`` + ``runs_meta.csv``) with a Ch. 5 task: ``tracking``,
-          ``saturation``, ``free`` or one starting with ``touch`` (``touch_light``, ``touch_firm``)
+03        closed-loop logs (``runs.csv`` + ``runs_meta.csv``) with a task of :data:`NB03_TASKS`
+          (``tracking``, ``saturation``, ``free_motion``, ``light_touch``, ``firm_touch``)
 06        free-motion runs in the closed-loop logs (task ``free_motion``, or notebook 06's
           ``free_task`` parameter), or ``error_runs.csv`` + ``error_runs_meta.csv`` with a ``free`` run
-07        closed-loop logs with a contact task ``firm_touch``, ``drag`` or ``tap``
+07        closed-loop logs with a contact task (:data:`kinesthetic.io.tasks.CONTACT_TASKS`:
+          ``light_touch``, ``firm_touch``, ``drag``, ``tap``)
 08        closed-loop logs with ``raster`` runs, a ``scene`` column and base positions ``x_m``, ``y_m``
 09        a setup.json that declares the finger model (``extra.plant``, ``extra.noise``), a controller
           and, for some reference kind, both a threshold and the reference (it simulates the experiment)
 ========  =====================================================================================
 
-The task names are the ones the notebooks select on. A dataset that reproduces a chapter
+Tasks are read in the one vocabulary of :mod:`kinesthetic.io.tasks` (an alias such as
+``touch_firm`` counts as ``firm_touch``); a run whose task no notebook knows stops the plan with
+the runs named and the accepted names (:func:`unknown_tasks`). A dataset that reproduces a chapter
 (``reproduces`` set) runs only the notebooks whose closing tables cover that chapter with it as
 their main dataset (:data:`CHAPTERS`); the others would compare it with numbers of another
 chapter. A "your finger" dataset (no ``reproduces``) runs every notebook its files allow, except 02.
@@ -35,19 +38,18 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-import pandas as pd
-
-from kinesthetic.io import Setup
+from kinesthetic.io import DataError, Setup, tasks
+from kinesthetic.io._validate import read_csv, read_header
 from kinesthetic.paths import ROOT
 
 __all__ = [
     "Step",
     "plan",
+    "unknown_tasks",
     "NOTEBOOKS",
     "CHAPTERS",
-    "CH5_TASKS",
+    "NB03_TASKS",
     "FREE_TASK",
-    "CONTACT_TASKS",
     "RASTER_TASK",
 ]
 
@@ -74,15 +76,9 @@ CHAPTERS = {
     "08": {"ch6"},
     "09": {"ch7"},
 }  #: chapters a notebook reproduces on its main dataset
-CH5_TASKS = (
-    "tracking",
-    "saturation",
-    "free",
-    "touch*",
-)  #: notebook 03 (touch*: any task starting with touch)
+NB03_TASKS = ("tracking", "saturation", "free_motion", "light_touch", "firm_touch")  #: notebook 03
 FREE_TASK = "free_motion"  #: notebook 06's default free_task
-CONTACT_TASKS = ("firm_touch", "drag", "tap")  #: notebook 07
-RASTER_TASK = "raster"  #: notebook 08
+RASTER_TASK = "raster"  #: notebook 08 (notebook 07: kinesthetic.io.tasks.CONTACT_TASKS)
 
 
 @dataclass(frozen=True)
@@ -102,33 +98,62 @@ class Step:
         return self.name[:2]
 
 
-def _column(path: Path, column: str) -> set[str]:
+def _column(path: Path, column: str) -> list[str]:
     if not path.is_file():
-        return set()
-    table = pd.read_csv(path, dtype=str, keep_default_na=False)
-    return set(table[column]) if column in table.columns else set()
+        return []
+    table = read_csv(path, dtype=str, keep_default_na=False)
+    return [str(v).strip() for v in table[column]] if column in table.columns else []
 
 
 def _header(path: Path) -> set[str]:
-    return set(pd.read_csv(path, nrows=0).columns) if path.is_file() else set()
+    return set(read_header(path))
+
+
+def _tasks(folder: Path) -> set[str]:
+    """The canonical tasks of ``runs_meta.csv`` (names no notebook knows left out)."""
+    return {tasks.ALIASES.get(t, t) for t in _column(folder / "runs_meta.csv", "task")} & set(
+        tasks.TASKS
+    )
+
+
+def unknown_tasks(folder: Path) -> None:
+    """Stop on runs of ``runs_meta.csv`` whose task no notebook knows (:mod:`kinesthetic.io.tasks`).
+
+    Raises:
+        DataError: naming the file, every such run with its data row and task, and the accepted names.
+    """
+    path = folder / "runs_meta.csv"
+    names = _column(path, "task")
+    runs = _column(path, "run") or [""] * len(names)
+    bad = [
+        f"run {r!r} (data row {i + 1}): {t!r}"
+        for i, (r, t) in enumerate(zip(runs, names, strict=True))
+        if t not in tasks.TASKS and t not in tasks.ALIASES
+    ]
+    if bad:
+        shown = "; ".join(bad[:10]) + (f"; … and {len(bad) - 10} more" if len(bad) > 10 else "")
+        raise DataError(
+            f"{path}: column 'task' names a task no notebook knows — {shown}; accepted: "
+            f"{', '.join(tasks.accepted())} (kinesthetic.io.tasks)"
+        )
 
 
 def _contracts(folder: Path, free_task: str) -> dict[str, str]:
     """Reason strings of the contracts the folder satisfies (empty string: not satisfied)."""
     runs = (folder / "runs.csv").is_file() and (folder / "runs_meta.csv").is_file()
     errs = (folder / "error_runs.csv").is_file() and (folder / "error_runs_meta.csv").is_file()
-    tasks = _column(folder / "runs_meta.csv", "task") if runs else set()
-    roles = _column(folder / "error_runs_meta.csv", "role") if errs else set()
-    ch5 = sorted(t for t in tasks if t in CH5_TASKS or t.startswith("touch"))
-    contact = sorted(tasks & set(CONTACT_TASKS))
+    logged = _tasks(folder) if runs else set()
+    roles = set(_column(folder / "error_runs_meta.csv", "role")) if errs else set()
+    ch5 = [t for t in NB03_TASKS if t in logged]
+    contact = [t for t in tasks.CONTACT_TASKS if t in logged]
     mapping = (
-        RASTER_TASK in tasks
+        RASTER_TASK in logged
         and "scene" in _header(folder / "runs_meta.csv")
         and {"x_m", "y_m"} <= _header(folder / "runs.csv")
     )
     char = "characterization.csv" if (folder / "characterization.csv").is_file() else ""
     ident = "identification.csv" if (folder / "identification.csv").is_file() else ""
-    free_logs = [f"runs with task {free_task}"] if free_task in tasks else []
+    free_logs = [f"runs with task {free_task}"] if free_task in logged else []
     free_logs += ["error_runs with role free"] if "free" in roles else []
     return {
         "01": char,
@@ -148,9 +173,9 @@ def _needs(free_task: str) -> dict[str, str]:
         "02": "characterization.csv and setup.json reproduces 'ch4'",
         "04": "identification.csv",
         "05": "identification.csv",
-        "03": f"runs.csv + runs_meta.csv with a task {', '.join(CH5_TASKS)}",
+        "03": f"runs.csv + runs_meta.csv with a task {', '.join(NB03_TASKS)}",
         "06": f"runs with task {free_task}, or error_runs.csv + error_runs_meta.csv with role free",
-        "07": f"runs.csv + runs_meta.csv with a task {', '.join(CONTACT_TASKS)}",
+        "07": f"runs.csv + runs_meta.csv with a task {', '.join(tasks.CONTACT_TASKS)}",
         "08": "runs.csv with x_m, y_m + runs_meta.csv with a scene column and task raster",
         "09": "setup.json with extra.plant, extra.noise, a controller and a reference kind "
         "with threshold and reference",
@@ -171,8 +196,16 @@ def plan(folder: Path, setup: Setup, free_task: str = FREE_TASK) -> list[Step]:
     Args:
         folder: the dataset folder (already resolved and checked to exist).
         setup: its validated setup.json (``Setup()`` when absent).
-        free_task: the task of the free-motion runs notebook 06 reads (its ``free_task`` parameter).
+        free_task: the task of the free-motion runs notebook 06 reads (its ``free_task`` parameter;
+            an alias counts as its task).
+
+    Raises:
+        DataError: a run of ``runs_meta.csv`` has a task no notebook knows (:func:`unknown_tasks`),
+            or a file the plan reads is empty or not UTF-8.
     """
+    if (folder / "runs.csv").is_file():
+        unknown_tasks(folder)
+    free_task = tasks.ALIASES.get(free_task, free_task)
     found, needs = {**_contracts(folder, free_task), "09": _simulable(setup)}, _needs(free_task)
     steps = []
     for name in NOTEBOOKS:
