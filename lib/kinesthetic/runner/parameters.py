@@ -5,7 +5,10 @@ Each notebook's parameters are read with :func:`papermill.inspect_notebook` (the
 (``True``/``False``/``None``, int, float, else text), except that a parameter declared ``str``
 keeps the text as given (papermill's ``-r``) and one declared ``list`` or ``dict`` is read as YAML
 (papermill's ``-y``). The cast value must then match the declared type (an int is accepted for a
-float and converted; a bool is never a number) in every applicable notebook that declares it.
+float and converted; a bool is never a number) in every applicable notebook that declares it,
+and lie in the range or among the choices its comment declares (``# in (0, 1): ...``,
+``# one of {a, b}: ...``; :func:`kinesthetic.params.parse_range`, the parser ``params.check``
+applies inside the notebook).
 
 Used in: kinesthetic.runner.execute (``python -m kinesthetic run``).
 """
@@ -17,12 +20,13 @@ import logging
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 
+import nbformat
 import papermill as pm
 import yaml
 
-from kinesthetic.params import ParameterError
+from kinesthetic.params import ParameterError, Range, declared_ranges
 
-__all__ = ["RUNNER_SET", "declared", "cast", "resolve"]
+__all__ = ["RUNNER_SET", "declared", "ranges", "cast", "resolve"]
 
 RUNNER_SET = {
     "raw_dir": "DATASET_DIR",
@@ -47,6 +51,15 @@ def declared(notebook: Path) -> dict[str, str]:
     finally:
         log.setLevel(level)
     return {name: p["inferred_type_name"] for name, p in found.items()}
+
+
+def ranges(notebook: Path) -> dict[str, Range]:
+    """``{name: Range}`` the comments of ``notebook``'s parameters cell declare."""
+    nb = nbformat.read(notebook, as_version=4)
+    for cell in nb.cells:
+        if cell.cell_type == "code" and "parameters" in cell.metadata.get("tags", []):
+            return declared_ranges(cell.source)
+    return {}
 
 
 def _papermill_cast(text: str) -> object:
@@ -100,9 +113,11 @@ def resolve(overrides: Iterable[Sequence[str]], notebooks: Sequence[Path]) -> di
 
     Raises:
         ParameterError: a name the command sets itself, a name no notebook in ``notebooks``
-            declares (with the closest one and the accepted names), or a value of the wrong type.
+            declares (with the closest one and the accepted names), a value of the wrong type, or
+            one outside the range or choices a notebook declares for it.
     """
     decl = {nb.stem: declared(nb) for nb in notebooks}
+    bounds = {nb.stem: ranges(nb) for nb in notebooks}
     accepted = sorted({n for d in decl.values() for n in d} - set(RUNNER_SET))
     out: dict[str, dict] = {nb.stem: {} for nb in notebooks}
     for name, text in overrides:
@@ -120,4 +135,9 @@ def resolve(overrides: Iterable[Sequence[str]], notebooks: Sequence[Path]) -> di
             )
         for stem in takers:
             out[stem][name] = cast(name, text, decl[stem][name], f"notebook {stem}")
+            if name in bounds[stem]:
+                try:
+                    bounds[stem][name].check(name, out[stem][name])
+                except ParameterError as exc:
+                    raise ParameterError(f"{exc} (declared by notebook {stem})") from None
     return out
