@@ -98,6 +98,7 @@ def c_sources(
     u0: float = 0.0,
     description: str = "",
     achieved: Mapping | None = None,
+    contact_sign: int = 1,
 ) -> tuple[str, str]:
     """The C source and header text for ``controller``.
 
@@ -108,6 +109,9 @@ def c_sources(
         u0: the command ``<prefix>_reset()`` rests at.
         description: one line put in the file comments (e.g. the plant and specification).
         achieved: the design's achieved figures for the comments (:func:`achieved_lines`).
+        contact_sign: the sign of the plant's p → y gain (:mod:`kinesthetic.contact_sign`), in
+            the header as ``<PREFIX>_CONTACT_SIGN``: the controller's gain has it, and the
+            contact-direction error is ``CONTACT_SIGN * e``.
     Returns:
         (source, header).
     Raises:
@@ -135,6 +139,8 @@ def c_sources(
         raise ValueError("controller coefficients must be finite C floats")
     if not math.isfinite(u0) or not controller.u_min <= u0 <= controller.u_max:
         raise ValueError(f"u0={u0!r}: expected a finite command within [u_min, u_max]")
+    if contact_sign not in (1, -1):
+        raise ValueError(f"contact_sign={contact_sign!r}: expected +1 or -1")
     P, G = prefix, prefix.upper()
     aw = bool(controller.antiwindup)
     b = ", ".join(_lit(x) for x in num)
@@ -156,6 +162,10 @@ extern "C" {{
 #endif
 
 #define {G}_SAMPLE_TIME_S {_lit(controller.dt)}
+/* Sign of the plant's p -> y gain ({"rising" if contact_sign > 0 else "falling"} sensor); the controller gain has it.
+ * Contact pushes the error in this direction: touch when {G}_CONTACT_SIGN * e > T. */
+#define {G}_CONTACT_SIGN ({contact_sign:+d})
+#define {G}_REST_COMMAND {_lit(u0)}
 
 /* Rest at the generated rest command ({u0:g}): command history = rest command, errors = 0. */
 void {P}_reset(void);
@@ -248,6 +258,7 @@ def write_c(
     u0: float = 0.0,
     description: str = "",
     achieved: Mapping | None = None,
+    contact_sign: int = 1,
 ) -> tuple[Path, Path]:
     """Write ``<out_dir>/<prefix>.c`` and ``<prefix>.h`` (each atomically); returns both paths.
 
@@ -255,7 +266,12 @@ def write_c(
     Used in: notebooks/05_root_locus_tuning.ipynb.
     """
     source, header = c_sources(
-        controller, prefix, u0=u0, description=description, achieved=achieved
+        controller,
+        prefix,
+        u0=u0,
+        description=description,
+        achieved=achieved,
+        contact_sign=contact_sign,
     )
     folder = output_dir(out_dir)
     paths = (folder / f"{prefix}.c", folder / f"{prefix}.h")

@@ -102,6 +102,21 @@ def surely_unstable(char: np.ndarray) -> np.ndarray:
     return out
 
 
+def plant_sign(plant: ct.TransferFunction) -> int:
+    """The sign (+1/−1) of the plant's static gain G(1) (of the residue at z = 1 for a pole there).
+
+    A curvature reading that falls as the finger curls gives −1 (the contact sign,
+    :mod:`kinesthetic.contact_sign`). Raises ValueError for G(1) = 0 (no direction).
+    Dissertation: beyond the paper (§6.4.1, §7.5.1 assume G(1) > 0).
+    """
+    num, den = plant_polys(plant)
+    d1 = np.polyval(den, 1.0)
+    g = np.polyval(num, 1.0) / (d1 if abs(d1) > 1e-12 else np.polyval(np.polyder(den), 1.0))
+    if not (math.isfinite(g) and g != 0.0):
+        raise ValueError(f"plant: static gain G(1) = {g!r} gives no sign to design for")
+    return 1 if g > 0 else -1
+
+
 def default_gains(
     plant: ct.TransferFunction, n: int = 241, decades: tuple[float, float] = (-5.0, 2.0)
 ) -> np.ndarray:
@@ -428,8 +443,11 @@ def tune(
       1. grid of real zeros: ``n_zeros`` points evenly over ``zero_range`` (for two zeros all
          pairs zc1 ≤ zc2 of the grid);
       2. for every zero set, a log-spaced scan of ``n_gains`` gains over seven decades scaled by
-         the plant's high-frequency gain: closed-loop poles of all (zeros, Kc) points at once by
-         batched companion-matrix eigenvalues (points that a Schur–Cohn recursion finds clearly
+         the plant's high-frequency gain, with the sign of the plant's G(1)
+         (:func:`plant_sign`): a negative plant (a falling sensor) is designed on −G with the
+         controller negated, Kc·(−G) = (−Kc)·G, so every pole, measure and check below is
+         computed on the full G and the returned gain has the plant's sign; closed-loop poles
+         of all (zeros, Kc) points at once by batched companion-matrix eigenvalues (points that a Schur–Cohn recursion finds clearly
          unstable skip them), ζ of every oscillatory pole from s = ln(z)/h; for the stable
          points with ζ ≥ ζ_min, step and ramp responses by ``scipy.signal.lfilter`` give the 2 %
          settling time, overshoot and ∫|ramp error| dt;
@@ -503,7 +521,7 @@ def tune(
         if nz == 1
         else [(grid[i], grid[j]) for i in range(n_zeros) for j in range(i, n_zeros)]
     )
-    gains = default_gains(plant, n_gains)
+    gains = plant_sign(plant) * default_gains(plant, n_gains)
     scr = _Screen(plant, spec, also_on, negligible)
     scr.add(zsets, gains)
     n_grid = len(scr.points)

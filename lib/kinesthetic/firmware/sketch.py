@@ -12,7 +12,10 @@ not defined). What it does each sample:
    at p = 0 (Ch. 5's ΔR = R − R_cf(0)), times ``signal_per_kohm`` for controllers tuned in
    another unit;
 3. reference: a triangle from ``ref_low`` to ``ref_high`` (rising first) of ``ref_period_s``;
-4. touch: the block of Eq. (5.9), set at the first sample with |e| > T and held (latched);
+4. touch: the block of Eq. (5.9) in the contact direction, set at the first sample with
+   s·e > T (s the controller header's ``<PREFIX>_CONTACT_SIGN``: +1 for the dissertation's rising sensors,
+   −1 for a falling one; an excursion of the other sign, a release transient, is no contact)
+   and held (latched);
    from the next sample the reference holds its value at the detection (firm touch, Eq. 5.11);
 5. command: ``<prefix>_step(e)``, clamped to the controller's limits, written to an MCP4725
    12-bit DAC on I2C (address 0x62), whose full scale drives the pressure regulator to
@@ -78,7 +81,8 @@ static const float SIGNAL_PER_KOHM = @SCALE@;     /* controller signal unit per 
 static const float REF_LOW = @REF_LOW@;           /* triangle reference, signal unit (PLACEHOLDER) */
 static const float REF_HIGH = @REF_HIGH@;
 #define REF_PERIOD_SAMPLES @REF_N@u               /* @REF_P@ s */
-static const float THRESHOLD = @T@;               /* touch when |e| > T, Eq. (5.9) (PLACEHOLDER: notebook 06) */
+static const float THRESHOLD = @T@;               /* touch when s*e > T, Eq. (5.9) (PLACEHOLDER: notebook 06) */
+#define CONTACT_SIGN @P_UPPER@_CONTACT_SIGN        /* s: the p -> y gain's sign, from the controller header */
 
 /* ---- command: MCP4725 12-bit DAC -> pressure regulator (0-10 V input) ------------------ */
 static const float P_MIN_KPA = @UMIN@;            /* the controller's command limits */
@@ -207,7 +211,7 @@ void loop(void)
     y = (r_kohm - r0_kohm) * SIGNAL_PER_KOHM;
     ref = touch ? ref_hold : reference(k_move);
     e = ref - y;
-    if (!touch && (e > THRESHOLD || -e > THRESHOLD)) {  /* Eq. (5.9), latched */
+    if (!touch && CONTACT_SIGN * e > THRESHOLD) {  /* Eq. (5.9) in the contact direction, latched */
         touch = 1;
         ref_hold = ref;                                 /* Eq. (5.11): hold from the next sample */
     }
@@ -322,6 +326,7 @@ def sketch(
         "@REF_N@": str(ref_n),
         "@REF_P@": f"{ref_n * h:g}",
         "@T@": _lit(threshold),
+        "@P_UPPER@": prefix.upper(),
         "@UMIN@": _lit(controller.u_min),
         "@UMAX@": _lit(controller.u_max),
         "@DACFS@": _lit(dac_full_scale_kpa),
