@@ -447,10 +447,10 @@ def tune(
          (:func:`plant_sign`): a negative plant (a falling sensor) is designed on −G with the
          controller negated, Kc·(−G) = (−Kc)·G, so every pole, measure and check below is
          computed on the full G and the returned gain has the plant's sign; closed-loop poles
-         of all (zeros, Kc) points at once by batched companion-matrix eigenvalues (points that a Schur–Cohn recursion finds clearly
-         unstable skip them), ζ of every oscillatory pole from s = ln(z)/h; for the stable
-         points with ζ ≥ ζ_min, step and ramp responses by ``scipy.signal.lfilter`` give the 2 %
-         settling time, overshoot and ∫|ramp error| dt;
+         of all (zeros, Kc) points at once by batched companion-matrix eigenvalues (points
+         that a Schur–Cohn recursion finds clearly unstable skip them), ζ of every oscillatory
+         pole from s = ln(z)/h; for the stable points with ζ ≥ ζ_min, step and ramp responses
+         by ``scipy.signal.lfilter`` give the 2 % settling time, overshoot and ∫|ramp error| dt;
       3. every screened point gets a :class:`Rank` (stable; ζ shortfall; settling-time excess;
          overshoot excess; with ``also_on``, the shortfall on that full model of the points that
          meet the spec on ``plant``, as :func:`check_on_full_model` counts it; then the smallest
