@@ -19,6 +19,16 @@ times, edge positions of the end effector — and compare them with the true geo
 - :func:`run_threshold` / :func:`run_scene`: a run's on-board threshold and its scene's truth,
   from runs_meta and the dataset's setup.json (None when the setup holds no truth).
 
+Either sign (any finger): the offline detection works on the *contact-direction error*
+``sign · e`` (:mod:`kinesthetic.contact_sign`), positive in contact for a rising or a falling sensor.
+
+- :func:`controller_slope`: the sign read from closed-loop logs alone (Δp on e while tracking).
+- :func:`detection_threshold`: the offline threshold of a run's reference kind and its source.
+- :func:`contact_block` / :func:`with_detection`: the §6.5 debounced block on ``sign · e > T``
+  (and on ``−sign · e > T``: the opposite-sign excursions, release transients and windup).
+- :func:`opposite_events`: those excursions as events with their size, never contacts.
+- :func:`flag_agreement`: the offline block against a log's on-board ``touch`` flag.
+
 Written by hand: no library pairs detector events with object edges.
 
 Dissertation: §6.4.3–6.5 (Eq. 6.16–6.17, Fig. 6.11, 6.12, 6.14), §7.5.3–7.5.4 (Eq. 7.15, 7.18).
@@ -32,6 +42,13 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
+from kinesthetic.contact_sign import (
+    DERIVING_NOTEBOOKS,
+    ContactSign,
+    SignError,
+    from_chain,
+    slope_of,
+)
 from kinesthetic.detection import DEBOUNCE, EdgeDetector
 from kinesthetic.scenes import Scene
 
@@ -46,7 +63,20 @@ __all__ = [
     "detected_blocks",
     "run_threshold",
     "run_scene",
+    "controller_slope",
+    "resolve_sign",
+    "detection_threshold",
+    "contact_block",
+    "with_detection",
+    "opposite_events",
+    "flag_agreement",
+    "summary_lines",
 ]
+
+SIGN_SOURCE = (
+    "closed-loop logs: slope of Δp on e while tracking (|e| < T), the on-board controller's "
+    "sign, which a stable loop shares with the plant"
+)
 
 
 def _bool_array(flag: Sequence[bool], name: str) -> np.ndarray:
@@ -368,3 +398,281 @@ def run_scene(meta: pd.DataFrame, run: str, setup) -> Scene | None:
     """
     scene = meta.loc[run].get("scene") if "scene" in meta.columns else None
     return setup.scene(scene) if isinstance(scene, str) and scene in setup.scenes else None
+
+
+def controller_slope(runs, names: Sequence[str], thresholds: Mapping[str, float]) -> float:
+    """Slope of the command step Δp(k) on the error e(k) over the tracking samples of ``names``.
+
+    An integrating controller that keeps a finger on its reference moves the command with the
+    error times the plant's sign, so this slope has the contact sign. Only samples with
+    |e| < T (free tracking: no block, no release transient) and Δp ≠ 0 (no frozen or clamped
+    integrator) are used; the open-loop slope of y on p is no use in a closed loop (the
+    controller's reaction to sensor noise dominates it, and a blocked finger reverses it).
+
+    Args:
+        runs: a :class:`kinesthetic.io.RunSet`.
+        names: the runs to pool.
+        thresholds: run name → T (the error's unit).
+    Returns:
+        the slope (its sign is the contact sign).
+    Raises:
+        kinesthetic.contact_sign.SignError: no clear direction (too few samples, |corr| < 0.3).
+
+    Dissertation: §6.4, §7.5 (PI/lead-lag on e = r − y).
+    Used in: notebooks/07_contact_tasks.ipynb, notebooks/08_workspace_mapping.ipynb.
+    """
+    e_all, dp_all = [], []
+    for n in names:
+        log = runs.run(n)
+        e = log["error"].to_numpy(float)
+        dp = np.diff(log[runs.p_cmd].to_numpy(float), prepend=np.nan)
+        ok = (np.abs(e) < thresholds[n]) & np.isfinite(dp) & (dp != 0)
+        e_all.append(e[ok])
+        dp_all.append(dp[ok])
+    e_all = np.concatenate(e_all) if e_all else np.array([])
+    dp_all = np.concatenate(dp_all) if dp_all else np.array([])
+    return slope_of(e_all, dp_all, f"{SIGN_SOURCE} over {len(names)} runs")
+
+
+def resolve_sign(
+    declared: int | None,
+    results: Mapping[str, Mapping | None],
+    runs,
+    names: Sequence[str],
+    thresholds: Mapping[str, float],
+) -> ContactSign:
+    """The contact sign of a closed-loop dataset: setup.json's, else notebooks 04/01's (their
+    results JSON), else :func:`controller_slope` over ``names``
+    (:func:`kinesthetic.contact_sign.from_chain`).
+
+    Args:
+        declared: ``Setup.contact_sign``.
+        results: notebook stem → results dict (``report.read_results``) for 04 and 01.
+        runs, names, thresholds: as :func:`controller_slope`.
+    Raises:
+        kinesthetic.contact_sign.SignError: declared and derived signs disagree, or nothing gives
+            a sign (the message says why the logs gave none).
+
+    Dissertation: §5.2, §6.4, §7.5.
+    Used in: notebooks/07_contact_tasks.ipynb, notebooks/08_workspace_mapping.ipynb.
+    """
+    chain = {stem: results.get(stem) for stem in DERIVING_NOTEBOOKS}
+    try:
+        fallback = {SIGN_SOURCE: controller_slope(runs, names, thresholds)}
+    except SignError:
+        if declared is None and not any((r or {}).get("contact_sign") for r in chain.values()):
+            raise
+        fallback = None
+    return from_chain(declared, chain, fallback)
+
+
+def detection_threshold(
+    meta: pd.DataFrame,
+    run: str,
+    thresholds: Mapping[str, float],
+    table: Mapping[str, float] | None = None,
+    override: float = 0.0,
+) -> tuple[float, str]:
+    """The offline detection threshold of ``run`` and where it came from.
+
+    In this order: ``override`` when > 0 (a notebook parameter); the run's own runs_meta
+    ``threshold``; setup.json ``thresholds`` for the run's reference kind; notebook 06's selected
+    table (``table``, reference kind → T) when it ran.
+
+    Returns:
+        (T, source), source one of "parameter", "runs_meta threshold", "setup.json thresholds",
+        "notebook 06 table".
+    Raises:
+        KeyError: none of them gives a threshold (names the run and its reference kind).
+
+    Dissertation: §6.4.2, §7.5.2 (a threshold per reference kind).
+    Used in: notebooks/07_contact_tasks.ipynb, notebooks/08_workspace_mapping.ipynb.
+    """
+    if override and override > 0:
+        return float(override), "parameter"
+    row = meta.loc[run]
+    value = row.get("threshold", np.nan)
+    if value is not None and str(value).strip() != "" and not pd.isna(value):
+        return float(value), "runs_meta threshold"
+    kind = row.get("reference_kind", "")
+    if kind in thresholds:
+        return float(thresholds[kind]), "setup.json thresholds"
+    if table and isinstance(table.get(kind), (int, float)):
+        return float(table[kind]), "notebook 06 table"
+    raise KeyError(
+        f"run {run!r}: no detection threshold: none in runs_meta.csv, none in setup.json "
+        f"thresholds for reference kind {kind!r} (declared: {list(thresholds)}), and notebook 06 "
+        "has no table for it; give the parameter"
+    )
+
+
+def contact_block(
+    error: Sequence[float], threshold: float, sign: int = 1, debounce: int = DEBOUNCE
+) -> np.ndarray:
+    """The §6.5 block on the contact-direction error: ``sign · e > T`` sets it, ``sign · e < T``
+    resets it, each change accepted after ``debounce`` samples (:class:`EdgeDetector` on
+    ``max(sign · e, 0)``). ``sign = -contact sign`` gives the opposite-sign excursions.
+
+    Dissertation: §6.4.4 Eq. (6.16)–(6.17), §6.5 (debounce), one-sided in the contact direction.
+    Used in: notebooks/07_contact_tasks.ipynb, notebooks/08_workspace_mapping.ipynb.
+    """
+    if sign not in (1, -1):
+        raise ValueError(f"contact_block(sign={sign!r}): expected +1 or -1")
+    return replay_edges(np.maximum(sign * np.asarray(error, dtype=float), 0.0), threshold, debounce)
+
+
+def with_detection(
+    log: pd.DataFrame,
+    threshold: float,
+    sign: int,
+    debounce: int = DEBOUNCE,
+    armed_s: float = 0.0,
+) -> pd.DataFrame:
+    """``log`` with ``contact_error`` (sign · e), ``contact`` (:func:`contact_block`) and
+    ``opposite`` (the same block on −sign · e) columns, for :func:`edge_events`,
+    :func:`detected_blocks` and :func:`opposite_events` (``column="contact"``).
+
+    Samples before ``armed_s`` (a reference lead-in, the block not yet armed on board) set
+    neither block.
+
+    Used in: notebooks/07_contact_tasks.ipynb, notebooks/08_workspace_mapping.ipynb.
+    """
+    e = np.where(log["t_s"].to_numpy(float) >= armed_s, log["error"].to_numpy(float), 0.0)
+    return log.assign(
+        contact_error=sign * log["error"].to_numpy(float),
+        contact=contact_block(e, threshold, sign, debounce),
+        opposite=contact_block(e, threshold, -sign, debounce),
+    )
+
+
+def opposite_events(log: pd.DataFrame, position: str = "x_m") -> pd.DataFrame:
+    """The opposite-sign excursions of a :func:`with_detection` log, each with its size.
+
+    Each rise of ``opposite`` paired with the next fall is one event. It is a "release transient"
+    when it starts at most ``DEBOUNCE`` samples after a release of the contact block (the
+    controller, wound up against the object, overshoots), else an "opposite-sign excursion".
+    Never a contact, a block, an edge or a footprint.
+
+    Returns:
+        DataFrame: kind, t_start_s, t_end_s (NaN if still set at the end), start_m, end_m,
+        samples, peak (largest −sign · e, error unit, > 0).
+
+    Dissertation: §6.5 (anti-windup: the release after a box), §7.5.4.
+    Used in: notebooks/07_contact_tasks.ipynb.
+    """
+    t, pos = log["t_s"].to_numpy(float), log[position].to_numpy(float)
+    ce = log["contact_error"].to_numpy(float)
+    rises, falls = transitions(log["opposite"].to_numpy())
+    releases = transitions(log["contact"].to_numpy())[1]
+    rows = []
+    for a in rises:
+        later = falls[falls > a]
+        b = int(later[0]) if later.size else None
+        # the excursion began DEBOUNCE - 1 samples before the block accepted it
+        start = max(int(a) - DEBOUNCE + 1, 0)
+        after = releases[(releases <= start + DEBOUNCE) & (releases >= start - DEBOUNCE)]
+        rows.append(
+            {
+                "kind": "release transient" if after.size else "opposite-sign excursion",
+                "t_start_s": t[a],
+                "t_end_s": t[b] if b is not None else np.nan,
+                "start_m": pos[a],
+                "end_m": pos[b] if b is not None else np.nan,
+                "samples": (b if b is not None else len(t)) - int(a),
+                "peak": float(-ce[start : b if b is not None else None].min()),
+            }
+        )
+    cols = ["kind", "t_start_s", "t_end_s", "start_m", "end_m", "samples", "peak"]
+    return pd.DataFrame(rows, columns=cols)
+
+
+def flag_agreement(
+    offline: Sequence[bool], flag: Sequence[bool], t_s: Sequence[float], h_s: float | None = None
+) -> dict:
+    """The offline block against a log's on-board flag.
+
+    Returns:
+        {"sample_fraction": share of samples where they agree, "onboard_events": number of
+        on-board rises + falls, "offline_events": same offline, "events_matched": on-board events
+        with an offline event of the same kind within one sample period ``h_s``, "agree": every
+        event of each has a counterpart of the same kind within ``h_s`` (and their counts are
+        equal)}. ``h_s`` None: the median step of ``t_s``.
+
+    Dissertation: §6.5 (the on-board block), beyond the paper (the offline check).
+    Used in: notebooks/07_contact_tasks.ipynb, notebooks/08_workspace_mapping.ipynb.
+    """
+    a, b = _bool_array(offline, "offline"), _bool_array(flag, "flag")
+    t = np.asarray(t_s, float)
+    tol = float(h_s if h_s else np.median(np.diff(t))) * (1 + 1e-6)
+
+    def matched(x: np.ndarray, y: np.ndarray) -> int:
+        return int(sum(np.any(np.abs(t[y] - t[k]) <= tol) for k in x)) if y.size else 0
+
+    (ra, fa), (rb, fb) = transitions(a), transitions(b)
+    on_matched = matched(rb, ra) + matched(fb, fa)
+    n_on, n_off = rb.size + fb.size, ra.size + fa.size
+    return {
+        "sample_fraction": float(np.mean(a == b)),
+        "onboard_events": int(n_on),
+        "offline_events": int(n_off),
+        "events_matched": on_matched,
+        "agree": bool(n_on == n_off == on_matched),
+    }
+
+
+def summary_lines(results: Mapping, unit: str) -> list[dict]:
+    """The answers of notebook 07's results for the run summary: one line per drag run (the edges
+    found, base positions; the opposite-sign events beside them), the firm touch and the taps.
+
+    Returns:
+        ``[{"label": str, "value": str, "figure": "<png file name>"}, …]``.
+
+    Used in: notebooks/07_contact_tasks.ipynb (results key ``summary``).
+    """
+    out = []
+    ft = results.get("firm_touch")
+    if ft:
+        t = ft["detection_times_s"]
+        out.append(
+            {
+                "label": f"firm touch {ft['run']}: detected at",
+                "value": f"{t[0]:.2f} s" if t else "never",
+                "figure": "07_fig6_11_firm_touch.png",
+            }
+        )
+    for run, d in (results.get("drag") or {}).items():
+        blocks = d["blocks"]
+        value = (
+            "; ".join(
+                f"front {b['front_m']:.3f} m, back "
+                + ("open" if pd.isna(b["back_m"]) else f"{b['back_m']:.3f} m")
+                for b in blocks
+            )
+            or "none"
+        )
+        value = f"{len(blocks)} object(s): {value} (base position)"
+        if d.get("edges"):
+            worst = max(abs(e["error_mm"]) for e in d["edges"])
+            value += f"; |edge error| ≤ {worst:.1f} mm against the scene truth"
+        opp = d.get("opposite_events") or []
+        if opp:
+            value += (
+                f"; {len(opp)} opposite-sign event(s) (not contacts), peak "
+                f"{max(o['peak'] for o in opp):.3g} {unit}"
+            )
+        out.append(
+            {
+                "label": f"drag {run}: edges found",
+                "value": value,
+                "figure": "07_fig6_12_drag_edges.png",
+            }
+        )
+    for run, d in (results.get("tap") or {}).items():
+        out.append(
+            {
+                "label": f"tap {run}: detections",
+                "value": f"{len(d['detection_times_s'])} ({d['detected_from']})",
+                "figure": "07_fig6_14_tapping.png",
+            }
+        )
+    return out

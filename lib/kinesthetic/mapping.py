@@ -15,6 +15,11 @@ per scene, the edge position error along the pass direction in mm, and the error
 object height (the paper notes that taller boxes give a larger error). Gridding uses
 ``scipy.stats.binned_statistic_2d``.
 
+Either sign: the map is gridded from the contact-direction error ``sign · e``
+(:mod:`kinesthetic.contact_sign`), positive in contact for a rising or a falling sensor; cells of the
+opposite sign beyond T (release transients behind an object, a finger rubbing along a rim) are
+:func:`opposite_regions`, reported with their size and never footprints.
+
 Conventions: maps are arrays of shape (n_y, n_x) — rows are passes (y), columns the pass
 direction (x); a "shift" s means an object point at world x appears in the map at x + s.
 
@@ -40,6 +45,8 @@ __all__ = [
     "pass_positions",
     "grid_map",
     "extract_footprints",
+    "opposite_regions",
+    "footprint_summary",
     "edge_image",
     "truth_mask",
     "iou",
@@ -300,6 +307,40 @@ def extract_footprints(
         "max_value",
     ]
     return Footprints(labels > 0, labels, pd.DataFrame(rows, columns=cols))
+
+
+def opposite_regions(emap: ErrorMap, threshold: float, *, min_cells: int = 3) -> Footprints:
+    """Components of the cells whose value is below −``threshold``: the opposite-sign regions of a
+    contact-direction map (release transients, rubbing), never footprints.
+
+    Returns:
+        :class:`Footprints` of the negated map (``mean_value``/``max_value`` are of −value, so
+        ``max_value`` is the region's peak size, > threshold).
+
+    Dissertation: §6.5 (the release after a box), beyond the paper.
+    Used in: notebooks/08_workspace_mapping.ipynb.
+    """
+    flipped = ErrorMap(-emap.values, emap.count, emap.x_edges, emap.y_edges)
+    return extract_footprints(flipped, threshold, min_cells=min_cells)
+
+
+def footprint_summary(
+    fp: Footprints, unit: str, shift_x: float | None = None, iou_value: float | None = None
+) -> str:
+    """One line: the number of footprints and each bounding box (base frame, m), with the
+    registration shift and IoU when the scene was scored.
+
+    Used in: notebooks/08_workspace_mapping.ipynb (results key ``summary``).
+    """
+    boxes = "; ".join(
+        f"x {c.x0_m:.3f} … {c.x1_m:.3f} m, y {c.y0_m:.3f} … {c.y1_m:.3f} m "
+        f"(mean {c.mean_value:.3g} {unit})"
+        for c in fp.components.itertuples()
+    )
+    line = f"{len(fp.components)} object(s)" + (f": {boxes}" if boxes else "") + " (base frame)"
+    if shift_x is not None and iou_value is not None:
+        line += f"; IoU {iou_value:.2f} with the truth shifted by {1e3 * shift_x:.0f} mm"
+    return line
 
 
 def edge_image(emap: ErrorMap) -> np.ndarray:
