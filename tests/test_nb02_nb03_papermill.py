@@ -96,6 +96,7 @@ def test_nb03_on_a_subset_of_the_runs(tmp_path):
     shutil.copy(RAW_DIR / "ch5_closed_loop" / "setup.json", raw / "setup.json")  # reproduces ch5
     res = _run(NB03, tmp_path, raw)
     assert res["mode"] == "reproduction of ch5"
+    assert res["contact_sign"]["sign"] == 1  # the dissertation's sensor rises as it curls
     assert res["threshold"] == 33.0
     assert res["false_detections_free"] == 0
     assert res["impeded_s"] < res["detected_s"]
@@ -258,7 +259,14 @@ def test_nb03_on_a_finger_of_its_own_without_truth(tmp_path):
         and res["units"] == {"y": "mV", "p": "bar"}
         and res["h_s"] == H_S
     )
-    assert res["runs_by_task"] == {"tracking": 1, "saturation": 0, "free": 4, "touch": 1}
+    assert res["runs_by_task"] == {  # the Ch. 5 names free, touch_firm read as the vocabulary's
+        "tracking": 1,
+        "saturation": 0,
+        "free_motion": 4,
+        "light_touch": 0,
+        "firm_touch": 1,
+    }
+    assert res["contact_sign"]["sign"] == 1  # the slope of y on p over the free runs
     assert res["max_free_error"] == pytest.approx(free_err.max(), rel=1e-9)
     assert res["selected_threshold"] == pytest.approx(
         1.1 * free_err.max(), rel=1e-9

@@ -33,12 +33,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 
 import numpy as np
 from scipy.stats import binomtest
 
+from kinesthetic import contact_sign as cs
 from kinesthetic.references import REFERENCE_CLASSES
+from kinesthetic.report import read_results
 
 __all__ = [
     "Excursion",
@@ -54,6 +56,7 @@ __all__ = [
     "threshold_table",
     "lookup_threshold",
     "statistic",
+    "contact_sign_for",
 ]
 
 DEBOUNCE = 4  #: §6.5: a change is accepted after four consecutive samples
@@ -76,6 +79,40 @@ def statistic(error, *, absolute: bool = True, sign: int = 1) -> np.ndarray:
     return np.abs(e) if absolute else _sign(sign) * e
 
 
+def contact_sign_for(
+    setup, processed_dir, *, p=None, y=None, what: str = "the free runs"
+) -> cs.ContactSign:
+    """The contact sign of a dataset for a detecting notebook (:func:`kinesthetic.contact_sign.from_chain`):
+    setup.json ``contact_sign``, else notebooks 04/01's results in ``processed_dir``, else what
+    this notebook's data give — the DC gain of setup.json ``extra.plant`` and/or the static slope
+    of ``y`` on the measured pressure ``p`` over free runs (:func:`~kinesthetic.contact_sign.slope_of`;
+    contact runs would bias it: a blocked finger's pressure rises while its signal does not).
+
+    Raises:
+        kinesthetic.contact_sign.SignError: the sources disagree (naming both), or none gives a sign.
+
+    Dissertation: §5.2, §7.4 (the p → y gain whose sign is the contact direction).
+    Used in: notebooks/03, 06, 09.
+    """
+    results = {stem: read_results(processed_dir, stem) for stem in cs.DERIVING_NOTEBOOKS}
+    if setup.contact_sign is not None or any(
+        (r or {}).get(cs.RESULTS_KEY) for r in results.values()
+    ):
+        return cs.from_chain(setup.contact_sign, results)
+    fallback = {}
+    plant = setup.extra.get("plant")
+    if plant:
+        gain = np.sum(plant["num"]) / np.sum(plant["den"])
+        fallback["DC gain of setup.json extra.plant"] = float(gain)
+    if p is not None:
+        try:
+            fallback[f"slope of y on p over {what}"] = cs.slope_of(p, y, what)
+        except cs.SignError:
+            if not fallback:
+                raise
+    return cs.from_chain(None, results, fallback)
+
+
 @dataclass(frozen=True)
 class Excursion:
     """Samples ``start`` … ``stop − 1`` where the error is beyond T in one direction; ``size`` is
@@ -86,6 +123,9 @@ class Excursion:
     size: float
     start_s: float | None = None
     end_s: float | None = None
+
+    def to_json(self) -> dict:
+        return asdict(self)
 
 
 def _excursions(x: np.ndarray, threshold: float, t_s) -> list[Excursion]:
