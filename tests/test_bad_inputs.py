@@ -250,3 +250,33 @@ def test_a_task_no_notebook_knows_stops_the_plan_naming_the_run_and_the_accepted
     code, err = _dry_run(capsys, raw, tmp_path)
     assert code == 2 and "run 'r2' (data row 2): 'grasp'" in err
     assert "accepted: free_motion, tracking" in err and "touch_firm" in err
+
+
+# item 5: bounded numerical loops
+
+
+def _steep_fit(scale: float):
+    from kinesthetic import static
+
+    p = np.repeat([0.0, 10.0, 20.0, 30.0, 40.0], 3)
+    y = scale * (0.8 * p + 0.01 * p**2) + np.tile([0.0, 0.1, -0.1], 5)
+    return static.fit_poly(p, y, 2)
+
+
+def test_a_lyapunov_run_on_a_slope_far_beyond_a_sensors_ends_in_a_clear_error():
+    from kinesthetic import lyapunov
+
+    fit = _steep_fit(1e12)  # what one characterization value ×1e12 made of notebook 01's fit
+    with pytest.raises(ValueError, match=r"lyapunov_i_control: the loop rate .* exceeds 1e\+06"):
+        lyapunov.lyapunov_i_control(fit, float(fit(30.0)), 0.5, 0.0, 20.0, p_bounds=(0.0, 40.0))
+
+
+def test_a_lyapunov_run_stops_after_its_evaluation_budget(monkeypatch):
+    from kinesthetic import lyapunov
+
+    fit = _steep_fit(1.0)
+    run = lyapunov.lyapunov_i_control(fit, float(fit(30.0)), 0.5, 0.0, 20.0, (0.0, 40.0))
+    assert abs(run["e_kohm"].iloc[-1]) < 0.05 * abs(run["e_kohm"].iloc[0])  # converges normally
+    monkeypatch.setattr(lyapunov, "MAX_EVALUATIONS", 50)
+    with pytest.raises(ValueError, match=r"no solution after 50 evaluations \(reached t ="):
+        lyapunov.lyapunov_i_control(fit, float(fit(30.0)), 0.5, 0.0, 20.0, (0.0, 40.0))

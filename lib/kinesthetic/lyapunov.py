@@ -24,6 +24,9 @@ from scipy.integrate import solve_ivp
 
 from kinesthetic.static import Fit, check_sign, is_flat
 
+MAX_RATE_TIMES_T = 1e6  #: largest K·max|dΔR/dp|·t_end the continuous I-loop is integrated over
+MAX_EVALUATIONS = 1_000_000  #: right-hand-side evaluations after which the integration stops
+
 
 def lyapunov_i_control(
     fit: Fit,
@@ -38,7 +41,11 @@ def lyapunov_i_control(
     """Simulate the I-only loop ṗ = −sign·K(ΔR(p) − ΔR_ref), i.e. p = −sign·K∫(ΔR − ΔR_ref)dt, Eq. (3.5).
 
     Integrated with scipy's solve_ivp (RK45). With ``p_bounds`` the pressure is held inside the
-    regulator's range (ṗ = 0 when a bound would be crossed).
+    regulator's range (ṗ = 0 when a bound would be crossed). The integration is bounded: a loop
+    whose rate K·max|dΔR/dp| times ``t_end`` exceeds :data:`MAX_RATE_TIMES_T` (an explicit
+    integrator would need about that many steps: a slope far beyond the data's scale, e.g. an
+    outlier, or a gain far too high), or that needs more than :data:`MAX_EVALUATIONS`
+    evaluations, ends in a ValueError instead of running for hours.
 
     Args:
         fit: the relation ΔR(p).
@@ -52,6 +59,8 @@ def lyapunov_i_control(
     Returns:
         DataFrame t_s, p_kpa, dR_kohm, e_kohm, V (½e², kΩ²), dV_dt (from the state, kΩ²/s) and
         dV_dt_numeric (finite difference of V, kΩ²/s).
+    Raises:
+        ValueError: K ≤ 0, or a run beyond the bounds above (naming the rate and the slope).
     Dissertation: §3.1 Eq. (3.1)–(3.5); §4.3 Eq. (4.4)–(4.9).
     Used in: notebooks/01_static_fits_lyapunov.ipynb.
     """
@@ -59,18 +68,37 @@ def lyapunov_i_control(
         raise ValueError(f"lyapunov_i_control(K={K}): expected K > 0")
     check_sign(sign, "lyapunov_i_control")
     lo, hi = p_bounds if p_bounds is not None else (-math.inf, math.inf)
+    ends = [x for x in (lo, hi, *fit.p_range, p0) if math.isfinite(x)]
+    slope = float(np.max(np.abs(fit.derivative(np.linspace(min(ends), max(ends), 201)))))
+    if K * slope * t_end > MAX_RATE_TIMES_T:  # NaN (an unknown slope): the budget below bounds it
+        raise ValueError(
+            f"lyapunov_i_control: the loop rate K·max|dΔR/dp| = {K:g} × {slope:.4g} = "
+            f"{K * slope:.4g} 1/s over t_end = {t_end:g} s exceeds {MAX_RATE_TIMES_T:g}: the "
+            "integration would not end in reasonable time. The slope is far beyond a sensor's "
+            "(check the characterization for an outlier or a wrong unit) or K is far too high"
+        )
 
-    def pdot(_t: float, x: np.ndarray) -> list[float]:
-        v = -sign * K * (float(fit(x[0])) - dR_ref)
-        if (x[0] <= lo and v < 0) or (x[0] >= hi and v > 0):
-            v = 0.0
-        return [v]
+    def rate(x: float) -> float:
+        v = -sign * K * (float(fit(x)) - dR_ref)
+        return 0.0 if (x <= lo and v < 0) or (x >= hi and v > 0) else v
+
+    calls = 0
+
+    def pdot(t: float, x: np.ndarray) -> list[float]:
+        nonlocal calls
+        calls += 1
+        if calls > MAX_EVALUATIONS:
+            raise ValueError(
+                f"lyapunov_i_control: no solution after {MAX_EVALUATIONS} evaluations (reached "
+                f"t = {t:.4g} of {t_end:g} s); the loop is too stiff for K = {K:g} on this relation"
+            )
+        return [rate(x[0])]
 
     t = np.linspace(0.0, t_end, n_t)
     sol = solve_ivp(pdot, (0.0, t_end), [p0], t_eval=t, rtol=1e-9, atol=1e-9, max_step=t_end / 200)
     p = np.clip(sol.y[0], lo, hi)
     e = fit(p) - dR_ref
-    v = np.array([pdot(0.0, np.array([x]))[0] for x in p])
+    v = np.array([rate(x) for x in p])
     V = 0.5 * e**2
     return pd.DataFrame(
         dict(
