@@ -1,4 +1,11 @@
-"""The one-page ``summary.md`` of a run: per notebook its status, key numbers and main figures.
+"""The one-page ``summary.md`` of a run: the answers first, then per notebook its status, key
+numbers and main figures.
+
+The page opens with ``## Answers``: one line per entry of each notebook's results key
+``"summary"`` (a list of ``{"label", "value", "figure"}``, the figure a file name in ``figures/``,
+optional), in chain order, and once the contact direction when a results file holds
+``"contact_sign": {"sign": ±1, "source": ...}`` (a notebook that finds the other direction is
+named beside it). A run whose notebooks give neither says so in one line.
 
 The key numbers are the scalar entries of each notebook's results file
 ``processed/<notebook>.json`` (numbers, booleans, short texts), walked depth first and capped so
@@ -16,7 +23,9 @@ import json
 import re
 from pathlib import Path
 
-__all__ = ["key_numbers", "write_summary"]
+from kinesthetic.report import atomic_path
+
+__all__ = ["answers", "key_numbers", "write_summary"]
 
 MAX_NUMBERS = 10  #: key numbers per notebook
 MAX_FIGURES = 4  #: figure links per notebook
@@ -27,7 +36,10 @@ _SKIP = {
     "antiwindup_comparison",
     "dataset",
     "published",
-}  # tables, inputs
+    "summary",
+    "contact_sign",
+}  # tables, inputs, and what the answers show
+SIGN_WORDS = {1: "rising", -1: "falling"}  #: contact direction of a contact_sign
 
 
 def _fmt(value: object) -> str:
@@ -60,6 +72,46 @@ def key_numbers(
     return found[:limit], len(found)
 
 
+def _results(out: Path, records: list[dict]) -> list[tuple[str, dict]]:
+    """``[(notebook name, results)]`` of the notebooks that ran, in chain order."""
+    found = []
+    for r in records:
+        path = out / "processed" / f"{r['name']}.json"
+        if r["status"] == "ok" and path.is_file():
+            data = json.loads(path.read_text(encoding="utf-8"))
+            found.append((r["name"], data if isinstance(data, dict) else {}))
+    return found
+
+
+def answers(out: Path, records: list[dict]) -> list[str]:
+    """The lines of ``## Answers`` (see the module docstring); links relative to ``out``."""
+    lines: list[str] = []
+    signs: list[tuple[str, int, str]] = []
+    for name, data in _results(out, records):
+        for entry in data.get("summary") or []:
+            if not (isinstance(entry, dict) and "label" in entry and "value" in entry):
+                lines.append(f"- {name[:2]}: a summary entry without label and value: {entry!r}")
+                continue
+            line = f"- **{entry['label']}**: {entry['value']}"
+            figure = entry.get("figure")
+            if figure and (out / "figures" / str(figure)).is_file():
+                line += f" ([figure](figures/{figure}))"
+            elif figure:
+                line += f" (figure {figure} not written)"
+            lines.append(line)
+        sign = data.get("contact_sign")
+        if isinstance(sign, dict) and sign.get("sign") in SIGN_WORDS:
+            signs.append((name[:2], int(sign["sign"]), str(sign.get("source", "not stated"))))
+    if signs:
+        first, sign, source = signs[0]
+        others = [f"notebook {k} found {SIGN_WORDS[s]} ({src})" for k, s, src in signs if s != sign]
+        lines.append(
+            f"- **contact direction**: {SIGN_WORDS[sign]} ({source})"
+            + (f"; but {'; '.join(others)}" if others else "")
+        )
+    return lines or ["- no notebook of this run states its answers; its key numbers follow."]
+
+
 def write_summary(
     out: Path, dataset: Path, setup_line: str, records: list[dict], reproduction: bool = False
 ) -> Path:
@@ -71,6 +123,12 @@ def write_summary(
     """
     lines = [
         f"# kinesthetic run — {dataset.name}",
+        "",
+        "## Answers",
+        "",
+        *answers(out, records),
+        "",
+        "## Run",
         "",
         f"Dataset: `{dataset}`  ",
         f"Setup: {setup_line}",
@@ -115,5 +173,6 @@ def write_summary(
         for c in c_files
     ] or ["- none"]
     path = out / "summary.md"
-    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    with atomic_path(path) as tmp:
+        tmp.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return path
