@@ -21,9 +21,10 @@ import numpy as np
 
 from kinesthetic import model_quality, structure, sysid
 from kinesthetic.conditioning import OFFSET_METHODS, Offsets, remove_offsets
+from kinesthetic.contact_sign import ContactSign
 from kinesthetic.residuals import CorrelationTest
 
-__all__ = ["OFFSETS", "SELECTIONS", "Identified", "identify"]
+__all__ = ["OFFSETS", "SELECTIONS", "Identified", "identify", "summary"]
 
 SELECTIONS = ("validation", "rule")
 #: ``"intercept"``: the operating point estimated with θ (a constant regressor, nothing removed);
@@ -250,3 +251,55 @@ def identify(
         cross=cross,
         verdict=verdict,
     )
+
+
+def summary(ident: dict[str, Identified], sign: ContactSign, figures: dict[str, str]) -> list[dict]:
+    """The answers of notebook 04 for ``summary.md``: per model its structure, delay, validation
+    fit, verdict and the contact sign, each ``{"label", "value", "figure"}``.
+
+    Args:
+        ident: experiment → :class:`Identified`.
+        sign: the resolved contact sign (:func:`kinesthetic.contact_sign.resolve`).
+        figures: ``"structure"``, ``"validation"``, ``"residuals"`` → PNG file name.
+    Used in: notebooks/04_arx_identification.ipynb
+    """
+    rows = []
+    for name, ide in ident.items():
+        m = ide.model
+        fit = "no validation record" if ide.fit_simulated is None else f"{ide.fit_simulated:.1f} %"
+        icpt = (
+            f"; operating point estimated: y at rest {m.rest_output:.4g} (intercept "
+            f"{m.intercept:.4g} ± {m.intercept_std:.2g})"
+            if "intercept" in m.offset_terms
+            else f"; offsets removed ({ide.offsets.method})"
+        )
+        rows += [
+            {
+                "label": f"model ({name})",
+                "value": f"ARX({m.n},{m.m},{m.delay}), chosen by {ide.selection_used}{icpt}",
+                "figure": figures["structure"],
+            },
+            {
+                "label": f"input delay ({name})",
+                "value": f"{m.delay} samples = {m.delay * m.dt:.3g} s",
+                "figure": figures["structure"],
+            },
+            {
+                "label": f"validation fit ({name})",
+                "value": f"{fit} (free-run simulation)",
+                "figure": figures["validation"],
+            },
+            {
+                "label": f"verdict ({name})",
+                "value": f"{ide.verdict.verdict}: {'; '.join(ide.verdict.reasons)}",
+                "figure": figures["residuals"],
+            },
+        ]
+    rows.append(
+        {
+            "label": "contact sign",
+            "value": f"{sign.sign:+d} ({sign.word} sensor; from {sign.source})",
+            "figure": figures["validation"],
+        }
+    )
+    return rows
