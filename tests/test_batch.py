@@ -167,3 +167,20 @@ def test_the_montecarlo_command_on_a_given_scheduler(client, tmp_path):
     assert len(list((tmp_path / "mc" / "items").iterdir())) == 3
     bad = _kinesthetic("batch", "montecarlo", tmp_path, "--runs", 10)  # no setup.json there
     assert bad[0] == 2 and "simulating the declared finger needs" in bad[1]
+
+
+def test_an_item_folder_is_replaced_only_when_its_manifest_lists_everything(tmp_path):
+    """execute_item in this process: the second run replaces the first; a user's file stops it."""
+    from kinesthetic.runner import manifest as files
+
+    item = batch.Item("arl", "kinesthetic.montecarlo:cusum_arl", {"h": 3.0, "k": 0.5})
+    batch.execute_item(item, str(tmp_path))
+    sealed = json.loads((tmp_path / "arl" / "manifest.json").read_text())
+    assert set(sealed["outputs"]) == {"result.json"} and files.foreign(tmp_path / "arl") == []
+    batch.execute_item(item, str(tmp_path))
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["arl"]  # the earlier one emptied, gone
+    (tmp_path / "arl" / "notes.txt").write_text("mine")
+    with pytest.raises(ValueError, match=r"notes\.txt \(not written by the run\)"):
+        batch.execute_item(item, str(tmp_path))
+    assert (tmp_path / "arl" / "notes.txt").read_text() == "mine"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["arl"]  # nothing ran

@@ -7,10 +7,11 @@ function that takes ``item_dir`` gets the item's (temporary) folder to write fil
 :func:`run_items` maps the items over a ``dask.distributed`` client —
 a ``LocalCluster`` sized to the machine by default, or an existing scheduler
 (``scheduler="tcp://host:port"``) — with a progress bar over the items. Each item writes
-``<out>/<name>/result.json`` and ``manifest.json`` atomically (a temporary folder renamed at
-the end); an item that fails is retried once, then reported with its error, and leaves no
-folder. The function runs on the worker, so only the item (a name and JSON-able arguments)
-crosses the network.
+``<out>/<name>/result.json`` and ``manifest.json`` (listing every file of the folder) atomically
+(a temporary folder renamed at the end; an earlier folder of the item is replaced only when its
+manifest lists everything in it); an item that fails is retried once, then reported with its
+error, and leaves no folder (what it wrote goes to ``<name>.failed``). The function runs on the
+worker, so only the item (a name and JSON-able arguments) crosses the network.
 
 Used in: notebooks/09_monte_carlo_detection.ipynb, ``python -m kinesthetic batch``,
 benchmarks/bench_batch.py.
@@ -25,10 +26,10 @@ import json
 import logging
 import os
 import platform
-import shutil
 import tempfile
 import time
 import uuid
+import warnings
 from collections.abc import Iterable, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -65,8 +66,26 @@ def _function(function: str):
 
 
 def execute_item(item: Item, out_dir: str) -> dict:
-    """Run ``item`` and write its folder atomically; return its manifest (runs on a worker)."""
+    """Run ``item`` and write its folder atomically; return its manifest (runs on a worker).
+
+    The folder's ``manifest.json`` lists every file in it (:func:`kinesthetic.runner.manifest.seal`);
+    an existing ``<out>/<name>`` is replaced only when its manifest lists everything in it, and
+    is then moved aside and emptied of those files only (:func:`kinesthetic.runner.manifest.install`).
+
+    Raises:
+        ValueError: ``<out>/<name>`` holds files its manifest does not list (before the item runs).
+    """
+    from kinesthetic.runner import manifest as files
+
     target = Path(out_dir) / item.name
+    if target.exists() and (
+        not target.is_dir() or (any(target.iterdir()) and files.foreign(target))
+    ):
+        unknown = files.foreign(target) if target.is_dir() else ["it is a file"]
+        raise ValueError(
+            f"{target} is not only an earlier item's output ({'; '.join(unknown[:5])}): "
+            "it is never replaced; move it away or choose another --out"
+        )
     fn = _function(item.function)  # the import is not part of the item's wall time
     tmp = Path(tempfile.mkdtemp(prefix=f".{item.name}.", dir=out_dir))
     kwargs = dict(item.kwargs)
@@ -77,13 +96,16 @@ def execute_item(item: Item, out_dir: str) -> dict:
     t0 = time.perf_counter()
     try:
         result = fn(**kwargs)
-    except BaseException:
+    except BaseException as exc:
         if any(tmp.iterdir()):  # keep what the item wrote (e.g. the failed notebook) for reading
-            failed = Path(out_dir) / f"{item.name}.failed"
-            shutil.rmtree(failed, ignore_errors=True)
-            tmp.rename(failed)
+            files.seal(
+                tmp,
+                {"name": item.name, "status": "failed", "error": f"{type(exc).__name__}: {exc}"},
+                files.BATCH_WRITER,
+            )
+            files.install(tmp, Path(out_dir) / f"{item.name}.failed")
         else:
-            shutil.rmtree(tmp, ignore_errors=True)
+            tmp.rmdir()
         raise
     wall = time.perf_counter() - t0
     kwargs_json = json.dumps(to_jsonable(item.kwargs), sort_keys=True)
@@ -100,13 +122,17 @@ def execute_item(item: Item, out_dir: str) -> dict:
         (tmp / "result.json").write_text(
             json.dumps(to_jsonable(result), allow_nan=False) + "\n", encoding="utf-8"
         )
-        (tmp / "manifest.json").write_text(json.dumps(manifest, indent=2) + "\n", encoding="utf-8")
-        if target.exists():
-            shutil.rmtree(target)
-        tmp.rename(target)
+        files.seal(tmp, manifest, files.BATCH_WRITER)
+        aside, left = files.install(tmp, target)
+        if left:
+            warnings.warn(
+                f"the previous {target} was moved to {aside} and kept there: it holds "
+                f"{', '.join(left[:5])}, which its manifest does not list",
+                stacklevel=2,
+            )
     finally:
         if tmp.exists():
-            shutil.rmtree(tmp)
+            files.remove_written(tmp)
     return manifest
 
 

@@ -23,7 +23,6 @@ Used in: ``python -m kinesthetic run`` (kinesthetic.__main__), ``make reproduce`
 from __future__ import annotations
 
 import os
-import tempfile
 import time
 import warnings
 from collections.abc import Iterable, Sequence
@@ -36,7 +35,7 @@ from tqdm import tqdm
 
 from kinesthetic.io import load_setup
 from kinesthetic.paths import RAW_DIR, ROOT, input_dir, resolve
-from kinesthetic.report import write_csv, write_json
+from kinesthetic.report import write_csv
 from kinesthetic.runner import chain, ledger, manifest, parameters
 from kinesthetic.runner.summary import write_summary
 
@@ -217,37 +216,7 @@ def check_out(target: Path, dataset: Path) -> None:
 
 def _seal(folder: Path, run: Prepared, records: list[dict], started: str, status: str) -> None:
     """Write ``manifest.json`` last: what the run used and every file it wrote (sha256)."""
-    data = _manifest(run, records, started)
-    data.update(
-        written_by=manifest.WRITER,
-        status=status,
-        outputs=manifest.output_files(folder),
-        folders=manifest.output_folders(folder),
-    )
-    write_json(folder / manifest.MANIFEST, data)
-
-
-def _move_in(src: Path, dst: Path) -> tuple[Path, list[str]]:
-    """Move the complete folder ``src`` to ``dst``; an earlier ``dst`` is moved aside, then emptied.
-
-    Returns:
-        ``(folder, entries)``: where the earlier ``dst`` was moved and what of it stayed there
-        (entries its manifest does not list, written into it during the run); ``entries`` is
-        empty when nothing stayed and the folder is gone.
-    """
-    if not dst.exists():
-        src.rename(dst)
-        return dst, []
-    aside = Path(tempfile.mkdtemp(prefix=f"{dst.name}.previous-", dir=dst.parent))
-    try:
-        dst.rename(
-            aside
-        )  # onto the new empty folder; the complete earlier output exists until here
-    except OSError:
-        aside.rmdir()
-        raise
-    src.rename(dst)
-    return aside, manifest.remove_written(aside)
+    manifest.seal(folder, {**_manifest(run, records, started), "status": status})
 
 
 def _manifest(run: Prepared, records: list[dict], started: str) -> dict:
@@ -341,7 +310,7 @@ def execute(run: Prepared, progress: bool = True, timeout_s: float = 1800) -> Pa
     write_summary(partial, run.dataset, run.setup_line, records, run.reproduction)
     _seal(partial, run, records, started, "complete")
     try:
-        aside, left = _move_in(partial, run.out)
+        aside, left = manifest.install(partial, run.out)
     except OSError as exc:
         (partial / "summary.md").unlink()  # what is left is not a complete output
         _seal(partial, run, records, started, f"not moved to {run.out}: {exc}")

@@ -16,10 +16,12 @@ import json
 import os
 import platform
 import subprocess
+import tempfile
 from importlib import metadata
 from pathlib import Path
 
 from kinesthetic.paths import ROOT
+from kinesthetic.report import write_json
 
 __all__ = [
     "PACKAGES",
@@ -31,10 +33,13 @@ __all__ = [
     "output_files",
     "foreign",
     "remove_written",
+    "seal",
+    "install",
 ]
 
 MANIFEST = "manifest.json"  #: the manifest's name in an output folder
-WRITER = "python -m kinesthetic run"  #: ``written_by`` of the command's manifests
+WRITER = "python -m kinesthetic run"  #: ``written_by`` of the run command's manifests
+BATCH_WRITER = "python -m kinesthetic batch"  #: ``written_by`` of a batch item's manifest
 
 PACKAGES = (
     "kinesthetic",
@@ -136,7 +141,7 @@ def _listed(folder: Path) -> tuple[dict[str, dict], list[str]] | None:
         data = json.loads(path.read_text(encoding="utf-8"))
     except (UnicodeDecodeError, json.JSONDecodeError):
         return None
-    if not isinstance(data, dict) or data.get("written_by") != WRITER:
+    if not isinstance(data, dict) or data.get("written_by") not in (WRITER, BATCH_WRITER):
         return None
     outputs, folders = data.get("outputs"), data.get("folders", [])
     if not isinstance(outputs, dict) or not isinstance(folders, list):
@@ -212,3 +217,38 @@ def remove_written(folder: Path) -> list[str]:
         (folder / MANIFEST).unlink(missing_ok=True)
         os.rmdir(folder)
     return left
+
+
+def seal(folder: Path, data: dict, writer: str = WRITER) -> None:
+    """Write ``folder/manifest.json`` last: ``data`` plus the writer and every file and folder in it."""
+    data = {
+        **data,
+        "written_by": writer,
+        "outputs": output_files(folder),
+        "folders": output_folders(folder),
+    }
+    write_json(folder / MANIFEST, data)
+
+
+def install(src: Path, dst: Path) -> tuple[Path, list[str]]:
+    """Move the complete folder ``src`` to ``dst``; an earlier ``dst`` is moved aside, then emptied.
+
+    The earlier ``dst`` stays complete until ``src`` is ready to take its place; it is then
+    renamed to ``<dst>.previous-XXXX`` and emptied by :func:`remove_written`.
+
+    Returns:
+        ``(folder, entries)``: where the earlier ``dst`` went and what of it stayed there (entries
+        its manifest does not list, e.g. written into it meanwhile); ``entries`` is empty when the
+        folder is gone.
+    """
+    if not dst.exists():
+        src.rename(dst)
+        return dst, []
+    aside = Path(tempfile.mkdtemp(prefix=f"{dst.name}.previous-", dir=dst.parent))
+    try:
+        dst.rename(aside)  # onto the new empty folder
+    except OSError:
+        aside.rmdir()
+        raise
+    src.rename(dst)
+    return aside, remove_written(aside)
