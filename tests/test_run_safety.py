@@ -92,6 +92,27 @@ def test_an_output_inside_the_dataset_or_the_dataset_itself_is_refused_by_dry_ru
     assert _digests(tmp_path) == before and not (raw / "results").exists()
 
 
+def test_links_and_dotdot_do_not_hide_an_overlap(tmp_path, capsys):
+    out = _earlier_output(tmp_path / "X" / "results")
+    raw = _dataset(out / "finger2")
+    (tmp_path / "link").symlink_to(out)
+    before = _digests(tmp_path / "X")
+    for given in (tmp_path / "link", tmp_path / "X" / "other" / ".." / "results"):
+        code, err = _run(capsys, raw, "--out", given)
+        assert code == 2 and "holds the dataset folder" in err, err
+    code, err = _run(capsys, tmp_path / "link" / "finger2", "--out", out, "--dry-run")
+    assert code == 2 and "holds the dataset folder" in err
+    assert _digests(tmp_path / "X") == before
+
+
+def test_an_output_inside_the_shipped_datasets_folder_is_refused(tmp_path, capsys):
+    from kinesthetic.paths import RAW_DIR
+
+    raw = _dataset(tmp_path / "finger")
+    code, err = _run(capsys, raw, "--out", RAW_DIR / "my_run", "--dry-run")
+    assert code == 2 and "shipped datasets' folder" in err and not (RAW_DIR / "my_run").exists()
+
+
 def test_a_sibling_partial_folder_inside_the_dataset_is_refused(tmp_path, capsys):
     raw = _dataset(tmp_path / "out.partial" / "finger")
     code, err = _run(capsys, raw, "--out", tmp_path / "out", "--dry-run")

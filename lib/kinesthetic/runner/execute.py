@@ -167,19 +167,26 @@ def check_out(target: Path, dataset: Path) -> None:
             ``<out>.partial`` holds files of an interrupted run; the nearest existing parent of
             ``target`` is not a writable folder.
     """
+    real_dataset = dataset.resolve()  # links and ".." resolved: the folders as they are on disk
     for folder in (target, *_siblings(target).values()):
-        if _overlap(folder, dataset):
+        real = folder.resolve()
+        if _overlap(real, real_dataset):
             where = (
                 "is the dataset folder"
-                if folder == dataset
+                if real == real_dataset
                 else "lies inside the dataset folder"
-                if dataset in folder.parents
+                if real_dataset in real.parents
                 else "holds the dataset folder"
             )
             raise ValueError(
                 f"--out {folder} {where} {dataset}: raw data are never written to or replaced; "
                 "choose an output folder outside the dataset"
             )
+    if RAW_DIR.resolve() in target.resolve().parents or target.resolve() == RAW_DIR.resolve():
+        raise ValueError(
+            f"--out {target} lies inside {RAW_DIR}, the shipped datasets' folder (read-only "
+            "input); choose an output folder elsewhere"
+        )
     if target.is_symlink() or (target.exists() and not target.is_dir()):
         raise ValueError(f"--out {target} exists and is not a folder; choose another folder")
     if target.is_dir() and os.path.ismount(target):
@@ -237,14 +244,20 @@ def execute(run: Prepared, progress: bool = True, timeout_s: float = 1800) -> Pa
     """Run the prepared chain; return ``<out>``.
 
     Raises:
-        RunError: a notebook failed (its error, and the ``<out>.failed/`` folder holding it).
+        RunError: a notebook failed or was interrupted (its error, and the ``<out>.failed/``
+            folder holding it), or the complete output could not be moved to ``<out>``.
+        ValueError: ``<out>`` is no longer the run's own (:func:`check_out`, checked again here),
+            or its partial folder cannot be created.
     """
     partial, failed = _siblings(run.out).values()
     check_out(run.out, run.dataset)  # again: the folder may have changed since prepare
     if partial.is_dir():
         manifest.remove_written(partial)  # an earlier failed install: only its listed files
-    for sub in ("processed", "figures", "notebooks"):
-        (partial / sub).mkdir(parents=True)
+    try:
+        for sub in ("processed", "figures", "notebooks"):
+            (partial / sub).mkdir(parents=True)
+    except OSError as exc:
+        raise ValueError(f"cannot create the run's folder {partial}: {exc}") from None
     started = datetime.now(UTC).isoformat(timespec="seconds")
     records = [
         {
