@@ -4,6 +4,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from generated_finger import GeneratedFinger, drag_positions
 from kinesthetic import contact_tasks as ctk
 from kinesthetic.scenes import get_scene
 
@@ -148,3 +149,117 @@ def test_run_scene_reads_the_setup_truth(tmp_path):
     )
     assert ctk.run_scene(meta, "r2", setup) is None
     assert ctk.run_scene(meta.drop(columns="scene"), "r1", setup) is None
+
+
+# --- either sign (issue 21): the contact-direction error, opposite-sign events, the on-board flag ---
+def _mirror_logs():
+    """The generated finger's drag (tests/generated_finger.py) for both signs, same seed."""
+    out = {}
+    for sign in (1, -1):
+        f = GeneratedFinger(sign=sign, nk=3)
+        log = f.closed_loop(drag_positions(h=f.h_s), 0.0, np.random.default_rng(3))
+        out[sign] = (f, log)
+    return out
+
+
+class _Runs:
+    """The two attributes of a RunSet that controller_slope reads."""
+
+    p_cmd = "p_cmd_kpa"
+
+    def __init__(self, logs):
+        self.logs = logs
+
+    def run(self, name):
+        return self.logs[name]
+
+
+def test_contact_block_is_one_sided_and_mirrors():
+    e = np.array([0, 2, 2, 2, 2, 2, 0, 0, 0, 0, -3, -3, -3, -3, -3, 0, 0, 0, 0, 0], float)
+    up = ctk.contact_block(e, 1.0, 1)
+    assert up.tolist() == ctk.contact_block(-e, 1.0, -1).tolist()
+    assert ctk.transitions(up)[0].tolist() == [4]  # the positive excursion, at its 4th sample
+    assert ctk.transitions(ctk.contact_block(e, 1.0, -1))[0].tolist() == [13]  # the negative one
+    assert ctk.replay_edges(e, 1.0).sum() > up.sum()  # |e| > T would take both
+    with pytest.raises(ValueError, match="sign"):
+        ctk.contact_block(e, 1.0, 0)
+
+
+def test_mirror_drags_give_one_block_and_a_release_transient():
+    # box x in [0.080, 0.140], 1 mm per sample, contact under the base: the debounce accepts each
+    # change on the 4th sample, 3 mm after the edge (the back: 4 mm, the first sample off the box
+    # is at 0.141); so detected − (true + 3 mm) lies within one position step
+    step = 0.001
+    blocks = {}
+    for sign, (f, log) in _mirror_logs().items():
+        det = ctk.with_detection(log, f.threshold, sign)
+        b = ctk.detected_blocks(det, column="contact")
+        assert len(b) == 1, sign
+        assert b.front_m[0] == pytest.approx(0.080 + 3 * step, abs=step + 1e-9)
+        assert b.back_m[0] == pytest.approx(0.140 + 3 * step, abs=step + 1e-9)
+        opp = ctk.opposite_events(det)
+        assert opp.kind.tolist() == ["release transient"]
+        assert opp.start_m[0] >= 0.140 and opp.peak[0] > 2 * f.threshold
+        assert ctk.flag_agreement(det.contact, det.touch, det.t_s, f.h_s)["agree"]
+        blocks[sign] = b
+    assert np.allclose(blocks[1][["front_m", "back_m"]], blocks[-1][["front_m", "back_m"]])
+
+
+def test_controller_slope_and_resolve_sign():
+    from kinesthetic.contact_sign import SignError
+
+    for sign, (f, log) in _mirror_logs().items():
+        runs = _Runs({"d": log})
+        assert np.sign(ctk.controller_slope(runs, ["d"], {"d": f.threshold})) == sign
+        assert ctk.resolve_sign(None, {}, runs, ["d"], {"d": f.threshold}).sign == sign
+        with pytest.raises(SignError, match="disagrees"):
+            ctk.resolve_sign(-sign, {}, runs, ["d"], {"d": f.threshold})
+    flat = _Runs({"d": log.assign(p_cmd_kpa=20.0)})  # a constant command tells nothing
+    with pytest.raises(SignError, match="does not vary"):
+        ctk.resolve_sign(None, {}, flat, ["d"], {"d": 1.0})
+    assert ctk.resolve_sign(-1, {}, flat, ["d"], {"d": 1.0}).source == "setup.json contact_sign"
+
+
+def test_detection_threshold_order_and_log_debounce():
+    meta = pd.DataFrame(
+        {"reference_kind": ["constant", "triangle", "ramp"], "threshold": [1.5, np.nan, np.nan]},
+        index=["a", "b", "c"],
+    )
+    assert ctk.detection_threshold(meta, "a", {"constant": 9.0}) == (1.5, "runs_meta threshold")
+    assert ctk.detection_threshold(meta, "a", {}, override=2.0) == (2.0, "parameter")
+    assert ctk.detection_threshold(meta, "b", {"triangle": 3.0}, {"triangle": 4.0})[0] == 3.0
+    assert ctk.detection_threshold(meta, "b", {}, {"triangle": 4.0}) == (4.0, "notebook 06 table")
+    with pytest.raises(KeyError, match="run 'c'.*'ramp'"):
+        ctk.detection_threshold(meta, "c", {"triangle": 3.0}, {"ch6": {"ramp": 3.0}})
+    assert ctk.log_debounce(0.05 * np.arange(10), 0.05) == 4
+    assert ctk.log_debounce(0.2 * np.arange(10), 0.05) == 1  # a log kept every 4th control sample
+    assert ctk.log_debounce(0.2 * np.arange(10), None) == 4
+
+
+def test_flag_agreement_counts_events_within_one_sample():
+    t = 0.1 * np.arange(12)
+    flag = np.array([0, 0, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0], bool)
+    late = np.roll(flag, 1)  # one sample late: agrees on the events, not on every sample
+    a = ctk.flag_agreement(late, flag, t)
+    assert (
+        a["agree"] and a["events_matched"] == 2 and a["sample_fraction"] == pytest.approx(10 / 12)
+    )
+    b = ctk.flag_agreement(np.roll(flag, 2), flag, t)
+    assert not b["agree"] and b["events_matched"] == 0
+    c = ctk.flag_agreement(flag, np.zeros(12, bool), t)  # no on-board detections logged
+    assert not c["agree"] and c["onboard_events"] == 0 and c["offline_events"] == 2
+
+
+def test_summary_lines_name_edges_and_opposite_events():
+    res = {
+        "drag": {
+            "d1": {
+                "blocks": [{"front_m": 0.083, "back_m": 0.144}],
+                "opposite_events": [{"peak": 14.3}],
+            }
+        },
+        "tap": {},
+    }
+    (line,) = ctk.summary_lines(res, "kΩ")
+    assert line["figure"] == "07_fig6_12_drag_edges.png" and "d1" in line["label"]
+    assert "front 0.083 m, back 0.144 m" in line["value"] and "14.3 kΩ" in line["value"]

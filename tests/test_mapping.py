@@ -285,3 +285,17 @@ def test_bad_inputs_raise():
             mp.extract_footprints(m, 1.0), m, box("b", 0, 1, 0, 1, 1), 0.0, resolution=0
         )
     assert isinstance(mp.raster_passes(0.0, 0.4, (0.0, 0.1), 0.005), pd.DataFrame)
+
+
+def test_opposite_regions_are_not_footprints():
+    # a contact-direction map: one object (+4) and, behind it, a release transient (−6)
+    m = rect_map([(10, 20, 5, 12, 4.0), (20, 26, 5, 12, -6.0)])
+    fp = mp.extract_footprints(m, 1.0)
+    opp = mp.opposite_regions(m, 1.0)
+    assert len(fp.components) == 1 and len(opp.components) == 1
+    assert not (fp.mask & opp.mask).any()
+    assert opp.components.max_value[0] == pytest.approx(6.0)  # its size, as a positive peak
+    assert opp.components.x0_m[0] == pytest.approx(fp.components.x1_m[0])  # right behind it
+    line = mp.footprint_summary(fp, "kΩ", 0.002, 0.9)
+    assert line.startswith("1 object(s): x ") and "IoU 0.90" in line and "2 mm" in line
+    assert mp.footprint_summary(mp.extract_footprints(m, 10.0), "kΩ") == "0 object(s) (base frame)"

@@ -80,7 +80,11 @@ def write_dataset(raw, raster=True):
     pd.DataFrame(meta).to_csv(raw / "runs_meta.csv", index=False)
     (raw / "setup.json").write_text(
         json.dumps(
-            {"units": {"y": "mm"}, "scenes": {"tap_box": scene_to_dict(get_scene("tap_box"))}}
+            {
+                "units": {"y": "mm"},
+                "contact_sign": 1,  # a constant logged command: the logs cannot give the sign
+                "scenes": {"tap_box": scene_to_dict(get_scene("tap_box"))},
+            }
         )
     )
 
@@ -136,7 +140,7 @@ def test_iou_shift_and_edge_errors_of_the_one_box(run):
     )
     length, width = res["extracted_size_m"]["tap_box"]["box"].values()
     assert length == pytest.approx(0.124, abs=1e-6) and width == pytest.approx(0.1, abs=1e-6)
-    assert res["error_level_mm"]["tap_box"]["box"] == pytest.approx(5.0, abs=0.05)
+    assert res["error_level"]["tap_box"]["box"] == pytest.approx(5.0, abs=0.05)
 
 
 def test_one_box_has_no_height_correlation_and_no_wheel(run):

@@ -67,6 +67,7 @@ __all__ = [
     "resolve_sign",
     "detection_threshold",
     "contact_block",
+    "log_debounce",
     "with_detection",
     "opposite_events",
     "flag_agreement",
@@ -519,6 +520,19 @@ def contact_block(
     if sign not in (1, -1):
         raise ValueError(f"contact_block(sign={sign!r}): expected +1 or -1")
     return replay_edges(np.maximum(sign * np.asarray(error, dtype=float), 0.0), threshold, debounce)
+
+
+def log_debounce(t_s: Sequence[float], h_s: float | None) -> int:
+    """The §6.5 debounce, ``DEBOUNCE`` samples of the on-board period ``h_s``, in samples of a log
+    whose step is the median of ``diff(t_s)`` (a log kept every fourth control sample needs 1);
+    ``DEBOUNCE`` when ``h_s`` is None or the log runs at ``h_s``. At least 1.
+
+    Used in: notebooks/07_contact_tasks.ipynb, notebooks/08_workspace_mapping.ipynb.
+    """
+    t = np.asarray(t_s, float)
+    if not h_s or t.size < 2:
+        return DEBOUNCE
+    return max(1, int(round(DEBOUNCE * float(h_s) / float(np.median(np.diff(t))))))
 
 
 def with_detection(
