@@ -280,3 +280,13 @@ def test_a_lyapunov_run_stops_after_its_evaluation_budget(monkeypatch):
     monkeypatch.setattr(lyapunov, "MAX_EVALUATIONS", 50)
     with pytest.raises(ValueError, match=r"no solution after 50 evaluations \(reached t ="):
         lyapunov.lyapunov_i_control(fit, float(fit(30.0)), 0.5, 0.0, 20.0, (0.0, 40.0))
+
+
+def test_a_repeated_time_in_the_second_identification_record_is_named_at_its_file_row(tmp_path):
+    raw = _identification(tmp_path / "i", n=60)
+    df = pd.read_csv(raw / "identification.csv")
+    second = df.assign(experiment="prbs2")
+    second.loc[40, "t_s"] = second.loc[39, "t_s"]  # the 41st sample of the second record
+    pd.concat([df, second]).to_csv(raw / "identification.csv", index=False)
+    with pytest.raises(DataError, match=r"experiment 'prbs2'.*not increasing at data row 101 "):
+        load_identification(raw)

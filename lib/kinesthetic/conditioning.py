@@ -96,6 +96,7 @@ def uniform_time(
     where: str,
     jitter: float = 0.0,
     strict_rtol: float = 1e-3,
+    rows: ArrayLike | None = None,
 ) -> tuple[np.ndarray, dict[str, np.ndarray], Resampling]:
     """Return the record on a uniform grid, resampling when its jitter is within ``jitter``.
 
@@ -106,6 +107,7 @@ def uniform_time(
         jitter: largest tolerated |step − h| as a fraction of the median step h. 0 (default) is
             strict: only steps within ``strict_rtol`` pass, nothing is resampled.
         strict_rtol: tolerance below which a record counts as uniform as it is.
+        rows: the file's data-row number of each sample, named in errors (default: "sample k").
     Returns:
         (t on t0 + k·h, signals interpolated linearly at those times — for a held command this
         keeps the area of a step that switched between grid points —, :class:`Resampling`).
@@ -121,10 +123,13 @@ def uniform_time(
     t = np.asarray(t, dtype=float)
     if t.size < 2:
         raise ValueError(f"{where}: needs at least two samples")
+    at = (lambda k: f"data row {rows[k]}") if rows is not None else (lambda k: f"sample {k}")
     d = np.diff(t)
     if not np.all(d > 0):
         k = int(np.flatnonzero(d <= 0)[0])
-        raise ValueError(f"{where}: time is not increasing at sample {k + 1}")
+        raise ValueError(
+            f"{where}: time is not increasing at {at(k + 1)} ({t[k + 1]:g} s after {t[k]:g} s)"
+        )
     h = float(np.median(d))
     dev = np.abs(d - h) / h
     k = int(np.argmax(dev))
@@ -139,7 +144,7 @@ def uniform_time(
         )
         raise ValueError(
             f"{where}: irregular sample time, largest deviation {100 * worst:.3g} % of the median step "
-            f"{h:.6g} s (step {d[k]:.6g} s at sample {k + 1}); exceeds {allowed}. "
+            f"{h:.6g} s (step {d[k]:.6g} s at {at(k + 1)}); exceeds {allowed}. "
             "Raise resample_jitter to resample onto a uniform grid if this is logger jitter"
         )
     n_out = int(np.floor((t[-1] - t[0]) / h + 1e-9)) + 1

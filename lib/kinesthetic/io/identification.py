@@ -132,6 +132,7 @@ def load_identification(
                 {"p": group["p_kpa"].to_numpy(), "y": group["y"].to_numpy()},
                 f"{where}: column 't_s'",
                 resample_jitter,
+                rows=rows + 1,
             )
         except ValueError as err:
             raise DataError(str(err)) from None
