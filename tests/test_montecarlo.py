@@ -118,3 +118,57 @@ def test_a_job_needs_a_strictly_proper_plant_and_the_noise():
             seed=0,
             runs_per_chunk=1,
         )
+
+
+def _mirror_setup(sign: int):
+    from kinesthetic.io.setup import Setup
+
+    pi = DiscreteController([sign * 0.15, -sign * 0.12], [1.0, -1.0], 0.1, u_min=0.0, u_max=3.0)
+    return Setup(
+        controllers={"pi": to_entry(pi)},
+        thresholds={"sinusoid": 9.0},
+        references={
+            "sinusoid": {"low": sign * 5.0, "high": sign * 20.0, "period_s": 3.0, "lead_in_s": 1.0}
+        },
+        actuator={"p_min": 0.0, "p_max": 3.0},
+        extra={
+            "plant": {"num": [sign * 0.8], "den": [1.0, -0.9], "h_s": 0.1},
+            "noise": {"noise_std": 0.6, "ripple_inflate_kpa": 0.0, "ripple_deflate_kpa": 0.0},
+            "contact_rate_kohm_s": {"sinusoid": 0.0},
+        },
+    )
+
+
+def test_a_falling_finger_and_its_rising_mirror_give_the_same_monte_carlo_statistics():
+    out = {}
+    for sign in (1, -1):
+        (job,) = mc.jobs_from_setup(
+            _mirror_setup(sign),
+            duration_s=12.0,
+            settled_after_s=3.0,
+            seed=5,
+            runs_per_chunk=200,
+            contact_window_s=(5.0, 10.0),
+            sign=sign,
+        ).values()
+        free = mc.free_maxima_chunk(job, 0)
+        job["thresholds"] = {d: [float(np.quantile(free[d], 0.95))] for d in mc.DETECTORS}
+        out[sign] = free, mc.contact_delays_chunk(job, 0), job
+    (f_r, c_r, j_r), (f_f, c_f, j_f) = out[1], out[-1]
+    assert j_r["sign"] == 1 and j_f["sign"] == -1
+    assert j_f["sigma"] == pytest.approx(j_r["sigma"], rel=0.05)  # the noise is not mirrored
+    for d in mc.DETECTORS:
+        rel = 0.15 if d == "cusum" else 0.05  # the CUSUM's unit σ comes from its own pilot runs
+        assert np.median(f_f[d]) == pytest.approx(np.median(f_r[d]), rel=rel), d
+        rise, fall = np.asarray(c_r[d][0]), np.asarray(c_f[d][0])
+        assert (fall == -1).mean() == pytest.approx((rise == -1).mean(), abs=0.05)  # missed
+        assert np.median(fall[fall >= 0]) == pytest.approx(np.median(rise[rise >= 0]), abs=1)
+        assert (fall >= 0).mean() == pytest.approx((rise >= 0).mean(), abs=0.05) and (
+            fall >= 0
+        ).any()
+    held = {
+        s: mc._simulate(out[s][2], 0, 50, onsets=np.full(50, 6.0)).contact.mean() for s in (1, -1)
+    }
+    assert (
+        held[-1] == pytest.approx(held[1], abs=0.03) and min(held.values()) > 0.02
+    )  # the obstacle follows the sign

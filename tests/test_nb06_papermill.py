@@ -152,29 +152,36 @@ def _reference(kind: str, t: np.ndarray, level: float) -> np.ndarray:
     return lead * level + 4.0 * np.maximum(t - 2.0, 0.0)  # ramp at 4 mV/s
 
 
-def _run_log(kind: str, seed: int, onset: float | None = None, n: int = 120) -> pd.DataFrame:
+def _run_log(
+    kind: str, seed: int, onset: float | None = None, n: int = 120, sign: int = 1
+) -> pd.DataFrame:
+    """One run; ``sign`` −1 is the mirror image (the reading falls as the finger curls)."""
     rng = np.random.default_rng(seed)
     t = H * np.arange(n)
     ref = _reference(kind, t, level=60.0 + 10.0 * rng.uniform())
     e = signal.lfilter(B_S, A_S, ref) + NOISE * rng.standard_normal(n)
     if onset is not None:
         e = e + np.where(t >= onset, 6.0 * (t - onset), 0.0)  # blocked: the error grows at 6 mV/s
-    return pd.DataFrame({"t_s": np.round(t, 6), "ref": ref, "error": e})
+    return pd.DataFrame({"t_s": np.round(t, 6), "ref": sign * ref, "error": sign * e})
 
 
-def _write_finger(folder, with_runs: bool, with_error_runs: bool, with_setup: bool) -> None:
+def _write_finger(
+    folder, with_runs: bool, with_error_runs: bool, with_setup: bool, sign: int = 1
+) -> None:
     folder.mkdir()
     if with_runs:
         logs, meta = [], []
         for i, (kind, task) in enumerate(
             [("sinusoid", "free_motion")] * 3
             + [("ramp", "free_motion")] * 3
-            + [("sinusoid", "poke")]
+            + [("sinusoid", "firm_touch")]
         ):
             name = f"wave{i}_{kind}" if task == "free_motion" else "poke_test"
-            log = _run_log(kind, 100 + i, onset=6.0 if task == "poke" else None)
+            log = _run_log(kind, 100 + i, onset=6.0 if task == "firm_touch" else None, sign=sign)
             log["y"] = log["ref"] - log["error"]
-            log["p_cmd"] = log["p_meas"] = signal.lfilter(NUM_D, DEN_D, log["error"])
+            log["p_cmd"] = log["p_meas"] = signal.lfilter(
+                sign * np.array(NUM_D), DEN_D, log["error"]
+            )
             logs.append(log.assign(run=name, mode="track", touch=0))
             meta.append({"run": name, "task": task, "reference_kind": kind, "seed": 100 + i})
         runs = pd.concat(logs, ignore_index=True)
@@ -189,7 +196,7 @@ def _write_finger(folder, with_runs: bool, with_error_runs: bool, with_setup: bo
                 for _ in range(count):
                     rid = 7 + 3 * len(meta)  # ids of its own, not 0..n−1
                     onset = 5.0 + 0.5 * (rid % 5) if role == "contact" else None
-                    logs.append(_run_log(kind, rid, onset).assign(run=rid))
+                    logs.append(_run_log(kind, rid, onset, sign=sign).assign(run=rid))
                     meta.append({"run": rid, "role": role, "reference_kind": kind, "seed": rid})
         pd.concat(logs, ignore_index=True)[["run", "t_s", "ref", "error"]].to_csv(
             folder / "error_runs.csv", index=False
@@ -203,8 +210,10 @@ def _write_finger(folder, with_runs: bool, with_error_runs: bool, with_setup: bo
                     "units": {"y": "mV", "p": "V"},
                     "h_s": H,
                     "thresholds": {"sinusoid": 9.0, "ramp": 2.0},
-                    "controllers": {"pi": {"num": NUM_D, "den": DEN_D, "h_s": H}},
-                    "extra": {"plant": {"num": NUM_G, "den": DEN_G, "h_s": H}},
+                    "controllers": {
+                        "pi": {"num": [sign * c for c in NUM_D], "den": DEN_D, "h_s": H}
+                    },
+                    "extra": {"plant": {"num": [sign * c for c in NUM_G], "den": DEN_G, "h_s": H}},
                 }
             )
         )
@@ -291,6 +300,39 @@ def test_nb06_on_a_finger_it_never_simulated(tmp_path, files):
             res["threshold_declared"] == {} and res["detectors"] == {}
         )  # nothing declared: no model
         assert figures == ["06_error_histograms.png"]
+
+
+def test_nb06_falling_finger_thresholds_equal_its_rising_mirror(tmp_path):
+    """Mirror images (sign −1: G and D negated, every signal negated, the same noise): the same
+    look-up table, false alarms and residual-detector thresholds, to the CSV's rounding."""
+    res = {}
+    for sign in (1, -1):
+        folder = tmp_path / f"finger_{sign:+d}"
+        _write_finger(folder, with_runs=True, with_error_runs=True, with_setup=True, sign=sign)
+        res[sign] = execute(
+            NB,
+            folder,
+            raw_dir=str(folder),
+            processed_dir=str(folder / "processed"),
+            figures_dir=str(folder / "figures"),
+            settled_after_s=SETTLE,
+            rule_margin=MARGIN,
+            smoke=False,
+        )
+    rise, fall = res[1], res[-1]
+    assert rise["contact_sign"]["sign"] == 1 and fall["contact_sign"]["sign"] == -1
+    tol = {"rel": 1e-6}  # the CSV keeps the default float_format: rounding only
+    for kind in ("sinusoid", "ramp"):
+        assert fall["threshold"][kind] == pytest.approx(rise["threshold"][kind], **tol)
+        for which in ("rule", "max", "declared"):
+            f, r = fall["false_alarm_rate"][kind][which], rise["false_alarm_rate"][kind][which]
+            assert f["per_run"] == pytest.approx(r["per_run"], **tol)
+        for det in ("fixed", "model", "cusum"):
+            f, r = fall["detectors"][kind][det], rise["detectors"][kind][det]
+            assert f["threshold"] == pytest.approx(r["threshold"], **tol)
+            assert f["contact_runs_alarmed"] == r["contact_runs_alarmed"]
+    assert fall["opposite_events"] == rise["opposite_events"]
+    assert [s["value"] for s in fall["summary"][:-1]] == [s["value"] for s in rise["summary"][:-1]]
 
 
 def test_nb06_parameter_typo_stops_naming_it(tmp_path):

@@ -80,16 +80,21 @@ def statistic(error, *, absolute: bool = True, sign: int = 1) -> np.ndarray:
 
 
 def contact_sign_for(
-    setup, processed_dir, *, p=None, y=None, what: str = "the free runs"
-) -> cs.ContactSign:
+    setup, processed_dir, *, p=None, y=None, what: str = "the free runs", required: bool = True
+) -> cs.ContactSign | None:
     """The contact sign of a dataset for a detecting notebook (:func:`kinesthetic.contact_sign.from_chain`):
     setup.json ``contact_sign``, else notebooks 04/01's results in ``processed_dir``, else what
     this notebook's data give — the DC gain of setup.json ``extra.plant`` and/or the static slope
     of ``y`` on the measured pressure ``p`` over free runs (:func:`~kinesthetic.contact_sign.slope_of`;
     contact runs would bias it: a blocked finger's pressure rises while its signal does not).
 
+    Returns:
+        The sign, or None when nothing gives one and not ``required`` (a notebook that needs the
+        sign only to score contacts goes on without it, saying so).
+
     Raises:
-        kinesthetic.contact_sign.SignError: the sources disagree (naming both), or none gives a sign.
+        kinesthetic.contact_sign.SignError: the sources disagree (naming both), or none gives a
+            sign and it is ``required``.
 
     Dissertation: §5.2, §7.4 (the p → y gain whose sign is the contact direction).
     Used in: notebooks/03, 06, 09.
@@ -108,8 +113,10 @@ def contact_sign_for(
         try:
             fallback[f"slope of y on p over {what}"] = cs.slope_of(p, y, what)
         except cs.SignError:
-            if not fallback:
+            if not fallback and required:
                 raise
+    if not fallback and not required:
+        return None
     return cs.from_chain(None, results, fallback)
 
 
