@@ -263,3 +263,8 @@ def test_summary_lines_name_edges_and_opposite_events():
     (line,) = ctk.summary_lines(res, "kΩ")
     assert line["figure"] == "07_fig6_12_drag_edges.png" and "d1" in line["label"]
     assert "front 0.083 m, back 0.144 m" in line["value"] and "14.3 kΩ" in line["value"]
+    edges = [{"object": o, "error_mm": v} for o, v in (("a", 0.0), ("a", 0.0), ("b", -2.5))]
+    res["drag"]["d1"].update(edges=edges, reach_object="a", reach_m={"front": 0.003, "back": 0.004})
+    assert "≤ 2.5 mm" in ctk.summary_lines(res, "kΩ")[0]["value"]  # b's edges: predicted
+    res["drag"]["d1"]["edges"] = edges[:2]  # the calibration object alone: its reach, no error
+    assert "reach front 3.0 mm, back 4.0 mm" in ctk.summary_lines(res, "kΩ")[0]["value"]

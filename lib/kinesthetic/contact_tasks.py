@@ -666,8 +666,15 @@ def summary_lines(results: Mapping, unit: str) -> list[dict]:
         )
         value = f"{len(blocks)} object(s): {value} (base position)"
         if d.get("edges"):
-            worst = max(abs(e["error_mm"]) for e in d["edges"])
-            value += f"; |edge error| ≤ {worst:.1f} mm against the scene truth"
+            ref = d["reach_object"]
+            predicted = [abs(e["error_mm"]) for e in d["edges"] if e["object"] != ref]
+            value += (
+                f"; |edge error| ≤ {max(predicted):.1f} mm against the scene truth (reach "
+                f"calibrated on {ref})"
+                if predicted
+                else f"; base-to-contact reach front {1e3 * d['reach_m']['front']:.1f} mm, back "
+                f"{1e3 * d['reach_m']['back']:.1f} mm (calibrated on {ref}, the only object)"
+            )
         opp = d.get("opposite_events") or []
         if opp:
             value += (

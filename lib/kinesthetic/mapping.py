@@ -593,7 +593,7 @@ def plot_map(
     vmin: float | None = None,
     vmax: float | None = None,
     cmap: str = "viridis",
-    label: str = "tracking error e [mm]",
+    label: str = "contact-direction error sign·e",
     colorbar: bool = True,
 ):
     """Fig. 6.13b/d-style map coloured by the tracking error, with true outlines and centres.
