@@ -290,3 +290,24 @@ def test_a_repeated_time_in_the_second_identification_record_is_named_at_its_fil
     pd.concat([df, second]).to_csv(raw / "identification.csv", index=False)
     with pytest.raises(DataError, match=r"experiment 'prbs2'.*not increasing at data row 101 "):
         load_identification(raw)
+
+
+def test_a_settled_column_is_not_taken_for_an_outlier(tmp_path):
+    from kinesthetic.io._validate import require_no_outliers
+
+    y = np.r_[np.full(20, 40.0), 70.0 + 1e-12 * np.arange(580)]  # a noiseless step, settled
+    zeros = np.r_[np.zeros(560), np.linspace(0.0, 3.0, 40)]  # mostly exactly 0: left alone
+    require_no_outliers(pd.DataFrame({"y": y, "f": zeros}), ["y", "f"], "d.csv")
+    with pytest.raises(DataError, match=r"d\.csv: column 'y' has the value 7e\+13 at data row 600"):
+        require_no_outliers(pd.DataFrame({"y": np.r_[y[:-1], 7e13]}), ["y"], "d.csv")
+
+
+def test_an_input_that_dwells_on_one_level_is_not_taken_for_an_outlier():
+    from kinesthetic.io._validate import require_no_outliers
+
+    p = np.r_[np.full(90, 8.5), np.full(10, 46.5)]  # MAD 0: the other level is not an outlier
+    require_no_outliers(pd.DataFrame({"p_kpa": p}), ["p_kpa"], "d.csv")
+    with pytest.raises(DataError, match=r"column 'p_kpa' has the value 8\.5e\+12 at data row 3"):
+        require_no_outliers(
+            pd.DataFrame({"p_kpa": np.r_[p[:2], 8.5e12, p[3:]]}), ["p_kpa"], "d.csv"
+        )

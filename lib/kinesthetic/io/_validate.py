@@ -15,7 +15,7 @@ import pandas as pd
 REFERENCE_KINDS = ("constant", "ramp", "ramp_hold", "sinusoid", "triangle")
 
 
-OUTLIER_MADS = 1e6  #: a value beyond this many median absolute deviations from its column's median
+OUTLIER_MADS = 1e6  #: a value beyond this many robust scales (MADs) from its column's median
 MAX_DECIMATION = 50  #: largest integer ratio of a log's step to setup.json ``h_s`` (decimated logs)
 
 
@@ -132,14 +132,17 @@ def _numeric(series: pd.Series, path: Path, col: str) -> pd.Series:
 def require_no_outliers(
     df: pd.DataFrame, columns: Iterable[str], path: str | os.PathLike, mads: float = OUTLIER_MADS
 ) -> None:
-    """Refuse a value beyond ``mads`` median absolute deviations from its column's median.
+    """Refuse a value beyond ``mads`` robust scales from its column's median.
 
     Such a value (a typo of the exponent, a logger glitch) would dominate any least-squares fit
-    and make the numerical steps after it meaningless; it is named before the fit. A column whose
-    MAD is 0 (mostly one value) is left alone.
+    and make the numerical steps after it meaningless; it is named before the fit. The robust
+    scale is the median absolute deviation (MAD), or 10⁻³ of the median's size when that is
+    larger (a column that mostly holds one value: a settled output, a PRBS that dwells on one
+    level), so such a value is also over 1000 times the column's typical size; a column whose
+    MAD and median are both 0 is left alone.
 
     Raises:
-        DataError: naming the file, the column, the value, its data row and the robust range.
+        DataError: naming the file, the column, the value, its data row and the robust scale.
     """
     for col in columns:
         if col not in df.columns:
@@ -147,16 +150,17 @@ def require_no_outliers(
         x = df[col].to_numpy(dtype=float)
         med = float(np.median(x))
         mad = float(np.median(np.abs(x - med)))
-        if not mad > 0:
+        scale = max(mad, 1e-3 * abs(med))
+        if not scale > 0:
             continue
-        far = np.abs(x - med) > mads * mad
+        far = np.abs(x - med) > mads * scale
         if far.any():
             row = int(np.flatnonzero(far)[0])
             raise DataError(
                 f"{path}: column {col!r} has the value {x[row]:g} at data row {row + 1}, "
-                f"{abs(x[row] - med) / mad:.3g} median absolute deviations from the column's "
-                f"median {med:g} (MAD {mad:g}; more than {mads:g} is taken for an error: a wrong "
-                "exponent or unit, a logger glitch)"
+                f"{abs(x[row] - med) / scale:.3g} robust scales from the column's median {med:g} "
+                f"(MAD {mad:g}); more than {mads:g} is taken for an error: a wrong exponent or "
+                "unit, a logger glitch"
             )
 
 
