@@ -236,3 +236,29 @@ def test_remove_written_keeps_unlisted_changed_and_linked_entries(tmp_path):
     assert (out / "summary.md").read_text() == "changed" and (out / "user.txt").is_file()
     assert not (out / "processed").exists() and (out / "manifest.json").is_file()
     assert tmp_path.is_dir()  # the link was not followed
+
+
+@pytest.mark.parametrize("error", [RuntimeError("kernel died"), KeyboardInterrupt("signal 15")])
+def test_a_failed_or_interrupted_run_seals_its_partial_into_failed(tmp_path, monkeypatch, error):
+    raw = _dataset(tmp_path / "finger")
+    out = _earlier_output(tmp_path / "out")
+    old_failed = tmp_path / "out.failed"
+    old_failed.mkdir()
+    (old_failed / "my_copy.ipynb").write_text("the user's")  # in an earlier .failed: kept
+    before = _digests(out)
+
+    def fails(source, executed, **kwargs):
+        Path(executed).write_text("{}")  # the executed notebook, as papermill leaves it
+        raise error
+
+    monkeypatch.setattr(execute.pm, "execute_notebook", fails)
+    steps = [chain.Step("01_static_fits_lyapunov", True, "characterization.csv")]
+    run = Prepared(raw, out, steps, {"01_static_fits_lyapunov": {}}, "no setup.json", False)
+    with pytest.raises(execute.RunError, match="01_static_fits_lyapunov (failed|interrupted)"):
+        execute.execute(run, progress=False)
+    assert _digests(out) == before and not (tmp_path / "out.partial").exists()
+    sealed = json.loads((old_failed / "manifest.json").read_text())
+    assert sealed["status"] == ("interrupted" if isinstance(error, KeyboardInterrupt) else "failed")
+    assert set(sealed["outputs"]) == {"notebooks/01_static_fits_lyapunov.ipynb"}
+    (aside,) = tmp_path.glob("out.failed.previous-*")
+    assert (aside / "my_copy.ipynb").read_text() == "the user's"

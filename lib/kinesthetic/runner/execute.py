@@ -304,11 +304,11 @@ def execute(run: Prepared, progress: bool = True, timeout_s: float = 1800) -> Pa
             rec.update(status=status, wall_s=time.perf_counter() - t0, error=what)
             bar.close()
             _seal(partial, run, records, started, status)
-            if failed.exists():
-                manifest.remove_written(failed)
-            kept = failed if not failed.exists() else partial
-            if kept == failed:
-                partial.rename(failed)
+            try:
+                manifest.install(partial, failed)  # an older .failed is moved aside and emptied
+                kept = failed
+            except OSError:
+                kept = partial
             raise RunError(
                 f"notebook {step.name} {status}: {what}\n"
                 f"executed notebook kept: {kept / 'notebooks' / step.path.name}; "
