@@ -12,6 +12,7 @@ import importlib
 import json
 from pathlib import Path
 
+import nbformat
 import pytest
 
 from kinesthetic.__main__ import main
@@ -262,3 +263,23 @@ def test_a_failed_or_interrupted_run_seals_its_partial_into_failed(tmp_path, mon
     assert set(sealed["outputs"]) == {"notebooks/01_static_fits_lyapunov.ipynb"}
     (aside,) = tmp_path.glob("out.failed.previous-*")
     assert (aside / "my_copy.ipynb").read_text() == "the user's"
+
+
+def test_a_results_file_the_summary_cannot_read_ends_in_failed_not_a_partial(tmp_path, monkeypatch):
+    raw = _dataset(tmp_path / "finger")
+    out = _earlier_output(tmp_path / "out")
+    before = _digests(out)
+
+    def writes_bad_results(source, executed, parameters, **kwargs):
+        nbformat.write(nbformat.v4.new_notebook(), executed)
+        Path(parameters["processed_dir"], f"{Path(source).stem}.json").write_text("{not json")
+
+    monkeypatch.setattr(execute.pm, "execute_notebook", writes_bad_results)
+    steps = [chain.Step("01_static_fits_lyapunov", True, "characterization.csv")]
+    run = Prepared(raw, out, steps, {"01_static_fits_lyapunov": {}}, "no setup.json", False)
+    with pytest.raises(execute.RunError, match="summary of the run failed.*JSONDecodeError"):
+        execute.execute(run, progress=False)
+    assert _digests(out) == before and not (tmp_path / "out.partial").exists()
+    sealed = json.loads((tmp_path / "out.failed" / "manifest.json").read_text())
+    assert sealed["status"].startswith("failed: JSONDecodeError")
+    assert not (tmp_path / "out.failed" / "summary.md").exists()

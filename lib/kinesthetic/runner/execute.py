@@ -316,11 +316,20 @@ def execute(run: Prepared, progress: bool = True, timeout_s: float = 1800) -> Pa
             ) from None
         rec.update(status="ok", wall_s=time.perf_counter() - t0)
     bar.close()
-    write_csv(
-        ledger.collect(sorted((partial / "notebooks").glob("*.ipynb")), run=run.dataset.name),
-        partial / "processed" / "ledger.csv",
-    )
-    write_summary(partial, run.dataset, run.setup_line, records, run.reproduction)
+    try:
+        write_csv(
+            ledger.collect(sorted((partial / "notebooks").glob("*.ipynb")), run=run.dataset.name),
+            partial / "processed" / "ledger.csv",
+        )
+        write_summary(partial, run.dataset, run.setup_line, records, run.reproduction)
+    except (Exception, KeyboardInterrupt) as exc:  # e.g. a results file that is not JSON
+        (partial / "summary.md").unlink(missing_ok=True)
+        _seal(partial, run, records, started, f"failed: {type(exc).__name__}: {exc}")
+        manifest.install(partial, failed)
+        raise RunError(
+            f"the ledger or summary of the run failed ({type(exc).__name__}: {exc}); the executed "
+            f"notebooks are kept in {failed}; {run.out} is unchanged"
+        ) from None
     _seal(partial, run, records, started, "complete")
     try:
         aside, left = manifest.install(partial, run.out)
