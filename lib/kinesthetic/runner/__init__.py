@@ -3,8 +3,8 @@
 ``python -m kinesthetic run DATASET_DIR [--out DIR] [-p name value ...]``: :mod:`.chain` decides
 which notebooks the folder allows, :mod:`.parameters` checks every ``-p`` before anything runs,
 :mod:`.execute` runs them with papermill into a partial folder renamed at the end,
-:mod:`.manifest` records versions, commit and input hashes, :mod:`.summary` writes the one-page
-summary.
+:mod:`.manifest` records versions, commit, input hashes and every file the run wrote (the only
+licence to replace or remove anything), :mod:`.summary` writes the one-page summary.
 
 Used in: kinesthetic.__main__, Makefile (``make reproduce``), README ("Run the notebooks on your own finger").
 """
