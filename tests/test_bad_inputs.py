@@ -311,3 +311,21 @@ def test_an_input_that_dwells_on_one_level_is_not_taken_for_an_outlier():
         require_no_outliers(
             pd.DataFrame({"p_kpa": np.r_[p[:2], 8.5e12, p[3:]]}), ["p_kpa"], "d.csv"
         )
+
+
+# item 4: a parameter outside the range a committed notebook declares, through the command
+
+
+def test_the_command_stops_on_a_value_outside_a_declared_range(tmp_path, capsys):
+    from kinesthetic.paths import ROOT
+    from kinesthetic.runner import parameters
+
+    nb03 = ROOT / "notebooks" / "03_touch_detection_curvature_only.ipynb"
+    if "settle_band" not in parameters.ranges(nb03):
+        pytest.skip("notebook 03 declares no range for settle_band")
+    raw = _runs(tmp_path / "f", tasks=("tracking", "firm_touch"))
+    code = main(
+        ["run", str(raw), "--out", str(tmp_path / "o"), "-p", "settle_band", "-2", "--dry-run"]
+    )
+    err = capsys.readouterr().err
+    assert code == 2 and "'settle_band' must be in (0, inf), got -2.0" in err and "03_touch" in err
