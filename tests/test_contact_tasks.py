@@ -218,6 +218,11 @@ def test_controller_slope_and_resolve_sign():
     with pytest.raises(SignError, match="does not vary"):
         ctk.resolve_sign(None, {}, flat, ["d"], {"d": 1.0})
     assert ctk.resolve_sign(-1, {}, flat, ["d"], {"d": 1.0}).source == "setup.json contact_sign"
+    falling_plant = {"num": [0.0, -0.1], "den": [1.0, -0.5]}  # setup.json extra.plant
+    assert ctk.resolve_sign(None, {}, flat, ["d"], {"d": 1.0}, falling_plant).sign == -1
+    f, log = _mirror_logs()[1]  # a rising finger's logs against a falling plant: named, both
+    with pytest.raises(SignError, match="extra.plant.*disagrees|disagrees.*extra.plant"):
+        ctk.resolve_sign(None, {}, _Runs({"d": log}), ["d"], {"d": f.threshold}, falling_plant)
 
 
 def test_detection_threshold_order_and_log_debounce():
@@ -268,3 +273,11 @@ def test_summary_lines_name_edges_and_opposite_events():
     assert "≤ 2.5 mm" in ctk.summary_lines(res, "kΩ")[0]["value"]  # b's edges: predicted
     res["drag"]["d1"]["edges"] = edges[:2]  # the calibration object alone: its reach, no error
     assert "reach front 3.0 mm, back 4.0 mm" in ctk.summary_lines(res, "kΩ")[0]["value"]
+
+
+def test_pairs_with_one_front_and_one_back_per_object():
+    edges = pd.DataFrame({"object": ["a", "b"], "height_m": 0.03, "front_m": [0.1, 0.3]})
+    ev = pd.DataFrame({"edge": ["front", "back", "front", "back"]})
+    assert ctk.pairs_with(ev, edges)
+    assert not ctk.pairs_with(ev.iloc[:2], edges)  # a missed box: reported, not scored
+    assert not ctk.pairs_with(ev.iloc[:3], edges.iloc[:1])

@@ -60,6 +60,7 @@ __all__ = [
     "true_edges",
     "reach_from",
     "edge_event_errors",
+    "pairs_with",
     "detected_blocks",
     "run_threshold",
     "run_scene",
@@ -256,6 +257,17 @@ def _paired(events: pd.DataFrame, edges: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def pairs_with(events: pd.DataFrame, edges: pd.DataFrame) -> bool:
+    """Whether a run's :func:`edge_events` give one front and one back edge per object of
+    ``edges`` (:func:`true_edges`), so that :func:`reach_from` and :func:`edge_event_errors` apply;
+    a missed or an extra block is reported by position, not scored.
+
+    Used in: notebooks/07_contact_tasks.ipynb.
+    """
+    kinds = events["edge"].to_numpy()
+    return int((kinds == "front").sum()) == int((kinds == "back").sum()) == len(edges)
+
+
 def reach_from(events: pd.DataFrame, edges: pd.DataFrame, reference: str) -> dict[str, float]:
     """Base-to-contact reach [m] for front and back edges, read off one reference object.
 
@@ -441,15 +453,18 @@ def resolve_sign(
     runs,
     names: Sequence[str],
     thresholds: Mapping[str, float],
+    plant: Mapping | None = None,
 ) -> ContactSign:
     """The contact sign of a closed-loop dataset: setup.json's, else notebooks 04/01's (their
-    results JSON), else :func:`controller_slope` over ``names``
+    results JSON), else what the dataset gives — the DC gain of setup.json ``extra.plant``
+    (``num``, ``den``) and :func:`controller_slope` over ``names``, which must agree
     (:func:`kinesthetic.contact_sign.from_chain`).
 
     Args:
         declared: ``Setup.contact_sign``.
         results: notebook stem → results dict (``report.read_results``) for 04 and 01.
         runs, names, thresholds: as :func:`controller_slope`.
+        plant: setup.json ``extra.plant`` or None.
     Raises:
         kinesthetic.contact_sign.SignError: declared and derived signs disagree, or nothing gives
             a sign (the message says why the logs gave none).
@@ -458,12 +473,20 @@ def resolve_sign(
     Used in: notebooks/07_contact_tasks.ipynb, notebooks/08_workspace_mapping.ipynb.
     """
     chain = {stem: results.get(stem) for stem in DERIVING_NOTEBOOKS}
+    fallback = {}
+    if plant:
+        fallback["DC gain of setup.json extra.plant"] = float(
+            np.sum(plant["num"]) / np.sum(plant["den"])
+        )
     try:
-        fallback = {SIGN_SOURCE: controller_slope(runs, names, thresholds)}
+        fallback[SIGN_SOURCE] = controller_slope(runs, names, thresholds)
     except SignError:
-        if declared is None and not any((r or {}).get("contact_sign") for r in chain.values()):
+        if (
+            declared is None
+            and not fallback
+            and not any((r or {}).get("contact_sign") for r in chain.values())
+        ):
             raise
-        fallback = None
     return from_chain(declared, chain, fallback)
 
 
