@@ -55,7 +55,7 @@ def test_plot_derivative_is_the_analytic_slope_solid_on_the_monotonic_range():
     markers = ax.get_lines()[2]
     assert list(markers.get_xdata()) == [80.0, 0.0] and list(markers.get_ydata()) == [-0.6, 1.0]
     never = plot_derivative(Fit.poly([-1.0, 0.0]), 0.0, 5.0)
-    assert never.get_lines()[0].get_label().endswith("(never > 0)")
+    assert never.get_lines()[0].get_label().endswith("(never monotonic)")
 
 
 def test_plot_lyapunov_draws_v_and_its_derivative():

@@ -30,6 +30,7 @@ def plot_fit(
     level: float = 0.95,
     published: Fit | None = None,
     title: str = "",
+    unit: str = "kΩ",
 ) -> Axes:
     """Samples ΔR(p), the fitted curve with its confidence band, and optionally the published curve.
 
@@ -39,6 +40,7 @@ def plot_fit(
         level: confidence level of the band of the mean curve.
         published: the dissertation's relation, drawn dashed.
         title: axes title.
+        unit: the signal's unit (setup.json ``units``; the dissertation's kΩ by default).
 
     Dissertation: Fig. 4.4–4.6, Fig. 5.4, Fig. S3.
     Used in: notebooks/01_static_fits_lyapunov.ipynb.
@@ -52,7 +54,7 @@ def plot_fit(
     ax.plot(grid, fit(grid), color="C1", label=f"fit: {name}, R² = {fit.r2:.4f}")
     if published is not None:
         ax.plot(grid, published(grid), "k--", lw=1, label="dissertation")
-    ax.set(xlabel="pressure p (kPa)", ylabel="ΔR (kΩ)", title=title)
+    ax.set(xlabel="pressure p (kPa)", ylabel=f"ΔR ({unit})", title=title)
     ax.legend(loc="upper left")
     return ax
 
@@ -66,8 +68,10 @@ def plot_derivative(
     bounds: dict | None = None,
     monotonic: tuple[float, float] | None = None,
     label: str = "",
+    unit: str = "kΩ",
 ) -> Axes:
-    """dΔR/dp over [p_min, p_max]: solid on the monotonic interval, dotted elsewhere; bounds as markers.
+    """dΔR/dp over [p_min, p_max]: solid on the monotonic interval (rising or falling, as the
+    sensor's sign), dotted elsewhere; bounds as markers; ``unit`` the signal's unit.
 
     Dissertation: §4.3 Eq. (4.8), §5.2.3 Eq. (5.3).
     Used in: notebooks/01_static_fits_lyapunov.ipynb.
@@ -81,7 +85,7 @@ def plot_derivative(
             inside, fit.derivative(inside), color=line.get_color(), lw=2, label=label or "dΔR/dp"
         )
     else:
-        line.set_label(f"{label or 'dΔR/dp'} (never > 0)")
+        line.set_label(f"{label or 'dΔR/dp'} (never monotonic)")
     if bounds is not None:
         ax.plot(
             [bounds["p_at_min"], bounds["p_at_max"]],
@@ -91,12 +95,12 @@ def plot_derivative(
             ms=4,
         )
     ax.axhline(0, color="k", lw=0.6)
-    ax.set(xlabel="pressure p (kPa)", ylabel="dΔR/dp (kΩ/kPa)")
+    ax.set(xlabel="pressure p (kPa)", ylabel=f"dΔR/dp ({unit}/kPa)")
     return ax
 
 
 def plot_lyapunov(
-    run: pd.DataFrame, axes: tuple[Axes, Axes] | None = None, *, label: str = ""
+    run: pd.DataFrame, axes: tuple[Axes, Axes] | None = None, *, label: str = "", unit: str = "kΩ"
 ) -> tuple[Axes, Axes]:
     """V(t) and dV/dt(t) of an I-only run from :func:`kinesthetic.lyapunov.lyapunov_i_control`.
 
@@ -107,10 +111,10 @@ def plot_lyapunov(
         axes = tuple(plt.subplots(1, 2, figsize=(9, 3.2))[1])
     ax_v, ax_d = axes
     ax_v.plot(run["t_s"], run["V"], label=label)
-    ax_v.set(xlabel="t (s)", ylabel="V = ½(ΔR − ΔR_ref)² (kΩ²)")
-    ax_v.set_yscale("symlog", linthresh=1e-3)  # log above 1e-3 kΩ², linear below (V reaches 0)
+    ax_v.set(xlabel="t (s)", ylabel=f"V = ½(ΔR − ΔR_ref)² ({unit}²)")
+    ax_v.set_yscale("symlog", linthresh=1e-3)  # log above 1e-3, linear below (V reaches 0)
     ax_d.plot(run["t_s"], run["dV_dt"], label=label)
     ax_d.axhline(0, color="k", lw=0.6)
-    ax_d.set(xlabel="t (s)", ylabel="dV/dt (kΩ²/s)")
+    ax_d.set(xlabel="t (s)", ylabel=f"dV/dt ({unit}²/s)")
     ax_d.set_yscale("symlog", linthresh=1e-3)
     return ax_v, ax_d
