@@ -4,11 +4,14 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import papermill as pm
 import pytest
 from scipy import stats
 
+from kinesthetic import montecarlo as mc
 from kinesthetic.controllers import DiscreteController, to_entry
+from kinesthetic.io import load_setup
 from kinesthetic.paths import ROOT
 from kinesthetic.runner import ledger
 
@@ -35,10 +38,14 @@ def finger_setup() -> dict:
     }
 
 
-def run(tmp_path, setup: dict, **extra):
-    raw = tmp_path / "my_finger"
+def _write(raw, setup: dict):
     raw.mkdir(exist_ok=True)
     (raw / "setup.json").write_text(json.dumps(setup))
+    return raw
+
+
+def run(tmp_path, setup: dict, **extra):
+    raw = _write(tmp_path / "my_finger", setup)
     parameters = {
         "raw_dir": str(raw),
         "processed_dir": str(tmp_path / "processed"),
@@ -112,3 +119,40 @@ def test_a_setup_without_the_finger_model_names_what_is_missing(tmp_path):
 def test_a_parameter_typo_stops_the_notebook(tmp_path):
     with pytest.raises(pm.PapermillExecutionError, match="unknown parameter 'runz'"):
         run(tmp_path, finger_setup(), runz=10)
+
+
+def test_monte_carlo_on_a_falling_finger(tmp_path):
+    """The mirror image of finger_setup (plant, controller and references negated): the sign comes
+    from the declared plant's DC gain; its declared threshold alarms on as many free runs as on the
+    rising finger's (simulated here by the library, within 3 binomial σ); the mirrored obstacles are
+    detected; the summary states the thresholds."""
+    setup = finger_setup()
+    setup["extra"]["plant"]["num"] = [-0.8]
+    pi = setup["controllers"]["pi"]
+    pi["num"] = [-c for c in pi["num"]]
+    ref = setup["references"]["sinusoid"]
+    ref["low"], ref["high"] = -ref["low"], -ref["high"]
+    res = run(tmp_path, setup, operating_points=4, fingers=2)
+    assert res["contact_sign"] == {"sign": -1, "source": "DC gain of setup.json extra.plant"}
+    assert res["unit_y"] == "mV"
+    fa = res["false_alarm_rate"]["sinusoid"]
+    (rising,) = mc.jobs_from_setup(  # the rising mirror's free runs, as the notebook simulates them
+        load_setup(_write(tmp_path / "rising", finger_setup())),
+        duration_s=12.0,
+        settled_after_s=3.0,
+        seed=9,
+        runs_per_chunk=150,
+        sign=1,
+    ).values()
+    alarms = sum(
+        int((np.asarray(mc.free_maxima_chunk(rising, c)["fixed"]) > T_SINE).sum()) for c in (0, 1)
+    )
+    p = alarms / 300
+    assert fa["runs"] == 300 and abs(fa["alarms"] - alarms) <= 3 * np.sqrt(2 * 300 * p * (1 - p))
+    fixed = [c for c in res["operating_curves"] if c["detector"] == "fixed"]
+    assert (
+        len(fixed) == 4 and fixed[-1]["missed"] < fixed[0]["missed"] < 1
+    )  # detected, more at α = 0.3
+    labels = [s["label"] for s in res["summary"]]
+    assert labels[0] == "declared threshold, sinusoid reference"
+    assert "threshold for a per-run rate 0.001, sinusoid reference" in labels
