@@ -329,3 +329,16 @@ def test_the_command_stops_on_a_value_outside_a_declared_range(tmp_path, capsys)
     )
     err = capsys.readouterr().err
     assert code == 2 and "'settle_band' must be in (0, inf), got -2.0" in err and "03_touch" in err
+
+
+def test_a_run_is_compared_with_the_h_s_of_the_controller_it_names(tmp_path):
+    raw = _runs(tmp_path / "f", h=0.2)
+    meta = pd.read_csv(raw / "runs_meta.csv").assign(controller=["slow", "fast"])
+    meta.to_csv(raw / "runs_meta.csv", index=False)
+    pi = {"num": [0.3, -0.2], "den": [1.0, -1.0]}
+    _setup(raw, h_s=0.2, controllers={"slow": {**pi, "h_s": 0.2}, "fast": {**pi, "h_s": 0.15}})
+    with pytest.raises(
+        DataError,
+        match=r"run 'r2'.*0\.2 s but setup\.json declares controller 'fast' h_s = 0\.15 s",
+    ):
+        load_runs(raw)

@@ -18,6 +18,7 @@ import pandas as pd
 
 from kinesthetic.conditioning import check_time_units
 from kinesthetic.io._validate import DataError, require_step, require_uniform_time
+from kinesthetic.io.setup import Setup
 from kinesthetic.io.tasks import ALIASES
 
 TRUE_TEXT = frozenset({"1", "true", "True", "TRUE", "1.0"})
@@ -93,11 +94,12 @@ def check_runs(
     meta: pd.DataFrame,
     s_path: Path,
     m_path: Path,
-    h_s: float | None = None,
+    setup: Setup | None = None,
 ) -> None:
     """One meta row per run, the same runs in both files, uniform increasing t_s within each run,
-    in seconds (:func:`kinesthetic.conditioning.check_time_units`) and, when setup.json declares
-    ``h_s``, at that step or a whole multiple of it. Errors name the file's data rows."""
+    in seconds (:func:`kinesthetic.conditioning.check_time_units`) and, when ``setup`` declares
+    a sample time — the ``h_s`` of the controller a run's ``controller`` column names, else the
+    top-level ``h_s`` —, at that step or a whole multiple of it. Errors name the file's data rows."""
 
     def name(run) -> str:
         return repr(run) if isinstance(run, str) else str(int(run))
@@ -114,6 +116,11 @@ def check_runs(
         raise DataError(
             f"{m_path}: run {name(sorted(runs_m - runs_s)[0])} has no samples in {s_path.name}"
         )
+    controller_of = (
+        dict(zip(meta["run"], meta["controller"].astype(str), strict=True))
+        if "controller" in meta.columns
+        else {}
+    )
     for run, grp in samples.groupby("run", sort=False):
         where = f"{s_path} (run {name(run)})"
         t = grp["t_s"].to_numpy()
@@ -121,4 +128,9 @@ def check_runs(
             check_time_units(t, f"{where}: column 't_s'")
         except ValueError as exc:
             raise DataError(str(exc)) from None
-        require_step(require_uniform_time(t, where, rows=grp.index.to_numpy() + 1), h_s, where)
+        h = require_uniform_time(t, where, rows=grp.index.to_numpy() + 1)
+        if setup is not None:
+            label = controller_of.get(run, "")
+            declared = setup.controllers.get(label, {}).get("h_s", setup.h_s)
+            source = f"controller {label!r} h_s" if label in setup.controllers else "h_s"
+            require_step(h, declared, where, source)

@@ -164,8 +164,9 @@ def require_no_outliers(
             )
 
 
-def require_step(h: float, h_s: float | None, where: str) -> None:
-    """Compare a log's sample step ``h`` with the ``h_s`` its setup.json declares.
+def require_step(h: float, h_s: float | None, where: str, source: str = "h_s") -> None:
+    """Compare a log's sample step ``h`` with the ``h_s`` its setup.json declares (``source``:
+    which one, for the message).
 
     The step must be ``h_s`` or an integer multiple of it up to :data:`MAX_DECIMATION` (a log
     that keeps every k-th sample), within 1 %.
@@ -186,7 +187,7 @@ def require_step(h: float, h_s: float | None, where: str) -> None:
     )
     raise DataError(
         f"{where}: column 't_s' has the sample step {h:.6g} s but setup.json declares "
-        f"h_s = {h_s:g} s (expected h_s or a whole multiple of it up to {MAX_DECIMATION}){hint}"
+        f"{source} = {h_s:g} s (expected it or a whole multiple of it up to {MAX_DECIMATION}){hint}"
     )
 
 

@@ -70,9 +70,9 @@ def load_error_runs(raw_dir: str | os.PathLike) -> ErrorRuns:
         DataError: missing/misspelled column, NaN, a non-integer run id, an unknown role or
             reference kind, a non-numeric contact_onset_s, runs without meta (or meta without
             samples), non-increasing or irregular t_s within a run (at the file's data row), t_s
-            in milliseconds or at a step other than setup.json ``h_s`` (or a whole multiple), a
-            value of ref or error far outside its column's robust range, a file that is empty or
-            not UTF-8.
+            in milliseconds or at a step other than setup.json ``h_s`` or the run's controller's
+            (or a whole multiple), a value of ref or error far outside its column's robust range,
+            a file that is empty or not UTF-8.
 
     Dissertation: §6.4.2, §7.5.2.
     Used in: notebooks/06_error_distributions_thresholds.ipynb.
@@ -95,6 +95,6 @@ def load_error_runs(raw_dir: str | os.PathLike) -> ErrorRuns:
     require_choice(meta, "reference_kind", list(REFERENCE_KINDS), m_path)
     if "contact_onset_s" in meta.columns:
         numeric_or_empty(meta, "contact_onset_s", m_path, "a time in s, or empty for free runs")
-    check_runs(samples, meta, s_path, m_path, load_setup(folder).h_s)
+    check_runs(samples, meta, s_path, m_path, load_setup(folder))
     require_no_outliers(samples, ["ref", "error"], s_path)
     return ErrorRuns(samples=samples, meta=meta.set_index("run", drop=False))

@@ -117,8 +117,9 @@ def load_runs(raw_dir: str | os.PathLike) -> RunSet:
             pressure-column namings, an unknown reference kind, a run without meta (or meta
             without samples), duplicate meta rows, non-increasing or irregular t_s within a run
             (at the file's data row), t_s in milliseconds or at a step other than setup.json
-            ``h_s`` (or a whole multiple), a value of ref, y, error or the pressures far outside
-            its column's robust range, error ≠ ref − y, a file that is empty or not UTF-8.
+            ``h_s`` or the run's controller's (or a whole multiple), a value of ref, y, error or
+            the pressures far outside its column's robust range, error ≠ ref − y, a file that is
+            empty or not UTF-8.
 
     Used in: notebooks/03_touch_detection_curvature_only.ipynb,
     notebooks/06_error_distributions_thresholds.ipynb, notebooks/07_contact_tasks.ipynb,
@@ -152,7 +153,7 @@ def load_runs(raw_dir: str | os.PathLike) -> RunSet:
     require_choice(meta, "reference_kind", list(REFERENCE_KINDS), m_path)
     meta["task_logged"] = meta["task"]
     meta["task"] = _canonical_tasks(meta["task"], m_path)
-    check_runs(samples, meta, s_path, m_path, load_setup(folder).h_s)
+    check_runs(samples, meta, s_path, m_path, load_setup(folder))
     require_no_outliers(samples, ["ref", "y", "error", *_PRESSURE[unit]], s_path)
     scale = np.maximum(1.0, np.maximum(samples["ref"].abs(), samples["y"].abs()))
     off = np.abs(samples["error"] - (samples["ref"] - samples["y"])) > 1e-4 * scale
