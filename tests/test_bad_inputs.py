@@ -342,3 +342,17 @@ def test_a_run_is_compared_with_the_h_s_of_the_controller_it_names(tmp_path):
         match=r"run 'r2'.*0\.2 s but setup\.json declares controller 'fast' h_s = 0\.15 s",
     ):
         load_runs(raw)
+
+
+def test_confidence_1_5_is_refused_before_any_notebook_runs(tmp_path, capsys):
+    from kinesthetic.paths import ROOT
+    from kinesthetic.runner import parameters
+
+    nb04 = ROOT / "notebooks" / "04_arx_identification.ipynb"
+    if "confidence" not in parameters.ranges(nb04):
+        pytest.skip("notebook 04 declares no range for confidence")
+    raw = _identification(tmp_path / "f")
+    code = main(["run", str(raw), "--out", str(tmp_path / "o"), "-p", "confidence", "1.5"])
+    err = capsys.readouterr().err
+    assert code == 2 and "'confidence' must be in (0, 1), got 1.5" in err
+    assert not (tmp_path / "o").exists() and not (tmp_path / "o.partial").exists()
