@@ -271,6 +271,8 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     finally:
         signal.signal(signal.SIGTERM, previous)
+    page = (out / "summary.md").read_text(encoding="utf-8")
+    print(page.split("## Answers\n\n", 1)[-1].split("\n\n", 1)[0])  # the page's answers
     print(f"done: {out / 'summary.md'}")
     return 0
 
