@@ -140,3 +140,13 @@ def test_an_unknown_task_is_named_with_the_accepted_ones(tmp_path):
         DataError, match=r"data row 1, column 'task'.*'draging'.*'drag'.*'touch_firm'"
     ):
         load_runs(tmp_path)
+
+
+def test_a_log_without_an_onboard_flag_loads_as_no_detections(tmp_path):
+    samples, meta = _tiny()
+    _write(tmp_path, samples.drop(columns="touch"), meta)
+    rs = load_runs(tmp_path)
+    assert not rs.has_touch_flag
+    assert not rs.samples["touch"].any()
+    _write(tmp_path, samples, meta)
+    assert load_runs(tmp_path).has_touch_flag

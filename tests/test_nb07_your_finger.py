@@ -231,7 +231,7 @@ BOX = (0.080, 0.140)  # generated_finger's box, x extent along the drag [m]; con
 
 def generated(folder, sign: int, touch: bool):
     """tests/generated_finger.py's finger of ``sign`` (drag and raster runs, box truth); without
-    on-board detections the touch column is all false (io.load_runs requires the column)."""
+    on-board detections the log has no touch column."""
     write_generated(
         folder,
         GeneratedFinger(sign=sign, nk=3),
@@ -241,10 +241,6 @@ def generated(folder, sign: int, touch: bool):
         touch=touch,
         truth=True,
     )
-    if not touch:
-        runs = pd.read_csv(folder / "runs.csv")
-        runs.insert(runs.columns.get_loc("mode") + 1, "touch", 0)
-        runs.to_csv(folder / "runs.csv", index=False)
     return folder
 
 
@@ -301,6 +297,6 @@ def test_nb07_mirror_same_edges_and_the_touch_flag_compared(mirror):
     assert flagged["agreement_with_touch"]["drag_1"]["agree"] is True
     assert flagged["agreement_with_touch"]["drag_1"]["sample_fraction"] == pytest.approx(1.0)
     assert flagged["runs_disagreeing_with_touch"] == []
-    unflagged = mirror[1]["detection"]  # an all-false flag: edges all the same, the runs named
-    assert unflagged["agreement_with_touch"]["drag_1"]["onboard_events"] == 0
-    assert unflagged["runs_disagreeing_with_touch"] == ["drag_1"]
+    unflagged = mirror[1]  # no touch column: the same edges, no agreement to report
+    assert unflagged["detection"]["agreement_with_touch"] is None
+    assert unflagged["drag"]["drag_1"]["agreement_with_touch"] is None

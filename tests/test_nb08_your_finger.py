@@ -25,7 +25,7 @@ import pandas as pd
 import papermill as pm
 import pytest
 
-from generated_finger import PASS_Y, GeneratedFinger
+from generated_finger import GeneratedFinger
 from generated_finger import write_dataset as write_generated
 from kinesthetic.paths import ROOT
 from notebook_run import execute
@@ -166,10 +166,6 @@ def mirror(tmp_path_factory):
         raw = tmp / "raw"
         finger = GeneratedFinger(sign=sign, nk=3)
         write_generated(raw, finger, identification=False, raster=True, touch=touch, truth=True)
-        if not touch:  # no on-board detections: an all-false flag (io.load_runs needs the column)
-            runs = pd.read_csv(raw / "runs.csv")
-            runs.insert(runs.columns.get_loc("mode") + 1, "touch", 0)
-            runs.to_csv(raw / "runs.csv", index=False)
         out[sign] = execute(
             NB,
             tmp,
@@ -211,6 +207,4 @@ def test_nb08_mirror_same_footprint_and_the_touch_flag_compared(mirror):
         assert a[k] == pytest.approx(b[k], abs=GEN_STEP)
     flagged = mirror[1]["agreement_with_touch"]
     assert flagged["passes_disagreeing"] == [] and flagged["sample_fraction"] == pytest.approx(1.0)
-    unflagged = mirror[-1]["agreement_with_touch"]  # all-false flag: the passes over the box named
-    over = [f"pass_{k:02d}" for k, y in enumerate(PASS_Y) if GEN_BOX[2] <= y <= GEN_BOX[3]]
-    assert unflagged["passes_disagreeing"] == over and len(over) == 7
+    assert mirror[-1]["agreement_with_touch"] is None  # no touch column: nothing to compare

@@ -2,8 +2,10 @@
 
 ``runs.csv`` columns (the log of :func:`kinesthetic.loop.run_loop` plus ``run``):
     run (text), t_s (s), ref, y, error (= ref − y, sensor unit), p_cmd_kpa and p_meas_kpa —
-    or p_cmd and p_meas for a dimensionless input —, mode (text), touch (0/1 or True/False);
-    optional contact_truth (0/1: ground truth, only a simulator or a force sensor knows it),
+    or p_cmd and p_meas for a dimensionless input —, mode (text); optional touch (0/1 or
+    True/False: the on-board detector's flag; absent: the logger had none, read as all False
+    with ``RunSet.has_touch_flag`` False), contact_truth (0/1: ground truth, only a simulator
+    or a force sensor knows it),
     contact_force_n (N), x_m, y_m, z_m (m), roll_rad (rad), and any further columns
     (e.g. contact_sensor_kohm).
 ``runs_meta.csv`` columns: run, task (:mod:`kinesthetic.io.tasks`: read in its canonical name,
@@ -47,9 +49,9 @@ _SAMPLES_REQUIRED = {
     "y": "number",
     "error": "number",
     "mode": "text",
-    "touch": "text",
 }
 _SAMPLES_OPTIONAL = {
+    "touch": "text",
     "contact_truth": "text",
     "contact_force_n": "number",
     "x_m": "number",
@@ -89,9 +91,11 @@ class RunSet(RunTable):
         samples: all rows of runs.csv (touch and, when present, contact_truth as bool).
         meta: runs_meta.csv, one row per run, indexed by ``run``.
         pressure_unit: "kpa" or "" (from the pressure column names).
+        has_touch_flag: the log has an on-board ``touch`` column (else ``touch`` is all False).
     """
 
     pressure_unit: str
+    has_touch_flag: bool = True
 
     @property
     def p_cmd(self) -> str:
@@ -147,6 +151,9 @@ def load_runs(raw_dir: str | os.PathLike) -> RunSet:
     for col in ("touch", "contact_truth"):
         if col in samples.columns:
             samples[col] = parse_bool(samples, col, s_path)
+    has_touch_flag = "touch" in samples.columns
+    if not has_touch_flag:
+        samples["touch"] = False
     for col in _META_NUMERIC_OR_EMPTY:
         if col in meta.columns:
             numeric_or_empty(meta, col, m_path, "a number, or empty when not applicable")
@@ -160,4 +167,9 @@ def load_runs(raw_dir: str | os.PathLike) -> RunSet:
     if off.any():
         row = int(np.flatnonzero(off.to_numpy())[0])
         raise DataError(f"{s_path}: column 'error' is not ref − y at data row {row + 1}")
-    return RunSet(samples=samples, meta=meta.set_index("run", drop=False), pressure_unit=unit)
+    return RunSet(
+        samples=samples,
+        meta=meta.set_index("run", drop=False),
+        pressure_unit=unit,
+        has_touch_flag=has_touch_flag,
+    )
