@@ -82,11 +82,13 @@ def statistic(error, *, absolute: bool = True, sign: int = 1) -> np.ndarray:
 def contact_sign_for(
     setup, processed_dir, *, p=None, y=None, what: str = "the free runs", required: bool = True
 ) -> cs.ContactSign | None:
-    """The contact sign of a dataset for a detecting notebook (:func:`kinesthetic.contact_sign.from_chain`):
-    setup.json ``contact_sign``, else notebooks 04/01's results in ``processed_dir``, else what
-    this notebook's data give — the DC gain of setup.json ``extra.plant`` and/or the static slope
-    of ``y`` on the measured pressure ``p`` over free runs (:func:`~kinesthetic.contact_sign.slope_of`;
-    contact runs would bias it: a blocked finger's pressure rises while its signal does not).
+    """The contact sign of a dataset for a detecting notebook (``contact_sign.from_chain``).
+
+    setup.json ``contact_sign`` (checked against what the data give), else notebooks 04/01's
+    results in ``processed_dir``, else what this notebook's data give: the DC gain of setup.json
+    ``extra.plant`` and/or the static slope of ``y`` on the measured pressure ``p`` over free runs
+    (:func:`~kinesthetic.contact_sign.slope_of`; contact runs would bias it: a blocked finger's
+    pressure rises while its signal does not).
 
     Returns:
         The sign, or None when nothing gives one and not ``required`` (a notebook that needs the
@@ -100,10 +102,9 @@ def contact_sign_for(
     Used in: notebooks/03, 06, 09.
     """
     results = {stem: read_results(processed_dir, stem) for stem in cs.DERIVING_NOTEBOOKS}
-    if setup.contact_sign is not None or any(
+    known = setup.contact_sign is not None or any(
         (r or {}).get(cs.RESULTS_KEY) for r in results.values()
-    ):
-        return cs.from_chain(setup.contact_sign, results)
+    )
     fallback = {}
     plant = setup.extra.get("plant")
     if plant:
@@ -113,11 +114,11 @@ def contact_sign_for(
         try:
             fallback[f"slope of y on p over {what}"] = cs.slope_of(p, y, what)
         except cs.SignError:
-            if not fallback and required:
+            if not (fallback or known) and required:
                 raise
-    if not fallback and not required:
+    if not (fallback or known or required):
         return None
-    return cs.from_chain(None, results, fallback)
+    return cs.from_chain(setup.contact_sign, results, fallback)
 
 
 @dataclass(frozen=True)
