@@ -55,6 +55,7 @@ def run(tmp_path_factory):
             "paper_model": "none",
             "ch6_raw_dir": str(CH6_RAW),
             "offsets": "none",
+            "ch6_offsets": "none",
         },
     )  # the system has no offset (removing means costs ~3 fit points here)
     return tmp, json.loads((tmp / "processed" / "04_arx_identification.json").read_text())
@@ -240,7 +241,8 @@ def test_single_step_input_gets_an_unusable_verdict_not_a_model_silently(tmp_pat
     m = res["models"]["step"]
     assert m["verdict"] == "unusable" and m["selection_used"] == "rule"
     assert any("1 switches" in r for r in m["verdict_reasons"])
-    assert len(m["param_cov"]) == len(m["param_std"]) and m["offsets"]["method"] == "mean"
+    assert len(m["param_cov"]) == len(m["param_std"]) and m["offsets"]["method"] == "intercept"
+    assert m["intercept"]["estimated"] and m["intercept"]["std"] > 0  # the default: with θ
 
 
 # ---- the realistic finger: the validation-selected model against an independent grid search ------------------
