@@ -1,6 +1,6 @@
 """Notebook 03 on a finger unlike the dissertation's (issue 21): 06/07-style task names
 (free_motion, light_touch, firm_touch), a sensor read in V whose reading *falls* as the finger
-curls, no on-board detections (the touch column stays 0), no declared contact sign. Its own small
+curls, no on-board detector (no touch column), no declared contact sign. Its own small
 generator (a first-order finger under a PI whose gain has the finger's sign); the truth is
 computed here from the logs and from the finger's rising mirror image."""
 
@@ -56,8 +56,7 @@ def _simulate(sign: int, seed: int, n: int, wall: bool) -> pd.DataFrame:
                 "p_cmd_kpa": u,
                 "p_meas_kpa": p_meas,
                 "mode": "track",
-                "touch": 0,
-            }
+            }  # no touch column: the logger has no on-board detector
         )
         free = a * c + (1 - a) * K * p_meas
         c = free if not wall or free <= WALL else WALL + 0.5 * (free - WALL)
