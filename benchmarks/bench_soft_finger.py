@@ -1,0 +1,132 @@
+"""Speed of the Ch. 7 soft finger in MuJoCo (not a test): simulated seconds per wall second.
+
+Prints, best of 3 (one process, one core), in the same run:
+  1. pressed: the finger at 38 kPa (§7.6) pressed on the middle box of ``boxes_gap_0mm``,
+     60 s simulated through ``SoftFinger.step``, and the raw ``mujoco.mj_step`` from the same
+     state over the same number of physics steps, so that the wrapper's share is seen;
+  2. dragged: the arm sweeping the finger at 0.01 m/s along +x over the three boxes (§7.6),
+     timing only the samples whose touch sensors report contact.
+Target (issue 24): ≥ 100× real time in contact on this 2-core machine.
+
+Run: ``.venv/bin/python benchmarks/bench_soft_finger.py``.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+
+import mujoco
+
+from kinesthetic.plants.soft_finger import MUJOCO_VERSION, SoftFinger
+
+P_KPA = 38.0  # §7.6: the edge experiments' inflation
+PRESS_BASE = (0.22, 0.0, 0.09)  # over the 49.3 mm box, low enough to press on it
+DRAG_Z = 0.09
+SECONDS = 60.0
+
+
+def _pressed_finger() -> SoftFinger:
+    f = SoftFinger("boxes_gap_0mm")
+    f.set_base(*PRESS_BASE)
+    f.reset()
+    for _ in range(20):
+        f.step(P_KPA)
+    if not f.truth["contact"]:
+        raise RuntimeError("bench_soft_finger: the finger does not touch the box; check PRESS_BASE")
+    return f
+
+
+def pressed() -> dict[str, float]:
+    """Samples through the wrapper, then raw mj_step over as many physics steps."""
+    f = _pressed_finger()
+    n = round(SECONDS / f.dt)
+    in_contact = 0
+    t0, c0 = time.perf_counter(), time.process_time()
+    for _ in range(n):
+        f.step(P_KPA)
+        in_contact += f.truth["contact"]
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    m, d = f.model, f.data
+    t0, c0 = time.perf_counter(), time.process_time()
+    for _ in range(n):
+        mujoco.mj_step(m, d, nstep=round(f.dt / f.physics.timestep_s))
+    raw_wall, raw_cpu = time.perf_counter() - t0, time.process_time() - c0
+    steps = n * round(f.dt / f.physics.timestep_s)
+    return {
+        "wall": wall,
+        "cpu": cpu,
+        "raw_wall": raw_wall,
+        "raw_cpu": raw_cpu,
+        "steps": steps,
+        "contact": in_contact / n,
+    }
+
+
+def dragged() -> dict[str, float]:
+    """The contact samples of a 0.01 m/s sweep over the three boxes."""
+    f = SoftFinger("boxes_gap_0mm")
+    f.set_base(0.0, 0.0, DRAG_Z)
+    f.reset()
+    for _ in range(20):
+        f.step(P_KPA)
+    f.set_base(0.45, 0.0, DRAG_Z)
+    wall = cpu = 0.0
+    n_contact = 0
+    for _ in range(round(46.0 / f.dt)):
+        t0, c0 = time.perf_counter(), time.process_time()
+        f.step(P_KPA)
+        dw, dc = time.perf_counter() - t0, time.process_time() - c0
+        if f.truth["contact"]:
+            wall, cpu, n_contact = wall + dw, cpu + dc, n_contact + 1
+    return {
+        "wall": wall,
+        "cpu": cpu,
+        "steps": n_contact * round(f.dt / f.physics.timestep_s),
+        "sim": n_contact * f.dt,
+    }
+
+
+def main() -> None:
+    f = SoftFinger()
+    nstep = round(f.dt / f.physics.timestep_s)
+    print(
+        f"MuJoCo {MUJOCO_VERSION}, {f.physics.n_segments} segments, physics step "
+        f"{f.physics.timestep_s * 1e3:g} ms, sample {f.dt:g} s ({nstep} steps); best of 3; "
+        f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores"
+    )
+    print(
+        "(wall = elapsed time, cpu = this process's CPU time; they differ when other work shares the CPU)"
+    )
+    runs = [pressed() for _ in range(3)]
+    best = min(runs, key=lambda r: r["wall"])
+    best_raw = min(runs, key=lambda r: r["raw_wall"])
+    best_cpu = min(r["cpu"] for r in runs)
+    best_raw_cpu = min(r["raw_cpu"] for r in runs)
+    steps = best["steps"]
+    print(
+        f"pressed on a box ({SECONDS:g} s simulated, {100 * best['contact']:.0f} % of samples in contact):"
+    )
+    print(
+        f"  SoftFinger.step: {steps / best['wall']:8.0f} steps/s = {SECONDS / best['wall']:5.0f}× real time "
+        f"(cpu {SECONDS / best_cpu:5.0f}×)"
+    )
+    raw = best_raw["raw_wall"]
+    print(
+        f"  raw mj_step:     {steps / raw:8.0f} steps/s = {SECONDS / raw:5.0f}× real time "
+        f"(cpu {SECONDS / best_raw_cpu:5.0f}×)"
+    )
+    print(
+        f"  wrapper's share of the wall time: {100 * (1 - best_raw['raw_wall'] / best['wall']):.0f} %"
+    )
+    drags = [dragged() for _ in range(3)]
+    d = min(drags, key=lambda r: r["wall"] / max(r["sim"], 1e-9))
+    dc = min(r["cpu"] / max(r["sim"], 1e-9) for r in drags)
+    print(
+        f"dragged over the boxes at 0.01 m/s ({d['sim']:.1f} s in contact): "
+        f"{d['steps'] / d['wall']:8.0f} steps/s = {d['sim'] / d['wall']:5.0f}× real time (cpu {1 / dc:5.0f}×)"
+    )
+
+
+if __name__ == "__main__":
+    main()
