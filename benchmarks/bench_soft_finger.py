@@ -4,7 +4,10 @@ Prints, best of 3 (one process, one core), in the same run:
   1. pressed: the finger at 38 kPa (§7.6) pressed on the middle box of ``boxes_gap_0mm``,
      60 s simulated through ``SoftFinger.step``, and the raw ``mujoco.mj_step`` from the same
      state over the same number of physics steps, so that the wrapper's share is seen;
-  2. dragged: the arm sweeping the finger at 0.01 m/s along +x over the three boxes (§7.6),
+  2. yardstick: the raw ``mj_step`` of the Ch. 6 finger (:mod:`kinesthetic.plants.mujoco_finger`)
+     pressed on its firm-touch box, in the same run (compare with ``bench_mujoco.py``'s figures:
+     it shows how fast this machine is while the benchmark runs);
+  3. dragged: the arm sweeping the finger at 0.01 m/s along +x over the three boxes (§7.6),
      timing only the samples whose touch sensors report contact.
 Target (issue 24): ≥ 100× real time in contact on this 2-core machine.
 
@@ -18,6 +21,7 @@ import time
 
 import mujoco
 
+from kinesthetic.plants.mujoco_finger import MujocoFinger
 from kinesthetic.plants.soft_finger import MUJOCO_VERSION, SoftFinger
 
 P_KPA = 38.0  # §7.6: the edge experiments' inflation
@@ -61,6 +65,18 @@ def pressed() -> dict[str, float]:
         "steps": steps,
         "contact": in_contact / n,
     }
+
+
+def yardstick() -> tuple[float, float]:
+    """Raw mj_step of the Ch. 6 finger at p = 1.5 on the firm-touch box: (steps/s wall, cpu)."""
+    f = MujocoFinger("firm_touch_box")
+    f.reset()
+    for _ in range(40):
+        f.step(1.5)
+    n = 20000
+    t0, c0 = time.perf_counter(), time.process_time()
+    mujoco.mj_step(f.model, f.data, nstep=n)
+    return n / (time.perf_counter() - t0), n / (time.process_time() - c0)
 
 
 def dragged() -> dict[str, float]:
@@ -117,7 +133,13 @@ def main() -> None:
         f"(cpu {SECONDS / best_raw_cpu:5.0f}×)"
     )
     print(
-        f"  wrapper's share of the wall time: {100 * (1 - best_raw['raw_wall'] / best['wall']):.0f} %"
+        f"  wrapper's share: {100 * (1 - best_raw['raw_wall'] / best['wall']):.0f} % of the wall time, "
+        f"{100 * (1 - best_raw_cpu / best_cpu):.0f} % of the cpu time"
+    )
+    ys = [yardstick() for _ in range(3)]
+    print(
+        f"yardstick, Ch. 6 finger pressed on its box, raw mj_step ({MujocoFinger().physics.timestep_s * 1e3:g} ms): "
+        f"{max(w for w, _ in ys):8.0f} steps/s (cpu {max(c for _, c in ys):8.0f})"
     )
     drags = [dragged() for _ in range(3)]
     d = min(drags, key=lambda r: r["wall"] / max(r["sim"], 1e-9))

@@ -63,10 +63,10 @@ CH7_DT_S = 0.15  # §7.4: the model sample time
 # calibrated once by `python -m kinesthetic.plants.soft_finger_calibration` (seed 7)
 SEGMENT_STIFFNESS_NM_RAD = 0.0730245
 MOMENT_PER_KPA_NM = 0.000331722
-SEGMENT_DAMPING_NMS_RAD = 0.0118682
-REGULATOR_TAU_S = 0.0148259
-SENSOR_GAIN_KOHM_M = 89.4315
-SENSOR_OFFSET_KOHM = -308.421
+SEGMENT_DAMPING_NMS_RAD = 0.00272783
+REGULATOR_TAU_S = 0.126692
+SENSOR_GAIN_KOHM_M = 89.0222
+SENSOR_OFFSET_KOHM = -302.29
 
 
 @dataclass(frozen=True)
@@ -303,7 +303,7 @@ class SoftFinger:
         names = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, g) or "" for g in range(m.ngeom)]
         self._is_finger = np.array([nm.startswith("finger_") for nm in names])
         self._geom_object = np.array([nm.split("__")[0] for nm in names], dtype=object)
-        self._warn_idx = [int(getattr(mujoco.mjtWarning, w)) for w in _BAD_WARNINGS]
+        self._warn_idx = np.array([int(getattr(mujoco.mjtWarning, w)) for w in _BAD_WARNINGS])
         st = self.scene.start
         self._target = np.array([st.x, st.y, st.z, st.roll], float)
         self._setpoint = self._target.copy()
@@ -362,7 +362,7 @@ class SoftFinger:
         d.qpos[self._base_qadr] = self._setpoint
         d.act[self._act_base_adr] = self._setpoint
         mujoco.mj_forward(m, d)
-        self._warn0 = [int(d.warning[i].number) for i in self._warn_idx]
+        self._warn0 = d.warning.number[self._warn_idx].copy()
         n_settle = round(self.physics.settle_s / self.physics.timestep_s)
         if n_settle:
             self._physics_steps(n_settle)
@@ -386,7 +386,7 @@ class SoftFinger:
     def _physics_steps(self, n: int) -> None:
         m, d = self.model, self.data
         mujoco.mj_step(m, d, nstep=n)
-        bad = any(d.warning[i].number > w0 for i, w0 in zip(self._warn_idx, self._warn0))
+        bad = bool(np.any(d.warning.number[self._warn_idx] > self._warn0))
         if bad or not math.isfinite(float(d.qpos.sum()) + float(d.qvel.sum())):
             ph = self.physics
             raise SimulationError(

@@ -49,6 +49,8 @@ __all__ = ["SEED", "calibrate", "compare_to_printed", "static_anchors", "printed
 SEED = 7
 N_FIT = 300  # PRBS samples of the fit (45 s)
 N_CHECK = 400  # PRBS samples of the comparison (60 s)
+#: starts (finger lag b/k, regulator lag) [s] of the fit: both orderings, the lower cost is kept
+STARTS = ((0.1, 0.04), (0.04, 0.1))
 FULL_BEND_RAD = 0.75 * math.pi  # 135° at 50 kPa: the FingerGeometry assumption
 REST_DROP_M = paper.value("ch5.base_height_m") - paper.value("ch5.tip_height_m")
 PRINTED_A = tuple(paper.value("ch7.A"))
@@ -127,7 +129,8 @@ def calibrate(seed: int = SEED, n: int = N_FIT) -> dict[str, Any]:
         coef, *_ = np.linalg.lstsq(X, target, rcond=None)
         return coef, X @ coef - target
 
-    sol = least_squares(lambda x: project(x)[1], np.log([0.1, 0.04]), x_scale=1.0, diff_step=1e-3)
+    sols = [least_squares(lambda x: project(x)[1], np.log(x0), diff_step=1e-3) for x0 in STARTS]
+    sol = min(sols, key=lambda s: s.cost)
     coef, res = project(sol.x)
     tau_f, tau_r = np.exp(sol.x)
     return {
@@ -137,7 +140,10 @@ def calibrate(seed: int = SEED, n: int = N_FIT) -> dict[str, Any]:
         "sensor_offset_kohm": float(coef[0]),
         "sensor_gain_kohm_m": float(coef[1]),
         "fit_percent": fit_percent(target, target + res),
-        "evaluations": int(sol.nfev),
+        "local_optima": [
+            (float(np.exp(s.x[0])), float(np.exp(s.x[1])), float(s.cost)) for s in sols
+        ],
+        "evaluations": int(sum(s.nfev for s in sols)),
         "wall_s": time.perf_counter() - t0,
     }
 
@@ -160,7 +166,8 @@ def compare_to_printed(seed: int = SEED + 1, n: int = N_CHECK, **physics: Any) -
 
     Returns:
         dict with ``A``, ``B`` (the identified ARX(2, 2)), ``intercept``, ``dcgain`` and
-        ``dcgain_printed`` [kΩ/kPa], ``poles``/``poles_printed``, ``zero``/``zero_printed``,
+        ``dcgain_printed`` [kΩ/kPa], ``poles``/``poles_printed`` ((re, im) pairs),
+        ``dominant_pole``/``dominant_pole_printed`` (the largest |z|), ``zero``/``zero_printed``,
         ``fit_printed_percent`` (the printed model's simulated output against the finger's
         reading, intercept removed), ``fit_identified_percent``, ``step``/``step_printed``
         (unit-step responses, 12 samples), ``freq_hz``, ``gain_db``/``gain_db_printed`` and
@@ -186,8 +193,10 @@ def compare_to_printed(seed: int = SEED + 1, n: int = N_CHECK, **physics: Any) -
         "intercept": float(model.intercept),
         "dcgain": arx_dcgain(A, B),
         "dcgain_printed": arx_dcgain(Ap, Bp),
-        "poles": sorted(np.roots(A).real.tolist(), reverse=True),
-        "poles_printed": sorted(np.roots(Ap).real.tolist(), reverse=True),
+        "poles": [[float(z.real), float(z.imag)] for z in np.roots(A)],
+        "poles_printed": [[float(z.real), float(z.imag)] for z in np.roots(Ap)],
+        "dominant_pole": float(np.max(np.abs(np.roots(A)))),
+        "dominant_pole_printed": float(np.max(np.abs(np.roots(Ap)))),
         "zero": float(-B[1] / B[0]),
         "zero_printed": float(-Bp[1] / Bp[0]),
         "fit_printed_percent": fit_percent(y, rest + sign * (y_printed - rest)),
@@ -219,7 +228,12 @@ def main() -> None:
     ):
         print(f"  {key:26s} = {fit[key]:.6g}")
     print(f"  fit to the printed ARX output on the fit record: {fit['fit_percent']:.2f} %")
-    overrides = {k: fit[k] for k in fit if k not in ("fit_percent", "evaluations", "wall_s")}
+    for tau_f, tau_r, cost in fit["local_optima"]:
+        print(
+            f"  local optimum: finger lag {tau_f:.4f} s, regulator lag {tau_r:.4f} s, cost {cost:.1f}"
+        )
+    skip = ("fit_percent", "local_optima", "evaluations", "wall_s")
+    overrides = {k: v for k, v in fit.items() if k not in skip}
     rest = {curl: SoftFinger(curl=curl, noise_std_kohm=0.0, **overrides).reset() for curl in CURLS}
     print("  reading at rest (p = 0): " + ", ".join(f"{k} {v:.1f} kΩ" for k, v in rest.items()))
     c = compare_to_printed(**overrides)
@@ -228,7 +242,13 @@ def main() -> None:
     print(f"  B = {np.round(c['B'], 4).tolist()}  vs {list(PRINTED_B)}")
     print(f"  DC gain {c['dcgain']:.2f} vs {c['dcgain_printed']:.2f} kΩ/kPa")
     print(
-        f"  poles {np.round(c['poles'], 4).tolist()} vs {np.round(c['poles_printed'], 4).tolist()}"
+        f"  poles (re, im) {np.round(c['poles'], 4).tolist()} vs {np.round(c['poles_printed'], 4).tolist()}"
+    )
+    h = paper.value("ch7.h_s")
+    print(
+        f"  dominant pole |z| {c['dominant_pole']:.4f} vs {c['dominant_pole_printed']:.4f} "
+        f"(time constant {-h / math.log(c['dominant_pole']):.3f} vs "
+        f"{-h / math.log(c['dominant_pole_printed']):.3f} s)"
     )
     print(f"  zero {c['zero']:.4f} vs {c['zero_printed']:.4f}")
     print(
