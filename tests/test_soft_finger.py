@@ -109,6 +109,25 @@ def test_touch_sensor_reports_the_box_in_the_path_and_the_curl_is_capped():
     assert box.error.iloc[-1] > 200.0  # the reading's curl is capped: the tracking error grows
     assert box.y.iloc[-1] < free.y.iloc[-1] - 200.0
     assert f.truth["penetration_m"] < 1e-3
+    x0, x1, _, _ = f.scene.object("box").footprint
+    x, _, z = f.truth["contact_xyz_m"]  # where the finger touches: on the box's top
+    assert x0 - 1e-3 < x < x1 + 1e-3 and z == pytest.approx(f.scene.object("box").height, abs=2e-3)
+
+
+def test_wrist_roll_turns_the_curl_plane_and_capsule_scenes_are_touched():
+    rest = _curl("down", 0.0)
+    rolled = []
+    for roll in (np.pi / 2, np.pi):
+        f = SoftFinger(**QUIET)
+        f.set_base(0.0, 0.0, 0.30, roll=roll)
+        f.reset()
+        rolled.append(f.truth["curvature_per_m"])
+    assert abs(rolled[0]) < 0.05 and rolled[1] == pytest.approx(-rest, abs=0.05)
+    w = SoftFinger("valve_wheel", **QUIET)  # the wheel's rim and spokes are capsules
+    w.set_base(0.25, 0.0, 0.06)
+    w.reset()
+    _settle(w, 38.0, 10)
+    assert w.truth["contact"] and w.truth["contact_objects"] == ("valve_wheel",)
 
 
 def test_calibrated_constants_reproduce_the_printed_dc_gain():

@@ -248,7 +248,8 @@ class SoftFinger:
         **physics: any field of :class:`SoftFingerPhysics`.
 
     ``truth`` after each ``reset``/``step``: ``t_s``, ``contact``, ``contact_force_n``,
-    ``contact_objects``, ``penetration_m``, ``tip_xyz_m`` (the end of the finger's axis),
+    ``contact_objects``, ``penetration_m``, ``contact_xyz_m`` (mean world point of the
+    finger–scene contacts, NaN when free), ``tip_xyz_m`` (the end of the finger's axis),
     ``base_xyz_m``, ``base_roll_rad``,
     ``joint_angles_rad``, ``curvature_per_m`` (κ), ``p_meas`` (applied pressure, kPa),
     ``y_clean`` (the reading without noise, kΩ).
@@ -407,14 +408,17 @@ class SoftFinger:
         y_clean = ph.sign * (ph.sensor_offset_kohm + ph.sensor_gain_kohm_m * kappa)
         force = float(d.sensordata.sum())
         objects: set[str] = set()
-        pen = 0.0
+        pen, where = 0.0, (math.nan, math.nan, math.nan)
         if force > 0.0:
             c, ncon = d.contact, d.ncon
             g1, g2, dist = c.geom1[:ncon], c.geom2[:ncon], c.dist[:ncon]
-            for i in np.flatnonzero((self._is_finger[g1] ^ self._is_finger[g2]) & (dist < 0)):
+            touching = np.flatnonzero((self._is_finger[g1] ^ self._is_finger[g2]) & (dist < 0))
+            for i in touching:
                 other = g2[i] if self._is_finger[g1[i]] else g1[i]
                 objects.add(self._geom_object[other])
                 pen = max(pen, -float(dist[i]))
+            if touching.size:
+                where = tuple(float(v) for v in c.pos[touching].mean(axis=0))
         noise = self._rng.normal(0.0, ph.noise_std_kohm) if ph.noise_std_kohm > 0 else 0.0
         qb = d.qpos[self._base_qadr]
         self.truth = {
@@ -423,6 +427,7 @@ class SoftFinger:
             "contact_force_n": force,
             "contact_objects": tuple(sorted(objects)),
             "penetration_m": pen,
+            "contact_xyz_m": where,
             "tip_xyz_m": tuple(float(v) for v in d.site_xpos[self._tip]),
             "base_xyz_m": (float(qb[0]), float(qb[1]), float(qb[2])),
             "base_roll_rad": float(qb[3]),
