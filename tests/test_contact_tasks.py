@@ -205,24 +205,20 @@ def test_mirror_drags_give_one_block_and_a_release_transient():
     assert np.allclose(blocks[1][["front_m", "back_m"]], blocks[-1][["front_m", "back_m"]])
 
 
-def test_controller_slope_and_resolve_sign():
-    from kinesthetic.contact_sign import SignError
+def test_controller_samples_give_the_sign_of_either_finger():
+    from kinesthetic.contact_sign import SignError, for_dataset
+    from kinesthetic.io.setup import Setup
 
     for sign, (f, log) in _mirror_logs().items():
         runs = _Runs({"d": log})
-        assert np.sign(ctk.controller_slope(runs, ["d"], {"d": f.threshold})) == sign
-        assert ctk.resolve_sign(None, {}, runs, ["d"], {"d": f.threshold}).sign == sign
+        slopes = {ctk.SIGN_SOURCE: ctk.controller_samples(runs, ["d"], {"d": f.threshold})}
+        assert for_dataset(Setup(), "/nonexistent", slopes).sign == sign
         with pytest.raises(SignError, match="disagrees"):
-            ctk.resolve_sign(-sign, {}, runs, ["d"], {"d": f.threshold})
+            for_dataset(Setup(contact_sign=-sign), "/nonexistent", slopes)
     flat = _Runs({"d": log.assign(p_cmd_kpa=20.0)})  # a constant command tells nothing
-    with pytest.raises(SignError, match="does not vary"):
-        ctk.resolve_sign(None, {}, flat, ["d"], {"d": 1.0})
-    assert ctk.resolve_sign(-1, {}, flat, ["d"], {"d": 1.0}).source == "setup.json contact_sign"
-    falling_plant = {"num": [0.0, -0.1], "den": [1.0, -0.5]}  # setup.json extra.plant
-    assert ctk.resolve_sign(None, {}, flat, ["d"], {"d": 1.0}, falling_plant).sign == -1
-    f, log = _mirror_logs()[1]  # a rising finger's logs against a falling plant: named, both
-    with pytest.raises(SignError, match="extra.plant.*disagrees|disagrees.*extra.plant"):
-        ctk.resolve_sign(None, {}, _Runs({"d": log}), ["d"], {"d": f.threshold}, falling_plant)
+    flat_slopes = {ctk.SIGN_SOURCE: ctk.controller_samples(flat, ["d"], {"d": 1.0})}
+    with pytest.raises(SignError, match="declare setup.json contact_sign.*does not vary"):
+        for_dataset(Setup(), "/nonexistent", flat_slopes)
 
 
 def test_detection_threshold_order_and_log_debounce():

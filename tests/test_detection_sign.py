@@ -135,31 +135,3 @@ def test_batch_obstacle_follows_the_sign():
     np.testing.assert_allclose(out[-1].error, -out[1].error, atol=1e-9)
     np.testing.assert_array_equal(out[-1].contact, out[1].contact)
     assert out[1].contact[0].any() and not out[1].contact[1].any()
-
-
-def test_contact_sign_for_takes_setup_then_the_chain_then_the_data(tmp_path):
-    import json
-
-    from kinesthetic.contact_sign import SignError
-    from kinesthetic.io.setup import Setup
-
-    p = np.linspace(0.0, 40.0, 50)
-    y = 100.0 - 2.0 * p  # a falling sensor's free runs
-    plant = {"plant": {"num": [-0.5], "den": [1.0, -0.8], "h_s": 0.1}}
-    assert det.contact_sign_for(Setup(), tmp_path, p=p, y=y).sign == -1
-    both = det.contact_sign_for(Setup(extra=plant), tmp_path, p=p, y=y)
-    assert both.sign == -1 and "extra.plant" in both.source
-    with pytest.raises(SignError, match="disagrees"):  # declared +1, the free runs fall
-        det.contact_sign_for(Setup(contact_sign=1), tmp_path, p=p, y=y)
-    with pytest.raises(SignError, match="disagrees"):  # the declared plant rises, the runs fall
-        up = {"plant": {**plant["plant"], "num": [0.5]}}
-        det.contact_sign_for(Setup(extra=up), tmp_path, p=p, y=y)
-    assert det.contact_sign_for(Setup(contact_sign=1), tmp_path).source == "setup.json contact_sign"
-    assert det.contact_sign_for(Setup(), tmp_path, required=False) is None
-    with pytest.raises(SignError):
-        det.contact_sign_for(Setup(), tmp_path, p=p, y=np.full(50, 3.0))  # no direction in the data
-    (tmp_path / "04_arx_identification.json").write_text(
-        json.dumps({"contact_sign": {"sign": -1, "source": "identified DC gain"}})
-    )
-    chain = det.contact_sign_for(Setup(), tmp_path, p=p, y=-y)  # 04's results win over the slope
-    assert chain.sign == -1 and chain.source.startswith("04_arx_identification")

@@ -19,12 +19,25 @@ Hand-written: a sign and its provenance; no library carries this convention.
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["ContactSign", "of_value", "resolve", "slope_of", "from_chain", "RESULTS_KEY"]
+from kinesthetic.report import read_results
+
+__all__ = [
+    "ContactSign",
+    "SignError",
+    "of_value",
+    "resolve",
+    "slope_of",
+    "plant_gain",
+    "from_chain",
+    "for_dataset",
+    "RESULTS_KEY",
+]
 
 RESULTS_KEY = "contact_sign"  #: the key every results JSON carries: {"sign": ±1, "source": ...}
 DERIVING_NOTEBOOKS = ("04_arx_identification", "01_static_fits_lyapunov")
@@ -90,6 +103,11 @@ def slope_of(p, y, what: str, min_abs_corr: float = 0.3) -> float:
     return float(np.polyfit(p, y, 1)[0])
 
 
+def plant_gain(plant: Mapping) -> float:
+    """DC gain G(1) = Σnum / Σden of a setup.json ``extra.plant`` entry (``num``, ``den`` in z)."""
+    return float(np.sum(plant["num"]) / np.sum(plant["den"]))
+
+
 def resolve(declared: int | None, derived: Mapping[str, float]) -> ContactSign:
     """One sign from the declared one (or None) and derived gains ``{source: value}``.
 
@@ -130,7 +148,7 @@ def from_chain(
         results: notebook stem → its results dict (``report.read_results``) or None; the
             ``contact_sign`` entries of 04 and 01 are used when present.
         fallback: ``{source: value}`` derived from this notebook's own data (e.g.
-            :func:`slope_of` over free-motion logs), used only when 01/04 give nothing.
+            :func:`slope_of` over free-motion logs); checked against the chain's signs too.
 
     Returns:
         The resolved :class:`ContactSign`; the dissertation's +1 only when declared or derived.
@@ -140,6 +158,49 @@ def from_chain(
         entry = (results.get(stem) or {}).get(RESULTS_KEY)
         if entry:
             derived[f"{stem} ({entry.get('source', 'derived')})"] = float(entry["sign"])
-    if not derived and fallback:
-        derived.update(fallback)
+    derived.update(fallback or {})
     return resolve(declared, derived)
+
+
+def for_dataset(
+    setup,
+    processed_dir: str | os.PathLike,
+    slopes: Mapping[str, tuple] | None = None,
+    required: bool = True,
+) -> ContactSign | None:
+    """The contact sign of a dataset, from every source it has; all that give one must agree.
+
+    Sources: setup.json ``contact_sign`` (declared); notebooks 04/01's ``contact_sign`` in
+    ``processed_dir``; the DC gain of setup.json ``extra.plant``; and ``slopes``: named ``(x, y)``
+    samples of the calling notebook's own logs whose :func:`slope_of` has the contact sign (y on
+    the measured pressure over free runs; the controller's command step on the error while
+    tracking). Logs that give no clear direction are left out (their reason is named if nothing
+    else gives a sign).
+
+    Returns:
+        The sign, or None when nothing gives one and not ``required``.
+    Raises:
+        SignError: two sources disagree (naming both), or none gives a sign and ``required``.
+
+    Dissertation: §5.2, §6.4, §7.5 (the p → y gain whose sign is the contact direction).
+    """
+    results = {stem: read_results(processed_dir, stem) for stem in DERIVING_NOTEBOOKS}
+    estimates: dict[str, float] = {}
+    plant = setup.extra.get("plant")
+    if plant:
+        estimates["DC gain of setup.json extra.plant"] = plant_gain(plant)
+    why_not = []
+    for source, (x, y) in (slopes or {}).items():
+        try:
+            estimates[source] = slope_of(x, y, source)
+        except SignError as exc:
+            why_not.append(str(exc))
+    chain = any((r or {}).get(RESULTS_KEY) for r in results.values())
+    if setup.contact_sign is None and not (estimates or chain):
+        if not required:
+            return None
+        raise SignError(
+            "no contact direction: declare setup.json contact_sign (1 or -1)"
+            + "".join(f"; {w}" for w in why_not)
+        )
+    return from_chain(setup.contact_sign, results, estimates)

@@ -22,7 +22,7 @@ times, edge positions of the end effector — and compare them with the true geo
 Either sign (any finger): the offline detection works on the *contact-direction error*
 ``sign · e`` (:mod:`kinesthetic.contact_sign`), positive in contact for a rising or a falling sensor.
 
-- :func:`controller_slope`: the sign read from closed-loop logs alone (Δp on e while tracking).
+- :func:`controller_samples`: what gives the sign from closed-loop logs alone (Δp on e while tracking).
 - :func:`detection_threshold`: the offline threshold of a run's reference kind and its source.
 - :func:`contact_block` / :func:`with_detection`: the §6.5 debounced block on ``sign · e > T``
   (and on ``−sign · e > T``: the opposite-sign excursions, release transients and windup).
@@ -42,13 +42,6 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from kinesthetic.contact_sign import (
-    DERIVING_NOTEBOOKS,
-    ContactSign,
-    SignError,
-    from_chain,
-    slope_of,
-)
 from kinesthetic.detection import DEBOUNCE, EdgeDetector
 from kinesthetic.scenes import Scene
 
@@ -64,8 +57,7 @@ __all__ = [
     "detected_blocks",
     "run_threshold",
     "run_scene",
-    "controller_slope",
-    "resolve_sign",
+    "controller_samples",
     "detection_threshold",
     "contact_block",
     "log_debounce",
@@ -413,8 +405,11 @@ def run_scene(meta: pd.DataFrame, run: str, setup) -> Scene | None:
     return setup.scene(scene) if isinstance(scene, str) and scene in setup.scenes else None
 
 
-def controller_slope(runs, names: Sequence[str], thresholds: Mapping[str, float]) -> float:
-    """Slope of the command step Δp(k) on the error e(k) over the tracking samples of ``names``.
+def controller_samples(
+    runs, names: Sequence[str], thresholds: Mapping[str, float]
+) -> tuple[np.ndarray, np.ndarray]:
+    """The error e(k) and command step Δp(k) over the tracking samples of ``names``, whose slope
+    (:func:`kinesthetic.contact_sign.slope_of`, source :data:`SIGN_SOURCE`) has the contact sign.
 
     An integrating controller that keeps a finger on its reference moves the command with the
     error times the plant's sign, so this slope has the contact sign. Only samples with
@@ -427,9 +422,7 @@ def controller_slope(runs, names: Sequence[str], thresholds: Mapping[str, float]
         names: the runs to pool.
         thresholds: run name → T (the error's unit).
     Returns:
-        the slope (its sign is the contact sign).
-    Raises:
-        kinesthetic.contact_sign.SignError: no clear direction (too few samples, |corr| < 0.3).
+        (e, Δp) pooled over the runs (for ``contact_sign.for_dataset(..., slopes=...)``).
 
     Dissertation: §6.4, §7.5 (PI/lead-lag on e = r − y).
     Used in: notebooks/07_contact_tasks.ipynb, notebooks/08_workspace_mapping.ipynb.
@@ -444,50 +437,7 @@ def controller_slope(runs, names: Sequence[str], thresholds: Mapping[str, float]
         dp_all.append(dp[ok])
     e_all = np.concatenate(e_all) if e_all else np.array([])
     dp_all = np.concatenate(dp_all) if dp_all else np.array([])
-    return slope_of(e_all, dp_all, f"{SIGN_SOURCE} over {len(names)} runs")
-
-
-def resolve_sign(
-    declared: int | None,
-    results: Mapping[str, Mapping | None],
-    runs,
-    names: Sequence[str],
-    thresholds: Mapping[str, float],
-    plant: Mapping | None = None,
-) -> ContactSign:
-    """The contact sign of a closed-loop dataset: setup.json's, else notebooks 04/01's (their
-    results JSON), else what the dataset gives — the DC gain of setup.json ``extra.plant``
-    (``num``, ``den``) and :func:`controller_slope` over ``names``, which must agree
-    (:func:`kinesthetic.contact_sign.from_chain`).
-
-    Args:
-        declared: ``Setup.contact_sign``.
-        results: notebook stem → results dict (``report.read_results``) for 04 and 01.
-        runs, names, thresholds: as :func:`controller_slope`.
-        plant: setup.json ``extra.plant`` or None.
-    Raises:
-        kinesthetic.contact_sign.SignError: declared and derived signs disagree, or nothing gives
-            a sign (the message says why the logs gave none).
-
-    Dissertation: §5.2, §6.4, §7.5.
-    Used in: notebooks/07_contact_tasks.ipynb, notebooks/08_workspace_mapping.ipynb.
-    """
-    chain = {stem: results.get(stem) for stem in DERIVING_NOTEBOOKS}
-    fallback = {}
-    if plant:
-        fallback["DC gain of setup.json extra.plant"] = float(
-            np.sum(plant["num"]) / np.sum(plant["den"])
-        )
-    try:
-        fallback[SIGN_SOURCE] = controller_slope(runs, names, thresholds)
-    except SignError:
-        if (
-            declared is None
-            and not fallback
-            and not any((r or {}).get("contact_sign") for r in chain.values())
-        ):
-            raise
-    return from_chain(declared, chain, fallback)
+    return e_all, dp_all
 
 
 def detection_threshold(

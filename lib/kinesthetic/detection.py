@@ -38,9 +38,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from scipy.stats import binomtest
 
-from kinesthetic import contact_sign as cs
 from kinesthetic.references import REFERENCE_CLASSES
-from kinesthetic.report import read_results
 
 __all__ = [
     "Excursion",
@@ -56,7 +54,6 @@ __all__ = [
     "threshold_table",
     "lookup_threshold",
     "statistic",
-    "contact_sign_for",
 ]
 
 DEBOUNCE = 4  #: §6.5: a change is accepted after four consecutive samples
@@ -77,48 +74,6 @@ def statistic(error, *, absolute: bool = True, sign: int = 1) -> np.ndarray:
     """
     e = np.asarray(error, dtype=float)
     return np.abs(e) if absolute else _sign(sign) * e
-
-
-def contact_sign_for(
-    setup, processed_dir, *, p=None, y=None, what: str = "the free runs", required: bool = True
-) -> cs.ContactSign | None:
-    """The contact sign of a dataset for a detecting notebook (``contact_sign.from_chain``).
-
-    setup.json ``contact_sign`` (checked against what the data give), else notebooks 04/01's
-    results in ``processed_dir``, else what this notebook's data give: the DC gain of setup.json
-    ``extra.plant`` and/or the static slope of ``y`` on the measured pressure ``p`` over free runs
-    (:func:`~kinesthetic.contact_sign.slope_of`; contact runs would bias it: a blocked finger's
-    pressure rises while its signal does not).
-
-    Returns:
-        The sign, or None when nothing gives one and not ``required`` (a notebook that needs the
-        sign only to score contacts goes on without it, saying so).
-
-    Raises:
-        kinesthetic.contact_sign.SignError: the sources disagree (naming both), or none gives a
-            sign and it is ``required``.
-
-    Dissertation: §5.2, §7.4 (the p → y gain whose sign is the contact direction).
-    Used in: notebooks/03, 06, 09.
-    """
-    results = {stem: read_results(processed_dir, stem) for stem in cs.DERIVING_NOTEBOOKS}
-    known = setup.contact_sign is not None or any(
-        (r or {}).get(cs.RESULTS_KEY) for r in results.values()
-    )
-    fallback = {}
-    plant = setup.extra.get("plant")
-    if plant:
-        gain = np.sum(plant["num"]) / np.sum(plant["den"])
-        fallback["DC gain of setup.json extra.plant"] = float(gain)
-    if p is not None:
-        try:
-            fallback[f"slope of y on p over {what}"] = cs.slope_of(p, y, what)
-        except cs.SignError:
-            if not (fallback or known) and required:
-                raise
-    if not (fallback or known or required):
-        return None
-    return cs.from_chain(setup.contact_sign, results, fallback)
 
 
 @dataclass(frozen=True)
