@@ -19,8 +19,10 @@ from kinesthetic.plants.soft_finger_calibration import (  # noqa: E402
     FULL_BEND_RAD,
     REST_DROP_M,
     compare_to_printed,
+    fit_dynamics,
 )
 from kinesthetic.references import RampHold  # noqa: E402
+from kinesthetic.sysid import prbs  # noqa: E402
 
 QUIET = {"noise_std_kohm": 0.0}
 FLAT = {"mount_pitch_deg": 0.0, **QUIET}  # the §7.5.3 bench setup: finger leaving horizontally
@@ -135,6 +137,22 @@ def test_calibrated_constants_reproduce_the_printed_dc_gain():
     assert c["dcgain"] == pytest.approx(c["dcgain_printed"], rel=0.03)  # 43.5 kΩ/kPa
     assert c["fit_printed_percent"] > 90.0
     assert c["step"][1] == pytest.approx(c["step_printed"][1], rel=0.05)
+
+
+def test_fit_dynamics_recovers_a_finger_with_known_lags_gain_and_offset():
+    k = SoftFinger().physics.segment_stiffness_nm_rad
+    known = {
+        "segment_damping_nms_rad": 0.06 * k,  # finger lag 0.06 s
+        "regulator_tau_s": 0.09,
+        "sensor_gain_kohm_m": 80.0,
+        "sensor_offset_kohm": -250.0,
+    }
+    p = prbs(40, 27.5, 19.0, 0.5, np.random.default_rng(11))  # Eq. (7.6), 6 s
+    f = SoftFinger(**QUIET, **known)
+    y = np.asarray([f.reset()] + [f.step(float(x)) for x in p])
+    fit = fit_dynamics(p, y)
+    for key, value in known.items():
+        assert fit[key] == pytest.approx(value, rel=0.02), key
 
 
 def test_deterministic_for_a_seed():

@@ -41,10 +41,17 @@ from scipy.signal import lfilter
 
 from kinesthetic import paper
 from kinesthetic.plants.mujoco_finger import CURLS
-from kinesthetic.plants.soft_finger import SoftFinger
+from kinesthetic.plants.soft_finger import SEGMENT_STIFFNESS_NM_RAD, SoftFinger
 from kinesthetic.sysid import arx_dcgain, fit_arx, fit_percent, prbs
 
-__all__ = ["SEED", "calibrate", "compare_to_printed", "static_anchors", "printed_response"]
+__all__ = [
+    "SEED",
+    "calibrate",
+    "compare_to_printed",
+    "fit_dynamics",
+    "printed_response",
+    "static_anchors",
+]
 
 SEED = 7
 N_FIT = 300  # PRBS samples of the fit (45 s)
@@ -111,16 +118,26 @@ def static_anchors() -> dict[str, float]:
     return {"segment_stiffness_nm_rad": float(k), "moment_per_kpa_nm": float(m)}
 
 
-def calibrate(seed: int = SEED, n: int = N_FIT) -> dict[str, Any]:
-    """Both stages; returns the fitted values, the fit % on the fit record and the wall time.
+def fit_dynamics(p: np.ndarray, target: np.ndarray, **statics: float) -> dict[str, Any]:
+    """Stage 2 on any record from rest: lags, gain and offset so the reading follows ``target``.
 
-    Dissertation: §7.4, Eq. (7.6), (7.10)–(7.11).
+    Args:
+        p: commanded pressures [kPa], one per sample.
+        target: the reading to match [kΩ], len(p) + 1 samples, target[0] at rest before p[0].
+        **statics: the stage-1 values (``segment_stiffness_nm_rad``, ``moment_per_kpa_nm``) and
+            any other fixed :class:`~kinesthetic.plants.soft_finger.SoftFingerPhysics` field.
+    Returns:
+        segment_damping_nms_rad, regulator_tau_s, sensor_offset_kohm, sensor_gain_kohm_m,
+        fit_percent (on ``target``), local_optima ((finger lag, regulator lag, cost) per start),
+        evaluations.
+    Dissertation: §7.4.
     """
-    t0 = time.perf_counter()
-    statics = static_anchors()
-    p = _input(n, seed)
-    target = printed_response(p)
-    k = statics["segment_stiffness_nm_rad"]
+    p, target = np.asarray(p, float), np.asarray(target, float)
+    if target.shape != (len(p) + 1,):
+        raise ValueError(
+            f"fit_dynamics: target has {target.size} samples; expected len(p) + 1 = {len(p) + 1}"
+        )
+    k = statics.get("segment_stiffness_nm_rad", SEGMENT_STIFFNESS_NM_RAD)
 
     def project(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         tau_f, tau_r = np.exp(x)
@@ -134,7 +151,6 @@ def calibrate(seed: int = SEED, n: int = N_FIT) -> dict[str, Any]:
     coef, res = project(sol.x)
     tau_f, tau_r = np.exp(sol.x)
     return {
-        **statics,
         "segment_damping_nms_rad": float(k * tau_f),
         "regulator_tau_s": float(tau_r),
         "sensor_offset_kohm": float(coef[0]),
@@ -144,8 +160,19 @@ def calibrate(seed: int = SEED, n: int = N_FIT) -> dict[str, Any]:
             (float(np.exp(s.x[0])), float(np.exp(s.x[1])), float(s.cost)) for s in sols
         ],
         "evaluations": int(sum(s.nfev for s in sols)),
-        "wall_s": time.perf_counter() - t0,
     }
+
+
+def calibrate(seed: int = SEED, n: int = N_FIT) -> dict[str, Any]:
+    """Both stages against the printed ARX; the fitted values, fit %, local optima, wall time.
+
+    Dissertation: §7.4, Eq. (7.6), (7.10)–(7.11).
+    """
+    t0 = time.perf_counter()
+    statics = static_anchors()
+    p = _input(n, seed)
+    fit = fit_dynamics(p, printed_response(p), **statics)
+    return {**statics, **fit, "wall_s": time.perf_counter() - t0}
 
 
 def _freq(A: np.ndarray, B: np.ndarray, f_hz: np.ndarray, h: float) -> np.ndarray:
