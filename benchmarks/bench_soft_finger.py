@@ -2,8 +2,8 @@
 
 Prints, best of 3 (one process, one core), in the same run:
   1. pressed: the finger at 38 kPa (§7.6) pressed on the middle box of ``boxes_gap_0mm``,
-     60 s simulated through ``SoftFinger.step``, and the raw ``mujoco.mj_step`` from the same
-     state over the same number of physics steps, so that the wrapper's share is seen;
+     60 s simulated through ``SoftFinger.step`` and as many physics steps of raw
+     ``mujoco.mj_step`` on the same state, interleaved, so that the wrapper's share is seen;
   2. yardstick: the raw ``mj_step`` of the Ch. 6 finger (:mod:`kinesthetic.plants.mujoco_finger`)
      pressed on its firm-touch box, in the same run (compare with ``bench_mujoco.py``'s figures:
      it shows how fast this machine is while the benchmark runs);
@@ -26,7 +26,7 @@ from kinesthetic.plants.soft_finger import MUJOCO_VERSION, SoftFinger
 
 P_KPA = 38.0  # §7.6: the edge experiments' inflation
 PRESS_BASE = (0.22, 0.0, 0.09)  # over the 49.3 mm box, low enough to press on it
-DRAG_Z = 0.09
+DRAG_Z = 0.115  # the finger at 38 kPa hangs ≈ 0.07 m: it meets the boxes without being flattened
 SECONDS = 60.0
 
 
@@ -42,27 +42,29 @@ def _pressed_finger() -> SoftFinger:
 
 
 def pressed() -> dict[str, float]:
-    """Samples through the wrapper, then raw mj_step over as many physics steps."""
+    """Samples through the wrapper and raw mj_step over as many physics steps, interleaved in
+    chunks of 10 samples so that both see the same load on the machine."""
     f = _pressed_finger()
+    m, d, nstep = f.model, f.data, round(f.dt / f.physics.timestep_s)
     n = round(SECONDS / f.dt)
     in_contact = 0
-    t0, c0 = time.perf_counter(), time.process_time()
-    for _ in range(n):
-        f.step(P_KPA)
-        in_contact += f.truth["contact"]
-    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
-    m, d = f.model, f.data
-    t0, c0 = time.perf_counter(), time.process_time()
-    for _ in range(n):
-        mujoco.mj_step(m, d, nstep=round(f.dt / f.physics.timestep_s))
-    raw_wall, raw_cpu = time.perf_counter() - t0, time.process_time() - c0
-    steps = n * round(f.dt / f.physics.timestep_s)
+    wall = cpu = raw_wall = raw_cpu = 0.0
+    for _ in range(n // 10):
+        t0, c0 = time.perf_counter(), time.process_time()
+        for _ in range(10):
+            f.step(P_KPA)
+            in_contact += f.truth["contact"]
+        t1, c1 = time.perf_counter(), time.process_time()
+        mujoco.mj_step(m, d, nstep=10 * nstep)
+        t2, c2 = time.perf_counter(), time.process_time()
+        wall, cpu = wall + t1 - t0, cpu + c1 - c0
+        raw_wall, raw_cpu = raw_wall + t2 - t1, raw_cpu + c2 - c1
     return {
         "wall": wall,
         "cpu": cpu,
         "raw_wall": raw_wall,
         "raw_cpu": raw_cpu,
-        "steps": steps,
+        "steps": n * nstep,
         "contact": in_contact / n,
     }
 

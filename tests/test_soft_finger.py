@@ -177,6 +177,17 @@ def test_base_moves_on_a_trapezoid_at_one_centimetre_per_second():
     assert v.max() == pytest.approx(0.01, rel=0.05) and v.max() < 0.0105
     assert abs(v[0]) < 0.004  # it accelerates (0.02 m/s²), no velocity step
     assert x[-1] == pytest.approx(float(start) + 0.03, abs=5e-4)
+    # a path within the limits (the lab's sweeps) is followed, not lagged behind
+    f.set_base(float(start), 0.0, f.scene.start.z)
+    f.reset()
+    speed = np.minimum(0.01, 0.02 * f.dt * np.arange(40))  # 0.02 m/s² up to 0.01 m/s
+    path = float(start) + np.concatenate([[0.0], np.cumsum(speed[:-1] * f.dt)])
+    err = []
+    for k in range(1, 40):
+        f.set_base(float(path[k]), 0.0, f.scene.start.z)
+        f.step(10.0)
+        err.append(f.truth["base_xyz_m"][0] - path[k])
+    assert np.max(np.abs(err)) < 3e-4  # the servo's lag kv·v/kp
 
 
 def test_bad_parameters_and_inputs_are_named():

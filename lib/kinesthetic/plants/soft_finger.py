@@ -61,12 +61,12 @@ __all__ = ["SoftFinger", "SoftFingerPhysics", "CH7_DT_S"]
 
 CH7_DT_S = 0.15  # §7.4: the model sample time
 # calibrated once by `python -m kinesthetic.plants.soft_finger_calibration` (seed 7)
-SEGMENT_STIFFNESS_NM_RAD = 0.0730245
-MOMENT_PER_KPA_NM = 0.000331722
-SEGMENT_DAMPING_NMS_RAD = 0.00272783
-REGULATOR_TAU_S = 0.126692
-SENSOR_GAIN_KOHM_M = 89.0222
-SENSOR_OFFSET_KOHM = -302.29
+SEGMENT_STIFFNESS_NM_RAD = 0.0611636
+MOMENT_PER_KPA_NM = 0.000348236
+SEGMENT_DAMPING_NMS_RAD = 0.00229032
+REGULATOR_TAU_S = 0.126714
+SENSOR_GAIN_KOHM_M = 88.849
+SENSOR_OFFSET_KOHM = -298.666
 
 
 @dataclass(frozen=True)
@@ -91,13 +91,14 @@ class SoftFingerPhysics:
         friction: sliding friction between the finger and the scene.
         timestep_s: physics step.
         settle_s: time at p = 0 that ``reset`` lets the finger settle.
-        base_kp, base_kv: integrated-velocity servo gains of the slides [N/m, N·s/m].
+        base_kp, base_kv: integrated-velocity servo gains of the slides [N/m, N·s/m] (critically
+            damped; the base lags its set point by kv·v/kp, 0.15 mm at 0.01 m/s).
         max_speed_m_s, max_accel_m_s2: the base joints' trapezoidal profile (0.01 m/s, §7.5.2).
         max_roll_rate_rad_s, max_roll_accel_rad_s2: the wrist roll's profile.
         workspace_m: ((x_min, x_max), (y_min, y_max), (z_min, z_max)) reachable base positions.
     """
 
-    n_segments: int = 10
+    n_segments: int = 8
     length_m: float = 0.08
     radius_m: float = 0.008
     mass_kg: float = 0.0172
@@ -116,8 +117,8 @@ class SoftFingerPhysics:
     friction: float = 0.5
     timestep_s: float = 0.003
     settle_s: float = 2.0
-    base_kp: float = 4000.0
-    base_kv: float = 200.0
+    base_kp: float = 40000.0
+    base_kv: float = 600.0
     max_speed_m_s: float = 0.01
     max_accel_m_s2: float = 0.02
     max_roll_rate_rad_s: float = 0.5
@@ -222,19 +223,23 @@ def _mjcf(scene_xml: str, curl: str, ph: SoftFingerPhysics) -> str:
     <intvelocity name="a_arm" joint="arm" {servo} actrange="-10 10"/>
     <intvelocity name="a_drive" joint="drive" {servo} actrange="-10 10"/>
     <intvelocity name="a_lift" joint="lift" {servo} actrange="-10 10"/>
-    <intvelocity name="a_roll" joint="roll" kp="2" kv="0.1" actrange="-20 20"/>
+    <intvelocity name="a_roll" joint="roll" kp="20" kv="0.3" actrange="-20 20"/>
   </actuator>
   <sensor>{touch}</sensor>
 </mujoco>
 """
 
 
-def _trapezoid_velocity(err: float, v: float, vmax: float, amax: float, h: float) -> float:
-    """Next sample's velocity of a trapezoidal profile toward a target ``err`` away (tiny planner:
-    accelerate at ``amax`` to ``vmax``, brake to land on the target; a feasible path is followed)."""
-    v_brake = math.sqrt(2.0 * amax * abs(err)) if err else 0.0
-    want = math.copysign(min(vmax, v_brake, abs(err) / h), err)
-    return min(max(want, v - amax * h), v + amax * h) if abs(err) > 1e-12 else 0.0
+def _trapezoid_velocity(
+    err: float, v: float, v_target: float, vmax: float, amax: float, h: float
+) -> float:
+    """Next sample's velocity toward a target ``err`` away that moves at ``v_target`` (a tiny
+    trapezoidal planner: accelerate at ``amax`` up to ``vmax``, brake to land on the target and
+    move with it; a path within the limits, e.g. a lab's trapezoidal sweep, is followed exactly)."""
+    d = err - v_target * h  # what is left after moving with the target for one sample
+    v_rel = math.copysign(min(math.sqrt(2.0 * amax * abs(d)), abs(d) / h), d)
+    want = min(max(v_target + v_rel, -vmax), vmax)
+    return min(max(want, v - amax * h), v + amax * h)
 
 
 class SoftFinger:
@@ -302,12 +307,13 @@ class SoftFinger:
         self._base_body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "base")
         self._tip = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "tip")
         names = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, g) or "" for g in range(m.ngeom)]
-        self._is_finger = np.array([nm.startswith("finger_") for nm in names])
-        self._geom_object = np.array([nm.split("__")[0] for nm in names], dtype=object)
+        self._is_finger = [nm.startswith("finger_") for nm in names]
+        self._geom_object = [nm.split("__")[0] for nm in names]
         self._warn_idx = np.array([int(getattr(mujoco.mjtWarning, w)) for w in _BAD_WARNINGS])
         st = self.scene.start
         self._target = np.array([st.x, st.y, st.z, st.roll], float)
         self._setpoint = self._target.copy()
+        self._last_target = self._target.copy()
         self._vel = np.zeros(4)
         self._rng = np.random.default_rng(self.seed)
         self.truth: dict[str, Any] = {}
@@ -339,6 +345,8 @@ class SoftFinger:
 
     def _plan_base(self) -> None:
         """This sample's base velocities (trapezoidal profiles) into the servos' controls."""
+        if not self._vel.any() and np.array_equal(self._target, self._setpoint):
+            return  # at rest on its target: the servos' controls stay 0
         ph, h = self.physics, self.dt
         for i in range(4):
             vmax, amax = (
@@ -347,8 +355,10 @@ class SoftFinger:
                 else (ph.max_roll_rate_rad_s, ph.max_roll_accel_rad_s2)
             )
             err = self._target[i] - self._setpoint[i]
-            self._vel[i] = _trapezoid_velocity(err, self._vel[i], vmax, amax, h)
+            v_target = (self._target[i] - self._last_target[i]) / h
+            self._vel[i] = _trapezoid_velocity(err, self._vel[i], v_target, vmax, amax, h)
             self._setpoint[i] += self._vel[i] * h
+        self._last_target = self._target.copy()
         self.data.ctrl[self._act_base] = self._vel
 
     # ------------------------------------------------------------------ plant
@@ -359,7 +369,9 @@ class SoftFinger:
         mujoco.mj_resetData(m, d)
         self._rng = np.random.default_rng(self.seed)
         self._setpoint = self._target.copy()
+        self._last_target = self._target.copy()
         self._vel[:] = 0.0
+        d.ctrl[self._act_base] = 0.0
         d.qpos[self._base_qadr] = self._setpoint
         d.act[self._act_base_adr] = self._setpoint
         mujoco.mj_forward(m, d)
@@ -387,8 +399,7 @@ class SoftFinger:
     def _physics_steps(self, n: int) -> None:
         m, d = self.model, self.data
         mujoco.mj_step(m, d, nstep=n)
-        bad = bool(np.any(d.warning.number[self._warn_idx] > self._warn0))
-        if bad or not math.isfinite(float(d.qpos.sum()) + float(d.qvel.sum())):
+        if (d.warning.number[self._warn_idx] > self._warn0).any():  # MuJoCo's own state checks
             ph = self.physics
             raise SimulationError(
                 f"MuJoCo state diverged near t={d.time:.3f} s; the physics parameters make the "
@@ -408,19 +419,21 @@ class SoftFinger:
         y_clean = ph.sign * (ph.sensor_offset_kohm + ph.sensor_gain_kohm_m * kappa)
         force = float(d.sensordata.sum())
         objects: set[str] = set()
-        pen, where = 0.0, (math.nan, math.nan, math.nan)
+        pen, where, n_touching = 0.0, (math.nan, math.nan, math.nan), 0
         if force > 0.0:
-            c, ncon = d.contact, d.ncon
-            g1, g2, dist = c.geom1[:ncon], c.geom2[:ncon], c.dist[:ncon]
-            touching = np.flatnonzero((self._is_finger[g1] ^ self._is_finger[g2]) & (dist < 0))
-            for i in touching:
-                other = g2[i] if self._is_finger[g1[i]] else g1[i]
-                objects.add(self._geom_object[other])
-                pen = max(pen, -float(dist[i]))
-            if touching.size:
-                where = tuple(float(v) for v in c.pos[touching].mean(axis=0))
+            c = d.contact
+            geom, dist, pos = c.geom.tolist(), c.dist.tolist(), c.pos.tolist()
+            total = [0.0, 0.0, 0.0]
+            for (g1, g2), gap, xyz in zip(geom, dist, pos):
+                if gap < 0 and self._is_finger[g1] != self._is_finger[g2]:
+                    objects.add(self._geom_object[g2 if self._is_finger[g1] else g1])
+                    pen = max(pen, -gap)
+                    total = [a + b for a, b in zip(total, xyz)]
+                    n_touching = n_touching + 1
+            if n_touching:
+                where = tuple(v / n_touching for v in total)
         noise = self._rng.normal(0.0, ph.noise_std_kohm) if ph.noise_std_kohm > 0 else 0.0
-        qb = d.qpos[self._base_qadr]
+        qb = d.qpos[self._base_qadr].tolist()
         self.truth = {
             "t_s": float(d.time),
             "contact": force > 0.0,
@@ -428,9 +441,9 @@ class SoftFinger:
             "contact_objects": tuple(sorted(objects)),
             "penetration_m": pen,
             "contact_xyz_m": where,
-            "tip_xyz_m": tuple(float(v) for v in d.site_xpos[self._tip]),
-            "base_xyz_m": (float(qb[0]), float(qb[1]), float(qb[2])),
-            "base_roll_rad": float(qb[3]),
+            "tip_xyz_m": tuple(d.site_xpos[self._tip].tolist()),
+            "base_xyz_m": tuple(qb[:3]),
+            "base_roll_rad": qb[3],
             "joint_angles_rad": tuple(d.qpos[self._hinge_qadr].tolist()),
             "curvature_per_m": kappa,
             "p_meas": float(d.act[self._p_adr]),
