@@ -10,7 +10,8 @@ orientation; the finger is cast straight (rest angle 0), so its deflated curl is
 
 Reading (a Ch. 5-style static relation of the curvature): κ = Σθ_i / L [1/m] and
 y = sign·(offset + gain·κ) [kΩ] plus white noise; ``sign`` = −1 gives the mirror-image finger
-whose reading falls as it curls.
+whose reading falls as it curls. The calibrated offset puts the deflated finger, curling down on
+the 30° mount, near y = 0 (the ΔR_c of §7.4); curling to the side or up it reads below 0.
 
 Contact truth and force: a MuJoCo touch sensor on every segment (a site enclosing its capsule);
 ``contact`` is True while their summed normal force is > 0, ``contact_force_n`` is that sum

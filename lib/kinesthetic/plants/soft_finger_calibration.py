@@ -11,9 +11,12 @@ Two stages, each with what it pins:
 2. dynamics (the Ch. 7 mount, 30° below horizontal, curling down, §7.5.2): the segment damping,
    the regulator lag, the sensor gain and offset so that the finger's reading on the biased
    PRBS of Eq. (7.6) (27.5 ± 19 kPa, flip probability 0.5, h = 0.15 s) matches the output of the
-   printed ARX (7.10)–(7.11) driven by the same input, from rest. scipy.optimize.least_squares on
-   the log damping and log lag, with the gain and offset solved linearly inside the residual
-   (variable projection). ``mujoco.sysid`` was not used: it needs absl-py, which the wheel's
+   printed ARX (7.10)–(7.11) driven by the same input, from rest (:func:`fit_dynamics`).
+   scipy.optimize.least_squares on the log finger lag (damping/stiffness) and log regulator lag,
+   with the gain and offset solved linearly inside the residual (variable projection), from two
+   starts (:data:`STARTS`: the two lags in either order are different local optima, because the
+   chain's gravity-coupled modes are not one first-order lag); the lower cost is kept and both
+   are printed. ``mujoco.sysid`` was not used: it needs absl-py, which the wheel's
    optional extra brings and ``environment.txt`` does not, and its residuals are MuJoCo sensor
    records, whereas the target here is another model's output; two nonlinear parameters do not
    need it.
