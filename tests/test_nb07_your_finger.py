@@ -13,9 +13,7 @@ the logs carry no contact_truth and setup.json declares no `reproduces`; it decl
 Also a firm-touch run (the signal stops following a 10 deg/s ramp at T_BLOCK = 1.2 s: the latched
 block must fire at the first |e| > T, T/slope later) and a tap run (NTAP error pulses).
 
-Either sign (issue 21): tests/generated_finger.py's falling finger (on-board flag logged) and its
-rising mirror image (an all-false flag), one box, a PI whose release overshoots: one block each,
-the same edges, the release transient as its own event, the flag compared.
+Either sign (issue 21): tests/test_any_finger.py, through the run command.
 """
 
 from __future__ import annotations
@@ -27,9 +25,6 @@ import pandas as pd
 import papermill as pm
 import pytest
 
-from generated_finger import CELL_STEP, GeneratedFinger
-from generated_finger import write_dataset as write_generated
-from kinesthetic import contact_tasks as ctk
 from kinesthetic.paths import ROOT
 from notebook_run import execute
 
@@ -223,80 +218,3 @@ def test_nb07_parameter_typo_names_the_parameter(tmp_path):
     ):
         execute(NB, tmp_path, raw_dir=str(tmp_path / "raw"), reach_objekt="box2")
     assert not (tmp_path / "processed").exists()
-
-
-# --- either sign (issue 21): a falling sensor and its rising mirror image -----------------------
-BOX = (0.080, 0.140)  # generated_finger's box, x extent along the drag [m]; contact under the base
-
-
-def generated(folder, sign: int, touch: bool):
-    """tests/generated_finger.py's finger of ``sign`` (drag and raster runs, box truth); without
-    on-board detections the log has no touch column."""
-    write_generated(
-        folder,
-        GeneratedFinger(sign=sign, nk=3),
-        identification=False,
-        drag=True,
-        raster=True,
-        touch=touch,
-        truth=True,
-    )
-    return folder
-
-
-@pytest.fixture(scope="module")
-def mirror(tmp_path_factory):
-    """Notebook 07 on the falling finger with its on-board flag and the rising one without."""
-    out = {}
-    for sign, touch in ((-1, True), (1, False)):
-        tmp = tmp_path_factory.mktemp(f"nb07_sign{sign:+d}")
-        raw = generated(tmp / "raw", sign, touch)
-        out[sign] = execute(
-            NB,
-            tmp,
-            raw_dir=str(raw),
-            processed_dir=str(tmp / "processed"),
-            figures_dir=str(tmp / "figures"),
-        )
-    return out
-
-
-@pytest.mark.parametrize("sign", [-1, 1])
-def test_nb07_mirror_drag_one_block_per_box_and_the_release_apart(mirror, sign):
-    res = mirror[sign]
-    assert res["contact_sign"] == {"sign": sign, "source": ctk.SIGN_SOURCE}
-    d = res["drag"]["drag_1"]
-    assert "threshold_mm" not in d and d["threshold"] == pytest.approx(
-        GeneratedFinger(sign=sign).threshold, rel=1e-5
-    )
-    assert res["signal_unit"] == "kΩ" and res["detection"]["threshold_source"]["drag_1"] == (
-        "setup.json thresholds"
-    )
-    # one block for one box; each edge is the accepted change of the 4-sample debounce, 3 samples
-    # (3 mm) after the true edge (the back's first sample off the box is 1 mm past it): within
-    # one position step (1 mm) of edge + 3 mm
-    (blk,) = d["blocks"]
-    assert blk["front_m"] == pytest.approx(BOX[0] + 3 * CELL_STEP, abs=CELL_STEP + 1e-9)
-    assert blk["back_m"] == pytest.approx(BOX[1] + 3 * CELL_STEP, abs=CELL_STEP + 1e-9)
-    assert (
-        np.sign(blk["mean_error"]) == sign
-    )  # the logged error is negative in contact when falling
-    # the PI's release overshoot: its own event, with its size, behind the box
-    (opp,) = d["opposite_events"]
-    assert opp["kind"] == "release transient" and opp["start_m"] >= BOX[1]
-    assert opp["peak"] > 2 * d["threshold"]
-    (line,) = [s for s in res["summary"] if s["label"] == "drag drag_1: edges found"]
-    assert line["figure"] == "07_fig6_12_drag_edges.png" and "1 object(s)" in line["value"]
-
-
-def test_nb07_mirror_same_edges_and_the_touch_flag_compared(mirror):
-    a, b = (mirror[s]["drag"]["drag_1"]["blocks"][0] for s in (-1, 1))
-    assert a["front_m"] == pytest.approx(b["front_m"], abs=CELL_STEP + 1e-9)
-    assert a["back_m"] == pytest.approx(b["back_m"], abs=CELL_STEP + 1e-9)
-    flagged = mirror[-1]["detection"]  # the on-board flag logged: the offline block agrees
-    assert flagged["agreement_with_touch"]["drag_1"]["agree"] is True
-    assert flagged["agreement_with_touch"]["drag_1"]["sample_fraction"] == pytest.approx(1.0)
-    assert flagged["runs_disagreeing_with_touch"] == []
-    unflagged = mirror[1]  # no touch column: the same edges, no agreement to report
-    assert unflagged["detection"]["agreement_with_touch"] is None
-    assert unflagged["drag"]["drag_1"]["agreement_with_touch"] is None

@@ -7,10 +7,7 @@ the map is in the world frame — and noise elsewhere. setup.json declares units
 constant reference (runs_meta has no threshold column), no `reproduces`, and once the two boxes as
 scene truth. The logs carry no contact_truth.
 
-Either sign (issue 21): tests/generated_finger.py's rising finger (on-board flag logged) and its
-falling mirror image (an all-false flag) scanning one box in 15 passes 8 mm apart, 1 mm per sample, a PI
-whose release overshoots behind the box: one footprint each, IoU ≥ 0.5, the same footprint within one
-cell, the release transient an opposite-sign region, the flag compared.
+Either sign (issue 21): tests/test_any_finger.py, through the run command.
 
 Expected by hand: two components; each extends along x over the box to within 2 cells (10 mm, cells of 5 mm) and across
 over the passes that cross it, i.e. the box's y-extent to within one pass step (6 mm).
@@ -25,8 +22,6 @@ import pandas as pd
 import papermill as pm
 import pytest
 
-from generated_finger import GeneratedFinger
-from generated_finger import write_dataset as write_generated
 from kinesthetic.paths import ROOT
 from notebook_run import execute
 
@@ -149,62 +144,3 @@ def test_nb08_bad_parameter_is_named(tmp_path, param, value, message):
     write_dataset(tmp_path / "raw", False)
     with pytest.raises(pm.PapermillExecutionError, match=message):
         execute(NB, tmp_path, raw_dir=str(tmp_path / "raw"), **{param: value})
-
-
-# --- either sign (issue 21) -----------------------------------------------------------------------
-GEN_BOX = (0.080, 0.140, -0.030, 0.030)  # generated_finger's box [m], base frame
-GEN_CELL = 0.004  # the notebook's default cell along the passes
-GEN_STEP = 0.008  # the generated pass step
-
-
-@pytest.fixture(scope="module")
-def mirror(tmp_path_factory):
-    """Notebook 08 on the rising finger with its on-board flag and the falling one without."""
-    out = {}
-    for sign, touch in ((1, True), (-1, False)):
-        tmp = tmp_path_factory.mktemp(f"nb08_sign{sign:+d}")
-        raw = tmp / "raw"
-        finger = GeneratedFinger(sign=sign, nk=3)
-        write_generated(raw, finger, identification=False, raster=True, touch=touch, truth=True)
-        out[sign] = execute(
-            NB,
-            tmp,
-            raw_dir=str(raw),
-            processed_dir=str(tmp / "processed"),
-            figures_dir=str(tmp / "figures"),
-        )
-    return out
-
-
-@pytest.mark.parametrize("sign", [1, -1])
-def test_nb08_mirror_one_footprint_per_box(mirror, sign):
-    res = mirror[sign]
-    assert res["contact_sign"]["sign"] == sign and res["signal_unit"] == "kΩ"
-    assert "map_threshold_mm" not in res and res["map_threshold_source"] == "setup.json thresholds"
-    assert res["components"]["bench"] == 1 and res["iou"]["bench"] >= 0.5
-    (c,) = res["footprints"]["bench"]
-    x0, x1, y0, y1 = GEN_BOX
-    # along the passes within one cell, across within one pass step (the base frame: contact under it)
-    assert c["x0_m"] == pytest.approx(x0, abs=GEN_CELL) and c["x1_m"] == pytest.approx(
-        x1, abs=GEN_CELL
-    )
-    assert c["y0_m"] == pytest.approx(y0, abs=GEN_STEP) and c["y1_m"] == pytest.approx(
-        y1, abs=GEN_STEP
-    )
-    assert c["mean_value"] > res["map_threshold"]  # the contact-direction error: positive for both
-    # the release overshoot behind the box: an opposite-sign region with its size, not a footprint
-    (o,) = res["opposite_sign_regions"]["bench"]
-    assert o["x0_m"] >= c["x1_m"] - 1e-9 and o["peak"] > 2 * res["map_threshold"]
-    (line,) = res["summary"]
-    assert line["figure"] == "08_footprints_edges.png" and line["value"].startswith("1 object(s)")
-
-
-def test_nb08_mirror_same_footprint_and_the_touch_flag_compared(mirror):
-    a, b = (mirror[s]["footprints"]["bench"][0] for s in (1, -1))
-    for k in ("x0_m", "x1_m"):
-        assert a[k] == pytest.approx(b[k], abs=GEN_CELL)
-    for k in ("y0_m", "y1_m"):
-        assert a[k] == pytest.approx(b[k], abs=GEN_STEP)
-    flagged = mirror[1]["agreement_with_touch"]
-    assert flagged["passes_disagreeing"] == [] and flagged["sample_fraction"] == pytest.approx(1.0)
-    assert mirror[-1]["agreement_with_touch"] is None  # no touch column: nothing to compare
