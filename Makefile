@@ -74,7 +74,7 @@ notebooks: setup
 
 ## data: regenerate the simulated datasets under data/raw/ (byte-identical to the committed ones)
 data: setup
-	$(BIN)/python -m kinesthetic.virtual_lab
+	$(BIN)/python -m kinesthetic.sim.virtual_lab
 
 ## lab: JupyterLab on the repository (--allow-root only when the user is root, as on CI and containers)
 lab: setup

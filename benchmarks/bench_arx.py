@@ -12,7 +12,7 @@ import time
 import numpy as np
 import scipy.signal as sig
 
-from kinesthetic import sysid
+from kinesthetic.ident import sysid
 
 N, ORDER, REPEATS = 100_000, 6, 15
 
@@ -50,7 +50,7 @@ def main() -> None:
     print(f"ARX({ORDER},{ORDER}) fit, N = {N} samples, {REPEATS} interleaved runs (min / median)")
     for label, t in (
         ("numpy.linalg.lstsq (regressors + solve)", t_bare),
-        ("kinesthetic.sysid.fit_arx (+ checks, rank, covariance)", t_lib),
+        ("kinesthetic.ident.sysid.fit_arx (+ checks, rank, covariance)", t_lib),
     ):
         print(f"  {label:56s} {1e3 * t.min():7.2f} / {1e3 * np.median(t):7.2f} ms")
     print(

@@ -18,10 +18,12 @@ import tempfile
 import time
 from pathlib import Path
 
-from kinesthetic import codegen, firmware, paths, references
-from kinesthetic.controllers import DiscreteController
-from kinesthetic.plants.arx import ArxFinger
-from kinesthetic.virtual_lab import ch5_closed_loop as ch5
+from kinesthetic import paths
+from kinesthetic.control import codegen, firmware
+from kinesthetic.control.controllers import DiscreteController
+from kinesthetic.sim.plants.arx import ArxFinger
+from kinesthetic.sim.virtual_lab import ch5_closed_loop as ch5
+from kinesthetic.touch import references
 
 STEPS, LOOP_STEPS = 2000, 1000
 

@@ -19,9 +19,9 @@ import time
 
 import numpy as np
 
-from kinesthetic import sysid
-from kinesthetic.plants.mujoco_finger import MUJOCO_VERSION, MujocoFinger
-from kinesthetic.virtual_lab import ch6_multilink as lab
+from kinesthetic.ident import sysid
+from kinesthetic.sim.plants.mujoco_finger import MUJOCO_VERSION, MujocoFinger
+from kinesthetic.sim.virtual_lab import ch6_multilink as lab
 
 
 def free_motion(seconds: float = 60.0) -> tuple[float, float]:

@@ -4,7 +4,7 @@ Prints, best of 3 (one process, one core), in the same run:
   1. pressed: the finger at 38 kPa (§7.6) pressed on the middle box of ``boxes_gap_0mm``,
      60 s simulated through ``SoftFinger.step`` and as many physics steps of raw
      ``mujoco.mj_step`` on the same state, interleaved, so that the wrapper's share is seen;
-  2. yardstick: the raw ``mj_step`` of the Ch. 6 finger (:mod:`kinesthetic.plants.mujoco_finger`)
+  2. yardstick: the raw ``mj_step`` of the Ch. 6 finger (:mod:`kinesthetic.sim.plants.mujoco_finger`)
      pressed on its firm-touch box, in the same run (compare with ``bench_mujoco.py``'s figures:
      it shows how fast this machine is while the benchmark runs);
   3. dragged: the arm sweeping the finger at 0.01 m/s along +x over the three boxes (§7.6),
@@ -21,8 +21,8 @@ import time
 
 import mujoco
 
-from kinesthetic.plants.mujoco_finger import MujocoFinger
-from kinesthetic.plants.soft_finger import MUJOCO_VERSION, SoftFinger
+from kinesthetic.sim.plants.mujoco_finger import MujocoFinger
+from kinesthetic.sim.plants.soft_finger import MUJOCO_VERSION, SoftFinger
 
 P_KPA = 38.0  # §7.6: the edge experiments' inflation
 PRESS_BASE = (0.22, 0.0, 0.09)  # over the 49.3 mm box, low enough to press on it

@@ -1,9 +1,9 @@
 """Benchmark (not a test): the root-locus tuner before and after its batched screening.
 
 Run: ``.venv/bin/python benchmarks/bench_tuning.py`` from a git checkout. "Before" is
-``lib/kinesthetic/tuning.py`` as of commit ``0c6045b`` (one eigenvalue batch per zero set, a
+``lib/kinesthetic/control/tuning.py`` as of commit ``0c6045b`` (one eigenvalue batch per zero set, a
 python-control re-check of up to 25 candidates), read with ``git show`` and loaded as a
-module; "after" is the installed ``kinesthetic.tuning``. The plants are identified ones: the
+module; "after" is the installed ``kinesthetic.control.tuning``. The plants are identified ones: the
 ARX(2, 2) that the virtual lab identified on ``data/raw/ch6_multilink`` (``controller.json``)
 the same soft-finger ARX(2, 2) with an input delay of 7 samples (≈ 1 s, a specification
 that cannot be met), and the ARX(5, 5) with 22 samples of delay that notebook 04 selects on the
@@ -21,7 +21,7 @@ import types
 
 import numpy as np
 
-from kinesthetic import design_checks, tuning
+from kinesthetic.control import design_checks, tuning
 from kinesthetic.paths import ROOT
 
 OLD_COMMIT = "0c6045b"
@@ -31,7 +31,7 @@ REPEATS = 3
 def old_tuning() -> types.ModuleType:
     """The tuner as of :data:`OLD_COMMIT` (self-contained: control, numpy, scipy only)."""
     src = subprocess.run(
-        ["git", "-C", str(ROOT), "show", f"{OLD_COMMIT}:lib/kinesthetic/tuning.py"],
+        ["git", "-C", str(ROOT), "show", f"{OLD_COMMIT}:lib/kinesthetic/control/tuning.py"],
         check=True,
         capture_output=True,
         text=True,

@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 
 from generated_finger import CELL_STEP, PASS_Y, GeneratedFinger, write_dataset
-from kinesthetic.controllers import DiscreteController
+from kinesthetic.control.controllers import DiscreteController
 from kinesthetic.paths import ROOT
 from test_codegen import CC, build, run_c, run_py
 

@@ -1,4 +1,4 @@
-"""kinesthetic.plants.arx.ArxFinger: ARX dynamics, regulator effects, Plant protocol."""
+"""kinesthetic.sim.plants.arx.ArxFinger: ARX dynamics, regulator effects, Plant protocol."""
 
 from __future__ import annotations
 
@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 import scipy.signal as sig
 
-from kinesthetic import sysid
-from kinesthetic.plants.arx import ArxFinger
-from kinesthetic.plants.base import Plant
+from kinesthetic.ident import sysid
+from kinesthetic.sim.plants.arx import ArxFinger
+from kinesthetic.sim.plants.base import Plant
 
 
 def run(finger, p):

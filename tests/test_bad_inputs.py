@@ -21,7 +21,7 @@ from kinesthetic.io import (
     load_runs,
     load_setup,
 )
-from kinesthetic.runner import chain
+from kinesthetic.run import chain
 
 H = 0.15  # s
 
@@ -256,7 +256,7 @@ def test_a_task_no_notebook_knows_stops_the_plan_naming_the_run_and_the_accepted
 
 
 def _steep_fit(scale: float):
-    from kinesthetic import static
+    from kinesthetic.sensing import static
 
     p = np.repeat([0.0, 10.0, 20.0, 30.0, 40.0], 3)
     y = scale * (0.8 * p + 0.01 * p**2) + np.tile([0.0, 0.1, -0.1], 5)
@@ -264,7 +264,7 @@ def _steep_fit(scale: float):
 
 
 def test_a_lyapunov_run_on_a_slope_far_beyond_a_sensors_ends_in_a_clear_error():
-    from kinesthetic import lyapunov
+    from kinesthetic.sensing import lyapunov
 
     fit = _steep_fit(1e12)  # what one characterization value ×1e12 made of notebook 01's fit
     with pytest.raises(ValueError, match=r"lyapunov_i_control: the loop rate .* exceeds 1e\+06"):
@@ -272,7 +272,7 @@ def test_a_lyapunov_run_on_a_slope_far_beyond_a_sensors_ends_in_a_clear_error():
 
 
 def test_a_lyapunov_run_stops_after_its_evaluation_budget(monkeypatch):
-    from kinesthetic import lyapunov
+    from kinesthetic.sensing import lyapunov
 
     fit = _steep_fit(1.0)
     run = lyapunov.lyapunov_i_control(fit, float(fit(30.0)), 0.5, 0.0, 20.0, (0.0, 40.0))
@@ -318,7 +318,7 @@ def test_an_input_that_dwells_on_one_level_is_not_taken_for_an_outlier():
 
 def test_the_command_stops_on_a_value_outside_a_declared_range(tmp_path, capsys):
     from kinesthetic.paths import ROOT
-    from kinesthetic.runner import parameters
+    from kinesthetic.run import parameters
 
     nb03 = ROOT / "notebooks" / "03_touch_detection_curvature_only.ipynb"
     if "settle_band" not in parameters.ranges(nb03):
@@ -346,7 +346,7 @@ def test_a_run_is_compared_with_the_h_s_of_the_controller_it_names(tmp_path):
 
 def test_confidence_1_5_is_refused_before_any_notebook_runs(tmp_path, capsys):
     from kinesthetic.paths import ROOT
-    from kinesthetic.runner import parameters
+    from kinesthetic.run import parameters
 
     nb04 = ROOT / "notebooks" / "04_arx_identification.ipynb"
     if "confidence" not in parameters.ranges(nb04):

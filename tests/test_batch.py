@@ -1,4 +1,4 @@
-"""kinesthetic.batch on a real LocalCluster of 2 worker processes on loopback (no mocks)."""
+"""kinesthetic.run.batch on a real LocalCluster of 2 worker processes on loopback (no mocks)."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import json
 
 import pytest
 
-from kinesthetic import batch
+from kinesthetic.run import batch
 
 
 @pytest.fixture(scope="module")
@@ -19,7 +19,7 @@ def client():
 
 def test_items_run_on_two_workers_and_write_their_folders(client, tmp_path):
     items = [
-        batch.Item(f"arl_h{h}", "kinesthetic.montecarlo:cusum_arl", {"h": float(h), "k": 0.5})
+        batch.Item(f"arl_h{h}", "kinesthetic.touch.montecarlo:cusum_arl", {"h": float(h), "k": 0.5})
         for h in (3, 4, 5)
     ]
     man = batch.run_items(items, tmp_path, client=client, progress=False)
@@ -37,8 +37,8 @@ def test_items_run_on_two_workers_and_write_their_folders(client, tmp_path):
 
 def test_a_failing_item_is_reported_and_leaves_no_folder(client, tmp_path):
     items = [
-        batch.Item("bad", "kinesthetic.montecarlo:cusum_arl", {"h": -1.0}),
-        batch.Item("good", "kinesthetic.montecarlo:cusum_arl", {"h": 4.0}),
+        batch.Item("bad", "kinesthetic.touch.montecarlo:cusum_arl", {"h": -1.0}),
+        batch.Item("good", "kinesthetic.touch.montecarlo:cusum_arl", {"h": 4.0}),
     ]
     man = batch.run_items(items, tmp_path, client=client, progress=False)
     assert (
@@ -53,7 +53,7 @@ def test_an_existing_scheduler_is_used_by_its_address(client, tmp_path):
     address = client.scheduler.address
     assert address.startswith("tcp://127.0.0.1:")
     man = batch.run_items(
-        [batch.Item("one", "kinesthetic.montecarlo:cusum_arl", {"h": 5.0})],
+        [batch.Item("one", "kinesthetic.touch.montecarlo:cusum_arl", {"h": 5.0})],
         tmp_path,
         scheduler=address,
         progress=False,
@@ -65,7 +65,10 @@ def test_duplicate_names_and_bad_functions_are_refused(client, tmp_path):
     with pytest.raises(ValueError, match="distinct"):
         batch.run_items([batch.Item("a", "x:y"), batch.Item("a", "x:y")], tmp_path, client=client)
     man = batch.run_items(
-        [batch.Item("nofn", "kinesthetic.montecarlo", {})], tmp_path, client=client, progress=False
+        [batch.Item("nofn", "kinesthetic.touch.montecarlo", {})],
+        tmp_path,
+        client=client,
+        progress=False,
     )
     assert man[0]["status"] == "failed" and "package.module:function" in man[0]["error"]
 
@@ -129,7 +132,7 @@ def test_the_batch_command_runs_the_chain_over_datasets_on_a_given_scheduler(cli
 
 
 def test_the_montecarlo_command_on_a_given_scheduler(client, tmp_path):
-    from kinesthetic.controllers import DiscreteController, to_entry
+    from kinesthetic.control.controllers import DiscreteController, to_entry
 
     pi = DiscreteController([0.15, -0.12], [1.0, -1.0], 0.1, u_min=0.0, u_max=3.0)
     setup = {
@@ -171,9 +174,9 @@ def test_the_montecarlo_command_on_a_given_scheduler(client, tmp_path):
 
 def test_an_item_folder_is_replaced_only_when_its_manifest_lists_everything(tmp_path):
     """execute_item in this process: the second run replaces the first; a user's file stops it."""
-    from kinesthetic.runner import manifest as files
+    from kinesthetic.run import manifest as files
 
-    item = batch.Item("arl", "kinesthetic.montecarlo:cusum_arl", {"h": 3.0, "k": 0.5})
+    item = batch.Item("arl", "kinesthetic.touch.montecarlo:cusum_arl", {"h": 3.0, "k": 0.5})
     batch.execute_item(item, str(tmp_path))
     sealed = json.loads((tmp_path / "arl" / "manifest.json").read_text())
     assert set(sealed["outputs"]) == {"result.json"} and files.foreign(tmp_path / "arl") == []

@@ -1,15 +1,15 @@
-"""kinesthetic.batch_sim: M free runs at once equal M one-run loops, run for run."""
+"""kinesthetic.sim.batch_sim: M free runs at once equal M one-run loops, run for run."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from kinesthetic.batch_sim import simulate_arx_runs
-from kinesthetic.controllers import DiscreteController
-from kinesthetic.loop import run_loop
-from kinesthetic.plants.arx import ArxFinger
-from kinesthetic.references import LeadIn, Triangle
+from kinesthetic.control.controllers import DiscreteController
+from kinesthetic.sim.batch_sim import simulate_arx_runs
+from kinesthetic.sim.plants.arx import ArxFinger
+from kinesthetic.touch.loop import run_loop
+from kinesthetic.touch.references import LeadIn, Triangle
 
 
 class Replay:
@@ -81,7 +81,7 @@ def test_mismatched_sample_time_and_reference_shape_are_refused():
 
 def test_contact_runs_equal_the_one_run_obstacle_model():
     # the obstacle of the shipped ch7_free_motion contact runs; axis x leaves the curvature undisturbed
-    from kinesthetic.virtual_lab.ch7_free_motion import StretchFinger
+    from kinesthetic.sim.virtual_lab.ch7_free_motion import StretchFinger
 
     ref = LeadIn(Triangle(200.0, 1200.0, 6.0), 0.0, 4.0)
     n, onsets, rate = 201, np.array([9.0, np.nan, 14.1]), -30.0

@@ -1,4 +1,4 @@
-"""kinesthetic.codegen: the generated C compiles with the system compiler (`cc`) and gives the
+"""kinesthetic.control.codegen: the generated C compiles with the system compiler (`cc`) and gives the
 Python controller's outputs on the same error sequence (linear range and saturation)."""
 
 from __future__ import annotations
@@ -10,8 +10,8 @@ import control as ct
 import numpy as np
 import pytest
 
-from kinesthetic import codegen
-from kinesthetic.controllers import DiscreteController
+from kinesthetic.control import codegen
+from kinesthetic.control.controllers import DiscreteController
 
 CC = shutil.which("cc")
 needs_cc = pytest.mark.skipif(CC is None, reason="no system C compiler `cc`")

@@ -1,11 +1,11 @@
-"""kinesthetic.conditioning: time units, jitter resampling and offsets, on records built here."""
+"""kinesthetic.ident.conditioning: time units, jitter resampling and offsets, on records built here."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from kinesthetic.conditioning import check_time_units, remove_offsets, uniform_time
+from kinesthetic.ident.conditioning import check_time_units, remove_offsets, uniform_time
 
 
 def test_time_in_milliseconds_is_named():

@@ -1,12 +1,12 @@
-"""Tests of kinesthetic.contact_tasks: events from hand-made logs, edges of a hand-made scene."""
+"""Tests of kinesthetic.touch.contact_tasks: events from hand-made logs, edges of a hand-made scene."""
 
 import numpy as np
 import pandas as pd
 import pytest
 
 from generated_finger import GeneratedFinger, drag_positions
-from kinesthetic import contact_tasks as ctk
-from kinesthetic.scenes import get_scene
+from kinesthetic.sim.scenes import get_scene
+from kinesthetic.touch import contact_tasks as ctk
 
 
 def test_transitions_rises_and_falls():
@@ -81,7 +81,7 @@ def test_edge_event_errors_bad_input():
 
 
 def test_true_edges_merges_touching_boxes():
-    from kinesthetic.scenes import BasePose, BoxPart, Scene, SceneObject
+    from kinesthetic.sim.scenes import BasePose, BoxPart, Scene, SceneObject
 
     def box(name, x0, h):
         return SceneObject(name, (BoxPart((x0 + 0.015, 0.0), (0.03, 0.095, h)),))
@@ -206,8 +206,8 @@ def test_mirror_drags_give_one_block_and_a_release_transient():
 
 
 def test_controller_samples_give_the_sign_of_either_finger():
-    from kinesthetic.contact_sign import SignError, for_dataset
     from kinesthetic.io.setup import Setup
+    from kinesthetic.touch.contact_sign import SignError, for_dataset
 
     for sign, (f, log) in _mirror_logs().items():
         runs = _Runs({"d": log})

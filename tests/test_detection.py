@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from kinesthetic.detection import EdgeDetector, ThresholdDetector, select_threshold
+from kinesthetic.touch.detection import EdgeDetector, ThresholdDetector, select_threshold
 
 
 def test_block_sets_holds_and_resets():

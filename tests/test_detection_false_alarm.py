@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from kinesthetic.detection import (
+from kinesthetic.touch.detection import (
     false_alarm_rate,
     lookup_threshold,
     rate_threshold,

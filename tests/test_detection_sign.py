@@ -8,11 +8,11 @@ import numpy as np
 import pytest
 
 from generated_finger import GeneratedFinger, drag_positions
-from kinesthetic import detection as det
-from kinesthetic import residual_detectors as rd
-from kinesthetic.batch_sim import simulate_arx_runs
-from kinesthetic.controllers import DiscreteController
-from kinesthetic.plants.arx import ArxFinger
+from kinesthetic.control.controllers import DiscreteController
+from kinesthetic.sim.batch_sim import simulate_arx_runs
+from kinesthetic.sim.plants.arx import ArxFinger
+from kinesthetic.touch import detection as det
+from kinesthetic.touch import residual_detectors as rd
 
 
 def _drag(sign: int, seed: int = 3):

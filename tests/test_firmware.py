@@ -1,8 +1,8 @@
-"""kinesthetic.firmware: the generated C on an emulated ATmega328P (avr-gcc -Os + simavr).
+"""kinesthetic.control.firmware: the generated C on an emulated ATmega328P (avr-gcc -Os + simavr).
 
 The published designs (Ch. 5 Eq. (5.7) read as (z − 0.955) with Kc in PSI/kΩ, Ch. 7 Eq. (7.13)
 with gain Kc·h, the Ch. 6 two-zero design of data/raw/ch6_multilink/controller.json), generated
-by kinesthetic.codegen, match the Python controller over 1000 steps that saturate the command at
+by kinesthetic.control.codegen, match the Python controller over 1000 steps that saturate the command at
 both limits; the processor-in-the-loop closed loop matches the Python closed loop; the Arduino
 sketch compiles. Without gcc-avr / avr-libc / simavr these tests skip and name what is missing.
 """
@@ -15,12 +15,14 @@ import shutil
 import numpy as np
 import pytest
 
-from kinesthetic import codegen, firmware, paths, references
-from kinesthetic.controllers import DiscreteController, SaveFreezeRestore
-from kinesthetic.detection import ThresholdDetector
-from kinesthetic.firmware import toolchain
-from kinesthetic.plants.arx import ArxFinger
-from kinesthetic.virtual_lab import ch5_closed_loop as ch5
+from kinesthetic import paths
+from kinesthetic.control import codegen, firmware
+from kinesthetic.control.controllers import DiscreteController, SaveFreezeRestore
+from kinesthetic.control.firmware import toolchain
+from kinesthetic.sim.plants.arx import ArxFinger
+from kinesthetic.sim.virtual_lab import ch5_closed_loop as ch5
+from kinesthetic.touch import references
+from kinesthetic.touch.detection import ThresholdDetector
 
 REASON = firmware.why_unavailable()
 needs_avr = pytest.mark.skipif(

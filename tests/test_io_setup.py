@@ -7,7 +7,12 @@ import json
 import numpy as np
 import pytest
 
-from kinesthetic.controllers import DiscreteController, SaveFreezeRestore, from_entry, to_entry
+from kinesthetic.control.controllers import (
+    DiscreteController,
+    SaveFreezeRestore,
+    from_entry,
+    to_entry,
+)
 from kinesthetic.io import DataError, load_setup
 from kinesthetic.paths import RAW_DIR
 

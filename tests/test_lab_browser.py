@@ -129,40 +129,44 @@ const text = cell ? cell.innerText : '';
 return {ok: text.includes(arguments[0]), text: text.slice(0, 200)};
 """
 DIALOGS = "return [...document.querySelectorAll('.jp-Dialog')].map(d => d.innerText.slice(0, 300));"
-RUN_FIRST_CODE_CELL = """
+# The panel is found by the id docmanager:open returned, and the commands are given it
+# (widgetId): headless Chromium may leave nothing focused, so shell.currentWidget can be null.
+PANEL = "[...window.jupyterapp.shell.widgets('main')].find(w => w.id === arguments[0])"
+RUN_FIRST_CODE_CELL = f"""
 const done = arguments[arguments.length - 1];
-(async () => {
+(async () => {{
   const app = window.jupyterapp;
-  const panel = app.shell.currentWidget;
+  const panel = {PANEL};
+  const target = {{widgetId: panel.id}};
   await panel.sessionContext.ready;
   const nb = panel.content;
   const index = nb.widgets.findIndex(c => c.model.type === 'code');
   nb.activeCellIndex = index;
   nb.deselectAll();
-  await app.commands.execute('notebook:clear-cell-output');  // execution count back to none
+  await app.commands.execute('notebook:clear-cell-output', target);  // execution count back to none
   const before = nb.widgets[index].model.executionCount;
-  await app.commands.execute('notebook:run-cell');
-  done({index: index, before: before, kernel: panel.sessionContext.session.kernel.name});
-})().catch(e => done({error: String(e)}));
+  await app.commands.execute('notebook:run-cell', target);
+  done({{index: index, before: before, kernel: panel.sessionContext.session.kernel.name}});
+}})().catch(e => done({{error: String(e)}}));
 """
-FIRST_CELL_STATE = """
-const panel = window.jupyterapp.shell.currentWidget;
-const cell = panel.content.widgets[arguments[0]];
+FIRST_CELL_STATE = f"""
+const panel = {PANEL};
+const cell = panel.content.widgets[arguments[1]];
 const kernel = panel.sessionContext.session.kernel;
 const outputs = cell.model.outputs.toJSON();
-return {ok: cell.model.executionCount === 1 && kernel.status === 'idle', count: cell.model.executionCount,
+return {{ok: cell.model.executionCount === 1 && kernel.status === 'idle', count: cell.model.executionCount,
         status: kernel.status,
         errors: outputs.filter(o => o.output_type === 'error').map(o => o.ename + ': ' + o.evalue),
-        prompt: cell.node.querySelector('.jp-InputPrompt').innerText};
+        prompt: cell.node.querySelector('.jp-InputPrompt').innerText}};
 """
-CLOSE = """
+CLOSE = f"""
 const done = arguments[arguments.length - 1];
-const panel = window.jupyterapp.shell.currentWidget;
-panel.sessionContext.shutdown().then(() => {
+const panel = {PANEL};
+panel.sessionContext.shutdown().then(() => {{
   panel.context.model.dirty = false;  // the cleared output is never saved: the file stays as committed
   panel.dispose();  // closed without the save prompt
   done(true);
-}, e => done(String(e)));
+}}, e => done(String(e)));
 """
 
 
@@ -284,16 +288,16 @@ def test_notebook_renders_and_runs_in_jupyterlab(lab, nb_path):
     opened = driver.execute_async_script(OPEN, rel)
     assert not opened.startswith("error"), f"{rel}: {opened}"
     try:
-        _check_rendered_and_run(driver, nb, rel, nb_path.stem)
+        _check_rendered_and_run(driver, nb, rel, nb_path.stem, opened)
     finally:  # closed even when a check failed, so that the next notebook's panel is the one shown
-        closed = driver.execute_async_script(CLOSE)
+        closed = driver.execute_async_script(CLOSE, opened)
     assert closed is True, f"{rel}: closing it: {closed}"
     assert hashlib.sha256(nb_path.read_bytes()).hexdigest() == digest, (
         f"{rel} was modified by JupyterLab"
     )
 
 
-def _check_rendered_and_run(driver, nb, rel: str, stem: str) -> None:
+def _check_rendered_and_run(driver, nb, rel: str, stem: str, panel_id: str) -> None:
     """The checks of one open notebook (the docstring's list), and its screenshot."""
     n_png = sum(
         "image/png" in o.get("data", {})
@@ -315,13 +319,14 @@ def _check_rendered_and_run(driver, nb, rel: str, stem: str) -> None:
     _wait(driver, TITLE, f"{rel}: the title {title!r} rendered", title)  # markdown renders async
     _screenshot(driver, stem)
 
-    started = driver.execute_async_script(RUN_FIRST_CODE_CELL)
+    started = driver.execute_async_script(RUN_FIRST_CODE_CELL, panel_id)
     assert "error" not in started, started
     assert started["kernel"] == "python3" and started["before"] is None, started
     done = _wait(
         driver,
         FIRST_CELL_STATE,
         f"{rel}: kernel idle after executing the first code cell",
+        panel_id,
         started["index"],
     )
     assert done["errors"] == [] and done["prompt"].strip() == "[1]:", done

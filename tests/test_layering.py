@@ -8,7 +8,7 @@ Rules (README, library map):
 3. the loop imports no plant and no controller module (it drives whatever it is given);
 4. only the virtual lab imports the virtual lab; no notebook does;
 5. no library module imports a notebook, ``nbformat`` or ``papermill``, except the command that
-   runs notebooks (``kinesthetic.runner`` and ``kinesthetic.__main__``).
+   runs notebooks (``kinesthetic.run`` and ``kinesthetic.__main__``).
 """
 
 from __future__ import annotations
@@ -22,30 +22,34 @@ from kinesthetic.paths import ROOT
 
 LIB = ROOT / "lib"
 CONTROL = (
-    "controllers",
-    "tuning",
-    "design_checks",
-    "references",
-    "detection",
-    "residual_detectors",
-    "contact_tasks",
-    "codegen",
-    "zplane",
-    "loop",
+    "control.controllers",
+    "control.tuning",
+    "control.design_checks",
+    "touch.references",
+    "touch.detection",
+    "touch.residual_detectors",
+    "touch.contact_tasks",
+    "control.codegen",
+    "control.zplane",
+    "touch.loop",
 )
 IDENTIFICATION = (
-    "sysid",
-    "residuals",
-    "reduction",
-    "conditioning",
-    "static",
-    "lyapunov",
-    "structure",
-    "model_quality",
-    "tap_test",
-    "arx_workflow",
+    "ident.sysid",
+    "ident.residuals",
+    "ident.reduction",
+    "ident.conditioning",
+    "sensing.static",
+    "sensing.lyapunov",
+    "ident.structure",
+    "ident.model_quality",
+    "ident.free_decay",
+    "ident.arx_workflow",
 )
-RUNNER = ("kinesthetic.runner", "kinesthetic.__main__")  # the command that runs notebooks
+RUNNER = (
+    "kinesthetic.run",
+    "kinesthetic.ledger.collect",
+    "kinesthetic.__main__",
+)  # the command that runs notebooks
 
 
 def imports_of(source: str) -> set[str]:
@@ -68,14 +72,14 @@ def violations(module: str, imported: set[str]) -> list[str]:
     """The layering rules ``module`` breaks by importing ``imported``."""
     k = "kinesthetic."
     control = tuple(k + m for m in CONTROL)
-    plants, lab = k + "plants", k + "virtual_lab"
+    plants, lab = k + "sim.plants", k + "sim.virtual_lab"
     out = []
     for name in sorted(imported):
         if _under(module, k + "io") and _under(name, *control, plants, lab):
             out.append(f"{module}: the data contract imports {name}")
         if _under(module, *control, *(k + m for m in IDENTIFICATION)) and _under(name, plants, lab):
             out.append(f"{module}: control/identification code imports {name}")
-        if _under(module, k + "loop") and _under(name, plants, k + "controllers"):
+        if _under(module, k + "touch.loop") and _under(name, plants, k + "control.controllers"):
             out.append(f"{module}: the loop imports {name}")
         if _under(name, lab) and not _under(module, lab):
             out.append(f"{module}: imports the virtual lab ({name})")
@@ -127,30 +131,34 @@ def test_notebook_does_not_import_the_virtual_lab(name):
     [
         (
             "kinesthetic.io.runs",
-            "from kinesthetic.references import REFERENCE_CLASSES",
+            "from kinesthetic.touch.references import REFERENCE_CLASSES",
             "the data contract imports",
         ),
         (
-            "kinesthetic.tuning",
-            "from kinesthetic.plants.arx import ArxFinger",
+            "kinesthetic.control.tuning",
+            "from kinesthetic.sim.plants.arx import ArxFinger",
             "control/identification code imports",
         ),
         (
-            "kinesthetic.sysid",
-            "import kinesthetic.virtual_lab.ch7_soft_finger",
+            "kinesthetic.ident.sysid",
+            "import kinesthetic.sim.virtual_lab.ch7_soft_finger",
             "control/identification code imports",
         ),
         (
-            "kinesthetic.loop",
-            "from kinesthetic.controllers import DiscreteController",
+            "kinesthetic.touch.loop",
+            "from kinesthetic.control.controllers import DiscreteController",
             "the loop imports",
         ),
         (
             "notebook 03_x.ipynb",
-            "from kinesthetic.virtual_lab import ch5_closed_loop as lab",
+            "from kinesthetic.sim.virtual_lab import ch5_closed_loop as lab",
             "imports the virtual lab",
         ),
-        ("kinesthetic.report", "import papermill as pm", "a library module imports papermill"),
+        (
+            "kinesthetic.ledger.report",
+            "import papermill as pm",
+            "a library module imports papermill",
+        ),
     ],
 )
 def test_a_deliberately_broken_import_is_caught(module, source, rule):
@@ -159,11 +167,11 @@ def test_a_deliberately_broken_import_is_caught(module, source, rule):
 
 
 def test_the_runner_may_use_papermill_and_the_lab_may_use_plants():
-    assert violations("kinesthetic.runner.execute", imports_of("import papermill")) == []
+    assert violations("kinesthetic.run.execute", imports_of("import papermill")) == []
     assert (
         violations(
-            "kinesthetic.virtual_lab.ch7_maps",
-            imports_of("from kinesthetic.plants.arx import CH7_A"),
+            "kinesthetic.sim.virtual_lab.ch7_maps",
+            imports_of("from kinesthetic.sim.plants.arx import CH7_A"),
         )
         == []
     )

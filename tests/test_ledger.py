@@ -6,9 +6,9 @@ import nbformat
 import pandas as pd
 import pytest
 
-from kinesthetic import paper, report
+from kinesthetic.ledger import collect as ledger
+from kinesthetic.ledger import paper, report
 from kinesthetic.paths import ROOT
-from kinesthetic.runner import ledger
 
 
 def _notebook_with(tmp_path, payloads) -> str:

@@ -7,10 +7,10 @@ import math
 import numpy as np
 import pytest
 
-from kinesthetic.controllers import DiscreteController
-from kinesthetic.detection import ThresholdDetector
-from kinesthetic.loop import Switch, pressure_columns, run_loop
-from kinesthetic.references import Constant, Ramp, Sinusoid, TouchSwitched
+from kinesthetic.control.controllers import DiscreteController
+from kinesthetic.touch.detection import ThresholdDetector
+from kinesthetic.touch.loop import Switch, pressure_columns, run_loop
+from kinesthetic.touch.references import Constant, Ramp, Sinusoid, TouchSwitched
 
 
 class LinearPlant:
@@ -159,7 +159,7 @@ def test_base_path_is_applied_and_logged():
 
 
 def test_settling_time_by_hand():
-    from kinesthetic.loop import settling_time
+    from kinesthetic.touch.loop import settling_time
 
     t = np.arange(0, 10.01, 0.5)
     y = np.where(
@@ -173,7 +173,7 @@ def test_settling_time_by_hand():
 
 
 def test_static_pi_loop_solves_the_algebraic_loop():
-    from kinesthetic.loop import static_pi_loop
+    from kinesthetic.touch.loop import static_pi_loop
 
     g, Kt, zt = (
         8.0,

@@ -1,4 +1,4 @@
-"""kinesthetic.mapping on synthetic maps whose answers are known by hand."""
+"""kinesthetic.touch.mapping on synthetic maps whose answers are known by hand."""
 
 from __future__ import annotations
 
@@ -8,8 +8,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from kinesthetic import mapping as mp
-from kinesthetic.scenes import BoxPart, SceneObject
+from kinesthetic.sim.scenes import BoxPart, SceneObject
+from kinesthetic.touch import mapping as mp
 
 DX, DY = 0.004, 0.005
 

@@ -1,13 +1,13 @@
-"""kinesthetic.model_quality: the verdict and its reasons on models and inputs built here."""
+"""kinesthetic.ident.model_quality: the verdict and its reasons on models and inputs built here."""
 
 from __future__ import annotations
 
 import numpy as np
 import scipy.signal as sig
 
-from kinesthetic.model_quality import assess, excitation
-from kinesthetic.residuals import cross_correlation_test, whiteness_test
-from kinesthetic.sysid import fit_arx
+from kinesthetic.ident.model_quality import assess, excitation
+from kinesthetic.ident.residuals import cross_correlation_test, whiteness_test
+from kinesthetic.ident.sysid import fit_arx
 
 A = np.array([1.0, -1.3, 0.42])
 B = np.array([0.5, 0.3])

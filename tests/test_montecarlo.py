@@ -1,13 +1,13 @@
-"""kinesthetic.montecarlo: CUSUM run lengths against the textbook, thresholds at a rate, job chunks."""
+"""kinesthetic.touch.montecarlo: CUSUM run lengths against the textbook, thresholds at a rate, job chunks."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from kinesthetic import montecarlo as mc
-from kinesthetic.controllers import DiscreteController, to_entry
-from kinesthetic.residual_detectors import cusum
+from kinesthetic.control.controllers import DiscreteController, to_entry
+from kinesthetic.touch import montecarlo as mc
+from kinesthetic.touch.residual_detectors import cusum
 
 PLANT = {"num": [26.85, -0.2633], "den": [1.0, -0.4305, 0.04118], "h_s": 0.15}  # Eq. (7.10)-(7.11)
 NOISE = {"noise_std": 0.4, "ripple_inflate_kpa": 0.02, "ripple_deflate_kpa": 0.006}

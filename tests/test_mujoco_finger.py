@@ -1,4 +1,4 @@
-"""kinesthetic.plants.mujoco_finger: gravity, static map, contact, footprints, bad input (§6.2, Eq. 6.1).
+"""kinesthetic.sim.plants.mujoco_finger: gravity, static map, contact, footprints, bad input (§6.2, Eq. 6.1).
 
 Expected values are hand computations: the gravity sag of a straight 4-link chain, the torque
 balance k·θ = τ·p of a side-curling finger (gravity has no moment about a vertical hinge), and
@@ -14,9 +14,9 @@ import pytest
 
 pytest.importorskip("mujoco")
 
-from kinesthetic.plants.base import Plant  # noqa: E402
-from kinesthetic.plants.mujoco_finger import MujocoFinger, SimulationError, curvature_eq61  # noqa: E402
-from kinesthetic.scenes import get_scene  # noqa: E402
+from kinesthetic.sim.plants.base import Plant  # noqa: E402
+from kinesthetic.sim.plants.mujoco_finger import MujocoFinger, SimulationError, curvature_eq61  # noqa: E402
+from kinesthetic.sim.scenes import get_scene  # noqa: E402
 
 L, R, RHO, K_J, TAU_P = 0.025, 0.006, 1100.0, 0.023, 0.01
 
@@ -220,7 +220,7 @@ def test_lazy_export_does_not_import_mujoco_for_plants():
     import sys
 
     code = (
-        "import sys, kinesthetic.plants as p; assert 'mujoco' not in sys.modules; "
+        "import sys, kinesthetic.sim.plants as p; assert 'mujoco' not in sys.modules; "
         "F = p.MujocoFinger; assert 'mujoco' in sys.modules and F.__name__ == 'MujocoFinger'"
     )
     subprocess.run([sys.executable, "-c", code], check=True)
@@ -229,7 +229,7 @@ def test_lazy_export_does_not_import_mujoco_for_plants():
 def test_meta_lists_version_and_physics():
     import mujoco
 
-    from kinesthetic.plants.mujoco_finger import PHYSICS_NAMES
+    from kinesthetic.sim.plants.mujoco_finger import PHYSICS_NAMES
 
     m = MujocoFinger("tap_box", "vertical", "side", seed=5, friction=0.5).meta()
     assert (m["scene"], m["mount"], m["curl"], m["seed"], m["friction"]) == (

@@ -12,8 +12,8 @@ import papermill as pm
 import pytest
 
 from kinesthetic.io.oscillator import frequency_hz_from_kohm
+from kinesthetic.ledger import collect as ledger
 from kinesthetic.paths import ROOT
-from kinesthetic.runner import ledger
 from notebook_run import execute
 
 NB = ROOT / "notebooks" / "01_static_fits_lyapunov.ipynb"

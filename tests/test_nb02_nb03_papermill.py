@@ -17,9 +17,9 @@ import pandas as pd
 import papermill as pm
 import pytest
 
-from kinesthetic import report
+from kinesthetic.ledger import collect as ledger
+from kinesthetic.ledger import report
 from kinesthetic.paths import RAW_DIR, ROOT
-from kinesthetic.runner import ledger
 
 NB = ROOT / "notebooks"
 NB03 = "03_touch_detection_curvature_only"

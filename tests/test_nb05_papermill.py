@@ -19,9 +19,9 @@ import numpy as np
 import papermill as pm
 import pytest
 
-from kinesthetic.controllers import DiscreteController
+from kinesthetic.control.controllers import DiscreteController
+from kinesthetic.ledger import collect as ledger
 from kinesthetic.paths import ROOT
-from kinesthetic.runner import ledger
 
 NOTEBOOK = ROOT / "notebooks" / "05_root_locus_tuning.ipynb"
 A_ID, B_ID, DT_ID = [1.0, -0.6, 0.08], [10.0, 0.5], 0.15  # real poles 0.4, 0.2

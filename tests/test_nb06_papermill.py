@@ -11,9 +11,9 @@ import papermill as pm
 import pytest
 from scipy import signal, stats
 
-from kinesthetic import report
+from kinesthetic.ledger import collect as ledger
+from kinesthetic.ledger import report
 from kinesthetic.paths import RAW_DIR, ROOT
-from kinesthetic.runner import ledger
 from notebook_run import execute
 
 NB = ROOT / "notebooks" / "06_error_distributions_thresholds.ipynb"

@@ -10,9 +10,9 @@ import pandas as pd
 import pytest
 from PIL import Image
 
-from kinesthetic import report
+from kinesthetic.ledger import collect as ledger
+from kinesthetic.ledger import report
 from kinesthetic.paths import RAW_DIR, ROOT
-from kinesthetic.runner import ledger
 from notebook_run import execute
 
 NB = ROOT / "notebooks" / "07_contact_tasks.ipynb"

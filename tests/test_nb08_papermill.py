@@ -1,7 +1,7 @@
 """notebooks/08_workspace_mapping.ipynb run by papermill on a tiny synthetic raster of one box.
 
 The scene is ``tap_box`` (one 0.1 × 0.1 × 0.03 m box centred at the origin; its truth written into
-the dataset's setup.json from kinesthetic.scenes; no ``reproduces``, so the notebook summarises
+the dataset's setup.json from kinesthetic.sim.scenes; no ``reproduces``, so the notebook summarises
 instead of comparing with the dissertation). The synthetic arm makes passes along +x at
 y = −0.0775 … 0.0775 m, 0.005 m apart (no pass on a box edge), a sample every 4 mm (0.2 s at
 0.02 m/s) after 3 s at rest. The "finger" is blocked — error 5 mm — while the base is in
@@ -24,10 +24,10 @@ import pandas as pd
 import papermill as pm
 import pytest
 
-from kinesthetic import report
+from kinesthetic.ledger import collect as ledger
+from kinesthetic.ledger import report
 from kinesthetic.paths import RAW_DIR, ROOT
-from kinesthetic.runner import ledger
-from kinesthetic.scenes import get_scene, scene_to_dict
+from kinesthetic.sim.scenes import get_scene, scene_to_dict
 
 NOTEBOOK = ROOT / "notebooks" / "08_workspace_mapping.ipynb"
 X0, X1, HALF_Y = -0.05, 0.05, 0.05  # tap_box footprint

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from generated_finger import GeneratedFinger
-from kinesthetic import codegen, design_checks, firmware, tuning
-from kinesthetic.controllers import DiscreteController
+from kinesthetic.control import codegen, design_checks, firmware, tuning
+from kinesthetic.control.controllers import DiscreteController
 from test_codegen import CC, build, run_c, run_py
 
 SPEC = design_checks.Spec(0.6, 8.0)  # what one zero reaches on this 3-sample-delay plant

@@ -17,7 +17,9 @@ import pytest
 from kinesthetic.paths import ROOT
 
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
-PARAMS_LINE = "from kinesthetic import params  # parameter checks (unknown names, types, ranges, output folders)"
+PARAMS_LINE = (
+    "from kinesthetic.run import params  # parameter checks (names, types, ranges, output folders)"
+)
 
 
 def _cells(path):

@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 
 from generated_finger import GeneratedFinger, write_dataset
-from kinesthetic import arx_workflow, sysid
+from kinesthetic.ident import arx_workflow, sysid
 from kinesthetic.io import load_identification
 
 

@@ -1,4 +1,4 @@
-"""kinesthetic.params: papermill's injected names checked against the declared parameters."""
+"""kinesthetic.run.params: papermill's injected names checked against the declared parameters."""
 
 from __future__ import annotations
 
@@ -8,8 +8,8 @@ import nbformat
 import papermill as pm
 import pytest
 
-from kinesthetic import params
-from kinesthetic.params import ParameterError
+from kinesthetic.run import params
+from kinesthetic.run.params import ParameterError
 
 
 def namespace(injected: str = "", **values) -> dict:
@@ -88,7 +88,7 @@ def test_only_the_last_injected_cell_counts():
 def test_under_papermill_a_typo_stops_the_notebook(tmp_path):
     nb = nbformat.v4.new_notebook()
     cell = nbformat.v4.new_code_cell(
-        "from kinesthetic import params  # checks\n"
+        "from kinesthetic.run import params  # checks\n"
         'raw_dir: str = "data/raw/ch5_fingers"  # dataset folder\n'
         "max_order: int = 6  # largest order"
     )
@@ -155,7 +155,7 @@ def test_comments_without_a_range_declare_none_and_malformed_bounds_are_named():
 
 
 CELL = (
-    "from kinesthetic import params  # checks\n"
+    "from kinesthetic.run import params  # checks\n"
     'raw_dir: str = "data/raw/ch5_fingers"  # dataset folder\n'
     "confidence: float = 0.95  # in (0, 1): confidence level\n"
     "orders: list = [1, 2]  # in [1, inf): ARX orders tried\n"
@@ -210,7 +210,7 @@ def _notebook(folder):
 
 
 def test_the_run_commands_preflight_enforces_the_same_ranges(tmp_path):
-    from kinesthetic.runner import parameters
+    from kinesthetic.run import parameters
 
     nb = _notebook(tmp_path)
     assert set(parameters.ranges(nb)) == {"confidence", "orders", "margin", "offsets"}
@@ -225,7 +225,7 @@ def test_the_run_commands_preflight_enforces_the_same_ranges(tmp_path):
 
 def test_the_committed_annotations_are_enforced_by_the_preflight():
     from kinesthetic.paths import ROOT
-    from kinesthetic.runner import parameters
+    from kinesthetic.run import parameters
 
     nb03 = ROOT / "notebooks" / "03_touch_detection_curvature_only.ipynb"
     declared = parameters.ranges(nb03)

@@ -1,4 +1,4 @@
-"""kinesthetic.plot_static: what the notebook-01 plot helpers draw, checked on the drawn data."""
+"""kinesthetic.sensing.plot_static: what the notebook-01 plot helpers draw, checked on the drawn data."""
 
 from __future__ import annotations
 
@@ -10,8 +10,8 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import pytest  # noqa: E402
 
-from kinesthetic.plot_static import plot_derivative, plot_fit, plot_lyapunov  # noqa: E402
-from kinesthetic.static import Fit, fit_poly  # noqa: E402
+from kinesthetic.sensing.plot_static import plot_derivative, plot_fit, plot_lyapunov  # noqa: E402
+from kinesthetic.sensing.static import Fit, fit_poly  # noqa: E402
 
 
 @pytest.fixture(autouse=True)

@@ -1,4 +1,4 @@
-"""kinesthetic.reduction: pole–zero pairing and DC-gain-preserving removal (§3.3.1, §6.3)."""
+"""kinesthetic.ident.reduction: pole–zero pairing and DC-gain-preserving removal (§3.3.1, §6.3)."""
 
 from __future__ import annotations
 
@@ -6,7 +6,8 @@ import control as ct
 import numpy as np
 import pytest
 
-from kinesthetic import paper, reduction
+from kinesthetic.ident import reduction
+from kinesthetic.ledger import paper
 
 
 def test_exact_cancellation_returns_the_lower_order_model_and_keeps_g1():

@@ -7,7 +7,7 @@ import math
 import pytest
 
 from kinesthetic.io import REFERENCE_KINDS
-from kinesthetic.references import (
+from kinesthetic.touch.references import (
     REFERENCE_CLASSES,
     Constant,
     LeadIn,

@@ -17,10 +17,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from kinesthetic import report
 from kinesthetic.io import load_runs
+from kinesthetic.ledger import report
 from kinesthetic.paths import RAW_DIR
-from kinesthetic.virtual_lab import DATASETS, generate, write_setup
+from kinesthetic.sim.virtual_lab import DATASETS, generate, write_setup
 
 
 def _committed_files(name: str) -> list[str]:
@@ -38,7 +38,7 @@ def byte_identical(name: str, tmp_path: Path) -> None:
 def ch6_multilink(name: str, tmp_path: Path) -> None:
     """Identification bytes, the design to 1e-9, meta/README/setup bytes, 3 runs statistically."""
     pytest.importorskip("mujoco")
-    from kinesthetic.virtual_lab import ch6_multilink as lab
+    from kinesthetic.sim.virtual_lab import ch6_multilink as lab
 
     committed = RAW_DIR / name
 

@@ -1,4 +1,4 @@
-"""kinesthetic.report and kinesthetic.paths: atomic writes, the closing table, path resolution."""
+"""kinesthetic.ledger.report and kinesthetic.paths: atomic writes, the closing table, path resolution."""
 
 from __future__ import annotations
 
@@ -7,7 +7,8 @@ import json
 import numpy as np
 import pytest
 
-from kinesthetic import paths, report
+from kinesthetic import paths
+from kinesthetic.ledger import report
 
 
 def test_write_results_converts_numpy_and_is_whole(tmp_path):

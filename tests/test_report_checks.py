@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from kinesthetic import paper, report
+from kinesthetic.ledger import paper, report
 
 
 @pytest.fixture

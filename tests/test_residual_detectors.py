@@ -6,8 +6,8 @@ import control as ct
 import numpy as np
 import pytest
 
-from kinesthetic.controllers import DiscreteController
-from kinesthetic.residual_detectors import (
+from kinesthetic.control.controllers import DiscreteController
+from kinesthetic.touch.residual_detectors import (
     cusum,
     detection_delays,
     detector_statistics,
@@ -90,7 +90,7 @@ def test_detector_statistics():
 
 
 def test_plant_from_entry_builds_g_and_names_the_bad_key():
-    from kinesthetic import residual_detectors as rd
+    from kinesthetic.touch import residual_detectors as rd
 
     G = rd.plant_from_entry({"num": [26.85, -0.2633], "den": [1, -0.4305, 0.04118], "h_s": 0.15})
     assert float(G.dt) == 0.15 and float(ct.dcgain(G)) == pytest.approx(26.5867 / 0.61068, rel=1e-4)

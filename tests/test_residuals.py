@@ -1,4 +1,4 @@
-"""kinesthetic.residuals: whiteness and input–residual correlation tests with 99 % bounds."""
+"""kinesthetic.ident.residuals: whiteness and input–residual correlation tests with 99 % bounds."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import scipy.signal as sig
 
-from kinesthetic import residuals
+from kinesthetic.ident import residuals
 
 
 def test_white_noise_passes_and_bound_is_z_over_sqrt_n():

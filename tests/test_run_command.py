@@ -23,7 +23,7 @@ import papermill as pm
 import pytest
 
 from kinesthetic.paths import RAW_DIR, ROOT
-from kinesthetic.runner import chain, manifest
+from kinesthetic.run import chain, manifest
 
 SHIPPED = sorted(p.name for p in RAW_DIR.iterdir() if p.is_dir())
 
@@ -219,7 +219,7 @@ def _runs_on_user_data(step: chain.Step) -> bool:
     tests/test_notebook_parameters.py) and it imports no virtual lab (tests/test_layering.py)."""
     nb = nbformat.read(step.path, as_version=4)
     params_cell = next(c for c in nb.cells if "parameters" in c.metadata.get("tags", []))
-    return params_cell.source.startswith("from kinesthetic import params") and not any(
+    return params_cell.source.startswith("from kinesthetic.run import params") and not any(
         "virtual_lab" in c.source for c in nb.cells if c.cell_type == "code"
     )
 
@@ -231,7 +231,7 @@ EXPECTED = [
     "03",
     "06",
     "07",
-]  # the rule of kinesthetic.runner.chain for this folder
+]  # the rule of kinesthetic.run.chain for this folder
 
 
 @pytest.fixture(scope="module")
@@ -444,8 +444,8 @@ def test_nb02_refuses_a_dataset_that_is_not_a_ch4_reproduction(octo, tmp_path):
 
 
 def test_values_are_cast_as_papermill_casts_them_then_checked_against_the_declared_type():
-    from kinesthetic.params import ParameterError
-    from kinesthetic.runner.parameters import cast
+    from kinesthetic.run.parameters import cast
+    from kinesthetic.run.params import ParameterError
 
     assert cast("max_order", "4", "int", "nb") == 4
     c = cast("confidence", "1", "float", "nb")

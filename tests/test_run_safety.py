@@ -16,10 +16,10 @@ import nbformat
 import pytest
 
 from kinesthetic.__main__ import main
-from kinesthetic.runner import chain, manifest
-from kinesthetic.runner.execute import Prepared
+from kinesthetic.run import chain, manifest
+from kinesthetic.run.execute import Prepared
 
-execute = importlib.import_module("kinesthetic.runner.execute")  # the module, not the function
+execute = importlib.import_module("kinesthetic.run.execute")  # the module, not the function
 
 CHAR = (
     "finger,condition,object,pressure_kpa,R_curv_kohm\n"

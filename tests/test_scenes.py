@@ -1,4 +1,4 @@
-"""kinesthetic.scenes: the Ch. 6 scene definitions against the dissertation's sizes (§6.4.3, §6.5)."""
+"""kinesthetic.sim.scenes: the Ch. 6 scene definitions against the dissertation's sizes (§6.4.3, §6.5)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,13 @@ import math
 import numpy as np
 import pytest
 
-from kinesthetic.scenes import SCENES, UnknownSceneError, get_scene, scene_from_dict, scene_to_dict
+from kinesthetic.sim.scenes import (
+    SCENES,
+    UnknownSceneError,
+    get_scene,
+    scene_from_dict,
+    scene_to_dict,
+)
 
 
 def _dims(fp):
@@ -101,7 +107,7 @@ def test_ch7_touch_box_is_the_ch5_setup():
     x0, x1, y0, y1 = box.footprint
     assert x1 - x0 == pytest.approx(0.03) and y1 - y0 == pytest.approx(0.03)
     # the resting tip of the default finger geometry lies 0.0174 m beyond the box's far face (§5.3.2)
-    from kinesthetic.plants.static_map import FingerGeometry, contact_level_for_box
+    from kinesthetic.sim.plants.static_map import FingerGeometry, contact_level_for_box
 
     tip_x = contact_level_for_box(FingerGeometry(), 1.0)["tip_rest_xz_m"][0]
     assert tip_x - x1 == pytest.approx(0.0174, abs=1e-12)

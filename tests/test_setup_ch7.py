@@ -6,10 +6,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from kinesthetic.controllers import from_entry
+from kinesthetic.control.controllers import from_entry
 from kinesthetic.io import load_setup
 from kinesthetic.paths import RAW_DIR
-from kinesthetic.scenes import get_scene
+from kinesthetic.sim.scenes import get_scene
 
 
 @pytest.mark.parametrize("name", ["ch7_contact", "ch7_maps"])

@@ -1,4 +1,4 @@
-"""kinesthetic.plants.soft_finger (+ its calibration): the Ch. 7 soft finger in MuJoCo (§7.2–7.5).
+"""kinesthetic.sim.plants.soft_finger (+ its calibration): the Ch. 7 soft finger in MuJoCo (§7.2–7.5).
 
 Statics by settling at constant pressure; contact through the touch sensors; the calibrated
 constants against the printed ARX (7.10)–(7.11). Numbers with tolerances, traces by statistics.
@@ -11,18 +11,18 @@ import pytest
 
 pytest.importorskip("mujoco")
 
-from kinesthetic.controllers import DiscreteController  # noqa: E402
-from kinesthetic.loop import run_loop  # noqa: E402
-from kinesthetic.plants.base import Plant  # noqa: E402
-from kinesthetic.plants.soft_finger import SoftFinger  # noqa: E402
-from kinesthetic.plants.soft_finger_calibration import (  # noqa: E402
+from kinesthetic.control.controllers import DiscreteController  # noqa: E402
+from kinesthetic.ident.sysid import prbs  # noqa: E402
+from kinesthetic.sim.plants.base import Plant  # noqa: E402
+from kinesthetic.sim.plants.soft_finger import SoftFinger  # noqa: E402
+from kinesthetic.sim.plants.soft_finger_calibration import (  # noqa: E402
     FULL_BEND_RAD,
     REST_DROP_M,
     compare_to_printed,
     fit_dynamics,
 )
-from kinesthetic.references import RampHold  # noqa: E402
-from kinesthetic.sysid import prbs  # noqa: E402
+from kinesthetic.touch.loop import run_loop  # noqa: E402
+from kinesthetic.touch.references import RampHold  # noqa: E402
 
 QUIET = {"noise_std_kohm": 0.0}
 FLAT = {"mount_pitch_deg": 0.0, **QUIET}  # the §7.5.3 bench setup: finger leaving horizontally

@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 from scipy import signal as sig
 
-from kinesthetic import sysid
-from kinesthetic.static import fit_exp, fit_poly, select_model
+from kinesthetic.ident import sysid
+from kinesthetic.sensing.static import fit_exp, fit_poly, select_model
 
 EPS = np.finfo(float).eps
 

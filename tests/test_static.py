@@ -1,4 +1,4 @@
-"""kinesthetic.static: fits, derivative bounds, monotonic range, Lyapunov I-control, gain bound.
+"""kinesthetic.sensing.static: fits, derivative bounds, monotonic range, Lyapunov I-control, gain bound.
 
 Expected values are computed by hand in the comments (or follow from theory), never from the code.
 """
@@ -10,14 +10,14 @@ import math
 import numpy as np
 import pytest
 
-from kinesthetic import paper
-from kinesthetic.lyapunov import (
+from kinesthetic.ledger import paper
+from kinesthetic.sensing.lyapunov import (
     i_gain_bound,
     lyapunov_i_control,
     max_stable_i_gain,
     sampled_i_control,
 )
-from kinesthetic.static import (
+from kinesthetic.sensing.static import (
     Fit,
     derivative_bounds,
     fit_exp,

@@ -7,14 +7,14 @@ import math
 import numpy as np
 import pytest
 
-from kinesthetic import paper
-from kinesthetic.plants.base import Plant
-from kinesthetic.plants.static_map import (
+from kinesthetic.ledger import paper
+from kinesthetic.sensing.static import relation
+from kinesthetic.sim.plants.base import Plant
+from kinesthetic.sim.plants.static_map import (
     FingerGeometry,
     StaticMapFinger,
     contact_level_for_box,
 )
-from kinesthetic.static import relation
 
 IDEAL = dict(
     regulator_settle_s=0,
@@ -229,9 +229,9 @@ def test_nan_command():
 
 
 def test_closed_loop_run_is_identical_for_the_same_seed():
-    from kinesthetic.loop import run_loop
-    from kinesthetic.references import Sinusoid
-    from kinesthetic.virtual_lab import ch5_closed_loop as lab
+    from kinesthetic.sim.virtual_lab import ch5_closed_loop as lab
+    from kinesthetic.touch.loop import run_loop
+    from kinesthetic.touch.references import Sinusoid
 
     runs = [
         run_loop(

@@ -1,4 +1,4 @@
-"""kinesthetic.structure: the delay and the structure chosen on validation data, on a system built here."""
+"""kinesthetic.ident.structure: the delay and the structure chosen on validation data, on a system built here."""
 
 from __future__ import annotations
 
@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 import scipy.signal as sig
 
-from kinesthetic.structure import estimate_delay, select_structure, simulation_fit
-from kinesthetic.sysid import fit_arx
+from kinesthetic.ident.structure import estimate_delay, select_structure, simulation_fit
+from kinesthetic.ident.sysid import fit_arx
 
 A = np.array([1.0, -1.3, 0.42])  # poles 0.7 and 0.6
 B = np.array([0.5, 0.3])  # b1, b2 after a delay of 6 samples: y(k) depends on u(k−6), u(k−7)

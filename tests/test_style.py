@@ -7,7 +7,8 @@ import matplotlib.pyplot as plt
 import pytest
 from PIL import Image
 
-from kinesthetic import report, style
+from kinesthetic import style
+from kinesthetic.ledger import report
 
 
 @pytest.mark.parametrize("smoke, dpi, bbox", [("0", 110, "tight"), ("1", 40, None)])

@@ -6,7 +6,7 @@ import json
 import re
 from pathlib import Path
 
-from kinesthetic.runner.summary import write_summary
+from kinesthetic.run.summary import write_summary
 
 CHAIN = ["01_static_fits_lyapunov", "04_arx_identification", "07_contact_tasks"]
 

@@ -1,4 +1,4 @@
-"""kinesthetic.sysid: PRBS, ARX least squares, order sweep, fit %, residual tests, bad input."""
+"""kinesthetic.ident.sysid: PRBS, ARX least squares, order sweep, fit %, residual tests, bad input."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import scipy.signal as sig
 
-from kinesthetic import sysid
+from kinesthetic.ident import sysid
 
 A7 = np.array([1.0, -0.4305, 0.04118])  # Eq. (7.10)
 B7 = np.array([26.85, -0.2633])  # Eq. (7.11)

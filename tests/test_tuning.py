@@ -1,4 +1,4 @@
-"""kinesthetic.tuning: published-design checks (SPEC §5/05 facts), the tuner re-checked
+"""kinesthetic.control.tuning: published-design checks (SPEC §5/05 facts), the tuner re-checked
 independently with python-control, infeasible specifications, bad inputs."""
 
 from __future__ import annotations
@@ -9,8 +9,8 @@ import control as ct
 import numpy as np
 import pytest
 
-from kinesthetic import design_checks as dc
-from kinesthetic import tuning as tu
+from kinesthetic.control import design_checks as dc
+from kinesthetic.control import tuning as tu
 
 H6, H7 = 0.05, 0.15
 # Eq. (6.13) and Eq. (7.10)-(7.11) as printed
@@ -19,7 +19,7 @@ G7 = ct.tf([26.85, -0.2633], [1.0, -0.4305, 0.04118], H7)
 
 
 def independent_check(plant, gain, zeros, spec):
-    """Re-check a design with python-control only (no code from kinesthetic.tuning)."""
+    """Re-check a design with python-control only (no code from kinesthetic.control.tuning)."""
     ctrl = ct.tf(gain * np.poly(zeros), [1, -2, 1], plant.dt)
     loop = ct.feedback(ctrl * plant, 1)
     p = ct.poles(loop)

@@ -1,6 +1,6 @@
-"""kinesthetic.units: the unit of the signal and the pressure from setup.json or a column."""
+"""kinesthetic.io.units: the unit of the signal and the pressure from setup.json or a column."""
 
-from kinesthetic import units
+from kinesthetic.io import units
 from kinesthetic.io.setup import Setup
 
 

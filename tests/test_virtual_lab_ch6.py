@@ -15,13 +15,13 @@ import pytest
 
 pytest.importorskip("mujoco")
 
-from kinesthetic import design_checks  # noqa: E402
+from kinesthetic.control import design_checks  # noqa: E402
 from kinesthetic.io import load_identification, load_runs  # noqa: E402
 from kinesthetic.paths import RAW_DIR  # noqa: E402
-from kinesthetic.plants.mujoco_finger import MujocoFinger  # noqa: E402
-from kinesthetic.scenes import get_scene  # noqa: E402
-from kinesthetic.virtual_lab import DATASETS  # noqa: E402
-from kinesthetic.virtual_lab import ch6_multilink as lab  # noqa: E402
+from kinesthetic.sim.plants.mujoco_finger import MujocoFinger  # noqa: E402
+from kinesthetic.sim.scenes import get_scene  # noqa: E402
+from kinesthetic.sim.virtual_lab import DATASETS  # noqa: E402
+from kinesthetic.sim.virtual_lab import ch6_multilink as lab  # noqa: E402
 
 COMMITTED = RAW_DIR / "ch6_multilink"
 

@@ -6,7 +6,7 @@ import numpy as np
 
 from kinesthetic.io import load_error_runs, load_runs
 from kinesthetic.paths import RAW_DIR
-from kinesthetic.virtual_lab import ch6_free_errors as lab
+from kinesthetic.sim.virtual_lab import ch6_free_errors as lab
 
 COMMITTED = RAW_DIR / "ch6_free_errors"
 

@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from kinesthetic import contact_tasks as ctk
 from kinesthetic.io import load_runs
 from kinesthetic.paths import RAW_DIR
-from kinesthetic.virtual_lab import ch7_contact as lab
+from kinesthetic.sim.virtual_lab import ch7_contact as lab
+from kinesthetic.touch import contact_tasks as ctk
 
 COMMITTED = RAW_DIR / "ch7_contact"
 

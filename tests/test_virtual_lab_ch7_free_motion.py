@@ -8,8 +8,8 @@ import pytest
 
 from kinesthetic.io import load_error_runs, load_runs
 from kinesthetic.paths import RAW_DIR
-from kinesthetic.plants.arx import ArxFinger
-from kinesthetic.virtual_lab import ch7_free_motion as lab
+from kinesthetic.sim.plants.arx import ArxFinger
+from kinesthetic.sim.virtual_lab import ch7_free_motion as lab
 
 COMMITTED = RAW_DIR / "ch7_free_motion"
 

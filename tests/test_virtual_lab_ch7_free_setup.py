@@ -8,7 +8,7 @@ import control as ct
 import numpy as np
 import pytest
 
-from kinesthetic.controllers import from_entry
+from kinesthetic.control.controllers import from_entry
 from kinesthetic.io import load_runs, load_setup
 from kinesthetic.paths import RAW_DIR
 

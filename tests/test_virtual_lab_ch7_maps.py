@@ -7,7 +7,7 @@ import pytest
 
 from kinesthetic.io import load_runs
 from kinesthetic.paths import RAW_DIR
-from kinesthetic.virtual_lab import ch7_maps as lab
+from kinesthetic.sim.virtual_lab import ch7_maps as lab
 
 COMMITTED = RAW_DIR / "ch7_maps"
 

@@ -8,11 +8,11 @@ import numpy as np
 import pytest
 
 from kinesthetic.io import load_runs, load_setup
-from kinesthetic.loop import run_loop
 from kinesthetic.paths import RAW_DIR
-from kinesthetic.plants.arx import ArxFinger
-from kinesthetic.runner import chain
-from kinesthetic.virtual_lab import ch7_orientations as lab
+from kinesthetic.run import chain
+from kinesthetic.sim.plants.arx import ArxFinger
+from kinesthetic.sim.virtual_lab import ch7_orientations as lab
+from kinesthetic.touch.loop import run_loop
 
 COMMITTED = RAW_DIR / "ch7_orientations"
 

@@ -5,12 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from kinesthetic import paper
 from kinesthetic.io import load_characterization
+from kinesthetic.ledger import paper
 from kinesthetic.paths import RAW_DIR
-from kinesthetic.static import Fit, fit_poly
-from kinesthetic.virtual_lab import DATASETS
-from kinesthetic.virtual_lab.characterization import CH4, CH5, free_correction
+from kinesthetic.sensing.static import Fit, fit_poly
+from kinesthetic.sim.virtual_lab import DATASETS
+from kinesthetic.sim.virtual_lab.characterization import CH4, CH5, free_correction
 
 NAMES = ["ch4_harvard_ssa", "ch5_fingers"]
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from kinesthetic.detection import EdgeDetector
-from kinesthetic.virtual_lab import motion
+from kinesthetic.sim.virtual_lab import motion
+from kinesthetic.touch.detection import EdgeDetector
 
 
 def test_trapezoid_by_hand():

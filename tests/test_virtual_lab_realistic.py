@@ -8,9 +8,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from kinesthetic import virtual_lab
 from kinesthetic.io import DataError, load_characterization, load_identification, load_setup
 from kinesthetic.paths import RAW_DIR
+from kinesthetic.sim import virtual_lab
 
 COMMITTED = RAW_DIR / "realistic_finger"
 

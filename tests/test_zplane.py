@@ -1,4 +1,4 @@
-"""kinesthetic.zplane: the z-plane root-locus figure (light checks on the drawn geometry)."""
+"""kinesthetic.control.zplane: the z-plane root-locus figure (light checks on the drawn geometry)."""
 
 from __future__ import annotations
 
@@ -12,8 +12,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from kinesthetic import tuning as tu  # noqa: E402
-from kinesthetic import zplane  # noqa: E402
+from kinesthetic.control import tuning as tu  # noqa: E402
+from kinesthetic.control import zplane  # noqa: E402
 
 G7 = ct.tf([26.85, -0.2633], [1.0, -0.4305, 0.04118], 0.15)
 

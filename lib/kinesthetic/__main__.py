@@ -1,12 +1,12 @@
 """``python -m kinesthetic run DATASET_DIR [--out DIR] [-p NAME VALUE ...]`` (console script ``kinesthetic``).
 
 Runs every notebook the dataset folder allows, in chain order, into one output folder; see
-:mod:`kinesthetic.runner` and the README section "Run the notebooks on your own finger".
+:mod:`kinesthetic.run` and the README section "Run the notebooks on your own finger".
 ``python -m kinesthetic batch run DATASET_DIR ...`` runs the same chain over several datasets,
 ``python -m kinesthetic batch montecarlo DATASET_DIR`` simulates many free runs of the experiment
-a setup.json declares, both on a Dask cluster (:mod:`kinesthetic.batch`, ``--scheduler``).
+a setup.json declares, both on a Dask cluster (:mod:`kinesthetic.run.batch`, ``--scheduler``).
 ``python -m kinesthetic ledger [PATH ...]`` collects the closing tables of executed notebooks
-(:mod:`kinesthetic.runner.ledger`).
+(:mod:`kinesthetic.ledger.collect`).
 """
 
 from __future__ import annotations
@@ -16,8 +16,8 @@ import signal
 import sys
 
 from kinesthetic.io import DataError
-from kinesthetic.params import ParameterError
-from kinesthetic.runner import RunError, execute, prepare
+from kinesthetic.run.execute import RunError, execute, prepare
+from kinesthetic.run.params import ParameterError
 
 EPILOG = """\
 notebooks and when they run (chain order):
@@ -155,10 +155,11 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _batch(args) -> int:
-    from kinesthetic import batch, montecarlo
     from kinesthetic.io import load_setup
+    from kinesthetic.ledger.report import write_json
     from kinesthetic.paths import ROOT, resolve
-    from kinesthetic.report import write_json
+    from kinesthetic.run import batch
+    from kinesthetic.touch import montecarlo
 
     out = resolve(args.out) if args.out else ROOT / "runs" / f"batch-{args.batch_command}"
     if args.batch_command == "run":
@@ -200,8 +201,8 @@ def _ledger(args) -> int:
 
     import pandas as pd
 
-    from kinesthetic.report import atomic_path, write_csv
-    from kinesthetic.runner import ledger
+    from kinesthetic.ledger import collect as ledger
+    from kinesthetic.ledger.report import atomic_path, write_csv
 
     frames = []
     for given in args.paths or [None]:

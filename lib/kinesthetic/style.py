@@ -3,7 +3,7 @@
 The one place where the inline figure resolution (``figure.dpi``) is set; notebooks do not set it.
 
 In smoke mode (``KINESTHETIC_SMOKE=1``, as ``make test`` runs every notebook) figures are drafts:
-every figure is still drawn and saved by :func:`kinesthetic.report.save_figure`, but at 40 dpi
+every figure is still drawn and saved by :func:`kinesthetic.ledger.report.save_figure`, but at 40 dpi
 without the tight crop, and not embedded in the notebook (its output keeps the text line
 ``<Figure size … with N Axes>``). Each full figure was drawn twice, for the file and inline, with
 the tight crop's extra draw each time: a smoke run of notebook 01 that drew no figure at all took

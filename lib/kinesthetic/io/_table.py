@@ -16,7 +16,7 @@ from typing import ClassVar
 import numpy as np
 import pandas as pd
 
-from kinesthetic.conditioning import check_time_units
+from kinesthetic.ident.conditioning import check_time_units
 from kinesthetic.io._validate import DataError, require_step, require_uniform_time
 from kinesthetic.io.setup import Setup
 from kinesthetic.io.tasks import ALIASES
@@ -97,7 +97,7 @@ def check_runs(
     setup: Setup | None = None,
 ) -> None:
     """One meta row per run, the same runs in both files, uniform increasing t_s within each run,
-    in seconds (:func:`kinesthetic.conditioning.check_time_units`) and, when ``setup`` declares
+    in seconds (:func:`kinesthetic.ident.conditioning.check_time_units`) and, when ``setup`` declares
     a sample time — the ``h_s`` of the controller a run's ``controller`` column names, else the
     top-level ``h_s`` —, at that step or a whole multiple of it. Errors name the file's data rows."""
 

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-#: reference kinds a log may declare (``reference_kind`` column); :mod:`kinesthetic.references`
+#: reference kinds a log may declare (``reference_kind`` column); :mod:`kinesthetic.touch.references`
 #: implements exactly these (tested).
 REFERENCE_KINDS = ("constant", "ramp", "ramp_hold", "sinusoid", "triangle")
 

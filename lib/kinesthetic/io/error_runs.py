@@ -6,7 +6,7 @@ tracking error of each run, so many runs are stored as
 ``error_runs.csv``: run (integer id), t_s (s), ref, error (= ref − y, sensor unit),
     optional contact_truth (0/1 or True/False: the finger is blocked; only a simulator knows it).
 ``error_runs_meta.csv``: run, role (``free`` | ``contact``), reference_kind (a kind of
-    :mod:`kinesthetic.references`), seed; optional contact_onset_s (s, empty for free runs) and
+    :mod:`kinesthetic.touch.references`), seed; optional contact_onset_s (s, empty for free runs) and
     any further columns (read as text).
 
 Dissertation: §6.4.2, §7.5.2 (false-alarm rates of the threshold from many free runs).

@@ -37,7 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from kinesthetic.conditioning import Resampling, check_time_units, uniform_time
+from kinesthetic.ident.conditioning import Resampling, check_time_units, uniform_time
 from kinesthetic.io._validate import (
     DataError,
     read_table,
@@ -62,7 +62,7 @@ class Record:
     Attributes:
         experiment, role: its names; t_s: time (s); p: input (dataset units, column p_kpa);
         y: output (dataset units); dt_s: sample period (s);
-        resampling: how the time stamps were made uniform (:class:`kinesthetic.conditioning.Resampling`).
+        resampling: how the time stamps were made uniform (:class:`kinesthetic.ident.conditioning.Resampling`).
     """
 
     experiment: str

@@ -57,7 +57,7 @@ def frequency_hz_from_kohm(r_kohm: ArrayLike, **circuit: float) -> np.ndarray:
     Raises:
         ValueError: a resistance that is not > 0.
     Dissertation: §5.2.2, Eq. (5.1).
-    Used in: kinesthetic.virtual_lab.characterization (logging like the Arduino).
+    Used in: kinesthetic.sim.virtual_lab.characterization (logging like the Arduino).
     """
     r = np.asarray(r_kohm, dtype=float)
     if not np.all(r > 0):

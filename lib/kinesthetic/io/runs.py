@@ -1,6 +1,6 @@
 """Closed-loop run logs: ``runs.csv`` (one row per sample) + ``runs_meta.csv`` (one row per run).
 
-``runs.csv`` columns (the log of :func:`kinesthetic.loop.run_loop` plus ``run``):
+``runs.csv`` columns (the log of :func:`kinesthetic.touch.loop.run_loop` plus ``run``):
     run (text), t_s (s), ref, y, error (= ref − y, sensor unit), p_cmd_kpa and p_meas_kpa —
     or p_cmd and p_meas for a dimensionless input —, mode (text); optional touch (0/1 or
     True/False: the on-board detector's flag; absent: the logger had none, read as all False
@@ -9,7 +9,7 @@
     contact_force_n (N), x_m, y_m, z_m (m), roll_rad (rad), and any further columns
     (e.g. contact_sensor_kohm).
 ``runs_meta.csv`` columns: run, task (:mod:`kinesthetic.io.tasks`: read in its canonical name,
-    the logged one kept as ``task_logged``), reference_kind (a kind of :mod:`kinesthetic.references`),
+    the logged one kept as ``task_logged``), reference_kind (a kind of :mod:`kinesthetic.touch.references`),
     seed; optional period_s, orientation, controller, threshold (numbers, empty when not
     applicable, e.g. no detector) and any further columns (read as text).
 

@@ -19,16 +19,16 @@ File format (every key optional)::
      "default_controller": "<label>",
      "thresholds": {"<reference kind>": 33.0},
      "references": {"<name>": {...}},
-     "scenes": {"<scene>": {"frame": "base", "objects": [...]}},   # kinesthetic.scenes.scene_from_dict
+     "scenes": {"<scene>": {"frame": "base", "objects": [...]}},   # kinesthetic.sim.scenes.scene_from_dict
      "extra": {...}}
 
 Controllers are z-polynomials, highest power first: exactly the arguments of
-:class:`kinesthetic.controllers.DiscreteController`; :func:`kinesthetic.controllers.from_entry`
+:class:`kinesthetic.control.controllers.DiscreteController`; :func:`kinesthetic.control.controllers.from_entry`
 builds one (the data contract imports no control code).
 
 Dissertation: §5.3.1 (Eq. 5.7), §6.4 (Eq. 6.14), §7.5 (Eq. 7.13–7.14) — the controllers and
 thresholds each chapter's experiments ran with.
-Used in: notebooks/03–08 (``load_setup(raw_dir)``), kinesthetic.virtual_lab (writes the file).
+Used in: notebooks/03–08 (``load_setup(raw_dir)``), kinesthetic.sim.virtual_lab (writes the file).
 """
 
 from __future__ import annotations
@@ -42,7 +42,7 @@ from pathlib import Path
 
 from kinesthetic.io._validate import REFERENCE_KINDS, DataError
 from kinesthetic.paths import input_dir
-from kinesthetic.scenes import Scene, scene_from_dict
+from kinesthetic.sim.scenes import Scene, scene_from_dict
 
 __all__ = ["Setup", "load_setup", "SETUP_FILE", "CHAPTERS", "ANTIWINDUP"]
 
@@ -89,7 +89,7 @@ class Setup:
         path: the file read (None when the folder has none).
         reproduces: the dissertation chapter the dataset reproduces, or None ("your finger").
         contact_sign: +1 when the reading rises as the finger curls (more pressure), -1 when it
-            falls; None when not declared (the chain derives it, ``kinesthetic.contact_sign``).
+            falls; None when not declared (the chain derives it, ``kinesthetic.touch.contact_sign``).
         controllers: label → controller entry (validated dict, see the module docstring).
         thresholds: reference kind → touch threshold (signal unit).
         scenes: scene name → ground-truth entry.
@@ -131,7 +131,7 @@ class Setup:
 
     def controller_entry(self, label: str | None = None) -> dict:
         """The controller entry ``label`` (default: the declared default, or the only one);
-        :func:`kinesthetic.controllers.from_entry` builds the controller from it.
+        :func:`kinesthetic.control.controllers.from_entry` builds the controller from it.
 
         Raises:
             KeyError: no such controller, listing the declared ones.

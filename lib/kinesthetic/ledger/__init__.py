@@ -1,0 +1,1 @@
+"""The ledger: the dissertation's printed numbers, closing tables, the collected ledger."""

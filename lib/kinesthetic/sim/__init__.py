@@ -1,0 +1,1 @@
+"""Simulation (the virtual lab): plants, scenes, the dataset generators, batch simulation."""

@@ -1,0 +1,438 @@
+"""Monte-Carlo detection statistics: CUSUM run lengths, thresholds at a stated false-alarm rate,
+and the chunks of simulated runs a cluster computes.
+
+- :func:`cusum_arl`: the average run length of a CUSUM on i.i.d. N(μ, 1) input by the
+  Brook–Evans Markov chain (Brook & Evans 1972): the one-sided statistic discretised on
+  [0, h] into ``states`` cells, ARL = first entry of (I − R)⁻¹·1, R the transitions among the
+  in-control cells; the two-sided ARL from the one-sided pair by 1/ARL = 1/ARL⁺ + 1/ARL⁻.
+  Written by hand: no pinned library computes it.
+- :func:`cusum_batch`: the two-sided CUSUM of :func:`kinesthetic.touch.residual_detectors.cusum`
+  over many runs at once.
+- :func:`threshold_at_rate`: the threshold whose per-run false-alarm rate is α, with the
+  order statistic that bounds it at a stated confidence (binomial count of exceedances).
+- :func:`free_maxima_chunk`, :func:`contact_delays_chunk`: one chunk of simulated runs of the
+  ARX finger (:func:`kinesthetic.sim.batch_sim.simulate_arx_runs`), a work item of
+  :mod:`kinesthetic.run.batch`; pure functions of a JSON job and a chunk index. They need numpy only:
+  python-control and scipy.stats are imported by the functions that use them, so a cluster
+  worker that computes chunks starts without them.
+
+The sign (:mod:`kinesthetic.touch.contact_sign`): a job may carry the finger's contact sign s. Free-run
+maxima are two-sided (|e|, |e − ê|, max(g⁺, g⁻): the thresholds, the same for a finger and its
+mirror image); a job with ``"sign"`` simulates its obstacles in the contact direction and alarms
+on the one-sided statistics s·e, s·(e − ê), g⁺ of s·r (an opposite-sign excursion never counts as
+a detection); a job without it keeps the two-sided alarms.
+
+Dissertation: §6.4.2, §7.5.2 (false-alarm rates of the threshold; beyond the paper).
+Used in: notebooks/09_monte_carlo_detection.ipynb.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+
+from kinesthetic.control.controllers import from_entry
+from kinesthetic.sim.batch_sim import simulate_arx_runs
+from kinesthetic.sim.plants.arx import ArxFinger
+from kinesthetic.touch.references import LeadIn, make_reference
+
+__all__ = [
+    "cusum_arl",
+    "cusum_batch",
+    "threshold_at_rate",
+    "job",
+    "jobs_from_setup",
+    "free_run_study",
+    "job_reference",
+    "free_maxima_chunk",
+    "contact_delays_chunk",
+    "DETECTORS",
+]
+
+DETECTORS = ("fixed", "model", "cusum")
+PILOT_CHUNK = 10**6  #: the chunk index of the pilot runs that set the CUSUM's σ
+
+
+def _one_sided_arl(h: float, k: float, mu: float, states: int) -> float:
+    from scipy import stats
+
+    w = 2.0 * h / (2 * states - 1)
+    centre = np.arange(states) * w
+    upper = (np.arange(states) + 0.5) * w  # cell j = ((j − ½)w, (j + ½)w], cell 0 = [0, ½w]
+    cdf = stats.norm.cdf(upper[None, :] - centre[:, None] + k - mu)
+    R = np.diff(np.concatenate([np.zeros((states, 1)), cdf], axis=1), axis=1)
+    R[:, 0] = cdf[:, 0]
+    return float(np.linalg.solve(np.eye(states) - R, np.ones(states))[0])
+
+
+def cusum_arl(
+    h: float, k: float = 0.5, shift: float = 0.0, *, two_sided: bool = True, states: int = 400
+) -> float:
+    """Average run length of the CUSUM (decision interval h, reference value k, σ units) on
+    i.i.d. N(shift, 1) input, by the Brook–Evans Markov chain (module docstring).
+
+    Raises:
+        ValueError: h ≤ 0, k < 0 or fewer than 10 states.
+    """
+    if not (h > 0 and k >= 0 and states >= 10):
+        raise ValueError(
+            f"cusum_arl(h={h!r}, k={k!r}, states={states!r}): need h > 0, k >= 0, states >= 10"
+        )
+    up = _one_sided_arl(h, k, shift, states)
+    if not two_sided:
+        return up
+    down = _one_sided_arl(h, k, -shift, states)
+    return 1.0 / (1.0 / up + 1.0 / down)
+
+
+def cusum_batch(
+    residuals: np.ndarray, sigma: float, drift: float = 0.5, *, two_sided: bool = True
+) -> np.ndarray:
+    """max(g⁺, g⁻) (or g⁺ alone, ``two_sided=False``) per run and sample for residuals of shape
+    (M, n), in σ units, both sums starting at 0 — the recursion of
+    :func:`kinesthetic.touch.residual_detectors.cusum` over many runs."""
+    x = np.asarray(residuals, dtype=float) / float(sigma)
+    gp = np.zeros(x.shape[0])
+    gm = np.zeros(x.shape[0])
+    out = np.empty_like(x)
+    for j in range(x.shape[1]):
+        gp = np.maximum(0.0, gp + x[:, j] - drift)
+        if two_sided:
+            gm = np.maximum(0.0, gm - x[:, j] - drift)
+            out[:, j] = np.maximum(gp, gm)
+        else:
+            out[:, j] = gp
+    return out
+
+
+def threshold_at_rate(run_maxima: Sequence[float], alpha: float, confidence: float = 0.95) -> dict:
+    """Thresholds for a per-run false-alarm rate α from each free run's largest statistic.
+
+    ``estimate``: the ⌊α·m⌋ + 1-th largest maximum (the rate on these runs is at most α).
+    ``bound``: the (j + 1)-th largest, j the largest count with P(Bin(m, α) ≤ j) ≤ 1 − confidence:
+    with that confidence the true per-run rate at ``bound`` is at most α. None when m is too
+    small for the confidence (then ``runs_needed`` says roughly how many runs would do).
+
+    Raises:
+        ValueError: α outside (0, 1), confidence outside (0, 1), or no runs.
+    """
+    top = np.sort(np.asarray(run_maxima, dtype=float))[::-1]
+    m = top.size
+    if m == 0 or not 0 < alpha < 1 or not 0 < confidence < 1:
+        raise ValueError(
+            f"threshold_at_rate(alpha={alpha!r}, confidence={confidence!r}) on {m} runs: "
+            "need runs, alpha and confidence in (0, 1)"
+        )
+    estimate = float(top[min(int(math.floor(alpha * m)), m - 1)])
+    from scipy import stats
+
+    counts = np.arange(m + 1)
+    ok = np.flatnonzero(stats.binom.cdf(counts, m, alpha) <= 1 - confidence)
+    bound = float(top[ok[-1]]) if ok.size and ok[-1] < m else None
+    needed = int(
+        math.ceil(math.log(1 - confidence) / math.log(1 - alpha))
+    )  # zero exceedances allowed
+    return {
+        "alpha": alpha,
+        "runs": m,
+        "estimate": estimate,
+        "bound": bound,
+        "confidence": confidence,
+        "runs_needed": needed,
+    }
+
+
+def job(
+    plant: Mapping,
+    noise: Mapping,
+    controller: Mapping,
+    reference: Mapping,
+    *,
+    kind: str,
+    duration_s: float,
+    settled_after_s: float,
+    seed: int,
+    runs_per_chunk: int,
+    contact_rate: float = 0.0,
+    contact_window_s: Sequence[float] = (8.0, 26.0),
+    drift: float = 0.5,
+    p_range: Sequence[float] | None = None,
+    sign: int | None = None,
+) -> dict:
+    """A JSON job of :func:`free_maxima_chunk` / :func:`contact_delays_chunk` from a dataset's
+    setup.json entries: ``plant`` G(z) {num, den, h_s} (``extra.plant``), ``noise``
+    {noise_std, ripple_inflate_kpa, ripple_deflate_kpa} (``extra.noise``), a ``controllers``
+    entry and a ``references`` entry of kind ``kind``. The ARX finger is y(k) = −Σaᵢy(k−i) +
+    Σbⱼu(k−j): A = den/den[0], B = num/den[0] right-aligned to the z⁻¹ … z⁻ⁿ terms (G strictly
+    proper). Commands are limited to ``p_range`` (default: the controller's limits). ``sign``: the
+    contact sign (±1) the contact runs follow (module docstring); None leaves it out.
+
+    Raises:
+        ValueError: a G(z) that is not strictly proper, or a missing noise key.
+    """
+    num, den = np.trim_zeros(np.asarray(plant["num"], float), "f"), np.asarray(plant["den"], float)
+    if num.size >= den.size:
+        raise ValueError(
+            f"montecarlo.job: G(z) must be strictly proper (num {plant['num']}, den {plant['den']})"
+        )
+    missing = {"noise_std", "ripple_inflate_kpa", "ripple_deflate_kpa"} - set(noise)
+    if missing:
+        raise ValueError(f"montecarlo.job: the noise entry lacks {sorted(missing)}")
+    B = np.concatenate([np.zeros(den.size - 1 - num.size), num]) / den[0]
+    limits = list(p_range) if p_range is not None else list(controller.get("limits", (0.0, np.inf)))
+    out = {
+        "plant": {
+            "A": (den / den[0]).tolist(),
+            "B": B.tolist(),
+            "dt": float(plant["h_s"]),
+            "noise_std": float(noise["noise_std"]),
+            "ripple_inflate_kpa": float(noise["ripple_inflate_kpa"]),
+            "ripple_deflate_kpa": float(noise["ripple_deflate_kpa"]),
+            "p_range_kpa": limits,
+        },
+        "controller": dict(controller),
+        "reference": {"kind": kind, **reference},
+        "duration_s": float(duration_s),
+        "settled_after_s": float(settled_after_s),
+        "seed": int(seed),
+        "runs_per_chunk": int(runs_per_chunk),
+        "contact_rate": float(contact_rate),
+        "contact_window_s": list(contact_window_s),
+        "drift": float(drift),
+        "sigma": 1.0,
+    }
+    if sign is not None:
+        if sign not in (1, -1):
+            raise ValueError(f"montecarlo.job: sign = {sign!r}; expected +1 or -1")
+        out["sign"] = int(sign)
+    return out
+
+
+def jobs_from_setup(
+    setup,
+    *,
+    duration_s: float,
+    settled_after_s: float,
+    seed: int,
+    runs_per_chunk: int,
+    drift: float = 0.5,
+    contact_window_s: Sequence[float] = (8.0, 26.0),
+    sign: int | None = None,
+) -> dict[str, dict]:
+    """One :func:`job` per reference kind that ``setup`` (a :class:`kinesthetic.io.Setup`) gives
+    both a threshold and a reference, with ê = S(z)·r of the declared loop and the CUSUM's σ from a
+    pilot chunk of free runs (chunk index 10⁶, which no work item uses); ``sign`` as in :func:`job`.
+
+    Raises:
+        KeyError: naming setup.json and what it lacks (``extra.plant``, ``extra.noise``, a
+            controller, a kind with threshold and reference).
+    """
+    import control as ct
+
+    from kinesthetic.control.controllers import from_entry as build
+    from kinesthetic.touch.residual_detectors import error_transfer_function, predicted_error
+
+    where = setup.path or "setup.json"
+    missing = [k for k in ("plant", "noise") if k not in setup.extra] + (
+        [] if setup.controllers else ["controllers"]
+    )
+    if missing:
+        raise KeyError(f"{where}: simulating the declared finger needs {missing}")
+    kinds = [k for k in setup.thresholds if k in setup.references]
+    if not kinds:
+        raise KeyError(f"{where}: no reference kind has both a threshold and a reference entry")
+    plant = setup.extra["plant"]
+    G = ct.tf(plant["num"], plant["den"], plant["h_s"])
+    S = error_transfer_function(build(setup.controller_entry()).transfer_function(), G)
+    n = int(round(duration_s / plant["h_s"])) + 1
+    jobs = {}
+    for i, k in enumerate(kinds):
+        j = job(
+            plant,
+            setup.extra["noise"],
+            setup.controller_entry(),
+            setup.references[k],
+            kind=k,
+            duration_s=duration_s,
+            settled_after_s=settled_after_s,
+            seed=seed + i,
+            runs_per_chunk=runs_per_chunk,
+            contact_rate=setup.extra.get("contact_rate_kohm_s", {}).get(k, 0.0),
+            contact_window_s=contact_window_s,
+            drift=drift,
+            p_range=setup.actuator_limits,
+            sign=sign,
+        )
+        j["predicted_error"] = predicted_error(S, job_reference(j, n)).tolist()
+        j["sigma"] = free_maxima_chunk(j, PILOT_CHUNK)["residual_std"]
+        jobs[k] = j
+    return jobs
+
+
+def job_reference(job: Mapping, n: int) -> np.ndarray:
+    """r(k), k < n, of a job's ``reference``: ``{"kind": ..., "lead_in_s": ..., <parameters of
+    the kind>}`` (a ``references`` entry of setup.json plus its kind; :func:`make_reference`)."""
+    spec = dict(job["reference"])
+    kind, lead = spec.pop("kind"), spec.pop("lead_in_s", 0.0)
+    ref = make_reference(kind, **spec)
+    if lead:
+        ref = LeadIn(ref, 0.0, float(lead))
+    return np.array([ref.value(k * job["plant"]["dt"]) for k in range(n)])
+
+
+def _finger(job: Mapping, gain: float = 1.0) -> ArxFinger:
+    p = job["plant"]
+    return ArxFinger(
+        p["A"],
+        np.asarray(p["B"], dtype=float) * gain,
+        p["dt"],
+        noise_std=p["noise_std"],
+        ripple_inflate_kpa=p["ripple_inflate_kpa"],
+        ripple_deflate_kpa=p["ripple_deflate_kpa"],
+        p_range_kpa=tuple(p["p_range_kpa"]),
+    )
+
+
+def _simulate(job: Mapping, chunk: int, runs: int, gain: float = 1.0, onsets=None):
+    n = int(round(job["duration_s"] / job["plant"]["dt"])) + 1
+    rng = np.random.default_rng([int(job["seed"]), int(chunk)])
+    return simulate_arx_runs(
+        _finger(job, gain),
+        from_entry(job["controller"]),
+        job_reference(job, n),
+        runs,
+        rng,
+        contact_onset_s=onsets,
+        contact_rate=job.get("contact_rate", 0.0),
+        sign=int(job.get("sign", 1)),
+    )
+
+
+def free_maxima_chunk(job: Mapping, chunk: int) -> dict:
+    """One chunk of free runs: per run the largest |e| (``fixed``), |e − ê| (``model``, ê from
+    ``job["predicted_error"]``) and CUSUM statistic (``cusum``, σ and drift from the job) after
+    ``settled_after_s``. The chunk's runs are seeded by (job seed, chunk)."""
+    b = _simulate(job, chunk, int(job["runs_per_chunk"]), float(job.get("gain", 1.0)))
+    keep = b.t_s > job["settled_after_s"]
+    resid = b.error - np.asarray(job["predicted_error"])[None, : b.error.shape[1]]
+    cus = cusum_batch(resid, job["sigma"], job["drift"])
+    return {
+        "chunk": chunk,
+        "fixed": np.abs(b.error[:, keep]).max(axis=1).tolist(),
+        "model": np.abs(resid[:, keep]).max(axis=1).tolist(),
+        "cusum": cus[:, keep].max(axis=1).tolist(),
+        "residual_std": float(resid[:, keep].std()),
+    }
+
+
+def contact_delays_chunk(job: Mapping, chunk: int) -> dict:
+    """One chunk of contact runs: per detector and threshold of ``job["thresholds"][detector]``,
+    the delay (samples) from the first blocked sample to the first alarm after
+    ``settled_after_s``; −1 = missed, −2 = an alarm before contact (a false alarm). With a
+    ``"sign"`` the statistics are one-sided in the contact direction (module docstring)."""
+    runs = int(job["runs_per_chunk"])
+    rng = np.random.default_rng([int(job["seed"]), int(chunk), 1])
+    lo, hi = job["contact_window_s"]
+    dt = job["plant"]["dt"]
+    onsets = dt * np.round(rng.uniform(lo, hi, runs) / dt)
+    b = _simulate(job, chunk, runs, onsets=onsets)
+    watch = b.t_s > job["settled_after_s"]
+    resid = b.error - np.asarray(job["predicted_error"])[None, : b.error.shape[1]]
+    if "sign" in job:  # one-sided, in the contact direction
+        s = int(job["sign"])
+        statistic = {
+            "fixed": s * b.error,
+            "model": s * resid,
+            "cusum": cusum_batch(s * resid, job["sigma"], job["drift"], two_sided=False),
+        }
+    else:
+        statistic = {
+            "fixed": np.abs(b.error),
+            "model": np.abs(resid),
+            "cusum": cusum_batch(resid, job["sigma"], job["drift"]),
+        }
+    k_contact = np.argmax(b.contact, axis=1)
+    has_contact = b.contact.any(axis=1)
+    out = {"chunk": chunk}
+    for det in DETECTORS:
+        rows = []
+        for T in job["thresholds"][det]:
+            over = (statistic[det] > T) & watch[None, :]
+            k_alarm = np.where(over.any(axis=1), np.argmax(over, axis=1), -1)
+            delay = np.where(
+                k_alarm < 0,
+                -1,
+                np.where(~has_contact | (k_alarm < k_contact), -2, k_alarm - k_contact),
+            )
+            rows.append(delay.tolist())
+        out[det] = rows
+    return out
+
+
+def free_run_study(
+    setup,
+    *,
+    runs: int,
+    chunk: int,
+    out_dir,
+    client=None,
+    scheduler: str | None = None,
+    workers: int | None = None,
+    duration_s: float = 30.0,
+    settled_after_s: float = 6.0,
+    seed: int = 9,
+    rates: Sequence[float] = (0.01, 0.001),
+    confidence: float = 0.95,
+) -> dict:
+    """``runs`` free runs per reference kind of the experiment ``setup`` declares, in chunks on a
+    Dask cluster (:func:`kinesthetic.run.batch.run_items` into ``out_dir``): per kind the per-run
+    false-alarm rate of the declared threshold with its Clopper–Pearson interval, and the fixed
+    detector's thresholds at ``rates`` (:func:`threshold_at_rate`)."""
+    from scipy import stats
+
+    from kinesthetic.run import batch
+
+    jobs = jobs_from_setup(
+        setup,
+        duration_s=duration_s,
+        settled_after_s=settled_after_s,
+        seed=seed,
+        runs_per_chunk=min(chunk, runs),
+    )
+    items = [
+        batch.Item(
+            f"free_{k}_{c:04d}",
+            "kinesthetic.touch.montecarlo:free_maxima_chunk",
+            {"job": j, "chunk": c},
+        )
+        for k, j in jobs.items()
+        for c in range(int(math.ceil(runs / min(chunk, runs))))
+    ]
+    manifests = batch.run_items(
+        items, out_dir, client=client, scheduler=scheduler, workers=workers, progress=True
+    )
+    failed = [m for m in manifests if m["status"] != "ok"]
+    if failed:
+        raise RuntimeError(
+            f"{len(failed)} work items failed, first: {failed[0]['name']}: {failed[0]['error']}"
+        )
+    study = {}
+    for k in jobs:
+        names = [it.name for it in items if it.name.startswith(f"free_{k}_")]
+        maxima = np.concatenate([r["fixed"] for r in batch.read_results(out_dir, names)])[:runs]
+        T = setup.thresholds[k]
+        alarms = int((maxima > T).sum())
+        lo, hi = stats.binomtest(alarms, maxima.size).proportion_ci(confidence, method="exact")
+        study[k] = {
+            "threshold": T,
+            "runs": int(maxima.size),
+            "alarms": alarms,
+            "rate": alarms / maxima.size,
+            "ci_low": lo,
+            "ci_high": hi,
+            "largest_free_error": float(maxima.max()),
+            "thresholds_at_rate": [threshold_at_rate(maxima, a, confidence) for a in rates],
+        }
+    return study
