@@ -3,7 +3,7 @@ overhead per work item.
 
 Run: ``.venv/bin/python benchmarks/bench_batch.py``. The job is the Ch. 7 free-motion experiment
 (published ARX model of Eq. 7.10–7.11, Kc·h controller of Eq. 7.13–7.14, the 6 s triangle, 30 s
-runs) in chunks of free runs (``kinesthetic.touch.montecarlo.free_maxima_chunk``). Prints the serial
+runs) in chunks of free runs (``kinesthetic.run.montecarlo.free_maxima_chunk``). Prints the serial
 and parallel wall times, the speed-up and the efficiency (speed-up / workers), then the wall time
 per item of items that do almost nothing (what a user pays per item, to choose a chunk size).
 """
@@ -18,7 +18,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 from kinesthetic.control.controllers import DiscreteController, to_entry  # noqa: E402
 from kinesthetic.run import batch  # noqa: E402
-from kinesthetic.touch import montecarlo as mc
+from kinesthetic.run import montecarlo as mc
 
 PLANT = {"num": [26.85, -0.2633], "den": [1.0, -0.4305, 0.04118], "h_s": 0.15}
 NOISE = {"noise_std": 0.4, "ripple_inflate_kpa": 0.02, "ripple_deflate_kpa": 0.006}
@@ -45,7 +45,7 @@ def main() -> None:
     job["predicted_error"] = [0.0] * 201
     items = [
         batch.Item(
-            f"c{i}", "kinesthetic.touch.montecarlo:free_maxima_chunk", {"job": job, "chunk": i}
+            f"c{i}", "kinesthetic.run.montecarlo:free_maxima_chunk", {"job": job, "chunk": i}
         )
         for i in range(ITEMS)
     ]
@@ -63,7 +63,9 @@ def main() -> None:
         parallel = time.perf_counter() - t0
         assert all(m["status"] == "ok" for m in man)
         small = [
-            batch.Item(f"s{i}", "kinesthetic.touch.montecarlo:cusum_arl", {"h": 4.0, "states": 10})
+            batch.Item(
+                f"s{i}", "kinesthetic.touch.residual_detectors:cusum_arl", {"h": 4.0, "states": 10}
+            )
             for i in range(200)
         ]
         t0 = time.perf_counter()

@@ -14,9 +14,9 @@ import time
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # one core, as stated
 
 from kinesthetic.control.controllers import DiscreteController  # noqa: E402
+from kinesthetic.control.loop import run_loop  # noqa: E402
 from kinesthetic.sim.batch_sim import simulate_arx_runs  # noqa: E402
 from kinesthetic.sim.plants.arx import ArxFinger  # noqa: E402
-from kinesthetic.touch.loop import run_loop  # noqa: E402
 from kinesthetic.touch.references import LeadIn, Triangle  # noqa: E402
 
 N_SAMPLES = 201

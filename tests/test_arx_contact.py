@@ -5,10 +5,10 @@ import math
 import numpy as np
 import pytest
 
+from kinesthetic.io.scenes import BasePose, BoxPart, CapsulePart, Scene, SceneObject
 from kinesthetic.sim.plants.arx import ArxFinger
 from kinesthetic.sim.plants.arx_contact import ArxContactFinger
 from kinesthetic.sim.plants.static_map import FingerGeometry, contact_level_for_box
-from kinesthetic.sim.scenes import BasePose, BoxPart, CapsulePart, Scene, SceneObject
 
 
 def _box_scene(x0, length, height, base_z, width=0.1):

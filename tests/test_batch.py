@@ -19,7 +19,9 @@ def client():
 
 def test_items_run_on_two_workers_and_write_their_folders(client, tmp_path):
     items = [
-        batch.Item(f"arl_h{h}", "kinesthetic.touch.montecarlo:cusum_arl", {"h": float(h), "k": 0.5})
+        batch.Item(
+            f"arl_h{h}", "kinesthetic.touch.residual_detectors:cusum_arl", {"h": float(h), "k": 0.5}
+        )
         for h in (3, 4, 5)
     ]
     man = batch.run_items(items, tmp_path, client=client, progress=False)
@@ -37,8 +39,8 @@ def test_items_run_on_two_workers_and_write_their_folders(client, tmp_path):
 
 def test_a_failing_item_is_reported_and_leaves_no_folder(client, tmp_path):
     items = [
-        batch.Item("bad", "kinesthetic.touch.montecarlo:cusum_arl", {"h": -1.0}),
-        batch.Item("good", "kinesthetic.touch.montecarlo:cusum_arl", {"h": 4.0}),
+        batch.Item("bad", "kinesthetic.touch.residual_detectors:cusum_arl", {"h": -1.0}),
+        batch.Item("good", "kinesthetic.touch.residual_detectors:cusum_arl", {"h": 4.0}),
     ]
     man = batch.run_items(items, tmp_path, client=client, progress=False)
     assert (
@@ -53,7 +55,7 @@ def test_an_existing_scheduler_is_used_by_its_address(client, tmp_path):
     address = client.scheduler.address
     assert address.startswith("tcp://127.0.0.1:")
     man = batch.run_items(
-        [batch.Item("one", "kinesthetic.touch.montecarlo:cusum_arl", {"h": 5.0})],
+        [batch.Item("one", "kinesthetic.touch.residual_detectors:cusum_arl", {"h": 5.0})],
         tmp_path,
         scheduler=address,
         progress=False,
@@ -65,7 +67,7 @@ def test_duplicate_names_and_bad_functions_are_refused(client, tmp_path):
     with pytest.raises(ValueError, match="distinct"):
         batch.run_items([batch.Item("a", "x:y"), batch.Item("a", "x:y")], tmp_path, client=client)
     man = batch.run_items(
-        [batch.Item("nofn", "kinesthetic.touch.montecarlo", {})],
+        [batch.Item("nofn", "kinesthetic.run.montecarlo", {})],
         tmp_path,
         client=client,
         progress=False,
@@ -176,7 +178,7 @@ def test_an_item_folder_is_replaced_only_when_its_manifest_lists_everything(tmp_
     """execute_item in this process: the second run replaces the first; a user's file stops it."""
     from kinesthetic.run import manifest as files
 
-    item = batch.Item("arl", "kinesthetic.touch.montecarlo:cusum_arl", {"h": 3.0, "k": 0.5})
+    item = batch.Item("arl", "kinesthetic.touch.residual_detectors:cusum_arl", {"h": 3.0, "k": 0.5})
     batch.execute_item(item, str(tmp_path))
     sealed = json.loads((tmp_path / "arl" / "manifest.json").read_text())
     assert set(sealed["outputs"]) == {"result.json"} and files.foreign(tmp_path / "arl") == []

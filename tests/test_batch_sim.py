@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from kinesthetic.control.controllers import DiscreteController
+from kinesthetic.control.loop import run_loop
 from kinesthetic.sim.batch_sim import simulate_arx_runs
 from kinesthetic.sim.plants.arx import ArxFinger
-from kinesthetic.touch.loop import run_loop
 from kinesthetic.touch.references import LeadIn, Triangle
 
 

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from kinesthetic.ident.conditioning import check_time_units, remove_offsets, uniform_time
+from kinesthetic.ident.conditioning import remove_offsets
+from kinesthetic.io.time_stamps import check_time_units, uniform_time
 
 
 def test_time_in_milliseconds_is_named():

@@ -1,4 +1,4 @@
-"""kinesthetic.touch.contact_sign: one contact direction per dataset, from every source it has."""
+"""kinesthetic.io.contact_sign: one contact direction per dataset, from every source it has."""
 
 from __future__ import annotations
 
@@ -7,8 +7,8 @@ import json
 import numpy as np
 import pytest
 
+from kinesthetic.io.contact_sign import ContactSign, SignError, for_dataset, of_value, plant_gain
 from kinesthetic.io.setup import Setup
-from kinesthetic.touch.contact_sign import ContactSign, SignError, for_dataset, of_value, plant_gain
 
 P = np.linspace(0.0, 40.0, 50)
 Y_FALLING = 100.0 - 2.0 * P  # a falling sensor's free runs: slope −2

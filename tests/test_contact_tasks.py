@@ -81,7 +81,7 @@ def test_edge_event_errors_bad_input():
 
 
 def test_true_edges_merges_touching_boxes():
-    from kinesthetic.sim.scenes import BasePose, BoxPart, Scene, SceneObject
+    from kinesthetic.io.scenes import BasePose, BoxPart, Scene, SceneObject
 
     def box(name, x0, h):
         return SceneObject(name, (BoxPart((x0 + 0.015, 0.0), (0.03, 0.095, h)),))
@@ -206,8 +206,8 @@ def test_mirror_drags_give_one_block_and_a_release_transient():
 
 
 def test_controller_samples_give_the_sign_of_either_finger():
+    from kinesthetic.io.contact_sign import SignError, for_dataset
     from kinesthetic.io.setup import Setup
-    from kinesthetic.touch.contact_sign import SignError, for_dataset
 
     for sign, (f, log) in _mirror_logs().items():
         runs = _Runs({"d": log})

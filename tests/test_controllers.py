@@ -54,7 +54,7 @@ def test_unsaturated_stepping_equals_python_control_forced_response():
 
 
 def _static_loop(ctrl, g, refs):
-    """Static plant sampled as in kinesthetic.touch.loop: y(k+1) = g·u(k); returns errors and commands."""
+    """Static plant sampled as in kinesthetic.control.loop: y(k+1) = g·u(k); returns errors and commands."""
     y, errs, us = 0.0, [], []
     for r in refs:
         e = r - y

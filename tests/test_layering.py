@@ -1,14 +1,15 @@
 """The package's layering, read from the imports of every module and notebook (``ast``).
 
-Rules (README, library map):
-1. the data contract (``kinesthetic.io``) imports no control code, plant or virtual lab;
-2. control code (controllers, tuning, references, detection, residual detectors, contact tasks,
-   codegen, z-plane plots) and identification (sysid, residuals, reduction, conditioning,
-   static fits) import no plant and no virtual lab;
-3. the loop imports no plant and no controller module (it drives whatever it is given);
-4. only the virtual lab imports the virtual lab; no notebook does;
-5. no library module imports a notebook, ``nbformat`` or ``papermill``, except the command that
-   runs notebooks (``kinesthetic.run`` and ``kinesthetic.__main__``).
+Rules (README, "The library"):
+1. the layers are the folders of ``lib/kinesthetic``, in the order of :data:`LAYERS` (the chain:
+   data → ledger → sensing → identification → control → touch → simulation → the run command);
+   a module imports only its own folder, the folders below it and the two leaves ``paths`` and
+   ``style`` — never a folder above it;
+2. the loop (``control.loop``) imports no plant and no controller module (it drives whatever it
+   is given);
+3. only the virtual lab imports the virtual lab; no notebook does;
+4. no library module imports a notebook, ``nbformat`` or ``papermill``, except the command that
+   runs notebooks (``kinesthetic.run``, ``kinesthetic.ledger.collect`` and ``kinesthetic.__main__``).
 """
 
 from __future__ import annotations
@@ -21,29 +22,19 @@ import pytest
 from kinesthetic.paths import ROOT
 
 LIB = ROOT / "lib"
-CONTROL = (
-    "control.controllers",
-    "control.tuning",
-    "control.design_checks",
-    "touch.references",
-    "touch.detection",
-    "touch.residual_detectors",
-    "touch.contact_tasks",
-    "control.codegen",
-    "control.zplane",
-    "touch.loop",
-)
-IDENTIFICATION = (
-    "ident.sysid",
-    "ident.residuals",
-    "ident.reduction",
-    "ident.conditioning",
-    "sensing.static",
-    "sensing.lyapunov",
-    "ident.structure",
-    "ident.model_quality",
-    "ident.free_decay",
-    "ident.arx_workflow",
+#: the layers, bottom up; the top-level leaves come first and ``__main__`` last
+LAYERS = (
+    "paths",
+    "style",
+    "io",
+    "ledger",
+    "sensing",
+    "ident",
+    "control",
+    "touch",
+    "sim",
+    "run",
+    "__main__",
 )
 RUNNER = (
     "kinesthetic.run",
@@ -68,18 +59,29 @@ def _under(name: str, *packages: str) -> bool:
     return any(name == p or name.startswith(p + ".") for p in packages)
 
 
+def layer(name: str) -> int | None:
+    """Position of ``kinesthetic.<layer>...`` in :data:`LAYERS`; None outside the package."""
+    parts = name.split(".")
+    if parts[0] != "kinesthetic" or len(parts) < 2:
+        return None
+    if parts[1] not in LAYERS:
+        raise AssertionError(f"{name}: lib/kinesthetic/{parts[1]} is not a layer of LAYERS")
+    return LAYERS.index(parts[1])
+
+
 def violations(module: str, imported: set[str]) -> list[str]:
     """The layering rules ``module`` breaks by importing ``imported``."""
     k = "kinesthetic."
-    control = tuple(k + m for m in CONTROL)
     plants, lab = k + "sim.plants", k + "sim.virtual_lab"
+    own = layer(module) if module.startswith(k) else None
     out = []
     for name in sorted(imported):
-        if _under(module, k + "io") and _under(name, *control, plants, lab):
-            out.append(f"{module}: the data contract imports {name}")
-        if _under(module, *control, *(k + m for m in IDENTIFICATION)) and _under(name, plants, lab):
-            out.append(f"{module}: control/identification code imports {name}")
-        if _under(module, k + "touch.loop") and _under(name, plants, k + "control.controllers"):
+        theirs = layer(name)
+        if own is not None and theirs is not None and theirs > own:
+            out.append(
+                f"{module}: imports {name}, a layer above its own ({LAYERS[own]} < {LAYERS[theirs]})"
+            )
+        if _under(module, k + "control.loop") and _under(name, plants, k + "control.controllers"):
             out.append(f"{module}: the loop imports {name}")
         if _under(name, lab) and not _under(module, lab):
             out.append(f"{module}: imports the virtual lab ({name})")
@@ -132,20 +134,30 @@ def test_notebook_does_not_import_the_virtual_lab(name):
         (
             "kinesthetic.io.runs",
             "from kinesthetic.touch.references import REFERENCE_CLASSES",
-            "the data contract imports",
+            "a layer above its own (io < touch)",
         ),
         (
             "kinesthetic.control.tuning",
             "from kinesthetic.sim.plants.arx import ArxFinger",
-            "control/identification code imports",
+            "a layer above its own (control < sim)",
         ),
         (
             "kinesthetic.ident.sysid",
             "import kinesthetic.sim.virtual_lab.ch7_soft_finger",
-            "control/identification code imports",
+            "a layer above its own (ident < sim)",
         ),
         (
-            "kinesthetic.touch.loop",
+            "kinesthetic.touch.detection",
+            "from kinesthetic.run import batch",
+            "a layer above its own (touch < run)",
+        ),
+        (
+            "kinesthetic.paths",
+            "from kinesthetic.io import load_setup",
+            "a layer above its own (paths < io)",
+        ),
+        (
+            "kinesthetic.control.loop",
             "from kinesthetic.control.controllers import DiscreteController",
             "the loop imports",
         ),
@@ -175,3 +187,13 @@ def test_the_runner_may_use_papermill_and_the_lab_may_use_plants():
         )
         == []
     )
+
+
+def test_every_folder_of_the_package_is_a_layer():
+    folders = {
+        p.name
+        for p in (LIB / "kinesthetic").iterdir()
+        if p.is_dir() and (p / "__init__.py").is_file()
+    }
+    modules = {p.stem for p in (LIB / "kinesthetic").glob("*.py") if p.stem != "__init__"}
+    assert folders | modules == set(LAYERS)

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from kinesthetic.control.controllers import DiscreteController
+from kinesthetic.control.loop import Switch, pressure_columns, run_loop
 from kinesthetic.touch.detection import ThresholdDetector
-from kinesthetic.touch.loop import Switch, pressure_columns, run_loop
 from kinesthetic.touch.references import Constant, Ramp, Sinusoid, TouchSwitched
 
 
@@ -159,7 +159,7 @@ def test_base_path_is_applied_and_logged():
 
 
 def test_settling_time_by_hand():
-    from kinesthetic.touch.loop import settling_time
+    from kinesthetic.control.loop import settling_time
 
     t = np.arange(0, 10.01, 0.5)
     y = np.where(
@@ -173,7 +173,7 @@ def test_settling_time_by_hand():
 
 
 def test_static_pi_loop_solves_the_algebraic_loop():
-    from kinesthetic.touch.loop import static_pi_loop
+    from kinesthetic.control.loop import static_pi_loop
 
     g, Kt, zt = (
         8.0,

@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from kinesthetic.sim.scenes import BoxPart, SceneObject
+from kinesthetic.io.scenes import BoxPart, SceneObject
 from kinesthetic.touch import mapping as mp
 
 DX, DY = 0.004, 0.005

@@ -1,4 +1,5 @@
-"""kinesthetic.touch.montecarlo: CUSUM run lengths against the textbook, thresholds at a rate, job chunks."""
+"""Monte-Carlo statistics (kinesthetic.touch: CUSUM run lengths against the textbook, thresholds at a
+rate) and the job chunks of kinesthetic.run.montecarlo."""
 
 from __future__ import annotations
 
@@ -6,8 +7,9 @@ import numpy as np
 import pytest
 
 from kinesthetic.control.controllers import DiscreteController, to_entry
-from kinesthetic.touch import montecarlo as mc
-from kinesthetic.touch.residual_detectors import cusum
+from kinesthetic.run import montecarlo as mc
+from kinesthetic.touch.detection import threshold_at_rate
+from kinesthetic.touch.residual_detectors import cusum, cusum_arl
 
 PLANT = {"num": [26.85, -0.2633], "den": [1.0, -0.4305, 0.04118], "h_s": 0.15}  # Eq. (7.10)-(7.11)
 NOISE = {"noise_std": 0.4, "ripple_inflate_kpa": 0.02, "ripple_deflate_kpa": 0.006}
@@ -32,36 +34,54 @@ CTRL = to_entry(
     ],
 )
 def test_markov_chain_arl_matches_the_textbook_within_one_percent(h, shift, two_sided, textbook):
-    assert mc.cusum_arl(h, 0.5, shift, two_sided=two_sided) == pytest.approx(textbook, rel=0.01)
+    assert cusum_arl(h, 0.5, shift, two_sided=two_sided) == pytest.approx(textbook, rel=0.01)
 
 
 def test_simulated_run_lengths_of_the_batch_cusum_agree_with_the_markov_chain():
     rng = np.random.default_rng(4)
     x = rng.standard_normal((3000, 3000))
-    crossed = mc.cusum_batch(x, 1.0, 0.5) > 4.0
+    crossed = cusum(x, 1.0, 0.5) > 4.0
     assert crossed.any(axis=1).all()
     rl = crossed.argmax(axis=1) + 1
     se = rl.std(ddof=1) / np.sqrt(rl.size)
-    assert abs(rl.mean() - mc.cusum_arl(4.0, 0.5)) < 4 * se
+    assert abs(rl.mean() - cusum_arl(4.0, 0.5)) < 4 * se
 
 
-def test_batch_cusum_equals_the_one_run_recursion():
+def _page_recursion(r, sigma, drift, two_sided=True):
+    """Page's CUSUM written out sample by sample (the textbook form), one run."""
+    gp = gm = 0.0
+    out = []
+    for v in np.asarray(r) / sigma:
+        gp = max(0.0, gp + v - drift)
+        gm = max(0.0, gm - v - drift) if two_sided else 0.0
+        out.append(max(gp, gm))
+    return np.array(out)
+
+
+@pytest.mark.parametrize("absolute", [True, False])
+def test_cusum_over_many_runs_equals_the_textbook_recursion_per_run(absolute):
     r = np.random.default_rng(1).normal(0, 2.0, (3, 300))
-    batched = mc.cusum_batch(r, 2.0, 0.5)
+    batched = cusum(r, 2.0, 0.5, absolute=absolute, sign=-1)
     for m in range(3):
-        np.testing.assert_allclose(batched[m], cusum(r[m], 2.0, 0.5), rtol=0, atol=1e-12)
+        want = _page_recursion(r[m] * (1 if absolute else -1), 2.0, 0.5, two_sided=absolute)
+        np.testing.assert_allclose(batched[m], want, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(
+            cusum(r[m], 2.0, 0.5, absolute=absolute, sign=-1), want, atol=1e-12
+        )
 
 
 def test_threshold_at_rate_orders_and_bounds():
     maxima = np.arange(1, 10001, dtype=float)  # the k-th largest is 10001 - k
-    t = mc.threshold_at_rate(maxima, 1e-3, 0.95)
+    t = threshold_at_rate(maxima, 1e-3, 0.95)
     assert t["estimate"] == 10000 - 10  # the 11th largest: 10 runs above it, rate 1e-3
     # exceedances ~ Bin(10^4, 1e-3): P(X <= 4) = 0.029 <= 0.05 < P(X <= 5) = 0.067 -> the 5th largest
     assert t["bound"] == 10001 - 5 and t["bound"] > t["estimate"]
     assert t["runs_needed"] == 2995  # ln(0.05)/ln(0.999)
-    assert mc.threshold_at_rate(maxima[:100], 1e-3, 0.95)["bound"] is None
+    assert threshold_at_rate(maxima[:100], 1e-3, 0.95)["bound"] is None
+    zero = threshold_at_rate(maxima, 0.0)  # α = 0: the largest maximum, which no run count bounds
+    assert zero["estimate"] == 10000 and zero["bound"] is None and zero["runs_needed"] is None
     with pytest.raises(ValueError, match="alpha"):
-        mc.threshold_at_rate(maxima, 0.0)
+        threshold_at_rate(maxima, 1.0)
 
 
 def test_job_and_chunks_give_reproducible_free_maxima_and_contact_delays():

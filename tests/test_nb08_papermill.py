@@ -24,10 +24,11 @@ import pandas as pd
 import papermill as pm
 import pytest
 
+from kinesthetic.io.scenes import scene_to_dict
 from kinesthetic.ledger import collect as ledger
 from kinesthetic.ledger import report
 from kinesthetic.paths import RAW_DIR, ROOT
-from kinesthetic.sim.scenes import get_scene, scene_to_dict
+from kinesthetic.sim.scenes import get_scene
 
 NOTEBOOK = ROOT / "notebooks" / "08_workspace_mapping.ipynb"
 X0, X1, HALF_Y = -0.05, 0.05, 0.05  # tap_box footprint

@@ -13,7 +13,7 @@ from kinesthetic.control.controllers import DiscreteController, to_entry
 from kinesthetic.io import load_setup
 from kinesthetic.ledger import collect as ledger
 from kinesthetic.paths import ROOT
-from kinesthetic.touch import montecarlo as mc
+from kinesthetic.run import montecarlo as mc
 
 NOTEBOOK = ROOT / "notebooks" / "09_monte_carlo_detection.ipynb"
 T_SINE = 9.0  # mV, the finger's declared threshold for its sinusoid

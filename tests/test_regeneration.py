@@ -17,8 +17,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from kinesthetic.io import load_runs
-from kinesthetic.ledger import report
+from kinesthetic.io import load_runs, results
 from kinesthetic.paths import RAW_DIR
 from kinesthetic.sim.virtual_lab import DATASETS, generate, write_setup
 
@@ -50,7 +49,7 @@ def ch6_multilink(name: str, tmp_path: Path) -> None:
     design = lab.design_controller(ident)
     # the design goes through least squares (BLAS kernels differ across CPUs): equal to 1e-9
     old = json.loads((committed / "controller.json").read_text())
-    new = json.loads(report.write_json(tmp_path / "controller.json", design).read_text())
+    new = json.loads(results.write_json(tmp_path / "controller.json", design).read_text())
     assert new.keys() == old.keys()
     for key, value in old.items():
         if isinstance(value, (int, float, list)) and not isinstance(value, bool):

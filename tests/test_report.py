@@ -1,4 +1,5 @@
-"""kinesthetic.ledger.report and kinesthetic.paths: atomic writes, the closing table, path resolution."""
+"""kinesthetic.io.results, kinesthetic.ledger.report and kinesthetic.paths: atomic writes, the
+closing table, path resolution."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ import numpy as np
 import pytest
 
 from kinesthetic import paths
+from kinesthetic.io import results
 from kinesthetic.ledger import report
 
 
@@ -31,14 +33,14 @@ def test_write_results_converts_numpy_and_is_whole(tmp_path):
 
 def test_failed_write_leaves_no_file(tmp_path):
     with pytest.raises(TypeError):
-        report.write_json(tmp_path / "x.json", {"bad": object()})
+        results.write_json(tmp_path / "x.json", {"bad": object()})
     assert list(tmp_path.iterdir()) == []
 
 
 def test_failed_write_keeps_previous_file(tmp_path):
-    report.write_json(tmp_path / "x.json", {"v": 1})
+    results.write_json(tmp_path / "x.json", {"v": 1})
     with pytest.raises(TypeError):
-        report.write_json(tmp_path / "x.json", {"v": object()})
+        results.write_json(tmp_path / "x.json", {"v": object()})
     assert json.loads((tmp_path / "x.json").read_text()) == {"v": 1}
     assert len(list(tmp_path.iterdir())) == 1
 
@@ -101,6 +103,6 @@ def test_paths_resolve_from_root(tmp_path):
 
 
 def test_read_results_round_trip(tmp_path):
-    assert report.read_results(tmp_path, "nope") is None
+    assert results.read_results(tmp_path, "nope") is None
     report.write_results(tmp_path, "nb", {"k": [1, 2]})
-    assert report.read_results(tmp_path, "nb") == {"k": [1, 2]}
+    assert results.read_results(tmp_path, "nb") == {"k": [1, 2]}

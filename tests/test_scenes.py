@@ -7,13 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from kinesthetic.sim.scenes import (
-    SCENES,
-    UnknownSceneError,
-    get_scene,
-    scene_from_dict,
-    scene_to_dict,
-)
+from kinesthetic.io.scenes import scene_from_dict, scene_to_dict
+from kinesthetic.sim.scenes import SCENES, UnknownSceneError, get_scene
 
 
 def _dims(fp):

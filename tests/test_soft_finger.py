@@ -12,6 +12,7 @@ import pytest
 pytest.importorskip("mujoco")
 
 from kinesthetic.control.controllers import DiscreteController  # noqa: E402
+from kinesthetic.control.loop import run_loop  # noqa: E402
 from kinesthetic.ident.sysid import prbs  # noqa: E402
 from kinesthetic.sim.plants.base import Plant  # noqa: E402
 from kinesthetic.sim.plants.soft_finger import SoftFinger  # noqa: E402
@@ -21,7 +22,6 @@ from kinesthetic.sim.plants.soft_finger_calibration import (  # noqa: E402
     compare_to_printed,
     fit_dynamics,
 )
-from kinesthetic.touch.loop import run_loop  # noqa: E402
 from kinesthetic.touch.references import RampHold  # noqa: E402
 
 QUIET = {"noise_std_kohm": 0.0}

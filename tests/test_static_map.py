@@ -229,8 +229,8 @@ def test_nan_command():
 
 
 def test_closed_loop_run_is_identical_for_the_same_seed():
+    from kinesthetic.control.loop import run_loop
     from kinesthetic.sim.virtual_lab import ch5_closed_loop as lab
-    from kinesthetic.touch.loop import run_loop
     from kinesthetic.touch.references import Sinusoid
 
     runs = [

@@ -7,12 +7,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from kinesthetic.control.loop import run_loop
 from kinesthetic.io import load_runs, load_setup
 from kinesthetic.paths import RAW_DIR
 from kinesthetic.run import chain
 from kinesthetic.sim.plants.arx import ArxFinger
 from kinesthetic.sim.virtual_lab import ch7_orientations as lab
-from kinesthetic.touch.loop import run_loop
 
 COMMITTED = RAW_DIR / "ch7_orientations"
 

@@ -156,10 +156,9 @@ def _parser() -> argparse.ArgumentParser:
 
 def _batch(args) -> int:
     from kinesthetic.io import load_setup
-    from kinesthetic.ledger.report import write_json
+    from kinesthetic.io.results import write_json
     from kinesthetic.paths import ROOT, resolve
-    from kinesthetic.run import batch
-    from kinesthetic.touch import montecarlo
+    from kinesthetic.run import batch, montecarlo
 
     out = resolve(args.out) if args.out else ROOT / "runs" / f"batch-{args.batch_command}"
     if args.batch_command == "run":
@@ -201,8 +200,8 @@ def _ledger(args) -> int:
 
     import pandas as pd
 
+    from kinesthetic.io.results import atomic_path, write_csv
     from kinesthetic.ledger import collect as ledger
-    from kinesthetic.ledger.report import atomic_path, write_csv
 
     frames = []
     for given in args.paths or [None]:

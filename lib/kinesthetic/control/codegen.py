@@ -18,7 +18,6 @@ API of the generated code:
     float <prefix>_step(float error);     one sample: error in, pressure command out
 
 Dissertation: §7.5.1, Eq. (7.14); anti-windup §5.3.1.
-Used in: notebooks/05_root_locus_tuning.ipynb
 """
 
 from __future__ import annotations
@@ -31,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from kinesthetic.ledger.report import atomic_path
+from kinesthetic.io.results import atomic_path
 from kinesthetic.paths import output_dir
 
 _IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]{0,30}$")
@@ -39,10 +38,7 @@ _FLT_MAX = float(np.finfo(np.float32).max)
 
 
 def c_identifier(name: str) -> str:
-    """``name`` made a valid C identifier prefix (non-word characters → "_", leading digit guarded).
-
-    Used in: notebooks/05_root_locus_tuning.ipynb.
-    """
+    """``name`` made a valid C identifier prefix (non-word characters → "_", leading digit guarded)."""
     ident = re.sub(r"\W", "_", str(name), flags=re.ASCII)[:31]
     return ident if ident and not ident[0].isdigit() else ("c_" + ident)[:31]
 
@@ -109,7 +105,7 @@ def c_sources(
         u0: the command ``<prefix>_reset()`` rests at.
         description: one line put in the file comments (e.g. the plant and specification).
         achieved: the design's achieved figures for the comments (:func:`achieved_lines`).
-        contact_sign: the sign of the plant's p → y gain (:mod:`kinesthetic.touch.contact_sign`), in
+        contact_sign: the sign of the plant's p → y gain (:mod:`kinesthetic.io.contact_sign`), in
             the header as ``<PREFIX>_CONTACT_SIGN``: the controller's gain has it, and the
             contact-direction error is ``CONTACT_SIGN * e``.
     Returns:
@@ -118,7 +114,6 @@ def c_sources(
         ValueError: prefix not a C identifier, order 0, non-finite coefficients.
 
     Dissertation: §7.5.1 Eq. (7.14); anti-windup §5.3.1.
-    Used in: notebooks/05_root_locus_tuning.ipynb (through write_c).
     """
     if not isinstance(prefix, str) or not _IDENT.match(prefix):
         raise ValueError(
@@ -263,7 +258,6 @@ def write_c(
     """Write ``<out_dir>/<prefix>.c`` and ``<prefix>.h`` (each atomically); returns both paths.
 
     Dissertation: §7.5.1 Eq. (7.14).
-    Used in: notebooks/05_root_locus_tuning.ipynb.
     """
     source, header = c_sources(
         controller,

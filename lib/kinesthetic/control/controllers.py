@@ -19,9 +19,6 @@ with saturation); :meth:`DiscreteController.transfer_function` returns the same 
 ``control.TransferFunction`` for analysis.
 
 Dissertation: §4.4, §5.3.1, §6.4.1, §6.4.4, §7.5.1.
-Used in: notebooks/02_firm_touch_force_control.ipynb, notebooks/03_touch_detection_curvature_only.ipynb,
-notebooks/05_root_locus_tuning.ipynb, notebooks/06_error_distributions_thresholds.ipynb, kinesthetic.touch.loop,
-kinesthetic.control.codegen, kinesthetic.sim.virtual_lab (ch5_closed_loop, ch6_multilink, ch7_*).
 """
 
 from __future__ import annotations
@@ -72,8 +69,6 @@ class DiscreteController:
         antiwindup: see the rule above.
 
     Dissertation: §5.3.1 Eq. (5.7), §7.5.1 Eq. (7.13)–(7.14), anti-windup §5.3.1, [9].
-    Used in: notebooks/03_touch_detection_curvature_only.ipynb, notebooks/05_root_locus_tuning.ipynb,
-    notebooks/06_error_distributions_thresholds.ipynb, kinesthetic.touch.loop, kinesthetic.control.codegen.
     """
 
     def __init__(
@@ -132,7 +127,7 @@ class DiscreteController:
         ``current_error=True`` (one zero only) writes the difference equation in z⁻¹ the way
         Eq. (7.14) does, p(k) = 2p(k−1) − p(k−2) + Kc·(e(k) − zc·e(k−1)), i.e. the controller
         z·D(z) = Kc·z(z − zc)/(z − 1)²: the command at k uses the error at k. Driving a plant that
-        answers one sample later (every sampled plant in :mod:`kinesthetic.touch.loop`), the loop is
+        answers one sample later (every sampled plant in :mod:`kinesthetic.control.loop`), the loop is
         then exactly the D(z)·∂ΔR/∂p loop analysed in Eq. (5.8).
 
         Dissertation: Eq. (5.7) (one zero), Eq. (6.14)/(7.13) (one/two zeros).
@@ -205,8 +200,6 @@ class SaveFreezeRestore:
         hold: command while in contact, ``"last"`` or ``"saved"`` (see rule 1).
 
     Dissertation: §6.4.4, §6.5 ("when the error was small, e(k) < 0.25").
-    Used in: kinesthetic.touch.loop (pass ``contact=`` per step), kinesthetic.sim.virtual_lab.ch6_multilink and
-    ch7_contact (the drag/touch runs notebook 07 analyses).
     """
 
     uses_contact = True
@@ -268,7 +261,6 @@ def curvature_controller_s(Kc: float, zc: float) -> ct.TransferFunction:
     """Dc(s) = Kc (s + zc)/s², the type-2 curvature tracking controller.
 
     Dissertation: §4.4.1 Eq. (4.11), §5.3.1 Eq. (5.6).
-    Used in: notebooks/02_firm_touch_force_control.ipynb, notebooks/03_touch_detection_curvature_only.ipynb.
     """
     import control as ct
 
@@ -279,7 +271,6 @@ def force_controller_s(Kt: float, zt: float) -> ct.TransferFunction:
     """Dt(s) = Kt (s + zt)/s, the PI force controller.
 
     Dissertation: §4.4.2 Eq. (4.13)–(4.14).
-    Used in: notebooks/02_firm_touch_force_control.ipynb.
     """
     import control as ct
 
@@ -344,7 +335,6 @@ def from_entry(entry: dict) -> DiscreteController | SaveFreezeRestore:
     ``save_below`` and ``hold``), as validated by :func:`kinesthetic.io.load_setup`.
 
     Dissertation: §5.3.1, §6.5, §7.5.1 (the on-board controllers and their anti-windup).
-    Used in: notebooks/03–08 (the logged runs' controller, replayed or simulated).
     """
     lo, hi = entry.get("limits", (-math.inf, math.inf))
     base = DiscreteController(

@@ -18,7 +18,6 @@ Damping of a z-plane pole: ζ = −Re(s)/|s| with s = ln(z)/h, for every pole (a
 z-pole is an oscillation at the Nyquist frequency and gets ζ < 1; a pole at z = 0 gets ζ = 1).
 
 Dissertation: §6.4.1 (Eq. 6.14–6.15), §7.5.1 (Eq. 7.12–7.14), §3.3 (parameter covariance).
-Used in: notebooks/05_root_locus_tuning.ipynb
 """
 
 from __future__ import annotations
@@ -53,7 +52,6 @@ class Spec:
         overshoot_pct: optional bound on the step overshoot (%), None for no bound.
 
     Dissertation: §6.4.1, §7.5.1 (ζ = 0.707, ts < 1.5 s).
-    Used in: notebooks/05_root_locus_tuning.ipynb, kinesthetic.sim.virtual_lab.ch6_multilink.
     """
 
     zeta_min: float = 0.707
@@ -78,10 +76,7 @@ class Spec:
 
 
 def spec_from_dict(d: Mapping) -> Spec:
-    """A :class:`Spec` from the notebook parameter ``spec`` ({zeta_min, settling_s[, overshoot_pct]}).
-
-    Used in: notebooks/05_root_locus_tuning.ipynb.
-    """
+    """A :class:`Spec` from the notebook parameter ``spec`` ({zeta_min, settling_s[, overshoot_pct]})."""
     allowed = {"zeta_min", "settling_s", "overshoot_pct"}
     if not isinstance(d, Mapping) or set(d) - allowed or not {"zeta_min", "settling_s"} <= set(d):
         raise ValueError(
@@ -119,10 +114,7 @@ def check_plant(plant: ct.TransferFunction, name: str = "plant") -> ct.TransferF
 def discrete_plant(
     num: Sequence[float], den: Sequence[float], dt: float, name: str = "plant"
 ) -> ct.TransferFunction:
-    """G(z) = num(z)/den(z) (coefficients highest power first), checked by :func:`check_plant`.
-
-    Used in: notebooks/05_root_locus_tuning.ipynb.
-    """
+    """G(z) = num(z)/den(z) (coefficients highest power first), checked by :func:`check_plant`."""
     num_a = np.atleast_1d(np.asarray(num, dtype=float))
     den_a = np.atleast_1d(np.asarray(den, dtype=float))
     if (
@@ -148,10 +140,7 @@ def discrete_plant(
 
 
 def plant_from_dict(d: Mapping, name: str = "plant") -> ct.TransferFunction:
-    """G(z) from the notebook parameter form {"num": [...], "den": [...], "dt": h} (highest power first).
-
-    Used in: notebooks/05_root_locus_tuning.ipynb.
-    """
+    """G(z) from the notebook parameter form {"num": [...], "den": [...], "dt": h} (highest power first)."""
     if not isinstance(d, Mapping) or set(d) != {"num", "den", "dt"}:
         keys = sorted(d) if isinstance(d, Mapping) else type(d).__name__
         raise ValueError(f"{name}: expected a dict with exactly the keys num, den, dt (got {keys})")
@@ -165,7 +154,6 @@ def arx_plant(
 
     A = [1, a1 … an], B = [b1 … bm] for z⁻¹ … z⁻ᵐ; G is returned in positive powers of z.
     Dissertation: §3.3, Eq. (3.14); Eq. (7.10–7.11).
-    Used in: notebooks/05_root_locus_tuning.ipynb, kinesthetic.sim.virtual_lab.ch6_multilink.
     """
     a = np.atleast_1d(np.asarray(A, dtype=float))
     b = np.atleast_1d(np.asarray(B, dtype=float))
@@ -190,7 +178,6 @@ def arx_coefficients(
         ValueError: the plant is not strictly proper (an ARX model has no direct feed-through).
 
     Dissertation: §7.5.1 Eq. (7.14).
-    Used in: notebooks/05_root_locus_tuning.ipynb.
     """
     check_plant(plant, name)
     num, den = plant_polys(plant)
@@ -208,7 +195,6 @@ def controller_tf(gain: float, zeros: Sequence[float], dt: float) -> ct.Transfer
     """Dc(z) = gain · ∏(z − zc) / (z − 1)² (Eq. 6.15 with one zero, Eq. 7.13 with two).
 
     Dissertation: §6.4.1 Eq. (6.14), §7.5.1 Eq. (7.13).
-    Used in: notebooks/05_root_locus_tuning.ipynb, kinesthetic.control.zplane.
     """
     return ct.tf(float(gain) * np.poly(np.asarray(zeros, dtype=float)), [1.0, -2.0, 1.0], dt)
 
@@ -231,10 +217,7 @@ def pole_zetas(poles: np.ndarray, dt: float) -> np.ndarray:
 
 
 def oscillatory(poles: np.ndarray) -> np.ndarray:
-    """True for poles off the positive real axis (complex, or real and negative).
-
-    Used in: notebooks/05_root_locus_tuning.ipynb.
-    """
+    """True for poles off the positive real axis (complex, or real and negative)."""
     p = np.asarray(poles, dtype=complex)
     return (np.abs(p.imag) > _POS_REAL_TOL * np.maximum(1.0, np.abs(p))) | (p.real < 0)
 
@@ -473,8 +456,6 @@ def check_on_full_model(
         violations[, pole_shift_max, step_max_difference, crossover_rad_s,
         gain_ratio_at_crossover, phase_diff_at_crossover_deg]}. ``meets_spec``: stable, ζ of the
         dominant poles ≥ ζ_min, ts (and overshoot) met on the full model.
-
-    Used in: notebooks/05_root_locus_tuning.ipynb.
     """
     check_plant(full, "full model")
     if not 0.0 < negligible < 1.0:
@@ -549,7 +530,6 @@ def check_published(plant: ct.TransferFunction, gain: float, zeros: Sequence[flo
         settling_s, overshoot_pct, gain_times_h: {same keys}}.
 
     Dissertation: §6.4.1 Eq. (6.14)–(6.15), §7.5.1 Eq. (7.13)–(7.14).
-    Used in: notebooks/05_root_locus_tuning.ipynb.
     """
     check_plant(plant)
     out = {}
@@ -628,7 +608,7 @@ def margins(plant: ct.TransferFunction, gain: float, zeros: Sequence[float]) -> 
     shrink to; None when the loop has no lower limit), ``phase_margin_deg`` the smallest phase
     margin over the gain crossovers (None when |L| never crosses 1).
 
-    Dissertation: §6.4.1 (root locus). Used in: notebooks/05_root_locus_tuning.ipynb.
+    Dissertation: §6.4.1 (root locus).
     """
     check_plant(plant)
     L = controller_tf(gain, zeros, float(plant.dt)) * plant
@@ -677,7 +657,7 @@ def arx_draws(
     Raises:
         ValueError: naming ``name`` when the covariance does not fit θ or is not a covariance.
 
-    Dissertation: §3.3 (least squares and its covariance). Used in: notebooks/05_root_locus_tuning.ipynb.
+    Dissertation: §3.3 (least squares and its covariance).
     """
     a, b = np.asarray(A, dtype=float), np.asarray(B, dtype=float)
     if nk is None:
@@ -759,7 +739,6 @@ def robustness(
     ``scipy.signal.lfilter`` per stable draw.
 
     Dissertation: §3.3 (parameter covariance), §6.4.1 (specification).
-    Used in: notebooks/05_root_locus_tuning.ipynb.
     """
     A_draws, B_draws = np.atleast_2d(A_draws), np.atleast_2d(B_draws)
     n_draws = len(A_draws)
@@ -812,7 +791,6 @@ def published_plants(requested: Sequence[str], reproduction: bool) -> list[str]:
     Raises:
         ValueError: an unknown name, or "auto" mixed with names.
     Dissertation: §6.4.1, §7.5.1 (the published plants).
-    Used in: notebooks/05_root_locus_tuning.ipynb
     """
     req = list(requested)
     if "auto" in req:
@@ -836,7 +814,6 @@ def summary(tuned: Mapping[str, Mapping], figures: Mapping[str, str]) -> list[di
     Args:
         tuned: plant → its entry of ``05_root_locus_tuning.json`` ``tuned``.
         figures: plant → the PNG of its tracking simulation (default: the root loci figure).
-    Used in: notebooks/05_root_locus_tuning.ipynb
     """
     rows = []
     for name, t in tuned.items():

@@ -11,7 +11,6 @@ refinement, and the re-check of the winners with python-control by
 design are :mod:`kinesthetic.control.design_checks`.
 
 Dissertation: §6.4.1 (Eq. 6.14–6.15), §7.5.1 (Eq. 7.12–7.14).
-Used in: notebooks/05_root_locus_tuning.ipynb
 """
 
 from __future__ import annotations
@@ -71,7 +70,6 @@ def gain_scan(
         {gains, poles (n_gains × n), max_abs_pole, zeta_min}.
 
     Dissertation: §6.4.1, §7.5.1 (root locus).
-    Used in: notebooks/05_root_locus_tuning.ipynb.
     """
     check_plant(plant)
     k = np.atleast_1d(np.asarray(gains, dtype=float))
@@ -106,7 +104,7 @@ def plant_sign(plant: ct.TransferFunction) -> int:
     """The sign (+1/−1) of the plant's static gain G(1) (of the residue at z = 1 for a pole there).
 
     A curvature reading that falls as the finger curls gives −1 (the contact sign,
-    :mod:`kinesthetic.touch.contact_sign`). Raises ValueError for G(1) = 0 (no direction).
+    :mod:`kinesthetic.io.contact_sign`). Raises ValueError for G(1) = 0 (no direction).
     Dissertation: beyond the paper (§6.4.1, §7.5.1 assume G(1) > 0).
     """
     num, den = plant_polys(plant)
@@ -134,7 +132,6 @@ def stable_gain_intervals(
     """Intervals of Kc > 0 for which the loop is stable, edges refined by bisection (rel. tol).
 
     Dissertation: §6.4.1, §7.5.1 (root locus).
-    Used in: notebooks/05_root_locus_tuning.ipynb.
     """
     k = default_gains(plant, 2001) if gains is None else np.asarray(gains, dtype=float)
     stab = gain_scan(plant, zeros, k)["max_abs_pole"] < 1.0
@@ -168,7 +165,6 @@ def gains_at_zeta(
     the loop is stable — what one reads off a root-locus designer at the ζ contour. Crossings
     are bracketed on a log gain grid and refined by bisection (relative ``tol``).
     Dissertation: §6.4.1, §7.5.1 (ζ = 0.707 on the root locus).
-    Used in: notebooks/05_root_locus_tuning.ipynb.
     """
     if not 0.0 < zeta < 1.0:
         raise ValueError(f"zeta={zeta!r}: expected a damping ratio in (0, 1)")
@@ -490,7 +486,6 @@ def tune(
         bad plant (see :func:`check_plant`), ``robust_min`` outside [0, 1].
 
     Dissertation: §6.4.1, §7.5.1.
-    Used in: notebooks/05_root_locus_tuning.ipynb, kinesthetic.sim.virtual_lab.ch6_multilink.
     """
     check_plant(plant)
     if structure not in STRUCTURES:
@@ -649,8 +644,6 @@ def tune_structures(
     """:func:`tune` with each structure in turn: the first result that meets ``spec``, else the
     closest of all (smallest :class:`Rank` of its re-checked design). Returns it with the
     messages of every structure tried. ``kwargs`` go to :func:`tune`.
-
-    Used in: notebooks/05_root_locus_tuning.ipynb.
     """
     if not structures:
         raise ValueError("structures: expected at least one of " + ", ".join(sorted(STRUCTURES)))

@@ -5,7 +5,6 @@ settling-time circle, and its equal-aspect axes ignore later limits (notes/contr
 §1.5.7); this helper takes the locus from ``control.root_locus_map`` and draws the rest.
 
 Dissertation: §6.4.1, §7.5.1 (root-locus design to ζ = 0.707, ts < 1.5 s).
-Used in: notebooks/05_root_locus_tuning.ipynb
 """
 
 from __future__ import annotations
@@ -58,7 +57,6 @@ def root_locus_axes(
         the axes.
 
     Dissertation: §6.4.1, §7.5.1 (root-locus design to ζ = 0.707, ts < 1.5 s).
-    Used in: notebooks/05_root_locus_tuning.ipynb.
     """
     check_plant(plant)
     dt = float(plant.dt)

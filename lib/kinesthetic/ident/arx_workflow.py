@@ -10,7 +10,6 @@ there is one and ``selection="validation"``; otherwise the dissertation's 1 % ru
 the input delay ``delay``.
 
 Dissertation: §3.3, §6.3, §7.4 (the 1 % rule), beyond the paper for the rest.
-Used in: notebooks/04_arx_identification.ipynb
 """
 
 from __future__ import annotations
@@ -22,7 +21,7 @@ import numpy as np
 from kinesthetic.ident import model_quality, structure, sysid
 from kinesthetic.ident.conditioning import OFFSET_METHODS, Offsets, remove_offsets
 from kinesthetic.ident.residuals import CorrelationTest
-from kinesthetic.touch.contact_sign import ContactSign
+from kinesthetic.io.contact_sign import ContactSign
 
 __all__ = ["OFFSETS", "SELECTIONS", "Identified", "identify", "summary"]
 
@@ -171,7 +170,6 @@ def identify(
             :func:`kinesthetic.ident.sysid.whiteness_test`, :func:`kinesthetic.ident.model_quality.assess`.
     Returns:
         :class:`Identified`.
-    Used in: notebooks/04_arx_identification.ipynb
     """
     if selection not in SELECTIONS:
         raise ValueError(f"selection={selection!r}: expected one of {SELECTIONS}")
@@ -259,9 +257,8 @@ def summary(ident: dict[str, Identified], sign: ContactSign, figures: dict[str, 
 
     Args:
         ident: experiment → :class:`Identified`.
-        sign: the resolved contact sign (:func:`kinesthetic.touch.contact_sign.resolve`).
+        sign: the resolved contact sign (:func:`kinesthetic.io.contact_sign.resolve`).
         figures: ``"structure"``, ``"validation"``, ``"residuals"`` → PNG file name.
-    Used in: notebooks/04_arx_identification.ipynb
     """
     rows = []
     for name, ide in ident.items():

@@ -14,7 +14,6 @@ Peaks are found with ``scipy.signal.find_peaks`` and refined by a parabola throu
 samples; the rest is written here (the textbook log decrement, no library function).
 
 Dissertation: §3.3.2, §7.4, Fig. 7.3 (the tap test shows a damped second-order oscillation).
-Used in: notebooks/04_arx_identification.ipynb
 """
 
 from __future__ import annotations
@@ -75,7 +74,6 @@ def log_decrement(
     Raises:
         ValueError: fewer than three extrema above ``min_snr`` × noise (naming what was found).
     Dissertation: §7.4, Fig. 7.3.
-    Used in: notebooks/04_arx_identification.ipynb
     """
     t = _as_signal(t, "t")
     y = _as_signal(y, "y")

@@ -20,7 +20,6 @@ The verdict is the worst of the checks. Thresholds are arguments; the defaults a
 module's choice (MATLAB has no such verdict).
 
 Dissertation: beyond the paper (§3.3 assumes white residuals; §6.3, §7.4 show one-step fits only).
-Used in: notebooks/04_arx_identification.ipynb (read by notebooks/05_root_locus_tuning.ipynb).
 """
 
 from __future__ import annotations
@@ -45,7 +44,6 @@ def excitation(u: ArrayLike, rtol: float = 1e-3) -> dict:
     change between consecutive samples larger than that resolution.
     Returns:
         dict levels, switches, range [min, max].
-    Used in: notebooks/04_arx_identification.ipynb
     """
     u = np.asarray(u, dtype=float)
     span = float(np.ptp(u))
@@ -104,7 +102,6 @@ def assess(
         fit_ok_pct, fit_unusable_pct, min_switches, good_switches: thresholds.
     Returns:
         :class:`Verdict`.
-    Used in: notebooks/04_arx_identification.ipynb
     """
     checks: dict[str, dict] = {}
     bad: list[tuple[str, str]] = []  # (level, reason)

@@ -7,8 +7,6 @@ phase. No library does this: python-control's ``minreal`` cancels pairs but keep
 high-frequency gain (it silently changes G(1)), and ``modred(…, 'matchdc')`` is not
 implemented for discrete-time systems in 0.10.2 — so the rebuild is written here with
 ``control.zpk`` and an explicit gain rule.
-
-Used in: notebooks/04_arx_identification.ipynb
 """
 
 from __future__ import annotations
@@ -63,7 +61,6 @@ def pair_poles_zeros(G: ct.TransferFunction) -> list[PoleZeroPair]:
     Returns:
         pairs sorted by distance (closest first).
     Dissertation: §6.3, Fig. 6.4 ("the other poles also show up in pairs with zeros in their proximity").
-    Used in: notebooks/04_arx_identification.ipynb.
     """
     poles = _groups(np.asarray(ct.poles(G)))
     zeros = _groups(np.asarray(ct.zeros(G)))
@@ -149,7 +146,6 @@ def frequency_response(G: ct.TransferFunction, omega: np.ndarray) -> tuple[np.nd
     """|G(e^{jωh})| and its unwrapped phase in degrees (python-control ``frequency_response``).
 
     Dissertation: §6.3, Fig. 6.5 (Bode comparison).
-    Used in: notebooks/04_arx_identification.ipynb.
     """
     resp = ct.frequency_response(G, omega)
     return np.asarray(resp.magnitude).ravel(), np.degrees(np.unwrap(np.asarray(resp.phase).ravel()))
@@ -173,7 +169,6 @@ def sequential_removals(
     Returns:
         reductions sorted by order, then by magnitude error.
     Dissertation: §3.3.1, §6.3, Fig. 6.5.
-    Used in: notebooks/04_arx_identification.ipynb.
     """
     if not ct.isdtime(G, strict=True):
         raise ValueError(
@@ -221,7 +216,6 @@ def reduce_model(G: ct.TransferFunction, **kwargs) -> Reduction:
     Raises:
         ValueError: if no pole–zero removal follows G within the tolerances.
     Dissertation: §3.3.1 ("choose the transfer function G'(z) with the smallest order").
-    Used in: notebooks/04_arx_identification.ipynb.
     """
     good = [r for r in sequential_removals(G, **kwargs) if r.good]
     if not good:

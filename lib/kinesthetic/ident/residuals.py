@@ -5,7 +5,6 @@ inputs. Per-lag 99 % bounds are drawn as MATLAB does; the pass/fail decision use
 statistics over all lags at once. Re-exported by :mod:`kinesthetic.ident.sysid`.
 
 Dissertation: beyond the paper (§3.3 assumes "e(t_k) is a white noise zero-mean" but does not test it).
-Used in: notebooks/04_arx_identification.ipynb
 """
 
 from __future__ import annotations
@@ -63,8 +62,6 @@ def whiteness_test(e: ArrayLike, max_lag: int = 25, confidence: float = 0.99) ->
     Per-lag bound z_{(1+c)/2}/√N as in MATLAB ``resid``; pass/fail by the Ljung–Box statistic
     Q = N(N+2) Σ r²(τ)/(N−τ) against χ²_{max_lag} at ``confidence`` (testing all lags at once,
     so 25 lags do not give a 22 % false-alarm rate as per-lag checks would).
-
-    Used in: notebooks/04_arx_identification.ipynb
     """
     e = _as_signal(e, "e")
     e = e - e.mean()
@@ -89,8 +86,6 @@ def cross_correlation_test(
     per-lag bound is z/√N; pass/fail by S = N Σ r_eu² against χ²_{2·max_lag+1}. Significant
     correlation at τ > 0 means missing dynamics (under-ordered model or wrong delay); at τ < 0
     it points to feedback in the data.
-
-    Used in: notebooks/04_arx_identification.ipynb
     """
     e = _as_signal(e, "e")
     u = _as_signal(u, "u")

@@ -13,7 +13,6 @@ All fits use :func:`kinesthetic.ident.sysid.fit_arx` (numpy least squares) and s
 parsimony rule are written here (no Python library does ``arxstruc``).
 
 Dissertation: beyond the paper (§6.3, §7.4 choose n by the 1 % rule with m = n, nk = 1).
-Used in: notebooks/04_arx_identification.ipynb
 """
 
 from __future__ import annotations
@@ -27,7 +26,7 @@ import pandas as pd
 from numpy.typing import ArrayLike
 
 from kinesthetic.ident.residuals import _as_signal
-from kinesthetic.ident.sysid import ArxModel, fit_arx
+from kinesthetic.ident.sysid import ArxModel, fit_arx, fit_percent
 
 __all__ = ["StructureSelection", "estimate_delay", "select_structure", "simulation_fit"]
 
@@ -36,27 +35,20 @@ def simulation_fit(model: ArxModel, y: ArrayLike, u: ArrayLike, start: int) -> t
     """(free-run fit %, one-step fit %) of ``model`` on (y, u) over the samples k ≥ ``start``.
 
     The simulation starts from the measured outputs before ``start`` (``start`` ≥ the model's
-    lag); fit % = 100 (1 − ‖y − ŷ‖/‖y − ȳ‖) over k ≥ ``start`` (MATLAB ``compare``). An
-    unstable or diverging simulation gives −inf.
-    Used in: notebooks/04_arx_identification.ipynb
+    lag); fit % over k ≥ ``start`` (:func:`kinesthetic.ident.sysid.fit_percent`). An unstable or
+    diverging simulation gives −inf; a constant validation output raises ValueError.
     """
     y = _as_signal(y, "y")
     u = _as_signal(u, "u")
     if start < model.max_lag:
         raise ValueError(f"simulation_fit(start={start}): below the model's lag {model.max_lag}")
-    ref = y[start:]
-    spread = np.linalg.norm(ref - ref.mean())
-    if spread == 0:
-        raise ValueError("simulation_fit: the validation output is constant; the fit is undefined")
     shift = (
         start - model.max_lag
     )  # simulate from sample `shift` so the initial conditions end at start − 1
-    sim = model.simulate(u[shift:], y[shift:start])[model.max_lag :]
-    one = model.predict(y, u)[start:]
     with np.errstate(over="ignore", invalid="ignore"):
-        err = np.linalg.norm(ref - sim)
-    fit_sim = 100.0 * (1.0 - err / spread) if np.isfinite(err) else -np.inf
-    return float(fit_sim), float(100.0 * (1.0 - np.linalg.norm(ref - one) / spread))
+        sim = model.simulate(u[shift:], y[shift:start])[model.max_lag :]
+    one = model.predict(y, u)
+    return fit_percent(y[start:], sim), fit_percent(y, one, skip=start)
 
 
 def estimate_delay(
@@ -75,7 +67,6 @@ def estimate_delay(
     ``intercept``, ``drift``: offset terms estimated with θ (:func:`kinesthetic.ident.sysid.fit_arx`).
     Returns:
         (nk, table with columns nk, loss).
-    Used in: notebooks/04_arx_identification.ipynb
     """
     y = _as_signal(y, "y")
     u = _as_signal(u, "u")
@@ -183,7 +174,6 @@ def select_structure(
     Raises:
         ValueError: mismatched lengths, a grid too large for the records, or no structure that
             could be fitted and simulated.
-    Used in: notebooks/04_arx_identification.ipynb
     """
     y_est, u_est = _as_signal(y_est, "y_est"), _as_signal(u_est, "u_est")
     y_val, u_val = _as_signal(y_val, "y_val"), _as_signal(u_val, "u_val")

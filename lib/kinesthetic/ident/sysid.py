@@ -11,8 +11,6 @@ Conventions: ``A = [1, a1, …, an]`` and ``B = [b1, …, bM]`` are the coeffici
 z⁰…z⁻ⁿ and z⁻¹…z⁻ᴹ; an input delay ``delay`` (MATLAB's nk) appears as ``delay − 1``
 leading zeros of ``B``. ``m = 0`` fits a pure autoregression (no input), used for the
 free decay of a tap test.
-
-Used in: notebooks/04_arx_identification.ipynb
 """
 
 from __future__ import annotations
@@ -70,8 +68,6 @@ def prbs(
         array of ``n`` input values.
 
     Dissertation: §3.3, Eq. (3.11); §6.3, Eq. (6.7); §7.4, Eq. (7.6).
-    Used in: kinesthetic.sim.virtual_lab.ch7_soft_finger and ch6_multilink (the PRBS records that
-    notebooks/04_arx_identification.ipynb identifies).
     """
     if rng is None:
         raise ValueError("prbs(rng=None): pass a seeded numpy.random.Generator")
@@ -294,7 +290,6 @@ def arx_tf(A: ArrayLike, B: ArrayLike, dt: float) -> ct.TransferFunction:
     z^max(n, m). The one ARX → transfer-function conversion of the package.
 
     Dissertation: §3.3 Eq. (3.14); §6.3; Eq. (7.10)–(7.11).
-    Used in: notebooks/04_arx_identification.ipynb, kinesthetic.control.design_checks.arx_plant.
     """
     a, b = np.asarray(A, dtype=float), np.asarray(B, dtype=float)
     order = max(len(a) - 1, len(b))
@@ -307,8 +302,6 @@ def arx_dcgain(A: ArrayLike, B: ArrayLike) -> float:
     """Static gain G(1) = ΣB / ΣA of an ARX model (output units per input unit).
 
     Dissertation: §6.3 (G(1) ≈ 28, Fig. 6.5).
-    Used in: notebooks/04_arx_identification.ipynb, kinesthetic.sim.plants.arx,
-    kinesthetic.sim.virtual_lab.ch6_multilink.
     """
     return float(np.sum(np.asarray(B, dtype=float)) / np.sum(np.asarray(A, dtype=float)))
 
@@ -359,7 +352,6 @@ def fit_arx(
             that is not persistently exciting for this order).
 
     Dissertation: §3.3, Eq. (3.12)–(3.14); §6.3, Eq. (6.8)–(6.10); §7.4, Eq. (7.7)–(7.9).
-    Used in: notebooks/04_arx_identification.ipynb
     """
     y = _as_signal(y, "y")
     if m is None:
@@ -502,7 +494,6 @@ def order_sweep(
 
     Dissertation: §3.3.1 and §6.3 ("increase n until … not more than 1 % in the reduction of
     the sum of squares of prediction errors").
-    Used in: notebooks/04_arx_identification.ipynb
     """
     if int(max_order) != max_order or max_order < 2:
         raise ValueError(f"order_sweep(max_order={max_order!r}): expected an integer >= 2")
@@ -571,14 +562,16 @@ def fit_percent(y: ArrayLike, yhat: ArrayLike, skip: int = 0) -> float:
         y: measured output; yhat: predicted or simulated output (same length).
         skip: leading samples left out (initial conditions copied from the data).
     Returns:
-        fit in percent (100 is perfect, 0 is as good as the mean, can be negative).
-    Used in: notebooks/04_arx_identification.ipynb
+        fit in percent (100 is perfect, 0 is as good as the mean, can be negative; −inf when ŷ
+        diverged to a non-finite value).
     """
     y = _as_signal(y, "y")[skip:]
-    yhat = _as_signal(yhat, "yhat")[skip:]
+    yhat = np.asarray(yhat, dtype=float)[skip:]
     if len(y) != len(yhat):
         raise ValueError(f"fit_percent: mismatched lengths {len(y)} and {len(yhat)}")
     spread = np.linalg.norm(y - y.mean())
     if spread == 0:
         raise ValueError("fit_percent: y is constant, the fit is undefined")
-    return float(100.0 * (1.0 - np.linalg.norm(y - yhat) / spread))
+    with np.errstate(over="ignore", invalid="ignore"):
+        err = np.linalg.norm(y - yhat)
+    return float(100.0 * (1.0 - err / spread)) if np.isfinite(err) else -np.inf

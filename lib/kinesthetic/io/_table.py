@@ -4,7 +4,6 @@
 ``select`` of both contracts; the functions check what both loaders check.
 
 Dissertation: §5.3, §6.4–§6.5, §7.5 (the closed-loop experiments these files record).
-Used in: kinesthetic.io.runs, kinesthetic.io.error_runs.
 """
 
 from __future__ import annotations
@@ -16,10 +15,10 @@ from typing import ClassVar
 import numpy as np
 import pandas as pd
 
-from kinesthetic.ident.conditioning import check_time_units
 from kinesthetic.io._validate import DataError, require_step, require_uniform_time
 from kinesthetic.io.setup import Setup
 from kinesthetic.io.tasks import ALIASES
+from kinesthetic.io.time_stamps import check_time_units
 
 TRUE_TEXT = frozenset({"1", "true", "True", "TRUE", "1.0"})
 FALSE_TEXT = frozenset({"0", "false", "False", "FALSE", "0.0"})
@@ -97,7 +96,7 @@ def check_runs(
     setup: Setup | None = None,
 ) -> None:
     """One meta row per run, the same runs in both files, uniform increasing t_s within each run,
-    in seconds (:func:`kinesthetic.ident.conditioning.check_time_units`) and, when ``setup`` declares
+    in seconds (:func:`kinesthetic.io.time_stamps.check_time_units`) and, when ``setup`` declares
     a sample time — the ``h_s`` of the controller a run's ``controller`` column names, else the
     top-level ``h_s`` —, at that step or a whole multiple of it. Errors name the file's data rows."""
 

@@ -19,7 +19,6 @@ free-condition R at p = 0, as ΔR_co(p) = R_co(p) − R_cf(0) in Eq. (5.4). Raw 
 modified.
 
 Dissertation: §3.1, §4.3, §5.2.3, Eq. (5.1), (5.4).
-Used in: notebooks/01_static_fits_lyapunov.ipynb, notebooks/02_firm_touch_force_control.ipynb.
 """
 
 from __future__ import annotations
@@ -66,7 +65,6 @@ def load_characterization(raw_dir: str | os.PathLike) -> pd.DataFrame:
             or missing for a blocked row, empty finger name, or a finger without free samples at
             p = 0 to take R0 from.
     Dissertation: §5.2.3, Eq. (5.1), (5.4).
-    Used in: notebooks/01_static_fits_lyapunov.ipynb, notebooks/02_firm_touch_force_control.ipynb.
     """
     path = resolve(raw_dir) / FILENAME  # relative folders are taken from the repository root
     df = read_table(path, _REQUIRED, _OPTIONAL, one_of=[["R_curv_kohm", "f_curv_hz"]])
@@ -103,7 +101,6 @@ def relations(df: pd.DataFrame) -> Iterator[tuple[str, str, np.ndarray, np.ndarr
         ``(finger, relation, pressure_kpa, dR_kohm)`` in file order of fingers, with relation
         names ``curvature/free``, ``curvature/blocked/<object>``, ``force/free``,
         ``force/blocked/<object>`` (force only when the file has a force sensor).
-    Used in: notebooks/01_static_fits_lyapunov.ipynb.
     """
     for finger, rows in df.groupby("finger", sort=False):
         for sensor, infix in SENSORS.items():

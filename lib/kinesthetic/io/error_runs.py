@@ -10,7 +10,6 @@ tracking error of each run, so many runs are stored as
     any further columns (read as text).
 
 Dissertation: §6.4.2, §7.5.2 (false-alarm rates of the threshold from many free runs).
-Used in: notebooks/06_error_distributions_thresholds.ipynb (data/raw/ch7_free_motion, ch6_free_errors).
 """
 
 from __future__ import annotations
@@ -75,7 +74,6 @@ def load_error_runs(raw_dir: str | os.PathLike) -> ErrorRuns:
             a file that is empty or not UTF-8.
 
     Dissertation: §6.4.2, §7.5.2.
-    Used in: notebooks/06_error_distributions_thresholds.ipynb.
     """
     folder = input_dir(raw_dir)
     s_path, m_path = folder / "error_runs.csv", folder / "error_runs_meta.csv"

@@ -27,7 +27,6 @@ validation records, a validation record only where an estimation record exists, 
 that is not constant in estimation records. Raw files are never modified.
 
 Dissertation: §3.3, §6.3, §7.4 (PRBS experiments), Fig. 7.3 (tap test).
-Used in: notebooks/04_arx_identification.ipynb.
 """
 
 from __future__ import annotations
@@ -37,7 +36,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from kinesthetic.ident.conditioning import Resampling, check_time_units, uniform_time
 from kinesthetic.io._validate import (
     DataError,
     read_table,
@@ -46,6 +44,7 @@ from kinesthetic.io._validate import (
     require_step,
 )
 from kinesthetic.io.setup import load_setup
+from kinesthetic.io.time_stamps import Resampling, check_time_units, uniform_time
 from kinesthetic.paths import resolve
 
 FILENAME = "identification.csv"
@@ -62,7 +61,7 @@ class Record:
     Attributes:
         experiment, role: its names; t_s: time (s); p: input (dataset units, column p_kpa);
         y: output (dataset units); dt_s: sample period (s);
-        resampling: how the time stamps were made uniform (:class:`kinesthetic.ident.conditioning.Resampling`).
+        resampling: how the time stamps were made uniform (:class:`kinesthetic.io.time_stamps.Resampling`).
     """
 
     experiment: str
@@ -96,7 +95,6 @@ def load_identification(
     Raises:
         DataError: naming the file, the column and the experiment — see the module docstring.
     Dissertation: §7.4, §6.3.
-    Used in: notebooks/04_arx_identification.ipynb.
     """
     path = resolve(raw_dir) / FILENAME  # relative folders are taken from the repository root
     df = read_table(path, _REQUIRED, _OPTIONAL)

@@ -13,7 +13,6 @@ f·R = 1/(2 C ln(...)) = 388.43 kΩ·kHz, i.e. 3.884 kHz at 100 kΩ. The convers
 inverse proportionality written by hand (no library does it).
 
 Dissertation: §5.2.2, Eq. (5.1).
-Used in: notebooks/01_static_fits_lyapunov.ipynb (through kinesthetic.io.load_characterization).
 """
 
 from __future__ import annotations
@@ -57,7 +56,6 @@ def frequency_hz_from_kohm(r_kohm: ArrayLike, **circuit: float) -> np.ndarray:
     Raises:
         ValueError: a resistance that is not > 0.
     Dissertation: §5.2.2, Eq. (5.1).
-    Used in: kinesthetic.sim.virtual_lab.characterization (logging like the Arduino).
     """
     r = np.asarray(r_kohm, dtype=float)
     if not np.all(r > 0):
@@ -76,7 +74,6 @@ def resistance_kohm_from_hz(f_hz: ArrayLike, **circuit: float) -> np.ndarray:
     Raises:
         ValueError: a frequency that is not > 0.
     Dissertation: §5.2.2, Eq. (5.1).
-    Used in: kinesthetic.io.characterization.load_characterization.
     """
     f = np.asarray(f_hz, dtype=float)
     if not np.all(f > 0):

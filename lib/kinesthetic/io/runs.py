@@ -1,6 +1,6 @@
 """Closed-loop run logs: ``runs.csv`` (one row per sample) + ``runs_meta.csv`` (one row per run).
 
-``runs.csv`` columns (the log of :func:`kinesthetic.touch.loop.run_loop` plus ``run``):
+``runs.csv`` columns (the log of :func:`kinesthetic.control.loop.run_loop` plus ``run``):
     run (text), t_s (s), ref, y, error (= ref − y, sensor unit), p_cmd_kpa and p_meas_kpa —
     or p_cmd and p_meas for a dimensionless input —, mode (text); optional touch (0/1 or
     True/False: the on-board detector's flag; absent: the logger had none, read as all False
@@ -14,9 +14,6 @@
     applicable, e.g. no detector) and any further columns (read as text).
 
 Dissertation: §5.3, §6.4–§6.5, §7.5 (the closed-loop experiments these logs record).
-Used in: notebooks/03_touch_detection_curvature_only.ipynb (data/raw/ch5_closed_loop),
-notebooks/06_error_distributions_thresholds.ipynb, notebooks/07_contact_tasks.ipynb and
-notebooks/08_workspace_mapping.ipynb (data/raw/ch6_multilink, ch7_contact, ch7_free_motion).
 """
 
 from __future__ import annotations
@@ -124,10 +121,6 @@ def load_runs(raw_dir: str | os.PathLike) -> RunSet:
             ``h_s`` or the run's controller's (or a whole multiple), a value of ref, y, error or
             the pressures far outside its column's robust range, error ≠ ref − y, a file that is
             empty or not UTF-8.
-
-    Used in: notebooks/03_touch_detection_curvature_only.ipynb,
-    notebooks/06_error_distributions_thresholds.ipynb, notebooks/07_contact_tasks.ipynb,
-    notebooks/08_workspace_mapping.ipynb.
     """
     folder = input_dir(raw_dir)
     s_path, m_path = folder / "runs.csv", folder / "runs_meta.csv"

@@ -19,7 +19,7 @@ File format (every key optional)::
      "default_controller": "<label>",
      "thresholds": {"<reference kind>": 33.0},
      "references": {"<name>": {...}},
-     "scenes": {"<scene>": {"frame": "base", "objects": [...]}},   # kinesthetic.sim.scenes.scene_from_dict
+     "scenes": {"<scene>": {"frame": "base", "objects": [...]}},   # kinesthetic.io.scenes.scene_from_dict
      "extra": {...}}
 
 Controllers are z-polynomials, highest power first: exactly the arguments of
@@ -28,7 +28,6 @@ builds one (the data contract imports no control code).
 
 Dissertation: §5.3.1 (Eq. 5.7), §6.4 (Eq. 6.14), §7.5 (Eq. 7.13–7.14) — the controllers and
 thresholds each chapter's experiments ran with.
-Used in: notebooks/03–08 (``load_setup(raw_dir)``), kinesthetic.sim.virtual_lab (writes the file).
 """
 
 from __future__ import annotations
@@ -41,8 +40,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from kinesthetic.io._validate import REFERENCE_KINDS, DataError
+from kinesthetic.io.scenes import Scene, scene_from_dict
 from kinesthetic.paths import input_dir
-from kinesthetic.sim.scenes import Scene, scene_from_dict
 
 __all__ = ["Setup", "load_setup", "SETUP_FILE", "CHAPTERS", "ANTIWINDUP"]
 
@@ -89,7 +88,7 @@ class Setup:
         path: the file read (None when the folder has none).
         reproduces: the dissertation chapter the dataset reproduces, or None ("your finger").
         contact_sign: +1 when the reading rises as the finger curls (more pressure), -1 when it
-            falls; None when not declared (the chain derives it, ``kinesthetic.touch.contact_sign``).
+            falls; None when not declared (the chain derives it, ``kinesthetic.io.contact_sign``).
         controllers: label → controller entry (validated dict, see the module docstring).
         thresholds: reference kind → touch threshold (signal unit).
         scenes: scene name → ground-truth entry.
@@ -283,8 +282,6 @@ def load_setup(raw_dir: str | os.PathLike) -> Setup:
             named with the closest accepted one and the accepted names —, a value of the wrong
             type, a controller that is not a proper D(z), an unknown anti-windup variant or
             chapter, a malformed scene.
-
-    Used in: notebooks/03_touch_detection_curvature_only.ipynb … 08_workspace_mapping.ipynb.
     """
     path = input_dir(raw_dir) / SETUP_FILE
     if not path.is_file():

@@ -5,7 +5,6 @@ column's suffix (``R_curv_kohm``, ``p_meas_kpa``, ``y_v``); it is printed in its
 ("kΩ", "V", "mV", "deg", …). An unknown spelling is kept as written.
 
 Dissertation: §5.2 (ΔR in kΩ, p in kPa), §6.3 (curvature in mm), §7.4 (kΩ).
-Used in: notebooks/03, 06, 07, 08, 09 (axis labels, results JSON ``unit`` fields).
 """
 
 from __future__ import annotations

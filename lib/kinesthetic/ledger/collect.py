@@ -5,9 +5,6 @@
 (the committed notebooks, or a run command's executed ones) into one frame;
 :func:`markdown` writes ``LEDGER.md``: per chapter, the count of checks per status and kind of
 evidence, each printing error with its computation and each DIFFERS row with its reason.
-
-Used in: ``python -m kinesthetic ledger`` (``make ledger``, ``make reproduce``), the run
-command (``<out>/processed/ledger.csv``), tests/test_ledger.py.
 """
 
 from __future__ import annotations

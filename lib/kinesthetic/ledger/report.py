@@ -1,7 +1,6 @@
-"""Writing results, and the closing table of checks against the dissertation.
+"""A notebook's outputs (results, figures, tables), and the closing table of checks against the dissertation.
 
-Every output is written whole or not at all: it goes to a temporary file in the target
-folder first and is moved into place with :func:`os.replace` (atomic on POSIX).
+Every output is written whole or not at all (:mod:`kinesthetic.io.results`).
 
 A closing table holds only checks (:func:`check`, :func:`claim`): a value computed from data, or
 from printed inputs by an independent path, against a printed one, with the tolerance that
@@ -12,20 +11,17 @@ in the notebook's output for the repository's ledger (:mod:`kinesthetic.ledger.c
 
 from __future__ import annotations
 
-import json
 import math
 import os
-import tempfile
 from collections.abc import Iterable, Mapping
-from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import pandas as pd
 
+from kinesthetic.io.results import atomic_path, to_jsonable, write_json
 from kinesthetic.ledger import paper as _paper
-from kinesthetic.paths import output_dir, resolve
+from kinesthetic.paths import output_dir
 
 STATUS_OK = "reproduced"
 STATUS_DIFFERS = "DIFFERS"
@@ -47,71 +43,9 @@ CLAIM_FAILS = "does not hold"
 LEDGER_MIME = "application/vnd.kinesthetic.ledger+json"
 
 
-@contextmanager
-def atomic_path(path: str | os.PathLike):
-    """Yield a temporary path beside ``path``; move it onto ``path`` only if the block succeeds."""
-    target = resolve(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
-    os.close(fd)
-    try:
-        yield Path(tmp)
-        os.chmod(tmp, 0o644)  # mkstemp creates 0600; outputs are ordinary readable files
-        os.replace(tmp, target)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
-def to_jsonable(obj: Any) -> Any:
-    """Convert numpy scalars/arrays, tuples, Paths and nested containers to JSON types."""
-    if isinstance(obj, Mapping):
-        return {str(k): to_jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [to_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return to_jsonable(obj.tolist())
-    if isinstance(obj, (np.bool_, bool)):
-        return bool(obj)
-    if isinstance(obj, (np.integer,)):
-        return int(obj)
-    if isinstance(obj, (np.floating, float)):
-        x = float(obj)
-        return x if math.isfinite(x) else None
-    if isinstance(obj, complex | np.complexfloating):
-        return [to_jsonable(obj.real), to_jsonable(obj.imag)]
-    if isinstance(obj, Path):
-        return str(obj)
-    return obj
-
-
-def write_json(path: str | os.PathLike, data: Mapping) -> Path:
-    """Write ``data`` as indented JSON atomically; NaN/inf become null, complex → [re, im]."""
-    text = json.dumps(to_jsonable(data), indent=2, sort_keys=False, allow_nan=False)
-    with atomic_path(path) as tmp:
-        tmp.write_text(text + "\n", encoding="utf-8")
-    return resolve(path)
-
-
 def write_results(processed_dir: str | os.PathLike, stem: str, data: Mapping) -> Path:
     """Write a notebook's results file ``<processed_dir>/<stem>.json`` atomically."""
     return write_json(output_dir(processed_dir) / f"{stem}.json", data)
-
-
-def read_results(processed_dir: str | os.PathLike, stem: str) -> dict | None:
-    """Read ``<processed_dir>/<stem>.json`` written by an earlier notebook, or None if absent."""
-    path = resolve(processed_dir) / f"{stem}.json"
-    if not path.is_file():
-        return None
-    return json.loads(path.read_text(encoding="utf-8"))
-
-
-def write_csv(df: pd.DataFrame, path: str | os.PathLike, **kwargs) -> Path:
-    """Write a DataFrame to CSV atomically (``index=False`` unless given)."""
-    kwargs.setdefault("index", False)
-    with atomic_path(path) as tmp:
-        df.to_csv(tmp, **kwargs)
-    return resolve(path)
 
 
 def save_figure(fig, figures_dir: str | os.PathLike, name: str) -> Path:

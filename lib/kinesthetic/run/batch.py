@@ -1,7 +1,7 @@
 """Embarrassingly parallel work on a Dask cluster: each item one function call, its own folder.
 
 An :class:`Item` names a function (``"module:function"``) and its keyword arguments: one chunk
-of Monte-Carlo runs (:mod:`kinesthetic.touch.montecarlo`), or the notebook chain on one dataset
+of Monte-Carlo runs (:mod:`kinesthetic.run.montecarlo`), or the notebook chain on one dataset
 (:func:`dataset_item`, the ``python -m kinesthetic run`` of :mod:`kinesthetic.run`). A
 function that takes ``item_dir`` gets the item's (temporary) folder to write files of its own.
 :func:`run_items` maps the items over a ``dask.distributed`` client —
@@ -12,9 +12,6 @@ a ``LocalCluster`` sized to the machine by default, or an existing scheduler
 manifest lists everything in it); an item that fails is retried once, then reported with its
 error, and leaves no folder (what it wrote goes to ``<name>.failed``). The function runs on the
 worker, so only the item (a name and JSON-able arguments) crosses the network.
-
-Used in: notebooks/09_monte_carlo_detection.ipynb, ``python -m kinesthetic batch``,
-benchmarks/bench_batch.py.
 """
 
 from __future__ import annotations
@@ -35,7 +32,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from kinesthetic.ledger.report import to_jsonable
+from kinesthetic.io.results import to_jsonable
 from kinesthetic.paths import resolve
 
 __all__ = [

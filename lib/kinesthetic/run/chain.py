@@ -29,8 +29,6 @@ the runs named and the accepted names (:func:`unknown_tasks`). A dataset that re
 (``reproduces`` set) runs only the notebooks whose closing tables cover that chapter with it as
 their main dataset (:data:`CHAPTERS`); the others would compare it with numbers of another
 chapter. A "your finger" dataset (no ``reproduces``) runs every notebook its files allow, except 02.
-
-Used in: kinesthetic.run.execute (``python -m kinesthetic run``).
 """
 
 from __future__ import annotations

@@ -16,8 +16,6 @@ otherwise, or when the dataset and ``<out>`` overlap, the run stops before any n
 The previous output is moved aside first and then emptied by
 :func:`kinesthetic.run.manifest.remove_written`, which removes only the files its manifest
 lists; no folder is ever removed as a whole.
-
-Used in: ``python -m kinesthetic run`` (kinesthetic.__main__), ``make reproduce``.
 """
 
 from __future__ import annotations
@@ -34,8 +32,8 @@ import papermill as pm
 from tqdm import tqdm
 
 from kinesthetic.io import load_setup
+from kinesthetic.io.results import write_csv
 from kinesthetic.ledger import collect as ledger
-from kinesthetic.ledger.report import write_csv
 from kinesthetic.paths import RAW_DIR, ROOT, input_dir, resolve
 from kinesthetic.run import chain, manifest, parameters
 from kinesthetic.run.summary import write_summary

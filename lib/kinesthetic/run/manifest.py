@@ -5,8 +5,6 @@ every file it wrote with its sha256 (``outputs``). That list is the only licence
 file: :func:`foreign` names whatever in a folder the list does not cover (a file the user added
 or changed, a dataset), and :func:`remove_written` unlinks only listed files whose content is
 unchanged, then the directories left empty — nothing else is ever removed.
-
-Used in: kinesthetic.run.execute (``<out>/manifest.json``, replacing an earlier output).
 """
 
 from __future__ import annotations
@@ -20,7 +18,7 @@ import tempfile
 from importlib import metadata
 from pathlib import Path
 
-from kinesthetic.ledger.report import write_json
+from kinesthetic.io.results import write_json
 from kinesthetic.paths import ROOT
 
 __all__ = [

@@ -9,8 +9,6 @@ float and converted; a bool is never a number) in every applicable notebook that
 and lie in the range or among the choices its comment declares (``# in (0, 1): ...``,
 ``# one of {a, b}: ...``; :func:`kinesthetic.run.params.parse_range`, the parser ``params.check``
 applies inside the notebook).
-
-Used in: kinesthetic.run.execute (``python -m kinesthetic run``).
 """
 
 from __future__ import annotations

@@ -16,8 +16,6 @@ reads it from the parameters cell's source (the run command's pre-flight uses th
 ``smoke`` (re-exported from :mod:`kinesthetic.paths`) gives a parameters cell its smoke default in
 one assignment, ``smoke: bool = params.smoke()``: papermill's ``--help-notebook`` skips any
 parameter line with more than one ``=`` (``== "1"`` counts).
-
-Used in: every notebook's first cell after the parameters cell.
 """
 
 from __future__ import annotations

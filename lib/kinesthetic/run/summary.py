@@ -13,8 +13,6 @@ that the page stays one page; the full file is linked. For a "your finger" datas
 under a chapter key (``ch6``, ``ch7_stable_gain_ranges``: results on the published models) are
 left out, so the numbers shown are the finger's. Figures are the PNGs whose names start
 with the notebook's number. Exported C controllers are the ``*.c`` files of ``processed/``.
-
-Used in: kinesthetic.run.execute (``<out>/summary.md``).
 """
 
 from __future__ import annotations
@@ -23,7 +21,7 @@ import json
 import re
 from pathlib import Path
 
-from kinesthetic.ledger.report import atomic_path
+from kinesthetic.io.results import atomic_path
 
 __all__ = ["answers", "key_numbers", "write_summary"]
 

@@ -10,7 +10,6 @@ simulates it). A sensor whose ΔR falls with pressure carries ``sign = −1`` th
 :mod:`kinesthetic.sensing.static`. Written by hand: no library does the Lyapunov check or the gain bound.
 
 Dissertation: §3.1 Eq. (3.1)–(3.5); §4.3 Eq. (4.4)–(4.9); §5.2.5 (h = 0.2 s).
-Used in: notebooks/01_static_fits_lyapunov.ipynb.
 """
 
 from __future__ import annotations
@@ -62,7 +61,6 @@ def lyapunov_i_control(
     Raises:
         ValueError: K ≤ 0, or a run beyond the bounds above (naming the rate and the slope).
     Dissertation: §3.1 Eq. (3.1)–(3.5); §4.3 Eq. (4.4)–(4.9).
-    Used in: notebooks/01_static_fits_lyapunov.ipynb.
     """
     if not K > 0:
         raise ValueError(f"lyapunov_i_control(K={K}): expected K > 0")
@@ -131,7 +129,6 @@ def max_stable_i_gain(bounds: dict, h: float, sign: int = 1) -> float:
             direction on the working range and no I-gain is stable for every slope (the
             Lyapunov argument of §3.1 fails there).
     Dissertation: §3.1 Eq. (3.3)–(3.5) discretised with sample time h (§5.2.5 uses h = 0.2 s).
-    Used in: notebooks/01_static_fits_lyapunov.ipynb.
     """
     if not h > 0:
         raise ValueError(f"max_stable_i_gain(h={h}): expected a sample time > 0 s")
@@ -172,7 +169,6 @@ def i_gain_bound(
         flat), level, sign, flat, flat_p_value, g_max_upper, g_min_lower (kΩ/kPa, in the
         sensor's direction), p_at_max (kPa).
     Dissertation: §3.1 discretised (§5.2.5); the confidence bound is beyond the paper.
-    Used in: notebooks/01_static_fits_lyapunov.ipynb.
     """
     if not h > 0:
         raise ValueError(f"i_gain_bound(h={h}): expected a sample time > 0 s")
@@ -224,7 +220,6 @@ def sampled_i_control(
     Returns:
         DataFrame k, t_s, p_kpa, e_kohm.
     Dissertation: §3.1 Eq. (3.5) with the forward-difference integrator of §5.2.5.
-    Used in: notebooks/01_static_fits_lyapunov.ipynb.
     """
     check_sign(sign, "sampled_i_control")
     lo, hi = p_bounds if p_bounds is not None else (-math.inf, math.inf)

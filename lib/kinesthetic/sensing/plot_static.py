@@ -3,7 +3,6 @@
 Each takes ``ax=None`` (a new figure if None), returns the axes, and never calls ``plt.show()``.
 
 Dissertation: Fig. 4.4–4.6, Fig. 5.4, Fig. S3; §3.1.
-Used in: notebooks/01_static_fits_lyapunov.ipynb.
 """
 
 from __future__ import annotations
@@ -43,7 +42,6 @@ def plot_fit(
         unit: the signal's unit (setup.json ``units``; the dissertation's kΩ by default).
 
     Dissertation: Fig. 4.4–4.6, Fig. 5.4, Fig. S3.
-    Used in: notebooks/01_static_fits_lyapunov.ipynb.
     """
     ax = _ax(ax)
     grid = np.linspace(np.min(p), np.max(p), 300)
@@ -74,7 +72,6 @@ def plot_derivative(
     sensor's sign), dotted elsewhere; bounds as markers; ``unit`` the signal's unit.
 
     Dissertation: §4.3 Eq. (4.8), §5.2.3 Eq. (5.3).
-    Used in: notebooks/01_static_fits_lyapunov.ipynb.
     """
     ax = _ax(ax)
     grid = np.linspace(p_min, p_max, 400)
@@ -105,7 +102,6 @@ def plot_lyapunov(
     """V(t) and dV/dt(t) of an I-only run from :func:`kinesthetic.sensing.lyapunov.lyapunov_i_control`.
 
     Dissertation: §3.1 Eq. (3.2)–(3.5).
-    Used in: notebooks/01_static_fits_lyapunov.ipynb.
     """
     if axes is None:
         axes = tuple(plt.subplots(1, 2, figsize=(9, 3.2))[1])

@@ -18,7 +18,6 @@ Polynomial least squares and the exponential fit use numpy.polyfit and scipy.opt
 the derivative bounds and monotonic range are written by hand here (no library does them).
 
 Dissertation: §3.1 Eq. (3.1)–(3.5); §4.3 Eq. (4.1)–(4.9); §5.2.3 Eq. (5.2)–(5.4).
-Used in: notebooks/01_static_fits_lyapunov.ipynb.
 """
 
 from __future__ import annotations
@@ -55,9 +54,6 @@ class Fit:
         source: where a published relation comes from, e.g. "Eq. (4.1)" ("" for a fit).
 
     Dissertation: §3.1, §4.3, §5.2.3 (the relations ΔR(p)).
-    Used in: notebooks/01_static_fits_lyapunov.ipynb, notebooks/02_firm_touch_force_control.ipynb,
-    notebooks/03_touch_detection_curvature_only.ipynb, kinesthetic.sensing.plot_static,
-    kinesthetic.sim.plants.static_map, kinesthetic.sim.virtual_lab.characterization.
     """
 
     model: str
@@ -263,9 +259,6 @@ def relation(spec: Fit | Iterable[float] | tuple, source: str = "") -> Fit:
         ValueError: the spec is neither (names the spec).
 
     Dissertation: §4.3 Eq. (4.1)–(4.3), §5.2.3 Eq. (5.2), (5.4).
-    Used in: notebooks/02_firm_touch_force_control.ipynb,
-    notebooks/03_touch_detection_curvature_only.ipynb,
-    kinesthetic.sim.plants.static_map, kinesthetic.sensing.published_ch5.
     """
     if isinstance(spec, Fit):
         return spec
@@ -351,7 +344,6 @@ def fit_poly(p: ArrayLike, y: ArrayLike, degree: int, cov_type: str = "hc1") -> 
     Returns:
         :class:`Fit` with coefficients highest power first and their covariance.
     Dissertation: §4.3 Eq. (4.1), (4.3); §5.2.3 Eq. (5.2), (5.4).
-    Used in: notebooks/01_static_fits_lyapunov.ipynb.
     """
     if int(degree) != degree or degree < 1:
         raise ValueError(f"fit_poly(degree={degree}): expected an integer ≥ 1")
@@ -369,7 +361,6 @@ def fit_exp(p: ArrayLike, y: ArrayLike, cov_type: str = "hc1") -> Fit:
     Raises:
         RuntimeError: curve_fit does not converge.
     Dissertation: §4.3 Eq. (4.2).
-    Used in: notebooks/01_static_fits_lyapunov.ipynb.
     """
     p, y = _data(p, y, 2)
     sign = 1.0 if (y > 0).sum() >= (y < 0).sum() else -1.0
@@ -387,10 +378,7 @@ def fit_exp(p: ArrayLike, y: ArrayLike, cov_type: str = "hc1") -> Fit:
 
 
 def require_steps(p: ArrayLike, where: str) -> None:
-    """Raise ValueError naming ``where`` when ``p`` has fewer than ``MIN_STEPS`` distinct pressure steps.
-
-    Used in: notebooks/01_static_fits_lyapunov.ipynb (and :func:`select_model`).
-    """
+    """Raise ValueError naming ``where`` when ``p`` has fewer than ``MIN_STEPS`` distinct pressure steps."""
     steps = np.unique(np.asarray(p, dtype=float))
     if steps.size < MIN_STEPS:
         raise ValueError(
@@ -424,7 +412,6 @@ def select_model(
         ValueError: fewer than ``MIN_STEPS`` (3) distinct pressure steps, naming them.
 
     Dissertation: §4.3, §5.2.3 (the dissertation's model shown beside the choice by information criterion).
-    Used in: notebooks/01_static_fits_lyapunov.ipynb.
     """
     if criterion not in ("bic", "aic"):
         raise ValueError(f"select_model(criterion={criterion!r}): expected 'bic' or 'aic'")
@@ -485,7 +472,6 @@ def derivative_bounds(fit: Fit, p_min: float, p_max: float, n_grid: int = 2001) 
     Returns:
         dict p_min, p_max, min, max (kΩ/kPa), p_at_min, p_at_max (kPa).
     Dissertation: §4.3 Eq. (4.8), §4.4 (after Eq. 4.15), §5.2.3 Eq. (5.3).
-    Used in: notebooks/01_static_fits_lyapunov.ipynb.
     """
     if not p_max > p_min:
         raise ValueError(f"derivative_bounds: expected p_min < p_max, got [{p_min}, {p_max}]")
@@ -509,7 +495,6 @@ def sensor_sign(fit: Fit) -> int:
     Judged from ΔR(p_max) − ΔR(p_min) of the fit. A falling sensor is controlled with the
     error's sign reversed (ṗ = +K(ΔR − ΔR_ref)); the Lyapunov argument then needs dΔR/dp < 0.
     Dissertation: beyond the paper (§3.1 assumes ∂ΔR/∂p > 0).
-    Used in: notebooks/01_static_fits_lyapunov.ipynb.
     """
     lo, hi = fit.p_range
     if not (math.isfinite(lo) and math.isfinite(hi)):
@@ -530,7 +515,6 @@ def monotonic_range(
     Returns:
         (lo, hi) in kPa, or None when sign·dΔR/dp ≤ 0 on the whole range.
     Dissertation: §3.1 (the Lyapunov decrease (3.4) needs ∂ΔR/∂p > 0), §5.2.3 after Eq. (5.4).
-    Used in: notebooks/01_static_fits_lyapunov.ipynb.
     """
     if not p_max > p_min:
         raise ValueError(f"monotonic_range: expected p_min < p_max, got [{p_min}, {p_max}]")
@@ -554,7 +538,6 @@ def is_flat(fit: Fit, level: float = 0.99) -> tuple[bool, float]:
     Returns:
         (flat, p-value).
     Dissertation: §4.3 (the free contact sensor's ΔR ≈ 0) — the test is beyond the paper.
-    Used in: notebooks/01_static_fits_lyapunov.ipynb.
     """
     if not (fit.n > fit.k >= 2 and math.isfinite(fit.r2)):
         raise ValueError(

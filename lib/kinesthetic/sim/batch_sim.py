@@ -1,14 +1,14 @@
 """Many runs of the ARX finger in closed loop at once, vectorised over runs with numpy.
 
 False-alarm rates near 10⁻³ per run need thousands of free runs; the one-run loop
-(:func:`kinesthetic.touch.loop.run_loop` with :class:`kinesthetic.sim.plants.arx.ArxFinger` and a
+(:func:`kinesthetic.control.loop.run_loop` with :class:`kinesthetic.sim.plants.arx.ArxFinger` and a
 :class:`kinesthetic.control.controllers.DiscreteController`) steps one Python object per sample. Here
 the same loop steps M runs per sample: the state of every run is a row of an array, each run
 keeps its own random stream, and the arithmetic is the loop's, written out so that every run
 equals its one-run counterpart (tested to 1e-12: only the summation order of two-term dot
 products can differ).
 
-Per sample k, for every run (the order of :func:`kinesthetic.touch.loop.run_loop`):
+Per sample k, for every run (the order of :func:`kinesthetic.control.loop.run_loop`):
     e(k) = r(k) − y(k);  u(k) = clamp(D(z) e)  (anti-windup: the clamped u enters the history);
     the plant takes u(k): p_cmd = clip(u, p_range); ripple ~ N(0, σ_inflate or σ_deflate) by
     whether p_cmd rose; equation noise ~ N(0, σ_e); y(k+1) = −Σ a_i y(k+1−i) + Σ b_j u_applied(k+1−j) + e.
@@ -21,13 +21,12 @@ Contact (optional, per run): from ``contact_onset_s`` on, the signal cannot exce
 y_c(t) = y(t_on) − rate·(t − t_on), y(t_on) the free signal at onset — the obstacle model of the
 shipped ``ch7_free_motion`` contact runs (rate < 0: a compliant object, the signal still rises
 more slowly). For a finger whose reading falls as it curls (contact sign −1,
-:mod:`kinesthetic.touch.contact_sign`) the obstacle is the mirror image: the signal cannot fall below
+:mod:`kinesthetic.io.contact_sign`) the obstacle is the mirror image: the signal cannot fall below
 y(t_on) + rate·(t − t_on). Detectors are applied afterwards to the error array: they do not act on the loop.
 
 Written by hand: no library steps a switching, saturating closed loop over a batch of runs.
 
 Dissertation: §7.5.2 (free-motion errors and the threshold), §7.4 (the ARX finger).
-Used in: benchmarks/bench_batch_sim.py, tests/test_batch_sim.py (Monte-Carlo false-alarm rates).
 """
 
 from __future__ import annotations

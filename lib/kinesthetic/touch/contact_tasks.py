@@ -20,7 +20,7 @@ times, edge positions of the end effector — and compare them with the true geo
   from runs_meta and the dataset's setup.json (None when the setup holds no truth).
 
 Either sign (any finger): the offline detection works on the *contact-direction error*
-``sign · e`` (:mod:`kinesthetic.touch.contact_sign`), positive in contact for a rising or a falling sensor.
+``sign · e`` (:mod:`kinesthetic.io.contact_sign`), positive in contact for a rising or a falling sensor.
 
 - :func:`controller_samples`: what gives the sign from closed-loop logs alone (Δp on e while tracking).
 - :func:`detection_threshold`: the offline threshold of a run's reference kind and its source.
@@ -32,7 +32,6 @@ Either sign (any finger): the offline detection works on the *contact-direction 
 Written by hand: no library pairs detector events with object edges.
 
 Dissertation: §6.4.3–6.5 (Eq. 6.16–6.17, Fig. 6.11, 6.12, 6.14), §7.5.3–7.5.4 (Eq. 7.15, 7.18).
-Used in: notebooks/07_contact_tasks.ipynb.
 """
 
 from __future__ import annotations
@@ -42,7 +41,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from kinesthetic.sim.scenes import Scene
+from kinesthetic.io.scenes import Scene
 from kinesthetic.touch.detection import DEBOUNCE, EdgeDetector
 
 __all__ = [
@@ -99,7 +98,6 @@ def transitions(flag: Sequence[bool]) -> tuple[np.ndarray, np.ndarray]:
         ValueError: not a 1-D boolean (or 0/1) sequence.
 
     Dissertation: §6.4.3, §7.5.3 (touch detection), §6.5 (tap counting).
-    Used in: notebooks/07_contact_tasks.ipynb.
     """
     a = _bool_array(flag, "transitions(flag)").astype(np.int8)
     d = np.diff(np.concatenate([[0], a]))
@@ -113,7 +111,6 @@ def detection_times(log: pd.DataFrame, column: str = "touch") -> np.ndarray:
         KeyError: ``t_s`` or ``column`` missing (names the column).
 
     Dissertation: §6.4.3 Fig. 6.11, §7.5.3, §6.5 (taps).
-    Used in: notebooks/07_contact_tasks.ipynb.
     """
     for c in ("t_s", column):
         if c not in log.columns:
@@ -135,7 +132,6 @@ def replay_edges(error: Sequence[float], threshold: float, debounce: int = DEBOU
         boolean array, one per sample (what ``EdgeDetector.update`` returns).
 
     Dissertation: §6.4.4 Eq. (6.16)–(6.17), §6.5 (four-sample debounce).
-    Used in: notebooks/07_contact_tasks.ipynb.
     """
     det = EdgeDetector(threshold, debounce)
     return np.array([det.update(e) for e in np.asarray(error, dtype=float)], dtype=bool)
@@ -154,7 +150,6 @@ def edge_events(log: pd.DataFrame, position: str = "x_m", column: str = "touch")
         KeyError: a column is missing.
 
     Dissertation: §6.4.4 Eq. (6.16)–(6.17), §6.5 Fig. 6.12, §7.5.4.
-    Used in: notebooks/07_contact_tasks.ipynb.
     """
     for c in ("t_s", position, column):
         if c not in log.columns:
@@ -180,7 +175,7 @@ def true_edges(scene, axis: str = "x", merge_touching: bool = False) -> pd.DataF
     """Front (first met) and back edges of a scene's objects along a +``axis`` drag.
 
     Args:
-        scene: a :class:`kinesthetic.sim.scenes.Scene` (or anything with ``objects`` whose
+        scene: a :class:`kinesthetic.io.scenes.Scene` (or anything with ``objects`` whose
             items have ``name``, ``height``, ``footprint`` = (x0, x1, y0, y1)).
         axis: "x" or "y", the drag direction (positive).
         merge_touching: objects with no gap between them (§7.6's first scene) are one block for a
@@ -190,7 +185,6 @@ def true_edges(scene, axis: str = "x", merge_touching: bool = False) -> pd.DataF
         DataFrame, one row per object (or block) in the order met: object, height_m, front_m, back_m.
 
     Dissertation: §6.5, Fig. 6.12; §7.5.4.
-    Used in: notebooks/07_contact_tasks.ipynb.
     """
     if axis not in ("x", "y"):
         raise ValueError(f"true_edges(axis={axis!r}): expected 'x' or 'y'")
@@ -253,8 +247,6 @@ def pairs_with(events: pd.DataFrame, edges: pd.DataFrame) -> bool:
     """Whether a run's :func:`edge_events` give one front and one back edge per object of
     ``edges`` (:func:`true_edges`), so that :func:`reach_from` and :func:`edge_event_errors` apply;
     a missed or an extra block is reported by position, not scored.
-
-    Used in: notebooks/07_contact_tasks.ipynb.
     """
     kinds = events["edge"].to_numpy()
     return int((kinds == "front").sum()) == int((kinds == "back").sum()) == len(edges)
@@ -275,7 +267,6 @@ def reach_from(events: pd.DataFrame, edges: pd.DataFrame, reference: str) -> dic
         ValueError: events and objects do not pair up, or ``reference`` is not an object.
 
     Dissertation: §6.5 (the finger trails the base).
-    Used in: notebooks/07_contact_tasks.ipynb.
     """
     p = _paired(events, edges)
     if reference not in set(p["object"]):
@@ -308,7 +299,6 @@ def edge_event_errors(
         ValueError: not one front and one back event per object; reach lacks a kind.
 
     Dissertation: §6.5, Fig. 6.14; §7.5.4.
-    Used in: notebooks/07_contact_tasks.ipynb.
     """
     missing = {"front", "back"} - set(reach)
     if missing:
@@ -336,7 +326,6 @@ def detected_blocks(
         set at the end of the log), t_front_s, t_back_s, length_m, mean_error (while set).
 
     Dissertation: §6.4.4–6.5 Eq. (6.16)–(6.17), §7.5.4.
-    Used in: notebooks/07_contact_tasks.ipynb.
     """
     if "error" not in log.columns:
         raise KeyError(
@@ -380,7 +369,6 @@ def run_threshold(meta: pd.DataFrame, run: str, thresholds: Mapping[str, float])
         KeyError: neither is given (names the run, its reference kind and the declared kinds).
 
     Dissertation: §6.4.2, §7.5.2 (a threshold per reference kind).
-    Used in: notebooks/07_contact_tasks.ipynb, notebooks/08_workspace_mapping.ipynb.
     """
     row = meta.loc[run]
     value = row.get("threshold", np.nan)
@@ -398,8 +386,6 @@ def run_threshold(meta: pd.DataFrame, run: str, thresholds: Mapping[str, float])
 def run_scene(meta: pd.DataFrame, run: str, setup) -> Scene | None:
     """The ground truth of ``run``'s scene (runs_meta ``scene``) from the dataset's setup
     (:class:`kinesthetic.io.Setup`), or None when the run names no scene the setup describes.
-
-    Used in: notebooks/07_contact_tasks.ipynb.
     """
     scene = meta.loc[run].get("scene") if "scene" in meta.columns else None
     return setup.scene(scene) if isinstance(scene, str) and scene in setup.scenes else None
@@ -409,7 +395,7 @@ def controller_samples(
     runs, names: Sequence[str], thresholds: Mapping[str, float]
 ) -> tuple[np.ndarray, np.ndarray]:
     """The error e(k) and command step Δp(k) over the tracking samples of ``names``, whose slope
-    (:func:`kinesthetic.touch.contact_sign.slope_of`, source :data:`SIGN_SOURCE`) has the contact sign.
+    (:func:`kinesthetic.io.contact_sign.slope_of`, source :data:`SIGN_SOURCE`) has the contact sign.
 
     An integrating controller that keeps a finger on its reference moves the command with the
     error times the plant's sign, so this slope has the contact sign. Only samples with
@@ -425,7 +411,6 @@ def controller_samples(
         (e, Δp) pooled over the runs (for ``contact_sign.for_dataset(..., slopes=...)``).
 
     Dissertation: §6.4, §7.5 (PI/lead-lag on e = r − y).
-    Used in: notebooks/07_contact_tasks.ipynb, notebooks/08_workspace_mapping.ipynb.
     """
     e_all, dp_all = [], []
     for n in names:
@@ -460,7 +445,6 @@ def detection_threshold(
         KeyError: none of them gives a threshold (names the run and its reference kind).
 
     Dissertation: §6.4.2, §7.5.2 (a threshold per reference kind).
-    Used in: notebooks/07_contact_tasks.ipynb, notebooks/08_workspace_mapping.ipynb.
     """
     if override and override > 0:
         return float(override), "parameter"
@@ -488,7 +472,6 @@ def contact_block(
     ``max(sign · e, 0)``). ``sign = -contact sign`` gives the opposite-sign excursions.
 
     Dissertation: §6.4.4 Eq. (6.16)–(6.17), §6.5 (debounce), one-sided in the contact direction.
-    Used in: notebooks/07_contact_tasks.ipynb, notebooks/08_workspace_mapping.ipynb.
     """
     if sign not in (1, -1):
         raise ValueError(f"contact_block(sign={sign!r}): expected +1 or -1")
@@ -499,8 +482,6 @@ def log_debounce(t_s: Sequence[float], h_s: float | None) -> int:
     """The §6.5 debounce, ``DEBOUNCE`` samples of the on-board period ``h_s``, in samples of a log
     whose step is the median of ``diff(t_s)`` (a log kept every fourth control sample needs 1);
     ``DEBOUNCE`` when ``h_s`` is None or the log runs at ``h_s``. At least 1.
-
-    Used in: notebooks/07_contact_tasks.ipynb, notebooks/08_workspace_mapping.ipynb.
     """
     t = np.asarray(t_s, float)
     if not h_s or t.size < 2:
@@ -521,8 +502,6 @@ def with_detection(
 
     Samples before ``armed_s`` (a reference lead-in, the block not yet armed on board) set
     neither block.
-
-    Used in: notebooks/07_contact_tasks.ipynb, notebooks/08_workspace_mapping.ipynb.
     """
     e = np.where(log["t_s"].to_numpy(float) >= armed_s, log["error"].to_numpy(float), 0.0)
     return log.assign(
@@ -545,7 +524,6 @@ def opposite_events(log: pd.DataFrame, position: str = "x_m") -> pd.DataFrame:
         samples, peak (largest −sign · e, error unit, > 0).
 
     Dissertation: §6.5 (anti-windup: the release after a box), §7.5.4.
-    Used in: notebooks/07_contact_tasks.ipynb.
     """
     t, pos = log["t_s"].to_numpy(float), log[position].to_numpy(float)
     ce = log["contact_error"].to_numpy(float)
@@ -586,7 +564,6 @@ def flag_agreement(
         equal)}. ``h_s`` None: the median step of ``t_s``.
 
     Dissertation: §6.5 (the on-board block), beyond the paper (the offline check).
-    Used in: notebooks/07_contact_tasks.ipynb, notebooks/08_workspace_mapping.ipynb.
     """
     a, b = _bool_array(offline, "offline"), _bool_array(flag, "flag")
     t = np.asarray(t_s, float)
@@ -613,8 +590,6 @@ def summary_lines(results: Mapping, unit: str) -> list[dict]:
 
     Returns:
         ``[{"label": str, "value": str, "figure": "<png file name>"}, …]``.
-
-    Used in: notebooks/07_contact_tasks.ipynb (results key ``summary``).
     """
     out = []
     ft = results.get("firm_touch")

@@ -6,7 +6,7 @@ reset. Threshold selection follows the dissertation's rule "a value slightly hig
 error value seen while the finger is in free displacement", with the margin a parameter.
 The edge detector of §6.4.4 adds the four-sample debounce of §6.5 and also resets.
 
-The sign of a finger (:mod:`kinesthetic.touch.contact_sign`): the dissertation's sensors rise as the
+The sign of a finger (:mod:`kinesthetic.io.contact_sign`): the dissertation's sensors rise as the
 finger curls, so a contact makes e = ref − y positive and |e| > T detects it. For a finger of
 either sign the contact test is one-sided in the contact direction, ``sign·e > T``
 (``absolute=False, sign=s``; ``sign=+1`` is Eq. 4.10); an excursion ``sign·e < −T`` — the release
@@ -24,9 +24,6 @@ with zero margin; calibrated on m runs, the next run alarms with probability ≤
 when runs are exchangeable); and the "look-up table" of §6.4.2/§7.5.2, reference kind → T.
 
 Dissertation: §4.4 Eq. (4.10), §5.3.2 Eq. (5.9), §6.4.2, §7.5.2.
-Used in: notebooks/02_firm_touch_force_control.ipynb, notebooks/03_touch_detection_curvature_only.ipynb,
-notebooks/06_error_distributions_thresholds.ipynb, notebooks/07_contact_tasks.ipynb, kinesthetic.touch.loop,
-kinesthetic.touch.contact_tasks.
 """
 
 from __future__ import annotations
@@ -50,6 +47,7 @@ __all__ = [
     "Rate",
     "FalseAlarm",
     "false_alarm_rate",
+    "threshold_at_rate",
     "rate_threshold",
     "threshold_table",
     "lookup_threshold",
@@ -70,7 +68,6 @@ def statistic(error, *, absolute: bool = True, sign: int = 1) -> np.ndarray:
     the contact direction; ``sign=+1`` is Eq. 4.10).
 
     Dissertation: §4.4 Eq. (4.10), §5.3.2 Eq. (5.9).
-    Used in: notebooks/03, 06 (through the functions below), kinesthetic.touch.residual_detectors.
     """
     e = np.asarray(error, dtype=float)
     return np.abs(e) if absolute else _sign(sign) * e
@@ -112,10 +109,9 @@ def contact_events(error, threshold: float, sign: int = 1, t_s=None) -> list[Exc
 
     Args:
         error: e = ref − y per sample (signal unit); threshold: T > 0 (same unit);
-        sign: the finger's contact sign (±1, :mod:`kinesthetic.touch.contact_sign`); t_s: sample times.
+        sign: the finger's contact sign (±1, :mod:`kinesthetic.io.contact_sign`); t_s: sample times.
 
     Dissertation: §5.3.2 Eq. (5.9), §6.4.4 (the contact direction of a finger of either sign).
-    Used in: notebooks/03_touch_detection_curvature_only.ipynb, 06_error_distributions_thresholds.ipynb.
     """
     return _excursions(statistic(error, absolute=False, sign=sign), float(threshold), t_s)
 
@@ -127,7 +123,6 @@ def opposite_events(error, threshold: float, sign: int = 1, t_s=None) -> list[Ex
     Args: as :func:`contact_events`.
 
     Dissertation: §5.3.2, §6.4.4 (beyond the paper: the sensor's sign is not assumed).
-    Used in: notebooks/03_touch_detection_curvature_only.ipynb, 06_error_distributions_thresholds.ipynb.
     """
     return _excursions(statistic(error, absolute=False, sign=-_sign(sign)), float(threshold), t_s)
 
@@ -150,8 +145,6 @@ class ThresholdDetector:
         touch: the current output; ``k_set``: the sample index at which it was first set (or None).
 
     Dissertation: §4.4 Eq. (4.10), §5.3.2 Eq. (5.9), Fig. 4.1, 5.5, 7.5B.
-    Used in: notebooks/02_firm_touch_force_control.ipynb, notebooks/03_touch_detection_curvature_only.ipynb,
-    kinesthetic.touch.loop, kinesthetic.sim.virtual_lab.
     """
 
     def __init__(
@@ -206,7 +199,6 @@ def select_threshold(
         ValueError: no errors, non-finite errors, or a negative margin.
 
     Dissertation: §4.4 (T = 5 kΩ), §5.3.2 (T = 33 kΩ), §6.4.2, §7.5.2 ("slightly above" the free errors).
-    Used in: notebooks/02_firm_touch_force_control.ipynb, notebooks/03_touch_detection_curvature_only.ipynb.
     """
     e = statistic(list(free_errors), absolute=absolute, sign=sign)
     if e.size == 0:
@@ -231,9 +223,6 @@ class EdgeDetector:
         touch: current output; ``events``: list of (sample index, new state); ``ever_set``.
 
     Dissertation: §6.4.4 Eq. (6.16)–(6.17), §6.5 (debouncing).
-    Used in: notebooks/07_contact_tasks.ipynb, kinesthetic.touch.contact_tasks,
-    kinesthetic.sim.virtual_lab.ch6_multilink
-    (drags, taps, raster scans) and ch7_contact.
     """
 
     def __init__(
@@ -323,7 +312,6 @@ def false_alarm_rate(
         ValueError: no runs, an empty run, NaN/inf errors, T ≤ 0, or a confidence outside (0, 1).
 
     Dissertation: §6.4.2, §7.5.2 (the thresholds whose rates this estimates).
-    Used in: notebooks/06_error_distributions_thresholds.ipynb.
     """
     runs = _runs(free_runs, "false_alarm_rate", absolute, sign)
     threshold = float(threshold)
@@ -339,6 +327,47 @@ def false_alarm_rate(
     )
 
 
+def threshold_at_rate(run_maxima: Sequence[float], alpha: float, confidence: float = 0.95) -> dict:
+    """Thresholds for a per-run false-alarm rate α from each free run's largest statistic.
+
+    ``estimate``: the ⌊α·m⌋ + 1-th largest maximum (the rate on these runs is at most α; α = 0:
+    the largest, the paper's rule without margin).
+    ``bound``: the (j + 1)-th largest, j the largest count with P(Bin(m, α) ≤ j) ≤ 1 − confidence:
+    with that confidence the true per-run rate at ``bound`` is at most α. None when m is too
+    small for the confidence (then ``runs_needed`` says roughly how many runs would do; None
+    for α = 0, which no number of runs bounds).
+
+    Raises:
+        ValueError: α outside [0, 1), confidence outside (0, 1), or no runs.
+
+    Dissertation: §6.4.2, §7.5.2 (beyond the paper: a threshold for a chosen false-alarm rate).
+    """
+    top = np.sort(np.asarray(run_maxima, dtype=float))[::-1]
+    m = top.size
+    if m == 0 or not 0 <= alpha < 1 or not 0 < confidence < 1:
+        raise ValueError(
+            f"threshold_at_rate(alpha={alpha!r}, confidence={confidence!r}) on {m} runs: "
+            "need runs, alpha in [0, 1) and confidence in (0, 1)"
+        )
+    estimate = float(top[min(int(math.floor(alpha * m)), m - 1)])
+    from scipy import stats
+
+    counts = np.arange(m + 1)
+    ok = np.flatnonzero(stats.binom.cdf(counts, m, alpha) <= 1 - confidence)
+    bound = float(top[ok[-1]]) if ok.size and ok[-1] < m else None
+    needed = (  # zero exceedances allowed
+        int(math.ceil(math.log(1 - confidence) / math.log(1 - alpha))) if alpha > 0 else None
+    )
+    return {
+        "alpha": alpha,
+        "runs": m,
+        "estimate": estimate,
+        "bound": bound,
+        "confidence": confidence,
+        "runs_needed": needed,
+    }
+
+
 def rate_threshold(
     free_runs: Iterable[Sequence[float]],
     alpha: float = 0.0,
@@ -348,21 +377,18 @@ def rate_threshold(
 ) -> float:
     """The smallest T whose per-run false-alarm rate on ``free_runs`` is at most ``alpha``.
 
-    T is the ⌊α·m⌋ + 1-th largest per-run maximum of |e| (or of sign·e, ``absolute=False``) over
-    the m runs (α = 0: the largest free error, the paper's rule without margin); a run alarms
-    when some |e| > T.
+    T is :func:`threshold_at_rate`'s estimate on the per-run maxima of |e| (or of sign·e,
+    ``absolute=False``); a run alarms when some |e| > T.
 
     Raises:
         ValueError: bad runs (see :func:`false_alarm_rate`) or α outside [0, 1).
 
     Dissertation: §6.4.2, §7.5.2 (beyond the paper: a threshold for a chosen false-alarm rate).
-    Used in: notebooks/06_error_distributions_thresholds.ipynb.
     """
     runs = _runs(free_runs, "rate_threshold", absolute, sign)
     if not 0 <= alpha < 1:
         raise ValueError(f"rate_threshold(alpha={alpha!r}): expected a per-run rate in [0, 1)")
-    top = np.sort([float(r.max()) for r in runs])[::-1]
-    return float(top[min(int(math.floor(alpha * len(top))), len(top) - 1)])
+    return threshold_at_rate([float(r.max()) for r in runs], alpha)["estimate"]
 
 
 def threshold_table(
@@ -383,7 +409,6 @@ def threshold_table(
 
     Dissertation: §6.4.2, §7.5.2 ("a look up table can be used to apply the threshold that
     corresponds to a desired type of the reference signal").
-    Used in: notebooks/06_error_distributions_thresholds.ipynb.
     """
     table = {}
     for kind, errors in free_errors.items():
@@ -402,7 +427,6 @@ def lookup_threshold(table: Mapping[str, float], kind: str) -> float:
     """T for reference ``kind`` from a look-up table (KeyError naming the kinds it has).
 
     Dissertation: §6.4.2, §7.5.2 (the look-up table).
-    Used in: notebooks/06_error_distributions_thresholds.ipynb.
     """
     if kind not in table:
         raise KeyError(

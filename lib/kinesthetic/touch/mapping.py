@@ -16,7 +16,7 @@ object height (the paper notes that taller boxes give a larger error). Gridding 
 ``scipy.stats.binned_statistic_2d``.
 
 Either sign: the map is gridded from the contact-direction error ``sign · e``
-(:mod:`kinesthetic.touch.contact_sign`), positive in contact for a rising or a falling sensor; cells of the
+(:mod:`kinesthetic.io.contact_sign`), positive in contact for a rising or a falling sensor; cells of the
 opposite sign beyond T (release transients behind an object, a finger rubbing along a rim) are
 :func:`opposite_regions`, reported with their size and never footprints.
 
@@ -24,7 +24,6 @@ Conventions: maps are arrays of shape (n_y, n_x) — rows are passes (y), column
 direction (x); a "shift" s means an object point at world x appears in the map at x + s.
 
 Dissertation: §6.5 (Fig. 6.13), §7.6 (Fig. 7.9).
-Used in: notebooks/08_workspace_mapping.ipynb.
 """
 
 from __future__ import annotations
@@ -318,7 +317,6 @@ def opposite_regions(emap: ErrorMap, threshold: float, *, min_cells: int = 3) ->
         ``max_value`` is the region's peak size, > threshold).
 
     Dissertation: §6.5 (the release after a box), beyond the paper.
-    Used in: notebooks/08_workspace_mapping.ipynb.
     """
     flipped = ErrorMap(-emap.values, emap.count, emap.x_edges, emap.y_edges)
     return extract_footprints(flipped, threshold, min_cells=min_cells)
@@ -329,8 +327,6 @@ def footprint_summary(
 ) -> str:
     """One line: the number of footprints and each bounding box (base frame, m), with the
     registration shift and IoU when the scene was scored.
-
-    Used in: notebooks/08_workspace_mapping.ipynb (results key ``summary``).
     """
     boxes = "; ".join(
         f"x {c.x0_m:.3f} … {c.x1_m:.3f} m, y {c.y0_m:.3f} … {c.y1_m:.3f} m "
@@ -450,7 +446,7 @@ def object_scores(
         fp: the extracted footprints.
         emap: the map they come from.
         objects: scene objects with ``name``, ``footprint`` (x0, x1, y0, y1), ``height`` and
-            ``height_at`` (:class:`kinesthetic.sim.scenes.SceneObject`).
+            ``height_at`` (:class:`kinesthetic.io.scenes.SceneObject`).
         shift_x: the registration displacement [m].
     Returns:
         DataFrame indexed by object name: ``iou``, ``components``, ``length_m``/``width_m``

@@ -9,9 +9,6 @@ is called by the loop at the detection sample k_T, returns the firm (Eq. 5.11) o
 
 Dissertation: §4.4.1 (ramp/triangle), §5.3.1–5.3.2 (triangle, sinusoid, Eq. (5.10)–(5.11)),
 §6.4 (ramp-then-hold), §7.5.4 (ramp up to a constant curvature).
-Used in: notebooks/02_firm_touch_force_control.ipynb, notebooks/03_touch_detection_curvature_only.ipynb,
-notebooks/05_root_locus_tuning.ipynb, kinesthetic.touch.loop, kinesthetic.sim.virtual_lab (ch5_closed_loop,
-ch6_multilink, ch7_*).
 """
 
 from __future__ import annotations
@@ -50,7 +47,6 @@ class Constant:
     """r(t) = level.
 
     Dissertation: Fig. 4.9 (force step), §6.4.2, §7.5.2 (constant curvature).
-    Used in: notebooks/02_firm_touch_force_control.ipynb, kinesthetic.sim.virtual_lab.
     """
 
     kind = "constant"
@@ -67,7 +63,6 @@ class Ramp:
     """r(t) = start + slope·t (unbounded ramp).
 
     Dissertation: §7.5.1 Eq. (7.12) (zero steady-state ramp error).
-    Used in: notebooks/05_root_locus_tuning.ipynb.
     """
 
     kind = "ramp"
@@ -85,7 +80,6 @@ class RampHold:
     """Ramp from ``start`` to ``target`` in ``rise_s`` seconds, then hold ``target``.
 
     Dissertation: Fig. 4.10–4.12 (ramp then hold before the switch), §6.4.
-    Used in: notebooks/02_firm_touch_force_control.ipynb.
     """
 
     kind = "ramp_hold"
@@ -118,8 +112,6 @@ class Triangle(_Periodic):
     """Periodic triangle between ``low`` (t = 0, k·period) and ``high`` (half periods).
 
     Dissertation: §4.4.1 Fig. 4.8, §5.3.1 Fig. 5.6, §6.4.2, §7.5.2.
-    Used in: notebooks/02_firm_touch_force_control.ipynb, notebooks/05_root_locus_tuning.ipynb,
-    kinesthetic.sim.virtual_lab.
     """
 
     kind = "triangle"
@@ -134,8 +126,6 @@ class Sinusoid(_Periodic):
     """r(t) = low + (high − low)·(1 − cos(2πt/period))/2: starts at ``low``, peaks at half period.
 
     Dissertation: §5.3.1 (4 s sinusoid), §5.3.2 Fig. 5.7.
-    Used in: notebooks/03_touch_detection_curvature_only.ipynb, notebooks/05_root_locus_tuning.ipynb,
-    kinesthetic.sim.virtual_lab.ch5_closed_loop.
     """
 
     kind = "sinusoid"
@@ -158,7 +148,6 @@ def make_reference(kind: str, **params: float):
         ValueError: unknown kind (listing the known ones), or a bad parameter (e.g. period ≤ 0).
 
     Dissertation: §4.4.1, §5.3.1, §6.4.2, §7.5.2 (the reference kinds).
-    Used in: tests/test_references.py.
     """
     if kind not in REFERENCE_CLASSES:
         raise ValueError(
@@ -190,7 +179,6 @@ class TouchSwitched:
         lam: λ in 1/s for the light rule.
 
     Dissertation: §5.3.2 Eq. (5.10)–(5.11).
-    Used in: kinesthetic.sim.virtual_lab (ch5_closed_loop, ch6_multilink, ch7_contact).
     """
 
     def __init__(self, base, rule: str, dt: float, lam: float = 1.0) -> None:
@@ -241,7 +229,7 @@ class LeadIn:
     reference without the corner error a ramp start gives a type-2 loop (§6.4.2 tracks "a
     ramp … to maintain a smooth motion" and collects errors after it).
 
-    Dissertation: §6.4.2. Used in: kinesthetic.sim.virtual_lab (ch6_multilink, ch7_free_motion, ch7_contact).
+    Dissertation: §6.4.2.
     """
 
     mode = "track"

@@ -15,7 +15,7 @@ shifts. The statistic of each detector per sample is:
 
 These are two-sided, the dissertation's |e|: the same for a finger and its mirror image, and what
 thresholds are calibrated on. In the contact direction of a finger of sign s
-(:mod:`kinesthetic.touch.contact_sign`; ``absolute=False, sign=s``) they are one-sided: s·e, s·(e − ê)
+(:mod:`kinesthetic.io.contact_sign`; ``absolute=False, sign=s``) they are one-sided: s·e, s·(e − ê)
 and g⁺ of s·r alone, so that an opposite-sign excursion (a release transient) never alarms; a
 two-sided threshold keeps its false-alarm rate as a bound there.
 
@@ -26,7 +26,6 @@ from the first blocked sample to the alarm. The CUSUM recursion and the delay bo
 written by hand (small, and no pinned library provides them).
 
 Dissertation: §6.4.2, §7.5.1 Eq. (7.12) (the error transfer function), §7.5.2.
-Used in: notebooks/06_error_distributions_thresholds.ipynb.
 """
 
 from __future__ import annotations
@@ -44,6 +43,7 @@ __all__ = [
     "error_transfer_function",
     "predicted_error",
     "cusum",
+    "cusum_arl",
     "detector_statistics",
     "first_alarm",
     "detection_delays",
@@ -59,7 +59,6 @@ def plant_from_entry(entry: Mapping, where: str = "plant") -> ct.TransferFunctio
             or an improper or zero-denominator G(z).
 
     Dissertation: §7.4 Eq. (7.10)–(7.11) (the identified plant).
-    Used in: notebooks/06_error_distributions_thresholds.ipynb.
     """
     if not isinstance(entry, Mapping):
         raise ValueError(
@@ -101,7 +100,6 @@ def error_transfer_function(D: ct.TransferFunction, G: ct.TransferFunction) -> c
         ValueError: D and G have different sample times, or the closed loop is unstable.
 
     Dissertation: §7.5.1 Eq. (7.12).
-    Used in: notebooks/06_error_distributions_thresholds.ipynb.
     """
     if not (
         D.isdtime(strict=True) and G.isdtime(strict=True) and math.isclose(float(D.dt), float(G.dt))
@@ -121,7 +119,6 @@ def predicted_error(S: ct.TransferFunction, reference: Sequence[float]) -> np.nd
     """ê(k): the free-motion error the linear loop predicts, S(z) applied to r(0…N−1) from rest.
 
     Dissertation: §6.4.2, §7.5.2 (beyond the paper: the error the linear loop predicts).
-    Used in: notebooks/06_error_distributions_thresholds.ipynb.
     """
     r = np.asarray(reference, dtype=float)
     if r.ndim != 1 or r.size < 2 or not np.isfinite(r).all():
@@ -133,7 +130,7 @@ def predicted_error(S: ct.TransferFunction, reference: Sequence[float]) -> np.nd
 
 
 def cusum(
-    residual: Sequence[float],
+    residual: Sequence[float] | np.ndarray,
     sigma: float,
     drift: float = 0.5,
     *,
@@ -144,12 +141,12 @@ def cusum(
     ``absolute=False`` the one-sided g⁺ of sign·r (the contact direction).
 
     Args:
-        residual: r(k) (error unit); sigma: its free-motion standard deviation (> 0);
+        residual: r(k) (error unit), one run (n,) or many runs (M, n) at once;
+            sigma: its free-motion standard deviation (> 0);
         drift: ν ≥ 0 in σ units (half the shift, in σ, the detector is tuned for);
         absolute, sign: two-sided, or one-sided in the direction of the contact sign (±1).
 
     Dissertation: beyond the paper (§6.4.2, §7.5.2 use a fixed threshold).
-    Used in: notebooks/06_error_distributions_thresholds.ipynb.
     """
     if not (math.isfinite(sigma) and sigma > 0):
         raise ValueError(f"cusum(sigma={sigma!r}): expected a standard deviation > 0")
@@ -158,13 +155,52 @@ def cusum(
     if sign not in (1, -1):
         raise ValueError(f"cusum(sign={sign!r}): expected +1 or -1")
     x = np.asarray(residual, dtype=float) / sigma * (1 if absolute else sign)
-    gp = gm = 0.0
-    out = np.empty(x.size)
-    for k, v in enumerate(x):
-        gp = max(0.0, gp + v - drift)
-        gm = max(0.0, gm - v - drift) if absolute else 0.0
-        out[k] = max(gp, gm)
+    gp = np.zeros(x.shape[:-1])
+    gm = np.zeros(x.shape[:-1])
+    out = np.empty_like(x)
+    for k in range(x.shape[-1]):
+        gp = np.maximum(0.0, gp + x[..., k] - drift)
+        if absolute:
+            gm = np.maximum(0.0, gm - x[..., k] - drift)
+        out[..., k] = np.maximum(gp, gm)
     return out
+
+
+def _one_sided_arl(h: float, k: float, mu: float, states: int) -> float:
+    from scipy import stats
+
+    w = 2.0 * h / (2 * states - 1)
+    centre = np.arange(states) * w
+    upper = (np.arange(states) + 0.5) * w  # cell j = ((j − ½)w, (j + ½)w], cell 0 = [0, ½w]
+    cdf = stats.norm.cdf(upper[None, :] - centre[:, None] + k - mu)
+    R = np.diff(np.concatenate([np.zeros((states, 1)), cdf], axis=1), axis=1)
+    R[:, 0] = cdf[:, 0]
+    return float(np.linalg.solve(np.eye(states) - R, np.ones(states))[0])
+
+
+def cusum_arl(
+    h: float, k: float = 0.5, shift: float = 0.0, *, two_sided: bool = True, states: int = 400
+) -> float:
+    """Average run length of the CUSUM (decision interval h, reference value k, σ units) on
+    i.i.d. N(shift, 1) input, by the Brook–Evans Markov chain (Brook & Evans 1972): the one-sided
+    statistic discretised on [0, h] into ``states`` cells, ARL = first entry of (I − R)⁻¹·1, R the transitions among the
+    in-control cells; two-sided by 1/ARL = 1/ARL⁺ + 1/ARL⁻. Written by hand: no pinned library
+    computes it.
+
+    Dissertation: beyond the paper (§6.4.2, §7.5.2 use a fixed threshold).
+
+    Raises:
+        ValueError: h ≤ 0, k < 0 or fewer than 10 states.
+    """
+    if not (h > 0 and k >= 0 and states >= 10):
+        raise ValueError(
+            f"cusum_arl(h={h!r}, k={k!r}, states={states!r}): need h > 0, k >= 0, states >= 10"
+        )
+    up = _one_sided_arl(h, k, shift, states)
+    if not two_sided:
+        return up
+    down = _one_sided_arl(h, k, -shift, states)
+    return 1.0 / (1.0 / up + 1.0 / down)
 
 
 def detector_statistics(
@@ -186,7 +222,6 @@ def detector_statistics(
         {"fixed": [s·e…], "model": [s·(e − ê)…], "cusum": [g⁺ of s·r…]} (one-sided).
 
     Dissertation: §6.4.2, §7.5.2.
-    Used in: notebooks/06_error_distributions_thresholds.ipynb.
     """
     if len(errors) != len(residuals):
         raise ValueError("detector_statistics: one residual sequence per error sequence is needed")
@@ -202,7 +237,6 @@ def first_alarm(statistic: Sequence[float], threshold: float, start: int = 0) ->
     """Index of the first sample k ≥ start with statistic > threshold, or None.
 
     Dissertation: §6.4.3, §7.5.3 (detection delay).
-    Used in: notebooks/06_error_distributions_thresholds.ipynb.
     """
     s = np.asarray(statistic, dtype=float)[start:]
     hit = np.flatnonzero(s > threshold)
@@ -225,7 +259,6 @@ def detection_delays(
         ``early`` (alarm before contact: a false alarm in the run's free part).
 
     Dissertation: §6.4.3, §7.5.3 (detection delay).
-    Used in: notebooks/06_error_distributions_thresholds.ipynb.
     """
     if len(statistics) != len(contact_starts):
         raise ValueError("detection_delays: one contact start per statistic sequence is needed")

@@ -15,7 +15,6 @@ and run cycle-accurately in simavr, where ``float`` is emulated in software and 
 - :func:`available` / :func:`why_unavailable` — whether gcc-avr, avr-libc and simavr are installed.
 
 Dissertation: §5.2.2, §5.3.1, §7.5.1 Eq. (7.14), Fig. 5.1C, App. A.2.
-Used in: notebooks/05_root_locus_tuning.ipynb, benchmarks/bench_firmware.py.
 """
 
 from kinesthetic.control.firmware.harness import excitation, measure

@@ -16,7 +16,6 @@ avr-size counts static RAM only; the harness also paints the free RAM before ``m
 reports the deepest stack byte written during the run.
 
 Dissertation: §5.3.1 (the controller on the Arduino Nano), §7.5.1 Eq. (7.14).
-Used in: notebooks/05_root_locus_tuning.ipynb, benchmarks/bench_firmware.py.
 """
 
 from __future__ import annotations
@@ -186,7 +185,6 @@ def excitation(
     there (limits infinite: A = 1). Values are float32 (what the MCU receives), as float64.
 
     Dissertation: §5.3.1 (anti-windup at the pressure limit), §7.5.1.
-    Used in: notebooks/05_root_locus_tuning.ipynb, benchmarks/bench_firmware.py.
     """
     if not (isinstance(n_steps, int) and 1 <= n_steps <= MAX_STEPS):
         raise ValueError(f"excitation(n_steps={n_steps!r}): expected an integer in 1..{MAX_STEPS}")
@@ -294,7 +292,6 @@ def measure(
         ValueError: bad files or errors; RuntimeError: toolchain missing or a failed build/run.
 
     Dissertation: §5.3.1, §7.5.1 Eq. (7.14); the Arduino Nano of Fig. 5.1C.
-    Used in: notebooks/05_root_locus_tuning.ipynb, benchmarks/bench_firmware.py.
     """
     h = controller.dt if h_s is None else float(h_s)
     if not (h > 0 and math.isfinite(h)):

@@ -13,13 +13,12 @@ protocol written here (no Python package speaks it to simavr without avr-gdb).
 simavr 1.6 listens on the fixed TCP port 1234 only, so one PIL session runs at a time on a
 machine: sessions of this package wait for each other on a lock file.
 
-:class:`McuController` has the controller interface of :mod:`kinesthetic.touch.loop` (``dt``,
-``reset(u0)``, ``step(e)``, ``u_last``, ``u_min``, ``u_max``), so :func:`kinesthetic.touch.loop.run_loop`
+:class:`McuController` has the controller interface of :mod:`kinesthetic.control.loop` (``dt``,
+``reset(u0)``, ``step(e)``, ``u_last``, ``u_min``, ``u_max``), so :func:`kinesthetic.control.loop.run_loop`
 and :class:`kinesthetic.control.controllers.SaveFreezeRestore` drive the MCU exactly as they drive the
 Python controller; :func:`closed_loop` runs both loops on copies of the same plant.
 
 Dissertation: §5.3 (the loop of Fig. 5.5 on the Arduino Nano), §7.5.1.
-Used in: notebooks/05_root_locus_tuning.ipynb, benchmarks/bench_firmware.py.
 """
 
 from __future__ import annotations
@@ -36,10 +35,10 @@ from pathlib import Path
 
 import numpy as np
 
+from kinesthetic.control import loop
 from kinesthetic.control.controllers import DiscreteController
 from kinesthetic.control.firmware import toolchain
 from kinesthetic.control.firmware.harness import CYCLE_COUNTER_C, controller_files
-from kinesthetic.touch import loop
 
 GDB_PORT = 1234  #: simavr's GDB port (fixed in simavr 1.6)
 LOCK_FILE = Path(tempfile.gettempdir()) / "kinesthetic_simavr_gdb.lock"
@@ -131,7 +130,6 @@ class McuController:
         timeout_s: longest wait for simavr to start or answer.
 
     Dissertation: §5.3, §7.5.1.
-    Used in: notebooks/05_root_locus_tuning.ipynb (through closed_loop).
     """
 
     def __init__(
@@ -269,7 +267,7 @@ def closed_loop(
 ) -> dict:
     """The same closed loop twice: commands from the emulated MCU, and from the Python controller.
 
-    Both runs use :func:`kinesthetic.touch.loop.run_loop` on deep copies of ``plant``, ``reference``
+    Both runs use :func:`kinesthetic.control.loop.run_loop` on deep copies of ``plant``, ``reference``
     and ``detector`` (same seeds, same noise), for ``n_steps`` samples (t = 0 … (n_steps − 1)·dt).
     The MCU receives each error rounded to float32; the plant, reference and detector run in
     Python (double).
@@ -289,7 +287,6 @@ def closed_loop(
         cycles_max, and the two logs ``mcu`` and ``python`` (pandas DataFrames of run_loop).
 
     Dissertation: §5.3 (Fig. 5.5), §7.5.1 (Fig. 7.5A).
-    Used in: notebooks/05_root_locus_tuning.ipynb, benchmarks/bench_firmware.py.
     """
     if not (isinstance(n_steps, int) and n_steps >= 2):
         raise ValueError(f"closed_loop(n_steps={n_steps!r}): expected an integer >= 2")

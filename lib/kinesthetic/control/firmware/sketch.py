@@ -25,7 +25,6 @@ not defined). What it does each sample:
 Every constant is a placeholder for the user's wiring and is marked so in the sketch.
 
 Dissertation: §5.2.2 Eq. (5.1), §5.3.2 Eq. (5.9), (5.11), App. A.2 (MCP4725 DAC, ITV2030 regulator).
-Used in: notebooks/05_root_locus_tuning.ipynb, tests/test_firmware.py.
 """
 
 from __future__ import annotations
@@ -38,7 +37,7 @@ from kinesthetic.control.controllers import DiscreteController
 from kinesthetic.control.firmware import toolchain
 from kinesthetic.control.firmware.harness import controller_files
 from kinesthetic.io.oscillator import oscillator_constant_kohm_hz
-from kinesthetic.ledger.report import atomic_path
+from kinesthetic.io.results import atomic_path
 
 DAC_FULL_SCALE_KPA = 51.7  #: pressure at DAC code 4095: 7.5 PSI, "slightly over 52 kPa" (App. A.2)
 _PRESCALERS = (
@@ -274,7 +273,6 @@ def sketch(
         ValueError: a parameter out of range (named), or c_file not a generated pair.
 
     Dissertation: §5.2.2 Eq. (5.1), §5.3.2 Eq. (5.9)–(5.11), App. A.2.
-    Used in: notebooks/05_root_locus_tuning.ipynb.
     """
     c_file, prefix = controller_files(c_file)
     if sensor not in ("oscillator", "adc"):
@@ -345,8 +343,6 @@ def build_sketch(ino: str | Path) -> dict[str, int]:
 
     The .ino is compiled as C++ (as the Arduino IDE does) without the Arduino core: the sketch
     then has its own ``main`` (setup() once, loop() forever), which the IDE's ``ARDUINO`` macro removes.
-
-    Used in: tests/test_firmware.py, benchmarks/bench_firmware.py.
     """
     ino = Path(ino)
     if not ino.is_file():

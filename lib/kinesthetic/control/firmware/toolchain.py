@@ -8,7 +8,6 @@ function, unused sections dropped at link time, and ``-lm`` (avr-libc's assemble
 routines replace libgcc's slower generic ones).
 
 Dissertation: §5.2.2 (the Arduino Nano of Fig. 5.1C), App. A.2.
-Used in: kinesthetic.control.firmware (harness, pil, sketch).
 """
 
 from __future__ import annotations
@@ -30,10 +29,7 @@ _ANSI = re.compile(r"\x1b\[[0-9;]*m")
 
 
 def why_unavailable() -> str:
-    """ "" when the toolchain and the emulator are installed, otherwise the reason (what is missing).
-
-    Used in: tests/test_firmware.py (skip reason), benchmarks/bench_firmware.py.
-    """
+    """ "" when the toolchain and the emulator are installed, otherwise the reason (what is missing)."""
     missing = [t for t in TOOLS if shutil.which(t) is None]
     if missing:
         return f"missing {', '.join(missing)} (Debian: {INSTALL_HINT})"

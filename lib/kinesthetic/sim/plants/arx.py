@@ -17,8 +17,6 @@ the model cannot contain:
 There is no contact model here (``truth["contact"]`` is always False).
 
 Dissertation: §7.4, Eq. (7.1), (7.10)–(7.11); Supplementary Fig. S1–S2.
-Used in: notebooks/04_arx_identification.ipynb (through data/raw/ch7_soft_finger),
-notebooks/05_root_locus_tuning.ipynb, kinesthetic.sim.virtual_lab (ch7_soft_finger, ch7_free_motion, ch7_contact).
 """
 
 from __future__ import annotations

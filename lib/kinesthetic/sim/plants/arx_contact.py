@@ -10,7 +10,7 @@ model cannot know — where the finger is and what it meets:
   base horizontally along ``direction`` · x and bending down; its bend angle grows linearly with
   the curvature signal, θ(y) = θ_rest + (θ_full − θ_rest) · y / ``full_scale``;
 - boxes: axis-aligned boxes on the table (z = 0), the parts of a
-  :class:`kinesthetic.sim.scenes.Scene`; a box counts when its y-footprint contains the base y;
+  :class:`kinesthetic.io.scenes.Scene`; a box counts when its y-footprint contains the base y;
 - contact level: for the current base position, L = the smallest signal y ≥ 0 at which the arc
   touches a box (a box top or side; found by scanning θ and bisecting, ``level_tol``), +∞ when
   no bend up to θ_full reaches one;
@@ -26,7 +26,6 @@ Written by hand: no library models a soft finger against boxes.
 
 Dissertation: §7.5.3 (compliant touch, the 0.03 m box of §5.3.2), §7.5.4 and §7.6 (edges,
 dragging over boxes), Eq. (7.10)–(7.11).
-Used in: kinesthetic.sim.virtual_lab.ch7_contact, notebooks/07_contact_tasks.ipynb.
 """
 
 from __future__ import annotations
@@ -36,9 +35,9 @@ from typing import Any
 
 import numpy as np
 
+from kinesthetic.io.scenes import BoxPart, Scene
 from kinesthetic.sim.plants.arx import ArxFinger
 from kinesthetic.sim.plants.static_map import FingerGeometry
-from kinesthetic.sim.scenes import BoxPart, Scene
 
 __all__ = ["ArxContactFinger"]
 
@@ -58,8 +57,6 @@ class ArxContactFinger:
         ValueError: bad argument (named), or a scene part that is not a box.
 
     Dissertation: §7.5.3, §7.5.4, §7.6.
-    Used in: notebooks/07_contact_tasks.ipynb (through data/raw/ch7_contact), kinesthetic.sim.virtual_lab
-    (ch7_contact, ch7_maps).
     """
 
     def __init__(

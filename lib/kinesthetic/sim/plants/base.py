@@ -1,4 +1,4 @@
-"""The interface shared by every simulated (or real) finger driven by ``kinesthetic.touch.loop``."""
+"""The interface shared by every simulated (or real) finger driven by ``kinesthetic.control.loop``."""
 
 from __future__ import annotations
 

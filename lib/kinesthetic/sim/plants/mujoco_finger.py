@@ -24,8 +24,6 @@ makes the dissertation's references (23–25 mm) and thresholds (1 and 3 mm) fal
 working range; :func:`curvature_eq61` keeps the formula exactly as printed.
 
 Dissertation: §6.2, Eq. (6.1), Fig. 6.1–6.2, 6.8–6.10.
-Used in: notebooks/04_arx_identification.ipynb, notebooks/06_error_distributions_thresholds.ipynb,
-notebooks/07_contact_tasks.ipynb, notebooks/08_workspace_mapping.ipynb (through data/raw/ch6_multilink).
 """
 
 from __future__ import annotations
@@ -37,7 +35,8 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from kinesthetic.sim.scenes import BoxPart, CapsulePart, Scene, get_scene
+from kinesthetic.io.scenes import BoxPart, CapsulePart, Scene
+from kinesthetic.sim.scenes import get_scene
 
 MUJOCO_VERSION: str = mujoco.__version__
 MOUNTS: tuple[str, ...] = ("horizontal", "vertical")
@@ -307,7 +306,6 @@ class MujocoFinger:
     (each angle), and the servos (with a 20 ms set-point filter) follow the set point.
 
     Dissertation: §6.2, Eq. (6.1); §6.4.2 (mounts, curls, arm motions).
-    Used in: kinesthetic.sim.virtual_lab.ch6_multilink, benchmarks/bench_mujoco.py.
     """
 
     pressure_unit = ""

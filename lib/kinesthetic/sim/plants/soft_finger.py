@@ -36,7 +36,6 @@ moment per kPa from the finger's static shape, damping, regulator lag, sensor ga
 from the printed ARX (7.10)–(7.11).
 
 Dissertation: §7.2–7.5, Eq. (7.10)–(7.11), Fig. 7.6–7.9.
-Used in: benchmarks/bench_soft_finger.py, kinesthetic.sim.plants.soft_finger_calibration.
 """
 
 from __future__ import annotations
@@ -261,7 +260,6 @@ class SoftFinger:
     ``y_clean`` (the reading without noise, kΩ).
 
     Dissertation: §7.2–7.5.2, Eq. (7.10)–(7.11).
-    Used in: benchmarks/bench_soft_finger.py, kinesthetic.sim.plants.soft_finger_calibration.
     """
 
     pressure_unit = "kpa"

@@ -29,7 +29,6 @@ Reproduce the constants of :mod:`kinesthetic.sim.plants.soft_finger`:
 ``python -m kinesthetic.sim.plants.soft_finger_calibration`` (seed :data:`SEED`).
 
 Dissertation: §7.4, Eq. (7.6), (7.10)–(7.11); §7.5.2–7.5.3.
-Used in: tests/test_soft_finger.py.
 """
 
 from __future__ import annotations

@@ -36,8 +36,6 @@ Relations are :class:`kinesthetic.sensing.static.Fit` objects, or their short fo
 (Eq. 5.2 and 5.4; Ch. 4 uses Eq. 4.1, 4.3, 4.2).
 
 Dissertation: §4.3, §4.5, §5.2.3, §5.3.2, Supplementary Fig. S1–S2.
-Used in: notebooks/02_firm_touch_force_control.ipynb, notebooks/03_touch_detection_curvature_only.ipynb,
-notebooks/07_contact_tasks.ipynb (contact_level_for_box), kinesthetic.sim.virtual_lab.ch5_closed_loop.
 """
 
 from __future__ import annotations
@@ -82,7 +80,6 @@ class StaticMapFinger:
         seed: seed of the numpy Generator (re-seeded by every ``reset``: same seed, same run).
 
     Dissertation: §4.3, §4.5, §5.2.3, §5.3.2, Supplementary Fig. S1–S2.
-    Used in: notebooks/02_firm_touch_force_control.ipynb, kinesthetic.sim.virtual_lab.ch5_closed_loop.
     """
 
     pressure_unit = "kpa"
@@ -197,8 +194,6 @@ class StaticMapFinger:
     ) -> StaticMapFinger:
         """Ch. 4's deterministic SSA: Eqs. (4.1)/(4.3) curvature, (4.2) contact sensor, 0–165 kPa,
         ideal regulator, no lag, no noise (the dissertation's simulation is a pure static map).
-
-        Used in: notebooks/02_firm_touch_force_control.ipynb.
         """
         return cls(
             paper.value("ch4.curv_free"),
@@ -303,7 +298,6 @@ class FingerGeometry:
     The length and θ_full are not given in the dissertation; they are parameters (assumptions;
     defaults 0.08 m and 135° at 50 kPa).
     Dissertation: §5.3.2, Fig. 5.7A.
-    Used in: kinesthetic.sim.plants.arx_contact, kinesthetic.sim.virtual_lab (ch5_closed_loop, ch7_contact).
     """
 
     def __init__(
@@ -357,7 +351,6 @@ def contact_level_for_box(
         level_fraction (of free_max_kohm), tip_rest_xz_m.
 
     Dissertation: §5.3.2 (0.03 m cube, tip 0.0174 m from its front edge).
-    Used in: notebooks/07_contact_tasks.ipynb, kinesthetic.sim.virtual_lab (ch5_closed_loop, ch7_contact).
     """
     g = geometry
     tip0 = g.arc(g.theta_rest)[-1]

@@ -43,10 +43,10 @@ def generate(name: str, out_dir: str | Path | None = None) -> list[Path]:
 
 def write_setup(out_dir: str | Path, data: dict) -> Path:
     """Write the dataset's ``setup.json`` (the contract of :mod:`kinesthetic.io.setup`) atomically."""
+    from kinesthetic.io import results
     from kinesthetic.io.setup import SETUP_FILE
-    from kinesthetic.ledger import report
 
-    return report.write_json(Path(out_dir) / SETUP_FILE, data)
+    return results.write_json(Path(out_dir) / SETUP_FILE, data)
 
 
 def write_runs(
@@ -56,15 +56,15 @@ def write_runs(
     ``README.md``, each atomically (the runs contract of :mod:`kinesthetic.io.runs`)."""
     import pandas as pd
 
-    from kinesthetic.ledger import report
+    from kinesthetic.io import results
 
     out_dir = Path(out_dir)
     fmt = {"float_format": float_format, "lineterminator": "\n", "index": False}
     paths = [
-        report.write_csv(pd.concat(logs, ignore_index=True), out_dir / "runs.csv", **fmt),
-        report.write_csv(meta, out_dir / "runs_meta.csv", **fmt),
+        results.write_csv(pd.concat(logs, ignore_index=True), out_dir / "runs.csv", **fmt),
+        results.write_csv(meta, out_dir / "runs_meta.csv", **fmt),
     ]
     readme_path = out_dir / "README.md"
-    with report.atomic_path(readme_path) as tmp:
+    with results.atomic_path(readme_path) as tmp:
         tmp.write_text(readme, encoding="utf-8")
     return paths + [readme_path]

@@ -5,7 +5,7 @@ in the format of :mod:`kinesthetic.io.runs`, the dataset's ``setup.json``
 (:mod:`kinesthetic.io.setup`) and a README. Everything is SIMULATED with
 :class:`kinesthetic.sim.plants.static_map.StaticMapFinger` (Eq. 5.2 free, Eq. 5.4 blocked, regulator
 and bending lags of Fig. S1–S2), the published controller Dc(z) of Eq. (5.7)
-(:mod:`kinesthetic.sensing.published_ch5`: sign corrected to (z − zc), Kc read as PSI per kΩ), written
+(:mod:`kinesthetic.sim.published_ch5`: sign corrected to (z − zc), Kc read as PSI per kΩ), written
 as the difference equation p(k) = 2p(k−1) − p(k−2) + Kc·(e(k) − zc·e(k−1)) with the 50 kPa
 limit and anti-windup, and the threshold block with T = 33 kΩ.
 
@@ -16,7 +16,6 @@ touch_light / touch_firm — the 0.03 m box of §5.3.2, light (Eq. 5.10) and fir
 (Fig. 5.7C–F).
 
 Dissertation: §5.3, Fig. 5.6–5.7, Eq. (5.7), (5.9)–(5.11); Supplementary Fig. S1–S2.
-Used in: notebooks/03_touch_detection_curvature_only.ipynb.
 """
 
 from __future__ import annotations
@@ -26,9 +25,11 @@ from pathlib import Path
 import pandas as pd
 
 from kinesthetic.control.controllers import to_entry
+from kinesthetic.control.loop import run_loop
+from kinesthetic.io.results import atomic_path
 from kinesthetic.ledger import paper
-from kinesthetic.ledger.report import atomic_path
-from kinesthetic.sensing.published_ch5 import (
+from kinesthetic.sim.plants.static_map import StaticMapFinger
+from kinesthetic.sim.published_ch5 import (
     FREE,
     GEOMETRY,
     H_S,
@@ -40,10 +41,8 @@ from kinesthetic.sensing.published_ch5 import (
     box_contact,
     controller,
 )
-from kinesthetic.sim.plants.static_map import StaticMapFinger
 from kinesthetic.sim.virtual_lab import write_setup
 from kinesthetic.touch.detection import ThresholdDetector
-from kinesthetic.touch.loop import run_loop
 from kinesthetic.touch.references import Sinusoid, TouchSwitched, Triangle
 
 #: reference spans in kΩ, as free-relation values at pressures (kPa) inside 0–50 kPa

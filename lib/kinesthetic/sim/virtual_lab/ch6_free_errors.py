@@ -10,7 +10,7 @@ in the compact contract of :mod:`kinesthetic.io.error_runs` (``role`` = free). `
 (:func:`setup_data`) declares the controller, the §6.4.2 thresholds, the references, units, h
 and in ``extra.plant`` the identified ARX(2, 2) of ``controller.json``.
 
-Dissertation: §6.4.2. Used in: notebooks/06_error_distributions_thresholds.ipynb.
+Dissertation: §6.4.2.
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from kinesthetic.ledger import report
+from kinesthetic.io import results
 from kinesthetic.paths import RAW_DIR
 from kinesthetic.sim.virtual_lab import ch6_multilink as lab6
 from kinesthetic.sim.virtual_lab import write_setup
@@ -67,12 +67,12 @@ def generate(out_dir: Path) -> list[Path]:
             )
     fmt = {"float_format": "%.6g", "lineterminator": "\n"}
     paths = [
-        report.write_csv(pd.concat(logs, ignore_index=True), out_dir / "error_runs.csv", **fmt),
-        report.write_csv(pd.DataFrame(meta), out_dir / "error_runs_meta.csv", **fmt),
+        results.write_csv(pd.concat(logs, ignore_index=True), out_dir / "error_runs.csv", **fmt),
+        results.write_csv(pd.DataFrame(meta), out_dir / "error_runs_meta.csv", **fmt),
         write_setup(out_dir, setup_data(design)),
     ]
     readme = out_dir / "README.md"
-    with report.atomic_path(readme) as tmp:
+    with results.atomic_path(readme) as tmp:
         tmp.write_text(_README, encoding="utf-8")
     return paths + [readme]
 

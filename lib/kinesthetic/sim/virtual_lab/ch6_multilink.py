@@ -10,7 +10,7 @@ Files written by :func:`generate` (all SIMULATED with :class:`kinesthetic.sim.pl
   :func:`kinesthetic.ident.sysid.fit_arx` on the (mean-removed) horizontal estimation record, then
   :func:`kinesthetic.control.tuning.tune` for ζ ≥ 0.707 and t_s < 1.5 s (§6.4.1) — the one-zero
   structure of Eq. (6.15) first, the two-zero structure when no one-zero design meets the spec.
-- ``runs.csv`` / ``runs_meta.csv``: closed-loop records run by :func:`kinesthetic.touch.loop.run_loop`
+- ``runs.csv`` / ``runs_meta.csv``: closed-loop records run by :func:`kinesthetic.control.loop.run_loop`
   — the 20-run free-motion suite (§6.4.2), the firm touch (§6.4.3), drags over three boxes at
   23/24/25 mm (§6.5), tapping with 2 s and 4 s triangles (§6.5) and raster scans of
   ``boxes_table`` and ``valve_wheel`` in 0.005 m passes (§6.5, Fig. 6.13).
@@ -23,9 +23,6 @@ contact) and :class:`kinesthetic.touch.references.LeadIn` (a smooth lead-in from
 signal into the reference, so runs do not start with a corner in the reference).
 
 Dissertation: §6.3–§6.5, Fig. 6.8–6.14.
-Used in: notebooks/04_arx_identification.ipynb, notebooks/05_root_locus_tuning.ipynb (the 04 → 05 chain),
-notebooks/06_error_distributions_thresholds.ipynb, notebooks/07_contact_tasks.ipynb,
-notebooks/08_workspace_mapping.ipynb; kinesthetic.sim.virtual_lab.ch6_free_errors (controller.json).
 """
 
 from __future__ import annotations
@@ -40,13 +37,14 @@ import pandas as pd
 
 from kinesthetic.control import design_checks, tuning
 from kinesthetic.control.controllers import DiscreteController, SaveFreezeRestore, to_entry
+from kinesthetic.control.loop import run_loop
 from kinesthetic.ident import sysid
-from kinesthetic.ledger import report
+from kinesthetic.io import results
+from kinesthetic.io.scenes import scene_to_dict
 from kinesthetic.sim.plants.mujoco_finger import PHYSICS_NAMES, MujocoFinger
-from kinesthetic.sim.scenes import get_scene, scene_to_dict
+from kinesthetic.sim.scenes import get_scene
 from kinesthetic.sim.virtual_lab import motion, write_setup
 from kinesthetic.touch.detection import EdgeDetector, ThresholdDetector
-from kinesthetic.touch.loop import run_loop
 from kinesthetic.touch.mapping import raster_passes
 from kinesthetic.touch.references import Constant, LeadIn, TouchSwitched, Triangle
 
@@ -403,7 +401,7 @@ def raster_specs(scene: str) -> list[RunSpec]:
     """The raster passes over ``scene`` (a key of RASTER): one constant-curvature drag along +x
     per y in [y_lo, y_hi] every PASS_STEP m, with the debounced edge detector.
 
-    Dissertation: §6.5, Fig. 6.13. Used in: :func:`run_specs` (notebook 08 reads the runs).
+    Dissertation: §6.5, Fig. 6.13.
     """
     z, across, x0, length = RASTER[scene]
     ys = np.round(raster_passes(x0, length, across, PASS_STEP)["y0_m"].to_numpy(), 6)
@@ -573,15 +571,15 @@ def generate(out_dir: Path) -> list[Path]:
     """Write identification.csv, controller.json, setup.json, runs.csv, runs_meta.csv and README.md."""
     out_dir = Path(out_dir)
     ident = identification_records()
-    paths = [report.write_csv(ident, out_dir / "identification.csv", **CSV_OPTS)]
+    paths = [results.write_csv(ident, out_dir / "identification.csv", **CSV_OPTS)]
     design = design_controller(ident)
-    paths.append(report.write_json(out_dir / "controller.json", design))
+    paths.append(results.write_json(out_dir / "controller.json", design))
     paths.append(write_setup(out_dir, setup_data(design)))
     runs, meta = simulate_runs(run_specs(), design)
-    paths.append(report.write_csv(runs, out_dir / "runs.csv", **CSV_OPTS))
-    paths.append(report.write_csv(meta, out_dir / "runs_meta.csv", **CSV_OPTS))
+    paths.append(results.write_csv(runs, out_dir / "runs.csv", **CSV_OPTS))
+    paths.append(results.write_csv(meta, out_dir / "runs_meta.csv", **CSV_OPTS))
     readme = out_dir / "README.md"
-    with report.atomic_path(readme) as tmp:
+    with results.atomic_path(readme) as tmp:
         tmp.write_text(readme_text(design, meta), encoding="utf-8")
     return paths + [readme]
 

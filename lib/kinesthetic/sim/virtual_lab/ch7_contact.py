@@ -4,7 +4,7 @@ SIMULATED with :class:`kinesthetic.sim.plants.arx_contact.ArxContactFinger` arou
 :class:`kinesthetic.sim.plants.arx.ArxFinger` (the published model, Eq. 7.10–7.11, h = 0.15 s), the
 controller ``DiscreteController.double_integrator(0.25, [0.35, 0.85], 0.15, gain_scale=0.15)``
 (Eq. 7.13 with the Kc·h reading of Eq. 7.14; 0–50 kPa with conditional-integration anti-windup)
-and :func:`kinesthetic.touch.loop.run_loop`:
+and :func:`kinesthetic.control.loop.run_loop`:
 
 - compliant touch (§7.5.3, Fig. 7.8): the 0.03 m box of §5.3.2 (base 0.057 m above the table,
   tip 0.0358 m above it, box front edge 0.0174 m from the tip), a ramp-then-triangle reference,
@@ -15,7 +15,6 @@ and :func:`kinesthetic.touch.loop.run_loop`:
   block T = 4 kΩ with the 4-sample debounce; plus the constant reference in free air.
 
 Dissertation: §7.5.3–7.5.4, §7.6, Fig. 7.8–7.9.
-Used in: notebooks/07_contact_tasks.ipynb.
 """
 
 from __future__ import annotations
@@ -26,15 +25,16 @@ from pathlib import Path
 import pandas as pd
 
 from kinesthetic.control.controllers import DiscreteController, SaveFreezeRestore, to_entry
+from kinesthetic.control.loop import run_loop
 from kinesthetic.ident.sysid import arx_dcgain
+from kinesthetic.io.scenes import BasePose, Scene, scene_to_dict
 from kinesthetic.sim import scenes
 from kinesthetic.sim.plants.arx import CH7_A, CH7_B, CH7_DT_S, ArxFinger
 from kinesthetic.sim.plants.arx_contact import ArxContactFinger
 from kinesthetic.sim.plants.static_map import FingerGeometry, contact_level_for_box
-from kinesthetic.sim.scenes import BasePose, Scene, get_scene, scene_to_dict
+from kinesthetic.sim.scenes import get_scene
 from kinesthetic.sim.virtual_lab import motion, write_runs, write_setup
 from kinesthetic.touch.detection import EdgeDetector, ThresholdDetector
-from kinesthetic.touch.loop import run_loop
 from kinesthetic.touch.references import Constant, LeadIn, TouchSwitched, Triangle
 
 SEED = 77
@@ -390,7 +390,7 @@ byte-identical files (tested).
   triangle's top: the detection time is sensitive to κ). `contact_truth` is True while y_f > L.
 - Controller: Dc(z) = Kc·h (z − 0.35)(z − 0.85)/(z − 1)², Kc = 0.25, h = 0.15 s (Eq. 7.13 with the Kc·h reading of
   Eq. 7.14), commands clamped to 0–50 kPa with conditional-integration anti-windup (integration stops while
-  the pressure is saturated, §7.6); `kinesthetic.touch.loop.run_loop`.
+  the pressure is saturated, §7.6); `kinesthetic.control.loop.run_loop`.
 
 ## Runs (runs_meta.csv)
 - `free_triangle`: the touch reference in free air (no box), latched block T = {T_PERIODIC:g} kΩ — its largest free

@@ -13,7 +13,6 @@ The scan (§7.6): passes along the sweep axis (the Stretch's z, here x) at 0.01 
 60 mm and 90 mm apart (:func:`kinesthetic.sim.scenes.get_scene`, as ``ch7_contact``).
 
 Dissertation: §7.5.4, §7.6, Fig. 7.9.
-Used in: notebooks/08_workspace_mapping.ipynb.
 """
 
 from __future__ import annotations
@@ -24,12 +23,13 @@ import numpy as np
 import pandas as pd
 
 from kinesthetic.control.controllers import to_entry
+from kinesthetic.control.loop import run_loop
+from kinesthetic.io.scenes import Scene, scene_to_dict
 from kinesthetic.sim import scenes
 from kinesthetic.sim.plants.arx import CH7_DT_S
-from kinesthetic.sim.scenes import Scene, get_scene, scene_to_dict
+from kinesthetic.sim.scenes import get_scene
 from kinesthetic.sim.virtual_lab import ch7_contact as c7
 from kinesthetic.sim.virtual_lab import write_runs, write_setup
-from kinesthetic.touch.loop import run_loop
 from kinesthetic.touch.mapping import raster_passes
 from kinesthetic.touch.references import Constant, LeadIn
 

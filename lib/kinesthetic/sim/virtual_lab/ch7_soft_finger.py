@@ -10,7 +10,6 @@
   with sensor noise.
 
 Dissertation: §7.4, Fig. 7.3–7.4, Supplementary Fig. S1–S2.
-Used in: notebooks/04_arx_identification.ipynb.
 """
 
 from __future__ import annotations
@@ -21,7 +20,7 @@ import numpy as np
 import pandas as pd
 
 from kinesthetic.ident.sysid import prbs
-from kinesthetic.ledger import report
+from kinesthetic.io import results
 from kinesthetic.sim.plants.arx import CH7_A, CH7_B, CH7_DT_S, ArxFinger
 
 SEED = 7
@@ -95,14 +94,14 @@ def generate(out_dir: Path) -> list[Path]:
             )
         )
     out_dir = Path(out_dir)
-    csv = report.write_csv(
+    csv = results.write_csv(
         pd.concat(frames, ignore_index=True),
         out_dir / "identification.csv",
         float_format="%.6g",
         lineterminator="\n",
     )
     readme = out_dir / "README.md"
-    with report.atomic_path(readme) as tmp:
+    with results.atomic_path(readme) as tmp:
         tmp.write_text(_README, encoding="utf-8")
     return [csv, readme]
 

@@ -23,7 +23,6 @@ Arduino: the period of 16 oscillations counted with a 16 MHz timer (integer tick
 
 Dissertation: §4.3 Eq. (4.1)–(4.3), Fig. 4.3–4.6; §5.2.2–5.2.4 Eq. (5.1)–(5.4), Fig. 5.4,
 Fig. S1–S3.
-Used in: notebooks/01_static_fits_lyapunov.ipynb (datasets ch4_harvard_ssa, ch5_fingers).
 """
 
 from __future__ import annotations

@@ -7,7 +7,6 @@ too short); written by hand (a few lines; no library gives the profile with its 
 
 Dissertation: §6.4.2 (arm moves of the free-motion suite), §6.5 (drags, raster passes, tapping),
 §7.5.2 (the Stretch arm moves), §7.5.4 and §7.6 (sweeps).
-Used in: kinesthetic.sim.virtual_lab.ch6_multilink, ch7_free_motion, ch7_contact, ch7_maps.
 """
 
 from __future__ import annotations
@@ -79,8 +78,6 @@ class TapPath:
     """Tapping base path (§6.5): approach along −y at ``approach_v`` from ``lead_s`` until the
     edge block first sets (or ``max_approach_s`` passed), then stop and move along +x at
     ``lateral_v``; the rest of the pose is held at ``start``.
-
-    Used in: kinesthetic.sim.virtual_lab.ch6_multilink.
     """
 
     def __init__(

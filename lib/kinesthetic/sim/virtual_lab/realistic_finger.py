@@ -10,8 +10,6 @@ The continuous model is integrated by forward Euler on a 2 ms grid and sampled a
 (jittered) instants by linear interpolation; the command changes at those instants.
 
 Dissertation: beyond the paper (the shipped Ch. 7 data follow the linear model (7.10)–(7.11)).
-Used in: notebooks/01_static_fits_lyapunov.ipynb, notebooks/04_arx_identification.ipynb,
-notebooks/05_root_locus_tuning.ipynb (the "on a realistic finger" sections).
 """
 
 from __future__ import annotations
@@ -22,7 +20,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from kinesthetic.ledger import report
+from kinesthetic.io import results
 
 SEED = 20261217
 H_S = 0.05  # nominal logger period
@@ -198,10 +196,10 @@ def generate(out_dir: Path) -> list[Path]:
     ident = _identification(rng)
     char = _characterization(rng)
     paths = [
-        report.write_csv(
+        results.write_csv(
             ident, out_dir / "identification.csv", float_format="%.6g", lineterminator="\n"
         ),
-        report.write_csv(
+        results.write_csv(
             char, out_dir / "characterization.csv", float_format="%.6g", lineterminator="\n"
         ),
     ]
@@ -209,7 +207,7 @@ def generate(out_dir: Path) -> list[Path]:
         ("setup.json", json.dumps(_SETUP, indent=2, ensure_ascii=False) + "\n"),
         ("README.md", _README),
     ):
-        with report.atomic_path(out_dir / name) as tmp:
+        with results.atomic_path(out_dir / name) as tmp:
             tmp.write_text(text, encoding="utf-8")
         paths.append(out_dir / name)
     return paths

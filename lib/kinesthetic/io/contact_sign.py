@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from kinesthetic.ledger.report import read_results
+from kinesthetic.io.results import read_results
 
 __all__ = [
     "ContactSign",

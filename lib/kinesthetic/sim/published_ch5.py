@@ -11,7 +11,6 @@ The virtual lab simulates with these pieces and writes them into the dataset's s
 notebook 03 draws on the controller in both unit readings for its reproduction of Eq. (5.7).
 
 Dissertation: §5.3.1 Eq. (5.7), §5.3.2 (box and rest pose).
-Used in: notebooks/03_touch_detection_curvature_only.ipynb, kinesthetic.sim.virtual_lab.ch5_closed_loop.
 """
 
 from __future__ import annotations

@@ -1,29 +1,22 @@
-"""Monte-Carlo detection statistics: CUSUM run lengths, thresholds at a stated false-alarm rate,
-and the chunks of simulated runs a cluster computes.
+"""Monte-Carlo studies of the detectors on a cluster: JSON jobs and the chunks of runs they make.
 
-- :func:`cusum_arl`: the average run length of a CUSUM on i.i.d. N(μ, 1) input by the
-  Brook–Evans Markov chain (Brook & Evans 1972): the one-sided statistic discretised on
-  [0, h] into ``states`` cells, ARL = first entry of (I − R)⁻¹·1, R the transitions among the
-  in-control cells; the two-sided ARL from the one-sided pair by 1/ARL = 1/ARL⁺ + 1/ARL⁻.
-  Written by hand: no pinned library computes it.
-- :func:`cusum_batch`: the two-sided CUSUM of :func:`kinesthetic.touch.residual_detectors.cusum`
-  over many runs at once.
-- :func:`threshold_at_rate`: the threshold whose per-run false-alarm rate is α, with the
-  order statistic that bounds it at a stated confidence (binomial count of exceedances).
+- :func:`job`, :func:`jobs_from_setup`: the experiment a dataset's setup.json declares, as JSON.
 - :func:`free_maxima_chunk`, :func:`contact_delays_chunk`: one chunk of simulated runs of the
   ARX finger (:func:`kinesthetic.sim.batch_sim.simulate_arx_runs`), a work item of
-  :mod:`kinesthetic.run.batch`; pure functions of a JSON job and a chunk index. They need numpy only:
-  python-control and scipy.stats are imported by the functions that use them, so a cluster
-  worker that computes chunks starts without them.
+  :mod:`kinesthetic.run.batch`; pure functions of a JSON job and a chunk index.
+- :func:`free_run_study`: the free runs of every reference kind on the cluster, summarised.
 
-The sign (:mod:`kinesthetic.touch.contact_sign`): a job may carry the finger's contact sign s. Free-run
+The statistics they use live with the detectors: the CUSUM and its run length
+(:mod:`kinesthetic.touch.residual_detectors`), thresholds at a rate
+(:func:`kinesthetic.touch.detection.threshold_at_rate`).
+
+The sign (:mod:`kinesthetic.io.contact_sign`): a job may carry the finger's contact sign s. Free-run
 maxima are two-sided (|e|, |e − ê|, max(g⁺, g⁻): the thresholds, the same for a finger and its
 mirror image); a job with ``"sign"`` simulates its obstacles in the contact direction and alarms
 on the one-sided statistics s·e, s·(e − ê), g⁺ of s·r (an opposite-sign excursion never counts as
 a detection); a job without it keeps the two-sided alarms.
 
 Dissertation: §6.4.2, §7.5.2 (false-alarm rates of the threshold; beyond the paper).
-Used in: notebooks/09_monte_carlo_detection.ipynb.
 """
 
 from __future__ import annotations
@@ -34,14 +27,14 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from kinesthetic.control.controllers import from_entry
+from kinesthetic.run import batch
 from kinesthetic.sim.batch_sim import simulate_arx_runs
 from kinesthetic.sim.plants.arx import ArxFinger
+from kinesthetic.touch.detection import threshold_at_rate
 from kinesthetic.touch.references import LeadIn, make_reference
+from kinesthetic.touch.residual_detectors import cusum
 
 __all__ = [
-    "cusum_arl",
-    "cusum_batch",
-    "threshold_at_rate",
     "job",
     "jobs_from_setup",
     "free_run_study",
@@ -53,95 +46,6 @@ __all__ = [
 
 DETECTORS = ("fixed", "model", "cusum")
 PILOT_CHUNK = 10**6  #: the chunk index of the pilot runs that set the CUSUM's σ
-
-
-def _one_sided_arl(h: float, k: float, mu: float, states: int) -> float:
-    from scipy import stats
-
-    w = 2.0 * h / (2 * states - 1)
-    centre = np.arange(states) * w
-    upper = (np.arange(states) + 0.5) * w  # cell j = ((j − ½)w, (j + ½)w], cell 0 = [0, ½w]
-    cdf = stats.norm.cdf(upper[None, :] - centre[:, None] + k - mu)
-    R = np.diff(np.concatenate([np.zeros((states, 1)), cdf], axis=1), axis=1)
-    R[:, 0] = cdf[:, 0]
-    return float(np.linalg.solve(np.eye(states) - R, np.ones(states))[0])
-
-
-def cusum_arl(
-    h: float, k: float = 0.5, shift: float = 0.0, *, two_sided: bool = True, states: int = 400
-) -> float:
-    """Average run length of the CUSUM (decision interval h, reference value k, σ units) on
-    i.i.d. N(shift, 1) input, by the Brook–Evans Markov chain (module docstring).
-
-    Raises:
-        ValueError: h ≤ 0, k < 0 or fewer than 10 states.
-    """
-    if not (h > 0 and k >= 0 and states >= 10):
-        raise ValueError(
-            f"cusum_arl(h={h!r}, k={k!r}, states={states!r}): need h > 0, k >= 0, states >= 10"
-        )
-    up = _one_sided_arl(h, k, shift, states)
-    if not two_sided:
-        return up
-    down = _one_sided_arl(h, k, -shift, states)
-    return 1.0 / (1.0 / up + 1.0 / down)
-
-
-def cusum_batch(
-    residuals: np.ndarray, sigma: float, drift: float = 0.5, *, two_sided: bool = True
-) -> np.ndarray:
-    """max(g⁺, g⁻) (or g⁺ alone, ``two_sided=False``) per run and sample for residuals of shape
-    (M, n), in σ units, both sums starting at 0 — the recursion of
-    :func:`kinesthetic.touch.residual_detectors.cusum` over many runs."""
-    x = np.asarray(residuals, dtype=float) / float(sigma)
-    gp = np.zeros(x.shape[0])
-    gm = np.zeros(x.shape[0])
-    out = np.empty_like(x)
-    for j in range(x.shape[1]):
-        gp = np.maximum(0.0, gp + x[:, j] - drift)
-        if two_sided:
-            gm = np.maximum(0.0, gm - x[:, j] - drift)
-            out[:, j] = np.maximum(gp, gm)
-        else:
-            out[:, j] = gp
-    return out
-
-
-def threshold_at_rate(run_maxima: Sequence[float], alpha: float, confidence: float = 0.95) -> dict:
-    """Thresholds for a per-run false-alarm rate α from each free run's largest statistic.
-
-    ``estimate``: the ⌊α·m⌋ + 1-th largest maximum (the rate on these runs is at most α).
-    ``bound``: the (j + 1)-th largest, j the largest count with P(Bin(m, α) ≤ j) ≤ 1 − confidence:
-    with that confidence the true per-run rate at ``bound`` is at most α. None when m is too
-    small for the confidence (then ``runs_needed`` says roughly how many runs would do).
-
-    Raises:
-        ValueError: α outside (0, 1), confidence outside (0, 1), or no runs.
-    """
-    top = np.sort(np.asarray(run_maxima, dtype=float))[::-1]
-    m = top.size
-    if m == 0 or not 0 < alpha < 1 or not 0 < confidence < 1:
-        raise ValueError(
-            f"threshold_at_rate(alpha={alpha!r}, confidence={confidence!r}) on {m} runs: "
-            "need runs, alpha and confidence in (0, 1)"
-        )
-    estimate = float(top[min(int(math.floor(alpha * m)), m - 1)])
-    from scipy import stats
-
-    counts = np.arange(m + 1)
-    ok = np.flatnonzero(stats.binom.cdf(counts, m, alpha) <= 1 - confidence)
-    bound = float(top[ok[-1]]) if ok.size and ok[-1] < m else None
-    needed = int(
-        math.ceil(math.log(1 - confidence) / math.log(1 - alpha))
-    )  # zero exceedances allowed
-    return {
-        "alpha": alpha,
-        "runs": m,
-        "estimate": estimate,
-        "bound": bound,
-        "confidence": confidence,
-        "runs_needed": needed,
-    }
 
 
 def job(
@@ -317,7 +221,7 @@ def free_maxima_chunk(job: Mapping, chunk: int) -> dict:
     b = _simulate(job, chunk, int(job["runs_per_chunk"]), float(job.get("gain", 1.0)))
     keep = b.t_s > job["settled_after_s"]
     resid = b.error - np.asarray(job["predicted_error"])[None, : b.error.shape[1]]
-    cus = cusum_batch(resid, job["sigma"], job["drift"])
+    cus = cusum(resid, job["sigma"], job["drift"])
     return {
         "chunk": chunk,
         "fixed": np.abs(b.error[:, keep]).max(axis=1).tolist(),
@@ -345,13 +249,13 @@ def contact_delays_chunk(job: Mapping, chunk: int) -> dict:
         statistic = {
             "fixed": s * b.error,
             "model": s * resid,
-            "cusum": cusum_batch(s * resid, job["sigma"], job["drift"], two_sided=False),
+            "cusum": cusum(resid, job["sigma"], job["drift"], absolute=False, sign=s),
         }
     else:
         statistic = {
             "fixed": np.abs(b.error),
             "model": np.abs(resid),
-            "cusum": cusum_batch(resid, job["sigma"], job["drift"]),
+            "cusum": cusum(resid, job["sigma"], job["drift"]),
         }
     k_contact = np.argmax(b.contact, axis=1)
     has_contact = b.contact.any(axis=1)
@@ -392,8 +296,6 @@ def free_run_study(
     detector's thresholds at ``rates`` (:func:`threshold_at_rate`)."""
     from scipy import stats
 
-    from kinesthetic.run import batch
-
     jobs = jobs_from_setup(
         setup,
         duration_s=duration_s,
@@ -404,7 +306,7 @@ def free_run_study(
     items = [
         batch.Item(
             f"free_{k}_{c:04d}",
-            "kinesthetic.touch.montecarlo:free_maxima_chunk",
+            "kinesthetic.run.montecarlo:free_maxima_chunk",
             {"job": j, "chunk": c},
         )
         for k, j in jobs.items()

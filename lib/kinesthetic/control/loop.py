@@ -27,8 +27,6 @@ Log columns (one row per sample):
     ``extra_truth`` keys.
 
 Dissertation: Fig. 4.1, Fig. 5.5, Fig. 6.3, Fig. 7.5.
-Used in: notebooks/02_firm_touch_force_control.ipynb, notebooks/03_touch_detection_curvature_only.ipynb,
-notebooks/05_root_locus_tuning.ipynb, kinesthetic.sim.virtual_lab (ch5_closed_loop, ch6_multilink, ch7_*).
 """
 
 from __future__ import annotations
@@ -118,8 +116,6 @@ def run_loop(
         FloatingPointError: the plant returned NaN/inf (names the sample).
 
     Dissertation: Fig. 4.1, Fig. 5.5, Fig. 6.3, Fig. 7.5.
-    Used in: notebooks/02_firm_touch_force_control.ipynb, notebooks/03_touch_detection_curvature_only.ipynb,
-    notebooks/05_root_locus_tuning.ipynb, kinesthetic.sim.virtual_lab.
     """
     if not (duration_s > 0 and math.isfinite(duration_s)):
         raise ValueError(f"run_loop(duration_s={duration_s!r}): expected a positive duration in s")
@@ -232,7 +228,6 @@ def settling_time(
         t: times in s; y: the signal; band: half-width of the settling band (y's unit, > 0).
 
     Dissertation: Fig. 4.9 (force step), §5.3.2 Fig. 5.7 (light/firm holds).
-    Used in: notebooks/02_firm_touch_force_control.ipynb, notebooks/03_touch_detection_curvature_only.ipynb.
     """
     t = np.asarray(t, dtype=float)
     y = np.asarray(y, dtype=float)
@@ -285,7 +280,6 @@ def static_pi_loop(
         A log with the columns of :func:`run_loop` (pressure unit kPa; touch True, contact_truth True).
 
     Dissertation: §4.4.2, Eq. (4.13)–(4.15), Fig. 4.9, Fig. 4.12.
-    Used in: notebooks/02_firm_touch_force_control.ipynb.
     """
     if not (dt > 0 and duration_s > 0):
         raise ValueError(
