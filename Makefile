@@ -17,10 +17,9 @@ ALLOW_ROOT := $(if $(filter 0,$(shell id -u)),--allow-root)
 setup: $(STAMP)
 
 # environment.txt is the complete lock: installed as is, then the package itself (editable, no deps);
-# then the bytecode of every installed module (not their test suites), compiled once on all cores
-# (≈ 15 s): with PYTHONDONTWRITEBYTECODE set, as on CI machines, every kernel and worker would
-# otherwise compile scipy, pandas, matplotlib and python-control again at import (≈ 5 s CPU each,
-# hundreds of times)
+# then the bytecode of every installed module (not their test suites), compiled once on all cores:
+# with PYTHONDONTWRITEBYTECODE set, as on CI machines, every kernel and worker would otherwise
+# compile scipy, pandas, matplotlib and python-control again at import, hundreds of times
 $(STAMP): environment.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(PIP) install --no-compile -r environment.txt
@@ -39,11 +38,10 @@ test: setup
 ## reproduce: the command a user runs on a finger (python -m kinesthetic run), over each shipped dataset →
 ## runs/<dataset>/ (summary.md, manifest.json, processed/, figures/, notebooks/); $(JOBS) datasets at a time,
 ## the longest first. ch6_free_errors, ch7_contact and ch7_maps come in as the notebooks' "auto" secondary datasets.
-## Order: longest first by each dataset's seconds two at a time on 2 cores (about 49, 40, 31, 28,
-## 22, 11, 6 s with warm kernels, measured in a `make reproduce`): make -j2 starts them in this
-## order, so that its two queues end together.
+## Order: longest first (each dataset's time is printed by its reproduce-% line): make -j2 starts
+## them in this order, so that its two queues end together.
 ## The datasets' notebooks run in warm kernels: forked from one server that has imported the
-## scientific stack (tests/jupyter/kernels/python3/warm_kernel.py, as in `make test`), 3 s less each.
+## scientific stack (tests/jupyter/kernels/python3/warm_kernel.py, as in `make test`).
 WARM_KERNEL := tests/jupyter/kernels/python3/warm_kernel.py
 REPRODUCE := ch6_multilink realistic_finger ch7_free_motion ch7_soft_finger ch4_harvard_ssa \
              ch5_fingers ch5_closed_loop

@@ -18,8 +18,8 @@ papermill.execute_notebook = functools.partial(
 )
 
 # Every kernel the tests start (papermill, nbval, the run and batch commands, JupyterLab) is forked
-# from one server that has already imported numpy, scipy, pandas, matplotlib and python-control:
-# about 3 s less per kernel, over about 75 kernels (tests/jupyter/kernels/python3/warm_kernel.py).
+# from one server that has already imported numpy, scipy, pandas, matplotlib and python-control
+# (tests/jupyter/kernels/python3/warm_kernel.py; benchmarks/bench_kernels.py prints the saving).
 # KINESTHETIC_WARM_KERNELS=0 gives every notebook a fresh kernel instead.
 _spec = importlib.util.spec_from_file_location(
     "warm_kernel",

@@ -318,10 +318,10 @@ def test_an_input_that_dwells_on_one_level_is_not_taken_for_an_outlier():
 
 def test_the_command_stops_on_a_value_outside_a_declared_range(tmp_path, capsys):
     from kinesthetic.paths import ROOT
-    from kinesthetic.run import parameters
+    from kinesthetic.run import overrides
 
     nb03 = ROOT / "notebooks" / "03_touch_detection_curvature_only.ipynb"
-    if "settle_band" not in parameters.ranges(nb03):
+    if "settle_band" not in overrides.ranges(nb03):
         pytest.skip("notebook 03 declares no range for settle_band")
     raw = _runs(tmp_path / "f", tasks=("tracking", "firm_touch"))
     code = main(
@@ -346,10 +346,10 @@ def test_a_run_is_compared_with_the_h_s_of_the_controller_it_names(tmp_path):
 
 def test_confidence_1_5_is_refused_before_any_notebook_runs(tmp_path, capsys):
     from kinesthetic.paths import ROOT
-    from kinesthetic.run import parameters
+    from kinesthetic.run import overrides
 
     nb04 = ROOT / "notebooks" / "04_arx_identification.ipynb"
-    if "confidence" not in parameters.ranges(nb04):
+    if "confidence" not in overrides.ranges(nb04):
         pytest.skip("notebook 04 declares no range for confidence")
     raw = _identification(tmp_path / "f")
     code = main(["run", str(raw), "--out", str(tmp_path / "o"), "-p", "confidence", "1.5"])

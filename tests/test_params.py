@@ -210,29 +210,29 @@ def _notebook(folder):
 
 
 def test_the_run_commands_preflight_enforces_the_same_ranges(tmp_path):
-    from kinesthetic.run import parameters
+    from kinesthetic.run import overrides
 
     nb = _notebook(tmp_path)
-    assert set(parameters.ranges(nb)) == {"confidence", "orders", "margin", "offsets"}
-    assert parameters.declared(nb)["confidence"] == "float"  # papermill still reads the cell
+    assert set(overrides.ranges(nb)) == {"confidence", "orders", "margin", "offsets"}
+    assert overrides.declared(nb)["confidence"] == "float"  # papermill still reads the cell
     assert pm.inspect_notebook(str(nb))["confidence"]["help"].startswith("in (0, 1)")
     with pytest.raises(ParameterError, match=r"'confidence' must be in \(0, 1\), got 1.5.*nb"):
-        parameters.resolve([("confidence", "1.5")], [nb])
+        overrides.resolve([("confidence", "1.5")], [nb])
     with pytest.raises(ParameterError, match=r"'orders' must be in \[1, inf\), got 0"):
-        parameters.resolve([("orders", "[0, 2]")], [nb])
-    assert parameters.resolve([("confidence", "0.9")], [nb])["nb"] == {"confidence": 0.9}
+        overrides.resolve([("orders", "[0, 2]")], [nb])
+    assert overrides.resolve([("confidence", "0.9")], [nb])["nb"] == {"confidence": 0.9}
 
 
 def test_the_committed_annotations_are_enforced_by_the_preflight():
     from kinesthetic.paths import ROOT
-    from kinesthetic.run import parameters
+    from kinesthetic.run import overrides
 
     nb03 = ROOT / "notebooks" / "03_touch_detection_curvature_only.ipynb"
-    declared = parameters.ranges(nb03)
+    declared = overrides.ranges(nb03)
     if "settle_band" not in declared:
         pytest.skip("notebook 03 no longer declares a range for settle_band")
     with pytest.raises(ParameterError, match=r"'settle_band' must be in \(0, inf\), got 0.0"):
-        parameters.resolve([("settle_band", "0")], [nb03])
+        overrides.resolve([("settle_band", "0")], [nb03])
 
 
 def test_under_papermill_a_value_outside_its_range_stops_the_notebook(tmp_path):

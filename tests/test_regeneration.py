@@ -3,8 +3,7 @@
 One test per registered dataset, each regenerated once: byte for byte into ``tmp_path``, except
 the two MuJoCo datasets, whose contact-rich traces are compared statistically (release snaps make
 them sensitive to floating-point details; on the machine that wrote them they are identical) and
-whose Ch. 6 suite is checked on a few runs only (the full dataset takes ~20 s; ``make data``
-regenerates it all).
+whose Ch. 6 suite is checked on a few runs only (``make data`` regenerates it all).
 """
 
 from __future__ import annotations

@@ -444,7 +444,7 @@ def test_nb02_refuses_a_dataset_that_is_not_a_ch4_reproduction(octo, tmp_path):
 
 
 def test_values_are_cast_as_papermill_casts_them_then_checked_against_the_declared_type():
-    from kinesthetic.run.parameters import cast
+    from kinesthetic.run.overrides import cast
     from kinesthetic.run.params import ParameterError
 
     assert cast("max_order", "4", "int", "nb") == 4

@@ -41,7 +41,13 @@ def test_ch6_published_unstable_as_printed_and_with_gain_times_h():
     assert r["stable"] is False
     assert r["max_abs_pole"] == pytest.approx(2.80, abs=0.01)  # SPEC: ≈ 2.8
     poles = np.array([complex(*p) for p in r["poles"]])
-    assert np.any(np.isclose(poles, 0.78742 + 2.68910j, atol=1e-4))  # notes/control.md §1.3
+    # the characteristic polynomial (z² − 1.263z + 0.2632)(z − 1)² + 3.8·1.9502(z − 0.9937)(z − 0.7)
+    # by numpy alone
+    char = np.polyadd(
+        np.polymul([1.0, -1.263, 0.2632], [1.0, -2.0, 1.0]),
+        3.8 * 1.9502 * np.polymul([1.0, -0.9937], [1.0, -0.7]),
+    )
+    np.testing.assert_allclose(np.sort_complex(poles), np.sort_complex(np.roots(char)), atol=1e-6)
     kh = r["gain_times_h"]
     assert kh["gain"] == pytest.approx(0.19)
     assert kh["stable"] is True  # 0.19 lies inside the stable range (0.00798, 0.2198)
@@ -213,7 +219,9 @@ def test_arx_coefficients_roundtrip_and_biproper():
 
 def test_gains_at_zeta_on_the_ch7_locus():
     ks = tu.gains_at_zeta(G7, [0.35, 0.85], 0.707)
-    assert ks == pytest.approx([0.0124, 0.0330], abs=3e-4)  # notes/control.md §0.1
+    assert ks == pytest.approx(
+        [0.0124, 0.0330], abs=3e-4
+    )  # where the locus of G7 crosses ζ = 0.707, read off ct.root_locus_map
     for k in ks:
         d = dc.evaluate(G7, k, [0.35, 0.85])
         assert d.zeta_min == pytest.approx(0.707, abs=1e-4)

@@ -361,9 +361,9 @@ def evaluate(
                 )
                 ts = float(info["SettlingTime"])
                 os_pct = float(info["Overshoot"])
-            except (
-                IndexError
-            ):  # response never reaches the rise-time limits (notes/control.md §1.5)
+            # python-control 0.10's step_info raises IndexError when the response never
+            # reaches the rise-time limits
+            except IndexError:
                 ts = os_pct = math.nan
         ramp_y = np.squeeze(ct.forced_response(loop, timepts=t, inputs=t).outputs)
         ramp = float(t[-1] - ramp_y[-1])
@@ -602,7 +602,7 @@ def margins(plant: ct.TransferFunction, gain: float, zeros: Sequence[float]) -> 
     """Gain and phase margins of the loop L = Dc·G by ``control.stability_margins(returnall=True)``.
 
     A type-2 loop starts at −180° phase, so python-control reports a spurious gain margin of
-    about 1e-9 at ω → 0 (notes/control.md §1.5): crossings with a gain margin below 1e-6 are
+    about 1e-9 at ω → 0 (python-control 0.10): crossings with a gain margin below 1e-6 are
     dropped. ``gain_margin_up`` is the smallest margin above 1 (the factor by which Kc may grow),
     ``gain_margin_down`` the largest below 1 (a conditionally stable loop: the factor it may
     shrink to; None when the loop has no lower limit), ``phase_margin_deg`` the smallest phase

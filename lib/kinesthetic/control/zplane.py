@@ -1,8 +1,8 @@
 """z-plane root-locus figure: locus, unit circle, ζ contour, settling-time circle, chosen poles.
 
 python-control's ``root_locus_plot`` draws a ζ/ωn grid without the ζ = 0.707 contour or a
-settling-time circle, and its equal-aspect axes ignore later limits (notes/control.md §1.2,
-§1.5.7); this helper takes the locus from ``control.root_locus_map`` and draws the rest.
+settling-time circle, and its equal-aspect axes ignore later limits (python-control 0.10);
+this helper takes the locus from ``control.root_locus_map`` and draws the rest.
 
 Dissertation: §6.4.1, §7.5.1 (root-locus design to ζ = 0.707, ts < 1.5 s).
 """

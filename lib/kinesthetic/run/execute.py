@@ -2,7 +2,7 @@
 
 Everything is checked before the first notebook starts: the folder, its ``setup.json``, which
 notebooks apply (:mod:`kinesthetic.run.chain`) and every ``-p`` parameter
-(:mod:`kinesthetic.run.parameters`). The notebooks then run with papermill, in chain order,
+(:mod:`kinesthetic.run.overrides`). The notebooks then run with papermill, in chain order,
 into ``<out>.partial/`` (``processed/``, ``figures/``, ``notebooks/``); at the end
 ``processed/ledger.csv`` (the closing tables), ``summary.md`` and, last, ``manifest.json`` (the
 list of every file the run wrote, with its sha256) are written and the folder is renamed to
@@ -35,7 +35,8 @@ from kinesthetic.io import load_setup
 from kinesthetic.io.results import write_csv
 from kinesthetic.ledger import collect as ledger
 from kinesthetic.paths import RAW_DIR, ROOT, input_dir, resolve
-from kinesthetic.run import chain, manifest, parameters
+from kinesthetic.run import chain, manifest
+from kinesthetic.run.overrides import resolve as resolve_overrides
 from kinesthetic.run.summary import write_summary
 
 __all__ = ["RunError", "Prepared", "prepare", "execute", "default_out", "check_out"]
@@ -132,7 +133,7 @@ def prepare(
         )
     target = resolve(out) if out is not None else default_out(dataset)
     check_out(target, dataset)
-    params = parameters.resolve(overrides, [s.path for s in todo])
+    params = resolve_overrides(overrides, [s.path for s in todo])
     shipped = (
         dataset.parent == RAW_DIR
     )  # notebooks without a setup.json reproduce on their shipped default

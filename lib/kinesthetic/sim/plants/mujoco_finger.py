@@ -12,9 +12,9 @@ The model is assembled as an MJCF string from the constructor's parameters (``_m
 is imported only in this module, so controllers, detectors and the loop never depend on it.
 The settings that keep contact stiff and stable (implicitfast, Newton, elliptic cones,
 solref 0.005 ≥ 2·step, armature on the hinges, margin 0 with a 2 mm detection gap under the
-MuJoCo ≥ 3.9 margin/gap semantics) are those of ``shared/notes/simulation.md``; the physics
-step is 2 ms rather than the notes' 1 ms (same static map to 1e-3 mm, deepest penetration in
-the three-box drag 0.10 mm instead of 0.04 mm, twice the speed on this shared 2-core machine).
+MuJoCo ≥ 3.9 margin/gap semantics) are those of a compliant MuJoCo finger verified before this
+one was written; the physics step is 2 ms rather than its 1 ms (the same static map to 1e-3 mm,
+deepest penetration in the three-box drag 0.10 mm instead of 0.04 mm, half the steps).
 
 Measurement, Eq. (6.1): s_i = θ_i (r_i + d), r_i = l / tan(θ_i / 2), s_i = 2l at θ_i = 0. The
 text defines s_i as "the length difference between the arc from B_i to A_{i+1} … and 2l" and

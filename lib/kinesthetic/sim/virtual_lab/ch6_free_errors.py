@@ -27,7 +27,7 @@ from kinesthetic.sim.virtual_lab import ch6_multilink as lab6
 from kinesthetic.sim.virtual_lab import write_setup
 
 SEED = 61
-REPEATS = 5  # 5 × 20 = 100 free runs (≈ 12 s of generation)
+REPEATS = 5  # 5 × 20 = 100 free runs
 
 
 def generate(out_dir: Path) -> list[Path]:

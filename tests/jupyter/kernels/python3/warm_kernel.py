@@ -1,9 +1,9 @@
 """The test suite's Python kernel: ipykernel, forked from a process that has already imported the
 scientific stack.
 
-``make test`` executes about 60 notebooks (papermill, nbval, the run and batch commands,
-JupyterLab). A fresh kernel spends about 1 s starting ipykernel and 2.4 s importing numpy, scipy,
-pandas, matplotlib and python-control before its first cell does any work: a third of the suite.
+``make test`` executes dozens of notebooks (papermill, nbval, the run and batch commands,
+JupyterLab). A fresh kernel starts ipykernel and imports numpy, scipy, pandas, matplotlib and
+python-control before its first cell does any work (benchmarks/bench_kernels.py prints how long).
 
 - ``python warm_kernel.py --serve SOCKET`` (started by conftest.py, one per test session, and by
   ``python warm_kernel.py --with COMMAND ...``, which ``make reproduce`` runs its datasets under)

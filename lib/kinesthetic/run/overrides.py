@@ -1,4 +1,4 @@
-"""``-p name value`` of the command: checked against every applicable notebook before any runs.
+"""``-p name value`` of the command (the overrides): checked against every applicable notebook before any runs.
 
 Each notebook's parameters are read with :func:`papermill.inspect_notebook` (the list that
 ``papermill --help-notebook`` prints). A value is cast as papermill's CLI casts ``-p``
