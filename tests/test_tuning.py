@@ -231,12 +231,12 @@ def test_gains_at_zeta_on_the_ch7_locus():
 
 
 def test_plant_from_dict():
-    g = dc.plant_from_dict({"num": [26.85, -0.2633], "den": [1, -0.4305, 0.04118], "dt": 0.15})
+    g = dc.plant_from_dict({"num": [26.85, -0.2633], "den": [1, -0.4305, 0.04118], "h_s": 0.15})
     assert g.dt == 0.15 and np.allclose(g.den[0][0], [1, -0.4305, 0.04118])
     with pytest.raises(ValueError, match="plants\\['x'\\].*num, den, dt"):
         dc.plant_from_dict({"num": [1], "den": [1, -0.5]}, name="plants['x']")
     with pytest.raises(ValueError, match="sample time"):
-        dc.plant_from_dict({"num": [1], "den": [1, -0.5], "dt": -1}, name="plants['x']")
+        dc.plant_from_dict({"num": [1], "den": [1, -0.5], "h_s": -1}, name="plants['x']")
 
 
 # --- tuned on a reduced model, checked on the full one ------------------------------------

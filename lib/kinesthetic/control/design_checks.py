@@ -140,11 +140,13 @@ def discrete_plant(
 
 
 def plant_from_dict(d: Mapping, name: str = "plant") -> ct.TransferFunction:
-    """G(z) from the notebook parameter form {"num": [...], "den": [...], "dt": h} (highest power first)."""
-    if not isinstance(d, Mapping) or set(d) != {"num", "den", "dt"}:
+    """G(z) from the notebook parameter form {"num": [...], "den": [...], "h_s": h} (highest power first)."""
+    if not isinstance(d, Mapping) or set(d) != {"num", "den", "h_s"}:
         keys = sorted(d) if isinstance(d, Mapping) else type(d).__name__
-        raise ValueError(f"{name}: expected a dict with exactly the keys num, den, dt (got {keys})")
-    return discrete_plant(d["num"], d["den"], d["dt"], name)
+        raise ValueError(
+            f"{name}: expected a dict with exactly the keys num, den, h_s (got {keys})"
+        )
+    return discrete_plant(d["num"], d["den"], d["h_s"], name)
 
 
 def arx_plant(

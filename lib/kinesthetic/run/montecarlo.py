@@ -90,7 +90,7 @@ def job(
         "plant": {
             "A": (den / den[0]).tolist(),
             "B": B.tolist(),
-            "dt": float(plant["h_s"]),
+            "h_s": float(plant["h_s"]),
             "noise_std": float(noise["noise_std"]),
             "ripple_inflate_kpa": float(noise["ripple_inflate_kpa"]),
             "ripple_deflate_kpa": float(noise["ripple_deflate_kpa"]),
@@ -183,7 +183,7 @@ def job_reference(job: Mapping, n: int) -> np.ndarray:
     ref = make_reference(kind, **spec)
     if lead:
         ref = LeadIn(ref, 0.0, float(lead))
-    return np.array([ref.value(k * job["plant"]["dt"]) for k in range(n)])
+    return np.array([ref.value(k * job["plant"]["h_s"]) for k in range(n)])
 
 
 def _finger(job: Mapping, gain: float = 1.0) -> ArxFinger:
@@ -191,7 +191,7 @@ def _finger(job: Mapping, gain: float = 1.0) -> ArxFinger:
     return ArxFinger(
         p["A"],
         np.asarray(p["B"], dtype=float) * gain,
-        p["dt"],
+        p["h_s"],
         noise_std=p["noise_std"],
         ripple_inflate_kpa=p["ripple_inflate_kpa"],
         ripple_deflate_kpa=p["ripple_deflate_kpa"],
@@ -200,7 +200,7 @@ def _finger(job: Mapping, gain: float = 1.0) -> ArxFinger:
 
 
 def _simulate(job: Mapping, chunk: int, runs: int, gain: float = 1.0, onsets=None):
-    n = int(round(job["duration_s"] / job["plant"]["dt"])) + 1
+    n = int(round(job["duration_s"] / job["plant"]["h_s"])) + 1
     rng = np.random.default_rng([int(job["seed"]), int(chunk)])
     return simulate_arx_runs(
         _finger(job, gain),
@@ -239,8 +239,8 @@ def contact_delays_chunk(job: Mapping, chunk: int) -> dict:
     runs = int(job["runs_per_chunk"])
     rng = np.random.default_rng([int(job["seed"]), int(chunk), 1])
     lo, hi = job["contact_window_s"]
-    dt = job["plant"]["dt"]
-    onsets = dt * np.round(rng.uniform(lo, hi, runs) / dt)
+    h_s = job["plant"]["h_s"]
+    onsets = h_s * np.round(rng.uniform(lo, hi, runs) / h_s)
     b = _simulate(job, chunk, runs, onsets=onsets)
     watch = b.t_s > job["settled_after_s"]
     resid = b.error - np.asarray(job["predicted_error"])[None, : b.error.shape[1]]

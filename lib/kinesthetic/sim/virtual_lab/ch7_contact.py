@@ -29,19 +29,23 @@ from kinesthetic.control.loop import run_loop
 from kinesthetic.ident.sysid import arx_dcgain
 from kinesthetic.io.scenes import BasePose, Scene, scene_to_dict
 from kinesthetic.sim import scenes
-from kinesthetic.sim.plants.arx import CH7_A, CH7_B, CH7_DT_S, ArxFinger
+from kinesthetic.sim.plants.arx import CH7_A, CH7_B, CH7_DT_S
 from kinesthetic.sim.plants.arx_contact import ArxContactFinger
 from kinesthetic.sim.plants.static_map import FingerGeometry, contact_level_for_box
 from kinesthetic.sim.scenes import get_scene
 from kinesthetic.sim.virtual_lab import motion, write_runs, write_setup
+from kinesthetic.sim.virtual_lab.ch7_free_motion import (  # the finger and noise of ch7_free_motion
+    NOISE_STD,
+    P_RANGE_KPA,
+    RIPPLE_DEFLATE_KPA,
+    RIPPLE_INFLATE_KPA,
+    arx_finger,
+)
 from kinesthetic.touch.detection import EdgeDetector, ThresholdDetector
 from kinesthetic.touch.references import Constant, LeadIn, TouchSwitched, Triangle
 
 SEED = 77
 KC, ZEROS = 0.25, (0.35, 0.85)  # Eq. (7.13)
-P_RANGE_KPA = (0.0, 50.0)
-# noise as dataset ch7_free_motion (calibrated there: largest constant-reference free error ≈ 2.7 kΩ)
-NOISE_STD, RIPPLE_INFLATE_KPA, RIPPLE_DEFLATE_KPA = 0.4, 0.02, 0.006
 DC_GAIN = arx_dcgain(CH7_A, CH7_B)  # kΩ per kPa of the published model
 FULL_SCALE = (
     DC_GAIN * P_RANGE_KPA[1]
@@ -138,16 +142,7 @@ def finger(
     scene: Scene, seed: int, blocked_gain: float = BLOCKED_GAIN, direction: int = 1
 ) -> ArxContactFinger:
     """The ARX finger (noise of ch7_free_motion) with the geometric contact model in ``scene``."""
-    arx = ArxFinger(
-        CH7_A,
-        CH7_B,
-        CH7_DT_S,
-        noise_std=NOISE_STD,
-        ripple_inflate_kpa=RIPPLE_INFLATE_KPA,
-        ripple_deflate_kpa=RIPPLE_DEFLATE_KPA,
-        p_range_kpa=P_RANGE_KPA,
-        rng=seed,
-    )
+    arx = arx_finger(seed)
     return ArxContactFinger(
         arx, scene, FULL_SCALE, geometry=GEOMETRY, direction=direction, blocked_gain=blocked_gain
     )

@@ -189,9 +189,10 @@ def reference(kind: str) -> LeadIn:
     raise ValueError(f"reference(kind={kind!r}): expected one of {SUITE_KINDS}")
 
 
-def simulate(kind: str, axis: str, seed: int, contact_onset_s: float | None = None) -> pd.DataFrame:
-    """One closed-loop run (the log of :func:`run_loop`); deterministic per seed."""
-    finger = ArxFinger(
+def arx_finger(seed: int) -> ArxFinger:
+    """The printed Ch. 7 model (7.10)–(7.11) with this dataset's calibrated noise, commands limited
+    to ``P_RANGE_KPA`` (also the finger of ch7_orientations and ch7_contact); deterministic per seed."""
+    return ArxFinger(
         CH7_A,
         CH7_B,
         CH7_DT_S,
@@ -201,6 +202,11 @@ def simulate(kind: str, axis: str, seed: int, contact_onset_s: float | None = No
         p_range_kpa=P_RANGE_KPA,
         rng=seed,
     )
+
+
+def simulate(kind: str, axis: str, seed: int, contact_onset_s: float | None = None) -> pd.DataFrame:
+    """One closed-loop run (the log of :func:`run_loop`); deterministic per seed."""
+    finger = arx_finger(seed)
     plant = StretchFinger(finger, axis, contact_onset_s, CONTACT_RATE[kind])
     return run_loop(plant, controller(), reference(kind), duration_s=DURATION_S)
 

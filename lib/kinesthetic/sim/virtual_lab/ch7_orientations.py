@@ -29,7 +29,7 @@ import pandas as pd
 
 from kinesthetic.control.controllers import to_entry
 from kinesthetic.control.loop import run_loop
-from kinesthetic.sim.plants.arx import CH7_A, CH7_B, CH7_DT_S, ArxFinger
+from kinesthetic.sim.plants.arx import CH7_DT_S, ArxFinger
 from kinesthetic.sim.plants.static_map import ORIENTATION_SHIFT_KPA
 from kinesthetic.sim.virtual_lab import write_runs, write_setup
 from kinesthetic.sim.virtual_lab.ch7_free_motion import (
@@ -38,6 +38,7 @@ from kinesthetic.sim.virtual_lab.ch7_free_motion import (
     P_RANGE_KPA,
     RIPPLE_DEFLATE_KPA,
     RIPPLE_INFLATE_KPA,
+    arx_finger,
     controller,
 )
 from kinesthetic.touch.references import LeadIn, Sinusoid, Triangle
@@ -97,16 +98,7 @@ def reference(kind: str) -> LeadIn:
 
 def simulate(kind: str, orientation: str, seed: int) -> pd.DataFrame:
     """One closed-loop run (the log of :func:`run_loop`); deterministic per seed."""
-    finger = ArxFinger(
-        CH7_A,
-        CH7_B,
-        CH7_DT_S,
-        noise_std=NOISE_STD,
-        ripple_inflate_kpa=RIPPLE_INFLATE_KPA,
-        ripple_deflate_kpa=RIPPLE_DEFLATE_KPA,
-        p_range_kpa=P_RANGE_KPA,
-        rng=seed,
-    )
+    finger = arx_finger(seed)
     return run_loop(
         OrientedFinger(finger, orientation), controller(), reference(kind), duration_s=DURATION_S
     )

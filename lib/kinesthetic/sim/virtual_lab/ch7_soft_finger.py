@@ -21,7 +21,7 @@ import pandas as pd
 
 from kinesthetic.ident.sysid import prbs
 from kinesthetic.io import results
-from kinesthetic.sim.plants.arx import CH7_A, CH7_B, CH7_DT_S, ArxFinger
+from kinesthetic.sim.plants.arx import CH7_DT_S, ArxFinger
 
 SEED = 7
 P_BIAS_KPA = 27.5  # §7.4
@@ -63,10 +63,7 @@ def _tap(amplitude: float, rng: np.random.Generator) -> tuple[np.ndarray, np.nda
 def generate(out_dir: Path) -> list[Path]:
     """Write ``identification.csv`` and ``README.md`` into ``out_dir``."""
     rng = np.random.default_rng(SEED)
-    finger = ArxFinger(
-        CH7_A,
-        CH7_B,
-        CH7_DT_S,
+    finger = ArxFinger(  # the printed model (7.10)-(7.11): ArxFinger's defaults
         noise_std=NOISE_STD,
         ripple_inflate_kpa=RIPPLE_INFLATE_KPA,
         ripple_deflate_kpa=RIPPLE_DEFLATE_KPA,
