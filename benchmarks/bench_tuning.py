@@ -21,7 +21,7 @@ import types
 
 import numpy as np
 
-from kinesthetic.control import design_checks, tuning
+from kinesthetic.control import design_spec, plant_forms, tuning
 from kinesthetic.paths import ROOT
 
 OLD_COMMIT = "0c6045b"
@@ -45,12 +45,12 @@ def old_tuning() -> types.ModuleType:
 def cases() -> dict:
     """name → (plant, structure, spec), identified plants only."""
     ctl = json.loads((ROOT / "data" / "raw" / "ch6_multilink" / "controller.json").read_text())
-    g6 = design_checks.arx_plant(ctl["arx_A"], ctl["arx_B"], ctl["dt_s"])
+    g6 = plant_forms.arx_plant(ctl["arx_A"], ctl["arx_B"], ctl["dt_s"])
     a7, b7 = (
         [1.0, -0.43173, 0.041762],
         [26.854, -0.29592],
     )  # notebook 04 on data/raw/ch7_soft_finger
-    g7d = design_checks.arx_plant(a7, [0.0] * 6 + b7, 0.15)
+    g7d = plant_forms.arx_plant(a7, [0.0] * 6 + b7, 0.15)
     real_a = [
         1.0,
         -0.634642,
@@ -66,7 +66,7 @@ def cases() -> dict:
         0.0148948,
         0.0144596,
     ]  # ARX(5,5), nk = 22
-    g_real = design_checks.arx_plant(real_a, real_b, 0.05)
+    g_real = plant_forms.arx_plant(real_a, real_b, 0.05)
     diss, os25 = (0.707, 1.5, None), (0.707, 1.5, 25.0)
     return {
         "ch6_multilink ARX(2,2), two zeros, zeta/ts": (g6, "two_zeros", diss),
@@ -89,7 +89,7 @@ def main() -> None:
         res = {}
         for _ in range(REPEATS):
             for label, mod in (("before", before), ("after", tuning)):
-                sp = (before.Spec if mod is before else design_checks.Spec)(*spec)
+                sp = (before.Spec if mod is before else design_spec.Spec)(*spec)
                 t0 = time.perf_counter()
                 res[label] = mod.tune(plant, structure, sp)
                 times[label].append(time.perf_counter() - t0)

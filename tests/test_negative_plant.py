@@ -7,17 +7,17 @@ import numpy as np
 import pytest
 
 from generated_finger import GeneratedFinger
-from kinesthetic.control import codegen, design_checks, firmware, tuning
+from kinesthetic.control import codegen, design_spec, firmware, plant_forms, tuning
 from kinesthetic.control.controllers import DiscreteController
 from test_codegen import CC, build, run_c, run_py
 
-SPEC = design_checks.Spec(0.6, 8.0)  # what one zero reaches on this 3-sample-delay plant
+SPEC = design_spec.Spec(0.6, 8.0)  # what one zero reaches on this 3-sample-delay plant
 
 
 def plant(finger: GeneratedFinger):
     a = np.r_[1.0, -np.asarray(finger.theta[:3])]
     b = np.r_[np.zeros(finger.nk - 1), finger.b]
-    return design_checks.arx_plant(a, b, finger.h_s, name=f"generated sign {finger.sign:+d}")
+    return plant_forms.arx_plant(a, b, finger.h_s, name=f"generated sign {finger.sign:+d}")
 
 
 @pytest.fixture(scope="module")
@@ -27,12 +27,12 @@ def designs():
 
 def test_negative_plant_gets_a_stable_design_with_the_plant_sign(designs):
     G = plant(GeneratedFinger(sign=-1, nk=3))
-    assert tuning.plant_sign(G) == -1
+    assert plant_forms.plant_sign(G) == -1
     res = designs[-1]
     assert res.feasible and res.best.meets_spec and res.best.gain < 0
-    full = design_checks.evaluate(G, res.best.gain, res.best.zeros, SPEC)  # on the full G
+    full = design_spec.evaluate(G, res.best.gain, res.best.zeros, SPEC)  # on the full G
     assert full.stable and full.meets_spec and full.max_abs_pole < 1
-    flipped = design_checks.evaluate(G, -res.best.gain, res.best.zeros)  # the wrong sign
+    flipped = design_spec.evaluate(G, -res.best.gain, res.best.zeros)  # the wrong sign
     assert not flipped.stable
 
 

@@ -9,8 +9,7 @@ import control as ct
 import numpy as np
 import pytest
 
-from kinesthetic.control import design_checks as dc
-from kinesthetic.control import tuning as tu
+from kinesthetic.control import design_robustness, design_spec, plant_forms, root_locus, tuning
 
 H6, H7 = 0.05, 0.15
 # Eq. (6.13) and Eq. (7.10)-(7.11) as printed
@@ -37,7 +36,7 @@ def independent_check(plant, gain, zeros, spec):
 
 # --- published designs ----------------------------------------------------------------
 def test_ch6_published_unstable_as_printed_and_with_gain_times_h():
-    r = dc.check_published(G6, 3.8, [0.7])
+    r = design_robustness.check_published(G6, 3.8, [0.7])
     assert r["stable"] is False
     assert r["max_abs_pole"] == pytest.approx(2.80, abs=0.01)  # SPEC: ≈ 2.8
     poles = np.array([complex(*p) for p in r["poles"]])
@@ -55,7 +54,7 @@ def test_ch6_published_unstable_as_printed_and_with_gain_times_h():
 
 
 def test_ch7_published_printed_unstable_gain_times_h_matches_spec():
-    r = dc.check_published(G7, 0.25, [0.35, 0.85])
+    r = design_robustness.check_published(G7, 0.25, [0.35, 0.85])
     assert r["stable"] is False
     assert r["max_abs_pole"] == pytest.approx(5.47, abs=0.01)  # SPEC: ≈ 5.5
     kh = r["gain_times_h"]
@@ -69,18 +68,18 @@ def test_ch7_published_printed_unstable_gain_times_h_matches_spec():
 
 
 def test_ch6_no_gain_with_zc_07_reaches_zeta_0707():
-    ((lo, hi),) = tu.stable_gain_intervals(G6, [0.7])
+    ((lo, hi),) = root_locus.stable_gain_intervals(G6, [0.7])
     assert lo == pytest.approx(0.00798, rel=3e-3) and hi == pytest.approx(
         0.2198, rel=1e-3
     )  # notes §0.1
     k = np.geomspace(lo * 1.0001, hi * 0.9999, 4000)
-    best = tu.gain_scan(G6, [0.7], k)["zeta_min"].max()
+    best = root_locus.gain_scan(G6, [0.7], k)["zeta_min"].max()
     assert best == pytest.approx(0.084, abs=0.002)  # notes §0.1: best worst-pole ζ 0.084
     assert best < 0.707
 
 
 def test_ch7_stable_range_with_printed_zeros():
-    ivs = tu.stable_gain_intervals(G7, [0.35, 0.85])
+    ivs = root_locus.stable_gain_intervals(G7, [0.35, 0.85])
     assert len(ivs) == 1 and ivs[0][1] == pytest.approx(0.0869, abs=2e-4)  # notes §0.1
 
 
@@ -89,39 +88,39 @@ def test_pole_zetas_hand_values_and_damp():
     h = 0.1
     s = -0.5 * 3.0 + 1j * 3.0 * math.sqrt(1 - 0.25)  # ζ = 0.5, ωn = 3
     z = np.exp(s * h)
-    assert dc.pole_zetas([z], h)[0] == pytest.approx(0.5, abs=1e-12)
-    zneg = dc.pole_zetas([-0.5], h)[0]
+    assert design_spec.pole_zetas([z], h)[0] == pytest.approx(0.5, abs=1e-12)
+    zneg = design_spec.pole_zetas([-0.5], h)[0]
     assert zneg == pytest.approx(math.log(2) / math.hypot(math.log(2), math.pi), abs=1e-12)
-    assert dc.pole_zetas([0.0, 0.6], h).tolist() == [1.0, 1.0]
+    assert design_spec.pole_zetas([0.0, 0.6], h).tolist() == [1.0, 1.0]
     sys = ct.tf([1], np.real(np.poly([z, np.conj(z), -0.5, 0.3])), h)
     _, zeta_ct, p_ct = ct.damp(sys, doprint=False)
-    np.testing.assert_allclose(dc.pole_zetas(p_ct, h), zeta_ct, atol=1e-12)
+    np.testing.assert_allclose(design_spec.pole_zetas(p_ct, h), zeta_ct, atol=1e-12)
 
 
 def test_worst_zeta_ignores_positive_real_poles_only():
-    assert dc.worst_zeta(np.array([0.9, 0.2]), 0.1) == 1.0
-    assert dc.worst_zeta(np.array([0.9, -0.2]), 0.1) < 1.0
+    assert design_spec.worst_zeta(np.array([0.9, 0.2]), 0.1) == 1.0
+    assert design_spec.worst_zeta(np.array([0.9, -0.2]), 0.1) < 1.0
 
 
 def test_settling_circle_matches_notes():
-    assert dc.settling_circle_radius(0.05, 1.5) == pytest.approx(0.8752, abs=1e-4)
-    assert dc.settling_circle_radius(0.15, 1.5) == pytest.approx(0.6703, abs=1e-4)
+    assert design_spec.settling_circle_radius(0.05, 1.5) == pytest.approx(0.8752, abs=1e-4)
+    assert design_spec.settling_circle_radius(0.15, 1.5) == pytest.approx(0.6703, abs=1e-4)
 
 
 def test_arx_plant_positive_powers():
-    g = dc.arx_plant([1, -0.4305, 0.04118], [26.85, -0.2633], 0.15)
+    g = plant_forms.arx_plant([1, -0.4305, 0.04118], [26.85, -0.2633], 0.15)
     np.testing.assert_allclose(g.num[0][0], [26.85, -0.2633])
     np.testing.assert_allclose(g.den[0][0], [1, -0.4305, 0.04118])
-    g2 = dc.arx_plant([1, -0.5], [1.0, 0.5, 0.25], 0.1)  # m > n: multiply by z^3
+    g2 = plant_forms.arx_plant([1, -0.5], [1.0, 0.5, 0.25], 0.1)  # m > n: multiply by z^3
     np.testing.assert_allclose(g2.num[0][0], [1.0, 0.5, 0.25])
     np.testing.assert_allclose(g2.den[0][0], [1, -0.5, 0, 0])
 
 
 def test_closed_loop_poles_match_feedback():
     k = [0.01, 0.0375, 0.08]
-    p = tu.closed_loop_poles(G7, [0.35, 0.85], k)
+    p = root_locus.closed_loop_poles(G7, [0.35, 0.85], k)
     for ki, row in zip(k, p):
-        ref = ct.poles(ct.feedback(dc.controller_tf(ki, [0.35, 0.85], H7) * G7, 1))
+        ref = ct.poles(ct.feedback(plant_forms.controller_tf(ki, [0.35, 0.85], H7) * G7, 1))
         np.testing.assert_allclose(np.sort_complex(row), np.sort_complex(ref), atol=1e-9)
 
 
@@ -133,19 +132,21 @@ SECOND_ORDER = ct.tf([10.0, 0.5], [1, -0.6, 0.08], 0.15)  # real poles 0.4, 0.2;
 @pytest.mark.parametrize(
     "plant,structure,spec",
     [
-        (FIRST_ORDER, "two_zeros", dc.Spec(0.707, 1.5, 25.0)),
-        (SECOND_ORDER, "two_zeros", dc.Spec(0.707, 1.5, 25.0)),
-        (G7, "two_zeros", dc.Spec(0.707, 1.5, 25.0)),
-        (G6, "one_zero", dc.Spec(0.707, 1.5)),  # near pole-zero pair 0.99973 / 0.9937
-        (G6, "two_zeros", dc.Spec(0.707, 1.5, 25.0)),
+        (FIRST_ORDER, "two_zeros", design_spec.Spec(0.707, 1.5, 25.0)),
+        (SECOND_ORDER, "two_zeros", design_spec.Spec(0.707, 1.5, 25.0)),
+        (G7, "two_zeros", design_spec.Spec(0.707, 1.5, 25.0)),
+        (G6, "one_zero", design_spec.Spec(0.707, 1.5)),  # near pole-zero pair 0.99973 / 0.9937
+        (G6, "two_zeros", design_spec.Spec(0.707, 1.5, 25.0)),
     ],
     ids=["first_order", "second_order", "ch7", "ch6_dipole_one_zero", "ch6_two_zeros"],
 )
 def test_tuned_design_meets_spec_independently(plant, structure, spec):
-    res = tu.tune(plant, structure, spec, n_zeros=60 if structure == "one_zero" else 24, n_gains=81)
+    res = tuning.tune(
+        plant, structure, spec, n_zeros=60 if structure == "one_zero" else 24, n_gains=81
+    )
     assert res.feasible, res.message
     d = res.best
-    assert d.meets_spec and len(d.zeros) == dc.STRUCTURES[structure]
+    assert d.meets_spec and len(d.zeros) == design_spec.STRUCTURES[structure]
     info = independent_check(plant, d.gain, d.zeros, spec)
     assert info["SettlingTime"] == pytest.approx(d.settling_s, abs=plant.dt / 2)
     assert abs(d.ramp_error) < 1e-2  # type-2 loop: ramp error vanishes
@@ -155,7 +156,7 @@ def test_tuned_design_meets_spec_independently(plant, structure, spec):
 def test_infeasible_spec_is_reported_with_closest_design():
     # relative degree 5: y(k) = 0 for k < 5, so no controller settles within 3 samples
     delayed = ct.tf([0.5], [1, -0.5, 0, 0, 0, 0], 0.1)
-    res = tu.tune(delayed, "one_zero", dc.Spec(0.707, 0.3), n_zeros=30, n_gains=61)
+    res = tuning.tune(delayed, "one_zero", design_spec.Spec(0.707, 0.3), n_zeros=30, n_gains=61)
     assert not res.feasible
     assert "no design of the structure one_zero meets the specification" in res.message
     assert res.best.meets_spec is False and res.best.violations
@@ -163,19 +164,19 @@ def test_infeasible_spec_is_reported_with_closest_design():
 
 
 def test_ch6_one_zero_cannot_meet_overshoot_bound():
-    res = tu.tune(G6, "one_zero", dc.Spec(0.707, 1.5, 25.0), n_zeros=60, n_gains=81)
+    res = tuning.tune(G6, "one_zero", design_spec.Spec(0.707, 1.5, 25.0), n_zeros=60, n_gains=81)
     assert not res.feasible
     assert any("overshoot" in v for v in res.best.violations)
 
 
 def test_tuner_is_deterministic():
-    a = tu.tune(FIRST_ORDER, "one_zero", dc.Spec(0.707, 1.5), n_zeros=30, n_gains=41)
-    b = tu.tune(FIRST_ORDER, "one_zero", dc.Spec(0.707, 1.5), n_zeros=30, n_gains=41)
+    a = tuning.tune(FIRST_ORDER, "one_zero", design_spec.Spec(0.707, 1.5), n_zeros=30, n_gains=41)
+    b = tuning.tune(FIRST_ORDER, "one_zero", design_spec.Spec(0.707, 1.5), n_zeros=30, n_gains=41)
     assert (a.best.gain, a.best.zeros) == (b.best.gain, b.best.zeros)
 
 
 def test_evaluate_guards_unstable_loop():
-    d = dc.evaluate(G6, 3.8, [0.7], dc.Spec())
+    d = design_spec.evaluate(G6, 3.8, [0.7], design_spec.Spec())
     assert not d.stable and math.isnan(d.settling_s) and math.isnan(d.overshoot_pct)
     assert d.violations == ("unstable",)
 
@@ -183,60 +184,66 @@ def test_evaluate_guards_unstable_loop():
 # --- bad input --------------------------------------------------------------------------
 def test_bad_inputs():
     with pytest.raises(ValueError, match="not proper"):
-        dc.discrete_plant([1, 0, 0], [1, 0.5], 0.1)
+        plant_forms.discrete_plant([1, 0, 0], [1, 0.5], 0.1)
     with pytest.raises(ValueError, match="not proper"):
-        tu.tune(ct.tf([1, 0, 0], [1, 0.5], 0.1), "one_zero", dc.Spec())
+        tuning.tune(ct.tf([1, 0, 0], [1, 0.5], 0.1), "one_zero", design_spec.Spec())
     with pytest.raises(ValueError, match="discrete-time"):
-        tu.tune(ct.tf([1], [1, 1]), "one_zero", dc.Spec())
+        tuning.tune(ct.tf([1], [1, 1]), "one_zero", design_spec.Spec())
     with pytest.raises(ValueError, match="discrete-time"):
-        dc.check_plant(ct.tf([1], [1, 1], True))
+        plant_forms.check_plant(ct.tf([1], [1, 1], True))
     with pytest.raises(ValueError, match="sample time"):
-        dc.discrete_plant([1], [1, -0.5], 0.0)
+        plant_forms.discrete_plant([1], [1, -0.5], 0.0)
     for z in (0.0, 1.0, 1.2, -0.1):
         with pytest.raises(ValueError, match="zeta_min"):
-            dc.Spec(z, 1.5)
+            design_spec.Spec(z, 1.5)
     with pytest.raises(ValueError, match="shorter than two samples"):
-        tu.tune(G7, "two_zeros", dc.Spec(0.707, 0.2))
+        tuning.tune(G7, "two_zeros", design_spec.Spec(0.707, 0.2))
     with pytest.raises(ValueError, match="structure"):
-        tu.tune(G7, "three_zeros", dc.Spec())
+        tuning.tune(G7, "three_zeros", design_spec.Spec())
     with pytest.raises(ValueError, match="spec"):
-        dc.spec_from_dict({"zeta": 0.7, "settling_s": 1.5})
+        design_spec.spec_from_dict({"zeta": 0.7, "settling_s": 1.5})
     with pytest.raises(ValueError, match="SISO"):
-        dc.check_plant(ct.tf([[[1], [1]]], [[[1, 0.5], [1, 0.5]]], 0.1))
+        plant_forms.check_plant(ct.tf([[[1], [1]]], [[[1, 0.5], [1, 0.5]]], 0.1))
     with pytest.raises(ValueError, match="zeros"):
-        dc.evaluate(G7, 0.01, [0.1, 0.2, 0.3])
+        design_spec.evaluate(G7, 0.01, [0.1, 0.2, 0.3])
 
 
 def test_arx_coefficients_roundtrip_and_biproper():
-    a, b = dc.arx_coefficients(G6)
+    a, b = plant_forms.arx_coefficients(G6)
     np.testing.assert_allclose(a, [1.0, -1.263, 0.2632])
     np.testing.assert_allclose(b, [1.9502, -1.9502 * 0.9937])
-    a2, b2 = dc.arx_coefficients(ct.tf([2.0], [1, -0.5, 0.1], 0.1))  # 2/(z² − 0.5z + 0.1): b1 = 0
+    a2, b2 = plant_forms.arx_coefficients(
+        ct.tf([2.0], [1, -0.5, 0.1], 0.1)
+    )  # 2/(z² − 0.5z + 0.1): b1 = 0
     assert a2 == [1.0, -0.5, 0.1] and b2 == [0.0, 2.0]
     with pytest.raises(ValueError, match="biproper"):
-        dc.arx_coefficients(ct.tf([1, 0.2], [1, -0.5], 0.1))
+        plant_forms.arx_coefficients(ct.tf([1, 0.2], [1, -0.5], 0.1))
 
 
 def test_gains_at_zeta_on_the_ch7_locus():
-    ks = tu.gains_at_zeta(G7, [0.35, 0.85], 0.707)
+    ks = root_locus.gains_at_zeta(G7, [0.35, 0.85], 0.707)
     assert ks == pytest.approx(
         [0.0124, 0.0330], abs=3e-4
     )  # where the locus of G7 crosses ζ = 0.707, read off ct.root_locus_map
     for k in ks:
-        d = dc.evaluate(G7, k, [0.35, 0.85])
+        d = design_spec.evaluate(G7, k, [0.35, 0.85])
         assert d.zeta_min == pytest.approx(0.707, abs=1e-4)
-    assert tu.gains_at_zeta(G6, [0.7], 0.707) == []  # SPEC: no gain with zc = 0.7 reaches 0.707
+    assert (
+        root_locus.gains_at_zeta(G6, [0.7], 0.707) == []
+    )  # SPEC: no gain with zc = 0.7 reaches 0.707
     with pytest.raises(ValueError, match="zeta"):
-        tu.gains_at_zeta(G7, [0.35, 0.85], 1.5)
+        root_locus.gains_at_zeta(G7, [0.35, 0.85], 1.5)
 
 
 def test_plant_from_dict():
-    g = dc.plant_from_dict({"num": [26.85, -0.2633], "den": [1, -0.4305, 0.04118], "h_s": 0.15})
+    g = plant_forms.plant_from_dict(
+        {"num": [26.85, -0.2633], "den": [1, -0.4305, 0.04118], "h_s": 0.15}
+    )
     assert g.dt == 0.15 and np.allclose(g.den[0][0], [1, -0.4305, 0.04118])
-    with pytest.raises(ValueError, match="plants\\['x'\\].*num, den, dt"):
-        dc.plant_from_dict({"num": [1], "den": [1, -0.5]}, name="plants['x']")
+    with pytest.raises(ValueError, match="plants\\['x'\\].*num, den, h_s"):
+        plant_forms.plant_from_dict({"num": [1], "den": [1, -0.5]}, name="plants['x']")
     with pytest.raises(ValueError, match="sample time"):
-        dc.plant_from_dict({"num": [1], "den": [1, -0.5], "h_s": -1}, name="plants['x']")
+        plant_forms.plant_from_dict({"num": [1], "den": [1, -0.5], "h_s": -1}, name="plants['x']")
 
 
 # --- tuned on a reduced model, checked on the full one ------------------------------------
@@ -250,7 +257,9 @@ def _with_pair(G, pole, zero):
 
 @pytest.fixture(scope="module")
 def reduced_design():
-    res = tu.tune(SECOND_ORDER, "two_zeros", dc.Spec(0.707, 1.5), n_zeros=24, n_gains=81)
+    res = tuning.tune(
+        SECOND_ORDER, "two_zeros", design_spec.Spec(0.707, 1.5), n_zeros=24, n_gains=81
+    )
     assert res.feasible, res.message
     return res.best
 
@@ -258,7 +267,7 @@ def reduced_design():
 def test_step_modes_rebuild_the_step_response():
     # y(k) = T(1) + sum c_i p_i^k for k >= 1 (partial fractions); T(1) = 1 for the type-2 loop
     gain, zeros = 0.0375, [0.35, 0.85]
-    p, c = dc.step_modes(G7, gain, zeros)
+    p, c = design_spec.step_modes(G7, gain, zeros)
     t = np.arange(60) * H7
     y = np.squeeze(
         ct.step_response(
@@ -268,7 +277,7 @@ def test_step_modes_rebuild_the_step_response():
     k = np.arange(1, 60)
     y_modes = 1.0 + np.real((c[None, :] * p[None, :] ** k[:, None]).sum(axis=1))
     np.testing.assert_allclose(y_modes, y[1:], atol=1e-9)
-    amp = dc.mode_amplitudes(p, c)
+    amp = design_spec.mode_amplitudes(p, c)
     cplx = np.abs(p.imag) > 1e-9
     np.testing.assert_allclose(amp[cplx], 2 * np.abs(c[cplx]))
     np.testing.assert_allclose(amp[~cplx], np.abs(c[~cplx]))
@@ -281,15 +290,15 @@ def test_exactly_cancelled_pair_has_no_mode(reduced_design):
         np.polymul(SECOND_ORDER.den[0][0], [1, -0.5]),
         0.15,
     )
-    p, c = dc.step_modes(G, d.gain, d.zeros)
+    p, c = design_spec.step_modes(G, d.gain, d.zeros)
     i = np.argmin(np.abs(p - 0.5))
     assert abs(p[i] - 0.5) < 1e-9 and abs(c[i]) < 1e-9
 
 
 def test_check_on_full_model_close_pair_changes_nothing(reduced_design):
-    d, spec = reduced_design, dc.Spec(0.707, 1.5)
+    d, spec = reduced_design, design_spec.Spec(0.707, 1.5)
     full = _with_pair(SECOND_ORDER, 0.6, 0.6002)
-    c = dc.check_on_full_model(full, d.gain, d.zeros, spec, tuned_on=SECOND_ORDER)
+    c = design_robustness.check_on_full_model(full, d.gain, d.zeros, spec, tuned_on=SECOND_ORDER)
     assert c["stable"] and c["meets_spec"] and c["violations"] == []
     poles = np.array([complex(*q) for q in c["poles"]])
     i = int(np.argmin(np.abs(poles - 0.6)))
@@ -302,8 +311,8 @@ def test_check_on_full_model_close_pair_changes_nothing(reduced_design):
 
 def test_check_on_full_model_slow_dipole_reduces_crossover_gain(reduced_design):
     # pole 0.994, zero 0.992, DC gain kept: at the crossover (ωh >> 0.008) |G/G'| = (1 - 0.994)/(1 - 0.992) = 0.75
-    d, spec = reduced_design, dc.Spec(0.707, 1.5)
-    c = dc.check_on_full_model(
+    d, spec = reduced_design, design_spec.Spec(0.707, 1.5)
+    c = design_robustness.check_on_full_model(
         _with_pair(SECOND_ORDER, 0.994, 0.992), d.gain, d.zeros, spec, tuned_on=SECOND_ORDER
     )
     assert c["gain_ratio_at_crossover"] == pytest.approx(0.75, rel=0.01)
@@ -316,11 +325,11 @@ def test_check_on_full_model_slow_dipole_reduces_crossover_gain(reduced_design):
 
 
 def test_check_on_full_model_flags_unstable_loop(reduced_design):
-    d, spec = reduced_design, dc.Spec(0.707, 1.5)
+    d, spec = reduced_design, design_spec.Spec(0.707, 1.5)
     delayed = ct.tf(
         SECOND_ORDER.num[0][0], np.polymul(SECOND_ORDER.den[0][0], [1, 0, 0, 0, 0, 0]), 0.15
     )  # + 5 samples
-    c = dc.check_on_full_model(delayed, d.gain, d.zeros, spec, tuned_on=SECOND_ORDER)
+    c = design_robustness.check_on_full_model(delayed, d.gain, d.zeros, spec, tuned_on=SECOND_ORDER)
     assert not c["stable"] and c["max_abs_pole"] > 1 and not c["meets_spec"]
     assert (
         c["violations"] == ["unstable"]
@@ -332,9 +341,13 @@ def test_check_on_full_model_flags_unstable_loop(reduced_design):
 def test_check_on_full_model_bad_input(reduced_design):
     d = reduced_design
     with pytest.raises(ValueError, match="negligible"):
-        dc.check_on_full_model(SECOND_ORDER, d.gain, d.zeros, dc.Spec(), negligible=0.0)
+        design_robustness.check_on_full_model(
+            SECOND_ORDER, d.gain, d.zeros, design_spec.Spec(), negligible=0.0
+        )
     with pytest.raises(ValueError, match="full model: expected a discrete-time"):
-        dc.check_on_full_model(ct.tf([1], [1, 1]), d.gain, d.zeros, dc.Spec())
+        design_robustness.check_on_full_model(
+            ct.tf([1], [1, 1]), d.gain, d.zeros, design_spec.Spec()
+        )
 
 
 def test_tune_also_on_full_model_meets_spec_on_both():
@@ -343,14 +356,16 @@ def test_tune_also_on_full_model_meets_spec_on_both():
     (scipy residues for the dominant poles, python-control damp/step_info)."""
     import scipy.signal as sig
 
-    spec = dc.Spec(0.707, 1.5)
+    spec = design_spec.Spec(0.707, 1.5)
     full = _with_pair(SECOND_ORDER, 0.994, 0.993)
-    alone = tu.tune(SECOND_ORDER, "two_zeros", spec)
+    alone = tuning.tune(SECOND_ORDER, "two_zeros", spec)
     assert (
         alone.feasible
-        and not dc.check_on_full_model(full, alone.best.gain, alone.best.zeros, spec)["meets_spec"]
+        and not design_robustness.check_on_full_model(
+            full, alone.best.gain, alone.best.zeros, spec
+        )["meets_spec"]
     )
-    res = tu.tune(SECOND_ORDER, "two_zeros", spec, also_on=full)
+    res = tuning.tune(SECOND_ORDER, "two_zeros", spec, also_on=full)
     assert res.feasible and res.full_check["meets_spec"], res.message
     d = res.best
     independent_check(SECOND_ORDER, d.gain, d.zeros, spec)  # on G'
@@ -369,8 +384,13 @@ def test_tune_also_on_full_model_meets_spec_on_both():
 
 def test_tune_also_on_reports_infeasible_on_both():
     full = _with_pair(SECOND_ORDER, 0.994, 0.992)
-    res = tu.tune(
-        SECOND_ORDER, "two_zeros", dc.Spec(0.707, 1.5), n_zeros=24, n_gains=81, also_on=full
+    res = tuning.tune(
+        SECOND_ORDER,
+        "two_zeros",
+        design_spec.Spec(0.707, 1.5),
+        n_zeros=24,
+        n_gains=81,
+        also_on=full,
     )
     assert not res.feasible and "on both the model and the full model" in res.message
     assert (
@@ -379,7 +399,9 @@ def test_tune_also_on_reports_infeasible_on_both():
         and not res.full_check["meets_spec"]
     )
     with pytest.raises(ValueError, match="sample time"):
-        tu.tune(SECOND_ORDER, "two_zeros", dc.Spec(), also_on=ct.tf([1.0], [1.0, -0.5], 0.05))
+        tuning.tune(
+            SECOND_ORDER, "two_zeros", design_spec.Spec(), also_on=ct.tf([1.0], [1.0, -0.5], 0.05)
+        )
 
 
 # --------------------------------------------------------------------------------------
@@ -477,12 +499,14 @@ def _old_case(case):
     if case == "ch7":
         return G7, {}
     if case == "soft":
-        return dc.arx_plant(SOFT_A, SOFT_B, 0.15), {}
+        return plant_forms.arx_plant(SOFT_A, SOFT_B, 0.15), {}
     if case == "soft_delay7":
-        return dc.arx_plant(SOFT_A, [0.0] * 6 + SOFT_B, 0.15), {}
+        return plant_forms.arx_plant(SOFT_A, [0.0] * 6 + SOFT_B, 0.15), {}
     if case == "realistic_nk22":
-        return dc.arx_plant(REAL_A, REAL_B, 0.05), {}
-    return dc.discrete_plant(*ML_RED, 0.05), {"also_on": dc.arx_plant(ML_A, ML_B, 0.05)}
+        return plant_forms.arx_plant(REAL_A, REAL_B, 0.05), {}
+    return plant_forms.discrete_plant(*ML_RED, 0.05), {
+        "also_on": plant_forms.arx_plant(ML_A, ML_B, 0.05)
+    }
 
 
 @pytest.mark.parametrize("case, structure, spec, feasible, gain, zeros", OLD_DESIGNS)
@@ -491,26 +515,26 @@ def test_search_returns_the_designs_of_the_previous_implementation(
 ):
     """Same gain (relative 1e-9) and zeros (1e-9): the batching changed the arithmetic's grouping only."""
     plant, kw = _old_case(case)
-    r = tu.tune(plant, structure, dc.Spec(*spec), **kw)
+    r = tuning.tune(plant, structure, design_spec.Spec(*spec), **kw)
     assert r.feasible == feasible
     assert r.best.gain == pytest.approx(gain, rel=1e-9)
     np.testing.assert_allclose(r.best.zeros, zeros, rtol=0, atol=1e-9)
 
 
 def test_rank_is_named_and_orders_stable_first():
-    spec = dc.Spec(0.707, 1.5, 25.0)
-    unstable = tu.rank_point(False, 0.9, 1.0, 0.0, 1.0, 1.2, spec)
-    short = tu.rank_point(True, 0.5, 1.0, 10.0, 1.0, 0.9, spec)
-    met = tu.rank_point(True, 0.8, 1.0, 10.0, 2.0, 0.9, spec)
-    met_better = tu.rank_point(True, 0.8, 1.2, 20.0, 1.0, 0.9, spec)
+    spec = design_spec.Spec(0.707, 1.5, 25.0)
+    unstable = design_spec.rank_point(False, 0.9, 1.0, 0.0, 1.0, 1.2, spec)
+    short = design_spec.rank_point(True, 0.5, 1.0, 10.0, 1.0, 0.9, spec)
+    met = design_spec.rank_point(True, 0.8, 1.0, 10.0, 2.0, 0.9, spec)
+    met_better = design_spec.rank_point(True, 0.8, 1.2, 20.0, 1.0, 0.9, spec)
     assert unstable.unstable == 1 and unstable.max_abs_pole_unstable == 1.2 and not unstable.meets
     assert short.zeta_shortfall == pytest.approx(0.207) and not short.meets
     assert met.meets and met.meets_both and met.settling_excess == 0.0
     assert sorted([unstable, short, met, met_better]) == [met_better, met, short, unstable]
-    assert not tu.rank_point(
+    assert not design_spec.rank_point(
         True, 0.8, 1.5, 10.0, 1.0, 0.9, spec
     ).meets  # ts == bound misses (strict <)
-    assert not tu.rank_point(True, 0.8, 1.0, 25.1, 1.0, 0.9, spec).meets
+    assert not design_spec.rank_point(True, 0.8, 1.0, 25.1, 1.0, 0.9, spec).meets
 
 
 def test_surely_unstable_never_flags_a_stable_polynomial():
@@ -527,14 +551,14 @@ def test_surely_unstable_never_flags_a_stable_polynomial():
             ]
         )
         pmax = np.array([np.abs(np.roots(c)).max() for c in char])
-        sure = tu.surely_unstable(char)
+        sure = root_locus.surely_unstable(char)
         assert not np.any(sure & (pmax < 1.0))
         assert sure[pmax > 1.01].mean() > 0.9  # and it does catch the clearly unstable ones
 
 
 def test_infeasible_result_is_the_closest_stable_design_with_a_verdict():
-    plant = dc.arx_plant(SOFT_A, [0.0] * 6 + SOFT_B, 0.15)
-    r, msgs = tu.tune_structures(plant, ["one_zero", "two_zeros"], dc.Spec(0.707, 1.5))
+    plant = plant_forms.arx_plant(SOFT_A, [0.0] * 6 + SOFT_B, 0.15)
+    r, msgs = tuning.tune_structures(plant, ["one_zero", "two_zeros"], design_spec.Spec(0.707, 1.5))
     assert not r.feasible and r.best.stable and len(msgs) == 2
     assert r.verdict.startswith("specification not met") and any(
         "settling" in v for v in r.violations
@@ -553,8 +577,8 @@ def test_infeasible_result_is_the_closest_stable_design_with_a_verdict():
 def test_margins_against_the_root_locus_and_a_frequency_sweep():
     """GM up = Kc_max / Kc from the stable gain interval; PM from |L(e^{jωh})| = 1 on a dense grid."""
     k, zs = 0.11369835497829857, [0.8975]
-    m = dc.margins(G6, k, zs)
-    ((_, k_max),) = tu.stable_gain_intervals(G6, zs)
+    m = design_robustness.margins(G6, k, zs)
+    ((_, k_max),) = root_locus.stable_gain_intervals(G6, zs)
     assert m["gain_margin_up"] == pytest.approx(k_max / k, rel=1e-3)
     w = np.linspace(0.05, np.pi / H6 * 0.999, 200001)
     z = np.exp(1j * w * H6)
@@ -570,7 +594,7 @@ def test_margins_against_the_root_locus_and_a_frequency_sweep():
 def test_arx_draws_shapes_delay_and_errors():
     rng = np.random.default_rng(0)
     cov = np.diag([1e-4, 1e-4, 1e-2, 1e-2])
-    A, B, src = dc.arx_draws(
+    A, B, src = design_robustness.arx_draws(
         [1, -0.6, 0.08], [0, 0, 10.0, 0.5], cov=cov, nk=3, n_draws=5000, rng=rng
     )
     assert src == "param_cov" and A.shape == (5000, 3) and B.shape == (5000, 4)
@@ -578,36 +602,43 @@ def test_arx_draws_shapes_delay_and_errors():
     assert B[:, 2].std() == pytest.approx(0.1, rel=0.05) and A[:, 1].mean() == pytest.approx(
         -0.6, abs=1e-3
     )
-    _, _, src = dc.arx_draws([1, -0.6, 0.08], [10.0, 0.5], std=[0.01] * 4, n_draws=3, rng=rng)
+    _, _, src = design_robustness.arx_draws(
+        [1, -0.6, 0.08], [10.0, 0.5], std=[0.01] * 4, n_draws=3, rng=rng
+    )
     assert src == "param_std"
     with pytest.raises(ValueError, match="shape"):
-        dc.arx_draws([1, -0.6, 0.08], [10.0, 0.5], cov=np.eye(3), rng=rng, name="models['x']")
+        design_robustness.arx_draws(
+            [1, -0.6, 0.08], [10.0, 0.5], cov=np.eye(3), rng=rng, name="models['x']"
+        )
     with pytest.raises(ValueError, match="positive semi-definite"):
-        dc.arx_draws([1, -0.6, 0.08], [10.0, 0.5], cov=-np.eye(4), rng=rng)
+        design_robustness.arx_draws([1, -0.6, 0.08], [10.0, 0.5], cov=-np.eye(4), rng=rng)
     with pytest.raises(ValueError, match="neither param_cov nor param_std"):
-        dc.arx_draws([1, -0.6, 0.08], [10.0, 0.5], rng=rng)
+        design_robustness.arx_draws([1, -0.6, 0.08], [10.0, 0.5], rng=rng)
 
 
 def test_robustness_fraction_falls_with_uncertainty():
     """Zero covariance: every draw is the nominal plant, so the fraction is the full-model check's
     verdict (1). Wider covariances: the fraction falls, and stays in [0, 1]."""
     A, B, h = [1.0, -0.6, 0.08], [10.0, 0.5], 0.15
-    plant = dc.arx_plant(A, B, h)
-    spec = dc.Spec(0.707, 1.5, 25.0)
-    r = tu.tune(plant, "two_zeros", spec)
+    plant = plant_forms.arx_plant(A, B, h)
+    spec = design_spec.Spec(0.707, 1.5, 25.0)
+    r = tuning.tune(plant, "two_zeros", spec)
     assert (
-        r.feasible and dc.check_on_full_model(plant, r.best.gain, r.best.zeros, spec)["meets_spec"]
+        r.feasible
+        and design_robustness.check_on_full_model(plant, r.best.gain, r.best.zeros, spec)[
+            "meets_spec"
+        ]
     )
     fractions = []
     for scale in (0.0, 1e-3, 1e-1):
-        draws = dc.arx_draws(
+        draws = design_robustness.arx_draws(
             A,
             B,
             cov=scale * np.diag([1e-2, 1e-2, 1.0, 1.0]),
             n_draws=300,
             rng=np.random.default_rng(1),
         )
-        rob = dc.robustness(*draws[:2], h, r.best.gain, r.best.zeros, spec)
+        rob = design_robustness.robustness(*draws[:2], h, r.best.gain, r.best.zeros, spec)
         assert 0.0 <= rob.fraction_meets_spec <= rob.fraction_stable <= 1.0
         fractions.append(rob.fraction_meets_spec)
     assert fractions[0] == 1.0 and fractions[2] < fractions[1] <= 1.0 and fractions[2] < 0.8
@@ -615,12 +646,12 @@ def test_robustness_fraction_falls_with_uncertainty():
 
 def test_tune_with_draws_applies_the_95_percent_rule():
     A, B, h = [1.0, -0.6, 0.08], [10.0, 0.5], 0.15
-    plant, spec = dc.arx_plant(A, B, h), dc.Spec(0.707, 1.5, 25.0)
-    draws = dc.arx_draws(
+    plant, spec = plant_forms.arx_plant(A, B, h), design_spec.Spec(0.707, 1.5, 25.0)
+    draws = design_robustness.arx_draws(
         A, B, cov=1e-4 * np.diag([1e-2, 1e-2, 1.0, 1.0]), n_draws=200, rng=np.random.default_rng(2)
     )
-    r = tu.tune(plant, "two_zeros", spec, draws=draws, robust_min=0.95)
+    r = tuning.tune(plant, "two_zeros", spec, draws=draws, robust_min=0.95)
     assert r.feasible and r.robustness is not None and r.robustness.fraction_meets_spec >= 0.95
     assert "95%" in r.message and r.robustness.source == "param_cov"
     with pytest.raises(ValueError, match="robust_min"):
-        tu.tune(plant, "two_zeros", spec, robust_min=1.5)
+        tuning.tune(plant, "two_zeros", spec, robust_min=1.5)

@@ -15,7 +15,7 @@ import pytest
 
 pytest.importorskip("mujoco")
 
-from kinesthetic.control import design_checks  # noqa: E402
+from kinesthetic.control import design_spec, plant_forms  # noqa: E402
 from kinesthetic.io import load_identification, load_runs  # noqa: E402
 from kinesthetic.paths import RAW_DIR  # noqa: E402
 from kinesthetic.sim.plants.mujoco_finger import MujocoFinger  # noqa: E402
@@ -55,8 +55,8 @@ def test_identification_contract():
 
 
 def test_design_meets_spec_and_matches_static_gain(design):
-    plant = design_checks.arx_plant(design["arx_A"], design["arx_B"], 0.05)
-    d = design_checks.evaluate(
+    plant = plant_forms.arx_plant(design["arx_A"], design["arx_B"], 0.05)
+    d = design_spec.evaluate(
         plant, design["gain"], design["zeros"], lab.SPEC
     )  # python-control re-check
     assert d.stable and d.zeta_min >= 0.707 and d.settling_s < 1.5

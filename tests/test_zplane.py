@@ -12,15 +12,14 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from kinesthetic.control import tuning as tu  # noqa: E402
-from kinesthetic.control import zplane  # noqa: E402
+from kinesthetic.control import design_spec, zplane  # noqa: E402
 
 G7 = ct.tf([26.85, -0.2633], [1.0, -0.4305, 0.04118], 0.15)
 
 
 def test_zeta_contour_has_constant_zeta():
     z = zplane.zeta_contour(0.707)[1:-1]
-    np.testing.assert_allclose(tu.pole_zetas(z, 0.15), 0.707, atol=1e-9)
+    np.testing.assert_allclose(design_spec.pole_zetas(z, 0.15), 0.707, atol=1e-9)
     assert zplane.zeta_contour(0.5)[0] == pytest.approx(1.0)
     with pytest.raises(ValueError, match="zeta"):
         zplane.zeta_contour(1.0)

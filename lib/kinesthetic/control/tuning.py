@@ -7,8 +7,10 @@ has no function that returns "the gain and zeros meeting ζ and ts", so the sear
 :func:`tune` is written here by hand: batched closed-loop poles over a zero grid × gain grid,
 step screens of the candidates by ``scipy.signal.lfilter``, a ranking (:class:`Rank`), a local
 refinement, and the re-check of the winners with python-control by
-:func:`kinesthetic.control.design_checks.evaluate`. The specification, the measures and the checks of a
-design are :mod:`kinesthetic.control.design_checks`.
+:func:`kinesthetic.control.design_spec.evaluate`. The plant forms are
+:mod:`kinesthetic.control.plant_forms`, the specification and a design's measures
+:mod:`kinesthetic.control.design_spec`, the root locus as arrays :mod:`kinesthetic.control.root_locus`,
+the checks beyond the spec :mod:`kinesthetic.control.design_robustness`.
 
 Dissertation: §6.4.1 (Eq. 6.14–6.15), §7.5.1 (Eq. 7.12–7.14).
 """
@@ -19,232 +21,33 @@ import heapq
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import NamedTuple
 
 import control as ct
 import numpy as np
 
-from kinesthetic.control.design_checks import (
+from kinesthetic.control.design_robustness import Robustness, check_on_full_model, robustness
+from kinesthetic.control.design_spec import (
     STRUCTURES,
     Design,
-    Robustness,
+    Rank,
     Spec,
     char_roots,
-    check_on_full_model,
-    check_plant,
     evaluate,
-    loop_polys,
     mode_amplitudes,
     oscillatory,
-    plant_polys,
     pole_zetas,
+    rank_point,
     record_samples,
-    robustness,
     step_screen,
     worst_zeta,
 )
-
-_SURELY_UNSTABLE = (
-    1e-6  # Schur–Cohn reflection coefficient margin beyond which a polynomial is unstable
-)
-
-
-# --------------------------------------------------------------------------------------
-# closed-loop poles along the root locus (batched numpy)
-# --------------------------------------------------------------------------------------
-def closed_loop_poles(
-    plant: ct.TransferFunction, zeros: Sequence[float], gains: Sequence[float] | np.ndarray
-) -> np.ndarray:
-    """Roots of D(z) + K·N(z) for each gain K (rows), by batched companion-matrix eigenvalues."""
-    n, d = loop_polys(plant, np.asarray(zeros, dtype=float))
-    k = np.atleast_1d(np.asarray(gains, dtype=float))
-    return char_roots(d[None, :] + k[:, None] * n[None, :])
-
-
-def gain_scan(
-    plant: ct.TransferFunction, zeros: Sequence[float], gains: Sequence[float] | np.ndarray
-) -> dict[str, np.ndarray]:
-    """Along the root locus of a fixed zero set: max |pole| and worst ζ for each gain.
-
-    Returns:
-        {gains, poles (n_gains × n), max_abs_pole, zeta_min}.
-
-    Dissertation: §6.4.1, §7.5.1 (root locus).
-    """
-    check_plant(plant)
-    k = np.atleast_1d(np.asarray(gains, dtype=float))
-    p = closed_loop_poles(plant, zeros, k)
-    return {
-        "gains": k,
-        "poles": p,
-        "max_abs_pole": np.abs(p).max(axis=1),
-        "zeta_min": worst_zeta(p, float(plant.dt)),
-    }
-
-
-def surely_unstable(char: np.ndarray) -> np.ndarray:
-    """True for the rows of ``char`` (polynomials, highest power first) that the Schur–Cohn
-    recursion finds unstable with a clear margin: some reflection coefficient |k_j| > 1 + 1e-6
-    while all earlier ones are < 1 − 1e-6. False means "stable or too close to tell": those
-    rows go to the eigenvalues. Written by hand (no library has a batched Schur–Cohn test)."""
-    a = np.asarray(char, dtype=float)
-    a = a / a[:, :1]
-    inside = np.ones(len(a), dtype=bool)
-    out = np.zeros(len(a), dtype=bool)
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        for _ in range(a.shape[1] - 1):
-            k = a[:, -1] / a[:, 0]
-            out |= inside & (np.abs(k) > 1.0 + _SURELY_UNSTABLE)
-            inside &= np.abs(k) < 1.0 - _SURELY_UNSTABLE
-            a = (a - k[:, None] * a[:, ::-1])[:, :-1]
-    return out
-
-
-def plant_sign(plant: ct.TransferFunction) -> int:
-    """The sign (+1/−1) of the plant's static gain G(1) (of the residue at z = 1 for a pole there).
-
-    A curvature reading that falls as the finger curls gives −1 (the contact sign,
-    :mod:`kinesthetic.io.contact_sign`). Raises ValueError for G(1) = 0 (no direction).
-    Dissertation: beyond the paper (§6.4.1, §7.5.1 assume G(1) > 0).
-    """
-    num, den = plant_polys(plant)
-    d1 = np.polyval(den, 1.0)
-    g = np.polyval(num, 1.0) / (d1 if abs(d1) > 1e-12 else np.polyval(np.polyder(den), 1.0))
-    if not (math.isfinite(g) and g != 0.0):
-        raise ValueError(f"plant: static gain G(1) = {g!r} gives no sign to design for")
-    return 1 if g > 0 else -1
-
-
-def default_gains(
-    plant: ct.TransferFunction, n: int = 241, decades: tuple[float, float] = (-5.0, 2.0)
-) -> np.ndarray:
-    """Log-spaced Kc scaled by the plant's high-frequency gain (leading numerator coefficient)."""
-    num, _ = plant_polys(plant)
-    return np.logspace(decades[0], decades[1], n) / abs(num[0])
-
-
-def stable_gain_intervals(
-    plant: ct.TransferFunction,
-    zeros: Sequence[float],
-    gains: np.ndarray | None = None,
-    tol: float = 1e-6,
-) -> list[tuple[float, float]]:
-    """Intervals of Kc > 0 for which the loop is stable, edges refined by bisection (rel. tol).
-
-    Dissertation: §6.4.1, §7.5.1 (root locus).
-    """
-    k = default_gains(plant, 2001) if gains is None else np.asarray(gains, dtype=float)
-    stab = gain_scan(plant, zeros, k)["max_abs_pole"] < 1.0
-
-    def edge(lo: float, hi: float, lo_stable: bool) -> float:
-        while hi / lo - 1.0 > tol:
-            mid = math.sqrt(lo * hi)
-            s = gain_scan(plant, zeros, [mid])["max_abs_pole"][0] < 1.0
-            lo, hi = (mid, hi) if s == lo_stable else (lo, mid)
-        return math.sqrt(lo * hi)
-
-    out, start = [], None
-    for i in range(len(k)):
-        if stab[i] and start is None:
-            start = k[0] if i == 0 else edge(k[i - 1], k[i], False)
-        if start is not None and (not stab[i] or i == len(k) - 1):
-            end = k[-1] if stab[i] else edge(k[i - 1], k[i], True)
-            out.append((float(start), float(end)))
-            start = None
-    return out
-
-
-def gains_at_zeta(
-    plant: ct.TransferFunction,
-    zeros: Sequence[float],
-    zeta: float,
-    gains: np.ndarray | None = None,
-    tol: float = 1e-6,
-) -> list[float]:
-    """Gains along the root locus of a fixed zero set where the worst ζ crosses ``zeta`` while
-    the loop is stable — what one reads off a root-locus designer at the ζ contour. Crossings
-    are bracketed on a log gain grid and refined by bisection (relative ``tol``).
-    Dissertation: §6.4.1, §7.5.1 (ζ = 0.707 on the root locus).
-    """
-    if not 0.0 < zeta < 1.0:
-        raise ValueError(f"zeta={zeta!r}: expected a damping ratio in (0, 1)")
-    k = default_gains(plant, 4001) if gains is None else np.asarray(gains, dtype=float)
-    sc = gain_scan(plant, zeros, k)
-    f = np.where(sc["max_abs_pole"] < 1.0, sc["zeta_min"] - zeta, np.nan)
-
-    def g(kk: float) -> float:
-        s1 = gain_scan(plant, zeros, [kk])
-        return float(s1["zeta_min"][0] - zeta) if s1["max_abs_pole"][0] < 1.0 else math.nan
-
-    out = []
-    for i in range(len(k) - 1):
-        if np.isfinite(f[i]) and np.isfinite(f[i + 1]) and (f[i] == 0 or f[i] * f[i + 1] < 0):
-            lo, hi, flo = k[i], k[i + 1], f[i]
-            while hi / lo - 1.0 > tol:
-                mid = math.sqrt(lo * hi)
-                fm = g(mid)
-                if not math.isfinite(fm):
-                    break
-                lo, hi, flo = (mid, hi, fm) if fm * flo > 0 else (lo, mid, flo)
-            out.append(float(math.sqrt(lo * hi)))
-    return out
+from kinesthetic.control.plant_forms import check_plant, loop_polys, plant_polys, plant_sign
+from kinesthetic.control.root_locus import default_gains, surely_unstable
 
 
 # --------------------------------------------------------------------------------------
 # the search
 # --------------------------------------------------------------------------------------
-class Rank(NamedTuple):
-    """How well a screened (zeros, Kc) point does, compared field by field in this order (smaller
-    is better): stable first; then the largest pole modulus of an unstable point; ζ shortfall;
-    relative settling-time excess; overshoot excess (%); shortfall on the full model
-    (:func:`_full_shortfall`, 0 without one); ∫|ramp error| dt; settling time."""
-
-    unstable: int
-    max_abs_pole_unstable: float
-    zeta_shortfall: float
-    settling_excess: float
-    overshoot_excess: float
-    full_shortfall: float
-    ramp_iae: float
-    settling_s: float
-
-    @property
-    def meets(self) -> bool:
-        """Stable and the spec met on the plant screened (ζ, ts, overshoot)."""
-        return (
-            self.unstable == 0
-            and self.zeta_shortfall == 0.0
-            and self.settling_excess == 0.0
-            and self.overshoot_excess == 0.0
-        )
-
-    @property
-    def meets_both(self) -> bool:
-        """:attr:`meets`, and met on the full model too when there is one."""
-        return self.meets and self.full_shortfall == 0.0
-
-
-def rank_point(
-    stable: bool,
-    zmin: float,
-    ts_s: float,
-    os_pct: float,
-    iae: float,
-    pmax: float,
-    spec: Spec,
-    full_short: float = 0.0,
-) -> Rank:
-    """The :class:`Rank` of one screened point (ts == bound counts as missed: the bound is strict)."""
-    if not stable:
-        return Rank(1, pmax, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    z_short = max(0.0, spec.zeta_min - zmin)
-    ts_ex = max(0.0, ts_s - spec.settling_s) / spec.settling_s if math.isfinite(ts_s) else math.inf
-    if ts_s >= spec.settling_s and ts_ex == 0.0:
-        ts_ex = 1e-9
-    os_ex = 0.0 if spec.overshoot_pct is None else max(0.0, os_pct - spec.overshoot_pct)
-    return Rank(0, 0.0, z_short, ts_ex, os_ex, full_short, iae, ts_s)
-
-
 @dataclass
 class TuningResult:
     """Outcome of :func:`tune`.
@@ -257,7 +60,7 @@ class TuningResult:
     "specification not met" with ``violations``. ``feasible_region`` lists (zeros, Kc_min,
     Kc_max, ts_best) for each screened zero set with at least one screened gain meeting the spec.
     ``full_check`` is :func:`check_on_full_model` of ``best`` when :func:`tune` was given
-    ``also_on``; ``robustness`` the :class:`~kinesthetic.control.design_checks.Robustness` of ``best``
+    ``also_on``; ``robustness`` the :class:`~kinesthetic.control.design_robustness.Robustness` of ``best``
     when it was given draws.
     """
 
@@ -459,7 +262,7 @@ def tune(
          meeting the spec only (the best point is always re-checked: it is the answer when none
          meets). The first that meets the spec (on both models with ``also_on``) is returned —
          with ``draws``, the first that also meets it on at least ``robust_min`` of the drawn
-         plants (:func:`kinesthetic.control.design_checks.robustness`), else the one meeting it on the
+         plants (:func:`kinesthetic.control.design_robustness.robustness`), else the one meeting it on the
          most draws. If none meets the spec, the best-ranked point is returned with
          ``feasible=False``, its violations and a message saying so: never an exception for an
          unattainable specification.
@@ -477,7 +280,7 @@ def tune(
         negligible: mode amplitude below which a full-model pole is not dominant (see
             :func:`check_on_full_model`).
         draws: optional (A draws, B draws[, source]) of the full ARX model, as
-            :func:`~kinesthetic.control.design_checks.arx_draws` returns them.
+            :func:`~kinesthetic.control.design_robustness.arx_draws` returns them.
         robust_min: fraction of the draws on which the chosen design should meet the spec.
     Returns:
         :class:`TuningResult`.
@@ -491,7 +294,7 @@ def tune(
     if structure not in STRUCTURES:
         raise ValueError(f"structure={structure!r}: expected one of {sorted(STRUCTURES)}")
     if not isinstance(spec, Spec):
-        raise ValueError(f"spec={spec!r}: expected a kinesthetic.control.design_checks.Spec")
+        raise ValueError(f"spec={spec!r}: expected a kinesthetic.control.design_spec.Spec")
     dt = float(plant.dt)
     if spec.settling_s < 2 * dt:
         raise ValueError(

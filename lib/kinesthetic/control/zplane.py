@@ -16,8 +16,9 @@ import control as ct
 import matplotlib.pyplot as plt
 import numpy as np
 
-from kinesthetic.control.design_checks import check_plant, controller_tf, settling_circle_radius
-from kinesthetic.control.tuning import default_gains
+from kinesthetic.control.design_spec import settling_circle_radius
+from kinesthetic.control.plant_forms import check_plant, controller_tf
+from kinesthetic.control.root_locus import default_gains
 
 
 def zeta_contour(zeta: float, n: int = 200) -> np.ndarray:

@@ -35,7 +35,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from kinesthetic.control import design_checks, tuning
+from kinesthetic.control import design_spec, plant_forms, tuning
 from kinesthetic.control.controllers import DiscreteController, SaveFreezeRestore, to_entry
 from kinesthetic.control.loop import run_loop
 from kinesthetic.ident import sysid
@@ -57,7 +57,7 @@ IDENT_EXPERIMENTS = {
     "multilink_vertical_down": ("vertical", "down"),
 }
 DESIGN_EXPERIMENT = "multilink_horizontal_down"
-SPEC = design_checks.Spec(zeta_min=0.707, settling_s=1.5)  # §6.4.1
+SPEC = design_spec.Spec(zeta_min=0.707, settling_s=1.5)  # §6.4.1
 P_LIMITS = (0.0, 2.0)
 SAVE_BELOW = 0.25  # §6.5: save the control while |e| < 0.25
 T_CONSTANT, T_RAMP = 1.0, 3.0  # §6.4.2 thresholds
@@ -121,7 +121,7 @@ def design_controller(ident: pd.DataFrame) -> dict:
     model = sysid.fit_arx(ye - y_mean, pe - p_mean, 2, dt=DT_S)
     sim = model.simulate(pv - p_mean, (yv - y_mean)[:2])
     fit = sysid.fit_percent(yv - y_mean, sim, skip=2)
-    plant = design_checks.arx_plant(model.A, model.B, DT_S)
+    plant = plant_forms.arx_plant(model.A, model.B, DT_S)
     tried = {}
     for structure in ("one_zero", "two_zeros"):
         res = tuning.tune(plant, structure, SPEC)
