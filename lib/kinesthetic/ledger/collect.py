@@ -2,9 +2,13 @@
 
 :func:`kinesthetic.ledger.report.show_ledger` stores each table in the notebook's output under
 :data:`kinesthetic.ledger.report.LEDGER_MIME`. :func:`collect` reads them back from ``.ipynb`` files
-(the committed notebooks, or a run command's executed ones) into one frame;
-:func:`markdown` writes ``LEDGER.md``: per chapter, the count of checks per status and kind of
-evidence, each printing error with its computation and each DIFFERS row with its reason.
+(the committed notebooks, or a run command's executed ones) into one frame and refuses one that
+breaks the ledger's rules (:func:`verify`: a printed number checked in two notebooks, a row reading
+back an input of its data as ``physics`` or ``calibrated``, a calibrated row "reproduced");
+:func:`markdown` writes ``LEDGER.md``: the distinct printed numbers per kind of evidence, then per
+chapter the count of checks per status and kind of evidence, each printing error with its
+computation, each DIFFERS row with its reason, the tolerances wider than half their value and the
+rows whose key is an input they do not read back, each with its reason.
 
 Used in: ``python -m kinesthetic ledger`` (``make ledger``, ``make reproduce``), the run
 command (``<out>/processed/ledger.csv``), tests/test_ledger.py.
@@ -63,12 +67,48 @@ def tables_of(path: str | Path) -> list[dict]:
     return found
 
 
-def collect(paths: Iterable[str | Path], run: str = "") -> pd.DataFrame:
-    """One row per check and per input of every ledger table in the notebooks ``paths``."""
+def verify(ledger: pd.DataFrame) -> None:
+    """Refuse a collected ledger that breaks the rules (ValueError naming every offending row).
+
+    Per table, :func:`kinesthetic.ledger.report.verify_rows` against the table's inputs and its
+    datasets' declared inputs; per run, a printed number (key, with its item) is checked in one
+    notebook only — another notebook that uses it cross-references that row instead.
+    """
+    bad = []
+    checks = ledger[ledger["part"] == "check"]
+    for (run, notebook, table), rows in ledger.groupby(["run", "notebook", "table"], sort=False):
+        inputs = set(rows.loc[rows["part"] == "input", "key"]) | set(
+            rows["dataset_inputs"].dropna().iloc[0] if rows["dataset_inputs"].notna().any() else []
+        )
+        part = rows[rows["part"] == "check"]
+        try:
+            report.verify_rows(part.to_dict(orient="records"), inputs)
+        except ValueError as exc:
+            bad.append(f"{notebook} · {table}: {exc}")
+    for (run, key), rows in checks.groupby(["run", "key"], sort=False):
+        if rows["notebook"].nunique() > 1:
+            bad.append(
+                f"{key!r} is checked in notebooks {sorted(rows['notebook'].unique())}"
+                f"{f' of run {run!r}' if run else ''}: one row, in one notebook; the others "
+                "cross-reference it"
+            )
+    if bad:
+        raise ValueError("the ledger breaks its rules:\n" + "\n".join(bad))
+
+
+def collect(paths: Iterable[str | Path], run: str = "", *, check: bool = True) -> pd.DataFrame:
+    """One row per check and per input of every ledger table in the notebooks ``paths``.
+
+    ``check``: refuse a ledger that breaks the rules (:func:`verify`)."""
     rows = []
     for path in paths:
         for table in tables_of(path):
-            base = {"run": run, "notebook": table["notebook"], "table": table["table"]}
+            base = {
+                "run": run,
+                "notebook": table["notebook"],
+                "table": table["table"],
+                "dataset_inputs": table.get("dataset_inputs", []),
+            }
             for row in table["checks"]:
                 rows.append({**base, "part": "check", "chapter": _chapter(row.get("key")), **row})
             for row in table["inputs"]:
@@ -84,7 +124,10 @@ def collect(paths: Iterable[str | Path], run: str = "") -> pd.DataFrame:
                         "status": report.STATUS_INPUT,
                     }
                 )
-    return pd.DataFrame(rows, columns=COLUMNS)
+    ledger = pd.DataFrame(rows, columns=[*COLUMNS, "dataset_inputs"])
+    if check:
+        verify(ledger)
+    return ledger.drop(columns="dataset_inputs")
 
 
 def _fmt(value) -> str:
@@ -93,15 +136,50 @@ def _fmt(value) -> str:
     return str(value)
 
 
+def _is_statement(value) -> bool:
+    return isinstance(value, str)
+
+
+def headline(ledger: pd.DataFrame) -> pd.DataFrame:
+    """Distinct printed numbers and statements checked, per kind of evidence, beside the rows.
+
+    A printed number is a key with its item (``ch6.valve_wheel_m[1]``); checked under two kinds of
+    evidence it counts under each, once in the total."""
+    checks = ledger[ledger["part"] == "check"]
+    out = []
+    for evidence, rows in [*checks.groupby("evidence", sort=True), ("total", checks)]:
+        statement = rows["dissertation"].map(_is_statement)
+        out.append(
+            {
+                "evidence": evidence,
+                "printed numbers": rows.loc[~statement, "key"].nunique(),
+                "printed statements": rows.loc[statement, "key"].nunique(),
+                "rows": len(rows),
+            }
+        )
+    return pd.DataFrame(out, columns=["evidence", "printed numbers", "printed statements", "rows"])
+
+
 def markdown(ledger: pd.DataFrame) -> str:
     """``LEDGER.md`` for a collected ledger (see the module docstring)."""
     lines = [INTRO]
     checks = ledger[ledger["part"] == "check"]
     inputs = ledger[ledger["part"] == "input"]
+    head = headline(ledger)
+    total = head.iloc[-1]
     lines.append(
-        f"{len(checks)} checks and {len(inputs)} inputs used as printed, in "
-        f"{ledger['notebook'].nunique()} notebooks.\n"
+        f"{int(total['printed numbers'])} distinct printed numbers and "
+        f"{int(total['printed statements'])} printed statements checked ({len(checks)} rows); "
+        f"{inputs['key'].nunique()} distinct printed values used as inputs ({len(inputs)} rows), in "
+        f"{ledger['notebook'].nunique()} notebooks. Per kind of evidence (a number checked under "
+        "two kinds counts under each, once in the total):\n"
     )
+    lines += [
+        "| evidence | printed numbers | printed statements | rows |",
+        "|---|---|---|---|",
+        *("| " + " | ".join(str(v) for v in r) + " |" for r in head.itertuples(index=False)),
+        "",
+    ]
     for chapter, title in [*CHAPTERS.items(), ("other", "Other")]:
         rows = checks[checks["chapter"] == chapter]
         n_inputs = int((inputs["chapter"] == chapter).sum())
@@ -134,6 +212,29 @@ def markdown(ledger: pd.DataFrame) -> str:
                     f"{_fmt(r['dissertation'])}, here {_fmt(r['reproduced'])} — {r['note']}"
                 )
             lines.append("")
+    for column, heading in [
+        (
+            "tolerance_wide",
+            "## Tolerances wider than half the printed value\n\nEach with the reason it cannot "
+            "be tighter (such a check can hardly fail):\n",
+        ),
+        (
+            "not_read_back",
+            "## Keys that are inputs of their data, not read back\n\nThe data behind these rows "
+            "were built with the printed value of the key; each row says why what it checks does not "
+            "depend on that input:\n",
+        ),
+    ]:
+        sel = checks[checks[column].map(report.text_of) != ""] if column in checks else checks[:0]
+        if sel.empty:
+            continue
+        lines.append(heading)
+        for _, r in sel.iterrows():
+            lines.append(
+                f"- {r['notebook']} · {r['key']} · {r['quantity']} ({r['evidence']}, "
+                f"{r['tolerance']}): {report.text_of(r[column])}"
+            )
+        lines.append("")
     return "\n".join(lines).rstrip() + "\n"
 
 

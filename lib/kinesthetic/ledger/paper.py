@@ -27,11 +27,15 @@ class Tolerance:
 
     ``why`` names the justification: the printed precision, a measurement resolution (one
     sample period), or a stated sampling effect. ``rel`` makes ``tol`` relative to |printed|.
+    ``wide``: a tolerance wider than half the printed value (it could hardly fail) must say here
+    why it cannot be tighter; :func:`kinesthetic.ledger.report.check` refuses it otherwise and
+    LEDGER.md lists it.
     """
 
     tol: float
     why: str
     rel: bool = False
+    wide: str = ""
 
 
 PAPER: dict[str, Published] = {
@@ -90,32 +94,15 @@ PAPER: dict[str, Published] = {
         [1.419, 0.3242, -0.1622, -0.5952, -0.443, -0.5036], "Eq. (6.11)", "z⁻¹ … z⁻⁶"
     ),
     "ch6.A": Published([1, -0.2956, -0.2534, -0.2808, -0.1212, -0.0847, 0.0371], "Eq. (6.11)"),
-    "ch6.poles": Published(
-        [
-            0.9994,
-            0.2634,
-            complex(0.0229, 0.6056),
-            complex(0.0229, -0.6056),
-            complex(-0.5065, 0.3567),
-            complex(-0.5065, -0.3567),
-        ],
-        "Fig. 6.4",
+    "ch6.pole_near_one": Published(
+        0.9994, "§6.3 (Fig. 6.4)", "the one pole of (6.11)–(6.12) the text prints"
     ),
-    "ch6.zeros": Published(
-        [
-            0.9937,
-            complex(0.0378, 0.745),
-            complex(0.0378, -0.745),
-            complex(-0.6489, 0.4698),
-            complex(-0.6489, -0.4698),
-        ],
-        "Fig. 6.4",
-    ),
-    "ch6.dcgain": Published(28.0, "Fig. 6.5"),
     "ch6.reduced_gain": Published(
         1.9502, "Eq. (6.13)", "G'(z) = 1.9502 (z − 0.9937)/(z² − 1.263z + 0.2632)"
     ),
-    "ch6.reduced_zero": Published(0.9937, "Eq. (6.13)"),
+    "ch6.reduced_zero": Published(
+        0.9937, "§6.3 (Fig. 6.4), Eq. (6.13)", "the zero of G near 1, kept by the reduction G'(z)"
+    ),
     "ch6.reduced_den": Published(
         [1, -1.263, 0.2632],
         "Eq. (6.13)",
@@ -213,6 +200,14 @@ def _add(
             raise ValueError(
                 f"kinesthetic.ledger.paper: tolerance for {key!r} needs tol >= 0 and a why"
             )
+        printed = PAPER[key].value
+        if isinstance(printed, (int, float)) and not isinstance(printed, bool) and not tol.wide:
+            limit = tol.tol * abs(printed) if tol.rel else tol.tol
+            if limit > 0.5 * abs(printed):
+                raise ValueError(
+                    f"kinesthetic.ledger.paper: the tolerance ±{limit:g} for {key!r} is wider than "
+                    f"half the printed {printed!r}: tighten it or give wide= its reason"
+                )
         TOLERANCES[key] = tol
 
 
@@ -326,7 +321,10 @@ _add(
         "ch5.impeded_s": Tolerance(0.2, _H5),
         "ch5.detected_s": Tolerance(0.2, _H5),
         "ch5.detection_delay_s": Tolerance(
-            0.2, "a difference of two sampled event times: one sample period h = 0.2 s"
+            0.2,
+            "a difference of two sampled event times: one sample period h = 0.2 s",
+            wide="the printed delay (0.18 s) is shorter than one sample period h = 0.2 s: a sampled "
+            "delay is a whole number of samples, so one sample is the finest resolution there is",
         ),
         "ch5.light_settle_s": Tolerance(0.2, _H5),
         "ch5.firm_settle_s": Tolerance(0.2, _H5),
@@ -334,29 +332,20 @@ _add(
 )
 
 # --- notebook 04 ------------------------------------------------------------------------------
-_PRINTED_ROOTS = {
-    f"ch6.{kind}_{part}": Published(
-        [getattr(complex(r), part) for r in PAPER[f"ch6.{kind}"].value],
-        "Fig. 6.4",
-        f"{'real' if part == 'real' else 'imaginary'} parts of ch6.{kind}",
-    )
-    for kind in ("poles", "zeros")
-    for part in ("real", "imag")
-}
 _SE_3 = "3 standard errors ({}) of the LS estimate on the 2000-sample PRBS record"
-_ROOTS = "printed to 4 decimals (Fig. 6.4); roots of (6.11)–(6.12) recomputed"
+_ROOT = "printed to 4 decimals; a root of (6.11)–(6.12) recomputed"
 _add(
     published={
-        **_PRINTED_ROOTS,
         "ch6.reduced_den_z0": Published(
             PAPER["ch6.reduced_den"].value[2],
             "Eq. (6.13)",
             "z⁰ coefficient of the denominator of G'(z), printed to 4 decimals",
         ),
-        "ch6.reduced_dcgain": Published(
-            PAPER["ch6.dcgain"].value,
+        "ch6.reduced_keeps_dcgain": Published(
+            "G'(z) is obtained from G(z) by removing one or more pole-zero pairs, while keeping the "
+            "DC gain unchanged, i.e., G'(1) = G(1)",
             "§6.3, Eq. (6.13)",
-            "G'(z) keeps the DC gain: G'(1) = G(1) ≈ 28",
+            "G(1) of (6.11)–(6.12) is not printed (≈ 28, computed); checked on (6.13) as printed",
         ),
         "ch6.one_removal_loses_phase": Published(
             "when pole–zero pairs are removed sequentially, only in one case G'(z) does not follow "
@@ -385,22 +374,23 @@ _add(
         ),
     },
     tolerances={
-        "ch6.poles_real": Tolerance(5e-5, _ROOTS),
-        "ch6.poles_imag": Tolerance(5e-5, _ROOTS),
-        "ch6.zeros_real": Tolerance(5e-5, _ROOTS),
-        "ch6.zeros_imag": Tolerance(5e-5, _ROOTS),
-        "ch6.dcgain": Tolerance(0.5, "printed as a whole number (28)"),
+        "ch6.pole_near_one": Tolerance(5e-5, _ROOT),
         "ch6.reduced_gain": Tolerance(5e-5, "printed to 4 decimals (1.9502)"),
-        "ch6.reduced_zero": Tolerance(5e-5, "printed to 4 decimals (0.9937)"),
+        "ch6.reduced_zero": Tolerance(5e-5, "printed to 4 decimals (0.9937): " + _ROOT),
         "ch6.reduced_den": Tolerance(5e-4, "the z¹ coefficient is printed to 3 decimals (−1.263)"),
         "ch6.reduced_den_z0": Tolerance(5e-5, "printed to 4 decimals (0.2632)"),
-        "ch6.reduced_dcgain": Tolerance(0.5, "printed as a whole number (28)"),
         "ch6.arx_order": Tolerance(0, "an order is an integer"),
         "ch7.arx_order": Tolerance(0, "an order is an integer"),
         "ch7.a1": Tolerance(0.01, _SE_3.format(0.0033)),
         "ch7.a2": Tolerance(0.004, _SE_3.format(0.0013)),
         "ch7.b1": Tolerance(0.01, _SE_3.format(0.0033)),
-        "ch7.b2": Tolerance(0.27, _SE_3.format(0.088)),
+        "ch7.b2": Tolerance(
+            0.27,
+            _SE_3.format(0.088),
+            wide="b2 = −0.2633 is 1 % of b1 = 26.85: the PRBS record excites it little, one standard "
+            "error (0.088) is a third of its value, so 3 s.e. span zero — a recovery that tells its "
+            "order of magnitude, not its value; a tighter bound would fail on the record's noise",
+        ),
     },
 )
 

@@ -41,6 +41,12 @@ EVIDENCE = {
     "calibrated": "an unpublished model parameter was chosen so that this comes out",
     "physics": "reproduced from simulated physics that was not tuned to it",
 }
+#: evidence kinds a row may carry when its key is also an input of the data behind it: a printed
+#: value the simulation was built from can only be read back (``recovered``), or recomputed from
+#: printed inputs (``computed``, which uses no simulated data)
+EVIDENCE_FOR_AN_INPUT = ("recovered", "computed")
+#: a tolerance wider than this share of |printed| needs an explicit reason (``Tolerance.wide``)
+WIDE_TOLERANCE = 0.5
 CLAIM_HOLDS = "holds"
 CLAIM_FAILS = "does not hold"
 #: the MIME type under which show_ledger stores its tables in a notebook's outputs
@@ -214,6 +220,7 @@ def check(
     item: int | None = None,
     printing_error: bool = False,
     note: str = "",
+    not_read_back: str = "",
 ) -> dict:
     """One check row: ``reproduced`` against the printed ``paper.value(key)`` (``[item]``).
 
@@ -222,11 +229,27 @@ def check(
     ``printing_error=True``: the printed value is wrong and ``reproduced`` is the computation
     that shows it (``note`` gives that computation in one line); the row is "printing error
     shown" only when the two differ beyond the tolerance, DIFFERS when nothing was computed.
+
+    Rules (each refuses a row that would overstate its evidence):
+
+    - evidence ``calibrated`` never gives status "reproduced" (it gives "calibrated to it");
+    - a tolerance wider than :data:`WIDE_TOLERANCE` of |printed| needs ``Tolerance.wide``, its
+      reason, which the row carries (``tolerance_wide``) and LEDGER.md lists;
+    - ``not_read_back``: when ``key`` is also an input of the data (the notebook's inputs table or a
+      dataset's declared inputs, see :func:`show_ledger`), a ``physics`` or ``calibrated`` row is
+      refused unless this says why the checked quantity does not depend on that input.
     """
     _require_evidence(evidence, key)
     if printing_error and evidence == "calibrated":
         raise ValueError(f"check({key!r}): a calibrated value cannot show a printing error")
     tol = _paper.tolerance(key)
+    printed = _printed(key, item)
+    limit = tol.tol * abs(float(printed)) if tol.rel else tol.tol
+    if limit > WIDE_TOLERANCE * abs(float(printed)) and not tol.wide:
+        raise ValueError(
+            f"check({key!r}): the tolerance ±{limit:g} is wider than {WIDE_TOLERANCE:.0%} of the "
+            f"printed {printed!r}; give paper.Tolerance(wide=...) the reason it cannot be tighter"
+        )
     kind = (
         "printing_error"
         if printing_error
@@ -234,7 +257,7 @@ def check(
     )
     row = compare(
         quantity,
-        _printed(key, item),
+        printed,
         reproduced,
         tol.tol,
         rel=tol.rel,
@@ -243,30 +266,121 @@ def check(
         note=note,
     )
     name = key if item is None else f"{key}[{item}]"
-    return {**row, "key": name, "evidence": evidence, "tolerance_why": tol.why}
+    return _verified(
+        {
+            **row,
+            "key": name,
+            "evidence": evidence,
+            "tolerance_why": tol.why,
+            "tolerance_wide": tol.wide if limit > WIDE_TOLERANCE * abs(float(printed)) else "",
+            "not_read_back": not_read_back,
+        }
+    )
 
 
-def claim(quantity: str, key: str, holds: bool, *, evidence: str, note: str) -> dict:
+def claim(
+    quantity: str,
+    key: str,
+    holds: bool,
+    *,
+    evidence: str,
+    note: str,
+    printing_error: bool = False,
+    not_read_back: str = "",
+) -> dict:
     """One check row for a qualitative claim of the text (``paper.value(key)`` is the statement).
 
     ``holds`` must be computed from data; ``note`` says how (what was measured, against what).
-    A claim that does not hold DIFFERS, with ``note`` as its reason.
+    A claim that does not hold DIFFERS, with ``note`` as its reason. Evidence ``calibrated``: a claim
+    that holds is "calibrated to it", never "reproduced". ``printing_error=True``: the statement
+    fails on the printed numbers because of how they were printed (rounding, a sign); the row is
+    "printing error shown" when it fails, "NO DISCREPANCY" when it holds (``note`` gives the
+    computation). ``not_read_back`` as in :func:`check`.
     """
     _require_evidence(evidence, key)
     if not note:
         raise ValueError(f"claim({key!r}): the note must say what was measured")
-    return {
-        "quantity": quantity,
-        "source": _paper.PAPER[key].source,
-        "dissertation": _paper.value(key),
-        "reproduced": CLAIM_HOLDS if bool(holds) else CLAIM_FAILS,
-        "tolerance": "—",
-        "status": STATUS_OK if bool(holds) else STATUS_DIFFERS,
-        "note": note,
-        "key": key,
-        "evidence": evidence,
-        "tolerance_why": "a statement: it holds or it does not",
-    }
+    if printing_error and evidence == "calibrated":
+        raise ValueError(f"claim({key!r}): a calibrated statement cannot show a printing error")
+    if printing_error:
+        status = STATUS_NO_ERROR if bool(holds) else STATUS_PRINTING_ERROR
+    elif not bool(holds):
+        status = STATUS_DIFFERS
+    else:
+        status = STATUS_CALIBRATED if evidence == "calibrated" else STATUS_OK
+    return _verified(
+        {
+            "quantity": quantity,
+            "source": _paper.PAPER[key].source,
+            "dissertation": _paper.value(key),
+            "reproduced": CLAIM_HOLDS if bool(holds) else CLAIM_FAILS,
+            "tolerance": "—",
+            "status": status,
+            "note": note,
+            "key": key,
+            "evidence": evidence,
+            "tolerance_why": "a statement: it holds or it does not",
+            "tolerance_wide": "",
+            "not_read_back": not_read_back,
+        }
+    )
+
+
+def base_key(key: str) -> str:
+    """The paper key of a row's key ("ch6.valve_wheel_m[1]" → "ch6.valve_wheel_m")."""
+    return str(key).split("[", 1)[0]
+
+
+def text_of(value: Any) -> str:
+    """A row's text field, "" for a missing one (None, NaN from a frame)."""
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return ""
+    return str(value).strip()
+
+
+def _verified(row: Mapping) -> dict:
+    """``row`` if it passes the rules that do not need the inputs; ValueError naming it otherwise."""
+    if row.get("evidence") == "calibrated" and row.get("status") == STATUS_OK:
+        raise ValueError(
+            f"{row.get('key')!r} ({row.get('quantity')!r}): evidence 'calibrated' cannot be status "
+            f"{STATUS_OK!r} — an unpublished parameter was chosen so that it comes out"
+        )
+    return dict(row)
+
+
+def verify_rows(rows: Iterable[Mapping], inputs: Iterable[str] = ()) -> None:
+    """Refuse rows that break the ledger's rules (ValueError naming each row).
+
+    ``inputs``: the paper keys the data behind the rows were built from. A row of evidence
+    ``physics`` or ``calibrated`` whose key is among them would be reading its input back: it must be
+    ``recovered`` (or ``computed``), or say in ``not_read_back`` why it does not depend on it.
+    Also: ``calibrated`` rows are never "reproduced"; a row's quantity is not given twice for a key.
+    """
+    inputs = set(inputs)
+    bad, seen = [], set()
+    for row in rows:
+        key, evidence = row.get("key"), row.get("evidence")
+        if key is None:
+            continue
+        try:
+            _verified(row)
+        except ValueError as exc:
+            bad.append(str(exc))
+        if (
+            base_key(key) in inputs
+            and evidence not in EVIDENCE_FOR_AN_INPUT
+            and not text_of(row.get("not_read_back"))
+        ):
+            bad.append(
+                f"{key!r} ({row.get('quantity')!r}): the data behind it were built from the printed "
+                f"{base_key(key)!r} (an input), so evidence {evidence!r} reads it back — make it "
+                "'recovered', or give not_read_back the reason it does not depend on that input"
+            )
+        if (key, row.get("quantity")) in seen:
+            bad.append(f"{key!r}: the row {row.get('quantity')!r} is given twice")
+        seen.add((key, row.get("quantity")))
+    if bad:
+        raise ValueError("ledger rules broken:\n- " + "\n- ".join(bad))
 
 
 CHECK_COLUMNS = [
@@ -279,7 +393,7 @@ CHECK_COLUMNS = [
     "evidence",
     "note",
 ]
-LEDGER_COLUMNS = [*CHECK_COLUMNS, "key", "tolerance_why"]
+LEDGER_COLUMNS = [*CHECK_COLUMNS, "key", "tolerance_why", "tolerance_wide", "not_read_back"]
 
 
 def closing_table(rows: Iterable[Mapping]) -> pd.DataFrame:
@@ -308,10 +422,21 @@ class Ledger:
     """
 
     def __init__(
-        self, notebook: str, title: str, checks: pd.DataFrame, inputs: pd.DataFrame | None
+        self,
+        notebook: str,
+        title: str,
+        checks: pd.DataFrame,
+        inputs: pd.DataFrame | None,
+        datasets: Iterable[str | os.PathLike] = (),
     ):
         self.notebook, self.title, self.checks = notebook, title, checks
         self.inputs = inputs if inputs is not None else inputs_table([])
+        self.datasets = [Path(str(d)).name for d in datasets if d]
+        self.dataset_inputs = sorted({k for d in datasets if d for k in dataset_inputs(d)})
+        verify_rows(
+            self.checks.to_dict(orient="records"),
+            set(self.inputs["key"]) | set(self.dataset_inputs),
+        )
 
     def _payload(self) -> dict:
         return to_jsonable(
@@ -320,6 +445,8 @@ class Ledger:
                 "table": self.title,
                 "checks": self.checks.to_dict(orient="records"),
                 "inputs": self.inputs.to_dict(orient="records"),
+                "datasets": self.datasets,
+                "dataset_inputs": self.dataset_inputs,
             }
         )
 
@@ -337,12 +464,28 @@ class Ledger:
         return {"text/plain": text, "text/html": html, LEDGER_MIME: self._payload()}
 
 
+def dataset_inputs(raw_dir: str | os.PathLike) -> tuple[str, ...]:
+    """The paper keys a shipped dataset was simulated from, as its virtual-lab generator declares
+    them (``PAPER_INPUTS``); () for a folder that is not a virtual-lab dataset (a recorded finger)."""
+    from kinesthetic.sim.virtual_lab import declared_inputs
+
+    return declared_inputs(Path(str(raw_dir)).name)
+
+
 def show_ledger(
-    notebook: str, title: str, checks: pd.DataFrame, inputs: pd.DataFrame | None = None
+    notebook: str,
+    title: str,
+    checks: pd.DataFrame,
+    inputs: pd.DataFrame | None = None,
+    datasets: Iterable[str | os.PathLike] = (),
 ) -> Ledger:
     """Display ``checks`` (from :func:`closing_table`) and ``inputs`` (from :func:`inputs_table`)
-    as the notebook's ledger entry named ``title``; make it the last expression of the cell."""
-    return Ledger(notebook, title, checks, inputs)
+    as the notebook's ledger entry named ``title``; make it the last expression of the cell.
+
+    ``datasets``: the data folders the checks were computed from; their declared inputs
+    (:func:`dataset_inputs`) and ``inputs`` are the printed values the rows may not read back as
+    ``physics`` or ``calibrated`` (:func:`verify_rows` raises)."""
+    return Ledger(notebook, title, checks, inputs, datasets)
 
 
 def all_reproduced(table: pd.DataFrame) -> bool:

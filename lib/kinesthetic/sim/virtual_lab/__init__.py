@@ -30,6 +30,106 @@ DATASETS: dict[str, str] = {
 }
 
 
+_CH7_LOOP = ("ch7.A", "ch7.B", "ch7.h_s", "ch7.Kc", "ch7.zc1", "ch7.zc2")
+_CH5_BOX = ("ch5.box_side_m", "ch5.base_height_m", "ch5.tip_height_m", "ch5.tip_to_edge_m")
+#: dataset name → the printed values (paper keys) its generator builds the data from: a check of one
+#: of these keys on that dataset can only read it back (kinesthetic.ledger.report.verify_rows makes
+#: such a row ``recovered``). tests/test_ledger.py checks that every ``paper.value("…")`` of a
+#: generator module is listed here.
+PAPER_INPUTS: dict[str, tuple[str, ...]] = {
+    "ch4_harvard_ssa": ("ch4.curv_free", "ch4.force_blocked", "ch4.curv_blocked", "ch4.p_max_kpa"),
+    "ch5_fingers": ("ch5.curv_free", "ch5.curv_blocked_tube", "ch5.p_max_kpa", "ch5.p_step_kpa"),
+    "ch7_soft_finger": ("ch7.A", "ch7.B", "ch7.h_s", "ch7.prbs_bias_kpa", "ch7.prbs_amplitude_kpa"),
+    "ch6_multilink": tuple(
+        f"ch6.{k}"
+        for k in (
+            "h_s",
+            "prbs_bias",
+            "prbs_amplitude",
+            "zeta",
+            "settling_s",
+            "free_motion_runs",
+            "threshold_constant",
+            "threshold_ramp",
+            "firm_yaw_deg",
+            "firm_height_above_box_m",
+            "firm_box_m",
+            "firm_period_s",
+            "firm_hold_s",
+            "box_heights_m",
+            "box_gaps_m",
+            "drag_speed_mps",
+            "drag_refs_mm",
+            "drag_threshold_mm",
+            "antiwindup_save_below",
+            "debounce_samples",
+            "tap_box_m",
+            "tap_approach_mps",
+            "tap_lateral_mps",
+            "tap_periods_s",
+            "tap_thresholds_mm",
+            "raster_step_m",
+            "map_box_footprint_m",
+            "valve_wheel_m",
+        )
+    ),
+    "ch5_closed_loop": (
+        "ch5.h_s",
+        "ch5.Kc",
+        "ch5.zc",
+        "ch5.curv_free",
+        "ch5.curv_blocked_tube",
+        "ch5.p_max_kpa",
+        "ch5.sine_period_s",
+        "ch5.threshold_kohm",
+        *_CH5_BOX,
+    ),
+    "ch7_free_motion": (
+        *_CH7_LOOP,
+        "ch7.threshold_constant_kohm",
+        "ch7.threshold_periodic_kohm",
+        "ch7.reference_period_s",
+        "ch7.arm_speed_mps",
+        "ch7.free_motion_runs",
+    ),
+    "ch6_free_errors": ("ch6.h_s", "ch6.threshold_constant", "ch6.threshold_ramp"),
+    "ch7_contact": (
+        *_CH7_LOOP,
+        "ch7.threshold_constant_kohm",
+        "ch7.threshold_periodic_kohm",
+        "ch7.box_heights_mm",
+        "ch7.box_gaps_mm",
+        "ch7.map_box_footprint_m",
+        "ch7.arm_speed_mps",
+        "ch7.edge_pressure_kpa",
+        "ch7.edge_threshold_kohm",
+        "ch7.debounce_samples",
+        "ch6.antiwindup_save_below",
+        *_CH5_BOX,
+    ),
+    "ch7_maps": (
+        *_CH7_LOOP,
+        "ch7.threshold_constant_kohm",
+        "ch7.map_step_m",
+        "ch7.arm_speed_mps",
+        "ch7.edge_pressure_kpa",
+        "ch7.edge_threshold_kohm",
+        "ch7.debounce_samples",
+        "ch7.box_heights_mm",
+        "ch7.box_gaps_mm",
+        "ch7.map_box_footprint_m",
+        "ch6.antiwindup_save_below",
+    ),
+    "ch7_orientations": (*_CH7_LOOP, "ch7.reference_period_s"),
+    "realistic_finger": (),  # not a reproduction: no printed value
+}
+
+
+def declared_inputs(name: str) -> tuple[str, ...]:
+    """The paper keys dataset ``name`` was simulated from; () for a name the lab does not make."""
+    return PAPER_INPUTS.get(name, ())
+
+
 def generate(name: str, out_dir: str | Path | None = None) -> list[Path]:
     """Generate dataset ``name`` into ``out_dir`` (default ``data/raw/<name>``)."""
     if name not in DATASETS:
