@@ -58,7 +58,10 @@ def test_collect_and_markdown_count_statuses_and_give_reasons(tmp_path, monkeypa
     assert list(table["part"]) == ["check"] * 3 + ["input"] * 2
     assert set(table["chapter"]) == {"ch6"}
     text = ledger.markdown(table)
-    assert "3 checks and 2 inputs used as printed, in 1 notebooks." in text
+    # one printed number, three rows: the headline counts the number once
+    assert "1 distinct printed numbers and 0 printed statements checked (3 rows)" in text
+    assert "2 distinct printed values used as inputs (2 rows), in 1 notebooks" in text
+    assert "| total | 1 | 0 | 3 |" in text
     assert (
         "| printing error shown | 1 | 0 | 0 | 1 |" in text
     )  # columns: computed, physics, recovered

@@ -76,7 +76,7 @@ def verify(ledger: pd.DataFrame) -> None:
     """
     bad = []
     checks = ledger[ledger["part"] == "check"]
-    for (run, notebook, table), rows in ledger.groupby(["run", "notebook", "table"], sort=False):
+    for (_run, notebook, table), rows in ledger.groupby(["run", "notebook", "table"], sort=False):
         inputs = set(rows.loc[rows["part"] == "input", "key"]) | set(
             rows["dataset_inputs"].dropna().iloc[0] if rows["dataset_inputs"].notna().any() else []
         )

@@ -465,11 +465,21 @@ class Ledger:
 
 
 def dataset_inputs(raw_dir: str | os.PathLike) -> tuple[str, ...]:
-    """The paper keys a shipped dataset was simulated from, as its virtual-lab generator declares
-    them (``PAPER_INPUTS``); () for a folder that is not a virtual-lab dataset (a recorded finger)."""
-    from kinesthetic.sim.virtual_lab import declared_inputs
-
-    return declared_inputs(Path(str(raw_dir)).name)
+    """The paper keys a dataset was simulated from, as its ``setup.json`` declares them
+    (``extra.paper_inputs``, written by the virtual lab's generator); () when it declares none
+    (a recorded finger, or a folder without setup.json)."""
+    path = resolve(raw_dir) / "setup.json"
+    if not path.is_file():
+        return ()
+    declared = json.loads(path.read_text(encoding="utf-8")).get("extra", {}).get("paper_inputs", [])
+    if not isinstance(declared, list) or not all(isinstance(k, str) for k in declared):
+        raise ValueError(
+            f"{path}: extra.paper_inputs must be a list of paper keys, got {declared!r}"
+        )
+    unknown = [k for k in declared if k not in _paper.PAPER]
+    if unknown:
+        raise ValueError(f"{path}: extra.paper_inputs names unknown paper keys {unknown}")
+    return tuple(declared)
 
 
 def show_ledger(

@@ -32,10 +32,13 @@ DATASETS: dict[str, str] = {
 
 _CH7_LOOP = ("ch7.A", "ch7.B", "ch7.h_s", "ch7.Kc", "ch7.zc1", "ch7.zc2")
 _CH5_BOX = ("ch5.box_side_m", "ch5.base_height_m", "ch5.tip_height_m", "ch5.tip_to_edge_m")
-#: dataset name → the printed values (paper keys) its generator builds the data from: a check of one
-#: of these keys on that dataset can only read it back (kinesthetic.ledger.report.verify_rows makes
-#: such a row ``recovered``). tests/test_ledger.py checks that every ``paper.value("…")`` of a
-#: generator module is listed here.
+#: dataset name → the printed values (paper keys) its generator builds the data from. Each generator
+#: writes its list into its ``setup.json`` as ``extra.paper_inputs``, where the ledger reads it
+#: (kinesthetic.ledger.report.dataset_inputs): a check of one of these keys on that dataset can only
+#: read it back, so kinesthetic.ledger.report.verify_rows refuses it as ``physics`` or ``calibrated``.
+#: tests/test_ledger_rules.py checks that every ``paper.value("…")`` of a generator is listed here.
+#: The two datasets without a setup.json (ch5_fingers, ch7_soft_finger) are covered by the inputs
+#: tables of the notebooks that read them (01, 04).
 PAPER_INPUTS: dict[str, tuple[str, ...]] = {
     "ch4_harvard_ssa": ("ch4.curv_free", "ch4.force_blocked", "ch4.curv_blocked", "ch4.p_max_kpa"),
     "ch5_fingers": ("ch5.curv_free", "ch5.curv_blocked_tube", "ch5.p_max_kpa", "ch5.p_step_kpa"),
@@ -125,9 +128,9 @@ PAPER_INPUTS: dict[str, tuple[str, ...]] = {
 }
 
 
-def declared_inputs(name: str) -> tuple[str, ...]:
-    """The paper keys dataset ``name`` was simulated from; () for a name the lab does not make."""
-    return PAPER_INPUTS.get(name, ())
+def paper_inputs(name: str) -> list[str]:
+    """The paper keys dataset ``name`` is simulated from (for its setup.json ``extra``)."""
+    return list(PAPER_INPUTS[name])
 
 
 def generate(name: str, out_dir: str | Path | None = None) -> list[Path]:

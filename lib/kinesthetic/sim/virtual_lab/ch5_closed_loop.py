@@ -41,7 +41,7 @@ from kinesthetic.sensing.published_ch5 import (
     controller,
 )
 from kinesthetic.sim.plants.static_map import StaticMapFinger
-from kinesthetic.sim.virtual_lab import write_setup
+from kinesthetic.sim.virtual_lab import paper_inputs, write_setup
 from kinesthetic.touch.detection import ThresholdDetector
 from kinesthetic.touch.loop import run_loop
 from kinesthetic.touch.references import Sinusoid, TouchSwitched, Triangle
@@ -287,6 +287,7 @@ def setup_data() -> dict:
             },
         },
         "extra": {
+            "paper_inputs": paper_inputs("ch5_closed_loop"),
             "kc_unit": "PSI/kOhm",
             "psi_kpa": PSI_KPA,
             "finger_geometry": {

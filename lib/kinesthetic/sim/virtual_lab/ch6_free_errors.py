@@ -24,7 +24,7 @@ import pandas as pd
 from kinesthetic.ledger import report
 from kinesthetic.paths import RAW_DIR
 from kinesthetic.sim.virtual_lab import ch6_multilink as lab6
-from kinesthetic.sim.virtual_lab import write_setup
+from kinesthetic.sim.virtual_lab import paper_inputs, write_setup
 
 SEED = 61
 REPEATS = 5  # 5 × 20 = 100 free runs (≈ 12 s of generation)
@@ -106,13 +106,14 @@ def setup_data(design: dict) -> dict:
             },
         },
         "extra": {
+            "paper_inputs": paper_inputs("ch6_free_errors"),
             "plant": {
                 "num": list(design["arx_B"]),
                 "den": list(design["arx_A"]),
                 "h_s": design["dt_s"],
                 "description": f"identified ARX(2,2) of ch6_multilink/controller.json ({design['experiment']}, "
                 "mean-removed records), mm per unit p",
-            }
+            },
         },
     }
 

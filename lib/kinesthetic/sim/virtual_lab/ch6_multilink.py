@@ -44,7 +44,7 @@ from kinesthetic.ident import sysid
 from kinesthetic.ledger import report
 from kinesthetic.sim.plants.mujoco_finger import PHYSICS_NAMES, MujocoFinger
 from kinesthetic.sim.scenes import get_scene, scene_to_dict
-from kinesthetic.sim.virtual_lab import motion, write_setup
+from kinesthetic.sim.virtual_lab import motion, paper_inputs, write_setup
 from kinesthetic.touch.detection import EdgeDetector, ThresholdDetector
 from kinesthetic.touch.loop import run_loop
 from kinesthetic.touch.mapping import raster_passes
@@ -613,7 +613,12 @@ def setup_data(design: dict) -> dict:
             "tap_thresholds_by_period_s": {str(k): v for k, v in T_TAP.items()},
         },
         "scenes": {name: {"frame": "world", **scene_to_dict(get_scene(name))} for name in scenes},
-        "extra": {"save_below": SAVE_BELOW, "pass_step_m": PASS_STEP, "drag_speed_mps": DRAG_SPEED},
+        "extra": {
+            "paper_inputs": paper_inputs("ch6_multilink"),
+            "save_below": SAVE_BELOW,
+            "pass_step_m": PASS_STEP,
+            "drag_speed_mps": DRAG_SPEED,
+        },
     }
 
 

@@ -32,7 +32,7 @@ from kinesthetic.sim.plants.arx import CH7_A, CH7_B, CH7_DT_S, ArxFinger
 from kinesthetic.sim.plants.arx_contact import ArxContactFinger
 from kinesthetic.sim.plants.static_map import FingerGeometry, contact_level_for_box
 from kinesthetic.sim.scenes import BasePose, Scene, get_scene, scene_to_dict
-from kinesthetic.sim.virtual_lab import motion, write_runs, write_setup
+from kinesthetic.sim.virtual_lab import motion, paper_inputs, write_runs, write_setup
 from kinesthetic.touch.detection import EdgeDetector, ThresholdDetector
 from kinesthetic.touch.loop import run_loop
 from kinesthetic.touch.references import Constant, LeadIn, TouchSwitched, Triangle
@@ -341,6 +341,7 @@ def setup_data() -> dict:
             for name in ("free", "touch_box", *EDGE_SCENES)
         },
         "extra": {
+            "paper_inputs": paper_inputs("ch7_contact"),
             "light_lambda_per_s": LIGHT_LAMBDA,
             "dc_gain_kohm_per_kpa": DC_GAIN,
             "full_bend_kohm": FULL_SCALE,

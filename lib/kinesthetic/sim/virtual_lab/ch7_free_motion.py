@@ -45,7 +45,7 @@ import pandas as pd
 from kinesthetic.control.controllers import DiscreteController, to_entry
 from kinesthetic.ledger import report
 from kinesthetic.sim.plants.arx import CH7_A, CH7_B, CH7_DT_S, ArxFinger
-from kinesthetic.sim.virtual_lab import motion, write_setup
+from kinesthetic.sim.virtual_lab import motion, paper_inputs, write_setup
 from kinesthetic.touch.loop import run_loop
 from kinesthetic.touch.references import Constant, LeadIn, Triangle
 
@@ -324,6 +324,7 @@ def setup_data() -> dict:
             },
         },
         "extra": {
+            "paper_inputs": paper_inputs("ch7_free_motion"),
             "plant": {
                 "num": list(CH7_B),
                 "den": list(CH7_A),

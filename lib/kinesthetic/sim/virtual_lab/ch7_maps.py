@@ -28,7 +28,7 @@ from kinesthetic.sim import scenes
 from kinesthetic.sim.plants.arx import CH7_DT_S
 from kinesthetic.sim.scenes import Scene, get_scene, scene_to_dict
 from kinesthetic.sim.virtual_lab import ch7_contact as c7
-from kinesthetic.sim.virtual_lab import write_runs, write_setup
+from kinesthetic.sim.virtual_lab import paper_inputs, write_runs, write_setup
 from kinesthetic.touch.loop import run_loop
 from kinesthetic.touch.mapping import raster_passes
 from kinesthetic.touch.references import Constant, LeadIn
@@ -161,6 +161,7 @@ def setup_data() -> dict:
         },
         "scenes": {name: {"frame": "world", **scene_to_dict(get_scene(name))} for name in SCENES},
         "extra": {
+            "paper_inputs": paper_inputs("ch7_maps"),
             "pass_step_m": PASS_STEP_M,
             "sweep_speed_mps": c7.SWEEP_SPEED,
             "sweep_start_s": c7.SWEEP_T0_S,

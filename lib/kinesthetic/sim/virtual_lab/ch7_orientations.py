@@ -31,7 +31,7 @@ import pandas as pd
 from kinesthetic.control.controllers import to_entry
 from kinesthetic.sim.plants.arx import CH7_A, CH7_B, CH7_DT_S, ArxFinger
 from kinesthetic.sim.plants.static_map import ORIENTATION_SHIFT_KPA
-from kinesthetic.sim.virtual_lab import write_runs, write_setup
+from kinesthetic.sim.virtual_lab import paper_inputs, write_runs, write_setup
 from kinesthetic.sim.virtual_lab.ch7_free_motion import (
     CONTROLLER_LABEL,
     NOISE_STD,
@@ -161,7 +161,10 @@ def setup_data() -> dict:
             kind: {"low": LOW, "high": HIGH, "period_s": PERIOD_S, "lead_in_s": LEAD_S}
             for kind in KINDS
         },
-        "extra": {"gravity_kpa": {o: ORIENTATION_SHIFT_KPA[o] for o in ORIENTATIONS}},
+        "extra": {
+            "paper_inputs": paper_inputs("ch7_orientations"),
+            "gravity_kpa": {o: ORIENTATION_SHIFT_KPA[o] for o in ORIENTATIONS},
+        },
     }
 
 

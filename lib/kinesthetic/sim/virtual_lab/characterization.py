@@ -36,7 +36,7 @@ import pandas as pd
 from kinesthetic.io.oscillator import frequency_hz_from_kohm
 from kinesthetic.ledger import paper
 from kinesthetic.sensing.static import Fit
-from kinesthetic.sim.virtual_lab import write_setup
+from kinesthetic.sim.virtual_lab import paper_inputs, write_setup
 
 TIMER_HZ = 16e6  #: Arduino Nano timer clock (Hz)
 PERIODS_COUNTED = 16  #: oscillations per frequency measurement
@@ -72,6 +72,7 @@ CH4 = dict(
         "description": "Harvard SSA static characterization simulated from Eq. (4.1)-(4.3) (Ch. 4)",
         "units": {"y": "kOhm", "p": "kPa"},
         "actuator": {"p_min": 0.0, "p_max": 165.0},
+        "extra": {"paper_inputs": paper_inputs("ch4_harvard_ssa")},
     },
 )
 
