@@ -8,17 +8,24 @@ Polynomial coefficients are highest power first; pressures in kPa, resistances i
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 
 @dataclass(frozen=True)
 class Published:
-    """A number (or list of numbers, or a statement) as printed in the dissertation."""
+    """A number (or list of numbers, or a statement) as printed in the dissertation.
+
+    ``source`` names where it stands (equation, table, section or a figure's printed annotation);
+    ``quote`` is the text there, as printed (LaTeX included, whitespace aside), filled from
+    :data:`QUOTES`; tests/test_paper_citations.py checks that it occurs in the dissertation's text.
+    A value the text does not print (a root of (6.11) read off a plot, a DC gain) is no entry here:
+    the notebooks compute it as an input."""
 
     value: Any
     source: str
     note: str = ""
+    quote: str = ""
 
 
 @dataclass(frozen=True)
@@ -605,6 +612,341 @@ _add(
         "other.cusum_arl1_h4_shift1": Tolerance(0.005, "printed to 2 decimals"),
     },
 )
+
+
+# --- where each number stands: the text as printed -----------------------------------------------
+#: key → the dissertation's text that prints the value (a statement's key: the sentence it paraphrases).
+#: Derived entries quote what they are derived from: ch5.detection_delay_s (1.72 − 1.54 s);
+#: ch6.prbs_amplitude quotes §3.3's example ±1, which §6.3 uses with p_bias = 1. Keys "other.…" cite
+#: their textbook.
+QUOTES: dict[str, str] = {
+    "ch4.curv_free": r"\Delta R_{\rm cf}(p) = 0.0064p^2 + 0.93p + 1.1 \tag{4.1}",
+    "ch4.force_blocked": r"\Delta R_{\rm to}(p) = 0.4619 e^{0.03763p} \tag{4.2}",
+    "ch4.curv_blocked": r"\Delta R_{\rm co}(p) = 0.0055 p^2 + 0.019 p + 5.5 \tag{4.3}",
+    "ch4.p_max_kpa": "b) Free SSA at 165 kPa",
+    "ch4.curv_free_dmin": (
+        r"0.93 \le \frac{\partial (\Delta R_{\rm cf}(p))}{\partial p} \le 3.042 \tag{4.8}"
+    ),
+    "ch4.curv_free_dmax": (
+        r"since for $p \in [0, 160]$ (kPa), expression (4.1) results in $$0.93 \le \frac{\partial "
+        r"(\Delta R_{\rm cf}(p))}{\partial p} \le 3.042 \tag{4.8}"
+    ),
+    "ch4.force_dmin": (
+        r"in which based on (4.2), we have $0.01738 \le \frac{\partial (\Delta R_{\rm "
+        r"to}(p))}{\partial p} \le 8.6410.$"
+    ),
+    "ch4.force_dmax": (
+        r"we have $0.01738 \le \frac{\partial (\Delta R_{\rm to}(p))}{\partial p} \le 8.6410.$"
+    ),
+    "ch4.Kc": "We ultimately decided to use $z_c = 2$, $K_c = 50$",
+    "ch4.zc": "We ultimately decided to use $z_c = 2$",
+    "ch4.Kt": "we played with K_t and z_t to obtain $K_t = 50$ and $z_t = 5$",
+    "ch4.zt": "to obtain $K_t = 50$ and $z_t = 5$",
+    "ch4.triangle_period_s": "The period of the reference is 5 seconds",
+    "ch4.threshold_kohm": (
+        r"The threshold $T = 5k\Omega$ (see expression (4.10)) is determined as a value that is "
+        r"higher than"
+    ),
+    "ch4.contact_start_s": (
+        "At the time t = 2 seconds, the disturbance begins to be introduced, simulating contact "
+        "with the object"
+    ),
+    "ch4.switch_time_s": "the error passes the threshold around the time t = 3.95seconds",
+    "ch5.curv_free": (
+        r"\Delta R_{\rm cf}(p) = 4.964 \cdot 10^{-5} p^4 - 0.002687 p^3$$ "
+        r"$$+0.05297p^2+0.7648p+0.1988$$ , (5.2)"
+    ),
+    "ch5.curv_blocked_tube": (
+        r"\Delta R_{\rm co}(p) = 2.27 \cdot 10^{-5} p^4 - 0.001145 p^3 + 0.02184 p^2 - 0.4481 p + "
+        r"0.2213, \quad (5.4)"
+    ),
+    "ch5.curv_free_dmin": (
+        r"\frac{\partial(\Delta R_{\rm cf}(p))}{\partial p} \in [0.1988, 10.7293]. \tag{5.3}"
+    ),
+    "ch5.curv_free_dmax": r"\in [0.1988, 10.7293]. \tag{5.3}",
+    "ch5.p_max_kpa": "was increased in increments of 0.7 kPa (0.1 PSI) to 50 kPa (7.25 PSI)",
+    "ch5.p_step_kpa": "was increased in increments of 0.7 kPa (0.1 PSI)",
+    "ch5.osc_R1_ohm": r"$R_1 = 680 \ \Omega$",
+    "ch5.osc_R2_ohm": r"$R_2 = 9.9 \ k\Omega$",
+    "ch5.osc_C_F": r"$C = 10 \ nF$",
+    "ch5.h_s": "where h = 0.2s is the sample time",
+    "ch5.Kc": "we selected $K_c = 0.07$ and $z_c = 0.955$",
+    "ch5.zc": "$z_c = 0.955$",
+    "ch5.threshold_kohm": r"the threshold (pink) at $T = 33k\Omega$",
+    "ch5.sine_period_s": "the sinusoidal reference signal with a period of 4*s*",
+    "ch5.box_side_m": r"The box had the dimensions of $0.03m \times 0.03m \times 0.03m$",
+    "ch5.base_height_m": "mounted 0.057m above the top of the surface",
+    "ch5.tip_height_m": "The height between the tip of the finger and the surface was 0.0358m",
+    "ch5.tip_to_edge_m": (
+        "the horizontal distance between the tip of the finger and the front edge of the box was "
+        "0.0174m"
+    ),
+    "ch5.impeded_s": r"The motion is impeded at $t \approx 1.54s$",
+    "ch5.detected_s": "the touch is detected at t = 1.72s",
+    "ch5.light_settle_s": "the finger maintains the light touch on the object (t > 4.65s)",
+    "ch5.firm_settle_s": "the finger maintains the firmer touch on the object (t > 4.23s)",
+    "ch6.h_s": "The model sample time is $t_{k+1} - t_k = 0.05$ seconds",
+    "ch6.prbs_bias": r"p(t_k) = p_{bias} + u_b(t_k), \ p_{bias} = 1",
+    "ch6.prbs_amplitude": r"p_b(0) = \{-1, 1\}",
+    "ch6.arx_order": "From this, we obtain the 6th order model with parameters resulting in",
+    "ch6.B": (
+        "B(z) = 1.419z^{-1} + 0.3242z^{-2} - 0.1622z^{-3} - 0.5952z^{-4}$$ $$-0.443z^{-5} - "
+        "0.5036z^{-6} \\quad (6.11)"
+    ),
+    "ch6.A": (
+        "A(z) = 1 - 0.2956z^{-1} - 0.2534z^{-2} - 0.2808z^{-3}$$ $$- 0.1212z^{-4} - 0.0847z^{-5} "
+        "+ 0.0371z^{-6}, \\quad (6.12)"
+    ),
+    "ch6.pole_near_one": (
+        "the pole at 0.9994+j0 and the zero at 0.9937+j0 are almost on the top of each other"
+    ),
+    "ch6.reduced_gain": r"G'(z) = 1.9502 \frac{z - 0.9937}{z^2 - 1.263z + 0.2632}.$$ (6.13)",
+    "ch6.reduced_zero": "the zero at 0.9937+j0",
+    "ch6.reduced_den": r"\frac{z - 0.9937}{z^2 - 1.263z + 0.2632}",
+    "ch6.Kc": "From these, we tune $K_c = 3.8$ and $z_c = 0.7$",
+    "ch6.zc": "we tune $K_c = 3.8$ and $z_c = 0.7$",
+    "ch6.zeta": (
+        r"we use criteria of the damping ratio of $\zeta = 0.707$ and the settling time $t_s < "
+        r"1.5sec$"
+    ),
+    "ch6.settling_s": "the settling time $t_s < 1.5sec$ on the root locus diagram",
+    "ch6.free_motion_runs": "we performed a total of 20 experiments",
+    "ch6.threshold_constant": "For a constant curvature reference, we chose a threshold T = 1.",
+    "ch6.threshold_ramp": (
+        "For a ramp reference, we chose a threshold of T = 3 to be slightly larger than the max "
+        "error seen at $|e_{max}| = 2.5$"
+    ),
+    "ch6.max_free_error_ramp": "slightly larger than the max error seen at $|e_{max}| = 2.5$",
+    "ch6.firm_impeded_s": r"(b) The motion is impeded at $t \approx 0.7s$",
+    "ch6.firm_hold_s": "the finger maintains a firm touch on the object (t > 1.8s)",
+    "ch6.box_heights_m": "three boxes of varying heights of 0.045m, 0.035m, and 0.025m",
+    "ch6.box_gaps_m": (
+        "The largest and middle boxes were separated by 0.115m and the middle and smallest boxes "
+        "were separated by 0.105m"
+    ),
+    "ch6.drag_speed_mps": (
+        "the finger sweeps the y-direction of the workspace at a speed of roughly 0.02m/s"
+    ),
+    "ch6.drag_refs_mm": "three different curvature reference values, 23mm, 24mm, and 25mm",
+    "ch6.drag_threshold_mm": "In these experiments, we use the threshold, T = 1mm",
+    "ch6.antiwindup_save_below": "when the error was small, e(k) < 0.25",
+    "ch6.debounce_samples": "we checked for four consecutive samples of the edge signal",
+    "ch6.raster_step_m": (
+        "the finger moved across the x-direction in increments of 0.005m, which is half the width "
+        "of the finger"
+    ),
+    "ch6.map_box_footprint_m": "where all the boxes have a width of 0.1m and length of 0.075m",
+    "ch6.valve_wheel_m": "The wheel in the scene is 0.208mx 0.209m x 0.019m",
+    "ch6.firm_yaw_deg": "the finger base is rotated 60° from the x-axis of the world frame",
+    "ch6.firm_height_above_box_m": "held 0.05m above the top of the box",
+    "ch6.firm_box_m": r"The box has the dimensions of $0.10m \times 0.10m \times 0.080m$",
+    "ch6.firm_period_s": (
+        "a reference that causes the finger to do a full flexion and extension in roughly 2 "
+        "seconds is sufficient"
+    ),
+    "ch6.tap_box_m": "a scene with one box that was 0.1mx0.1mx0.03mand weighed 2.5kg",
+    "ch6.tap_approach_mps": "moved in the -y-direction toward the object at a speed of 0.002m/s",
+    "ch6.tap_lateral_mps": (
+        "moved in the x-direction laterally along its surface at a speed of roughly 0.003m/s"
+    ),
+    "ch6.tap_periods_s": (
+        "The first used a periodic signal of two seconds with a threshold of T = 3mm. The second "
+        "one used a slower periodic signal of four seconds"
+    ),
+    "ch6.tap_thresholds_mm": (
+        "a periodic signal of two seconds with a threshold of T = 3mm. The second one used a "
+        "slower periodic signal of four seconds and a threshold of T = 2mm"
+    ),
+    "ch6.tap_detection_ratio": (
+        "the four-second period has half of the detections of the two-second signal"
+    ),
+    "ch7.h_s": "The model sample time is $t_{k+1} - t_k = 0.15$ seconds",
+    "ch7.prbs_bias_kpa": r"The bias $p_{bias} = 27.5 \ (kPa)$",
+    "ch7.prbs_amplitude_kpa": r"p(t_k) = p_{bias} + p_b(t_k), \ p_b(t_k) = 19 \ (kPa)$$ (7.6)",
+    "ch7.arx_order": "we chose to identify a second order model using the linear",
+    "ch7.A": "A(z) = 1 - 0.4305z^{-1} + 0.04118z^{-2}, (7.10)",
+    "ch7.B": "B(z) = 26.85z^{-1} - 0.2633z^{-2}, (7.11)",
+    "ch7.Kc": "From these, we tune $K_c = 0.25$, $z_{c1} = 0.35$ and $z_{c2} = 0.85$",
+    "ch7.zc1": "$z_{c1} = 0.35$",
+    "ch7.zc2": "$z_{c2} = 0.85$",
+    "ch7.zeta": (
+        r"we utilized the root locus diagram in Matlab and designed for criteria of the damping "
+        r"ratio of $\zeta = 0.707$"
+    ),
+    "ch7.free_motion_runs": (
+        "experiments were performed using both a constant curvature as well as a six second "
+        "periodic signal while the arm was in motion for a 3D workspace"
+    ),
+    "ch7.threshold_constant_kohm": "For a constant curvature reference, we chose a threshold T = 4",
+    "ch7.max_free_error_constant_kohm": "slightly larger than the max errors of 2.7 and 20.4",
+    "ch7.threshold_periodic_kohm": "for a ramp reference, we chose a threshold of T = 22",
+    "ch7.max_free_error_periodic_kohm": (
+        "the max errors of 2.7 and 20.4 seen in the error distributions"
+    ),
+    "ch7.reference_period_s": "a six second periodic signal while the arm was in motion",
+    "ch7.arm_speed_mps": (
+        "All motion with respect to the Stretch RE1 robot was executed at a speed of 0.01m/s"
+    ),
+    "ch7.touch_impeded_s": r"begins to become impeded by the block at roughly $t \approx 3.5s$",
+    "ch7.touch_detected_s": "(C) The touch shown in (A) is detected at t = 4.65s",
+    "ch7.box_heights_mm": (
+        "three rectangular boxes are used of varying heights of 40.9*mm*, 49.3*mm* and 55.4*mm*"
+    ),
+    "ch7.box_gaps_mm": (
+        "the same boxes are used, and separated 60*mm* apart. In the third experiment (see "
+        "Figures 7.9C,F,I), the same boxes are separated by 90*mm*"
+    ),
+    "ch7.edge_threshold_kohm": "For a constant curvature reference, we chose a threshold T = 4",
+    "ch7.map_step_m": "drives forward in the x-direction by half the width of the finger, 0.008m",
+    "ch7.map_box_footprint_m": "where all the boxes have a width of 0.095m and length of 0.03m",
+    "ch7.touch_detected_firm_s": "(D) The touch shown in (B) is detected at t = 4.66s",
+    "ch7.edge_pressure_kpa": "based on an inflation value of roughly 38 kPa (5.5 PSI)",
+    "ch7.debounce_samples": "we checked for four consecutive samples of the edge signal",
+    "ch4.static_models_fit": "and fit the data to obtain an approximate analytical relation as",
+    "ch5.static_models_fit": "Each sensor data was fit using a 4th order polynomial.",
+    "ch5.relations_positive_slope": (
+        "All of the relations were fitted with the 4th order polynomials and the positive "
+        "derivative of ΔR with respect to p"
+    ),
+    "ch4.threshold_above_free_errors": (
+        "is determined as a value that is higher than any value of the curvature reference "
+        "tracking error plotted in Fig. 4.8"
+    ),
+    "ch5.zero_z": r"D_c(z) = K_c \frac{z + z_c}{(z - 1)^2}$$ (5.7)",
+    "ch5.detection_delay_s": (
+        r"The motion is impeded at $t \approx 1.54s$, the touch is detected at t = 1.72s"
+    ),
+    "ch5.threshold_slightly_above_free": (
+        "The threshold is chosen to be a value slightly higher than any error value seen while "
+        "the finger is in free displacement (shown in Fig. 7B)"
+    ),
+    "ch5.error_settles_between_corners": (
+        "The tracking error settled around zero between direction changes"
+    ),
+    "ch5.sinusoid_error_evenly_spread": (
+        "the magnitude of the reference tracking error is not necessarily smaller, but more "
+        "evenly distributed in time"
+    ),
+    "ch6.reduced_den_z0": "z^2 - 1.263z + 0.2632",
+    "ch6.reduced_keeps_dcgain": (
+        "by removing one or more pole-zero pairs, while keeping the DC gain unchanged, i.e., "
+        "G'(1) = G(1)"
+    ),
+    "ch6.one_removal_loses_phase": (
+        "When we sequentially remove pole-zero pairs, we obtain that only in one case G'(z) does "
+        "not follow the phase of G(z)"
+    ),
+    "ch6.reduced_follows_data": (
+        "the one step prediction for the 2nd order model to show that for the same input "
+        "sequence, the model output closely follows the data from our experiments"
+    ),
+    "ch7.a1": "A(z) = 1 - 0.4305z^{-1}",
+    "ch7.a2": "+ 0.04118z^{-2}, (7.10)",
+    "ch7.b1": "B(z) = 26.85z^{-1}",
+    "ch7.b2": "- 0.2633z^{-2}, (7.11)",
+    "ch7.same_sensor_as_ch5": (
+        "is a pneumatic-based actuator containing embedded ionically conductive fluidic sensors"
+    ),
+    "ch6.design_stable": (
+        "Figure 6.7 shows a numerical simulation in MATLAB of the curvature controller with the "
+        "determined parameters in free displacement"
+    ),
+    "ch6.spec_met_by_form": r"D_c(z) = K_c \frac{z - z_c}{(z - 1)^2},$$ (6.15)",
+    "ch6.design_on_reduced_serves_full": r"we need $\lim_{z\to 1}(z-1)D_c(z)G'(z) = \infty$",
+    "ch7.eq714_is_eq713": (
+        "(7.14) which describes the relationship between the residual error $e(t_k)$ and the "
+        "pressure $p(t_k)$"
+    ),
+    "ch7.spec_met_by_form": r"D_c(z) = K_c \frac{(z - z_{c1})(z - z_{c2})}{(z - 1)^2},$$ (7.13)",
+    "ch6.constant_error_near_zero": (
+        "once the finger reaches the steady state of the constant curvature reference"
+    ),
+    "ch6.ramp_error_order_larger": "the error is an order of magnitude larger",
+    "ch6.shorter_period_larger_error": (
+        "decreasing the period (i.e., increasing the speed of the flexion and extension of the "
+        "finger) increases the error even more"
+    ),
+    "ch6.arm_motion_little_effect": (
+        "the error is largely due to the type of reference signal used, and the motion of the arm "
+        "has little effect on the error"
+    ),
+    "ch6.thresholds_above_free_errors": (
+        "If the error of the system is below the threshold, then it is an indication that the "
+        "finger is in free displacement"
+    ),
+    "ch7.constant_error_order_smaller": (
+        "Since the error for a constant curvature reference compared to a ramp reference varies "
+        "by an order of magnitude, we chose to use two thresholds"
+    ),
+    "ch7.thresholds_above_free_errors": (
+        "Each of these values are chosen to be slightly larger than the max errors of 2.7 and 20.4"
+    ),
+    "ch7.error_settles_between_direction_changes": "before changing directions",
+    "ch7.pressure_within_working_range": (
+        "the pressure used to compose the reference signal is within the working range of the "
+        "finger"
+    ),
+    "ch6.firm_contact_held": "the finger maintains a firm touch on the object (t > 1.8s)",
+    "ch6.drag_boxes_found": (
+        "its curvature naturally decreases while being dragged across the three boxes"
+    ),
+    "ch6.drag_error_by_height": (
+        "the error signal in Fig. 6.12b also gives some insight into the height difference of the "
+        "objects"
+    ),
+    "ch6.antiwindup_holds_saved": (
+        "we first saved the control input required for the curvature seen when the error was very "
+        "small"
+    ),
+    "ch6.tap_slow_detects_quicker": (
+        "Since the error threshold for the slower signal was lower, it detected the box quicker"
+    ),
+    "ch6.tap_slow_shorter_distance": (
+        "it also detected the box for a shorter distance since the finger was in an extension at "
+        "the end of the box's surface"
+    ),
+    "ch7.firm_needs_higher_pressure": (
+        "This creates a firmer touch since the higher reference value requires a higher pressure"
+    ),
+    "ch7.edge_boxes_found": "three rectangular boxes are used of varying heights",
+    "ch6.map_height_by_error": (
+        "The result of that mapping can be seen in Fig. 6.13b. The varying heights are indicated "
+        "by the change in color which represents the amount of error"
+    ),
+    "ch6.wheel_circle_reconstructed": (
+        "allowed for the circular shape of the wheel and the inner detail to be easily "
+        "reconstructed"
+    ),
+    "ch6.wheel_inner_detail_reconstructed": (
+        "the circular shape of the wheel and the inner detail to be easily reconstructed"
+    ),
+    "ch7.map_height_by_color": (
+        "The result of that mapping can be seen in Figures 7.9G-I. The varying heights are "
+        "indicated by the change in color which represents the amount of error"
+    ),
+    "ch7.map_boxes_found": (
+        "is used to create a mapping of the workspace from the tracking error signal to detect "
+        "multiple objects"
+    ),
+    "ch7.map_panels": (
+        "The reconstruction of the scene in Figures 7.9G-H is composed only of the end-effector "
+        "position and curvature error"
+    ),
+    "other.cusum_arl0_two_sided_h4": (
+        "Montgomery, Introduction to Statistical Quality Control, Table 9.3: h = 4, shift 0, ARL "
+        "168"
+    ),
+    "other.cusum_arl0_two_sided_h5": (
+        "Montgomery, Introduction to Statistical Quality Control, Table 9.3: h = 5, shift 0, ARL "
+        "465"
+    ),
+    "other.cusum_arl1_h4_shift1": (
+        "Montgomery, Introduction to Statistical Quality Control, Table 9.3: h = 4, shift 1σ, ARL "
+        "8.38"
+    ),
+}
+for _key, _quote in QUOTES.items():
+    PAPER[_key] = replace(PAPER[_key], quote=_quote)
 
 
 def _missing(key: str) -> KeyError:
