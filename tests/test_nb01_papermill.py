@@ -94,7 +94,10 @@ def test_tiny_dataset_with_frequencies(tmp_path):
     # (4.1) slope at 160 kPa by hand: 2·0.0064·160 + 0.93 = 2.978; (5.2) slope at 0: its linear coefficient
     assert table["ch4.curv_free_dmax!"]["reproduced"] == pytest.approx(2.978, abs=1e-9)
     assert table["ch5.curv_free_dmin!"]["reproduced"] == pytest.approx(0.7648, abs=1e-9)
-    assert table["ch4.curv_free_dmax"]["reproduced"] == pytest.approx(3.042, abs=1e-9)  # at 165 kPa
+    # one row for 3.042 (#25): the printing error at 160 kPa, whose note gives the slope at 165 kPa
+    assert (
+        "ch4.curv_free_dmax" not in table and "(here 3.042)" in table["ch4.curv_free_dmax!"]["note"]
+    )
     assert (
         table["ch5.relations_positive_slope"]["status"] == "DIFFERS"
     )  # (5.4) slope −0.4481 at p = 0

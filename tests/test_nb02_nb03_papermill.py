@@ -67,10 +67,8 @@ def test_nb02_on_a_small_characterization(tmp_path):
         ("ch4.threshold_above_free_errors", "reproduced")
     ]  # computed: largest free error < T
     assert f"{res['max_free_error_kohm']:.2f} kΩ" in claim["note"]
-    # (4.1) slope at 160 kPa by hand: 2·0.0064·160 + 0.93 = 2.978, not the printed 3.042
-    assert checks[("ch4.curv_free_dmax", "printing error shown")]["reproduced"] == pytest.approx(
-        2.978, abs=1e-9
-    )
+    # the slope bounds of (4.8) and (4.15) are 01's rows (#25: one notebook per printed number)
+    assert {k for k, _ in checks} == {"ch4.threshold_above_free_errors", "ch4.switch_time_s"}
     assert checks[("ch4.switch_time_s", "calibrated to it")]["evidence"] == "calibrated"
     assert {"ch4.threshold_kohm", "ch4.Kc", "ch4.Kt"} <= {r["key"] for r in table["inputs"]}
 
@@ -125,10 +123,8 @@ def test_nb03_on_a_subset_of_the_runs(tmp_path):
         "ch5.light_settle_s",
         "ch5.firm_settle_s",
     }
-    assert {k for k, s in statuses.items() if s == report.STATUS_PRINTING_ERROR} == {
-        "ch5.zero_z",
-        "ch5.curv_free_dmin",
-    }
+    # (5.3)'s bounds are checked in 01 (#25: one notebook per printed number)
+    assert {k for k, s in statuses.items() if s == report.STATUS_PRINTING_ERROR} == {"ch5.zero_z"}
     assert statuses["ch5.threshold_slightly_above_free"] == report.STATUS_OK
     for key in ("ch5.Kc", "ch5.zc", "ch5.impeded_s", "ch5.detected_s", "ch5.threshold_kohm"):
         assert statuses[key] == report.STATUS_OK, key

@@ -359,8 +359,9 @@ def test_ch6_design_on_the_full_sixth_order_model(run):
     """3.8 (z − 0.7)/(z − 1)² around G(z) of Eq. (6.11), roots of the characteristic polynomial here."""
     tables = ledger_tables(run[0])
     row = {r["quantity"]: r for r in tables["Ch. 6 (§6.4.1)"]}[
-        "Ch. 6 Kc = 3.8, zc = 0.7: closed loop stable on the full G (6.11)"
+        "Ch. 6 the printed design Kc = 3.8, zc = 0.7 (tuned on G′) is stable on the full G (6.11)"
     ]
+    assert row["key"] == "ch6.design_on_reduced_serves_full"  # the printed design, ours in the note
     A = [1, -0.2956, -0.2534, -0.2808, -0.1212, -0.0847, 0.0371]  # Eq. (6.11), z⁻¹ … z⁻⁶
     B = [0, 1.419, 0.3242, -0.1622, -0.5952, -0.443, -0.5036]
     char = np.polyadd(np.polymul([1, -2, 1], A), 3.8 * np.polymul([1, -0.7], B))
