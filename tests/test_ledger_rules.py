@@ -131,7 +131,8 @@ def test_every_generator_declares_the_printed_values_it_reads():
             and isinstance(node.args[0], ast.Constant)
         }
         # characterization.py makes two datasets: each reads its own chapter's keys
-        mine = {k for k in read if k.startswith(name[:4])}
+        mine = {k for k in read if k.startswith(name.split("_")[0] + ".")}
+        assert mine or not read, name  # the chapter prefix matched what the generator reads
         assert sorted(mine - set(virtual_lab.PAPER_INPUTS[name])) == [], name
 
 
