@@ -33,7 +33,7 @@ from kinesthetic.sim.plants.arx import CH7_A, CH7_B, CH7_DT_S
 from kinesthetic.sim.plants.arx_contact import ArxContactFinger
 from kinesthetic.sim.plants.static_map import FingerGeometry, contact_level_for_box
 from kinesthetic.sim.scenes import get_scene
-from kinesthetic.sim.virtual_lab import motion, write_runs, write_setup
+from kinesthetic.sim.virtual_lab import motion, paper_inputs, write_runs, write_setup
 from kinesthetic.sim.virtual_lab.ch7_free_motion import (  # the finger and noise of ch7_free_motion
     NOISE_STD,
     P_RANGE_KPA,
@@ -336,6 +336,7 @@ def setup_data() -> dict:
             for name in ("free", "touch_box", *EDGE_SCENES)
         },
         "extra": {
+            "paper_inputs": paper_inputs("ch7_contact"),
             "light_lambda_per_s": LIGHT_LAMBDA,
             "dc_gain_kohm_per_kpa": DC_GAIN,
             "full_bend_kohm": FULL_SCALE,

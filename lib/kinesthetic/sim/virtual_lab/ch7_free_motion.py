@@ -45,7 +45,7 @@ from kinesthetic.control.controllers import DiscreteController, to_entry
 from kinesthetic.control.loop import run_loop
 from kinesthetic.io import results
 from kinesthetic.sim.plants.arx import CH7_A, CH7_B, CH7_DT_S, ArxFinger
-from kinesthetic.sim.virtual_lab import motion, write_setup
+from kinesthetic.sim.virtual_lab import motion, paper_inputs, write_setup
 from kinesthetic.touch.references import Constant, LeadIn, Triangle
 
 SEED = 75
@@ -329,6 +329,7 @@ def setup_data() -> dict:
             },
         },
         "extra": {
+            "paper_inputs": paper_inputs("ch7_free_motion"),
             "plant": {
                 "num": list(CH7_B),
                 "den": list(CH7_A),
