@@ -7,6 +7,8 @@ Runs every notebook the dataset folder allows, in chain order, into one output f
 a setup.json declares, both on a Dask cluster (:mod:`kinesthetic.run.batch`, ``--scheduler``).
 ``python -m kinesthetic ledger [PATH ...]`` collects the closing tables of executed notebooks
 (:mod:`kinesthetic.ledger.collect`).
+``python -m kinesthetic twin DATASET_DIR [--out DIR]`` calibrates the MuJoCo soft finger to the
+dataset's identification records and writes ``twin.json`` (:mod:`kinesthetic.sim.twin`).
 """
 
 from __future__ import annotations
@@ -45,6 +47,20 @@ you added, a dataset) stops the run before any notebook starts. The dataset and 
 lie inside each other.
 
 exit status: 0 done, 1 a notebook failed, 2 bad arguments, parameters or dataset."""
+
+
+TWIN_EPILOG = """\
+writes <out>/twin.json (default out: runs/<dataset name>-twin/ under the repository), whole or
+not at all: the fitted physics (SoftFinger parameters), what was fixed, the fit bounds, the input
+delay, the sensor sign, the sample time, the dataset and experiment, the MuJoCo version, and
+  fit.twin_validation_percent  the twin's free-run simulation fit % on held-out data
+  fit.arx_validation_percent   the ARX model's (notebook 04's workflow) on the same samples
+(fit % = 100 (1 - |y - y_sim| / |y - mean y|): 100 is perfect, 0 is as good as the mean).
+Held out: the experiment's validation record, or else the last --holdout of its estimation
+record. --out must be new, empty or hold only a twin.json this command wrote; it must not lie
+in or around the dataset, which is never written to.
+
+exit status: 0 done, 2 bad arguments, dataset or output folder."""
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -139,6 +155,34 @@ def _parser() -> argparse.ArgumentParser:
     )
     led.add_argument("--csv", metavar="FILE", help="write the ledger as CSV here")
     led.add_argument("--md", metavar="FILE", help="write the per-chapter summary (LEDGER.md) here")
+    tw = sub.add_parser(
+        "twin",
+        help="calibrate the MuJoCo soft finger to a dataset's identification records",
+        description="Calibrate the Ch. 7 MuJoCo soft finger (stiffness, damping, regulator lag, "
+        "sensor gain, offset and sign) to one experiment of DATASET_DIR/identification.csv and "
+        "score it on held-out data beside the ARX model of the same split.",
+        epilog=TWIN_EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    tw.add_argument(
+        "dataset",
+        metavar="DATASET_DIR",
+        help="folder holding identification.csv (setup.json optional)",
+    )
+    tw.add_argument(
+        "--out", metavar="DIR", help="output folder (default: runs/<dataset name>-twin)"
+    )
+    tw.add_argument(
+        "--experiment", metavar="NAME", help="experiment calibrated to (default: the first)"
+    )
+    tw.add_argument(
+        "--holdout",
+        type=float,
+        default=1 / 3,
+        metavar="F",
+        help="without a validation record, the last fraction F of the estimation record is "
+        "held out (default 1/3)",
+    )
     for p in (br, bm):
         p.add_argument("--out", metavar="DIR", help="output folder (default: runs/batch-<command>)")
         p.add_argument(
@@ -230,6 +274,41 @@ def _ledger(args) -> int:
     return 0
 
 
+def _twin(args) -> int:
+    """Check the dataset and --out like ``run`` (the folder is new, empty or holds only the
+    command's own twin.json), calibrate, write twin.json atomically."""
+    from pathlib import Path
+
+    from kinesthetic.paths import ROOT, input_dir, resolve
+    from kinesthetic.run.execute import check_out
+    from kinesthetic.sim import twin
+
+    dataset = input_dir(args.dataset, parameter="DATASET_DIR")
+    out = resolve(args.out) if args.out else ROOT / "runs" / f"{dataset.name}-twin"
+    check_out(out / f".{twin.TWIN_FILE}.new", dataset)  # run's rules on where out may lie
+    if out.is_dir():
+        foreign = sorted(
+            p.name
+            for p in Path(out).iterdir()
+            if p.name != twin.TWIN_FILE or not twin.written_by_twin(p)
+        )
+        if foreign:
+            raise ValueError(
+                f"--out {out} holds {', '.join(foreign[:10])}, which {twin.WRITER} did not "
+                "write; it writes only into a new or empty folder or over its own twin.json: "
+                "choose another folder, or move these files away"
+            )
+    result = twin.calibrate_dataset(dataset, args.experiment, args.holdout)
+    path = twin.write_twin(out / twin.TWIN_FILE, result)
+    fit = result["fit"]
+    print(
+        f"twin validation fit {fit['twin_validation_percent']:.1f} % beside "
+        f"{fit['arx_structure']} {fit['arx_validation_percent']:.1f} % ({fit['validation']})"
+    )
+    print(f"done: {path}")
+    return 0
+
+
 def _interrupt(signum, _frame) -> None:
     raise KeyboardInterrupt(f"signal {signum}")
 
@@ -241,6 +320,12 @@ def main(argv: list[str] | None = None) -> int:
         try:
             return _ledger(args)
         except (FileNotFoundError, ValueError) as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
+    if args.command == "twin":
+        try:
+            return _twin(args)
+        except (DataError, FileNotFoundError, ValueError) as exc:
             print(f"error: {exc}", file=sys.stderr)
             return 2
     if args.command == "batch":

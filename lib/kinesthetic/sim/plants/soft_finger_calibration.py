@@ -121,18 +121,40 @@ def static_anchors() -> dict[str, float]:
     return {"segment_stiffness_nm_rad": float(k), "moment_per_kpa_nm": float(m)}
 
 
-def fit_dynamics(p: np.ndarray, target: np.ndarray, **statics: float) -> dict[str, Any]:
+def fit_dynamics(
+    p: np.ndarray,
+    target: np.ndarray,
+    *,
+    fit_stiffness: bool = False,
+    starts: tuple[tuple[float, ...], ...] = STARTS,
+    bounds: tuple[tuple[float, ...], tuple[float, ...]] | None = None,
+    skip: int = 0,
+    tol: float = 1e-8,
+    **statics: float,
+) -> dict[str, Any]:
     """Stage 2 on any record from rest: lags, gain and offset so the reading follows ``target``.
 
     Args:
         p: commanded pressures [kPa], one per sample.
         target: the reading to match [kΩ], len(p) + 1 samples, target[0] at rest before p[0].
+        fit_stiffness: also fit the segment stiffness (a third nonlinear parameter, started at
+            the given or shipped value): it enters the reading through the gravity sag, which
+            the mass fixes (the twin of :mod:`kinesthetic.sim.twin`).
+        starts: (finger lag, regulator lag[, stiffness]) [s, s, N·m/rad] of each start; the
+            stiffness defaults to the given or shipped value.
+        bounds: ``(lower, upper)`` of (finger lag, regulator lag[, stiffness]) [s, s, N·m/rad];
+            None: unbounded (the shipped calibration).
+        skip: leading samples left out of the residual (an initial transient the record's own
+            history, not the model, explains).
+        tol: ``ftol``, ``xtol`` and ``gtol`` of scipy.optimize.least_squares (1e-8: its default).
         **statics: the stage-1 values (``segment_stiffness_nm_rad``, ``moment_per_kpa_nm``) and
             any other fixed :class:`~kinesthetic.sim.plants.soft_finger.SoftFingerPhysics` field.
     Returns:
-        segment_damping_nms_rad, regulator_tau_s, sensor_offset_kohm, sensor_gain_kohm_m,
-        fit_percent (on ``target``), local_optima ((finger lag, regulator lag, cost) per start),
-        evaluations.
+        segment_stiffness_nm_rad (the fitted or the fixed value), segment_damping_nms_rad,
+        regulator_tau_s, sensor_offset_kohm, sensor_gain_kohm_m (signed: negative for a reading
+        that falls as the finger curls), fit_percent (on ``target[skip:]``), local_optima
+        ((finger lag, regulator lag[, stiffness], cost) per start), evaluations (of the
+        residual), simulations (of the finger, the finite-difference Jacobians' included).
     Dissertation: §7.4.
     """
     p, target = np.asarray(p, float), np.asarray(target, float)
@@ -140,29 +162,49 @@ def fit_dynamics(p: np.ndarray, target: np.ndarray, **statics: float) -> dict[st
         raise ValueError(
             f"fit_dynamics: target has {target.size} samples; expected len(p) + 1 = {len(p) + 1}"
         )
-    k = statics.get("segment_stiffness_nm_rad", SEGMENT_STIFFNESS_NM_RAD)
+    k0 = statics.pop("segment_stiffness_nm_rad", SEGMENT_STIFFNESS_NM_RAD)
 
     def project(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        tau_f, tau_r = np.exp(x)
-        kappa = _record(p, **statics, segment_damping_nms_rad=k * tau_f, regulator_tau_s=tau_r)
-        X = np.column_stack([np.ones_like(kappa), kappa])
-        coef, *_ = np.linalg.lstsq(X, target, rcond=None)
-        return coef, X @ coef - target
+        tau_f, tau_r, k = (*np.exp(x[:2]), math.exp(x[2]) if fit_stiffness else k0)
+        kappa = _record(
+            p,
+            **statics,
+            segment_stiffness_nm_rad=k,
+            segment_damping_nms_rad=k * tau_f,
+            regulator_tau_s=tau_r,
+        )
+        X = np.column_stack([np.ones_like(kappa), kappa])[skip:]
+        coef, *_ = np.linalg.lstsq(X, target[skip:], rcond=None)
+        return coef, X @ coef - target[skip:]
 
-    sols = [least_squares(lambda x: project(x)[1], np.log(x0), diff_step=1e-3) for x0 in STARTS]
+    extra = {"bounds": (np.log(bounds[0]), np.log(bounds[1]))} if bounds is not None else {}
+    starts = [(*x0, k0) if fit_stiffness and len(x0) == 2 else x0 for x0 in starts]
+    sols = [
+        least_squares(
+            lambda x: project(x)[1],
+            np.log(x0),
+            diff_step=1e-3,
+            ftol=tol,
+            xtol=tol,
+            gtol=tol,
+            **extra,
+        )
+        for x0 in starts
+    ]
     sol = min(sols, key=lambda s: s.cost)
     coef, res = project(sol.x)
-    tau_f, tau_r = np.exp(sol.x)
+    tau_f, tau_r = np.exp(sol.x[:2])
+    k = math.exp(sol.x[2]) if fit_stiffness else k0
     return {
+        "segment_stiffness_nm_rad": float(k),
         "segment_damping_nms_rad": float(k * tau_f),
         "regulator_tau_s": float(tau_r),
         "sensor_offset_kohm": float(coef[0]),
         "sensor_gain_kohm_m": float(coef[1]),
-        "fit_percent": fit_percent(target, target + res),
-        "local_optima": [
-            (float(np.exp(s.x[0])), float(np.exp(s.x[1])), float(s.cost)) for s in sols
-        ],
+        "fit_percent": fit_percent(target[skip:], target[skip:] + res),
+        "local_optima": [(*(float(v) for v in np.exp(s.x)), float(s.cost)) for s in sols],
         "evaluations": int(sum(s.nfev for s in sols)),
+        "simulations": int(sum(s.nfev + s.njev * len(s.x) for s in sols)),
     }
 
 
@@ -262,7 +304,7 @@ def main() -> None:
         print(
             f"  local optimum: finger lag {tau_f:.4f} s, regulator lag {tau_r:.4f} s, cost {cost:.1f}"
         )
-    skip = ("fit_percent", "local_optima", "evaluations", "wall_s")
+    skip = ("fit_percent", "local_optima", "evaluations", "simulations", "wall_s")
     overrides = {k: v for k, v in fit.items() if k not in skip}
     rest = {curl: SoftFinger(curl=curl, noise_std_kohm=0.0, **overrides).reset() for curl in CURLS}
     print("  reading at rest (p = 0): " + ", ".join(f"{k} {v:.1f} kΩ" for k, v in rest.items()))
