@@ -107,21 +107,24 @@ def test_the_command_recovers_a_falling_reading_from_rest(tmp_path, capsys):
 
 def test_the_realistic_finger_against_its_arx_model():
     """The shipped realistic finger (1 s delay, hysteresis, a gain that doubles over the range,
-    drift): a model the twin cannot contain. Shortened: the first 40 s of its estimation record and
-    the first 20 s of its validation record. The twin finds the delay and stays within 10 fit
-    points of the ARX model, whose linear dynamics with an intercept the finger's are closer to."""
+    drift): a model the twin does not contain. Shortened to smoke size: the first 20 s of its
+    estimation record, the first 10 s of its validation record (the full records: see the README
+    figures). The twin takes over the ARX model's delay and stays within 10 fit points of the ARX
+    model, whose free structure (ARX(5, 5, 23) here) absorbs part of what the physics lacks."""
     recs = load_identification(RAW_DIR / "realistic_finger", resample_jitter=0.1)["prbs"]
 
     def head(r, seconds):
         k = round(seconds / r.dt_s)
         return replace(r, t_s=r.t_s[:k], p=r.p[:k], y=r.y[:k])
 
-    tw = twin.calibrate(head(recs["estimation"], 40.0), head(recs["validation"], 20.0))
+    tw = twin.calibrate(head(recs["estimation"], 20.0), head(recs["validation"], 10.0))
     fit = tw["fit"]
     assert fit["validation"] == "the validation record"
-    assert tw["input_delay_samples"] * tw["h_s"] == pytest.approx(1.0, abs=0.15)  # 1 s delay
+    assert tw["h_s"] == pytest.approx(0.05)
+    assert 0.8 <= tw["input_delay_samples"] * tw["h_s"] <= 1.2  # the generator's 1 s delay
     assert fit["twin_validation_percent"] >= fit["arx_validation_percent"] - 10.0
-    assert fit["twin_validation_percent"] >= 70.0
+    assert fit["twin_validation_percent"] >= 80.0
+    assert tw["sign"] == 1  # its reading rises with pressure
 
 
 @pytest.fixture

@@ -3,8 +3,12 @@
 :func:`calibrate` fits :class:`~kinesthetic.sim.plants.soft_finger.SoftFinger` to one
 experiment of a dataset's ``identification.csv`` with the shipped calibration's fitter
 (:func:`kinesthetic.sim.plants.soft_finger_calibration.fit_dynamics`): the segment stiffness,
-the finger lag (damping / stiffness) and the regulator lag by least squares from two starts,
-the sensor gain, offset and sign linearly inside the residual. Fixed, and stated in the file:
+the finger lag (damping / stiffness) and the regulator lag by bounded least squares, the sensor
+gain, offset and sign linearly inside the residual. Two stages: a 10 ms physics step on the
+first :data:`COARSE_SAMPLES` samples from the shipped calibration's two starts, then the
+finger's own step (≤ 3 ms, dividing the sample time) on the whole estimation record from the
+better of them (the coarse step alone is ≈ 10 % off in stiffness and gain). Fixed, and stated in
+the file:
 the geometry, the mass and the moment per kPa (from a p → y record only the sensor gain × moment
 / stiffness product enters beside the gravity sag, which the mass and stiffness set), the
 30° mount curling down. The input delay is the ARX model's (nk − 1 samples: the twin's own
@@ -61,7 +65,8 @@ TWIN_FILE = "twin.json"
 WRITER = "python -m kinesthetic twin"  #: ``written_by`` of twin.json
 COARSE_TIMESTEP_S = 0.01  # physics step of the first stage (free space: stable, ≈ 10 % off in k)
 COARSE_SAMPLES = 400  # samples of the first stage (both starts)
-COARSE_TOL, TOL = 1e-4, 1e-6  # least-squares tolerances of the two stages
+TOL = 1e-4  # least-squares tolerance (ftol, xtol, gtol) of both stages
+COARSE_NFEV, NFEV = 30, 10  # most residual evaluations per start of the two stages
 #: (lower, upper) of (finger lag [s], regulator lag [s], segment stiffness [N·m/rad])
 BOUNDS = (
     (0.005, 0.005, sf.SEGMENT_STIFFNESS_NM_RAD / 4),
@@ -118,7 +123,9 @@ def calibrate(
         :class:`~kinesthetic.sim.plants.soft_finger.SoftFingerPhysics` fields of the twin),
         ``fitted``, ``fixed``, ``bounds``, ``finger_lag_s``, ``input_delay_samples``, ``sign``,
         ``h_s``, ``fit`` (twin and ARX validation fit %, the twin's estimation fit %, the ARX
-        structure, the samples scored), ``local_optima``, ``evaluations``, ``mujoco_version``.
+        structure, the samples scored), ``local_optima`` and ``simulations`` per stage,
+        ``mujoco_version``. ``physics["noise_std_kohm"]`` is the spread of the validation
+        residual (measurement noise and what the twin misses).
     Raises:
         DataError: the input has negative pressures (the twin's regulator range starts at 0).
     Dissertation: §7.4, Eq. (7.10)–(7.11).
@@ -152,14 +159,23 @@ def calibrate(
         fit_stiffness=True,
         bounds=BOUNDS,
         skip=skip,
-        tol=COARSE_TOL,
+        tol=TOL,
+        max_nfev=COARSE_NFEV,
         timestep_s=_step(h, COARSE_TIMESTEP_S),
         **fixed,
     )
     best = min(coarse["local_optima"], key=lambda o: o[-1])[:-1]
     fixed["timestep_s"] = _step(h, sf.SoftFingerPhysics().timestep_s)
     fit = fit_dynamics(
-        u, est.y, fit_stiffness=True, starts=(best,), bounds=BOUNDS, skip=skip, tol=TOL, **fixed
+        u,
+        est.y,
+        fit_stiffness=True,
+        starts=(best,),
+        bounds=BOUNDS,
+        skip=skip,
+        tol=TOL,
+        max_nfev=NFEV,
+        **fixed,
     )
     gain = fit["sensor_gain_kohm_m"]
     sign = 1 if gain >= 0 else -1

@@ -130,6 +130,7 @@ def fit_dynamics(
     bounds: tuple[tuple[float, ...], tuple[float, ...]] | None = None,
     skip: int = 0,
     tol: float = 1e-8,
+    max_nfev: int | None = None,
     **statics: float,
 ) -> dict[str, Any]:
     """Stage 2 on any record from rest: lags, gain and offset so the reading follows ``target``.
@@ -146,7 +147,8 @@ def fit_dynamics(
             None: unbounded (the shipped calibration).
         skip: leading samples left out of the residual (an initial transient the record's own
             history, not the model, explains).
-        tol: ``ftol``, ``xtol`` and ``gtol`` of scipy.optimize.least_squares (1e-8: its default).
+        tol, max_nfev: ``ftol`` = ``xtol`` = ``gtol`` and ``max_nfev`` of
+            scipy.optimize.least_squares per start (1e-8 and None: its defaults).
         **statics: the stage-1 values (``segment_stiffness_nm_rad``, ``moment_per_kpa_nm``) and
             any other fixed :class:`~kinesthetic.sim.plants.soft_finger.SoftFingerPhysics` field.
     Returns:
@@ -187,6 +189,7 @@ def fit_dynamics(
             ftol=tol,
             xtol=tol,
             gtol=tol,
+            max_nfev=max_nfev,
             **extra,
         )
         for x0 in starts
