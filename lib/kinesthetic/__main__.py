@@ -60,7 +60,8 @@ Held out: the experiment's validation record, or else the last --holdout of its 
 record. --out must be new, empty or hold only a twin.json this command wrote; it must not lie
 in or around the dataset, which is never written to.
 
-exit status: 0 done, 2 bad arguments, dataset or output folder."""
+exit status: 0 done, 1 the physics diverged during the fit, 2 bad arguments, dataset or
+output folder."""
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -323,11 +324,16 @@ def main(argv: list[str] | None = None) -> int:
             print(f"error: {exc}", file=sys.stderr)
             return 2
     if args.command == "twin":
+        from kinesthetic.sim.plants.mujoco_finger import SimulationError
+
         try:
             return _twin(args)
         except (DataError, FileNotFoundError, ValueError) as exc:
             print(f"error: {exc}", file=sys.stderr)
             return 2
+        except SimulationError as exc:
+            print(f"error: the calibration failed: {exc}", file=sys.stderr)
+            return 1
     if args.command == "batch":
         try:
             return _batch(args)

@@ -66,10 +66,12 @@ WRITER = "python -m kinesthetic twin"  #: ``written_by`` of twin.json
 COARSE_TIMESTEP_S = 0.01  # physics step of the first stage (free space: stable, ≈ 10 % off in k)
 COARSE_SAMPLES = 400  # samples of the first stage (both starts)
 TOL = 1e-4  # least-squares tolerance (ftol, xtol, gtol) of both stages
-COARSE_NFEV, NFEV = 30, 10  # most residual evaluations per start of the two stages
-#: (lower, upper) of (finger lag [s], regulator lag [s], segment stiffness [N·m/rad])
+COARSE_NFEV, NFEV = 15, 10  # most residual evaluations per start of the two stages
+#: (lower, upper) of (finger lag [s], regulator lag [s], segment stiffness [N·m/rad]): the
+#: stiffness within ×4 of the shipped value, the finger lag ≥ 0.01 s (¼ of the shipped
+#: 0.037 s; below it the soft, fast corner diverges at the first stage's 10 ms step)
 BOUNDS = (
-    (0.005, 0.005, sf.SEGMENT_STIFFNESS_NM_RAD / 4),
+    (0.01, 0.005, sf.SEGMENT_STIFFNESS_NM_RAD / 4),
     (2.0, 2.0, sf.SEGMENT_STIFFNESS_NM_RAD * 4),
 )
 RESAMPLE_JITTER = 0.1  # logger jitter up to 10 % of the step: resampled onto the grid (io loader)
