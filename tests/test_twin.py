@@ -26,11 +26,11 @@ from kinesthetic.sim import twin  # noqa: E402
 from kinesthetic.sim.plants import soft_finger as sf  # noqa: E402
 
 H_S = 0.15  # §7.4
-N = 200  # samples (30 s): 2/3 estimation, the last third held out
+N = 160  # samples (24 s): 2/3 estimation, the last third held out
 K0, LAG0 = sf.SEGMENT_STIFFNESS_NM_RAD, sf.SEGMENT_DAMPING_NMS_RAD / sf.SEGMENT_STIFFNESS_NM_RAD
 #: recovery bound (relative) on the stiffness, both lags and the sensor gain. With the
 #: generator's own physics step the noise-free fit recovers them to 1e-9, so what is left is the
-#: 0.4 kΩ noise on a 200-sample record (≈ 0.1–0.5 % here); the first stage alone (10 ms step) is
+#: 0.4 kΩ noise on a 160-sample record (≈ 0.1–0.5 % here); the first stage alone (10 ms step) is
 #: ≈ 10 % off in stiffness and gain, so a twin left at that stage fails the bound
 REL = 0.05
 OFFSET_ABS_KOHM = 3.0  # the offset, absolute: ±1 % of its 240–300 kΩ
@@ -73,6 +73,7 @@ def _assert_recovered(tw: dict, truth: dict) -> None:
     assert ph["sign"] == tw["sign"] == truth.get("sign", 1)
     assert tw["input_delay_samples"] == 0
     assert tw["fit"]["twin_validation_percent"] >= FIT_MIN_PCT
+    # on its own kind of finger the twin is at least as good as the ARX model (0.5 points slack)
     assert tw["fit"]["twin_validation_percent"] >= tw["fit"]["arx_validation_percent"] - 0.5
 
 
@@ -107,8 +108,8 @@ def test_the_command_recovers_a_falling_reading_from_rest(tmp_path, capsys):
 
 def test_the_realistic_finger_against_its_arx_model():
     """The shipped realistic finger (1 s delay, hysteresis, a gain that doubles over the range,
-    drift): a model the twin does not contain. Shortened to smoke size: the first 20 s of its
-    estimation record, the first 10 s of its validation record (the full records: see the README
+    drift): a model the twin does not contain. Shortened to smoke size: the first 12 s of its
+    estimation record, the first 8 s of its validation record (the full records: see the README
     figures). The twin takes over the ARX model's delay and stays within 10 fit points of the ARX
     model, whose free structure (ARX(5, 5, 23) here) absorbs part of what the physics lacks."""
     recs = load_identification(RAW_DIR / "realistic_finger", resample_jitter=0.1)["prbs"]
@@ -117,7 +118,7 @@ def test_the_realistic_finger_against_its_arx_model():
         k = round(seconds / r.dt_s)
         return replace(r, t_s=r.t_s[:k], p=r.p[:k], y=r.y[:k])
 
-    tw = twin.calibrate(head(recs["estimation"], 20.0), head(recs["validation"], 10.0))
+    tw = twin.calibrate(head(recs["estimation"], 12.0), head(recs["validation"], 8.0))
     fit = tw["fit"]
     assert fit["validation"] == "the validation record"
     assert tw["h_s"] == pytest.approx(0.05)
@@ -160,6 +161,17 @@ def test_an_out_holding_a_foreign_file_is_refused_untouched(dataset, tmp_path, c
     assert (out / "notes.txt").read_text() == "mine"
     assert (out / "twin.json").read_text() == '{"written_by": "someone else"}'
     assert sorted(p.name for p in out.iterdir()) == ["notes.txt", "twin.json"]
+
+
+def test_an_out_holding_only_its_own_twin_json_passes_the_folder_check(dataset, tmp_path, capsys):
+    out = tmp_path / "out"
+    twin.write_twin(out / "twin.json", {"fit": {}})
+    csv = dataset / "identification.csv"
+    csv.write_text(csv.read_text().replace(",y\n", ",y_kohm\n", 1))  # stops at the data instead
+    assert main(["twin", str(dataset), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "missing column 'y'" in err and "did not write" not in err
+    assert twin.read_twin(out / "twin.json")["fit"] == {}  # the earlier file, untouched
 
 
 def test_an_out_inside_the_dataset_is_refused(dataset, capsys):

@@ -277,20 +277,21 @@ def _ledger(args) -> int:
 
 def _twin(args) -> int:
     """Check the dataset and --out like ``run`` (the folder is new, empty or holds only the
-    command's own twin.json), calibrate, write twin.json atomically."""
-    from pathlib import Path
-
+    command's own twin.json; checked again before writing), calibrate, write twin.json atomically."""
     from kinesthetic.paths import ROOT, input_dir, resolve
     from kinesthetic.run.execute import check_out
     from kinesthetic.sim import twin
 
     dataset = input_dir(args.dataset, parameter="DATASET_DIR")
     out = resolve(args.out) if args.out else ROOT / "runs" / f"{dataset.name}-twin"
-    check_out(out / f".{twin.TWIN_FILE}.new", dataset)  # run's rules on where out may lie
-    if out.is_dir():
+
+    def refuse_foreign() -> None:
+        if out.is_symlink() or (out.exists() and not out.is_dir()):
+            raise ValueError(f"--out {out} exists and is not a folder; choose another folder")
+        check_out(out / f".{twin.TWIN_FILE}.new", dataset)  # run's rules on where out may lie
         foreign = sorted(
             p.name
-            for p in Path(out).iterdir()
+            for p in (out.iterdir() if out.is_dir() else ())
             if p.name != twin.TWIN_FILE or not twin.written_by_twin(p)
         )
         if foreign:
@@ -299,13 +300,21 @@ def _twin(args) -> int:
                 "write; it writes only into a new or empty folder or over its own twin.json: "
                 "choose another folder, or move these files away"
             )
+
+    refuse_foreign()
     result = twin.calibrate_dataset(dataset, args.experiment, args.holdout)
+    refuse_foreign()
     path = twin.write_twin(out / twin.TWIN_FILE, result)
-    fit = result["fit"]
+    fit, declared = result["fit"], result["contact_sign_declared"]
     print(
         f"twin validation fit {fit['twin_validation_percent']:.1f} % beside "
         f"{fit['arx_structure']} {fit['arx_validation_percent']:.1f} % ({fit['validation']})"
     )
+    if declared is not None and declared != result["sign"]:
+        print(
+            f"note: setup.json declares contact_sign {declared}; the records give sign "
+            f"{result['sign']} (the twin follows the records)"
+        )
     print(f"done: {path}")
     return 0
 
