@@ -45,7 +45,7 @@ from kinesthetic.ident import arx_workflow, structure
 from kinesthetic.ident.sysid import fit_percent
 from kinesthetic.io import DataError, load_identification, load_setup
 from kinesthetic.io.identification import FILENAME, Record
-from kinesthetic.ledger.report import write_json
+from kinesthetic.io.results import write_json
 from kinesthetic.paths import input_dir, resolve
 from kinesthetic.sim.plants import soft_finger as sf
 from kinesthetic.sim.plants.soft_finger_calibration import _record, fit_dynamics
