@@ -40,6 +40,7 @@ from kinesthetic.sim.virtual_lab.ch7_free_motion import (  # the finger and nois
     RIPPLE_DEFLATE_KPA,
     RIPPLE_INFLATE_KPA,
     arx_finger,
+    ch7_loop_setup,
 )
 from kinesthetic.touch.detection import EdgeDetector, ThresholdDetector
 from kinesthetic.touch.references import Constant, LeadIn, TouchSwitched, Triangle
@@ -298,20 +299,19 @@ def setup_data() -> dict:
         "reproduces": "ch7",
         "description": "SIMULATED Ch. 7 contact tasks: ARX soft finger with a geometric contact model "
         "(kinesthetic.sim.virtual_lab.ch7_contact)",
-        "units": {"y": "kOhm", "p": "kPa"},
-        "h_s": CH7_DT_S,
-        "actuator": {"p_min": P_RANGE_KPA[0], "p_max": P_RANGE_KPA[1]},
-        "controllers": {
-            CONTROLLER_LABEL: to_entry(
-                controller(),
-                "Eq. (7.13), Kc*h reading of Eq. (7.14), integration stopped at the pressure limit",
-            ),
-            label_sfr: to_entry(
-                drag_controller("save_freeze_restore"),
-                "the same, wrapped in the Ch. 6 save/freeze/restore rule",
-            ),
-        },
-        "default_controller": CONTROLLER_LABEL,
+        **ch7_loop_setup(
+            {
+                CONTROLLER_LABEL: to_entry(
+                    controller(),
+                    "Eq. (7.13), Kc*h reading of Eq. (7.14), integration stopped at the pressure limit",
+                ),
+                label_sfr: to_entry(
+                    drag_controller("save_freeze_restore"),
+                    "the same, wrapped in the Ch. 6 save/freeze/restore rule",
+                ),
+            },
+            CONTROLLER_LABEL,
+        ),
         "thresholds": {"triangle": T_PERIODIC, "constant": T_CONSTANT},
         "references": {
             "touch": {

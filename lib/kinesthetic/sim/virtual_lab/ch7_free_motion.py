@@ -297,6 +297,18 @@ def generate(out_dir: Path) -> list[Path]:
     return paths + [readme]
 
 
+def ch7_loop_setup(controllers: dict, default: str) -> dict:
+    """The setup.json entries every Ch. 7 dataset shares, in this order: units, sample time,
+    actuator range, the controllers (label → entry) and the default one's label."""
+    return {
+        "units": {"y": "kOhm", "p": "kPa"},
+        "h_s": CH7_DT_S,
+        "actuator": {"p_min": P_RANGE_KPA[0], "p_max": P_RANGE_KPA[1]},
+        "controllers": controllers,
+        "default_controller": default,
+    }
+
+
 def setup_data() -> dict:
     """setup.json: the Kc·h controller (keyed by the runs' ``controller`` label), the §7.5.2
     thresholds per reference kind, the references, units, h, the regulator's range, and the
@@ -309,15 +321,14 @@ def setup_data() -> dict:
         "reproduces": "ch7",
         "description": "SIMULATED Ch. 7 free-motion suite and free/contact error runs: the published ARX finger "
         "under the Kc*h controller (kinesthetic.sim.virtual_lab.ch7_free_motion)",
-        "units": {"y": "kOhm", "p": "kPa"},
-        "h_s": CH7_DT_S,
-        "actuator": {"p_min": P_RANGE_KPA[0], "p_max": P_RANGE_KPA[1]},
-        "controllers": {
-            CONTROLLER_LABEL: to_entry(
-                controller(), "Eq. (7.13) with the Kc*h reading of Eq. (7.14), N = 1"
-            )
-        },
-        "default_controller": CONTROLLER_LABEL,
+        **ch7_loop_setup(
+            {
+                CONTROLLER_LABEL: to_entry(
+                    controller(), "Eq. (7.13) with the Kc*h reading of Eq. (7.14), N = 1"
+                )
+            },
+            CONTROLLER_LABEL,
+        ),
         "thresholds": {"constant": T_CONSTANT, "triangle": T_PERIODIC},
         "references": {
             "constant": {"level": CONSTANT_LEVEL, "lead_in_s": LEAD_S},

@@ -30,6 +30,7 @@ from kinesthetic.sim.plants.arx import CH7_DT_S
 from kinesthetic.sim.scenes import get_scene
 from kinesthetic.sim.virtual_lab import ch7_contact as c7
 from kinesthetic.sim.virtual_lab import paper_inputs, write_runs, write_setup
+from kinesthetic.sim.virtual_lab.ch7_free_motion import ch7_loop_setup
 from kinesthetic.touch.mapping import raster_passes
 from kinesthetic.touch.references import Constant, LeadIn
 
@@ -140,16 +141,15 @@ def setup_data() -> dict:
         "reproduces": "ch7",
         "description": "SIMULATED §7.6 workspace scans: ARX soft finger with box contact "
         "(kinesthetic.sim.virtual_lab.ch7_maps)",
-        "units": {"y": "kOhm", "p": "kPa"},
-        "h_s": CH7_DT_S,
-        "actuator": {"p_min": c7.P_RANGE_KPA[0], "p_max": c7.P_RANGE_KPA[1]},
-        "controllers": {
-            c7.CONTROLLER_LABEL: to_entry(
-                c7.drag_controller(ANTIWINDUP),
-                "Eq. (7.13), Kc*h reading of Eq. (7.14), with the Ch. 6 save/freeze/restore rule",
-            )
-        },
-        "default_controller": c7.CONTROLLER_LABEL,
+        **ch7_loop_setup(
+            {
+                c7.CONTROLLER_LABEL: to_entry(
+                    c7.drag_controller(ANTIWINDUP),
+                    "Eq. (7.13), Kc*h reading of Eq. (7.14), with the Ch. 6 save/freeze/restore rule",
+                )
+            },
+            c7.CONTROLLER_LABEL,
+        ),
         "thresholds": {"constant": c7.T_CONSTANT},
         "references": {
             "scan": {

@@ -39,6 +39,7 @@ from kinesthetic.sim.virtual_lab.ch7_free_motion import (
     RIPPLE_DEFLATE_KPA,
     RIPPLE_INFLATE_KPA,
     arx_finger,
+    ch7_loop_setup,
     controller,
 )
 from kinesthetic.touch.references import LeadIn, Sinusoid, Triangle
@@ -139,15 +140,14 @@ def setup_data() -> dict:
         "description": "SIMULATED Ch. 7 curvature tracking in three orientations (Fig. 7.6): the "
         "published ARX finger under the Kc*h controller "
         "(kinesthetic.sim.virtual_lab.ch7_orientations)",
-        "units": {"y": "kOhm", "p": "kPa"},
-        "h_s": CH7_DT_S,
-        "actuator": {"p_min": P_RANGE_KPA[0], "p_max": P_RANGE_KPA[1]},
-        "controllers": {
-            CONTROLLER_LABEL: to_entry(
-                controller(), "Eq. (7.13) with the Kc*h reading of Eq. (7.14), N = 1"
-            )
-        },
-        "default_controller": CONTROLLER_LABEL,
+        **ch7_loop_setup(
+            {
+                CONTROLLER_LABEL: to_entry(
+                    controller(), "Eq. (7.13) with the Kc*h reading of Eq. (7.14), N = 1"
+                )
+            },
+            CONTROLLER_LABEL,
+        ),
         "references": {
             kind: {"low": LOW, "high": HIGH, "period_s": PERIOD_S, "lead_in_s": LEAD_S}
             for kind in KINDS
