@@ -41,8 +41,8 @@ test: setup
 ## Order: longest first (each dataset's time is printed by its reproduce-% line): make -j2 starts
 ## them in this order, so that its two queues end together.
 ## The datasets' notebooks run in warm kernels: forked from one server that has imported the
-## scientific stack (tests/jupyter/kernels/python3/warm_kernel.py, as in `make test`).
-WARM_KERNEL := tests/jupyter/kernels/python3/warm_kernel.py
+## scientific stack (lib/kinesthetic/run/warm_kernel.py, as in `make test` and `python -m kinesthetic run`).
+WARM_KERNEL := lib/kinesthetic/run/warm_kernel.py
 REPRODUCE := ch6_multilink realistic_finger ch7_free_motion ch7_soft_finger ch4_harvard_ssa \
              ch5_fingers ch5_closed_loop
 ARGS_realistic_finger := -p resample_jitter 0.1 -p offsets linear

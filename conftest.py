@@ -1,14 +1,14 @@
 """pytest configuration shared by the unit tests and nbval."""
 
 import functools
-import importlib.util
 import os
 import shutil
 import tempfile
-from pathlib import Path
 
 import papermill
 import pytest
+
+from kinesthetic.run import warm_kernel
 
 # The tests read an executed notebook only once it has finished: papermill need not rewrite it at
 # every cell's start and end (1–3 s CPU per execution). It still writes it at the end and when a
@@ -19,14 +19,8 @@ papermill.execute_notebook = functools.partial(
 
 # Every kernel the tests start (papermill, nbval, the run and batch commands, JupyterLab) is forked
 # from one server that has already imported numpy, scipy, pandas, matplotlib and python-control
-# (tests/jupyter/kernels/python3/warm_kernel.py; benchmarks/bench_kernels.py prints the saving).
+# (kinesthetic.run.warm_kernel; benchmarks/bench_kernels.py prints the saving).
 # KINESTHETIC_WARM_KERNELS=0 gives every notebook a fresh kernel instead.
-_spec = importlib.util.spec_from_file_location(
-    "warm_kernel",
-    Path(__file__).parent / "tests" / "jupyter" / "kernels" / "python3" / "warm_kernel.py",
-)
-warm_kernel = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(warm_kernel)
 
 
 def pytest_configure(config):

@@ -3,14 +3,13 @@
 Run: ``.venv/bin/python benchmarks/bench_kernels.py [N]``. Executes a one-cell notebook that
 imports what the chain's notebooks import (numpy, pandas, scipy.signal, scipy.stats, matplotlib,
 python-control) N times (default 5) through papermill: once with fresh ipykernel kernels, once with
-kernels forked by tests/jupyter/kernels/python3/warm_kernel.py, started here as conftest.py starts
+kernels forked by kinesthetic.run.warm_kernel, started here as conftest.py starts
 it for ``make test``. Prints the median and range of each, and the saving over the ~75 kernels
 of a ``make test``.
 """
 
 from __future__ import annotations
 
-import importlib.util
 import os
 import statistics
 import sys
@@ -21,13 +20,8 @@ from pathlib import Path
 import nbformat
 import papermill as pm
 
-from kinesthetic.paths import ROOT
+from kinesthetic.run import warm_kernel
 
-_spec = importlib.util.spec_from_file_location(
-    "warm_kernel", ROOT / "tests" / "jupyter" / "kernels" / "python3" / "warm_kernel.py"
-)
-warm_kernel = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(warm_kernel)
 CELL = "import control, matplotlib.pyplot, numpy, pandas, scipy.signal, scipy.stats"
 
 

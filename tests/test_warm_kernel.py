@@ -1,4 +1,4 @@
-"""The suite's warm kernels (tests/jupyter/kernels/python3/warm_kernel.py) behave as fresh ones.
+"""Warm kernels (kinesthetic.run.warm_kernel) behave as fresh ones.
 
 Each test starts the "python3" kernel through jupyter_client, as papermill and nbval do, and asks
 it about itself: pre-imported third-party modules but no kinesthetic, the requester's working
@@ -21,7 +21,7 @@ from jupyter_client.manager import start_new_kernel
 
 from kinesthetic.paths import ROOT
 
-WARM_KERNEL = ROOT / "tests" / "jupyter" / "kernels" / "python3" / "warm_kernel.py"
+WARM_KERNEL = ROOT / "lib" / "kinesthetic" / "run" / "warm_kernel.py"
 
 pytestmark = pytest.mark.skipif(
     os.environ.get("KINESTHETIC_WARM_KERNELS", "0") == "0",
@@ -160,3 +160,40 @@ def test_with_runs_a_command_whose_notebooks_get_warm_kernels(tmp_path):
     assert done.returncode == 0, done.stderr[-2000:]
     out = nbformat.read(tmp_path / "out.ipynb", as_version=4)
     assert out.cells[0].outputs[0]["text"].strip() == "True"
+
+
+ASK_WARM = """
+import nbformat, papermill, sys
+from kinesthetic.run import warm_kernel
+print("server", warm_kernel.ensure_server())
+nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell("import sys; print('control' in sys.modules)")])
+nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+nbformat.write(nb, "in.ipynb")
+papermill.execute_notebook("in.ipynb", "out.ipynb", kernel_name="python3", progress_bar=False)
+print("warm", nbformat.read("out.ipynb", as_version=4).cells[0].outputs[0]["text"].strip())
+"""
+
+
+@pytest.mark.parametrize("setting", [None, "0"], ids=["on", "off"])
+def test_ensure_server_gives_the_process_warm_kernels_unless_turned_off(tmp_path, setting):
+    """The run command's chains (``ensure_server``): with no server set, one of its own, reached
+    through the python3 kernelspec's provisioner; ``KINESTHETIC_WARM_KERNELS=0``: fresh kernels."""
+    env = {
+        k: v
+        for k, v in os.environ.items()
+        if k not in ("KINESTHETIC_WARM_KERNELS", "JUPYTER_PATH")
+        and not k.endswith("_NUM_THREADS")  # unset: ensure_server makes them 1
+    }
+    if setting is not None:
+        env["KINESTHETIC_WARM_KERNELS"] = setting
+    done = subprocess.run(
+        [sys.executable, "-c", ASK_WARM],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    expected = "True" if setting is None else "False"
+    assert f"server {expected}" in done.stdout and f"warm {expected}" in done.stdout, done.stdout

@@ -2,7 +2,8 @@
 
 Everything is checked before the first notebook starts: the folder, its ``setup.json``, which
 notebooks apply (:mod:`kinesthetic.run.chain`) and every ``-p`` parameter
-(:mod:`kinesthetic.run.overrides`). The notebooks then run with papermill, in chain order,
+(:mod:`kinesthetic.run.overrides`). The notebooks then run with papermill, in chain order (in
+warm kernels, :func:`kinesthetic.run.warm_kernel.ensure_server`),
 into ``<out>.partial/`` (``processed/``, ``figures/``, ``notebooks/``); at the end
 ``processed/ledger.csv`` (the closing tables), ``summary.md`` and, last, ``manifest.json`` (the
 list of every file the run wrote, with its sha256) are written and the folder is renamed to
@@ -35,7 +36,7 @@ from kinesthetic.io import load_setup
 from kinesthetic.io.results import write_csv
 from kinesthetic.ledger import collect as ledger
 from kinesthetic.paths import RAW_DIR, ROOT, input_dir, resolve
-from kinesthetic.run import chain, manifest
+from kinesthetic.run import chain, manifest, warm_kernel
 from kinesthetic.run.overrides import resolve as resolve_overrides
 from kinesthetic.run.summary import write_summary
 
@@ -270,6 +271,8 @@ def execute(run: Prepared, progress: bool = True, timeout_s: float = 1800) -> Pa
         for s in run.steps
     ]
     by_name = {r["name"]: r for r in records}
+    if len(run.to_run) > 1:  # a chain: its kernels are forked from one warm server
+        warm_kernel.ensure_server()
     bar = tqdm(run.to_run, desc=run.dataset.name, unit="notebook", disable=not progress)
     for step in bar:
         bar.set_postfix_str(step.key)

@@ -1,24 +1,29 @@
-"""The test suite's Python kernel: ipykernel, forked from a process that has already imported the
-scientific stack.
+"""Warm kernels: ipykernel, forked from a server that has already imported the scientific stack.
 
-``make test`` executes dozens of notebooks (papermill, nbval, the run and batch commands,
-JupyterLab). A fresh kernel starts ipykernel and imports numpy, scipy, pandas, matplotlib and
-python-control before its first cell does any work (benchmarks/bench_kernels.py prints how long).
+A fresh kernel starts ipykernel and imports numpy, scipy, pandas, matplotlib and python-control
+before its first cell does any work (benchmarks/bench_kernels.py prints how long, fresh and warm).
+The run command, ``make test`` and ``make reproduce`` execute many notebooks, so they ask for
+warm ones:
 
-- ``python warm_kernel.py --serve SOCKET`` (started by conftest.py, one per test session, and by
-  ``python warm_kernel.py --with COMMAND ...``, which ``make reproduce`` runs its datasets under)
-  imports those once, then forks a kernel for each request;
-- ``python warm_kernel.py -f CONNECTION_FILE`` (this folder's kernel.json, found through
-  ``JUPYTER_PATH``) is what jupyter_client launches: it sends its arguments, working folder,
-  environment and standard streams to the server, relays every signal it receives to the forked
-  kernel's process group, and exits with the kernel's status. To jupyter_client it is the kernel.
+- ``python warm_kernel.py --serve SOCKET`` (:func:`start_server`) imports the stack once, then
+  forks a kernel for each request and reports its exit status;
+- the ``python3`` kernelspec of ``jupyter/kernels/`` beside this file (put first on
+  ``JUPYTER_PATH`` by :func:`start_server`) is ipykernel's, with the kernel provisioner
+  :class:`kinesthetic.run.kernel_provisioner.WarmKernelProvisioner`: while a server is set
+  (``KINESTHETIC_WARM_KERNELS``) it launches ``python warm_kernel.py -f CONNECTION_FILE``
+  (:func:`launch`) instead of ``ipykernel_launcher``: a relay that sends its arguments, working
+  folder, environment and standard streams to the server, relays every signal it receives to the
+  forked kernel's process group, and exits with the kernel's status;
+- :func:`ensure_server` starts one server for the process and its children (the run command);
+  ``python warm_kernel.py --with COMMAND ...`` runs a command under one (``make reproduce``).
 
 The forked kernel is ipykernel's ``IPKernelApp`` in a session of its own, with the requester's
 arguments, folder, environment and streams. Only third-party modules are pre-imported, never
-kinesthetic: the code under test is imported by each kernel. A request whose import-time settings
-differ from the server's (``IMPORT_TIME_ENV``), or no server, gets a fresh ``ipykernel_launcher``
-in the same process (``execv``). Written by hand: jupyter_client has no forking kernel, and
-multiprocessing's forkserver serves only the process that started it.
+kinesthetic (this file imports the standard library only): the code under test is imported by
+each kernel. A request whose import-time settings differ from the server's (``IMPORT_TIME_ENV``),
+or no server, gets a fresh ``ipykernel_launcher`` in the same process (``execv``);
+``KINESTHETIC_WARM_KERNELS=0`` turns warm kernels off. Written by hand: jupyter_client has no
+forking kernel, and multiprocessing's forkserver serves only the process that started it.
 """
 
 from __future__ import annotations
@@ -30,8 +35,10 @@ import signal
 import socket
 import struct
 import sys
+import threading
 
-SERVER_ENV = "KINESTHETIC_WARM_KERNELS"  # the server's socket path, set by conftest.py
+SERVER_ENV = "KINESTHETIC_WARM_KERNELS"  # the server's socket path ("0": warm kernels off)
+KERNELS_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "jupyter")  # on JUPYTER_PATH
 # read by these modules when they are imported: a kernel asked for with other values is started fresh
 IMPORT_TIME_ENV = (
     "PYTHONPATH",
@@ -306,14 +313,48 @@ def start_server(folder: str):
             server.kill()
             raise TimeoutError(f"warm_kernel: no server listening on {path} within 30 s")
         time.sleep(0.02)
-    kernels_dir = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-    jupyter_path = os.pathsep.join(filter(None, (kernels_dir, os.environ.get("JUPYTER_PATH"))))
+    jupyter_path = os.pathsep.join(filter(None, (KERNELS_DIR, os.environ.get("JUPYTER_PATH"))))
     return server, {SERVER_ENV: path, "JUPYTER_PATH": jupyter_path}
 
 
 def stop_server(server) -> None:
     server.terminate()
     server.wait(30)
+
+
+_ENSURE = threading.Lock()  # threaded batch workers may run two chains at once
+
+
+def ensure_server() -> bool:
+    """Warm kernels for this process and its children: start a server unless one is set, or warm
+    kernels are off (``KINESTHETIC_WARM_KERNELS=0``); stopped when the process exits. Unset BLAS
+    thread counts become 1 (a process with BLAS threads cannot fork safely; the server would not
+    serve). Whether kernels asked for from now on are warm."""
+    with _ENSURE:
+        return _ensure_server()
+
+
+def _ensure_server() -> bool:
+    import atexit
+    import shutil
+    import tempfile
+
+    if os.environ.get(SERVER_ENV) == "0":
+        return False
+    if os.environ.get(SERVER_ENV) and os.path.exists(os.environ[SERVER_ENV]):
+        return True
+    for name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(name, "1")
+    folder = tempfile.mkdtemp(prefix="kinesthetic-kernels-")
+    server, env = start_server(folder)
+    os.environ.update(env)
+
+    def stop() -> None:
+        stop_server(server)
+        shutil.rmtree(folder, ignore_errors=True)
+
+    atexit.register(stop)
+    return True
 
 
 def run_with_server(command: list[str]) -> int:
