@@ -16,6 +16,7 @@ from __future__ import annotations
 import argparse
 import signal
 import sys
+from pathlib import Path
 
 from kinesthetic.io import DataError
 from kinesthetic.run.execute import RunError, execute, prepare
@@ -184,6 +185,22 @@ def _parser() -> argparse.ArgumentParser:
         help="without a validation record, the last fraction F of the estimation record is "
         "held out (default 1/3)",
     )
+    sens = sub.add_parser(
+        "sensitivity",
+        help="do the physics rows hold when the simulator's unpublished parameters vary?",
+        description="Regenerate DATASET with its unpublished physics parameters varied together "
+        "(Latin hypercube, ± SPREAD), run the chain on each sample (smoke sizes) and compare each "
+        "physics row's status with the shipped dataset's (kinesthetic.run.sensitivity).",
+    )
+    sens.add_argument("dataset", metavar="DATASET", help="a shipped dataset with a study")
+    sens.add_argument("--samples", type=int, default=8, metavar="N", help="samples (default 8)")
+    sens.add_argument("--seed", type=int, default=25, help="Latin hypercube seed (default 25)")
+    sens.add_argument(
+        "--spread", type=float, default=0.2, metavar="F", help="± fraction (default 0.2)"
+    )
+    sens.add_argument(
+        "--out", metavar="DIR", help="folder of <dataset>.csv (default: data/sensitivity)"
+    )
     for p in (br, bm):
         p.add_argument("--out", metavar="DIR", help="output folder (default: runs/batch-<command>)")
         p.add_argument(
@@ -318,6 +335,24 @@ def _twin(args) -> int:
     return 0
 
 
+def _sensitivity(args) -> int:
+    from kinesthetic.paths import RAW_DIR, ROOT
+    from kinesthetic.run import sensitivity
+
+    out = Path(args.out) if args.out else ROOT / "data" / "sensitivity"
+    table = sensitivity.run_study(
+        args.dataset,
+        RAW_DIR / args.dataset,
+        out / f"{args.dataset}.csv",
+        args.samples,
+        args.seed,
+        args.spread,
+    )
+    print(sensitivity.verdicts(table).to_string(index=False))
+    print(f"→ {out / (args.dataset + '.csv')}")
+    return 0
+
+
 def _interrupt(signum, _frame) -> None:
     raise KeyboardInterrupt(f"signal {signum}")
 
@@ -342,6 +377,12 @@ def main(argv: list[str] | None = None) -> int:
         except SimulationError as exc:
             print(f"error: the calibration failed: {exc}", file=sys.stderr)
             return 1
+    if args.command == "sensitivity":
+        try:
+            return _sensitivity(args)
+        except (DataError, FileNotFoundError, ValueError) as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
     if args.command == "batch":
         try:
             return _batch(args)

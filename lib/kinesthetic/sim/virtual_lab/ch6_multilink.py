@@ -83,13 +83,15 @@ RASTER = {  # scene → (base z, pass y range, pass x start, pass length) [m]
 # ---------------------------------------------------------------------------------------------
 # identification and design
 # ---------------------------------------------------------------------------------------------
-def identification_records(seed: int = SEED) -> pd.DataFrame:
+def identification_records(seed: int = SEED, physics: dict | None = None) -> pd.DataFrame:
     """The PRBS records (columns experiment, role, t_s, p_kpa = p, y), y(k) measured at t_k while
-    p(k) is applied from t_k on; each record starts from rest in free air (scene ``free``)."""
+    p(k) is applied from t_k on; each record starts from rest in free air (scene ``free``).
+    ``physics``: :class:`~kinesthetic.sim.plants.mujoco_finger.FingerPhysics` values other than
+    the defaults (the sensitivity study, :mod:`kinesthetic.run.sensitivity`)."""
     rng = np.random.default_rng(seed)
     frames = []
     for i, (name, (mount, curl)) in enumerate(IDENT_EXPERIMENTS.items()):
-        finger = MujocoFinger("free", mount, curl, dt=DT_S, seed=seed * 100 + i)
+        finger = MujocoFinger("free", mount, curl, dt=DT_S, seed=seed * 100 + i, **(physics or {}))
         for role, n in (("estimation", N_ESTIMATION), ("validation", N_VALIDATION)):
             p = sysid.prbs(n, P_BIAS, P_B, p_flip=0.5, rng=rng)
             y = [finger.reset()] + [finger.step(float(x)) for x in p[:-1]]
@@ -551,13 +553,17 @@ def meta_row(spec: RunSpec, design: dict) -> dict:
     }
 
 
-def simulate_runs(specs: list[RunSpec], design: dict) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """Simulate ``specs`` in order (reusing one finger per scene/mount/curl)."""
+def simulate_runs(
+    specs: list[RunSpec], design: dict, physics: dict | None = None
+) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """Simulate ``specs`` in order (reusing one finger per scene/mount/curl, of ``physics``)."""
     logs, metas, fingers = [], [], {}
     for spec in specs:
         key = (spec.scene, spec.mount, spec.curl)
         if key not in fingers:
-            fingers[key] = MujocoFinger(spec.scene, spec.mount, spec.curl, dt=DT_S, seed=spec.seed)
+            fingers[key] = MujocoFinger(
+                spec.scene, spec.mount, spec.curl, dt=DT_S, seed=spec.seed, **(physics or {})
+            )
         log, meta = simulate_run(spec, design, fingers[key])
         logs.append(log)
         metas.append(meta)
@@ -567,20 +573,21 @@ def simulate_runs(specs: list[RunSpec], design: dict) -> tuple[pd.DataFrame, pd.
 CSV_OPTS = {"float_format": "%.6g", "lineterminator": "\n"}
 
 
-def generate(out_dir: Path) -> list[Path]:
-    """Write identification.csv, controller.json, setup.json, runs.csv, runs_meta.csv and README.md."""
+def generate(out_dir: Path, physics: dict | None = None) -> list[Path]:
+    """Write identification.csv, controller.json, setup.json, runs.csv, runs_meta.csv and README.md
+    (``physics``: parameter values other than the defaults, stated in the README)."""
     out_dir = Path(out_dir)
-    ident = identification_records()
+    ident = identification_records(physics=physics)
     paths = [results.write_csv(ident, out_dir / "identification.csv", **CSV_OPTS)]
     design = design_controller(ident)
     paths.append(results.write_json(out_dir / "controller.json", design))
     paths.append(write_setup(out_dir, setup_data(design)))
-    runs, meta = simulate_runs(run_specs(), design)
+    runs, meta = simulate_runs(run_specs(), design, physics)
     paths.append(results.write_csv(runs, out_dir / "runs.csv", **CSV_OPTS))
     paths.append(results.write_csv(meta, out_dir / "runs_meta.csv", **CSV_OPTS))
     readme = out_dir / "README.md"
     with results.atomic_path(readme) as tmp:
-        tmp.write_text(readme_text(design, meta), encoding="utf-8")
+        tmp.write_text(readme_text(design, meta, physics), encoding="utf-8")
     return paths + [readme]
 
 
@@ -620,10 +627,14 @@ def setup_data(design: dict) -> dict:
     }
 
 
-def readme_text(design: dict, meta: pd.DataFrame) -> str:
+def readme_text(design: dict, meta: pd.DataFrame, physics: dict | None = None) -> str:
     """README.md of the dataset for this design and runs_meta table."""
-    finger = MujocoFinger().meta()  # the defaults every run uses, and the MuJoCo version
+    finger = MujocoFinger(
+        **(physics or {})
+    ).meta()  # the values every run uses, and MuJoCo's version
     phys = "\n".join(f"| `{k}` | {finger[k]} |" for k in PHYSICS_NAMES)
+    if physics:  # a sensitivity sample, not the shipped dataset
+        phys = f"| (sensitivity sample: {sorted(physics)} differ from the defaults) | |\n{phys}"
     counts = meta.groupby("task", sort=False).size()
     return README.format(
         version=finger["mujoco_version"],

@@ -1,0 +1,104 @@
+"""The sensitivity study of the physics rows (issue 25 item 5): sampling, verdicts, the ledger's view."""
+
+from __future__ import annotations
+
+import inspect
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from kinesthetic.ledger.sensitivity import COLUMNS, markdown, read_verdicts, verdicts
+from kinesthetic.run.sensitivity import STUDIES, _physics_statuses, factors
+
+
+def test_factors_cover_the_range_once_per_stratum():
+    names = ["a", "b", "c"]
+    f = factors(names, 8, seed=3, spread=0.2)
+    x = np.array([[s[n] for n in names] for s in f])
+    assert x.min() >= 0.8 and x.max() <= 1.2
+    # Latin hypercube: per parameter, one sample in each of the 8 equal strata of [0.8, 1.2]
+    strata = np.floor((x - 0.8) / 0.05).astype(int)
+    for j in range(3):
+        assert sorted(strata[:, j]) == list(range(8))
+    assert factors(names, 8, seed=3, spread=0.2) == f  # seeded
+
+
+@pytest.mark.parametrize("bad", [{"spread": 0.0}, {"spread": 1.5}, {"n": 0}])
+def test_factors_refuse_a_bad_spread_or_count(bad):
+    kw = {"n": 4, "seed": 1, "spread": 0.2} | bad
+    with pytest.raises(ValueError, match="spread|samples"):
+        factors(["a"], **kw)
+
+
+def _table(statuses, nominal="reproduced", key="ch6.x"):
+    return pd.DataFrame(
+        [
+            {
+                "dataset": "d",
+                "sample": i,
+                "parameters": "",
+                "key": key,
+                "notebook": "07",
+                "status": s,
+                "nominal_status": nominal,
+            }
+            for i, s in enumerate(statuses)
+        ],
+        columns=COLUMNS,
+    )
+
+
+def test_a_key_that_flips_on_one_sample_is_fragile_and_one_that_never_does_holds():
+    t = pd.concat(
+        [
+            _table(["reproduced", "DIFFERS", "reproduced"]),
+            _table(["DIFFERS"] * 3, "DIFFERS", "ch6.y"),
+        ]
+    )
+    v = verdicts(t).set_index("key")
+    assert (v.loc["ch6.x", "holds"], v.loc["ch6.x", "samples"], v.loc["ch6.x", "fragile"]) == (
+        2,
+        3,
+        True,
+    )
+    assert (v.loc["ch6.y", "holds"], v.loc["ch6.y", "fragile"]) == (3, False)
+    md = markdown(verdicts(t))
+    assert (
+        "| d | 07 | `ch6.x` | 2/3 | **fragile** |" in md
+        and "| d | 07 | `ch6.y` | 3/3 | holds |" in md
+    )
+
+
+def test_verdicts_name_a_missing_column_and_read_an_empty_folder(tmp_path):
+    with pytest.raises(ValueError, match="nominal_status"):
+        verdicts(_table(["reproduced"]).drop(columns="nominal_status"))
+    assert read_verdicts(tmp_path).empty and markdown(read_verdicts(tmp_path)) == ""
+    _table(["reproduced", "DIFFERS"]).to_csv(tmp_path / "d.csv", index=False)
+    assert bool(read_verdicts(tmp_path).fragile.iloc[0])
+
+
+def test_physics_statuses_read_only_physics_rows_and_join_a_keys_experiments(tmp_path):
+    pd.DataFrame(
+        {
+            "notebook": ["07", "07", "07", "04"],
+            "key": ["ch6.a", "ch6.a", "ch6.b", "ch6.c"],
+            "status": ["reproduced", "DIFFERS", "reproduced", "reproduced"],
+            "evidence": ["physics", "physics", "computed", "physics"],
+        }
+    ).to_csv(tmp_path / "ledger.csv", index=False)
+    assert _physics_statuses(tmp_path / "ledger.csv") == {
+        ("07", "ch6.a"): "DIFFERS,reproduced",
+        ("04", "ch6.c"): "reproduced",
+    }
+
+
+def test_every_study_varies_parameters_its_generator_accepts():
+    from kinesthetic.sim.plants.mujoco_finger import FingerPhysics
+
+    for name, make in STUDIES.items():
+        study = make()
+        assert "physics" in inspect.signature(study.generate).parameters, name
+        assert study.nominal and all(v > 0 for v in study.nominal.values()), name
+    scaled = {k: 1.2 * v for k, v in STUDIES["ch6_multilink"]().nominal.items()}
+    assert FingerPhysics(**scaled).joint_stiffness_nm_rad == pytest.approx(1.2 * 0.023)
