@@ -12,7 +12,8 @@ from the shipped dataset's is **fragile**; the others hold over the range.
 writes ``DIR/<dataset>.csv`` (one row per sample and physics key) whole or not at all; the
 ledger (:mod:`kinesthetic.ledger.sensitivity`) reads it beside the closing tables.
 
-Dissertation: Ch. 6 (the V-REP finger's parameters are not printed, §6.2).
+Dissertation: §5.3 (the static-map finger's lags and noise), §6.2 (the V-REP finger's parameters
+are not printed).
 """
 
 from __future__ import annotations
@@ -64,8 +65,29 @@ def _ch6_multilink() -> Study:
     return Study(ch6_multilink.generate, {k: float(getattr(shipped, k)) for k in varied})
 
 
+def _ch5_closed_loop() -> Study:
+    import inspect
+
+    from kinesthetic.sim.plants.static_map import StaticMapFinger
+    from kinesthetic.sim.virtual_lab import ch5_closed_loop
+
+    defaults = inspect.signature(StaticMapFinger).parameters
+    varied = (  # read off Fig. S1–S2 or chosen (§5.3 prints none of them)
+        "regulator_settle_s",
+        "ripple_inflate_kpa",
+        "ripple_deflate_kpa",
+        "sensor_rise_settle_s",
+        "sensor_fall_settle_s",
+        "sensor_noise_kohm",
+    )
+    return Study(ch5_closed_loop.generate, {k: float(defaults[k].default) for k in varied})
+
+
 #: dataset name → the study of its physics rows
-STUDIES: dict[str, Callable[[], Study]] = {"ch6_multilink": _ch6_multilink}
+STUDIES: dict[str, Callable[[], Study]] = {
+    "ch5_closed_loop": _ch5_closed_loop,
+    "ch6_multilink": _ch6_multilink,
+}
 
 
 def factors(names: list[str], n: int, seed: int, spread: float) -> list[dict[str, float]]:

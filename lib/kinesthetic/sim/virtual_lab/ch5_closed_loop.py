@@ -62,19 +62,24 @@ CONTROLLER_LABELS = {"psi_antiwindup": True, "psi_no_antiwindup": False}
 
 
 def plant(
-    orientation: str = "down", seed: int = 0, contact_level_kohm: float | None = None
+    orientation: str = "down",
+    seed: int = 0,
+    contact_level_kohm: float | None = None,
+    physics: dict | None = None,
 ) -> StaticMapFinger:
-    """The simulated Ch. 5 finger (defaults of StaticMapFinger: Fig. S1–S2 lags, 50 kPa limit)."""
+    """The simulated Ch. 5 finger (defaults of StaticMapFinger: Fig. S1–S2 lags, 50 kPa limit;
+    ``physics``: other values of its keyword parameters, for the sensitivity study)."""
     return StaticMapFinger(
         dt=H_S,
         p_max_kpa=P_MAX_KPA,
         orientation=orientation,
         seed=seed,
         contact_level_kohm=contact_level_kohm,
+        **(physics or {}),
     )
 
 
-def _runs() -> list[tuple[dict, pd.DataFrame]]:
+def _runs(physics: dict | None = None) -> list[tuple[dict, pd.DataFrame]]:
     out = []
 
     def add(meta: dict, log: pd.DataFrame) -> None:
@@ -82,7 +87,7 @@ def _runs() -> list[tuple[dict, pd.DataFrame]]:
 
     for i, o in enumerate(ORIENTATIONS):
         log = run_loop(
-            plant(o, seed=10 + i),
+            plant(o, seed=10 + i, physics=physics),
             controller(),
             Triangle(*TRACK_SPAN, TRACK_PERIOD_S),
             duration_s=20.0,
@@ -106,7 +111,7 @@ def _runs() -> list[tuple[dict, pd.DataFrame]]:
         )
     for aw in (True, False):
         log = run_loop(
-            plant("down", seed=20),
+            plant("down", seed=20, physics=physics),
             controller(antiwindup=aw),
             Triangle(*SATURATION_SPAN, TRACK_PERIOD_S),
             duration_s=20.0,
@@ -131,7 +136,7 @@ def _runs() -> list[tuple[dict, pd.DataFrame]]:
     for kind, ref_cls in (("sinusoid", Sinusoid), ("triangle", Triangle)):
         for seed in SEEDS_FREE:
             log = run_loop(
-                plant("down", seed=seed),
+                plant("down", seed=seed, physics=physics),
                 controller(),
                 ref_cls(*TOUCH_SPAN, SINE_PERIOD_S),
                 duration_s=12.0,
@@ -158,7 +163,7 @@ def _runs() -> list[tuple[dict, pd.DataFrame]]:
     for rule in ("light", "firm"):
         ref = TouchSwitched(Sinusoid(*TOUCH_SPAN, SINE_PERIOD_S), rule, dt=H_S, lam=LIGHT_LAMBDA)
         log = run_loop(
-            plant("down", seed=30, contact_level_kohm=level),
+            plant("down", seed=30, contact_level_kohm=level, physics=physics),
             controller(),
             ref,
             duration_s=10.0,
@@ -304,12 +309,13 @@ def setup_data() -> dict:
     }
 
 
-def generate(out_dir: Path) -> list[Path]:
-    """Simulate every run and write runs.csv, runs_meta.csv, setup.json and README.md into ``out_dir``."""
+def generate(out_dir: Path, physics: dict | None = None) -> list[Path]:
+    """Simulate every run and write runs.csv, runs_meta.csv, setup.json and README.md into ``out_dir``
+    (``physics``: StaticMapFinger keyword values other than the defaults: the sensitivity study)."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     metas, logs = [], []
-    for meta, log in _runs():
+    for meta, log in _runs(physics):
         metas.append(meta)
         log = log.copy()
         log.insert(0, "run", meta["run"])
@@ -336,6 +342,8 @@ def generate(out_dir: Path) -> list[Path]:
         lam=LIGHT_LAMBDA,
         psi=PSI_KPA,
     )
+    if physics:  # a sensitivity sample, not the shipped dataset
+        text += f"\n**Sensitivity sample**: {physics} differ from the defaults stated above.\n"
     with atomic_path(paths[2]) as tmp:
         tmp.write_text(text, encoding="utf-8")
     return paths + [write_setup(out_dir, setup_data())]
