@@ -30,7 +30,7 @@ from scipy.stats import qmc
 
 from kinesthetic.io.results import write_csv
 from kinesthetic.ledger.sensitivity import COLUMNS, verdicts
-from kinesthetic.run.execute import execute, prepare
+from kinesthetic.run.execute import RunError, execute, prepare
 
 __all__ = ["Study", "STUDIES", "COLUMNS", "factors", "run_study", "verdicts"]
 
@@ -107,18 +107,39 @@ def _physics_statuses(ledger_csv: Path) -> dict[tuple[str, str], str]:
     return rows.groupby(["notebook", "key"]).status.agg(lambda s: ",".join(sorted(s))).to_dict()
 
 
-def _run(dataset_dir: Path, out: Path) -> dict[tuple[str, str], str]:
-    """The chain on one folder, in smoke sizes (``KINESTHETIC_SMOKE=1``, as ``make test``)."""
+def _run(
+    dataset_dir: Path, out: Path, keep_failed: Path | None = None
+) -> dict[tuple[str, str], str]:
+    """The chain on one folder, in smoke sizes (``KINESTHETIC_SMOKE=1``, as ``make test``).
+
+    A notebook that fails on a sample (an assert cell that no longer holds) stops the chain: every
+    key of it and of the notebooks after it gets the status ``failed in NN``, and the failed
+    notebook is copied to ``keep_failed`` to be read."""
     before = os.environ.get("KINESTHETIC_SMOKE")
     os.environ["KINESTHETIC_SMOKE"] = "1"
     try:
         done = execute(prepare(dataset_dir, out), progress=False)
+    except RunError as exc:
+        failed = sorted((out.parent / f"{out.name}.failed" / "notebooks").glob("*.ipynb"))
+        if keep_failed is not None and failed:
+            keep_failed.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(failed[-1], keep_failed)
+        return {FAILED: str(exc).splitlines()[0]}
     finally:
         if before is None:
             del os.environ["KINESTHETIC_SMOKE"]
         else:
             os.environ["KINESTHETIC_SMOKE"] = before
     return _physics_statuses(done / "processed" / "ledger.csv")
+
+
+FAILED = ("", "")  # the key of _run's result that holds a failed chain's error
+
+
+def _status(statuses: dict, notebook: str, key: str) -> str:
+    if FAILED in statuses:
+        return f"failed: {statuses[FAILED]}"[:200]
+    return statuses.get((notebook, key), "missing")
 
 
 def run_study(
@@ -137,11 +158,16 @@ def run_study(
     rows = []
     with tempfile.TemporaryDirectory(prefix=f"sensitivity-{dataset}-") as tmp:
         nominal = _run(shipped_dir, Path(tmp) / "nominal")
+        if FAILED in nominal:
+            raise RuntimeError(
+                f"{shipped_dir}: the chain fails on the shipped dataset: {nominal[FAILED]}"
+            )
         for i, f in enumerate(factors(names, n, seed, spread)):
             physics = {k: study.nominal[k] * f[k] for k in names}
             folder = Path(tmp) / f"sample{i}" / dataset
             study.generate(folder, physics=physics)
-            statuses = _run(folder, Path(tmp) / f"sample{i}" / "run")
+            kept = out_csv.parent / f"{dataset}-sample{i}-failed.ipynb"
+            statuses = _run(folder, Path(tmp) / f"sample{i}" / "run", kept)
             label = "; ".join(f"{k}×{f[k]:.3f}" for k in names)
             for (notebook, key), status in sorted(nominal.items()):
                 rows.append(
@@ -151,7 +177,7 @@ def run_study(
                         "parameters": label,
                         "key": key,
                         "notebook": notebook,
-                        "status": statuses.get((notebook, key), "missing"),
+                        "status": _status(statuses, notebook, key),
                         "nominal_status": status,
                     }
                 )
