@@ -241,3 +241,14 @@ def markdown(ledger: pd.DataFrame) -> str:
 def committed_notebooks() -> list[Path]:
     """The repository's notebooks, in order."""
     return sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
+
+
+def shipped_dataset_inputs() -> set[str]:
+    """The paper keys the shipped datasets (``data/raw/*``) declare they were simulated from
+    (:func:`kinesthetic.ledger.report.dataset_inputs`)."""
+    return {
+        key
+        for folder in sorted((ROOT / "data" / "raw").glob("*"))
+        if folder.is_dir()
+        for key in report.dataset_inputs(folder)
+    }

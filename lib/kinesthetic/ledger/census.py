@@ -1,0 +1,652 @@
+"""A census of the numbers the dissertation prints in Chapters 3–7, and the fate of each (issue #25, item 3).
+
+:func:`extract` reads the dissertation's text (the seed beside the repository, not shipped) and lists
+every number printed in Chapters 3–7 — equations' coefficients, stated results, thresholds, times,
+sizes, gains — with the chapter and section it stands in, the number as printed, its unit when one
+is printed, and the context. It skips what is no quantity: section, figure, table and equation
+numbers, citations, years, list enumerations, sub- and superscripts (indices and powers), function
+arguments such as G(1), the structural constants of formulas (the 1 of 1 + D(z)G(z), the 0 of
+V̇ < 0, the 1 of (z − 1)), product and chemical names (Ecoflex 00-30, 1E3MES). The result is the
+committed :data:`CENSUS_CSV` (CI has no seed; tests/test_census.py re-extracts when it is there).
+
+:func:`assign` gives each census number one fate in the committed :data:`FATES_CSV`:
+
+- ``check`` — the paper keys (:mod:`kinesthetic.ledger.paper`) that check it, found mechanically: a
+  key's quote (``Published.quote``) stands where the number stands and its value (or an item of it)
+  is the number (up to a power of 1000 of a printed unit: 9.9 kΩ is 9900 Ω);
+- ``input`` — a paper key it matches that the ledger uses as an input only, never checks;
+- ``not checkable`` — with the reason, hand-assigned by the rules of :mod:`kinesthetic.ledger.census_hand`
+  (no data, hardware only, a literature value, a derived value printed elsewhere, …).
+
+:func:`coverage` counts distinct printed numbers (numbers of the same keys, or of the same chapter,
+value and unit when they have none, count once) from a collected ledger: checked independently
+(evidence ``computed``), by physics, by the pipeline (``recovered``, ``calibrated``), inputs only,
+not checkable. A number checked under several kinds counts under the strongest (computed, physics,
+pipeline), so the counts add up to the numbers found.
+
+``python -m kinesthetic.ledger.census SEED_TXT`` rewrites both files from the seed and the committed
+notebooks' ledger.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import re
+import sys
+from collections.abc import Iterable, Mapping
+from dataclasses import asdict, dataclass, fields, replace
+from pathlib import Path
+
+import pandas as pd
+
+from kinesthetic.ledger import census_hand as _hand
+from kinesthetic.ledger import paper as _paper
+from kinesthetic.ledger import report as _report
+
+HERE = Path(__file__).resolve().parent
+CENSUS_CSV = HERE / "census.csv"
+FATES_CSV = HERE / "census_fates.csv"
+FIRST_CHAPTER, LAST_CHAPTER = 3, 7
+FATES = ("check", "input", "not checkable")
+#: coverage categories, in the order LEDGER.md gives them; each distinct printed number is in one
+COVERAGE = (
+    "checked independently",
+    "checked by physics",
+    "pipeline checks",
+    "inputs only",
+    "not checkable",
+    "check without a ledger row",
+)
+#: evidence kind → coverage category, strongest first
+_EVIDENCE_RANK = (
+    ("computed", "checked independently"),
+    ("physics", "checked by physics"),
+    ("recovered", "pipeline checks"),
+    ("calibrated", "pipeline checks"),
+)
+
+
+@dataclass(frozen=True)
+class Number:
+    """One printed number: where it stands and what surrounds it."""
+
+    id: str
+    chapter: int
+    section: str
+    line: int
+    column: int
+    number: str
+    value: float
+    unit: str
+    context: str
+    #: the paper keys (with item) that stand for it, found by :func:`match` (";"-separated)
+    keys: str = ""
+
+
+# --- extraction -----------------------------------------------------------------------------------
+_HEADING = re.compile(r"^(\d)\.(\d+)(?:\.(\d+))?\s+\S")
+_CHAPTER = re.compile(r"^Chapter (\d)$")
+_NUM = re.compile(r"(?<![\w.])[-−]?\d+(?:\.\d+)?(?:e-\d+)?(?![\d])")
+_REF_NUM = r"\$?\s*\d+(?:\.\d+)*[A-Za-z]?(?:\s*\$)?(?:[-–][A-Za-z]\b)?"
+#: (pattern, what it removes) — applied in this order to each line before numbers are read
+_SKIP = [
+    (r"\\tag\{[^}]*\}", "equation number"),
+    (r"\[\d+(?:\s*[,–-]\s*\d+)*\]", "citation"),
+    (
+        r"\b(?:Figs?\.|Figures?|Tables?|Sections?|section|Chapters?|Eqs?\.|equations?|expressions?"
+        r"|relations?|Movies?|Video)\s*(?:" + _REF_NUM + r"|S\d+)"
+        r"(?:\s*(?:,|-|–|and|or)\s*(?:" + _REF_NUM + r"|[A-Z]\b|\$?[a-z]\b))*",
+        "section, figure, table or equation number",
+    ),
+    (r"\(\s*[3-7]\.\d{1,2}\s*\)(?:\s*[-–]\s*\(\s*[3-7]\.\d{1,2}\s*\))?", "equation number"),
+    (r"(?<![\d.])(?:19[5-9]\d|20[0-2]\d)(?![\d.])", "year"),
+    (r"^\s*(?:-\s*)?\d+\.\s", "list enumeration"),
+    (r"\((?:\d|i+v?|v)\)", "list enumeration"),
+    (r"\b\d+\s*,\s*\d+\s*,\s*(?:\.\.\.|\\dots|…)", "index range"),
+    (r"\b\d+\s*,?\s*(?:\.\.\.|\\dots|…)", "index range"),
+    (r"\b\d+D\b", "3D, 2D"),
+]
+#: product, chemical and robot names that carry digits
+_NAMES = [
+    r"Ecoflex[-\s*]*\d+(?:-\d+)?",
+    r"Dragon Skin\s*\d+",
+    r"\d-ethyl-\d-methylimidazolium",
+    r"1E3MES",
+    r"Stretch RE\d",
+]
+#: in formulas: what is an index, a power or a structural constant, not a printed value
+_MATH_SKIP = [
+    r"_\{[^{}]*\}",
+    r"_\\?[A-Za-z0-9]+",
+    r"\^\{(?:[-+]?\d+|[A-Za-z]+|[-+]?[A-Za-z]+\s*[-+]?\s*\d?|\\[A-Za-z]+)\}",
+    r"\^[0-9A-Za-z]",
+    r"[A-Za-z]'?\(\d+\)",
+    r"\\frac\{\d+\}\{\d+\}",
+    r"\\frac\{\d+\}",
+    r"[\(\{]\s*\d\s*[-+]\s*[A-Za-z]\s*[\)\}]",
+    r"[\(\{]\s*[A-Za-z]\s*[-+]\s*\d\s*[\)\}]",
+    r"(?:[<>]|\\le|\\ge|\\neq|\\lt|\\gt|\\to|\\rightarrow)\s*0(?![.\d])",
+]
+#: units, longest first; a number followed by one of them carries it
+_UNITS = [
+    "kPa",
+    "PSI",
+    "k\\Omega",
+    "kΩ",
+    "\\Omega",
+    "Ω",
+    "nF",
+    "m/s",
+    "mm",
+    "cm",
+    "rad/sec",
+    "rad/s",
+    "seconds",
+    "second",
+    "sec",
+    "kg",
+    "N",
+    "Hz",
+    "%",
+    "°",
+    "s",
+    "m",
+]
+_UNIT = re.compile(
+    r"\s*-?(?:\\[ ,;!]|\*|\$|\()*\s*("
+    + "|".join(re.escape(u) for u in _UNITS)
+    + r")(?:(?![A-Za-z])|(?<=m)(?=x|and))"
+)
+_ORDINAL = re.compile(r"\s*(?:\^\{)?(?:st|nd|rd|th)\b")
+_UNIT_NAME = {"k\\Omega": "kΩ", "\\Omega": "Ω", "seconds": "s", "second": "s", "sec": "s"}
+
+
+def _blank(text: str, pattern: str, flags: int = 0) -> str:
+    """``text`` with each match of ``pattern`` replaced by spaces of the same length (positions kept)."""
+    return re.sub(pattern, lambda m: " " * len(m.group()), text, flags=flags)
+
+
+def _math_spans(line: str) -> list[tuple[int, int]]:
+    """The spans of a line inside $…$ or $$…$$ (a line that opens display math and does not close it
+    is math to its end)."""
+    spans, pos, inside, start = [], 0, False, 0
+    for m in re.finditer(r"\$\$?", line):
+        if inside:
+            spans.append((start, m.end()))
+        else:
+            start = m.start()
+        inside = not inside
+        pos = m.end()
+    if inside:
+        spans.append((start, len(line)))
+    return spans
+
+
+def _structural(math: str, pos: int, token: str) -> bool:
+    """An integer in a formula that is a structure of it, not a printed value: kept when it is the
+    right side of ``=`` or ``\\approx``, an item of a set ``\\{…\\}`` or an interval ``[…]``, a factor
+    of ``\\times``, and is not a term ``1 ± symbol``."""
+    if "." in token or "e" in token:
+        return False
+    before = math[:pos].rstrip()
+    after = math[pos + len(token) :].lstrip()
+    if re.match(r"[-+]\s*(?:[A-Za-z\\(]|\\)", after):
+        return True
+    if re.search(r"[A-Za-z)}]\s*[-+]\s*$", before):
+        return True
+    return not re.search(r"(?:=|\\approx|\\\{|\[|,|\\times)\s*(?:\\\s)?$", before)
+
+
+def _clean(line: str) -> str:
+    """The line with what is no quantity blanked (positions kept, so contexts can be cut)."""
+    text = re.sub(
+        r"(\d+(?:\.\d+)?)\s*\\cdot\s*10\^\{(-?\d+)\}",
+        lambda m: (m.group(1) + "e" + m.group(2)).ljust(len(m.group())),
+        line,
+    )
+    text = re.sub(r"(?<=\dm)x(?=\d)", " ", text)  # 0.1mx0.1m: a product of sizes
+    for pattern in _NAMES:
+        text = _blank(text, pattern)
+    for pattern, _why in _SKIP:
+        text = _blank(text, pattern)
+    for pattern in _MATH_SKIP:
+        text = _blank(text, pattern)
+    return text
+
+
+def _unit(text: str, end: int) -> str:
+    m = _UNIT.match(text, end)
+    if not m:
+        return ""
+    return _UNIT_NAME.get(m.group(1), m.group(1))
+
+
+def _context(line: str, start: int, end: int, width: int = 60) -> str:
+    a, b = max(0, start - width), min(len(line), end + width)
+    return re.sub(r"\s+", " ", line[a:b]).strip()
+
+
+def extract(text: str) -> list[Number]:
+    """Every number printed in Chapters 3–7 of the dissertation's ``text``, in reading order."""
+    lines = text.split("\n")
+    chapter, section, out = 0, "", []
+    for i, line in enumerate(lines, start=1):
+        m = _CHAPTER.match(line.strip())
+        if m:
+            chapter, section = int(m.group(1)), f"{m.group(1)}"
+            continue
+        if not FIRST_CHAPTER <= chapter <= LAST_CHAPTER:
+            continue
+        h = _HEADING.match(line.strip())
+        if h and int(h.group(1)) == chapter and len(line) < 120:
+            section = ".".join(g for g in h.groups() if g)
+            continue
+        if re.match(r"^\s*M\. Boivin,", line):  # the reprinted paper's own citation
+            continue
+        cleaned = _clean(line)
+        spans = _math_spans(line)
+        k = 0
+        for m in _NUM.finditer(cleaned):
+            token = m.group()
+            in_math = next(((a, b) for a, b in spans if a <= m.start() < b), None)
+            if in_math and _structural(cleaned[in_math[0] : in_math[1]], m.start() - in_math[0], token):
+                continue
+            k += 1
+            value = float(token.replace("−", "-"))
+            out.append(
+                Number(
+                    id=f"ch{chapter}.L{i}.{k}",
+                    chapter=chapter,
+                    section=section,
+                    line=i,
+                    column=m.start(),
+                    number=token,
+                    value=value,
+                    unit="order" if _ORDINAL.match(line, m.end()) else _unit(cleaned, m.end()),
+                    context=_context(line, m.start(), m.end()),
+                )
+            )
+    keys = match(out, text)
+    return [replace(n, keys=";".join(keys[n.id])) for n in out]
+
+
+# --- files ----------------------------------------------------------------------------------------
+_CENSUS_COLUMNS = [f.name for f in fields(Number)]
+FATE_COLUMNS = [
+    "id",
+    "chapter",
+    "section",
+    "number",
+    "unit",
+    "fate",
+    "keys",
+    "reason",
+    "how",
+    "context",
+]
+
+
+def write_census(numbers: Iterable[Number], path: str | Path = CENSUS_CSV) -> Path:
+    """Write the census as CSV (one row per printed number)."""
+    path = Path(path)
+    with path.open("w", encoding="utf-8", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=_CENSUS_COLUMNS, lineterminator="\n")
+        w.writeheader()
+        for n in numbers:
+            w.writerow({**asdict(n), "value": repr(n.value)})
+    return path
+
+
+def read_census(path: str | Path = CENSUS_CSV) -> list[Number]:
+    """The committed census."""
+    with Path(path).open(encoding="utf-8", newline="") as fh:
+        return [
+            Number(
+                **{
+                    **r,
+                    "chapter": int(r["chapter"]),
+                    "line": int(r["line"]),
+                    "column": int(r["column"]),
+                    "value": float(r["value"]),
+                }
+            )
+            for r in csv.DictReader(fh)
+        ]
+
+
+def read_fates(path: str | Path = FATES_CSV) -> pd.DataFrame:
+    """The committed fates table (one row per census number)."""
+    return pd.read_csv(path, dtype=str, keep_default_na=False)
+
+
+# --- fates ----------------------------------------------------------------------------------------
+def _norm(text: str) -> str:
+    return re.sub(r"\s+", " ", text).strip()
+
+
+def _items(value) -> list[tuple[int | None, float]]:
+    """(item, number) of a published value: a number, or the numbers of a list; [] for a statement."""
+    if isinstance(value, bool) or isinstance(value, str):
+        return []
+    if isinstance(value, (int, float)):
+        return [(None, float(value))]
+    if isinstance(value, (list, tuple)):
+        return [
+            (i, float(v))
+            for i, v in enumerate(value)
+            if isinstance(v, (int, float)) and not isinstance(v, bool)
+        ]
+    return []
+
+
+#: printed unit → (dimension, factor to the dimension's base unit)
+_PRINTED_DIM = {
+    "kPa": ("pressure", 1.0),
+    "PSI": ("pressure", 6.894757),
+    "kΩ": ("resistance", 1e3),
+    "Ω": ("resistance", 1.0),
+    "nF": ("capacitance", 1e-9),
+    "m/s": ("speed", 1.0),
+    "mm": ("length", 1e-3),
+    "cm": ("length", 1e-2),
+    "m": ("length", 1.0),
+    "s": ("time", 1.0),
+    "kg": ("mass", 1.0),
+    "N": ("force", 1.0),
+    "°": ("angle", 1.0),
+    "%": ("share", 1.0),
+    "rad/sec": ("frequency", 1.0),
+    "order": ("order", 1.0),
+}
+#: suffix of a paper key's name → (dimension, factor): the unit the key's value is in
+_KEY_DIM = {
+    "_kpa": ("pressure", 1.0),
+    "_kohm": ("resistance", 1e3),
+    "_ohm": ("resistance", 1.0),
+    "_F": ("capacitance", 1.0),
+    "_mps": ("speed", 1.0),
+    "_mm": ("length", 1e-3),
+    "_m": ("length", 1.0),
+    "_s": ("time", 1.0),
+    "_deg": ("angle", 1.0),
+    "_order": ("order", 1.0),
+}
+
+
+def _key_dim(key: str) -> tuple[str, float] | None:
+    if "order" in key:
+        return ("order", 1.0)
+    return next((d for suffix, d in _KEY_DIM.items() if key.endswith(suffix)), None)
+
+
+def _same(n: Number, key: str, value: float) -> bool:
+    """The printed ``n`` is ``value`` of ``key`` (sign aside: a formula prints "− 0.2956"): in the
+    key's unit when both units are known (9.9 kΩ is ch5.osc_R2_ohm = 9900), as printed when the key
+    names no unit; never across dimensions (3 mm is no period, a "6th order" no count of runs)."""
+    printed, kd = _PRINTED_DIM.get(n.unit), _key_dim(key)
+    if bool(printed and printed[0] == "order") != bool(kd and kd[0] == "order"):
+        return False
+    if printed and kd:
+        if printed[0] != kd[0]:
+            return False
+        return math.isclose(abs(n.value) * printed[1], abs(value) * kd[1], rel_tol=1e-6)
+    return math.isclose(abs(n.value), abs(value), rel_tol=1e-9, abs_tol=1e-15)
+
+
+def quoted_at(text: str) -> dict[str, list[tuple[int, int]]]:
+    """key → the character spans where its quote stands in ``text`` (whitespace normalized)."""
+    out: dict[str, list[tuple[int, int]]] = {}
+    for key, entry in _paper.PAPER.items():
+        quote = _norm(entry.quote)
+        if not quote or key.startswith("other."):
+            continue
+        pattern = r"\s+".join(re.escape(w) for w in quote.split(" "))
+        out[key] = [(m.start(), m.end()) for m in re.finditer(pattern, text)]
+    return out
+
+
+def _name(key: str, item: int | None) -> str:
+    return key if item is None else f"{key}[{item}]"
+
+
+def match(numbers: Iterable[Number], text: str) -> dict[str, list[str]]:
+    """id → the paper keys (with item) that stand for the number, mechanically: a key whose quote
+    stands where the number stands and whose value (or an item of it) is the number (:func:`_same`);
+    a number printed again in the same section with the same unit takes the keys of the one the
+    quote covers. Empty when none."""
+    numbers = list(numbers)
+    spans = quoted_at(text)
+    starts, pos = [], 0
+    for line in text.split("\n"):
+        starts.append(pos)
+        pos += len(line) + 1
+    out: dict[str, list[str]] = {}
+    for n in numbers:
+        at = starts[n.line - 1] + n.column
+        out[n.id] = [
+            _name(key, item)
+            for key, entry in _paper.PAPER.items()
+            for item, v in _items(entry.value)
+            if _same(n, key, v) and any(a <= at < b for a, b in spans.get(key, []))
+        ]
+    by_place: dict[tuple, list[str]] = {}
+    for n in numbers:
+        if out[n.id]:
+            by_place.setdefault((n.chapter, n.section, abs(n.value), n.unit), out[n.id])
+    for n in numbers:
+        if not out[n.id]:
+            out[n.id] = list(by_place.get((n.chapter, n.section, abs(n.value), n.unit), []))
+    return out
+
+
+def _ledger_use(ledger: pd.DataFrame) -> tuple[dict[str, set[str]], set[str]]:
+    """(key with item → evidence kinds of its check rows, paper keys used as inputs) of a ledger;
+    a row checking a whole list key stands for each of its items."""
+    checks = ledger[ledger["part"] == "check"]
+    evidence: dict[str, set[str]] = {}
+    for key, ev in zip(checks["key"], checks["evidence"]):
+        evidence.setdefault(str(key), set()).add(str(ev))
+    inputs = set(ledger.loc[ledger["part"] == "input", "key"].astype(str))
+    return evidence, inputs
+
+
+def _evidence_of(key: str, evidence: Mapping[str, set[str]]) -> set[str]:
+    base = _report.base_key(key)
+    return set(evidence.get(key, set())) | (set(evidence.get(base, set())) if base != key else set())
+
+
+def assign(
+    numbers: Iterable[Number],
+    ledger: pd.DataFrame,
+    dataset_inputs: Iterable[str] = (),
+) -> pd.DataFrame:
+    """The fates table: mechanical where a paper key stands for the number (``check`` when the
+    ledger checks a key of it, ``input`` when it only uses it as an input), otherwise the first hand
+    rule of :data:`kinesthetic.ledger.census_hand.RULES` that fits, otherwise no fate (the test fails)."""
+    numbers = list(numbers)
+    evidence, inputs = _ledger_use(ledger)
+    inputs |= set(dataset_inputs)
+    rows = []
+    for n in numbers:
+        keys = [k for k in n.keys.split(";") if k]
+        checked = [k for k in keys if _evidence_of(k, evidence)]
+        used = [k for k in keys if _report.base_key(k) in inputs]
+        base = {"id": n.id, "chapter": n.chapter, "section": n.section, "number": n.number}
+        base.update(unit=n.unit, context=n.context)
+        if checked or used:
+            rows.append(
+                {
+                    **base,
+                    "fate": "check" if checked else "input",
+                    "keys": ";".join(checked + [k for k in keys if k not in checked]),
+                    "reason": "",
+                    "how": "mechanical: quote and value"
+                    + ("" if checked else ", an input of the ledger"),
+                }
+            )
+            continue
+        rule = _hand.rule_for(n, keys)
+        if rule is None:
+            rows.append({**base, "fate": "", "keys": ";".join(keys), "reason": "", "how": ""})
+            continue
+        rows.append(
+            {
+                **base,
+                "fate": rule.fate,
+                "keys": ";".join(rule.keys or keys),
+                "reason": rule.reason,
+                "how": f"hand: {rule.name}",
+            }
+        )
+    return pd.DataFrame(rows, columns=FATE_COLUMNS)
+
+
+# --- checks of the tables -------------------------------------------------------------------------
+def _known(key: str) -> bool:
+    base = _report.base_key(key)
+    if base not in _paper.PAPER:
+        return False
+    if "[" not in key:
+        return True
+    try:
+        item = int(key.split("[", 1)[1].rstrip("]"))
+    except ValueError:
+        return False
+    value = _paper.PAPER[base].value
+    return isinstance(value, (list, tuple)) and -len(value) <= item < len(value)
+
+
+def problems(numbers: Iterable[Number], fates: pd.DataFrame) -> list[str]:
+    """What is wrong with a fates table for ``numbers`` (empty when nothing): a number without a
+    fate or with two, a fate of no census number, an unknown fate, a ``check`` or ``input`` naming a
+    key paper.py does not have (or none), a ``not checkable`` without its reason."""
+    ids = [n.id for n in numbers]
+    bad = []
+    counts = fates["id"].value_counts()
+    for i in ids:
+        if i not in counts:
+            bad.append(f"{i}: no fate")
+        elif counts[i] > 1:
+            bad.append(f"{i}: {counts[i]} fates, one expected")
+    for i in sorted(set(fates["id"]) - set(ids)):
+        bad.append(f"{i}: a fate for no census number")
+    for r in fates.itertuples(index=False):
+        keys = [k for k in str(r.keys).split(";") if k]
+        if r.fate not in FATES:
+            bad.append(f"{r.id} ({r.number}): fate {r.fate!r}, expected one of {FATES}")
+        elif r.fate in ("check", "input") and not keys and not (r.fate == "input" and r.reason):
+            bad.append(f"{r.id} ({r.number}): fate {r.fate!r} names no paper key")
+        elif r.fate == "not checkable" and not str(r.reason).strip():
+            bad.append(f"{r.id} ({r.number}): 'not checkable' needs its reason")
+        for k in keys:
+            if not _known(k):
+                bad.append(f"{r.id} ({r.number}): names {k!r}, which paper.py does not have")
+    return bad
+
+
+def unexplained_entries(fates: pd.DataFrame) -> list[str]:
+    """Published numbers (key with item) of Chapters 3–7 that no census number names and
+    :data:`kinesthetic.ledger.census_hand.NOT_IN_CENSUS` does not explain."""
+    named = {k for ks in fates["keys"] for k in str(ks).split(";") if k}
+    named_base = {_report.base_key(k) for k in named if "[" not in k}
+    missing = []
+    for key, entry in _paper.PAPER.items():
+        if key.startswith("other.") or key in _hand.NOT_IN_CENSUS or key in named_base:
+            continue
+        for item, _v in _items(entry.value):
+            name = _name(key, item)
+            if name not in named and f"{key}[*]" not in _hand.NOT_IN_CENSUS:
+                if item is None or name not in _hand.NOT_IN_CENSUS:
+                    missing.append(name)
+    return missing
+
+
+# --- coverage -------------------------------------------------------------------------------------
+def identity(row: Mapping) -> tuple:
+    """What makes census rows one printed number: the same paper keys, or for a number without
+    keys the same chapter, printed value and unit."""
+    keys = tuple(sorted(k for k in str(row["keys"]).split(";") if k))
+    if keys:
+        return ("keys", keys)
+    return ("value", str(row["chapter"]), float(str(row["number"]).replace("−", "-")), row["unit"])
+
+
+def categorize(fates: pd.DataFrame, ledger: pd.DataFrame) -> pd.DataFrame:
+    """``fates`` with the coverage ``category`` of each row, from the ledger's rows (the strongest
+    evidence among its keys' check rows; see :data:`COVERAGE`)."""
+    evidence, _inputs = _ledger_use(ledger)
+    cats = []
+    for r in fates.to_dict(orient="records"):
+        if r["fate"] == "input":
+            cats.append("inputs only")
+            continue
+        if r["fate"] == "not checkable":
+            cats.append("not checkable")
+            continue
+        kinds = set().union(*(_evidence_of(k, evidence) for k in str(r["keys"]).split(";") if k))
+        cats.append(
+            next((c for ev, c in _EVIDENCE_RANK if ev in kinds), "check without a ledger row")
+        )
+    return fates.assign(category=cats)
+
+
+def coverage(fates: pd.DataFrame, ledger: pd.DataFrame) -> dict[str, int]:
+    """Distinct printed numbers found and per coverage category (they add up to the found ones:
+    rows of one printed number in different categories count under the first of :data:`COVERAGE`)."""
+    cat = categorize(fates, ledger)
+    order = {c: i for i, c in enumerate(COVERAGE)}
+    best: dict[tuple, str] = {}
+    for r in cat.to_dict(orient="records"):
+        ident = identity(r)
+        if ident not in best or order[r["category"]] < order[best[ident]]:
+            best[ident] = r["category"]
+    out = {"printed numbers found": len(best)}
+    for c in COVERAGE:
+        out[c] = sum(1 for v in best.values() if v == c)
+    return out
+
+
+def adds_up(counts: Mapping[str, int]) -> bool:
+    """The categories of a coverage add up to the printed numbers found."""
+    return sum(int(counts[c]) for c in COVERAGE) == int(counts["printed numbers found"])
+
+
+def current_fates(ledger: pd.DataFrame) -> pd.DataFrame:
+    """The fates of the committed census for a collected ``ledger`` and the shipped datasets'
+    declared inputs (what :data:`FATES_CSV` must hold for the committed notebooks)."""
+    from kinesthetic.ledger import collect
+
+    return assign(read_census(), ledger, collect.shipped_dataset_inputs())
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m kinesthetic.ledger.census [SEED_TXT]``: re-extract census.csv from the
+    dissertation's text when given, then rewrite census_fates.csv from it and the committed
+    notebooks' ledger; print the coverage and what is wrong (exit status 1 then)."""
+    argv = sys.argv[1:] if argv is None else argv
+    if len(argv) > 1 or (argv and not Path(argv[0]).is_file()):
+        print("usage: python -m kinesthetic.ledger.census [SEED_TXT] (the dissertation's text)")
+        return 2
+    from kinesthetic.ledger import collect
+
+    if argv:
+        write_census(extract(Path(argv[0]).read_text(encoding="utf-8")))
+    numbers = read_census()
+    ledger = collect.collect(collect.committed_notebooks(), run="committed")
+    fates = current_fates(ledger)
+    fates.to_csv(FATES_CSV, index=False, lineterminator="\n")
+    bad = problems(numbers, fates) + [
+        f"{k}: a published number no census row names (explain it in census_hand.NOT_IN_CENSUS)"
+        for k in unexplained_entries(fates)
+    ]
+    print(f"{CENSUS_CSV.name}: {len(numbers)} printed numbers; {FATES_CSV.name} written")
+    if not bad:
+        print(", ".join(f"{k}: {v}" for k, v in coverage(fates, ledger).items()))
+    for b in bad:
+        print("  ", b)
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
