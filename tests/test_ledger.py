@@ -119,3 +119,22 @@ def test_a_key_of_no_chapter_is_counted_under_other():
     assert ledger._chapter("ch6.dcgain") == "ch6"
     assert ledger._chapter("cusum.arl0") == "other"
     assert ledger._chapter(None) == "other"
+
+
+def test_ledger_md_opens_with_the_coverage_computed_from_the_rows():
+    table = ledger.collect(ledger.committed_notebooks(), run="committed")
+    text = ledger.markdown(table)
+    assert text.index("## Coverage of the printed numbers") < text.index("## Checks")
+    found = int(text.split("| printed numbers found | ")[1].split(" |")[0])
+    parts = [
+        int(text.split(f"| {c} | ")[1].split(" |")[0])
+        for c in ("checked independently", "checked by physics", "pipeline checks")
+        + ("inputs only", "not checkable")
+    ]
+    assert sum(parts) == found
+    # the rows decide: relabel every physics row as recovered and the physics count moves
+    relabelled = table.assign(evidence=table["evidence"].replace("physics", "recovered"))
+    moved = ledger.markdown(relabelled)
+    assert "| checked by physics | 0 |" in moved
+    pipeline = int(moved.split("| pipeline checks | ")[1].split(" |")[0])
+    assert pipeline == parts[1] + parts[2]

@@ -170,14 +170,13 @@ def _blank(text: str, pattern: str, flags: int = 0) -> str:
 def _math_spans(line: str) -> list[tuple[int, int]]:
     """The spans of a line inside $…$ or $$…$$ (a line that opens display math and does not close it
     is math to its end)."""
-    spans, pos, inside, start = [], 0, False, 0
+    spans, inside, start = [], False, 0
     for m in re.finditer(r"\$\$?", line):
         if inside:
             spans.append((start, m.end()))
         else:
             start = m.start()
         inside = not inside
-        pos = m.end()
     if inside:
         spans.append((start, len(line)))
     return spans
@@ -250,7 +249,9 @@ def extract(text: str) -> list[Number]:
         for m in _NUM.finditer(cleaned):
             token = m.group()
             in_math = next(((a, b) for a, b in spans if a <= m.start() < b), None)
-            if in_math and _structural(cleaned[in_math[0] : in_math[1]], m.start() - in_math[0], token):
+            if in_math and _structural(
+                cleaned[in_math[0] : in_math[1]], m.start() - in_math[0], token
+            ):
                 continue
             k += 1
             value = float(token.replace("−", "-"))
@@ -413,8 +414,8 @@ def _name(key: str, item: int | None) -> str:
 def match(numbers: Iterable[Number], text: str) -> dict[str, list[str]]:
     """id → the paper keys (with item) that stand for the number, mechanically: a key whose quote
     stands where the number stands and whose value (or an item of it) is the number (:func:`_same`);
-    a number printed again in the same section with the same unit takes the keys of the one the
-    quote covers. Empty when none."""
+    a number printed again in the same section with the same unit (or, without a unit, not an
+    integer) takes the keys of the one the quote covers. Empty when none."""
     numbers = list(numbers)
     spans = quoted_at(text)
     starts, pos = [], 0
@@ -435,7 +436,8 @@ def match(numbers: Iterable[Number], text: str) -> dict[str, list[str]]:
         if out[n.id]:
             by_place.setdefault((n.chapter, n.section, abs(n.value), n.unit), out[n.id])
     for n in numbers:
-        if not out[n.id]:
+        # a bare integer (the 1 of a set {−1, 1}) is too common to stand for a key by place alone
+        if not out[n.id] and (n.unit or not float(n.value).is_integer()):
             out[n.id] = list(by_place.get((n.chapter, n.section, abs(n.value), n.unit), []))
     return out
 
@@ -453,7 +455,9 @@ def _ledger_use(ledger: pd.DataFrame) -> tuple[dict[str, set[str]], set[str]]:
 
 def _evidence_of(key: str, evidence: Mapping[str, set[str]]) -> set[str]:
     base = _report.base_key(key)
-    return set(evidence.get(key, set())) | (set(evidence.get(base, set())) if base != key else set())
+    return set(evidence.get(key, set())) | (
+        set(evidence.get(base, set())) if base != key else set()
+    )
 
 
 def assign(

@@ -74,9 +74,7 @@ RULES: list[Rule] = [
     ),
     # --- logic levels, definitions, structures (every chapter) --------------------------------
     Rule("switch logic level", "not checkable", _LOGIC, context=r"(?:reset|set) to [01]\b"),
-    Rule(
-        "a definition", "not checkable", _DEFINITION, value=0, context=r"p = 0|\\theta_i|input p"
-    ),
+    Rule("a definition", "not checkable", _DEFINITION, value=0, context=r"p = 0|\\theta_i|input p"),
     Rule(
         "a definition",
         "not checkable",

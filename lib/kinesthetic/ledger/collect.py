@@ -5,7 +5,9 @@
 (the committed notebooks, or a run command's executed ones) into one frame and refuses one that
 breaks the ledger's rules (:func:`verify`: a printed number checked in two notebooks, a row reading
 back an input of its data as ``physics`` or ``calibrated``, a calibrated row "reproduced");
-:func:`markdown` writes ``LEDGER.md``: the distinct printed numbers per kind of evidence, then per
+:func:`markdown` writes ``LEDGER.md``: the coverage of the census of printed numbers
+(:mod:`kinesthetic.ledger.census`, :func:`coverage_lines`), the distinct printed numbers per kind of
+evidence, then per
 chapter the count of checks per status and kind of evidence, each printing error with its
 computation, each DIFFERS row with its reason, the tolerances wider than half their value and the
 rows whose key is an input they do not read back, each with its reason.
@@ -22,7 +24,7 @@ from pathlib import Path
 import nbformat
 import pandas as pd
 
-from kinesthetic.ledger import report
+from kinesthetic.ledger import census, report
 from kinesthetic.paths import ROOT
 
 #: columns of ledger.csv: where a row comes from, then the closing-table columns
@@ -160,9 +162,44 @@ def headline(ledger: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(out, columns=["evidence", "printed numbers", "printed statements", "rows"])
 
 
+#: what each coverage category of :func:`coverage_lines` means
+_COVERAGE_WHAT = {
+    "checked independently": "a `computed` row recomputes it from printed inputs",
+    "checked by physics": "a `physics` row, none `computed`",
+    "pipeline checks": "only `recovered` or `calibrated` rows: agreement by construction",
+    "inputs only": "a simulation or a computation is built from it; nothing checks it",
+    "not checkable": "each with its reason in census_fates.csv (no data, hardware only, …)",
+    "check without a ledger row": "its fate names keys no ledger row checks: rerun the census",
+}
+
+
+def coverage_lines(ledger: pd.DataFrame) -> list[str]:
+    """The coverage of the census (:mod:`kinesthetic.ledger.census`) by ``ledger``: distinct printed
+    numbers of Chapters 3–7 per category, computed from the ledger's rows."""
+    numbers = census.read_census()
+    counts = census.coverage(census.assign(numbers, ledger, shipped_dataset_inputs()), ledger)
+    found = counts["printed numbers found"]
+    lines = [
+        "## Coverage of the printed numbers (Chapters 3–7)\n",
+        f"The census (`lib/kinesthetic/ledger/census.csv`, `python -m kinesthetic.ledger.census`) "
+        f"finds {found} distinct printed numbers ({len(numbers)} prints; a number printed again, or "
+        "named by the same paper keys, counts once). Each has one fate "
+        "(`census_fates.csv`), counted here under the strongest evidence of its ledger rows:\n",
+        "| coverage | printed numbers | what it means |",
+        "|---|---|---|",
+        f"| printed numbers found | {found} | Chapters 3–7, section and figure numbers aside |",
+    ]
+    lines += [
+        f"| {c} | {counts[c]} | {_COVERAGE_WHAT[c]} |"
+        for c in census.COVERAGE
+        if counts[c] or c != "check without a ledger row"
+    ]
+    return [*lines, ""]
+
+
 def markdown(ledger: pd.DataFrame) -> str:
     """``LEDGER.md`` for a collected ledger (see the module docstring)."""
-    lines = [INTRO]
+    lines = [INTRO, *coverage_lines(ledger), "## Checks\n"]
     checks = ledger[ledger["part"] == "check"]
     inputs = ledger[ledger["part"] == "input"]
     head = headline(ledger)
