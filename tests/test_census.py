@@ -42,6 +42,7 @@ _TEXT = "\n".join(
         r"The threshold $T = 5k\Omega$ at t = 3.95seconds; a box 0.1mx0.2m, 6th order, 3D printing.",
         r"$$\Delta R = 4.964 \cdot 10^{-5} p^4$$ in Ecoflex 00-30 with 1E3MES, k = 1, 2, ...",
         "- 1. a list item with 7.5 s",
+        "In words: four consecutive samples, a second order model, half the width; it goes to zero.",
         "Chapter 8",
         "After the last chapter, 3.3 s is not counted.",
     ]
@@ -63,6 +64,9 @@ def test_extract_lists_the_printed_numbers_and_skips_references_indices_and_name
         ("6", "order", "4.3"),
         ("4.964e-5", "", "4.3"),
         ("7.5", "s", "4.3"),
+        ("four", "", "4.3"),  # a count before the noun it counts
+        ("second", "order", "4.3"),
+        ("half", "", "4.3"),  # "to zero" is no count
     ]
 
 
@@ -106,8 +110,8 @@ def _number(i: str, value: float = 1.0, keys: str = "") -> census.Number:
 
 
 def _fate(i: str, fate: str, keys: str = "", reason: str = "") -> dict:
-    return {"id": i, "chapter": "6", "section": "6.3", "number": "1", "unit": "", "fate": fate,
-            "keys": keys, "reason": reason, "how": "hand", "context": ""}  # fmt: skip
+    return {"id": i, "chapter": "6", "section": "6.3", "number": "1", "value": "1.0", "unit": "",
+            "fate": fate, "keys": keys, "reason": reason, "how": "hand", "context": ""}  # fmt: skip
 
 
 def test_problems_refuse_synthetic_fates_of_each_kind():
@@ -155,6 +159,13 @@ def test_the_committed_fates_are_current(ledger):
 def test_every_published_number_is_in_the_census_or_explained():
     assert census.unexplained_entries(census.read_fates()) == []
     assert [k for k in census_hand.NOT_IN_CENSUS if report.base_key(k) not in paper.PAPER] == []
+
+
+def test_no_explanation_is_stale():
+    """An entry of NOT_IN_CENSUS that a census row names is no longer missing: drop it."""
+    named = {k for ks in census.read_fates()["keys"] for k in ks.split(";") if k}
+    named |= {report.base_key(k) for k in named}
+    assert sorted(set(census_hand.NOT_IN_CENSUS) & named) == []
 
 
 def test_an_unexplained_published_number_is_reported(monkeypatch):

@@ -2,8 +2,9 @@
 
 :func:`extract` reads the dissertation's text (the seed beside the repository, not shipped) and lists
 every number printed in Chapters 3–7 — equations' coefficients, stated results, thresholds, times,
-sizes, gains — with the chapter and section it stands in, the number as printed, its unit when one
-is printed, and the context. It skips what is no quantity: section, figure, table and equation
+sizes, gains, and the counts, periods and orders printed in words ("four consecutive samples",
+"a six second periodic signal", "half", "a second order model") — with the chapter and section it
+stands in, the number as printed, its unit when one is printed, and the context. It skips what is no quantity: section, figure, table and equation
 numbers, citations, years, list enumerations, sub- and superscripts (indices and powers), function
 arguments such as G(1), the structural constants of formulas (the 1 of 1 + D(z)G(z), the 0 of
 V̇ < 0, the 1 of (z − 1)), product and chemical names (Ecoflex 00-30, 1E3MES). The result is the
@@ -158,6 +159,26 @@ _UNIT = re.compile(
     + "|".join(re.escape(u) for u in _UNITS)
     + r")(?:(?![A-Za-z])|(?<=m)(?=x|and))"
 )
+#: numbers printed in words: a count or a period before the noun it counts, "half", an order
+_WORD_VALUES = {
+    w: float(i)
+    for i, w in enumerate(
+        "zero one two three four five six seven eight nine ten eleven twelve".split()
+    )
+    if i
+} | {"twenty": 20.0, "half": 0.5}
+_ORDINAL_VALUES = {"first": 1.0, "second": 2.0, "third": 3.0, "fourth": 4.0, "sixth": 6.0}
+_NOUNS = (
+    "seconds?|samples?|boxe?s?|experiments?|runs?|poles?|zeros?|layers?|periods?|orientations?"
+    "|types?|times|fingers?|thresholds?|controllers?|sensors?|pairs?|cases?|directions?"
+    "|references?"
+)
+_WORD = re.compile(
+    r"(?<![\w-])(?:(?P<count>" + "|".join(w for w in _WORD_VALUES if w != "half") + r")"
+    r"(?=[ -](?:[a-z]+ )?(?:" + _NOUNS + r")\b)(?P<noun>[ -](?:[a-z]+ )?(?:" + _NOUNS + r")\b)?"
+    r"|(?P<half>half)\b|(?P<ordinal>" + "|".join(_ORDINAL_VALUES) + r")(?= order\b))",
+    re.IGNORECASE,
+)
 _ORDINAL = re.compile(r"\s*(?:\^\{)?(?:st|nd|rd|th)\b")
 _UNIT_NAME = {"k\\Omega": "kΩ", "\\Omega": "Ω", "seconds": "s", "second": "s", "sec": "s"}
 
@@ -226,6 +247,22 @@ def _context(line: str, start: int, end: int, width: int = 60) -> str:
     return re.sub(r"\s+", " ", line[a:b]).strip()
 
 
+def _words(text: str) -> list[tuple[int, int, str, float, str]]:
+    """The numbers of ``text`` printed in words: "four consecutive samples", "two seconds",
+    "half", "second order" (column, end, word, value, unit)."""
+    out = []
+    for m in _WORD.finditer(text):
+        word = m.group("count") or m.group("half") or m.group("ordinal")
+        if m.group("ordinal"):
+            value, unit = _ORDINAL_VALUES[word.lower()], "order"
+        else:
+            value = _WORD_VALUES[word.lower()]
+            noun = (m.group("noun") or "").strip(" -")
+            unit = "s" if re.search(r"\bseconds?\b", noun) else ""
+        out.append((m.start(), m.start() + len(word), word, value, unit))
+    return out
+
+
 def extract(text: str) -> list[Number]:
     """Every number printed in Chapters 3–7 of the dissertation's ``text``, in reading order."""
     lines = text.split("\n")
@@ -245,7 +282,7 @@ def extract(text: str) -> list[Number]:
             continue
         cleaned = _clean(line)
         spans = _math_spans(line)
-        k = 0
+        found = []  # (column, end, printed, value, unit)
         for m in _NUM.finditer(cleaned):
             token = m.group()
             in_math = next(((a, b) for a, b in spans if a <= m.start() < b), None)
@@ -253,19 +290,21 @@ def extract(text: str) -> list[Number]:
                 cleaned[in_math[0] : in_math[1]], m.start() - in_math[0], token
             ):
                 continue
-            k += 1
-            value = float(token.replace("−", "-"))
+            unit = "order" if _ORDINAL.match(line, m.end()) else _unit(cleaned, m.end())
+            found.append((m.start(), m.end(), token, float(token.replace("−", "-")), unit))
+        found += _words(cleaned)
+        for k, (start, end, token, value, unit) in enumerate(sorted(found), start=1):
             out.append(
                 Number(
                     id=f"ch{chapter}.L{i}.{k}",
                     chapter=chapter,
                     section=section,
                     line=i,
-                    column=m.start(),
+                    column=start,
                     number=token,
                     value=value,
-                    unit="order" if _ORDINAL.match(line, m.end()) else _unit(cleaned, m.end()),
-                    context=_context(line, m.start(), m.end()),
+                    unit=unit,
+                    context=_context(line, start, end),
                 )
             )
     keys = match(out, text)
@@ -279,6 +318,7 @@ FATE_COLUMNS = [
     "chapter",
     "section",
     "number",
+    "value",
     "unit",
     "fate",
     "keys",
@@ -372,6 +412,9 @@ _KEY_DIM = {
     "_s": ("time", 1.0),
     "_deg": ("angle", 1.0),
     "_order": ("order", 1.0),
+    "_runs": ("count", 1.0),
+    "_samples": ("count", 1.0),
+    "_found": ("count", 1.0),
 }
 
 
@@ -415,7 +458,7 @@ def match(numbers: Iterable[Number], text: str) -> dict[str, list[str]]:
     """id → the paper keys (with item) that stand for the number, mechanically: a key whose quote
     stands where the number stands and whose value (or an item of it) is the number (:func:`_same`);
     a number printed again in the same section with the same unit (or, without a unit, not an
-    integer) takes the keys of the one the quote covers. Empty when none."""
+    integer; printed in digits) takes the keys of the one the quote covers. Empty when none."""
     numbers = list(numbers)
     spans = quoted_at(text)
     starts, pos = [], 0
@@ -425,19 +468,23 @@ def match(numbers: Iterable[Number], text: str) -> dict[str, list[str]]:
     out: dict[str, list[str]] = {}
     for n in numbers:
         at = starts[n.line - 1] + n.column
-        out[n.id] = [
+        here = [
             _name(key, item)
             for key, entry in _paper.PAPER.items()
             for item, v in _items(entry.value)
             if _same(n, key, v) and any(a <= at < b for a, b in spans.get(key, []))
         ]
+        # a sentence printed in two chapters stands for the keys of the chapter it is in
+        own = [k for k in here if k.startswith(f"ch{n.chapter}.")]
+        out[n.id] = own or here
     by_place: dict[tuple, list[str]] = {}
     for n in numbers:
         if out[n.id]:
             by_place.setdefault((n.chapter, n.section, abs(n.value), n.unit), out[n.id])
     for n in numbers:
         # a bare integer (the 1 of a set {−1, 1}) is too common to stand for a key by place alone
-        if not out[n.id] and (n.unit or not float(n.value).is_integer()):
+        printed_in_digits = n.number[:1].isdigit() or n.number[:1] in "-−"
+        if not out[n.id] and printed_in_digits and (n.unit or not float(n.value).is_integer()):
             out[n.id] = list(by_place.get((n.chapter, n.section, abs(n.value), n.unit), []))
     return out
 
@@ -477,7 +524,7 @@ def assign(
         checked = [k for k in keys if _evidence_of(k, evidence)]
         used = [k for k in keys if _report.base_key(k) in inputs]
         base = {"id": n.id, "chapter": n.chapter, "section": n.section, "number": n.number}
-        base.update(unit=n.unit, context=n.context)
+        base.update(value=repr(n.value), unit=n.unit, context=n.context)
         if checked or used:
             rows.append(
                 {
@@ -568,12 +615,12 @@ def unexplained_entries(fates: pd.DataFrame) -> list[str]:
 
 # --- coverage -------------------------------------------------------------------------------------
 def identity(row: Mapping) -> tuple:
-    """What makes census rows one printed number: the same paper keys, or for a number without
-    keys the same chapter, printed value and unit."""
+    """What makes census rows one printed number: the same paper keys; for a number without keys,
+    the same chapter, value, unit and hand rule (a number printed again for the same reason)."""
     keys = tuple(sorted(k for k in str(row["keys"]).split(";") if k))
     if keys:
         return ("keys", keys)
-    return ("value", str(row["chapter"]), float(str(row["number"]).replace("−", "-")), row["unit"])
+    return ("value", str(row["chapter"]), float(row["value"]), row["unit"], row["how"])
 
 
 def categorize(fates: pd.DataFrame, ledger: pd.DataFrame) -> pd.DataFrame:

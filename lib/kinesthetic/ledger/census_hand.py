@@ -28,11 +28,14 @@ class Rule:
     value: float | None = None
     unit: str | None = None
     context: str = ""
+    #: only numbers printed in words ("two controllers")
+    words: bool = False
 
     def fits(self, n) -> bool:
         """Whether census number ``n`` (a :class:`kinesthetic.ledger.census.Number`) fits."""
         return (
             (self.chapter is None or n.chapter == self.chapter)
+            and (not self.words or n.number[:1].isalpha())
             and str(n.section).startswith(self.section)
             and (self.value is None or math.isclose(abs(n.value), self.value, rel_tol=1e-9))
             and (self.unit is None or n.unit == self.unit)
@@ -88,7 +91,7 @@ RULES: list[Rule] = [
         _DESIGN,
         value=2,
         unit="order",
-        context=r"order linear controller",
+        context=r"order (?:linear )?controllers?|order discrete|continuous-time second",
     ),
     # --- Chapter 4 ---------------------------------------------------------------------------
     Rule(
@@ -207,6 +210,66 @@ RULES: list[Rule] = [
         unit="%",
     ),
     Rule(
+        "six poles of (6.12)",
+        "check",
+        keys=("ch6.arx_order",),
+        chapter=6,
+        value=6,
+        context=r"six poles",
+    ),
+    Rule(
+        "one removal loses the phase",
+        "check",
+        keys=("ch6.one_removal_loses_phase",),
+        chapter=6,
+        value=1,
+        context=r"one case",
+    ),
+    Rule(
+        "firm-touch period",
+        "input",
+        keys=("ch6.firm_period_s",),
+        chapter=6,
+        section="6.4.3",
+        value=2,
+        unit="s",
+        context=r"period of two seconds",
+    ),
+    Rule(
+        "tap periods",
+        "input",
+        keys=("ch6.tap_periods_s[0]",),
+        chapter=6,
+        section="6.5",
+        value=2,
+        unit="s",
+    ),
+    Rule(
+        "tap periods",
+        "input",
+        keys=("ch6.tap_periods_s[1]",),
+        chapter=6,
+        section="6.5",
+        value=4,
+        unit="s",
+    ),
+    Rule(
+        "parts of the 20 free runs",
+        "input",
+        "a part of the 20 free runs (ch6.free_motion_runs, an input of ch6_multilink): 6 with the "
+        "constant reference, 12 with triangles, each group counted in words",
+        chapter=6,
+        context=r"[Ss]ix experiments|twelve total",
+    ),
+    Rule(
+        "the drag scene's boxes",
+        "check",
+        keys=("ch6.drag_boxes_found",),
+        chapter=6,
+        value=3,
+        context=r"three boxes",
+    ),
+    Rule(
         "Ch. 6 ARX order, restated",
         "check",
         keys=("ch6.arx_order",),
@@ -238,7 +301,7 @@ RULES: list[Rule] = [
         "checked through (6.13)'s coefficients (ch6.reduced_gain, ch6.reduced_den)",
         chapter=6,
         value=2,
-        context=r"n = 2|2(?:nd|\^\{nd\}) order",
+        context=r"n = 2|2(?:nd|\^\{nd\}) order|second order linear model",
     ),
     Rule(
         "zeros of (6.11)",
@@ -274,7 +337,7 @@ RULES: list[Rule] = [
         "the simulated free runs (ch6_free_errors) were calibrated instead (see its README)",
         chapter=6,
         section="6.4",
-        context=r"-second|4- and|4-and",
+        context=r"-second|4- and|4-and|seconds",
     ),
     Rule(
         "firm-touch threshold (caption)",
@@ -312,6 +375,14 @@ RULES: list[Rule] = [
         context=r"2p\(k-1\)",
     ),
     Rule(
+        "the Ch. 7 free runs",
+        "input",
+        keys=("ch7.free_motion_runs",),
+        chapter=7,
+        value=6,
+        context=r"six experiments",
+    ),
+    Rule(
         "mount angle",
         "not checkable",
         "the hardware mount angles the finger 30° below horizontal (Fig. 7.7a): the simulated finger "
@@ -321,7 +392,7 @@ RULES: list[Rule] = [
         unit="°",
     ),
     Rule(
-        "six-second period (caption)",
+        "six-second period",
         "input",
         keys=("ch7.reference_period_s",),
         chapter=7,
@@ -380,23 +451,39 @@ RULES: list[Rule] = [
         value=4,
         unit="kΩ",
     ),
+    Rule(
+        "half the finger's width",
+        "not checkable",
+        "a ratio in words ('half the width of the finger'): the finger's width is not printed; the "
+        "step it describes is (ch6.raster_step_m, ch7.map_step_m)",
+        value=0.5,
+        context=r"half the width",
+    ),
+    Rule(
+        "a literature value",
+        "not checkable",
+        "a literature value: the gripper of three soft fingers of [62, 82]",
+        context=r"three soft fingers",
+    ),
+    Rule(
+        "hardware layers",
+        "not checkable",
+        "the fabricated finger's five layers (Fig. 7.2B): hardware only",
+        context=r"five layers",
+    ),
+    Rule(
+        "a count of the text's own structure",
+        "not checkable",
+        "a count in words of the text's own structure (two controllers, two types of reference, "
+        "three experiments, one period …): it names parts of the method, it measures nothing",
+        words=True,
+    ),
 ]
 
 #: published numbers (key, or key with item) the census does not list, with the reason
 NOT_IN_CENSUS: dict[str, str] = {
-    "ch6.debounce_samples": "printed in words: 'four consecutive samples' (§6.4.4)",
-    "ch7.debounce_samples": "printed in words: 'four consecutive samples' (§7.5.4)",
-    "ch7.reference_period_s": "printed in words in §7.5.2 ('a six second periodic signal'); "
-    "the caption's '6-second' (Fig. 7.7C) is in the census",
-    "ch7.free_motion_runs": "not printed as a number: the six runs are counted from §7.5.2's "
-    "description (constant and periodic reference × three motions)",
-    "ch7.arx_order": "printed in words in §7.4 ('a second order model'); the census lists the "
-    "'2nd order' and 'n = 2' of §3.3.2, §7.4 and Fig. 7.4",
-    "ch6.tap_periods_s": "printed in words: 'two seconds', 'four seconds' (§6.5)",
-    "ch6.tap_detection_ratio": "printed in words: 'half of the detections' (§6.5)",
-    "ch6.drag_boxes_found": "printed in words: 'three boxes' (§6.5)",
-    "ch7.edge_boxes_found": "printed in words: 'three rectangular boxes' (§7.5.4)",
-    "ch7.map_boxes_found": "printed in words: 'three boxes' (§7.6)",
+    "ch7.map_boxes_found": "not printed in §7.6: the map's three boxes are those of §7.5.4 "
+    "('three rectangular boxes', in the census as ch7.edge_boxes_found)",
     "ch7.map_panels": "a count of figure panels ('Figures 7.9G-H'), which the census skips as a "
     "figure reference",
     "ch5.zero_z": "derived: the zero −zc of the printed (z + zc), Eq. (5.7); zc = 0.955 is in the census",
