@@ -131,8 +131,9 @@ RULES: list[Rule] = [
     Rule("PSI conversion", "not checkable", _PSI, unit="PSI"),
     Rule(
         "characterization starts deflated",
-        "not checkable",
-        "the characterization's first pressure (0 kPa, the deflated finger): a test condition",
+        "input",
+        "the characterization's first pressure (0 kPa, the deflated finger), where the simulated "
+        "characterization (ch5_fingers) starts its steps too: a test condition, no paper key",
         chapter=5,
         value=0,
         unit="kPa",
@@ -175,9 +176,9 @@ RULES: list[Rule] = [
     ),
     Rule(
         "Ch. 5 triangle period",
-        "not checkable",
-        "the triangle reference's period (≈ 5 s, Fig. 5.6) of the hardware runs: no paper key; the "
-        "simulated closed loop (ch5_closed_loop) sets its own, so no check depends on it",
+        "input",
+        "the triangle reference's period (≈ 5 s, Fig. 5.6): the simulated closed loop "
+        "(ch5_closed_loop, TRACK_PERIOD_S) uses it, hard-coded; no paper key",
         chapter=5,
         value=5,
         unit="s",
@@ -314,9 +315,9 @@ RULES: list[Rule] = [
     ),
     Rule(
         "wrist-roll range",
-        "not checkable",
-        "the wrist roll 0°–360° of two V-REP free runs: the simulated free runs (ch6_free_errors) "
-        "have no wrist, so no check depends on it",
+        "input",
+        "the wrist roll 0° → 360° and back of two free runs: ch6_multilink simulates it (a roll "
+        "path to 2π), hard-coded; no paper key",
         chapter=6,
         unit="°",
         context=r"wrist",
@@ -324,17 +325,18 @@ RULES: list[Rule] = [
     Rule(
         "settled after 1 s",
         "not checkable",
-        "a time read off Fig. 6.9a (the constant reference settles by about 1 s): no paper key; "
-        "notebook 06 reads the free errors after the settling of each simulated run",
+        "a time read off Fig. 6.9a (the constant reference settles by about 1 s; the distribution "
+        "is of t > 1 s): no paper key; notebook 06 watches the simulated errors after its own "
+        "settled_after_s",
         chapter=6,
         value=1,
         unit="s",
     ),
     Rule(
         "free-run periods",
-        "not checkable",
-        "the periods (4 s, 2 s) of the V-REP free runs' triangles (Fig. 6.9–6.10): no paper key; "
-        "the simulated free runs (ch6_free_errors) were calibrated instead (see its README)",
+        "input",
+        "the periods (4 s, 2 s) of the free runs' triangles (§6.4.2, Fig. 6.9–6.10): ch6_multilink "
+        "and ch6_free_errors simulate them, hard-coded; no paper key",
         chapter=6,
         section="6.4",
         context=r"-second|4- and|4-and|seconds",
@@ -384,9 +386,9 @@ RULES: list[Rule] = [
     ),
     Rule(
         "mount angle",
-        "not checkable",
-        "the hardware mount angles the finger 30° below horizontal (Fig. 7.7a): the simulated finger "
-        "has no mount geometry, so no check depends on it",
+        "input",
+        "the mount angles the finger 30° below horizontal (Fig. 7.7a): the simulated soft finger "
+        "(sim.plants.soft_finger, mount_pitch_deg) uses it, hard-coded; no paper key",
         chapter=7,
         value=30,
         unit="°",
