@@ -42,7 +42,8 @@ _TEXT = "\n".join(
         r"The threshold $T = 5k\Omega$ at t = 3.95seconds; a box 0.1mx0.2m, 6th order, 3D printing.",
         r"$$\Delta R = 4.964 \cdot 10^{-5} p^4$$ in Ecoflex 00-30 with 1E3MES, k = 1, 2, ...",
         "- 1. a list item with 7.5 s",
-        "In words: four consecutive samples, a second order model, half the width; it goes to zero.",
+        "In words: four consecutive samples, a second order model, half the width; it goes to zero,"
+        " the first one is the reference.",
         "Chapter 8",
         "After the last chapter, 3.3 s is not counted.",
     ]
@@ -66,7 +67,7 @@ def test_extract_lists_the_printed_numbers_and_skips_references_indices_and_name
         ("7.5", "s", "4.3"),
         ("four", "", "4.3"),  # a count before the noun it counts
         ("second", "order", "4.3"),
-        ("half", "", "4.3"),  # "to zero" is no count
+        ("half", "", "4.3"),  # "to zero" is no count, "one is the …" a pronoun
     ]
 
 

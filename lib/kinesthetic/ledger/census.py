@@ -1,32 +1,34 @@
-"""A census of the numbers the dissertation prints in Chapters 3–7, and the fate of each (issue #25, item 3).
+"""A census of the numbers the dissertation prints in Chapters 3–7, and the fate of each (issue #25).
 
 :func:`extract` reads the dissertation's text (the seed beside the repository, not shipped) and lists
 every number printed in Chapters 3–7 — equations' coefficients, stated results, thresholds, times,
-sizes, gains, and the counts, periods and orders printed in words ("four consecutive samples",
-"a six second periodic signal", "half", "a second order model") — with the chapter and section it
-stands in, the number as printed, its unit when one is printed, and the context. It skips what is no quantity: section, figure, table and equation
-numbers, citations, years, list enumerations, sub- and superscripts (indices and powers), function
-arguments such as G(1), the structural constants of formulas (the 1 of 1 + D(z)G(z), the 0 of
-V̇ < 0, the 1 of (z − 1)), product and chemical names (Ecoflex 00-30, 1E3MES). The result is the
+sizes, gains, and the counts, periods and orders printed in words ("four consecutive samples", "a
+six second periodic signal", "half", "a second order model") — with the chapter and section it
+stands in, the number as printed, its unit when one is printed, the context, and the paper keys
+that stand for it (:func:`match`). It skips what is no quantity: section, figure, table and equation
+numbers, citations, years, list enumerations, sub- and superscripts (indices and integer powers),
+function arguments such as G(1), the structural constants of formulas (the 1 of 1 + D(z)G(z), the 0
+of V̇ < 0, the 1 of (z − 1)), product and chemical names (Ecoflex 00-30, 1E3MES). The result is the
 committed :data:`CENSUS_CSV` (CI has no seed; tests/test_census.py re-extracts when it is there).
 
-:func:`assign` gives each census number one fate in the committed :data:`FATES_CSV`:
+:func:`assign` gives each census number one fate, from the ledger's rows (the committed
+:data:`FATES_CSV`, one row per number):
 
-- ``check`` — the paper keys (:mod:`kinesthetic.ledger.paper`) that check it, found mechanically: a
-  key's quote (``Published.quote``) stands where the number stands and its value (or an item of it)
-  is the number (up to a power of 1000 of a printed unit: 9.9 kΩ is 9900 Ω);
-- ``input`` — a paper key it matches that the ledger uses as an input only, never checks;
-- ``not checkable`` — with the reason, hand-assigned by the rules of :mod:`kinesthetic.ledger.census_hand`
-  (no data, hardware only, a literature value, a derived value printed elsewhere, …).
+- ``check`` — a paper key that stands for it is checked by a ledger row;
+- ``input`` — a paper key that stands for it is only an input (a notebook's inputs table or a
+  dataset's declared ``extra.paper_inputs``), or a hand rule says which computation uses it;
+- ``not checkable`` — with the reason (no data, hardware only, a literature value, a definition…).
 
-:func:`coverage` counts distinct printed numbers (numbers of the same keys, or of the same chapter,
-value and unit when they have none, count once) from a collected ledger: checked independently
-(evidence ``computed``), by physics, by the pipeline (``recovered``, ``calibrated``), inputs only,
-not checkable. A number checked under several kinds counts under the strongest (computed, physics,
-pipeline), so the counts add up to the numbers found.
+Mechanically, a key stands for a number when its quote (``Published.quote``) covers the number and
+its value (or an item of it) is the number, in the key's unit (9.9 kΩ is ch5.osc_R2_ohm = 9900); a
+number without such a key gets the first hand rule of :mod:`kinesthetic.ledger.census_hand` that
+fits it. :func:`coverage` counts distinct printed numbers (the same keys, or without keys the same
+chapter, value, unit and rule, count once): checked independently (evidence ``computed``), by physics,
+by the pipeline (``recovered``, ``calibrated``), inputs only, not checkable — a number checked under
+several kinds counts under the strongest, so the counts add up to the numbers found.
 
-``python -m kinesthetic.ledger.census SEED_TXT`` rewrites both files from the seed and the committed
-notebooks' ledger.
+``python -m kinesthetic.ledger.census [SEED_TXT]`` re-extracts the census from the text when given,
+then rewrites the fates from it and the committed notebooks' ledger.
 """
 
 from __future__ import annotations
@@ -171,11 +173,12 @@ _ORDINAL_VALUES = {"first": 1.0, "second": 2.0, "third": 3.0, "fourth": 4.0, "si
 _NOUNS = (
     "seconds?|samples?|boxe?s?|experiments?|runs?|poles?|zeros?|layers?|periods?|orientations?"
     "|types?|times|fingers?|thresholds?|controllers?|sensors?|pairs?|cases?|directions?"
-    "|references?"
+    "|references?|links|joints|positions|tests|signals"
 )
 _WORD = re.compile(
     r"(?<![\w-])(?:(?P<count>" + "|".join(w for w in _WORD_VALUES if w != "half") + r")"
-    r"(?=[ -](?:[a-z]+ )?(?:" + _NOUNS + r")\b)(?P<noun>[ -](?:[a-z]+ )?(?:" + _NOUNS + r")\b)?"
+    r"(?=[ -](?:[a-z]+[ -]){0,2}(?:" + _NOUNS + r")\b)"
+    r"(?P<noun>[ -](?:[a-z]+[ -]){0,2}(?:" + _NOUNS + r")\b)?"
     r"|(?P<half>half)\b|(?P<ordinal>" + "|".join(_ORDINAL_VALUES) + r")(?= order\b))",
     re.IGNORECASE,
 )
@@ -258,6 +261,8 @@ def _words(text: str) -> list[tuple[int, int, str, float, str]]:
         else:
             value = _WORD_VALUES[word.lower()]
             noun = (m.group("noun") or "").strip(" -")
+            if word.lower() == "one" and " " in noun:
+                continue  # "the first one is the …", "one of the fingers": a pronoun, not a count
             unit = "s" if re.search(r"\bseconds?\b", noun) else ""
         out.append((m.start(), m.start() + len(word), word, value, unit))
     return out

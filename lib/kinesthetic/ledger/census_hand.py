@@ -79,6 +79,15 @@ RULES: list[Rule] = [
     Rule("switch logic level", "not checkable", _LOGIC, context=r"(?:reset|set) to [01]\b"),
     Rule("a definition", "not checkable", _DEFINITION, value=0, context=r"p = 0|\\theta_i|input p"),
     Rule(
+        "the multi-link finger's links and joints",
+        "input",
+        "four rigid links joined by three compliant joints (§6.2): the simulated finger "
+        "(sim.plants.mujoco_finger) has them, hard-coded; no paper key",
+        chapter=6,
+        context=r"rigid body links|elastic joints",
+        words=True,
+    ),
+    Rule(
         "a definition",
         "not checkable",
         "the geometry of a link of the multi-link finger (2l, Eq. 6.1): a symbol, not a value",
