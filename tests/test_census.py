@@ -145,6 +145,23 @@ def test_problems_refuse_synthetic_fates_of_each_kind():
     ]
 
 
+def test_the_ledger_bears_out_each_fate(ledger):
+    fates = census.read_fates()
+    assert census.ledger_problems(fates, ledger, collect.shipped_dataset_inputs()) == []
+    synthetic = pd.DataFrame(
+        [
+            _fate("a", "input", "ch6.h_s"),  # an input of ch6_multilink: fine
+            _fate("b", "input", "ch6.reduced_gain"),  # checked, never an input
+            _fate("c", "check", "ch4.Kc"),  # an input, never checked
+        ]
+    )
+    led = _ledger([("check", "ch6.reduced_gain", "computed"), ("input", "ch4.Kc", "")])
+    assert census.ledger_problems(synthetic, led, {"ch6.h_s"}) == [
+        "b (1): input 'ch6.reduced_gain' is no input of the ledger",
+        "c (1): no ledger row checks ['ch4.Kc']",
+    ]
+
+
 def test_every_census_number_has_exactly_one_fate():
     assert census.problems(census.read_census(), census.read_fates()) == []
 

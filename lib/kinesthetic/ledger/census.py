@@ -601,6 +601,27 @@ def problems(numbers: Iterable[Number], fates: pd.DataFrame) -> list[str]:
     return bad
 
 
+def ledger_problems(
+    fates: pd.DataFrame, ledger: pd.DataFrame, dataset_inputs: Iterable[str] = ()
+) -> list[str]:
+    """Fates the ledger does not bear out: an ``input`` naming a key that is no input of the ledger
+    (a notebook's inputs table, ``dataset_inputs``), a ``check`` none of whose keys a row checks."""
+    evidence, inputs = _ledger_use(ledger)
+    inputs |= set(dataset_inputs)
+    bad = []
+    for r in fates.itertuples(index=False):
+        keys = [k for k in str(r.keys).split(";") if k]
+        if r.fate == "input":
+            bad += [
+                f"{r.id} ({r.number}): input {k!r} is no input of the ledger"
+                for k in keys
+                if _report.base_key(k) not in inputs
+            ]
+        elif r.fate == "check" and not any(_evidence_of(k, evidence) for k in keys):
+            bad.append(f"{r.id} ({r.number}): no ledger row checks {keys}")
+    return bad
+
+
 def unexplained_entries(fates: pd.DataFrame) -> list[str]:
     """Published numbers (key with item) of Chapters 3–7 that no census number names and
     :data:`kinesthetic.ledger.census_hand.NOT_IN_CENSUS` does not explain."""
@@ -692,10 +713,14 @@ def main(argv: list[str] | None = None) -> int:
     ledger = collect.collect(collect.committed_notebooks(), run="committed")
     fates = current_fates(ledger)
     fates.to_csv(FATES_CSV, index=False, lineterminator="\n")
-    bad = problems(numbers, fates) + [
-        f"{k}: a published number no census row names (explain it in census_hand.NOT_IN_CENSUS)"
-        for k in unexplained_entries(fates)
-    ]
+    bad = (
+        problems(numbers, fates)
+        + ledger_problems(fates, ledger, collect.shipped_dataset_inputs())
+        + [
+            f"{k}: a published number no census row names (explain it in census_hand.NOT_IN_CENSUS)"
+            for k in unexplained_entries(fates)
+        ]
+    )
     print(f"{CENSUS_CSV.name}: {len(numbers)} printed numbers; {FATES_CSV.name} written")
     if not bad:
         print(", ".join(f"{k}: {v}" for k, v in coverage(fates, ledger).items()))
