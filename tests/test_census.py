@@ -14,6 +14,7 @@ import pandas as pd
 import pytest
 
 from kinesthetic.ledger import census, census_hand, collect, paper, report
+from kinesthetic.ledger import census_fates as fates_of
 from kinesthetic.paths import ROOT
 
 
@@ -131,7 +132,7 @@ def test_problems_refuse_synthetic_fates_of_each_kind():
             _fate("ch6.L1.8", "check"),  # no key
         ]
     )
-    bad = census.problems(numbers, fates)
+    bad = fates_of.problems(numbers, fates)
     assert bad == [
         "ch6.L1.2: no fate",
         "ch6.L1.7: 2 fates, one expected",
@@ -146,8 +147,8 @@ def test_problems_refuse_synthetic_fates_of_each_kind():
 
 
 def test_the_ledger_bears_out_each_fate(ledger):
-    fates = census.read_fates()
-    assert census.ledger_problems(fates, ledger, collect.shipped_dataset_inputs()) == []
+    fates = fates_of.read_fates()
+    assert fates_of.ledger_problems(fates, ledger, collect.shipped_dataset_inputs()) == []
     synthetic = pd.DataFrame(
         [
             _fate("a", "input", "ch6.h_s"),  # an input of ch6_multilink: fine
@@ -156,32 +157,32 @@ def test_the_ledger_bears_out_each_fate(ledger):
         ]
     )
     led = _ledger([("check", "ch6.reduced_gain", "computed"), ("input", "ch4.Kc", "")])
-    assert census.ledger_problems(synthetic, led, {"ch6.h_s"}) == [
+    assert fates_of.ledger_problems(synthetic, led, {"ch6.h_s"}) == [
         "b (1): input 'ch6.reduced_gain' is no input of the ledger",
         "c (1): no ledger row checks ['ch4.Kc']",
     ]
 
 
 def test_every_census_number_has_exactly_one_fate():
-    assert census.problems(census.read_census(), census.read_fates()) == []
+    assert fates_of.problems(census.read_census(), fates_of.read_fates()) == []
 
 
 def test_the_committed_fates_are_current(ledger):
-    expected = census.current_fates(ledger)
-    committed = census.read_fates()
+    expected = fates_of.current_fates(ledger)
+    committed = fates_of.read_fates()
     assert committed.to_dict(orient="records") == expected.astype(str).to_dict(orient="records"), (
         "census_fates.csv is stale: run `python -m kinesthetic.ledger.census` and commit it"
     )
 
 
 def test_every_published_number_is_in_the_census_or_explained():
-    assert census.unexplained_entries(census.read_fates()) == []
+    assert fates_of.unexplained_entries(fates_of.read_fates()) == []
     assert [k for k in census_hand.NOT_IN_CENSUS if report.base_key(k) not in paper.PAPER] == []
 
 
 def test_no_explanation_is_stale():
     """An entry of NOT_IN_CENSUS that a census row names is no longer missing: drop it."""
-    named = {k for ks in census.read_fates()["keys"] for k in ks.split(";") if k}
+    named = {k for ks in fates_of.read_fates()["keys"] for k in ks.split(";") if k}
     named |= {report.base_key(k) for k in named}
     assert sorted(set(census_hand.NOT_IN_CENSUS) & named) == []
 
@@ -189,17 +190,17 @@ def test_no_explanation_is_stale():
 def test_an_unexplained_published_number_is_reported(monkeypatch):
     monkeypatch.setattr(paper, "PAPER", dict(paper.PAPER))
     paper.PAPER["ch6.test_gain"] = paper.Published([28.0, 3.0], "Fig. X")
-    fates = census.read_fates()
-    assert census.unexplained_entries(fates) == ["ch6.test_gain[0]", "ch6.test_gain[1]"]
+    fates = fates_of.read_fates()
+    assert fates_of.unexplained_entries(fates) == ["ch6.test_gain[0]", "ch6.test_gain[1]"]
     named = pd.concat([fates, pd.DataFrame([_fate("x", "check", "ch6.test_gain[0]")])])
-    assert census.unexplained_entries(named) == ["ch6.test_gain[1]"]
+    assert fates_of.unexplained_entries(named) == ["ch6.test_gain[1]"]
 
 
 def test_every_hand_rule_is_used_and_names_known_keys():
-    fates = census.read_fates()
+    fates = fates_of.read_fates()
     used = {h.removeprefix("hand: ") for h in fates["how"] if h.startswith("hand: ")}
     assert sorted({r.name for r in census_hand.RULES} - used) == []
-    assert [k for r in census_hand.RULES for k in r.keys if not census._known(k)] == []
+    assert [k for r in census_hand.RULES for k in r.keys if not fates_of._known(k)] == []
 
 
 # --- coverage ------------------------------------------------------------------------------------
@@ -226,7 +227,7 @@ def test_coverage_counts_distinct_numbers_under_their_strongest_evidence():
             ("input", "ch6.h_s", ""),
         ]
     )
-    counts = census.coverage(fates, led)
+    counts = fates_of.coverage(fates, led)
     assert counts == {
         "printed numbers found": 5,
         "checked independently": 1,
@@ -236,19 +237,19 @@ def test_coverage_counts_distinct_numbers_under_their_strongest_evidence():
         "not checkable": 1,
         "check without a ledger row": 1,
     }
-    assert census.adds_up(counts)
+    assert fates_of.adds_up(counts)
     # the same fates, once the ledger's rows change, count differently: coverage follows the rows
-    assert census.coverage(fates, led[led["evidence"] != "computed"])["checked by physics"] == 1
+    assert fates_of.coverage(fates, led[led["evidence"] != "computed"])["checked by physics"] == 1
 
 
 def test_a_coverage_that_does_not_add_up_is_refused():
-    counts = dict.fromkeys(census.COVERAGE, 1) | {"printed numbers found": 7}
-    assert not census.adds_up(counts)
-    assert census.adds_up(counts | {"printed numbers found": 6})
+    counts = dict.fromkeys(fates_of.COVERAGE, 1) | {"printed numbers found": 7}
+    assert not fates_of.adds_up(counts)
+    assert fates_of.adds_up(counts | {"printed numbers found": 6})
 
 
 def test_the_committed_coverage_adds_up_and_every_check_has_a_ledger_row(ledger):
-    counts = census.coverage(census.read_fates(), ledger)
-    assert census.adds_up(counts)
+    counts = fates_of.coverage(fates_of.read_fates(), ledger)
+    assert fates_of.adds_up(counts)
     assert counts["check without a ledger row"] == 0
     assert counts["printed numbers found"] > 150

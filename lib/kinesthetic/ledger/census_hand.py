@@ -1,4 +1,4 @@
-"""The hand-assigned fates of the census (:mod:`kinesthetic.ledger.census`), one rule per kind of number.
+"""The hand-assigned fates of the census (:mod:`kinesthetic.ledger.census_fates`), one rule per kind of number.
 
 A census number that no paper key stands for mechanically (its quote does not cover it, or the
 key's value is printed in words) gets the fate of the first rule of :data:`RULES` that fits it:

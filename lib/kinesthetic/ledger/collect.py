@@ -6,11 +6,10 @@
 breaks the ledger's rules (:func:`verify`: a printed number checked in two notebooks, a row reading
 back an input of its data as ``physics`` or ``calibrated``, a calibrated row "reproduced");
 :func:`markdown` writes ``LEDGER.md``: the coverage of the census of printed numbers
-(:mod:`kinesthetic.ledger.census`, :func:`coverage_lines`), the distinct printed numbers per kind of
-evidence, then per
-chapter the count of checks per status and kind of evidence, each printing error with its
-computation, each DIFFERS row with its reason, the tolerances wider than half their value and the
-rows whose key is an input they do not read back, each with its reason.
+(:mod:`kinesthetic.ledger.census_fates`, :func:`coverage_lines`), the distinct printed numbers per
+kind of evidence, then per chapter the count of checks per status and kind of evidence, each
+printing error with its computation, each DIFFERS row with its reason, the tolerances wider than
+half their value and the rows whose key is an input they do not read back, each with its reason.
 
 Used in: ``python -m kinesthetic ledger`` (``make ledger``, ``make reproduce``), the run
 command (``<out>/processed/ledger.csv``), tests/test_ledger.py.
@@ -24,7 +23,7 @@ from pathlib import Path
 import nbformat
 import pandas as pd
 
-from kinesthetic.ledger import census, report
+from kinesthetic.ledger import census, census_fates, report
 from kinesthetic.paths import ROOT
 
 #: columns of ledger.csv: where a row comes from, then the closing-table columns
@@ -174,10 +173,11 @@ _COVERAGE_WHAT = {
 
 
 def coverage_lines(ledger: pd.DataFrame) -> list[str]:
-    """The coverage of the census (:mod:`kinesthetic.ledger.census`) by ``ledger``: distinct printed
+    """The coverage of the census (:mod:`kinesthetic.ledger.census_fates`) by ``ledger``: distinct printed
     numbers of Chapters 3–7 per category, computed from the ledger's rows."""
     numbers = census.read_census()
-    counts = census.coverage(census.assign(numbers, ledger, shipped_dataset_inputs()), ledger)
+    fates = census_fates.assign(numbers, ledger, shipped_dataset_inputs())
+    counts = census_fates.coverage(fates, ledger)
     found = counts["printed numbers found"]
     lines = [
         "## Coverage of the printed numbers (Chapters 3–7)\n",
@@ -191,7 +191,7 @@ def coverage_lines(ledger: pd.DataFrame) -> list[str]:
     ]
     lines += [
         f"| {c} | {counts[c]} | {_COVERAGE_WHAT[c]} |"
-        for c in census.COVERAGE
+        for c in census_fates.COVERAGE
         if counts[c] or c != "check without a ledger row"
     ]
     return [*lines, ""]
