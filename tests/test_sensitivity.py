@@ -2,14 +2,12 @@
 
 from __future__ import annotations
 
-import inspect
-
 import numpy as np
 import pandas as pd
 import pytest
 
 from kinesthetic.ledger.sensitivity import COLUMNS, markdown, read_verdicts, verdicts
-from kinesthetic.run.sensitivity import STUDIES, _physics_statuses, factors
+from kinesthetic.run.sensitivity import _physics_statuses, factors, unpublished
 
 
 def test_factors_cover_the_range_once_per_stratum():
@@ -63,17 +61,20 @@ def test_a_key_that_flips_on_one_sample_is_fragile_and_one_that_never_does_holds
         True,
     )
     assert (v.loc["ch6.y", "holds"], v.loc["ch6.y", "fragile"]) == (3, False)
-    md = markdown(verdicts(t))
+    physics = pd.DataFrame({"notebook": ["07", "07", "08"], "key": ["ch6.x", "ch6.y", "ch6.z"]})
+    md = markdown(physics, verdicts(t))
+    assert "| 07 | `ch6.x` | 2/3 (d) | **fragile** |" in md
+    assert "| 07 | `ch6.y` | 3/3 (d) | holds |" in md
     assert (
-        "| d | 07 | `ch6.x` | 2/3 | **fragile** |" in md
-        and "| d | 07 | `ch6.y` | 3/3 | holds |" in md
+        "| 08 | `ch6.z` | — | not studied |" in md and "3 physics keys: 2 studied, 1 fragile" in md
     )
 
 
 def test_verdicts_name_a_missing_column_and_read_an_empty_folder(tmp_path):
     with pytest.raises(ValueError, match="nominal_status"):
         verdicts(_table(["reproduced"]).drop(columns="nominal_status"))
-    assert read_verdicts(tmp_path).empty and markdown(read_verdicts(tmp_path)) == ""
+    assert read_verdicts(tmp_path).empty
+    assert markdown(pd.DataFrame(columns=["notebook", "key"]), read_verdicts(tmp_path)) == ""
     _table(["reproduced", "DIFFERS"]).to_csv(tmp_path / "d.csv", index=False)
     assert bool(read_verdicts(tmp_path).fragile.iloc[0])
 
@@ -93,12 +94,28 @@ def test_physics_statuses_read_only_physics_rows_and_join_a_keys_experiments(tmp
     }
 
 
-def test_every_study_varies_parameters_its_generator_accepts():
-    from kinesthetic.sim.plants.mujoco_finger import FingerPhysics
+def test_the_lab_declares_what_it_varies_and_refuses_the_rest(tmp_path):
+    from kinesthetic.paths import RAW_DIR
+    from kinesthetic.sim import virtual_lab
 
-    for name, make in STUDIES.items():
-        study = make()
-        assert "physics" in inspect.signature(study.generate).parameters, name
-        assert study.nominal and all(v > 0 for v in study.nominal.values()), name
-    scaled = {k: 1.2 * v for k, v in STUDIES["ch6_multilink"]().nominal.items()}
-    assert FingerPhysics(**scaled).joint_stiffness_nm_rad == pytest.approx(1.2 * 0.023)
+    six = unpublished("ch6_multilink")  # through the lab's command, as the study asks
+    assert six["joint_stiffness_nm_rad"] == pytest.approx(0.023) and len(six) == 7
+    assert set(unpublished("ch5_closed_loop")) >= {"regulator_settle_s", "sensor_noise_kohm"}
+    assert virtual_lab.unpublished("realistic_finger") == {}
+    with pytest.raises(ValueError, match="link_length_m"):
+        virtual_lab.generate("ch6_multilink", tmp_path, physics={"link_length_m": 0.03})
+    with pytest.raises(ValueError, match="never written over the shipped dataset"):
+        virtual_lab.generate(
+            "ch5_closed_loop", RAW_DIR / "ch5_closed_loop", physics={"sensor_noise_kohm": 0.2}
+        )
+
+
+def test_a_sample_differs_from_the_shipped_data_and_says_so(tmp_path):
+    from kinesthetic.sim import virtual_lab
+
+    virtual_lab.generate("ch5_closed_loop", tmp_path, physics={"sensor_noise_kohm": 0.36})
+    shipped = pd.read_csv(virtual_lab.RAW_DIR / "ch5_closed_loop" / "runs.csv")
+    sample = pd.read_csv(tmp_path / "runs.csv")
+    assert list(sample.columns) == list(shipped.columns) and len(sample) == len(shipped)
+    assert not np.allclose(sample.y, shipped.y)
+    assert "Sensitivity sample" in (tmp_path / "README.md").read_text()

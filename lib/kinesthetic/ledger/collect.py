@@ -23,7 +23,7 @@ from pathlib import Path
 import nbformat
 import pandas as pd
 
-from kinesthetic.ledger import census, census_fates, report
+from kinesthetic.ledger import census, census_fates, report, sensitivity
 from kinesthetic.paths import ROOT
 
 #: columns of ledger.csv: where a row comes from, then the closing-table columns
@@ -197,8 +197,9 @@ def coverage_lines(ledger: pd.DataFrame) -> list[str]:
     return [*lines, ""]
 
 
-def markdown(ledger: pd.DataFrame) -> str:
-    """``LEDGER.md`` for a collected ledger (see the module docstring)."""
+def markdown(ledger: pd.DataFrame, verdicts: pd.DataFrame | None = None) -> str:
+    """``LEDGER.md`` for a collected ledger (see the module docstring); ``verdicts``: the physics
+    rows' sensitivity (default: :func:`kinesthetic.ledger.sensitivity.read_verdicts`)."""
     lines = [INTRO, *coverage_lines(ledger), "## Checks\n"]
     checks = ledger[ledger["part"] == "check"]
     inputs = ledger[ledger["part"] == "input"]
@@ -272,6 +273,10 @@ def markdown(ledger: pd.DataFrame) -> str:
                 f"{r['tolerance']}): {report.text_of(r[column])}"
             )
         lines.append("")
+    physics = checks[checks["evidence"] == "physics"]
+    lines.append(
+        sensitivity.markdown(physics, sensitivity.read_verdicts() if verdicts is None else verdicts)
+    )
     return "\n".join(lines).rstrip() + "\n"
 
 

@@ -42,23 +42,33 @@ def read_verdicts(folder: Path = SENSITIVITY_DIR) -> pd.DataFrame:
     return verdicts(pd.concat(tables, ignore_index=True))
 
 
-def markdown(v: pd.DataFrame, spread: str = "±20 %") -> str:
-    """The LEDGER.md section: one line per studied physics key."""
-    if v.empty:
+def markdown(physics: pd.DataFrame, v: pd.DataFrame, spread: str = "±20 %") -> str:
+    """The LEDGER.md section: every physics (notebook, key) of the ledger with its verdict, or
+    "not studied" when no study has covered it yet."""
+    keys = physics[["notebook", "key"]].drop_duplicates().sort_values(["notebook", "key"])
+    if keys.empty:
         return ""
+    by_key = {(r.notebook, r.key): r for r in v.itertuples()}
+    n_studied = sum(k in by_key for k in keys.itertuples(index=False, name=None))
+    n_fragile = sum(
+        bool(by_key[k].fragile) for k in keys.itertuples(index=False, name=None) if k in by_key
+    )
     lines = [
         "## Sensitivity of the physics rows",
         "",
-        f"Unpublished simulator parameters varied together over {spread} (Latin hypercube, seeded; "
-        "`python -m kinesthetic sensitivity DATASET`). A row is fragile when its status on some "
-        "sample differs from the shipped dataset's.",
+        f"Unpublished simulator parameters varied together over {spread} of their shipped values "
+        "(Latin hypercube, seeded; `python -m kinesthetic sensitivity DATASET`, chain in smoke "
+        "sizes). A key is fragile when its status on some sample differs from the shipped "
+        f"dataset's. {len(keys)} physics keys: {n_studied} studied, {n_fragile} fragile.",
         "",
-        "| dataset | notebook | key | holds | verdict |",
-        "|---|---|---|---|---|",
+        "| notebook | key | samples holding | verdict |",
+        "|---|---|---|---|",
     ]
-    for r in v.itertuples():
-        verdict = "**fragile**" if r.fragile else "holds"
-        lines.append(
-            f"| {r.dataset} | {r.notebook} | `{r.key}` | {r.holds}/{r.samples} | {verdict} |"
-        )
+    for k in keys.itertuples(index=False, name=None):
+        r = by_key.get(k)
+        if r is None:
+            lines.append(f"| {k[0]} | `{k[1]}` | — | not studied |")
+        else:
+            verdict = "**fragile**" if r.fragile else "holds"
+            lines.append(f"| {k[0]} | `{k[1]}` | {r.holds}/{r.samples} ({r.dataset}) | {verdict} |")
     return "\n".join(lines) + "\n"

@@ -3,7 +3,8 @@
 A ``physics`` row of the ledger is a prediction of a simulated finger whose parameters the
 dissertation does not print (stiffness, damping, lag, mass, friction, noise). This study varies
 them together over a stated range (default ±20 % of the shipped values), seeded, in a Latin
-hypercube of ``n`` samples; for each sample it regenerates the dataset with those values, runs
+hypercube of ``n`` samples; for each sample it regenerates the dataset with those values (the
+virtual lab's command, ``--physics``), runs
 the chain on it (``python -m kinesthetic run``, smoke sizes: ``KINESTHETIC_SMOKE=1``) and reads
 each physics row's status from its ``ledger.csv``. A row whose status on some sample differs
 from the shipped dataset's is **fragile**; the others hold over the range.
@@ -18,11 +19,12 @@ are not printed).
 
 from __future__ import annotations
 
+import json
 import os
 import shutil
+import subprocess
+import sys
 import tempfile
-from collections.abc import Callable
-from dataclasses import dataclass
 from pathlib import Path
 
 import pandas as pd
@@ -32,62 +34,23 @@ from kinesthetic.io.results import write_csv
 from kinesthetic.ledger.sensitivity import COLUMNS, verdicts
 from kinesthetic.run.execute import RunError, execute, prepare
 
-__all__ = ["Study", "STUDIES", "COLUMNS", "factors", "run_study", "verdicts"]
+__all__ = ["COLUMNS", "unpublished", "factors", "run_study", "verdicts"]
 
 
-@dataclass(frozen=True)
-class Study:
-    """A dataset's generator and the unpublished parameters it is studied over.
-
-    Attributes:
-        generate: ``generate(out_dir, physics={name: value})`` of the dataset's virtual-lab module.
-        nominal: the shipped values of the varied parameters.
-    """
-
-    generate: Callable[..., object]
-    nominal: dict[str, float]
-
-
-def _ch6_multilink() -> Study:
-    from kinesthetic.sim.plants.mujoco_finger import FingerPhysics
-    from kinesthetic.sim.virtual_lab import ch6_multilink
-
-    shipped = FingerPhysics()
-    varied = (  # §6.2 prints none of these
-        "joint_stiffness_nm_rad",
-        "joint_damping_nms_rad",
-        "torque_per_p_nm",
-        "pressure_tau_s",
-        "density_kg_m3",
-        "friction",
-        "noise_std_mm",
+def _lab(*args: str) -> str:
+    """The virtual lab's command (``python -m kinesthetic.sim.virtual_lab``; the runner does not
+    import the lab); its standard output."""
+    done = subprocess.run(
+        [sys.executable, "-m", "kinesthetic.sim.virtual_lab", *args], capture_output=True, text=True
     )
-    return Study(ch6_multilink.generate, {k: float(getattr(shipped, k)) for k in varied})
+    if done.returncode:
+        raise RuntimeError(f"virtual lab {' '.join(args)}: {done.stderr.strip().splitlines()[-1:]}")
+    return done.stdout
 
 
-def _ch5_closed_loop() -> Study:
-    import inspect
-
-    from kinesthetic.sim.plants.static_map import StaticMapFinger
-    from kinesthetic.sim.virtual_lab import ch5_closed_loop
-
-    defaults = inspect.signature(StaticMapFinger).parameters
-    varied = (  # read off Fig. S1–S2 or chosen (§5.3 prints none of them)
-        "regulator_settle_s",
-        "ripple_inflate_kpa",
-        "ripple_deflate_kpa",
-        "sensor_rise_settle_s",
-        "sensor_fall_settle_s",
-        "sensor_noise_kohm",
-    )
-    return Study(ch5_closed_loop.generate, {k: float(defaults[k].default) for k in varied})
-
-
-#: dataset name → the study of its physics rows
-STUDIES: dict[str, Callable[[], Study]] = {
-    "ch5_closed_loop": _ch5_closed_loop,
-    "ch6_multilink": _ch6_multilink,
-}
+def unpublished(dataset: str) -> dict[str, float]:
+    """The dataset's unpublished simulator parameters and their shipped values (the lab's list)."""
+    return json.loads(_lab("--unpublished", dataset))
 
 
 def factors(names: list[str], n: int, seed: int, spread: float) -> list[dict[str, float]]:
@@ -150,11 +113,12 @@ def run_study(
     seed: int = 25,
     spread: float = 0.2,
 ) -> pd.DataFrame:
-    """Run the study of ``dataset`` (a key of :data:`STUDIES`); write and return its table."""
-    if dataset not in STUDIES:
-        raise ValueError(f"dataset {dataset!r}: no sensitivity study; known: {sorted(STUDIES)}")
-    study = STUDIES[dataset]()
-    names = sorted(study.nominal)
+    """Run the study of ``dataset`` (a generator with ``UNPUBLISHED`` parameters); write and return
+    its table."""
+    nominal_values = unpublished(dataset)
+    if not nominal_values:
+        raise ValueError(f"dataset {dataset!r}: its generator declares no unpublished parameters")
+    names = sorted(nominal_values)
     rows = []
     with tempfile.TemporaryDirectory(prefix=f"sensitivity-{dataset}-") as tmp:
         nominal = _run(shipped_dir, Path(tmp) / "nominal")
@@ -163,9 +127,9 @@ def run_study(
                 f"{shipped_dir}: the chain fails on the shipped dataset: {nominal[FAILED]}"
             )
         for i, f in enumerate(factors(names, n, seed, spread)):
-            physics = {k: study.nominal[k] * f[k] for k in names}
+            physics = {k: nominal_values[k] * f[k] for k in names}
+            _lab(dataset, "--out", str(Path(tmp) / f"sample{i}"), "--physics", json.dumps(physics))
             folder = Path(tmp) / f"sample{i}" / dataset
-            study.generate(folder, physics=physics)
             kept = out_csv.parent / f"{dataset}-sample{i}-failed.ipynb"
             statuses = _run(folder, Path(tmp) / f"sample{i}" / "run", kept)
             label = "; ".join(f"{k}×{f[k]:.3f}" for k in names)

@@ -133,15 +133,40 @@ def paper_inputs(name: str) -> list[str]:
     return list(PAPER_INPUTS[name])
 
 
-def generate(name: str, out_dir: str | Path | None = None) -> list[Path]:
-    """Generate dataset ``name`` into ``out_dir`` (default ``data/raw/<name>``)."""
+def _module(name: str):
     if name not in DATASETS:
         raise KeyError(f"unknown virtual-lab dataset {name!r}; known: {sorted(DATASETS)}")
     module_name, _, function = DATASETS[name].partition(":")  # "module" or "module:function"
-    module = importlib.import_module(f"kinesthetic.sim.virtual_lab.{module_name}")
+    return importlib.import_module(f"kinesthetic.sim.virtual_lab.{module_name}"), function
+
+
+def unpublished(name: str) -> dict[str, float]:
+    """The simulator parameters of dataset ``name`` the dissertation does not print, with their
+    shipped values: what the sensitivity study varies (the generator's ``UNPUBLISHED``; none: {})."""
+    module, _ = _module(name)
+    return dict(getattr(module, "UNPUBLISHED", {}))
+
+
+def generate(
+    name: str, out_dir: str | Path | None = None, physics: dict[str, float] | None = None
+) -> list[Path]:
+    """Generate dataset ``name`` into ``out_dir`` (default ``data/raw/<name>``); ``physics``:
+    other values of its :func:`unpublished` parameters (a sensitivity sample, never data/raw)."""
+    module, function = _module(name)
     target = Path(out_dir) if out_dir is not None else RAW_DIR / name
+    if physics:
+        unknown = sorted(set(physics) - set(unpublished(name)))
+        if unknown:
+            raise ValueError(
+                f"{name}: {unknown} are not its unpublished parameters {sorted(unpublished(name))}"
+            )
+        if target.resolve() == (RAW_DIR / name).resolve():
+            raise ValueError(
+                f"{target}: a sensitivity sample is never written over the shipped dataset"
+            )
     target.mkdir(parents=True, exist_ok=True)
-    return getattr(module, function or "generate")(target)
+    make = getattr(module, function or "generate")
+    return make(target, physics=physics) if physics else make(target)
 
 
 def write_setup(out_dir: str | Path, data: dict) -> Path:

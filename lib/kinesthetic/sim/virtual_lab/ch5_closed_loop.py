@@ -20,6 +20,7 @@ Dissertation: §5.3, Fig. 5.6–5.7, Eq. (5.7), (5.9)–(5.11); Supplementary Fi
 
 from __future__ import annotations
 
+import inspect
 from pathlib import Path
 
 import pandas as pd
@@ -54,6 +55,19 @@ SINE_PERIOD_S = paper.value("ch5.sine_period_s")
 LIGHT_LAMBDA = (
     0.25  #: λ of Eq. (5.10) in 1/s (a = e^(−λh) = 0.951; faster λ lets the finger lose the box)
 )
+#: the finger's parameters §5.3 does not print (read off Fig. S1–S2 or chosen; the sensitivity
+#: study varies them; shipped values: StaticMapFinger's defaults)
+UNPUBLISHED = {
+    k: float(inspect.signature(StaticMapFinger).parameters[k].default)
+    for k in (
+        "regulator_settle_s",
+        "ripple_inflate_kpa",
+        "ripple_deflate_kpa",
+        "sensor_rise_settle_s",
+        "sensor_fall_settle_s",
+        "sensor_noise_kohm",
+    )
+}
 SEEDS_FREE = (0, 1, 2, 3, 4)
 ORIENTATIONS = ("down", "side", "up")
 FLOAT_FORMAT = "%.10g"  # enough digits to replay the controller on the logged errors

@@ -41,7 +41,7 @@ from kinesthetic.control.loop import run_loop
 from kinesthetic.ident import sysid
 from kinesthetic.io import results
 from kinesthetic.io.scenes import scene_to_dict
-from kinesthetic.sim.plants.mujoco_finger import PHYSICS_NAMES, MujocoFinger
+from kinesthetic.sim.plants.mujoco_finger import PHYSICS_NAMES, FingerPhysics, MujocoFinger
 from kinesthetic.sim.scenes import get_scene
 from kinesthetic.sim.virtual_lab import motion, paper_inputs, write_setup
 from kinesthetic.touch.detection import EdgeDetector, ThresholdDetector
@@ -71,6 +71,19 @@ DRAG_SPEED = 0.02  # §6.5: roughly 0.02 m/s
 BASE_ACCEL = 0.05  # m/s² of the base moves (trapezoidal profile; chosen)
 PASS_STEP = 0.005  # §6.5: passes 0.005 m apart
 RASTER_DECIMATE = 4  # raster rows kept: every 4th sample (0.2 s, 4 mm of travel)
+#: the finger's parameters §6.2 does not print (the sensitivity study varies them; shipped values)
+UNPUBLISHED = {
+    k: float(getattr(FingerPhysics(), k))
+    for k in (
+        "joint_stiffness_nm_rad",
+        "joint_damping_nms_rad",
+        "torque_per_p_nm",
+        "pressure_tau_s",
+        "density_kg_m3",
+        "friction",
+        "noise_std_mm",
+    )
+}
 RASTER = {  # scene → (base z, pass y range, pass x start, pass length) [m]
     "boxes_table": (0.075, (-0.095, 0.095), 0.02, 0.41),
     "valve_wheel": (0.0675, (-0.115, 0.115), 0.0, 0.40),
