@@ -119,3 +119,29 @@ def test_a_sample_differs_from_the_shipped_data_and_says_so(tmp_path):
     assert list(sample.columns) == list(shipped.columns) and len(sample) == len(shipped)
     assert not np.allclose(sample.y, shipped.y)
     assert "Sensitivity sample" in (tmp_path / "README.md").read_text()
+
+
+def test_a_failed_notebook_is_reported_with_the_line_that_raised(tmp_path):
+    import nbformat
+
+    from kinesthetic.run.sensitivity import _failure
+
+    nb = nbformat.v4.new_notebook()
+    cell = nbformat.v4.new_code_cell("assert x > 1")
+    cell.outputs = [
+        nbformat.v4.new_output(
+            "error",
+            ename="AssertionError",
+            evalue="",
+            traceback=[
+                "\x1b[31mAssertionError\x1b[39m",
+                "Cell In[3], line 2\n\x1b[32m---> 2\x1b[39m assert x > 1",
+            ],
+        )
+    ]
+    nb.cells = [cell]
+    nbformat.write(nb, tmp_path / "f.ipynb")
+    assert _failure("notebook 07 failed: AssertionError: \nkept", tmp_path / "f.ipynb") == (
+        "notebook 07 failed: AssertionError:  at `assert x > 1`"
+    )
+    assert _failure("notebook 07 failed: X\nkept", None) == "notebook 07 failed: X"

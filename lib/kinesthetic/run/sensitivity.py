@@ -21,12 +21,14 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
+import nbformat
 import pandas as pd
 from scipy.stats import qmc
 
@@ -87,7 +89,7 @@ def _run(
         if keep_failed is not None and failed:
             keep_failed.parent.mkdir(parents=True, exist_ok=True)
             shutil.copyfile(failed[-1], keep_failed)
-        return {FAILED: str(exc).splitlines()[0]}
+        return {FAILED: _failure(str(exc), failed[-1] if failed else None)}
     finally:
         if before is None:
             del os.environ["KINESTHETIC_SMOKE"]
@@ -97,6 +99,23 @@ def _run(
 
 
 FAILED = ("", "")  # the key of _run's result that holds a failed chain's error
+_ANSI = re.compile(r"\x1b\[[0-9;]*m")
+_ARROW = re.compile(r"^-+>\s*\d+\s+(.*)$")  # IPython's "---> 15     code" line
+
+
+def _failure(error: str, notebook: Path | None) -> str:
+    """The failed notebook's error and the line that raised it (IPython's ``--->`` line)."""
+    what = error.splitlines()[0]
+    if notebook is None:
+        return what
+    for cell in nbformat.read(notebook, as_version=4).cells:
+        for out in cell.get("outputs", []):
+            if out.get("output_type") == "error":
+                lines = _ANSI.sub("", "\n".join(out["traceback"])).splitlines()
+                raised = [m[1] for ln in lines if (m := _ARROW.match(ln))]
+                if raised:
+                    return f"{what} at `{raised[-1].strip()}`"
+    return what
 
 
 def _status(statuses: dict, notebook: str, key: str) -> str:
