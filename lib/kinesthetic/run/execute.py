@@ -43,6 +43,7 @@ from kinesthetic.run.summary import write_summary
 __all__ = ["RunError", "Prepared", "prepare", "execute", "default_out", "check_out"]
 
 KERNEL = "python3"
+KERNEL_START_S = 300  # a kernel's start on a loaded machine (papermill's default: 60 s)
 NOT_SELECTED = "not selected (--only)"
 
 
@@ -294,6 +295,7 @@ def execute(run: Prepared, progress: bool = True, timeout_s: float = 1800) -> Pa
                 cwd=str(ROOT),
                 progress_bar=False,
                 execution_timeout=timeout_s,
+                start_timeout=KERNEL_START_S,
                 # saved at every cell: a timed-out or killed run still leaves what it executed
                 request_save_on_cell_execute=True,
             )
