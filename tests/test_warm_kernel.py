@@ -131,6 +131,15 @@ def test_interrupt_reaches_the_kernel_and_shutdown_leaves_no_process(tmp_path):
     assert not _alive(pid)
 
 
+def _child(args: list[str], cwd: Path, env: dict) -> subprocess.CompletedProcess:
+    """``python ARGS`` in ``cwd``; it must succeed."""
+    done = subprocess.run(
+        [sys.executable, *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    return done
+
+
 def test_with_runs_a_command_whose_notebooks_get_warm_kernels(tmp_path):
     """``warm_kernel.py --with COMMAND``, as ``make reproduce`` runs its datasets: a server of its
     own (this session's is hidden from it), the command's notebook kernels forked from it."""
@@ -149,15 +158,7 @@ def test_with_runs_a_command_whose_notebooks_get_warm_kernels(tmp_path):
         if k not in ("KINESTHETIC_WARM_KERNELS", "JUPYTER_PATH")
     }
     papermill = [sys.executable, "-m", "papermill", "in.ipynb", "out.ipynb", "-k", "python3"]
-    done = subprocess.run(
-        [sys.executable, str(WARM_KERNEL), "--with", *papermill],
-        cwd=tmp_path,
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
-    assert done.returncode == 0, done.stderr[-2000:]
+    _child([str(WARM_KERNEL), "--with", *papermill], tmp_path, env)
     out = nbformat.read(tmp_path / "out.ipynb", as_version=4)
     assert out.cells[0].outputs[0]["text"].strip() == "True"
 
@@ -186,14 +187,6 @@ def test_ensure_server_gives_the_process_warm_kernels_unless_turned_off(tmp_path
     }
     if setting is not None:
         env["KINESTHETIC_WARM_KERNELS"] = setting
-    done = subprocess.run(
-        [sys.executable, "-c", ASK_WARM],
-        cwd=tmp_path,
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
-    assert done.returncode == 0, done.stderr[-2000:]
+    done = _child(["-c", ASK_WARM], tmp_path, env)
     expected = "True" if setting is None else "False"
     assert f"server {expected}" in done.stdout and f"warm {expected}" in done.stdout, done.stdout
