@@ -75,6 +75,22 @@ def test_no_row_compares_a_value_with_itself_or_a_literal(path):
     assert [p for call in row_calls(path) for p in problems(call)] == []
 
 
+#: library modules that build a notebook's closing-table rows (issue 23: the plumbing left the
+#: notebook, the scan follows it)
+ROW_MODULES = sorted(
+    p
+    for p in (ROOT / "lib" / "kinesthetic").rglob("*.py")
+    if any(f"report.{f}(" in p.read_text(encoding="utf-8") for f in ROW_FUNCTIONS)
+)
+
+
+@pytest.mark.parametrize("path", ROW_MODULES, ids=lambda p: p.stem)
+def test_no_library_row_compares_a_value_with_itself_or_a_literal(path):
+    calls = row_calls_in(path.read_text(encoding="utf-8"))
+    assert calls, f"{path.name}: no row call found"
+    assert [p for call in calls for p in problems(call)] == []
+
+
 @pytest.mark.parametrize(
     "source, expected",
     [

@@ -18,7 +18,7 @@ from kinesthetic.paths import ROOT
 
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
 #: the notebooks that meet the targets; the others are still being slimmed (issue 23)
-SLIM: set[str] = set()
+SLIM: set[str] = {"01_static_fits_lyapunov"}
 
 
 def measure(path) -> dict:

@@ -67,3 +67,17 @@ def test_bad_condition_and_lookup_name_the_section():
     assert s.summary() == {"reproduction": "runs", "truth": "skipped: no contact_truth column"}
     with pytest.raises(SectionError, match="'nope'"):
         s["nope"]
+
+
+def test_sections_added_part_way_select_cells_and_cannot_be_declared_twice(shell, capsys):
+    s = Sections(reproduction=(True, "x")).install()
+    shell.run_cell("# section: gain_demo\nw = 1\n")  # not declared yet: an error, no run
+    assert "w" not in shell.user_ns
+    s.add(gain_demo=(False, "the relation is not monotonic"))
+    shell.run_cell("# section: gain_demo\nw = 1\n")
+    assert "skipped (gain_demo): the relation is not monotonic" in capsys.readouterr().out
+    assert "w" not in shell.user_ns and not s["gain_demo"]
+    with pytest.raises(ValueError, match="'gain_demo'"):
+        s.add(gain_demo=(True, ""))
+    with pytest.raises(TypeError, match="'late'"):
+        s.add(late=True)

@@ -53,6 +53,19 @@ class Sections:
                 )
         self._conditions = {name: _Condition(bool(s), why) for name, (s, why) in conditions.items()}
 
+    def add(self, **conditions: tuple[bool, str]) -> Sections:
+        """Declare further sections, whose condition is known only part-way through the
+        notebook (a computed result: a gain exists, a model was identified); returns self.
+
+        Raises:
+            ValueError: a section declared twice.
+        """
+        again = sorted(set(conditions) & set(self._conditions))
+        if again:
+            raise ValueError(f"section(s) {again} are already declared")
+        self._conditions.update(Sections(**conditions)._conditions)
+        return self
+
     def __getitem__(self, name: str) -> bool:
         """Whether section ``name`` runs (for library calls that take the mode as an argument)."""
         return self._condition(name).selected

@@ -20,6 +20,21 @@ def _ax(ax: Axes | None) -> Axes:
     return plt.subplots()[1] if ax is None else ax
 
 
+def panel_grid(n: int, ncols: int, width: float, row_height: float):
+    """A figure of ``n`` panels in rows of ``ncols``, the unused ones hidden.
+
+    Args:
+        n: panels; ncols: panels per row; width: figure width (in); row_height: per row (in).
+    Returns:
+        (figure, the list of the n axes in reading order).
+    """
+    nrow = -(-n // ncols)
+    fig, axes = plt.subplots(nrow, ncols, figsize=(width, row_height * nrow), squeeze=False)
+    for ax in axes.flat[n:]:
+        ax.set_visible(False)
+    return fig, list(axes.flat[:n])
+
+
 def plot_fit(
     p: ArrayLike,
     y: ArrayLike,
