@@ -306,8 +306,8 @@ def test_nb03_on_a_finger_of_its_own_without_truth(tmp_path):
     ]
     text = (tmp_path / f"{NB03}.ipynb").read_text()
     for note in (
-        "saturation section skipped",
-        "not scored (skipped)",
+        "skipped (saturation): no run with task 'saturation'",
+        "skipped (truth): runs.csv has no contact_truth column",
         "the checks of the printed Eq. (5.7) are skipped",
     ):
         assert note in text

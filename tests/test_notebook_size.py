@@ -18,7 +18,7 @@ from kinesthetic.paths import ROOT
 
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
 #: the notebooks that meet the targets; the others are still being slimmed (issue 23)
-SLIM: set[str] = {"01_static_fits_lyapunov"}
+SLIM: set[str] = {"01_static_fits_lyapunov", "03_touch_detection_curvature_only"}
 
 
 def measure(path) -> dict:
