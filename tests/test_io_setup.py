@@ -121,3 +121,65 @@ def test_shipped_setups_load_and_declare_themselves_simulated(folder):
     assert "setup.json" in (RAW_DIR / folder / "README.md").read_text()
     for label in s.controllers:
         from_entry(s.controller_entry(label))
+
+
+KINEMATICS = {
+    "model": "constant_curvature",
+    "length_m": 0.08,
+    "y_flat": -298.666,
+    "curvature_per_unit": 0.011255,
+    "mount": {
+        "origin_m": [0.0, 0.01, -0.02],
+        "pitch_deg": 30.0,
+        "heading_deg": 90.0,
+        "curl": "down",
+    },
+}
+
+
+def test_the_kinematics_block_is_read_and_gives_the_curvature(tmp_path):
+    write(tmp_path, {"kinematics": KINEMATICS})
+    k = load_setup(tmp_path).kinematics
+    assert k.length_m == 0.08 and k.origin_m == (0.0, 0.01, -0.02) and k.curl == "down"
+    assert k.pitch_deg == 30.0 and k.heading_deg == 90.0
+    # κ = c·(y − y_flat): 0 at y_flat, c·100 one hundred units above it
+    assert k.curvature(np.array([-298.666, -198.666])) == pytest.approx([0.0, 1.1255], abs=1e-9)
+    assert k.to_dict() == KINEMATICS
+
+
+def test_kinematics_is_optional_and_mount_keys_default(tmp_path):
+    assert load_setup(tmp_path).kinematics is None
+    write(tmp_path, {"kinematics": {"length_m": 0.1, "y_flat": 2.0, "curvature_per_unit": -3.0}})
+    k = load_setup(tmp_path).kinematics
+    assert (k.origin_m, k.pitch_deg, k.heading_deg, k.curl) == ((0.0, 0.0, 0.0), 0.0, 0.0, "down")
+    assert k.curvature(1.0) == pytest.approx(3.0)
+
+
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        ({"length_m": -0.08}, r"kinematics.length_m: expected a positive finite number"),
+        ({"model": "piecewise"}, r"kinematics.model: 'piecewise' is not one of"),
+        ({"curvature_per_unit": 0}, r"kinematics.curvature_per_unit: must be non-zero"),
+        ({"y_flat": "flat"}, r"kinematics.y_flat: expected a finite number"),
+        ({"lenght_m": 0.08}, r"kinematics: unknown key 'lenght_m' \(did you mean 'length_m'"),
+        ({"mount": {"curl": "left"}}, r"kinematics.mount.curl: 'left' is not one of"),
+        ({"mount": {"origin_m": [0, 0]}}, r"kinematics.mount.origin_m: expected \[x, y, z\]"),
+        ({"mount": {"pitch": 30}}, r"kinematics.mount: unknown key 'pitch'"),
+        ({"mount": {"heading_deg": None}}, r"kinematics.mount.heading_deg: expected a finite"),
+    ],
+)
+def test_bad_kinematics_name_the_file_and_the_key(tmp_path, change, message):
+    block = {k: v for k, v in KINEMATICS.items() if k != "lenght_m"} | change
+    if "lenght_m" in change:
+        del block["length_m"]
+    write(tmp_path, {"kinematics": block})
+    with pytest.raises(DataError, match=message) as info:
+        load_setup(tmp_path)
+    assert "setup.json" in str(info.value)
+
+
+def test_a_kinematics_block_without_the_relation_names_the_missing_key(tmp_path):
+    write(tmp_path, {"kinematics": {"length_m": 0.08, "y_flat": 0.0}})
+    with pytest.raises(DataError, match=r"setup.json: kinematics: missing 'curvature_per_unit'"):
+        load_setup(tmp_path)

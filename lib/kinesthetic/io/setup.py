@@ -20,7 +20,20 @@ File format (every key optional)::
      "thresholds": {"<reference kind>": 33.0},
      "references": {"<name>": {...}},
      "scenes": {"<scene>": {"frame": "base", "objects": [...]}},   # kinesthetic.io.scenes.scene_from_dict
+     "kinematics": {"model": "constant_curvature", "length_m": 0.08, "y_flat": -298.7,
+                    "curvature_per_unit": 0.011255,
+                    "mount": {"origin_m": [0, 0, 0], "pitch_deg": 30, "heading_deg": 0,
+                              "curl": "down" | "side" | "up"}},
      "extra": {...}}
+
+``kinematics`` (optional) places the finger in the world so that a map can be drawn where the
+finger touched (:mod:`kinesthetic.touch.kinematics`): the curvature [1/m] is
+κ = curvature_per_unit · (y − y_flat) with y the reading in ``units.y``; the finger is a
+constant-curvature arc of ``length_m`` from its root = logged base position (runs.csv x_m, y_m,
+z_m) + ``mount.origin_m`` (world frame); its initial tangent points along ``heading_deg``
+(0 = +x, about +z), ``pitch_deg`` below the horizontal, and it curls in the plane ``curl``
+(down: the vertical plane through the tangent, toward −z; side, up: turned about the tangent as
+``kinesthetic.sim.plants.mujoco_finger.CURLS``). ``mount`` keys default to 0 / "down".
 
 Controllers are z-polynomials, highest power first: exactly the arguments of
 :class:`kinesthetic.control.controllers.DiscreteController`; :func:`kinesthetic.control.controllers.from_entry`
@@ -43,7 +56,17 @@ from kinesthetic.io._validate import REFERENCE_KINDS, DataError
 from kinesthetic.io.scenes import Scene, scene_from_dict
 from kinesthetic.paths import input_dir
 
-__all__ = ["Setup", "load_setup", "SETUP_FILE", "CHAPTERS", "ANTIWINDUP"]
+__all__ = [
+    "Setup",
+    "Kinematics",
+    "kinematics_from_dict",
+    "load_setup",
+    "SETUP_FILE",
+    "CHAPTERS",
+    "ANTIWINDUP",
+    "KINEMATIC_MODELS",
+    "CURL_NAMES",
+]
 
 SETUP_FILE = "setup.json"
 CHAPTERS = ("ch4", "ch5", "ch6", "ch7")  #: values of ``reproduces``
@@ -62,8 +85,13 @@ _KEYS = {
     "thresholds",
     "references",
     "scenes",
+    "kinematics",
     "extra",
 }
+KINEMATIC_MODELS = ("constant_curvature",)  #: values of ``kinematics.model``
+CURL_NAMES = ("down", "side", "up")  #: values of ``kinematics.mount.curl``
+_KINEMATICS_KEYS = ("model", "length_m", "y_flat", "curvature_per_unit", "mount")
+_MOUNT_KEYS = ("origin_m", "pitch_deg", "heading_deg", "curl")
 UNIT_KEYS = ("y", "p", "t")  #: keys of ``units``: output, input, time (time only "s")
 _SCENE_KEYS = ("frame", "description", "start", "objects")
 _START_KEYS = ("x", "y", "z", "roll", "yaw")
@@ -81,6 +109,50 @@ _CONTROLLER_KEYS = {
 
 
 @dataclass(frozen=True)
+class Kinematics:
+    """The finger's geometry from setup.json ``kinematics`` (module docstring; §5.2, §7.5.2).
+
+    Attributes:
+        length_m: arc length of the finger [m], > 0.
+        y_flat: the reading of the straight finger (κ = 0) [units.y].
+        curvature_per_unit: dκ/dy [1/m per units.y], non-zero (negative for a falling sensor).
+        origin_m: finger root relative to the logged base position, world frame [m].
+        pitch_deg: initial tangent below the horizontal [deg].
+        heading_deg: initial tangent's direction about +z, 0 = +x [deg].
+        curl: bending plane, one of :data:`CURL_NAMES`.
+        model: "constant_curvature".
+    """
+
+    length_m: float
+    y_flat: float
+    curvature_per_unit: float
+    origin_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    pitch_deg: float = 0.0
+    heading_deg: float = 0.0
+    curl: str = "down"
+    model: str = "constant_curvature"
+
+    def curvature(self, y):
+        """κ [1/m] of reading(s) ``y`` (the block's linear relation; arrays broadcast)."""
+        return self.curvature_per_unit * (y - self.y_flat)
+
+    def to_dict(self) -> dict:
+        """The JSON block this was read from (canonical key order)."""
+        return {
+            "model": self.model,
+            "length_m": self.length_m,
+            "y_flat": self.y_flat,
+            "curvature_per_unit": self.curvature_per_unit,
+            "mount": {
+                "origin_m": list(self.origin_m),
+                "pitch_deg": self.pitch_deg,
+                "heading_deg": self.heading_deg,
+                "curl": self.curl,
+            },
+        }
+
+
+@dataclass(frozen=True)
 class Setup:
     """The validated content of a dataset's setup.json (empty fields when not declared).
 
@@ -92,6 +164,7 @@ class Setup:
         controllers: label → controller entry (validated dict, see the module docstring).
         thresholds: reference kind → touch threshold (signal unit).
         scenes: scene name → ground-truth entry.
+        kinematics: the finger's geometry (:class:`Kinematics`), or None when not declared.
     """
 
     path: Path | None = None
@@ -108,6 +181,7 @@ class Setup:
     thresholds: dict = field(default_factory=dict)
     references: dict = field(default_factory=dict)
     scenes: dict = field(default_factory=dict)
+    kinematics: Kinematics | None = None
     extra: dict = field(default_factory=dict)
 
     @property
@@ -272,6 +346,43 @@ def _controller(entry, where: str) -> dict:
     return out
 
 
+def kinematics_from_dict(v, where: str) -> Kinematics:
+    """Validate a ``kinematics`` block (module docstring); DataError naming ``where`` and the key."""
+    block = _mapping(v, where)
+    _known(block, _KINEMATICS_KEYS, where)
+    model = block.get("model", "constant_curvature")
+    if model not in KINEMATIC_MODELS:
+        raise DataError(f"{where}.model: {model!r} is not one of {list(KINEMATIC_MODELS)}")
+    for key in ("length_m", "y_flat", "curvature_per_unit"):
+        if key not in block:
+            raise DataError(f"{where}: missing {key!r}")
+    kw: dict = {
+        "model": model,
+        "length_m": _number(block["length_m"], f"{where}.length_m", positive=True),
+        "y_flat": _number(block["y_flat"], f"{where}.y_flat"),
+        "curvature_per_unit": _number(block["curvature_per_unit"], f"{where}.curvature_per_unit"),
+    }
+    if kw["curvature_per_unit"] == 0:
+        raise DataError(f"{where}.curvature_per_unit: must be non-zero (the reading gives κ)")
+    mount = _mapping(block.get("mount", {}), f"{where}.mount")
+    _known(mount, _MOUNT_KEYS, f"{where}.mount")
+    if "origin_m" in mount:
+        o = mount["origin_m"]
+        if not (isinstance(o, list) and len(o) == 3):
+            raise DataError(f"{where}.mount.origin_m: expected [x, y, z] in m, got {o!r}")
+        kw["origin_m"] = tuple(_number(c, f"{where}.mount.origin_m") for c in o)
+    for key in ("pitch_deg", "heading_deg"):
+        if key in mount:
+            kw[key] = _number(mount[key], f"{where}.mount.{key}")
+    if "curl" in mount:
+        if mount["curl"] not in CURL_NAMES:
+            raise DataError(
+                f"{where}.mount.curl: {mount['curl']!r} is not one of {list(CURL_NAMES)}"
+            )
+        kw["curl"] = mount["curl"]
+    return Kinematics(**kw)
+
+
 def load_setup(raw_dir: str | os.PathLike) -> Setup:
     """Read and validate ``<raw_dir>/setup.json`` (an empty :class:`Setup` when there is none).
 
@@ -281,7 +392,7 @@ def load_setup(raw_dir: str | os.PathLike) -> Setup:
             ``thresholds`` (keys are reference kinds), ``scenes`` or ``units`` (``y``, ``p``, ``t``),
             named with the closest accepted one and the accepted names —, a value of the wrong
             type, a controller that is not a proper D(z), an unknown anti-windup variant or
-            chapter, a malformed scene.
+            chapter, a malformed scene, a malformed ``kinematics`` block.
     """
     path = input_dir(raw_dir) / SETUP_FILE
     if not path.is_file():
@@ -355,4 +466,6 @@ def load_setup(raw_dir: str | os.PathLike) -> Setup:
         except ValueError as exc:
             raise DataError(str(exc)) from None
     kw["scenes"] = scenes
+    if data.get("kinematics") is not None:
+        kw["kinematics"] = kinematics_from_dict(data["kinematics"], f"{at} kinematics")
     return Setup(**kw)
