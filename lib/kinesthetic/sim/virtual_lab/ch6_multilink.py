@@ -41,7 +41,7 @@ from kinesthetic.control.loop import run_loop
 from kinesthetic.ident import sysid
 from kinesthetic.io import results
 from kinesthetic.io.scenes import scene_to_dict
-from kinesthetic.sim.plants.mujoco_finger import PHYSICS_NAMES, MujocoFinger
+from kinesthetic.sim.plants.mujoco_finger import PHYSICS_NAMES, FingerPhysics, MujocoFinger
 from kinesthetic.sim.scenes import get_scene
 from kinesthetic.sim.virtual_lab import motion, paper_inputs, write_setup
 from kinesthetic.touch.detection import EdgeDetector, ThresholdDetector
@@ -584,6 +584,56 @@ def generate(out_dir: Path) -> list[Path]:
     return paths + [readme]
 
 
+def finger_kinematics(
+    physics: FingerPhysics | None = None, level_mm: float = DRAG_LEVELS[1]
+) -> dict:
+    """setup.json ``kinematics``: the constant-curvature arc that stands in for the four-link finger.
+
+    The finger (``kinesthetic.sim.plants.mujoco_finger``, horizontal mount) points −x from the
+    flange: a rigid mount and link 1, three hinges one link length L apart, link 4 ending in the
+    ``tip`` site (capsule end). The arc starts in the middle of link 1 (mount + L/2 from the flange)
+    and ends at the tip site; for equal hinge angles θ its curvature κ = 2 Σ dᵢ θ / Lc² (dᵢ: hinge
+    i to the tip, Lc the arc length) makes the arc's tip drop equal the chain's to first order in θ
+    (the equal-angle chain). The reading y = 1000 K Σ(sᵢ − 2l)
+    (Eq. 6.1, y = 0 straight) is nearly linear in θ; the relation is the secant from the straight
+    finger to the drag/raster reference ``level_mm`` (exact at both, < 1 % between). Against the
+    equal-angle chain the arc's tip is 0.2 mm off at the reference and 1.7 mm at most over 0–90°
+    of bend; against the MuJoCo finger in free air, whose gravity bends the root hinge most, 3–5 mm
+    (tests/test_touch_kinematics.py). Gravity, unequal hinge angles in contact and the finger's
+    radius are not in the block.
+
+    Dissertation: §6.2 (Eq. 6.1, the finger), §6.5 (the maps).
+    """
+    ph = physics or FingerPhysics()
+    L, K, gap, d = ph.link_length_m, ph.sensor_gain, ph.sensor_half_gap_m, ph.sensor_offset_m
+    root = ph.mount_length_m + L / 2
+    hinges = ph.mount_length_m + L * np.arange(1, 4)
+    tip = ph.mount_length_m + 4 * L + ph.link_radius_m  # the tip site: link 4's end + radius
+    length = tip - root
+    kappa_per_theta = 2 * float(np.sum(tip - hinges)) / length**2
+
+    def reading(theta: float) -> float:
+        return 3000.0 * K * (theta * (gap / math.tan(theta / 2) + d) - 2 * gap)  # mm, 3 hinges
+
+    lo, hi = 1e-6, 1.5
+    for _ in range(100):  # bisection: θ at the reference level (reading rises with θ)
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if reading(mid) < level_mm else (lo, mid)
+    theta_ref = 0.5 * (lo + hi)
+    return {
+        "model": "constant_curvature",
+        "length_m": round(length, 6),
+        "y_flat": 0.0,
+        "curvature_per_unit": float(f"{kappa_per_theta * theta_ref / level_mm:.6g}"),
+        "mount": {
+            "origin_m": [round(-root, 6), 0.0, 0.0],
+            "pitch_deg": 0.0,
+            "heading_deg": 180.0,
+            "curl": "down",
+        },
+    }
+
+
 def setup_data(design: dict) -> dict:
     """setup.json: the two on-board controllers (keyed by the runs' ``controller`` label), the
     §6.4.2 thresholds, the actuator range and every scene's true geometry."""
@@ -611,6 +661,7 @@ def setup_data(design: dict) -> dict:
             "tap_thresholds_by_period_s": {str(k): v for k, v in T_TAP.items()},
         },
         "scenes": {name: {"frame": "world", **scene_to_dict(get_scene(name))} for name in scenes},
+        "kinematics": finger_kinematics(),
         "extra": {
             "paper_inputs": paper_inputs("ch6_multilink"),
             "save_below": SAVE_BELOW,
@@ -625,6 +676,7 @@ def readme_text(design: dict, meta: pd.DataFrame) -> str:
     finger = MujocoFinger().meta()  # the defaults every run uses, and the MuJoCo version
     phys = "\n".join(f"| `{k}` | {finger[k]} |" for k in PHYSICS_NAMES)
     counts = meta.groupby("task", sort=False).size()
+    kin = finger_kinematics()
     return README.format(
         version=finger["mujoco_version"],
         phys=phys,
@@ -641,6 +693,9 @@ def readme_text(design: dict, meta: pd.DataFrame) -> str:
         tap_high=TAP_HIGH,
         drag_t0=LEAD_TASK_S + 1.0,
         counts=", ".join(f"{t}: {n}" for t, n in counts.items()),
+        kin_origin=-kin["mount"]["origin_m"][0],
+        kin_length=kin["length_m"],
+        kin_c=kin["curvature_per_unit"],
         **_fmt(design),
     )
 
@@ -699,8 +754,12 @@ t_k while p(k) is applied from t_k on.
 ## setup.json — what the notebooks need to know about these experiments
 `reproduces: "ch6"` (the notebooks compare with the dissertation), the two on-board controllers
 above keyed by the `controller` label of `runs_meta.csv`, the §6.4.2 thresholds per reference
-kind (constant 1 mm, triangle/ramp 3 mm), the command range [0, 2] and the true geometry of every
-scene (`kinesthetic.sim.scenes`), read by `kinesthetic.io.load_setup`.
+kind (constant 1 mm, triangle/ramp 3 mm), the command range [0, 2], the true geometry of every
+scene (`kinesthetic.sim.scenes`), read by `kinesthetic.io.load_setup`, and `kinematics`: the
+constant-curvature arc standing in for the four-link finger, so that notebook 08 can place contacts
+in the world (`ch6_multilink.finger_kinematics`: from the middle of link 1, {kin_origin:g} m behind the
+flange along −x, to the tip site, {kin_length:g} m; κ = {kin_c:g} 1/m per mm of y, y = 0 straight; its tip
+is within 5 mm of the MuJoCo finger's in free air, whose gravity bends the root hinge most).
 
 ## controller.json — the design used by every closed-loop run
 ARX(2, 2) (`kinesthetic.ident.sysid.fit_arx`) on the mean-removed estimation record of
