@@ -152,6 +152,9 @@ def test_kinematics_is_optional_and_mount_keys_default(tmp_path):
     write(tmp_path, {"kinematics": {"length_m": 0.1, "y_flat": 2.0, "curvature_per_unit": -3.0}})
     k = load_setup(tmp_path).kinematics
     assert (k.origin_m, k.pitch_deg, k.heading_deg, k.curl) == ((0.0, 0.0, 0.0), 0.0, 0.0, "down")
+    assert k.radius_m == 0.0 and "radius_m" not in k.to_dict()
+    write(tmp_path, {"kinematics": {**KINEMATICS, "radius_m": 0.006}})
+    assert load_setup(tmp_path).kinematics.to_dict()["radius_m"] == 0.006
     assert k.curvature(1.0) == pytest.approx(3.0)
 
 
@@ -167,6 +170,7 @@ def test_kinematics_is_optional_and_mount_keys_default(tmp_path):
         ({"mount": {"origin_m": [0, 0]}}, r"kinematics.mount.origin_m: expected \[x, y, z\]"),
         ({"mount": {"pitch": 30}}, r"kinematics.mount: unknown key 'pitch'"),
         ({"mount": {"heading_deg": None}}, r"kinematics.mount.heading_deg: expected a finite"),
+        ({"radius_m": -0.001}, r"kinematics.radius_m: expected a finite number ≥ 0"),
     ],
 )
 def test_bad_kinematics_name_the_file_and_the_key(tmp_path, change, message):

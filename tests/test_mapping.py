@@ -209,6 +209,22 @@ def test_components_away_from_objects_are_false_positives():
     assert mp.footprint_edge_errors(fp, m, obj, 0.0)["front_error_mm"].isna().all()
 
 
+def test_scene_scores_in_m_with_a_false_component():
+    """The stretched detection above (1 cell early, 3 late) plus a speck away from the box: the
+    scene's IoU, the edge errors in m, and one false component."""
+    obj = box("b", 0.05, 0.09, -0.0225, 0.0075, 0.03)
+    jj, ii = np.nonzero(mp.truth_mask([obj], rect_map([])))
+    m = rect_map([(ii.min() - 1, ii.max() + 4, jj.min(), jj.max() + 1, 5.0), (40, 45, 15, 19, 3.0)])
+    fp = mp.extract_footprints(m, 1.0)
+    s = mp.scene_scores(fp, m, [obj])
+    assert s["iou"] == pytest.approx(60 / (84 + 20)) and s["components"] == 2
+    assert s["false_components"] == 1
+    assert s["front_mean_m"] == pytest.approx(-DX, abs=2e-4 + 1e-12)
+    assert s["back_mean_m"] == pytest.approx(3 * DX, abs=2e-4 + 1e-12)
+    assert s["edge_mae_m"] == pytest.approx(2 * DX, abs=2e-4 + 1e-12)
+    assert s["objects"].loc["b", "iou"] == pytest.approx(60 / 84)
+
+
 def test_height_error_correlation_by_hand():
     r, rho = mp.height_error_correlation([1, 2, 3], [2, 4, 7])
     assert r == pytest.approx(5 / math.sqrt(2 * 114 / 9))  # cov 5/2, var 1 and 114/18 (n − 1)

@@ -144,3 +144,102 @@ def test_nb08_bad_parameter_is_named(tmp_path, param, value, message):
     write_dataset(tmp_path / "raw", False)
     with pytest.raises(pm.PapermillExecutionError, match=message):
         execute(NB, tmp_path, raw_dir=str(tmp_path / "raw"), **{param: value})
+
+
+# --- a finger with declared kinematics: the world map --------------------------------------------
+# A constant-curvature finger (length 0.08 m, κ = 0.25 1/m per unit of y, y_flat = 0) trailing its base
+# (heading 180°, horizontal, curling down), base 0.09 m above the table, reference y = 52.36 (κ = 13.09 1/m,
+# a 60° bend: the free tip 0.066 m behind the base and 0.038 m below it). One box 0.06 m high under
+# x 0.10 … 0.20 m, y −0.03 … 0.03 m. The finger touches with its tip resting on the box top: there the
+# reading is the curvature whose arc drops 0.03 m (solved here by bisection on the circle, independently
+# of the library), the error ref − y; the contact holds while that flattened tip lies over the box.
+KL, KC, REF_Y, BASE_Z, TOP = 0.08, 0.25, 52.36, 0.09, 0.06
+BOX = (0.10, 0.20, -0.03, 0.03)
+
+
+def _flattened_curvature(drop: float) -> float:
+    lo, hi = 1e-6, 30.0  # (1 − cos κL)/κ rises with κ over this range (κL < π)
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if (1 - np.cos(mid * KL)) / mid < drop else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
+def write_kinematic_dataset(raw) -> None:
+    rng = np.random.default_rng(24)
+    kc = _flattened_curvature(BASE_Z - TOP)
+    reach_c = np.sin(kc * KL) / kc  # horizontal base-to-tip distance of the flattened finger
+    logs, meta = [], []
+    for k in range(24):
+        yp = -0.045 + STEP * k
+        t = 0.2 * np.arange(5 + 200)
+        x = np.where(t < 1.0, -0.05, -0.05 + 0.01 * (t - 1.0))
+        on = (x - reach_c >= BOX[0]) & (x - reach_c <= BOX[1]) & (BOX[2] <= yp <= BOX[3])
+        y = np.where(on, kc / KC, REF_Y) + rng.normal(0.0, 0.05, t.size)
+        logs.append(
+            pd.DataFrame(
+                {
+                    "run": f"line_{k:02d}",
+                    "t_s": np.round(t, 3),
+                    "ref": REF_Y,
+                    "y": y,
+                    "error": REF_Y - y,
+                    "p_cmd": 0.4,
+                    "p_meas": 0.4,
+                    "mode": "track",
+                    "x_m": np.round(x, 6),
+                    "y_m": round(yp, 6),
+                    "z_m": BASE_Z,
+                }
+            )
+        )
+        meta.append({"run": f"line_{k:02d}", "task": "raster", "scene": "bench", "seed": k})
+    raw.mkdir()
+    pd.concat(logs).to_csv(raw / "runs.csv", index=False, float_format="%.8g")
+    pd.DataFrame(meta).assign(reference_kind="constant").to_csv(raw / "runs_meta.csv", index=False)
+    setup = {
+        "units": {"y": "deg", "p": "-"},
+        "thresholds": {"constant": 1.0},
+        "contact_sign": 1,
+        "kinematics": {
+            "length_m": KL,
+            "y_flat": 0.0,
+            "curvature_per_unit": KC,
+            "mount": {"heading_deg": 180.0, "curl": "down"},
+        },
+        "scenes": {
+            "bench": {
+                "frame": "world",
+                "objects": [
+                    {"name": "box", "x_m": list(BOX[:2]), "y_m": list(BOX[2:]), "height_m": TOP}
+                ],
+            }
+        },
+    }
+    (raw / "setup.json").write_text(json.dumps(setup))
+
+
+def test_nb08_world_map_of_a_finger_with_kinematics_lands_on_the_box(tmp_path):
+    """Stated error: the world map's edges within one 4 mm cell of the box's (mean |error|), its IoU
+    ≥ 0.8 (a pass step of 6 mm across a 60 mm box and a cell at each end); the base-frame map without
+    registration is off by the finger's reach (≈ 0.07 m) and its IoU far lower."""
+    write_kinematic_dataset(tmp_path / "raw")
+    res = execute(
+        NB,
+        tmp_path,
+        raw_dir=str(tmp_path / "raw"),
+        processed_dir=str(tmp_path / "processed"),
+        figures_dir=str(tmp_path / "figures"),
+        settle_s=0.5,
+        cell_x_m=0.004,
+    )
+    w = res["world"]
+    assert res["world_reason"] is None and w["kinematics"]["length_m"] == KL
+    assert w["iou"]["bench"] >= 0.8 and w["edge_error_m"]["bench"] < 0.004
+    assert abs(w["front_mean_m"]["bench"]) < 0.004 and abs(w["back_mean_m"]["bench"]) < 0.004
+    assert w["components"]["bench"] == 1 and w["false_components"]["bench"] == 0
+    assert res["iou_base_frame"]["bench"] < 0.5 < w["iou"]["bench"]
+    assert res["shift_m"]["bench"] == pytest.approx(
+        0.07, abs=0.01
+    )  # the searched shift ≈ the reach
+    assert (tmp_path / "figures" / "08_world_maps.png").is_file()

@@ -75,6 +75,21 @@ def test_a_finger_curled_past_the_vertical_touches_with_the_bottom_of_its_arc():
     assert np.allclose(low, [0.0, 0.0, -2 * r], atol=1e-12)  # the circle's bottom, s = π r
 
 
+def test_first_touch_offset_of_a_straight_finger_pointing_back_and_down():
+    """Straight (κ = 0), 0.1 m, pointing −x pitched 45° down from z = 0.1 m, moving +x: an object
+    0.05 m high is met where the finger crosses z = 0.05 (s* = √2·0.05), the map puts it at the
+    tip: offset −0.1/√2 + 0.05 m; a radius r meets it earlier (the crossing at 0.05 + r, r ahead)."""
+    kin = Kinematics(0.1, 0.0, 1.0, (0.0, 0.0, 0.0), 45.0, 180.0, "down")
+    off = km.first_touch_offset(kin, 0.0, [0.2, 0.0, 0.1], 0.05)
+    assert off == pytest.approx(-0.1 / math.sqrt(2) + 0.05, abs=2e-4)  # arc sampled every 0.125 mm
+    fat = Kinematics(0.1, 0.0, 1.0, (0.0, 0.0, 0.0), 45.0, 180.0, "down", radius_m=0.005)
+    off_r = km.first_touch_offset(fat, 0.0, [0.2, 0.0, 0.1], 0.05)
+    assert off_r == pytest.approx(-0.1 / math.sqrt(2) + 0.045 - 0.005, abs=2e-4)
+    assert math.isnan(km.first_touch_offset(kin, 0.0, [0.2, 0.0, 0.5], 0.05))  # out of reach
+    ahead = Kinematics(0.1, 0.0, 1.0, (0.0, 0.0, 0.0), 45.0, 0.0, "down")  # pointing forward
+    assert km.first_touch_offset(ahead, 0.0, [0.2, 0.0, 0.1], 0.05) == pytest.approx(0.0, abs=1e-12)
+
+
 def test_world_positions_names_a_missing_column():
     import pandas as pd
 

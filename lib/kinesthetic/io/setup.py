@@ -21,7 +21,7 @@ File format (every key optional)::
      "references": {"<name>": {...}},
      "scenes": {"<scene>": {"frame": "base", "objects": [...]}},   # kinesthetic.io.scenes.scene_from_dict
      "kinematics": {"model": "constant_curvature", "length_m": 0.08, "y_flat": -298.7,
-                    "curvature_per_unit": 0.011255,
+                    "curvature_per_unit": 0.011255, "radius_m": 0.008,
                     "mount": {"origin_m": [0, 0, 0], "pitch_deg": 30, "heading_deg": 0,
                               "curl": "down" | "side" | "up"}},
      "extra": {...}}
@@ -33,7 +33,9 @@ constant-curvature arc of ``length_m`` from its root = logged base position (run
 z_m) + ``mount.origin_m`` (world frame); its initial tangent points along ``heading_deg``
 (0 = +x, about +z), ``pitch_deg`` below the horizontal, and it curls in the plane ``curl``
 (down: the vertical plane through the tangent, toward −z; side, up: turned about the tangent as
-``kinesthetic.sim.plants.mujoco_finger.CURLS``). ``mount`` keys default to 0 / "down".
+``kinesthetic.sim.plants.mujoco_finger.CURLS``). ``mount`` keys default to 0 / "down";
+``radius_m`` (the finger's radius about the arc, optional, default 0) is an addition to the
+schema agreed between the helpers (backward compatible).
 
 Controllers are z-polynomials, highest power first: exactly the arguments of
 :class:`kinesthetic.control.controllers.DiscreteController`; :func:`kinesthetic.control.controllers.from_entry`
@@ -90,7 +92,7 @@ _KEYS = {
 }
 KINEMATIC_MODELS = ("constant_curvature",)  #: values of ``kinematics.model``
 CURL_NAMES = ("down", "side", "up")  #: values of ``kinematics.mount.curl``
-_KINEMATICS_KEYS = ("model", "length_m", "y_flat", "curvature_per_unit", "mount")
+_KINEMATICS_KEYS = ("model", "length_m", "y_flat", "curvature_per_unit", "radius_m", "mount")
 _MOUNT_KEYS = ("origin_m", "pitch_deg", "heading_deg", "curl")
 UNIT_KEYS = ("y", "p", "t")  #: keys of ``units``: output, input, time (time only "s")
 _SCENE_KEYS = ("frame", "description", "start", "objects")
@@ -121,6 +123,8 @@ class Kinematics:
         heading_deg: initial tangent's direction about +z, 0 = +x [deg].
         curl: bending plane, one of :data:`CURL_NAMES`.
         model: "constant_curvature".
+        radius_m: the finger's radius about its centre line [m], ≥ 0 (optional, default 0: the
+            arc is the centre line; used where a surface meets an object first).
     """
 
     length_m: float
@@ -131,18 +135,20 @@ class Kinematics:
     heading_deg: float = 0.0
     curl: str = "down"
     model: str = "constant_curvature"
+    radius_m: float = 0.0
 
     def curvature(self, y):
         """κ [1/m] of reading(s) ``y`` (the block's linear relation; arrays broadcast)."""
         return self.curvature_per_unit * (y - self.y_flat)
 
     def to_dict(self) -> dict:
-        """The JSON block this was read from (canonical key order)."""
+        """The JSON block this was read from (canonical key order; ``radius_m`` only when > 0)."""
         return {
             "model": self.model,
             "length_m": self.length_m,
             "y_flat": self.y_flat,
             "curvature_per_unit": self.curvature_per_unit,
+            **({"radius_m": self.radius_m} if self.radius_m > 0 else {}),
             "mount": {
                 "origin_m": list(self.origin_m),
                 "pitch_deg": self.pitch_deg,
@@ -362,6 +368,12 @@ def kinematics_from_dict(v, where: str) -> Kinematics:
         "y_flat": _number(block["y_flat"], f"{where}.y_flat"),
         "curvature_per_unit": _number(block["curvature_per_unit"], f"{where}.curvature_per_unit"),
     }
+    if "radius_m" in block:
+        kw["radius_m"] = _number(block["radius_m"], f"{where}.radius_m")
+        if kw["radius_m"] < 0:
+            raise DataError(
+                f"{where}.radius_m: expected a finite number ≥ 0, got {block['radius_m']!r}"
+            )
     if kw["curvature_per_unit"] == 0:
         raise DataError(f"{where}.curvature_per_unit: must be non-zero (the reading gives κ)")
     mount = _mapping(block.get("mount", {}), f"{where}.mount")

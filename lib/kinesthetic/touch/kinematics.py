@@ -34,7 +34,14 @@ import pandas as pd
 
 from kinesthetic.io.setup import Kinematics
 
-__all__ = ["root_frame", "arc_points", "contact_points", "world_positions", "POINTS"]
+__all__ = [
+    "root_frame",
+    "arc_points",
+    "contact_points",
+    "world_positions",
+    "first_touch_offset",
+    "POINTS",
+]
 
 POINTS = ("lowest", "tip")  #: which point of the arc :func:`contact_points` returns
 _CURL_ANGLE = {"down": 0.0, "side": math.pi / 2, "up": math.pi}  # about t₀, as the sim's CURLS
@@ -161,3 +168,38 @@ def world_positions(
     return samples.assign(
         xw_m=p[:, 0], yw_m=p[:, 1], zw_m=p[:, 2], kappa_1_m=kin.curvature(samples["y"].to_numpy())
     )
+
+
+def first_touch_offset(
+    kin: Kinematics, y: float, base_xyz, height_m: float, direction=(1.0, 0.0), n: int = 801
+) -> float:
+    """How far behind the part that first meets an object the map puts the contact.
+
+    A finger moving along ``direction`` (unit vector in the table plane) meets an object of
+    height ``height_m`` with the foremost point of its surface at or below that height, not
+    necessarily with its lowest point (where :func:`contact_points` places the sample). The
+    difference, lowest-point coordinate minus foremost coordinate along ``direction`` [m], is the
+    front-edge error that map should show (≤ 0 for a thin finger). The surface is taken as the
+    arc's points at or below ``height_m + radius_m`` pushed ``radius_m`` forward (the block's
+    ``radius_m``; 0: the centre line).
+
+    Args:
+        kin: the finger's kinematics; y: its (free) reading; base_xyz: base position [m].
+        height_m: the object's top above the table (z = 0) [m].
+        direction: pass direction (x, y) in the world.
+        n: points sampled along the arc.
+    Returns:
+        the offset [m], NaN when no point of the arc is at or below ``height_m``.
+
+    Dissertation: §6.5 (front edges met higher up the finger), beyond the paper.
+    """
+    u = np.asarray(direction, float)
+    u = np.r_[u / np.linalg.norm(u), 0.0]
+    pts = arc_points(
+        kin, [y], np.asarray(base_xyz, float)[None, :], np.linspace(0, kin.length_m, n)
+    )[0]
+    low = contact_points(kin, [y], np.asarray(base_xyz, float)[None, :])[0]
+    below = pts[:, 2] <= height_m + kin.radius_m
+    if not below.any():
+        return math.nan
+    return float(low @ u - np.max(pts[below] @ u) - kin.radius_m)

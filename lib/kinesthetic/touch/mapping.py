@@ -7,6 +7,8 @@ time point"). The map here is made the same way, from the **base (flange) positi
 with each sample (``x_m``, ``y_m``), not from the fingertip: a real arm knows its flange, not
 where along the soft finger the contact is. The map is therefore displaced from the objects by
 the base-to-contact distance along the pass; :func:`best_shift` estimates that displacement.
+Beyond the paper, the same functions grid the contact points that the finger's kinematics puts
+in the world (:mod:`kinesthetic.touch.kinematics`); such a map is scored with ``shift_x = 0``.
 
 Beyond the paper (hand-written here, no library does this scoring): footprints extracted by a
 threshold and connected components (``scipy.ndimage.label``), an edge image (Sobel), each
@@ -53,6 +55,7 @@ __all__ = [
     "assign_components",
     "object_scores",
     "footprint_edge_errors",
+    "scene_scores",
     "height_error_correlation",
     "plot_map",
 ]
@@ -551,6 +554,48 @@ def footprint_edge_errors(
     )
 
 
+def scene_scores(
+    fp: Footprints,
+    emap: ErrorMap,
+    objects: Sequence,
+    shift_x: float = 0.0,
+    edge_objects: Sequence | None = None,
+) -> dict:
+    """A map's scores against a scene's truth: IoU, per-object scores, edge errors in m.
+
+    Args:
+        fp, emap: extracted footprints and their map.
+        objects: the scene's objects (:class:`kinesthetic.io.scenes.SceneObject`).
+        shift_x: the registration displacement [m]; 0 for a map already in world coordinates.
+        edge_objects: the objects whose front/back edges are scored (default ``objects``; pass
+            one object holding all parts for boxes that touch, which have one front and one back).
+    Returns:
+        dict: ``iou`` (scene), ``objects`` (:func:`object_scores`), ``edges``
+        (:func:`footprint_edge_errors` per edge object, indexed (object, row)), ``edge_mae_m``
+        (mean |front and back error|), ``front_mean_m``, ``back_mean_m``, ``components``,
+        ``false_components`` (components overlapping no object).
+    """
+    edge_objects = list(objects) if edge_objects is None else list(edge_objects)
+    owner = assign_components(fp, objects, [o.name for o in objects], emap, shift_x)
+    edges = pd.concat(
+        {o.name: footprint_edge_errors(fp, emap, o, shift_x) for o in edge_objects},
+        names=["object", "row"],
+    )
+    front, back = (1e-3 * edges[c].to_numpy() for c in ("front_error_mm", "back_error_mm"))
+    both = np.r_[front, back]
+    finite = both[np.isfinite(both)]
+    return {
+        "iou": iou(fp.mask, truth_mask(objects, emap, shift_x)),
+        "objects": object_scores(fp, emap, objects, shift_x),
+        "edges": edges,
+        "edge_mae_m": float(np.mean(np.abs(finite))) if finite.size else math.nan,
+        "front_mean_m": float(np.nanmean(front)) if np.isfinite(front).any() else math.nan,
+        "back_mean_m": float(np.nanmean(back)) if np.isfinite(back).any() else math.nan,
+        "components": len(fp.components),
+        "false_components": sum(v is None for v in owner.values()),
+    }
+
+
 def height_error_correlation(
     heights: Sequence[float], levels: Sequence[float]
 ) -> tuple[float, float]:
@@ -591,6 +636,7 @@ def plot_map(
     cmap: str = "viridis",
     label: str = "contact-direction error sign·e",
     colorbar: bool = True,
+    frame: str = "base",
 ):
     """Fig. 6.13b/d-style map coloured by the tracking error, with true outlines and centres.
 
@@ -602,6 +648,8 @@ def plot_map(
         shift_x: displacement of the true outlines [m].
         vmin, vmax, cmap, label: colour scale and its label.
         colorbar: add a colour bar.
+        frame: names the axes: "base" (the map of base positions) or "world" (contact points
+            placed by :mod:`kinesthetic.touch.kinematics`).
     Returns:
         the axes.
     """
@@ -625,6 +673,6 @@ def plot_map(
     if colorbar:
         ax.figure.colorbar(mesh, ax=ax, label=label, shrink=0.8)
     ax.set_aspect("equal")
-    ax.set_xlabel("base x [m] (pass direction)")
-    ax.set_ylabel("base y [m]")
+    ax.set_xlabel(f"{frame} x [m] (pass direction)")
+    ax.set_ylabel(f"{frame} y [m]")
     return ax

@@ -599,8 +599,8 @@ def finger_kinematics(
     finger to the drag/raster reference ``level_mm`` (exact at both, < 1 % between). Against the
     equal-angle chain the arc's tip is 0.2 mm off at the reference and 1.7 mm at most over 0–90°
     of bend; against the MuJoCo finger in free air, whose gravity bends the root hinge most, 3–5 mm
-    (tests/test_touch_kinematics.py). Gravity, unequal hinge angles in contact and the finger's
-    radius are not in the block.
+    (tests/test_touch_kinematics.py). Gravity and unequal hinge angles in contact are not in the
+    block; the links' radius is (``radius_m``).
 
     Dissertation: §6.2 (Eq. 6.1, the finger), §6.5 (the maps).
     """
@@ -625,6 +625,7 @@ def finger_kinematics(
         "length_m": round(length, 6),
         "y_flat": 0.0,
         "curvature_per_unit": float(f"{kappa_per_theta * theta_ref / level_mm:.6g}"),
+        "radius_m": ph.link_radius_m,
         "mount": {
             "origin_m": [round(-root, 6), 0.0, 0.0],
             "pitch_deg": 0.0,
@@ -696,6 +697,7 @@ def readme_text(design: dict, meta: pd.DataFrame) -> str:
         kin_origin=-kin["mount"]["origin_m"][0],
         kin_length=kin["length_m"],
         kin_c=kin["curvature_per_unit"],
+        kin_r=kin["radius_m"],
         **_fmt(design),
     )
 
@@ -758,8 +760,8 @@ kind (constant 1 mm, triangle/ramp 3 mm), the command range [0, 2], the true geo
 scene (`kinesthetic.sim.scenes`), read by `kinesthetic.io.load_setup`, and `kinematics`: the
 constant-curvature arc standing in for the four-link finger, so that notebook 08 can place contacts
 in the world (`ch6_multilink.finger_kinematics`: from the middle of link 1, {kin_origin:g} m behind the
-flange along −x, to the tip site, {kin_length:g} m; κ = {kin_c:g} 1/m per mm of y, y = 0 straight; its tip
-is within 5 mm of the MuJoCo finger's in free air, whose gravity bends the root hinge most).
+flange along −x, to the tip site, {kin_length:g} m; κ = {kin_c:g} 1/m per mm of y, y = 0 straight; radius
+{kin_r:g} m; its tip is within 5 mm of the MuJoCo finger's in free air, whose gravity bends the root hinge most).
 
 ## controller.json — the design used by every closed-loop run
 ARX(2, 2) (`kinesthetic.ident.sysid.fit_arx`) on the mean-removed estimation record of
