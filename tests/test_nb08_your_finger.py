@@ -111,6 +111,9 @@ def test_nb08_maps_and_footprints_of_a_new_finger(tmp_path, with_truth):
         **extra,
     )
     assert res["mode"] == "your finger" and res["ch7"] is None
+    assert (
+        res["world"] is None and "declares no 'kinematics'" in res["world_reason"]
+    )  # base frame only
     assert res["map_threshold"] == 1.0  # the setup.json threshold of the constant reference
     assert res["pass_step_m"]["bench"] == pytest.approx(STEP, abs=1e-6)
     comps = sorted(res["footprints"]["bench"], key=lambda c: c["x0_m"])
