@@ -18,7 +18,13 @@ from kinesthetic.paths import ROOT
 
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
 #: the notebooks that meet the targets; the others are still being slimmed (issue 23)
-SLIM: set[str] = {"01_static_fits_lyapunov", "03_touch_detection_curvature_only"}
+SLIM: set[str] = {
+    "01_static_fits_lyapunov",
+    "02_firm_touch_force_control",
+    "03_touch_detection_curvature_only",
+    "04_arx_identification",
+    "05_root_locus_tuning",
+}
 
 
 def measure(path) -> dict:
