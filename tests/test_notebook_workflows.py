@@ -92,3 +92,29 @@ def test_recheck_recomputes_a_design_from_its_gain_and_zeros():
     poles = np.roots(np.polyadd(np.polymul([1, -2, 1], [1, -0.9]), [0.02, -0.018]))
     assert r["max_pole"] == pytest.approx(np.abs(poles).max(), rel=1e-9)
     assert r["stable"] == bool(np.abs(poles).max() < 1)
+
+
+def _logs(touch, error, p_cmd, limits=(0.0, 50.0)):
+    import pandas as pd
+
+    g = pd.DataFrame(
+        {"t_s": np.arange(len(error)) * 0.2, "error": error, "touch": touch, "p": p_cmd}
+    )
+    runs = SimpleNamespace(samples=g, p_cmd="p", p_meas="p", run=lambda r: g)
+    meta = pd.DataFrame({"reference_kind": ["sinusoid"]}, index=["r1"])
+    setup = SimpleNamespace(actuator_limits=limits)
+    return detection_workflow.Logs(runs, setup, meta, 0.2, {}, {"r1": None}, [], False)
+
+
+def test_consistency_check_names_the_run_whose_touch_rises_before_the_threshold():
+    T = {"sinusoid": 3.0}
+    ok = _logs([False, False, True], [1.0, 2.0, 4.0], [1.0, 2.0, 3.0])
+    assert detection_workflow.check_consistency(ok, T, "raw", "kΩ") is None
+    early = _logs([False, True, True], [1.0, 2.0, 4.0], [1.0, 2.0, 3.0])
+    with pytest.raises(ValueError, match=r"run r1: the logged touch rises at 0\.2 s.*3 kΩ"):
+        detection_workflow.check_consistency(early, T, "raw", "kΩ")
+    beyond = _logs([False, False, False], [1.0, 2.0, 2.0], [1.0, 60.0, 3.0])
+    with pytest.raises(
+        ValueError, match=r"raw/runs.csv: p leaves the actuator range \[0.0, 50.0\]"
+    ):
+        detection_workflow.check_consistency(beyond, T, "raw", "kΩ")

@@ -165,12 +165,16 @@ def replay_all(logs: Logs) -> tuple[dict, list[str]]:
 
 
 def check_replay(logs: Logs, replay: Mapping, unit: str) -> str:
-    """Raise when a run's logged command differs from its controller's by more than 1e-3 of
-    the command span (setup.json does not describe it); else the line that says how close."""
+    """The line that says how close the replays came to the logged commands.
+
+    Raises:
+        ValueError: a run's logged command differs from its controller's by more than 1e-3 of
+            the command span (setup.json does not describe that run's controller), naming both.
+    """
     span = float(np.ptp(logs.runs.samples[logs.p_cmd])) or 1.0
     for r, d in replay.items():
         if d > 1e-3 * span:
-            raise AssertionError(
+            raise ValueError(
                 f"run {r}: the logged {logs.p_cmd} differs from controller "
                 f"{logs.label[r] or 'default'!r} of {logs.setup.path} by up to {d:.3g} {unit}: "
                 "setup.json does not describe this run's controller"
@@ -506,12 +510,12 @@ def check_consistency(logs: Logs, T_onboard: Mapping, raw_dir: str, unit_y: str)
     actuator range, and no logged touch rises before |error| exceeds the declared threshold.
 
     Raises:
-        AssertionError: naming the file, the run and the declared value that disagree.
+        ValueError: naming the file, the run and the declared value that disagree.
     """
     runs, meta = logs.runs, logs.meta
     lo, hi = logs.setup.actuator_limits or (-np.inf, np.inf)
     if not runs.samples[logs.p_cmd].between(lo - 1e-9, hi + 1e-9).all():
-        raise AssertionError(
+        raise ValueError(
             f"{raw_dir}/runs.csv: {logs.p_cmd} leaves the actuator range [{lo}, {hi}] declared "
             "in setup.json"
         )
@@ -522,7 +526,7 @@ def check_consistency(logs: Logs, T_onboard: Mapping, raw_dir: str, unit_y: str)
             and g.touch.any()
             and not (g.error.abs() > T)[: int(np.argmax(g.touch)) + 1].any()
         ):
-            raise AssertionError(
+            raise ValueError(
                 f"run {r}: the logged touch rises at {g.t_s[g.touch].min():g} s before |error| "
                 f"exceeds the on-board threshold {T:g} {unit_y} of setup.json / runs_meta.csv: "
                 "the declared threshold is not the detector's"
