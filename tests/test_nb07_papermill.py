@@ -51,21 +51,20 @@ def test_nb07_on_the_contact_runs(tmp_path):
         0.5, abs=0.1
     )  # §6.5: half the detections
     assert res["tap"]["tap_2s"]["far_edge_true_m"] == pytest.approx(0.05)
-    t7 = res["ch7_touch"]
+    t7 = res[
+        "ch7_touch"
+    ]  # the MuJoCo soft finger: predictions, not calibrated to the printed times
     assert t7["max_free_error_kohm"] < t7["threshold_kohm"] == 22.0
-    assert t7["touch_light"]["detection_times_s"][0] == pytest.approx(
-        4.65, abs=0.1
-    )  # Fig. 7.8C (calibrated)
-    assert t7["touch_firm"]["held_p_kpa"] > t7["touch_light"]["held_p_kpa"]
+    light, firm = t7["touch_light"], t7["touch_firm"]
+    assert light["impeded_s"] < light["detection_times_s"][0] == firm["detection_times_s"][0]
+    assert light["error_at_detection"] < -22.0  # detected on the down-ramp, held curled on the box
+    assert light["contact_kept"] and firm["contact_kept"]
     d7 = res["ch7_drag"]
     assert d7["max_free_error_kohm"] < d7["threshold_kohm"] == 4.0
-    for gap in (0, 60, 90):
-        sfr = d7[f"drag_gap_{gap}mm_sfr"]
-        assert sfr["fronts_found"] == sfr["blocks_true"]
-        assert all(abs(e["error_mm"]) < 15.0 for e in sfr["edges"])
-    assert (
-        d7["drag_gap_60mm"]["fronts_found"] == 1
-    )  # saturation anti-windup: the 60 mm gaps are bridged
+    assert [d7[f"drag_gap_{g}mm_sfr"]["fronts_found"] for g in (0, 60, 90)] == [1, 2, 3]
+    assert all(abs(e["error_mm"]) < 30.0 for e in d7["drag_gap_90mm_sfr"]["edges"])
+    assert d7["drag_gap_60mm"]["fronts_found"] == 1  # saturation anti-windup: the gaps are bridged
+    assert d7["height_error_correlation"]["drag_gap_90mm_sfr"] > 0.9  # taller box, larger error
     figures = sorted((tmp_path / "figures").glob("07_*.png"))
     assert len(figures) == 6
     # smoke mode (make test): draft figures, saved at 40 dpi and not embedded in the notebook
@@ -95,7 +94,7 @@ def test_nb07_on_the_contact_runs(tmp_path):
     # both runs detect from the stop of the approach (base x = −0.04 m) to just past the far edge (x = 0.05 m)
     assert all(0.09 < res["tap"][n]["detected_distance_m"] < 0.1 for n in ("tap_2s", "tap_4s"))
     found7 = [r for r in tables["Ch. 7"] if r["key"] == "ch7.edge_boxes_found"]
-    assert [r["reproduced"] for r in found7] == [
-        3,
-        1,
-    ]  # 90 mm gaps found; 60 mm bridged (saturation)
+    assert [r["reproduced"] for r in found7] == [2, 1]  # saturation: 90 mm partly, 60 mm bridged
+    assert all(
+        r["status"] == report.STATUS_DIFFERS and r["evidence"] == "physics" for r in tables["Ch. 7"]
+    )

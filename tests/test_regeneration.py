@@ -1,9 +1,10 @@
 """Every dataset of the virtual lab's registry regenerates as committed under data/raw/.
 
 One test per registered dataset, each regenerated once: byte for byte into ``tmp_path``, except
-the two MuJoCo datasets, whose contact-rich traces are compared statistically (release snaps make
+the MuJoCo datasets, whose contact-rich traces are compared statistically (release snaps make
 them sensitive to floating-point details; on the machine that wrote them they are identical) and
-whose Ch. 6 suite is checked on a few runs only (``make data`` regenerates it all).
+whose long suites (Ch. 6, the Ch. 7 maps) are checked on a few runs only (``make data``
+regenerates them all).
 """
 
 from __future__ import annotations
@@ -90,10 +91,57 @@ def ch6_free_errors(name: str, tmp_path: Path) -> None:
     assert np.abs(new["error"] - old["error"]).max() < 1e-3  # mm
 
 
+def _close_runs(old: pd.DataFrame, new: pd.DataFrame, what: str) -> None:
+    """Two closed-loop logs of the soft finger: same samples, touch flags agreeing on ≥ 98 % of
+    them, readings within 1 kΩ on the median sample (a release snap moved by a sample is allowed)."""
+    assert len(old) == len(new), what
+    assert np.allclose(old["t_s"], new["t_s"]) and np.allclose(old["x_m"], new["x_m"], atol=1e-4)
+    assert (
+        old["touch"].astype(bool).to_numpy() == new["touch"].astype(bool).to_numpy()
+    ).mean() > 0.98
+    assert np.median(np.abs(old["y"].to_numpy() - new["y"].to_numpy())) < 1.0, what  # kΩ
+
+
+def ch7_contact(name: str, tmp_path: Path) -> None:
+    """The whole dataset regenerated: meta, setup and README bytes; the runs statistically."""
+    pytest.importorskip("mujoco")
+    written = generate(name, tmp_path)
+    assert sorted(p.name for p in written) == _committed_files(name)
+    for file in ("README.md", "runs_meta.csv", "setup.json"):
+        assert (tmp_path / file).read_bytes() == (RAW_DIR / name / file).read_bytes(), file
+    old, new = load_runs(RAW_DIR / name), load_runs(tmp_path)
+    assert list(old.meta.index) == list(new.meta.index)
+    for run in old.meta.index:
+        _close_runs(old.run(run), new.run(run), run)
+
+
+def ch7_maps(name: str, tmp_path: Path) -> None:
+    """Meta, setup and README bytes without simulating; three passes regenerated statistically."""
+    pytest.importorskip("mujoco")
+    from kinesthetic.sim.virtual_lab import ch7_maps as lab
+
+    committed = RAW_DIR / name
+    assert (
+        write_setup(tmp_path, lab.setup_data()).read_bytes()
+        == (committed / "setup.json").read_bytes()
+    )
+    assert lab.readme_text() == (committed / "README.md").read_text()
+    assert (
+        lab.meta_table().to_csv(index=False, lineterminator="\n", float_format="%.10g")
+        == (committed / "runs_meta.csv").read_text()
+    )
+    specs = {m["run"]: (m, scene, y) for m, scene, y in lab.run_specs()}
+    old = load_runs(committed)
+    for run in ("map_gap_60mm_p08", "map_gap_90mm_p03", "map_gap_0mm_p00"):
+        _close_runs(old.run(run), lab.pass_log(*specs[run]), run)
+
+
 #: datasets checked otherwise than byte for byte (MuJoCo: contact-rich, slow)
 CHECKS: dict[str, Callable[[str, Path], None]] = {
     "ch6_multilink": ch6_multilink,
     "ch6_free_errors": ch6_free_errors,
+    "ch7_contact": ch7_contact,
+    "ch7_maps": ch7_maps,
 }
 
 

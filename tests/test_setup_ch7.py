@@ -37,8 +37,8 @@ def test_ch7_contact_setup_declares_the_published_setup():
     )  # §5.3.2
     g = s.extra["finger_geometry"]
     assert g["tip_rest_x_m"] - touch.objects[0].footprint[1] == pytest.approx(
-        0.0174, abs=1e-9
-    )  # §5.3.2
+        0.0174, abs=2e-6
+    )  # §5.3.2 (both rounded to 1 µm)
     for gap in (0, 60, 90):
         name = f"boxes_gap_{gap}mm"
         got, want = s.scene(name).footprints(), get_scene(name).footprints()

@@ -1,4 +1,4 @@
-"""virtual_lab ch7_maps: byte-identical regeneration, the §7.6 scan pattern, and what the passes must show."""
+"""virtual_lab ch7_maps (the MuJoCo soft finger): the §7.6 scan pattern and what the passes must show."""
 
 from __future__ import annotations
 
@@ -61,10 +61,28 @@ def test_scenes_have_the_printed_boxes_and_gaps():
 
 def test_edge_block_fires_only_on_passes_over_the_boxes(runs):
     s = runs.samples
-    on_box = (
-        s.groupby("run")["y_m"].first().abs() <= 0.0475
-    )  # the boxes span y ∈ [−0.0475, 0.0475] m
+    # the boxes span y ∈ [−0.0475, 0.0475] m; the finger is 16 mm wide (capsules of radius 8 mm)
+    reach = 0.0475 + lab.c7.SoftFinger("free").physics.radius_m
+    on_box = s.groupby("run")["y_m"].first().abs() < reach
     touched = s.groupby("run")["touch"].any()
     assert (touched == on_box).all()
     free = s[s["run"].isin(on_box.index[~on_box]) & (s.t_s >= lab.c7.SWEEP_T0_S)]
     assert free["error"].abs().max() < 4.0  # free passes stay below T (§7.5.2: max 2.7 kΩ)
+    assert s.groupby("run")["contact_truth"].any().equals(on_box)  # the touch sensors agree
+
+
+def test_setup_carries_the_true_kinematics():
+    import json
+
+    k = json.loads((COMMITTED / "setup.json").read_text())["extra"]["kinematics"]
+    ph = lab.c7.SoftFinger("free").physics
+    assert k["model"] == "constant_curvature" and k["length_m"] == ph.length_m
+    # y = offset + gain·κ  ⇔  κ = (y − y_flat)·curvature_per_unit
+    assert k["y_flat"] == ph.sensor_offset_kohm
+    assert k["curvature_per_unit"] * ph.sensor_gain_kohm_m == pytest.approx(1.0, rel=1e-12)
+    assert k["mount"] == {
+        "origin_m": [0.0, 0.0, 0.0],
+        "pitch_deg": 30.0,
+        "heading_deg": 180.0,
+        "curl": "down",
+    }

@@ -47,6 +47,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
+from kinesthetic.io.scenes import Scene
 from kinesthetic.sim.plants.mujoco_finger import (
     _BAD_WARNINGS,
     CURLS,
@@ -246,7 +247,9 @@ class SoftFinger:
     """The Ch. 7 soft finger as a :class:`~kinesthetic.sim.plants.base.Plant` (see the module doc).
 
     Args:
-        scene: a name from :data:`kinesthetic.sim.scenes.SCENES`.
+        scene: a name from :data:`kinesthetic.sim.scenes.SCENES`, or a
+            :class:`kinesthetic.io.scenes.Scene` (a scene built for one experiment, e.g. a box
+            placed relative to this finger's resting tip).
         curl: ``"down"``, ``"side"`` or ``"up"``.
         dt: sample period [s] (0.15 s, §7.4); an integer multiple of ``timestep_s``.
         seed: seed of the measurement-noise generator.
@@ -266,7 +269,7 @@ class SoftFinger:
 
     def __init__(
         self,
-        scene: str = "free",
+        scene: str | Scene = "free",
         curl: str = "down",
         dt: float = CH7_DT_S,
         seed: int = 0,
@@ -283,7 +286,7 @@ class SoftFinger:
             raise ValueError(
                 f"dt={dt!r}: expected a positive integer multiple of timestep_s={ph.timestep_s}"
             )
-        self.scene = get_scene(scene)
+        self.scene = scene if isinstance(scene, Scene) else get_scene(scene)
         self.curl, self.dt, self.seed, self._nstep = curl, float(dt), int(seed), n
         self.xml = _mjcf(_scene_xml(self.scene), curl, ph)
         self.model = m = mujoco.MjModel.from_xml_string(self.xml)
