@@ -95,7 +95,7 @@ def test_nb06_on_small_datasets(tmp_path):
     assert res["ch7_reference"]["error_to_span"] == pytest.approx(0.1, abs=0.01)
     assert len(list((tmp_path / "figures").glob("06_*.png"))) == 7  # with Fig. 6.9 and Fig. 7.6
     # Fig. 7.6: the type-2 loop settles between the triangle's corners (the noise band, < 4 kΩ), not the
-    # sinusoid's; gravity shifts the pressure by the Ch. 5 offsets (up − down 6 kPa) inside 0–50 kPa
+    # sinusoid's; gravity shifts the pressure (the physics: up − down ≈ 12 kPa) inside 0–50 kPa
     runs = {(r["reference_kind"], r["orientation"]): r for r in res["ch7_orientations"]}
     assert len(runs) == 6
     before = "max |e| in the 1 s before a change (kΩ)"
@@ -108,9 +108,12 @@ def test_nb06_on_small_datasets(tmp_path):
             0.0 < runs[("triangle", o)]["p min (kPa)"]
             and runs[("triangle", o)]["p max (kPa)"] < 50.0
         )
-    assert runs[("triangle", "up")]["p max (kPa)"] - runs[("triangle", "down")][
-        "p max (kPa)"
-    ] == pytest.approx(6.0, abs=0.3)
+    # gravity from the physics finger's mass: "up" commands ≈ 12 kPa more than "down"
+    assert (
+        10.0
+        < runs[("triangle", "up")]["p max (kPa)"] - runs[("triangle", "down")]["p max (kPa)"]
+        < 15.0
+    )
     tables = {
         t["table"]: pd.DataFrame(t["checks"]) for t in ledger.tables_of(tmp_path / "out.ipynb")
     }

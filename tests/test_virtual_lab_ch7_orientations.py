@@ -1,4 +1,4 @@
-"""virtual_lab ch7_orientations: a small, labelled dataset, gravity as a pressure offset, and a
+"""virtual_lab ch7_orientations: a small, labelled dataset, gravity from the soft finger's physics, and a
 secondary dataset that the run command does not run notebooks on by itself (its byte-identical
 regeneration is tests/test_regeneration.py)."""
 
@@ -11,7 +11,6 @@ from kinesthetic.control.loop import run_loop
 from kinesthetic.io import load_runs, load_setup
 from kinesthetic.paths import RAW_DIR
 from kinesthetic.run import chain
-from kinesthetic.sim.plants.arx import ArxFinger
 from kinesthetic.sim.virtual_lab import ch7_orientations as lab
 
 COMMITTED = RAW_DIR / "ch7_orientations"
@@ -35,26 +34,33 @@ def test_six_runs_three_orientations_two_references():
     assert abs(np.diff(t)[0] - 0.15) < 1e-12 and t[-1] == pytest.approx(16.0, abs=0.15)
 
 
-def test_gravity_costs_the_pressure_offset():
-    # noise-free: after the lead-in the loop (type 2) tracks with the same error in every
-    # orientation, and "up" needs 6 kPa more than "down" (the Ch. 5 offsets 0 / 2.5 / 6 kPa)
-    def run(orientation):
-        finger = ArxFinger(noise_std=0.0, ripple_inflate_kpa=0.0, ripple_deflate_kpa=0.0, rng=0)
-        return run_loop(
-            lab.OrientedFinger(finger, orientation),
+def test_gravity_comes_from_the_physics():
+    # the rest reading: curled by its weight down (the calibration's zero), straight across the
+    # side (gravity out of the curl plane), curled the other way up — symmetric about the side
+    rest = {o: lab.rest_reading(o) for o in lab.ORIENTATIONS}
+    assert abs(rest["down"]) < 20.0 and rest["side"] == pytest.approx(-298.666, abs=0.5)
+    assert rest["down"] - rest["side"] == pytest.approx(rest["side"] - rest["up"], rel=0.02)
+    # noise-free, after the lead-in: same tracking in every orientation, "up" needs more pressure
+    logs = {
+        o: run_loop(
+            lab.finger(o, 0, noise=False),
             lab.controller(),
-            lab.reference("triangle"),
+            lab.reference("triangle", o),
             duration_s=lab.DURATION_S,
         )
-
-    logs = {o: run(o) for o in ("down", "side", "up")}
+        for o in lab.ORIENTATIONS
+    }
     late = logs["down"]["t_s"] > 10.0  # two corners after the lead-in transient
-    for o, shift in (("side", 2.5), ("up", 6.0)):
-        gap = logs[o]["p_cmd_kpa"][late] - logs["down"]["p_cmd_kpa"][late]
-        assert np.allclose(gap, shift, atol=0.05), o
-        assert np.allclose(logs[o]["error"][late], logs["down"]["error"][late], atol=0.5), o
+    gap = {o: float((logs[o]["p_cmd_kpa"] - logs["down"]["p_cmd_kpa"])[late].mean()) for o in logs}
+    assert 0 < gap["side"] < gap["up"] < 50.0
+    assert gap["up"] == pytest.approx(2 * gap["side"], rel=0.05)  # weight ∝ the cosine of the turn
+    for o in ("side", "up"):
+        assert np.abs(logs[o]["error"][late] - logs["down"]["error"][late]).max() < 3.0, o
+    meta = load_runs(COMMITTED).meta
+    measured = meta.set_index(["reference_kind", "orientation"])["gravity_kpa"].astype(float)
+    assert measured[("triangle", "up")] == pytest.approx(gap["up"], abs=0.3)
     with pytest.raises(ValueError, match="orientation"):
-        lab.OrientedFinger(ArxFinger(rng=0), "sideways")
+        lab.finger("sideways", 0)
 
 
 def test_the_run_command_runs_no_notebook_on_it_alone():
