@@ -88,10 +88,10 @@ def test_nb06_on_small_datasets(tmp_path):
     assert (
         det["model"]["threshold"] < det["fixed"]["threshold"] / 4
     )  # the corner errors are predicted
-    assert (
-        det["fixed"]["contacts"] == 8
-        and det["model"]["median_delay_s"] < det["fixed"]["median_delay_s"]
-    )
+    # the physics contact runs (arm axes z, y, x, z, y, x, z, y): the three frontal pushes (z) bend the
+    # finger further, an opposite-sign event the one-sided detectors miss; the rest are met within a sample
+    assert det["fixed"]["contacts"] == 8 and det["model"]["missed"] == det["cusum"]["missed"] == 3
+    assert det["model"]["median_delay_s"] <= det["fixed"]["median_delay_s"] <= 0.3
     assert res["ch7_reference"]["error_to_span"] == pytest.approx(0.1, abs=0.01)
     assert len(list((tmp_path / "figures").glob("06_*.png"))) == 7  # with Fig. 6.9 and Fig. 7.6
     # Fig. 7.6: the type-2 loop settles between the triangle's corners (the noise band, < 4 kΩ), not the

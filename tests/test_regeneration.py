@@ -136,11 +136,52 @@ def ch7_maps(name: str, tmp_path: Path) -> None:
         _close_runs(old.run(run), lab.pass_log(*specs[run]), run)
 
 
+def ch7_free_motion(name: str, tmp_path: Path) -> None:
+    """The ARX suite byte for byte (setup, README too), every fifth ARX free error run to the
+    written precision; three of the MuJoCo contact runs (one per arm axis) statistically."""
+    pytest.importorskip("mujoco")
+    from kinesthetic.io import load_error_runs
+    from kinesthetic.sim.virtual_lab import ch7_free_motion as lab
+
+    committed = RAW_DIR / name
+    fmt = {"float_format": "%.6g", "lineterminator": "\n"}
+    runs, meta = lab._suite()
+    for df, file in ((runs, "runs.csv"), (meta, "runs_meta.csv")):
+        assert results.write_csv(df, tmp_path / file, **fmt).read_bytes() == (
+            (committed / file).read_bytes()
+        ), file
+    assert (
+        write_setup(tmp_path, lab.setup_data()).read_bytes()
+        == (committed / "setup.json").read_bytes()
+    )
+    assert lab._readme() == (committed / "README.md").read_text()
+    old = load_error_runs(committed)
+    specs = lab.error_run_specs()
+    assert list(old.meta.index) == [s["run"] for s in specs]
+    contact = [s for s in specs if s["role"] == "contact"]
+    for spec in [s for s in specs if s["role"] == "free"][::5] + contact[:3]:
+        frame, row = lab.error_run(spec)
+        was = old.samples[old.samples["run"] == spec["run"]]
+        assert len(was) == len(frame), spec["run"]
+        agree = was["contact_truth"].astype(bool).to_numpy() == frame["contact_truth"].astype(bool)
+        if spec["role"] == "free":
+            assert np.allclose(was["error"], frame["error"], rtol=1e-5, atol=1e-3), spec["run"]
+            assert agree.all(), spec["run"]
+        else:
+            assert np.median(np.abs(was["error"].to_numpy() - frame["error"].to_numpy())) < 1.0
+            assert (
+                agree.mean() > 0.98
+                and abs(row["contact_onset_s"] - old.meta.loc[spec["run"], "contact_onset_s"])
+                <= 0.15 + 1e-9
+            ), spec["run"]
+
+
 #: datasets checked otherwise than byte for byte (MuJoCo: contact-rich, slow)
 CHECKS: dict[str, Callable[[str, Path], None]] = {
     "ch6_multilink": ch6_multilink,
     "ch6_free_errors": ch6_free_errors,
     "ch7_contact": ch7_contact,
+    "ch7_free_motion": ch7_free_motion,
     "ch7_maps": ch7_maps,
 }
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import control as ct
 import numpy as np
+import pandas as pd
 import pytest
 
 from kinesthetic.io import load_error_runs, load_runs
@@ -98,15 +99,30 @@ def test_error_runs_roles_and_contacts():
         assert len(data.select(role="contact", reference_kind=kind)) == lab.N_CONTACT
     free = data.samples[data.samples["run"].isin(data.select(role="free"))]
     assert not free["contact_truth"].any()
-    onsets = m.loc[m["role"] == "contact", "contact_onset_s"]
-    lo, hi = lab.CONTACT_WINDOW_S
-    assert onsets.between(lo - 0.075, hi + 0.075).all()  # on the 0.15 s sample grid
-    tri = m.loc[(m["role"] == "contact") & (m["reference_kind"] == "triangle"), "contact_onset_s"]
-    phase = ((tri - lab.LEAD_S) % 6.0) / 3.0
-    assert phase.between(0.1 - 0.03, 0.9 + 0.03).all()  # on a rise: the object sits in the range
-    c = data.samples[data.samples["run"].isin(data.select(role="contact"))]
-    first = c[c["contact_truth"]].groupby("run")["t_s"].min()
-    assert (
-        len(first) == 2 * lab.N_CONTACT
-        and (first.to_numpy() >= onsets.loc[first.index].to_numpy() - 1e-9).all()
+    contact = m[m["role"] == "contact"]
+    onsets = contact["contact_onset_s"]
+    # the drawn onset (the object's face at the finger's reach then): the true onset is at or after it
+    drawn = np.array(
+        [
+            0.15 * round(lab.contact_onset(k, np.random.default_rng(int(sd))) / 0.15)
+            for k, sd in zip(contact["reference_kind"], contact["seed"])
+        ]
     )
+    assert (onsets.to_numpy() >= drawn - 1e-9).all()
+    assert np.median(onsets.to_numpy() - drawn) < 0.5  # most meet the object at once
+    c = data.samples[data.samples["run"].isin(data.select(role="contact"))]
+    first = c[c["contact_truth"].astype(bool)].groupby("run")["t_s"].min()
+    assert len(first) == 2 * lab.N_CONTACT
+    assert np.allclose(first.to_numpy(), onsets.loc[first.index].to_numpy())
+    rate = pd.to_numeric(contact["contact_rate_kohm_s"].replace("", None), errors="coerce")
+    assert rate.isna().all()  # physics: no obstacle rate
+
+
+def test_a_pressing_run_is_felt_as_a_blocked_finger():
+    # constant reference, the lift lowering the finger onto a box top (§7.5.2 setting, physics)
+    log, onset = lab.contact_run("constant", "y", 123)
+    before, after = log[(log.t_s > 6.0) & (log.t_s < onset)], log[log.t_s >= onset]
+    assert before["error"].abs().max() < lab.T_CONSTANT  # free until the object
+    assert after["contact_truth"].mean() > 0.9  # pressed, and kept pressed
+    # the box pushes the curl open: the reading falls, the error rises past T within a second
+    assert (after[after.t_s < onset + 1.0]["error"] > lab.T_CONSTANT).any()

@@ -21,9 +21,10 @@ Files:
   moves (y), the base drives (x); every sample of :func:`run_loop`'s log.
 - ``error_runs.csv`` / ``error_runs_meta.csv`` (contract of :mod:`kinesthetic.io.error_runs`):
   ``N_FREE`` more free runs per reference kind (seeds differ, arm axis cycles z, y, x) for
-  false-alarm estimation and ``N_CONTACT`` contact runs per kind (an obstacle, see
-  :class:`StretchFinger`) for detection delays, stored compactly as run id, t_s, ref, error,
-  contact_truth only (keeps the folder < 2 MB).
+  false-alarm estimation and ``N_CONTACT`` contact runs per kind for detection delays — on
+  the MuJoCo soft finger moved by the arm into an object
+  (:mod:`kinesthetic.sim.virtual_lab.ch7_pressing`) —, stored compactly as run id, t_s, ref,
+  error, contact_truth only (keeps the folder < 2 MB).
 - ``setup.json`` (contract of :mod:`kinesthetic.io.setup`, :func:`setup_data`): ``reproduces``
   "ch7", the controller, the published thresholds per reference kind, the references, units, h,
   and in ``extra.plant`` the published G(z) the model-residual detector needs.
@@ -45,7 +46,8 @@ from kinesthetic.control.controllers import DiscreteController, to_entry
 from kinesthetic.control.loop import run_loop
 from kinesthetic.io import results
 from kinesthetic.sim.plants.arx import CH7_A, CH7_B, CH7_DT_S, ArxFinger
-from kinesthetic.sim.virtual_lab import motion, paper_inputs, write_setup
+from kinesthetic.sim.plants.soft_finger import SoftFinger
+from kinesthetic.sim.virtual_lab import ch7_pressing, motion, paper_inputs, write_setup
 from kinesthetic.touch.references import Constant, LeadIn, Triangle
 
 SEED = 75
@@ -180,12 +182,13 @@ def controller() -> DiscreteController:
     )
 
 
-def reference(kind: str) -> LeadIn:
-    """The suite's reference: a 4 s cosine lead-in from rest, then constant or the 6 s triangle."""
+def reference(kind: str, start: float = 0.0) -> LeadIn:
+    """The suite's reference: a 4 s cosine lead-in from the rest signal ``start`` (the ARX
+    finger's 0), then constant or the 6 s triangle."""
     if kind == "constant":
-        return LeadIn(Constant(CONSTANT_LEVEL), 0.0, LEAD_S)
+        return LeadIn(Constant(CONSTANT_LEVEL), start, LEAD_S)
     if kind == "triangle":
-        return LeadIn(Triangle(TRI_LOW, TRI_LOW + TRI_SPAN, PERIOD_S), 0.0, LEAD_S)
+        return LeadIn(Triangle(TRI_LOW, TRI_LOW + TRI_SPAN, PERIOD_S), start, LEAD_S)
     raise ValueError(f"reference(kind={kind!r}): expected one of {SUITE_KINDS}")
 
 
@@ -236,46 +239,75 @@ def _suite() -> tuple[pd.DataFrame, pd.DataFrame]:
     return runs, pd.DataFrame(meta)
 
 
-def _error_runs() -> tuple[pd.DataFrame, pd.DataFrame]:
-    logs, meta = [], []
-    rid = 0
+def soft_rest_reading() -> float:
+    """The soft finger's deflated reading on the 30° mount, curling down (noise-free) [kΩ]."""
+    f = SoftFinger("free", direction=1, noise_std_kohm=0.0)
+    f.set_base(*ch7_pressing.START_M)
+    return round(f.reset(), 6)
+
+
+def contact_run(kind: str, axis: str, seed: int) -> tuple[pd.DataFrame, float]:
+    """One contact error run on the MuJoCo soft finger pressed into an object by the arm
+    (:mod:`kinesthetic.sim.virtual_lab.ch7_pressing`), the onset drawn by :func:`contact_onset`;
+    returns the log and the true onset [s]."""
+    onset = CH7_DT_S * round(contact_onset(kind, np.random.default_rng(seed)) / CH7_DT_S)
+    start = soft_rest_reading()
+    return ch7_pressing.pressing_run(
+        axis,
+        seed,
+        onset,
+        controller,
+        lambda: reference(kind, start),
+        duration_s=DURATION_S,
+        t0_s=ARM_T0_S,
+        speed=ARM_SPEED,
+        accel=ARM_ACCEL,
+    )
+
+
+def error_run_specs() -> list[dict]:
+    """Every error run's id, role, reference kind, arm axis and seed, in the order written."""
+    specs, rid = [], 0
     for kind in SUITE_KINDS:
         for role, n in (("free", N_FREE), ("contact", N_CONTACT)):
             for j in range(n):
-                seed = SEED * 10000 + rid
-                axis = "zyx"[j % 3]
-                onset = None
-                if role == "contact":
-                    onset = CH7_DT_S * round(
-                        contact_onset(kind, np.random.default_rng(seed)) / CH7_DT_S
-                    )
-                log = simulate(kind, axis, seed, onset)
-                logs.append(
-                    pd.DataFrame(
-                        {
-                            "run": rid,
-                            "t_s": log["t_s"],
-                            "ref": log["ref"].round(3),
-                            "error": log["error"].round(3),
-                            "contact_truth": log["contact_truth"].astype(int),
-                        }
-                    )
-                )
-                meta.append(
+                specs.append(
                     {
                         "run": rid,
                         "role": role,
                         "reference_kind": kind,
-                        "arm_motion": axis,
-                        "seed": seed,
-                        "contact_onset_s": math.nan if onset is None else onset,
-                        "contact_rate_kohm_s": CONTACT_RATE[kind]
-                        if onset is not None
-                        else math.nan,
+                        "arm_motion": "zyx"[j % 3],
+                        "seed": SEED * 10000 + rid,
                     }
                 )
                 rid += 1
-    return pd.concat(logs, ignore_index=True), pd.DataFrame(meta)
+    return specs
+
+
+def error_run(spec: dict) -> tuple[pd.DataFrame, dict]:
+    """One error run as written: free on the ARX finger (:func:`simulate`), contact on the soft
+    finger (:func:`contact_run`); its compact log and its meta row."""
+    kind, axis, seed = spec["reference_kind"], spec["arm_motion"], spec["seed"]
+    onset = math.nan
+    if spec["role"] == "contact":
+        log, onset = contact_run(kind, axis, seed)
+    else:
+        log = simulate(kind, axis, seed)
+    frame = pd.DataFrame(
+        {
+            "run": spec["run"],
+            "t_s": log["t_s"],
+            "ref": log["ref"].round(3),
+            "error": log["error"].round(3),
+            "contact_truth": log["contact_truth"].astype(int),
+        }
+    )
+    return frame, {**spec, "contact_onset_s": onset, "contact_rate_kohm_s": math.nan}
+
+
+def _error_runs() -> tuple[pd.DataFrame, pd.DataFrame]:
+    out = [error_run(spec) for spec in error_run_specs()]
+    return pd.concat([f for f, _ in out], ignore_index=True), pd.DataFrame([m for _, m in out])
 
 
 def generate(out_dir: Path) -> list[Path]:
@@ -319,8 +351,9 @@ def setup_data() -> dict:
         "schema": 1,
         "simulated": True,
         "reproduces": "ch7",
-        "description": "SIMULATED Ch. 7 free-motion suite and free/contact error runs: the published ARX finger "
-        "under the Kc*h controller (kinesthetic.sim.virtual_lab.ch7_free_motion)",
+        "description": "SIMULATED Ch. 7 free-motion suite and free error runs: the published ARX finger "
+        "under the Kc*h controller; contact error runs: the MuJoCo soft finger pressed into objects by the "
+        "arm (kinesthetic.sim.virtual_lab.ch7_free_motion, ch7_pressing)",
         **ch7_loop_setup(
             {
                 CONTROLLER_LABEL: to_entry(
@@ -367,7 +400,9 @@ def _readme() -> str:
 **These data are simulated**, not recorded: the dissertation's recordings are not published.
 Generated by `python -m kinesthetic.sim.virtual_lab ch7_free_motion`
 (`lib/kinesthetic/sim/virtual_lab/ch7_free_motion.py`), master seed {SEED} (each run's
-`numpy.random.default_rng` seed is in its meta row); regenerating gives byte-identical files (tested).
+`numpy.random.default_rng` seed is in its meta row); regenerating gives byte-identical files on one
+machine (`tests/test_regeneration.py`: the ARX runs byte for byte, a few MuJoCo contact runs statistically).
+Generation: a few minutes on one core, nearly all of it the {2 * N_CONTACT} MuJoCo contact runs.
 
 ## Model (§7.4–7.5)
 - Finger: `kinesthetic.sim.plants.arx.ArxFinger`, A(z) = 1 − 0.4305 z⁻¹ + 0.04118 z⁻² (7.10),
@@ -414,12 +449,24 @@ Every sample of `run_loop`'s log: `run`, `t_s` [s], `ref`, `y`, `error` (= ref �
 suite (arm axis cycling z, y, x), stored compactly (values rounded to 1e-3 kΩ):
 `run` (integer id), `t_s` [s], `ref`, `error` [kΩ], `contact_truth` (0/1).
 Meta: `run`, `role` (free | contact), `reference_kind`, `arm_motion`, `seed`, `contact_onset_s`,
-`contact_rate_kohm_s`. Contact: from the onset (constant: uniform in {CONTACT_WINDOW_S[0]:g}–{CONTACT_WINDOW_S[1]:g} s;
-triangle: at a uniform 10–90 % of the 2nd, 3rd or 4th rise after the lead-in) the signal cannot exceed y(t_on) − rate·(t − t_on): for the triangle rate {CONTACT_RATE["triangle"]:g} kΩ/s (a compliant
-object in the path of the flexing finger: from the level it had at onset the signal can still rise,
-but at 30 kΩ/s, under half the reference's {2 * TRI_SPAN / PERIOD_S:.0f} kΩ/s), for the constant reference
-rate {CONTACT_RATE["constant"]:g} kΩ/s (the arm pressing the finger onto an object). Both severities are
-this simulation's choice. `contact_truth` is 1 while the finger is blocked.
+`contact_rate_kohm_s` (empty).
+
+**The contact runs are physics** (`kinesthetic.sim.virtual_lab.ch7_pressing`): the MuJoCo soft finger
+(`kinesthetic.sim.plants.soft_finger.SoftFinger`, calibrated once in free space to the printed ARX model;
+reading noise σ = 0.4 kΩ; MuJoCo, single-threaded) on the 30° mount, curling down, pointing along the arm,
+under the same controller and references (the lead-in from its rest reading), moved by the arm from
+t = {ARM_T0_S:g} s one way at {ARM_SPEED} m/s (trapezoidal, {ARM_ACCEL} m/s²) — Stretch z: the arm telescopes out toward
+a box face; y: the lift lowers the finger onto a box top; x: the base drives it sideways into a wall —
+until the object stops it, then {1e3 * ch7_pressing.PRESS_M:g} mm further (pressing). Each run is simulated twice: free,
+recording how far the finger's surface reaches along the motion; then with the object's face at that reach's
+running maximum up to an onset drawn as before (constant: uniform in {CONTACT_WINDOW_S[0]:g}–{CONTACT_WINDOW_S[1]:g} s; triangle: at a
+uniform 10–90 % of the 2nd, 3rd or 4th rise after the lead-in), so the finger cannot touch it earlier.
+`contact_truth` is the finger's touch sensors, from the first sample at which the run departs from its free
+twin; `contact_onset_s` is that sample (at or after the drawn onset). The free error runs (and the suite)
+stay on the ARX finger with the calibrated noise: 200 free runs of 30 s on the physics would take several
+minutes more to generate, and the suite's noise level is calibrated to the printed 2.7 kΩ.
+`extra.contact_rate_kohm_s` in setup.json is the ARX obstacle model's severities, used by notebook 09's
+Monte Carlo (`kinesthetic.sim.batch_sim`), not by these runs.
 
 ## setup.json (contract `kinesthetic.io.setup`)
 What notebook 06 needs to know besides the logs: `reproduces: "ch7"` (closing table against the
