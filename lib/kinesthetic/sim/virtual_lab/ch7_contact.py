@@ -36,7 +36,6 @@ from kinesthetic.control.controllers import DiscreteController, SaveFreezeRestor
 from kinesthetic.control.loop import run_loop
 from kinesthetic.ident.sysid import arx_dcgain
 from kinesthetic.io.scenes import BasePose, BoxPart, Scene, SceneObject, scene_to_dict
-from kinesthetic.ledger import paper
 from kinesthetic.sim import scenes
 from kinesthetic.sim.plants.arx import CH7_A, CH7_B, CH7_DT_S
 from kinesthetic.sim.plants.soft_finger import SoftFinger
@@ -141,15 +140,18 @@ def drag_base_z() -> float:
 
 def touch_scene() -> Scene:
     """§5.3.2 / §7.5.3: the 0.03 m cube, its far face 0.0174 m short of the physics finger's
-    resting tip (towards the base), base 0.057 m above the table."""
-    tip_x = rest_pose(True)["tip_dx_m"]
-    side = paper.value("ch5.box_side_m")
-    x_edge = round(tip_x - paper.value("ch5.tip_to_edge_m"), 6)
+    resting tip (towards the base), base 0.057 m above the table — the printed sizes as in
+    :func:`kinesthetic.sim.scenes.get_scene` ``("touch_box")``, the box moved to this finger's tip."""
+    printed = get_scene("touch_box")
+    part = printed.objects[0].parts[0]
+    side = part.size[0]
+    tip_to_edge = scenes.CH5_TIP_REST_X_M - printed.objects[0].footprint[1]
+    x_edge = round(rest_pose(True)["tip_dx_m"] - tip_to_edge, 6)
     box = SceneObject("box", (BoxPart((x_edge - side / 2, 0.0), (side, side, side)),))
     return Scene(
         "touch_box",
         (box,),
-        BasePose(0.0, 0.0, paper.value("ch5.base_height_m")),
+        printed.start,
         "the §5.3.2 box under the soft finger's curling tip (Ch. 7 uses the Ch. 5 setup)",
     )
 
