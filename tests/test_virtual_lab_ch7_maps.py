@@ -86,3 +86,26 @@ def test_setup_carries_the_true_kinematics():
         "heading_deg": 180.0,
         "curl": "down",
     }
+
+
+def test_the_kinematics_block_places_the_fingertip_within_a_centimetre():
+    # the constant-curvature arc of the block (κ from the reading) against the physics finger's
+    # tip, free, at 0–50 kPa: the 8-hinge chain differs from the arc by 6–10 mm
+    import json
+    import math
+
+    from kinesthetic.sim.plants.soft_finger import SoftFinger
+
+    k = json.loads((COMMITTED / "setup.json").read_text())["extra"]["kinematics"]
+    pitch, heading = math.radians(k["mount"]["pitch_deg"]), math.radians(k["mount"]["heading_deg"])
+    f = SoftFinger("free", direction=-1, noise_std_kohm=0.0)
+    f.set_base(0.0, 0.0, 0.3)
+    f.reset()
+    s = np.linspace(0.0, k["length_m"], 400)
+    for p in (0.0, 20.0, 38.0, 50.0):
+        for _ in range(60):
+            y = f.step(p)
+        phi = -pitch - k["curvature_per_unit"] * (y - k["y_flat"]) * s  # tangent below horizontal
+        x, z = np.trapezoid(np.cos(phi), s), np.trapezoid(np.sin(phi), s)
+        tip = np.array([math.cos(heading) * x, math.sin(heading) * x, 0.3 + z])
+        assert np.linalg.norm(tip - np.array(f.truth["tip_xyz_m"])) < 0.012, p
