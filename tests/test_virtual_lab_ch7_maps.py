@@ -80,6 +80,7 @@ def test_setup_carries_the_true_kinematics():
     # y = offset + gain·κ  ⇔  κ = (y − y_flat)·curvature_per_unit
     assert k["y_flat"] == ph.sensor_offset_kohm
     assert k["curvature_per_unit"] * ph.sensor_gain_kohm_m == pytest.approx(1.0, rel=1e-12)
+    assert k["radius_m"] == ph.radius_m == 0.008  # the 16 mm-wide finger (§7.6)
     assert k["mount"] == {
         "origin_m": [0.0, 0.0, 0.0],
         "pitch_deg": 30.0,

@@ -340,13 +340,15 @@ def generate(out_dir: Path) -> list[Path]:
 
 def kinematics(direction: int = -1, pitch_deg: float = DRAG_PITCH_DEG) -> dict:
     """The soft finger's true constant-curvature kinematics (the ``kinematics`` seam of notebook
-    08): κ = curvature_per_unit·(y − y_flat), an arc of ``length_m`` from the base position."""
+    08): κ = curvature_per_unit·(y − y_flat), an arc of ``length_m`` and radius ``radius_m``
+    from the base position (the chain's root is the base: ``mount.origin_m`` 0)."""
     ph = SoftFinger("free").physics
     return {
         "model": "constant_curvature",
         "length_m": ph.length_m,
         "y_flat": ph.sign * ph.sensor_offset_kohm,
         "curvature_per_unit": 1.0 / (ph.sign * ph.sensor_gain_kohm_m),
+        "radius_m": ph.radius_m,
         "mount": {
             "origin_m": [0.0, 0.0, 0.0],
             "pitch_deg": pitch_deg,
