@@ -1,4 +1,4 @@
-"""virtual_lab ch7_maps: byte-identical regeneration, the §7.6 scan pattern, and what the passes must show."""
+"""virtual_lab ch7_maps (the MuJoCo soft finger): the §7.6 scan pattern and what the passes must show."""
 
 from __future__ import annotations
 
@@ -61,10 +61,52 @@ def test_scenes_have_the_printed_boxes_and_gaps():
 
 def test_edge_block_fires_only_on_passes_over_the_boxes(runs):
     s = runs.samples
-    on_box = (
-        s.groupby("run")["y_m"].first().abs() <= 0.0475
-    )  # the boxes span y ∈ [−0.0475, 0.0475] m
+    # the boxes span y ∈ [−0.0475, 0.0475] m; the finger is 16 mm wide (capsules of radius 8 mm)
+    reach = 0.0475 + lab.c7.SoftFinger("free").physics.radius_m
+    on_box = s.groupby("run")["y_m"].first().abs() < reach
     touched = s.groupby("run")["touch"].any()
     assert (touched == on_box).all()
     free = s[s["run"].isin(on_box.index[~on_box]) & (s.t_s >= lab.c7.SWEEP_T0_S)]
     assert free["error"].abs().max() < 4.0  # free passes stay below T (§7.5.2: max 2.7 kΩ)
+    assert s.groupby("run")["contact_truth"].any().equals(on_box)  # the touch sensors agree
+
+
+def test_setup_carries_the_true_kinematics():
+    import json
+
+    k = json.loads((COMMITTED / "setup.json").read_text())["extra"]["kinematics"]
+    ph = lab.c7.SoftFinger("free").physics
+    assert k["model"] == "constant_curvature" and k["length_m"] == ph.length_m
+    # y = offset + gain·κ  ⇔  κ = (y − y_flat)·curvature_per_unit
+    assert k["y_flat"] == ph.sensor_offset_kohm
+    assert k["curvature_per_unit"] * ph.sensor_gain_kohm_m == pytest.approx(1.0, rel=1e-12)
+    assert k["radius_m"] == ph.radius_m == 0.008  # the 16 mm-wide finger (§7.6)
+    assert k["mount"] == {
+        "origin_m": [0.0, 0.0, 0.0],
+        "pitch_deg": 30.0,
+        "heading_deg": 180.0,
+        "curl": "down",
+    }
+
+
+def test_the_kinematics_block_places_the_fingertip_within_a_centimetre():
+    # the constant-curvature arc of the block (κ from the reading) against the physics finger's
+    # tip, free, at 0–50 kPa: the 8-hinge chain differs from the arc by 6–10 mm
+    import json
+    import math
+
+    from kinesthetic.sim.plants.soft_finger import SoftFinger
+
+    k = json.loads((COMMITTED / "setup.json").read_text())["extra"]["kinematics"]
+    pitch, heading = math.radians(k["mount"]["pitch_deg"]), math.radians(k["mount"]["heading_deg"])
+    f = SoftFinger("free", direction=-1, noise_std_kohm=0.0)
+    f.set_base(0.0, 0.0, 0.3)
+    f.reset()
+    s = np.linspace(0.0, k["length_m"], 400)
+    for p in (0.0, 20.0, 38.0, 50.0):
+        for _ in range(60):
+            y = f.step(p)
+        phi = -pitch - k["curvature_per_unit"] * (y - k["y_flat"]) * s  # tangent below horizontal
+        x, z = np.trapezoid(np.cos(phi), s), np.trapezoid(np.sin(phi), s)
+        tip = np.array([math.cos(heading) * x, math.sin(heading) * x, 0.3 + z])
+        assert np.linalg.norm(tip - np.array(f.truth["tip_xyz_m"])) < 0.012, p
