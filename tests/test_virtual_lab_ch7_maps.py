@@ -74,7 +74,7 @@ def test_edge_block_fires_only_on_passes_over_the_boxes(runs):
 def test_setup_carries_the_true_kinematics():
     import json
 
-    k = json.loads((COMMITTED / "setup.json").read_text())["extra"]["kinematics"]
+    k = json.loads((COMMITTED / "setup.json").read_text())["kinematics"]
     ph = lab.c7.SoftFinger("free").physics
     assert k["model"] == "constant_curvature" and k["length_m"] == ph.length_m
     # y = offset + gain·κ  ⇔  κ = (y − y_flat)·curvature_per_unit
@@ -97,7 +97,7 @@ def test_the_kinematics_block_places_the_fingertip_within_a_centimetre():
 
     from kinesthetic.sim.plants.soft_finger import SoftFinger
 
-    k = json.loads((COMMITTED / "setup.json").read_text())["extra"]["kinematics"]
+    k = json.loads((COMMITTED / "setup.json").read_text())["kinematics"]
     pitch, heading = math.radians(k["mount"]["pitch_deg"]), math.radians(k["mount"]["heading_deg"])
     f = SoftFinger("free", direction=-1, noise_std_kohm=0.0)
     f.set_base(0.0, 0.0, 0.3)

@@ -157,8 +157,8 @@ def setup_data() -> dict:
             "sweep_start_s": c7.SWEEP_T0_S,
             "save_below": c7.SAVE_BELOW,
             "physics": c7.physics_block(),
-            "kinematics": c7.kinematics(),
         },
+        "kinematics": c7.kinematics(),
     }
 
 
@@ -191,7 +191,7 @@ floating-point details). Generation: about 2 minutes on one core (54 passes).
 - Reference: constant {c7.EDGE_LEVEL:.1f} kΩ = the DC signal of {c7.EDGE_PRESSURE_KPA:g} kPa (§7.6), reached by a
   {c7.EDGE_LEAD_S:g} s cosine lead-in from the rest reading; edge block T = {c7.T_CONSTANT:g} kΩ (§7.6) with the 4-sample debounce,
   armed when the sweep starts.
-- `setup.json` `extra.kinematics`: the finger's true constant-curvature kinematics (κ = curvature_per_unit·(y − y_flat),
+- `setup.json` `kinematics`: the finger's true constant-curvature kinematics (κ = curvature_per_unit·(y − y_flat),
   arc of length_m from the base position, the mount) for placing contacts in the world (notebook 08).
 
 ## Scan and scenes
