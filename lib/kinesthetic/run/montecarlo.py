@@ -26,10 +26,11 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from kinesthetic.control.controllers import from_entry
+from kinesthetic.control.controllers import DiscreteController, from_entry
 from kinesthetic.run import batch
 from kinesthetic.sim.batch_sim import simulate_arx_runs
 from kinesthetic.sim.plants.arx import ArxFinger
+from kinesthetic.sim.twin_montecarlo import Sweep, simulate_twin_runs, twin_plant
 from kinesthetic.touch.detection import threshold_at_rate
 from kinesthetic.touch.references import LeadIn, make_reference
 from kinesthetic.touch.residual_detectors import cusum
@@ -42,6 +43,8 @@ __all__ = [
     "free_maxima_chunk",
     "contact_delays_chunk",
     "DETECTORS",
+    "twin_free_runs",
+    "twin_contact_runs",
 ]
 
 DETECTORS = ("fixed", "model", "cusum")
@@ -338,3 +341,132 @@ def free_run_study(
             "thresholds_at_rate": [threshold_at_rate(maxima, a, confidence) for a in rates],
         }
     return study
+
+
+# ------------------------------------------------------------------ the physics twin
+TWIN_CONTACT_SCENE = "boxes_gap_0mm"  #: the contact runs' obstacle when none is declared (§7.5.4)
+
+
+def _twin_setup(job: Mapping, twin: Mapping) -> tuple[DiscreteController, np.ndarray, int]:
+    h = float(twin["h_s"])
+    if not math.isclose(h, float(job["plant"]["h_s"]), rel_tol=1e-9):
+        raise ValueError(
+            f"twin.json h_s = {h} s differs from the job's sample time {job['plant']['h_s']} s "
+            "(the controller runs at the twin's sample time)"
+        )
+    n = int(round(job["duration_s"] / h)) + 1
+    return from_entry(job["controller"]), job_reference(job, n), n
+
+
+def twin_free_runs(job: Mapping, twin: Mapping, runs: int, *, nthread: int | None = None) -> dict:
+    """``runs`` free runs of the twin under the job's controller and reference
+    (:func:`kinesthetic.sim.twin_montecarlo.simulate_twin_runs`, seeds ``seed·10⁶ + i``):
+    per run the largest |e|, |e − ê| and CUSUM statistic after ``settled_after_s`` (as
+    :func:`free_maxima_chunk`), the CUSUM's σ being the spread of the twin's own residual.
+    Returns the maxima per detector, ``residual_std`` and the runs (``"runs"``)."""
+    ctrl, ref, n = _twin_setup(job, twin)
+    seeds = int(job["seed"]) * 10**6 + np.arange(int(runs))
+    b = simulate_twin_runs(twin, ctrl, ref, seeds, nthread=nthread)
+    keep = b.t_s > job["settled_after_s"]
+    resid = b.error - np.asarray(job["predicted_error"])[None, :n]
+    sigma = float(resid[:, keep].std())
+    cus = cusum(resid, sigma, job["drift"])
+    return {
+        "fixed": np.abs(b.error[:, keep]).max(axis=1),
+        "model": np.abs(resid[:, keep]).max(axis=1),
+        "cusum": cus[:, keep].max(axis=1),
+        "residual_std": sigma,
+        "runs": b,
+    }
+
+
+def twin_contact_runs(
+    job: Mapping,
+    twin: Mapping,
+    runs: int,
+    *,
+    sigma: float,
+    scene=TWIN_CONTACT_SCENE,
+    nthread: int | None = None,
+) -> dict:
+    """``runs`` contact runs of the twin: the base sweeps along +x at 0.01 m/s from
+    ``settled_after_s`` toward the obstacle (``scene``: a catalogue name or a declared
+    :class:`~kinesthetic.io.scenes.Scene`; base height and across position: the scene's start),
+    each run shifted along x from where a noise-free pilot run from the scene's start first
+    touches it, so that its touch falls at an onset uniform in
+    ``contact_window_s``. Per detector and threshold of ``job["thresholds"]``, the delay
+    (samples) from the first touch (the twin's touch sensors) to the first alarm after
+    ``settled_after_s``: −1 missed, −2 an alarm before contact (as :func:`contact_delays_chunk`;
+    two-sided statistics, the direction of a physical contact is the physics' to decide).
+
+    Raises:
+        ValueError: the pilot finger never touches the scene during the sweep, or touches it
+            before the sweep starts (naming the scene).
+    """
+    ctrl, ref, n = _twin_setup(job, twin)
+    t0 = float(job["settled_after_s"])
+    sweep = Sweep(t0, 0.01 * (job["duration_s"] - t0))
+    st = twin_plant(twin, scene).scene.start
+    lo, hi = job["contact_window_s"]
+    pilot_x = st.x  # the pilot sweeps from the scene's start
+    pilot = simulate_twin_runs(
+        twin,
+        ctrl,
+        ref,
+        [0],
+        scene=scene,
+        starts=[[pilot_x, st.y, st.z]],
+        sweep=sweep,
+        noise=False,
+        nthread=nthread,
+    )
+    touched = np.flatnonzero(pilot.contact[0])
+    name = getattr(scene, "name", scene)
+    if touched.size == 0 or pilot.t_s[touched[0]] <= t0:
+        raise ValueError(
+            f"scene {name!r}: the twin's finger "
+            + (
+                "never touches it during the sweep"
+                if touched.size == 0
+                else "touches it before the sweep"
+            )
+            + f" (base start {st.x:g}, {st.y:g}, {st.z:g} m); choose a scene the sweep meets"
+        )
+    x_touch = pilot.base_x[0, touched[0]]
+    rng = np.random.default_rng([int(job["seed"]), 2])
+    onsets = rng.uniform(lo, hi, int(runs))
+    starts = np.column_stack(
+        [
+            x_touch - np.array([sweep.offset(t) for t in onsets]),
+            np.full(runs, st.y),
+            np.full(runs, st.z),
+        ]
+    )
+    seeds = int(job["seed"]) * 10**6 + 500_000 + np.arange(int(runs))
+    b = simulate_twin_runs(
+        twin, ctrl, ref, seeds, scene=scene, starts=starts, sweep=sweep, nthread=nthread
+    )
+    watch = b.t_s > t0
+    resid = b.error - np.asarray(job["predicted_error"])[None, :n]
+    statistic = {
+        "fixed": np.abs(b.error),
+        "model": np.abs(resid),
+        "cusum": cusum(resid, sigma, job["drift"]),
+    }
+    k_contact = np.argmax(b.contact, axis=1)
+    has_contact = b.contact.any(axis=1)
+    out: dict = {"onset_s": np.where(has_contact, b.t_s[k_contact], np.nan), "runs": b}
+    for det in DETECTORS:
+        rows = []
+        for T in job["thresholds"][det]:
+            over = (statistic[det] > T) & watch[None, :]
+            k_alarm = np.where(over.any(axis=1), np.argmax(over, axis=1), -1)
+            rows.append(
+                np.where(
+                    k_alarm < 0,
+                    -1,
+                    np.where(~has_contact | (k_alarm < k_contact), -2, k_alarm - k_contact),
+                )
+            )
+        out[det] = np.array(rows)
+    return out
