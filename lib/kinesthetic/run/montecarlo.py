@@ -395,7 +395,7 @@ def twin_contact_runs(
     each run shifted along x from where a noise-free pilot run from the scene's start first
     touches it, so that its touch falls at an onset uniform in
     ``contact_window_s``. Per detector and threshold of ``job["thresholds"]``, the delay
-    (samples) from the first touch (the twin's touch sensors) to the first alarm after
+    (samples) from the first touch (the twin's touch sensors, at any physics step) to the first alarm after
     ``settled_after_s``: −1 missed, −2 an alarm before contact (as :func:`contact_delays_chunk`;
     two-sided statistics, the direction of a physical contact is the physics' to decide).
 
@@ -420,7 +420,7 @@ def twin_contact_runs(
         noise=False,
         nthread=nthread,
     )
-    touched = np.flatnonzero(pilot.contact[0])
+    touched = np.flatnonzero(pilot.touched[0])
     name = getattr(scene, "name", scene)
     if touched.size == 0 or pilot.t_s[touched[0]] <= t0:
         raise ValueError(
@@ -453,8 +453,8 @@ def twin_contact_runs(
         "model": np.abs(resid),
         "cusum": cusum(resid, sigma, job["drift"]),
     }
-    k_contact = np.argmax(b.contact, axis=1)
-    has_contact = b.contact.any(axis=1)
+    k_contact = np.argmax(b.touched, axis=1)
+    has_contact = b.touched.any(axis=1)
     out: dict = {"onset_s": np.where(has_contact, b.t_s[k_contact], np.nan), "runs": b}
     for det in DETECTORS:
         rows = []

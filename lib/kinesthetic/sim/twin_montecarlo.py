@@ -72,8 +72,10 @@ class Sweep:
 @dataclass(frozen=True)
 class TwinRuns:
     """M runs × n samples: ``t_s`` (n,); ``ref``, ``y``, ``error``, ``p_cmd``, ``p_meas`` [kPa],
-    ``force`` [N] (summed touch sensors), ``base_x`` [m] (M, n); ``contact`` (M, n) bool
-    (force > 0, the contact truth); ``seeds`` (M,)."""
+    ``force`` [N] (summed touch sensors at the sample), ``base_x`` [m] (M, n); ``contact`` (M, n)
+    bool (force > 0 at the sample: SoftFinger's ``truth["contact"]``); ``touched`` (M, n) bool
+    (force > 0 at any physics step of the period ending at the sample, or at the sample: a touch
+    between samples counts); ``seeds`` (M,)."""
 
     t_s: np.ndarray
     ref: np.ndarray
@@ -84,6 +86,7 @@ class TwinRuns:
     force: np.ndarray
     base_x: np.ndarray
     contact: np.ndarray
+    touched: np.ndarray
     seeds: np.ndarray
 
     def max_abs_error(self, t_min: float = -np.inf) -> np.ndarray:
@@ -194,7 +197,8 @@ def simulate_twin_runs(
         # nothing the finger can reach (the table below its length): collision detection,
         # which finds nothing, is skipped; the physics is the same
         plant.model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
-    out = {k: np.empty((m, n)) for k in ("y", "error", "p_cmd", "p_meas", "force", "base_x")}
+    names = ("y", "error", "p_cmd", "p_meas", "force", "base_x", "touched")
+    out = {k: np.empty((m, n)) for k in names}
     contact = np.zeros((m, n), dtype=bool)
     n_thread = (os.cpu_count() or 1) if nthread is None else int(nthread)
     with mujoco.rollout.Rollout(nthread=n_thread) as pool:
@@ -213,7 +217,15 @@ def simulate_twin_runs(
                 {k: v[rows] for k, v in out.items()},
                 contact[rows],
             )
-    return TwinRuns(t_s=np.arange(n) * h, ref=np.array(ref), contact=contact, seeds=seeds, **out)
+    touched = out.pop("touched") > 0
+    return TwinRuns(
+        t_s=np.arange(n) * h,
+        ref=np.array(ref),
+        contact=contact,
+        touched=touched,
+        seeds=seeds,
+        **out,
+    )
 
 
 def _block(plant, ctrl, ref, seeds, starts, sweep, twin, pool, nthread, out, contact) -> None:
@@ -284,6 +296,7 @@ def _block(plant, ctrl, ref, seeds, starts, sweep, twin, pool, nthread, out, con
     datas = [mujoco.MjData(model) for _ in range(nthread)]
     models = [model] * m
     force = np.full(m, plant.truth["contact_force_n"])
+    peak = force.copy()  # the largest touch force of the period ending at the sample
     for k in range(n):
         kappa = state[:, hinges].sum(axis=1) / length
         y = sign * (offset + gain * kappa) + noise[:, k]
@@ -300,6 +313,7 @@ def _block(plant, ctrl, ref, seeds, starts, sweep, twin, pool, nthread, out, con
         out["y"][:, k], out["error"][:, k], out["p_cmd"][:, k] = y, e, u
         out["p_meas"][:, k] = state[:, p_act]
         out["force"][:, k], out["base_x"][:, k] = force, state[:, q_base[0]]
+        out["touched"][:, k] = peak
         if k == n - 1:
             break
         target = home.copy()
@@ -314,6 +328,7 @@ def _block(plant, ctrl, ref, seeds, starts, sweep, twin, pool, nthread, out, con
         pool.rollout(models, datas, state, control, nstep=nstep, state=traj, sensordata=sens)
         state = traj[:, -1].copy()
         force = sens[:, -1].sum(axis=1)
+        peak = sens.sum(axis=2).max(axis=1)
         if not np.isfinite(state).all():
             raise sf.SimulationError(
                 f"twin Monte Carlo: the physics diverged near t = {(k + 1) * h:.3f} s"

@@ -1,0 +1,202 @@
+"""kinesthetic.sim.twin_montecarlo, run.montecarlo's twin runs and sim.twin_scenes: the physics twin
+in closed loop, batched with mujoco.rollout, against the one-run loop (§7.4–7.6).
+
+The independent computation is :func:`kinesthetic.control.loop.run_loop` driving
+:class:`~kinesthetic.sim.plants.soft_finger.SoftFinger` (``SoftFinger.step`` per sample, its own
+noise generator, its own base planner): the same seed gives the same trajectory. In free space
+the two differ only by summation order (no constraint, the warm start the batch zeroes does not
+enter): y within 1e-9 kΩ on readings of 10²–10³ kΩ. In contact the batch zeroes MuJoCo's solver
+warm start at every period where SoftFinger carries it over: the Newton solver's tolerance
+(1e-8) then bounds the difference; stated bound 1e-3 kΩ on y, 1e-6 N on the touch force and the
+same touch flags (measured: ≈ 1e-5 kΩ). Smoke sizes: a few runs of 6–12 s.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+pytest.importorskip("mujoco")
+
+from kinesthetic.control.controllers import DiscreteController, SaveFreezeRestore, to_entry  # noqa: E402
+from kinesthetic.control.loop import run_loop  # noqa: E402
+from kinesthetic.io.scenes import scene_from_dict  # noqa: E402
+from kinesthetic.run import montecarlo as mc  # noqa: E402
+from kinesthetic.sim.twin_montecarlo import Sweep, simulate_twin_runs, twin_plant  # noqa: E402
+from kinesthetic.sim.twin_scenes import predict_scene, reference_trace  # noqa: E402
+from kinesthetic.touch.references import Constant, LeadIn  # noqa: E402
+
+H = 0.15
+#: a generated twin: the shipped Ch. 7 finger's physics with its 0.4 kΩ measurement noise
+TWIN = {"physics": {}, "h_s": H, "input_delay_samples": 0}
+FREE_TOL_KOHM = 1e-9
+CONTACT_TOL_KOHM, CONTACT_TOL_N = 1e-3, 1e-6
+
+
+def _controller() -> DiscreteController:  # Eq. (7.13), Kc·h reading of (7.14), 0–50 kPa
+    return DiscreteController.double_integrator(
+        0.25, [0.35, 0.85], H, u_min=0.0, u_max=50.0, gain_scale=H
+    )
+
+
+def _reference(level: float = 200.0, lead_s: float = 2.0) -> LeadIn:
+    return LeadIn(Constant(level), 0.0, lead_s)
+
+
+def _trace(ref, n: int) -> np.ndarray:
+    return np.array([ref.value(k * H) for k in range(n)])
+
+
+def _stepped(seed: int, n: int, scene="free", start=None, sweep=None, twin=TWIN):
+    plant = twin_plant(twin, scene, seed=seed)
+    path = None
+    if sweep is not None:
+        x0, y0, z0 = start
+
+        def path(t):
+            return {"x": x0 + sweep.offset(t), "y": y0, "z": z0}
+
+    return run_loop(plant, _controller(), _reference(), duration_s=(n - 1) * H, base_path=path)
+
+
+def test_free_runs_equal_the_stepped_loop():
+    n, seeds = 41, [11, 12, 13]
+    b = simulate_twin_runs(TWIN, _controller(), _trace(_reference(), n), seeds, nthread=2)
+    for j in (0, 2):
+        log = _stepped(seeds[j], n)
+        assert np.abs(log["y"].to_numpy() - b.y[j]).max() < FREE_TOL_KOHM
+        assert np.abs(log["p_cmd_kpa"].to_numpy() - b.p_cmd[j]).max() < 1e-9
+        assert np.abs(log["p_meas_kpa"].to_numpy() - b.p_meas[j]).max() < 1e-9
+    # the seeds differ: the noise is each run's own (0.4 kΩ)
+    assert 0.2 < np.std(b.y[0, 20:] - b.y[1, 20:]) < 1.2
+    assert not b.contact.any()
+
+
+def test_contact_runs_with_a_moving_base_equal_the_stepped_loop():
+    """The base sweeps along +x into the first box of the 0 mm edge scene (§7.5.4), two starts."""
+    n, sweep = 61, Sweep(3.0, 0.1)
+    starts = np.array([[0.12, 0.0, 0.08], [0.115, 0.0, 0.08]])
+    b = simulate_twin_runs(
+        TWIN, _controller(), _trace(_reference(), n), [3, 4], scene="boxes_gap_0mm",
+        starts=starts, sweep=sweep, nthread=2,
+    )  # fmt: skip
+    assert b.contact.any(axis=1).all()
+    assert (
+        b.contact[0].argmax() < b.contact[1].argmax()
+    )  # the run that starts farther back touches later
+    for j in (0, 1):
+        log = _stepped([3, 4][j], n, "boxes_gap_0mm", starts[j], sweep)
+        assert np.abs(log["y"].to_numpy() - b.y[j]).max() < CONTACT_TOL_KOHM
+        assert np.abs(log["contact_force_n"].to_numpy() - b.force[j]).max() < CONTACT_TOL_N
+        assert np.array_equal(log["contact_truth"].to_numpy(), b.contact[j])
+        assert np.abs(log["x_m"].to_numpy() - b.base_x[j]).max() < 1e-9
+
+
+def _job(duration_s: float = 9.0, settled: float = 3.0) -> dict:
+    """A montecarlo job of the Ch. 7 loop (its ARX plant only sets ê and h)."""
+    j = mc.job(
+        {"num": [26.85, -0.2633], "den": [1.0, -0.4305, 0.04118], "h_s": H},
+        {"noise_std": 2.0, "ripple_inflate_kpa": 0.0, "ripple_deflate_kpa": 0.0},
+        to_entry(_controller()),
+        {"level": 200.0, "lead_in_s": 2.0},
+        kind="constant",
+        duration_s=duration_s,
+        settled_after_s=settled,
+        seed=5,
+        runs_per_chunk=10,
+        contact_window_s=(5.0, 7.0),
+    )
+    j["predicted_error"] = [0.0] * (int(round(duration_s / H)) + 1)
+    return j
+
+
+def test_a_generated_twins_false_alarm_rate_matches_an_independent_count():
+    """Noisy free runs of the generated twin: the per-run maxima, the false alarms at a
+    threshold between them and the CUSUM's σ, against the stepped loop with the same seeds."""
+    job, runs = _job(), 8
+    free = mc.twin_free_runs(job, TWIN, runs, nthread=2)
+    n = int(round(job["duration_s"] / H)) + 1
+    maxima = []
+    for i in range(runs):
+        log = _stepped(job["seed"] * 10**6 + i, n)
+        e = log["error"].to_numpy()[log["t_s"].to_numpy() > job["settled_after_s"]]
+        maxima.append(np.abs(e).max())
+    maxima = np.array(maxima)
+    assert np.abs(free["fixed"] - maxima).max() < FREE_TOL_KOHM
+    T = float(np.median(maxima))
+    assert int((free["fixed"] > T).sum()) == int((maxima > T).sum()) == runs // 2
+    # 0.4 kΩ measurement noise through the loop: the residual's spread is of that order
+    assert 0.2 < free["residual_std"] < 2.0
+    assert free["cusum"].shape == (runs,) and (free["cusum"] >= 0).all()
+
+
+def test_contact_runs_touch_in_the_window_and_are_detected():
+    """The first edge box of §7.5.4 (40.9 mm), declared near the base's start."""
+    job = _job(duration_s=12.0)
+    job["thresholds"] = {d: [50.0, 1e6] for d in mc.DETECTORS}  # 1e6: never fires
+    box = {"name": "box1", "x_m": [0.10, 0.13], "y_m": [-0.0475, 0.0475], "height_m": 0.0409}
+    near = scene_from_dict(
+        "near_box", {"start": {"x": 0.08, "y": 0.0, "z": 0.08}, "objects": [box]}
+    )
+    out = mc.twin_contact_runs(job, TWIN, 4, sigma=1.0, scene=near, nthread=2)
+    onset = out["onset_s"]
+    assert np.isfinite(onset).all() and (np.abs(onset - 6.0) <= 1.0 + 2 * H).all()
+    assert (out["fixed"][0] >= 0).all()  # every touch detected at 50 kΩ, after it
+    assert (out["fixed"][1] == -1).all()  # missed at a threshold that cannot fire
+
+
+def test_prediction_over_a_declared_scene():
+    """One 40 mm box declared as in setup.json: the centre pass touches it and fires T after
+    the touch, a pass beside it (a raster step away from its side) neither touches nor fires."""
+    scene = scene_from_dict(
+        "one_box",
+        {
+            "start": {"x": 0.03, "y": 0.0, "z": 0.08},
+            "objects": [
+                {"name": "box", "x_m": [0.10, 0.13], "y_m": [-0.02, 0.02], "height_m": 0.04}
+            ],
+        },
+    )
+    p = predict_scene(
+        TWIN, to_entry(_controller()), {"kind": "constant", "level": 200.0, "lead_in_s": 2.0},
+        20.0, scene, sweep_start_s=3.0, length_m=0.12, raster_step_m=0.04, nthread=2,
+    )  # fmt: skip
+    passes = p["passes"]
+    assert list(passes.y_m) == pytest.approx([-0.06, -0.02, 0.02, 0.06])
+    for i in (1, 2):
+        row = passes.iloc[i]
+        assert row.touch_samples > 0 and row.first_alarm_s >= row.first_touch_s
+        # the finger trails the base: it meets the box's front (x = 0.10) with the base beyond it
+        assert 0.10 < row.first_touch_base_x_m < 0.10 + 0.08
+    for i in (0, 3):
+        assert passes.iloc[i].touch_samples == 0 and np.isnan(passes.iloc[i].first_alarm_s)
+    assert p["runs"].error.shape[0] == 4
+
+
+def test_bad_input_is_named():
+    ref = _trace(_reference(), 10)
+    slow = DiscreteController([0.1], [1.0, -1.0], 0.3)
+    with pytest.raises(ValueError, match=r"controller.dt = 0.3 s differs .* h_s = 0.15"):
+        simulate_twin_runs(TWIN, slow, ref, [1])
+    with pytest.raises(ValueError, match="expected a DiscreteController"):
+        simulate_twin_runs(TWIN, SaveFreezeRestore(_controller()), ref, [1])
+    with pytest.raises(ValueError, match=r"reference has shape \(2, 10\)"):
+        simulate_twin_runs(TWIN, _controller(), np.tile(ref, (2, 1)), [1, 2, 3])
+    with pytest.raises(ValueError, match="base x leaves the workspace"):
+        simulate_twin_runs(
+            TWIN, _controller(), ref, [1], starts=[[0.7, 0.0, 0.3]], sweep=Sweep(0.0, 0.2)
+        )
+    with pytest.raises(ValueError, match="seeds: expected at least one run"):
+        simulate_twin_runs(TWIN, _controller(), ref, [])
+    with pytest.raises(ValueError, match=r"twin.json h_s = 0.3 s differs"):
+        mc.twin_free_runs(_job(), {**TWIN, "h_s": 0.3}, 2)
+    job = _job(duration_s=6.0)
+    job["thresholds"] = {d: [1.0] for d in mc.DETECTORS}
+    with pytest.raises(ValueError, match="scene 'free': the twin's finger never touches it"):
+        mc.twin_contact_runs(job, TWIN, 2, sigma=1.0, scene="free")
+    with pytest.raises(ValueError, match=r"references.scan: unknown kind 'staircase'"):
+        reference_trace({"kind": "staircase"}, "scan", H, 5)
+    with pytest.raises(ValueError, match="threshold=0"):
+        predict_scene(
+            TWIN, to_entry(_controller()), {"level": 1.0}, 0, scene_from_dict("s", {"objects": []})
+        )
