@@ -45,7 +45,6 @@ import numpy as np
 from kinesthetic.control.controllers import DiscreteController
 from kinesthetic.io.scenes import Scene
 from kinesthetic.sim.plants import soft_finger as sf
-from kinesthetic.sim.virtual_lab import motion
 
 __all__ = ["TwinRuns", "Sweep", "twin_plant", "simulate_twin_runs", "BLOCK"]
 
@@ -64,9 +63,28 @@ class Sweep:
     speed_m_s: float = 0.01
     accel_m_s2: float = 0.02
 
+    def __post_init__(self) -> None:
+        for name in ("distance_m", "speed_m_s", "accel_m_s2"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+                raise ValueError(f"Sweep {name}={v!r}: expected a positive number")
+
     def offset(self, t: float) -> float:
-        """x offset of the base target from its start at time t [m]."""
-        return motion.trapezoid(t, self.t0_s, self.distance_m, self.speed_m_s, self.accel_m_s2)[0]
+        """x offset of the base target from its start at time t [m] (accelerate, cruise, brake)."""
+        a, d = self.accel_m_s2, self.distance_m
+        ta = min(self.speed_m_s / a, math.sqrt(d / a))  # a short move never reaches the speed
+        v = a * ta
+        tc = (d - a * ta**2) / v
+        s = t - self.t0_s
+        if s <= 0:
+            return 0.0
+        if s < ta:
+            return 0.5 * a * s**2
+        if s < ta + tc:
+            return 0.5 * a * ta**2 + v * (s - ta)
+        if s < 2 * ta + tc:
+            return d - 0.5 * a * (2 * ta + tc - s) ** 2
+        return d
 
 
 @dataclass(frozen=True)
