@@ -18,7 +18,7 @@ from kinesthetic.paths import ROOT
 
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
 #: the notebooks that meet the targets; the others are still being slimmed (issue 23)
-SLIM: set[str] = set()
+SLIM: set[str] = {"09_monte_carlo_detection"}
 
 
 def measure(path) -> dict:

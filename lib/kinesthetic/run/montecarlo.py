@@ -43,6 +43,7 @@ __all__ = [
     "free_maxima_chunk",
     "contact_delays_chunk",
     "DETECTORS",
+    "run_chunks",
     "twin_free_runs",
     "twin_contact_runs",
 ]
@@ -276,6 +277,43 @@ def contact_delays_chunk(job: Mapping, chunk: int) -> dict:
             rows.append(delay.tolist())
         out[det] = rows
     return out
+
+
+def run_chunks(
+    jobs: Mapping[str, Mapping],
+    function: str,
+    prefix: str,
+    runs: int,
+    chunk: int,
+    work_dir,
+    client=None,
+) -> tuple[dict[str, list[dict]], list[dict]]:
+    """``runs`` runs per job of ``function`` (``"free_maxima_chunk"`` or
+    ``"contact_delays_chunk"``) in chunks of ≤ ``chunk`` on the cluster
+    (:func:`kinesthetic.run.batch.run_items` into ``work_dir``; items ``<prefix>_<job>_<chunk>``).
+    Returns the chunks' results per job (in chunk order) and the manifests.
+
+    Raises:
+        RuntimeError: a work item failed (naming the first and its error).
+    """
+    per = min(int(chunk), int(runs))
+    items = [
+        batch.Item(
+            f"{prefix}_{k}_{c:04d}",
+            f"kinesthetic.run.montecarlo:{function}",
+            {"job": {**j, "runs_per_chunk": per}, "chunk": c},
+        )
+        for k, j in jobs.items()
+        for c in range(int(math.ceil(runs / per)))
+    ]
+    manifests = batch.run_items(items, work_dir, client=client, progress=False)
+    failed = [m for m in manifests if m["status"] != "ok"]
+    if failed:
+        raise RuntimeError(
+            f"{len(failed)} work items failed, first: {failed[0]['name']}: {failed[0]['error']}"
+        )
+    names = {k: [it.name for it in items if it.name.startswith(f"{prefix}_{k}_")] for k in jobs}
+    return {k: batch.read_results(work_dir, n) for k, n in names.items()}, manifests
 
 
 def free_run_study(

@@ -33,7 +33,7 @@ from kinesthetic.sim.twin_montecarlo import Sweep, TwinRuns, simulate_twin_runs
 from kinesthetic.touch.mapping import raster_passes
 from kinesthetic.touch.references import REFERENCE_CLASSES, LeadIn, make_reference
 
-__all__ = ["reference_trace", "raster_y", "predict_scene"]
+__all__ = ["reference_trace", "raster_y", "predict_scene", "predict_declared"]
 
 
 def reference_trace(entry: Mapping, name: str, h_s: float, n: int) -> np.ndarray:
@@ -162,3 +162,51 @@ def _passes(runs: TwinRuns, ys: Sequence[float], T: float, t0: float) -> pd.Data
             "largest_abs_error": np.abs(np.where(watch, runs.error, 0.0)).max(axis=1),
         }
     )
+
+
+def predict_declared(
+    twin: dict[str, Any],
+    setup,
+    names: Sequence[str] | None = None,
+    *,
+    raster_step_m: float | None = None,
+    settle_s: float = 4.0,
+    nthread: int | None = None,
+) -> dict[str, dict[str, Any]]:
+    """:func:`predict_scene` over the scenes a :class:`kinesthetic.io.Setup` declares, with its
+    default controller and its first reference whose kind has a threshold; the sweep starts
+    ``settle_s`` after the reference's lead-in.
+
+    Raises:
+        KeyError: naming setup.json and what it lacks (scenes, controllers, a reference kind
+            with a threshold) or an undeclared scene name.
+    """
+    where = setup.path or "setup.json"
+    pairs = [
+        (name, e, setup.thresholds[e.get("kind", name)])
+        for name, e in setup.references.items()
+        if e.get("kind", name) in setup.thresholds
+    ]
+    missing = [
+        k for k, ok in (("scenes", setup.scenes), ("controllers", setup.controllers)) if not ok
+    ]
+    if missing or not pairs:
+        raise KeyError(
+            f"{where}: predicting drags needs {missing or ['a reference kind with a threshold']}"
+        )
+    ref_name, entry, T = pairs[0]
+    start = float(entry.get("lead_in_s", 0.0)) + settle_s
+    return {
+        name: predict_scene(
+            twin,
+            setup.controller_entry(),
+            entry,
+            T,
+            setup.scene(name),
+            reference_name=ref_name,
+            sweep_start_s=start,
+            raster_step_m=raster_step_m,
+            nthread=nthread,
+        )  # fmt: skip
+        for name in (names if names is not None else list(setup.scenes))
+    }
