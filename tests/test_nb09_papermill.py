@@ -104,6 +104,10 @@ def test_monte_carlo_on_a_finger_of_its_own(tmp_path):
     } <= figures
     assert not (ROOT / "data" / "processed" / "my_finger").exists()
     assert ledger.tables_of(tmp_path / "out.ipynb") == []  # a finger of its own: no ledger table
+    # no twin.json for a dataset of its own: the twin's sections print one line each
+    assert res["sections"]["twin"].startswith("skipped: no twin.json") and res["twin"] == {}
+    out = (tmp_path / "out.ipynb").read_text()
+    assert "skipped (twin): no twin.json" in out and "skipped (twin_scenes)" in out
 
 
 def test_a_setup_without_the_finger_model_names_what_is_missing(tmp_path):
@@ -156,3 +160,44 @@ def test_monte_carlo_on_a_falling_finger(tmp_path):
     labels = [s["label"] for s in res["summary"]]
     assert labels[0] == "declared threshold, sinusoid reference"
     assert "threshold for a per-run rate 0.001, sinusoid reference" in labels
+
+
+def test_the_section_on_the_twin(tmp_path):
+    """The Ch. 7 experiment (ch7_free_motion's setup.json, copied: not the shipped folder, so
+    ``auto`` resolves to nothing) with a generated twin (the shipped Ch. 7 soft finger's physics,
+    0.4 kΩ noise) and a declared box near the base: the twin's free runs, its contact runs and the
+    predicted drag over the box run, and the results say so."""
+    from kinesthetic.paths import RAW_DIR
+    from kinesthetic.sim import twin as tw
+
+    setup = json.loads((RAW_DIR / "ch7_free_motion" / "setup.json").read_text())
+    box = {"name": "box1", "x_m": [0.10, 0.13], "y_m": [-0.0475, 0.0475], "height_m": 0.0409}
+    setup["scenes"] = {"near_box": {"start": {"x": 0.08, "y": 0.0, "z": 0.08}, "objects": [box]}}
+    fit = {"twin_validation_percent": 99.0, "arx_validation_percent": 99.0, "arx_structure": "-"}
+    generated = {
+        "physics": {"noise_std_kohm": 0.4, "sign": 1},
+        "h_s": 0.15,
+        "fit": fit,
+        "dataset": "generated",
+        "experiment": "prbs",
+        "fitted": ["sign"],
+    }
+    twin_json = tw.write_twin(tmp_path / "twin" / "twin.json", generated)
+    res = run(
+        tmp_path, setup, runs=100, contact_runs=40, chunk_runs=100, fingers=2, operating_points=3,
+        duration_s=12.0, contact_window_s=[5.0, 8.0], twin_json=str(twin_json), twin_runs=10,
+        twin_contact_runs=4, twin_scene="near_box", raster_step_m=0.06,
+    )  # fmt: skip
+    assert res["sections"] == {"twin": "runs", "twin_scenes": "runs"}
+    twin = res["twin"]
+    assert twin["runs"] == 10 and set(twin["false_alarm_rate"]) == {"constant", "triangle"}
+    for k, fa in twin["false_alarm_rate"].items():
+        assert 0 <= fa["ci_low"] <= fa["rate"] <= fa["ci_high"] <= 1, k
+    points = [p for p in twin["operating_points"] if p["detector"] == "fixed"]
+    assert points and all(0 <= p["missed"] <= 1 for p in points)
+    passes = twin["scene_predictions"]
+    assert [p["scene"] for p in passes] == ["near_box"] * len(passes) and len(passes) >= 3
+    # the pass over the box touches it and the threshold fires no earlier than the touch
+    centre = min(passes, key=lambda p: abs(p["y_m"]))
+    assert centre["touch_samples"] > 0 and centre["first_alarm_s"] >= centre["first_touch_s"]
+    assert "09_twin_scene_predictions.png" in {p.name for p in (tmp_path / "figures").glob("*.png")}
