@@ -27,7 +27,7 @@ from kinesthetic.io import load_setup
 from kinesthetic.paths import ROOT
 from kinesthetic.run import montecarlo as mc
 from kinesthetic.sim import twin as tw
-from kinesthetic.sim.twin_montecarlo import simulate_twin_runs, twin_plant
+from kinesthetic.sim.twin_montecarlo import BLOCK, simulate_twin_runs, twin_plant
 
 DURATION_S = 30.0
 
@@ -75,24 +75,27 @@ def main() -> None:
     x0 = np.empty(mujoco.mj_stateSize(m, spec))
     mujoco.mj_getState(m, d, x0, spec)
     runs, periods_raw = args.runs, 20
-    state = np.tile(x0, (runs, 1))
-    ctrl = np.zeros((runs, nstep, m.nu))
+    block = min(BLOCK, runs)  # the batch size simulate_twin_runs uses
+    state = np.tile(x0, (block, 1))
+    ctrl = np.zeros((block, nstep, m.nu))
     ctrl[:, :, 0] = 5.0
-    traj = np.empty((runs, nstep, x0.size))
-    sens = np.empty((runs, nstep, m.nsensordata))
+    traj = np.empty((block, nstep, x0.size))
+    sens = np.empty((block, nstep, m.nsensordata))
     with mujoco.rollout.Rollout(nthread=args.nthread) as pool:
         datas = [mujoco.MjData(m) for _ in range(max(args.nthread, 1))]
 
         def raw():
-            s = state
-            for _ in range(periods_raw):
-                pool.rollout([m] * runs, datas, s, ctrl, state=traj, sensordata=sens)
-                s = traj[:, -1].copy()
+            for _ in range(0, runs, block):
+                s = state
+                for _ in range(periods_raw):
+                    pool.rollout([m] * block, datas, s, ctrl, state=traj, sensordata=sens)
+                    s = traj[:, -1].copy()
 
         _, w, c = _clock(raw)
-    n_raw = runs * periods_raw * nstep
+    n_raw = len(range(0, runs, block)) * block * periods_raw * nstep
     print(
-        f"rollout ({args.nthread} threads, open loop, {runs} runs x {periods_raw} periods): "
+        f"rollout ({args.nthread} threads, open loop, batches of {block} runs x {periods_raw} "
+        "periods): "
         f"{n_raw / w:9.0f} steps/s wall, {n_raw / c:9.0f} steps/s CPU"
         f" -> {60 * n_raw / w / steps_per_run:6.0f} runs/min wall"
     )

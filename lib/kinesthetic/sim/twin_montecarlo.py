@@ -48,7 +48,9 @@ from kinesthetic.sim.plants import soft_finger as sf
 
 __all__ = ["TwinRuns", "Sweep", "twin_plant", "simulate_twin_runs", "BLOCK"]
 
-BLOCK = 1000  #: runs per rollout batch (the rollout's state output is runs × steps × state)
+#: runs per rollout batch: the rollout writes runs × steps × state per call, and a batch whose
+#: output stays in the CPU cache steps faster (benchmarks/bench_twin_montecarlo.py)
+BLOCK = 250
 _BASE_JOINTS = ("arm", "drive", "lift", "roll")
 _BASE_ACTUATORS = ("a_arm", "a_drive", "a_lift", "a_roll")
 
