@@ -48,8 +48,8 @@ from kinesthetic.sim.plants import soft_finger as sf
 
 __all__ = ["TwinRuns", "Sweep", "twin_plant", "simulate_twin_runs", "BLOCK"]
 
-#: runs per rollout batch: the rollout writes runs × steps × state per call, and a batch whose
-#: output stays in the CPU cache steps faster (benchmarks/bench_twin_montecarlo.py)
+#: runs per rollout batch: the rollout writes runs × steps × state doubles per call (250 runs:
+#: 3 MB), kept small so that the output can stay in the CPU cache
 BLOCK = 250
 _BASE_JOINTS = ("arm", "drive", "lift", "roll")
 _BASE_ACTUATORS = ("a_arm", "a_drive", "a_lift", "a_roll")
