@@ -200,3 +200,21 @@ def test_bad_input_is_named():
         predict_scene(
             TWIN, to_entry(_controller()), {"level": 1.0}, 0, scene_from_dict("s", {"objects": []})
         )
+
+
+def test_the_shipped_twin_runs_the_ch7_loop():
+    """data/twins/ch7_soft_finger/twin.json (notebook 09's ``auto``) is a twin.json of the
+    command, at the sample time of the Ch. 7 loop it is run under, and a noise-free run of it
+    tracks the constant reference of ch7_free_motion to within its noise-free error (< 1 kΩ
+    after the lead-in and settling)."""
+    from kinesthetic.paths import ROOT
+    from kinesthetic.sim import twin as tw
+
+    shipped = tw.read_twin(ROOT / "data" / "twins" / "ch7_soft_finger" / "twin.json")
+    assert (
+        shipped["dataset"] == "ch7_soft_finger"
+        and shipped["dataset_path"] == "data/raw/ch7_soft_finger"
+    )
+    assert shipped["h_s"] == pytest.approx(H, rel=1e-9)
+    b = simulate_twin_runs(shipped, _controller(), _trace(_reference(), 61), [0], noise=False)
+    assert np.abs(b.error[0, 40:]).max() < 1.0
