@@ -22,7 +22,8 @@ from kinesthetic.control.controllers import DiscreteController, SaveFreezeRestor
 from kinesthetic.control.loop import run_loop  # noqa: E402
 from kinesthetic.io.scenes import scene_from_dict  # noqa: E402
 from kinesthetic.run import montecarlo as mc  # noqa: E402
-from kinesthetic.sim.twin_montecarlo import Sweep, simulate_twin_runs, twin_plant  # noqa: E402
+from kinesthetic.sim.twin import finger as twin_plant  # noqa: E402
+from kinesthetic.sim.twin_montecarlo import Sweep, simulate_twin_runs  # noqa: E402
 from kinesthetic.sim.twin_scenes import predict_scene, reference_trace  # noqa: E402
 from kinesthetic.touch.references import Constant, LeadIn  # noqa: E402
 

@@ -30,7 +30,8 @@ from kinesthetic.control.controllers import DiscreteController, from_entry
 from kinesthetic.run import batch
 from kinesthetic.sim.batch_sim import simulate_arx_runs
 from kinesthetic.sim.plants.arx import ArxFinger
-from kinesthetic.sim.twin_montecarlo import Sweep, simulate_twin_runs, twin_plant
+from kinesthetic.sim.twin import finger as twin_finger
+from kinesthetic.sim.twin_montecarlo import Sweep, simulate_twin_runs
 from kinesthetic.touch.detection import threshold_at_rate
 from kinesthetic.touch.references import LeadIn, make_reference
 from kinesthetic.touch.residual_detectors import cusum
@@ -444,7 +445,7 @@ def twin_contact_runs(
     ctrl, ref, n = _twin_setup(job, twin)
     t0 = float(job["settled_after_s"])
     sweep = Sweep(t0, 0.01 * (job["duration_s"] - t0))
-    st = twin_plant(twin, scene).scene.start
+    st = twin_finger(twin, scene).scene.start
     lo, hi = job["contact_window_s"]
     pilot_x = st.x  # the pilot sweeps from the scene's start
     pilot = simulate_twin_runs(

@@ -46,6 +46,7 @@ from kinesthetic.ident.sysid import fit_percent
 from kinesthetic.io import DataError, load_identification, load_setup
 from kinesthetic.io.identification import FILENAME, Record
 from kinesthetic.io.results import write_json
+from kinesthetic.io.scenes import Scene
 from kinesthetic.paths import input_dir, resolve
 from kinesthetic.sim.plants import soft_finger as sf
 from kinesthetic.sim.plants.soft_finger_calibration import _record, fit_dynamics
@@ -263,10 +264,13 @@ def read_twin(path: str | os.PathLike) -> dict[str, Any]:
     return json.loads(path.read_text(encoding="utf-8"))
 
 
-def finger(twin: dict[str, Any], scene: str = "free", **kw: Any) -> sf.SoftFinger:
+def finger(
+    twin: dict[str, Any], scene: str | Scene = "free", curl: str = "down", **kw: Any
+) -> sf.SoftFinger:
     """The twin as a plant: :class:`~kinesthetic.sim.plants.soft_finger.SoftFinger` at the
-    record's sample time with the twin's physics (``kw``: other SoftFinger arguments)."""
-    return sf.SoftFinger(scene, dt=twin["h_s"], **{**twin["physics"], **kw})
+    record's sample time with the twin's physics, in a catalogue scene or a declared one (a
+    :class:`~kinesthetic.io.scenes.Scene`; ``kw``: other SoftFinger arguments)."""
+    return sf.SoftFinger(scene, curl, dt=twin["h_s"], **{**twin["physics"], **kw})
 
 
 def calibrate_dataset(

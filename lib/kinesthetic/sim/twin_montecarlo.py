@@ -33,10 +33,8 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Sequence
-from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
-from unittest import mock
 
 import mujoco
 import mujoco.rollout
@@ -45,8 +43,9 @@ import numpy as np
 from kinesthetic.control.controllers import DiscreteController
 from kinesthetic.io.scenes import Scene
 from kinesthetic.sim.plants import soft_finger as sf
+from kinesthetic.sim.twin import finger as twin_finger
 
-__all__ = ["TwinRuns", "Sweep", "twin_plant", "simulate_twin_runs", "BLOCK"]
+__all__ = ["TwinRuns", "Sweep", "simulate_twin_runs", "BLOCK"]
 
 #: runs per rollout batch: the rollout writes runs × steps × state doubles per call (250 runs:
 #: 3 MB), kept small so that the output can stay in the CPU cache
@@ -114,25 +113,6 @@ class TwinRuns:
         return np.abs(self.error[:, self.t_s > t_min]).max(axis=1)
 
 
-@contextmanager
-def _declared_scene(scene: Scene):
-    # SoftFinger takes a catalogue name; a declared scene is handed to it by name
-    # (a seam: SoftFinger accepting a Scene would make this unnecessary)
-    with mock.patch.object(sf, "get_scene", lambda name: scene):
-        yield
-
-
-def twin_plant(
-    twin: dict[str, Any], scene: str | Scene = "free", curl: str = "down", **kw: Any
-) -> sf.SoftFinger:
-    """The twin as a plant (:func:`kinesthetic.sim.twin.finger`) in a catalogue or declared scene."""
-    args = {**twin["physics"], **kw}
-    if isinstance(scene, Scene):
-        with _declared_scene(scene):
-            return sf.SoftFinger(scene.name, curl, dt=twin["h_s"], **args)
-    return sf.SoftFinger(scene, curl, dt=twin["h_s"], **args)
-
-
 def _trapezoid(err, v, v_target, vmax, amax, h):
     """SoftFinger's planner step (``_trapezoid_velocity``), elementwise over runs and axes."""
     d = err - v_target * h
@@ -198,7 +178,7 @@ def simulate_twin_runs(
     ref = np.broadcast_to(ref, (m, n)) if ref.ndim == 1 else ref
     if ref.shape != (m, n) or n < 2:
         raise ValueError(f"reference has shape {ref.shape}; expected (n,) or ({m}, n), n ≥ 2")
-    plant = twin_plant(twin, scene, curl, **({} if noise else {"noise_std_kohm": 0.0}))
+    plant = twin_finger(twin, scene, curl, **({} if noise else {"noise_std_kohm": 0.0}))
     st = plant.scene.start
     starts = np.tile([st.x, st.y, st.z], (m, 1)) if starts is None else np.asarray(starts, float)
     if starts.shape != (m, 3) or not np.isfinite(starts).all():
