@@ -32,6 +32,7 @@ import nbformat
 import pandas as pd
 from scipy.stats import qmc
 
+from kinesthetic.io import load_setup
 from kinesthetic.io.results import write_csv
 from kinesthetic.ledger.sensitivity import COLUMNS, verdicts
 from kinesthetic.run.execute import RunError, execute, prepare
@@ -124,6 +125,13 @@ def _status(statuses: dict, notebook: str, key: str) -> str:
     return statuses.get((notebook, key), "missing")
 
 
+def _studied(key: str, shipped_dir: Path) -> bool:
+    """Whether a physics key belongs to the dataset's chapter: the shipped chain also checks the
+    rows of other chapters' datasets its notebooks read beside it ("auto"), which a sample lacks."""
+    chapter = load_setup(shipped_dir).reproduces
+    return not chapter or key.startswith(f"{chapter}.")
+
+
 def run_study(
     dataset: str,
     shipped_dir: Path,
@@ -145,6 +153,7 @@ def run_study(
             raise RuntimeError(
                 f"{shipped_dir}: the chain fails on the shipped dataset: {nominal[FAILED]}"
             )
+        nominal = {k: v for k, v in nominal.items() if _studied(k[1], shipped_dir)}
         for i, f in enumerate(factors(names, n, seed, spread)):
             physics = {k: nominal_values[k] * f[k] for k in names}
             _lab(dataset, "--out", str(Path(tmp) / f"sample{i}"), "--physics", json.dumps(physics))
