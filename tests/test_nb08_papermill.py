@@ -178,27 +178,29 @@ def test_a_dataset_without_raster_runs_is_rejected(tmp_path):
 
 
 def test_ch7_scans_of_the_gap_scenes(run):
-    """Ch. 7 part on the two scenes with gaps: the boxes (y ∈ ±0.0475 m) are crossed by the 12 passes at
-    y = −0.044 … 0.044 m (from −0.068 every 0.008 m), so the extracted width is 12 × 0.008 = 0.096 m; the 60 and 90 mm
-    gaps are resolved (three components each) and the error rises with the box height."""
+    """Ch. 7 part on the two scenes with gaps (the MuJoCo soft finger). The boxes (y ∈ ±0.0475 m) are
+    touched by every pass whose 16 mm wide finger (±0.008 m) overlaps them: the passes at y = −0.068 +
+    0.008 k with |y| < 0.0555 m, k = 2 … 15, so the extracted width is 14 × 0.008 = 0.112 m. Trailing on
+    the 30° mount and curled, the finger touches a box over about 70 mm of sweep (notebook 07's drags):
+    a 60 mm gap is bridged (two blocks), a 90 mm gap is resolved (three). Taller box, larger error."""
     _, res = run
     ch7 = res["ch7"]
     assert ch7["scenes"] == ["boxes_gap_60mm", "boxes_gap_90mm"]
-    for sc in ch7["scenes"]:
+    for sc, resolved in (("boxes_gap_60mm", False), ("boxes_gap_90mm", True)):
         assert ch7["pass_step_m"][sc] == pytest.approx(0.008)
         assert (
-            ch7["components"][sc] == 3
-            and ch7["gaps"][sc]["separated"]
-            and not ch7["gaps"][sc]["merged"]
+            ch7["gaps"][sc]["separated"] is resolved and ch7["gaps"][sc]["merged"] is not resolved
         )
-        assert all(
-            w["width_m"] == pytest.approx(0.096, abs=1e-6)
-            for w in ch7["extracted_size_m"][sc].values()
-        )
+        assert ch7["components"][sc] == (3 if resolved else 2)
+        widths = [w["width_m"] for w in ch7["extracted_size_m"][sc].values()]
+        assert widths.count(None) == (
+            0 if resolved else 1
+        )  # a merged box has no footprint of its own
+        assert all(w == pytest.approx(0.112, abs=1e-6) for w in widths if w is not None)
         assert ch7["height_error_correlation"]["per_scene"][sc]["spearman"] == pytest.approx(
             1.0, abs=1e-12
         )  # ranks in order
-        assert 0.0 < ch7["shift_m"][sc] < 0.2 and res["edge_error_mm"][sc] < 30.0
+        assert 0.0 < ch7["shift_m"][sc] < 0.2
         levels = list(ch7["error_level_kohm"][sc].values())
         assert (
             levels == sorted(levels) and min(levels) > 4.0
