@@ -65,7 +65,8 @@ TOUCH_PITCH_DEG = 0.0  # §5.3.2 / §7.5.3 setup: the finger leaves its base hor
 DRAG_PITCH_DEG = 30.0  # §7.5.2: the mount angles the finger 30° below the horizontal
 DRAG_DEPTH_M = 0.005  # chosen: the free finger at 38 kPa reaches 5 mm below the lowest box top
 EDGE_SCENES = scenes.CH7_EDGE_GAPS_M  # scene name → gap [m]
-RUN_COLUMNS = [
+#: the closed-loop log of every Ch. 7 run (kinesthetic.io.runs), without and with the base position
+LOOP_COLUMNS = [
     "run",
     "t_s",
     "ref",
@@ -76,10 +77,8 @@ RUN_COLUMNS = [
     "mode",
     "touch",
     "contact_truth",
-    "x_m",
-    "y_m",
-    "z_m",
 ]
+RUN_COLUMNS = [*LOOP_COLUMNS, "x_m", "y_m", "z_m"]
 META_COLUMNS = [
     "run",
     "task",

@@ -33,6 +33,7 @@ from kinesthetic.control.loop import run_loop
 from kinesthetic.sim.plants.arx import CH7_DT_S
 from kinesthetic.sim.plants.soft_finger import MUJOCO_VERSION, SoftFinger
 from kinesthetic.sim.virtual_lab import paper_inputs, write_runs, write_setup
+from kinesthetic.sim.virtual_lab.ch7_contact import LOOP_COLUMNS
 from kinesthetic.sim.virtual_lab.ch7_free_motion import (
     CONTROLLER_LABEL,
     P_RANGE_KPA,
@@ -50,18 +51,7 @@ LEAD_S = 4.0  # cosine lead-in from the rest reading
 DURATION_S = LEAD_S + 2 * PERIOD_S  # two periods after the lead-in
 SETTLED_S = LEAD_S + PERIOD_S  # gravity_kpa: the mean command over the second period
 BASE_XYZ_M = (0.0, 0.0, 0.3)  # the base high above the table: free air
-RUN_COLUMNS = [
-    "run",
-    "t_s",
-    "ref",
-    "y",
-    "error",
-    "p_cmd_kpa",
-    "p_meas_kpa",
-    "mode",
-    "touch",
-    "contact_truth",
-]
+RUN_COLUMNS = LOOP_COLUMNS  # the closed-loop log of the Ch. 7 runs, the base at rest
 
 
 def finger(orientation: str, seed: int, noise: bool = True) -> SoftFinger:
