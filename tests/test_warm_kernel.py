@@ -110,12 +110,28 @@ def test_other_import_time_settings_get_a_fresh_kernel(tmp_path):
     assert report["pid"] == report["launcher_pid"]  # ipykernel_launcher exec'd in place
 
 
+def _wait_for_output(client, msg_id: str, text: str, timeout: float = 60) -> None:
+    """Read iopub until the cell ``msg_id`` prints ``text``."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        msg = client.get_iopub_msg(timeout=timeout)
+        if (
+            msg["parent_header"].get("msg_id") == msg_id
+            and msg["msg_type"] == "stream"
+            and text in msg["content"]["text"]
+        ):
+            return
+    raise TimeoutError(f"the kernel did not print {text!r} within {timeout} s")
+
+
 def test_interrupt_reaches_the_kernel_and_shutdown_leaves_no_process(tmp_path):
     manager, client = start_new_kernel(kernel_name="python3", cwd=str(tmp_path), env=_server_env())
     try:
         pid = int(_stdout(client, "import os; print(os.getpid())")[0])
-        client.execute("import time; time.sleep(60)")
-        time.sleep(1)
+        sleeping = client.execute("import time; print('sleeping', flush=True); time.sleep(60)")
+        _wait_for_output(
+            client, sleeping, "sleeping"
+        )  # interrupt the sleep, not the set-up of the cell
         started = time.monotonic()
         manager.interrupt_kernel()
         reply = client.get_shell_msg(timeout=20)["content"]
