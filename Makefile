@@ -3,6 +3,8 @@ PYTHON ?= python3.11
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
+# the installer (PyPI package uv), pinned like environment.txt
+UV_VERSION := 0.13.15
 PIP    := $(BIN)/python -m pip --quiet --disable-pip-version-check
 NOTEBOOKS := $(sort $(wildcard notebooks/[0-9][0-9]_*.ipynb))
 # pytest workers (pytest-xdist; "logical" = one per CPU thread) and notebooks run side by side by `make reproduce`
@@ -10,21 +12,23 @@ WORKERS ?= logical
 JOBS    ?= $(shell nproc 2>/dev/null || echo 2)
 # one BLAS thread per process: the parallel workers already fill the cores
 SERIAL_BLAS := OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1
+unexport PYTHONDONTWRITEBYTECODE
 ALLOW_ROOT := $(if $(filter 0,$(shell id -u)),--allow-root)
 
 .PHONY: setup test reproduce ledger notebooks data lab bench clean
 
 setup: $(STAMP)
 
-# environment.txt is the complete lock: installed as is, then the package itself (editable, no deps);
-# then the bytecode of every installed module (not their test suites), compiled once on all cores:
-# with PYTHONDONTWRITEBYTECODE set, as on CI machines, every kernel and worker would otherwise
-# compile scipy, pandas, matplotlib and python-control again at import, hundreds of times
+# environment.txt is the complete lock, installed as is by uv (from PyPI; it downloads in parallel,
+# which pip does not), then the package itself (editable, no deps). No bytecode is compiled here:
+# recipes unexport PYTHONDONTWRITEBYTECODE (set on CI machines), so each module's bytecode is written
+# at its first import and read by every later kernel and worker; compiling all of .venv up front
+# cost more than the modules the tests import.
 $(STAMP): environment.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	$(PIP) install --no-compile -r environment.txt
-	$(PIP) install --no-compile --no-deps -e .
-	$(BIN)/python -m compileall -q -j 0 -x '/tests?/' $(VENV)/lib lib > /dev/null
+	$(PIP) install uv==$(UV_VERSION)
+	$(BIN)/uv pip install --quiet --python $(BIN)/python -r environment.txt
+	$(BIN)/uv pip install --quiet --python $(BIN)/python --no-deps -e .
 	touch $(STAMP)
 
 ## test: ruff (check, format --check), then library unit tests, papermill tests, nbval over the committed notebooks (smoke mode), JupyterLab in

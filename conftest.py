@@ -41,38 +41,38 @@ def pytest_unconfigure(config):
 # notebook 05 tunes the models notebook 04 writes into the same processed_dir: one worker, in order
 CHAINED_NOTEBOOKS = ("04_arx_identification.ipynb", "05_root_locus_tuning.ipynb")
 
-# xdist groups that take longest (summed seconds of `--durations=0` on 2 workers, longest first):
-# they are handed out first, so that the last group to finish is a short one (longest processing
-# time first; `make test` passes --no-loadscope-reorder so the queue follows this order). A group
-# not listed (each under 3 s) keeps its collection order after these. The order changes speed
-# only, never results.
+# xdist groups that take longest, longest first (their summed `--durations=0` seconds, which
+# `make test` prints the head of): they are handed out first, so that the last group to finish is
+# a short one (longest processing time first; `make test` passes --no-loadscope-reorder so the
+# queue follows this order). A group not listed keeps its collection order after these. The order
+# changes speed only, never results.
 LONGEST_FIRST = (
-    "test_lab_browser.py",  # 53 s
-    "test_nb05_papermill.py",  # 42 s
-    "test_run_command.py",  # 42 s: the chain 01→04→05→03→06→07 on a generated finger
-    "test_chain_ch6.py",  # 36 s
-    "test_nb04_papermill.py",  # 36 s
-    "test_regeneration.py",  # 32 s
-    "chain_04_05",  # 26 s: nbval 04 + 05
-    "test_batch.py",  # 22 s
-    "test_nb01_papermill.py",  # 20 s
-    "test_nb09_papermill.py",  # 20 s
-    "test_nb02_nb03_papermill.py",  # 20 s
-    "test_nb06_papermill.py",  # 18 s
-    "09_monte_carlo_detection.ipynb",  # nbval, 14 s
-    "02_firm_touch_force_control.ipynb",  # nbval, 11 s
-    "test_tuning.py",  # 11 s
-    "08_workspace_mapping.ipynb",  # nbval, 10 s
-    "06_error_distributions_thresholds.ipynb",  # nbval, 9 s
-    "test_nb08_your_finger.py",  # 8 s
-    "test_nb07_your_finger.py",  # 6 s
-    "01_static_fits_lyapunov.ipynb",  # nbval, 6 s
-    "test_params.py",  # 5 s
-    "test_nb08_papermill.py",  # 5 s
-    "test_warm_kernel.py",  # 5 s
-    "03_touch_detection_curvature_only.ipynb",  # nbval, 5 s
-    "test_nb07_papermill.py",  # 4 s
-    "07_contact_tasks.ipynb",  # nbval, 4 s
+    "test_lab_browser.py",
+    "test_nb05_papermill.py",
+    "test_run_command.py",  # the chain 01→04→05→03→06→07 on a generated finger
+    "test_chain_ch6.py",
+    "test_nb04_papermill.py",
+    "test_regeneration.py",
+    "chain_04_05",  # nbval 04 + 05
+    "test_batch.py",
+    "test_nb01_papermill.py",
+    "test_nb09_papermill.py",
+    "test_nb02_nb03_papermill.py",
+    "test_nb06_papermill.py",
+    "09_monte_carlo_detection.ipynb",  # nbval
+    "02_firm_touch_force_control.ipynb",  # nbval
+    "test_tuning.py",
+    "08_workspace_mapping.ipynb",  # nbval
+    "06_error_distributions_thresholds.ipynb",  # nbval
+    "test_nb08_your_finger.py",
+    "test_nb07_your_finger.py",
+    "01_static_fits_lyapunov.ipynb",  # nbval
+    "test_params.py",
+    "test_nb08_papermill.py",
+    "test_warm_kernel.py",
+    "03_touch_detection_curvature_only.ipynb",  # nbval
+    "test_nb07_papermill.py",
+    "07_contact_tasks.ipynb",  # nbval
 )
 
 

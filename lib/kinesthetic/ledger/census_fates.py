@@ -17,9 +17,6 @@ numbers (the same keys, or without keys the same chapter, value, unit and rule, 
 checked independently (evidence ``computed``), by physics, by the pipeline (``recovered``,
 ``calibrated``), inputs only, not checkable — a number checked under several kinds counts under the
 strongest, so the counts add up to the numbers found.
-
-Used in: ``python -m kinesthetic.ledger.census`` (rewrites :data:`FATES_CSV`), LEDGER.md's coverage
-(:func:`kinesthetic.ledger.collect.coverage_lines`), tests/test_census.py.
 """
 
 from __future__ import annotations

@@ -10,9 +10,6 @@ back an input of its data as ``physics`` or ``calibrated``, a calibrated row "re
 kind of evidence, then per chapter the count of checks per status and kind of evidence, each
 printing error with its computation, each DIFFERS row with its reason, the tolerances wider than
 half their value and the rows whose key is an input they do not read back, each with its reason.
-
-Used in: ``python -m kinesthetic ledger`` (``make ledger``, ``make reproduce``), the run
-command (``<out>/processed/ledger.csv``), tests/test_ledger.py.
 """
 
 from __future__ import annotations
