@@ -195,7 +195,7 @@ def tuned_entries(
             "robustness": robust[name].to_dict() if name in robust else None,
             "robust_min": robust_min if name in robust else None,
             "model": id_info.get(name),
-            "plant": {"num": np.ravel(G.num[0][0]), "den": np.ravel(G.den[0][0]), "dt": G.dt},
+            "plant": {"num": np.ravel(G.num[0][0]), "den": np.ravel(G.den[0][0]), "h_s": G.dt},
         }
         out[name]["meets_spec"] = ex.tuned_ok[name]
         if name in checks:  # meets_spec: on the model tuned on AND stable on the full model
