@@ -24,6 +24,7 @@ SLIM: set[str] = {
     "03_touch_detection_curvature_only",
     "04_arx_identification",
     "05_root_locus_tuning",
+    "07_contact_tasks",
     "09_monte_carlo_detection",
 }
 
