@@ -25,6 +25,7 @@ SLIM: set[str] = {
     "04_arx_identification",
     "05_root_locus_tuning",
     "07_contact_tasks",
+    "08_workspace_mapping",
     "09_monte_carlo_detection",
 }
 
