@@ -192,7 +192,12 @@ def _parser() -> argparse.ArgumentParser:
         "(Latin hypercube, ± SPREAD), run the chain on each sample (smoke sizes) and compare each "
         "physics row's status with the shipped dataset's (kinesthetic.run.sensitivity).",
     )
-    sens.add_argument("dataset", metavar="DATASET", help="a shipped dataset with a study")
+    sens.add_argument(
+        "dataset",
+        metavar="DATASET",
+        help="a shipped dataset whose generator declares unpublished parameters, or ch7 (the "
+        "soft finger of ch7_orientations, ch7_contact and ch7_maps, read by notebooks 06–08)",
+    )
     sens.add_argument("--samples", type=int, default=8, metavar="N", help="samples (default 8)")
     sens.add_argument("--seed", type=int, default=25, help="Latin hypercube seed (default 25)")
     sens.add_argument(
@@ -336,13 +341,12 @@ def _twin(args) -> int:
 
 
 def _sensitivity(args) -> int:
-    from kinesthetic.paths import RAW_DIR, ROOT
+    from kinesthetic.paths import ROOT
     from kinesthetic.run import sensitivity
 
     out = Path(args.out) if args.out else ROOT / "data" / "sensitivity"
     table = sensitivity.run_study(
         args.dataset,
-        RAW_DIR / args.dataset,
         out / f"{args.dataset}.csv",
         args.samples,
         args.seed,

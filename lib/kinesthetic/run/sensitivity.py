@@ -13,6 +13,16 @@ from the shipped dataset's is **fragile**; the others hold over the range.
 writes ``DIR/<dataset>.csv`` (one row per sample and physics key) whole or not at all; the
 ledger (:mod:`kinesthetic.ledger.sensitivity`) reads it beside the closing tables.
 
+``DATASET`` is a generator with ``UNPUBLISHED`` parameters, or a study of :data:`STUDIES`: ``ch7``,
+the soft finger of Chapter 7, which several datasets share and notebooks read beside another
+chapter's main dataset ("auto" secondary folders, resolved only for the shipped folder). A sample
+regenerates each of its datasets with the same values and runs its passes: notebook 06 on the
+shipped ``ch7_free_motion`` with the sample's ``ch7_orientations``, 07 and 08 on the shipped
+``ch6_multilink`` with the sample's ``ch7_contact`` and ``ch7_maps`` (``ch7_raw_dir``); only the
+Chapter 7 keys are compared. ``ch7_free_motion`` takes the values too (``--physics``), but its soft
+finger only runs its contact error runs, which no physics row reads: the study does not
+regenerate it.
+
 Dissertation: §5.3 (the static-map finger's lags and noise), §6.2 (the V-REP finger's parameters
 are not printed).
 """
@@ -26,6 +36,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import nbformat
@@ -35,9 +46,61 @@ from scipy.stats import qmc
 from kinesthetic.io import load_setup
 from kinesthetic.io.results import write_csv
 from kinesthetic.ledger.sensitivity import COLUMNS, verdicts
+from kinesthetic.paths import RAW_DIR
 from kinesthetic.run.execute import RunError, execute, prepare
 
-__all__ = ["COLUMNS", "unpublished", "factors", "run_study", "verdicts"]
+__all__ = [
+    "COLUMNS",
+    "STUDIES",
+    "Pass",
+    "Study",
+    "study",
+    "unpublished",
+    "factors",
+    "run_study",
+    "verdicts",
+]
+
+
+@dataclass(frozen=True)
+class Pass:
+    """One chain run of a sample: on ``dataset`` (a dataset the study generates, else the shipped
+    one), the notebooks ``only`` (None: all that apply), ``params`` naming datasets the same way."""
+
+    dataset: str
+    only: tuple[str, ...] | None = None
+    params: dict[str, str] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Study:
+    """The datasets one finger's sample regenerates, the passes run on them, the chapter compared."""
+
+    generates: tuple[str, ...]
+    passes: tuple[Pass, ...]
+    chapter: str
+
+
+#: studies of several datasets (a study of one dataset: :func:`study`)
+STUDIES: dict[str, Study] = {
+    "ch7": Study(
+        ("ch7_orientations", "ch7_contact", "ch7_maps"),
+        (
+            Pass(
+                "ch7_free_motion",
+                ("06",),
+                {
+                    "raw_dir_ch6": "ch6_multilink",
+                    "raw_dir_ch6_errors": "ch6_free_errors",
+                    "raw_dir_ch7_orientations": "ch7_orientations",
+                },
+            ),
+            Pass("ch6_multilink", ("07",), {"ch7_raw_dir": "ch7_contact"}),
+            Pass("ch6_multilink", ("08",), {"ch7_raw_dir": "ch7_maps"}),
+        ),
+        "ch7",
+    )
+}
 
 
 def _lab(*args: str) -> str:
@@ -74,17 +137,23 @@ def _physics_statuses(ledger_csv: Path) -> dict[tuple[str, str], str]:
 
 
 def _run(
-    dataset_dir: Path, out: Path, keep_failed: Path | None = None
+    run: Pass, folders: dict[str, Path], out: Path, keep_failed: Path | None = None
 ) -> dict[tuple[str, str], str]:
-    """The chain on one folder, in smoke sizes (``KINESTHETIC_SMOKE=1``, as ``make test``).
+    """One pass of the chain, in smoke sizes (``KINESTHETIC_SMOKE=1``, as ``make test``), a dataset
+    name read as ``folders[name]`` when the sample has it, else as the shipped folder.
 
     A notebook that fails on a sample (an assert cell that no longer holds) stops the chain: every
     key of it and of the notebooks after it gets the status ``failed in NN``, and the failed
     notebook is copied to ``keep_failed`` to be read."""
+
+    def folder(name: str) -> Path:
+        return folders.get(name, RAW_DIR / name)
+
+    params = [(k, str(folder(v))) for k, v in run.params.items()]
     before = os.environ.get("KINESTHETIC_SMOKE")
     os.environ["KINESTHETIC_SMOKE"] = "1"
     try:
-        done = execute(prepare(dataset_dir, out), progress=False)
+        done = execute(prepare(folder(run.dataset), out, params, run.only), progress=False)
     except RunError as exc:
         failed = sorted((out.parent / f"{out.name}.failed" / "notebooks").glob("*.ipynb"))
         if keep_failed is not None and failed:
@@ -97,6 +166,20 @@ def _run(
         else:
             os.environ["KINESTHETIC_SMOKE"] = before
     return _physics_statuses(done / "processed" / "ledger.csv")
+
+
+def _passes(
+    s: Study, folders: dict[str, Path], out: Path, kept: Path | None
+) -> dict[tuple[str, str], str]:
+    """Every pass of the study on one sample (``folders``: its generated datasets); the first that
+    fails stands for the sample (its notebooks' keys, and those of the passes after it)."""
+    statuses: dict[tuple[str, str], str] = {}
+    for j, run in enumerate(s.passes):
+        got = _run(run, folders, out / f"pass{j}", kept)
+        if FAILED in got:
+            return got
+        statuses.update(got)
+    return statuses
 
 
 FAILED = ("", "")  # the key of _run's result that holds a failed chain's error
@@ -125,41 +208,61 @@ def _status(statuses: dict, notebook: str, key: str) -> str:
     return statuses.get((notebook, key), "missing")
 
 
-def _studied(key: str, shipped_dir: Path) -> bool:
-    """Whether a physics key belongs to the dataset's chapter: the shipped chain also checks the
+def study(dataset: str) -> Study:
+    """The study named ``dataset``: one of :data:`STUDIES`, else its generator's alone (every
+    notebook that applies to the shipped folder, the chapter its setup.json reproduces)."""
+    if dataset in STUDIES:
+        return STUDIES[dataset]
+    return Study((dataset,), (Pass(dataset),), load_setup(RAW_DIR / dataset).reproduces)
+
+
+def _unpublished(s: Study, name: str) -> dict[str, float]:
+    """The parameters the study's datasets share (each generator's list must be the same)."""
+    lists = {d: unpublished(d) for d in s.generates}
+    first = lists[s.generates[0]]
+    if not first:
+        raise ValueError(f"dataset {name!r}: its generator declares no unpublished parameters")
+    odd = [d for d, v in lists.items() if v != first]
+    if odd:
+        raise ValueError(
+            f"study {name!r}: {odd} declare other unpublished parameters than {s.generates[0]}"
+        )
+    return first
+
+
+def _studied(key: str, chapter: str) -> bool:
+    """Whether a physics key belongs to the study's chapter: the shipped chain also checks the
     rows of other chapters' datasets its notebooks read beside it ("auto"), which a sample lacks."""
-    chapter = load_setup(shipped_dir).reproduces
     return not chapter or key.startswith(f"{chapter}.")
 
 
 def run_study(
     dataset: str,
-    shipped_dir: Path,
     out_csv: Path,
     n: int = 8,
     seed: int = 25,
     spread: float = 0.2,
 ) -> pd.DataFrame:
-    """Run the study of ``dataset`` (a generator with ``UNPUBLISHED`` parameters); write and return
-    its table."""
-    nominal_values = unpublished(dataset)
-    if not nominal_values:
-        raise ValueError(f"dataset {dataset!r}: its generator declares no unpublished parameters")
+    """Run the study of ``dataset`` (a generator with ``UNPUBLISHED`` parameters, or a name of
+    :data:`STUDIES`); write and return its table."""
+    s = study(dataset)
+    nominal_values = _unpublished(s, dataset)
     names = sorted(nominal_values)
     rows = []
     with tempfile.TemporaryDirectory(prefix=f"sensitivity-{dataset}-") as tmp:
-        nominal = _run(shipped_dir, Path(tmp) / "nominal")
+        nominal = _passes(s, {}, Path(tmp) / "nominal", None)
         if FAILED in nominal:
             raise RuntimeError(
-                f"{shipped_dir}: the chain fails on the shipped dataset: {nominal[FAILED]}"
+                f"{dataset}: the chain fails on the shipped datasets: {nominal[FAILED]}"
             )
-        nominal = {k: v for k, v in nominal.items() if _studied(k[1], shipped_dir)}
+        nominal = {k: v for k, v in nominal.items() if _studied(k[1], s.chapter)}
         for i, f in enumerate(factors(names, n, seed, spread)):
-            physics = {k: nominal_values[k] * f[k] for k in names}
-            _lab(dataset, "--out", str(Path(tmp) / f"sample{i}"), "--physics", json.dumps(physics))
-            folder = Path(tmp) / f"sample{i}" / dataset
+            physics = json.dumps({k: nominal_values[k] * f[k] for k in names})
+            sample = Path(tmp) / f"sample{i}"
+            for d in s.generates:
+                _lab(d, "--out", str(sample), "--physics", physics)
             kept = out_csv.parent / f"{dataset}-sample{i}-failed.ipynb"
-            statuses = _run(folder, Path(tmp) / f"sample{i}" / "run", kept)
+            statuses = _passes(s, {d: sample / d for d in s.generates}, sample / "run", kept)
             label = "; ".join(f"{k}×{f[k]:.3f}" for k in names)
             for (notebook, key), status in sorted(nominal.items()):
                 rows.append(
@@ -173,7 +276,7 @@ def run_study(
                         "nominal_status": status,
                     }
                 )
-            shutil.rmtree(folder.parent)
+            shutil.rmtree(sample)
     table = pd.DataFrame(rows, columns=COLUMNS)
     write_csv(table, out_csv)
     return table

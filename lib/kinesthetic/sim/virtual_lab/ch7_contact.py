@@ -26,7 +26,6 @@ Dissertation: §7.5.3–7.5.4, §7.6, Fig. 7.8–7.9.
 
 from __future__ import annotations
 
-from functools import cache
 from pathlib import Path
 
 import mujoco
@@ -41,8 +40,9 @@ from kinesthetic.sim.plants.arx import CH7_A, CH7_B, CH7_DT_S
 from kinesthetic.sim.plants.soft_finger import SoftFinger
 from kinesthetic.sim.scenes import get_scene
 from kinesthetic.sim.virtual_lab import ch7_free_motion as free_motion
-from kinesthetic.sim.virtual_lab import motion, paper_inputs, write_runs, write_setup
+from kinesthetic.sim.virtual_lab import motion, paper_inputs, soft_physics, write_runs, write_setup
 from kinesthetic.sim.virtual_lab.ch7_free_motion import P_RANGE_KPA, ch7_loop_setup
+from kinesthetic.sim.virtual_lab.soft_physics import cached, soft_finger
 from kinesthetic.touch.detection import EdgeDetector, ThresholdDetector
 from kinesthetic.touch.references import Constant, LeadIn, TouchSwitched, Triangle
 
@@ -93,17 +93,18 @@ META_COLUMNS = [
     "seed",
 ]
 CONTROLLER_LABEL = "Kc*h*(z-0.35)(z-0.85)/(z-1)^2, Kc=0.25, h=0.15, 0-50 kPa"
+UNPUBLISHED = soft_physics.UNPUBLISHED  #: the finger's unprinted parameters (sensitivity)
 
 
 def finger(scene: str | Scene, seed: int, *, touch: bool = False) -> SoftFinger:
     """The soft finger in ``scene``: the touch mount (horizontal, extending along +x) or the
     drag mount (30° below the horizontal, extending along −x: trailing the +x sweep)."""
     if touch:
-        return SoftFinger(scene, direction=1, mount_pitch_deg=TOUCH_PITCH_DEG, seed=seed)
-    return SoftFinger(scene, direction=-1, mount_pitch_deg=DRAG_PITCH_DEG, seed=seed)
+        return soft_finger(scene, direction=1, mount_pitch_deg=TOUCH_PITCH_DEG, seed=seed)
+    return soft_finger(scene, direction=-1, mount_pitch_deg=DRAG_PITCH_DEG, seed=seed)
 
 
-@cache
+@cached
 def rest_pose(touch: bool) -> dict:
     """The deflated finger settled in free air, noise-free: its reading [kΩ] and resting tip
     (x, z) relative to the base [m] (base 0.3 m above the table, far from it)."""
@@ -114,7 +115,7 @@ def rest_pose(touch: bool) -> dict:
     return {"y": round(f.truth["y_clean"], 6), "tip_dx_m": tip[0], "tip_dz_m": tip[2] - 0.3}
 
 
-@cache
+@cached
 def lowest_point_at_edge_level() -> float:
     """How far below its base the free drag-mounted finger's underside reaches at the 38 kPa
     level (settled 9 s at 38 kPa, open loop) [m]."""
@@ -321,9 +322,14 @@ ROUNDING = {
 }
 
 
-def generate(out_dir: Path) -> list[Path]:
-    """Write setup.json, runs.csv, runs_meta.csv and README.md into ``out_dir``."""
-    out_dir = Path(out_dir)
+def generate(out_dir: Path, physics: dict | None = None) -> list[Path]:
+    """Write setup.json, runs.csv, runs_meta.csv and README.md into ``out_dir`` (``physics``: other
+    values of :data:`UNPUBLISHED`, a sensitivity sample)."""
+    with soft_physics.varied(physics):
+        return _generate(Path(out_dir))
+
+
+def _generate(out_dir: Path) -> list[Path]:
     runs = _runs()
     logs = []
     for meta, log in runs:
@@ -341,7 +347,7 @@ def kinematics(direction: int = -1, pitch_deg: float = DRAG_PITCH_DEG) -> dict:
     """The soft finger's true constant-curvature kinematics (the ``kinematics`` seam of notebook
     08): κ = curvature_per_unit·(y − y_flat), an arc of ``length_m`` and radius ``radius_m``
     from the base position (the chain's root is the base: ``mount.origin_m`` 0)."""
-    ph = SoftFinger("free").physics
+    ph = soft_finger("free").physics
     return {
         "model": "constant_curvature",
         "length_m": ph.length_m,
@@ -359,7 +365,7 @@ def kinematics(direction: int = -1, pitch_deg: float = DRAG_PITCH_DEG) -> dict:
 
 def physics_block() -> dict:
     """setup.json ``extra.physics``: the finger's parameters and the two mounts, as simulated."""
-    meta = SoftFinger("free").meta()
+    meta = soft_finger("free").meta()
     return {
         "plant": "kinesthetic.sim.plants.soft_finger.SoftFinger",
         **{k: v for k, v in meta.items() if k not in ("scene", "curl", "seed", "direction")},
@@ -426,7 +432,7 @@ def setup_data() -> dict:
             "light_lambda_per_s": LIGHT_LAMBDA,
             "dc_gain_kohm_per_kpa": DC_GAIN,
             "finger_geometry": {
-                "length_m": SoftFinger("free").physics.length_m,
+                "length_m": soft_finger("free").physics.length_m,
                 "base_height_m": touch.start.z,
                 "tip_height_m": round(touch.start.z + rest["tip_dz_m"], 6),
                 "tip_rest_x_m": round(rest["tip_dx_m"], 6),
@@ -447,7 +453,7 @@ def setup_data() -> dict:
 
 def readme_text() -> str:
     """README.md of the dataset."""
-    ph = SoftFinger("free").physics
+    ph = soft_finger("free").physics
     box = touch_scene().objects[0].footprint
     rest = rest_pose(True)
     # verbatim README text: its long lines cannot be wrapped without changing the file
@@ -455,7 +461,7 @@ def readme_text() -> str:
 
 **These data are simulated**, not recorded: the dissertation's recordings are not published.
 Generated by `python -m kinesthetic.sim.virtual_lab ch7_contact` (`lib/kinesthetic/sim/virtual_lab/ch7_contact.py`),
-master seed {SEED} (each run's measurement-noise seed is in `runs_meta.csv`), MuJoCo {SoftFinger("free").meta()["mujoco_version"]},
+master seed {SEED} (each run's measurement-noise seed is in `runs_meta.csv`), MuJoCo {soft_finger("free").meta()["mujoco_version"]},
 single-threaded; regenerating gives byte-identical files on one machine (`tests/test_regeneration.py`
 compares setup.json, runs_meta.csv and this README byte for byte and every run statistically: release snaps
 are sensitive to floating-point details).

@@ -46,8 +46,13 @@ from kinesthetic.control.controllers import DiscreteController, to_entry
 from kinesthetic.control.loop import run_loop
 from kinesthetic.io import results
 from kinesthetic.sim.plants.arx import CH7_A, CH7_B, CH7_DT_S, ArxFinger
-from kinesthetic.sim.plants.soft_finger import SoftFinger
-from kinesthetic.sim.virtual_lab import ch7_pressing, motion, paper_inputs, write_setup
+from kinesthetic.sim.virtual_lab import (
+    ch7_pressing,
+    motion,
+    paper_inputs,
+    soft_physics,
+    write_setup,
+)
 from kinesthetic.touch.references import Constant, LeadIn, Triangle
 
 SEED = 75
@@ -78,6 +83,7 @@ GRAVITY_KPA_PER_G = 3.0
 G = 9.81
 T_CONSTANT, T_PERIODIC = 4.0, 22.0  # §7.5.2 thresholds (kΩ)
 N_FREE, N_CONTACT = 100, 50  # per reference kind
+UNPUBLISHED = soft_physics.UNPUBLISHED  #: the contact runs' soft finger (the sensitivity study's)
 CONTACT_WINDOW_S = (8.0, 26.0)  # contact onset drawn uniformly in this window
 CONTACT_RATE = {
     "constant": 2.0,
@@ -241,7 +247,7 @@ def _suite() -> tuple[pd.DataFrame, pd.DataFrame]:
 
 def soft_rest_reading() -> float:
     """The soft finger's deflated reading on the 30° mount, curling down (noise-free) [kΩ]."""
-    f = SoftFinger("free", direction=1, noise_std_kohm=0.0)
+    f = soft_physics.soft_finger("free", direction=1, noise_std_kohm=0.0)
     f.set_base(*ch7_pressing.START_M)
     return round(f.reset(), 6)
 
@@ -310,9 +316,15 @@ def _error_runs() -> tuple[pd.DataFrame, pd.DataFrame]:
     return pd.concat([f for f, _ in out], ignore_index=True), pd.DataFrame([m for _, m in out])
 
 
-def generate(out_dir: Path) -> list[Path]:
-    """Write runs.csv, runs_meta.csv, error_runs.csv, error_runs_meta.csv, setup.json and README.md."""
-    out_dir = Path(out_dir)
+def generate(out_dir: Path, physics: dict | None = None) -> list[Path]:
+    """Write runs.csv, runs_meta.csv, error_runs.csv, error_runs_meta.csv, setup.json and README.md
+    (``physics``: other values of :data:`UNPUBLISHED` for the soft finger of the contact runs, a
+    sensitivity sample; the ARX finger of the free runs has none)."""
+    with soft_physics.varied(physics):
+        return _generate(Path(out_dir))
+
+
+def _generate(out_dir: Path) -> list[Path]:
     runs, meta = _suite()
     err, err_meta = _error_runs()
     fmt = {"float_format": "%.6g", "lineterminator": "\n"}

@@ -28,7 +28,7 @@ from kinesthetic.sim import scenes
 from kinesthetic.sim.plants.arx import CH7_DT_S
 from kinesthetic.sim.scenes import get_scene
 from kinesthetic.sim.virtual_lab import ch7_contact as c7
-from kinesthetic.sim.virtual_lab import paper_inputs, write_runs, write_setup
+from kinesthetic.sim.virtual_lab import paper_inputs, soft_physics, write_runs, write_setup
 from kinesthetic.sim.virtual_lab.ch7_free_motion import ch7_loop_setup
 from kinesthetic.touch.mapping import raster_passes
 
@@ -41,6 +41,7 @@ ANTIWINDUP = "save_freeze_restore"  # the variant ch7_contact shows to find ever
 SCENES: tuple[str, ...] = tuple(c7.EDGE_SCENES)  # boxes_gap_0mm, boxes_gap_60mm, boxes_gap_90mm
 KEEP_FROM_S = c7.SWEEP_T0_S - 1.0  # the log starts 1 s before the sweep (the lead-in is not kept)
 RUN_COLUMNS = c7.RUN_COLUMNS  # the same closed-loop log as the compliant-touch runs
+UNPUBLISHED = soft_physics.UNPUBLISHED  #: the finger's unprinted parameters (sensitivity)
 META_COLUMNS = [
     "run",
     "task",
@@ -113,13 +114,15 @@ def meta_table() -> pd.DataFrame:
     return pd.DataFrame([m for m, _, _ in run_specs()], columns=META_COLUMNS)
 
 
-def generate(out_dir: Path) -> list[Path]:
-    """Write setup.json, runs.csv, runs_meta.csv and README.md into ``out_dir``."""
+def generate(out_dir: Path, physics: dict | None = None) -> list[Path]:
+    """Write setup.json, runs.csv, runs_meta.csv and README.md into ``out_dir`` (``physics``: other
+    values of :data:`UNPUBLISHED`, a sensitivity sample)."""
     out_dir = Path(out_dir)
-    logs = [pass_log(*spec) for spec in run_specs()]
-    return [write_setup(out_dir, setup_data())] + write_runs(
-        out_dir, logs, meta_table(), readme_text()
-    )
+    with soft_physics.varied(physics):
+        logs = [pass_log(*spec) for spec in run_specs()]
+        return [write_setup(out_dir, setup_data())] + write_runs(
+            out_dir, logs, meta_table(), readme_text()
+        )
 
 
 def setup_data() -> dict:
@@ -179,10 +182,10 @@ floating-point details). Generation: about 2 minutes on one core (54 passes).
 - Finger: `kinesthetic.sim.plants.soft_finger.SoftFinger`, the MuJoCo soft pneumatic finger (segment chain with
   compliant hinges, pressure as a bending moment behind the regulator's lag, gravity on its mass, touch sensors
   for `contact_truth`), calibrated once in free space to the printed ARX model (7.10)–(7.11), nothing fitted to
-  the scans; MuJoCo {c7.SoftFinger("free").meta()["mujoco_version"]}, single-threaded. On the 30° mount (§7.5.2), extending along −x from the
+  the scans; MuJoCo {soft_physics.soft_finger("free").meta()["mujoco_version"]}, single-threaded. On the 30° mount (§7.5.2), extending along −x from the
   base (trailing), curling down; the base at z = {c7.drag_base_z()} m (chosen in `ch7_contact`: the free finger's
   underside at the 38 kPa level reaches {1e3 * c7.DRAG_DEPTH_M:g} mm below the lowest box top). The finger is 16 mm wide
-  (capsules of radius {c7.SoftFinger("free").physics.radius_m} m): a pass meets a box when the finger overlaps its y-extent.
+  (capsules of radius {soft_physics.soft_finger("free").physics.radius_m} m): a pass meets a box when the finger overlaps its y-extent.
 - Controller: Dc(z) = Kc·h (z − 0.35)(z − 0.85)/(z − 1)², Kc = 0.25, h = 0.15 s (Eq. 7.13, Kc·h reading of
   Eq. 7.14), 0–50 kPa, with the **save/freeze/restore** anti-windup (Ch. 6's rule, `SaveFreezeRestore`, save the
   command while |e| < {c7.SAVE_BELOW:g} kΩ, hold it while the edge block is set, restore on release) — `ch7_contact`

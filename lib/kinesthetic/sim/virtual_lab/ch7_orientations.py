@@ -32,7 +32,7 @@ from kinesthetic.control.controllers import to_entry
 from kinesthetic.control.loop import run_loop
 from kinesthetic.sim.plants.arx import CH7_DT_S
 from kinesthetic.sim.plants.soft_finger import MUJOCO_VERSION, SoftFinger
-from kinesthetic.sim.virtual_lab import paper_inputs, write_runs, write_setup
+from kinesthetic.sim.virtual_lab import paper_inputs, soft_physics, write_runs, write_setup
 from kinesthetic.sim.virtual_lab.ch7_contact import LOOP_COLUMNS
 from kinesthetic.sim.virtual_lab.ch7_free_motion import (
     CONTROLLER_LABEL,
@@ -52,13 +52,16 @@ DURATION_S = LEAD_S + 2 * PERIOD_S  # two periods after the lead-in
 SETTLED_S = LEAD_S + PERIOD_S  # gravity_kpa: the mean command over the second period
 BASE_XYZ_M = (0.0, 0.0, 0.3)  # the base high above the table: free air
 RUN_COLUMNS = LOOP_COLUMNS  # the closed-loop log of the Ch. 7 runs, the base at rest
+UNPUBLISHED = soft_physics.UNPUBLISHED  #: the finger's unprinted parameters (sensitivity)
 
 
 def finger(orientation: str, seed: int, noise: bool = True) -> SoftFinger:
     """The soft finger on the 30° mount, curling ``orientation``, base in free air."""
     if orientation not in ORIENTATIONS:
         raise ValueError(f"orientation={orientation!r}: expected one of {list(ORIENTATIONS)}")
-    f = SoftFinger("free", curl=orientation, seed=seed, **({} if noise else {"noise_std_kohm": 0}))
+    f = soft_physics.soft_finger(
+        "free", curl=orientation, seed=seed, **({} if noise else {"noise_std_kohm": 0})
+    )
     f.set_base(*BASE_XYZ_M)
     return f
 
@@ -88,8 +91,14 @@ def simulate(kind: str, orientation: str, seed: int) -> pd.DataFrame:
     return log
 
 
-def generate(out_dir: Path) -> list[Path]:
-    """Write runs.csv, runs_meta.csv, README.md and setup.json."""
+def generate(out_dir: Path, physics: dict | None = None) -> list[Path]:
+    """Write runs.csv, runs_meta.csv, README.md and setup.json (``physics``: other values of
+    :data:`UNPUBLISHED`, a sensitivity sample)."""
+    with soft_physics.varied(physics):
+        return _generate(Path(out_dir))
+
+
+def _generate(out_dir: Path) -> list[Path]:
     logs, meta, held = [], [], {}
     for i, (kind, orientation) in enumerate((k, o) for k in KINDS for o in ORIENTATIONS):
         seed = SEED * 100 + i

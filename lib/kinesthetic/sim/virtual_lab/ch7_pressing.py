@@ -34,6 +34,7 @@ from kinesthetic.control.loop import run_loop
 from kinesthetic.io.scenes import BasePose, BoxPart, Scene, SceneObject
 from kinesthetic.sim.plants.soft_finger import SoftFinger
 from kinesthetic.sim.virtual_lab import motion
+from kinesthetic.sim.virtual_lab.soft_physics import soft_finger
 
 START_M = (0.0, 0.0, 0.3)  # base start, high above the table
 PRESS_M = 0.02  # the arm keeps moving 20 mm after the drawn onset (chosen)
@@ -130,7 +131,7 @@ def pressing_run(
     """
     path = base_path(axis, onset_s, t0_s, speed, accel)
     u = np.array(DIRECTIONS[axis])
-    free = _Reach(SoftFinger("free", direction=1, seed=seed), u)
+    free = _Reach(soft_finger("free", direction=1, seed=seed), u)
     free_log = run_loop(  # up to TWIN_AFTER_S past the onset: where the two runs part
         free,
         controller_factory(),
@@ -140,7 +141,7 @@ def pressing_run(
     )
     k_on = int(round(onset_s / free.dt))
     face = max(free.reach[: k_on + 1])
-    finger = SoftFinger(obstacle(axis, face), direction=1, seed=seed)
+    finger = soft_finger(obstacle(axis, face), direction=1, seed=seed)
     log = run_loop(
         finger, controller_factory(), reference_factory(), duration_s=duration_s, base_path=path
     )

@@ -1,0 +1,76 @@
+"""The Ch. 7 sensitivity study (issue 25 item 5): the soft finger's unpublished parameters reach the
+generated data, and the ``ch7`` study runs the notebooks that check the Ch. 7 physics rows."""
+
+from __future__ import annotations
+
+import json
+
+import pandas as pd
+import pytest
+
+from kinesthetic.run.sensitivity import STUDIES, _unpublished, study
+from kinesthetic.sim import virtual_lab
+from kinesthetic.sim.plants.soft_finger import SoftFingerPhysics
+from kinesthetic.sim.virtual_lab import ch7_contact, soft_physics
+
+
+def test_every_ch7_physics_dataset_declares_the_soft_fingers_shipped_values():
+    shipped = SoftFingerPhysics()
+    for name in ("ch7_orientations", "ch7_contact", "ch7_maps", "ch7_free_motion"):
+        values = virtual_lab.unpublished(name)
+        assert set(values) == {
+            "segment_stiffness_nm_rad",
+            "segment_damping_nms_rad",
+            "moment_per_kpa_nm",
+            "regulator_tau_s",
+            "sensor_gain_kohm_m",
+            "mass_kg",
+            "friction",
+            "noise_std_kohm",
+        }, name
+        assert values["segment_stiffness_nm_rad"] == pytest.approx(0.0611636, rel=1e-9)
+        assert values["mass_kg"] == pytest.approx(0.0172) and values["noise_std_kohm"] == 0.4
+        assert values == {k: float(getattr(shipped, k)) for k in values}
+    s = study("ch7")
+    assert _unpublished(s, "ch7") == virtual_lab.unpublished("ch7_contact")
+    # 06 reads the orientations beside ch7_free_motion, 07/08 the contact logs and the scans
+    # beside ch6_multilink: every Ch. 7 dataset a pass reads is one the sample generates
+    read = {v for p in s.passes for v in p.params.values() if v.startswith("ch7")}
+    assert read == set(s.generates) == {"ch7_orientations", "ch7_contact", "ch7_maps"}
+    assert s.chapter == "ch7"
+    assert [p.only for p in STUDIES["ch7"].passes] == [("06",), ("07",), ("08",)]
+
+
+def test_a_value_in_force_reaches_every_finger_and_the_cached_rest_pose():
+    y0 = ch7_contact.rest_pose(True)["y"]
+    with soft_physics.varied({"mass_kg": 0.0172 * 1.2, "noise_std_kohm": 0.1}):
+        f = soft_physics.soft_finger("free", noise_std_kohm=0.0)  # an explicit keyword wins
+        assert (f.physics.mass_kg, f.physics.noise_std_kohm) == (pytest.approx(0.02064), 0.0)
+        y1 = ch7_contact.rest_pose(True)["y"]
+    assert soft_physics.soft_finger("free").physics.mass_kg == 0.0172  # restored after the block
+    assert ch7_contact.rest_pose(True)["y"] == y0  # the shipped finger's cache entry
+    # the horizontal finger's deflated sag is gravity's: 20 % more mass bends it farther from the
+    # straight finger's reading, by up to 20 % (linear in m/k for a small sag; this one, 21 mm at
+    # the tip of 80 mm, turns the outer segments toward the vertical and grows a little less)
+    offset = SoftFingerPhysics().sensor_offset_kohm
+    assert 1.15 < (y1 - offset) / (y0 - offset) <= 1.2
+    with pytest.raises(ValueError, match="sensor_offset_kohm"):
+        with soft_physics.varied({"sensor_offset_kohm": 0.0}):
+            pass
+
+
+def test_a_sample_of_the_orientations_carries_its_values_into_the_data(tmp_path):
+    """Through the lab command, as the study generates it: a 10 % higher sensor gain scales every
+    reading's distance from the straight finger by 1.1 (the gain does not move the physics)."""
+    shipped = virtual_lab.RAW_DIR / "ch7_orientations"
+    gain = SoftFingerPhysics().sensor_gain_kohm_m
+    virtual_lab.generate("ch7_orientations", tmp_path, physics={"sensor_gain_kohm_m": 1.1 * gain})
+    setup = json.loads((tmp_path / "setup.json").read_text())
+    before = json.loads((shipped / "setup.json").read_text())
+    assert setup["extra"]["physics"]["sensor_gain_kohm_m"] == pytest.approx(1.1 * gain)
+    offset = SoftFingerPhysics().sensor_offset_kohm
+    for o in ("down", "side", "up"):
+        y1, y0 = setup["extra"]["rest_reading_kohm"][o], before["extra"]["rest_reading_kohm"][o]
+        assert (y1 - offset) / (y0 - offset) == pytest.approx(1.1, rel=1e-5), o
+    sample, ship = pd.read_csv(tmp_path / "runs.csv"), pd.read_csv(shipped / "runs.csv")
+    assert len(sample) == len(ship) and not sample.y.equals(ship.y)
