@@ -256,8 +256,19 @@ def ch7_signal_scale() -> dict:
     return {"g7": g7, "p7": p7, "signal7": g7 * p7, "ch5_top": ch5_top}
 
 
-def ch7_rows(m7, tap_orders, rule_order: int, scale: dict) -> list[dict]:
-    """The Ch. 7 rows: a1 … b2 recovered, the order from the tap, the signal-scale claim."""
+def ch7_rows(
+    m7, taps: Mapping, rule_order: int, scale: dict, resid: Mapping, validation: Mapping
+) -> list[dict]:
+    """The Ch. 7 rows: a1 … b2 recovered, the order from the tap, the signal-scale claim, and the
+    checks of the model class on the records simulated with (7.10)–(7.11) — the tap rings as a
+    damped oscillator, the residuals are white, the model follows the validation record.
+
+    Args:
+        taps: per tap ``order`` and ``zeta`` (``tap_workflow.analyse``); resid: per model its
+        ``white`` and ``cross`` residual tests; validation: per model with a validation record its
+        ``fit_one_step`` and ``fit_simulated`` [%].
+    """
+    tap_orders = [t["order"] for t in taps.values()]
     rows = [
         report.check(
             f"Ch. 7 {par}",
@@ -294,7 +305,47 @@ def ch7_rows(m7, tap_orders, rule_order: int, scale: dict) -> list[dict]:
             "no demonstrated cause",
         )
     )
-    return rows
+    return rows + _model_class_rows(taps, resid, validation)
+
+
+def _model_class_rows(taps: Mapping, resid: Mapping, validation: Mapping) -> list[dict]:
+    """§7.4's statements on the model class, checked on the records simulated with (7.10)–(7.11)
+    (``recovered``: the simulation is that ARX with white equation noise, the tap a damped sinusoid)."""
+    white = {n: bool(t["white"].passed and t["cross"].passed) for n, t in resid.items()}
+    fits = {n: (v["fit_one_step"], v["fit_simulated"]) for n, v in validation.items()}
+    return [
+        report.claim(
+            "Ch. 7 tap: the deflated finger rings as a damped harmonic oscillator",
+            "ch7.tap_damped_oscillator",
+            bool(taps) and all(t["order"] == 2 and t["zeta"] < 0.5 for t in taps.values()),
+            evidence="recovered",
+            note="AR order and damping of each tap's free decay: "
+            + (
+                ", ".join(f"{n} AR({t['order']}) ζ = {t['zeta']:.3f}" for n, t in taps.items())
+                or "no tap"
+            )
+            + "; the simulated tap is a damped sinusoid",
+        ),
+        report.claim(
+            "Ch. 7 ARX(2, 2): the residuals are white and uncorrelated with the input",
+            "ch7.arx_errors_white",
+            bool(white) and all(white.values()),
+            evidence="recovered",
+            note="whiteness and cross-correlation tests of each model's residuals: "
+            + (
+                ", ".join(f"{n} {'pass' if ok else 'FAIL'}" for n, ok in white.items())
+                or "no model"
+            ),
+        ),
+        report.claim(
+            "Ch. 7 ARX(2, 2) follows the validation record (Fig. 7.4)",
+            "ch7.model_follows_new_data",
+            bool(fits) and all(min(f) >= 90.0 for f in fits.values()),
+            evidence="recovered",
+            note="fits (NRMSE) on the validation record, one-step / simulated: "
+            + (", ".join(f"{n} {a:.1f} / {b:.1f} %" for n, (a, b) in fits.items()) or "none"),
+        ),
+    ]
 
 
 CH7_INPUTS = (

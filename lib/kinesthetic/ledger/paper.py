@@ -314,6 +314,27 @@ _add(
             "evenly distributed in time",
             "§5.3.2, Fig. 5.6A vs 5.7B",
         ),
+        "ch5.curling_up_falls_short": Published(
+            "curling up, against gravity, the finger struggles to reach the top of the reference "
+            "(curling down it reaches it)",
+            "§5.3.1, Fig. 5.6C",
+        ),
+        "ch5.antiwindup_keeps_stable": Published(
+            "with the pressure saturated, the anti-windup keeps the finger from becoming unstable",
+            "§5.3.1, Fig. 5.6D",
+        ),
+        "ch5.touch_maintains_contact": Published(
+            "after the switch of the reference the finger maintains its contact (light and firm)",
+            "§5.3.2, Eq. (5.9)–(5.11)",
+        ),
+        "ch5.firm_touch_firmer": Published(
+            "the firm rule holds a higher reference than the light one, at a higher pressure",
+            "§5.3.2, Fig. 5.7C/E",
+        ),
+        "ch5.firm_settles_before_light": Published(
+            "the firm touch settles before the light one (t > 4.23 s against t > 4.65 s)",
+            "Fig. 5.7D/F",
+        ),
     },
     tolerances={
         "ch5.Kc": Tolerance(0.005, "printed to 2 decimals (0.07)"),
@@ -378,6 +399,23 @@ _add(
             "§7.3",
             "checked as: the (7.10)–(7.11) signal at 46.5 kPa within a factor 2 of Eq. (5.2)"
             " at 50 kPa",
+        ),
+        "ch7.tap_damped_oscillator": Published(
+            "the tapped deflated finger's ΔR_c mimics the response of a damped harmonic oscillator",
+            "§7.4, Fig. 7.3",
+            "checked as: the AR order of every tap's free decay is 2 with complex poles of damping "
+            "ratio below 0.5 (it rings)",
+        ),
+        "ch7.arx_errors_white": Published(
+            "the model errors e(t_k) are a zero-mean white noise (the assumption of the estimate)",
+            "§7.4, Eq. (7.1)",
+            "checked as: the ARX(2, 2) residuals pass the whiteness and the input cross-correlation "
+            "tests",
+        ),
+        "ch7.model_follows_new_data": Published(
+            "on new data the second-order model's one-step prediction closely follows the output",
+            "§7.4, Fig. 7.4",
+            "checked as: one-step and simulated fits (NRMSE) of at least 90 % on the validation record",
         ),
     },
     tolerances={
@@ -826,6 +864,40 @@ QUOTES: dict[str, str] = {
     "ch5.sinusoid_error_evenly_spread": (
         "the magnitude of the reference tracking error is not necessarily smaller, but more "
         "evenly distributed in time"
+    ),
+    "ch7.tap_damped_oscillator": (
+        "We can see from the data that ΔR_c mimics the response of a damped harmonic oscillator."
+    ),
+    "ch7.arx_errors_white": (
+        "We estimate them based on the assumption that the sequence of model errors $e(t_k)$ is a "
+        "zero-mean white noise."
+    ),
+    "ch7.model_follows_new_data": (
+        "we compute the one step prediction for the second order model on new data to show that "
+        "for the same input sequence, the model output closely follows the data from our "
+        "experiments as shown in Fig. 7.4."
+    ),
+    "ch5.curling_up_falls_short": (
+        "For the case of the finger curling up, the resulting control data showed that the finger "
+        "struggled to curl to the maximum reference."
+    ),
+    "ch5.antiwindup_keeps_stable": (
+        "showed that the anti-windup designed to stop integration worked to keep the finger from "
+        "becoming unstable"
+    ),
+    "ch5.touch_maintains_contact": (
+        "contact with the object is maintained by switching the reference to a constant "
+        "curvature, which allows the finger to maintain its contact. The threshold is chosen to be "
+        "a value slightly higher"
+    ),
+    "ch5.firm_touch_firmer": (
+        "the reference signal ΔR_c^{ref} is held at a value to maintain a firmer touch"
+    ),
+    "ch5.firm_settles_before_light": (
+        "the finger maintains the light touch on the object (t > 4.65s). (E) The finger after the "
+        "contact is detected and the reference signal ΔR_c^{ref} is held at a value to maintain a "
+        "firmer touch. (F) The motion is impeded at $t \\approx 1.54s$, the touch is detected at "
+        "t = 1.72s and the finger maintains the firmer touch on the object (t > 4.23s)"
     ),
     "ch6.reduced_den_z0": "z^2 - 1.263z + 0.2632",
     "ch6.reduced_keeps_dcgain": (

@@ -107,15 +107,26 @@ def closing(
     detection_delay_s: float,
     threshold_margin: float,
     settle_band: float,
+    false_detections_free: int,
+    reach: pd.DataFrame,
+    sat_stats: Mapping,
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Notebook 03's closing table (Ch. 5) and its inputs.
+
+    The predictions of the simulated finger are rows (a perturbed finger changes their status,
+    never stops the notebook): the free errors below T, the reach curling up and down, the
+    anti-windup, the contact kept after the switch, the firm hold above the light one and settling
+    first, the touch times.
 
     Args:
         P: :func:`printed`; stab: :func:`stability_table`; units_free: the largest free error
         re-simulated under each reading of Kc; Kc_log, zc_log: from the logs; T_sel, max_free:
         the threshold rule per reference kind; dist: the free-error distribution measures;
         ramps, settled: the ramp medians and which settled; touch: the light and firm rows;
-        e_imp: the firm run's error from the impedance sample to the detection.
+        e_imp: the firm run's error from the impedance sample to the detection;
+        false_detections_free: on-board touch flags in the free runs; reach: per orientation the
+        largest y and the reference top (``detection_workflow.reach_table``); sat_stats: the
+        largest |e| back in range with and without anti-windup (``saturation_stats``).
     """
     stable = stab.loc[stab["max|pole| with bending lag"] < 1, "zero at z"].unique()
     if len(stable) != 1:  # one sign of the zero is stable with the bending lag in both readings
@@ -153,12 +164,17 @@ def closing(
             "ch5.threshold_slightly_above_free",
             units_free["psi"]
             < P["threshold_kohm"]
-            <= (1 + 2 * threshold_margin) * units_free["psi"],
+            <= (1 + 2 * threshold_margin) * units_free["psi"]
+            and units_free["kpa"] > P["threshold_kohm"]
+            and max_free["sinusoid"] < P["threshold_kohm"]
+            and false_detections_free == 0,
             evidence="physics",
             note=f"4 s sinusoid re-simulated with the published controller: largest free error "
             f"{units_free['psi']:.1f} kΩ read in PSI/kΩ "
             f"(T at most {200 * threshold_margin:.0f} % above it); "
-            f"read in kPa/kΩ {units_free['kpa']:.1f} kΩ > T, so the unit is PSI/kΩ",
+            f"read in kPa/kΩ {units_free['kpa']:.1f} kΩ > T, so the unit is PSI/kΩ; in the logged "
+            f"free runs the largest error {max_free['sinusoid']:.1f} kΩ and "
+            f"{false_detections_free} touch flags (both required: below T, none)",
         ),
         report.check(
             "threshold T (kΩ)",
@@ -230,5 +246,61 @@ def closing(
             note=f"y within ±{settle_band:g} kΩ of its final value; sooner here too (no creep), "
             "but firm before light as printed",
         ),
+        *_predictions(P, touch, reach, sat_stats),
     ]
     return report.closing_table(rows), report.inputs_table(list(INPUTS))
+
+
+def _predictions(P: Mapping, touch: Mapping, reach: pd.DataFrame, sat_stats: Mapping) -> list:
+    """The §5.3 statements on the reach, the anti-windup and the two holds, as the finger gives them."""
+    light, firm = touch["light"], touch["firm"]
+    up, down = reach.loc["up"], reach.loc["down"]
+    aw, no_aw = (sat_stats.get(f"max |e| falling, {v}") for v in ("anti-windup", "no anti-windup"))
+    return [
+        report.claim(
+            "curling up the finger falls short of the reference top, curling down it reaches it",
+            "ch5.curling_up_falls_short",
+            up["max y"] < up["reference top"] and down["max y"] >= down["reference top"],
+            evidence="physics",
+            note=f"largest y curling up {up['max y']:.1f} kΩ, down {down['max y']:.1f} kΩ, "
+            f"reference top {up['reference top']:.1f} kΩ (gravity against, with the curl)",
+        ),
+        report.claim(
+            "anti-windup at the pressure limit: smaller error once the reference is back in range",
+            "ch5.antiwindup_keeps_stable",
+            aw is not None and no_aw is not None and aw < no_aw,
+            evidence="physics",
+            note="saturation runs, falling part of the triangle: largest |e| "
+            + (
+                f"{aw:.1f} kΩ with anti-windup, {no_aw:.1f} kΩ without"
+                if aw is not None and no_aw is not None
+                else "not measured (the runs of one variant are missing)"
+            ),
+        ),
+        report.claim(
+            "contact kept after the switch, light and firm",
+            "ch5.touch_maintains_contact",
+            bool(light["keeps_contact"] and firm["keeps_contact"]),
+            evidence="physics",
+            note="contact truth at every sample from the detection on: "
+            f"light {light['keeps_contact']}, firm {firm['keeps_contact']}",
+        ),
+        report.claim(
+            "firm touch: a higher held reference and pressure than the light one",
+            "ch5.firm_touch_firmer",
+            firm["held_ref"] > light["held_ref"] and firm["held_p"] > light["held_p"],
+            evidence="physics",
+            note=f"over the last 2 s: reference {firm['held_ref']:.1f} vs {light['held_ref']:.1f} "
+            f"kΩ (the firm rule holds the reference, the light one the reading that trails it by "
+            f"more than T = {P['threshold_kohm']:g} kΩ), pressure {firm['held_p']:.1f} vs "
+            f"{light['held_p']:.1f} kPa",
+        ),
+        report.claim(
+            "the firm touch settles before the light one",
+            "ch5.firm_settles_before_light",
+            firm["settle_s"] < light["settle_s"],
+            evidence="physics",
+            note=f"settled at {firm['settle_s']:.2f} s (firm) and {light['settle_s']:.2f} s "
+            "(light); both sooner than printed (rows above), the order as printed",
+        ),
+    ]
