@@ -6,6 +6,7 @@ import pandas as pd
 import pytest
 
 from kinesthetic.io import DataError, load_runs
+from kinesthetic.io.runs import log_columns
 from kinesthetic.paths import RAW_DIR
 
 DATASET = RAW_DIR / "ch5_closed_loop"
@@ -150,3 +151,17 @@ def test_a_log_without_an_onboard_flag_loads_as_no_detections(tmp_path):
     assert not rs.samples["touch"].any()
     _write(tmp_path, samples, meta)
     assert load_runs(tmp_path).has_touch_flag
+
+
+def test_log_columns_follow_the_documented_order_and_load_back(tmp_path):
+    # SPEC §8 / the module docstring: run, t_s, ref, y, error, the pressures, mode, then optional
+    cols = log_columns("", "x_m", "touch")  # asked out of order: written in the format's order
+    assert cols == ["run", "t_s", "ref", "y", "error", "p_cmd", "p_meas", "mode", "touch", "x_m"]
+    assert log_columns()[5:7] == ["p_cmd_kpa", "p_meas_kpa"]
+    samples, meta = _tiny()
+    _write(tmp_path, samples[log_columns("kpa", "touch")], meta)
+    assert list(load_runs(tmp_path).samples.columns[:9]) == log_columns("kpa", "touch")
+    with pytest.raises(ValueError, match=r"\['roll'\] are not optional"):
+        log_columns("kpa", "roll")
+    with pytest.raises(ValueError, match="pressure='psi'"):
+        log_columns("psi")

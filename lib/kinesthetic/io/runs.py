@@ -37,7 +37,7 @@ from kinesthetic.io.setup import load_setup
 from kinesthetic.io.tasks import canonical
 from kinesthetic.paths import input_dir
 
-__all__ = ["RunSet", "load_runs"]
+__all__ = ["RunSet", "load_runs", "log_columns"]
 
 _SAMPLES_REQUIRED = {
     "run": "text",
@@ -66,6 +66,24 @@ _META_OPTIONAL = {
     "threshold": "text",
 }
 _META_NUMERIC_OR_EMPTY = ("period_s", "threshold")  # empty = not applicable (e.g. no detector)
+
+
+def log_columns(pressure: str = "kpa", *optional: str) -> list[str]:
+    """The columns of a ``runs.csv`` in the documented order: the required ones, the pressures
+    (``pressure="kpa"``: p_cmd_kpa, p_meas_kpa; ``""``: p_cmd, p_meas) before ``mode``, then the
+    ``optional`` ones asked for, in this module's order (the virtual lab's generators write
+    their logs with these columns).
+
+    Raises:
+        ValueError: an unknown pressure naming or optional column.
+    """
+    if pressure not in _PRESSURE:
+        raise ValueError(f"log_columns(pressure={pressure!r}): expected one of {sorted(_PRESSURE)}")
+    unknown = sorted(set(optional) - set(_SAMPLES_OPTIONAL))
+    if unknown:
+        raise ValueError(f"log_columns: {unknown} are not optional columns of runs.csv")
+    *head, mode = _SAMPLES_REQUIRED
+    return [*head, *_PRESSURE[pressure], mode, *(c for c in _SAMPLES_OPTIONAL if c in optional)]
 
 
 def _canonical_tasks(tasks: pd.Series, path) -> pd.Series:

@@ -40,6 +40,7 @@ from kinesthetic.control.controllers import DiscreteController, SaveFreezeRestor
 from kinesthetic.control.loop import run_loop
 from kinesthetic.ident import sysid
 from kinesthetic.io import results
+from kinesthetic.io.runs import log_columns
 from kinesthetic.io.scenes import scene_to_dict
 from kinesthetic.sim.plants.mujoco_finger import PHYSICS_NAMES, FingerPhysics, MujocoFinger
 from kinesthetic.sim.scenes import get_scene
@@ -466,23 +467,9 @@ def run_specs() -> list[RunSpec]:
     )
 
 
-RUN_COLUMNS = [
-    "run",
-    "t_s",
-    "ref",
-    "y",
-    "error",
-    "p_cmd",
-    "p_meas",
-    "mode",
-    "touch",
-    "contact_truth",
-    "contact_force_n",
-    "x_m",
-    "y_m",
-    "z_m",
-    "roll_rad",
-]
+RUN_COLUMNS = log_columns(
+    "", "touch", "contact_truth", "contact_force_n", "x_m", "y_m", "z_m", "roll_rad"
+)
 #: decimals kept per column (µm for positions, 1e-4 mm for the signal, 1e-4 N, 1e-5 for p)
 ROUNDING = {
     "t_s": 3,

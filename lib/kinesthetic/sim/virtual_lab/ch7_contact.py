@@ -34,6 +34,7 @@ import pandas as pd
 from kinesthetic.control.controllers import DiscreteController, SaveFreezeRestore, to_entry
 from kinesthetic.control.loop import run_loop
 from kinesthetic.ident.sysid import arx_dcgain
+from kinesthetic.io.runs import log_columns
 from kinesthetic.io.scenes import BasePose, BoxPart, Scene, SceneObject, scene_to_dict
 from kinesthetic.sim import scenes
 from kinesthetic.sim.plants.arx import CH7_A, CH7_B, CH7_DT_S
@@ -66,18 +67,7 @@ DRAG_PITCH_DEG = 30.0  # §7.5.2: the mount angles the finger 30° below the hor
 DRAG_DEPTH_M = 0.005  # chosen: the free finger at 38 kPa reaches 5 mm below the lowest box top
 EDGE_SCENES = scenes.CH7_EDGE_GAPS_M  # scene name → gap [m]
 #: the closed-loop log of every Ch. 7 run (kinesthetic.io.runs), without and with the base position
-LOOP_COLUMNS = [
-    "run",
-    "t_s",
-    "ref",
-    "y",
-    "error",
-    "p_cmd_kpa",
-    "p_meas_kpa",
-    "mode",
-    "touch",
-    "contact_truth",
-]
+LOOP_COLUMNS = log_columns("kpa", "touch", "contact_truth")
 RUN_COLUMNS = [*LOOP_COLUMNS, "x_m", "y_m", "z_m"]
 META_COLUMNS = [
     "run",
