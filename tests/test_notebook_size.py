@@ -24,6 +24,7 @@ SLIM: set[str] = {
     "03_touch_detection_curvature_only",
     "04_arx_identification",
     "05_root_locus_tuning",
+    "06_error_distributions_thresholds",
     "09_monte_carlo_detection",
 }
 
