@@ -1,4 +1,4 @@
-"""Notebooks show the science (issue 23): size targets of every slimmed notebook.
+"""Notebooks show the science (issue 23): size targets of every notebook.
 
 Per notebook: ≤ 600 code lines (non-blank lines of code cells), median code cell ≤ 15 lines,
 no code cell over 60, no branch on the mode (``if reproduce``: sections are selected by
@@ -17,17 +17,6 @@ import pytest
 from kinesthetic.paths import ROOT
 
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
-#: the notebooks that meet the targets; the others are still being slimmed (issue 23)
-SLIM: set[str] = {
-    "01_static_fits_lyapunov",
-    "02_firm_touch_force_control",
-    "03_touch_detection_curvature_only",
-    "04_arx_identification",
-    "05_root_locus_tuning",
-    "07_contact_tasks",
-    "08_workspace_mapping",
-    "09_monte_carlo_detection",
-}
 
 
 def measure(path) -> dict:
@@ -50,8 +39,8 @@ def measure(path) -> dict:
     }
 
 
-@pytest.mark.parametrize("path", [p for p in NOTEBOOKS if p.stem in SLIM], ids=lambda p: p.stem[:2])
-def test_slim_notebook_meets_the_targets(path):
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem[:2])
+def test_every_notebook_meets_the_targets(path):
     m = measure(path)
     assert m["code_lines"] <= 600, m
     assert m["median_cell"] <= 15, m
