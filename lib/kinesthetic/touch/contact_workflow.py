@@ -27,6 +27,7 @@ from kinesthetic.touch import contact_tasks as ctk
 from kinesthetic.touch.detection import DEBOUNCE
 
 __all__ = [
+    "ANTIWINDUP_COLUMNS",
     "TASKS",
     "Contact",
     "Drags",
@@ -51,6 +52,17 @@ __all__ = [
 ]
 
 TASKS = ("firm_touch", "drag", "tap")
+#: the columns of :func:`antiwindup_table`
+ANTIWINDUP_COLUMNS = [
+    "run",
+    "t_front_s",
+    "saved_p",
+    "held_p_min",
+    "held_p_max",
+    "max_abs_error_after_release",
+    "abs_error_at_save",
+    "min_abs_error_unsaved",
+]
 #: the dissertation's figure numbers in the titles of notebook 07's Ch. 6 figures
 FIGURE_NUMBERS = {"firm": "Fig. 6.11c — ", "drag": "Fig. 6.12b — ", "tap": "Fig. 6.14b — "}
 
@@ -194,9 +206,9 @@ class FirmTouch:
                 else ", no firm mode in the log"
             )
         ]
-        if self.t_impeded is not None:
+        if self.held_fraction is not None:  # contact_truth logged
             lines.append(
-                f"impeded at {self.t_impeded:.2f} s, |e| > T first at {_when(self.t_hand)} (by hand) "
+                f"impeded at {_when(self.t_impeded)}, |e| > T first at {_when(self.t_hand)} (by hand) "
                 f"= {_when(self.t_detect)} (log), firm hold from {_when(self.t_firm_mode)}; contact and "
                 f"firm mode at {100 * self.held_fraction:.0f} % of the samples t > {self.hold_after_s} s"
             )
@@ -234,7 +246,8 @@ def firm_touch(c: Contact, run: str, k_hand: int | None, hold_after_s: float) ->
     firm_mode = log.loc[log["mode"] == "firm", "t_s"]
     t_impeded = held = None
     if c.truth:
-        t_impeded = float(log.loc[log.contact_truth, "t_s"].iloc[0])
+        touched = log.loc[log.contact_truth, "t_s"]  # none: the finger never reached the box
+        t_impeded = float(touched.iloc[0]) if len(touched) else None
         after = log[log.t_s > hold_after_s]
         held = float((after.contact_truth & (after["mode"] == "firm")).mean())
     return FirmTouch(
@@ -379,6 +392,10 @@ def edge_report(
                 else ""
             )
         )
+        if (lag_mm <= 0).any():
+            lines.append(
+                f"{int((lag_mm <= 0).sum())} detected edge(s) at or before the true contact change"
+            )
     if len(predicted):
         lines.append(
             f"predicted edges (objects other than {reach_object}): |error| ≤ "
@@ -425,25 +442,23 @@ def antiwindup_table(d: Drags, p_cmd: str, save_below: float) -> pd.DataFrame:
         p, abs_e = log[p_cmd].to_numpy(), log.error.abs().to_numpy()
         for a, b in zip(rises, falls):
             before = log.iloc[:a]
+            saved = before.loc[before.error.abs() < save_below, p_cmd]
             held = log[p_cmd].iloc[a:b]
-            k_saved = int(
-                np.flatnonzero(np.abs(p[:a] - p[a]) < 1e-9)[-1]
-            )  # the held command's last sample
+            same = np.flatnonzero(np.abs(p[:a] - p[a]) < 1e-9)  # samples with the held command
+            k = int(same[-1]) if same.size else a  # the last of them (none: NaN below)
             rows.append(
                 {
                     "run": n,
                     "t_front_s": log.t_s[a],
-                    "saved_p": float(before.loc[before.error.abs() < save_below, p_cmd].iloc[-1]),
+                    "saved_p": float(saved.iloc[-1]) if len(saved) else np.nan,
                     "held_p_min": held.min(),
                     "held_p_max": held.max(),
                     "max_abs_error_after_release": float(log.error.iloc[b : b + 20].abs().max()),
-                    "abs_error_at_save": float(abs_e[k_saved]),
-                    "min_abs_error_unsaved": float(abs_e[k_saved + 1 : a].min())
-                    if a > k_saved + 1
-                    else np.nan,
+                    "abs_error_at_save": float(abs_e[k]) if k < a else np.nan,
+                    "min_abs_error_unsaved": float(abs_e[k + 1 : a].min()) if a > k + 1 else np.nan,
                 }
             )
-    return pd.DataFrame(rows)
+    return pd.DataFrame(rows, columns=ANTIWINDUP_COLUMNS)
 
 
 def far_edge(c: Contact, names: list) -> float | None:
@@ -503,25 +518,26 @@ def tap_entry(c: Contact, run: str, far_edge_true: float | None) -> dict:
     return entry
 
 
-def check_data(ft: FirmTouch | None, d: Drags | None, lag: Mapping, reproduction: bool) -> None:
-    """The data's own consistency (any dataset whose logs carry what is checked): on a
-    reproduction the latched block's first detection is the first sign·e > T; every block has
-    a front edge; no debounced edge precedes its true contact change.
+def check_data(ft: FirmTouch | None, d: Drags | None, reproduction: bool) -> None:
+    """The data's own consistency (pipeline checks, whatever the finger does): on a
+    reproduction the latched on-board block first fires at the first |e| > T (its rule,
+    Eq. 6.16 on |e|); every block has a front edge.
 
     Raises:
         ValueError: naming the run and what disagrees.
     """
-    if reproduction and ft is not None and ft.t_detect is not None and ft.t_hand != ft.t_detect:
-        raise ValueError(
-            f"run {ft.run}: the latched block's first detection ({ft.t_detect} s) is not the first "
-            f"sign·e > T ({ft.t_hand} s): the logged block is not Eq. (6.16) with this T"
-        )
+    if reproduction and ft is not None and ft.t_detect is not None:
+        over = np.flatnonzero(ft.log.error.abs().to_numpy() > ft.threshold)
+        first = float(ft.log.t_s[over[0]]) if over.size else None
+        if first != ft.t_detect:
+            raise ValueError(
+                f"run {ft.run}: the latched block's first detection ({ft.t_detect} s) is not the "
+                f"first |e| > T = {ft.threshold:g} ({first} s): the logged block is not Eq. (6.16) "
+                "with this T"
+            )
     for n, b in (d.blocks if d is not None else {}).items():
         if not b.front_m.notna().all():
             raise ValueError(f"run {n}: a block without a front edge")
-    for n, v in lag.items():
-        if not (np.asarray(v) > 0).all():
-            raise ValueError(f"run {n}: a debounced edge precedes the true contact change ({v} mm)")
 
 
 def results(

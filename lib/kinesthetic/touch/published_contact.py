@@ -99,12 +99,13 @@ def _slope(log: pd.DataFrame, query: str, column: str) -> float:
 
 
 def check_ch6_inputs(
-    c, ft, drag, edges_true: pd.DataFrame, tap: Mapping, debounce_ok: bool, raw_dir: str
+    c, ft, drag, edges_true: pd.DataFrame, tap: Mapping, hand_ok: bool, raw_dir: str
 ) -> None:
     """A Ch. 6 reproduction's pipeline and inputs: the hand-written debounce = the library's
-    replay = the on-board log, and the runs use the printed scenes, speeds, references and
-    thresholds listed under the closing table (the base speeds are fitted to the logged base
-    motion).
+    replay (``hand_ok``; whether both give the on-board block is a result, not a check: the
+    on-board block runs on |e|, the offline one on sign · e), and the runs use the printed
+    scenes, speeds, references and thresholds listed under the closing table (the base speeds
+    are fitted to the logged base motion).
 
     Raises:
         ValueError: naming each quantity whose runs differ from the printed value.
@@ -115,19 +116,13 @@ def check_ch6_inputs(
     by_period = {t["period_s"]: t for t in tap.values()}
     gaps = edges_true.front_m.to_numpy()[1:] - edges_true.back_m.to_numpy()[:-1]
     refs = runs.meta.loc[drag.names, "reference_level"].astype(float).to_numpy()
-    approach = np.mean([t["approach_speed_mps"] for t in tap.values()])
-    lateral = np.mean([t["lateral_speed_mps"] for t in tap.values()])
+    detected = [t for t in tap.values() if "approach_speed_mps" in t]  # the speeds need a tap
     drag_speed = _slope(runs.run(drag.names[0]), "0.1 < x_m < 0.6", "x_m")
     T_drag, yaw = drag.T[drag.names[0]], float(np.degrees(scene.start.yaw))
     tap_T = [by_period[p]["threshold"] for p in _p("ch6.tap_periods_s") if p in by_period]
     tap_size = [*tap_box.parts[0].size[:2], tap_box.height]
     checks = [
-        (
-            "hand-written debounce = contact_block replay = on-board touch",
-            debounce_ok,
-            debounce_ok,
-            True,
-        ),
+        ("hand-written debounce = contact_block replay", hand_ok, hand_ok, True),
         (
             "firm touch: base yaw (deg)",
             np.isclose(yaw, _p("ch6.firm_yaw_deg")),
@@ -185,24 +180,21 @@ def check_ch6_inputs(
         ),
         ("tap: box (m)", np.allclose(tap_size, P["tap_box_m"]), tap_size, P["tap_box_m"]),
         (
-            "tap: approach speed (m/s)",
-            abs(approach - _p("ch6.tap_approach_mps")) < 2e-4,
-            approach,
-            _p("ch6.tap_approach_mps"),
-        ),
-        (
-            "tap: lateral speed (m/s)",
-            abs(lateral - _p("ch6.tap_lateral_mps")) < 3e-4,
-            lateral,
-            _p("ch6.tap_lateral_mps"),
-        ),
-        (
             "tap: T per period",
             tap_T == _p("ch6.tap_thresholds_mm"),
             tap_T,
             _p("ch6.tap_thresholds_mm"),
         ),
     ]
+    for what, key, tol in (
+        ("approach", "tap_approach_mps", 2e-4),
+        ("lateral", "tap_lateral_mps", 3e-4),
+    ):
+        if detected:  # fitted to the base motion before / after the first detection
+            v = float(np.mean([t[f"{what}_speed_mps"] for t in detected]))
+            checks.append(
+                (f"tap: {what} speed (m/s)", abs(v - _p(f"ch6.{key}")) < tol, v, _p(f"ch6.{key}"))
+            )
     _require(checks, f"raw_dir={raw_dir!r}")
 
 
@@ -211,7 +203,6 @@ def closing_ch6(
     *,
     ft,
     drag,
-    edges: Mapping,
     height_corr: Mapping,
     debounce_fits: list,
     antiwindup: pd.DataFrame,
@@ -225,15 +216,20 @@ def closing_ch6(
 
     Args:
         c, ft, drag: the dataset, its firm touch and drags (:mod:`kinesthetic.touch.contact_workflow`);
-        edges: run → its scored edge errors; height_corr: run → correlation of the in-contact
+        height_corr: run → correlation of the in-contact
         error with the box height; debounce_fits: the debounce lengths whose replay gives the
         on-board block; antiwindup, save_lo, save_hi, holds_saved: the anti-windup per box, the
         bracket of the save level, whether the saved command is held; tap: run → its taps;
-        ratio: lateral detections 4 s / 2 s.
+        ratio: lateral detections 4 s / 2 s (None: not measured).
+
+    A prediction the finger does not make (no contact, no tap detected, no scored drag) is a
+    DIFFERS row saying so, not an error.
     """
     by_period = {t["period_s"]: t for t in tap.values()}
-    a2, a4 = by_period[2.0]["approach_detection_s"], by_period[4.0]["approach_detection_s"]
-    d2, d4 = by_period[2.0]["detected_distance_m"], by_period[4.0]["detected_distance_m"]
+    t2, t4 = by_period.get(2.0, {}), by_period.get(4.0, {})
+    a2, a4 = (t.get("approach_detection_s", np.nan) for t in (t2, t4))  # NaN: never detected
+    d2, d4 = (t.get("detected_distance_m", np.nan) for t in (t2, t4))
+    lateral = {p: t.get("lateral_detections", 0) for p, t in ((4.0, t4), (2.0, t2))}
     save_below, printed_save = c.drag_controller["save_below"], _p("ch6.antiwindup_save_below")
     when = "never" if ft.t_detect is None else f"{ft.t_detect:.2f} s"
     firm_mode = "never" if ft.t_firm_mode is None else f"{ft.t_firm_mode:.2f} s"
@@ -244,9 +240,13 @@ def closing_ch6(
             "ch6.firm_impeded_s",
             ft.t_impeded,
             evidence="physics",
-            note=f"first simulated contact, {round((ft.t_impeded - _p('ch6.firm_impeded_s')) / c.setup.h_s)} samples "
-            "after the figure: the MuJoCo finger and the dataset's ramp level (not printed) set it; "
-            f"the block fires at {when}",
+            note=(
+                f"first simulated contact, {round((ft.t_impeded - _p('ch6.firm_impeded_s')) / c.setup.h_s)} "
+                "samples after the figure: the MuJoCo finger and the dataset's ramp level (not printed) "
+                f"set it; the block fires at {when}"
+                if ft.t_impeded is not None
+                else f"the simulated finger never touches the box; the block fires at {when}"
+            ),
         ),
         report.claim(
             f"firm touch: contact held at every sample t > {hold:g} s",
@@ -259,17 +259,21 @@ def closing_ch6(
         report.check(
             "boxes found per drag (fewest over the runs)",
             "ch6.drag_boxes_found",
-            min(len(d) // 2 for d in edges.values()),
+            min(len(drag.blocks[n]) for n in drag.names),
             evidence="physics",
-            note="one front and one back edge per box in every drag",
+            note="debounced blocks (one front and one back edge each) per drag: "
+            + ", ".join(f"{n} {len(b)}" for n, b in drag.blocks.items()),
         ),
         report.claim(
             "drag: the in-contact error rises with the box height",
             "ch6.drag_error_by_height",
-            min(height_corr.values()) > 0.9,
+            bool(height_corr) and min(height_corr.values()) > 0.9,
             evidence="physics",
             note="correlation of the mean in-contact error with height: "
-            + ", ".join(f"{n} {v:.3f}" for n, v in height_corr.items()),
+            + (
+                ", ".join(f"{n} {v:.3f}" for n, v in height_corr.items())
+                or "not measured (no drag found one block per box)"
+            ),
         ),
         report.check(
             "debounce read back from the drags' logs (samples)",
@@ -302,7 +306,7 @@ def closing_ch6(
             "ch6.tap_detection_ratio",
             ratio,
             evidence="physics",
-            note=f"{by_period[4.0]['lateral_detections']} vs {by_period[2.0]['lateral_detections']}: one per period",
+            note=f"{lateral[4.0]} vs {lateral[2.0]}: one per period",
         ),
         report.claim(
             "tap: the 4 s run (lower T) detects the box quicker on the approach",
@@ -326,11 +330,13 @@ def closing_ch6(
     return table, report.inputs_table(list(INPUTS_CH6))
 
 
-def check_ch7_inputs(s, t, d, eq716_err: float, eq717_err: float) -> None:
+def check_ch7_inputs(s, t, d, eq716_err: float | None, eq717_err: float | None) -> None:
     """A Ch. 7 reproduction's pipeline and inputs: Eq. (7.16)/(7.17) hold on the logged
-    references (to the log's rounding), and the runs use the printed controller (the Kc·h
-    reading), box, finger geometry, thresholds, heights, gaps, speed and pressure listed under
-    the closing table.
+    references (to the log's rounding; None: no light touch detected, not checked), and the runs
+    use the printed controller (the Kc·h reading), box and its distance from the resting tip,
+    thresholds, heights, gaps, speed and pressure listed under the closing table. (The resting
+    tip's height is the soft finger's calibration, which moves with its unpublished parameters:
+    printed beside the printed value, not checked.)
 
     Raises:
         ValueError: naming each quantity whose runs differ from the printed value.
@@ -350,19 +356,13 @@ def check_ch7_inputs(s, t, d, eq716_err: float, eq717_err: float) -> None:
     speed = _slope(d.free_const, "0.05 < x_m < 0.45", "x_m")
     pressure = float(meta.loc["drag_gap_90mm", "reference_level"]) / x["dc_gain_kohm_per_kpa"]
     T_edge = float(meta.loc["drag_gap_90mm", "threshold"])
+    eqs = (("7.16", "light", eq716_err), ("7.17", "firm", eq717_err))
     checks = [
-        (
-            "Eq. (7.16) on the logged light-touch reference (kΩ)",
-            eq716_err < 2e-3,
-            eq716_err,
-            "< 2e-3",
-        ),
-        (
-            "Eq. (7.17) on the logged firm-touch reference (kΩ)",
-            eq717_err < 2e-3,
-            eq717_err,
-            "< 2e-3",
-        ),
+        (f"Eq. ({eq}) on the logged {rule}-touch reference (kΩ)", err < 2e-3, err, "< 2e-3")
+        for eq, rule, err in eqs
+        if err is not None
+    ]
+    checks += [
         ("controller h (s)", c7["h_s"] == P["h_s"], c7["h_s"], P["h_s"]),
         (
             "controller Kc (num[0] / h)",
@@ -387,12 +387,6 @@ def check_ch7_inputs(s, t, d, eq716_err: float, eq717_err: float) -> None:
             np.isclose(t.scene.start.z, _p("ch5.base_height_m")),
             t.scene.start.z,
             _p("ch5.base_height_m"),
-        ),
-        (
-            "resting tip height (m, to the printed 0.1 mm)",
-            np.isclose(geom["tip_height_m"], _p("ch5.tip_height_m"), rtol=0, atol=5e-5),
-            geom["tip_height_m"],
-            _p("ch5.tip_height_m"),
         ),
         (
             "resting tip to the box edge (m)",
@@ -463,6 +457,7 @@ def closing_ch7(t, d) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Notebook 07's Ch. 7 closing table and its inputs, from the touches ``t`` and the drags
     ``d`` of :mod:`kinesthetic.touch.soft_contact_workflow`."""
     tl, tf = t.rows["touch_light"], t.rows["touch_firm"]
+    first = {k: (r["detection_times_s"] or [None])[0] for k, r in (("light", tl), ("firm", tf))}
     n_sfr = {g: d.rows[f"drag_gap_{g}mm_sfr"]["fronts_found"] for g in (60, 90)}
     rows = [
         report.check(
@@ -472,21 +467,21 @@ def closing_ch7(t, d) -> tuple[pd.DataFrame, pd.DataFrame]:
             evidence="physics",
             note="first contact of the touch sensors; when it comes is set by the touch reference, which "
             "the text does not print (here the §7.5.2 triangle, unchanged) and by where the box meets the "
-            f"finger; detection {tf['delay_s']:.2f} s later (printed ≈ 1.15 s)",
+            f"finger; detection {_f(tf['delay_s'], '.2f')} s later (printed ≈ 1.15 s)",
         ),
         report.check(
             "light touch detected at (s)",
             "ch7.touch_detected_s",
-            tl["detection_times_s"][0],
+            first["light"],
             evidence="physics",
-            note=f"the block fires just after the triangle's top (error {tl['error_at_detection']:+.1f} kΩ, "
+            note=f"the block fires just after the triangle's top (error {_f(tl['error_at_detection'], '+.1f')} kΩ, "
             f"the free run's largest {t.max_free_tri:.1f} kΩ): bent over the box's edge the finger overshoots "
             "the turn; while flexing into the box it curls around the edge and the error stays under T",
         ),
         report.check(
             "firm touch detected at (s)",
             "ch7.touch_detected_firm_s",
-            tf["detection_times_s"][0],
+            first["firm"],
             evidence="physics",
             note="same finger and noise as the light run until the detection; detected as the light run",
         ),
@@ -521,6 +516,11 @@ def closing_ch7(t, d) -> tuple[pd.DataFrame, pd.DataFrame]:
     table = report.closing_table(rows)
     check_notes(table)
     return table, report.inputs_table(list(INPUTS_CH7))
+
+
+def _f(value: float | None, spec: str) -> str:
+    """``value`` formatted by ``spec``, "—" when it was not measured (None)."""
+    return "—" if value is None else format(value, spec)
 
 
 def check_notes(table: pd.DataFrame) -> None:

@@ -22,6 +22,7 @@ from kinesthetic.ledger import paper
 from kinesthetic.touch import contact_tasks as ctk
 
 __all__ = [
+    "light_detected",
     "SoftContact",
     "SoftDrags",
     "SoftTouch",
@@ -99,46 +100,59 @@ class SoftTouch:
     at detection; the reading at the first contact and the free triangle's largest |e|."""
 
     rows: dict
-    first_contact: pd.Series
-    level: float
+    first_contact: pd.Series | None
+    level: float | None
     max_free_tri: float
     free_detections: int
     scene: object
 
     def report(self, s: SoftContact) -> str:
         g, fc = s.x["finger_geometry"], self.first_contact
+        met = (
+            "the box is never met"
+            if fc is None
+            else f"box met at t = {fc.t_s:.2f} s, ΔR_c = {self.level:.1f} kΩ (reference {fc.ref:.1f} kΩ)"
+        )
         return (
             f"resting tip {g['tip_height_m']:.4f} m above the table (printed {paper.value('ch5.tip_height_m')}), "
-            f"{g['tip_rest_x_m']:.4f} m ahead of the base; box met at t = {fc.t_s:.2f} s, "
-            f"ΔR_c = {self.level:.1f} kΩ (reference {fc.ref:.1f} kΩ)\n"
+            f"{g['tip_rest_x_m']:.4f} m ahead of the base; {met}\n"
             f"the touch reference in free air: max |e| = {self.max_free_tri:.2f} kΩ < T = {s.T_tri:g} kΩ, "
             f"detections: {self.free_detections}"
         )
 
 
+def light_detected(s: SoftContact | None) -> bool:
+    """Whether the light-touch run's on-board block fires (Eq. 7.16 needs its sample k_T)."""
+    return s is not None and bool(s.runs.run(s.runs.select(task="touch_light")[0]).touch.any())
+
+
 def touch(s: SoftContact) -> SoftTouch:
-    """:class:`SoftTouch` of the dataset."""
+    """:class:`SoftTouch` of the dataset; a touch never detected (or a box never met) gives
+    None for what needs it."""
     runs = s.runs
-    first = runs.run(s.touch_names[0]).query("contact_truth").iloc[0]
+    met = runs.run(s.touch_names[0]).query("contact_truth")
+    first = met.iloc[0] if len(met) else None
     free = s.free_run("triangle")
     rows = {}
     for n in s.touch_names:
         log = runs.run(n)
-        t_d = ctk.detection_times(log)[0]
+        det, touched = ctk.detection_times(log), log.t_s[log.contact_truth]
+        t_d = float(det[0]) if det.size else None
+        imp = float(touched.iloc[0]) if len(touched) else None
         end = log[log.t_s > log.t_s.iloc[-1] - 1.5]
         rows[n] = {
-            "impeded_s": float(log.t_s[log.contact_truth].iloc[0]),
-            "detection_times_s": [float(t_d)],
-            "delay_s": float(t_d - log.t_s[log.contact_truth].iloc[0]),
+            "impeded_s": imp,
+            "detection_times_s": [] if t_d is None else [t_d],
+            "delay_s": None if t_d is None or imp is None else t_d - imp,
             "held_ref_kohm": float(end.ref.mean()),
             "held_p_kpa": float(end[runs.p_cmd].mean()),
-            "contact_kept": bool(log.contact_truth[log.t_s >= t_d].all()),
-            "error_at_detection": float(log.error[log.t_s == t_d].iloc[0]),
+            "contact_kept": None if t_d is None else bool(log.contact_truth[log.t_s >= t_d].all()),
+            "error_at_detection": None if t_d is None else float(log.error[log.t_s == t_d].iloc[0]),
         }
     return SoftTouch(
         rows=rows,
         first_contact=first,
-        level=float(first.y),  # the reading when the touch sensors first feel the box
+        level=None if first is None else float(first.y),  # the reading at the first contact
         max_free_tri=float(free.error.abs().max()),
         free_detections=int(free.touch.sum()),
         scene=s.setup.scene(runs.meta.loc[s.touch_names[0], "scene"]),
@@ -176,6 +190,22 @@ class SoftDrags:
             "detection_times_s",
         ]
         return pd.DataFrame(self.rows).T[cols]
+
+    def edges(self) -> pd.DataFrame:
+        """The edge errors of the runs whose every block was found, one table."""
+        if not self.tables:
+            cols = [
+                "object",
+                "height_m",
+                "edge",
+                "t_s",
+                "base_m",
+                "detected_m",
+                "true_m",
+                "error_mm",
+            ]
+            return pd.DataFrame(columns=[*cols, "run"])
+        return pd.concat(self.tables, ignore_index=True)
 
     def lags(self) -> str:
         return (
@@ -229,16 +259,7 @@ def drags(s: SoftContact, processed_dir: str) -> SoftDrags:
                 edges=err[["object", "edge", "detected_m", "true_m", "error_mm"]].to_dict(
                     "records"
                 ),
-                lag_behind_contact_mm=[  # behind the last true change of the same kind (the truth flickers)
-                    1e3
-                    * (
-                        e.position_m
-                        - truth_ev[
-                            (truth_ev.edge == e.edge) & (truth_ev.t_s <= e.t_s)
-                        ].position_m.iloc[-1]
-                    )
-                    for e in ev.itertuples()
-                ],
+                lag_behind_contact_mm=[_lag(e, truth_ev) for e in ev.itertuples()],
             )
         rows[n] = entry
     return SoftDrags(
@@ -248,6 +269,13 @@ def drags(s: SoftContact, processed_dir: str) -> SoftDrags:
         max_free_const=float(free_c[free_c.t_s >= armed_s].error.abs().max()),
         free_const=free_c,
     )
+
+
+def _lag(event, truth_ev: pd.DataFrame) -> float:
+    """Base travel (mm) from the last true contact change of the same kind (the truth flickers)
+    to the detected edge ``event``; NaN when the edge comes before any such change."""
+    before = truth_ev[(truth_ev.edge == event.edge) & (truth_ev.t_s <= event.t_s)].position_m
+    return 1e3 * (event.position_m - before.iloc[-1]) if len(before) else np.nan
 
 
 def height_levels(s: SoftContact, d: SoftDrags, edges: pd.DataFrame) -> pd.DataFrame:
@@ -277,7 +305,7 @@ def height_levels(s: SoftContact, d: SoftDrags, edges: pd.DataFrame) -> pd.DataF
                     "mean_error_kohm": float(on.error.mean()),
                 }
             )
-    return pd.DataFrame(rows)
+    return pd.DataFrame(rows, columns=["run", "object", "height_mm", "mean_error_kohm"])
 
 
 def add_results(
