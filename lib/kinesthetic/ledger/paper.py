@@ -547,6 +547,14 @@ _add(
             "taller boxes give a larger error on the map: the heights are told apart",
             "§6.5, Fig. 6.13b",
         ),
+        "ch6.map_detects_objects": Published(
+            "the search pattern maps the workspace from the tracking error to detect multiple "
+            "objects",
+            "§6.5, Fig. 6.13b",
+        ),
+        "ch6.map_reconstruction_accurate": Published(
+            "the map is a fairly accurate reconstruction of the workspace plane", "§6.5, Fig. 6.13b"
+        ),
         "ch6.wheel_circle_reconstructed": Published(
             "the circular shape of the valve wheel is easily reconstructed", "§6.5, Fig. 6.13d"
         ),
@@ -560,6 +568,9 @@ _add(
         ),
         "ch7.map_boxes_found": Published(
             3, "§7.6, Fig. 7.9H–I", "three boxes told apart 60 and 90 mm apart"
+        ),
+        "ch7.map_shows_where_objects_are": Published(
+            "the map shows roughly where in the scene the objects are", "§7.6, Fig. 7.9G–I"
         ),
         "ch7.map_panels": Published(
             2, "§7.6", "'Figures 7.9G-H'; 'Figures 7.9G-I' two sentences later and in the caption"
@@ -913,6 +924,13 @@ QUOTES: dict[str, str] = {
         "The result of that mapping can be seen in Fig. 6.13b. The varying heights are indicated "
         "by the change in color which represents the amount of error"
     ),
+    "ch6.map_detects_objects": (
+        "This broader search pattern was used to create a mapping of the workspace utilizing the "
+        "tracking error signal to detect multiple objects"
+    ),
+    "ch6.map_reconstruction_accurate": (
+        "The data also show a fairly accurate reconstruction of the workspace plane"
+    ),
     "ch6.wheel_circle_reconstructed": (
         "allowed for the circular shape of the wheel and the inner detail to be easily "
         "reconstructed"
@@ -927,6 +945,9 @@ QUOTES: dict[str, str] = {
     "ch7.map_boxes_found": (
         "is used to create a mapping of the workspace from the tracking error signal to detect "
         "multiple objects"
+    ),
+    "ch7.map_shows_where_objects_are": (
+        "It not only shows roughly where in the scene the objects are"
     ),
     "ch7.map_panels": (
         "The reconstruction of the scene in Figures 7.9G-H is composed only of the end-effector "

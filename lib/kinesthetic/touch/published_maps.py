@@ -18,7 +18,6 @@ __all__ = [
     "PRINTED",
     "INPUTS_CH6",
     "INPUTS_CH7",
-    "DIFFERS_EXPECTED_CH6",
     "printed",
     "check_inputs_ch6",
     "check_inputs_ch7",
@@ -56,12 +55,6 @@ INPUTS_CH7 = tuple(
         "map_box_footprint_m",
     )
 )
-#: the Ch. 6 rows the simulated finger does not reproduce (each with its reason in the table)
-DIFFERS_EXPECTED_CH6 = {
-    "ch6.map_box_footprint_m[0]",
-    "ch6.map_box_footprint_m[1]",
-    "ch6.wheel_inner_detail_reconstructed",
-}
 
 
 def printed() -> dict:
@@ -151,7 +144,55 @@ def gap_note(found: int, boxes: int) -> str:
     return f"not resolved: {found:.0f} blocks for {boxes} boxes (the value spans merged boxes)"
 
 
-def _boxes_rows(b: pd.DataFrame, corr: Mapping) -> list[dict]:
+def _map_rows(sc: str, reg_row: pd.Series, components: pd.Series, edge_mae_mm: float) -> list[dict]:
+    """A scored scene's predictions: one shift registers it, the detector does not limit it,
+    every object has a footprint, the edges land within 30 mm."""
+    s, iou, base = reg_row["shift_m"], reg_row["iou"], reg_row["iou_base_frame"]
+    truth_iou = reg_row["iou_contact_truth_map"]
+    return [
+        report.claim(
+            f"map {sc}: one shift along the passes registers it (IoU > 0.5, above the unregistered)",
+            "ch6.map_reconstruction_accurate",
+            s > 0 and iou > 0.5 and iou > base,
+            evidence="physics",
+            note=f"predicted: the finger trails the base, so one shift s > 0 registers the map to "
+            f"more than half overlap; here s = {1e3 * s:.0f} mm, IoU {iou:.2f} (unregistered {base:.2f})",
+        ),
+        report.claim(
+            f"map {sc}: as good as the ground-truth contact map (IoU within 0.1)",
+            "ch6.map_reconstruction_accurate",
+            iou >= truth_iou - 0.1,
+            evidence="physics",
+            note=f"predicted: the threshold detector does not limit the map, the trailing finger's "
+            f"geometry does: IoU {iou:.2f} vs {truth_iou:.2f} for the simulator's contact flag "
+            "gridded and registered the same way",
+        ),
+        report.claim(
+            f"map {sc}: every object has a footprint",
+            "ch6.map_detects_objects",
+            bool((components >= 1).all()),
+            evidence="physics",
+            note=f"predicted: each object's error plateau exceeds T; components per object "
+            f"{', '.join(f'{o} {int(n)}' for o, n in components.items())}",
+        ),
+        report.claim(
+            f"map {sc}: edges within 30 mm along the passes (registered)",
+            "ch6.map_reconstruction_accurate",
+            edge_mae_mm < 30.0,
+            evidence="physics",
+            note=f"predicted: well below a finger length; mean |front and back edge error| "
+            f"{edge_mae_mm:.1f} mm after the shift",
+        ),
+    ]
+
+
+def _boxes_rows(b: pd.DataFrame, corr: Mapping | None) -> list[dict]:
+    how = (
+        "fewer than three boxes with a level: no correlation"
+        if corr is None
+        else f"Spearman ρ = {corr['spearman']:.2f}, Pearson r = {corr['pearson']:.3f} over "
+        f"{corr['n_objects']} boxes"
+    )
     return [
         report.check(
             "map boxes, extracted length along the passes (mean) [m]",
@@ -172,10 +213,9 @@ def _boxes_rows(b: pd.DataFrame, corr: Mapping) -> list[dict]:
         report.claim(
             "map boxes: taller box → larger error",
             "ch6.map_height_by_error",
-            corr["spearman"] > 0.99,
+            corr is not None and corr["spearman"] > 0.99,
             evidence="physics",
-            note=f"Spearman ρ = {corr['spearman']:.2f}, Pearson r = "
-            f"{corr['pearson']:.3f} over {corr['n_objects']} boxes",
+            note=how,
         ),
     ]
 
@@ -215,6 +255,15 @@ def _wheel_rows(wheel: Mapping) -> list[dict]:
             note=f"hub {rec['hub']:.0%}, spokes {rec['spokes']:.0%} of their own cells touched (claim: ≥ 90 % "
             "each): the spoke tops (12 mm) barely reach the free finger (≈ 8 mm above the table)",
         ),
+        report.claim(
+            "valve wheel: the hub a component of its own, inside an open ring",
+            "ch6.wheel_inner_detail_reconstructed",
+            wheel["components"] >= 2 and wheel["open_inside_cells"] > 100,
+            evidence="physics",
+            note=f"predicted: the hub comes out apart from the rim and the ring is not filled in: "
+            f"{wheel['components']} components, {wheel['open_inside_cells']} open cells inside the "
+            "ring (more than 100 predicted)",
+        ),
     ]
 
 
@@ -223,6 +272,38 @@ def _world_note(w: Mapping, reg_row: pd.Series) -> str:
         f"IoU {w['iou']:.2f} (base frame {reg_row['iou_base_frame']:.2f}, {reg_row['iou']:.2f} "
         "with the searched shift)"
     )
+
+
+def _world_predictions(world: Mapping, reg: pd.DataFrame) -> list[dict]:
+    """The world-frame maps' predictions: better than the unregistered base frame by 0.3 IoU with
+    edges within 12 mm, and the boxes' front edges where the free arc puts them (5 mm)."""
+    rows = [
+        report.claim(
+            f"world frame, {sc}: IoU 0.3 above the unregistered base-frame map's, edges within 12 mm",
+            "ch6.map_reconstruction_accurate",
+            w["iou"] > reg.loc[sc, "iou_base_frame"] + 0.3 and w["edge_mae_m"] < 0.012,
+            evidence="physics",
+            note=f"predicted from the kinematics alone (no shift, no truth): IoU {w['iou']:.2f} vs "
+            f"{reg.loc[sc, 'iou_base_frame']:.2f} unregistered, mean |edge error| "
+            f"{1e3 * w['edge_mae_m']:.1f} mm",
+        )
+        for sc, w in world.items()
+    ]
+    if "boxes_table" in world:
+        o = world["boxes_table"]["objects"]
+        miss = 1e3 * (o["front_mean_m"] - o["front_predicted_m"])
+        rows.append(
+            report.claim(
+                "world frame, boxes_table: front edges where the free arc predicts (within 5 mm)",
+                "ch6.map_reconstruction_accurate",
+                bool(np.allclose(o["front_mean_m"], o["front_predicted_m"], atol=0.005)),
+                evidence="physics",
+                note="predicted: a face is met higher up the finger than its lowest point, by the "
+                "free arc's offset at the box's height (kinematics.first_touch_offset); measured − "
+                f"predicted {', '.join(f'{v:+.1f}' for v in miss)} mm",
+            )
+        )
+    return rows
 
 
 def _world_ch6_rows(world: Mapping, reg: pd.DataFrame) -> list[dict]:
@@ -282,15 +363,20 @@ def closing_ch6(
     wheel: Mapping | None,
     world: Mapping,
     reg: pd.DataFrame,
+    edge_mae: Mapping,
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """Notebook 08's Ch. 6 closing table and its inputs: the boxes' sizes and the height
-    relation, the valve wheel's size, rim and inner detail, and the world-frame sizes."""
+    """Notebook 08's Ch. 6 closing table and its inputs: per scene the registration, the
+    detector against the contact truth, the footprints and the edges; the boxes' sizes and the
+    height relation, the valve wheel's size, rim and inner detail, and the world-frame maps."""
     rows = []
+    for sc in scored:
+        rows += _map_rows(sc, reg.loc[sc], scores.loc[sc, "components"], edge_mae[sc])
     if "boxes_table" in scored:
-        rows += _boxes_rows(scores.loc["boxes_table"], corr["boxes_table"])
+        rows += _boxes_rows(scores.loc["boxes_table"], corr.get("boxes_table"))
     if wheel is not None:
         rows += _wheel_rows(wheel)
-    rows += _world_ch6_rows({sc: w for sc, w in world.items() if "iou" in w}, reg)
+    scored_world = {sc: w for sc, w in world.items() if "iou" in w}
+    rows += _world_ch6_rows(scored_world, reg) + _world_predictions(scored_world, reg)
     return report.closing_table(rows), report.inputs_table(list(INPUTS_CH6))
 
 
@@ -397,7 +483,8 @@ def closing_ch7(
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Notebook 08's Ch. 7 closing table and its inputs: per scene the width, the height
     relation and — where the boxes stand apart — the boxes found, the length and the gaps, in
-    the base and the world frame; and the text's panel count of the maps."""
+    the base and the world frame; the world map against the unregistered base-frame map; and
+    the text's panel count of the maps."""
     rows, printed_gaps = [], paper.value("ch7.box_gaps_mm")
     for sc in scenes7:
         g_true, boxes = gaps7[sc]["true_gap_mm"], len(truth7[sc].objects)
@@ -411,6 +498,18 @@ def closing_ch7(
         rows += _ch7_scene_rows(sc, scores7[sc], info, reg7.loc[sc], step, boxes, gap_item)
         if sc in world7 and gap_item is not None:  # the same rows in the world frame
             rows += _ch7_world_rows(sc, world7[sc], reg7.loc[sc], kin_from, boxes, gap_item)
+        if sc in world7:
+            base = reg7.loc[sc, "iou_base_frame"]
+            rows.append(
+                report.claim(
+                    f"Ch. 7 world frame, {sc}: the boxes placed better than on the unregistered map",
+                    "ch7.map_shows_where_objects_are",
+                    world7[sc]["iou"] > base,
+                    evidence="physics",
+                    note=f"predicted from the kinematics ({kin_from}), no shift: IoU "
+                    f"{world7[sc]['iou']:.2f} vs {base:.2f} for the base-frame map unregistered",
+                )
+            )
     rows.append(
         report.check(
             "maps of §7.6 named 'Figures 7.9G-H' (panels)",
