@@ -69,8 +69,13 @@ def test_a_sample_of_the_orientations_carries_its_values_into_the_data(tmp_path)
     before = json.loads((shipped / "setup.json").read_text())
     assert setup["extra"]["physics"]["sensor_gain_kohm_m"] == pytest.approx(1.1 * gain)
     offset = SoftFingerPhysics().sensor_offset_kohm
-    for o in ("down", "side", "up"):
-        y1, y0 = setup["extra"]["rest_reading_kohm"][o], before["extra"]["rest_reading_kohm"][o]
-        assert (y1 - offset) / (y0 - offset) == pytest.approx(1.1, rel=1e-5), o
+    y1, y0 = setup["extra"]["rest_reading_kohm"], before["extra"]["rest_reading_kohm"]
+    for o in (
+        "down",
+        "up",
+    ):  # gravity bends the deflated finger with (down) or against (up) its curl
+        assert (y1[o] - offset) / (y0[o] - offset) == pytest.approx(1.1, rel=1e-5), o
+    # to the side gravity acts across the bending plane: no curvature, the offset whatever the gain
+    assert y1["side"] == y0["side"] == pytest.approx(offset, abs=1e-3)
     sample, ship = pd.read_csv(tmp_path / "runs.csv"), pd.read_csv(shipped / "runs.csv")
     assert len(sample) == len(ship) and not sample.y.equals(ship.y)
