@@ -79,3 +79,58 @@ def test_a_free_run_that_ends_before_settling_is_named():
         ValueError, match=r"error_runs.csv: run 'r1' has no sample after settled_after_s = 2"
     ):
         tw.free_errors(data, settled_after_s=2.0)
+
+
+def _detectors(missed: dict, delays: dict) -> dict:
+    return {
+        k: {
+            d: {"missed": missed[d], "median_delay_s": delays[d], "threshold": 1.0, "contacts": 3}
+            for d in tw.DETECTORS
+        }
+        for k in ("constant", "triangle")
+    }
+
+
+def test_prediction_rows_differ_when_the_simulated_finger_breaks_them():
+    meta = pd.DataFrame({"arm_motion": ["z", "y", "x", "z", "y", "x"]}, index=list("abcdef"))
+    contact = {
+        "constant": dict.fromkeys("abc"),
+        "triangle": dict.fromkeys("def"),
+    }  # one frontal each
+    fa = {"ch7": {"triangle_at_suite_max": {"per_run": {"rate": 0.02, "k": 2, "n": 100}}}}
+    good = _detectors(
+        {"fixed": 1, "model": 1, "cusum": 1}, {"fixed": 0.3, "model": 0.15, "cusum": 0.3}
+    )
+    bad = _detectors(
+        {"fixed": 0, "model": 2, "cusum": 1}, {"fixed": 0.15, "model": 0.3, "cusum": 0.3}
+    )
+    status = {
+        name: [
+            (r["key"].split(".")[1], r["status"]) for r in pt.prediction_rows(d, contact, meta, fa)
+        ]
+        for name, d in (("good", good), ("bad", bad))
+    }
+    assert status["good"][0] == ("ch7_zero_margin_fires", "DIFFERS")  # 2 % ≤ 5 %
+    assert {s for _, s in status["good"][1:]} == {"reproduced"}
+    assert {s for _, s in status["bad"][1:]} == {"DIFFERS"}  # each of the three fails
+
+
+def test_the_suite_maximum_at_or_above_T_breaks_the_thresholds_claim():
+    fa = {"ch6": {k: {"per_run": {"k": 0}} for k in ("constant", "triangle")}}
+    assert pt._above(fa, "ch6", {"constant": 0.1, "triangle": 2.9})
+    assert not pt._above(fa, "ch6", {"constant": 0.1, "triangle": 3.0})  # T = 3 mm
+
+
+def test_a_prediction_beyond_the_paper_is_a_row_not_a_printed_statement():
+    from kinesthetic.ledger import collect
+
+    rows = pd.DataFrame(
+        {
+            "part": "check",
+            "evidence": "physics",
+            "key": ["ch7.pressure_within_working_range", "other.ch7_residual_detectors_no_later"],
+            "dissertation": ["a printed statement", "a prediction"],
+        }
+    )
+    total = collect.headline(rows).iloc[-1]
+    assert (total["printed statements"], total["rows"]) == (1, 2)

@@ -145,16 +145,18 @@ def headline(ledger: pd.DataFrame) -> pd.DataFrame:
     """Distinct printed numbers and statements checked, per kind of evidence, beside the rows.
 
     A printed number is a key with its item (``ch6.valve_wheel_m[1]``); checked under two kinds of
-    evidence it counts under each, once in the total."""
+    evidence it counts under each, once in the total. A statement of no chapter (``other.``: a
+    prediction beyond the paper) is a row, not a printed statement."""
     checks = ledger[ledger["part"] == "check"]
     out = []
     for evidence, rows in [*checks.groupby("evidence", sort=True), ("total", checks)]:
         statement = rows["dissertation"].map(_is_statement)
+        printed = statement & (rows["key"].map(_chapter) != "other")
         out.append(
             {
                 "evidence": evidence,
                 "printed numbers": rows.loc[~statement, "key"].nunique(),
-                "printed statements": rows.loc[statement, "key"].nunique(),
+                "printed statements": rows.loc[printed, "key"].nunique(),
                 "rows": len(rows),
             }
         )

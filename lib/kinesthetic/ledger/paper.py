@@ -489,6 +489,33 @@ _add(
     },
 )
 
+# --- notebook 06, beyond the paper: predictions of the simulated fingers the text does not make --
+# No printed statement: filed under "other" (LEDGER.md's Other section, not counted as printed);
+# each is a row that holds or not, so a finger where one fails does not stop the notebook.
+_NB06_BEYOND = "beyond the paper (§7.5.2 detects with the two-sided |e| block, Eq. 7.15)"
+_add(
+    published={
+        "other.ch7_one_sided_detectors_miss_frontal_pushes": Published(
+            "the one-sided detectors (sign·e, sign·(e − ê) and its CUSUM) miss exactly the contacts "
+            "that bend the finger further: the frontal pushes (arm motion z)",
+            _NB06_BEYOND,
+        ),
+        "other.ch7_fixed_threshold_misses_frontal_pushes": Published(
+            "the fixed one-sided threshold misses at least the frontal pushes", _NB06_BEYOND
+        ),
+        "other.ch7_residual_detectors_no_later": Published(
+            "at equal (zero) false-alarm rate on the calibration runs, a residual detector "
+            "(e − ê or its CUSUM) detects no later than the fixed threshold (median delay)",
+            _NB06_BEYOND,
+        ),
+        "other.ch7_zero_margin_fires": Published(
+            "a threshold at the suite's maximum (m = 3 runs per kind) is exceeded by more than 5 % "
+            "of new free runs (about 1/(m + 1))",
+            "beyond the paper (§7.5.2 rests each T on three runs per kind)",
+        ),
+    },
+)
+
 # --- notebook 07 ------------------------------------------------------------------------------
 _NB07_H6 = "one sample period h = 0.05 s (§6.3): an event time read off sampled data"
 _NB07_H7 = "one sample period h = 0.15 s (§7.4): an event time read off sampled data"
@@ -931,6 +958,13 @@ QUOTES: dict[str, str] = {
     "ch7.map_panels": (
         "The reconstruction of the scene in Figures 7.9G-H is composed only of the end-effector "
         "position and curvature error"
+    ),
+    # notebook 06, beyond the paper: the text each prediction departs from
+    "other.ch7_one_sided_detectors_miss_frontal_pushes": r"\left| R_c^{ref} - R_c \right| > T, \tag{7.15}",
+    "other.ch7_fixed_threshold_misses_frontal_pushes": r"\left| R_c^{ref} - R_c \right| > T, \tag{7.15}",
+    "other.ch7_residual_detectors_no_later": r"\left| R_c^{ref} - R_c \right| > T, \tag{7.15}",
+    "other.ch7_zero_margin_fires": (
+        "Each of these values are chosen to be slightly larger than the max errors of 2.7 and 20.4"
     ),
     "other.cusum_arl0_two_sided_h4": (
         "Montgomery, Introduction to Statistical Quality Control, Table 9.3: h = 4, shift 0, ARL "

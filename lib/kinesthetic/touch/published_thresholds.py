@@ -36,6 +36,7 @@ __all__ = [
     "ch6_rows",
     "ch7_rows",
     "orientation_rows",
+    "prediction_rows",
 ]
 
 P6 = {
@@ -333,6 +334,14 @@ def chapter_results(
     }
 
 
+def _above(false_alarm: dict, ch: str, suite_max) -> bool:
+    """No free run of the repeats exceeds the printed T, nor does the suite's largest |e|."""
+    kinds = ("constant", "triangle")
+    return all(false_alarm[ch][k]["per_run"]["k"] == 0 for k in kinds) and all(
+        suite_max[k] < PUBLISHED_T[ch][k] for k in kinds
+    )
+
+
 def suite_lines(data, s6: Ch6Suite, base_speed: float) -> list[str]:
     """The two suites' run counts against the printed ones, the Ch. 7 period, base speed and Kc."""
     meta, kch = data.suite.meta, float(data.D.num[0][0][0])
@@ -432,13 +441,15 @@ def ch6_rows(
             f"mount, curl direction), the references' means are ≥ {s6.gap:.3f} mm apart",
         ),
         report.claim(
-            "Ch. 6 the thresholds lie above every free error (repeated suite)",
+            "Ch. 6 the thresholds lie above every free error (the suite and its repeats)",
             "ch6.thresholds_above_free_errors",
-            all(false_alarm["ch6"][k]["per_run"]["k"] == 0 for k in ("constant", "triangle")),
+            _above(false_alarm, "ch6", max6),
             evidence="calibrated",
             note="true by calibration: the triangle span was chosen so that the largest free error stays "
             "at the printed 2.5 mm, below T = 3 mm. Free runs of ch6_free_errors whose |e| exceeds T: "
-            + _fa_counts(false_alarm, "ch6"),
+            + _fa_counts(false_alarm, "ch6")
+            + f"; the suite's largest |e|: constant {max6['constant']:.3f} mm, triangle "
+            f"{max6['triangle']:.2f} mm",
         ),
     ]
 
@@ -502,13 +513,15 @@ def ch7_rows(
             f"{max_free['triangle'] / max_free['constant']:.1f}×, nearest power of ten ≥ 10 (both maxima calibrated)",
         ),
         report.claim(
-            "Ch. 7 the thresholds lie above every free error (free error runs)",
+            "Ch. 7 the thresholds lie above every free error (the suite and the free error runs)",
             "ch7.thresholds_above_free_errors",
-            all(false_alarm["ch7"][k]["per_run"]["k"] == 0 for k in ("constant", "triangle")),
+            _above(false_alarm, "ch7", max_free),
             evidence="calibrated",
             note="true by calibration: the triangle span and the equation noise were chosen for the "
             "printed maxima 20.4 and 2.7 kΩ, below T = 22 and 4. Free error runs whose |e| exceeds T: "
-            + _fa_counts(false_alarm, "ch7"),
+            + _fa_counts(false_alarm, "ch7")
+            + f"; the suite's largest |e|: constant {max_free['constant']:.2f} kΩ, triangle "
+            f"{max_free['triangle']:.2f} kΩ",
         ),
     ]
 
@@ -558,4 +571,59 @@ def orientation_rows(
                     f"mass: {gravity:+.1f} kPa of command against curling down (gravity_kpa, measured)",
                 )
             )
+    return rows
+
+
+def prediction_rows(
+    detectors: dict, contact: dict, err_meta: pd.DataFrame, false_alarm: dict
+) -> list[dict]:
+    """Beyond the paper, the predictions of the simulated fingers as rows (they hold or not):
+    T at the suite's maximum fires on new free runs (1/(m + 1)); per reference kind, on the
+    physics contact runs, the one-sided detectors miss exactly the frontal pushes (arm motion z:
+    the finger is bent further, an opposite-sign event), the fixed T misses at least those, and a
+    residual detector is no later than the fixed T at equal false-alarm rate."""
+    at_max = false_alarm["ch7"]["triangle_at_suite_max"]["per_run"]
+    rows = [
+        report.claim(
+            "Ch. 7 a triangle T at the suite's maximum fires on new free runs",
+            "other.ch7_zero_margin_fires",
+            at_max["rate"] > 0.05,
+            evidence="physics",
+            note=f"{at_max['k']}/{at_max['n']} free error runs exceed the suite's largest triangle "
+            f"error (3 runs: 1/(m + 1) = 25 % expected); the margin of T = 22 keeps them at 0 (ARX "
+            "finger, its noise calibrated to the 2.7 kΩ, not to this rate)",
+        )
+    ]
+    for kind in ("constant", "triangle"):
+        dd = detectors[kind]
+        frontal = int((err_meta.loc[list(contact[kind]), "arm_motion"] == "z").sum())
+        missed = {d: dd[d]["missed"] for d in ("fixed", "model", "cusum")}
+        delay = {d: dd[d]["median_delay_s"] for d in ("fixed", "model", "cusum")}
+        of = f"{kind}: of {dd['fixed']['contacts']} physics contact runs {frontal} are frontal pushes"
+        rows += [
+            report.claim(
+                f"Ch. 7 {kind}: the one-sided residual detectors miss exactly the frontal pushes",
+                "other.ch7_one_sided_detectors_miss_frontal_pushes",
+                missed["model"] == missed["cusum"] == frontal,
+                evidence="physics",
+                note=f"{of}; missed by the model detector {missed['model']}, its CUSUM "
+                f"{missed['cusum']}",
+            ),
+            report.claim(
+                f"Ch. 7 {kind}: the fixed threshold misses at least the frontal pushes",
+                "other.ch7_fixed_threshold_misses_frontal_pushes",
+                missed["fixed"] >= frontal,
+                evidence="physics",
+                note=f"{of}; missed by the fixed T = {dd['fixed']['threshold']:.2f} kΩ "
+                f"{missed['fixed']}",
+            ),
+            report.claim(
+                f"Ch. 7 {kind}: a residual detector is no later than the fixed threshold",
+                "other.ch7_residual_detectors_no_later",
+                min(delay["model"], delay["cusum"]) <= delay["fixed"],
+                evidence="physics",
+                note=f"median delays at zero false alarms on the calibration runs: model "
+                f"{delay['model']:.2f} s, CUSUM {delay['cusum']:.2f} s, fixed {delay['fixed']:.2f} s",
+            ),
+        ]
     return rows
