@@ -1,5 +1,6 @@
-"""The plumbing of notebook 08 (issue 23 item 2; issue 25 item 5): touch.mapping_workflow and
-touch.published_maps, on small inputs whose answers are worked out here by hand."""
+"""The plumbing of notebook 08 (issue 23 item 2; issue 25 item 5): touch.mapping_workflow,
+touch.map_scoring and touch.published_maps, on small inputs whose answers are worked out here by
+hand."""
 
 from __future__ import annotations
 
@@ -9,7 +10,7 @@ import pytest
 
 from kinesthetic.io.scenes import BoxPart, SceneObject
 from kinesthetic.ledger import report
-from kinesthetic.touch import mapping
+from kinesthetic.touch import map_scoring, mapping
 from kinesthetic.touch import mapping_workflow as mw
 from kinesthetic.touch import published_maps as pm
 
@@ -33,7 +34,7 @@ def test_pattern_of_three_passes_measured_from_the_base_positions():
 
 
 def test_the_threshold_study_scales_the_map_threshold():
-    assert mw.threshold_grid(2.0) == [0.5, 1.0, 2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0, 20.0]
+    assert map_scoring.threshold_grid(2.0) == [0.5, 1.0, 2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0, 20.0]
 
 
 def test_gridding_that_differs_is_refused_on_a_reproduction_and_said_otherwise():
@@ -47,9 +48,11 @@ def test_gridding_that_differs_is_refused_on_a_reproduction_and_said_otherwise()
 
 def test_touching_boxes_are_one_block_and_boxes_apart_stay_apart():
     touching = [_box("a", 0.0, 0.03), _box("b", 0.03, 0.06)]
-    (block,) = mw.blocks_of(touching)
+    (block,) = map_scoring.blocks_of(touching)
     assert block.name == "block" and len(block.parts) == 2
-    assert [o.name for o in mw.blocks_of([_box("a", 0.0, 0.03), _box("b", 0.09, 0.12)])] == [
+    assert [
+        o.name for o in map_scoring.blocks_of([_box("a", 0.0, 0.03), _box("b", 0.09, 0.12)])
+    ] == [
         "a",
         "b",
     ]
