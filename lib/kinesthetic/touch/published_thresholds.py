@@ -588,7 +588,7 @@ def prediction_rows(
             "Ch. 7 a triangle T at the suite's maximum fires on new free runs",
             "other.ch7_zero_margin_fires",
             at_max["rate"] > 0.05,
-            evidence="physics",
+            evidence="calibrated",
             note=f"{at_max['k']}/{at_max['n']} free error runs exceed the suite's largest triangle "
             f"error (3 runs: 1/(m + 1) = 25 % expected); the margin of T = 22 keeps them at 0 (ARX "
             "finger, its noise calibrated to the 2.7 kΩ, not to this rate)",
