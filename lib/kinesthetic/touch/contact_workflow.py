@@ -191,26 +191,27 @@ class FirmTouch:
         return None if self.k_hand is None else float(self.log.t_s[self.k_hand])
 
     def report(self, unit: str) -> str:
-        t_s = self.log.t_s
+        """What the log shows: Eq. (6.16) by hand against the logged block (which runs on |e|),
+        the firm hold and, with contact_truth, the impeded time and the held contact."""
+        logged = (
+            ", no detection in the log"
+            if self.t_detect is None
+            else (" = " if self.t_detect == self.t_hand else ", the logged block (|e| > T) at ")
+            + f"{self.t_detect:.2f} s (log)"
+        )
+        hold = (
+            "no firm mode in the log"
+            if self.t_firm_mode is None
+            else f"firm hold from {self.t_firm_mode:.2f} s"
+        )
         lines = [
-            f"{self.run}: sign·e > T = {self.threshold:g} {unit} first at "
-            + ("never" if self.k_hand is None else f"{_when(t_s[self.k_hand])} (by hand)")
-            + (
-                f" = {self.t_detect:.2f} s (log)"
-                if self.t_detect is not None
-                else ", no detection in the log"
-            )
-            + (
-                f", firm hold from {self.t_firm_mode:.2f} s"
-                if self.t_firm_mode is not None
-                else ", no firm mode in the log"
-            )
+            f"{self.run}: sign·e > T = {self.threshold:g} {unit} first at {_when(self.t_hand)} (by hand)"
+            f"{logged}, {hold}"
         ]
         if self.held_fraction is not None:  # contact_truth logged
             lines.append(
-                f"impeded at {_when(self.t_impeded)}, |e| > T first at {_when(self.t_hand)} (by hand) "
-                f"= {_when(self.t_detect)} (log), firm hold from {_when(self.t_firm_mode)}; contact and "
-                f"firm mode at {100 * self.held_fraction:.0f} % of the samples t > {self.hold_after_s} s"
+                f"impeded at {_when(self.t_impeded)}; contact and firm mode at {100 * self.held_fraction:.0f} % "
+                f"of the samples t > {self.hold_after_s} s"
             )
         else:
             lines.append(
