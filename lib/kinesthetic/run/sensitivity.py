@@ -13,8 +13,11 @@ from the shipped dataset's is **fragile**; the others hold over the range.
 writes ``DIR/<dataset>.csv`` (one row per sample and physics key) whole or not at all; the
 ledger (:mod:`kinesthetic.ledger.sensitivity`) reads it beside the closing tables.
 
-``DATASET`` is a generator with ``UNPUBLISHED`` parameters, or a study of :data:`STUDIES`: ``ch7``,
-the soft finger of Chapter 7, which several datasets share and notebooks read beside another
+``DATASET`` is a generator with ``UNPUBLISHED`` parameters, or a study of :data:`STUDIES`. ``ch6``,
+the multi-link finger of Chapter 6: a sample regenerates ``ch6_multilink`` and ``ch6_free_errors``
+(each tuning its controller on the sample's own records), runs the chain on the first and
+notebook 06 on the shipped ``ch7_free_motion`` with both beside it; only the Chapter 6 keys are
+compared. ``ch7``, the soft finger of Chapter 7, which several datasets share and notebooks read beside another
 chapter's main dataset ("auto" secondary folders, resolved only for the shipped folder). A sample
 regenerates each of its datasets with the same values and runs its passes: notebook 06 on the
 shipped ``ch7_free_motion`` with the sample's ``ch7_orientations``, 07 and 08 on the shipped
@@ -83,6 +86,18 @@ class Study:
 
 #: studies of several datasets (a study of one dataset: :func:`study`)
 STUDIES: dict[str, Study] = {
+    "ch6": Study(
+        ("ch6_multilink", "ch6_free_errors"),
+        (
+            Pass("ch6_multilink"),
+            Pass(
+                "ch7_free_motion",
+                ("06",),
+                {"raw_dir_ch6": "ch6_multilink", "raw_dir_ch6_errors": "ch6_free_errors"},
+            ),
+        ),
+        "ch6",
+    ),
     "ch7": Study(
         ("ch7_orientations", "ch7_contact", "ch7_maps"),
         (
@@ -99,7 +114,7 @@ STUDIES: dict[str, Study] = {
             Pass("ch6_multilink", ("08",), {"ch7_raw_dir": "ch7_maps"}),
         ),
         "ch7",
-    )
+    ),
 }
 
 

@@ -23,24 +23,38 @@ import pandas as pd
 
 from kinesthetic.io import results
 from kinesthetic.paths import RAW_DIR
+from kinesthetic.sim.plants.mujoco_finger import MujocoFinger
 from kinesthetic.sim.virtual_lab import ch6_multilink as lab6
 from kinesthetic.sim.virtual_lab import paper_inputs, write_setup
 
 SEED = 61
 REPEATS = 5  # 5 × 20 = 100 free runs
+#: the finger's parameters §6.2 does not print: those of ``ch6_multilink`` (the same finger)
+UNPUBLISHED = lab6.UNPUBLISHED
 
 
-def generate(out_dir: Path) -> list[Path]:
-    """Write error_runs.csv, error_runs_meta.csv, setup.json and README.md into ``out_dir``."""
+def generate(out_dir: Path, physics: dict | None = None) -> list[Path]:
+    """Write error_runs.csv, error_runs_meta.csv, setup.json and README.md into ``out_dir``.
+
+    ``physics``: other values of :data:`UNPUBLISHED` (a sensitivity sample): the finger of those
+    values, under the controller ``ch6_multilink``'s generator tunes on its own records (as the
+    sample's ``ch6_multilink`` does), and a README that says so."""
     out_dir = Path(out_dir)
-    design = json.loads((RAW_DIR / "ch6_multilink" / "controller.json").read_text())
+    if physics:
+        design = lab6.design_controller(lab6.identification_records(physics=physics))
+    else:
+        design = json.loads((RAW_DIR / "ch6_multilink" / "controller.json").read_text())
     specs = [s for s in lab6.run_specs() if s.task == "free_motion"]
     logs, meta = [], []
     for _ in range(REPEATS):
         for spec in specs:
             rid = len(meta)
             seed = SEED * 1000 + rid
-            log, _ = lab6.simulate_run(dataclasses.replace(spec, seed=seed), design)
+            spec = dataclasses.replace(spec, seed=seed)
+            finger = MujocoFinger(
+                spec.scene, spec.mount, spec.curl, dt=lab6.DT_S, seed=seed, **(physics or {})
+            )
+            log, _ = lab6.simulate_run(spec, design, finger)
             logs.append(
                 pd.DataFrame(
                     {
@@ -73,7 +87,9 @@ def generate(out_dir: Path) -> list[Path]:
     ]
     readme = out_dir / "README.md"
     with results.atomic_path(readme) as tmp:
-        tmp.write_text(_README, encoding="utf-8")
+        tmp.write_text(
+            _README + (_SAMPLE_NOTE.format(physics) if physics else ""), encoding="utf-8"
+        )
     return paths + [readme]
 
 
@@ -140,4 +156,11 @@ the free-motion controller of `ch6_multilink` (`controllers`, the same label as 
 `thresholds` per reference kind (constant 1 mm, triangle 3 mm, §6.4.2), `references` (levels,
 triangle range and periods, lead-in) and `extra.plant`: the identified ARX(2, 2) G(z) of
 `ch6_multilink/controller.json` (num/den in z, highest power first, `h_s`).
+"""
+
+_SAMPLE_NOTE = """
+## Sensitivity sample
+
+Not the shipped dataset: the finger's unpublished parameters are {} (the sensitivity study,
+`python -m kinesthetic sensitivity ch6`), under the controller tuned on this finger's own records.
 """
