@@ -36,15 +36,12 @@ import mujoco
 import numpy as np
 
 from kinesthetic.io.scenes import BoxPart, CapsulePart, Scene
+from kinesthetic.sim.plants.mujoco_plant import MujocoPlant, SimulationError, steps_per_sample
 from kinesthetic.sim.scenes import get_scene
 
 MUJOCO_VERSION: str = mujoco.__version__
 MOUNTS: tuple[str, ...] = ("horizontal", "vertical")
 CURLS: dict[str, float] = {"down": 0.0, "side": math.pi / 2, "up": math.pi}
-
-
-class SimulationError(RuntimeError):
-    """The physics diverged (non-finite or exploding state); the message names the parameters."""
 
 
 @dataclass(frozen=True)
@@ -278,10 +275,9 @@ def _mjcf(scene: Scene, mount: str, curl: str, ph: FingerPhysics) -> str:
 
 #: the physics parameter names (fields of :class:`FingerPhysics`), in order
 PHYSICS_NAMES: tuple[str, ...] = tuple(f.name for f in fields(FingerPhysics))
-_BAD_WARNINGS = ("mjWARN_BADQACC", "mjWARN_BADQPOS", "mjWARN_BADQVEL")
 
 
-class MujocoFinger:
+class MujocoFinger(MujocoPlant):
     """The compliant multi-link finger of Ch. 6 as a :class:`~kinesthetic.sim.plants.base.Plant`.
 
     Args:
@@ -309,6 +305,18 @@ class MujocoFinger:
     """
 
     pressure_unit = ""
+    STABILITY_PARAMETERS = (
+        "joint_stiffness_nm_rad",
+        "joint_damping_nms_rad",
+        "armature_kgm2",
+        "timestep_s",
+        "torque_per_p_nm",
+        "base_kp",
+        "base_kv",
+    )
+
+    def _p_expected(self) -> str:
+        return f"a finite number in [0, {self.physics.p_max}]"
 
     def __init__(
         self,
@@ -327,13 +335,7 @@ class MujocoFinger:
         if unknown:
             raise TypeError(f"unknown physics parameter(s) {unknown}; known: {list(PHYSICS_NAMES)}")
         self.physics = FingerPhysics(**physics)
-        if not isinstance(dt, (int, float)) or not math.isfinite(dt) or dt <= 0:
-            raise ValueError(f"dt={dt!r}: expected a sample period > 0 s")
-        n = round(dt / self.physics.timestep_s)
-        if n < 1 or abs(n * self.physics.timestep_s - dt) > 1e-9:
-            raise ValueError(
-                f"dt={dt!r}: expected an integer multiple of timestep_s={self.physics.timestep_s}"
-            )
+        n = steps_per_sample(dt, self.physics.timestep_s)
         self.scene = get_scene(scene)
         self.mount, self.curl, self.dt, self.seed = mount, curl, float(dt), int(seed)
         self._nstep = n
@@ -366,7 +368,7 @@ class MujocoFinger:
         self._geom_object = np.array(
             [nm.split("__")[0] if "__" in nm else "" for nm in names], dtype=object
         )
-        self._warn_idx = [int(getattr(mujoco.mjtWarning, w)) for w in _BAD_WARNINGS]
+        self._init_warnings()
         self._force = np.zeros(6)
         st = self.scene.start
         self._target = np.array(
@@ -384,15 +386,7 @@ class MujocoFinger:
             ValueError: a non-finite value, or a position outside ``workspace_m`` (naming the axis).
         """
         vals = {"x": x, "y": y, "z": z, "roll": roll, "yaw": yaw}
-        for k, v in vals.items():
-            if not isinstance(v, (int, float, np.floating, np.integer)) or not math.isfinite(v):
-                raise ValueError(f"set_base {k}={v!r}: expected a finite number")
-        for k, (lo, hi) in zip("xyz", self.physics.workspace_m):
-            if not lo <= vals[k] <= hi:
-                raise ValueError(
-                    f"set_base {k}={vals[k]!r} m is outside the reachable workspace "
-                    f"[{lo}, {hi}] m (physics parameter workspace_m)"
-                )
+        self._check_base_target(vals)
         for k in ("roll", "yaw"):
             if abs(vals[k]) > 4 * math.pi:
                 raise ValueError(f"set_base {k}={vals[k]!r} rad: expected |{k}| ≤ 4π")
@@ -411,53 +405,18 @@ class MujocoFinger:
             sp[i] += min(max(tgt[i] - sp[i], -wmax), wmax)
 
     # ------------------------------------------------------------------ plant
-    def reset(self) -> float:
-        """Put the base at its current target (the scene's start pose until :meth:`set_base`),
-        let the finger settle at p = 0 for ``settle_s``, and return the signal there [mm]."""
+    def _place_base(self) -> None:
+        """At reset: the base on its target, its servos there, the hinges at their rest angle."""
         m, d = self.model, self.data
-        mujoco.mj_resetData(m, d)
-        self._rng = np.random.default_rng(self.seed)
         self._setpoint = self._target.copy()
         d.qpos[self._base_qadr] = self._setpoint
         d.ctrl[self._act_base] = self._setpoint
         d.act[m.actuator_actadr[self._act_base]] = self._setpoint
         d.qpos[self._hinge_qadr] = self.physics.rest_angle_rad
-        mujoco.mj_forward(m, d)
-        self._warn0 = [int(d.warning[i].number) for i in self._warn_idx]
-        n_settle = round(self.physics.settle_s / self.physics.timestep_s)
-        if n_settle:
-            self._physics_steps(n_settle)
-        d.time = 0.0
-        return self._observe()
 
-    def step(self, p: float) -> float:
-        """Apply p (dimensionless, clamped to [0, p_max]) for one sample period; return y [mm].
-
-        Raises:
-            ValueError: p is not a finite number.
-            SimulationError: the physics diverged during the step.
-        """
-        if not isinstance(p, (int, float, np.floating, np.integer)) or not math.isfinite(p):
-            raise ValueError(f"step p={p!r}: expected a finite number in [0, {self.physics.p_max}]")
-        self.data.ctrl[self._act_p] = float(p)
+    def _drive_base(self) -> None:
         self._advance_setpoint()
         self.data.ctrl[self._act_base] = self._setpoint
-        self._physics_steps(self._nstep)
-        return self._observe()
-
-    def _physics_steps(self, n: int) -> None:
-        m, d = self.model, self.data
-        mujoco.mj_step(m, d, nstep=n)
-        bad = any(d.warning[i].number > w0 for i, w0 in zip(self._warn_idx, self._warn0))
-        if bad or not math.isfinite(float(d.qpos.sum()) + float(d.qvel.sum())):
-            ph = self.physics
-            raise SimulationError(
-                f"MuJoCo state diverged (non-finite or exploding accelerations) near t={d.time:.3f} s; "
-                f"the physics parameters make the model unstable: joint_stiffness_nm_rad="
-                f"{ph.joint_stiffness_nm_rad}, joint_damping_nms_rad={ph.joint_damping_nms_rad}, "
-                f"armature_kgm2={ph.armature_kgm2}, timestep_s={ph.timestep_s}, "
-                f"torque_per_p_nm={ph.torque_per_p_nm}, base_kp={ph.base_kp}, base_kv={ph.base_kv}"
-            )
 
     def _observe(self) -> float:
         m, d, ph = self.model, self.data, self.physics

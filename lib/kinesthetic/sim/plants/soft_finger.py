@@ -48,17 +48,11 @@ import mujoco
 import numpy as np
 
 from kinesthetic.io.scenes import Scene
-from kinesthetic.sim.plants.mujoco_finger import (
-    _BAD_WARNINGS,
-    CURLS,
-    MUJOCO_VERSION,
-    SimulationError,
-    _scene_xml,
-    _v,
-)
+from kinesthetic.sim.plants.mujoco_finger import CURLS, MUJOCO_VERSION, _scene_xml, _v
+from kinesthetic.sim.plants.mujoco_plant import MujocoPlant, SimulationError, steps_per_sample
 from kinesthetic.sim.scenes import get_scene
 
-__all__ = ["SoftFinger", "SoftFingerPhysics", "CH7_DT_S"]
+__all__ = ["SoftFinger", "SoftFingerPhysics", "SimulationError", "CH7_DT_S"]
 
 CH7_DT_S = 0.15  # §7.4: the model sample time
 # calibrated once by `python -m kinesthetic.sim.plants.soft_finger_calibration` (seed 7)
@@ -243,7 +237,7 @@ def _trapezoid_velocity(
     return min(max(want, v - amax * h), v + amax * h)
 
 
-class SoftFinger:
+class SoftFinger(MujocoPlant):
     """The Ch. 7 soft finger as a :class:`~kinesthetic.sim.plants.base.Plant` (see the module doc).
 
     Args:
@@ -266,6 +260,15 @@ class SoftFinger:
     """
 
     pressure_unit = "kpa"
+    STABILITY_PARAMETERS = (
+        "segment_stiffness_nm_rad",
+        "segment_damping_nms_rad",
+        "armature_kgm2",
+        "timestep_s",
+        "moment_per_kpa_nm",
+        "base_kp",
+        "base_kv",
+    )
 
     def __init__(
         self,
@@ -281,11 +284,7 @@ class SoftFinger:
         if unknown:
             raise TypeError(f"unknown physics parameter(s) {unknown}; known: {list(PHYSICS_NAMES)}")
         self.physics = ph = SoftFingerPhysics(**physics)
-        n = round(dt / ph.timestep_s) if isinstance(dt, (int, float)) and dt > 0 else 0
-        if n < 1 or abs(n * ph.timestep_s - dt) > 1e-9:
-            raise ValueError(
-                f"dt={dt!r}: expected a positive integer multiple of timestep_s={ph.timestep_s}"
-            )
+        n = steps_per_sample(dt, ph.timestep_s)
         self.scene = scene if isinstance(scene, Scene) else get_scene(scene)
         self.curl, self.dt, self.seed, self._nstep = curl, float(dt), int(seed), n
         self.xml = _mjcf(_scene_xml(self.scene), curl, ph)
@@ -311,7 +310,7 @@ class SoftFinger:
         names = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, g) or "" for g in range(m.ngeom)]
         self._is_finger = [nm.startswith("finger_") for nm in names]
         self._geom_object = [nm.split("__")[0] for nm in names]
-        self._warn_idx = np.array([int(getattr(mujoco.mjtWarning, w)) for w in _BAD_WARNINGS])
+        self._init_warnings()
         st = self.scene.start
         self._target = np.array([st.x, st.y, st.z, st.roll], float)
         self._setpoint = self._target.copy()
@@ -331,21 +330,12 @@ class SoftFinger:
             ValueError: a non-finite value, a position outside ``workspace_m`` (naming the
                 axis), |roll| > 4π or a yaw ≠ 0.
         """
-        vals = {"x": x, "y": y, "z": z, "roll": roll, "yaw": yaw}
-        for k, v in vals.items():
-            if not isinstance(v, (int, float, np.floating, np.integer)) or not math.isfinite(v):
-                raise ValueError(f"set_base {k}={v!r}: expected a finite number")
-        for k, (lo, hi) in zip("xyz", self.physics.workspace_m):
-            if not lo <= vals[k] <= hi:
-                raise ValueError(
-                    f"set_base {k}={vals[k]!r} m is outside the reachable workspace "
-                    f"[{lo}, {hi}] m (physics parameter workspace_m)"
-                )
+        self._check_base_target({"x": x, "y": y, "z": z, "roll": roll, "yaw": yaw})
         if abs(roll) > 4 * math.pi or yaw != 0:
             raise ValueError(f"set_base roll={roll!r}, yaw={yaw!r}: expected |roll| ≤ 4π, yaw 0")
         self._target = np.array([x, y, z, roll], float)
 
-    def _plan_base(self) -> None:
+    def _drive_base(self) -> None:
         """This sample's base velocities (trapezoidal profiles) into the servos' controls."""
         if not self._vel.any() and np.array_equal(self._target, self._setpoint):
             return  # at rest on its target: the servos' controls stay 0
@@ -364,52 +354,18 @@ class SoftFinger:
         self.data.ctrl[self._act_base] = self._vel
 
     # ------------------------------------------------------------------ plant
-    def reset(self) -> float:
-        """Base at its target (the scene's start until :meth:`set_base`), finger settled at
-        p = 0 for ``settle_s``; returns the reading there [kΩ]."""
-        m, d = self.model, self.data
-        mujoco.mj_resetData(m, d)
-        self._rng = np.random.default_rng(self.seed)
+    def _p_expected(self) -> str:
+        return "a finite pressure in kPa"
+
+    def _place_base(self) -> None:
+        """At reset: the base on its target, at rest, its servos there."""
+        d = self.data
         self._setpoint = self._target.copy()
         self._last_target = self._target.copy()
         self._vel[:] = 0.0
         d.ctrl[self._act_base] = 0.0
         d.qpos[self._base_qadr] = self._setpoint
         d.act[self._act_base_adr] = self._setpoint
-        mujoco.mj_forward(m, d)
-        self._warn0 = d.warning.number[self._warn_idx].copy()
-        n_settle = round(self.physics.settle_s / self.physics.timestep_s)
-        if n_settle:
-            self._physics_steps(n_settle)
-        d.time = 0.0
-        return self._observe()
-
-    def step(self, p: float) -> float:
-        """Command pressure p [kPa] (clipped to 0–p_max_kpa) for one sample; return y [kΩ].
-
-        Raises:
-            ValueError: p is not a finite number.
-            SimulationError: the physics diverged during the step.
-        """
-        if not isinstance(p, (int, float, np.floating, np.integer)) or not math.isfinite(p):
-            raise ValueError(f"step p={p!r}: expected a finite pressure in kPa")
-        self.data.ctrl[self._act_p] = float(p)
-        self._plan_base()
-        self._physics_steps(self._nstep)
-        return self._observe()
-
-    def _physics_steps(self, n: int) -> None:
-        m, d = self.model, self.data
-        mujoco.mj_step(m, d, nstep=n)
-        if (d.warning.number[self._warn_idx] > self._warn0).any():  # MuJoCo's own state checks
-            ph = self.physics
-            raise SimulationError(
-                f"MuJoCo state diverged near t={d.time:.3f} s; the physics parameters make the "
-                f"model unstable: segment_stiffness_nm_rad={ph.segment_stiffness_nm_rad}, "
-                f"segment_damping_nms_rad={ph.segment_damping_nms_rad}, armature_kgm2="
-                f"{ph.armature_kgm2}, timestep_s={ph.timestep_s}, moment_per_kpa_nm="
-                f"{ph.moment_per_kpa_nm}, base_kp={ph.base_kp}, base_kv={ph.base_kv}"
-            )
 
     def curvature(self) -> float:
         """Mean curvature κ = Σθ_i / L of the finger now [1/m]."""
