@@ -19,7 +19,6 @@ def test_every_ch7_physics_dataset_declares_the_soft_fingers_shipped_values():
     for name in ("ch7_orientations", "ch7_contact", "ch7_maps", "ch7_free_motion"):
         values = virtual_lab.unpublished(name)
         assert set(values) == {
-            "segment_stiffness_nm_rad",
             "segment_damping_nms_rad",
             "moment_per_kpa_nm",
             "regulator_tau_s",
@@ -28,7 +27,7 @@ def test_every_ch7_physics_dataset_declares_the_soft_fingers_shipped_values():
             "friction",
             "noise_std_kohm",
         }, name
-        assert values["segment_stiffness_nm_rad"] == pytest.approx(0.0611636, rel=1e-9)
+        assert values["regulator_tau_s"] == pytest.approx(0.126714, rel=1e-9)
         assert values["mass_kg"] == pytest.approx(0.0172) and values["noise_std_kohm"] == 0.4
         assert values == {k: float(getattr(shipped, k)) for k in values}
     s = study("ch7")
@@ -42,21 +41,46 @@ def test_every_ch7_physics_dataset_declares_the_soft_fingers_shipped_values():
 
 
 def test_a_value_in_force_reaches_every_finger_and_the_cached_rest_pose():
-    y0 = ch7_contact.rest_pose(True)["y"]
-    with soft_physics.varied({"mass_kg": 0.0172 * 1.2, "noise_std_kohm": 0.1}):
+    shipped = SoftFingerPhysics()
+    offset, y0 = shipped.sensor_offset_kohm, ch7_contact.rest_pose(True)
+    with soft_physics.varied({"sensor_gain_kohm_m": 1.1 * shipped.sensor_gain_kohm_m}):
         f = soft_physics.soft_finger("free", noise_std_kohm=0.0)  # an explicit keyword wins
-        assert (f.physics.mass_kg, f.physics.noise_std_kohm) == (pytest.approx(0.02064), 0.0)
-        y1 = ch7_contact.rest_pose(True)["y"]
-    assert soft_physics.soft_finger("free").physics.mass_kg == 0.0172  # restored after the block
-    assert ch7_contact.rest_pose(True)["y"] == y0  # the shipped finger's cache entry
-    # the horizontal finger's deflated sag is gravity's: 20 % more mass bends it farther from the
-    # straight finger's reading, by up to 20 % (linear in m/k for a small sag; this one, 21 mm at
-    # the tip of 80 mm, turns the outer segments toward the vertical and grows a little less)
-    offset = SoftFingerPhysics().sensor_offset_kohm
-    assert 1.15 < (y1 - offset) / (y0 - offset) <= 1.2
+        assert f.physics.noise_std_kohm == 0.0
+        y1 = ch7_contact.rest_pose(True)  # the cache is keyed on the values in force
+    assert soft_physics.soft_finger("free").physics.sensor_gain_kohm_m == shipped.sensor_gain_kohm_m
+    assert ch7_contact.rest_pose(True) == y0  # the shipped finger's entry, after the block
+    # the gain moves the reading, not the physics: 10 % farther from the straight finger's reading
+    assert (y1["y"] - offset) / (y0["y"] - offset) == pytest.approx(1.1, rel=1e-6)
+    assert y1["tip_dz_m"] == y0["tip_dz_m"]
+    # 20 % more mass: the stiffness follows (×1.2), so the printed rest pose stays — the tip's drop
+    # 0.0212 m (0.057 − 0.0358, §5.3.2) within 0.01 mm; without it the sag would grow by ≈ 18 %
+    with soft_physics.varied({"mass_kg": 1.2 * shipped.mass_kg}):
+        k = soft_physics.soft_finger("free").physics.segment_stiffness_nm_rad
+        heavy = ch7_contact.rest_pose(True)
+    assert k == pytest.approx(1.2 * shipped.segment_stiffness_nm_rad)
+    assert heavy["tip_dz_m"] == pytest.approx(-0.0212, abs=1e-5)
+    assert heavy["tip_dz_m"] == pytest.approx(y0["tip_dz_m"], abs=1e-5)
     with pytest.raises(ValueError, match="sensor_offset_kohm"):
         with soft_physics.varied({"sensor_offset_kohm": 0.0}):
             pass
+
+
+def test_a_failed_pass_fails_only_its_notebooks(monkeypatch, tmp_path):
+    """07 and 08 are separate chains beside 06: 07 stopping leaves the others' statuses."""
+    from kinesthetic.run import sensitivity as sens
+
+    def fake(run, folders, out, kept=None):
+        if run.only == ("07",):
+            return {sens.FAILED: "notebook 07_contact_tasks failed: AssertionError"}
+        return {(run.only[0], f"ch7.k{run.only[0]}"): "reproduced"}
+
+    monkeypatch.setattr(sens, "_run", fake)
+    got = sens._passes(STUDIES["ch7"], {}, tmp_path, None)
+    assert sens._status(got, "06", "ch7.k06") == sens._status(got, "08", "ch7.k08") == "reproduced"
+    assert sens._status(got, "07", "ch7.touch_detected_s") == (
+        "failed: notebook 07_contact_tasks failed: AssertionError"
+    )
+    assert sens._status(got, "06", "ch7.other") == "missing"
 
 
 def test_a_sample_of_the_orientations_carries_its_values_into_the_data(tmp_path):

@@ -171,14 +171,17 @@ def _run(
 def _passes(
     s: Study, folders: dict[str, Path], out: Path, kept: Path | None
 ) -> dict[tuple[str, str], str]:
-    """Every pass of the study on one sample (``folders``: its generated datasets); the first that
-    fails stands for the sample (its notebooks' keys, and those of the passes after it)."""
+    """Every pass of the study on one sample (``folders``: its generated datasets). A pass that
+    fails stands for its own notebooks (``(notebook, "")`` holds its error; every notebook when it
+    runs them all: :data:`FAILED`); the passes are separate chains, the others still run."""
     statuses: dict[tuple[str, str], str] = {}
     for j, run in enumerate(s.passes):
-        got = _run(run, folders, out / f"pass{j}", kept)
-        if FAILED in got:
-            return got
-        statuses.update(got)
+        kept_j = kept.with_name(f"{kept.stem}-pass{j}{kept.suffix}") if kept and run.only else kept
+        got = _run(run, folders, out / f"pass{j}", kept_j)
+        if FAILED in got and run.only:
+            statuses.update({(nb, ""): got[FAILED] for nb in run.only})
+        else:
+            statuses.update(got)
     return statuses
 
 
@@ -203,8 +206,9 @@ def _failure(error: str, notebook: Path | None) -> str:
 
 
 def _status(statuses: dict, notebook: str, key: str) -> str:
-    if FAILED in statuses:
-        return f"failed: {statuses[FAILED]}"[:200]
+    for failed in (FAILED, (notebook, "")):
+        if failed in statuses:
+            return f"failed: {statuses[failed]}"[:200]
     return statuses.get((notebook, key), "missing")
 
 
@@ -251,10 +255,9 @@ def run_study(
     rows = []
     with tempfile.TemporaryDirectory(prefix=f"sensitivity-{dataset}-") as tmp:
         nominal = _passes(s, {}, Path(tmp) / "nominal", None)
-        if FAILED in nominal:
-            raise RuntimeError(
-                f"{dataset}: the chain fails on the shipped datasets: {nominal[FAILED]}"
-            )
+        failed = {k: v for k, v in nominal.items() if not k[1]}
+        if failed:
+            raise RuntimeError(f"{dataset}: the chain fails on the shipped datasets: {failed}")
         nominal = {k: v for k, v in nominal.items() if _studied(k[1], s.chapter)}
         for i, f in enumerate(factors(names, n, seed, spread)):
             physics = json.dumps({k: nominal_values[k] * f[k] for k in names})

@@ -3,8 +3,8 @@
 Every Ch. 7 physics dataset (``ch7_contact``, ``ch7_maps``, ``ch7_orientations`` and the contact
 runs of ``ch7_free_motion``) builds :class:`~kinesthetic.sim.plants.soft_finger.SoftFinger`
 through :func:`soft_finger`. :data:`UNPUBLISHED` lists the finger's calibrated or chosen values
-that no equation prints (stiffness, damping, moment per kPa, regulator lag, sensor gain, mass,
-friction, noise), with their shipped values from
+that no equation prints (mass, damping, moment per kPa, regulator lag, sensor gain, friction,
+noise), with their shipped values from
 :class:`~kinesthetic.sim.plants.soft_finger.SoftFingerPhysics`. A sensitivity sample
 (``python -m kinesthetic.sim.virtual_lab NAME --physics JSON``) generates a dataset inside
 :func:`varied`, which makes every finger built in it take the sample's values; outside it (the
@@ -12,9 +12,11 @@ shipped datasets) the finger is the default one. A context rather than a paramet
 helper: the finger is built in a dozen helpers of four generators, two of them cached
 (:func:`cached` keys their caches on the values in force).
 
-Not varied: the sensor offset (the zero of the reading, which puts the deflated finger near
-y = 0: a relative spread of a zero is not a scale), the geometry and mount (printed or the Ch. 5
-arc), the solver settings, the base servos.
+The segment stiffness follows the mass (:func:`varied`): the calibration pins it to the printed
+rest pose (the deflated finger's tip 0.0358 m above the table, §5.3.2, which notebook 07 checks as
+an input), and the sag depends on their ratio only. Not varied: the sensor offset (the zero of the
+reading, which puts the deflated finger near y = 0: a relative spread of a zero is not a scale),
+the geometry and mount (printed or the Ch. 5 arc), the solver settings, the base servos.
 
 Dissertation: §7.2–7.5 (the finger's parameters are not printed).
 """
@@ -31,11 +33,11 @@ from kinesthetic.sim.plants.soft_finger import SoftFinger, SoftFingerPhysics
 
 __all__ = ["UNPUBLISHED", "soft_finger", "varied", "cached"]
 
+_SHIPPED = SoftFingerPhysics()
 #: the soft finger's parameters no equation prints, with their shipped values
 UNPUBLISHED: dict[str, float] = {
-    k: float(getattr(SoftFingerPhysics(), k))
+    k: float(getattr(_SHIPPED, k))
     for k in (
-        "segment_stiffness_nm_rad",
         "segment_damping_nms_rad",
         "moment_per_kpa_nm",
         "regulator_tau_s",
@@ -50,7 +52,8 @@ _values: dict[str, float] = {}  # the values in force (empty: the shipped finger
 
 @contextmanager
 def varied(physics: dict[str, float] | None) -> Iterator[None]:
-    """Within the block every :func:`soft_finger` takes ``physics`` (names of :data:`UNPUBLISHED`).
+    """Within the block every :func:`soft_finger` takes ``physics`` (names of :data:`UNPUBLISHED`),
+    its segment stiffness scaled with its mass (the printed rest pose kept).
 
     Raises:
         ValueError: a name that is not one of :data:`UNPUBLISHED`.
@@ -63,6 +66,9 @@ def varied(physics: dict[str, float] | None) -> Iterator[None]:
     before = dict(_values)
     _values.clear()
     _values.update({k: float(v) for k, v in (physics or {}).items()})
+    if "mass_kg" in _values:
+        ratio = _values["mass_kg"] / _SHIPPED.mass_kg
+        _values["segment_stiffness_nm_rad"] = _SHIPPED.segment_stiffness_nm_rad * ratio
     try:
         yield
     finally:
