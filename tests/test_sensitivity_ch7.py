@@ -11,7 +11,7 @@ import pytest
 from kinesthetic.run.sensitivity import STUDIES, _unpublished, study
 from kinesthetic.sim import virtual_lab
 from kinesthetic.sim.plants.soft_finger import SoftFingerPhysics
-from kinesthetic.sim.virtual_lab import ch7_contact, soft_physics
+from kinesthetic.sim.virtual_lab import ch7_contact, ch7_free_motion, soft_physics
 
 
 def test_every_ch7_physics_dataset_declares_the_soft_fingers_shipped_values():
@@ -43,10 +43,13 @@ def test_every_ch7_physics_dataset_declares_the_soft_fingers_shipped_values():
 def test_a_value_in_force_reaches_every_finger_and_the_cached_rest_pose():
     shipped = SoftFingerPhysics()
     offset, y0 = shipped.sensor_offset_kohm, ch7_contact.rest_pose(True)
+    pressing0 = ch7_free_motion.soft_rest_reading()  # the finger of ch7_free_motion's contact runs
     with soft_physics.varied({"sensor_gain_kohm_m": 1.1 * shipped.sensor_gain_kohm_m}):
         f = soft_physics.soft_finger("free", noise_std_kohm=0.0)  # an explicit keyword wins
         assert f.physics.noise_std_kohm == 0.0
         y1 = ch7_contact.rest_pose(True)  # the cache is keyed on the values in force
+        pressing1 = ch7_free_motion.soft_rest_reading()
+    assert (pressing1 - offset) / (pressing0 - offset) == pytest.approx(1.1, rel=1e-5)
     assert soft_physics.soft_finger("free").physics.sensor_gain_kohm_m == shipped.sensor_gain_kohm_m
     assert ch7_contact.rest_pose(True) == y0  # the shipped finger's entry, after the block
     # the gain moves the reading, not the physics: 10 % farther from the straight finger's reading
