@@ -27,7 +27,8 @@ from kinesthetic.io import load_setup
 from kinesthetic.paths import ROOT
 from kinesthetic.run import montecarlo as mc
 from kinesthetic.sim import twin as tw
-from kinesthetic.sim.twin_montecarlo import BLOCK, simulate_twin_runs, twin_plant
+from kinesthetic.sim.twin import finger as twin_plant
+from kinesthetic.sim.twin_montecarlo import BLOCK, simulate_twin_runs
 
 DURATION_S = 30.0
 

@@ -49,7 +49,8 @@ from kinesthetic.io.results import write_json
 from kinesthetic.io.scenes import Scene
 from kinesthetic.paths import input_dir, resolve
 from kinesthetic.sim.plants import soft_finger as sf
-from kinesthetic.sim.plants.soft_finger_calibration import _record, fit_dynamics
+from kinesthetic.sim.plants.soft_finger_calibration import fit_dynamics
+from kinesthetic.sim.twin_rollout import free_records
 
 __all__ = [
     "TWIN_FILE",
@@ -165,6 +166,7 @@ def calibrate(
         tol=TOL,
         max_nfev=COARSE_NFEV,
         timestep_s=_step(h, COARSE_TIMESTEP_S),
+        records=free_records,
         **fixed,
     )
     best = min(coarse["local_optima"], key=lambda o: o[-1])[:-1]
@@ -178,6 +180,7 @@ def calibrate(
         skip=skip,
         tol=TOL,
         max_nfev=NFEV,
+        records=free_records,
         **fixed,
     )
     gain = fit["sensor_gain_kohm_m"]
@@ -198,9 +201,9 @@ def calibrate(
     }
     if continuous:
         p_all = _delayed(np.concatenate([est.p, val.p]), d)[:-1]
-        y_twin = _record(p_all, **dyn)[len(est) :]
+        y_twin = free_records(p_all, [dyn])[0, len(est) :]
     else:
-        y_twin = _record(_delayed(val.p, d)[:-1], **dyn)
+        y_twin = free_records(_delayed(val.p, d)[:-1], [dyn])[0]
     y_twin = fit["sensor_offset_kohm"] + gain * y_twin
     resid = val.y[start:] - y_twin[start:]
     physics["noise_std_kohm"] = float(np.std(resid))

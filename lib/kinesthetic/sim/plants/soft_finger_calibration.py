@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -60,6 +61,7 @@ N_FIT = 300  # PRBS samples of the fit (45 s)
 N_CHECK = 400  # PRBS samples of the comparison (60 s)
 #: starts (finger lag b/k, regulator lag) [s] of the fit: both orderings, the lower cost is kept
 STARTS = ((0.1, 0.04), (0.04, 0.1))
+DIFF_STEP = 1e-3  # relative finite-difference step of the Jacobian (on the log parameters)
 FULL_BEND_RAD = 0.75 * math.pi  # 135° at 50 kPa: the FingerGeometry assumption
 REST_DROP_M = paper.value("ch5.base_height_m") - paper.value("ch5.tip_height_m")
 PRINTED_A = tuple(paper.value("ch7.A"))
@@ -86,6 +88,11 @@ def _record(p: np.ndarray, **physics: Any) -> np.ndarray:
     kappa = [f.reset()]
     kappa += [f.step(float(x)) for x in p]
     return np.asarray(kappa)
+
+
+def _records(p: np.ndarray, physics: list[dict[str, float]]) -> np.ndarray:
+    """:func:`_record` for each parameter set, in turn: shape (len(physics), len(p) + 1)."""
+    return np.stack([_record(p, **ph) for ph in physics])
 
 
 def _static(p: float, **physics: Any) -> SoftFinger:
@@ -130,6 +137,7 @@ def fit_dynamics(
     skip: int = 0,
     tol: float = 1e-8,
     max_nfev: int | None = None,
+    records: Callable[[np.ndarray, list[dict[str, float]]], np.ndarray] | None = None,
     **statics: float,
 ) -> dict[str, Any]:
     """Stage 2 on any record from rest: lags, gain and offset so the reading follows ``target``.
@@ -148,6 +156,10 @@ def fit_dynamics(
             history, not the model, explains).
         tol, max_nfev: ``ftol`` = ``xtol`` = ``gtol`` and ``max_nfev`` of
             scipy.optimize.least_squares per start (1e-8 and None: its defaults).
+        records: the simulator of a batch of parameter sets, ``(p, [physics, …])`` → κ of
+            shape (runs, len(p) + 1) (default: :func:`_record` per set, in turn; the twin passes
+            :func:`kinesthetic.sim.twin_rollout.free_records`). The residual is one run, the
+            finite-difference Jacobian (least_squares' '2-point' rule) one batch.
         **statics: the stage-1 values (``segment_stiffness_nm_rad``, ``moment_per_kpa_nm``) and
             any other fixed :class:`~kinesthetic.sim.plants.soft_finger.SoftFingerPhysics` field.
     Returns:
@@ -164,27 +176,55 @@ def fit_dynamics(
             f"fit_dynamics: target has {target.size} samples; expected len(p) + 1 = {len(p) + 1}"
         )
     k0 = statics.pop("segment_stiffness_nm_rad", SEGMENT_STIFFNESS_NM_RAD)
+    simulate = records if records is not None else _records
+    sims = [0]
 
-    def project(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def physics(x: np.ndarray) -> dict[str, float]:
         tau_f, tau_r, k = (*np.exp(x[:2]), math.exp(x[2]) if fit_stiffness else k0)
-        kappa = _record(
-            p,
+        return {
             **statics,
-            segment_stiffness_nm_rad=k,
-            segment_damping_nms_rad=k * tau_f,
-            regulator_tau_s=tau_r,
-        )
-        X = np.column_stack([np.ones_like(kappa), kappa])[skip:]
-        coef, *_ = np.linalg.lstsq(X, target[skip:], rcond=None)
-        return coef, X @ coef - target[skip:]
+            "segment_stiffness_nm_rad": k,
+            "segment_damping_nms_rad": k * tau_f,
+            "regulator_tau_s": tau_r,
+        }
 
-    extra = {"bounds": (np.log(bounds[0]), np.log(bounds[1]))} if bounds is not None else {}
+    def project_all(xs: list[np.ndarray]) -> list[tuple[np.ndarray, np.ndarray]]:
+        sims[0] += len(xs)
+        out = []
+        for kappa in simulate(p, [physics(x) for x in xs]):
+            X = np.column_stack([np.ones_like(kappa), kappa])[skip:]
+            coef, *_ = np.linalg.lstsq(X, target[skip:], rcond=None)
+            out.append((coef, X @ coef - target[skip:]))
+        return out
+
+    last: dict[bytes, np.ndarray] = {}  # the residual at the latest point (the Jacobian's f0)
+
+    def residual(x: np.ndarray) -> np.ndarray:
+        (r,) = [res for _, res in project_all([x])]
+        last.clear()
+        last[x.tobytes()] = r
+        return r
+
+    lo, hi = (np.log(bounds[0]), np.log(bounds[1])) if bounds is not None else (-np.inf, np.inf)
+
+    def jacobian(x: np.ndarray) -> np.ndarray:
+        """least_squares' '2-point' rule (relative step DIFF_STEP, turned back inside the
+        bounds), its columns simulated as one batch."""
+        h = DIFF_STEP * np.where(x >= 0, 1.0, -1.0) * np.maximum(1.0, np.abs(x))
+        h = np.where((x + h < lo) | (x + h > hi), -h, h)
+        xs = [x + np.eye(x.size)[i] * h[i] for i in range(x.size)]
+        f0 = last.get(x.tobytes())
+        res = [r for _, r in project_all(xs + ([x] if f0 is None else []))]
+        f0 = res.pop() if f0 is None else f0
+        return np.column_stack([(r - f0) / (xi[i] - x[i]) for i, (r, xi) in enumerate(zip(res, xs))])
+
+    extra = {"bounds": (lo, hi)} if bounds is not None else {}
     starts = [(*x0, k0) if fit_stiffness and len(x0) == 2 else x0 for x0 in starts]
     sols = [
         least_squares(
-            lambda x: project(x)[1],
+            residual,
             np.log(x0),
-            diff_step=1e-3,
+            jac=jacobian,
             ftol=tol,
             xtol=tol,
             gtol=tol,
@@ -194,7 +234,7 @@ def fit_dynamics(
         for x0 in starts
     ]
     sol = min(sols, key=lambda s: s.cost)
-    coef, res = project(sol.x)
+    ((coef, res),) = project_all([sol.x])
     tau_f, tau_r = np.exp(sol.x[:2])
     k = math.exp(sol.x[2]) if fit_stiffness else k0
     return {
@@ -206,7 +246,7 @@ def fit_dynamics(
         "fit_percent": fit_percent(target[skip:], target[skip:] + res),
         "local_optima": [(*(float(v) for v in np.exp(s.x)), float(s.cost)) for s in sols],
         "evaluations": int(sum(s.nfev for s in sols)),
-        "simulations": int(sum(s.nfev + s.njev * len(s.x) for s in sols)),
+        "simulations": sims[0],
     }
 
 
