@@ -4,8 +4,10 @@ in closed loop, batched with mujoco.rollout, against the one-run loop (§7.4–7
 The independent computation is :func:`kinesthetic.control.loop.run_loop` driving
 :class:`~kinesthetic.sim.plants.soft_finger.SoftFinger` (``SoftFinger.step`` per sample, its own
 noise generator, its own base planner): the same seed gives the same trajectory. In free space
-the two differ only by summation order (no constraint, the warm start the batch zeroes does not
-enter): y within 1e-9 kΩ on readings of 10²–10³ kΩ. In contact the batch zeroes MuJoCo's solver
+with a base that stays put the batch holds the base rigidly where SoftFinger's servos hold it
+(no constraint, the warm start the batch zeroes does not enter): y within 1e-3 kΩ on readings of
+10²–10³ kΩ (a 400th of the 0.4 kΩ noise; measured ≈ 1e-4), the pressures within 1e-4 kPa. In
+contact the batch zeroes MuJoCo's solver
 warm start at every period where SoftFinger carries it over: the Newton solver's tolerance
 (1e-8) then bounds the difference; stated bound 1e-3 kΩ on y, 1e-6 N on the touch force and the
 same touch flags (measured: ≈ 1e-5 kΩ). Smoke sizes: a few runs of 6–12 s.
@@ -30,7 +32,7 @@ from kinesthetic.touch.references import Constant, LeadIn  # noqa: E402
 H = 0.15
 #: a generated twin: the shipped Ch. 7 finger's physics with its 0.4 kΩ measurement noise
 TWIN = {"physics": {}, "h_s": H, "input_delay_samples": 0}
-FREE_TOL_KOHM = 1e-9
+FREE_TOL_KOHM, FREE_TOL_KPA = 1e-3, 1e-4  # the rigid base against the servo-held one
 CONTACT_TOL_KOHM, CONTACT_TOL_N = 1e-3, 1e-6
 
 
@@ -66,8 +68,9 @@ def test_free_runs_equal_the_stepped_loop():
     for j in (0, 2):
         log = _stepped(seeds[j], n)
         assert np.abs(log["y"].to_numpy() - b.y[j]).max() < FREE_TOL_KOHM
-        assert np.abs(log["p_cmd_kpa"].to_numpy() - b.p_cmd[j]).max() < 1e-9
-        assert np.abs(log["p_meas_kpa"].to_numpy() - b.p_meas[j]).max() < 1e-9
+        assert np.abs(log["p_cmd_kpa"].to_numpy() - b.p_cmd[j]).max() < FREE_TOL_KPA
+        assert np.abs(log["p_meas_kpa"].to_numpy() - b.p_meas[j]).max() < FREE_TOL_KPA
+        assert np.abs(log["x_m"].to_numpy() - b.base_x[j]).max() < 1e-6  # the servos' µm
     # the seeds differ: the noise is each run's own (0.4 kΩ)
     assert 0.2 < np.std(b.y[0, 20:] - b.y[1, 20:]) < 1.2
     assert not b.contact.any()

@@ -19,7 +19,11 @@ noise stream (``default_rng(s).normal(0, σ)``, one draw per sample from ``reset
 base planner (the trapezoidal profile of ``SoftFinger._plan_base``, vectorised). Differences:
 MuJoCo's solver warm start is zeroed at each period here (rollout's rule) and carried over by
 ``SoftFinger``; with no contact there is no constraint and nothing differs, in contact the
-solver's tolerance bounds it (tests/test_twin_montecarlo.py states the agreement).
+solver's tolerance bounds it. Runs with nothing to reach and a base that does not move (a scene
+without objects, no sweep) run on :func:`kinesthetic.sim.twin_rollout.rigid_base`'s model: the
+base welded where its servos hold it (4 of the 12 joints gone, collision detection and touch
+sensors off), which shifts the reading by a fraction of the measurement noise
+(tests/test_twin_montecarlo.py states both agreements).
 
 A scene is a name of :data:`kinesthetic.sim.scenes.SCENES` or a
 :class:`kinesthetic.io.scenes.Scene` (a dataset's declared ``scenes`` entry).
@@ -44,6 +48,7 @@ from kinesthetic.control.controllers import DiscreteController
 from kinesthetic.io.scenes import Scene
 from kinesthetic.sim.plants import soft_finger as sf
 from kinesthetic.sim.twin import finger as twin_finger
+from kinesthetic.sim.twin_rollout import rigid_base
 
 __all__ = ["TwinRuns", "Sweep", "simulate_twin_runs", "BLOCK"]
 
@@ -193,10 +198,13 @@ def simulate_twin_runs(
                 "(physics parameter workspace_m)"
             )
     ph = plant.physics
+    rigid = None
     if not plant.scene.objects and starts[:, 2].min() > ph.length_m + ph.radius_m + 0.01:
         # nothing the finger can reach (the table below its length): collision detection,
         # which finds nothing, is skipped; the physics is the same
         plant.model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
+        if sweep is None:  # and the base stays put: held rigidly (module docstring)
+            rigid = rigid_base(plant)
     names = ("y", "error", "p_cmd", "p_meas", "force", "base_x", "touched")
     out = {k: np.empty((m, n)) for k in names}
     contact = np.zeros((m, n), dtype=bool)
@@ -216,6 +224,7 @@ def simulate_twin_runs(
                 max(n_thread, 1),
                 {k: v[rows] for k, v in out.items()},
                 contact[rows],
+                rigid,
             )
     touched = out.pop("touched") > 0
     return TwinRuns(
@@ -228,9 +237,12 @@ def simulate_twin_runs(
     )
 
 
-def _block(plant, ctrl, ref, seeds, starts, sweep, twin, pool, nthread, out, contact) -> None:
-    """One block of runs of :func:`simulate_twin_runs`, written into ``out`` / ``contact``."""
-    model, ph = plant.model, plant.physics
+def _block(
+    plant, ctrl, ref, seeds, starts, sweep, twin, pool, nthread, out, contact, rigid
+) -> None:
+    """One block of runs of :func:`simulate_twin_runs`, written into ``out`` / ``contact``
+    (``rigid``: the :func:`~kinesthetic.sim.twin_rollout.rigid_base` model, or None)."""
+    model, ph = (plant.model if rigid is None else rigid), plant.physics
     m, n = ref.shape
     h = plant.dt
     nstep = round(h / ph.timestep_s)
@@ -243,8 +255,6 @@ def _block(plant, ctrl, ref, seeds, starts, sweep, twin, pool, nthread, out, con
     nstate = mujoco.mj_stateSize(model, spec)
     if nstate != 1 + nq + nv + na:
         raise RuntimeError(f"MuJoCo {mujoco.__version__}: unexpected full-physics state layout")
-    q_base = 1 + model.jnt_qposadr[ids["joint"]]
-    a_base = 1 + nq + nv + model.actuator_actadr[ids["act"]]
     hinges = (
         1
         + model.jnt_qposadr[
@@ -260,17 +270,27 @@ def _block(plant, ctrl, ref, seeds, starts, sweep, twin, pool, nthread, out, con
         + nv
         + model.actuator_actadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, "p")]
     )
-    # settle once at the first start; the others are the same state with the base shifted
-    s0 = starts[0]
-    plant.set_base(float(s0[0]), float(s0[1]), float(s0[2]))
-    plant.reset()
     x0 = np.empty(nstate)
-    mujoco.mj_getState(model, plant.data, x0, spec)
-    state = np.tile(x0, (m, 1))
-    shift = np.zeros((m, 4))
-    shift[:, :3] = starts - s0
-    state[:, q_base] += shift
-    state[:, a_base] += shift
+    if rigid is None:
+        q_base = 1 + model.jnt_qposadr[ids["joint"]]
+        a_base = 1 + nq + nv + model.actuator_actadr[ids["act"]]
+        # settle once at the first start; the others are the same state with the base shifted
+        s0 = starts[0]
+        plant.set_base(float(s0[0]), float(s0[1]), float(s0[2]))
+        plant.reset()
+        mujoco.mj_getState(model, plant.data, x0, spec)
+        state = np.tile(x0, (m, 1))
+        shift = np.zeros((m, 4))
+        shift[:, :3] = starts - s0
+        state[:, q_base] += shift
+        state[:, a_base] += shift
+        force = np.full(m, plant.truth["contact_force_n"])
+    else:  # SoftFinger.reset's settle at p = 0, on the rigid base (no base state)
+        d0 = mujoco.MjData(model)
+        mujoco.mj_step(model, d0, nstep=round(ph.settle_s / ph.timestep_s))
+        mujoco.mj_getState(model, d0, x0, spec)
+        state = np.tile(x0, (m, 1))
+        force = np.zeros(m)
     # the base planner (SoftFinger._plan_base), every run and axis at once
     home = np.concatenate([starts, np.zeros((m, 1))], axis=1)
     setpoint, last, vel = home.copy(), home.copy(), np.zeros((m, 4))
@@ -295,7 +315,6 @@ def _block(plant, ctrl, ref, seeds, starts, sweep, twin, pool, nthread, out, con
     sens = np.empty((m, nstep, model.nsensordata))
     datas = [mujoco.MjData(model) for _ in range(nthread)]
     models = [model] * m
-    force = np.full(m, plant.truth["contact_force_n"])
     peak = force.copy()  # the largest touch force of the period ending at the sample
     for k in range(n):
         kappa = state[:, hinges].sum(axis=1) / length
@@ -312,7 +331,8 @@ def _block(plant, ctrl, ref, seeds, starts, sweep, twin, pool, nthread, out, con
             c_e = [e] + c_e[:-1]
         out["y"][:, k], out["error"][:, k], out["p_cmd"][:, k] = y, e, u
         out["p_meas"][:, k] = state[:, p_act]
-        out["force"][:, k], out["base_x"][:, k] = force, state[:, q_base[0]]
+        out["force"][:, k] = force
+        out["base_x"][:, k] = starts[:, 0] if rigid is not None else state[:, q_base[0]]
         out["touched"][:, k] = peak
         if k == n - 1:
             break
@@ -324,7 +344,8 @@ def _block(plant, ctrl, ref, seeds, starts, sweep, twin, pool, nthread, out, con
         last = target
         sent.append(u)
         control[:, :, p_id] = sent.pop(0)[:, None]
-        control[:, :, ids["act"]] = vel[:, None, :]
+        if rigid is None:
+            control[:, :, ids["act"]] = vel[:, None, :]
         pool.rollout(models, datas, state, control, nstep=nstep, state=traj, sensordata=sens)
         state = traj[:, -1].copy()
         force = sens[:, -1].sum(axis=1)

@@ -216,7 +216,9 @@ def fit_dynamics(
         f0 = last.get(x.tobytes())
         res = [r for _, r in project_all(xs + ([x] if f0 is None else []))]
         f0 = res.pop() if f0 is None else f0
-        return np.column_stack([(r - f0) / (xi[i] - x[i]) for i, (r, xi) in enumerate(zip(res, xs))])
+        return np.column_stack(
+            [(r - f0) / (xi[i] - x[i]) for i, (r, xi) in enumerate(zip(res, xs))]
+        )
 
     extra = {"bounds": (lo, hi)} if bounds is not None else {}
     starts = [(*x0, k0) if fit_stiffness and len(x0) == 2 else x0 for x0 in starts]
