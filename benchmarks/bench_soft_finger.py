@@ -150,6 +150,13 @@ def main() -> None:
         f"dragged over the boxes at 0.01 m/s ({d['sim']:.1f} s in contact): "
         f"{d['steps'] / d['wall']:8.0f} steps/s = {d['sim'] / d['wall']:5.0f}× real time (cpu {1 / dc:5.0f}×)"
     )
+    worst_wall = min(SECONDS / best["wall"], d["sim"] / d["wall"])
+    worst_cpu = min(SECONDS / best_cpu, 1 / dc)
+    print(
+        f"target ≥ 100× real time in contact (SoftFinger.step, pressed and dragged): "
+        f"{'met' if worst_wall >= 100 else 'missed'} on the wall clock ({worst_wall:.0f}×), "
+        f"{'met' if worst_cpu >= 100 else 'missed'} by the CPU time ({worst_cpu:.0f}×)"
+    )
 
 
 if __name__ == "__main__":

@@ -3,11 +3,12 @@
 The record: a generated finger (SoftFinger with stiffness ×1.3, both lags ×0.7, sensor gain
 70 kΩ·m, offset −240 kΩ, noise 0.4 kΩ) driven from rest by the biased PRBS of Eq. (7.6) at
 h = 0.15 s, 2000 samples (300 s), written as a dataset folder (identification.csv, setup.json)
-in a temporary folder; the twin holds out the last third. Prints, for one calibration (it is
-long; one process, one core), the wall and CPU time, the finger simulations of both stages,
-the recovery error of every fitted parameter and the validation fits of twin and ARX.
-Target (issue 24): ≤ 60 s on this 2-core machine. The CPU time is the figure to compare when the
-machine is shared (wall ≈ CPU on an idle core).
+in a temporary folder; the twin holds out the last third. Prints, for one calibration (one
+process; the finite-difference Jacobian's columns run on rollout threads), the wall and CPU time
+(all threads), the finger simulations of both stages, the recovery error of every fitted
+parameter and the validation fits of twin and ARX. Target (issue 24): ≤ 60 s on this 2-core
+machine. The CPU time is the figure to compare when the machine is shared (on idle cores the
+wall time is at most the CPU time).
 
 Run: ``.venv/bin/python benchmarks/bench_twin.py``.
 """
@@ -56,6 +57,10 @@ def main() -> None:
         tw = twin.calibrate_dataset(data)
         wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     ph, fit = tw["physics"], tw["fit"]
+    print(
+        f"target <= 60 s: {'met' if wall <= 60 else 'missed'} on the wall clock ({wall:.1f} s), "
+        f"{'met' if cpu <= 60 else 'missed'} by the CPU time ({cpu:.1f} s)"
+    )
     print(
         f"twin calibration, {N}-sample record (h = {H_S} s), MuJoCo {tw['mujoco_version']}: "
         f"{wall:.1f} s wall, {cpu:.1f} s CPU (target ≤ 60 s); finger simulations "

@@ -4,9 +4,11 @@ The twin: ``data/twins/ch7_soft_finger/twin.json`` (``python -m kinesthetic twin
 data/raw/ch7_soft_finger``); the loop: ``data/raw/ch7_free_motion``'s controller and constant
 reference (h = 0.15 s, 50 physics steps of 3 ms per period), M free runs batched by
 :func:`kinesthetic.sim.twin_montecarlo.simulate_twin_runs` on ``nthread`` rollout threads.
-In the same run, for the same model and batch: the raw speed of ``mujoco.mj_step`` (one thread)
-and of ``mujoco.rollout`` open loop (the same M × steps, ``nthread`` threads), so the share of
-the closed loop's numpy work (controller, noise, base planner) is seen. Wall and CPU time
+In the same run, for the model the free runs use (the rigid base of
+:func:`kinesthetic.sim.twin_rollout.rigid_base`) and the batch: the raw speed of
+``mujoco.mj_step`` (one thread; beside it the servo-held base's, contact off, what the rigid base
+buys) and of ``mujoco.rollout`` open loop (the same M × steps, ``nthread`` threads), so the share
+of the closed loop's numpy work (controller, noise, base planner) is seen. Wall and CPU time
 (all threads) are printed: on a shared machine the CPU figure says what an idle one would do.
 Target (issue 24): ≥ 10³ runs/min on this 2-core machine.
 
@@ -29,6 +31,7 @@ from kinesthetic.run import montecarlo as mc
 from kinesthetic.sim import twin as tw
 from kinesthetic.sim.twin import finger as twin_plant
 from kinesthetic.sim.twin_montecarlo import BLOCK, simulate_twin_runs
+from kinesthetic.sim.twin_rollout import rigid_base
 
 DURATION_S = 30.0
 
@@ -57,9 +60,10 @@ def main() -> None:
     periods = ref.size - 1
     plant = twin_plant(twin)
     plant.reset()
-    # as simulate_twin_runs does in the free scene (nothing to collide with)
+    # as simulate_twin_runs does in the free scene (nothing to collide with, the base at rest)
     plant.model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
-    m, d = plant.model, plant.data
+    m = rigid_base(plant)
+    d = mujoco.MjData(m)
     nstep = round(twin["h_s"] / plant.physics.timestep_s)
     steps_per_run = periods * nstep
     print(
@@ -67,10 +71,17 @@ def main() -> None:
         f"{plant.physics.timestep_s * 1e3:.3g} ms, {nstep} steps per {twin['h_s']:.3g} s period; "
         f"a {DURATION_S:g} s run = {periods} periods = {steps_per_run} physics steps"
     )
-    # raw mj_step, one thread
-    d.ctrl[0] = 5.0
-    _, w, c = _clock(lambda: mujoco.mj_step(m, d, nstep=20_000))
-    print(f"mj_step (1 thread):      {20_000 / w:9.0f} steps/s wall, {20_000 / c:9.0f} steps/s CPU")
+    # raw mj_step, one thread: the servo-held base, then the rigid one, interleaved, best of 3
+    plant.data.ctrl[0] = d.ctrl[0] = 5.0
+    raw1 = {"servo-held base": [], "rigid base": []}
+    for _ in range(3):
+        for name, (mm, dd) in zip(raw1, [(plant.model, plant.data), (m, d)]):
+            raw1[name].append(_clock(lambda mm=mm, dd=dd: mujoco.mj_step(mm, dd, nstep=20_000))[1:])
+    for name, t in raw1.items():
+        print(
+            f"mj_step (1 thread), {name:15s}: {20_000 / min(w for w, _ in t):9.0f} steps/s wall, "
+            f"{20_000 / min(c for _, c in t):9.0f} steps/s CPU"
+        )
     # raw rollout, open loop, the same batch and period structure
     spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
     x0 = np.empty(mujoco.mj_stateSize(m, spec))
@@ -113,10 +124,14 @@ def main() -> None:
         f"{w:.1f} s wall, {c:.1f} s CPU -> {rpm_wall:.0f} runs/min wall, "
         f"{rpm_cpu * min(args.nthread, 2):.0f} runs/min on 2 idle cores (CPU figure)"
     )
+    cores = rpm_cpu * min(args.nthread, 2)
     print(
         f"  physics {runs * steps_per_run / w:.0f} steps/s wall; largest |e| after 6 s: median "
-        f"{np.median(b.max_abs_error(6.0)):.2f} kOhm; target >= 1000 runs/min: "
-        + ("met" if rpm_wall >= 1000 else "missed (wall)")
+        f"{np.median(b.max_abs_error(6.0)):.2f} kOhm"
+    )
+    print(
+        f"target >= 1000 runs/min: {'met' if rpm_wall >= 1000 else 'missed'} on the wall clock "
+        f"({rpm_wall:.0f}), {'met' if cores >= 1000 else 'missed'} by the CPU figure ({cores:.0f})"
     )
 
 
