@@ -21,8 +21,8 @@ MuJoCo's solver warm start is zeroed at each period here (rollout's rule) and ca
 ``SoftFinger``; with no contact there is no constraint and nothing differs, in contact the
 solver's tolerance bounds it. Runs with nothing to reach and a base that does not move (a scene
 without objects, no sweep) run on :func:`kinesthetic.sim.twin_rollout.rigid_base`'s model: the
-base welded where its servos hold it (4 of the 12 joints gone, collision detection and touch
-sensors off), which shifts the reading by a fraction of the measurement noise
+base welded where its servos hold it (4 of the 12 joints gone, the static bodies fused, no
+table, touch sensors or collision detection), which shifts the reading by a fraction of the measurement noise
 (tests/test_twin_montecarlo.py states both agreements).
 
 A scene is a name of :data:`kinesthetic.sim.scenes.SCENES` or a

@@ -38,10 +38,11 @@ _BASE_ACTUATORS = ("a_arm", "a_drive", "a_lift", "a_roll")
 
 def rigid_base(f: sf.SoftFinger) -> mujoco.MjModel:
     """``f``'s model with the base held rigidly where the servos hold it at rest (the base joints
-    and servos removed, the base at the scene's start, the wrist unrolled), collision detection
-    and the touch sensors off: for a scene with nothing the finger reaches and a base that does
-    not move. The servos' compliance is gone (the finger's weight sags the servo-held base by
-    ≈ 4 µm), so the reading differs by a fraction of the noise (tests/test_twin_rollout.py)."""
+    and servos removed, the base at the scene's start, the wrist unrolled, the static bodies
+    fused), without the table, the touch sensors and collision detection: for a scene with
+    nothing the finger reaches and a base that does not move. The servos' compliance is gone
+    (the finger's weight sags the servo-held base by ≈ 4 µm), so the reading differs by a
+    fraction of the noise (tests/test_twin_rollout.py)."""
     if f.scene.objects:
         raise ValueError(f"rigid_base: scene {f.scene.name!r} has objects the finger may touch")
     spec = mujoco.MjSpec.from_string(f.xml)
@@ -49,11 +50,15 @@ def rigid_base(f: sf.SoftFinger) -> mujoco.MjModel:
         spec.delete(spec.joint(name))
     for name in _BASE_ACTUATORS:
         spec.delete(spec.actuator(name))
+    for i in range(1, f.physics.n_segments + 1):
+        spec.delete(spec.sensor(f"touch{i}"))
+        spec.delete(spec.site(f"touch{i}"))
+    spec.delete(spec.geom("table__0"))
     st = f.scene.start
     spec.body("base").pos = [st.x, st.y, st.z]
+    spec.compiler.fusestatic = True
     m = spec.compile()
     m.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
-    m.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
     return m
 
 
