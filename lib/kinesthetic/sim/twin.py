@@ -7,8 +7,10 @@ the finger lag (damping / stiffness) and the regulator lag by bounded least squa
 gain, offset and sign linearly inside the residual. Two stages: a 10 ms physics step on the
 first :data:`COARSE_SAMPLES` samples from the shipped calibration's two starts, then the
 finger's own step (≤ 3 ms, dividing the sample time) on the whole estimation record from the
-better of them (the coarse step alone is ≈ 10 % off in stiffness and gain). Fixed, and stated in
-the file:
+better of them (the coarse step alone is ≈ 10 % off in stiffness and gain). The finger's
+records run batched on a rigid base (:func:`kinesthetic.sim.twin_rollout.free_records`: each
+residual one rollout, the finite-difference Jacobian's columns one batch on rollout threads).
+Fixed, and stated in the file:
 the geometry, the mass and the moment per kPa (from a p → y record only the sensor gain × moment
 / stiffness product enters beside the gravity sag, which the mass and stiffness set), the
 30° mount curling down. The input delay is the ARX model's (nk − 1 samples: the twin's own
