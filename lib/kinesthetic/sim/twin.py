@@ -7,8 +7,10 @@ the finger lag (damping / stiffness) and the regulator lag by bounded least squa
 gain, offset and sign linearly inside the residual. Two stages: a 10 ms physics step on the
 first :data:`COARSE_SAMPLES` samples from the shipped calibration's two starts, then the
 finger's own step (≤ 3 ms, dividing the sample time) on the whole estimation record from the
-better of them (the coarse step alone is ≈ 10 % off in stiffness and gain). Fixed, and stated in
-the file:
+better of them (the coarse step alone is ≈ 10 % off in stiffness and gain). The finger's
+records run batched on a rigid base (:func:`kinesthetic.sim.twin_rollout.free_records`: each
+residual one rollout, the finite-difference Jacobian's columns one batch on rollout threads).
+Fixed, and stated in the file:
 the geometry, the mass and the moment per kPa (from a p → y record only the sensor gain × moment
 / stiffness product enters beside the gravity sag, which the mass and stiffness set), the
 30° mount curling down. The input delay is the ARX model's (nk − 1 samples: the twin's own
@@ -49,7 +51,8 @@ from kinesthetic.io.results import write_json
 from kinesthetic.io.scenes import Scene
 from kinesthetic.paths import input_dir, resolve
 from kinesthetic.sim.plants import soft_finger as sf
-from kinesthetic.sim.plants.soft_finger_calibration import _record, fit_dynamics
+from kinesthetic.sim.plants.soft_finger_calibration import fit_dynamics
+from kinesthetic.sim.twin_rollout import free_records
 
 __all__ = [
     "TWIN_FILE",
@@ -165,6 +168,7 @@ def calibrate(
         tol=TOL,
         max_nfev=COARSE_NFEV,
         timestep_s=_step(h, COARSE_TIMESTEP_S),
+        records=free_records,
         **fixed,
     )
     best = min(coarse["local_optima"], key=lambda o: o[-1])[:-1]
@@ -178,6 +182,7 @@ def calibrate(
         skip=skip,
         tol=TOL,
         max_nfev=NFEV,
+        records=free_records,
         **fixed,
     )
     gain = fit["sensor_gain_kohm_m"]
@@ -198,9 +203,9 @@ def calibrate(
     }
     if continuous:
         p_all = _delayed(np.concatenate([est.p, val.p]), d)[:-1]
-        y_twin = _record(p_all, **dyn)[len(est) :]
+        y_twin = free_records(p_all, [dyn])[0, len(est) :]
     else:
-        y_twin = _record(_delayed(val.p, d)[:-1], **dyn)
+        y_twin = free_records(_delayed(val.p, d)[:-1], [dyn])[0]
     y_twin = fit["sensor_offset_kohm"] + gain * y_twin
     resid = val.y[start:] - y_twin[start:]
     physics["noise_std_kohm"] = float(np.std(resid))
