@@ -28,8 +28,6 @@ validation, operating point as an intercept), free-run from the measured outputs
 :func:`finger` builds the twin as a plant.
 
 Dissertation: §7.4 (PRBS identification, Eq. 7.10–7.11), §7.5 (the finger the designs use).
-Used in: ``python -m kinesthetic twin`` (kinesthetic.__main__), tests/test_twin.py,
-benchmarks/bench_twin.py.
 """
 
 from __future__ import annotations
@@ -295,7 +293,6 @@ def calibrate_dataset(
     Raises:
         FileNotFoundError: no such folder. DataError: a bad identification.csv or setup.json
         (naming the file and the column or key). ValueError: an unknown experiment.
-    Used in: ``python -m kinesthetic twin``.
     """
     dataset = input_dir(dataset_dir, parameter="DATASET_DIR")
     setup = load_setup(dataset)

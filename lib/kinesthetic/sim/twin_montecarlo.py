@@ -16,7 +16,7 @@ Run m with seed s is the run ``SoftFinger(seed=s)`` makes when
 :func:`~kinesthetic.control.loop.run_loop` drives it: the same settled start (settled once, the
 base shifted per run: in free space the settle does not depend on where the base is), the same
 noise stream (``default_rng(s).normal(0, σ)``, one draw per sample from ``reset`` on), the same
-base planner (the trapezoidal profile of ``SoftFinger._plan_base``, vectorised). Differences:
+base planner (the trapezoidal profile of ``SoftFinger._drive_base``, vectorised). Differences:
 MuJoCo's solver warm start is zeroed at each period here (rollout's rule) and carried over by
 ``SoftFinger``; with no contact there is no constraint and nothing differs, in contact the
 solver's tolerance bounds it. Runs with nothing to reach and a base that does not move (a scene
@@ -291,7 +291,7 @@ def _block(
         mujoco.mj_getState(model, d0, x0, spec)
         state = np.tile(x0, (m, 1))
         force = np.zeros(m)
-    # the base planner (SoftFinger._plan_base), every run and axis at once
+    # the base planner (SoftFinger._drive_base), every run and axis at once
     home = np.concatenate([starts, np.zeros((m, 1))], axis=1)
     setpoint, last, vel = home.copy(), home.copy(), np.zeros((m, 4))
     vmax = np.array([ph.max_speed_m_s] * 3 + [ph.max_roll_rate_rad_s])

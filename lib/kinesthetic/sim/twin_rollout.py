@@ -13,7 +13,6 @@ where its servos hold it, collision detection off; the reading differs from Soft
 fraction of the measurement noise (tests/test_twin_rollout.py states the bound).
 
 Dissertation: §7.4 (the PRBS records the twin is fitted to).
-Used in: :mod:`kinesthetic.sim.twin` (the residuals and their finite-difference Jacobian).
 """
 
 from __future__ import annotations
