@@ -26,7 +26,7 @@ import mujoco.rollout
 import numpy as np
 
 from kinesthetic.sim.plants import soft_finger as sf
-from kinesthetic.sim.plants.mujoco_finger import _BAD_WARNINGS
+from kinesthetic.sim.plants.mujoco_plant import BAD_WARNINGS
 
 __all__ = ["free_records"]
 
@@ -111,7 +111,7 @@ def free_records(
     length = np.array([g.physics.length_m for _, g in built])[:, None]
     n_thread = min(len(models), os.cpu_count() or 1) if nthread is None else int(nthread)
     datas = [mujoco.MjData(m0) for _ in range(max(n_thread, 1))]
-    warn = np.array([int(getattr(mujoco.mjtWarning, w)) for w in _BAD_WARNINGS])
+    warn = np.array([int(getattr(mujoco.mjtWarning, w)) for w in BAD_WARNINGS])
     kappa = np.empty((len(models), p.size + 1))
     with mujoco.rollout.Rollout(nthread=n_thread) as pool:
 

@@ -17,10 +17,10 @@ from typing import Any
 import mujoco
 import numpy as np
 
-__all__ = ["MujocoPlant", "SimulationError", "steps_per_sample"]
+__all__ = ["BAD_WARNINGS", "MujocoPlant", "SimulationError", "steps_per_sample"]
 
 #: MuJoCo's warnings that mean the state diverged
-_BAD_WARNINGS = ("mjWARN_BADQACC", "mjWARN_BADQPOS", "mjWARN_BADQVEL")
+BAD_WARNINGS = ("mjWARN_BADQACC", "mjWARN_BADQPOS", "mjWARN_BADQVEL")
 
 
 class SimulationError(RuntimeError):
@@ -59,7 +59,7 @@ class MujocoPlant:
         return "a finite number"
 
     def _init_warnings(self) -> None:
-        self._warn_idx = np.array([int(getattr(mujoco.mjtWarning, w)) for w in _BAD_WARNINGS])
+        self._warn_idx = np.array([int(getattr(mujoco.mjtWarning, w)) for w in BAD_WARNINGS])
 
     def _check_base_target(self, vals: dict[str, Any]) -> None:
         """Finite values, and x, y, z inside the physics' ``workspace_m`` (naming the axis)."""
