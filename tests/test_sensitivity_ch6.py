@@ -16,11 +16,11 @@ def test_the_free_error_runs_vary_the_same_finger_as_the_suite():
     s = STUDIES["ch6"]
     assert _unpublished(s, "ch6") == virtual_lab.unpublished("ch6_free_errors")
     assert virtual_lab.unpublished("ch6_free_errors") == virtual_lab.unpublished("ch6_multilink")
-    # 06 reads both generated datasets; the chain runs on the first
+    # 04 reads the sample's records, 06 both generated datasets; the chain runs on the first
     read = {v for p in s.passes for v in p.params.values()}
     assert read == set(s.generates) == {"ch6_multilink", "ch6_free_errors"}
-    assert [p.dataset for p in s.passes] == ["ch6_multilink", "ch7_free_motion"]
-    assert s.passes[1].only == ("06",) and s.chapter == "ch6"
+    assert [p.dataset for p in s.passes] == ["ch6_multilink", "ch7_soft_finger", "ch7_free_motion"]
+    assert [p.only for p in s.passes[1:]] == [("04",), ("06",)] and s.chapter == "ch6"
 
 
 def test_a_sample_of_the_free_errors_carries_its_noise_into_the_data(tmp_path, monkeypatch):

@@ -15,9 +15,10 @@ ledger (:mod:`kinesthetic.ledger.sensitivity`) reads it beside the closing table
 
 ``DATASET`` is a generator with ``UNPUBLISHED`` parameters, or a study of :data:`STUDIES`. ``ch6``,
 the multi-link finger of Chapter 6: a sample regenerates ``ch6_multilink`` and ``ch6_free_errors``
-(each tuning its controller on the sample's own records), runs the chain on the first and
-notebook 06 on the shipped ``ch7_free_motion`` with both beside it; only the Chapter 6 keys are
-compared. ``ch7``, the soft finger of Chapter 7, which several datasets share and notebooks read beside another
+(each tuning its controller on the sample's own records), runs the chain on the first, notebook
+04 on the shipped ``ch7_soft_finger`` with the sample's records beside it (the 1 % rule and
+Fig. 6.6) and 06 on the shipped ``ch7_free_motion`` with both beside it; only the Chapter 6 keys
+are compared. ``ch7``, the soft finger of Chapter 7, which several datasets share and notebooks read beside another
 chapter's main dataset ("auto" secondary folders, resolved only for the shipped folder). A sample
 regenerates each of its datasets with the same values and runs its passes: notebook 06 on the
 shipped ``ch7_free_motion`` with the sample's ``ch7_orientations``, 07 and 08 on the shipped
@@ -90,6 +91,7 @@ STUDIES: dict[str, Study] = {
         ("ch6_multilink", "ch6_free_errors"),
         (
             Pass("ch6_multilink"),
+            Pass("ch7_soft_finger", ("04",), {"ch6_raw_dir": "ch6_multilink"}),
             Pass(
                 "ch7_free_motion",
                 ("06",),
