@@ -302,6 +302,7 @@ def _twin(args) -> int:
     from kinesthetic.paths import ROOT, input_dir, resolve
     from kinesthetic.run.execute import check_out
     from kinesthetic.sim import twin
+    from kinesthetic.sim.plants.mujoco_plant import SimulationError
 
     dataset = input_dir(args.dataset, parameter="DATASET_DIR")
     out = resolve(args.out) if args.out else ROOT / "runs" / f"{dataset.name}-twin"
@@ -323,7 +324,11 @@ def _twin(args) -> int:
             )
 
     refuse_foreign()
-    result = twin.calibrate_dataset(dataset, args.experiment, args.holdout)
+    try:
+        result = twin.calibrate_dataset(dataset, args.experiment, args.holdout)
+    except SimulationError as exc:
+        print(f"error: the calibration failed: {exc}", file=sys.stderr)
+        return 1
     refuse_foreign()
     path = twin.write_twin(out / twin.TWIN_FILE, result)
     fit, declared = result["fit"], result["contact_sign_declared"]
@@ -361,36 +366,23 @@ def _interrupt(signum, _frame) -> None:
     raise KeyboardInterrupt(f"signal {signum}")
 
 
+#: the subcommands besides ``run``: their function and the errors that are bad input (exit 2)
+_SUBCOMMANDS = {
+    "ledger": (_ledger, (FileNotFoundError, ValueError)),
+    "twin": (_twin, (DataError, FileNotFoundError, ValueError)),
+    "sensitivity": (_sensitivity, (DataError, FileNotFoundError, ValueError)),
+    "batch": (_batch, (DataError, KeyError, FileNotFoundError, ValueError)),
+}
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of ``python -m kinesthetic`` and the ``kinesthetic`` console script."""
     args = _parser().parse_args(argv)
-    if args.command == "ledger":
+    if args.command in _SUBCOMMANDS:
+        command, bad_input = _SUBCOMMANDS[args.command]
         try:
-            return _ledger(args)
-        except (FileNotFoundError, ValueError) as exc:
-            print(f"error: {exc}", file=sys.stderr)
-            return 2
-    if args.command == "twin":
-        from kinesthetic.sim.plants.mujoco_finger import SimulationError
-
-        try:
-            return _twin(args)
-        except (DataError, FileNotFoundError, ValueError) as exc:
-            print(f"error: {exc}", file=sys.stderr)
-            return 2
-        except SimulationError as exc:
-            print(f"error: the calibration failed: {exc}", file=sys.stderr)
-            return 1
-    if args.command == "sensitivity":
-        try:
-            return _sensitivity(args)
-        except (DataError, FileNotFoundError, ValueError) as exc:
-            print(f"error: {exc}", file=sys.stderr)
-            return 2
-    if args.command == "batch":
-        try:
-            return _batch(args)
-        except (DataError, KeyError, FileNotFoundError, ValueError) as exc:
+            return command(args)
+        except bad_input as exc:
             print(f"error: {exc}", file=sys.stderr)
             return 2
     try:
