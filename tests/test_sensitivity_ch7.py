@@ -32,10 +32,12 @@ def test_every_ch7_physics_dataset_declares_the_soft_fingers_shipped_values():
         assert values == {k: float(getattr(shipped, k)) for k in values}
     s = study("ch7")
     assert _unpublished(s, "ch7") == virtual_lab.unpublished("ch7_contact")
-    # 06 reads the orientations beside ch7_free_motion, 07/08 the contact logs and the scans
-    # beside ch6_multilink: every Ch. 7 dataset a pass reads is one the sample generates
-    read = {v for p in s.passes for v in p.params.values() if v.startswith("ch7")}
-    assert read == set(s.generates) == {"ch7_orientations", "ch7_contact", "ch7_maps"}
+    # 06 runs on the sample's ch7_free_motion (its physics contact runs) with the orientations
+    # beside it, 07/08 read the contact logs and the scans beside ch6_multilink: every Ch. 7
+    # dataset a pass reads is one the sample generates
+    read = {v for p in s.passes for v in (p.dataset, *p.params.values()) if v.startswith("ch7")}
+    assert read == set(s.generates)
+    assert read == {"ch7_free_motion", "ch7_orientations", "ch7_contact", "ch7_maps"}
     assert s.chapter == "ch7"
     assert [p.only for p in STUDIES["ch7"].passes] == [("06",), ("07",), ("08",)]
 
@@ -106,3 +108,14 @@ def test_a_sample_of_the_orientations_carries_its_values_into_the_data(tmp_path)
     assert y1["side"] == y0["side"] == pytest.approx(offset, abs=1e-3)
     sample, ship = pd.read_csv(tmp_path / "runs.csv"), pd.read_csv(shipped / "runs.csv")
     assert len(sample) == len(ship) and not sample.y.equals(ship.y)
+
+
+def test_the_ch7_study_compares_the_chapters_keys_and_its_predictions_beyond_the_paper():
+    from kinesthetic.run.sensitivity import _studied
+
+    assert _studied("ch7.touch_detected_s", "ch7")
+    assert _studied("other.ch7_residual_detectors_no_later", "ch7")
+    # the rows of the datasets read beside the sample's (Ch. 6, Ch. 5) are not the study's
+    assert not _studied("ch6.threshold_constant", "ch7")
+    assert not _studied("other.ch6_anything", "ch7")
+    assert not _studied("ch7x.key", "ch7")

@@ -21,11 +21,10 @@ Fig. 6.6) and 06 on the shipped ``ch7_free_motion`` with both beside it; only th
 are compared. ``ch7``, the soft finger of Chapter 7, which several datasets share and notebooks read beside another
 chapter's main dataset ("auto" secondary folders, resolved only for the shipped folder). A sample
 regenerates each of its datasets with the same values and runs its passes: notebook 06 on the
-shipped ``ch7_free_motion`` with the sample's ``ch7_orientations``, 07 and 08 on the shipped
+sample's ``ch7_free_motion`` (the soft finger runs its contact error runs; the free runs are the
+ARX finger's, unchanged) with the sample's ``ch7_orientations``, 07 and 08 on the shipped
 ``ch6_multilink`` with the sample's ``ch7_contact`` and ``ch7_maps`` (``ch7_raw_dir``); only the
-Chapter 7 keys are compared. ``ch7_free_motion`` takes the values too (``--physics``), but its soft
-finger only runs its contact error runs, which no physics row reads: the study does not
-regenerate it.
+Chapter 7 keys are compared (``ch7.*`` and the beyond-the-paper ``other.ch7_*``).
 
 Dissertation: §5.3 (the static-map finger's lags and noise), §6.2 (the V-REP finger's parameters
 are not printed).
@@ -101,7 +100,7 @@ STUDIES: dict[str, Study] = {
         "ch6",
     ),
     "ch7": Study(
-        ("ch7_orientations", "ch7_contact", "ch7_maps"),
+        ("ch7_free_motion", "ch7_orientations", "ch7_contact", "ch7_maps"),
         (
             Pass(
                 "ch7_free_motion",
@@ -253,8 +252,9 @@ def _unpublished(s: Study, name: str) -> dict[str, float]:
 
 def _studied(key: str, chapter: str) -> bool:
     """Whether a physics key belongs to the study's chapter: the shipped chain also checks the
-    rows of other chapters' datasets its notebooks read beside it ("auto"), which a sample lacks."""
-    return not chapter or key.startswith(f"{chapter}.")
+    rows of other chapters' datasets its notebooks read beside it ("auto"), which a sample lacks.
+    The chapter's keys are ``ch7.*`` and its predictions beyond the paper, ``other.ch7_*``."""
+    return not chapter or key.startswith((f"{chapter}.", f"other.{chapter}_"))
 
 
 def run_study(

@@ -369,6 +369,13 @@ def physics_block() -> dict:
     }
 
 
+def contact_sign() -> int:
+    """setup.json ``contact_sign``: the simulated sensor's direction (its ``sign``), declared as a
+    user declares the sensor they built; the closed-loop slope alone gives no clear direction on
+    every finger of the sensitivity study (§7.5, e = r − y)."""
+    return soft_finger("free").physics.sign
+
+
 def setup_data() -> dict:
     """setup.json: the controllers (keyed by the runs' ``controller`` label), the §7.5 thresholds, the
     references, every scene's true geometry and the constants notebook 07 checks the runs against."""
@@ -382,6 +389,7 @@ def setup_data() -> dict:
         "reproduces": "ch7",
         "description": "SIMULATED Ch. 7 contact tasks: the MuJoCo soft finger "
         "(kinesthetic.sim.virtual_lab.ch7_contact)",
+        "contact_sign": contact_sign(),
         **ch7_loop_setup(
             {
                 CONTROLLER_LABEL: to_entry(
@@ -498,7 +506,8 @@ Meta: `run`, `task` (free_motion | touch_light | touch_firm | drag), `scene`, `r
 `controller`, `seed`.
 
 ## setup.json — what the notebooks need to know about these experiments
-Read by `kinesthetic.io.load_setup`: `reproduces: "ch7"`, units kΩ / kPa, h = {CH7_DT_S} s, the actuator range 0–50 kPa,
+Read by `kinesthetic.io.load_setup`: `reproduces: "ch7"`, `contact_sign` (the simulated sensor rises as the finger
+curls), units kΩ / kPa, h = {CH7_DT_S} s, the actuator range 0–50 kPa,
 the two on-board controllers (`extra.controller_by_antiwindup` maps the `antiwindup` column to them), the
 thresholds per reference kind (triangle {T_PERIODIC:g} kΩ, constant {T_CONSTANT:g} kΩ), the references, the true geometry of
 every scene in the world frame (table z = 0), and in `extra` the light-touch λ, the DC gain, the touch finger's

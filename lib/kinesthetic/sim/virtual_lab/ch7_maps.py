@@ -134,6 +134,7 @@ def setup_data() -> dict:
         "reproduces": "ch7",
         "description": "SIMULATED §7.6 workspace scans: the MuJoCo soft finger "
         "(kinesthetic.sim.virtual_lab.ch7_maps)",
+        "contact_sign": c7.contact_sign(),
         **ch7_loop_setup(
             {
                 c7.CONTROLLER_LABEL: to_entry(
@@ -219,7 +220,8 @@ floating-point details). Generation: about 2 minutes on one core (54 passes).
 `threshold` [kΩ], `blocked_gain` (empty: no blocked gain in the physics), `antiwindup`, `controller`, `seed`.
 
 ## setup.json — what the notebooks need to know about these experiments
-Read by `kinesthetic.io.load_setup`: `reproduces: "ch7"` (notebook 08 compares with the dissertation), units
+Read by `kinesthetic.io.load_setup`: `reproduces: "ch7"` (notebook 08 compares with the dissertation), `contact_sign`
+(the simulated sensor rises as the finger curls), units
 kΩ / kPa, h = {CH7_DT_S} s, the actuator range 0–50 kPa, the on-board controller keyed by the `controller` label
 (with save/freeze/restore), the threshold of the constant reference ({c7.T_CONSTANT:g} kΩ), the reference, the true
 geometry of the three scenes in the world frame (table z = 0), and in `extra` the pass step, sweep speed and start,
