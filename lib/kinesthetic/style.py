@@ -2,19 +2,25 @@
 
 The one place where the inline figure resolution (``figure.dpi``) is set; notebooks do not set it.
 
+A saved figure is drawn once (:func:`render`, through :func:`kinesthetic.ledger.report.save_figure`):
+the file's tight crop is cut from that draw's pixels and, in a notebook, the inline image is the same
+cut resampled, where ``savefig`` and the inline backend drew it four times
+(``benchmarks/bench_figures.py`` prints both).
+
 In smoke mode (``KINESTHETIC_SMOKE=1``, as ``make test`` runs every notebook) figures are drafts:
-every figure is still drawn and saved by :func:`kinesthetic.ledger.report.save_figure`, but at 40 dpi
-without the tight crop, and not embedded in the notebook (its output keeps the text line
-``<Figure size … with N Axes>``). Each full figure was drawn twice, for the file and inline, with
-the tight crop's extra draw each time: a smoke run of notebook 01 that drew no figure at all took
-7.8 s of CPU against 16.5 s (best of three). The tests read the numbers and check that the files
-exist, never the pixels. ``make notebooks`` and ``python -m kinesthetic run`` (not smoke) render
-them in full.
+every figure is still drawn and saved, but at 40 dpi without the tight crop, and not embedded in the
+notebook (its output keeps the text line ``<Figure size … with N Axes>``). The tests read the
+numbers and check that the files exist, never the pixels. ``make notebooks`` and
+``python -m kinesthetic run`` (not smoke) render them in full.
 """
 
 from __future__ import annotations
 
+import io
+
 import matplotlib as mpl
+import numpy as np
+from PIL import Image
 
 from kinesthetic.paths import smoke
 
@@ -55,3 +61,94 @@ def _no_inline_images() -> None:
     from matplotlib_inline.backend_inline import set_matplotlib_formats
 
     set_matplotlib_formats()  # no format: the Figure formatters are removed, text/plain stays
+
+
+def render(fig, inline: bool | None = None) -> tuple[bytes, bytes | None]:
+    """``fig`` as PNG bytes for its file (``savefig.dpi``, the tight crop) and, in full mode in a
+    kernel, for the notebook (``figure.dpi``), both from one draw.
+
+    ``savefig(bbox_inches="tight")`` draws a figure twice (to find the tight box, then cropped) and
+    the inline backend twice more at the end of the cell. Here it is drawn once at ``savefig.dpi``;
+    the tight box (``Figure.get_tightbbox`` of that draw, padded by ``savefig.pad_inches``) is cut
+    from its pixels, and the inline image is that cut resampled to ``figure.dpi`` (Pillow, Lanczos).
+    When something was drawn past the canvas (e.g. a legend placed outside the figure) a cut would
+    lose it, and ``savefig`` saves the figure as before; so does smoke mode (draft, no tight crop,
+    no inline image). Hand-written: matplotlib crops only while it draws.
+
+    ``inline``: whether to make the inline image (None: under the inline backend, in full mode).
+    """
+    rc = mpl.rcParams
+    if inline is None:
+        inline = _inline_backend() and not smoke()
+    if rc["savefig.bbox"] != "tight" or not hasattr(fig.canvas, "buffer_rgba"):
+        return _savefig(fig), None
+    screen_dpi, dpi = fig.dpi, _save_dpi(fig)
+    try:
+        fig.set_dpi(dpi)
+        fig.canvas.draw()
+        tight = fig.get_tightbbox(fig.canvas.get_renderer())
+        pixels = np.asarray(fig.canvas.buffer_rgba())
+    finally:
+        fig.set_dpi(screen_dpi)
+    h, w = pixels.shape[:2]
+    inch_w, inch_h = w / dpi, h / dpi
+    if tight.x0 < 0 or tight.y0 < 0 or tight.x1 > inch_w or tight.y1 > inch_h:
+        return _savefig(fig), None  # something was drawn past the canvas: savefig grows it
+    box = tight.padded(rc["savefig.pad_inches"])
+    # savefig's size (the box truncated to whole pixels), its corner rounded to the nearest pixel;
+    # the padding past the canvas is the figure's face colour, as savefig paints it
+    left, top = round(box.x0 * dpi), round(h - box.y1 * dpi)
+    cut = np.empty((int(box.height * dpi), int(box.width * dpi), 4), dtype=np.uint8)
+    cut[:] = np.round(255 * np.array(mpl.colors.to_rgba(fig.get_facecolor()))).astype(np.uint8)
+    rows = slice(max(top, 0), min(top + cut.shape[0], h))
+    cols = slice(max(left, 0), min(left + cut.shape[1], w))
+    cut[rows.start - top : rows.stop - top, cols.start - left : cols.stop - left] = pixels[
+        rows, cols
+    ]
+    image = Image.fromarray(cut, "RGBA")
+    shown = None
+    if inline:
+        scale = screen_dpi / dpi
+        size = (max(1, round(image.width * scale)), max(1, round(image.height * scale)))
+        shown = _png(image.resize(size, Image.Resampling.LANCZOS), screen_dpi)
+    return _png(image, dpi), shown
+
+
+def show_inline(fig, png: bytes) -> None:
+    """Display ``png`` (from :func:`render`) as ``fig``'s output and close ``fig``, so that the
+    inline backend does not draw it again at the end of the cell."""
+    import matplotlib.pyplot as plt
+    from IPython.display import Image as Png
+    from IPython.display import display
+
+    display(Png(data=png))
+    plt.close(fig)
+
+
+def _save_dpi(fig) -> float:
+    dpi = mpl.rcParams["savefig.dpi"]
+    return fig.dpi if dpi == "figure" else float(dpi)
+
+
+def _savefig(fig) -> bytes:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png")
+    return buf.getvalue()
+
+
+def _png(image: Image.Image, dpi: float) -> bytes:
+    buf = io.BytesIO()
+    image.save(buf, format="png", dpi=(dpi, dpi))
+    return buf.getvalue()
+
+
+def _inline_backend() -> bool:
+    """Whether this process's figures are shown by the inline backend of an IPython kernel (a
+    notebook; not a script, nor an interactive backend such as ipympl's, whose figure stays open)."""
+    try:
+        from IPython import get_ipython
+    except ImportError:
+        return False
+    shell = get_ipython()
+    kernel = shell is not None and getattr(shell, "kernel", None) is not None
+    return kernel and "inline" in mpl.get_backend()

@@ -20,6 +20,7 @@ from typing import Any
 
 import pandas as pd
 
+from kinesthetic import style
 from kinesthetic.io.results import atomic_path, to_jsonable, write_json
 from kinesthetic.ledger import paper as _paper
 from kinesthetic.paths import output_dir, resolve
@@ -56,10 +57,14 @@ def write_results(processed_dir: str | os.PathLike, stem: str, data: Mapping) ->
 
 
 def save_figure(fig, figures_dir: str | os.PathLike, name: str) -> Path:
-    """Save ``fig`` as ``<figures_dir>/<name>.png`` atomically and return the path."""
+    """Save ``fig`` as ``<figures_dir>/<name>.png`` atomically and return the path; in a notebook
+    (full mode) also show it, from the same draw (:func:`kinesthetic.style.render`)."""
     path = output_dir(figures_dir) / f"{name}.png"
+    png, shown = style.render(fig)
     with atomic_path(path) as tmp:
-        fig.savefig(tmp, format="png")
+        Path(tmp).write_bytes(png)
+    if shown is not None:
+        style.show_inline(fig, shown)
     return path
 
 
