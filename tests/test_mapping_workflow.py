@@ -91,3 +91,28 @@ def test_failed_predictions_are_rows_that_differ_not_errors():
     assert len(table) == 4 and (table["status"] == report.STATUS_DIFFERS).all()
     assert (table["evidence"] == "physics").all() and (table["note"].str.len() > 0).all()
     assert "a 1, b 0" in table.loc[table.key == "ch6.map_detects_objects", "note"].iloc[0]
+
+
+def test_a_world_map_without_a_free_sample_predicts_no_front_edge_instead_of_failing():
+    """A loop saturated all along (|e| ≥ T at every sample, as a sensitivity sample's finger with
+    too little sensor gain for the reference): no free arc, so no predicted front edge and no
+    reach — NaN, which makes the prediction rows DIFFERS rather than stop the notebook."""
+    from kinesthetic.io.setup import Kinematics
+
+    kin = Kinematics(0.1, 0.0, 1.0, (0.0, 0.0, 0.0), 0.0, 0.0, "down")
+    x = np.linspace(0.0, 0.1, 21)
+    d = pd.DataFrame(
+        {"x_m": x, "xw_m": x + 0.05, "yw_m": 0.0, "y": 2.0, "contact_error": 5.0}
+    )  # every sample 5 > T = 2
+    kw = dict(threshold=2.0, dx=0.01, dy=0.01, min_cells=1)
+    w = map_scoring.world_map(d, kin, **kw)
+    assert np.isnan(w["reach_m"])
+    scored = map_scoring.world_scores(w, d, kin, [_box("a", 0.06, 0.09)], 0.05, 2.0, ch7=False)
+    assert np.isnan(scored["objects"]["front_predicted_m"]).all()
+    # one free sample is enough for both (the base 0.03 m up: the arc, 0.01 m of drop, meets the
+    # 0.03 m box)
+    d.loc[0, "contact_error"] = 0.0
+    w = map_scoring.world_map(d, kin, **kw)
+    assert w["reach_m"] == pytest.approx(-0.05)
+    scored = map_scoring.world_scores(w, d, kin, [_box("a", 0.06, 0.09)], 0.03, 2.0, ch7=False)
+    assert np.isfinite(scored["objects"]["front_predicted_m"]).all()

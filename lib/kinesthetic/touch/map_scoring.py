@@ -9,6 +9,7 @@ object detection can be achieved").
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 
 import numpy as np
@@ -265,27 +266,34 @@ def world_map(
 ) -> dict:
     """The map of the contact points ``d`` (from :func:`kinematics.world_positions`, with
     ``contact_error``): the map, its footprints and the free finger's reach (median base x −
-    contact x over the free samples)."""
+    contact x over the free samples; NaN when none is free)."""
     free = d["contact_error"].abs() < threshold
     m = mapping.grid_map(d["xw_m"], d["yw_m"], d["contact_error"], dx=dx, dy=dy)
     f = mapping.extract_footprints(m, threshold, min_cells=min_cells)
-    return {"map": m, "foot": f, "reach_m": float(np.median((d["x_m"] - d["xw_m"])[free]))}
+    reach = float(np.median((d["x_m"] - d["xw_m"])[free])) if free.any() else math.nan
+    return {"map": m, "foot": f, "reach_m": reach}
 
 
 def world_scores(
     w: dict, d: pd.DataFrame, kin, objs: Sequence, base_z: float, threshold: float, ch7: bool
 ) -> dict:
     """A world map scored against the scene truth, no shift (:func:`mapping.scene_scores`), with
-    the front-edge offset the free arc predicts per object (:func:`kinematics.first_touch_offset`);
+    the front-edge offset the free arc predicts per object (:func:`kinematics.first_touch_offset`;
+    NaN when no sample is free);
     Ch. 6 adds the measured front and back edges per object, Ch. 7 (``ch7``) the edges per
     block, whether the boxes are separated and the detected gaps (m)."""
     m, f = w["map"], w["foot"]
     free = d["contact_error"].abs() < threshold
     blocks = blocks_of(objs) if ch7 else None
     w = w | mapping.scene_scores(f, m, objs, edge_objects=blocks)
-    y_free, base_free = float(d.loc[free, "y"].median()), [0.0, 0.0, base_z]
+    # no free sample (the error above T all along, e.g. a saturated loop): no free arc to predict from
+    y_free, base_free = (
+        float(d.loc[free, "y"].median()) if free.any() else math.nan,
+        [0.0, 0.0, base_z],
+    )
     w["objects"]["front_predicted_m"] = [
-        kinematics.first_touch_offset(kin, y_free, base_free, o.height) for o in objs
+        kinematics.first_touch_offset(kin, y_free, base_free, o.height) if free.any() else math.nan
+        for o in objs
     ]
     if not ch7:
         for side in ("front", "back"):
