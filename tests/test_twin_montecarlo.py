@@ -94,6 +94,17 @@ def test_contact_runs_with_a_moving_base_equal_the_stepped_loop():
         assert np.abs(log["contact_force_n"].to_numpy() - b.force[j]).max() < CONTACT_TOL_N
         assert np.array_equal(log["contact_truth"].to_numpy(), b.contact[j])
         assert np.abs(log["x_m"].to_numpy() - b.base_x[j]).max() < 1e-9
+    # a run stopped two samples after its first touch: the same samples up to there, then NaN
+    first = b.touched.argmax(axis=1)
+    s = simulate_twin_runs(
+        TWIN, _controller(), _trace(_reference(), n), [3, 4], scene="boxes_gap_0mm",
+        starts=starts, sweep=sweep, nthread=2,
+        stop=lambda k, rows: (rows["touched"][:, : k + 1] > 0).sum(axis=1) >= 3,
+    )  # fmt: skip
+    for j in (0, 1):
+        end = first[j] + 3
+        assert np.array_equal(s.y[j, :end], b.y[j, :end]) and np.isnan(s.y[j, end:]).all()
+        assert not s.touched[j, end:].any() and s.touched[j, :end].sum() == 3
 
 
 def _job(duration_s: float = 9.0, settled: float = 3.0) -> dict:

@@ -168,10 +168,11 @@ def run_dataset(
 
 
 @contextmanager
-def cluster(scheduler: str | None = None, workers: int | None = None):
+def cluster(scheduler: str | None = None, workers: int | None = None, *, processes: bool = True):
     """A ``dask.distributed`` client: connected to ``scheduler`` ("tcp://host:port"), or to a new
     ``LocalCluster`` of ``workers`` processes (default: the machine's cores), one thread each, on
-    loopback, closed on exit."""
+    loopback, closed on exit; ``processes=False``: the workers are threads of this process,
+    reached in-process (no interpreters to start: for items that are short numpy calls)."""
     from dask.distributed import Client, LocalCluster
 
     local = None
@@ -179,9 +180,9 @@ def cluster(scheduler: str | None = None, workers: int | None = None):
         local = LocalCluster(
             n_workers=workers or os.cpu_count() or 1,
             threads_per_worker=1,
-            processes=True,
+            processes=processes,
             dashboard_address=":0",
-            host="127.0.0.1",
+            **({"host": "127.0.0.1"} if processes else {}),
             silence_logs=logging.ERROR,
         )
     client = Client(local if local is not None else scheduler)

@@ -436,7 +436,9 @@ def twin_contact_runs(
     ``contact_window_s``. Per detector and threshold of ``job["thresholds"]``, the delay
     (samples) from the first touch (the twin's touch sensors, at any physics step) to the first alarm after
     ``settled_after_s``: −1 missed, −2 an alarm before contact (as :func:`contact_delays_chunk`;
-    two-sided statistics, the direction of a physical contact is the physics' to decide).
+    two-sided statistics, the direction of a physical contact is the physics' to decide). A run
+    ends once it has touched and every threshold has fired (its later samples decide nothing;
+    the returned ``"runs"`` hold NaN after them).
 
     Raises:
         ValueError: the pilot finger never touches the scene during the sweep, or touches it
@@ -458,6 +460,7 @@ def twin_contact_runs(
         sweep=sweep,
         noise=False,
         nthread=nthread,
+        stop=lambda k, rows: rows["touched"][:, k] > 0,  # its first touch is all it gives
     )
     touched = np.flatnonzero(pilot.touched[0])
     name = getattr(scene, "name", scene)
@@ -482,16 +485,31 @@ def twin_contact_runs(
         ]
     )
     seeds = int(job["seed"]) * 10**6 + 500_000 + np.arange(int(runs))
+    predicted = np.asarray(job["predicted_error"])[None, :n]
+    watch = np.arange(n) * float(twin["h_s"]) > t0
+
+    def statistics(error: np.ndarray) -> dict:
+        resid = error - predicted[:, : error.shape[1]]
+        return {
+            "fixed": np.abs(error),
+            "model": np.abs(resid),
+            "cusum": cusum(resid, sigma, job["drift"]),
+        }
+
+    def decided(k: int, rows: dict) -> np.ndarray:
+        """Runs that have touched and whose every threshold has fired by sample k."""
+        stat = statistics(rows["error"][:, : k + 1])
+        done = (rows["touched"][:, : k + 1] > 0).any(axis=1)
+        for det in DETECTORS:
+            for T in job["thresholds"][det]:
+                done &= ((stat[det] > T) & watch[None, : k + 1]).any(axis=1)
+        return done
+
     b = simulate_twin_runs(
-        twin, ctrl, ref, seeds, scene=scene, starts=starts, sweep=sweep, nthread=nthread
-    )
-    watch = b.t_s > t0
-    resid = b.error - np.asarray(job["predicted_error"])[None, :n]
-    statistic = {
-        "fixed": np.abs(b.error),
-        "model": np.abs(resid),
-        "cusum": cusum(resid, sigma, job["drift"]),
-    }
+        twin, ctrl, ref, seeds, scene=scene, starts=starts, sweep=sweep, nthread=nthread,
+        stop=decided,
+    )  # fmt: skip
+    statistic = statistics(b.error)
     k_contact = np.argmax(b.touched, axis=1)
     has_contact = b.touched.any(axis=1)
     out: dict = {"onset_s": np.where(has_contact, b.t_s[k_contact], np.nan), "runs": b}

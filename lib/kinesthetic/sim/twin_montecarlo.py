@@ -36,7 +36,7 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -99,7 +99,8 @@ class TwinRuns:
     ``force`` [N] (summed touch sensors at the sample), ``base_x`` [m] (M, n); ``contact`` (M, n)
     bool (force > 0 at the sample: SoftFinger's ``truth["contact"]``); ``touched`` (M, n) bool
     (force > 0 at any physics step of the period ending at the sample, or at the sample: a touch
-    between samples counts); ``seeds`` (M,)."""
+    between samples counts); ``seeds`` (M,). A run stopped early (``stop``) holds NaN, and no
+    contact or touch, after its last sample."""
 
     t_s: np.ndarray
     ref: np.ndarray
@@ -151,6 +152,7 @@ def simulate_twin_runs(
     sweep: Sweep | None = None,
     noise: bool = True,
     nthread: int | None = None,
+    stop: Callable[[int, dict[str, np.ndarray]], np.ndarray] | None = None,
 ) -> TwinRuns:
     """Simulate one closed-loop run of the twin per seed, batched (module docstring).
 
@@ -165,6 +167,9 @@ def simulate_twin_runs(
         sweep: the base motion (None: the base stays at its start).
         noise: False: the twin's noise-free reading (the predicted trace).
         nthread: rollout threads (default: the machine's cores).
+        stop: ``stop(k, rows)`` after sample k, ``rows`` a block's arrays (``y``, ``error``,
+            ``touched``, ... of :class:`TwinRuns`, filled up to column k): True for the runs whose
+            physics may end there (their later samples are NaN); the others go on unchanged.
     Returns:
         :class:`TwinRuns`.
     Raises:
@@ -225,6 +230,7 @@ def simulate_twin_runs(
                 {k: v[rows] for k, v in out.items()},
                 contact[rows],
                 rigid,
+                stop,
             )
     touched = out.pop("touched") > 0
     return TwinRuns(
@@ -238,10 +244,11 @@ def simulate_twin_runs(
 
 
 def _block(
-    plant, ctrl, ref, seeds, starts, sweep, twin, pool, nthread, out, contact, rigid
+    plant, ctrl, ref, seeds, starts, sweep, twin, pool, nthread, out, contact, rigid, stop
 ) -> None:
     """One block of runs of :func:`simulate_twin_runs`, written into ``out`` / ``contact``
-    (``rigid``: the :func:`~kinesthetic.sim.twin_rollout.rigid_base` model, or None)."""
+    (``rigid``: the :func:`~kinesthetic.sim.twin_rollout.rigid_base` model, or None; ``stop``:
+    the runs that end early, or None)."""
     model, ph = (plant.model if rigid is None else rigid), plant.physics
     m, n = ref.shape
     h = plant.dt
@@ -316,6 +323,7 @@ def _block(
     datas = [mujoco.MjData(model) for _ in range(nthread)]
     models = [model] * m
     peak = force.copy()  # the largest touch force of the period ending at the sample
+    live = np.arange(m)  # the runs whose physics goes on
     for k in range(n):
         kappa = state[:, hinges].sum(axis=1) / length
         y = sign * (offset + gain * kappa) + noise[:, k]
@@ -334,7 +342,16 @@ def _block(
         out["force"][:, k] = force
         out["base_x"][:, k] = starts[:, 0] if rigid is not None else state[:, q_base[0]]
         out["touched"][:, k] = peak
-        if k == n - 1:
+        if live.size < m:
+            ended = np.setdiff1d(np.arange(m), live)
+            for v in out.values():
+                v[ended, k] = np.nan
+        if stop is not None:
+            live = live[~np.asarray(stop(k, out), dtype=bool)[live]]
+        if k == n - 1 or live.size == 0:
+            if k < n - 1:
+                for v in out.values():
+                    v[:, k + 1 :] = np.nan
             break
         target = home.copy()
         if sweep is not None:
@@ -346,12 +363,20 @@ def _block(
         control[:, :, p_id] = sent.pop(0)[:, None]
         if rigid is None:
             control[:, :, ids["act"]] = vel[:, None, :]
-        pool.rollout(models, datas, state, control, nstep=nstep, state=traj, sensordata=sens)
-        state = traj[:, -1].copy()
-        force = sens[:, -1].sum(axis=1)
-        peak = sens.sum(axis=2).max(axis=1)
+        na = live.size
+        if na == m:
+            pool.rollout(models, datas, state, control, nstep=nstep, state=traj, sensordata=sens)
+            state = traj[:, -1].copy()
+            force = sens[:, -1].sum(axis=1)
+            peak = sens.sum(axis=2).max(axis=1)
+        else:  # only the live runs' physics
+            pool.rollout(models[:na], datas, state[live], control[live], nstep=nstep,
+                         state=traj[:na], sensordata=sens[:na])  # fmt: skip
+            state[live] = traj[:na, -1]
+            force[live] = sens[:na, -1].sum(axis=1)
+            peak[live] = sens[:na].sum(axis=2).max(axis=1)
         if not np.isfinite(state).all():
             raise sf.SimulationError(
                 f"twin Monte Carlo: the physics diverged near t = {(k + 1) * h:.3f} s"
             )
-    contact[:] = out["force"] > 0.0
+    contact[:] = out["force"] > 0.0  # NaN after a stop: no contact
