@@ -60,6 +60,9 @@ def run(tmp_path, setup: dict, **extra):
         "settled_after_s": 3.0,
         "contact_window_s": [5.0, 10.0],
         "operating_points": 6,
+        # the CUSUM's simulated run lengths are checked in the notebook within 4 standard errors
+        # of the Markov chain, whatever the stream count; the assertions here read the chain
+        "arl_streams": 500,
     }
     parameters.update(extra)
     pm.execute_notebook(
