@@ -252,6 +252,12 @@ def arx_draws(
     return A_d, B_d, source
 
 
+def _lead_trimmed(c: np.ndarray) -> np.ndarray:
+    """``c`` without its leading zeros, [0.0] when all are zero (as ``np.poly1d`` stores it)."""
+    nz = np.flatnonzero(c)
+    return c[nz[0] :] if nz.size else np.zeros(1, dtype=c.dtype)
+
+
 @dataclass
 class Robustness:
     """A design over plants drawn from the identified parameter uncertainty (:func:`robustness`).
@@ -311,8 +317,8 @@ def robustness(
         [np.zeros((n_draws, 1)), B_draws, np.zeros((n_draws, order - B_draws.shape[1]))], axis=1
     )
     zpoly = np.poly(np.asarray(zeros, dtype=float))
-    n_l = np.array([np.polymul(r, zpoly) for r in num])
-    d_l = np.array([np.polymul(r, [1.0, -2.0, 1.0]) for r in den])
+    n_l = np.array([np.convolve(_lead_trimmed(r), zpoly) for r in num])  # np.polymul, row by row
+    d_l = np.array([np.convolve(_lead_trimmed(r), [1.0, -2.0, 1.0]) for r in den])
     n_l = np.concatenate([np.zeros((n_draws, d_l.shape[1] - n_l.shape[1])), n_l], axis=1)
     cnum, cden = gain * n_l, d_l + gain * n_l
     p = char_roots(cden)
@@ -323,7 +329,7 @@ def robustness(
     os_ = np.full(n_draws, np.nan)
     meets = np.zeros(n_draws, dtype=bool)
     for i in np.flatnonzero(stable):
-        nu, de = np.trim_zeros(cnum[i], "f"), cden[i]
+        nu, de = _lead_trimmed(cnum[i]), cden[i]
         dder = np.polyder(de)
         c = np.polyval(nu, p[i]) / (np.polyval(dder, p[i]) * (p[i] - 1.0))
         sel = oscillatory(p[i]) & (mode_amplitudes(p[i], c) >= negligible)

@@ -135,9 +135,11 @@ class _Screen:
         self.d = np.convolve(self.den, [1.0, -2.0, 1.0])
         self.samples = record_samples(0.0, self.dt, spec.settling_s)
         self.points: dict[tuple, Rank] = {}
-        self.pending: dict[tuple, np.ndarray] = {}  # clearly unstable, pole modulus not computed
+        self.pending: list[tuple[list, np.ndarray]] = []  # (keys, char rows): clearly unstable
         self.n_stable = 0
         self.best_key: tuple | None = None  # best point ranked so far (pending ones excluded)
+        self.zero_sets: set[tuple] = set()  # zero sets screened at some gain
+        self.meeting: list[tuple] = []  # the points meeting the spec (on both models), in order
 
     def _n(self, zs: tuple[float, ...]) -> np.ndarray:
         n = np.convolve(self.num, np.poly(np.asarray(zs, dtype=float)))
@@ -146,16 +148,22 @@ class _Screen:
     def add(self, zsets: Sequence[tuple[float, ...]], ks: np.ndarray) -> None:
         """Screen every zero set of ``zsets`` at every gain of ``ks`` (points already screened are kept)."""
         keys, chars, ns = [], [], []
+        kf = [float(k) for k in ks]
         for zs in zsets:
             zt = tuple(float(z) for z in zs)
-            new = [j for j, k in enumerate(ks) if (zt, float(k)) not in self.points]
-            if not new:
-                continue
+            if zt in self.zero_sets:
+                new = [j for j, k in enumerate(kf) if (zt, k) not in self.points]
+                if not new:
+                    continue
+            else:  # a zero set never screened: every gain is new
+                self.zero_sets.add(zt)
+                new = list(range(len(kf)))
             n = self._n(zs)
             for j in new:
-                keys.append((zt, float(ks[j])))
+                keys.append((zt, kf[j]))
                 self.points[keys[-1]] = _PENDING  # reserves the insertion position
-            chars.append(self.d[None, :] + ks[new][:, None] * n[None, :])
+            k_new = ks if len(new) == len(kf) else ks[new]
+            chars.append(self.d[None, :] + k_new[:, None] * n[None, :])
             ns.extend([n] * len(new))
         if not keys:
             return
@@ -170,41 +178,48 @@ class _Screen:
             pmax[part] = np.abs(p).max(axis=1)
             zmin[part] = worst_zeta(p, self.dt)
         spec = self.spec
-        for i in idx:
+        pm, zm = pmax[idx], zmin[idx]
+        stable = pm < 1.0
+        self.n_stable += int(stable.sum())
+        # the rank_point of every point without a step screen: unstable, or stable with ζ short
+        # (no settling time, overshoot or ramp error: all inf)
+        short = spec.zeta_min - zm
+        short = np.where(short > 0.0, short, 0.0)  # max(0.0, ·), NaN → 0.0
+        os_ex = 0.0 if spec.overshoot_pct is None else math.inf
+        inf = math.inf
+        ranks = [
+            Rank(0, 0.0, z_sh, inf, os_ex, 0.0, inf, inf)
+            if st
+            else Rank(1, p, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+            for st, p, z_sh in zip(stable.tolist(), pm.tolist(), short.tolist())
+        ]
+        for j in np.flatnonzero(stable & (zm >= spec.zeta_min)):  # ζ met: the step screen
+            i = idx[j]
             key = keys[i]
-            stable = pmax[i] < 1.0
-            ts = os_ = iae = math.inf
-            if stable:
-                self.n_stable += 1
-                if zmin[i] >= spec.zeta_min:
-                    n_s = record_samples(pmax[i], self.dt, spec.settling_s)
-                    ts, os_, iae = step_screen(
-                        ns[i], self.d, key[1], max(n_s, self.samples), self.dt
-                    )
-            rank = rank_point(stable, zmin[i], ts, os_, iae, pmax[i], spec)
+            n_s = record_samples(pmax[i], self.dt, spec.settling_s)
+            ts, os_, iae = step_screen(ns[i], self.d, key[1], max(n_s, self.samples), self.dt)
+            rank = rank_point(True, zmin[i], ts, os_, iae, pmax[i], spec)
             if self.also_on is not None and rank.meets:
-                rank = rank_point(
-                    stable,
-                    zmin[i],
-                    ts,
-                    os_,
-                    iae,
-                    pmax[i],
-                    spec,
-                    _full_shortfall(self.also_on, key[0], key[1], spec, self.negligible),
-                )
-            self.points[key] = rank
-            if self.best_key is None or rank < self.points[self.best_key]:
-                self.best_key = key  # strict: among equal ranks the first screened stays
-        for i in np.flatnonzero(sure):
-            self.pending[keys[i]] = char[i]
+                full = _full_shortfall(self.also_on, key[0], key[1], spec, self.negligible)
+                rank = rank_point(True, zmin[i], ts, os_, iae, pmax[i], spec, full)
+            if rank.meets_both:
+                self.meeting.append(key)
+            ranks[j] = rank
+        for i, rank in zip(idx.tolist(), ranks):
+            self.points[keys[i]] = rank
+        if ranks:  # the first screened among equal ranks stays the best
+            j = min(range(len(ranks)), key=ranks.__getitem__)
+            if self.best_key is None or ranks[j] < self.points[self.best_key]:
+                self.best_key = keys[idx[j]]
+        if sure.any():  # their pole modulus is computed only if resolve needs it
+            self.pending.append(([keys[i] for i in np.flatnonzero(sure).tolist()], char[sure]))
 
     def resolve(self, need_stable: int) -> None:
         """Pole moduli of the clearly unstable points, when fewer than ``need_stable`` points are stable."""
         if self.n_stable >= need_stable or not self.pending:
             return
-        keys = list(self.pending)
-        pmax = np.abs(char_roots(np.array([self.pending[k] for k in keys]))).max(axis=1)
+        keys = [key for block, _ in self.pending for key in block]
+        pmax = np.abs(char_roots(np.concatenate([c for _, c in self.pending]))).max(axis=1)
         for key, pm in zip(keys, pmax):
             self.points[key] = Rank(1, float(pm), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
         self.pending.clear()
@@ -339,7 +354,7 @@ def tune(
         best_key = scr.best()
         zstep, kstep = zstep / 2.0, kstep / 2.0
 
-    region = _region(scr.points)
+    region = _region({key: scr.points[key] for key in scr.meeting})
     ranked = scr.ranked(25)
     first = first_chk = None
     robust_pick = (
