@@ -29,6 +29,15 @@ A_ID, B_ID, DT_ID = [1.0, -0.6, 0.08], [10.0, 0.5], 0.15  # real poles 0.4, 0.2
 RED_NUM, RED_DEN = [1.9502, -1.9502 * 0.99365], list(np.poly([0.9994, 0.26335]))
 ACTUATOR = (0.0, 40.0)  # declared in the test dataset's setup.json
 CC = shutil.which("cc")
+# a reduced entry (no covariance) whose full model has 5 more samples of delay than its reduction
+RETUNED = {
+    "A": A_ID,
+    "B": [0.0] * 5 + B_ID,
+    "dt_s": DT_ID,
+    "selected_order": 7,
+    "order_sweep": [],
+    "reduced": {"num": B_ID, "den": A_ID, "dcgain": sum(B_ID) / sum(A_ID), "removed": []},
+}
 
 
 def identified(a, b, nk, noise, seed, n=2000):
@@ -109,10 +118,15 @@ def run(tmp_path_factory):
         verdict="unusable",
         verdict_reasons=["validation simulation fit -3130 % (below 0 %)"],
     )
+    models = {
+        "finger-A": certain,
+        "finger-A-uncertain": uncertain,
+        "delayed": delayed,
+        "junk": junk,
+    }
+    models["retuned"] = RETUNED  # test_design_unstable_on_full_model_is_retuned_on_it
     raw, processed = write_dataset(
-        tmp,
-        {"finger-A": certain, "finger-A-uncertain": uncertain, "delayed": delayed, "junk": junk},
-        {"num": RED_NUM, "den": RED_DEN, "dt_s": 0.05, "removed": []},
+        tmp, models, {"num": RED_NUM, "den": RED_DEN, "dt_s": 0.05, "removed": []}
     )
     res = execute(tmp, raw, processed)
     text = "".join(
@@ -290,29 +304,18 @@ def test_missing_identification_file_is_one_clear_error(tmp_path):
     )
 
 
-def test_design_unstable_on_full_model_is_retuned_on_it(tmp_path):
+def test_design_unstable_on_full_model_is_retuned_on_it(run):
     """A reduced entry whose full model has 5 more samples of delay: the design tuned on G' is unstable on G.
     The notebook searches again (the spec on both, then on G itself) and exports a design stable on G, with
     meets_spec false: never an unstable loop, never an assert on the user's plant."""
-    models = {
-        "delayed": {
-            "A": A_ID,
-            "B": [0.0] * 5 + B_ID,
-            "dt_s": DT_ID,
-            "selected_order": 7,
-            "order_sweep": [],
-            "reduced": {"num": B_ID, "den": A_ID, "dcgain": sum(B_ID) / sum(A_ID), "removed": []},
-        }
-    }
-    raw, processed = write_dataset(tmp_path, models)
-    res = execute(tmp_path, raw, processed, published=[])
-    t = res["tuned"]["id_delayed"]
+    tmp, res, _, _ = run
+    t = res["tuned"]["id_retuned"]
     G_full = ct.tf(B_ID, np.polymul(A_ID, [1, 0, 0, 0, 0, 0]), DT_ID)
     assert (
         t["tuned_on"] in ("reduced", "full") and np.abs(ct.poles(closed_loop(t, G_full))).max() < 1
     )
-    assert t["meets_spec"] is False and (processed / t["c_source"]).is_file()
-    assert t["robustness"] is None  # no covariance in this file: no draws
+    assert t["meets_spec"] is False and (tmp / "processed" / t["c_source"]).is_file()
+    assert t["robustness"] is None  # no covariance in this entry: no draws
 
 
 def test_figures_written(run):
@@ -382,17 +385,12 @@ def test_eq_7_14_against_eq_7_13_and_the_zeta_crossing(run):
     assert eq["status"] == "DIFFERS" and "0.1500 × (7.13)" in eq["note"]
     A, B, h = [1, -0.4305, 0.04118], [0, 26.85, -0.2633], 0.15  # Eq. (7.10)-(7.11)
     gains = np.arange(0.02, 0.05, 2e-6)
-    zeta = np.array(
-        [
-            worst_zeta(
-                np.roots(
-                    np.polyadd(np.polymul([1, -2, 1], A), k * np.polymul(np.poly([0.35, 0.85]), B))
-                ),
-                h,
-            )
-            for k in gains
-        ]
-    )
+    base, zterm = np.polymul([1, -2, 1], A), np.polymul(np.poly([0.35, 0.85]), B)
+    char = base[None, :] + gains[:, None] * np.r_[np.zeros(len(base) - len(zterm)), zterm]
+    comp = np.zeros((len(gains), len(base) - 1, len(base) - 1))  # companion matrices, as np.roots
+    comp[:, 0, :] = -char[:, 1:] / char[:, :1]
+    comp[:, np.arange(1, len(base) - 1), np.arange(len(base) - 2)] = 1.0
+    zeta = np.array([worst_zeta(p, h) for p in np.linalg.eigvals(comp)])
     crossing = gains[np.flatnonzero(zeta >= 0.707)[-1]]
     kc = rows[
         "Ch. 7 Kc where the worst ζ crosses 0.707 on the printed zeros, as Kc·h of Eq. (7.14)"
