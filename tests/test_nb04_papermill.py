@@ -198,19 +198,47 @@ def test_time_in_milliseconds_stops_with_one_error_naming_the_column(tmp_path):
         _execute(tmp_path, [_prbs_frame("ms", "estimation", 600, rng, t_scale=1000.0)])
 
 
-def test_logger_jitter_names_the_record_then_is_resampled_on_request(tmp_path):
+def _jitter_frames():
     rng = np.random.default_rng(32)
-    frames = [
+    return [
         _prbs_frame("jit", "estimation", 800, rng, jitter_s=0.002),
         _prbs_frame("jit", "validation", 400, rng, jitter_s=0.002),
     ]
+
+
+def _step_frame():
+    rng = np.random.default_rng(33)
+    n = 600
+    p = np.where(np.arange(n) < 100, 10.0, 40.0)
+    return pd.DataFrame(
+        {
+            "experiment": "step",
+            "role": "estimation",
+            "t_s": 0.05 * np.arange(n),
+            "p_kpa": p,
+            "y": _second_order(p, rng),
+        }
+    )
+
+
+@pytest.fixture(scope="module")
+def defects(tmp_path_factory):
+    """One execution on the jittered records (resampled on request) and the single-step record."""
+    return _execute(
+        tmp_path_factory.mktemp("nb04_defects"),
+        [*_jitter_frames(), _step_frame()],
+        resample_jitter=0.1,
+    )
+
+
+def test_logger_jitter_names_the_record_then_is_resampled_on_request(tmp_path, defects):
     with pytest.raises(
         pm.PapermillExecutionError,
         match=r"experiment 'jit', role 'estimation'\): column 't_s': "
         r"irregular sample time, largest deviation",
     ):
-        _execute(tmp_path, frames)
-    res = _execute(tmp_path, frames, resample_jitter=0.1)
+        _execute(tmp_path, _jitter_frames())
+    res = defects
     rs = res["conditioning"]["resampling"]["jit/estimation"]
     assert rs["resampled"] and 0.05 < rs["max_step_deviation"] <= 0.08 + 1e-9
     m = res["models"]["jit"]
@@ -220,25 +248,8 @@ def test_logger_jitter_names_the_record_then_is_resampled_on_request(tmp_path):
     )  # ±2 ms of 50 ms, resampled linearly: the dynamics survive
 
 
-def test_single_step_input_gets_an_unusable_verdict_not_a_model_silently(tmp_path):
-    rng = np.random.default_rng(33)
-    n = 600
-    p = np.where(np.arange(n) < 100, 10.0, 40.0)
-    res = _execute(
-        tmp_path,
-        [
-            pd.DataFrame(
-                {
-                    "experiment": "step",
-                    "role": "estimation",
-                    "t_s": 0.05 * np.arange(n),
-                    "p_kpa": p,
-                    "y": _second_order(p, rng),
-                }
-            )
-        ],
-    )
-    m = res["models"]["step"]
+def test_single_step_input_gets_an_unusable_verdict_not_a_model_silently(defects):
+    m = defects["models"]["step"]
     assert m["verdict"] == "unusable" and m["selection_used"] == "rule"
     assert any("1 switches" in r for r in m["verdict_reasons"])
     assert len(m["param_cov"]) == len(m["param_std"]) and m["offsets"]["method"] == "intercept"
