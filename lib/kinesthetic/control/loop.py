@@ -96,6 +96,7 @@ def run_loop(
     base_path: Callable[[float], dict] | None = None,
     extra_truth: Sequence[str] = (),
     u0: float = 0.0,
+    stop_on_touch: bool = False,
 ) -> pd.DataFrame:
     """Run the closed loop for ``duration_s`` seconds and return the log (see module docstring).
 
@@ -109,6 +110,8 @@ def run_loop(
         base_path: t → dict of base targets passed to ``plant.set_base(**target)`` each sample.
         extra_truth: further ``plant.truth`` keys to log as columns.
         u0: the controller's initial command (it rests there with zero error).
+        stop_on_touch: end the log at the first touch sample (when only the touch time is
+            wanted: the samples before it are those of the full run).
     Returns:
         pandas DataFrame, one row per sample.
     Raises:
@@ -166,6 +169,8 @@ def run_loop(
 
         if touch and not touched:
             touched = True
+            if stop_on_touch:
+                break
             if hasattr(active_ref, "on_touch"):
                 active_ref.on_touch(t, y)
             if switcher is not None:
@@ -185,7 +190,7 @@ def run_loop(
     p_cmd, p_meas = pressure_columns(getattr(plant, "pressure_unit", ""))
     df = pd.DataFrame(cols).rename(columns={"p_cmd": p_cmd, "p_meas": p_meas})
     for c, v in optional.items():
-        df[c] = v + [math.nan] * (n - len(v))
+        df[c] = v + [math.nan] * (len(df) - len(v))
     df["touch"] = df["touch"].astype(bool)
     df["contact_truth"] = df["contact_truth"].astype(bool)
     return df
