@@ -9,7 +9,14 @@ import control as ct
 import numpy as np
 import pytest
 
-from kinesthetic.control import design_robustness, design_spec, plant_forms, root_locus, tuning
+from kinesthetic.control import (
+    design_robustness,
+    design_spec,
+    plant_forms,
+    root_locus,
+    tuning,
+    zplane,
+)
 
 H6, H7 = 0.05, 0.15
 # Eq. (6.13) and Eq. (7.10)-(7.11) as printed
@@ -655,3 +662,16 @@ def test_tune_with_draws_applies_the_95_percent_rule():
     assert "95%" in r.message and r.robustness.source == "param_cov"
     with pytest.raises(ValueError, match="robust_min"):
         tuning.tune(plant, "two_zeros", spec, robust_min=1.5)
+
+
+@pytest.mark.parametrize(
+    "plant, zeros",
+    [(G6, [0.7]), (G7, [0.35, 0.85]), (plant_forms.arx_plant(REAL_A, REAL_B, 0.05), [-0.5, 0.99])],
+    ids=["ch6", "ch7", "realistic_nk22"],
+)
+def test_locus_map_is_python_controls_root_locus_map(plant, zeros):
+    """The batched locus of the z-plane figures equals control.root_locus_map's loci exactly (same
+    roots, same branch order), on loops of degree 4 and 28."""
+    loop = plant_forms.controller_tf(1.0, zeros, plant.dt) * plant
+    k = root_locus.default_gains(plant, 300, (-6.0, 3.0))
+    np.testing.assert_array_equal(zplane.locus_map(loop, k), ct.root_locus_map(loop, gains=k).loci)

@@ -2,7 +2,8 @@
 
 python-control's ``root_locus_plot`` draws a ζ/ωn grid without the ζ = 0.707 contour or a
 settling-time circle, and its equal-aspect axes ignore later limits (python-control 0.10);
-this helper takes the locus from ``control.root_locus_map`` and draws the rest.
+this helper computes the locus as ``control.root_locus_map`` does (:func:`locus_map`, the roots of
+all gains at once) and draws the rest.
 
 Dissertation: §6.4.1, §7.5.1 (root-locus design to ζ = 0.707, ts < 1.5 s).
 """
@@ -28,6 +29,33 @@ def zeta_contour(zeta: float, n: int = 200) -> np.ndarray:
         raise ValueError(f"zeta={zeta!r}: expected a damping ratio in (0, 1)")
     theta = np.linspace(0.0, math.pi, n)
     return np.exp(-zeta / math.sqrt(1.0 - zeta**2) * theta) * np.exp(1j * theta)
+
+
+def locus_map(loop: ct.TransferFunction, gains: np.ndarray) -> np.ndarray:
+    """``control.root_locus_map(loop, gains).loci``: the roots of den + K·num for each gain (rows,
+    each sorted), every row's roots matched to the nearest of the previous row's, so that each
+    column is one branch. The roots of all gains come from one batched companion-matrix
+    eigenvalue call, where python-control calls ``np.roots`` once per gain; a characteristic
+    polynomial that loses degree or has a root at 0 goes to python-control itself."""
+    num, den = (
+        np.trim_zeros(np.asarray(c, dtype=float), "f") for c in (loop.num[0][0], loop.den[0][0])
+    )
+    k = np.atleast_1d(np.asarray(gains, dtype=float))
+    char = den[None, :] + np.concatenate([np.zeros(len(den) - len(num)), num])[None, :] * k[:, None]
+    if len(num) > len(den) or len(den) < 2 or np.any(char[:, 0] == 0) or np.any(char[:, -1] == 0):
+        return ct.root_locus_map(loop, gains=k).loci
+    deg = len(den) - 1
+    comp = np.zeros((len(k), deg, deg))
+    comp[:, 0, :] = -char[:, 1:] / char[:, :1]
+    comp[:, np.arange(1, deg), np.arange(deg - 1)] = 1.0
+    rows = np.sort(np.linalg.eigvals(comp).astype(complex), axis=1)
+    loci = np.zeros_like(rows)
+    loci[0] = rows[0]
+    for n in range(1, len(rows)):
+        free = list(range(deg))
+        for r in rows[n]:
+            loci[n, free.pop(int(np.abs(r - loci[n - 1][free]).argmin()))] = r
+    return loci
 
 
 def root_locus_axes(
@@ -65,17 +93,18 @@ def root_locus_axes(
         _, ax = plt.subplots(figsize=(5.2, 5.2))
     loop0 = controller_tf(1.0, zeros, dt) * plant
     k = default_gains(plant, 1500, (-6.0, 3.0)) if gains is None else np.asarray(gains, dtype=float)
-    rl = ct.root_locus_map(loop0, gains=k)
-    for i in range(rl.loci.shape[1]):
+    loci = locus_map(loop0, k)
+    for i in range(loci.shape[1]):
         ax.plot(
-            rl.loci[:, i].real,
-            rl.loci[:, i].imag,
+            loci[:, i].real,
+            loci[:, i].imag,
             color="0.35",
             lw=1.0,
             label="root locus (Kc > 0)" if i == 0 else None,
         )
-    ax.plot(rl.poles.real, rl.poles.imag, "x", color="k", ms=7, label="open-loop poles")
-    ax.plot(rl.zeros.real, rl.zeros.imag, "o", mfc="none", color="k", ms=7, label="open-loop zeros")
+    poles, zs = ct.poles(loop0), ct.zeros(loop0)
+    ax.plot(poles.real, poles.imag, "x", color="k", ms=7, label="open-loop poles")
+    ax.plot(zs.real, zs.imag, "o", mfc="none", color="k", ms=7, label="open-loop zeros")
     th = np.linspace(0, 2 * math.pi, 400)
     ax.plot(np.cos(th), np.sin(th), color="k", lw=0.8, ls=":", label="unit circle")
     zc = zeta_contour(zeta)
