@@ -36,7 +36,7 @@ from kinesthetic.io import load_setup
 from kinesthetic.io.results import write_csv
 from kinesthetic.ledger import collect as ledger
 from kinesthetic.paths import RAW_DIR, ROOT, input_dir, resolve
-from kinesthetic.run import chain, manifest, warm_kernel
+from kinesthetic.run import chain, checkpoint, manifest, warm_kernel
 from kinesthetic.run.overrides import resolve as resolve_overrides
 from kinesthetic.run.summary import write_summary
 
@@ -296,8 +296,10 @@ def execute(run: Prepared, progress: bool = True, timeout_s: float = 1800) -> Pa
                 progress_bar=False,
                 execution_timeout=timeout_s,
                 start_timeout=KERNEL_START_S,
-                # saved at every cell: a timed-out or killed run still leaves what it executed
+                # saved as it runs (at most once a second, and at the end): a timed-out or
+                # killed run still leaves what it executed
                 request_save_on_cell_execute=True,
+                engine_name=checkpoint.ENGINE,
             )
         except (Exception, KeyboardInterrupt) as exc:  # a failed cell, a timeout, a dead kernel, ^C
             what = (
