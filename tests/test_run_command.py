@@ -492,3 +492,36 @@ def test_each_shipped_main_dataset_runs_the_notebooks_that_reproduce_it(name, ex
 def test_the_leak_scan_finds_a_dataset_name_but_not_a_parameter_that_contains_one():
     assert _names_in("read data/raw/ch7_orientations/runs.csv") == ["ch7_orientations"]
     assert _names_in("no raw_dir_ch7_orientations given") == []
+
+
+def test_the_running_notebook_is_saved_at_most_once_a_second_and_at_start_failure_and_end(
+    tmp_path, monkeypatch
+):
+    """kinesthetic.run.checkpoint: papermill's manager saves at every cell's start and end; the
+    run command's saves a running notebook only when EVERY_S has passed since the last save, and
+    always when it starts, when a cell fails and when it ends. Time is the manager's clock."""
+    from datetime import UTC, datetime, timedelta
+
+    import papermill.engines as engines
+
+    from kinesthetic.run import checkpoint
+
+    saves, clock = [], [0.0]
+    monkeypatch.setattr(engines, "write_ipynb", lambda nb, path: saves.append(clock[0]))
+    t0 = datetime(2026, 1, 1, tzinfo=UTC)
+    monkeypatch.setattr(checkpoint._Manager, "now", lambda self: t0 + timedelta(seconds=clock[0]))
+    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell("1") for _ in range(6)])
+    nb.metadata.papermill = {}  # as papermill.execute_notebook prepares it
+    man = checkpoint._Manager(nb, output_path=str(tmp_path / "out.ipynb"), progress_bar=False)
+    man.notebook_start()
+    for k, cell in enumerate(nb.cells):  # each cell takes 0.3 s
+        man.cell_start(cell, k)
+        clock[0] += 0.3
+        if k == 4:
+            man.cell_exception(cell, k)
+        man.cell_complete(cell, k)
+    man.notebook_complete()
+    # the start (0 s); cell 3's end (1.2 s, the first start or end ≥ 1 s after 0); the failed
+    # cell 4's end (1.5 s); cell 5's end (1.8 s) is within 1 s of it; the notebook's end (1.8 s)
+    assert saves == pytest.approx([0.0, 1.2, 1.5, 1.8])
+    assert checkpoint.EVERY_S == 1.0

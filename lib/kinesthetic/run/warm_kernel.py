@@ -68,6 +68,7 @@ PRELOAD = (
     "IPython",
     "ipykernel.ipkernel",
     "ipykernel.kernelapp",
+    "ipykernel.debugger",  # debugpy: imported by every kernel's init (kernel.json "debugger")
 )
 RELAYED = (
     signal.SIGINT,
