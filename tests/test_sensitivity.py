@@ -94,12 +94,17 @@ def test_physics_statuses_read_only_physics_rows_and_join_a_keys_experiments(tmp
     }
 
 
-def test_the_lab_declares_what_it_varies_and_refuses_the_rest(tmp_path):
+def test_the_lab_declares_what_it_varies_and_refuses_the_rest(tmp_path, monkeypatch):
     from kinesthetic.paths import RAW_DIR
+    from kinesthetic.run import sensitivity
     from kinesthetic.sim import virtual_lab
+    from lab_command import in_process
 
-    six = unpublished("ch6_multilink")  # through the lab's command, as the study asks
+    six = unpublished(
+        "ch6_multilink"
+    )  # through the lab's command (its own process), as the study asks
     assert six["joint_stiffness_nm_rad"] == pytest.approx(0.023) and len(six) == 7
+    monkeypatch.setattr(sensitivity, "_lab", in_process)  # the same command, in this process
     assert set(unpublished("ch5_closed_loop")) >= {"regulator_settle_s", "sensor_noise_kohm"}
     assert virtual_lab.unpublished("realistic_finger") == {}
     with pytest.raises(ValueError, match="link_length_m"):

@@ -7,12 +7,15 @@ from __future__ import annotations
 import pandas as pd
 import pytest
 
+from kinesthetic.run import sensitivity
 from kinesthetic.run.sensitivity import STUDIES, _unpublished
 from kinesthetic.sim import virtual_lab
 from kinesthetic.sim.virtual_lab import ch6_free_errors, ch6_multilink
+from lab_command import in_process
 
 
-def test_the_free_error_runs_vary_the_same_finger_as_the_suite():
+def test_the_free_error_runs_vary_the_same_finger_as_the_suite(monkeypatch):
+    monkeypatch.setattr(sensitivity, "_lab", in_process)  # the lab's command, in this process
     s = STUDIES["ch6"]
     assert _unpublished(s, "ch6") == virtual_lab.unpublished("ch6_free_errors")
     assert virtual_lab.unpublished("ch6_free_errors") == virtual_lab.unpublished("ch6_multilink")

@@ -8,13 +8,16 @@ import json
 import pandas as pd
 import pytest
 
+from kinesthetic.run import sensitivity
 from kinesthetic.run.sensitivity import STUDIES, _unpublished, study
 from kinesthetic.sim import virtual_lab
 from kinesthetic.sim.plants.soft_finger import SoftFingerPhysics
 from kinesthetic.sim.virtual_lab import ch7_contact, ch7_free_motion, soft_physics
+from lab_command import in_process
 
 
-def test_every_ch7_physics_dataset_declares_the_soft_fingers_shipped_values():
+def test_every_ch7_physics_dataset_declares_the_soft_fingers_shipped_values(monkeypatch):
+    monkeypatch.setattr(sensitivity, "_lab", in_process)  # the lab's command, in this process
     shipped = SoftFingerPhysics()
     for name in ("ch7_orientations", "ch7_contact", "ch7_maps", "ch7_free_motion"):
         values = virtual_lab.unpublished(name)
