@@ -13,24 +13,17 @@ from kinesthetic.touch import kinematics as km
 
 
 def chain(kin: Kinematics, y: float, base, n: int = 2000) -> np.ndarray:
-    """The arc as n straight segments (chords): turn the tangent about the bending axis by κ·ds/2,
-    step ds, turn by κ·ds/2 again (Rodrigues) — independent of the closed form."""
+    """The arc as n straight segments (chords) of length ds: segment i points along the root
+    tangent turned about the bending axis by κ·ds·(i + ½) (Rodrigues), the points their running
+    sum — independent of the closed form."""
     t, nrm = km.root_frame(kin)
     axis = np.cross(t, nrm)
-    half = float(kin.curvature(y)) * kin.length_m / n / 2
-    c, s = math.cos(half), math.sin(half)
-
-    def turn(v):
-        return v * c + np.cross(axis, v) * s + axis * (axis @ v) * (1 - c)
-
+    ds = kin.length_m / n
+    angle = float(kin.curvature(y)) * ds * (np.arange(n) + 0.5)
+    c, s = np.cos(angle)[:, None], np.sin(angle)[:, None]
+    tangents = t * c + np.cross(axis, t) * s + axis * (axis @ t) * (1 - c)
     p = np.asarray(base, float) + np.asarray(kin.origin_m)
-    pts = [p.copy()]
-    for _ in range(n):
-        t = turn(t)
-        p = p + kin.length_m / n * t
-        t = turn(t)
-        pts.append(p.copy())
-    return np.array(pts)
+    return np.vstack([p, p + np.cumsum(ds * tangents, axis=0)])
 
 
 KINS = [
