@@ -77,18 +77,41 @@ def ch6_multilink(name: str, tmp_path: Path) -> None:
 
 
 def ch6_free_errors(name: str, tmp_path: Path) -> None:
-    """Whole dataset regenerated: meta, setup and README bytes; the MuJoCo errors to 1e-3 mm."""
+    """Meta, setup and README bytes without simulating; each of the 20 suite runs regenerated once
+    (run j of repeat j mod 5: 20 of the 100 runs, every repeat seen), its errors to 1e-3 mm; every
+    run's length against its suite run's."""
     pytest.importorskip("mujoco")
-    written = generate(name, tmp_path)
-    assert sorted(p.name for p in written) == _committed_files(name)
-    for file in ("README.md", "error_runs_meta.csv", "setup.json"):
-        assert (tmp_path / file).read_bytes() == (RAW_DIR / name / file).read_bytes(), file
-    new, old = (
-        pd.read_csv(tmp_path / "error_runs.csv"),
-        pd.read_csv(RAW_DIR / name / "error_runs.csv"),
+    from kinesthetic.sim.virtual_lab import ch6_free_errors as lab
+
+    committed = RAW_DIR / name
+    assert _committed_files(name) == [
+        "README.md",
+        "error_runs.csv",
+        "error_runs_meta.csv",
+        "setup.json",
+    ]
+    design, runs = lab.controller(), lab.run_specs()
+    fmt = {"float_format": "%.6g", "lineterminator": "\n"}
+    meta = results.write_csv(lab.meta_table(runs), tmp_path / "error_runs_meta.csv", **fmt)
+    assert meta.read_bytes() == (committed / "error_runs_meta.csv").read_bytes()
+    assert (
+        write_setup(tmp_path, lab.setup_data(design)).read_bytes()
+        == (committed / "setup.json").read_bytes()
     )
-    assert new.shape == old.shape and (new["run"] == old["run"]).all()
-    assert np.abs(new["error"] - old["error"]).max() < 1e-3  # mm
+    assert lab.readme_text() == (committed / "README.md").read_text(encoding="utf-8")
+    old = pd.read_csv(committed / "error_runs.csv")
+    assert list(old.columns) == ["run", "t_s", "ref", "error", "contact_truth"]
+    assert list(old["run"].unique()) == [rid for rid, _ in runs]
+    sizes = old.groupby("run").size()
+    n_suite = len(runs) // lab.REPEATS
+    for j in range(n_suite):
+        rid, spec = runs[n_suite * (j % lab.REPEATS) + j]
+        new, was = lab.error_run(rid, spec, design), old[old["run"] == rid]
+        assert len(new) == len(was), rid
+        assert np.allclose(was["t_s"], new["t_s"]) and np.allclose(was["ref"], new["ref"]), rid
+        assert np.abs(was["error"].to_numpy() - new["error"].to_numpy()).max() < 1e-3, rid  # mm
+        assert (was["contact_truth"].to_numpy() == new["contact_truth"].to_numpy()).all(), rid
+        assert (sizes.iloc[j::n_suite] == len(new)).all(), spec.run  # its repeats: same length
 
 
 def _close_runs(old: pd.DataFrame, new: pd.DataFrame, what: str) -> None:

@@ -40,57 +40,81 @@ def generate(out_dir: Path, physics: dict | None = None) -> list[Path]:
     values, under the controller ``ch6_multilink``'s generator tunes on its own records (as the
     sample's ``ch6_multilink`` does), and a README that says so."""
     out_dir = Path(out_dir)
-    if physics:
-        design = lab6.design_controller(lab6.identification_records(physics=physics))
-    else:
-        design = json.loads((RAW_DIR / "ch6_multilink" / "controller.json").read_text())
-    specs = [s for s in lab6.run_specs() if s.task == "free_motion"]
-    logs, meta = [], []
-    for _ in range(REPEATS):
-        for spec in specs:
-            rid = len(meta)
-            seed = SEED * 1000 + rid
-            spec = dataclasses.replace(spec, seed=seed)
-            finger = MujocoFinger(
-                spec.scene, spec.mount, spec.curl, dt=lab6.DT_S, seed=seed, **(physics or {})
-            )
-            log, _ = lab6.simulate_run(spec, design, finger)
-            logs.append(
-                pd.DataFrame(
-                    {
-                        "run": rid,
-                        "t_s": log["t_s"],
-                        "ref": log["ref"],
-                        "error": log["error"],
-                        "contact_truth": log["contact_truth"].astype(int),
-                    }
-                )
-            )
-            meta.append(
-                {
-                    "run": rid,
-                    "role": "free",
-                    "reference_kind": spec.reference_kind,
-                    "seed": seed,
-                    "suite_run": spec.run,
-                    "period_s": spec.period_s,
-                    "mount": spec.mount,
-                    "curl": spec.curl,
-                    "arm_motion": spec.arm_motion,
-                }
-            )
+    design = controller(physics)
+    runs = run_specs()
+    logs = [error_run(rid, spec, design, physics) for rid, spec in runs]
     fmt = {"float_format": "%.6g", "lineterminator": "\n"}
     paths = [
         results.write_csv(pd.concat(logs, ignore_index=True), out_dir / "error_runs.csv", **fmt),
-        results.write_csv(pd.DataFrame(meta), out_dir / "error_runs_meta.csv", **fmt),
+        results.write_csv(meta_table(runs), out_dir / "error_runs_meta.csv", **fmt),
         write_setup(out_dir, setup_data(design)),
     ]
     readme = out_dir / "README.md"
     with results.atomic_path(readme) as tmp:
-        tmp.write_text(
-            _README + (_SAMPLE_NOTE.format(physics) if physics else ""), encoding="utf-8"
-        )
+        tmp.write_text(readme_text(physics), encoding="utf-8")
     return paths + [readme]
+
+
+def controller(physics: dict | None = None) -> dict:
+    """The design of the runs: ``ch6_multilink/controller.json``, or for a sensitivity sample the
+    one ``ch6_multilink``'s generator tunes on the sample finger's own records."""
+    if physics:
+        return lab6.design_controller(lab6.identification_records(physics=physics))
+    return json.loads((RAW_DIR / "ch6_multilink" / "controller.json").read_text())
+
+
+def run_specs() -> list[tuple[int, lab6.RunSpec]]:
+    """(run id, spec) of every run: the free-motion specs of ``ch6_multilink``, ``REPEATS`` times,
+    each with its own seed ``SEED``·1000 + run id."""
+    specs = [s for s in lab6.run_specs() if s.task == "free_motion"]
+    runs = [spec for _ in range(REPEATS) for spec in specs]
+    return [
+        (rid, dataclasses.replace(spec, seed=SEED * 1000 + rid)) for rid, spec in enumerate(runs)
+    ]
+
+
+def error_run(
+    rid: int, spec: lab6.RunSpec, design: dict, physics: dict | None = None
+) -> pd.DataFrame:
+    """Run ``rid`` simulated: ``run``, ``t_s``, ``ref``, ``error`` and ``contact_truth``."""
+    finger = MujocoFinger(
+        spec.scene, spec.mount, spec.curl, dt=lab6.DT_S, seed=spec.seed, **(physics or {})
+    )
+    log, _ = lab6.simulate_run(spec, design, finger)
+    return pd.DataFrame(
+        {
+            "run": rid,
+            "t_s": log["t_s"],
+            "ref": log["ref"],
+            "error": log["error"],
+            "contact_truth": log["contact_truth"].astype(int),
+        }
+    )
+
+
+def meta_table(runs: list[tuple[int, lab6.RunSpec]]) -> pd.DataFrame:
+    """error_runs_meta.csv of ``runs`` (the contract of :mod:`kinesthetic.io.error_runs`)."""
+    return pd.DataFrame(
+        [
+            {
+                "run": rid,
+                "role": "free",
+                "reference_kind": spec.reference_kind,
+                "seed": spec.seed,
+                "suite_run": spec.run,
+                "period_s": spec.period_s,
+                "mount": spec.mount,
+                "curl": spec.curl,
+                "arm_motion": spec.arm_motion,
+            }
+            for rid, spec in runs
+        ]
+    )
+
+
+def readme_text(physics: dict | None = None) -> str:
+    """README.md; a sensitivity sample's says which values it uses."""
+    return _README + (_SAMPLE_NOTE.format(physics) if physics else "")
 
 
 def setup_data(design: dict) -> dict:
