@@ -246,27 +246,46 @@ def _check_false_alarms(entry: dict, run_maxima: list, threshold: float) -> None
     assert entry["per_run"]["high"] == pytest.approx(high, rel=1e-6)
 
 
-@pytest.mark.parametrize(
-    "files", ["runs+error_runs+setup", "error_runs only, no setup.json", "runs only, no setup.json"]
-)
-def test_nb06_on_a_finger_it_never_simulated(tmp_path, files):
+def _run_finger(tmp_path, files: str, sign: int = 1) -> dict:
+    """Notebook 06 on a finger written with ``files`` into ``tmp_path/my_finger``."""
     both, runs_only = files.startswith("runs+"), files.startswith("runs only")
     folder = tmp_path / "my_finger"
     _write_finger(
-        folder, with_runs=both or runs_only, with_error_runs=not runs_only, with_setup=both
+        folder,
+        with_runs=both or runs_only,
+        with_error_runs=not runs_only,
+        with_setup=both,
+        sign=sign,
     )
-    res = execute(
+    return execute(
         NB,
         tmp_path,
-        **{
-            "raw_dir": str(folder),
-            "processed_dir": str(tmp_path / "processed"),
-            "figures_dir": str(tmp_path / "figures"),
-            "settled_after_s": SETTLE,
-            "rule_margin": MARGIN,
-            "smoke": False,
-        },
+        raw_dir=str(folder),
+        processed_dir=str(tmp_path / "processed"),
+        figures_dir=str(tmp_path / "figures"),
+        settled_after_s=SETTLE,
+        rule_margin=MARGIN,
+        smoke=False,
     )
+
+
+@pytest.fixture(scope="module")
+def rising(tmp_path_factory):
+    """The finger with every file (sign +1): one execution read by two tests."""
+    tmp = tmp_path_factory.mktemp("rising")
+    return tmp, _run_finger(tmp, "runs+error_runs+setup")
+
+
+@pytest.mark.parametrize(
+    "files", ["runs+error_runs+setup", "error_runs only, no setup.json", "runs only, no setup.json"]
+)
+def test_nb06_on_a_finger_it_never_simulated(tmp_path, files, rising):
+    both, runs_only = files.startswith("runs+"), files.startswith("runs only")
+    if both:
+        tmp_path, res = rising
+    else:
+        res = _run_finger(tmp_path, files)
+    folder = tmp_path / "my_finger"
     assert res["mode"] == "your finger" and not res["has_contact_truth"]
     assert "ch7_reference" not in res and "ch6" not in res["max_free_error"]
     top, _ = _expected(
@@ -305,24 +324,10 @@ def test_nb06_on_a_finger_it_never_simulated(tmp_path, files):
         assert figures == ["06_error_histograms.png"]
 
 
-def test_nb06_falling_finger_thresholds_equal_its_rising_mirror(tmp_path):
+def test_nb06_falling_finger_thresholds_equal_its_rising_mirror(tmp_path, rising):
     """Mirror images (sign −1: G and D negated, every signal negated, the same noise): the same
     look-up table, false alarms and residual-detector thresholds, to the CSV's rounding."""
-    res = {}
-    for sign in (1, -1):
-        folder = tmp_path / f"finger_{sign:+d}"
-        _write_finger(folder, with_runs=True, with_error_runs=True, with_setup=True, sign=sign)
-        res[sign] = execute(
-            NB,
-            folder,
-            raw_dir=str(folder),
-            processed_dir=str(folder / "processed"),
-            figures_dir=str(folder / "figures"),
-            settled_after_s=SETTLE,
-            rule_margin=MARGIN,
-            smoke=False,
-        )
-    rise, fall = res[1], res[-1]
+    rise, fall = rising[1], _run_finger(tmp_path, "runs+error_runs+setup", sign=-1)
     assert rise["contact_sign"]["sign"] == 1 and fall["contact_sign"]["sign"] == -1
     tol = {"rel": 1e-6}  # the CSV keeps the default float_format: rounding only
     for kind in ("sinusoid", "ramp"):
