@@ -27,12 +27,27 @@ def true_theta(finger: GeneratedFinger) -> np.ndarray:
     return np.r_[-np.asarray(finger.theta[:3]), finger.theta[3:]]
 
 
+@pytest.fixture(scope="module")
+def identified(tmp_path_factory):
+    """(sign, nk) → the finger, its records and their identification with the default offsets:
+    each finger identified once, read by every test of it."""
+    done = {}
+
+    def get(sign: int, nk: int):
+        if (sign, nk) not in done:
+            finger = GeneratedFinger(sign=sign, nk=nk)
+            est, val = records(tmp_path_factory.mktemp("records"), finger)
+            ide = arx_workflow.identify("prbs", est, val, max_delay=10)  # the default: intercept
+            done[sign, nk] = finger, est, val, ide
+        return done[sign, nk]
+
+    return get
+
+
 @pytest.mark.parametrize("sign", [1, -1])
 @pytest.mark.parametrize("nk", [1, 3])
-def test_intercept_default_recovers_the_true_structure_from_rest(tmp_path, sign, nk):
-    finger = GeneratedFinger(sign=sign, nk=nk)
-    est, val = records(tmp_path, finger)
-    ide = arx_workflow.identify("prbs", est, val, max_delay=10)  # the default: intercept
+def test_intercept_default_recovers_the_true_structure_from_rest(identified, sign, nk):
+    finger, _, _, ide = identified(sign, nk)
     mdl = ide.model
     assert ide.offsets.method == "intercept"
     assert (mdl.n, mdl.m, mdl.delay) == (3, 3, nk)
@@ -45,11 +60,10 @@ def test_intercept_default_recovers_the_true_structure_from_rest(tmp_path, sign,
     assert entry["estimated"] and entry["std"] == pytest.approx(mdl.intercept_std)
 
 
-def test_mean_removal_biases_a_record_from_rest(tmp_path):
+def test_mean_removal_biases_a_record_from_rest(identified):
     """The issue's case: the old default (means subtracted) loses the structure on the same record."""
-    finger = GeneratedFinger(sign=-1, nk=3)
-    est, val = records(tmp_path, finger)
-    new = arx_workflow.identify("prbs", est, val, offsets="intercept", max_delay=10)
+    _, est, val, new = identified(-1, 3)  # offsets="intercept", the default
+    assert new.offsets.method == "intercept"
     old = arx_workflow.identify("prbs", est, val, offsets="mean", max_delay=10)
     assert (new.model.n, new.model.m, new.model.delay) == (3, 3, 3) and new.sweep.stopped
     assert (old.model.n, old.model.m) != (3, 3) and not old.sweep.stopped  # 1 % rule runs to 6
