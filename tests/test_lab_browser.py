@@ -223,13 +223,14 @@ def lab(tmp_path_factory):
     driver = None
     try:
         base = f"http://127.0.0.1:{port}"
-        _wait_for_server(proc, f"{base}/api/status?token={token}", log)
         options = webdriver.ChromeOptions()
         options.binary_location = chromium
         for flag in CHROMIUM_FLAGS + [f"--user-data-dir={tmp / 'chromium'}"]:
             options.add_argument(flag)
+        # the browser starts while the server does; the page is asked for once the server answers
         driver = webdriver.Chrome(options=options, service=Service(executable_path=chromedriver))
         driver.set_script_timeout(TIMEOUT_S)
+        _wait_for_server(proc, f"{base}/api/status?token={token}", log)
         driver.get(
             f"{base}/lab/workspaces/browser-test?reset&token={token}"
         )  # one page for every notebook
