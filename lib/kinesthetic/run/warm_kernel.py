@@ -214,6 +214,9 @@ def serve(path: str) -> None:
         json.dump({k: os.environ.get(k) for k in IMPORT_TIME_ENV}, f)
     # what a fresh kernel has when its notebook imports matplotlib (IPKernelApp.init_gui_pylab)
     os.environ.setdefault("MPLBACKEND", "module://matplotlib_inline.backend_inline")
+    # debugpy's import-time note that Python 3.11's frozen modules may hide breakpoints goes to the
+    # server's stderr (the terminal of make reproduce); a forked kernel keeps its requester's setting
+    os.environ.setdefault("PYDEVD_DISABLE_FILE_VALIDATION", "1")
     listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
     listener.bind(path)
     listener.listen(128)
