@@ -286,15 +286,13 @@ def world_scores(
     free = d["contact_error"].abs() < threshold
     blocks = blocks_of(objs) if ch7 else None
     w = w | mapping.scene_scores(f, m, objs, edge_objects=blocks)
-    # no free sample (the error above T all along, e.g. a saturated loop): no free arc to predict from
-    y_free, base_free = (
-        float(d.loc[free, "y"].median()) if free.any() else math.nan,
-        [0.0, 0.0, base_z],
-    )
-    w["objects"]["front_predicted_m"] = [
-        kinematics.first_touch_offset(kin, y_free, base_free, o.height) if free.any() else math.nan
-        for o in objs
-    ]
+    base_free = [0.0, 0.0, base_z]
+    if free.any():
+        y_free = float(d.loc[free, "y"].median())
+        front = [kinematics.first_touch_offset(kin, y_free, base_free, o.height) for o in objs]
+    else:  # the error above T all along (e.g. a saturated loop): no free arc to predict from
+        front = [math.nan] * len(objs)
+    w["objects"]["front_predicted_m"] = front
     if not ch7:
         for side in ("front", "back"):
             w["objects"][f"{side}_mean_m"] = [
