@@ -8,6 +8,7 @@ import tempfile
 import papermill
 import pytest
 
+from kinesthetic import style
 from kinesthetic.run import warm_kernel
 
 # The tests read an executed notebook only once it has finished: papermill need not rewrite it at
@@ -24,12 +25,24 @@ papermill.execute_notebook = functools.partial(
 
 
 def pytest_configure(config):
+    os.environ[style.UNDRAWN_ENV] = "undrawn"  # figures of the tests' own executions: not drawn
     # the controller starts the server; xdist workers, and the processes they start, inherit it
     if hasattr(config, "workerinput") or os.environ.get(warm_kernel.SERVER_ENV) == "0":
         return
     config.warm_kernels_dir = tempfile.mkdtemp(prefix="kinesthetic-kernels-")
     config.warm_kernels, env = warm_kernel.start_server(config.warm_kernels_dir)
     os.environ.update(env)
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_runtest_setup(item):
+    """nbval's runs of the committed notebooks draw every figure (smoke drafts,
+    kinesthetic.style); the other tests' notebook executions only build theirs. nbval starts a
+    notebook's kernel in the set-up of its first cell, which follows this hook."""
+    if item.nodeid.startswith("notebooks/"):
+        os.environ.pop(style.UNDRAWN_ENV, None)
+    else:
+        os.environ[style.UNDRAWN_ENV] = "undrawn"
 
 
 def pytest_unconfigure(config):

@@ -17,6 +17,7 @@ from kinesthetic.ledger import report
 @pytest.mark.parametrize("smoke, dpi, bbox", [("0", 110, "tight"), ("1", 40, None)])
 def test_saved_figures_full_or_draft(monkeypatch, tmp_path, smoke, dpi, bbox):
     monkeypatch.setenv("KINESTHETIC_SMOKE", smoke)
+    monkeypatch.delenv(style.UNDRAWN_ENV, raising=False)
     with mpl.rc_context():
         style.use()
         assert mpl.rcParams["savefig.dpi"] == dpi and mpl.rcParams["savefig.bbox"] == bbox
@@ -89,9 +90,31 @@ def test_render_leaves_a_figure_reaching_past_its_canvas_to_savefig(monkeypatch)
 
 def test_smoke_mode_renders_the_draft_and_no_inline_image(monkeypatch):
     monkeypatch.setenv("KINESTHETIC_SMOKE", "1")
+    monkeypatch.delenv(style.UNDRAWN_ENV, raising=False)
     with mpl.rc_context():
         style.use()
         fig = _figure()
         png, shown = style.render(fig)
         plt.close(fig)
-    assert _png(png).shape[:2] == (round(2.5 * 40), round(6.0 * 40)) and shown is None
+    draft = _png(png)
+    assert draft.shape[:2] == (round(2.5 * 40), round(6.0 * 40)) and shown is None
+    assert (draft < 128).any(axis=2).mean() > 0.01  # drawn: lines and labels darken the page
+
+
+@pytest.mark.parametrize("smoke, drawn", [("1", False), ("0", True)])
+def test_undrawn_drafts_only_in_smoke_mode(monkeypatch, smoke, drawn):
+    """KINESTHETIC_SMOKE_FIGURES=undrawn: a smoke-mode figure is built but never drawn, its
+    file a blank page of its size; outside smoke mode the variable changes nothing."""
+    monkeypatch.setenv("KINESTHETIC_SMOKE", smoke)
+    monkeypatch.setenv(style.UNDRAWN_ENV, "undrawn")
+    with mpl.rc_context():
+        style.use()
+        fig = _figure()
+        draws = []
+        fig.canvas.mpl_connect("draw_event", draws.append)
+        png, _ = style.render(fig, inline=False)
+        plt.close(fig)
+    page = _png(png)
+    assert bool(draws) is drawn and bool(page.min() < 255) is drawn
+    if not drawn:
+        assert page.shape[:2] == (round(2.5 * 40), round(6.0 * 40))

@@ -12,11 +12,17 @@ every figure is still drawn and saved, but at 40 dpi without the tight crop, and
 notebook (its output keeps the text line ``<Figure size … with N Axes>``). The tests read the
 numbers and check that the files exist, never the pixels. ``make notebooks`` and
 ``python -m kinesthetic run`` (not smoke) render them in full.
+
+With ``KINESTHETIC_SMOKE_FIGURES=undrawn`` as well, a smoke-mode figure is built (every plotting
+call runs) but not drawn: its file is a blank draft of the figure's size. The test suite sets it
+for the notebooks it executes on its own data (drawing is most of a figure's cost, and those runs
+repeat figure code that nbval's runs of the committed notebooks draw).
 """
 
 from __future__ import annotations
 
 import io
+import os
 
 import matplotlib as mpl
 import numpy as np
@@ -40,6 +46,7 @@ STYLE = {
     "image.cmap": "viridis",
 }
 DRAFT = {"savefig.dpi": 40, "savefig.bbox": "standard"}  # smoke mode's saved figures
+UNDRAWN_ENV = "KINESTHETIC_SMOKE_FIGURES"  # "undrawn": smoke-mode figure files are blank drafts
 
 
 def use() -> None:
@@ -73,11 +80,14 @@ def render(fig, inline: bool | None = None) -> tuple[bytes, bytes | None]:
     from its pixels, and the inline image is that cut resampled to ``figure.dpi`` (Pillow, Lanczos).
     When something was drawn past the canvas (e.g. a legend placed outside the figure) a cut would
     lose it, and ``savefig`` saves the figure as before; so does smoke mode (draft, no tight crop,
-    no inline image). Hand-written: matplotlib crops only while it draws.
+    no inline image), and an undrawn draft (:func:`undrawn`) is a blank image of the figure's size.
+    Hand-written: matplotlib crops only while it draws.
 
     ``inline``: whether to make the inline image (None: under the inline backend, in full mode).
     """
     rc = mpl.rcParams
+    if undrawn():
+        return _blank(fig), None
     if inline is None:
         inline = _inline_backend() and not smoke()
     if rc["savefig.bbox"] != "tight" or not hasattr(fig.canvas, "buffer_rgba"):
@@ -123,6 +133,18 @@ def show_inline(fig, png: bytes) -> None:
 
     display(Png(data=png))
     plt.close(fig)
+
+
+def undrawn() -> bool:
+    """Whether figures are built but not drawn (smoke mode with ``KINESTHETIC_SMOKE_FIGURES=undrawn``)."""
+    return smoke() and os.environ.get(UNDRAWN_ENV) == "undrawn"
+
+
+def _blank(fig) -> bytes:
+    """A blank PNG of ``fig``'s size at ``savefig.dpi``: the undrawn draft."""
+    dpi = _save_dpi(fig)
+    w, h = (max(1, round(v * dpi)) for v in fig.get_size_inches())
+    return _png(Image.new("RGB", (w, h), "white"), dpi)
 
 
 def _save_dpi(fig) -> float:
