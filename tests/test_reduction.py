@@ -71,3 +71,20 @@ def test_bad_input():
         reduction.sequential_removals(ct.tf([1], [1, 1]))
     with pytest.raises(ValueError, match="no pole–zero removal"):
         reduction.reduce_model(ct.zpk([-0.9], [0.9, 0.5], 1.0, dt=0.1))
+
+
+@pytest.mark.parametrize(
+    "num, den",
+    [
+        ([1.9502, -1.9379], [1.0, -1.263, 0.2632]),  # (6.13) as printed: a pole near 1
+        ([0.5, 0.2, 0.1], [1.0, -0.4, 0.1]),  # biproper
+        ([0.3], [1.0, -1.2, 0.5, -0.1]),  # strictly proper by two samples (a delay)
+    ],
+)
+def test_step_response_equals_python_controls(num, den):
+    G = ct.tf(num, den, 0.05)
+    t = np.arange(0.0, 20.0, 0.05)
+    expected = ct.step_response(G, t).outputs
+    got = reduction.step_response(G, len(t))
+    assert got.shape == expected.shape
+    assert np.abs(got - expected).max() <= 1e-9 * max(1.0, np.abs(expected).max())

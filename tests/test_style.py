@@ -72,6 +72,13 @@ def test_render_is_one_draw_of_what_savefig_crops(monkeypatch):
     small = _png(shown)
     assert small.shape[0] == pytest.approx(ref.shape[0] * 75 / 110, abs=1)
     assert small.shape[1] == pytest.approx(ref.shape[1] * 75 / 110, abs=1)
+    # in a 256-colour palette (PNG-8), the same picture as the cut resampled in full colour
+    with Image.open(io.BytesIO(shown)) as im:
+        assert im.mode == "P"
+    full = Image.fromarray(got.astype(np.uint8)).resize(
+        small.shape[1::-1], Image.Resampling.LANCZOS
+    )
+    assert np.abs(small - np.asarray(full, dtype=float)).mean() < 3.0
 
 
 def test_render_leaves_a_figure_reaching_past_its_canvas_to_savefig(monkeypatch):

@@ -77,7 +77,8 @@ def render(fig, inline: bool | None = None) -> tuple[bytes, bytes | None]:
     ``savefig(bbox_inches="tight")`` draws a figure twice (to find the tight box, then cropped) and
     the inline backend twice more at the end of the cell. Here it is drawn once at ``savefig.dpi``;
     the tight box (``Figure.get_tightbbox`` of that draw, padded by ``savefig.pad_inches``) is cut
-    from its pixels, and the inline image is that cut resampled to ``figure.dpi`` (Pillow, Lanczos).
+    from its pixels, and the inline image is that cut resampled to ``figure.dpi`` (Pillow, Lanczos)
+    in 256 colours.
     When something was drawn past the canvas (e.g. a legend placed outside the figure) a cut would
     lose it, and ``savefig`` saves the figure as before; so does smoke mode (draft, no tight crop,
     no inline image), and an undrawn draft (:func:`undrawn`) is a blank image of the figure's size.
@@ -120,7 +121,14 @@ def render(fig, inline: bool | None = None) -> tuple[bytes, bytes | None]:
     if inline:
         scale = screen_dpi / dpi
         size = (max(1, round(image.width * scale)), max(1, round(image.height * scale)))
-        shown = _png(image.resize(size, Image.Resampling.LANCZOS), screen_dpi)
+        small = image.resize(size, Image.Resampling.LANCZOS)
+        if small.getextrema()[3][0] == 255:  # opaque (the style's figures): no alpha channel
+            small = small.convert("RGB")
+        # resampling blends every edge into new colours (ten times matplotlib's own inline image,
+        # twice its PNG bytes); an adaptive 256-colour palette keeps notebooks light
+        shown = _png(
+            small.quantize(256, Image.Quantize.FASTOCTREE, dither=Image.Dither.NONE), screen_dpi
+        )
     return _png(image, dpi), shown
 
 

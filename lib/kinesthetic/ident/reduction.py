@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 
 import control as ct
 import numpy as np
+from scipy import signal
 
 
 @dataclass(frozen=True)
@@ -149,6 +150,19 @@ def frequency_response(G: ct.TransferFunction, omega: np.ndarray) -> tuple[np.nd
     """
     resp = ct.frequency_response(G, omega)
     return np.asarray(resp.magnitude).ravel(), np.degrees(np.unwrap(np.asarray(resp.phase).ravel()))
+
+
+def step_response(G: ct.TransferFunction, n: int) -> np.ndarray:
+    """The first ``n`` samples of the discrete ``G``'s unit step response (y at k = 0 … n − 1).
+
+    ``scipy.signal.lfilter`` on G's coefficients: the recursion ``ct.step_response`` runs one
+    Python step per sample, in C (the 1000 s step of Fig. 6.5's models is 20 001 samples).
+
+    Dissertation: §6.3 (the reduced model's creep to G(1)).
+    """
+    num, den = (np.ravel(c[0][0]) for c in ct.tfdata(G))
+    num = np.r_[np.zeros(len(den) - len(num)), num]  # both in powers of z⁻¹ from z⁰
+    return signal.lfilter(num / den[0], den / den[0], np.ones(n))
 
 
 def sequential_removals(

@@ -179,10 +179,11 @@ def iou_vs_threshold(
     left; NaN without truth) and the number of components."""
     sens = {}
     for sc, m in maps.items():
+        truths = mapping.shifted_truths(truth[sc].objects, m, shifts) if sc in truth else None
         for T in thresholds:
             fT = mapping.extract_footprints(m, T, min_cells=min_cells)
             iou_T = (
-                mapping.best_shift(fT.mask, truth[sc].objects, m, shifts)[1]
+                mapping.best_of_shifted(fT.mask, truths, shifts)[1]
                 if sc in truth and fT.mask.any()
                 else (0.0 if sc in truth else np.nan)
             )

@@ -52,6 +52,8 @@ __all__ = [
     "truth_mask",
     "iou",
     "best_shift",
+    "best_of_shifted",
+    "shifted_truths",
     "assign_components",
     "object_scores",
     "footprint_edge_errors",
@@ -415,7 +417,27 @@ def best_shift(
     shifts = np.asarray(shifts, float)
     if shifts.size == 0:
         raise ValueError("best_shift: expected at least one candidate shift")
-    scores = np.array([iou(mask, truth_mask(objects, emap, s)) for s in shifts])
+    return best_of_shifted(mask, shifted_truths(objects, emap, shifts), shifts)
+
+
+def shifted_truths(objects: Sequence[HasHeight], emap: ErrorMap, shifts: np.ndarray) -> np.ndarray:
+    """:func:`truth_mask` for every displacement of ``shifts``, stacked (n_shifts, n_y, n_x):
+    computed once, scored against many masks by :func:`best_of_shifted`."""
+    return np.array([truth_mask(objects, emap, s) for s in np.asarray(shifts, float)], bool)
+
+
+def best_of_shifted(
+    mask: np.ndarray, truths: np.ndarray, shifts: np.ndarray
+) -> tuple[float, float]:
+    """:func:`best_shift` on truth masks already displaced (``truths[k]`` by ``shifts[k]``):
+    each IoU as :func:`iou` computes it, the middle of the tied maximisers."""
+    a, shifts = np.asarray(mask, bool), np.asarray(shifts, float)
+    if a.shape != truths.shape[1:]:
+        raise ValueError(f"iou: masks of different shapes {a.shape} and {truths.shape[1:]}")
+    union = np.count_nonzero(truths | a, axis=(1, 2))
+    if not union.all():
+        raise ValueError("iou: both masks are empty; IoU is undefined")
+    scores = np.count_nonzero(truths & a, axis=(1, 2)) / union
     tied = np.flatnonzero(scores >= scores.max() - 1e-12)
     k = int(tied[len(tied) // 2])
     return float(shifts[k]), float(scores[k])
