@@ -14,6 +14,7 @@ from kinesthetic.paths import ROOT
 
 NOTEBOOK = ROOT / "notebooks" / "04_arx_identification.ipynb"
 CH6_RAW = ROOT / "data" / "raw" / "ch6_multilink"
+REALISTIC_RAW = ROOT / "data" / "raw" / "realistic_finger"
 A_TRUE = np.real(np.poly([0.8, 0.5 + 0.4j, 0.5 - 0.4j]))  # third order, h = 0.05 s
 B_TRUE = np.array([1.0, 0.5, 0.25])
 
@@ -56,6 +57,11 @@ def run(tmp_path_factory):
             "ch6_raw_dir": str(CH6_RAW),
             "offsets": "none",
             "ch6_offsets": "none",
+            # the realistic finger through the same identify call as a raw_dir of its own (its
+            # resample_jitter and offsets as given here; max_delay_s the notebook's default, 1.5 s)
+            "realistic_raw_dir": str(REALISTIC_RAW),
+            "realistic_resample_jitter": 0.1,
+            "realistic_offsets": "linear",
         },
     )  # the system has no offset (removing means costs ~3 fit points here)
     return tmp, json.loads((tmp / "processed" / "04_arx_identification.json").read_text())
@@ -299,36 +305,24 @@ def _conditioned(df, role):
     return tuple(out)
 
 
-def test_realistic_finger_validation_choice_is_within_a_few_points_of_the_best_structure(tmp_path):
-    raw = ROOT / "data" / "raw" / "realistic_finger"
-    pm.execute_notebook(
-        NOTEBOOK,
-        tmp_path / "out.ipynb",
-        kernel_name="python3",
-        cwd=str(tmp_path),
-        progress_bar=False,
-        parameters={
-            "raw_dir": str(raw),
-            "processed_dir": str(tmp_path / "processed"),
-            "figures_dir": str(tmp_path / "figures"),
-            "resample_jitter": 0.1,
-            "offsets": "linear",
-        },
-    )
-    res = json.loads((tmp_path / "processed" / "04_arx_identification.json").read_text())
-    m = res["models"]["prbs"]
+def test_realistic_finger_validation_choice_is_within_a_few_points_of_the_best_structure(run):
+    _, res = run
+    realistic = res["realistic_finger"]
+    assert realistic["dataset"] == str(REALISTIC_RAW) and realistic["resample_jitter"] == 0.1
+    m = realistic["models"]["prbs"]
     assert (
         m["selection_used"] == "validation"
         and m["verdict"] in ("ok", "weak")
         and m["verdict_reasons"]
     )
+    assert m["offsets"]["method"] == "linear"
     assert 0.9 <= m["nk"] * m["dt_s"] <= 1.3  # the 1 s transport delay (+ the regulator lag)
     assert (
         not m["rule_choice"]["stop_rule_fired"] and m["rule_choice"]["nk"] == 1
     )  # the 1 % rule misses it
     grid = m["validation_choice"]["grid"]
     assert grid["n"] == list(range(1, 7)) and grid["nk"][-1] == 30
-    df = pd.read_csv(raw / "identification.csv")
+    df = pd.read_csv(REALISTIC_RAW / "identification.csv")
     scores, fit_sim = _independent_grid(
         _conditioned(df, "estimation"),
         _conditioned(df, "validation"),
