@@ -8,21 +8,26 @@ same (n, m, nk), mirror-signed stable controllers exported as C (only the finger
 and the same footprint, and a summary that states them. The expected values are the generator's
 truth, not the code's output: the box's edges plus the §6.5 debounce (the change is accepted on its
 4th sample: 3 samples, 3 mm, after the edge), within one position step.
+
+The command is its ``main`` called in this process, as a user's ``python -m kinesthetic run``
+calls it (the same arguments, exit status and folders); tests/test_run_command.py starts the
+interpreter itself once. A new interpreter per chain would import pandas, matplotlib and
+papermill again, which this process has already imported.
 """
 
 from __future__ import annotations
 
+import contextlib
+import io
 import json
-import subprocess
-import sys
 
 import control as ct
 import numpy as np
 import pytest
 
 from generated_finger import CELL_STEP, PASS_Y, GeneratedFinger, write_dataset
+from kinesthetic.__main__ import main
 from kinesthetic.control.controllers import DiscreteController
-from kinesthetic.paths import ROOT
 from test_codegen import CC, build, run_c, run_py
 
 NK = 3
@@ -42,11 +47,10 @@ def run(tmp, sign: int, touch: bool) -> dict:
     )
     out = tmp / "out"
     params = [a for k, v in zip(FAST[::2], FAST[1::2]) for a in ("-p", k, v)]
-    cmd = [sys.executable, "-m", "kinesthetic", "run", str(raw), "--out", str(out)]
-    proc = subprocess.run(
-        [*cmd, "--no-progress", *params], cwd=ROOT, capture_output=True, text=True, timeout=900
-    )
-    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    printed, errors = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(printed), contextlib.redirect_stderr(errors):
+        code = main(["run", str(raw), "--out", str(out), "--no-progress", *params])
+    assert code == 0, printed.getvalue()[-3000:] + errors.getvalue()[-3000:]
     res = {p.stem[:2]: json.loads(p.read_text()) for p in (out / "processed").glob("0*.json")}
     return {"res": res, "out": out, "summary": (out / "summary.md").read_text()}
 
