@@ -26,7 +26,12 @@ from kinesthetic.io.scenes import scene_from_dict  # noqa: E402
 from kinesthetic.run import montecarlo as mc  # noqa: E402
 from kinesthetic.sim.twin import finger as twin_plant  # noqa: E402
 from kinesthetic.sim.twin_montecarlo import Sweep, simulate_twin_runs  # noqa: E402
-from kinesthetic.sim.twin_scenes import predict_scene, reference_trace  # noqa: E402
+from kinesthetic.sim.twin_scenes import (  # noqa: E402
+    predict_scene,
+    raster_y,
+    reference_trace,
+    same_passes,
+)
 from kinesthetic.touch.references import Constant, LeadIn  # noqa: E402
 
 H = 0.15
@@ -186,6 +191,42 @@ def test_prediction_over_a_declared_scene():
     for i in (0, 3):
         assert passes.iloc[i].touch_samples == 0 and np.isnan(passes.iloc[i].first_alarm_s)
     assert p["runs"].error.shape[0] == 4
+
+
+def test_passes_that_meet_the_same_scene_are_simulated_once():
+    """A box wider than three passes' bands: the passes across it, and those beside it, share
+    one simulation each (the finger curls in its vertical plane); every pass equals its own
+    run of the batch, the ones cutting the box's sides included."""
+    scene = scene_from_dict(
+        "wide_box",
+        {
+            "start": {"x": 0.09, "y": 0.0, "z": 0.08},
+            "objects": [
+                {"name": "box", "x_m": [0.10, 0.13], "y_m": [-0.03, 0.03], "height_m": 0.04}
+            ],
+        },
+    )
+    ys = raster_y(scene, 0.02)
+    first = same_passes(scene, ys, 0.01)
+    inside, beside = np.abs(ys) < 0.02, np.abs(ys) > 0.04
+    assert inside.sum() >= 2 and beside.sum() >= 2
+    assert len(set(first[inside])) == 1 and len(set(first[beside])) == 1
+    assert len(set(first)) == len(ys) - inside.sum() - beside.sum() + 2
+    ref = {"kind": "constant", "level": 200.0, "lead_in_s": 0.5}
+    p = predict_scene(
+        TWIN, to_entry(_controller()), ref, 20.0, scene, sweep_start_s=1.0, length_m=0.06,
+        raster_step_m=0.02, nthread=2,
+    )  # fmt: skip
+    r = p["runs"]
+    starts = np.column_stack([np.full(ys.size, 0.09), ys, np.full(ys.size, 0.08)])
+    each = simulate_twin_runs(
+        TWIN, _controller(), reference_trace(ref, "scan", H, r.t_s.size), np.zeros(ys.size, int),
+        scene=scene, starts=starts, sweep=p["sweep"], noise=False, nthread=2,
+    )  # fmt: skip
+    assert r.touched[inside].any() and not r.touched[beside].any()
+    assert np.abs(each.y - r.y).max() < CONTACT_TOL_KOHM
+    assert np.array_equal(each.touched, r.touched)
+    assert np.abs(each.force - r.force).max() < CONTACT_TOL_N
 
 
 def test_bad_input_is_named():

@@ -38,10 +38,12 @@ _BASE_ACTUATORS = ("a_arm", "a_drive", "a_lift", "a_roll")
 def rigid_base(f: sf.SoftFinger) -> mujoco.MjModel:
     """``f``'s model with the base held rigidly where the servos hold it at rest (the base joints
     and servos removed, the base at the scene's start, the wrist unrolled, the static bodies
-    fused), without the table, the touch sensors and collision detection: for a scene with
-    nothing the finger reaches and a base that does not move. The servos' compliance is gone
-    (the finger's weight sags the servo-held base by ≈ 4 µm), so the reading differs by a
-    fraction of the noise (tests/test_twin_rollout.py)."""
+    fused), without the table, the touch sensors, collision detection and the finger's geoms
+    (each segment keeps the mass and inertia its capsule gave it, so the dynamics are the same
+    to the last bit; the kinematics skip the geoms): for a scene with nothing the finger
+    reaches and a base that does not move. The servos' compliance is gone (the finger's weight
+    sags the servo-held base by ≈ 4 µm), so the reading differs by a fraction of the noise
+    (tests/test_twin_rollout.py)."""
     if f.scene.objects:
         raise ValueError(f"rigid_base: scene {f.scene.name!r} has objects the finger may touch")
     spec = mujoco.MjSpec.from_string(f.xml)
@@ -56,6 +58,15 @@ def rigid_base(f: sf.SoftFinger) -> mujoco.MjModel:
     st = f.scene.start
     spec.body("base").pos = [st.x, st.y, st.z]
     spec.compiler.fusestatic = True
+    with_geoms = spec.compile()
+    for i in range(1, f.physics.n_segments + 1):  # the capsules' inertia, stated explicitly
+        b = spec.body(f"seg{i}")
+        j = mujoco.mj_name2id(with_geoms, mujoco.mjtObj.mjOBJ_BODY, f"seg{i}")
+        b.explicitinertial = True
+        b.mass, b.ipos = with_geoms.body_mass[j], with_geoms.body_ipos[j]
+        b.iquat, b.inertia = with_geoms.body_iquat[j], with_geoms.body_inertia[j]
+        spec.delete(spec.geom(f"finger_{i}"))
+    spec.delete(spec.site("tip"))
     m = spec.compile()
     m.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
     return m

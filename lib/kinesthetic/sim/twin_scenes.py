@@ -7,7 +7,10 @@ scene's start pose, the reference tracked from rest, then the base swept along +
 pass at several across positions y (§7.6: half the finger's width apart). All passes are one
 batch of :func:`kinesthetic.sim.twin_montecarlo.simulate_twin_runs`, noise-free: the predicted
 error trace e(t) = r − y of each pass, the twin's touch truth, and where the threshold T would
-fire (|e| > T after the sweep starts).
+fire (|e| > T after the sweep starts). The finger curls in its vertical plane, so a pass sees
+only the band of the scene within its radius of its y: passes whose bands every part either
+spans (a box across the whole band) or misses meet the same scene and are simulated once
+(:func:`same_passes`).
 
 The controller is the dataset's on-board controller as a plain :class:`DiscreteController`:
 for a ``save_freeze_restore`` entry its inner controller, which is what acts until the first
@@ -22,18 +25,23 @@ from __future__ import annotations
 import inspect
 import math
 from collections.abc import Mapping, Sequence
+from dataclasses import fields, replace
 from typing import Any
 
 import numpy as np
 import pandas as pd
 
 from kinesthetic.control.controllers import DiscreteController, SaveFreezeRestore, from_entry
-from kinesthetic.io.scenes import Scene
+from kinesthetic.io.scenes import BoxPart, Scene
+from kinesthetic.sim.plants.soft_finger import SoftFingerPhysics
 from kinesthetic.sim.twin_montecarlo import Sweep, TwinRuns, simulate_twin_runs
 from kinesthetic.touch.mapping import raster_passes
 from kinesthetic.touch.references import REFERENCE_CLASSES, LeadIn, make_reference
 
-__all__ = ["reference_trace", "raster_y", "predict_scene", "predict_declared"]
+__all__ = ["reference_trace", "raster_y", "same_passes", "predict_scene", "predict_declared"]
+
+#: sideways play of the finger [m] beside its radius (the wrist's roll servo holds it upright)
+BAND_MARGIN_M = 0.002
 
 
 def reference_trace(entry: Mapping, name: str, h_s: float, n: int) -> np.ndarray:
@@ -61,6 +69,24 @@ def raster_y(scene: Scene, step_m: float | None) -> np.ndarray:
     ys = np.array([o.footprint[2:] for o in scene.objects])
     p = raster_passes(0.0, 1.0, (float(ys.min()) - step_m, float(ys.max()) + step_m), step_m)
     return p["y0_m"].to_numpy(dtype=float)
+
+
+def same_passes(scene: Scene, ys: Sequence[float], half_width_m: float) -> np.ndarray:
+    """For each pass at across position y (the finger's band y ± ``half_width_m``), the first
+    pass that meets the same scene: one whose band every part spans as well (a box whose y
+    extent holds both bands) or misses as well; a pass whose band a part cuts is its own."""
+    keys: list = []
+    for y in ys:
+        lo, hi = y - half_width_m, y + half_width_m
+        key = []
+        for obj in scene.objects:
+            for part in obj.parts:
+                y0, y1 = part.bounds()[2:]
+                spans = isinstance(part, BoxPart) and y0 < lo and hi < y1
+                misses = hi < y0 or y1 < lo
+                key.append("spans" if spans else "misses" if misses else None)
+        keys.append(tuple(key) if None not in key else ("own", len(keys)))
+    return np.array([keys.index(k) for k in keys])
 
 
 def _plain(controller: DiscreteController | SaveFreezeRestore) -> DiscreteController:
@@ -121,16 +147,24 @@ def predict_scene(
     ys = raster_y(scene, raster_step_m)
     st = scene.start
     starts = np.column_stack([np.full(ys.size, st.x), ys, np.full(ys.size, st.z)])
-    runs = simulate_twin_runs(
+    radius = float(twin["physics"].get("radius_m", SoftFingerPhysics.radius_m))
+    first = same_passes(scene, ys, radius + BAND_MARGIN_M)
+    own = np.unique(first)
+    once = simulate_twin_runs(
         twin,
         ctrl,
         ref,
-        np.zeros(ys.size, int),
+        np.zeros(own.size, int),
         scene=scene,
-        starts=starts,
+        starts=starts[own],
         sweep=sweep,
         noise=False,
         nthread=nthread,
+    )
+    rows = np.searchsorted(own, first)  # each pass's simulated run
+    runs = replace(
+        once,
+        **{f.name: getattr(once, f.name)[rows] for f in fields(once) if f.name != "t_s"},
     )
     return {
         "runs": runs,
