@@ -148,6 +148,10 @@ def test_a_generated_twins_false_alarm_rate_matches_an_independent_count():
     # 0.4 kΩ measurement noise through the loop: the residual's spread is of that order
     assert 0.2 < free["residual_std"] < 2.0
     assert free["cusum"].shape == (runs,) and (free["cusum"] >= 0).all()
+    # notebook 09's coarser free-run step (7.5 ms, 20 per sample): the maxima move, by less
+    # than a tenth of the 0.4 kΩ noise (measured: 0.003 kΩ)
+    coarse = mc.twin_free_runs(job, TWIN, runs, steps_per_sample=20, nthread=2)
+    assert 0 < np.abs(coarse["fixed"] - maxima).max() < 0.04
 
 
 def test_contact_runs_touch_in_the_window_and_are_detected():
@@ -246,6 +250,8 @@ def test_bad_input_is_named():
         simulate_twin_runs(TWIN, _controller(), ref, [])
     with pytest.raises(ValueError, match=r"twin.json h_s = 0.3 s differs"):
         mc.twin_free_runs(_job(), {**TWIN, "h_s": 0.3}, 2)
+    with pytest.raises(ValueError, match="steps_per_sample=0: expected an integer"):
+        mc.twin_free_runs(_job(), TWIN, 2, steps_per_sample=0)
     job = _job(duration_s=6.0)
     job["thresholds"] = {d: [1.0] for d in mc.DETECTORS}
     with pytest.raises(ValueError, match="scene 'free': the twin's finger never touches it"):

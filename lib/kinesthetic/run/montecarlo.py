@@ -397,13 +397,31 @@ def _twin_setup(job: Mapping, twin: Mapping) -> tuple[DiscreteController, np.nda
     return from_entry(job["controller"]), job_reference(job, n), n
 
 
-def twin_free_runs(job: Mapping, twin: Mapping, runs: int, *, nthread: int | None = None) -> dict:
+def twin_free_runs(
+    job: Mapping,
+    twin: Mapping,
+    runs: int,
+    *,
+    steps_per_sample: int | None = None,
+    nthread: int | None = None,
+) -> dict:
     """``runs`` free runs of the twin under the job's controller and reference
     (:func:`kinesthetic.sim.twin_montecarlo.simulate_twin_runs`, seeds ``seed·10⁶ + i``):
     per run the largest |e|, |e − ê| and CUSUM statistic after ``settled_after_s`` (as
     :func:`free_maxima_chunk`), the CUSUM's σ being the spread of the twin's own residual.
-    Returns the maxima per detector, ``residual_std`` and the runs (``"runs"``)."""
+    ``steps_per_sample``: physics steps per sample (None: the twin's own ``timestep_s``; free
+    motion has no contact whose stiffness ties the step to the twin's).
+    Returns the maxima per detector, ``residual_std`` and the runs (``"runs"``).
+
+    Raises:
+        ValueError: ``steps_per_sample`` not a positive integer.
+    """
     ctrl, ref, n = _twin_setup(job, twin)
+    if steps_per_sample is not None:
+        if not (isinstance(steps_per_sample, (int, np.integer)) and steps_per_sample >= 1):
+            raise ValueError(f"steps_per_sample={steps_per_sample!r}: expected an integer ≥ 1")
+        step = float(twin["h_s"]) / int(steps_per_sample)
+        twin = {**twin, "physics": {**twin["physics"], "timestep_s": step}}
     seeds = int(job["seed"]) * 10**6 + np.arange(int(runs))
     b = simulate_twin_runs(twin, ctrl, ref, seeds, nthread=nthread)
     keep = b.t_s > job["settled_after_s"]
