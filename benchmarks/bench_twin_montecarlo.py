@@ -10,9 +10,11 @@ In the same run, for the model the free runs use (the rigid base of
 buys) and of ``mujoco.rollout`` open loop (the same M × steps, ``nthread`` threads), so the share
 of the closed loop's numpy work (controller, noise, base planner) is seen. Wall and CPU time
 (all threads) are printed: on a shared machine the CPU figure says what an idle one would do.
-Target (issue 24): ≥ 10³ runs/min on this 2-core machine.
+Target (issue 24): ≥ 10³ runs/min on this 2-core machine. ``--steps 20``: the physics steps per
+sample of notebook 09's free runs (7.5 ms, :func:`kinesthetic.run.montecarlo.twin_free_runs`
+``steps_per_sample``) instead of the twin's own 3 ms.
 
-Run: ``.venv/bin/python benchmarks/bench_twin_montecarlo.py [--runs 1000] [--nthread 2]``.
+Run: ``.venv/bin/python benchmarks/bench_twin_montecarlo.py [--runs 1000] [--nthread 2] [--steps 20]``.
 """
 
 from __future__ import annotations
@@ -46,8 +48,11 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=1000)
     ap.add_argument("--nthread", type=int, default=2)
+    ap.add_argument("--steps", type=int, default=None, help="physics steps per sample")
     args = ap.parse_args()
     twin = tw.read_twin(ROOT / "data/twins/ch7_soft_finger/twin.json")
+    if args.steps:  # as twin_free_runs(steps_per_sample=...) sets it
+        twin = {**twin, "physics": {**twin["physics"], "timestep_s": twin["h_s"] / args.steps}}
     setup = load_setup(ROOT / "data/raw/ch7_free_motion")
     (job,) = [
         j

@@ -22,8 +22,9 @@ MuJoCo's solver warm start is zeroed at each period here (rollout's rule) and ca
 solver's tolerance bounds it. Runs with nothing to reach and a base that does not move (a scene
 without objects, no sweep) run on :func:`kinesthetic.sim.twin_rollout.rigid_base`'s model: the
 base welded where its servos hold it (4 of the 12 joints gone, the static bodies fused, no
-table, touch sensors or collision detection), which shifts the reading by a fraction of the measurement noise
-(tests/test_twin_montecarlo.py states both agreements).
+table, touch sensors, collision detection or geoms: the segments keep their capsules' inertia),
+which shifts the reading by a fraction of the measurement noise (tests/test_twin_montecarlo.py
+states both agreements).
 
 A scene is a name of :data:`kinesthetic.sim.scenes.SCENES` or a
 :class:`kinesthetic.io.scenes.Scene` (a dataset's declared ``scenes`` entry).
