@@ -112,6 +112,66 @@ def test_contact_runs_with_a_moving_base_equal_the_stepped_loop():
         assert not s.touched[j, end:].any() and s.touched[j, :end].sum() == 3
 
 
+def test_coarse_free_periods_keep_the_touches():
+    """coarse_steps=20 (notebook 09: 7.5 ms while the finger is clear of the box): the same
+    touches at the same samples, the reading within a tenth of the 0.4 kΩ noise of the 3 ms
+    step (measured: 0.013 kΩ), and not identical to it (the coarse periods ran)."""
+    n, sweep = 61, Sweep(3.0, 0.1)
+    starts = np.array([[0.12, 0.0, 0.08], [0.09, 0.0, 0.08]])
+    args = (TWIN, _controller(), _trace(_reference(), n), [3, 4])
+    kw = dict(scene="boxes_gap_0mm", starts=starts, sweep=sweep, nthread=2)
+    fine = simulate_twin_runs(*args, **kw)
+    coarse = simulate_twin_runs(*args, coarse_steps=20, **kw)
+    assert fine.touched.any(axis=1).all()
+    assert np.array_equal(coarse.touched, fine.touched)
+    assert np.array_equal(coarse.contact, fine.contact)
+    assert 0 < np.abs(coarse.y - fine.y).max() < 0.04
+
+
+def test_the_clearance_bounds_the_distance_mujoco_finds():
+    """Clearance against MuJoCo on random poses of the finger in the 0 mm edge scene (three
+    boxes and the table): its joint points are MuJoCo's capsule end points (to 1e-12 m), its
+    gap never exceeds mj_geomDistance's, no pose with a positive gap has a contact, and the
+    gap swept over several poses is below each pose's."""
+    import mujoco
+
+    from kinesthetic.sim.twin_clearance import Clearance
+
+    f = twin_plant(TWIN, "boxes_gap_0mm")
+    m, ph = f.model, f.physics
+    c = Clearance(m, ph.n_segments, ph.length_m / ph.n_segments, ph.radius_m)
+    spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    d = mujoco.MjData(m)
+    caps = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"finger_{i}") for i in range(1, 9)]
+    rng = np.random.default_rng(1)
+    states, gaps = [], []
+    for _ in range(40):
+        d.qpos[:] = rng.uniform(-0.5, 0.5, m.nq)
+        d.qpos[:3] += [0.1, 0.0, 0.07]
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_collision(m, d)
+        x = np.empty(mujoco.mj_stateSize(m, spec))
+        mujoco.mj_getState(m, d, x, spec)
+        p = c.points(x)
+        axis = d.geom_xmat[caps].reshape(-1, 3, 3)[:, :, 2] * m.geom_size[caps, 1][:, None]
+        ends = np.sort(np.stack([d.geom_xpos[caps] - axis, d.geom_xpos[caps] + axis]), axis=0)
+        assert np.abs(ends - np.sort(np.stack([p[:-1], p[1:]]), axis=0)).max() < 1e-12
+        true = min(
+            mujoco.mj_geomDistance(m, d, g, o, 1.0, None)
+            for g in caps
+            for o in range(m.ngeom)
+            if o not in caps
+        )
+        gap = float(c.gap(x))
+        assert gap <= true + 1e-12
+        assert gap <= 0 or d.ncon == 0
+        states.append(x)
+        gaps.append(gap)
+    assert 0 < sum(g > 0 for g in gaps) < len(gaps)  # both kinds of pose were drawn
+    swept = c.gap(np.array(states).reshape(8, 5, -1), over=1)
+    assert (swept <= np.array(gaps).reshape(8, 5).min(axis=1) + 1e-12).all()
+
+
 def _job(duration_s: float = 9.0, settled: float = 3.0) -> dict:
     """A montecarlo job of the Ch. 7 loop (its ARX plant only sets ê and h)."""
     j = mc.job(

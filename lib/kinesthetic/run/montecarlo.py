@@ -444,6 +444,7 @@ def twin_contact_runs(
     *,
     sigma: float,
     scene=TWIN_CONTACT_SCENE,
+    steps_per_sample: int | None = None,
     nthread: int | None = None,
 ) -> dict:
     """``runs`` contact runs of the twin: the base sweeps along +x at 0.01 m/s from
@@ -456,7 +457,10 @@ def twin_contact_runs(
     ``settled_after_s``: −1 missed, −2 an alarm before contact (as :func:`contact_delays_chunk`;
     two-sided statistics, the direction of a physical contact is the physics' to decide). A run
     ends once it has touched and every threshold has fired (its later samples decide nothing;
-    the returned ``"runs"`` hold NaN after them).
+    the returned ``"runs"`` hold NaN after them). ``steps_per_sample``: the physics steps per
+    sample of the periods in free motion, clear of the scene (the pilot's and the runs'
+    ``coarse_steps`` of :func:`~kinesthetic.sim.twin_montecarlo.simulate_twin_runs`; None:
+    the twin's own step throughout).
 
     Raises:
         ValueError: the pilot finger never touches the scene during the sweep, or touches it
@@ -479,6 +483,7 @@ def twin_contact_runs(
         noise=False,
         nthread=nthread,
         stop=lambda k, rows: rows["touched"][:, k] > 0,  # its first touch is all it gives
+        coarse_steps=steps_per_sample,
     )
     touched = np.flatnonzero(pilot.touched[0])
     name = getattr(scene, "name", scene)
@@ -515,17 +520,19 @@ def twin_contact_runs(
         }
 
     def decided(k: int, rows: dict) -> np.ndarray:
-        """Runs that have touched and whose every threshold has fired by sample k."""
-        stat = statistics(rows["error"][:, : k + 1])
-        done = (rows["touched"][:, : k + 1] > 0).any(axis=1)
+        """Runs that have touched and whose every threshold has fired by sample k (the
+        statistics only of the live runs that have touched: the others are not decided)."""
+        done = (rows["touched"][:, : k + 1] > 0).any(axis=1) & np.isfinite(rows["error"][:, k])
+        which = np.flatnonzero(done)
+        stat = statistics(rows["error"][which, : k + 1])
         for det in DETECTORS:
             for T in job["thresholds"][det]:
-                done &= ((stat[det] > T) & watch[None, : k + 1]).any(axis=1)
+                done[which] &= ((stat[det] > T) & watch[None, : k + 1]).any(axis=1)
         return done
 
     b = simulate_twin_runs(
         twin, ctrl, ref, seeds, scene=scene, starts=starts, sweep=sweep, nthread=nthread,
-        stop=decided,
+        stop=decided, coarse_steps=steps_per_sample,
     )  # fmt: skip
     statistic = statistics(b.error)
     k_contact = np.argmax(b.touched, axis=1)

@@ -35,6 +35,7 @@ and the threshold: the statistics :mod:`kinesthetic.run.montecarlo` computes fro
 
 from __future__ import annotations
 
+import copy
 import math
 import os
 from collections.abc import Callable, Sequence
@@ -49,6 +50,7 @@ from kinesthetic.control.controllers import DiscreteController
 from kinesthetic.io.scenes import Scene
 from kinesthetic.sim.plants import soft_finger as sf
 from kinesthetic.sim.twin import finger as twin_finger
+from kinesthetic.sim.twin_clearance import Clearance
 from kinesthetic.sim.twin_rollout import rigid_base
 
 __all__ = ["TwinRuns", "Sweep", "simulate_twin_runs", "BLOCK"]
@@ -58,6 +60,9 @@ __all__ = ["TwinRuns", "Sweep", "simulate_twin_runs", "BLOCK"]
 BLOCK = 250
 _BASE_JOINTS = ("arm", "drive", "lift", "roll")
 _BASE_ACTUATORS = ("a_arm", "a_drive", "a_lift", "a_roll")
+#: with ``coarse_steps``: a period starts coarse when the finger is this far [m] from every geom,
+#: and stays coarse when it kept :data:`KEEP_M` on the way (else it is run again at the fine step)
+CLEAR_M, KEEP_M = 0.005, 0.002
 
 
 @dataclass(frozen=True)
@@ -154,6 +159,7 @@ def simulate_twin_runs(
     noise: bool = True,
     nthread: int | None = None,
     stop: Callable[[int, dict[str, np.ndarray]], np.ndarray] | None = None,
+    coarse_steps: int | None = None,
 ) -> TwinRuns:
     """Simulate one closed-loop run of the twin per seed, batched (module docstring).
 
@@ -171,11 +177,17 @@ def simulate_twin_runs(
         stop: ``stop(k, rows)`` after sample k, ``rows`` a block's arrays (``y``, ``error``,
             ``touched``, ... of :class:`TwinRuns`, filled up to column k): True for the runs whose
             physics may end there (their later samples are NaN); the others go on unchanged.
+        coarse_steps: physics steps per sample of a period in free motion (None: the twin's own
+            step throughout): a run whose finger is :data:`CLEAR_M` from every geom at the
+            period's start and :data:`KEEP_M` on the way
+            (:class:`~kinesthetic.sim.twin_clearance.Clearance`) takes the period at
+            ``h / coarse_steps`` without collision detection; the others at the twin's step.
     Returns:
         :class:`TwinRuns`.
     Raises:
         ValueError: a controller other than a DiscreteController or with another sample time,
-            a reference or starts of the wrong shape, no seeds, a start the finger cannot reach.
+            a reference or starts of the wrong shape, no seeds, a start the finger cannot reach,
+            ``coarse_steps`` not a positive integer.
         SimulationError: the physics diverged (a non-finite state).
     """
     h = float(twin["h_s"])
@@ -211,6 +223,18 @@ def simulate_twin_runs(
         plant.model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
         if sweep is None:  # and the base stays put: held rigidly (module docstring)
             rigid = rigid_base(plant)
+    coarse = None
+    if coarse_steps is not None:
+        if not (isinstance(coarse_steps, (int, np.integer)) and coarse_steps >= 1):
+            raise ValueError(f"coarse_steps={coarse_steps!r}: expected an integer ≥ 1")
+        fine = plant.model if rigid is None else rigid
+        cm = copy.copy(fine)
+        cm.opt.timestep = h / int(coarse_steps)
+        cm.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
+        clear = None
+        if not fine.opt.disableflags & int(mujoco.mjtDisableBit.mjDSBL_CONTACT):
+            clear = Clearance(fine, ph.n_segments, ph.length_m / ph.n_segments, ph.radius_m)
+        coarse = (cm, int(coarse_steps), clear)
     names = ("y", "error", "p_cmd", "p_meas", "force", "base_x", "touched")
     out = {k: np.empty((m, n)) for k in names}
     contact = np.zeros((m, n), dtype=bool)
@@ -232,6 +256,7 @@ def simulate_twin_runs(
                 contact[rows],
                 rigid,
                 stop,
+                coarse,
             )
     touched = out.pop("touched") > 0
     return TwinRuns(
@@ -245,11 +270,11 @@ def simulate_twin_runs(
 
 
 def _block(
-    plant, ctrl, ref, seeds, starts, sweep, twin, pool, nthread, out, contact, rigid, stop
+    plant, ctrl, ref, seeds, starts, sweep, twin, pool, nthread, out, contact, rigid, stop, coarse
 ) -> None:
     """One block of runs of :func:`simulate_twin_runs`, written into ``out`` / ``contact``
     (``rigid``: the :func:`~kinesthetic.sim.twin_rollout.rigid_base` model, or None; ``stop``:
-    the runs that end early, or None)."""
+    the runs that end early, or None; ``coarse``: (model, steps, clearance) or None)."""
     model, ph = (plant.model if rigid is None else rigid), plant.physics
     m, n = ref.shape
     h = plant.dt
@@ -319,10 +344,7 @@ def _block(
     c_e = [np.zeros(m) for _ in range(ctrl.order)]
     control = np.zeros((m, nstep, model.nu))
     p_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, "p")
-    traj = np.empty((m, nstep, nstate))
-    sens = np.empty((m, nstep, model.nsensordata))
     datas = [mujoco.MjData(model) for _ in range(nthread)]
-    models = [model] * m
     peak = force.copy()  # the largest touch force of the period ending at the sample
     live = np.arange(m)  # the runs whose physics goes on
     for k in range(n):
@@ -364,20 +386,44 @@ def _block(
         control[:, :, p_id] = sent.pop(0)[:, None]
         if rigid is None:
             control[:, :, ids["act"]] = vel[:, None, :]
-        na = live.size
-        if na == m:
-            pool.rollout(models, datas, state, control, nstep=nstep, state=traj, sensordata=sens)
-            state = traj[:, -1].copy()
-            force = sens[:, -1].sum(axis=1)
-            peak = sens.sum(axis=2).max(axis=1)
-        else:  # only the live runs' physics
-            pool.rollout(models[:na], datas, state[live], control[live], nstep=nstep,
-                         state=traj[:na], sensordata=sens[:na])  # fmt: skip
-            state[live] = traj[:na, -1]
-            force[live] = sens[:na, -1].sum(axis=1)
-            peak[live] = sens[:na].sum(axis=2).max(axis=1)
+        state[live], force[live], peak[live] = _period(
+            pool, datas, state[live], control[live], (model, nstep), coarse
+        )
         if not np.isfinite(state).all():
             raise sf.SimulationError(
                 f"twin Monte Carlo: the physics diverged near t = {(k + 1) * h:.3f} s"
             )
     contact[:] = out["force"] > 0.0  # NaN after a stop: no contact
+
+
+def _period(pool, datas, x0, control, fine, coarse):
+    """One control period of the runs from states ``x0``: (states after it, touch force at its
+    end, largest touch force during it). ``fine``: (model, steps); ``coarse``: (model, steps,
+    clearance or None: always clear) or None (module docstring of ``coarse_steps``)."""
+    model, nstep = fine
+    n, size = x0.shape
+    far = np.zeros(n, dtype=bool)
+    end, force, peak = np.empty_like(x0), np.zeros(n), np.zeros(n)
+    if coarse is not None:
+        cm, cstep, clear = coarse
+        far = np.ones(n, dtype=bool) if clear is None else clear.gap(x0) > CLEAR_M
+        idx = np.flatnonzero(far)
+        if idx.size:
+            traj = np.empty((idx.size, cstep, size))
+            u = np.ascontiguousarray(control[idx, :cstep])  # held over the period
+            pool.rollout([cm] * idx.size, datas, x0[idx], u, nstep=cstep, state=traj)
+            if clear is not None:  # no contact on the way: the fine physics would find none
+                kept = clear.gap(traj, over=1) > KEEP_M
+                far[idx[~kept]] = False
+                idx, traj = idx[kept], traj[kept]
+            end[idx] = traj[:, -1]
+    rest = np.flatnonzero(~far)
+    if rest.size:
+        traj = np.empty((rest.size, nstep, size))
+        sens = np.empty((rest.size, nstep, model.nsensordata))
+        pool.rollout([model] * rest.size, datas, x0[rest], np.ascontiguousarray(control[rest]),
+                     nstep=nstep, state=traj, sensordata=sens)  # fmt: skip
+        end[rest] = traj[:, -1]
+        force[rest] = sens[:, -1].sum(axis=1)
+        peak[rest] = sens.sum(axis=2).max(axis=1)
+    return end, force, peak
