@@ -26,7 +26,12 @@ from kinesthetic.io.scenes import scene_from_dict  # noqa: E402
 from kinesthetic.run import montecarlo as mc  # noqa: E402
 from kinesthetic.sim.twin import finger as twin_plant  # noqa: E402
 from kinesthetic.sim.twin_montecarlo import Sweep, simulate_twin_runs  # noqa: E402
-from kinesthetic.sim.twin_scenes import predict_scene, reference_trace  # noqa: E402
+from kinesthetic.sim.twin_scenes import (  # noqa: E402
+    predict_scene,
+    raster_y,
+    reference_trace,
+    same_passes,
+)
 from kinesthetic.touch.references import Constant, LeadIn  # noqa: E402
 
 H = 0.15
@@ -107,6 +112,66 @@ def test_contact_runs_with_a_moving_base_equal_the_stepped_loop():
         assert not s.touched[j, end:].any() and s.touched[j, :end].sum() == 3
 
 
+def test_coarse_free_periods_keep_the_touches():
+    """coarse_steps=20 (notebook 09: 7.5 ms while the finger is clear of the box): the same
+    touches at the same samples, the reading within a tenth of the 0.4 kΩ noise of the 3 ms
+    step (measured: 0.013 kΩ), and not identical to it (the coarse periods ran)."""
+    n, sweep = 61, Sweep(3.0, 0.1)
+    starts = np.array([[0.12, 0.0, 0.08], [0.09, 0.0, 0.08]])
+    args = (TWIN, _controller(), _trace(_reference(), n), [3, 4])
+    kw = dict(scene="boxes_gap_0mm", starts=starts, sweep=sweep, nthread=2)
+    fine = simulate_twin_runs(*args, **kw)
+    coarse = simulate_twin_runs(*args, coarse_steps=20, **kw)
+    assert fine.touched.any(axis=1).all()
+    assert np.array_equal(coarse.touched, fine.touched)
+    assert np.array_equal(coarse.contact, fine.contact)
+    assert 0 < np.abs(coarse.y - fine.y).max() < 0.04
+
+
+def test_the_clearance_bounds_the_distance_mujoco_finds():
+    """Clearance against MuJoCo on random poses of the finger in the 0 mm edge scene (three
+    boxes and the table): its joint points are MuJoCo's capsule end points (to 1e-12 m), its
+    gap never exceeds mj_geomDistance's, no pose with a positive gap has a contact, and the
+    gap swept over several poses is below each pose's."""
+    import mujoco
+
+    from kinesthetic.sim.twin_clearance import Clearance
+
+    f = twin_plant(TWIN, "boxes_gap_0mm")
+    m, ph = f.model, f.physics
+    c = Clearance(m, ph.n_segments, ph.length_m / ph.n_segments, ph.radius_m)
+    spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    d = mujoco.MjData(m)
+    caps = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"finger_{i}") for i in range(1, 9)]
+    rng = np.random.default_rng(1)
+    states, gaps = [], []
+    for _ in range(40):
+        d.qpos[:] = rng.uniform(-0.5, 0.5, m.nq)
+        d.qpos[:3] += [0.1, 0.0, 0.07]
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_collision(m, d)
+        x = np.empty(mujoco.mj_stateSize(m, spec))
+        mujoco.mj_getState(m, d, x, spec)
+        p = c.points(x)
+        axis = d.geom_xmat[caps].reshape(-1, 3, 3)[:, :, 2] * m.geom_size[caps, 1][:, None]
+        ends = np.sort(np.stack([d.geom_xpos[caps] - axis, d.geom_xpos[caps] + axis]), axis=0)
+        assert np.abs(ends - np.sort(np.stack([p[:-1], p[1:]]), axis=0)).max() < 1e-12
+        true = min(
+            mujoco.mj_geomDistance(m, d, g, o, 1.0, None)
+            for g in caps
+            for o in range(m.ngeom)
+            if o not in caps
+        )
+        gap = float(c.gap(x))
+        assert gap <= true + 1e-12
+        assert gap <= 0 or d.ncon == 0
+        states.append(x)
+        gaps.append(gap)
+    assert 0 < sum(g > 0 for g in gaps) < len(gaps)  # both kinds of pose were drawn
+    swept = c.gap(np.array(states).reshape(8, 5, -1), over=1)
+    assert (swept <= np.array(gaps).reshape(8, 5).min(axis=1) + 1e-12).all()
+
+
 def _job(duration_s: float = 9.0, settled: float = 3.0) -> dict:
     """A montecarlo job of the Ch. 7 loop (its ARX plant only sets ê and h)."""
     j = mc.job(
@@ -143,6 +208,10 @@ def test_a_generated_twins_false_alarm_rate_matches_an_independent_count():
     # 0.4 kΩ measurement noise through the loop: the residual's spread is of that order
     assert 0.2 < free["residual_std"] < 2.0
     assert free["cusum"].shape == (runs,) and (free["cusum"] >= 0).all()
+    # notebook 09's coarser free-run step (7.5 ms, 20 per sample): the maxima move, by less
+    # than a tenth of the 0.4 kΩ noise (measured: 0.003 kΩ)
+    coarse = mc.twin_free_runs(job, TWIN, runs, steps_per_sample=20, nthread=2)
+    assert 0 < np.abs(coarse["fixed"] - maxima).max() < 0.04
 
 
 def test_contact_runs_touch_in_the_window_and_are_detected():
@@ -188,6 +257,42 @@ def test_prediction_over_a_declared_scene():
     assert p["runs"].error.shape[0] == 4
 
 
+def test_passes_that_meet_the_same_scene_are_simulated_once():
+    """A box wider than three passes' bands: the passes across it, and those beside it, share
+    one simulation each (the finger curls in its vertical plane); every pass equals its own
+    run of the batch, the ones cutting the box's sides included."""
+    scene = scene_from_dict(
+        "wide_box",
+        {
+            "start": {"x": 0.09, "y": 0.0, "z": 0.08},
+            "objects": [
+                {"name": "box", "x_m": [0.10, 0.13], "y_m": [-0.03, 0.03], "height_m": 0.04}
+            ],
+        },
+    )
+    ys = raster_y(scene, 0.02)
+    first = same_passes(scene, ys, 0.01)
+    inside, beside = np.abs(ys) < 0.02, np.abs(ys) > 0.04
+    assert inside.sum() >= 2 and beside.sum() >= 2
+    assert len(set(first[inside])) == 1 and len(set(first[beside])) == 1
+    assert len(set(first)) == len(ys) - inside.sum() - beside.sum() + 2
+    ref = {"kind": "constant", "level": 200.0, "lead_in_s": 0.5}
+    p = predict_scene(
+        TWIN, to_entry(_controller()), ref, 20.0, scene, sweep_start_s=1.0, length_m=0.06,
+        raster_step_m=0.02, nthread=2,
+    )  # fmt: skip
+    r = p["runs"]
+    starts = np.column_stack([np.full(ys.size, 0.09), ys, np.full(ys.size, 0.08)])
+    each = simulate_twin_runs(
+        TWIN, _controller(), reference_trace(ref, "scan", H, r.t_s.size), np.zeros(ys.size, int),
+        scene=scene, starts=starts, sweep=p["sweep"], noise=False, nthread=2,
+    )  # fmt: skip
+    assert r.touched[inside].any() and not r.touched[beside].any()
+    assert np.abs(each.y - r.y).max() < CONTACT_TOL_KOHM
+    assert np.array_equal(each.touched, r.touched)
+    assert np.abs(each.force - r.force).max() < CONTACT_TOL_N
+
+
 def test_bad_input_is_named():
     ref = _trace(_reference(), 10)
     slow = DiscreteController([0.1], [1.0, -1.0], 0.3)
@@ -205,6 +310,8 @@ def test_bad_input_is_named():
         simulate_twin_runs(TWIN, _controller(), ref, [])
     with pytest.raises(ValueError, match=r"twin.json h_s = 0.3 s differs"):
         mc.twin_free_runs(_job(), {**TWIN, "h_s": 0.3}, 2)
+    with pytest.raises(ValueError, match="steps_per_sample=0: expected an integer"):
+        mc.twin_free_runs(_job(), TWIN, 2, steps_per_sample=0)
     job = _job(duration_s=6.0)
     job["thresholds"] = {d: [1.0] for d in mc.DETECTORS}
     with pytest.raises(ValueError, match="scene 'free': the twin's finger never touches it"):
