@@ -128,10 +128,14 @@ def test_interrupt_reaches_the_kernel_and_shutdown_leaves_no_process(tmp_path):
     manager, client = start_new_kernel(kernel_name="python3", cwd=str(tmp_path), env=_server_env())
     try:
         pid = int(_stdout(client, "import os; print(os.getpid())")[0])
-        sleeping = client.execute("import time; print('sleeping', flush=True); time.sleep(60)")
-        _wait_for_output(
-            client, sleeping, "sleeping"
-        )  # interrupt the sleep, not the set-up of the cell
+        # a minute of short sleeps, not one long one: a SIGINT landing after "sleeping" is printed
+        # but before the sleep's system call starts (the print's hand-off to the iopub thread,
+        # the GIL's) is only recorded by Python, which acts on it when that call returns (CPython's
+        # time.sleep, not the relay): a 60 s sleep swallows the interrupt, a 0.1 s one delays it
+        sleeping = client.execute(
+            "import time\nprint('sleeping', flush=True)\nfor _ in range(600):\n    time.sleep(0.1)"
+        )
+        _wait_for_output(client, sleeping, "sleeping")  # interrupt the cell, not its set-up
         started = time.monotonic()
         manager.interrupt_kernel()
         reply = client.get_shell_msg(timeout=20)["content"]
