@@ -93,14 +93,27 @@ def _wait_for_server(proc: subprocess.Popen, url: str, log) -> None:
     raise TimeoutError(f"jupyter lab did not answer {url} within {TIMEOUT_S} s")
 
 
+# _wait's loop, run in the page: the JS expression is evaluated every 50 ms until it returns a
+# truthy value (an object: with a truthy ok) or the time is up; the last value is returned, and an
+# exception ends the loop at once (as a value with its message)
+POLL = """
+const done = arguments[arguments.length - 1];
+const [check, args, deadline] = [new Function(arguments[0]), arguments[1], Date.now() + arguments[2]];
+const step = () => {
+  let value;
+  try { value = check.apply(null, args); } catch (e) { done({ok: false, error: String(e)}); return; }
+  const ok = !!value && (typeof value !== 'object' || !!value.ok);
+  if (ok || Date.now() > deadline) done(value); else setTimeout(step, 50);
+};
+step();
+"""
+
+
 def _wait(driver, script: str, what: str, *args):
-    """Poll a JS expression until it returns a truthy value; fail with its last value."""
-    deadline, value = time.monotonic() + TIMEOUT_S, None
-    while time.monotonic() < deadline:
-        value = driver.execute_script(script, *args)
-        if value and (not isinstance(value, dict) or value.get("ok")):
-            return value
-        time.sleep(0.25)
+    """Wait in the page until a JS expression returns a truthy value; fail with its last value."""
+    value = driver.execute_async_script(POLL, script, list(args), (TIMEOUT_S - 5) * 1000)
+    if value and (not isinstance(value, dict) or value.get("ok")):
+        return value
     raise AssertionError(f"{what}: not reached within {TIMEOUT_S} s (last state {value!r})")
 
 
@@ -128,6 +141,7 @@ const cell = panel && panel.querySelector('.jp-MarkdownCell .jp-RenderedMarkdown
 const text = cell ? cell.innerText : '';
 return {ok: text.includes(arguments[0]), text: text.slice(0, 200)};
 """
+FRAMES = "const done = arguments[0]; requestAnimationFrame(() => requestAnimationFrame(() => done(true)));"
 DIALOGS = "return [...document.querySelectorAll('.jp-Dialog')].map(d => d.innerText.slice(0, 300));"
 # The panel is found by the id docmanager:open returned, and the commands are given it
 # (widgetId): headless Chromium may leave nothing focused, so shell.currentWidget can be null.
@@ -268,7 +282,7 @@ def _screenshot(driver, stem: str) -> None:
         "document.querySelector('.jp-NotebookPanel .jp-OutputArea-output img')"
         ".scrollIntoView({block: 'center'});"
     )
-    time.sleep(0.3)
+    driver.execute_async_script(FRAMES)  # the scrolled page painted
     fig = Image.open(io.BytesIO(driver.get_screenshot_as_png()))
     top = top.crop((0, 0, top.width, top.height // 2))
     sheet = Image.new("RGB", (top.width, top.height + 6 + fig.height), "gray")
