@@ -80,7 +80,8 @@ def render(fig, inline: bool | None = None) -> tuple[bytes, bytes | None]:
     from its pixels, and the inline image is that cut resampled to ``figure.dpi`` (Pillow, Lanczos)
     in 256 colours.
     When something was drawn past the canvas (e.g. a legend placed outside the figure) a cut would
-    lose it, and ``savefig`` saves the figure as before; so does smoke mode (draft, no tight crop,
+    lose it, and ``savefig`` saves the figure with that tight box (one more draw, without its own
+    layout pass: the same file); smoke mode saves it by ``savefig`` too (draft, no tight crop,
     no inline image), and an undrawn draft (:func:`undrawn`) is a blank image of the figure's size.
     Hand-written: matplotlib crops only while it draws.
 
@@ -103,9 +104,11 @@ def render(fig, inline: bool | None = None) -> tuple[bytes, bytes | None]:
         fig.set_dpi(screen_dpi)
     h, w = pixels.shape[:2]
     inch_w, inch_h = w / dpi, h / dpi
-    if tight.x0 < 0 or tight.y0 < 0 or tight.x1 > inch_w or tight.y1 > inch_h:
-        return _savefig(fig), None  # something was drawn past the canvas: savefig grows it
     box = tight.padded(rc["savefig.pad_inches"])
+    if tight.x0 < 0 or tight.y0 < 0 or tight.x1 > inch_w or tight.y1 > inch_h:
+        # something was drawn past the canvas: savefig grows it, given the box this draw found
+        # (the box its own layout pass would find, so the file is the same)
+        return _savefig(fig, box), None
     # savefig's size (the box truncated to whole pixels), its corner rounded to the nearest pixel;
     # the padding past the canvas is the figure's face colour, as savefig paints it
     left, top = round(box.x0 * dpi), round(h - box.y1 * dpi)
@@ -160,9 +163,9 @@ def _save_dpi(fig) -> float:
     return fig.dpi if dpi == "figure" else float(dpi)
 
 
-def _savefig(fig) -> bytes:
+def _savefig(fig, bbox=None) -> bytes:
     buf = io.BytesIO()
-    fig.savefig(buf, format="png")
+    fig.savefig(buf, format="png", **({} if bbox is None else {"bbox_inches": bbox}))
     return buf.getvalue()
 
 
