@@ -13,8 +13,10 @@ from dataclasses import dataclass
 
 import control as ct
 import numpy as np
+from scipy.signal import lfilter
 
 from kinesthetic.control.design_spec import (
+    SETTLING_BAND,
     Spec,
     _violations,
     char_roots,
@@ -24,7 +26,6 @@ from kinesthetic.control.design_spec import (
     pole_zetas,
     record_samples,
     step_modes,
-    step_screen,
 )
 from kinesthetic.control.plant_forms import check_plant, controller_tf
 
@@ -252,6 +253,29 @@ def arx_draws(
     return A_d, B_d, source
 
 
+def _horner(coef: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """``np.polyval(coef[i], x[i])`` for every row i, by the same Horner steps (leading zero
+    coefficients leave the value unchanged)."""
+    y = np.zeros_like(x)
+    for j in range(coef.shape[1]):
+        y = y * x + coef[:, j : j + 1]
+    return y
+
+
+def _step_measures(b: np.ndarray, a: np.ndarray, samples: int, dt: float) -> tuple[float, float]:
+    """Settling time and overshoot of :func:`~kinesthetic.control.design_spec.step_screen` for the
+    loop b/a, its step and ramp filtered in one ``lfilter`` call (inf when either is not finite)."""
+    t = np.arange(samples) * dt
+    y, r = lfilter(b, a, np.stack([np.ones(samples), t]), axis=-1)
+    if not (np.all(np.isfinite(y)) and np.all(np.isfinite(t - r))):
+        return math.inf, math.inf
+    out = np.nonzero(np.abs(y - 1.0) >= SETTLING_BAND)[0]
+    settled = 0 if out.size == 0 else out[-1] + 1
+    return (math.inf if settled >= samples else float(settled) * dt), max(
+        0.0, (y.max() - 1.0) * 100.0
+    )
+
+
 def _lead_trimmed(c: np.ndarray) -> np.ndarray:
     """``c`` without its leading zeros, [0.0] when all are zero (as ``np.poly1d`` stores it)."""
     nz = np.flatnonzero(c)
@@ -302,8 +326,9 @@ def robustness(
     stable and the fraction that meets ``spec`` as :func:`check_on_full_model` judges it (ζ of the
     dominant oscillatory poles, 2 % settling time and overshoot of the step response).
 
-    Poles of all draws at once by batched companion eigenvalues; step responses by
-    ``scipy.signal.lfilter`` per stable draw.
+    Poles of all draws at once by batched companion eigenvalues, their mode amplitudes
+    (:func:`~kinesthetic.control.design_spec.step_modes`' residues) for all stable draws at once;
+    the step and ramp responses of each stable draw by one ``scipy.signal.lfilter`` call.
 
     Dissertation: §3.3 (parameter covariance), §6.4.1 (specification).
     """
@@ -328,14 +353,18 @@ def robustness(
     ts = np.full(n_draws, np.nan)
     os_ = np.full(n_draws, np.nan)
     meets = np.zeros(n_draws, dtype=bool)
-    for i in np.flatnonzero(stable):
-        nu, de = _lead_trimmed(cnum[i]), cden[i]
-        dder = np.polyder(de)
-        c = np.polyval(nu, p[i]) / (np.polyval(dder, p[i]) * (p[i] - 1.0))
-        sel = oscillatory(p[i]) & (mode_amplitudes(p[i], c) >= negligible)
-        zdom[i] = float(pole_zetas(p[i][sel], dt).min()) if sel.any() else 1.0
-        ts[i], os_[i], _ = step_screen(
-            n_l[i], d_l[i], gain, record_samples(float(pmax[i]), dt, spec.settling_s), dt
+    idx = np.flatnonzero(stable)
+    if idx.size:
+        ps = p[idx]
+        # the residue of each mode, c = N(p) / (D'(p)(p − 1)), by np.polyval's Horner steps on all rows
+        dder = cden[idx, :-1] * np.arange(cden.shape[1] - 1, 0, -1)  # np.polyder, row by row
+        c = _horner(cnum[idx], ps) / (_horner(dder, ps) * (ps - 1.0))
+        sel = oscillatory(ps) & (mode_amplitudes(ps, c) >= negligible)
+        zeta = np.where(sel, pole_zetas(ps, dt), np.inf).min(axis=1)
+        zdom[idx] = np.where(sel.any(axis=1), zeta, 1.0)
+    for i in idx.tolist():
+        ts[i], os_[i] = _step_measures(
+            cnum[i], cden[i], record_samples(float(pmax[i]), dt, spec.settling_s), dt
         )
         meets[i] = not _violations(True, zdom[i], ts[i], os_[i], spec)
 
