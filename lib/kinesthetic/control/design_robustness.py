@@ -13,10 +13,8 @@ from dataclasses import dataclass
 
 import control as ct
 import numpy as np
-from scipy.signal import lfilter
 
 from kinesthetic.control.design_spec import (
-    SETTLING_BAND,
     Spec,
     _violations,
     char_roots,
@@ -26,6 +24,7 @@ from kinesthetic.control.design_spec import (
     pole_zetas,
     record_samples,
     step_modes,
+    step_screen,
 )
 from kinesthetic.control.plant_forms import check_plant, controller_tf
 
@@ -262,20 +261,6 @@ def _horner(coef: np.ndarray, x: np.ndarray) -> np.ndarray:
     return y
 
 
-def _step_measures(b: np.ndarray, a: np.ndarray, samples: int, dt: float) -> tuple[float, float]:
-    """Settling time and overshoot of :func:`~kinesthetic.control.design_spec.step_screen` for the
-    loop b/a, its step and ramp filtered in one ``lfilter`` call (inf when either is not finite)."""
-    t = np.arange(samples) * dt
-    y, r = lfilter(b, a, np.stack([np.ones(samples), t]), axis=-1)
-    if not (np.all(np.isfinite(y)) and np.all(np.isfinite(t - r))):
-        return math.inf, math.inf
-    out = np.nonzero(np.abs(y - 1.0) >= SETTLING_BAND)[0]
-    settled = 0 if out.size == 0 else out[-1] + 1
-    return (math.inf if settled >= samples else float(settled) * dt), max(
-        0.0, (y.max() - 1.0) * 100.0
-    )
-
-
 def _lead_trimmed(c: np.ndarray) -> np.ndarray:
     """``c`` without its leading zeros, [0.0] when all are zero (as ``np.poly1d`` stores it)."""
     nz = np.flatnonzero(c)
@@ -328,7 +313,7 @@ def robustness(
 
     Poles of all draws at once by batched companion eigenvalues, their mode amplitudes
     (:func:`~kinesthetic.control.design_spec.step_modes`' residues) for all stable draws at once;
-    the step and ramp responses of each stable draw by one ``scipy.signal.lfilter`` call.
+    the step and ramp responses of each stable draw by :func:`~kinesthetic.control.design_spec.step_screen`.
 
     Dissertation: §3.3 (parameter covariance), §6.4.1 (specification).
     """
@@ -363,8 +348,8 @@ def robustness(
         zeta = np.where(sel, pole_zetas(ps, dt), np.inf).min(axis=1)
         zdom[idx] = np.where(sel.any(axis=1), zeta, 1.0)
     for i in idx.tolist():
-        ts[i], os_[i] = _step_measures(
-            cnum[i], cden[i], record_samples(float(pmax[i]), dt, spec.settling_s), dt
+        ts[i], os_[i], _ = step_screen(
+            n_l[i], d_l[i], gain, record_samples(float(pmax[i]), dt, spec.settling_s), dt
         )
         meets[i] = not _violations(True, zdom[i], ts[i], os_[i], spec)
 

@@ -314,11 +314,12 @@ def step_screen(
     n: np.ndarray, d: np.ndarray, gain: float, samples: int, dt: float
 ) -> tuple[float, float, float]:
     """Settling time (s, 2 % band, counted as step_info does), overshoot (%) and ∫|ramp error| dt
-    of K·N/(D + K·N), by ``scipy.signal.lfilter`` (inf when the response is not finite)."""
+    of K·N/(D + K·N), the step and the ramp in one ``scipy.signal.lfilter`` call (inf when the
+    response is not finite)."""
     b, a = gain * n, d + gain * n
-    y = lfilter(b, a, np.ones(samples))
     t = np.arange(samples) * dt
-    e = t - lfilter(b, a, t)
+    y, ramp = lfilter(b, a, np.stack([np.ones(samples), t]), axis=-1)
+    e = t - ramp
     if not (np.all(np.isfinite(y)) and np.all(np.isfinite(e))):
         return math.inf, math.inf, math.inf
     out = np.nonzero(np.abs(y - 1.0) >= SETTLING_BAND)[0]

@@ -52,9 +52,16 @@ def locus_map(loop: ct.TransferFunction, gains: np.ndarray) -> np.ndarray:
     loci = np.zeros_like(rows)
     loci[0] = rows[0]
     for n in range(1, len(rows)):
-        free = list(range(deg))
-        for r in rows[n]:
-            loci[n, free.pop(int(np.abs(r - loci[n - 1][free]).argmin()))] = r
+        # each root in turn takes the nearest free column (the lowest of equal distances, as
+        # argmin over the free columns): its columns by distance, a stable sort of all at once
+        near = np.argsort(
+            np.abs(rows[n][:, None] - loci[n - 1][None, :]), axis=1, kind="stable"
+        ).tolist()
+        taken, src = [False] * deg, [0] * deg
+        for i, cols in enumerate(near):
+            j = next(c for c in cols if not taken[c])
+            taken[j], src[j] = True, i
+        loci[n] = rows[n][src]
     return loci
 
 
