@@ -10,8 +10,9 @@ Dissertation: §6.4.1 (ζ = 0.707, ts < 1.5 s), §7.5.1 (Eq. 7.12–7.14).
 from __future__ import annotations
 
 import math
+from collections import OrderedDict
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import NamedTuple
 
 import control as ct
@@ -191,6 +192,12 @@ def _violations(stable: bool, zmin: float, ts: float, os_pct: float, spec: Spec)
     return tuple(v)
 
 
+_EVALUATED: OrderedDict = (
+    OrderedDict()
+)  # the last designs evaluated: (plant, Kc, zeros, spec) → Design
+_EVALUATED_MAX = 128
+
+
 def evaluate(
     plant: ct.TransferFunction, gain: float, zeros: Sequence[float], spec: Spec | None = None
 ) -> Design:
@@ -198,7 +205,9 @@ def evaluate(
 
     All computed with python-control: ``feedback``, ``poles``, ``step_info`` on a
     ``step_response`` record (only when max |pole| < 1: on unstable loops ``step_info``
-    returns garbage without warning), ``forced_response`` for the unit ramp.
+    returns garbage without warning), ``forced_response`` for the unit ramp. The same design on
+    the same plant (coefficients, dt) and spec is evaluated once: the last
+    ``_EVALUATED_MAX`` answers are kept, and each caller gets its own copy.
 
     Args:
         plant: discrete G(z) (see :func:`check_plant`).
@@ -210,6 +219,23 @@ def evaluate(
     """
     check_plant(plant)
     zeros = tuple(float(z) for z in zeros)
+    key = (
+        tuple(np.asarray(plant.num[0][0], dtype=float).tolist()),
+        tuple(np.asarray(plant.den[0][0], dtype=float).tolist()),
+        float(plant.dt),
+        float(gain),
+        zeros,
+        spec,
+    )
+    if key not in _EVALUATED:
+        _EVALUATED[key] = _evaluate(plant, gain, zeros, spec)
+        if len(_EVALUATED) > _EVALUATED_MAX:
+            _EVALUATED.popitem(last=False)
+    d = _EVALUATED[key]
+    return replace(d, poles=d.poles.copy(), zeta=d.zeta.copy())
+
+
+def _evaluate(plant: ct.TransferFunction, gain: float, zeros: tuple, spec: Spec | None) -> Design:
     structure = _structure_of(zeros)
     dt = float(plant.dt)
     loop = ct.feedback(controller_tf(gain, zeros, dt) * plant, 1)
