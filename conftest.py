@@ -63,32 +63,31 @@ LONGEST_FIRST = (
     "test_lab_browser.py",
     "test_any_finger.py",  # the run command on a falling finger and its mirror
     "test_run_command.py",  # the chain 01→04→05→03→06→07 on a generated finger
-    "test_nb05_papermill.py",
-    "test_chain_ch6.py",
-    "test_nb04_papermill.py",
     "chain_04_05",  # nbval 04 + 05
-    "test_nb06_papermill.py",
+    "test_nb05_papermill.py",
     "test_nb02_nb03_papermill.py",
-    "test_nb01_papermill.py",
-    "test_warm_kernel.py",
-    "test_nb08_your_finger.py",
-    "test_regeneration.py",
-    "test_nb09_papermill.py",
-    "08_workspace_mapping.ipynb",  # nbval
+    "test_nb06_papermill.py",
     "test_batch.py",
-    "test_twin.py",
-    "02_firm_touch_force_control.ipynb",  # nbval
     "test_tuning.py",
+    "test_regeneration.py",
+    "test_twin.py",
+    "test_warm_kernel.py",
+    "test_nb09_papermill.py",
     "06_error_distributions_thresholds.ipynb",  # nbval
+    "test_chain_ch6.py",
+    "02_firm_touch_force_control.ipynb",  # nbval
+    "test_nb01_papermill.py",
+    "08_workspace_mapping.ipynb",  # nbval
+    "test_nb04_papermill.py",
     "01_static_fits_lyapunov.ipynb",  # nbval
-    "test_nb08_papermill.py",
     "09_monte_carlo_detection.ipynb",  # nbval
-    "test_sensitivity_ch6.py",
-    "test_sensitivity.py",
+    "test_nb08_your_finger.py",
     "03_touch_detection_curvature_only.ipynb",  # nbval
+    "test_nb08_papermill.py",
     "test_nb07_your_finger.py",
-    "test_nb07_papermill.py",
     "07_contact_tasks.ipynb",  # nbval
+    "test_twin_montecarlo.py",
+    "test_nb07_papermill.py",
 )
 
 
