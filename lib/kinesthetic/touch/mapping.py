@@ -378,19 +378,21 @@ def truth_mask(objects: Sequence[HasHeight], emap: ErrorMap, shift_x: float = 0.
     return out
 
 
-def iou(detected: np.ndarray, truth: np.ndarray) -> float:
-    """Intersection over union |A ∧ B| / |A ∨ B| of two boolean masks of the same shape.
+def iou(detected: np.ndarray, truth: np.ndarray) -> float | np.ndarray:
+    """Intersection over union |A ∧ B| / |A ∨ B| of two boolean masks of the same shape; with
+    ``truth`` stacked (…, n_y, n_x), the IoU of ``detected`` with each of its masks.
 
     Raises:
         ValueError: different shapes, or both masks empty (IoU undefined).
     """
     a, b = np.asarray(detected, bool), np.asarray(truth, bool)
-    if a.shape != b.shape:
+    if a.shape != b.shape[b.ndim - a.ndim :]:
         raise ValueError(f"iou: masks of different shapes {a.shape} and {b.shape}")
-    union = np.count_nonzero(a | b)
-    if union == 0:
+    union = np.count_nonzero(a | b, axis=(-2, -1))
+    if not np.all(union):
         raise ValueError("iou: both masks are empty; IoU is undefined")
-    return np.count_nonzero(a & b) / union
+    ratio = np.count_nonzero(a & b, axis=(-2, -1)) / union
+    return float(ratio) if np.ndim(ratio) == 0 else ratio
 
 
 def best_shift(
@@ -431,13 +433,7 @@ def best_of_shifted(
 ) -> tuple[float, float]:
     """:func:`best_shift` on truth masks already displaced (``truths[k]`` by ``shifts[k]``):
     each IoU as :func:`iou` computes it, the middle of the tied maximisers."""
-    a, shifts = np.asarray(mask, bool), np.asarray(shifts, float)
-    if a.shape != truths.shape[1:]:
-        raise ValueError(f"iou: masks of different shapes {a.shape} and {truths.shape[1:]}")
-    union = np.count_nonzero(truths | a, axis=(1, 2))
-    if not union.all():
-        raise ValueError("iou: both masks are empty; IoU is undefined")
-    scores = np.count_nonzero(truths & a, axis=(1, 2)) / union
+    shifts, scores = np.asarray(shifts, float), iou(mask, truths)
     tied = np.flatnonzero(scores >= scores.max() - 1e-12)
     k = int(tied[len(tied) // 2])
     return float(shifts[k]), float(scores[k])
